@@ -1,0 +1,333 @@
+#include "core/bitmap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace fab {
+
+int GridFrame::col(double x) const { return int(std::floor((x - origin.x) / pixel)); }
+int GridFrame::row(double y) const { return int(std::floor((y - origin.y) / pixel)); }
+
+GridFrame GridFrame::covering(const Bounds2& b, double pixel, int margin) {
+    GridFrame f;
+    f.pixel = pixel;
+    if (b.empty()) {
+        f.width = f.height = 2 * margin;
+        return f;
+    }
+    f.origin = {b.min.x - margin * pixel, b.min.y - margin * pixel};
+    f.width = int(std::ceil((b.max.x - b.min.x) / pixel)) + 2 * margin;
+    f.height = int(std::ceil((b.max.y - b.min.y) / pixel)) + 2 * margin;
+    return f;
+}
+
+void rasterize_into(Bitmap& image, const Paths& shape, std::uint8_t value, FillRule fill) {
+    const GridFrame& f = image.frame;
+    struct Edge {
+        double x0, y0, x1, y1;
+        int dir;
+    };
+    std::vector<Edge> edges;
+    double ymin = 1e300, ymax = -1e300;
+    for (const Path& p : shape) {
+        for (size_t k = 0, n = p.size(); k < n; ++k) {
+            Vec2 a = p[k], b = p[(k + 1) % n];
+            if (a.y == b.y) continue;
+            int dir = b.y > a.y ? 1 : -1;
+            if (a.y > b.y) std::swap(a, b);
+            edges.push_back({a.x, a.y, b.x, b.y, dir});
+            ymin = std::min(ymin, a.y);
+            ymax = std::max(ymax, b.y);
+        }
+    }
+    if (edges.empty()) return;
+    std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.y0 < b.y0; });
+    int j0 = std::max(0, int(std::floor((ymin - f.origin.y) / f.pixel - 0.5)));
+    int j1 = std::min(f.height - 1, int(std::ceil((ymax - f.origin.y) / f.pixel - 0.5)));
+    std::vector<std::pair<double, int>> xs;
+    std::vector<const Edge*> active;
+    size_t next = 0;
+    for (int j = j0; j <= j1; ++j) {
+        double y = f.origin.y + (j + 0.5) * f.pixel;
+        while (next < edges.size() && edges[next].y0 <= y) active.push_back(&edges[next++]);
+        xs.clear();
+        size_t w = 0;
+        for (const Edge* e : active) {
+            if (e->y1 <= y) continue;  // half-open [y0, y1): each crossing counted once
+            active[w++] = e;
+            double t = (y - e->y0) / (e->y1 - e->y0);
+            xs.push_back({e->x0 + t * (e->x1 - e->x0), e->dir});
+        }
+        active.resize(w);
+        std::sort(xs.begin(), xs.end());
+        int winding = 0;
+        for (size_t k = 0; k + 1 < xs.size() || k < xs.size(); ++k) {
+            winding += fill == FillRule::EvenOdd ? 1 : xs[k].second;
+            bool in = fill == FillRule::EvenOdd ? (winding & 1) != 0
+                      : fill == FillRule::NonZero ? winding != 0
+                                                  : winding > 0;
+            if (!in || k + 1 >= xs.size()) continue;
+            // Pixel centres with xa <= cx < xb.
+            int ia = std::max(0, int(std::ceil((xs[k].first - f.origin.x) / f.pixel - 0.5)));
+            int ib = std::min(f.width - 1, int(std::ceil((xs[k + 1].first - f.origin.x) / f.pixel - 0.5)) - 1);
+            std::uint8_t* row = &image.data[size_t(j) * f.width];
+            for (int i = ia; i <= ib; ++i) row[i] = value;
+        }
+    }
+}
+
+Bitmap rasterize(const Paths& shape, const GridFrame& frame, FillRule fill) {
+    Bitmap b(frame, 0);
+    rasterize_into(b, shape, 1, fill);
+    return b;
+}
+
+long flood_fill(Bitmap& image, int i, int j, std::uint8_t new_value) {
+    if (!image.frame.inside(i, j)) return 0;
+    std::uint8_t old = image.at(i, j);
+    if (old == new_value) return 0;
+    long count = 0;
+    std::vector<std::pair<int, int>> stack{{i, j}};
+    const int w = image.width(), h = image.height();
+    while (!stack.empty()) {
+        auto [x, y] = stack.back();
+        stack.pop_back();
+        if (image.at(x, y) != old) continue;
+        // Scanline span fill.
+        int l = x, r = x;
+        while (l > 0 && image.at(l - 1, y) == old) --l;
+        while (r + 1 < w && image.at(r + 1, y) == old) ++r;
+        for (int k = l; k <= r; ++k) {
+            image.at(k, y) = new_value;
+            ++count;
+            if (y > 0 && image.at(k, y - 1) == old) stack.push_back({k, y - 1});
+            if (y + 1 < h && image.at(k, y + 1) == old) stack.push_back({k, y + 1});
+        }
+    }
+    return count;
+}
+
+Components connected_components(const Bitmap& image, bool eight) {
+    Components c;
+    c.labels = LabelGrid(image.frame, 0);
+    const int w = image.width(), h = image.height();
+    std::vector<std::pair<int, int>> stack;
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            if (!image.at(i, j) || c.labels.at(i, j)) continue;
+            int label = ++c.count;
+            stack.push_back({i, j});
+            c.labels.at(i, j) = label;
+            while (!stack.empty()) {
+                auto [x, y] = stack.back();
+                stack.pop_back();
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        if ((dx == 0 && dy == 0) || (!eight && dx != 0 && dy != 0)) continue;
+                        int nx = x + dx, ny = y + dy;
+                        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                        if (!image.at(nx, ny) || c.labels.at(nx, ny)) continue;
+                        c.labels.at(nx, ny) = label;
+                        stack.push_back({nx, ny});
+                    }
+            }
+        }
+    return c;
+}
+
+namespace {
+// 1D squared distance transform of sampled function f (Felzenszwalb & Huttenlocher 2012).
+void edt_1d(const float* f, int n, float* d, std::vector<int>& v, std::vector<float>& z) {
+    const float inf = std::numeric_limits<float>::infinity();
+    int k = 0;
+    v[0] = 0;
+    z[0] = -inf;
+    z[1] = inf;
+    for (int q = 1; q < n; ++q) {
+        if (f[q] == inf) continue;
+        if (f[v[k]] == inf) {  // no parabola yet
+            v[k] = q;
+            continue;
+        }
+        float s;
+        while (true) {
+            int p = v[k];
+            s = ((f[q] + float(q) * q) - (f[p] + float(p) * p)) / (2.0f * (q - p));
+            if (s <= z[k] && k > 0) {
+                --k;
+                continue;
+            }
+            break;
+        }
+        if (s <= z[k]) {  // k == 0 and new parabola dominates everywhere
+            v[k] = q;
+            continue;
+        }
+        ++k;
+        v[k] = q;
+        z[k] = s;
+        z[k + 1] = inf;
+    }
+    if (f[v[0]] == inf) {
+        for (int q = 0; q < n; ++q) d[q] = inf;
+        return;
+    }
+    k = 0;
+    for (int q = 0; q < n; ++q) {
+        while (z[k + 1] < q) ++k;
+        float dq = float(q - v[k]);
+        d[q] = dq * dq + f[v[k]];
+    }
+}
+}  // namespace
+
+FloatGrid distance_transform(const Bitmap& mask) {
+    const int w = mask.width(), h = mask.height();
+    const float inf = std::numeric_limits<float>::infinity();
+    FloatGrid g(mask.frame, inf);
+    for (size_t k = 0; k < mask.data.size(); ++k)
+        if (mask.data[k]) g.data[k] = 0;
+    int n = std::max(w, h);
+    std::vector<float> f(n), d(n);
+    std::vector<int> v(n);
+    std::vector<float> z(n + 1);
+    for (int i = 0; i < w; ++i) {  // columns
+        for (int j = 0; j < h; ++j) f[j] = g.at(i, j);
+        edt_1d(f.data(), h, d.data(), v, z);
+        for (int j = 0; j < h; ++j) g.at(i, j) = d[j];
+    }
+    for (int j = 0; j < h; ++j) {  // rows
+        float* row = &g.data[size_t(j) * w];
+        std::copy(row, row + w, f.begin());
+        edt_1d(f.data(), w, d.data(), v, z);
+        for (int i = 0; i < w; ++i) row[i] = d[i];
+    }
+    const float px = float(mask.frame.pixel);
+    for (float& x : g.data) x = x == inf ? inf : std::sqrt(x) * px;
+    return g;
+}
+
+FloatGrid signed_distance(const Bitmap& mask) {
+    Bitmap inv = mask;
+    for (auto& v : inv.data) v = v ? 0 : 1;
+    FloatGrid out = distance_transform(mask);
+    FloatGrid in = distance_transform(inv);
+    for (size_t k = 0; k < out.data.size(); ++k)
+        if (mask.data[k]) out.data[k] = -in.data[k];
+    return out;
+}
+
+Paths contour(const FloatGrid& g, float iso) {
+    // Sample points are pixel centres; cells span between four centres. The grid is padded
+    // with one ring of "below" samples so every ring closes.
+    const int w = g.width(), h = g.height();
+    auto val = [&](int i, int j) -> float {
+        if (i < 0 || j < 0 || i >= w || j >= h) return -std::numeric_limits<float>::infinity();
+        return g.at(i, j);
+    };
+    auto above = [&](int i, int j) { return val(i, j) >= iso; };
+    // Edge keys: horizontal edge between (i,j)-(i+1,j) and vertical between (i,j)-(i,j+1).
+    const long long W = w + 2;
+    auto hkey = [&](int i, int j) { return ((long long)(j + 1) * W + (i + 1)) * 2; };
+    auto vkey = [&](int i, int j) { return ((long long)(j + 1) * W + (i + 1)) * 2 + 1; };
+    auto point_on = [&](long long key) -> Vec2 {
+        long long cell = key / 2;
+        int i = int(cell % W) - 1, j = int(cell / W) - 1;
+        int i2 = i, j2 = j;
+        if (key % 2 == 0) i2 = i + 1; else j2 = j + 1;
+        float a = val(i, j), b = val(i2, j2);
+        double t;
+        if (std::isinf(a)) t = 0.0;
+        else if (std::isinf(b)) t = 1.0;
+        else t = (iso - a) / (b - a);
+        t = std::clamp(t, 0.0, 1.0);
+        Vec2 pa = g.frame.center(i, j), pb = g.frame.center(i2, j2);
+        return pa + (pb - pa) * t;
+    };
+    // With an "outside" of -inf the interpolation puts the crossing at the inside sample, which
+    // keeps contours within the grid; for iso masks that is half a pixel inside the boundary.
+    std::unordered_map<long long, long long> next;  // directed segment from edge to edge
+    next.reserve(size_t(w + h) * 8);
+    for (int j = -1; j < h; ++j)
+        for (int i = -1; i < w; ++i) {
+            // Corners: a=(i,j) b=(i+1,j) c=(i+1,j+1) d=(i,j+1), counter-clockwise.
+            bool a = above(i, j), b = above(i + 1, j), c = above(i + 1, j + 1), d = above(i, j + 1);
+            int code = (a ? 1 : 0) | (b ? 2 : 0) | (c ? 4 : 0) | (d ? 8 : 0);
+            if (code == 0 || code == 15) continue;
+            long long eb = hkey(i, j), er = vkey(i + 1, j), et = hkey(i, j + 1), el = vkey(i, j);
+            // Segments oriented with the inside on the left (CCW outers).
+            auto seg = [&](long long from, long long to) { next[from] = to; };
+            switch (code) {
+                case 1: seg(eb, el); break;
+                case 2: seg(er, eb); break;
+                case 3: seg(er, el); break;
+                case 4: seg(et, er); break;
+                case 6: seg(et, eb); break;
+                case 7: seg(et, el); break;
+                case 8: seg(el, et); break;
+                case 9: seg(eb, et); break;
+                case 11: seg(er, et); break;
+                case 12: seg(el, er); break;
+                case 13: seg(eb, er); break;
+                case 14: seg(el, eb); break;
+                case 5:
+                case 10: {
+                    float centre = (val(i, j) + val(i + 1, j) + val(i + 1, j + 1) + val(i, j + 1)) / 4;
+                    bool joined = std::isfinite(centre) && centre >= iso;
+                    if (code == 5) {
+                        if (joined) { seg(eb, er); seg(et, el); }
+                        else { seg(eb, el); seg(et, er); }
+                    } else {
+                        if (joined) { seg(er, et); seg(el, eb); }
+                        else { seg(er, eb); seg(el, et); }
+                    }
+                    break;
+                }
+            }
+        }
+    Paths out;
+    while (!next.empty()) {
+        auto it = next.begin();
+        long long start = it->first, cur = start;
+        Path ring;
+        while (true) {
+            auto f = next.find(cur);
+            if (f == next.end()) break;
+            ring.push_back(point_on(cur));
+            long long to = f->second;
+            next.erase(f);
+            cur = to;
+            if (cur == start) break;
+        }
+        if (ring.size() >= 3) out.push_back(std::move(ring));
+    }
+    return out;
+}
+
+Paths contour(const Bitmap& mask) {
+    FloatGrid g(mask.frame, 0.f);
+    for (size_t k = 0; k < mask.data.size(); ++k) g.data[k] = mask.data[k] ? 1.f : 0.f;
+    return contour(g, 0.5f);
+}
+
+FloatGrid box_smooth(const FloatGrid& g) {
+    FloatGrid out(g.frame, 0.f);
+    const int w = g.width(), h = g.height();
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            float s = 0;
+            int n = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    int x = std::clamp(i + dx, 0, w - 1), y = std::clamp(j + dy, 0, h - 1);
+                    s += g.at(x, y);
+                    ++n;
+                }
+            out.at(i, j) = s / n;
+        }
+    return out;
+}
+
+}  // namespace fab

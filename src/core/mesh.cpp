@@ -1,0 +1,147 @@
+#include "core/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+namespace fab {
+
+void Bounds3::add(Vec3 p) {
+    for (int k = 0; k < 3; ++k) {
+        min[k] = std::min(min[k], p[k]);
+        max[k] = std::max(max[k], p[k]);
+    }
+}
+
+Bounds3 Mesh::bounds() const {
+    Bounds3 b;
+    for (const Vec3& v : vertices) b.add(v);
+    return b;
+}
+
+double Mesh::volume() const {
+    double v = 0;
+    for (const auto& t : triangles)
+        v += dot(vertices[t[0]], cross(vertices[t[1]], vertices[t[2]]));
+    return v / 6.0;
+}
+
+double Mesh::surface_area() const {
+    double a = 0;
+    for (const auto& t : triangles)
+        a += norm(cross(vertices[t[1]] - vertices[t[0]], vertices[t[2]] - vertices[t[0]]));
+    return a / 2.0;
+}
+
+void Mesh::transform(const std::array<double, 12>& m) {
+    for (Vec3& v : vertices) {
+        Vec3 p = v;
+        v = {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+             m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]};
+    }
+}
+
+void Mesh::translate(Vec3 d) {
+    for (Vec3& v : vertices) v += d;
+}
+
+void Mesh::rotate_z(double radians, Vec3 c) {
+    double cs = std::cos(radians), sn = std::sin(radians);
+    for (Vec3& v : vertices) {
+        double x = v.x - c.x, y = v.y - c.y;
+        v.x = c.x + cs * x - sn * y;
+        v.y = c.y + sn * x + cs * y;
+    }
+}
+
+void Mesh::append(const Mesh& o) {
+    int base = int(vertices.size());
+    vertices.insert(vertices.end(), o.vertices.begin(), o.vertices.end());
+    for (auto t : o.triangles) triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+Bounds3 Model::bounds() const {
+    Bounds3 b;
+    for (const Volume& v : volumes)
+        for (const Vec3& p : v.mesh.vertices) b.add(p);
+    return b;
+}
+
+long merge_vertices(Mesh& m, double eps) {
+    std::vector<int> remap(m.vertices.size());
+    std::vector<Vec3> kept;
+    if (eps <= 0) {
+        std::map<std::array<double, 3>, int> index;
+        for (size_t k = 0; k < m.vertices.size(); ++k) {
+            const Vec3& v = m.vertices[k];
+            auto [it, inserted] = index.try_emplace({v.x, v.y, v.z}, int(kept.size()));
+            if (inserted) kept.push_back(v);
+            remap[k] = it->second;
+        }
+    } else {
+        // Hash on a grid of cell size eps, checking neighbouring cells.
+        auto key = [&](long long a, long long b, long long c) { return (a * 73856093) ^ (b * 19349663) ^ (c * 83492791); };
+        std::unordered_multimap<long long, int> grid;
+        for (size_t k = 0; k < m.vertices.size(); ++k) {
+            const Vec3& v = m.vertices[k];
+            long long cx = std::llround(std::floor(v.x / eps)), cy = std::llround(std::floor(v.y / eps)),
+                      cz = std::llround(std::floor(v.z / eps));
+            int found = -1;
+            for (int dx = -1; dx <= 1 && found < 0; ++dx)
+                for (int dy = -1; dy <= 1 && found < 0; ++dy)
+                    for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+                        auto range = grid.equal_range(key(cx + dx, cy + dy, cz + dz));
+                        for (auto it = range.first; it != range.second; ++it)
+                            if (norm(kept[it->second] - v) <= eps) {
+                                found = it->second;
+                                break;
+                            }
+                    }
+            if (found < 0) {
+                found = int(kept.size());
+                kept.push_back(v);
+                grid.emplace(key(cx, cy, cz), found);
+            }
+            remap[k] = found;
+        }
+    }
+    long removed = long(m.vertices.size() - kept.size());
+    m.vertices = std::move(kept);
+    std::vector<std::array<int, 3>> tris;
+    tris.reserve(m.triangles.size());
+    for (auto t : m.triangles) {
+        t = {remap[t[0]], remap[t[1]], remap[t[2]]};
+        if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) tris.push_back(t);
+    }
+    m.triangles = std::move(tris);
+    return removed;
+}
+
+MeshCheck check_mesh(const Mesh& m) {
+    MeshCheck c;
+    std::unordered_map<long long, int> edges;  // undirected edge -> use count
+    std::map<std::array<int, 3>, int> seen;
+    edges.reserve(m.triangles.size() * 3);
+    const long long n = static_cast<long long>(m.vertices.size());
+    for (const auto& t : m.triangles) {
+        Vec3 a = m.vertices[t[0]], b = m.vertices[t[1]], d = m.vertices[t[2]];
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || norm(cross(b - a, d - a)) == 0)
+            ++c.degenerate_triangles;
+        std::array<int, 3> s = t;
+        std::sort(s.begin(), s.end());
+        if (seen[s]++) ++c.duplicate_triangles;
+        for (int k = 0; k < 3; ++k) {
+            long long u = t[k], v = t[(k + 1) % 3];
+            if (u > v) std::swap(u, v);
+            ++edges[u * n + v];
+        }
+    }
+    for (const auto& [e, count] : edges) {
+        if (count == 1) ++c.open_edges;
+        else if (count > 2) ++c.non_manifold_edges;
+    }
+    return c;
+}
+
+}  // namespace fab

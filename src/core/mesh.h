@@ -1,0 +1,56 @@
+// Indexed triangle meshes and models made of volumes (one per material/extruder).
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace fab {
+
+struct Bounds3 {
+    Vec3 min{1e300, 1e300, 1e300}, max{-1e300, -1e300, -1e300};
+    bool empty() const { return min.x > max.x; }
+    void add(Vec3 p);
+    Vec3 size() const { return empty() ? Vec3{} : max - min; }
+    Vec3 center() const { return (min + max) * 0.5; }
+};
+
+struct Mesh {
+    std::vector<Vec3> vertices;
+    std::vector<std::array<int, 3>> triangles;
+
+    Bounds3 bounds() const;
+    double volume() const;  // signed, from the divergence theorem (positive when outward-facing)
+    double surface_area() const;
+    void transform(const std::array<double, 12>& m);  // row-major 3x4 affine
+    void translate(Vec3 d);
+    void rotate_z(double radians, Vec3 center);
+    void append(const Mesh& other);
+};
+
+// A model: volumes of one object (PrusaSlicer "volumes"), each printed by one extruder.
+struct Volume {
+    std::string name;
+    int extruder = 1;  // 1-based, like PrusaSlicer
+    Mesh mesh;
+};
+struct Model {
+    std::vector<Volume> volumes;
+    Bounds3 bounds() const;
+};
+
+struct MeshCheck {
+    long open_edges = 0;         // edges used by one triangle
+    long non_manifold_edges = 0; // edges used by more than two triangles
+    long degenerate_triangles = 0;
+    long duplicate_triangles = 0;
+    bool watertight() const { return open_edges == 0 && non_manifold_edges == 0; }
+};
+
+// Merges vertices closer than `epsilon` mm (exact duplicates with 0) and drops triangles that
+// become degenerate. Returns the number of vertices removed.
+long merge_vertices(Mesh& m, double epsilon = 0.0);
+MeshCheck check_mesh(const Mesh& m);
+
+}  // namespace fab

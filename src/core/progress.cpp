@@ -1,0 +1,68 @@
+#include "core/progress.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace fab {
+
+namespace {
+std::atomic<ProgressMode> g_mode{ProgressMode::Auto};
+}
+
+void set_progress_mode(ProgressMode mode) { g_mode = mode; }
+
+Progress::Progress(std::string label, long total) : label_(std::move(label)), total_(total) {
+    ProgressMode m = g_mode;
+    enabled_ = m == ProgressMode::Always || (m == ProgressMode::Auto && ::isatty(2));
+    start_ = last_draw_ = std::chrono::steady_clock::now();
+}
+
+Progress::~Progress() { finish(); }
+
+void Progress::advance(long n) {
+    done_ += n;
+    draw(false);
+}
+
+void Progress::set(long done) {
+    done_ = done;
+    draw(false);
+}
+
+void Progress::set_note(const std::string& note) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        note_ = note;
+    }
+    draw(false);
+}
+
+void Progress::finish() {
+    if (finished_) return;
+    done_ = total_;
+    draw(true);
+    if (enabled_) std::fputc('\n', stderr);
+    finished_ = true;
+}
+
+void Progress::draw(bool force) {
+    if (!enabled_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto now = std::chrono::steady_clock::now();
+    if (!force && now - last_draw_ < std::chrono::milliseconds(100)) return;
+    last_draw_ = now;
+    long done = done_;
+    double frac = total_ > 0 ? double(done) / double(total_) : 1.0;
+    if (frac > 1) frac = 1;
+    const int width = 30;
+    int filled = int(frac * width);
+    std::string bar(filled, '#');
+    bar.resize(width, '.');
+    double secs = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "\r%-18s [%s] %3d%% %6.1fs %s\x1b[K", label_.c_str(), bar.c_str(),
+                 int(frac * 100), secs, note_.c_str());
+    std::fflush(stderr);
+}
+
+}  // namespace fab

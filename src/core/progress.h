@@ -1,0 +1,46 @@
+// A progress bar on stderr for long runs. Shown only when stderr is a terminal, or when
+// forced with --progress; --quiet silences it. Thread-safe updates.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <string>
+
+namespace fab {
+
+enum class ProgressMode { Auto, Always, Never };
+void set_progress_mode(ProgressMode mode);  // the CLI sets it once from --progress/--quiet
+
+class Progress {
+public:
+    Progress(std::string label, long total);
+    ~Progress();  // finishes the line
+    void advance(long n = 1);
+    void set(long done);
+    void set_note(const std::string& note);  // e.g. "compliance 203.19"
+    void finish();
+
+private:
+    void draw(bool force);
+    std::string label_, note_;
+    long total_;
+    std::atomic<long> done_{0};
+    bool enabled_, finished_ = false;
+    std::mutex mutex_;
+    std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+// Wall-clock stage timer: `Stopwatch sw; ...; report["seconds"]["slice"] = sw.seconds();`
+class Stopwatch {
+public:
+    Stopwatch() : start_(std::chrono::steady_clock::now()) {}
+    double seconds() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+    void reset() { start_ = std::chrono::steady_clock::now(); }
+
+private:
+    std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace fab

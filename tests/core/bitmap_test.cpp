@@ -1,0 +1,51 @@
+#include "core/bitmap.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace fab;
+
+TEST(Bitmap, RasterisedSquareHasExactPixelCount) {
+    GridFrame f{{0, 0}, 0.5, 40, 40};
+    Bitmap b = rasterize({rectangle({1, 1}, {6, 4})}, f);
+    long n = 0;
+    for (auto v : b.data) n += v;
+    EXPECT_EQ(n, 10 * 6);  // 5 mm x 3 mm at 0.5 mm/pixel
+}
+
+TEST(Bitmap, DistanceTransformMatchesBruteForce) {
+    std::mt19937 rng(42);
+    GridFrame f{{0, 0}, 1.0, 37, 23};
+    for (int trial = 0; trial < 5; ++trial) {
+        Bitmap m(f, 0);
+        for (auto& v : m.data) v = (rng() % 17 == 0) ? 1 : 0;
+        FloatGrid d = distance_transform(m);
+        for (int j = 0; j < f.height; ++j)
+            for (int i = 0; i < f.width; ++i) {
+                double best = INFINITY;
+                for (int y = 0; y < f.height; ++y)
+                    for (int x = 0; x < f.width; ++x)
+                        if (m.at(x, y)) best = std::min(best, std::hypot(double(x - i), double(y - j)));
+                ASSERT_NEAR(d.at(i, j), best, 1e-4) << i << "," << j;
+            }
+    }
+}
+
+TEST(Bitmap, FloodFillAndComponents) {
+    GridFrame f{{0, 0}, 1.0, 20, 20};
+    Bitmap b = rasterize({rectangle({1, 1}, {5, 5}), rectangle({10, 10}, {15, 12})}, f);
+    Components c = connected_components(b);
+    EXPECT_EQ(c.count, 2);
+    EXPECT_EQ(flood_fill(b, 2, 2, 7), 16);
+}
+
+TEST(Bitmap, ContourOfRasterRecoversArea) {
+    GridFrame f{{-10, -10}, 0.1, 200, 200};
+    Paths shape = {circle({0, 0}, 6, 200), reversed(circle({0, 0}, 3, 200))};
+    Bitmap b = rasterize(shape, f);
+    Paths c = contour(b);
+    EXPECT_NEAR(area(c), area(shape), 0.01 * area(shape));
+    EXPECT_EQ(c.size(), 2u);
+}

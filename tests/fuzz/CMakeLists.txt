@@ -1,0 +1,11 @@
+# libFuzzer targets, built by `make fuzz` (clang, -DFABSYNTH_FUZZ=ON); not part of `make test`.
+add_custom_target(fuzz_targets)
+if(FABSYNTH_FUZZ)
+  file(GLOB fuzzers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
+  foreach(f ${fuzzers})
+    get_filename_component(name ${f} NAME_WE)
+    add_executable(${name} ${f})
+    target_link_libraries(${name} PRIVATE fabsynth_core -fsanitize=fuzzer,address)
+    add_dependencies(fuzz_targets ${name})
+  endforeach()
+endif()
