@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Runs every benchmark: the Google Benchmark binaries, then the side-by-side scripts.
+set -euo pipefail
+build=${1:-build}
+for b in "$build"/bench/*_bench; do [ -x "$b" ] && "$b"; done
+for s in bench/*.sh; do [ "$(basename "$s")" = run_all.sh ] || bash "$s" "$build/fabsynth"; done
