@@ -120,11 +120,15 @@ long merge_vertices(Mesh& m, double eps) {
 
 MeshCheck check_mesh(const Mesh& m) {
     MeshCheck c;
-    std::unordered_map<long long, int> edges;  // undirected edge -> use count
+    struct EdgeUse {
+        int count = 0, first = -1, second = -1;
+    };
+    std::unordered_map<long long, EdgeUse> edges;  // undirected edge -> triangles using it
     std::map<std::array<int, 3>, int> seen;
     edges.reserve(m.triangles.size() * 3);
     const long long n = static_cast<long long>(m.vertices.size());
-    for (const auto& t : m.triangles) {
+    for (size_t ti = 0; ti < m.triangles.size(); ++ti) {
+        const auto& t = m.triangles[ti];
         Vec3 a = m.vertices[t[0]], b = m.vertices[t[1]], d = m.vertices[t[2]];
         if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || norm(cross(b - a, d - a)) == 0)
             ++c.degenerate_triangles;
@@ -134,13 +138,23 @@ MeshCheck check_mesh(const Mesh& m) {
         for (int k = 0; k < 3; ++k) {
             long long u = t[k], v = t[(k + 1) % 3];
             if (u > v) std::swap(u, v);
-            ++edges[u * n + v];
+            EdgeUse& e = edges[u * n + v];
+            (e.count++ == 0 ? e.first : e.second) = int(ti);
         }
     }
-    for (const auto& [e, count] : edges) {
-        if (count == 1) ++c.open_edges;
-        else if (count > 2) ++c.non_manifold_edges;
+    // Union-find over triangles for the shells.
+    std::vector<int> parent(m.triangles.size());
+    for (size_t k = 0; k < parent.size(); ++k) parent[k] = int(k);
+    auto root = [&](int x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (const auto& [key, e] : edges) {
+        if (e.count == 1) ++c.open_edges;
+        else if (e.count > 2) ++c.non_manifold_edges;
+        if (e.count == 2) parent[root(e.first)] = root(e.second);
     }
+    for (size_t k = 0; k < parent.size(); ++k) c.parts += root(int(k)) == int(k);
     return c;
 }
 

@@ -33,6 +33,7 @@ struct Mesh {
 struct Volume {
     std::string name;
     int extruder = 1;  // 1-based, like PrusaSlicer
+    int object = 0;    // index of the object (3MF build item, AMF object) it belongs to
     Mesh mesh;
 };
 struct Model {
@@ -45,6 +46,7 @@ struct MeshCheck {
     long non_manifold_edges = 0; // edges used by more than two triangles
     long degenerate_triangles = 0;
     long duplicate_triangles = 0;
+    long parts = 0;  // shells: triangles joined across edges used exactly twice (admesh's parts)
     bool watertight() const { return open_edges == 0 && non_manifold_edges == 0; }
 };
 
