@@ -1,0 +1,163 @@
+// atomic_file, json_io, merge_vertices/check_mesh and the progress bar.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_io.h"
+#include "core/progress.h"
+#include "test_util.h"
+
+using namespace fab;
+using fab::test::cube;
+using fab::test::ScratchDir;
+namespace fs = std::filesystem;
+
+namespace {
+size_t files_in(const fs::path& dir) {
+    return size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+}  // namespace
+
+TEST(AtomicFile, UncommittedWriteLeavesNothing) {
+    ScratchDir dir;
+    {
+        AtomicFile f(dir.file("out.txt"));
+        f.write("half");
+        EXPECT_TRUE(fs::exists(f.temp_path()));
+    }
+    EXPECT_EQ(files_in(dir.path), 0u);
+}
+
+TEST(AtomicFile, FailedRenameLeavesNoTempAndKeepsTarget) {
+    ScratchDir dir;
+    fs::create_directories(dir.path / "target" / "inside");  // a non-empty directory cannot be replaced
+    EXPECT_THROW(write_file_atomic(dir.file("target"), "data"), InputError);
+    EXPECT_EQ(files_in(dir.path), 1u);
+    EXPECT_TRUE(fs::is_directory(dir.path / "target" / "inside"));
+}
+
+TEST(AtomicFile, CommitReplacesAndReadFileReadsBack) {
+    ScratchDir dir;
+    write_file_atomic(dir.file("a"), "old");
+    write_file_atomic(dir.file("a"), std::string("new\0bytes", 9));
+    EXPECT_EQ(read_file(dir.file("a")), std::string("new\0bytes", 9));
+    EXPECT_EQ(files_in(dir.path), 1u);
+    EXPECT_THROW(write_file_atomic(dir.file("no/such/dir/a"), "x"), InputError);
+    try {
+        read_file(dir.file("missing"));
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), dir.file("missing") + ": no such file");
+    }
+}
+
+TEST(JsonIo, SyntaxErrorsNameFileAndByte) {
+    try {
+        parse_json("{\"a\": 1,\n \"b\": }", "s.json");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), "s.json");
+        EXPECT_EQ(std::string(e.what()), "JSON syntax error at byte 16");
+    }
+    EXPECT_THROW(read_json_file("/nonexistent/x.json"), InputError);
+}
+
+TEST(JsonIo, TypedFieldsAndRoundTrip) {
+    Json j = parse_json(R"({"a": 2.5, "b": "x", "o": {"c": 1}})", "t.json");
+    EXPECT_EQ(get_number(j, "a", "", "t.json"), 2.5);
+    EXPECT_EQ(get_number_or(j, "zz", 7.0, "", "t.json"), 7.0);
+    try {
+        get_number(j, "b", "", "t.json");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), "t.json: field 'b': expected a number");
+    }
+    try {
+        get_number(j["o"], "d", "o", "t.json");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), "t.json: missing field 'o.d'");
+    }
+    ScratchDir dir;
+    write_json_file(dir.file("r.json"), j);
+    EXPECT_EQ(read_json_file(dir.file("r.json")), j);
+}
+
+TEST(MeshCheck, CubeWithMissingTriangleOrFace) {
+    Mesh m = cube();
+    m.triangles.erase(m.triangles.begin());  // one triangle of the bottom face
+    MeshCheck c = check_mesh(m);
+    EXPECT_EQ(c.open_edges, 3);  // its three edges are now used once
+    m.triangles.erase(m.triangles.begin());  // the whole bottom face
+    c = check_mesh(m);
+    EXPECT_EQ(c.open_edges, 4);  // the square's border; the diagonal is gone
+    EXPECT_EQ(c.non_manifold_edges, 0);
+    EXPECT_FALSE(c.watertight());
+}
+
+TEST(MeshCheck, PartsDegenerateDuplicateAndNonManifold) {
+    Mesh m = cube();
+    m.append(cube(10, {20, 0, 0}));
+    EXPECT_EQ(check_mesh(m).parts, 2);
+    m.triangles.push_back(m.triangles[0]);  // a third use of three edges
+    MeshCheck c = check_mesh(m);
+    EXPECT_EQ(c.duplicate_triangles, 1);
+    EXPECT_EQ(c.non_manifold_edges, 3);
+    Mesh d = cube();
+    d.vertices.push_back({5, 5, 5});
+    d.triangles.push_back({0, 7, 8});  // collinear: zero area
+    EXPECT_EQ(check_mesh(d).degenerate_triangles, 1);
+}
+
+TEST(MeshCheck, MergeVerticesOfTriangleSoup) {
+    Mesh cube_mesh = cube(), soup;
+    for (const auto& t : cube_mesh.triangles) {
+        int base = int(soup.vertices.size());
+        for (int i : t) soup.vertices.push_back(cube_mesh.vertices[i]);
+        soup.triangles.push_back({base, base + 1, base + 2});
+    }
+    EXPECT_EQ(check_mesh(soup).open_edges, 36);
+    EXPECT_EQ(merge_vertices(soup), 28);
+    EXPECT_EQ(soup.vertices.size(), 8u);
+    EXPECT_TRUE(check_mesh(soup).watertight());
+    EXPECT_DOUBLE_EQ(soup.volume(), 1000.0);
+    soup.vertices[0].x += 1e-4;  // merged only with a tolerance
+    soup.vertices.push_back(cube_mesh.vertices[0]);
+    soup.triangles.push_back({8, 1, 2});
+    EXPECT_EQ(merge_vertices(soup, 1e-3), 1);
+    EXPECT_EQ(soup.vertices.size(), 8u);
+}
+
+TEST(Progress, SilentWhenStderrIsNotATerminal) {
+    int pipe_fd[2];
+    ASSERT_EQ(::pipe(pipe_fd), 0);
+    ::fcntl(pipe_fd[0], F_SETFL, O_NONBLOCK);
+    int saved = ::dup(2);
+    ::dup2(pipe_fd[1], 2);
+    auto run = [](ProgressMode mode) {
+        set_progress_mode(mode);
+        Progress p("work", 10);
+        p.advance(5);
+        p.set_note("note");
+        p.finish();
+    };
+    run(ProgressMode::Auto);  // stderr is the pipe: no bar
+    char buf[4096];
+    ssize_t quiet = ::read(pipe_fd[0], buf, sizeof buf);
+    run(ProgressMode::Always);
+    std::fflush(stderr);
+    ssize_t forced = ::read(pipe_fd[0], buf, sizeof buf);
+    ::dup2(saved, 2);
+    ::close(saved);
+    ::close(pipe_fd[0]);
+    ::close(pipe_fd[1]);
+    set_progress_mode(ProgressMode::Auto);
+    EXPECT_LE(quiet, 0);
+    ASSERT_GT(forced, 0);
+    EXPECT_NE(std::string(buf, size_t(forced)).find("work"), std::string::npos);
+    EXPECT_NE(std::string(buf, size_t(forced)).find("100%"), std::string::npos);
+}
