@@ -222,3 +222,28 @@ TEST(XmlLite, TokensEntitiesAndRefusals) {
     for (int k = 0; k < 300; ++k) deep += "<d>";
     EXPECT_TRUE(fails(deep, "nested too deeply"));
 }
+
+// Files PrusaSlicer 2.5.0 wrote from our 3MF (tests/core/data/README.md): both formats give the
+// two volumes back with their extruders, triangles and place.
+TEST(PrusaSlicerFiles, DualCylinder3mfAndZippedAmf) {
+    const std::string dir = std::string(FABSYNTH_SOURCE_DIR) + "/tests/core/data/";
+    Model source_a = read_model(std::string(FABSYNTH_SHARED_DATA) + "/meshes/dual/dual_cyl_a.stl");
+    Model source_b = read_model(std::string(FABSYNTH_SHARED_DATA) + "/meshes/dual/dual_cyl_b.stl");
+    for (const char* file : {"prusaslicer_dual_cyl.3mf", "prusaslicer_dual_cyl.zip.amf"}) {
+        Model m = read_model(dir + file);
+        ASSERT_EQ(m.volumes.size(), 2u) << file;
+        EXPECT_EQ(m.volumes[0].name, "dual_cyl_a");
+        EXPECT_EQ(m.volumes[1].name, "dual_cyl_b");
+        EXPECT_EQ(m.volumes[0].extruder, 1);
+        EXPECT_EQ(m.volumes[1].extruder, 2);
+        EXPECT_EQ(m.volumes[1].object, 0);
+        EXPECT_EQ(m.volumes[0].mesh.triangles.size(), 220u);
+        EXPECT_EQ(m.volumes[1].mesh.triangles.size(), 220u);
+        EXPECT_NEAR(m.volumes[0].mesh.volume(), source_a.volumes[0].mesh.volume(), 1e-3);
+        EXPECT_NEAR(m.volumes[1].mesh.volume(), source_b.volumes[0].mesh.volume(), 1e-3);
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_NEAR(m.volumes[0].mesh.bounds().min[k], source_a.bounds().min[k], 1e-5) << file;
+            EXPECT_NEAR(m.volumes[1].mesh.bounds().max[k], source_b.bounds().max[k], 1e-5) << file;
+        }
+    }
+}
