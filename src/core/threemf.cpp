@@ -106,9 +106,9 @@ Parsed parse_model_xml(std::string_view text, const std::string& name, const Mes
     bool seen_model = false;
     for (Token t = xml.next(); t != Token::Eof; t = xml.next()) {
         if (t == Token::End) {
+            if (path == "resources/object") object = nullptr;
             size_t slash = path.rfind('/');
             if (xml.depth() >= 1) path.resize(slash == std::string::npos ? 0 : slash);
-            if (xml.name() == "object") object = nullptr;
             continue;
         }
         if (t != Token::Start) continue;
