@@ -12,6 +12,9 @@ Json parse_json(const std::string& text, const std::string& file) {
         return Json::parse(text);
     } catch (const Json::parse_error& e) {
         throw InputError(file, "JSON syntax error at byte " + std::to_string(e.byte));
+    } catch (const Json::out_of_range& e) {  // e.g. 1e400: "number overflow parsing '1e400'"
+        std::string what = e.what();
+        throw InputError(file, "JSON " + what.substr(what.find(']') + 2));
     }
 }
 

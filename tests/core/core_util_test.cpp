@@ -63,6 +63,12 @@ TEST(JsonIo, SyntaxErrorsNameFileAndByte) {
         EXPECT_EQ(e.file(), "s.json");
         EXPECT_EQ(std::string(e.what()), "JSON syntax error at byte 16");
     }
+    try {
+        parse_json("[1, 1e400]", "big.json");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), "big.json: JSON number overflow parsing '1e400'");
+    }
     EXPECT_THROW(read_json_file("/nonexistent/x.json"), InputError);
 }
 
