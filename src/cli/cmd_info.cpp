@@ -45,7 +45,8 @@ int run_info(const Args& args) {
         std::printf(
             "usage: fabsynth info MESH...\n"
             "Prints size, bounds, facet count, manifoldness, parts (shells) and volume of each\n"
-            "object of each mesh file (STL, OBJ, 3MF, AMF), in the layout of `prusa-slicer --info`;\n"
+            "object of each mesh file (STL, OBJ, 3MF, AMF), in the layout of `prusa-slicer "
+            "--info`;\n"
             "3MF build-item and AMF instance transforms are applied.\n");
         return args.empty() ? 2 : 0;
     }
@@ -53,7 +54,8 @@ int run_info(const Args& args) {
         if (!path.empty() && path[0] == '-') throw InputError("", "unknown option '" + path + "'");
     for (const std::string& path : args) {
         Model model = read_model(path);
-        std::map<int, std::vector<const Volume*>> objects;  // one block per object, like PrusaSlicer
+        std::map<int, std::vector<const Volume*>>
+            objects;  // one block per object, like PrusaSlicer
         for (const Volume& v : model.volumes) objects[v.object].push_back(&v);
         for (const auto& [index, volumes] : objects) print_object(path, volumes);
     }

@@ -11,8 +11,12 @@ namespace fab {
 
 using Affine = std::array<double, 12>;
 
-inline Affine affine_identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}; }
-inline Affine affine_scale(double s) { return {s, 0, 0, 0, 0, s, 0, 0, 0, 0, s, 0}; }
+inline Affine affine_identity() {
+    return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+}
+inline Affine affine_scale(double s) {
+    return {s, 0, 0, 0, 0, s, 0, 0, 0, 0, s, 0};
+}
 
 // a after b: (a * b)(p) = a(b(p)).
 inline Affine compose(const Affine& a, const Affine& b) {

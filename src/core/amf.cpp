@@ -36,13 +36,16 @@ Affine instance_transform(const Instance& in) {
         return it == in.values.end() ? fallback : it->second;
     };
     double s = get("scale", 1.0);
-    Affine m = {get("scalex", s) * (get("mirrorx", 1) < 0 ? -1 : 1), 0, 0, 0,
-                0, get("scaley", s) * (get("mirrory", 1) < 0 ? -1 : 1), 0, 0,
-                0, 0, get("scalez", s) * (get("mirrorz", 1) < 0 ? -1 : 1), 0};
+    Affine m = {get("scalex", s) * (get("mirrorx", 1) < 0 ? -1 : 1), 0, 0, 0, 0,
+                get("scaley", s) * (get("mirrory", 1) < 0 ? -1 : 1), 0, 0, 0, 0,
+                get("scalez", s) * (get("mirrorz", 1) < 0 ? -1 : 1), 0};
     double rx = get("rx", 0), ry = get("ry", 0), rz = get("rz", 0);
-    Affine rot_x = {1, 0, 0, 0, 0, std::cos(rx), -std::sin(rx), 0, 0, std::sin(rx), std::cos(rx), 0};
-    Affine rot_y = {std::cos(ry), 0, std::sin(ry), 0, 0, 1, 0, 0, -std::sin(ry), 0, std::cos(ry), 0};
-    Affine rot_z = {std::cos(rz), -std::sin(rz), 0, 0, std::sin(rz), std::cos(rz), 0, 0, 0, 0, 1, 0};
+    Affine rot_x = {1, 0, 0, 0, 0, std::cos(rx), -std::sin(rx), 0, 0, std::sin(rx), std::cos(rx),
+                    0};
+    Affine rot_y = {std::cos(ry),  0, std::sin(ry), 0, 0, 1, 0, 0,
+                    -std::sin(ry), 0, std::cos(ry), 0};
+    Affine rot_z = {
+        std::cos(rz), -std::sin(rz), 0, 0, std::sin(rz), std::cos(rz), 0, 0, 0, 0, 1, 0};
     m = compose(rot_z, compose(rot_y, compose(rot_x, m)));
     m[3] = get("deltax", 0);
     m[7] = get("deltay", 0);
@@ -78,8 +81,9 @@ struct AmfParser {
         if (xml.depth() == 1) {
             if (el != "amf") xml.fail("root element is <" + std::string(el) + ">, expected <amf>");
             const std::string* u = xml.attribute("unit");
-            static const std::map<std::string, double> units = {{"millimeter", 1.0}, {"micron", 0.001},
-                {"centimeter", 10.0}, {"meter", 1000.0}, {"inch", 25.4}, {"feet", 304.8}};
+            static const std::map<std::string, double> units = {
+                {"millimeter", 1.0}, {"micron", 0.001}, {"centimeter", 10.0},
+                {"meter", 1000.0},   {"inch", 25.4},    {"feet", 304.8}};
             if (u && !units.count(*u)) xml.fail("unknown unit '" + *u + "'");
             if (u) unit = units.at(*u);
             return;
@@ -115,16 +119,19 @@ struct AmfParser {
             leaf[0] >= 'x' && leaf[0] <= 'z') {
             xyz[leaf[0] - 'x'] = number(t);
             seen |= 1 << (leaf[0] - 'x');
-        } else if (path.starts_with("object/mesh/volume/triangle/") && leaf.size() == 2 && leaf[0] == 'v' &&
-                   leaf[1] >= '1' && leaf[1] <= '3') {
-            if (!parse_int(t, tri[leaf[1] - '1'])) xml.fail("triangle index '" + t.substr(0, 40) + "' is not an integer");
+        } else if (path.starts_with("object/mesh/volume/triangle/") && leaf.size() == 2 &&
+                   leaf[0] == 'v' && leaf[1] >= '1' && leaf[1] <= '3') {
+            if (!parse_int(t, tri[leaf[1] - '1']))
+                xml.fail("triangle index '" + t.substr(0, 40) + "' is not an integer");
             seen |= 1 << (leaf[1] - '1');
-        } else if (leaf == "metadata" && (path == "object/metadata" || path == "object/mesh/volume/metadata")) {
+        } else if (leaf == "metadata" &&
+                   (path == "object/metadata" || path == "object/mesh/volume/metadata")) {
             Volume* v = path == "object/metadata" ? nullptr : volume;
             if (meta_type == "name") (v ? v->name : object->name) = t;
             if (meta_type == "slic3r.extruder") {
                 long long e;
-                if (!parse_int(t, e) || e < 0 || e > 255) xml.fail("slic3r.extruder '" + t.substr(0, 40) + "' is not 0-255");
+                if (!parse_int(t, e) || e < 0 || e > 255)
+                    xml.fail("slic3r.extruder '" + t.substr(0, 40) + "' is not 0-255");
                 (v ? v->extruder : object->extruder) = int(e);
             }
         } else if (path.starts_with("constellation/instance/")) {
@@ -135,7 +142,8 @@ struct AmfParser {
     void end() {
         if (path == "object/mesh/vertices/vertex") {
             if (seen != 7) xml.fail("vertex without x, y and z coordinates");
-            if ((long long)object->vertices.size() >= 3 * lim.max_triangles) xml.fail("too many vertices");
+            if ((long long)object->vertices.size() >= 3 * lim.max_triangles)
+                xml.fail("too many vertices");
             object->vertices.push_back({xyz[0], xyz[1], xyz[2]});
         } else if (path == "object/mesh/volume/triangle") {
             if (seen != 7) xml.fail("triangle without v1, v2 and v3");
@@ -172,7 +180,8 @@ void finish_object(AmfObject& o) {
     }
 }
 
-std::string unzip_amf(const std::string& bytes, const std::string& name, const MeshReadLimits& lim) {
+std::string unzip_amf(const std::string& bytes, const std::string& name,
+                      const MeshReadLimits& lim) {
     ZipReader zip(bytes, name, lim);
     const ZipEntry* pick = nullptr;
     for (const ZipEntry& e : zip.entries()) {
@@ -192,9 +201,12 @@ Model parse_amf(const std::string& bytes, const std::string& name, const MeshRea
     std::string_view text = unzipped.empty() ? std::string_view(bytes) : std::string_view(unzipped);
     AmfParser p(text, name, lim);
     for (Token t = p.xml.next(); t != Token::Eof; t = p.xml.next()) {
-        if (t == Token::Start) p.start();
-        else if (t == Token::Text) p.text();
-        else if (t == Token::End && p.xml.depth() >= 1) p.end();
+        if (t == Token::Start)
+            p.start();
+        else if (t == Token::Text)
+            p.text();
+        else if (t == Token::End && p.xml.depth() >= 1)
+            p.end();
     }
     for (auto& [id, o] : p.objects) finish_object(o);
     if (p.instances.empty())
@@ -203,12 +215,14 @@ Model parse_amf(const std::string& bytes, const std::string& name, const MeshRea
     long long triangles = 0;
     for (size_t k = 0; k < p.instances.size(); ++k) {
         auto it = p.objects.find(p.instances[k].object_id);
-        if (it == p.objects.end()) throw InputError(name, "instance of missing object " + p.instances[k].object_id);
+        if (it == p.objects.end())
+            throw InputError(name, "instance of missing object " + p.instances[k].object_id);
         Affine m = compose(affine_scale(p.unit), instance_transform(p.instances[k]));
         for (const Volume& src : it->second.volumes) {
             if (src.mesh.triangles.empty()) continue;
             triangles += (long long)src.mesh.triangles.size();
-            if (triangles > lim.max_triangles) throw InputError(name, "too many triangles after placing instances");
+            if (triangles > lim.max_triangles)
+                throw InputError(name, "too many triangles after placing instances");
             Volume v = src;
             v.object = int(k);
             apply_affine(v.mesh, m);
@@ -219,6 +233,8 @@ Model parse_amf(const std::string& bytes, const std::string& name, const MeshRea
     return model;
 }
 
-Model read_amf(const std::string& path, const MeshReadLimits& lim) { return parse_amf(read_file(path), path, lim); }
+Model read_amf(const std::string& path, const MeshReadLimits& lim) {
+    return parse_amf(read_file(path), path, lim);
+}
 
 }  // namespace fab

@@ -53,9 +53,9 @@ struct Parsed {
 };
 
 double unit_to_mm(const std::string& unit, XmlReader& xml) {
-    static const std::map<std::string, double> units = {
-        {"micron", 0.001}, {"millimeter", 1.0}, {"centimeter", 10.0},
-        {"inch", 25.4},    {"foot", 304.8},     {"meter", 1000.0}};
+    static const std::map<std::string, double> units = {{"micron", 0.001},    {"millimeter", 1.0},
+                                                        {"centimeter", 10.0}, {"inch", 25.4},
+                                                        {"foot", 304.8},      {"meter", 1000.0}};
     auto it = units.find(unit);
     if (it == units.end()) xml.fail("unknown unit '" + unit + "'");
     return it->second;
@@ -69,13 +69,15 @@ const std::string& required(XmlReader& xml, const char* key) {
 
 double number_attr(XmlReader& xml, const char* key) {
     double d;
-    if (!parse_double(required(xml, key), d)) xml.fail(std::string("attribute ") + key + " is not a finite number");
+    if (!parse_double(required(xml, key), d))
+        xml.fail(std::string("attribute ") + key + " is not a finite number");
     return d;
 }
 
 long long int_attr(XmlReader& xml, const char* key) {
     long long i;
-    if (!parse_int(required(xml, key), i)) xml.fail(std::string("attribute ") + key + " is not an integer");
+    if (!parse_int(required(xml, key), i))
+        xml.fail(std::string("attribute ") + key + " is not an integer");
     return i;
 }
 
@@ -93,7 +95,8 @@ Affine transform_attr(XmlReader& xml) {
             xml.fail("transform needs 12 finite numbers");
         at = end;
     }
-    if (s->find_first_not_of(" \t\r\n", at) != std::string::npos) xml.fail("transform needs 12 numbers");
+    if (s->find_first_not_of(" \t\r\n", at) != std::string::npos)
+        xml.fail("transform needs 12 numbers");
     return {v[0], v[3], v[6], v[9], v[1], v[4], v[7], v[10], v[2], v[5], v[8], v[11]};
 }
 
@@ -114,7 +117,8 @@ Parsed parse_model_xml(std::string_view text, const std::string& name, const Mes
         if (t != Token::Start) continue;
         std::string_view el = xml.name();
         if (xml.depth() == 1) {
-            if (el != "model") xml.fail("root element is <" + std::string(el) + ">, expected <model>");
+            if (el != "model")
+                xml.fail("root element is <" + std::string(el) + ">, expected <model>");
             seen_model = true;
             if (const std::string* u = xml.attribute("unit")) p.unit = unit_to_mm(*u, xml);
             continue;
@@ -128,8 +132,10 @@ Parsed parse_model_xml(std::string_view text, const std::string& name, const Mes
             object = &it->second;
             if (const std::string* n = xml.attribute("name")) object->name = *n;
         } else if (path == "resources/object/mesh/vertices/vertex") {
-            if ((long long)object->mesh.vertices.size() >= 3 * lim.max_triangles) xml.fail("too many vertices");
-            object->mesh.vertices.push_back({number_attr(xml, "x"), number_attr(xml, "y"), number_attr(xml, "z")});
+            if ((long long)object->mesh.vertices.size() >= 3 * lim.max_triangles)
+                xml.fail("too many vertices");
+            object->mesh.vertices.push_back(
+                {number_attr(xml, "x"), number_attr(xml, "y"), number_attr(xml, "z")});
         } else if (path == "resources/object/mesh/triangles/triangle") {
             std::array<int, 3> tri;
             const char* keys[3] = {"v1", "v2", "v3"};
@@ -151,7 +157,8 @@ Parsed parse_model_xml(std::string_view text, const std::string& name, const Mes
     return p;
 }
 
-std::map<long long, ObjectConfig> parse_prusa_config(std::string_view text, const std::string& name) {
+std::map<long long, ObjectConfig> parse_prusa_config(std::string_view text,
+                                                     const std::string& name) {
     XmlReader xml(text, name);
     std::map<long long, ObjectConfig> out;
     ObjectConfig* object = nullptr;
@@ -192,7 +199,8 @@ std::string root_model_path(ZipReader& zip, const std::string& name) {
         if (t != Token::Start || xml.name() != "Relationship") continue;
         const std::string* type = xml.attribute("Type");
         const std::string* target = xml.attribute("Target");
-        if (type && target && type->size() >= 8 && type->compare(type->size() - 8, 8, "/3dmodel") == 0)
+        if (type && target && type->size() >= 8 &&
+            type->compare(type->size() - 8, 8, "/3dmodel") == 0)
             return *target;
     }
     return "3D/3dmodel.model";
@@ -227,14 +235,18 @@ struct Flattener {
 
     void add(long long id, const Affine& to_world, int object_index) {
         auto it = parsed.objects.find(id);
-        if (it == parsed.objects.end()) throw InputError(name, "reference to missing object " + std::to_string(id));
-        if (!active.insert(id).second) throw InputError(name, "object " + std::to_string(id) + " contains itself");
+        if (it == parsed.objects.end())
+            throw InputError(name, "reference to missing object " + std::to_string(id));
+        if (!active.insert(id).second)
+            throw InputError(name, "object " + std::to_string(id) + " contains itself");
         if (active.size() > 32) throw InputError(name, "components nested too deeply");
         const Object3mf& o = it->second;
         triangles += (long long)o.mesh.triangles.size();
-        if (triangles > lim.max_triangles) throw InputError(name, "too many triangles after placing components");
+        if (triangles > lim.max_triangles)
+            throw InputError(name, "too many triangles after placing components");
         if (!o.mesh.triangles.empty()) add_mesh(id, o, to_world, object_index);
-        for (const Component& c : o.components) add(c.object_id, compose(to_world, c.transform), object_index);
+        for (const Component& c : o.components)
+            add(c.object_id, compose(to_world, c.transform), object_index);
         active.erase(id);
     }
 
@@ -251,8 +263,9 @@ struct Flattener {
         }
         for (const VolumeRange& r : ranges) {
             if (r.first < 0 || r.last < r.first || r.last >= (long long)o.mesh.triangles.size())
-                throw InputError(name, "Slic3r_PE_model.config: volume triangles " + std::to_string(r.first) + "-" +
-                                           std::to_string(r.last) + " outside object " + std::to_string(id));
+                throw InputError(name, "Slic3r_PE_model.config: volume triangles " +
+                                           std::to_string(r.first) + "-" + std::to_string(r.last) +
+                                           " outside object " + std::to_string(id));
             Volume v;
             v.name = !r.name.empty() ? r.name : o.name;
             v.extruder = r.extruder > 0 ? r.extruder : (object_extruder > 0 ? object_extruder : 1);
@@ -287,6 +300,8 @@ Model parse_3mf(const std::string& bytes, const std::string& name, const MeshRea
     return std::move(f.model);
 }
 
-Model read_3mf(const std::string& path, const MeshReadLimits& lim) { return parse_3mf(read_file(path), path, lim); }
+Model read_3mf(const std::string& path, const MeshReadLimits& lim) {
+    return parse_3mf(read_file(path), path, lim);
+}
 
 }  // namespace fab

@@ -23,10 +23,18 @@ std::string escape(const std::string& s) {
     std::string out;
     for (char c : s) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
             default:
                 if (static_cast<unsigned char>(c) >= 0x20 || c == '\t') out += c;
         }
@@ -37,8 +45,10 @@ std::string escape(const std::string& s) {
 const char* kContentTypes =
     "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     "<Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\">\n"
-    " <Default Extension=\"rels\" ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/>\n"
-    " <Default Extension=\"model\" ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/>\n"
+    " <Default Extension=\"rels\" "
+    "ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/>\n"
+    " <Default Extension=\"model\" "
+    "ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/>\n"
     " <Default Extension=\"config\" ContentType=\"text/xml\"/>\n"
     "</Types>\n";
 
@@ -68,7 +78,8 @@ std::string make_3mf(const Model& model) {
     int id = 0;
     for (const auto& [object, volumes] : groups) {
         const std::string name = escape(volumes.front()->name);
-        xml += "  <object id=\"" + std::to_string(++id) + "\" name=\"" + name + "\" type=\"model\">\n";
+        xml +=
+            "  <object id=\"" + std::to_string(++id) + "\" name=\"" + name + "\" type=\"model\">\n";
         xml += "   <mesh>\n    <vertices>\n";
         for (const Volume* v : volumes) {
             for (const Vec3& p : v->mesh.vertices) {
@@ -88,12 +99,16 @@ std::string make_3mf(const Model& model) {
         for (const Volume* v : volumes) {
             for (const auto& t : v->mesh.triangles)
                 xml += "     <triangle v1=\"" + std::to_string(base + t[0]) + "\" v2=\"" +
-                       std::to_string(base + t[1]) + "\" v3=\"" + std::to_string(base + t[2]) + "\"/>\n";
+                       std::to_string(base + t[1]) + "\" v3=\"" + std::to_string(base + t[2]) +
+                       "\"/>\n";
             long last = first + long(v->mesh.triangles.size()) - 1;
-            config += "  <volume firstid=\"" + std::to_string(first) + "\" lastid=\"" + std::to_string(last) + "\">\n";
-            config += "   <metadata type=\"volume\" key=\"name\" value=\"" + escape(v->name) + "\"/>\n";
+            config += "  <volume firstid=\"" + std::to_string(first) + "\" lastid=\"" +
+                      std::to_string(last) + "\">\n";
+            config +=
+                "   <metadata type=\"volume\" key=\"name\" value=\"" + escape(v->name) + "\"/>\n";
             config += "   <metadata type=\"volume\" key=\"volume_type\" value=\"ModelPart\"/>\n";
-            config += "   <metadata type=\"volume\" key=\"extruder\" value=\"" + std::to_string(v->extruder) + "\"/>\n";
+            config += "   <metadata type=\"volume\" key=\"extruder\" value=\"" +
+                      std::to_string(v->extruder) + "\"/>\n";
             config += "  </volume>\n";
             base += long(v->mesh.vertices.size());
             first = last + 1;
@@ -110,6 +125,8 @@ std::string make_3mf(const Model& model) {
                      {"Metadata/Slic3r_PE_model.config", config}});
 }
 
-void write_3mf(const std::string& path, const Model& model) { write_file_atomic(path, make_3mf(model)); }
+void write_3mf(const std::string& path, const Model& model) {
+    write_file_atomic(path, make_3mf(model));
+}
 
 }  // namespace fab

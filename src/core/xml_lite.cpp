@@ -11,7 +11,9 @@ namespace {
 
 constexpr size_t kMaxDepth = 256;
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+bool is_space(char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
 bool is_name_char(char c) {
     return !is_space(c) && c != '/' && c != '>' && c != '<' && c != '=' && c != '"' && c != '\'' &&
            c != '&' && c != '\0';
@@ -84,18 +86,24 @@ void XmlReader::decode(std::string_view raw, std::string& out) {
         if (semi == raw.npos || semi - k > 12) fail("malformed entity reference");
         std::string_view ent = raw.substr(k + 1, semi - k - 1);
         k = semi;
-        if (ent == "lt") out += '<';
-        else if (ent == "gt") out += '>';
-        else if (ent == "amp") out += '&';
-        else if (ent == "quot") out += '"';
-        else if (ent == "apos") out += '\'';
+        if (ent == "lt")
+            out += '<';
+        else if (ent == "gt")
+            out += '>';
+        else if (ent == "amp")
+            out += '&';
+        else if (ent == "quot")
+            out += '"';
+        else if (ent == "apos")
+            out += '\'';
         else if (ent.size() >= 2 && ent[0] == '#') {
             bool hex = ent[1] == 'x';
             std::string_view digits = ent.substr(hex ? 2 : 1);
             unsigned long cp = 0;
-            auto [p, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), cp, hex ? 16 : 10);
-            if (ec != std::errc() || p != digits.data() + digits.size() || digits.empty() || cp == 0 ||
-                cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+            auto [p, ec] =
+                std::from_chars(digits.data(), digits.data() + digits.size(), cp, hex ? 16 : 10);
+            if (ec != std::errc() || p != digits.data() + digits.size() || digits.empty() ||
+                cp == 0 || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
                 fail("bad character reference '&" + std::string(ent) + ";'");
             append_utf8(out, cp);
         } else {
@@ -122,10 +130,12 @@ void XmlReader::read_start_tag() {
         }
         std::string_view key = read_name();
         while (pos_ < s_.size() && is_space(s_[pos_])) ++pos_;
-        if (pos_ >= s_.size() || s_[pos_] != '=') fail("expected '=' after attribute " + std::string(key));
+        if (pos_ >= s_.size() || s_[pos_] != '=')
+            fail("expected '=' after attribute " + std::string(key));
         ++pos_;
         while (pos_ < s_.size() && is_space(s_[pos_])) ++pos_;
-        if (pos_ >= s_.size() || (s_[pos_] != '"' && s_[pos_] != '\'')) fail("expected a quoted value");
+        if (pos_ >= s_.size() || (s_[pos_] != '"' && s_[pos_] != '\''))
+            fail("expected a quoted value");
         char quote = s_[pos_++];
         size_t end = s_.find(quote, pos_);
         if (end == s_.npos) fail("unterminated attribute value");

@@ -10,7 +10,7 @@
 namespace fab {
 
 class XmlReader {
-public:
+  public:
     enum class Token { Start, End, Text, Eof };
 
     // `text` must outlive the reader; `file` names it in errors.
@@ -18,7 +18,7 @@ public:
 
     // Advances to the next token. `<a/>` gives Start then End. Whitespace-only text is skipped.
     Token next();
-    std::string_view name() const { return name_; }  // element of the current Start/End
+    std::string_view name() const { return name_; }            // element of the current Start/End
     const std::string* attribute(std::string_view key) const;  // of the current Start
     const std::string& text() const { return text_; }          // of the current Text
     int depth() const { return int(stack_.size()); }           // open elements after this token
@@ -26,7 +26,7 @@ public:
     // Throws InputError(file, "line N: what") for the current position.
     [[noreturn]] void fail(const std::string& what) const;
 
-private:
+  private:
     void skip_past(std::string_view end, const char* what);
     std::string_view read_name();
     void decode(std::string_view raw, std::string& out);

@@ -88,7 +88,8 @@ void apply_zip64_extra(const Bytes& in, std::uint64_t at, std::uint64_t len, Zip
         }
         at = p + n;
     }
-    throw InputError(in.file, "corrupt ZIP archive: missing ZIP64 extra field for '" + e.name + "'");
+    throw InputError(in.file,
+                     "corrupt ZIP archive: missing ZIP64 extra field for '" + e.name + "'");
 }
 
 }  // namespace
@@ -104,42 +105,50 @@ ZipReader::ZipReader(std::string_view bytes, std::string file, const MeshReadLim
     std::uint64_t end = find_end_record(in);
     if (in.u16(end + 4) != 0 || in.u16(end + 6) != 0)
         throw InputError(file_, "multi-volume ZIP archives are not supported");
-    std::uint64_t count = in.u16(end + 10), cd_size = in.u32(end + 12), cd_offset = in.u32(end + 16);
+    std::uint64_t count = in.u16(end + 10), cd_size = in.u32(end + 12),
+                  cd_offset = in.u32(end + 16);
     if (count == 0xFFFF || cd_size == kMax32 || cd_offset == kMax32) {
         if (end < 20 || in.u32(end - 20) != kLocator64Sig)
             throw InputError(file_, "corrupt ZIP archive: ZIP64 locator missing");
         std::uint64_t rec = in.u64(end - 20 + 8);
-        if (in.u32(rec) != kEnd64Sig) throw InputError(file_, "corrupt ZIP archive: bad ZIP64 record");
+        if (in.u32(rec) != kEnd64Sig)
+            throw InputError(file_, "corrupt ZIP archive: bad ZIP64 record");
         count = in.u64(rec + 32);
         cd_size = in.u64(rec + 40);
         cd_offset = in.u64(rec + 48);
     }
     if (count > std::uint64_t(limits_.max_entries))
-        throw InputError(file_, "ZIP archive has " + std::to_string(count) + " entries, over the limit of " +
+        throw InputError(file_, "ZIP archive has " + std::to_string(count) +
+                                    " entries, over the limit of " +
                                     std::to_string(limits_.max_entries));
     in.need(cd_offset, cd_size);
     std::set<std::string> lower_names;
     std::uint64_t at = cd_offset, cd_end = cd_offset + cd_size;
     for (std::uint64_t k = 0; k < count; ++k) {
         if (at + 46 > cd_end || in.u32(at) != kCentralSig)
-            throw InputError(file_, "corrupt ZIP archive: bad central directory entry " + std::to_string(k));
+            throw InputError(
+                file_, "corrupt ZIP archive: bad central directory entry " + std::to_string(k));
         ZipEntry e;
         std::uint16_t flags = in.u16(at + 8);
         e.method = in.u16(at + 10);
         e.crc = in.u32(at + 16);
         e.compressed_size = in.u32(at + 20);
         e.size = in.u32(at + 24);
-        std::uint64_t name_len = in.u16(at + 28), extra_len = in.u16(at + 30), comment_len = in.u16(at + 32);
+        std::uint64_t name_len = in.u16(at + 28), extra_len = in.u16(at + 30),
+                      comment_len = in.u16(at + 32);
         e.local_offset = in.u32(at + 42);
         if (at + 46 + name_len + extra_len + comment_len > cd_end)
-            throw InputError(file_, "corrupt ZIP archive: central directory entry runs past its end");
+            throw InputError(file_,
+                             "corrupt ZIP archive: central directory entry runs past its end");
         e.name = std::string(bytes_.substr(at + 46, name_len));
-        if (!safe_name(e.name)) throw InputError(file_, "ZIP entry with an unsafe name '" + e.name + "'");
+        if (!safe_name(e.name))
+            throw InputError(file_, "ZIP entry with an unsafe name '" + e.name + "'");
         if (flags & 1) e.method = -1;  // encrypted: refused on read
         bool s = e.size == kMax32, c = e.compressed_size == kMax32, o = e.local_offset == kMax32;
         if (s || c || o) apply_zip64_extra(in, at + 46 + name_len, extra_len, e, s, c, o);
         std::string lower = e.name;
-        std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+        std::transform(lower.begin(), lower.end(), lower.begin(),
+                       [](unsigned char ch) { return char(std::tolower(ch)); });
         if (!lower_names.insert(lower).second)
             throw InputError(file_, "ZIP archive holds '" + e.name + "' twice");
         entries_.push_back(std::move(e));
@@ -158,15 +167,20 @@ std::string ZipReader::read(const ZipEntry& e) {
     const std::string what = "ZIP entry '" + e.name + "'";
     if (e.method == -1) throw InputError(file_, what + " is encrypted");
     if (e.method != 0 && e.method != 8)
-        throw InputError(file_, what + " uses unsupported compression method " + std::to_string(e.method));
+        throw InputError(file_,
+                         what + " uses unsupported compression method " + std::to_string(e.method));
     if (e.size > std::uint64_t(limits_.max_inflated_bytes - inflated_total_))
         throw InputError(file_, "ZIP archive inflates to more than " +
                                     std::to_string(limits_.max_inflated_bytes) + " bytes");
-    if (e.size > 0 && (e.compressed_size == 0 || double(e.size) / double(e.compressed_size) > limits_.max_ratio))
-        throw InputError(file_, what + " has a compression ratio over " + std::to_string(int(limits_.max_ratio)));
+    if (e.size > 0 &&
+        (e.compressed_size == 0 || double(e.size) / double(e.compressed_size) > limits_.max_ratio))
+        throw InputError(file_, what + " has a compression ratio over " +
+                                    std::to_string(int(limits_.max_ratio)));
     Bytes in{bytes_, file_};
-    if (in.u32(e.local_offset) != kLocalSig) throw InputError(file_, "corrupt ZIP archive: bad local header of " + what);
-    std::uint64_t data = e.local_offset + 30 + in.u16(e.local_offset + 26) + in.u16(e.local_offset + 28);
+    if (in.u32(e.local_offset) != kLocalSig)
+        throw InputError(file_, "corrupt ZIP archive: bad local header of " + what);
+    std::uint64_t data =
+        e.local_offset + 30 + in.u16(e.local_offset + 26) + in.u16(e.local_offset + 28);
     in.need(data, e.compressed_size);
     std::string_view src = bytes_.substr(data, e.compressed_size);
     std::string out;
@@ -176,7 +190,8 @@ std::string ZipReader::read(const ZipEntry& e) {
     } else {
         out.resize(e.size);
         z_stream z{};
-        if (inflateInit2(&z, -MAX_WBITS) != Z_OK) throw std::runtime_error("zlib inflateInit2 failed");
+        if (inflateInit2(&z, -MAX_WBITS) != Z_OK)
+            throw std::runtime_error("zlib inflateInit2 failed");
         z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(src.data()));
         z.next_out = reinterpret_cast<Bytef*>(out.data());
         std::uint64_t in_left = src.size(), out_left = out.size();
@@ -198,7 +213,9 @@ std::string ZipReader::read(const ZipEntry& e) {
         }
         bool ok = rc == Z_STREAM_END && z.total_out == e.size;
         inflateEnd(&z);
-        if (!ok) throw InputError(file_, "corrupt ZIP archive: " + what + " does not inflate to its declared size");
+        if (!ok)
+            throw InputError(
+                file_, "corrupt ZIP archive: " + what + " does not inflate to its declared size");
     }
     std::uint64_t crc = 0;
     for (size_t at = 0; at < out.size(); at += 1u << 30) {

@@ -23,7 +23,7 @@ struct ZipEntry {
 bool looks_like_zip(std::string_view bytes);
 
 class ZipReader {
-public:
+  public:
     // Parses the central directory of `bytes` (which must outlive the reader); `file` names the
     // archive in errors. Throws InputError on anything malformed or over the limits.
     ZipReader(std::string_view bytes, std::string file, const MeshReadLimits& limits = {});
@@ -34,7 +34,7 @@ public:
     // Inflates one entry, checking its size, ratio, CRC and the archive's running total.
     std::string read(const ZipEntry& entry);
 
-private:
+  private:
     std::string_view bytes_;
     std::string file_;
     MeshReadLimits limits_;

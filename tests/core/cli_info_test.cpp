@@ -42,8 +42,9 @@ TEST(CliInfo, TruncatedStlIsOneErrorLineExit2) {
     std::string path = dir.write("cut.stl", stl);
     CliRun r = run("info '" + path + "'");
     EXPECT_EQ(r.status, 2);
-    EXPECT_EQ(r.output, "fabsynth: error: " + path +
-                            ": truncated binary STL: header declares 10 triangles but the file holds 2\n");
+    EXPECT_EQ(r.output,
+              "fabsynth: error: " + path +
+                  ": truncated binary STL: header declares 10 triangles but the file holds 2\n");
 }
 
 TEST(CliInfo, PrusaSlicerLayoutPerObject) {
@@ -57,9 +58,12 @@ TEST(CliInfo, PrusaSlicerLayoutPerObject) {
     CliRun g = run(std::string("info '") + FABSYNTH_SHARED_DATA + "/meshes/3mfc_cube_gears.3mf'");
     EXPECT_EQ(g.status, 0);
     size_t blocks = 0;
-    for (size_t at = 0; (at = g.output.find("[3mfc_cube_gears.3mf]", at)) != std::string::npos; ++at) ++blocks;
+    for (size_t at = 0; (at = g.output.find("[3mfc_cube_gears.3mf]", at)) != std::string::npos;
+         ++at)
+        ++blocks;
     EXPECT_EQ(blocks, 17u);
-    CliRun two = run(std::string("info '") + FABSYNTH_SHARED_DATA + "/meshes/prusa_two_hollow_squares.obj'");
+    CliRun two =
+        run(std::string("info '") + FABSYNTH_SHARED_DATA + "/meshes/prusa_two_hollow_squares.obj'");
     EXPECT_NE(two.output.find("number_of_parts = 2\n"), std::string::npos);  // as PrusaSlicer
 }
 
@@ -68,5 +72,6 @@ TEST(CliInfo, CorruptArchiveIsOneErrorLineExit2) {
     std::string path = dir.write("bad.3mf", std::string("PK\x03\x04", 4) + std::string(100, 'x'));
     CliRun r = run("info '" + path + "'");
     EXPECT_EQ(r.status, 2);
-    EXPECT_EQ(r.output, "fabsynth: error: " + path + ": not a ZIP archive (no end of central directory)\n");
+    EXPECT_EQ(r.output,
+              "fabsynth: error: " + path + ": not a ZIP archive (no end of central directory)\n");
 }

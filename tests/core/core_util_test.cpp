@@ -34,7 +34,8 @@ TEST(AtomicFile, UncommittedWriteLeavesNothing) {
 
 TEST(AtomicFile, FailedRenameLeavesNoTempAndKeepsTarget) {
     ScratchDir dir;
-    fs::create_directories(dir.path / "target" / "inside");  // a non-empty directory cannot be replaced
+    fs::create_directories(dir.path / "target" /
+                           "inside");  // a non-empty directory cannot be replaced
     EXPECT_THROW(write_file_atomic(dir.file("target"), "data"), InputError);
     EXPECT_EQ(files_in(dir.path), 1u);
     EXPECT_TRUE(fs::is_directory(dir.path / "target" / "inside"));
@@ -97,7 +98,7 @@ TEST(MeshCheck, CubeWithMissingTriangleOrFace) {
     Mesh m = cube();
     m.triangles.erase(m.triangles.begin());  // one triangle of the bottom face
     MeshCheck c = check_mesh(m);
-    EXPECT_EQ(c.open_edges, 3);  // its three edges are now used once
+    EXPECT_EQ(c.open_edges, 3);              // its three edges are now used once
     m.triangles.erase(m.triangles.begin());  // the whole bottom face
     c = check_mesh(m);
     EXPECT_EQ(c.open_edges, 4);  // the square's border; the diagonal is gone

@@ -13,7 +13,8 @@
 using namespace fab;
 
 TEST(Corpus, EveryFileLoadsOrIsAnInputError) {
-    const std::filesystem::path dir = std::filesystem::path(FABSYNTH_SOURCE_DIR) / "tests/core/corpus";
+    const std::filesystem::path dir =
+        std::filesystem::path(FABSYNTH_SOURCE_DIR) / "tests/core/corpus";
     int files = 0;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         const std::string path = entry.path().string();
@@ -22,8 +23,10 @@ TEST(Corpus, EveryFileLoadsOrIsAnInputError) {
         MeshReadLimits lim;
         lim.max_inflated_bytes = 64 << 20;
         try {
-            if (entry.path().extension() == ".json") read_json_file(path);
-            else read_model(path, lim);
+            if (entry.path().extension() == ".json")
+                read_json_file(path);
+            else
+                read_model(path, lim);
         } catch (const InputError& e) {
             EXPECT_EQ(e.file().substr(0, path.size()), path) << e.line();
         } catch (const std::exception& e) {

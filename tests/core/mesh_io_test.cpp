@@ -1,6 +1,8 @@
 // Mesh reading and writing: round trips with identical geometry, ASCII STL, the shared meshes
 // with the facet counts PrusaSlicer 2.5.0 reports for them (bench/compare_info.sh), and invalid
 // input, which must throw InputError naming the file.
+#include "core/mesh_io.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/mesh_io.h"
 #include "test_util.h"
 
 using namespace fab;
@@ -129,12 +130,12 @@ TEST(MeshIO, BinaryStlStartingWithSolidIsBinary) {
 // Facet counts as printed by `prusa-slicer --info` 2.5.0 for the files in ../shared/data/meshes.
 TEST(MeshIO, SharedMeshesLoadWithPrusaSlicerFacetCounts) {
     const std::pair<const char*, size_t> expected[] = {
-        {"cura_support.stl", 2808},        {"cura_testModel.stl", 564},
-        {"prusa_bunny.stl", 292},          {"prusa_torus.stl", 3072},
-        {"slic3r_spikey_top.stl", 2730},   {"prusa_20mm_cube.obj", 12},
-        {"prusa_A.obj", 1246},             {"prusa_two_hollow_squares.obj", 96},
-        {"dual/dual_checker_a.stl", 48},   {"dual/dual_checker_b.stl", 48},
-        {"dual/dual_cyl_a.stl", 220},      {"dual/dual_cyl_b.stl", 220},
+        {"cura_support.stl", 2808},      {"cura_testModel.stl", 564},
+        {"prusa_bunny.stl", 292},        {"prusa_torus.stl", 3072},
+        {"slic3r_spikey_top.stl", 2730}, {"prusa_20mm_cube.obj", 12},
+        {"prusa_A.obj", 1246},           {"prusa_two_hollow_squares.obj", 96},
+        {"dual/dual_checker_a.stl", 48}, {"dual/dual_checker_b.stl", 48},
+        {"dual/dual_cyl_a.stl", 220},    {"dual/dual_cyl_b.stl", 220},
         {"3mfc_cube_gears.3mf", 25692}};  // 17 objects; `grep -c '<triangle ' 3D/3dmodel.model`
     for (const auto& [file, facets] : expected) {
         Model m = read_model(kMeshes + file);
@@ -157,7 +158,8 @@ TEST(MeshIO, ThreeMfBuildTransformsAreApplied) {
     EXPECT_EQ(m.volumes[0].name, "gear 1");
     EXPECT_EQ(m.volumes[16].object, 16);
     EXPECT_EQ(m.volumes[0].mesh.triangles.size(), 3484u);
-    // Every item is moved by (-1.23762, 1.20238, -20.0108); the lowest vertex z in the file is 22.2587.
+    // Every item is moved by (-1.23762, 1.20238, -20.0108); the lowest vertex z in the file
+    // is 22.2587.
     EXPECT_NEAR(m.bounds().min.z, 22.2587 - 20.0108, 1e-9);
     // PrusaSlicer: volume = 24815.101562 (single precision).
     EXPECT_NEAR(m.volumes[0].mesh.volume(), 24815.1, 0.05);
@@ -181,26 +183,32 @@ TEST(MeshIO, TruncatedBinaryStl) {
 
 TEST(MeshIO, NanCoordinates) {
     float nan = std::numeric_limits<float>::quiet_NaN();
-    expect_input_error([&] { parse_stl(binary_stl({{0, 0, 0, nan, 0, 0, 0, 1, 0}}, 1), "n.stl"); }, "n.stl",
-                       "non-finite");
-    expect_input_error([&] { parse_obj("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "n.obj"); }, "n.obj");
+    expect_input_error(
+        [&] {
+            parse_stl(binary_stl({{0, 0, 0, nan, 0, 0, 0, 1, 0}}, 1), "n.stl");
+        },
+        "n.stl", "non-finite");
+    expect_input_error([&] { parse_obj("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "n.obj"); },
+                       "n.obj");
     std::string ascii = "solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex inf 0 0\n";
     expect_input_error([&] { parse_stl(ascii, "n2.stl"); }, "n2.stl");
 }
 
 TEST(MeshIO, ZeroTriangles) {
     expect_input_error([&] { parse_stl(binary_stl({}, 0), "z.stl"); }, "z.stl", "no triangles");
-    expect_input_error([&] { parse_stl("solid x\nendsolid x\n", "z2.stl"); }, "z2.stl", "no triangles");
+    expect_input_error([&] { parse_stl("solid x\nendsolid x\n", "z2.stl"); }, "z2.stl",
+                       "no triangles");
     expect_input_error([&] { parse_obj("v 0 0 0\n", "z.obj"); }, "z.obj", "no faces");
     Model empty;
     expect_input_error([&] { parse_3mf(make_3mf(empty), "z.3mf"); }, "z.3mf", "no build items");
 }
 
 TEST(MeshIO, ObjBadIndex) {
-    expect_input_error([&] { parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "b.obj"); }, "b.obj:4",
-                       "out of range");
+    expect_input_error([&] { parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "b.obj"); },
+                       "b.obj:4", "out of range");
     expect_input_error([&] { parse_obj("v 0 0 0\nf 1 x 1\n", "b2.obj"); }, "b2.obj:2", "malformed");
-    expect_input_error([&] { parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 -4 2\n", "b3.obj"); }, "b3.obj:4");
+    expect_input_error([&] { parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 -4 2\n", "b3.obj"); },
+                       "b3.obj:4");
 }
 
 TEST(MeshIO, UnknownExtension) {

@@ -16,7 +16,8 @@ const std::string kTetra =
     "<mesh><vertices><vertex x=\"0\" y=\"0\" z=\"0\"/><vertex x=\"1\" y=\"0\" z=\"0\"/>"
     "<vertex x=\"0\" y=\"1\" z=\"0\"/><vertex x=\"0\" y=\"0\" z=\"1\"/></vertices><triangles>"
     "<triangle v1=\"0\" v2=\"2\" v3=\"1\"/><triangle v1=\"0\" v2=\"1\" v3=\"3\"/>"
-    "<triangle v1=\"0\" v2=\"3\" v3=\"2\"/><triangle v1=\"1\" v2=\"2\" v3=\"3\"/></triangles></mesh>";
+    "<triangle v1=\"0\" v2=\"3\" v3=\"2\"/><triangle v1=\"1\" v2=\"2\" "
+    "v3=\"3\"/></triangles></mesh>";
 
 std::string three_mf(const std::string& resources_and_build, const std::string& unit = "millimeter",
                      const std::string& config = "") {
@@ -72,7 +73,8 @@ TEST(ThreeMf, MirrorKeepsVolumePositiveAndUnitsScale) {
 TEST(ThreeMf, PrusaSlicerConfigSplitsVolumesWithExtruders) {
     // One object of two tetrahedra (8 triangles): triangles 0-3 extruder 2, 4-7 the object's (3).
     std::string mesh2 = kTetra;
-    std::string second = kTetra.substr(kTetra.find("<vertex "), kTetra.find("</vertices>") - kTetra.find("<vertex "));
+    std::string second = kTetra.substr(kTetra.find("<vertex "),
+                                       kTetra.find("</vertices>") - kTetra.find("<vertex "));
     for (char& c : second)
         if (c == '0') c = '5';  // a second tetrahedron, away from the first
     mesh2.insert(mesh2.find("</vertices>"), second);
@@ -80,11 +82,13 @@ TEST(ThreeMf, PrusaSlicerConfigSplitsVolumesWithExtruders) {
                  "<triangle v1=\"4\" v2=\"6\" v3=\"5\"/><triangle v1=\"4\" v2=\"5\" v3=\"7\"/>"
                  "<triangle v1=\"4\" v2=\"7\" v3=\"6\"/><triangle v1=\"5\" v2=\"6\" v3=\"7\"/>");
     std::string config =
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<config><object id=\"1\" instances_count=\"1\">"
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<config><object id=\"1\" "
+        "instances_count=\"1\">"
         "<metadata type=\"object\" key=\"extruder\" value=\"3\"/>"
         "<volume firstid=\"0\" lastid=\"3\"><metadata type=\"volume\" key=\"name\" value=\"red\"/>"
         "<metadata type=\"volume\" key=\"extruder\" value=\"2\"/></volume>"
-        "<volume firstid=\"4\" lastid=\"7\"><metadata type=\"volume\" key=\"extruder\" value=\"0\"/>"
+        "<volume firstid=\"4\" lastid=\"7\"><metadata type=\"volume\" key=\"extruder\" "
+        "value=\"0\"/>"
         "</volume></object></config>";
     Model m = parse_3mf(three_mf("<resources><object id=\"1\" name=\"two\">" + mesh2 +
                                      "</object></resources><build><item objectid=\"1\"/></build>",
@@ -108,17 +112,22 @@ TEST(ThreeMf, MalformedModelsAreInputErrors) {
               std::string::npos);
     std::string bad_index = kTetra;
     bad_index.replace(bad_index.find("v3=\"1\""), 6, "v3=\"4\"");
-    EXPECT_NE(error_of(three_mf("<resources><object id=\"1\">" + bad_index + "</object>" + item)).find("out of range"),
+    EXPECT_NE(error_of(three_mf("<resources><object id=\"1\">" + bad_index + "</object>" + item))
+                  .find("out of range"),
               std::string::npos);
     std::string nan = kTetra;
     nan.replace(nan.find("x=\"1\""), 5, "x=\"nan\"");
-    EXPECT_NE(error_of(three_mf("<resources><object id=\"1\">" + nan + "</object>" + item)).find("finite"),
+    EXPECT_NE(error_of(three_mf("<resources><object id=\"1\">" + nan + "</object>" + item))
+                  .find("finite"),
               std::string::npos);
-    EXPECT_NE(error_of(three_mf("<resources><object id=\"1\"><components><component objectid=\"1\"/>"
-                                "</components></object>" + item))
-                  .find("contains itself"),
-              std::string::npos);
-    EXPECT_NE(error_of(three_mf("<resources><object id=\"1\">" + kTetra + item, "millimeter")).find("line 3"),
+    EXPECT_NE(
+        error_of(three_mf("<resources><object id=\"1\"><components><component objectid=\"1\"/>"
+                          "</components></object>" +
+                          item))
+            .find("contains itself"),
+        std::string::npos);
+    EXPECT_NE(error_of(three_mf("<resources><object id=\"1\">" + kTetra + item, "millimeter"))
+                  .find("line 3"),
               std::string::npos);  // </object> missing: tags do not match
     EXPECT_NE(error_of(make_zip({{"other.txt", "x"}})).find("no model part"), std::string::npos);
     EXPECT_NE(error_of("solid x").find("not a ZIP"), std::string::npos);
@@ -145,13 +154,14 @@ TEST(ThreeMf, ComponentFanOutIsCapped) {
 TEST(Amf, PlainAndZippedWithExtrudersAndInstances) {
     std::string amf =
         "<?xml version=\"1.0\"?><amf unit=\"millimeter\"><object id=\"0\">"
-        "<metadata type=\"name\">obj</metadata><metadata type=\"slic3r.extruder\">2</metadata><mesh><vertices>";
+        "<metadata type=\"name\">obj</metadata><metadata "
+        "type=\"slic3r.extruder\">2</metadata><mesh><vertices>";
     const char* v[4] = {"0 0 0", "1 0 0", "0 1 0", "0 0 1"};
     for (const char* p : v) {
         double x, y, z;
         std::sscanf(p, "%lf %lf %lf", &x, &y, &z);
-        amf += "<vertex><coordinates><x>" + std::to_string(x) + "</x><y>" + std::to_string(y) + "</y><z>" +
-               std::to_string(z) + "</z></coordinates></vertex>";
+        amf += "<vertex><coordinates><x>" + std::to_string(x) + "</x><y>" + std::to_string(y) +
+               "</y><z>" + std::to_string(z) + "</z></coordinates></vertex>";
     }
     amf += "</vertices>";
     const int tris[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
@@ -159,13 +169,15 @@ TEST(Amf, PlainAndZippedWithExtrudersAndInstances) {
         amf += "<volume>";
         if (vol == 0) amf += "<metadata type=\"slic3r.extruder\">4</metadata>";
         for (int t = 2 * vol; t < 2 * vol + 2; ++t)
-            amf += "<triangle><v1>" + std::to_string(tris[t][0]) + "</v1><v2>" + std::to_string(tris[t][1]) +
-                   "</v2><v3>" + std::to_string(tris[t][2]) + "</v3></triangle>";
+            amf += "<triangle><v1>" + std::to_string(tris[t][0]) + "</v1><v2>" +
+                   std::to_string(tris[t][1]) + "</v2><v3>" + std::to_string(tris[t][2]) +
+                   "</v3></triangle>";
         amf += "</volume>";
     }
-    amf += "</mesh></object><constellation id=\"1\"><instance objectid=\"0\"><deltax>10</deltax>"
-           "<rz>3.14159265358979323846</rz></instance><instance objectid=\"0\"><scale>2</scale>"
-           "</instance></constellation></amf>";
+    amf +=
+        "</mesh></object><constellation id=\"1\"><instance objectid=\"0\"><deltax>10</deltax>"
+        "<rz>3.14159265358979323846</rz></instance><instance objectid=\"0\"><scale>2</scale>"
+        "</instance></constellation></amf>";
     for (bool zipped : {false, true}) {
         Model m = parse_amf(zipped ? make_zip({{"x.amf", amf}}) : amf, "a.amf");
         ASSERT_EQ(m.volumes.size(), 4u);  // 2 volumes x 2 instances
@@ -180,14 +192,16 @@ TEST(Amf, PlainAndZippedWithExtrudersAndInstances) {
         EXPECT_NEAR(doubled.volume(), 8.0 / 6, 1e-12);
         EXPECT_NEAR(whole.bounds().min.x, 9.0, 1e-12);  // rotated half a turn, moved +10
     }
-    EXPECT_NE(error_of(amf.substr(0, amf.find("</vertices>")), true).find("truncated XML"), std::string::npos);
+    EXPECT_NE(error_of(amf.substr(0, amf.find("</vertices>")), true).find("truncated XML"),
+              std::string::npos);
     std::string bad = amf;
     bad.replace(bad.find("<v3>3</v3>"), 10, "<v3>9</v3>");
     EXPECT_NE(error_of(bad, true).find("out of range"), std::string::npos);
 }
 
 TEST(XmlLite, TokensEntitiesAndRefusals) {
-    XmlReader x("<?xml version=\"1.0\"?><a k='&lt;&#65;&#x42;&amp;'><b/>t&gt;<![CDATA[<raw>]]></a>", "x.xml");
+    XmlReader x("<?xml version=\"1.0\"?><a k='&lt;&#65;&#x42;&amp;'><b/>t&gt;<![CDATA[<raw>]]></a>",
+                "x.xml");
     ASSERT_EQ(x.next(), XmlReader::Token::Start);
     EXPECT_EQ(*x.attribute("k"), "<AB&");
     EXPECT_EQ(x.attribute("z"), nullptr);

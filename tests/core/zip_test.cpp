@@ -1,4 +1,5 @@
-// The ZIP reader on our own archives, on hostile ones (bombs, lies, bad names) and on corrupt bytes.
+// The ZIP reader on our own archives, on hostile ones (bombs, lies, bad names) and on corrupt
+// bytes.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -39,7 +40,7 @@ TEST(Zip, StoredAndDeflatedEntriesRoundTrip) {
         ZipReader r(zip, "a.zip");
         ASSERT_EQ(r.entries().size(), 3u);
         EXPECT_EQ(r.entries()[0].method, deflate ? 8 : 0);
-        EXPECT_EQ(r.entries()[2].method, 0);  // "xyz" does not shrink: stored
+        EXPECT_EQ(r.entries()[2].method, 0);          // "xyz" does not shrink: stored
         EXPECT_EQ(r.read(*r.find("A/B.TXT")), text);  // OPC names: case-insensitive
         EXPECT_EQ(r.read(*r.find("/empty")), "");
         EXPECT_EQ(r.read(*r.find("c")), "xyz");
@@ -75,13 +76,15 @@ TEST(Zip, LyingSizeIsCaught) {
 
 TEST(Zip, UnsafeAndDuplicateNamesAreRefused) {
     for (const char* name : {"../evil", "a/../../b", "/abs", "c:\\x", "dir\\file"})
-        EXPECT_NE(message_of(make_zip({{name, "x"}})).find("unsafe name"), std::string::npos) << name;
+        EXPECT_NE(message_of(make_zip({{name, "x"}})).find("unsafe name"), std::string::npos)
+            << name;
     EXPECT_NE(message_of(make_zip({{"a", "1"}, {"A", "2"}})).find("twice"), std::string::npos);
 }
 
 TEST(Zip, CorruptArchives) {
     std::string zip = make_zip({{"a", std::string(3000, 'x') + "tail"}});
-    EXPECT_NE(message_of(zip.substr(0, zip.size() - 30)).find("no end of central directory"), std::string::npos);
+    EXPECT_NE(message_of(zip.substr(0, zip.size() - 30)).find("no end of central directory"),
+              std::string::npos);
     EXPECT_NE(message_of("PK\x03\x04").find("too short"), std::string::npos);
     std::string flipped = zip;
     flipped[40] ^= 0x55;  // inside the deflate stream

@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
     if (in.compare(0, 2, "PK") != 0) {
         size_t nul = in.find('\0');
         std::vector<fab::ZipFile> files = {{"3D/3dmodel.model", in.substr(0, nul)}};
-        if (nul != std::string::npos) files.push_back({"Metadata/Slic3r_PE_model.config", in.substr(nul + 1)});
+        if (nul != std::string::npos)
+            files.push_back({"Metadata/Slic3r_PE_model.config", in.substr(nul + 1)});
         in = fab::make_zip(files, size % 2 == 0);
     }
     try {

@@ -6,7 +6,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
     try {
-        fab::parse_amf(std::string(reinterpret_cast<const char*>(data), size), "fuzz.amf", fuzz_limits());
+        fab::parse_amf(std::string(reinterpret_cast<const char*>(data), size), "fuzz.amf",
+                       fuzz_limits());
     } catch (const fab::InputError&) {
     }
     return 0;

@@ -6,9 +6,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
     try {
-        fab::Json j = fab::parse_json(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
+        fab::Json j =
+            fab::parse_json(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
         fab::get_number_or(j, "a", 0.0, "", "fuzz.json");
-        if (j.is_object() && !j.empty()) fab::get_number(j, j.begin().key().c_str(), "", "fuzz.json");
+        if (j.is_object() && !j.empty())
+            fab::get_number(j, j.begin().key().c_str(), "", "fuzz.json");
     } catch (const fab::InputError&) {
     }
     return 0;
