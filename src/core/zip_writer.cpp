@@ -89,48 +89,4 @@ std::string make_zip(const std::vector<ZipFile>& files, bool compress) {
     return out;
 }
 
-}  // namespace
-
-std::string make_zip(const std::vector<ZipFile>& files, bool compress) {
-    if (files.size() >= 0xFFFF) throw std::runtime_error("make_zip: too many entries");
-    const std::uint16_t dos_time = 0, dos_date = (1 << 5) | 1;  // 1980-01-01 00:00
-    std::string out, central;
-    for (const ZipFile& f : files) {
-        if (f.data.size() >= 0xFFFFFFFFu || out.size() >= 0xFFFFFFFFu)
-            throw std::runtime_error("make_zip: archive over 4 GB");
-        std::uint32_t crc = std::uint32_t(
-            crc32(0, reinterpret_cast<const Bytef*>(f.data.data()), uInt(f.data.size())));
-        std::string packed = compress ? deflate_raw(f.data) : std::string();
-        bool deflated = compress && packed.size() < f.data.size();
-        const std::string& body = deflated ? packed : f.data;
-        auto header = [&](std::string& h, bool is_central) {
-            if (is_central)
-                put(h, 0x02014b50, 4), put(h, 20, 2);
-            else
-                put(h, 0x04034b50, 4);
-            put(h, 20, 2);                // version needed: 2.0
-            put(h, 0x0800, 2);            // flags: UTF-8 names
-            put(h, deflated ? 8 : 0, 2);  // method
-            put(h, dos_time, 2), put(h, dos_date, 2);
-            put(h, crc, 4), put(h, body.size(), 4), put(h, f.data.size(), 4);
-            put(h, f.name.size(), 2), put(h, 0, 2);  // name, extra lengths
-        };
-        std::uint64_t offset = out.size();
-        header(out, false);
-        out += f.name;
-        out += body;
-        header(central, true);
-        put(central, 0, 2), put(central, 0, 2),
-            put(central, 0, 2);                       // comment, disk, internal attrs
-        put(central, 0, 4), put(central, offset, 4);  // external attrs, offset
-        central += f.name;
-    }
-    std::uint64_t cd_offset = out.size();
-    out += central;
-    put(out, 0x06054b50, 4), put(out, 0, 2), put(out, 0, 2);
-    put(out, files.size(), 2), put(out, files.size(), 2);
-    put(out, central.size(), 4), put(out, cd_offset, 4), put(out, 0, 2);
-    return out;
-}
-
 }  // namespace fab
