@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/zip_writer.h"
 #include "test_util.h"
 
 using namespace fab;
@@ -213,4 +214,23 @@ TEST(MeshIO, ObjBadIndex) {
 
 TEST(MeshIO, UnknownExtension) {
     expect_input_error([] { read_model("/tmp/x.ply"); }, "/tmp/x.ply", "unknown mesh format");
+}
+
+TEST(MeshIO, ZipBombAndCorruptArchivesNameTheFile) {
+    ScratchDir dir;
+    // A 3MF whose model part is 30 MB of spaces: deflates over 1000:1, refused before inflating.
+    std::string bomb =
+        dir.write("bomb.3mf", make_zip({{"3D/3dmodel.model", std::string(30 << 20, ' ')}}));
+    expect_input_error([&] { read_model(bomb); }, bomb, "compression ratio over 1000");
+    Model m;
+    m.volumes.push_back({"c", 1, 0, cube()});
+    std::string good = make_3mf(m);
+    std::string cut = dir.write("cut.3mf", good.substr(0, good.size() / 2));
+    expect_input_error([&] { read_model(cut); }, cut, "ZIP");
+    std::string flipped = good;
+    flipped[flipped.find("3D/3dmodel.model") + 40] ^= 0x20;  // inside the model's deflate stream
+    std::string bad = dir.write("bad.3mf", flipped);
+    expect_input_error([&] { read_model(bad); }, bad, "corrupt ZIP archive");
+    std::string amf = dir.write("cut.amf", "<?xml version=\"1.0\"?><amf><object id=\"0\"><mesh>");
+    expect_input_error([&] { read_model(amf); }, amf, "truncated XML");
 }
