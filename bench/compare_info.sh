@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Prints `fabsynth info` beside `prusa-slicer --info` for every mesh in ../shared/data/meshes
-# (or the files given): per object, facet counts and volumes, and whether they agree (facets
-# equal, volumes within 1e-5 relative: PrusaSlicer computes in single precision).
+# (or the files given): per object, facet counts, volumes and parts, and whether they agree (facets
+# and parts equal, volumes within 1e-5 relative: PrusaSlicer computes in single precision).
 # usage: bench/compare_info.sh [BUILD_DIR] [MESH...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -35,7 +35,7 @@ for m in "${meshes[@]}"; do
     fi
     paste -d' ' <(echo "$prusa") <(echo "$ours") | awk -v n="$name" '
         { rel = ($2 != 0) ? ($5 - $2) / $2 : $5; if (rel < 0) rel = -rel
-          ok = ($1 == $4 && rel < 1e-5) ? "ok" : "DIFF"
+          ok = ($1 == $4 && rel < 1e-5 && $3 == $6) ? "ok" : "DIFF"
           printf "%-28s %3d  %8s %8s  %14s %14s %9.1e  %5s %5s  %s\n", n, NR, $1, $4, $2, $5, rel, $3, $6, ok
           if (ok != "ok") bad++ }
         END { exit bad > 0 }' || bad=1

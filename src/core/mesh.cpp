@@ -22,8 +22,7 @@ Bounds3 Mesh::bounds() const {
 
 double Mesh::volume() const {
     double v = 0;
-    for (const auto& t : triangles)
-        v += dot(vertices[t[0]], cross(vertices[t[1]], vertices[t[2]]));
+    for (const auto& t : triangles) v += dot(vertices[t[0]], cross(vertices[t[1]], vertices[t[2]]));
     return v / 6.0;
 }
 
@@ -37,7 +36,8 @@ double Mesh::surface_area() const {
 void Mesh::transform(const std::array<double, 12>& m) {
     for (Vec3& v : vertices) {
         Vec3 p = v;
-        v = {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+        v = {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3],
+             m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
              m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]};
     }
 }
@@ -81,11 +81,14 @@ long merge_vertices(Mesh& m, double eps) {
         }
     } else {
         // Hash on a grid of cell size eps, checking neighbouring cells.
-        auto key = [&](long long a, long long b, long long c) { return (a * 73856093) ^ (b * 19349663) ^ (c * 83492791); };
+        auto key = [&](long long a, long long b, long long c) {
+            return (a * 73856093) ^ (b * 19349663) ^ (c * 83492791);
+        };
         std::unordered_multimap<long long, int> grid;
         for (size_t k = 0; k < m.vertices.size(); ++k) {
             const Vec3& v = m.vertices[k];
-            long long cx = std::llround(std::floor(v.x / eps)), cy = std::llround(std::floor(v.y / eps)),
+            long long cx = std::llround(std::floor(v.x / eps)),
+                      cy = std::llround(std::floor(v.y / eps)),
                       cz = std::llround(std::floor(v.z / eps));
             int found = -1;
             for (int dx = -1; dx <= 1 && found < 0; ++dx)
@@ -118,6 +121,39 @@ long merge_vertices(Mesh& m, double eps) {
     return removed;
 }
 
+namespace {
+
+// Solids touching along an edge (k > 2 triangles on it): sorted by angle around the edge, each
+// triangle is joined with its neighbour across the wedge of material it bounds, so touching
+// solids stay separate shells (as admesh counts them).
+template <class Root>
+void join_around_edge(const Mesh& m, long long a, long long b, const std::vector<int>& tris,
+                      std::vector<int>& parent, Root& root) {
+    Vec3 pa = m.vertices[a], d = normalized(m.vertices[b] - pa);
+    Vec3 u = normalized(std::abs(d.x) < 0.9 ? cross(d, Vec3{1, 0, 0}) : cross(d, Vec3{0, 1, 0}));
+    Vec3 w = cross(d, u);
+    struct Fan {
+        double angle;
+        bool inside_ahead;  // the material lies towards increasing angle
+        int tri;
+    };
+    std::vector<Fan> fan;
+    for (int t : tris) {
+        const auto& tri = m.triangles[t];
+        int c =
+            tri[0] != a && tri[0] != b ? tri[0] : (tri[1] != a && tri[1] != b ? tri[1] : tri[2]);
+        Vec3 r = m.vertices[c] - pa;
+        Vec3 normal =
+            cross(m.vertices[tri[1]] - m.vertices[tri[0]], m.vertices[tri[2]] - m.vertices[tri[0]]);
+        fan.push_back({std::atan2(dot(r, w), dot(r, u)), dot(normal, cross(d, r)) < 0, t});
+    }
+    std::sort(fan.begin(), fan.end(), [](const Fan& x, const Fan& y) { return x.angle < y.angle; });
+    for (size_t k = 0; k < fan.size(); ++k)
+        if (fan[k].inside_ahead) parent[root(fan[k].tri)] = root(fan[(k + 1) % fan.size()].tri);
+}
+
+}  // namespace
+
 MeshCheck check_mesh(const Mesh& m) {
     MeshCheck c;
     struct EdgeUse {
@@ -149,10 +185,23 @@ MeshCheck check_mesh(const Mesh& m) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
+    std::unordered_map<long long, std::vector<int>> crowded;  // edges of more than two triangles
     for (const auto& [key, e] : edges) {
-        if (e.count == 1) ++c.open_edges;
-        else if (e.count > 2) ++c.non_manifold_edges;
+        if (e.count == 1)
+            ++c.open_edges;
+        else if (e.count > 2)
+            ++c.non_manifold_edges, crowded[key];
         if (e.count == 2) parent[root(e.first)] = root(e.second);
+    }
+    if (!crowded.empty()) {
+        for (size_t ti = 0; ti < m.triangles.size(); ++ti)
+            for (int k = 0; k < 3; ++k) {
+                long long u = m.triangles[ti][k], v = m.triangles[ti][(k + 1) % 3];
+                auto it = crowded.find(std::min(u, v) * n + std::max(u, v));
+                if (it != crowded.end()) it->second.push_back(int(ti));
+            }
+        for (const auto& [key, tris] : crowded)
+            join_around_edge(m, key / n, key % n, tris, parent, root);
     }
     for (size_t k = 0; k < parent.size(); ++k) c.parts += root(int(k)) == int(k);
     return c;

@@ -8,6 +8,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/mesh_io.h"
 #include "core/progress.h"
 #include "test_util.h"
 
@@ -167,4 +168,19 @@ TEST(Progress, SilentWhenStderrIsNotATerminal) {
     ASSERT_GT(forced, 0);
     EXPECT_NE(std::string(buf, size_t(forced)).find("work"), std::string::npos);
     EXPECT_NE(std::string(buf, size_t(forced)).find("100%"), std::string::npos);
+}
+
+TEST(MeshCheck, SolidsTouchingAlongEdgesStaySeparateParts) {
+    Mesh m = cube();
+    m.append(cube(10, {10, 10, 0}));  // shares the vertical edge x = y = 10
+    merge_vertices(m);
+    MeshCheck c = check_mesh(m);
+    EXPECT_EQ(c.non_manifold_edges, 1);
+    EXPECT_EQ(c.parts, 2);
+    // Shells as `prusa-slicer --info` counts them: a block touching a half cylinder along the
+    // rim of a pocket (a closed loop of shared edges), and four checkerboard cubes touching along
+    // edges.
+    const std::string dual = std::string(FABSYNTH_SHARED_DATA) + "/meshes/dual/";
+    EXPECT_EQ(check_mesh(read_stl(dual + "dual_cyl_a.stl")).parts, 2);
+    EXPECT_EQ(check_mesh(read_stl(dual + "dual_checker_b.stl")).parts, 4);
 }
