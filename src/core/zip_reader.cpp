@@ -213,6 +213,8 @@ std::string ZipReader::read(const ZipEntry& e) {
         }
         bool ok = rc == Z_STREAM_END && z.total_out == e.size;
         inflateEnd(&z);
+        if (rc == Z_DATA_ERROR)
+            throw InputError(file_, "corrupt ZIP archive: bad deflate data in " + what);
         if (!ok)
             throw InputError(
                 file_, "corrupt ZIP archive: " + what + " does not inflate to its declared size");

@@ -218,9 +218,9 @@ TEST(MeshIO, UnknownExtension) {
 
 TEST(MeshIO, ZipBombAndCorruptArchivesNameTheFile) {
     ScratchDir dir;
-    // A 3MF whose model part is 30 MB of spaces: deflates over 1000:1, refused before inflating.
+    // A 3MF whose model part is 4 MB of spaces: deflates 1025:1, refused before inflating.
     std::string bomb =
-        dir.write("bomb.3mf", make_zip({{"3D/3dmodel.model", std::string(30 << 20, ' ')}}));
+        dir.write("bomb.3mf", make_zip({{"3D/3dmodel.model", std::string(4 << 20, ' ')}}));
     expect_input_error([&] { read_model(bomb); }, bomb, "compression ratio over 1000");
     Model m;
     m.volumes.push_back({"c", 1, 0, cube()});

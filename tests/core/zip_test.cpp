@@ -30,7 +30,51 @@ std::string message_of(const std::string& zip, const MeshReadLimits& lim = {}) {
     return "";
 }
 
+void put_le(std::string& out, std::uint64_t v, int bytes) {
+    for (int k = 0; k < bytes; ++k) out.push_back(char((v >> (8 * k)) & 0xFF));
+}
+
+// Rewrites a one-entry archive as ZIP64 (APPNOTE 4.3.14-15, 4.5.3): saturated sizes and offset in
+// the central entry with the real ones in its ZIP64 extra field, and a ZIP64 end record.
+std::string as_zip64(const std::string& zip) {
+    auto le = [&](size_t at, int n) {
+        std::uint64_t v = 0;
+        for (int k = n - 1; k >= 0; --k) v = v << 8 | static_cast<unsigned char>(zip[at + k]);
+        return v;
+    };
+    size_t end = zip.size() - 22, cd = le(end + 16, 4);
+    std::string out = zip.substr(0, cd), entry = zip.substr(cd, 46);
+    std::uint64_t csize = le(cd + 20, 4), size = le(cd + 24, 4), offset = le(cd + 42, 4);
+    std::string name = zip.substr(cd + 46, le(cd + 28, 2));
+    for (size_t field : {20, 24, 42}) entry.replace(field, 4, "\xFF\xFF\xFF\xFF");
+    entry.replace(30, 2, std::string("\x1C\0", 2));  // extra field length 28
+    entry += name;
+    put_le(entry, 1, 2), put_le(entry, 24, 2), put_le(entry, size, 8), put_le(entry, csize, 8);
+    put_le(entry, offset, 8);
+    out += entry;
+    size_t rec = out.size();
+    put_le(out, 0x06064b50, 4), put_le(out, 44, 8), put_le(out, 45, 2), put_le(out, 45, 2);
+    put_le(out, 0, 4), put_le(out, 0, 4), put_le(out, 1, 8), put_le(out, 1, 8);
+    put_le(out, entry.size(), 8), put_le(out, cd, 8);
+    put_le(out, 0x07064b50, 4), put_le(out, 0, 4), put_le(out, rec, 8), put_le(out, 1, 4);
+    put_le(out, 0x06054b50, 4), put_le(out, 0, 4), put_le(out, 0xFFFFFFFF, 4);
+    put_le(out, 0xFFFFFFFF, 4), put_le(out, 0xFFFFFFFF, 4), put_le(out, 0, 2);
+    return out;
+}
+
 }  // namespace
+
+TEST(Zip, Zip64RecordsAndExtraFields) {
+    std::string text(4000, 'q');
+    std::string zip = as_zip64(make_zip({{"3D/3dmodel.model", text}}));
+    ZipReader r(zip, "a.zip");
+    ASSERT_EQ(r.entries().size(), 1u);
+    EXPECT_EQ(r.entries()[0].size, 4000u);
+    EXPECT_EQ(r.read(r.entries()[0]), text);
+    std::string no_extra = zip;
+    no_extra[no_extra.find(std::string("\x01\0\x18\0", 4))] = 9;  // extra field id 9: not ZIP64
+    EXPECT_NE(message_of(no_extra).find("missing ZIP64 extra field"), std::string::npos);
+}
 
 TEST(Zip, StoredAndDeflatedEntriesRoundTrip) {
     std::string text(5000, 'a');
@@ -49,8 +93,8 @@ TEST(Zip, StoredAndDeflatedEntriesRoundTrip) {
 }
 
 TEST(Zip, CompressionRatioCapStopsABomb) {
-    std::string zip = make_zip({{"zeros", std::string(20'000'000, '\0')}});  // deflates ~1000:1
-    EXPECT_LT(zip.size(), 40'000u);
+    std::string zip = make_zip({{"zeros", std::string(4 << 20, '\0')}});  // deflates 1025:1
+    EXPECT_LT(zip.size(), 4200u);
     EXPECT_NE(message_of(zip).find("compression ratio over 1000"), std::string::npos);
     MeshReadLimits lax;
     lax.max_ratio = 1e9;

@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
         in = fab::make_zip(files, size % 2 == 0);
     }
     try {
-        fab::parse_3mf(in, "fuzz.3mf", fuzz_limits());
+        fab::Model model = fab::parse_3mf(in, "fuzz.3mf", fuzz_limits());
+        for (const fab::Volume& v : model.volumes) fab::check_mesh(v.mesh);
     } catch (const fab::InputError&) {
     }
     return 0;

@@ -1,4 +1,5 @@
-// libFuzzer target: Wavefront OBJ. Only InputError may escape parse_obj.
+// libFuzzer target: Wavefront OBJ. Only InputError may escape parse_obj; check_mesh runs on what it
+// returns.
 #include <string>
 
 #include "core/error.h"
@@ -6,8 +7,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
     try {
-        fab::parse_obj(std::string(reinterpret_cast<const char*>(data), size), "fuzz.obj",
-                       fuzz_limits());
+        std::string in(reinterpret_cast<const char*>(data), size);
+        fab::Model model = fab::parse_obj(in, "fuzz.obj", fuzz_limits());
+        for (const fab::Volume& v : model.volumes) fab::check_mesh(v.mesh);
     } catch (const fab::InputError&) {
     }
     return 0;

@@ -1,4 +1,5 @@
-// libFuzzer target: STL (binary and ASCII). Only InputError may escape parse_stl.
+// libFuzzer target: STL (binary and ASCII). Only InputError may escape parse_stl; check_mesh runs
+// on what it returns.
 #include <string>
 
 #include "core/error.h"
@@ -6,8 +7,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
     try {
-        fab::parse_stl(std::string(reinterpret_cast<const char*>(data), size), "fuzz.stl",
-                       fuzz_limits());
+        std::string in(reinterpret_cast<const char*>(data), size);
+        fab::check_mesh(fab::parse_stl(in, "fuzz.stl", fuzz_limits()));
     } catch (const fab::InputError&) {
     }
     return 0;
