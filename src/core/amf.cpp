@@ -23,6 +23,7 @@ struct AmfObject {
     int extruder = 0;
     std::vector<Vec3> vertices;
     std::vector<Volume> volumes;
+    std::vector<bool> model_part;  // per volume: false for modifiers and support blockers
 };
 
 struct Instance {
@@ -99,6 +100,7 @@ struct AmfParser {
         } else if (path == "object/mesh/volume") {
             object->volumes.emplace_back();
             volume = &object->volumes.back();
+            object->model_part.push_back(true);
             volume->extruder = 0;  // until metadata says otherwise: the object's
         } else if (path == "object/mesh/vertices/vertex" || path == "object/mesh/volume/triangle") {
             seen = 0;
@@ -134,6 +136,9 @@ struct AmfParser {
                     xml.fail("slic3r.extruder '" + t.substr(0, 40) + "' is not 0-255");
                 (v ? v->extruder : object->extruder) = int(e);
             }
+            if (v && ((meta_type == "slic3r.volume_type" && t != "ModelPart") ||
+                      (meta_type == "slic3r.modifier" && t == "1")))
+                object->model_part.back() = false;
         } else if (path.starts_with("constellation/instance/")) {
             instances.back().values[std::string(leaf)] = number(t);
         }
@@ -218,8 +223,10 @@ Model parse_amf(const std::string& bytes, const std::string& name, const MeshRea
         if (it == p.objects.end())
             throw InputError(name, "instance of missing object " + p.instances[k].object_id);
         Affine m = compose(affine_scale(p.unit), instance_transform(p.instances[k]));
-        for (const Volume& src : it->second.volumes) {
-            if (src.mesh.triangles.empty()) continue;
+        const AmfObject& o = it->second;
+        for (size_t vi = 0; vi < o.volumes.size(); ++vi) {
+            const Volume& src = o.volumes[vi];
+            if (src.mesh.triangles.empty() || !o.model_part[vi]) continue;
             triangles += (long long)src.mesh.triangles.size();
             if (triangles > lim.max_triangles)
                 throw InputError(name, "too many triangles after placing instances");

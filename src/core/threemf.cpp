@@ -35,6 +35,7 @@ struct VolumeRange {
     long long first = 0, last = -1;
     int extruder = 0;  // 0: the object's
     std::string name;
+    bool model_part = true;  // false for modifiers, support blockers/enforcers, negative volumes
 };
 struct ObjectConfig {
     int extruder = 0;
@@ -173,7 +174,8 @@ std::map<long long, ObjectConfig> parse_prusa_config(std::string_view text,
         if (xml.name() == "object" && xml.depth() == 2) {
             object = &out[int_attr(xml, "id")];
         } else if (xml.name() == "volume" && object) {
-            object->volumes.push_back({int_attr(xml, "firstid"), int_attr(xml, "lastid"), 0, {}});
+            object->volumes.push_back(
+                {int_attr(xml, "firstid"), int_attr(xml, "lastid"), 0, {}, true});
             volume = &object->volumes.back();
         } else if (xml.name() == "metadata" && object) {
             const std::string* key = xml.attribute("key");
@@ -184,6 +186,9 @@ std::map<long long, ObjectConfig> parse_prusa_config(std::string_view text,
                 xml.fail("extruder '" + *value + "' is not a number from 0 to 255");
             if (*key == "extruder") (volume ? volume->extruder : object->extruder) = int(e);
             if (*key == "name" && volume) volume->name = *value;
+            if (volume && ((*key == "volume_type" && *value != "ModelPart") ||
+                           (*key == "modifier" && *value == "1")))
+                volume->model_part = false;
         }
     }
     return out;
@@ -259,13 +264,14 @@ struct Flattener {
             object_extruder = cfg->second.extruder;
         } else {
             if (cfg != config.end()) object_extruder = cfg->second.extruder;
-            ranges.push_back({0, (long long)o.mesh.triangles.size() - 1, 0, {}});
+            ranges.push_back({0, (long long)o.mesh.triangles.size() - 1, 0, {}, true});
         }
         for (const VolumeRange& r : ranges) {
             if (r.first < 0 || r.last < r.first || r.last >= (long long)o.mesh.triangles.size())
                 throw InputError(name, "Slic3r_PE_model.config: volume triangles " +
                                            std::to_string(r.first) + "-" + std::to_string(r.last) +
                                            " outside object " + std::to_string(id));
+            if (!r.model_part) continue;  // modifiers shape settings, not the print
             Volume v;
             v.name = !r.name.empty() ? r.name : o.name;
             v.extruder = r.extruder > 0 ? r.extruder : (object_extruder > 0 ? object_extruder : 1);

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/mesh_io.h"
 #include "core/xml_lite.h"
+#include "core/zip_reader.h"
 #include "core/zip_writer.h"
 
 using namespace fab;
@@ -260,4 +261,41 @@ TEST(PrusaSlicerFiles, DualCylinder3mfAndZippedAmf) {
             EXPECT_NEAR(m.volumes[1].mesh.bounds().max[k], source_b.bounds().max[k], 1e-5) << file;
         }
     }
+}
+
+// PrusaSlicer modifiers (and support blockers/enforcers, negative volumes) shape settings, not
+// the print: like its `--info` (ModelObject::raw_mesh), we leave them out.
+TEST(PrusaSlicerFiles, ModifierVolumesAreNotPrinted) {
+    Model m;
+    Mesh tet;
+    tet.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    tet.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    m.volumes.push_back({"part", 1, 0, tet});
+    m.volumes.push_back({"modifier", 2, 0, tet});
+    std::string bytes = make_3mf(m);
+    ZipReader zip(bytes, "m.3mf");
+    std::vector<ZipFile> files;
+    for (const ZipEntry& e : zip.entries()) files.push_back({e.name, zip.read(e)});
+    std::string& config = files.back().data;
+    ASSERT_EQ(files.back().name, "Metadata/Slic3r_PE_model.config");
+    size_t second = config.find("ModelPart", config.find("lastid=\"7\""));
+    config.replace(second, 9, "ParameterModifier");
+    Model r = parse_3mf(make_zip(files), "m.3mf");
+    ASSERT_EQ(r.volumes.size(), 1u);
+    EXPECT_EQ(r.volumes[0].name, "part");
+
+    std::string amf = "<amf><object id=\"0\"><mesh><vertices>";
+    for (const Vec3& p : tet.vertices)
+        amf += "<vertex><coordinates><x>" + std::to_string(p.x) + "</x><y>" + std::to_string(p.y) +
+               "</y><z>" + std::to_string(p.z) + "</z></coordinates></vertex>";
+    amf += "</vertices>";
+    for (const char* type : {"ModelPart", "SupportBlocker"}) {
+        amf += std::string("<volume><metadata type=\"slic3r.volume_type\">") + type + "</metadata>";
+        for (const auto& t : tet.triangles)
+            amf += "<triangle><v1>" + std::to_string(t[0]) + "</v1><v2>" + std::to_string(t[1]) +
+                   "</v2><v3>" + std::to_string(t[2]) + "</v3></triangle>";
+        amf += "</volume>";
+    }
+    amf += "</mesh></object></amf>";
+    EXPECT_EQ(parse_amf(amf, "m.amf").volumes.size(), 1u);
 }
