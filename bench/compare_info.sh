@@ -2,6 +2,7 @@
 # Prints `fabsynth info` beside `prusa-slicer --info` for every mesh in ../shared/data/meshes
 # (or the files given): per object, facet counts, volumes and parts, and whether they agree (facets
 # and parts equal, volumes within 1e-5 relative: PrusaSlicer computes in single precision).
+# Ends with the wall time each tool took over all files. Exit status 1 when anything differs.
 # usage: bench/compare_info.sh [BUILD_DIR] [MESH...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -25,10 +26,18 @@ summarise() { awk '/^number_of_facets/ {f=$3} /^number_of_parts/ {p=$3} /^volume
 printf '%-28s %3s  %8s %8s  %14s %14s %9s  %5s %5s  %s\n' file obj "facets" "" volume "" "rel.diff" parts "" ""
 printf '%-28s %3s  %8s %8s  %14s %14s %9s  %5s %5s  %s\n' "" "" prusa ours prusa ours "" prusa ours status
 bad=0
+ours_s=0
+prusa_s=0
+now() { date +%s.%N; }
 for m in "${meshes[@]}"; do
     name=$(basename "$m")
+    t0=$(now)
     ours=$("$bin" info "$m" 2>&1 | summarise) || true
+    t1=$(now)
     prusa=$(prusa-slicer --info "$m" 2>/dev/null | summarise) || true
+    t2=$(now)
+    ours_s=$(awk -v a="$ours_s" -v b="$t0" -v c="$t1" 'BEGIN {print a + c - b}')
+    prusa_s=$(awk -v a="$prusa_s" -v b="$t1" -v c="$t2" 'BEGIN {print a + c - b}')
     if [ -z "$prusa" ]; then
         printf '%-28s %s\n' "$name" "prusa-slicer cannot load it; ours: $(echo "$ours" | head -1)"
         continue
@@ -41,4 +50,5 @@ for m in "${meshes[@]}"; do
         END { exit bad > 0 }' || bad=1
     [ "$(echo "$prusa" | wc -l)" = "$(echo "$ours" | wc -l)" ] || { echo "$name: object counts differ"; bad=1; }
 done
+printf 'wall time for all files: fabsynth info %.2f s, prusa-slicer --info %.2f s\n' "$ours_s" "$prusa_s"
 exit $bad
