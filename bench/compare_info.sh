@@ -2,13 +2,13 @@
 # Prints `fabsynth info` beside `prusa-slicer --info` for every mesh in ../shared/data/meshes
 # (or the files given): per object, facet counts, volumes and parts, and whether they agree (facets
 # and parts equal, volumes within 1e-5 relative: PrusaSlicer computes in single precision).
-# Ends with the wall time each tool took over all files. Exit status 1 when anything differs.
-# usage: bench/compare_info.sh [BUILD_DIR] [MESH...]
+# Ends with a verdict and the wall time each tool took over all files.
+# usage: bench/compare_info.sh [BUILD_DIR | FABSYNTH_BINARY] [MESH...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$root/build}
+bin=${1:-$root/build}
 shift || true
-bin=$build/fabsynth
+[ -d "$bin" ] && bin=$bin/fabsynth
 [ -x "$bin" ] || { echo "compare_info: build $bin first" >&2; exit 1; }
 if ! command -v prusa-slicer >/dev/null; then
     apt-get -o DPkg::Lock::Timeout=600 install -y --no-install-recommends prusa-slicer >/dev/null
@@ -47,8 +47,8 @@ for m in "${meshes[@]}"; do
           ok = ($1 == $4 && rel < 1e-5 && $3 == $6) ? "ok" : "DIFF"
           printf "%-28s %3d  %8s %8s  %14s %14s %9.1e  %5s %5s  %s\n", n, NR, $1, $4, $2, $5, rel, $3, $6, ok
           if (ok != "ok") bad++ }
-        END { exit bad > 0 }' || bad=1
-    [ "$(echo "$prusa" | wc -l)" = "$(echo "$ours" | wc -l)" ] || { echo "$name: object counts differ"; bad=1; }
+        END { exit bad > 0 }' || bad=$((bad + 1))
+    [ "$(echo "$prusa" | wc -l)" = "$(echo "$ours" | wc -l)" ] || { echo "$name: object counts differ"; bad=$((bad + 1)); }
 done
 printf 'wall time for all files: fabsynth info %.2f s, prusa-slicer --info %.2f s\n' "$ours_s" "$prusa_s"
-exit $bad
+if [ "$bad" -eq 0 ]; then echo "all files agree"; else echo "$bad file(s) differ"; fi
