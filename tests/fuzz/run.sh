@@ -14,8 +14,10 @@ for t in "${targets[@]}"; do
     [ -x "$bin" ] || { echo "run.sh: $bin missing: run make fuzz" >&2; exit 1; }
     corpus=$root/build-fuzz/corpus/$t
     mkdir -p "$corpus" "$root/build-fuzz/artifacts"
+    dict=()
+    case $t in 3mf | amf) dict=(-dict="$root/tests/fuzz/xml.dict") ;; esac
     echo "== fuzz_$t for ${seconds}s"
-    "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+    "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 "${dict[@]}" \
         -artifact_prefix="$root/build-fuzz/artifacts/${t}_" "$corpus" "$root/tests/fuzz/seeds/$t" 2>&1 |
         grep -E '^(==|#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss|SUMMARY|.*ERROR|artifact)' || true
 done
