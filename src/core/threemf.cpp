@@ -235,8 +235,10 @@ struct Flattener {
     const std::string& name;
     const MeshReadLimits& lim;
     Model model;
-    long long triangles = 0;
+    long long triangles = 0, placements = 0;
     std::set<long long> active;  // objects on the current component path (cycle check)
+    // Components can reference each other exponentially often; real files place far fewer.
+    static constexpr long long kMaxPlacements = 1'000'000;
 
     void add(long long id, const Affine& to_world, int object_index) {
         auto it = parsed.objects.find(id);
@@ -245,6 +247,9 @@ struct Flattener {
         if (!active.insert(id).second)
             throw InputError(name, "object " + std::to_string(id) + " contains itself");
         if (active.size() > 32) throw InputError(name, "components nested too deeply");
+        if (++placements > kMaxPlacements)
+            throw InputError(name,
+                             "over " + std::to_string(kMaxPlacements) + " component placements");
         const Object3mf& o = it->second;
         triangles += (long long)o.mesh.triangles.size();
         if (triangles > lim.max_triangles)
@@ -298,7 +303,7 @@ Model parse_3mf(const std::string& bytes, const std::string& name, const MeshRea
     if (const ZipEntry* c = zip.find("Metadata/Slic3r_PE_model.config"))
         config = parse_prusa_config(zip.read(*c), name + ":" + c->name);
     if (parsed.build.empty()) throw InputError(name, "3MF model has no build items");
-    Flattener f{parsed, config, name, lim, {}, 0, {}};
+    Flattener f{parsed, config, name, lim, {}, 0, 0, {}};
     const Affine to_mm = affine_scale(parsed.unit);
     for (size_t k = 0; k < parsed.build.size(); ++k)
         f.add(parsed.build[k].object_id, compose(to_mm, parsed.build[k].transform), int(k));

@@ -30,9 +30,9 @@ std::string three_mf(const std::string& resources_and_build, const std::string& 
     return make_zip(files);
 }
 
-std::string error_of(const std::string& bytes, bool amf = false) {
+std::string error_of(const std::string& bytes, bool amf = false, const MeshReadLimits& lim = {}) {
     try {
-        amf ? parse_amf(bytes, "m.x") : parse_3mf(bytes, "m.x");
+        amf ? parse_amf(bytes, "m.x", lim) : parse_3mf(bytes, "m.x", lim);
     } catch (const InputError& e) {
         EXPECT_EQ(e.file().substr(0, 3), "m.x");
         return e.what();
@@ -144,12 +144,16 @@ TEST(ThreeMf, ComponentFanOutIsCapped) {
     res += "</resources><build><item objectid=\"20\"/></build>";
     MeshReadLimits lim;
     lim.max_triangles = 100'000;
-    try {
-        parse_3mf(three_mf(res), "fan.3mf", lim);
-        FAIL() << "no InputError";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("too many triangles"), std::string::npos);
-    }
+    EXPECT_NE(error_of(three_mf(res), false, lim).find("too many triangles"), std::string::npos);
+    // The same tree over an object without triangles: 2^30 placements, none adding triangles.
+    std::string empty = "<resources><object id=\"0\"><mesh><vertices/><triangles/></mesh></object>";
+    for (int k = 1; k <= 30; ++k)
+        empty += "<object id=\"" + std::to_string(k) + "\"><components><component objectid=\"" +
+                 std::to_string(k - 1) + "\"/><component objectid=\"" + std::to_string(k - 1) +
+                 "\"/></components></object>";
+    empty += "</resources><build><item objectid=\"30\"/></build>";
+    EXPECT_NE(error_of(three_mf(empty)).find("over 1000000 component placements"),
+              std::string::npos);
 }
 
 TEST(Amf, PlainAndZippedWithExtrudersAndInstances) {
