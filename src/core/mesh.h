@@ -33,8 +33,8 @@ struct Mesh {
 struct Volume {
     std::string name;
     int extruder = 1;  // 1-based, like PrusaSlicer
-    int object = 0;    // index of the object (3MF build item, AMF object) it belongs to
     Mesh mesh;
+    int object = 0;  // index of the object (3MF build item, AMF instance) it belongs to
 };
 struct Model {
     std::vector<Volume> volumes;

@@ -95,9 +95,9 @@ TEST(MeshIO, ObjRoundTripIsIdentical) {
 TEST(MeshIO, ThreeMfRoundTripKeepsGeometryVolumesAndExtruders) {
     ScratchDir dir;
     Model model;
-    model.volumes.push_back({"left & <a>", 1, 0, shifted_cube()});
-    model.volumes.push_back({"right", 3, 0, cube(5.0, {30, 0, 0})});
-    model.volumes.push_back({"other object", 2, 1, cube(1.0 / 3.0, {0, 40, 0})});
+    model.volumes.push_back({"left & <a>", 1, shifted_cube()});
+    model.volumes.push_back({"right", 3, cube(5.0, {30, 0, 0})});
+    model.volumes.push_back({"other object", 2, cube(1.0 / 3.0, {0, 40, 0}), 1});
     write_3mf(dir.file("m.3mf"), model);
     Model r = read_3mf(dir.file("m.3mf"));
     ASSERT_EQ(r.volumes.size(), 3u);
@@ -223,7 +223,7 @@ TEST(MeshIO, ZipBombAndCorruptArchivesNameTheFile) {
         dir.write("bomb.3mf", make_zip({{"3D/3dmodel.model", std::string(4 << 20, ' ')}}));
     expect_input_error([&] { read_model(bomb); }, bomb, "compression ratio over 1000");
     Model m;
-    m.volumes.push_back({"c", 1, 0, cube()});
+    m.volumes.push_back({"c", 1, cube()});
     std::string good = make_3mf(m);
     std::string cut = dir.write("cut.3mf", good.substr(0, good.size() / 2));
     expect_input_error([&] { read_model(cut); }, cut, "ZIP");

@@ -274,8 +274,8 @@ TEST(PrusaSlicerFiles, ModifierVolumesAreNotPrinted) {
     Mesh tet;
     tet.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     tet.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-    m.volumes.push_back({"part", 1, 0, tet});
-    m.volumes.push_back({"modifier", 2, 0, tet});
+    m.volumes.push_back({"part", 1, tet});
+    m.volumes.push_back({"modifier", 2, tet});
     std::string bytes = make_3mf(m);
     ZipReader zip(bytes, "m.3mf");
     std::vector<ZipFile> files;
