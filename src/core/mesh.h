@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/vec.h"
@@ -35,6 +36,12 @@ struct Volume {
     int extruder = 1;  // 1-based, like PrusaSlicer
     Mesh mesh;
     int object = 0;  // index of the object (3MF build item, AMF instance) it belongs to
+
+    Volume() = default;
+    Volume(std::string n, int e, Mesh m, int o = 0)
+        : name(std::move(n)), extruder(e), mesh(std::move(m)), object(o) {}
+    // {name, extruder, object, mesh}: the order callers used while `object` came before `mesh`.
+    Volume(std::string n, int e, int o, Mesh m) : Volume(std::move(n), e, std::move(m), o) {}
 };
 struct Model {
     std::vector<Volume> volumes;
