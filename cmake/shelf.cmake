@@ -1,0 +1,1 @@
+fabsynth_module(shelf fabsynth_core Eigen3::Eigen)

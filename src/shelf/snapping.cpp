@@ -1,0 +1,396 @@
+// Snapping operations of thesis 3.3.2 (Figs. 3.5-3.8) and the constraints they emit (3.2.2).
+#include "shelf/snapping.h"
+
+#include <cmath>
+
+namespace fab::shelf {
+namespace {
+
+constexpr double kTol = 1e-6;
+
+double end_coord(const Plank& p, int side) { return p.center[p.length_axis()] + side * p.length / 2; }
+
+void set_extent(Plank& p, double lo_v, double hi_v) {
+    p.center[p.length_axis()] = (lo_v + hi_v) / 2;
+    p.length = hi_v - lo_v;
+}
+
+// Grows a horizontal plank so that its end `side` is at `t` (t beyond the current end).
+Plank extended_to(Plank p, int side, double t) {
+    double a = end_coord(p, -side);
+    if (side > 0)
+        set_extent(p, a, t);
+    else
+        set_extent(p, t, a);
+    return p;
+}
+
+// Grows a horizontal plank along its length axis to contain [lo_v, hi_v].
+Plank grown_to_contain(Plank p, double lo_v, double hi_v) {
+    double a = std::min(end_coord(p, -1), lo_v), b = std::max(end_coord(p, +1), hi_v);
+    set_extent(p, a, b);
+    return p;
+}
+
+bool inside_room(const Shelf& s, const Box& b) {
+    if (!s.has_room) return b.min.z >= -kTol;
+    for (int k = 0; k < 3; ++k)
+        if (b.min[k] < s.room.min[k] - kTol || b.max[k] > s.room.max[k] + kTol) return false;
+    return true;
+}
+
+// True when `b` is clear of every item, avoid zone and plank other than skip_a and skip_b.
+bool clear(const Shelf& s, const Box& b, int skip_a, int skip_b) {
+    if (!inside_room(s, b)) return false;
+    for (const Item& it : s.items)
+        if (overlaps(b, it.box)) return false;
+    for (const Zone& z : s.avoid)
+        if (overlaps(b, z.box)) return false;
+    for (size_t i = 0; i < s.planks.size(); ++i)
+        if (int(i) != skip_a && int(i) != skip_b && overlaps(b, plank_box(s.planks[i], s.plank))) return false;
+    return true;
+}
+
+bool has_joints(const Shelf& s, int plank) {
+    for (const Joint& j : s.joints)
+        if (j.upper == plank || j.lower == plank) return true;
+    return false;
+}
+
+// The end `side` of horizontal plank `i` may grow: nothing is attached to it.
+bool can_extend(const Shelf& s, int i, int side) {
+    const Plank& p = s.planks[i];
+    for (const Joint& j : s.joints) {
+        if ((j.kind == JointKind::Rest || j.kind == JointKind::Butt) && j.upper == i && j.side == side)
+            return false;
+        if (j.kind == JointKind::Stand && j.lower == i && j.flush && j.flush_axis == p.length_axis() &&
+            j.flush_side == side)
+            return false;
+    }
+    return true;
+}
+
+// Width-axis centres that keep every item of plank i covered.
+std::pair<double, double> centre_range(const Shelf& s, int i) {
+    const Plank& p = s.planks[i];
+    int b = p.width_axis;
+    double lo_c = -1e300, hi_c = 1e300;
+    for (size_t k = 0; k < s.items.size(); ++k)
+        if (s.item_plank[k] == i) {
+            lo_c = std::max(lo_c, s.items[k].box.max[b] - s.plank.width / 2);
+            hi_c = std::min(hi_c, s.items[k].box.min[b] + s.plank.width / 2);
+        }
+    return {lo_c, hi_c};
+}
+
+// Parallel planks must be aligned as seen from above; a plank with nothing attached may slide
+// across its width (within what keeps its items covered) to line up with the other.
+bool align(const Shelf& s, int ia, int ib, Plank& na, Plank& nb, double tol) {
+    int b = na.width_axis;
+    if (std::abs(na.center[b] - nb.center[b]) <= tol) {
+        nb.center[b] = na.center[b];
+        return true;
+    }
+    auto try_move = [&](int i, Plank& moving, double goal) {
+        if (has_joints(s, i)) return false;
+        auto [l, h] = centre_range(s, i);
+        if (goal < l - kTol || goal > h + kTol) return false;
+        moving.center[b] = goal;
+        return true;
+    };
+    return try_move(ia, na, nb.center[b]) || try_move(ib, nb, na.center[b]);
+}
+
+Plank make_vertical(const Plank& a, const PlankStock& st, double lo_a, double z0, double z1) {
+    Plank v;
+    v.orientation = Orientation::Vertical;
+    v.width_axis = a.width_axis;
+    v.center[a.length_axis()] = lo_a + st.thickness / 2;
+    v.center[a.width_axis] = a.center[a.width_axis];
+    v.center.z = (z0 + z1) / 2;
+    v.length = z1 - z0;
+    return v;
+}
+
+// Positions (min along the edge's axis) of a vertical plank of thickness T just past every
+// obstacle crossing its column, in the direction `side`.
+void add_clearing_candidates(const Shelf& s, const Plank& a, double z0, double z1, int side,
+                             std::vector<double>& out) {
+    int ax = a.length_axis(), b = a.width_axis;
+    double T = s.plank.thickness, bl = a.center[b] - s.plank.width / 2, bh = a.center[b] + s.plank.width / 2;
+    auto consider = [&](const Box& o) {
+        if (std::min(o.max.z, z1) - std::max(o.min.z, z0) <= 0.01) return;
+        if (std::min(o.max[b], bh) - std::max(o.min[b], bl) <= 0.01) return;
+        out.push_back(side > 0 ? o.max[ax] : o.min[ax] - T);
+    };
+    for (const Item& it : s.items) consider(it.box);
+    for (const Zone& z : s.avoid) consider(z.box);
+    for (const Plank& p : s.planks) consider(plank_box(p, s.plank));
+}
+
+bool length_ok(const Shelf& s, const Plank& p) { return p.length <= s.stock.length + kTol; }
+
+SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) {
+    const Plank& A = s.planks[e.plank];
+    const Plank& B = s.planks[target];
+    const double T = s.plank.thickness, W = s.plank.width;
+    double h = A.center.z - B.center.z - T;
+    if (h < prm.min_vertical) return {};
+    int a = A.length_axis();
+    bool parallel = B.length_axis() == a;
+    Plank na = A, nb = B;
+    if (parallel && !align(s, e.plank, target, na, nb, prm.align_tolerance)) return {};
+    double e0 = end_coord(na, e.side), z0 = B.center.z + T / 2, z1 = A.center.z - T / 2;
+    std::vector<double> cands = {e.side > 0 ? e0 - T : e0};
+    if (parallel) {
+        cands.push_back(lo(nb, s.plank, a));
+        cands.push_back(hi(nb, s.plank, a) - T);
+    } else {
+        cands.push_back(nb.center[a] - W / 2);
+        cands.push_back(nb.center[a] + W / 2 - T);
+    }
+    add_clearing_candidates(s, na, z0, z1, e.side, cands);
+    SnapOp best;
+    for (double lo_a : cands) {
+        double t = e.side > 0 ? lo_a + T : lo_a, ext = e.side * (t - e0);
+        if (ext < -kTol || ext > prm.max_extension) continue;
+        if (ext > kTol && !can_extend(s, e.plank, e.side)) continue;
+        Plank a2 = ext > kTol ? extended_to(na, e.side, t) : na;
+        Plank v = make_vertical(a2, s.plank, lo_a, z0, z1);
+        Box vb = plank_box(v, s.plank);
+        Plank b2 = nb;
+        int bl = nb.length_axis();
+        if (!parallel &&
+            (vb.min[a] < nb.center[a] - W / 2 - kTol || vb.max[a] > nb.center[a] + W / 2 + kTol))
+            continue;
+        b2 = grown_to_contain(nb, vb.min[bl], vb.max[bl]);
+        double ext_b = b2.length - nb.length;
+        if (ext_b > prm.max_extension) continue;
+        if (vb.min[bl] < lo(nb, s.plank, bl) - kTol && !can_extend(s, target, -1)) continue;
+        if (vb.max[bl] > hi(nb, s.plank, bl) + kTol && !can_extend(s, target, +1)) continue;
+        double cost = ext + ext_b + h;
+        if (!(cost < best.cost - 1e-9)) continue;
+        if (!length_ok(s, a2) || !length_ok(s, b2)) continue;
+        if (!clear(s, vb, e.plank, target) || !clear(s, plank_box(a2, s.plank), e.plank, target) ||
+            !clear(s, plank_box(b2, s.plank), e.plank, target))
+            continue;
+        best.kind = SnapKind::Vertical;
+        best.edge = e;
+        best.target = target;
+        best.cost = cost;
+        best.new_a = a2;
+        best.new_b = b2;
+        best.vertical = v;
+        Box bb = plank_box(b2, s.plank);
+        best.flush = false;
+        if (std::abs(vb.min[a] - bb.min[a]) < kTol) best.flush = true, best.flush_side = -1;
+        if (std::abs(vb.max[a] - bb.max[a]) < kTol) best.flush = true, best.flush_side = +1;
+        best.flush_axis = a;
+    }
+    return best;
+}
+
+SnapOp snap_merge(const Shelf& s, Edge e, int target, const SnapParams& prm) {
+    const Plank& A = s.planks[e.plank];
+    const Plank& B = s.planks[target];
+    int a = A.length_axis();
+    if (B.length_axis() != a || std::abs(A.center.z - B.center.z) > kTol) return {};
+    if (!can_extend(s, e.plank, e.side) || !can_extend(s, target, -e.side)) return {};
+    Plank na = A, nb = B;
+    if (!align(s, e.plank, target, na, nb, prm.align_tolerance)) return {};
+    double gap = e.side * (end_coord(nb, -e.side) - end_coord(na, e.side));
+    if (gap < -kTol) return {};
+    Plank m = na;
+    set_extent(m, std::min(end_coord(na, -1), end_coord(nb, -1)), std::max(end_coord(na, 1), end_coord(nb, 1)));
+    if (!length_ok(s, m) || !clear(s, plank_box(m, s.plank), e.plank, target)) return {};
+    SnapOp op;
+    op.kind = SnapKind::Merge;
+    op.edge = e;
+    op.target = target;
+    op.cost = std::max(0.0, gap);
+    op.new_a = m;
+    op.new_b = nb;
+    return op;
+}
+
+SnapOp snap_butt(const Shelf& s, Edge e, int target, const SnapParams& prm) {
+    const Plank& A = s.planks[e.plank];
+    const Plank& B = s.planks[target];
+    int a = A.length_axis(), b = A.width_axis;
+    if (B.length_axis() != b || std::abs(A.center.z - B.center.z) > kTol) return {};
+    const double W = s.plank.width;
+    double e0 = end_coord(A, e.side), f = B.center[a] - e.side * W / 2;
+    double gap = e.side * (f - e0);
+    if (gap < -kTol || gap > prm.max_extension) return {};
+    if (gap > kTol && !can_extend(s, e.plank, e.side)) return {};
+    Plank a2 = gap > kTol ? extended_to(A, e.side, f) : A;
+    double bl = A.center[b] - W / 2, bh = A.center[b] + W / 2;
+    Plank b2 = grown_to_contain(B, bl, bh);
+    if (bl < lo(B, s.plank, b) - kTol && !can_extend(s, target, -1)) return {};
+    if (bh > hi(B, s.plank, b) + kTol && !can_extend(s, target, +1)) return {};
+    double ext_b = b2.length - B.length;
+    if (ext_b > prm.max_extension || !length_ok(s, a2) || !length_ok(s, b2)) return {};
+    if (!clear(s, plank_box(a2, s.plank), e.plank, target) || !clear(s, plank_box(b2, s.plank), e.plank, target))
+        return {};
+    SnapOp op;
+    op.kind = SnapKind::Butt;
+    op.edge = e;
+    op.target = target;
+    op.cost = std::max(0.0, gap) + ext_b;
+    op.new_a = a2;
+    op.new_b = b2;
+    return op;
+}
+
+void erase_plank(Shelf& s, int gone, int into) {
+    for (Joint& j : s.joints) {
+        if (j.upper == gone) j.upper = into;
+        if (j.lower == gone) j.lower = into;
+        if (j.upper > gone) --j.upper;
+        if (j.lower > gone) --j.lower;
+    }
+    for (int& p : s.item_plank) {
+        if (p == gone) p = into;
+        if (p > gone) --p;
+    }
+    s.planks.erase(s.planks.begin() + gone);
+    for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
+}
+
+}  // namespace
+
+bool edge_supported(const Shelf& s, Edge e) {
+    for (const Joint& j : s.joints)
+        if ((j.kind == JointKind::Rest || j.kind == JointKind::Butt) && j.upper == e.plank && j.side == e.side)
+            return true;
+    return false;
+}
+
+std::vector<Edge> free_edges(const Shelf& s) {
+    std::vector<Edge> out;
+    for (size_t i = 0; i < s.planks.size(); ++i) {
+        if (!s.planks[i].horizontal()) continue;
+        for (int side : {-1, 1})
+            if (!edge_supported(s, {int(i), side})) out.push_back({int(i), side});
+    }
+    return out;
+}
+
+SnapOp snap_to_plank(const Shelf& s, Edge e, int target, const SnapParams& p) {
+    if (target == e.plank || !s.planks[target].horizontal()) return {};
+    SnapOp best = snap_vertical(s, e, target, p);
+    for (SnapOp op : {snap_merge(s, e, target, p), snap_butt(s, e, target, p)})
+        if (op.valid() && op.cost < best.cost - 1e-9) best = op;
+    return best;
+}
+
+SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& prm) {
+    const Plank& A = s.planks[e.plank];
+    const double T = s.plank.thickness;
+    double z1 = A.center.z - T / 2, e0 = end_coord(A, e.side);
+    if (z1 < prm.min_vertical || z1 > s.stock.length + kTol) return {};
+    std::vector<double> cands = {e.side > 0 ? e0 - T : e0};
+    add_clearing_candidates(s, A, 0, z1, e.side, cands);
+    SnapOp best;
+    for (double lo_a : cands) {
+        double t = e.side > 0 ? lo_a + T : lo_a, ext = e.side * (t - e0);
+        if (ext < -kTol || ext > prm.max_extension) continue;
+        if (ext > kTol && !can_extend(s, e.plank, e.side)) continue;
+        double cost = z1 + ext;
+        if (!(cost < best.cost - 1e-9)) continue;
+        Plank a2 = ext > kTol ? extended_to(A, e.side, t) : A;
+        Plank v = make_vertical(a2, s.plank, lo_a, 0, z1);
+        if (!length_ok(s, a2) || !clear(s, plank_box(v, s.plank), e.plank, -1) ||
+            !clear(s, plank_box(a2, s.plank), e.plank, -1))
+            continue;
+        best.kind = SnapKind::Pillar;
+        best.edge = e;
+        best.cost = cost;
+        best.new_a = a2;
+        best.vertical = v;
+    }
+    return best;
+}
+
+void apply_snap(Shelf& s, const SnapOp& op) {
+    int A = op.edge.plank, B = op.target;
+    int id_a = s.planks[A].id;
+    s.planks[A] = op.new_a;
+    s.planks[A].id = id_a;
+    if (op.kind == SnapKind::Merge) {
+        erase_plank(s, B, A);
+        return;
+    }
+    if (B >= 0) {
+        int id_b = s.planks[B].id;
+        s.planks[B] = op.new_b;
+        s.planks[B].id = id_b;
+    }
+    if (op.kind == SnapKind::Butt) {
+        s.joints.push_back({JointKind::Butt, A, B, op.edge.side});
+        return;
+    }
+    int v = int(s.planks.size());
+    s.planks.push_back(op.vertical);
+    s.planks.back().id = v;
+    s.joints.push_back({JointKind::Rest, A, v, op.edge.side});
+    Joint stand{JointKind::Stand, v, B, 0};
+    stand.flush = op.flush;
+    stand.flush_axis = op.flush_axis;
+    stand.flush_side = op.flush_side;
+    s.joints.push_back(stand);
+}
+
+std::vector<LinearConstraint> connection_constraints(const Shelf& s, const Joint& j) {
+    const PlankStock& st = s.plank;
+    const Plank& U = s.planks[j.upper];
+    std::vector<LinearConstraint> out;
+    auto f = [&](int i, int axis, int side) { return face_expr(s.planks[i], i, st, axis, side); };
+    auto var = [](int i, int k) { return LinearExpr{{{var_index(i, k), 1.0}}, 0}; };
+    switch (j.kind) {
+        case JointKind::Rest: {  // vertical j.lower under the end j.side of horizontal j.upper
+            int a = U.length_axis(), b = U.width_axis;
+            out.push_back(equal(f(j.lower, 2, +1), f(j.upper, 2, -1), "rest: vertical top = plank bottom"));
+            out.push_back(equal(f(j.lower, a, j.side), f(j.upper, a, j.side), "rest: vertical flush with plank end"));
+            out.push_back(equal(var(j.lower, b), var(j.upper, b), "rest: vertical centred on plank width"));
+            break;
+        }
+        case JointKind::Stand: {  // vertical j.upper on horizontal j.lower (or the floor)
+            if (j.lower < 0) {
+                out.push_back(equal(f(j.upper, 2, -1), LinearExpr{}, "stand: pillar on the floor"));
+                break;
+            }
+            const Plank& L = s.planks[j.lower];
+            out.push_back(equal(f(j.upper, 2, -1), f(j.lower, 2, +1), "stand: vertical bottom = plank top"));
+            if (U.width_axis == L.width_axis)
+                out.push_back(equal(var(j.upper, L.width_axis), var(j.lower, L.width_axis),
+                                    "stand: parallel planks aligned"));
+            if (j.flush)
+                out.push_back(equal(f(j.upper, j.flush_axis, j.flush_side), f(j.lower, j.flush_axis, j.flush_side),
+                                    "stand: vertical flush with plank face"));
+            break;
+        }
+        case JointKind::Butt: {
+            int a = U.length_axis();
+            out.push_back(equal(f(j.upper, a, j.side), f(j.lower, a, -j.side), "butt: end touches side"));
+            out.push_back(equal(var(j.upper, 2), var(j.lower, 2), "butt: same level"));
+            break;
+        }
+    }
+    return out;
+}
+
+std::vector<LinearConstraint> shelf_constraints(const Shelf& s) {
+    std::vector<LinearConstraint> out;
+    for (size_t k = 0; k < s.items.size(); ++k) {
+        int p = s.item_plank[k];
+        if (p < 0) continue;
+        LinearExpr top = face_expr(s.planks[p], p, s.plank, 2, +1);
+        out.push_back(equal(top, LinearExpr{{}, s.items[k].box.min.z}, "item '" + s.items[k].name + "' rests on plank"));
+    }
+    for (const Joint& j : s.joints)
+        for (LinearConstraint& c : connection_constraints(s, j)) out.push_back(std::move(c));
+    return out;
+}
+
+}  // namespace fab::shelf

@@ -1,0 +1,69 @@
+// The snapping operation (thesis 3.3.2): snaps an end ("edge") of a horizontal plank onto another
+// horizontal plank or onto the ground, growing planks and adding vertical planks as needed.
+//  - Vertical: the edge is above the target; a vertical plank stands on the target under the
+//    edge. Parallel planks (Fig. 3.5) are aligned as seen from above; perpendicular ones (Fig. 3.6)
+//    put the vertical across the target's width, extending the edge over the target (up to its
+//    far face) so the vertical stands fully on it.
+//  - Merge: same level, parallel and aligned: the plank grows over the gap and absorbs the other.
+//  - Butt: same level, perpendicular: the plank grows until its end touches the other's side.
+//  - Pillar (Snapping(E, Ground)): a vertical plank from the floor to the edge.
+// Cost = wood added (mm of plank). Collisions with items, avoid zones and planks are resolved by
+// extending along the edge (Fig. 3.7) or the operation is refused with infinite cost (Fig. 3.8).
+// Every connection becomes a Joint; connection_constraints() gives the linear equalities that
+// keep it during editing (3.2.2).
+#pragma once
+#include <limits>
+#include <vector>
+
+#include "shelf/plank.h"
+
+namespace fab::shelf {
+
+struct SnapParams {
+    double min_vertical = 20;     // mm, shortest vertical plank between two levels
+    double max_extension = 600;   // mm, how far a plank may grow to clear an obstacle
+    double align_tolerance = 0.5; // mm, planks closer than this are aligned
+};
+
+enum class SnapKind { None, Vertical, Merge, Butt, Pillar };
+
+struct Edge {
+    int plank = -1;
+    int side = 0;  // +1: the end at max along the length axis, -1: at min
+    bool operator==(const Edge&) const = default;
+};
+
+struct SnapOp {
+    SnapKind kind = SnapKind::None;
+    Edge edge;
+    int target = -1;  // the other horizontal plank (-1: ground)
+    double cost = std::numeric_limits<double>::infinity();
+    Plank new_a, new_b;  // the edge's plank and the target after the operation
+    Plank vertical;      // the added vertical plank (Vertical, Pillar)
+    bool flush = false;  // the vertical is flush with a face of the target
+    int flush_axis = 0, flush_side = 0;
+    bool valid() const { return kind != SnapKind::None; }
+};
+
+// Ends of horizontal planks not yet connected (no Rest or Butt joint).
+std::vector<Edge> free_edges(const Shelf& s);
+bool edge_supported(const Shelf& s, Edge e);
+
+// The cheapest way to snap `e` onto plank `target` / onto the ground (invalid when impossible).
+SnapOp snap_to_plank(const Shelf& s, Edge e, int target, const SnapParams& p = {});
+SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& p = {});
+
+// Applies the operation: resizes planks, adds the vertical plank and joints (a merge removes the
+// absorbed plank and renumbers).
+void apply_snap(Shelf& s, const SnapOp& op);
+
+// Linear equalities that keep a joint / an item resting on its plank.
+std::vector<LinearConstraint> connection_constraints(const Shelf& s, const Joint& j);
+// All constraints of the shelf: item rests plus every joint's.
+std::vector<LinearConstraint> shelf_constraints(const Shelf& s);
+
+// Extent of a plank along an axis.
+inline double lo(const Plank& p, const PlankStock& st, int axis) { return plank_box(p, st).min[axis]; }
+inline double hi(const Plank& p, const PlankStock& st, int axis) { return plank_box(p, st).max[axis]; }
+
+}  // namespace fab::shelf

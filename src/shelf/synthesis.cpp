@@ -1,0 +1,261 @@
+#include "shelf/synthesis.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace fab::shelf {
+namespace {
+
+Shelf empty_shelf(const Spec& spec) {
+    Shelf s;
+    s.plank = spec.plank;
+    s.stock = spec.stock;
+    s.items = spec.items;
+    s.avoid = spec.avoid;
+    s.has_room = spec.has_room;
+    s.room = spec.room;
+    s.wood_density = spec.wood_density;
+    s.item_plank.assign(spec.items.size(), -1);
+    return s;
+}
+
+// The plank under a set of items (same level): length along `la`, clamped into the room.
+Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double min_len) {
+    int wa = 1 - la;
+    Box u{{1e300, 1e300, 0}, {-1e300, -1e300, 0}};
+    for (int k : items)
+        for (int ax = 0; ax < 2; ++ax) {
+            u.min[ax] = std::min(u.min[ax], s.items[k].box.min[ax]);
+            u.max[ax] = std::max(u.max[ax], s.items[k].box.max[ax]);
+        }
+    Plank p;
+    p.width_axis = wa;
+    p.length = std::max(u.max[la] - u.min[la], min_len);
+    p.center[la] = (u.min[la] + u.max[la]) / 2;
+    p.center[wa] = (u.min[wa] + u.max[wa]) / 2;
+    p.center.z = s.items[items[0]].box.min.z - s.plank.thickness / 2;
+    if (s.has_room) {
+        double W = s.plank.width;
+        double lo_c = std::max(s.room.min[wa] + W / 2, u.max[wa] - W / 2);
+        double hi_c = std::min(s.room.max[wa] - W / 2, u.min[wa] + W / 2);
+        if (lo_c <= hi_c) p.center[wa] = std::clamp(p.center[wa], lo_c, hi_c);
+        double half = p.length / 2;
+        double lo_l = std::max(s.room.min[la] + half, u.max[la] - half);
+        double hi_l = std::min(s.room.max[la] - half, u.min[la] + half);
+        if (lo_l <= hi_l) p.center[la] = std::clamp(p.center[la], lo_l, hi_l);
+    }
+    return p;
+}
+
+std::string item_names(const Shelf& s, int plank) {
+    std::string out;
+    for (size_t k = 0; k < s.items.size(); ++k)
+        if (s.item_plank[k] == plank) out += (out.empty() ? "'" : ", '") + s.items[k].name + "'";
+    return out;
+}
+
+// What a plank box would cut into, or "" when clear.
+std::string blocker(const Shelf& s, const Box& b, int self) {
+    if (s.has_room)
+        for (int k = 0; k < 3; ++k)
+            if (b.min[k] < s.room.min[k] - 1e-6 || b.max[k] > s.room.max[k] + 1e-6) return "the room's walls";
+    for (const Item& it : s.items)
+        if (overlaps(b, it.box)) return "item '" + it.name + "'";
+    for (const Zone& z : s.avoid)
+        if (overlaps(b, z.box)) return "avoid zone '" + z.name + "'";
+    for (size_t i = 0; i < s.planks.size(); ++i)
+        if (int(i) != self && overlaps(b, plank_box(s.planks[i], s.plank)))
+            return "the plank of " + item_names(s, int(i));
+    return "";
+}
+
+std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p, bool best_only, Edge* stuck) {
+    std::vector<SnapOp> ops;
+    SnapOp best;
+    for (Edge e : free_edges(s)) {
+        bool any = false;
+        auto consider = [&](const SnapOp& op) {
+            if (!op.valid()) return;
+            any = true;
+            if (best_only) {
+                if (op.cost < best.cost - 1e-9) best = op;
+            } else {
+                ops.push_back(op);
+            }
+        };
+        for (size_t t = 0; t < s.planks.size(); ++t) consider(snap_to_plank(s, e, int(t), p));
+        consider(snap_to_ground(s, e, p));
+        if (!any && stuck && stuck->plank < 0) *stuck = e;
+    }
+    if (best_only && best.valid()) ops.push_back(best);
+    return ops;
+}
+
+const SnapOp& draw(const std::vector<SnapOp>& ops, double temperature, std::mt19937_64& rng) {
+    double cmin = 1e300;
+    for (const SnapOp& o : ops) cmin = std::min(cmin, o.cost);
+    std::vector<double> w;
+    double total = 0;
+    for (const SnapOp& o : ops) total += w.emplace_back(std::exp(-(o.cost - cmin) / temperature));
+    double r = uniform01(rng) * total;
+    for (size_t i = 0; i < ops.size(); ++i) {
+        r -= w[i];
+        if (r < 0) return ops[i];
+    }
+    return ops.back();
+}
+
+void count(SynthesisStats* st, SnapKind k) {
+    if (!st) return;
+    ++st->operations;
+    if (k == SnapKind::Merge) ++st->merges;
+    if (k == SnapKind::Vertical) ++st->verticals;
+    if (k == SnapKind::Butt) ++st->butts;
+    if (k == SnapKind::Pillar) ++st->pillars;
+}
+
+// Pillars under ends held only by butt joints, for groups that do not stand (or not stably).
+void make_stable(Shelf& s, const SynthesisParams& p, SynthesisStats* stats) {
+    for (int round = 0; round < p.max_stability_pillars; ++round) {
+        StabilityReport st = check_stability(s, p.stability);
+        if (st.stable) return;
+        SnapOp best;
+        double best_gain = 0;
+        for (size_t g = 0; g < st.components.size(); ++g) {
+            const ComponentStability& c = st.components[g];
+            double before = std::min(c.margin_loaded, c.margin_unloaded);
+            if (before >= p.stability.min_margin) continue;
+            for (int pl : c.planks) {
+                if (!s.planks[pl].horizontal()) continue;
+                for (int side : {-1, 1}) {
+                    bool has_vertical = false;
+                    for (const Joint& j : s.joints)
+                        if (j.kind == JointKind::Rest && j.upper == pl && j.side == side) has_vertical = true;
+                    if (has_vertical) continue;
+                    SnapOp op = snap_to_ground(s, {pl, side}, p.snap);
+                    if (!op.valid()) continue;
+                    Shelf trial = s;
+                    apply_snap(trial, op);
+                    StabilityReport after = check_stability(trial, p.stability);
+                    const ComponentStability& tc = after.components[connected_groups(trial)[pl]];
+                    double m = std::min(tc.margin_loaded, tc.margin_unloaded);
+                    double gain = m - before;
+                    if (gain > 1e-6 && (!best.valid() || op.cost / gain < best.cost / best_gain)) {
+                        best = op;
+                        best_gain = gain;
+                    }
+                }
+            }
+        }
+        if (!best.valid()) return;
+        apply_snap(s, best);
+        count(stats, SnapKind::Pillar);
+    }
+}
+
+}  // namespace
+
+Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
+    Shelf s = empty_shelf(spec);
+    std::vector<int> order(spec.items.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = int(k);
+    for (int k : order) {
+        const Box& b = spec.items[k].box;
+        int la = b.size().x >= b.size().y ? 0 : 1;
+        Plank pl = plank_under(s, {k}, la, p.min_horizontal);
+        std::string hit = blocker(s, plank_box(pl, s.plank), -1);
+        if (!hit.empty() && hit.rfind("the plank", 0) == 0) {
+            // Side by side at one level: share the plank if all the items fit on one.
+            for (size_t i = 0; i < s.planks.size(); ++i) {
+                if (std::abs(s.planks[i].center.z - pl.center.z) > 1e-6) continue;
+                if (!overlaps(plank_box(pl, s.plank), plank_box(s.planks[i], s.plank))) continue;
+                std::vector<int> group = {k};
+                for (size_t q = 0; q < s.items.size(); ++q)
+                    if (s.item_plank[q] == int(i)) group.push_back(int(q));
+                int gla = s.planks[i].length_axis();
+                Plank shared = plank_under(s, group, gla, p.min_horizontal);
+                double wspan = -1e300, wmin = 1e300;
+                for (int q : group) {
+                    wspan = std::max(wspan, s.items[q].box.max[1 - gla]);
+                    wmin = std::min(wmin, s.items[q].box.min[1 - gla]);
+                }
+                if (wspan - wmin > s.plank.width + 1e-9 || shared.length > s.stock.length) continue;
+                if (!blocker(s, plank_box(shared, s.plank), int(i)).empty()) continue;
+                shared.id = int(i);
+                s.planks[i] = shared;
+                s.item_plank[k] = int(i);
+                hit.clear();
+                break;
+            }
+            if (hit.empty()) continue;
+        }
+        if (!hit.empty())
+            throw InputError("", "item '" + spec.items[k].name + "' cannot be supported: a plank under it would cut into " + hit);
+        pl.id = int(s.planks.size());
+        s.item_plank[k] = pl.id;
+        s.planks.push_back(pl);
+    }
+    return s;
+}
+
+Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rng, SynthesisStats* stats) {
+    Shelf s = initial_shelf(spec, p);
+    for (int guard = 0; guard < 100000; ++guard) {
+        Edge stuck;
+        std::vector<SnapOp> ops = all_operations(s, p.snap, rng == nullptr, &stuck);
+        if (free_edges(s).empty()) break;
+        if (ops.empty() || stuck.plank >= 0) {
+            Edge e = stuck.plank >= 0 ? stuck : free_edges(s).front();
+            throw InputError("", "item " + item_names(s, e.plank) +
+                                     " cannot be supported: every way to hold an end of its plank runs into an item, "
+                                     "an avoid zone, the walls or the stock length");
+        }
+        const SnapOp& op = rng ? draw(ops, p.variation_temperature, *rng) : ops.front();
+        apply_snap(s, op);
+        count(stats, op.kind);
+    }
+    make_stable(s, p, stats);
+    for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
+    s.constraints = shelf_constraints(s);
+    if (stats) stats->stable = check_stability(s, p.stability).stable;
+    return s;
+}
+
+Shelf naive_shelf(const Spec& spec, const SynthesisParams& p) {
+    Shelf s = empty_shelf(spec);
+    for (size_t k = 0; k < spec.items.size(); ++k) {
+        const Box& b = spec.items[k].box;
+        int la = b.size().x >= b.size().y ? 0 : 1;
+        Plank pl = plank_under(s, {int(k)}, la, p.min_horizontal);
+        pl.id = int(s.planks.size());
+        s.item_plank[k] = pl.id;
+        s.planks.push_back(pl);
+        int a = int(s.planks.size()) - 1;
+        for (int side : {-1, 1}) {
+            Plank v;
+            v.orientation = Orientation::Vertical;
+            v.width_axis = pl.width_axis;
+            double e = pl.center[la] + side * pl.length / 2;
+            v.center[la] = e - side * s.plank.thickness / 2;
+            v.center[pl.width_axis] = pl.center[pl.width_axis];
+            v.length = pl.center.z - s.plank.thickness / 2;
+            v.center.z = v.length / 2;
+            v.id = int(s.planks.size());
+            s.planks.push_back(v);
+            s.joints.push_back({JointKind::Rest, a, v.id, side});
+            s.joints.push_back({JointKind::Stand, v.id, -1, 0});
+        }
+    }
+    s.constraints = shelf_constraints(s);
+    return s;
+}
+
+double wood_length(const Shelf& s) {
+    double w = 0;
+    for (const Plank& p : s.planks) w += p.length;
+    return w;
+}
+
+}  // namespace fab::shelf

@@ -1,0 +1,46 @@
+// Shelf synthesis (thesis 3.3.1, Algorithm 10): a horizontal plank under each item, then greedy
+// snapping of plank ends (to other planks or to the ground) by least wood added until every end
+// is held and the shelf stands. With a random generator, operations are drawn at random with
+// probability favouring less wood ("Generating variations").
+#pragma once
+#include <cstdint>
+#include <random>
+
+#include "shelf/feasibility.h"
+#include "shelf/snapping.h"
+#include "shelf/spec.h"
+
+namespace fab::shelf {
+
+struct SynthesisParams {
+    SnapParams snap;
+    StabilityParams stability;
+    double min_horizontal = 50;           // mm
+    double variation_temperature = 150;   // mm of wood: weight exp(-(cost - best) / T)
+    int max_stability_pillars = 20;
+};
+
+struct SynthesisStats {
+    int operations = 0;
+    int merges = 0, verticals = 0, butts = 0, pillars = 0;
+    bool stable = false;
+};
+
+// The shelf state after the first step: one horizontal plank under each item (items side by side
+// at one level share a plank). Throws InputError naming an item no plank can go under.
+Shelf initial_shelf(const Spec& spec, const SynthesisParams& p = {});
+
+// Algorithm 10. `rng` null: always the cheapest operation; otherwise random variations.
+// Throws InputError naming the item whose plank cannot be held.
+Shelf synthesize(const Spec& spec, const SynthesisParams& p = {}, std::mt19937_64* rng = nullptr,
+                 SynthesisStats* stats = nullptr);
+
+// The baseline: one plank per item on two pillars of its own.
+Shelf naive_shelf(const Spec& spec, const SynthesisParams& p = {});
+
+double wood_length(const Shelf& s);  // mm of plank, the sum of all plank lengths
+
+// A uniform double in [0, 1) from the generator's raw output (same bytes on every platform).
+inline double uniform01(std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; }
+
+}  // namespace fab::shelf
