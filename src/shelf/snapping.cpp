@@ -70,6 +70,33 @@ bool can_extend(const Shelf& s, int i, int side) {
     return true;
 }
 
+// The end `side` of plank i may grow by carrying the vertical under it along (Fig. 3.7 "extends
+// both planks"): the vertical is a pillar or stands on a plank that still holds it after the move,
+// and nothing else is attached to that end. Returns the vertical's index and where it goes.
+bool carry_support(const Shelf& s, int i, int side, double grow, int& index, Plank& moved) {
+    const Plank& p = s.planks[i];
+    int ax = p.length_axis();
+    index = -1;
+    for (const Joint& j : s.joints) {
+        if (j.kind == JointKind::Butt && j.upper == i && j.side == side) return false;
+        if (j.kind == JointKind::Stand && j.lower == i && j.flush && j.flush_axis == ax && j.flush_side == side)
+            return false;
+        if (j.kind == JointKind::Rest && j.upper == i && j.side == side) index = j.lower;
+    }
+    if (index < 0) return false;
+    moved = s.planks[index];
+    moved.center[ax] += side * grow;
+    Box mb = plank_box(moved, s.plank);
+    for (const Joint& j : s.joints) {
+        if (j.kind != JointKind::Stand || j.upper != index || j.lower < 0) continue;
+        if (j.flush && j.flush_axis == ax) return false;
+        Box lb = plank_box(s.planks[j.lower], s.plank);
+        for (int k = 0; k < 2; ++k)
+            if (mb.min[k] < lb.min[k] - kTol || mb.max[k] > lb.max[k] + kTol) return false;
+    }
+    return clear(s, mb, index, i);
+}
+
 // Width-axis centres that keep every item of plank i covered.
 std::pair<double, double> centre_range(const Shelf& s, int i) {
     const Plank& p = s.planks[i];
@@ -166,8 +193,15 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
         b2 = grown_to_contain(nb, vb.min[bl], vb.max[bl]);
         double ext_b = b2.length - nb.length;
         if (ext_b > prm.max_extension) continue;
-        if (vb.min[bl] < lo(nb, s.plank, bl) - kTol && !can_extend(s, target, -1)) continue;
-        if (vb.max[bl] > hi(nb, s.plank, bl) + kTol && !can_extend(s, target, +1)) continue;
+        int carried = -1;
+        Plank carried_to;
+        bool blocked = false;
+        for (int sd : {-1, 1}) {
+            double grow = sd < 0 ? lo(nb, s.plank, bl) - vb.min[bl] : vb.max[bl] - hi(nb, s.plank, bl);
+            if (grow <= kTol || can_extend(s, target, sd)) continue;
+            if (!carry_support(s, target, sd, grow, carried, carried_to)) blocked = true;
+        }
+        if (blocked) continue;
         double cost = ext + ext_b + h;
         if (!(cost < best.cost - 1e-9)) continue;
         if (!length_ok(s, a2) || !length_ok(s, b2)) continue;
@@ -181,6 +215,8 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
         best.new_a = a2;
         best.new_b = b2;
         best.vertical = v;
+        best.carried = carried;
+        best.carried_to = carried_to;
         Box bb = plank_box(b2, s.plank);
         best.flush = false;
         if (std::abs(vb.min[a] - bb.min[a]) < kTol) best.flush = true, best.flush_side = -1;
@@ -320,6 +356,11 @@ void apply_snap(Shelf& s, const SnapOp& op) {
     if (op.kind == SnapKind::Merge) {
         erase_plank(s, B, A);
         return;
+    }
+    if (op.carried >= 0) {
+        int id_c = s.planks[op.carried].id;
+        s.planks[op.carried] = op.carried_to;
+        s.planks[op.carried].id = id_c;
     }
     if (B >= 0) {
         int id_b = s.planks[B].id;

@@ -40,6 +40,8 @@ struct SnapOp {
     double cost = std::numeric_limits<double>::infinity();
     Plank new_a, new_b;  // the edge's plank and the target after the operation
     Plank vertical;      // the added vertical plank (Vertical, Pillar)
+    int carried = -1;    // a vertical under the target's end that moves with the grown end
+    Plank carried_to;
     bool flush = false;  // the vertical is flush with a face of the target
     int flush_axis = 0, flush_side = 0;
     bool valid() const { return kind != SnapKind::None; }

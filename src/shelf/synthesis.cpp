@@ -71,40 +71,49 @@ std::string blocker(const Shelf& s, const Box& b, int self) {
     return "";
 }
 
-std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p, bool best_only, Edge* stuck) {
+std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
     std::vector<SnapOp> ops;
-    SnapOp best;
     for (Edge e : free_edges(s)) {
-        bool any = false;
-        auto consider = [&](const SnapOp& op) {
-            if (!op.valid()) return;
-            any = true;
-            if (best_only) {
-                if (op.cost < best.cost - 1e-9) best = op;
-            } else {
-                ops.push_back(op);
-            }
-        };
-        for (size_t t = 0; t < s.planks.size(); ++t) consider(snap_to_plank(s, e, int(t), p));
-        consider(snap_to_ground(s, e, p));
-        if (!any && stuck && stuck->plank < 0) *stuck = e;
+        for (size_t t = 0; t < s.planks.size(); ++t) {
+            SnapOp op = snap_to_plank(s, e, int(t), p);
+            if (op.valid()) ops.push_back(op);
+        }
+        SnapOp g = snap_to_ground(s, e, p);
+        if (g.valid()) ops.push_back(g);
     }
-    if (best_only && best.valid()) ops.push_back(best);
+    std::stable_sort(ops.begin(), ops.end(), [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
     return ops;
 }
 
-const SnapOp& draw(const std::vector<SnapOp>& ops, double temperature, std::mt19937_64& rng) {
-    double cmin = 1e300;
-    for (const SnapOp& o : ops) cmin = std::min(cmin, o.cost);
-    std::vector<double> w;
-    double total = 0;
-    for (const SnapOp& o : ops) total += w.emplace_back(std::exp(-(o.cost - cmin) / temperature));
-    double r = uniform01(rng) * total;
-    for (size_t i = 0; i < ops.size(); ++i) {
-        r -= w[i];
-        if (r < 0) return ops[i];
+// The first free edge that no operation can hold any more, or plank -1.
+Edge dead_edge(const Shelf& s, const SnapParams& p) {
+    for (Edge e : free_edges(s)) {
+        bool any = snap_to_ground(s, e, p).valid();
+        for (size_t t = 0; t < s.planks.size() && !any; ++t) any = snap_to_plank(s, e, int(t), p).valid();
+        if (!any) return e;
     }
-    return ops.back();
+    return {};
+}
+
+// Index of the operation drawn with probability favouring less wood: exp(-(cost - best) / T).
+size_t draw(const std::vector<SnapOp>& ops, const std::vector<bool>& tried, double temperature,
+            std::mt19937_64& rng) {
+    double cmin = 1e300;
+    for (size_t i = 0; i < ops.size(); ++i)
+        if (!tried[i]) cmin = std::min(cmin, ops[i].cost);
+    std::vector<double> w(ops.size(), 0.0);
+    double total = 0;
+    for (size_t i = 0; i < ops.size(); ++i)
+        if (!tried[i]) total += w[i] = std::exp(-(ops[i].cost - cmin) / temperature);
+    double r = uniform01(rng) * total;
+    size_t last = 0;
+    for (size_t i = 0; i < ops.size(); ++i) {
+        if (tried[i]) continue;
+        last = i;
+        r -= w[i];
+        if (r < 0) return i;
+    }
+    return last;
 }
 
 void count(SynthesisStats* st, SnapKind k) {
@@ -155,6 +164,21 @@ void make_stable(Shelf& s, const SynthesisParams& p, SynthesisStats* stats) {
     }
 }
 
+
+// Orientation from the footprint: the length along the item's longer side, except that an item
+// fitting the plank width either way follows the orientation most other items impose.
+int length_axis_for(const Spec& spec, size_t k) {
+    int along_x = 0, along_y = 0;
+    for (const Item& it : spec.items) {
+        Vec3 d = it.box.size();
+        if (std::max(d.x, d.y) <= spec.plank.width) continue;
+        (d.x >= d.y ? along_x : along_y)++;
+    }
+    Vec3 d = spec.items[k].box.size();
+    if (std::max(d.x, d.y) <= spec.plank.width) return along_y > along_x ? 1 : 0;
+    return d.x >= d.y ? 0 : 1;
+}
+
 }  // namespace
 
 Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
@@ -162,8 +186,7 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
     std::vector<int> order(spec.items.size());
     for (size_t k = 0; k < order.size(); ++k) order[k] = int(k);
     for (int k : order) {
-        const Box& b = spec.items[k].box;
-        int la = b.size().x >= b.size().y ? 0 : 1;
+        int la = length_axis_for(spec, size_t(k));
         Plank pl = plank_under(s, {k}, la, p.min_horizontal);
         std::string hit = blocker(s, plank_box(pl, s.plank), -1);
         if (!hit.empty() && hit.rfind("the plank", 0) == 0) {
@@ -202,19 +225,33 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
 
 Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rng, SynthesisStats* stats) {
     Shelf s = initial_shelf(spec, p);
-    for (int guard = 0; guard < 100000; ++guard) {
-        Edge stuck;
-        std::vector<SnapOp> ops = all_operations(s, p.snap, rng == nullptr, &stuck);
-        if (free_edges(s).empty()) break;
-        if (ops.empty() || stuck.plank >= 0) {
-            Edge e = stuck.plank >= 0 ? stuck : free_edges(s).front();
-            throw InputError("", "item " + item_names(s, e.plank) +
+    while (!free_edges(s).empty()) {
+        Edge dead = dead_edge(s, p.snap);
+        std::vector<SnapOp> ops = dead.plank < 0 ? all_operations(s, p.snap) : std::vector<SnapOp>{};
+        // Take the cheapest (or a drawn) operation that leaves every other end some way to be held.
+        std::vector<bool> tried(ops.size(), false);
+        bool applied = false;
+        std::string victim = dead.plank >= 0 ? item_names(s, dead.plank) : "";
+        for (size_t n = 0; n < ops.size() && !applied; ++n) {
+            size_t i = rng ? draw(ops, tried, p.variation_temperature, *rng) : n;
+            tried[i] = true;
+            Shelf trial = s;
+            apply_snap(trial, ops[i]);
+            Edge d = dead_edge(trial, p.snap);
+            if (d.plank >= 0) {
+                if (victim.empty()) victim = item_names(trial, d.plank);
+                continue;
+            }
+            s = std::move(trial);
+            count(stats, ops[i].kind);
+            applied = true;
+        }
+        if (!applied) {
+            if (victim.empty()) victim = item_names(s, free_edges(s).front().plank);
+            throw InputError("", "item " + victim +
                                      " cannot be supported: every way to hold an end of its plank runs into an item, "
                                      "an avoid zone, the walls or the stock length");
         }
-        const SnapOp& op = rng ? draw(ops, p.variation_temperature, *rng) : ops.front();
-        apply_snap(s, op);
-        count(stats, op.kind);
     }
     make_stable(s, p, stats);
     for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
@@ -226,8 +263,7 @@ Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rn
 Shelf naive_shelf(const Spec& spec, const SynthesisParams& p) {
     Shelf s = empty_shelf(spec);
     for (size_t k = 0; k < spec.items.size(); ++k) {
-        const Box& b = spec.items[k].box;
-        int la = b.size().x >= b.size().y ? 0 : 1;
+        int la = length_axis_for(spec, k);
         Plank pl = plank_under(s, {int(k)}, la, p.min_horizontal);
         pl.id = int(s.planks.size());
         s.item_plank[k] = pl.id;
