@@ -1,0 +1,108 @@
+// Editing with topology kept (3.2.2): least-norm solve, Algorithm 9, and the property that random
+// drags never leave an infeasible or disconnected shelf.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/error.h"
+#include "shelf/edit.h"
+#include "shelf/feasibility.h"
+#include "shelf/linear_constraints.h"
+#include "shelf/spec.h"
+#include "shelf/synthesis.h"
+
+using namespace fab::shelf;
+
+TEST(LeastNorm, ExactOnASmallKnownSystem) {
+    // min ||u - 0|| with u0 + u1 = 2 (stated twice: rank deficient) and u2 - u3 = 4: (1, 1, 2, -2).
+    std::vector<LinearConstraint> rows = {
+        {{{0, 1}, {1, 1}}, 2, ""}, {{{0, 2}, {1, 2}}, 4, ""}, {{{2, 1}, {3, -1}}, 4, ""}};
+    LeastNormResult r = solve_least_norm(rows, {0, 0, 0, 0, 7});
+    ASSERT_TRUE(r.consistent);
+    EXPECT_NEAR(r.u[0], 1.0, 1e-12);
+    EXPECT_NEAR(r.u[1], 1.0, 1e-12);
+    EXPECT_NEAR(r.u[2], 2.0, 1e-12);
+    EXPECT_NEAR(r.u[3], -2.0, 1e-12);
+    EXPECT_EQ(r.u[4], 7.0);  // in no row: does not move
+    EXPECT_EQ(r.rank, 2);
+}
+
+TEST(LeastNorm, MinimisesTheChangeFromTheStart) {
+    // From u0 = (3, 1): closest point of u0 + u1 = 2 is (2, 0).
+    LeastNormResult r = solve_least_norm({{{{0, 1}, {1, 1}}, 2, ""}}, {3, 1});
+    ASSERT_TRUE(r.consistent);
+    EXPECT_NEAR(r.u[0], 2.0, 1e-12);
+    EXPECT_NEAR(r.u[1], 0.0, 1e-12);
+}
+
+TEST(LeastNorm, DetectsContradictions) {
+    LeastNormResult r = solve_least_norm({{{{0, 1}}, 1, ""}, {{{0, 1}}, 2, ""}}, {0});
+    EXPECT_FALSE(r.consistent);
+}
+
+namespace {
+Spec example(const std::string& name) {
+    return read_spec(std::string(FABSYNTH_SOURCE_DIR) + "/examples/shelf/" + name + ".json");
+}
+}  // namespace
+
+TEST(Edit, LengtheningAPlankMovesItsVerticalsAlong) {
+    Shelf s = synthesize(example("books_three_levels"));
+    // Plank 0 is the bottom shelf (books on the first level); grow it by 100 mm.
+    EditResult r = edit_shelf(s, {{0, 3, 100.0}});
+    EXPECT_TRUE(r.feasible);
+    EXPECT_TRUE(r.reached);
+    EXPECT_NEAR(r.shelf.planks[0].length, s.planks[0].length + 100.0, 1e-6);
+    EXPECT_TRUE(connected(r.shelf));
+}
+
+TEST(Edit, APlankCannotBeDraggedThroughAnItem) {
+    Shelf s = synthesize(example("books_three_levels"));
+    // Plank 0 holds the first-level books at a fixed height: a drag down is refused outright.
+    EditResult down = edit_shelf(s, {{0, 2, -100.0}});
+    EXPECT_FALSE(down.reached);
+    EXPECT_NEAR(down.shelf.planks[0].center.z, s.planks[0].center.z, 1e-9);
+    // A long sideways drag is stopped or redirected but never leaves the books unsupported.
+    EditResult side = edit_shelf(s, {{0, 0, 900.0}});
+    EXPECT_TRUE(side.feasible);
+    EXPECT_GT(side.dynamic_constraints, 0);
+    EXPECT_EQ(supported_items(side.shelf), int(s.items.size()));
+}
+
+TEST(Edit, ParsesMoves) {
+    Move m = parse_move("3.length=-25.5");
+    EXPECT_EQ(m.plank, 3);
+    EXPECT_EQ(m.axis, 3);
+    EXPECT_DOUBLE_EQ(m.delta, -25.5);
+    EXPECT_THROW(parse_move("3.w=1"), fab::InputError);
+    EXPECT_THROW(parse_move("x=1"), fab::InputError);
+    EXPECT_THROW(parse_move("1.x=abc"), fab::InputError);
+    EXPECT_THROW(edit_shelf(synthesize(example("tv_speakers")), {{999, 0, 1.0}}), fab::InputError);
+}
+
+class Drags : public ::testing::TestWithParam<const char*> {};
+
+// Property: 1000 random drags in a row never leave the shelf infeasible or disconnected.
+TEST_P(Drags, ThousandRandomDragsStayFeasibleAndConnected) {
+    Shelf s = synthesize(example(GetParam()));
+    std::mt19937_64 rng(42);
+    int reached = 0;
+    for (int k = 0; k < 1000; ++k) {
+        Move m;
+        m.plank = int(rng() % s.planks.size());
+        m.axis = int(rng() % 4);
+        m.delta = (uniform01(rng) - 0.5) * 400;
+        EditResult r = edit_shelf(s, {m});
+        Assessment a = assess(r.shelf);
+        ASSERT_TRUE(a.feasible) << "drag " << k << ": " << a.first_problem;
+        ASSERT_TRUE(a.connected) << "drag " << k;
+        ASSERT_EQ(a.collisions, 0) << "drag " << k;
+        reached += r.reached;
+        s = r.shelf;
+    }
+    EXPECT_GT(reached, 50);  // the drags do move things
+}
+
+INSTANTIATE_TEST_SUITE_P(Shelf, Drags,
+                         ::testing::Values("books_three_levels", "tv_speakers", "window_wall", "pillar_room",
+                                           "random20"));

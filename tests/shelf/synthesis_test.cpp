@@ -1,0 +1,156 @@
+// Synthesis (Algorithm 10) on every bundled example: stable, no collision, every item held, less
+// wood than the naive shelf; and the pieces it relies on (snapping, stability, JSON round trip).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "shelf/export.h"
+#include "shelf/feasibility.h"
+#include "shelf/shelf_json.h"
+#include "shelf/snapping.h"
+#include "shelf/spec.h"
+#include "shelf/synthesis.h"
+
+using namespace fab::shelf;
+
+namespace {
+
+const char* kExamples[] = {"books_three_levels", "tv_speakers", "window_wall", "pillar_room", "random20"};
+
+Spec example(const std::string& name) {
+    return read_spec(std::string(FABSYNTH_SOURCE_DIR) + "/examples/shelf/" + name + ".json");
+}
+
+Spec two_items_one_level() {
+    return parse_spec(fab::Json::parse(R"({"items": [
+        {"name": "a", "min": [0, 0, 400], "max": [300, 200, 600]},
+        {"name": "b", "min": [500, 0, 400], "max": [800, 200, 600]}]})"),
+                      "inline");
+}
+
+}  // namespace
+
+class Examples : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Examples, StableCollisionFreeSupportedAndLeanerThanNaive) {
+    Spec spec = example(GetParam());
+    SynthesisStats stats;
+    Shelf s = synthesize(spec, {}, nullptr, &stats);
+    Assessment a = assess(s);
+    EXPECT_TRUE(a.stable) << "margin " << a.margin;
+    EXPECT_GE(a.margin, 20.0);
+    EXPECT_EQ(a.collisions, 0);
+    EXPECT_EQ(a.supported, int(spec.items.size()));
+    EXPECT_TRUE(a.connected);
+    EXPECT_TRUE(a.feasible) << a.first_problem;
+    EXPECT_TRUE(free_edges(s).empty());
+    Shelf naive = naive_shelf(spec);
+    EXPECT_LT(wood_length(s), 0.95 * wood_length(naive));
+    EXPECT_LE(s.planks.size(), naive.planks.size());
+    for (const Plank& p : s.planks) EXPECT_LE(p.length, spec.stock.length + 1e-6);
+}
+
+TEST_P(Examples, VariationsAreValidToo) {
+    Spec spec = example(GetParam());
+    std::mt19937_64 rng(3);
+    for (int k = 0; k < 3; ++k) {
+        Shelf s = synthesize(spec, {}, &rng);
+        Assessment a = assess(s);
+        EXPECT_EQ(a.collisions, 0);
+        EXPECT_EQ(a.supported, int(spec.items.size()));
+        EXPECT_TRUE(a.connected);
+    }
+}
+
+TEST_P(Examples, JsonRoundTripIsExact) {
+    Shelf s = synthesize(example(GetParam()));
+    fab::Json j = shelf_to_json(s);
+    Shelf back = shelf_from_json(j, "mem");
+    EXPECT_EQ(shelf_to_json(back).dump(), j.dump());
+    EXPECT_TRUE(assess(back).feasible);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shelf, Examples, ::testing::ValuesIn(kExamples));
+
+TEST(Synthesis, TwoItemsAtOneLevelShareOnePlankOnTwoPillars) {
+    Shelf s = synthesize(two_items_one_level());
+    // Merge (cost 200) beats two pillars; then two pillars of 382 mm under the merged plank.
+    ASSERT_EQ(s.planks.size(), 3u);
+    EXPECT_DOUBLE_EQ(s.planks[0].length, 800.0);
+    EXPECT_DOUBLE_EQ(wood_length(s), 800.0 + 2 * 382.0);
+    EXPECT_EQ(s.item_plank[0], 0);
+    EXPECT_EQ(s.item_plank[1], 0);
+    EXPECT_DOUBLE_EQ(wood_length(naive_shelf(two_items_one_level())), 600.0 + 4 * 382.0);
+}
+
+TEST(Synthesis, SeededVariationsRepeat) {
+    Spec spec = example("random20");
+    std::mt19937_64 a(11), b(11);
+    EXPECT_EQ(shelf_to_json(synthesize(spec, {}, &a)).dump(), shelf_to_json(synthesize(spec, {}, &b)).dump());
+}
+
+TEST(Snapping, PillarCostIsItsHeightAndEmitsFloorConstraint) {
+    Shelf s = initial_shelf(two_items_one_level());
+    SnapOp op = snap_to_ground(s, {0, -1});
+    ASSERT_TRUE(op.valid());
+    EXPECT_DOUBLE_EQ(op.cost, 382.0);
+    apply_snap(s, op);
+    ASSERT_EQ(s.planks.size(), 3u);
+    fab::shelf::Box v = plank_box(s.planks[2], s.plank);
+    EXPECT_DOUBLE_EQ(v.min.z, 0.0);
+    EXPECT_DOUBLE_EQ(v.max.z, 382.0);
+    EXPECT_DOUBLE_EQ(v.min.x, 0.0);
+    EXPECT_DOUBLE_EQ(v.max.x, 18.0);
+    s.constraints = shelf_constraints(s);
+    std::vector<double> u = state_vector(s);
+    for (const LinearConstraint& c : s.constraints) {
+        double r = -c.rhs;
+        for (auto [i, k] : c.terms) r += k * u[i];
+        EXPECT_NEAR(r, 0.0, 1e-9) << c.kind;
+    }
+}
+
+TEST(Snapping, VerticalIntoAnItemIsRefusedOrMovedPastIt) {
+    // Upper plank directly above an item that covers the lower plank end to end: a vertical can
+    // only stand past the item, which needs both planks extended (Fig. 3.7).
+    Spec spec = parse_spec(fab::Json::parse(R"({"items": [
+        {"name": "low", "min": [0, 0, 400], "max": [600, 200, 700]},
+        {"name": "high", "min": [0, 0, 900], "max": [600, 200, 1000]}]})"),
+                           "inline");
+    Shelf s = initial_shelf(spec);
+    SnapOp op = snap_to_plank(s, {1, +1}, 0);
+    ASSERT_TRUE(op.valid());
+    EXPECT_EQ(op.kind, SnapKind::Vertical);
+    fab::shelf::Box v = plank_box(op.vertical, s.plank);
+    EXPECT_GE(v.min.x, 600.0 - 1e-9);  // past the item
+    EXPECT_DOUBLE_EQ(op.cost, 18.0 + 18.0 + (891 - 391 - 18));
+}
+
+TEST(Stability, MarginOfASymmetricTableIsHalfTheDepth) {
+    Shelf s = synthesize(two_items_one_level());
+    StabilityReport r = check_stability(s);
+    ASSERT_EQ(r.components.size(), 1u);
+    EXPECT_TRUE(r.stable);
+    EXPECT_NEAR(r.margin, 125.0, 1e-9);  // symmetric along x; 250 mm deep pillars
+}
+
+TEST(Stability, OnePillarDoesNotStand) {
+    Shelf s = initial_shelf(two_items_one_level());
+    apply_snap(s, snap_to_ground(s, {0, -1}));
+    StabilityReport r = check_stability(s);
+    EXPECT_FALSE(r.stable);
+    EXPECT_LT(r.margin, 0.0);
+}
+
+TEST(Export, ObjHasEightVerticesAndTwelveFacesPerPlank) {
+    Shelf s = synthesize(two_items_one_level());
+    std::string obj = shelf_obj(s);
+    size_t v = 0, f = 0;
+    for (size_t i = 0; i + 1 < obj.size(); ++i)
+        if (obj[i] == '\n') {
+            if (obj[i + 1] == 'v') ++v;
+            if (obj[i + 1] == 'f') ++f;
+        }
+    EXPECT_EQ(v, 8 * s.planks.size());
+    EXPECT_EQ(f, 12 * s.planks.size());
+}
