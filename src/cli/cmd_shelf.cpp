@@ -100,7 +100,7 @@ int run_shelf(const Args& args) {
             std::snprintf(name, sizeof name, "/variations/%02ld", k);
             shelf::Shelf v;
             try {
-                v = shelf::synthesize(spec, {}, &rng);
+                v = shelf::synthesize_variation(spec, rng);
             } catch (const InputError& e) {
                 warnings.push_back("variation " + std::to_string(k) + " failed: " + e.what());
                 continue;

@@ -260,6 +260,16 @@ Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rn
     return s;
 }
 
+Shelf synthesize_variation(const Spec& spec, std::mt19937_64& rng, const SynthesisParams& p, int attempts) {
+    for (int k = 1;; ++k) {
+        try {
+            return synthesize(spec, p, &rng);
+        } catch (const InputError&) {
+            if (k >= attempts) throw;
+        }
+    }
+}
+
 Shelf naive_shelf(const Spec& spec, const SynthesisParams& p) {
     Shelf s = empty_shelf(spec);
     for (size_t k = 0; k < spec.items.size(); ++k) {

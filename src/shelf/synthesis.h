@@ -35,6 +35,11 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p = {});
 Shelf synthesize(const Spec& spec, const SynthesisParams& p = {}, std::mt19937_64* rng = nullptr,
                  SynthesisStats* stats = nullptr);
 
+// A random variation; a draw that paints itself into a corner (an end no operation can hold any
+// more) is retried with the generator's next numbers, up to `attempts` times.
+Shelf synthesize_variation(const Spec& spec, std::mt19937_64& rng, const SynthesisParams& p = {},
+                           int attempts = 10);
+
 // The baseline: one plank per item on two pillars of its own.
 Shelf naive_shelf(const Spec& spec, const SynthesisParams& p = {});
 

@@ -53,5 +53,5 @@ TEST(CutList, CsvAndSvgListEveryPiece) {
     std::string svg = cutlist_svg(c);
     EXPECT_NE(svg.find("width=\""), std::string::npos);
     EXPECT_NE(svg.find("mm\""), std::string::npos);
-    EXPECT_EQ(c.bars.size(), 2u);
+    EXPECT_EQ(c.bars.size(), 3u);  // 600 + 3 + 500 > 1000: no two of them share a bar
 }

@@ -54,7 +54,7 @@ TEST_P(Examples, VariationsAreValidToo) {
     Spec spec = example(GetParam());
     std::mt19937_64 rng(3);
     for (int k = 0; k < 3; ++k) {
-        Shelf s = synthesize(spec, {}, &rng);
+        Shelf s = synthesize_variation(spec, rng);
         Assessment a = assess(s);
         EXPECT_EQ(a.collisions, 0);
         EXPECT_EQ(a.supported, int(spec.items.size()));
@@ -86,7 +86,7 @@ TEST(Synthesis, TwoItemsAtOneLevelShareOnePlankOnTwoPillars) {
 TEST(Synthesis, SeededVariationsRepeat) {
     Spec spec = example("random20");
     std::mt19937_64 a(11), b(11);
-    EXPECT_EQ(shelf_to_json(synthesize(spec, {}, &a)).dump(), shelf_to_json(synthesize(spec, {}, &b)).dump());
+    EXPECT_EQ(shelf_to_json(synthesize_variation(spec, a)).dump(), shelf_to_json(synthesize_variation(spec, b)).dump());
 }
 
 TEST(Snapping, PillarCostIsItsHeightAndEmitsFloorConstraint) {
