@@ -235,7 +235,7 @@ SnapOp snap_merge(const Shelf& s, Edge e, int target, const SnapParams& prm) {
     Plank na = A, nb = B;
     if (!align(s, e.plank, target, na, nb, prm.align_tolerance)) return {};
     double gap = e.side * (end_coord(nb, -e.side) - end_coord(na, e.side));
-    if (gap < -kTol) return {};
+    if (gap < -kTol || gap > prm.max_extension) return {};
     Plank m = na;
     set_extent(m, std::min(end_coord(na, -1), end_coord(nb, -1)), std::max(end_coord(na, 1), end_coord(nb, 1)));
     if (!length_ok(s, m) || !clear(s, plank_box(m, s.plank), e.plank, target)) return {};
@@ -314,6 +314,12 @@ std::vector<Edge> free_edges(const Shelf& s) {
 
 SnapOp snap_to_plank(const Shelf& s, Edge e, int target, const SnapParams& p) {
     if (target == e.plank || !s.planks[target].horizontal()) return {};
+    // Planks farther apart (seen from above) than any extension can bridge cannot snap.
+    Box a = plank_box(s.planks[e.plank], s.plank), b = plank_box(s.planks[target], s.plank);
+    double reach = p.max_extension + s.plank.width;
+    for (int k = 0; k < 2; ++k)
+        if (b.min[k] > a.max[k] + reach || a.min[k] > b.max[k] + reach) return {};
+    if (b.min.z > a.max.z + kTol) return {};  // the edge must be at or above the target
     SnapOp best = snap_vertical(s, e, target, p);
     for (SnapOp op : {snap_merge(s, e, target, p), snap_butt(s, e, target, p)})
         if (op.valid() && op.cost < best.cost - 1e-9) best = op;

@@ -7,7 +7,7 @@
 namespace fab::shelf {
 namespace {
 
-constexpr size_t kMaxBoxes = 1000;
+constexpr size_t kMaxItems = 300, kMaxZones = 1000;
 
 Vec3 get_vec3(const Json& j, const char* key, const std::string& where, const std::string& file) {
     if (!j.contains(key)) throw InputError(file, where + ": missing '" + key + "'");
@@ -101,8 +101,8 @@ Spec parse_spec(const Json& j, const std::string& file) {
     }
     if (!j.contains("items") || !j["items"].is_array() || j["items"].empty())
         throw InputError(file, "'items' must be a non-empty array of boxes");
-    if (j["items"].size() > kMaxBoxes || (j.contains("avoid") && j["avoid"].size() > kMaxBoxes))
-        throw InputError(file, "too many boxes (at most 1000 items and 1000 avoid zones)");
+    if (j["items"].size() > kMaxItems || (j.contains("avoid") && j["avoid"].size() > kMaxZones))
+        throw InputError(file, "too many boxes (at most 300 items and 1000 avoid zones)");
     for (size_t i = 0; i < j["items"].size(); ++i) {
         const Json& e = j["items"][i];
         Item it;

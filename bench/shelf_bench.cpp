@@ -1,0 +1,57 @@
+// Shelf benchmarks: one edit solve (Algorithm 9 with its least-norm solves; goal < 5 ms, fast
+// enough to follow a mouse drag) and the synthesis of 20 items (Algorithm 10; goal < 200 ms).
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <string>
+
+#include "shelf/edit.h"
+#include "shelf/linear_constraints.h"
+#include "shelf/spec.h"
+#include "shelf/synthesis.h"
+
+using namespace fab::shelf;
+
+namespace {
+// The repository root, from this file's path (CMake compiles it by absolute path).
+std::string source_dir() {
+    std::string f = __FILE__;
+    return f.substr(0, f.rfind("/bench/"));
+}
+Spec example(const std::string& name) { return read_spec(source_dir() + "/examples/shelf/" + name + ".json"); }
+}  // namespace
+
+static void BM_SynthesisRandom20(benchmark::State& state) {
+    Spec spec = example("random20");
+    for (auto _ : state) benchmark::DoNotOptimize(synthesize(spec));
+    state.counters["items"] = double(spec.items.size());
+}
+BENCHMARK(BM_SynthesisRandom20)->Unit(benchmark::kMillisecond);
+
+// A plain least-norm solve of the whole constraint system of the 20-item shelf with one edit.
+static void BM_LeastNormSolveRandom20(benchmark::State& state) {
+    Shelf s = synthesize(example("random20"));
+    std::vector<double> u = state_vector(s);
+    std::vector<LinearConstraint> rows = s.constraints;
+    rows.push_back({{{var_index(0, 3), 1.0}}, u[var_index(0, 3)] + 30, "edit"});
+    for (auto _ : state) benchmark::DoNotOptimize(solve_least_norm(rows, u));
+    state.counters["rows"] = double(rows.size());
+    state.counters["vars"] = double(u.size());
+}
+BENCHMARK(BM_LeastNormSolveRandom20)->Unit(benchmark::kMillisecond);
+
+// One full edit (Algorithm 9: solves, bisection, dynamic constraints) per iteration: random drags
+// of random planks on an example.
+static void BM_EditDrag(benchmark::State& state, const char* name) {
+    Shelf s = synthesize(example(name));
+    std::mt19937_64 rng(5);
+    for (auto _ : state) {
+        Move m{int(rng() % s.planks.size()), int(rng() % 4), (uniform01(rng) - 0.5) * 200};
+        benchmark::DoNotOptimize(edit_shelf(s, {m}));
+    }
+}
+BENCHMARK_CAPTURE(BM_EditDrag, books, "books_three_levels")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EditDrag, window, "window_wall")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EditDrag, random20, "random20")->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
