@@ -18,7 +18,9 @@ std::string source_dir() {
     std::string f = __FILE__;
     return f.substr(0, f.rfind("/bench/"));
 }
-Spec example(const std::string& name) { return read_spec(source_dir() + "/examples/shelf/" + name + ".json"); }
+Spec example(const std::string& name) {
+    return read_spec(source_dir() + "/examples/shelf/" + name + ".json");
+}
 }  // namespace
 
 static void BM_SynthesisRandom20(benchmark::State& state) {

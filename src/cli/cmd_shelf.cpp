@@ -19,14 +19,20 @@ namespace {
 
 const char* kUsage =
     "usage: fabsynth shelf SPEC.json -o OUTDIR [--variations N] [--seed S] [--report FILE.json]\n"
-    "Synthesises a shelf of wooden planks holding every item of SPEC.json and keeping clear of its\n"
-    "avoid zones (thesis ch. 3, Algorithm 10). SPEC.json: {\"items\": [{\"name\", \"min\": [x,y,z],\n"
-    "\"max\": [x,y,z], \"mass_kg\"?}], \"avoid\": [...], \"plank\": {\"thickness\": 18, \"width\": 250},\n"
-    "\"stock\": {\"length\": 2400, \"kerf\": 3}, \"room\"?: {\"min\", \"max\"}} in mm, z up, floor at z = 0.\n"
-    "Writes OUTDIR/shelf.json (editable with `fabsynth shelf-edit`), shelf.obj, shelf.3mf, views.png,\n"
+    "Synthesises a shelf of wooden planks holding every item of SPEC.json and keeping clear of "
+    "its\n"
+    "avoid zones (thesis ch. 3, Algorithm 10). SPEC.json: {\"items\": [{\"name\", \"min\": "
+    "[x,y,z],\n"
+    "\"max\": [x,y,z], \"mass_kg\"?}], \"avoid\": [...], \"plank\": {\"thickness\": 18, \"width\": "
+    "250},\n"
+    "\"stock\": {\"length\": 2400, \"kerf\": 3}, \"room\"?: {\"min\", \"max\"}} in mm, z up, floor "
+    "at z = 0.\n"
+    "Writes OUTDIR/shelf.json (editable with `fabsynth shelf-edit`), shelf.obj, shelf.3mf, "
+    "views.png,\n"
     "cutlist.csv, cutlist.svg and report.json.\n"
     "  -o, --output DIR    output folder (required)\n"
-    "  --variations N      also draw N random variations (OUTDIR/variations/NN/), favouring less wood\n"
+    "  --variations N      also draw N random variations (OUTDIR/variations/NN/), favouring less "
+    "wood\n"
     "  --seed S            seed of the variations (default 1; same seed, same bytes)\n"
     "  --report FILE       also write the figures to FILE\n";
 
@@ -34,7 +40,8 @@ long parse_long(const std::string& opt, const std::string& v, long lo, long hi) 
     char* end = nullptr;
     long x = std::strtol(v.c_str(), &end, 10);
     if (v.empty() || *end || x < lo || x > hi)
-        throw InputError("", opt + " expects an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        throw InputError("", opt + " expects an integer in [" + std::to_string(lo) + ", " +
+                                 std::to_string(hi) + "]");
     return x;
 }
 
@@ -115,17 +122,20 @@ int run_shelf(const Args& args) {
         report["seed"] = seed;
     }
     report["seconds"]["total"] = total.seconds();
-    for (const std::string& w : warnings) std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
+    for (const std::string& w : warnings)
+        std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
     if (!report["stable"].get<bool>())
         std::fprintf(stderr, "fabsynth: warning: the shelf is not stable (margin %.1f mm)\n",
                      report["margin_mm"].get<double>());
     write_json_file(out + "/report.json", report);
     if (!report_path.empty()) write_json_file(report_path, report);
-    std::printf("shelf: %d planks, %.0f mm of wood (naive %d planks, %.0f mm), %d stock planks, %s, margin %.0f mm -> %s\n",
-                report["planks"].get<int>(), report["wood_length_mm"].get<double>(),
-                report["naive"]["planks"].get<int>(), report["naive"]["wood_length_mm"].get<double>(),
-                report["stock_planks"].get<int>(), report["stable"].get<bool>() ? "stable" : "NOT stable",
-                report["margin_mm"].get<double>(), out.c_str());
+    std::printf(
+        "shelf: %d planks, %.0f mm of wood (naive %d planks, %.0f mm), %d stock planks, %s, margin "
+        "%.0f mm -> %s\n",
+        report["planks"].get<int>(), report["wood_length_mm"].get<double>(),
+        report["naive"]["planks"].get<int>(), report["naive"]["wood_length_mm"].get<double>(),
+        report["stock_planks"].get<int>(), report["stable"].get<bool>() ? "stable" : "NOT stable",
+        report["margin_mm"].get<double>(), out.c_str());
     return 0;
 }
 

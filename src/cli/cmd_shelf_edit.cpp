@@ -18,7 +18,8 @@ namespace {
 const char* kUsage =
     "usage: fabsynth shelf-edit SHELF.json --move PLANK.AXIS=DELTA [--move ...] -o NEW.json\n"
     "          [--png VIEWS.png] [--report FILE.json]\n"
-    "Moves plank variables of a shelf written by `fabsynth shelf` (AXIS: x, y, z or length; DELTA in\n"
+    "Moves plank variables of a shelf written by `fabsynth shelf` (AXIS: x, y, z or length; DELTA "
+    "in\n"
     "mm). The other planks follow by the least-norm change that keeps every connection; the move\n"
     "stops or slides where a plank would enter an item or an avoid zone, stop holding its item,\n"
     "or make the shelf tip over.\n";
@@ -74,7 +75,8 @@ int run_shelf_edit(const Args& args) {
     if (!report_path.empty()) write_json_file(report_path, report);
     std::printf("shelf-edit: %s, %s, %d dynamic constraints, %.2f ms -> %s\n",
                 r.reached ? "moved in full" : "stopped where the shelf would break",
-                r.feasible ? "feasible" : "NOT feasible", r.dynamic_constraints, r.seconds * 1e3, out.c_str());
+                r.feasible ? "feasible" : "NOT feasible", r.dynamic_constraints, r.seconds * 1e3,
+                out.c_str());
     return 0;
 }
 

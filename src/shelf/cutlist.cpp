@@ -79,11 +79,13 @@ CutList cut_pieces(const std::vector<CutPiece>& pieces, const Stock& stock, cons
     c.stock = stock;
     for (const CutPiece& q : pieces)
         if (q.length > stock.length + 1e-6)
-            throw InputError("", "plank " + std::to_string(q.plank) + " (" + std::to_string(int(std::ceil(q.length))) +
+            throw InputError("", "plank " + std::to_string(q.plank) + " (" +
+                                     std::to_string(int(std::ceil(q.length))) +
                                      " mm) is longer than the stock planks");
     std::vector<int> order(pieces.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return pieces[a].length > pieces[b].length; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return pieces[a].length > pieces[b].length; });
     const double cap = stock.length + stock.kerf;
     // First-fit decreasing.
     std::vector<double> free;
@@ -134,8 +136,8 @@ std::string cutlist_csv(const CutList& c) {
     for (size_t b = 0; b < c.bars.size(); ++b)
         for (size_t k = 0; k < c.bars[b].pieces.size(); ++k) {
             const CutPiece& p = c.pieces[c.bars[b].pieces[k]];
-            std::snprintf(buf, sizeof buf, "%zu,%zu,%d,%.1f,%.1f\n", b + 1, k + 1, p.plank, p.length,
-                          c.offset(int(b), int(k)));
+            std::snprintf(buf, sizeof buf, "%zu,%zu,%d,%.1f,%.1f\n", b + 1, k + 1, p.plank,
+                          p.length, c.offset(int(b), int(k)));
             out += buf;
         }
     return out;
@@ -143,16 +145,19 @@ std::string cutlist_csv(const CutList& c) {
 
 std::string cutlist_svg(const CutList& c) {
     const double margin = 20, bar_h = 40, gap = 25;
-    double w = c.stock.length + 2 * margin, h = margin * 2 + double(c.bars.size()) * (bar_h + gap) + 20;
+    double w = c.stock.length + 2 * margin,
+           h = margin * 2 + double(c.bars.size()) * (bar_h + gap) + 20;
     char buf[512];
     std::string out;
-    std::snprintf(buf, sizeof buf,
-                  "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
-                  "width=\"%.1fmm\" height=\"%.1fmm\" viewBox=\"0 0 %.1f %.1f\">\n",
-                  w, h, w, h);
+    std::snprintf(
+        buf, sizeof buf,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
+        "width=\"%.1fmm\" height=\"%.1fmm\" viewBox=\"0 0 %.1f %.1f\">\n",
+        w, h, w, h);
     out += buf;
     std::snprintf(buf, sizeof buf,
-                  "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"14\">%zu stock planks of "
+                  "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"14\">%zu "
+                  "stock planks of "
                   "%.0f mm, kerf %.1f mm, waste %.1f %%</text>\n",
                   margin, margin, c.bars.size(), c.stock.length, c.stock.kerf, c.waste_percent());
     out += buf;
@@ -166,11 +171,13 @@ std::string cutlist_svg(const CutList& c) {
         for (size_t k = 0; k < c.bars[b].pieces.size(); ++k) {
             const CutPiece& p = c.pieces[c.bars[b].pieces[k]];
             double x = margin + c.offset(int(b), int(k));
-            std::snprintf(buf, sizeof buf,
-                          "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#deb887\" "
-                          "stroke=\"#FF0000\" stroke-width=\"1\"/>\n"
-                          "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"12\">#%d %.0f</text>\n",
-                          x, y, p.length, bar_h, x + 4, y + bar_h / 2 + 4, p.plank, p.length);
+            std::snprintf(
+                buf, sizeof buf,
+                "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#deb887\" "
+                "stroke=\"#FF0000\" stroke-width=\"1\"/>\n"
+                "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"12\">#%d "
+                "%.0f</text>\n",
+                x, y, p.length, bar_h, x + 4, y + bar_h / 2 + 4, p.plank, p.length);
             out += buf;
         }
     }

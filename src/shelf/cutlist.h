@@ -18,8 +18,8 @@ struct StockBar {
 };
 
 struct CutParams {
-    int exact_max_pieces = 40;      // branch and bound only up to this many pieces
-    long node_limit = 2'000'000;    // and this many search nodes
+    int exact_max_pieces = 40;    // branch and bound only up to this many pieces
+    long node_limit = 2'000'000;  // and this many search nodes
 };
 
 struct CutList {
@@ -34,7 +34,8 @@ struct CutList {
 
 // Packs pieces into stock bars: a bar holds pieces whose lengths plus one kerf between each
 // fit its length. Throws InputError naming a piece longer than the stock.
-CutList cut_pieces(const std::vector<CutPiece>& pieces, const Stock& stock, const CutParams& p = {});
+CutList cut_pieces(const std::vector<CutPiece>& pieces, const Stock& stock,
+                   const CutParams& p = {});
 CutList shelf_cut_list(const Shelf& s, const CutParams& p = {});
 
 std::string cutlist_csv(const CutList& c);

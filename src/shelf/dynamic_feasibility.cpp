@@ -18,7 +18,7 @@ struct Violation {
 
 // Evaluates the feasibility conditions at any U(S) of one shelf.
 class Checker {
-public:
+  public:
     Checker(const Shelf& s, const FeasibilityParams& p)
         : shelf_(s), params_(p), inequalities_(feasibility_inequalities(s, p)) {}
 
@@ -46,7 +46,7 @@ public:
     const Inequality& inequality(int i) const { return inequalities_[size_t(i)]; }
     const Shelf& shelf() const { return shelf_; }
 
-private:
+  private:
     Shelf shelf_;
     FeasibilityParams params_;
     std::vector<Inequality> inequalities_;
@@ -90,7 +90,8 @@ DynamicResult dynamic_feasibility(const Shelf& s, const std::vector<LinearConstr
         }
         std::vector<double> d(base.size());
         double maxd = 0;
-        for (size_t i = 0; i < d.size(); ++i) maxd = std::max(maxd, std::abs(d[i] = sol.u[i] - base[i]));
+        for (size_t i = 0; i < d.size(); ++i)
+            maxd = std::max(maxd, std::abs(d[i] = sol.u[i] - base[i]));
         // Search the first violation: coarse scan, then bisection on alpha (lines 4-12).
         double l = 0, r = 1;
         int steps = std::max(1, int(std::ceil(maxd / p.sample_mm)));
@@ -117,14 +118,16 @@ DynamicResult dynamic_feasibility(const Shelf& s, const std::vector<LinearConstr
             if (v.inequality >= 0) {
                 if (!added.insert({-1, v.inequality, 0, 0}).second) continue;
                 const LinearExpr& g = check.inequality(v.inequality).g;
-                dynamic.push_back(freeze(g, g.eval(ul), "dynamic: " + check.inequality(v.inequality).what));
+                dynamic.push_back(
+                    freeze(g, g.eval(ul), "dynamic: " + check.inequality(v.inequality).what));
                 continue;
             }
             std::vector<LinearExpr> seps = separations(check.shelf(), v.pair);
             int face = 0;
             for (int k = 1; k < 6; ++k)
                 if (seps[k].eval(ul) > seps[face].eval(ul)) face = k;
-            if (!added.insert({int(v.pair.kind), v.pair.plank, v.pair.other, face}).second) continue;
+            if (!added.insert({int(v.pair.kind), v.pair.plank, v.pair.other, face}).second)
+                continue;
             dynamic.push_back(freeze(seps[face], seps[face].eval(ul), "dynamic: keep clear"));
         }
         res.dynamic_constraints = int(dynamic.size());

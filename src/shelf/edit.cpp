@@ -11,20 +11,27 @@ namespace fab::shelf {
 Move parse_move(const std::string& text) {
     size_t dot = text.find('.'), eq = text.find('=');
     auto bad = [&]() {
-        return InputError("", "--move '" + text + "': expected PLANK.AXIS=DELTA with AXIS x, y, z or length");
+        return InputError(
+            "", "--move '" + text + "': expected PLANK.AXIS=DELTA with AXIS x, y, z or length");
     };
     if (dot == std::string::npos || eq == std::string::npos || eq < dot || dot == 0) throw bad();
     Move m;
-    std::string id = text.substr(0, dot), axis = text.substr(dot + 1, eq - dot - 1), val = text.substr(eq + 1);
+    std::string id = text.substr(0, dot), axis = text.substr(dot + 1, eq - dot - 1),
+                val = text.substr(eq + 1);
     char* end = nullptr;
     long pid = std::strtol(id.c_str(), &end, 10);
     if (*end || pid < 0 || pid > 1000000) throw bad();
     m.plank = int(pid);
-    if (axis == "x") m.axis = 0;
-    else if (axis == "y") m.axis = 1;
-    else if (axis == "z") m.axis = 2;
-    else if (axis == "length" || axis == "l") m.axis = 3;
-    else throw bad();
+    if (axis == "x")
+        m.axis = 0;
+    else if (axis == "y")
+        m.axis = 1;
+    else if (axis == "z")
+        m.axis = 2;
+    else if (axis == "length" || axis == "l")
+        m.axis = 3;
+    else
+        throw bad();
     m.delta = std::strtod(val.c_str(), &end);
     if (val.empty() || *end || !std::isfinite(m.delta) || std::abs(m.delta) > 1e5) throw bad();
     return m;
@@ -36,8 +43,8 @@ EditResult edit_shelf(const Shelf& s, const std::vector<Move>& moves, const Dyna
     std::vector<LinearConstraint> rows;
     for (const Move& m : moves) {
         if (m.plank < 0 || m.plank >= int(s.planks.size()))
-            throw InputError("", "--move: no plank " + std::to_string(m.plank) + " (the shelf has " +
-                                     std::to_string(s.planks.size()) + ")");
+            throw InputError("", "--move: no plank " + std::to_string(m.plank) +
+                                     " (the shelf has " + std::to_string(s.planks.size()) + ")");
         int v = var_index(m.plank, m.axis);
         rows.push_back({{{v, 1.0}}, u[size_t(v)] + m.delta, "edit"});
     }

@@ -11,7 +11,7 @@ namespace fab::shelf {
 
 struct Move {
     int plank = 0;
-    int axis = 0;  // 0 x, 1 y, 2 z, 3 length
+    int axis = 0;      // 0 x, 1 y, 2 z, 3 length
     double delta = 0;  // mm
 };
 

@@ -18,7 +18,8 @@ namespace {
 Mesh box_mesh(const Box& b) {
     Mesh m;
     for (int k = 0; k < 8; ++k)
-        m.vertices.push_back({k & 1 ? b.max.x : b.min.x, k & 2 ? b.max.y : b.min.y, k & 4 ? b.max.z : b.min.z});
+        m.vertices.push_back(
+            {k & 1 ? b.max.x : b.min.x, k & 2 ? b.max.y : b.min.y, k & 4 ? b.max.z : b.min.z});
     // Outward-facing triangles (counter-clockwise seen from outside).
     m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
@@ -29,7 +30,9 @@ Mesh box_mesh(const Box& b) {
 
 Model shelf_model(const Shelf& s) {
     Model model;
-    for (const Plank& p : s.planks) model.volumes.push_back({"plank " + std::to_string(p.id), 1, box_mesh(plank_box(p, s.plank))});
+    for (const Plank& p : s.planks)
+        model.volumes.push_back(
+            {"plank " + std::to_string(p.id), 1, box_mesh(plank_box(p, s.plank))});
     return model;
 }
 
@@ -70,7 +73,8 @@ Json shelf_figures(const Shelf& s, const CutList& cuts) {
     return f;
 }
 
-Json write_shelf_outputs(const std::string& dir, const Shelf& s, std::vector<std::string>& warnings) {
+Json write_shelf_outputs(const std::string& dir, const Shelf& s,
+                         std::vector<std::string>& warnings) {
     std::filesystem::create_directories(dir);
     CutList cuts = shelf_cut_list(s);
     write_file_atomic(dir + "/shelf.json", shelf_to_json(s).dump(1) + "\n");

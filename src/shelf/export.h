@@ -11,8 +11,8 @@
 
 namespace fab::shelf {
 
-Model shelf_model(const Shelf& s);       // one volume per plank
-std::string shelf_obj(const Shelf& s);   // one OBJ object per plank
+Model shelf_model(const Shelf& s);      // one volume per plank
+std::string shelf_obj(const Shelf& s);  // one OBJ object per plank
 
 // Figures of a shelf: planks, wood_length_mm, stable, margin_mm, supported_boxes, collisions,
 // connected, stock_planks, waste_percent.
@@ -20,6 +20,7 @@ Json shelf_figures(const Shelf& s, const CutList& cuts);
 
 // Writes every output into `dir` (created). Warnings (e.g. 3MF not available) are appended.
 // Returns the figures.
-Json write_shelf_outputs(const std::string& dir, const Shelf& s, std::vector<std::string>& warnings);
+Json write_shelf_outputs(const std::string& dir, const Shelf& s,
+                         std::vector<std::string>& warnings);
 
 }  // namespace fab::shelf

@@ -8,8 +8,12 @@ namespace {
 LinearExpr face(const Shelf& s, int i, int axis, int side) {
     return face_expr(s.planks[i], i, s.plank, axis, side);
 }
-LinearExpr constant(double c) { return LinearExpr{{}, c}; }
-LinearExpr var(int i, int k, double c = 1.0) { return LinearExpr{{{var_index(i, k), c}}, 0}; }
+LinearExpr constant(double c) {
+    return LinearExpr{{}, c};
+}
+LinearExpr var(int i, int k, double c = 1.0) {
+    return LinearExpr{{{var_index(i, k), c}}, 0};
+}
 
 }  // namespace
 
@@ -22,15 +26,18 @@ std::vector<Inequality> feasibility_inequalities(const Shelf& s, const Feasibili
         int pl = s.item_plank[k];
         if (pl < 0) continue;
         for (int ax = 0; ax < 2; ++ax) {
-            add(constant(s.items[k].box.min[ax]) - face(s, pl, ax, -1), "plank covers item '" + s.items[k].name + "'");
-            add(face(s, pl, ax, +1) - constant(s.items[k].box.max[ax]), "plank covers item '" + s.items[k].name + "'");
+            add(constant(s.items[k].box.min[ax]) - face(s, pl, ax, -1),
+                "plank covers item '" + s.items[k].name + "'");
+            add(face(s, pl, ax, +1) - constant(s.items[k].box.max[ax]),
+                "plank covers item '" + s.items[k].name + "'");
         }
     }
     for (size_t i = 0; i < s.planks.size(); ++i) {
         int pi = int(i);
         double lmin = s.planks[i].horizontal() ? p.min_horizontal : p.min_vertical;
         add(var(pi, 3) - constant(lmin), "plank " + std::to_string(i) + " too short");
-        add(constant(s.stock.length) - var(pi, 3), "plank " + std::to_string(i) + " longer than stock");
+        add(constant(s.stock.length) - var(pi, 3),
+            "plank " + std::to_string(i) + " longer than stock");
         if (s.has_room) {
             for (int ax = 0; ax < 3; ++ax) {
                 add(face(s, pi, ax, -1) - constant(s.room.min[ax]), "plank inside room");
@@ -43,8 +50,10 @@ std::vector<Inequality> feasibility_inequalities(const Shelf& s, const Feasibili
     for (const Joint& j : s.joints) {
         if (j.kind == JointKind::Stand && j.lower >= 0) {
             for (int ax = 0; ax < 2; ++ax) {
-                add(face(s, j.upper, ax, -1) - face(s, j.lower, ax, -1), "vertical stands on plank", true);
-                add(face(s, j.lower, ax, +1) - face(s, j.upper, ax, +1), "vertical stands on plank", true);
+                add(face(s, j.upper, ax, -1) - face(s, j.lower, ax, -1), "vertical stands on plank",
+                    true);
+                add(face(s, j.lower, ax, +1) - face(s, j.upper, ax, +1), "vertical stands on plank",
+                    true);
             }
         } else if (j.kind == JointKind::Rest) {
             int a = s.planks[j.upper].length_axis();
@@ -62,9 +71,12 @@ std::vector<Inequality> feasibility_inequalities(const Shelf& s, const Feasibili
 std::vector<ObstaclePair> obstacle_pairs(const Shelf& s) {
     std::vector<ObstaclePair> out;
     for (size_t i = 0; i < s.planks.size(); ++i) {
-        for (size_t k = 0; k < s.items.size(); ++k) out.push_back({int(i), ObstacleKind::Item, int(k)});
-        for (size_t k = 0; k < s.avoid.size(); ++k) out.push_back({int(i), ObstacleKind::Zone, int(k)});
-        for (size_t k = i + 1; k < s.planks.size(); ++k) out.push_back({int(i), ObstacleKind::Plank, int(k)});
+        for (size_t k = 0; k < s.items.size(); ++k)
+            out.push_back({int(i), ObstacleKind::Item, int(k)});
+        for (size_t k = 0; k < s.avoid.size(); ++k)
+            out.push_back({int(i), ObstacleKind::Zone, int(k)});
+        for (size_t k = i + 1; k < s.planks.size(); ++k)
+            out.push_back({int(i), ObstacleKind::Plank, int(k)});
     }
     return out;
 }
@@ -76,7 +88,8 @@ std::vector<LinearExpr> separations(const Shelf& s, const ObstaclePair& pr) {
             out.push_back(face(s, pr.other, ax, -1) - face(s, pr.plank, ax, +1));
             out.push_back(face(s, pr.plank, ax, -1) - face(s, pr.other, ax, +1));
         } else {
-            const Box& o = pr.kind == ObstacleKind::Item ? s.items[pr.other].box : s.avoid[pr.other].box;
+            const Box& o =
+                pr.kind == ObstacleKind::Item ? s.items[pr.other].box : s.avoid[pr.other].box;
             out.push_back(constant(o.min[ax]) - face(s, pr.plank, ax, +1));
             out.push_back(face(s, pr.plank, ax, -1) - constant(o.max[ax]));
         }
@@ -90,9 +103,11 @@ std::vector<ObstaclePair> collisions(const Shelf& s) {
     for (const Plank& p : s.planks) boxes.push_back(plank_box(p, s.plank));
     for (size_t i = 0; i < boxes.size(); ++i) {
         for (size_t k = 0; k < s.items.size(); ++k)
-            if (overlaps(boxes[i], s.items[k].box)) out.push_back({int(i), ObstacleKind::Item, int(k)});
+            if (overlaps(boxes[i], s.items[k].box))
+                out.push_back({int(i), ObstacleKind::Item, int(k)});
         for (size_t k = 0; k < s.avoid.size(); ++k)
-            if (overlaps(boxes[i], s.avoid[k].box)) out.push_back({int(i), ObstacleKind::Zone, int(k)});
+            if (overlaps(boxes[i], s.avoid[k].box))
+                out.push_back({int(i), ObstacleKind::Zone, int(k)});
         for (size_t k = i + 1; k < boxes.size(); ++k)
             if (overlaps(boxes[i], boxes[k])) out.push_back({int(i), ObstacleKind::Plank, int(k)});
     }
@@ -106,8 +121,8 @@ int supported_items(const Shelf& s, double tol) {
         if (pl < 0 || pl >= int(s.planks.size()) || !s.planks[pl].horizontal()) continue;
         Box b = plank_box(s.planks[pl], s.plank);
         const Box& it = s.items[k].box;
-        if (std::abs(b.max.z - it.min.z) <= tol && b.min.x <= it.min.x + tol && b.max.x >= it.max.x - tol &&
-            b.min.y <= it.min.y + tol && b.max.y >= it.max.y - tol)
+        if (std::abs(b.max.z - it.min.z) <= tol && b.min.x <= it.min.x + tol &&
+            b.max.x >= it.max.x - tol && b.min.y <= it.min.y + tol && b.max.y >= it.max.y - tol)
             ++n;
     }
     return n;
@@ -143,7 +158,8 @@ Assessment assess(const Shelf& s, const FeasibilityParams& p) {
         }
     if (a.collisions && a.first_problem.empty()) a.first_problem = "collision";
     if (!a.stable && a.first_problem.empty()) a.first_problem = "unstable";
-    a.feasible = ineq && a.collisions == 0 && a.supported == int(s.items.size()) && a.connected && a.stable;
+    a.feasible =
+        ineq && a.collisions == 0 && a.supported == int(s.items.size()) && a.connected && a.stable;
     return a;
 }
 

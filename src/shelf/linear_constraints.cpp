@@ -14,8 +14,8 @@ namespace {
 // Rows whose right-hand side is already met (residual 0 at U0) and that share no variable, even
 // through other rows, with a row that is not met keep X = 0 on their variables in the least-norm
 // solution: the system is block diagonal. Only the blocks that must move are factorised.
-std::vector<size_t> active_rows(const std::vector<LinearConstraint>& rows, const std::vector<double>& u0,
-                                double tolerance) {
+std::vector<size_t> active_rows(const std::vector<LinearConstraint>& rows,
+                                const std::vector<double>& u0, double tolerance) {
     std::unordered_map<int, int> parent;
     auto find = [&](int v) {
         parent.emplace(v, v);
@@ -23,7 +23,8 @@ std::vector<size_t> active_rows(const std::vector<LinearConstraint>& rows, const
         return v;
     };
     for (const LinearConstraint& c : rows)
-        for (size_t t = 1; t < c.terms.size(); ++t) parent[find(c.terms[t].first)] = find(c.terms[0].first);
+        for (size_t t = 1; t < c.terms.size(); ++t)
+            parent[find(c.terms[t].first)] = find(c.terms[0].first);
     std::unordered_map<int, bool> moving;
     for (const LinearConstraint& c : rows) {
         double res = c.rhs;
@@ -40,8 +41,8 @@ std::vector<size_t> active_rows(const std::vector<LinearConstraint>& rows, const
 
 }  // namespace
 
-LeastNormResult solve_least_norm(const std::vector<LinearConstraint>& all_rows, const std::vector<double>& u0,
-                                 double tolerance) {
+LeastNormResult solve_least_norm(const std::vector<LinearConstraint>& all_rows,
+                                 const std::vector<double>& u0, double tolerance) {
     LeastNormResult r;
     r.u = u0;
     std::vector<LinearConstraint> rows;

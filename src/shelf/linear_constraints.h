@@ -9,14 +9,14 @@
 namespace fab::shelf {
 
 struct LeastNormResult {
-    std::vector<double> u;  // U(S)
-    double residual = 0;    // ||M U - K||
+    std::vector<double> u;    // U(S)
+    double residual = 0;      // ||M U - K||
     bool consistent = false;  // the rows have a common solution (residual ~ 0)
     int rank = 0;
 };
 
 // Rows are full constraints sum(coef * U[var]) = rhs (synthesis, dynamic and edit rows alike).
-LeastNormResult solve_least_norm(const std::vector<LinearConstraint>& rows, const std::vector<double>& u0,
-                                 double tolerance = 1e-7);
+LeastNormResult solve_least_norm(const std::vector<LinearConstraint>& rows,
+                                 const std::vector<double>& u0, double tolerance = 1e-7);
 
 }  // namespace fab::shelf

@@ -71,9 +71,9 @@ struct Plank {
 
 // Kinds of connection made by snapping (3.3.2).
 enum class JointKind {
-    Rest,    // `upper` (horizontal) rests on top of `lower` (vertical) at its end `side`
-    Stand,   // `upper` (vertical) stands on top of `lower` (horizontal); lower = -1: on the floor
-    Butt,    // `upper`'s end `side` touches the side face of `lower`, both horizontal, same level
+    Rest,   // `upper` (horizontal) rests on top of `lower` (vertical) at its end `side`
+    Stand,  // `upper` (vertical) stands on top of `lower` (horizontal); lower = -1: on the floor
+    Butt,   // `upper`'s end `side` touches the side face of `lower`, both horizontal, same level
 };
 
 struct Joint {
@@ -84,7 +84,8 @@ struct Joint {
     int flush_axis = 0, flush_side = 0;
 };
 
-// A linear equality sum(coef * U[var]) = rhs over U(S); var = 4 * plank + (0 x, 1 y, 2 z, 3 length).
+// A linear equality sum(coef * U[var]) = rhs over U(S); var = 4 * plank + (0 x, 1 y, 2 z, 3
+// length).
 struct LinearConstraint {
     std::vector<std::pair<int, double>> terms;
     double rhs = 0;
@@ -105,7 +106,9 @@ struct Shelf {
     double wood_density = 0.5;  // g/cm^3
 };
 
-inline int var_index(int plank, int k) { return 4 * plank + k; }
+inline int var_index(int plank, int k) {
+    return 4 * plank + k;
+}
 
 // The box a plank occupies.
 inline Box plank_box(const Plank& p, const PlankStock& s) {
@@ -163,6 +166,8 @@ inline LinearConstraint equal(const LinearExpr& a, const LinearExpr& b, std::str
     return {d.terms, -d.constant, std::move(kind)};
 }
 
-inline const char* axis_name(int k) { return k == 0 ? "x" : k == 1 ? "y" : k == 2 ? "z" : "length"; }
+inline const char* axis_name(int k) {
+    return k == 0 ? "x" : k == 1 ? "y" : k == 2 ? "z" : "length";
+}
 
 }  // namespace fab::shelf

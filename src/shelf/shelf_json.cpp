@@ -12,8 +12,12 @@ double tidy(double v) {
     double r = std::round(v * 1e6) / 1e6;
     return r == 0 ? 0.0 : r;  // no "-0.0"
 }
-Json vec(Vec3 v) { return Json::array({tidy(v.x), tidy(v.y), tidy(v.z)}); }
-Json box_json(const std::string& name, const Box& b) { return {{"name", name}, {"min", vec(b.min)}, {"max", vec(b.max)}}; }
+Json vec(Vec3 v) {
+    return Json::array({tidy(v.x), tidy(v.y), tidy(v.z)});
+}
+Json box_json(const std::string& name, const Box& b) {
+    return {{"name", name}, {"min", vec(b.min)}, {"max", vec(b.max)}};
+}
 
 const char* joint_name(JointKind k) {
     return k == JointKind::Rest ? "rest" : k == JointKind::Stand ? "stand" : "butt";
@@ -24,14 +28,17 @@ Vec3 read_vec(const Json& j, const char* key, const std::string& where, const st
         throw InputError(file, where + ": '" + key + "' must be [x, y, z]");
     Vec3 v;
     for (int k = 0; k < 3; ++k) {
-        if (!j[key][k].is_number()) throw InputError(file, where + ": '" + key + "' must hold numbers");
+        if (!j[key][k].is_number())
+            throw InputError(file, where + ": '" + key + "' must hold numbers");
         v[k] = j[key][k].get<double>();
-        if (!std::isfinite(v[k]) || std::abs(v[k]) > 1e6) throw InputError(file, where + ": '" + key + "' out of range");
+        if (!std::isfinite(v[k]) || std::abs(v[k]) > 1e6)
+            throw InputError(file, where + ": '" + key + "' out of range");
     }
     return v;
 }
 
-int read_int(const Json& j, const char* key, int lo, int hi, const std::string& where, const std::string& file) {
+int read_int(const Json& j, const char* key, int lo, int hi, const std::string& where,
+             const std::string& file) {
     if (!j.is_object() || !j.contains(key) || !j[key].is_number_integer())
         throw InputError(file, where + ": '" + key + "' must be an integer");
     long long v = j[key].get<long long>();
@@ -39,13 +46,15 @@ int read_int(const Json& j, const char* key, int lo, int hi, const std::string& 
     return int(v);
 }
 
-std::string read_string(const Json& j, const char* key, const std::string& where, const std::string& file) {
+std::string read_string(const Json& j, const char* key, const std::string& where,
+                        const std::string& file) {
     if (!j.is_object() || !j.contains(key) || !j[key].is_string())
         throw InputError(file, where + ": '" + key + "' must be a string");
     return j[key].get<std::string>();
 }
 
-const Json& array_field(const Json& j, const char* key, const std::string& file, bool required = true) {
+const Json& array_field(const Json& j, const char* key, const std::string& file,
+                        bool required = true) {
     static const Json empty = Json::array();
     if (!j.contains(key)) {
         if (required) throw InputError(file, std::string("missing '") + key + "'");
@@ -110,19 +119,22 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
         throw InputError(file, "not a fabsynth shelf (expected an object with 'planks')");
     Shelf s;
     if (j.contains("plank")) {
-        s.plank.thickness = get_number_or(j["plank"], "thickness", s.plank.thickness, "plank", file);
+        s.plank.thickness =
+            get_number_or(j["plank"], "thickness", s.plank.thickness, "plank", file);
         s.plank.width = get_number_or(j["plank"], "width", s.plank.width, "plank", file);
     }
     if (j.contains("stock")) {
         s.stock.length = get_number_or(j["stock"], "length", s.stock.length, "stock", file);
         s.stock.kerf = get_number_or(j["stock"], "kerf", s.stock.kerf, "stock", file);
     }
-    if (!(s.plank.thickness > 0) || !(s.plank.width > 0) || !(s.stock.length > 0) || s.stock.kerf < 0)
+    if (!(s.plank.thickness > 0) || !(s.plank.width > 0) || !(s.stock.length > 0) ||
+        s.stock.kerf < 0)
         throw InputError(file, "plank and stock sizes must be positive");
     s.wood_density = get_number_or(j, "wood_density", s.wood_density, "", file);
     if (j.contains("room")) {
         s.has_room = true;
-        s.room = {read_vec(j["room"], "min", "room", file), read_vec(j["room"], "max", "room", file)};
+        s.room = {read_vec(j["room"], "min", "room", file),
+                  read_vec(j["room"], "max", "room", file)};
     }
     const Json& planks = array_field(j, "planks", file);
     for (size_t i = 0; i < planks.size(); ++i) {
@@ -131,8 +143,10 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
         Plank p;
         p.id = read_int(e, "id", 0, 1 << 30, where, file);
         if (p.id != int(i)) throw InputError(file, where + ": ids must be 0, 1, 2, ... in order");
-        std::string o = read_string(e, "orientation", where, file), w = read_string(e, "width_axis", where, file);
-        if (o != "horizontal" && o != "vertical") throw InputError(file, where + ": orientation must be horizontal or vertical");
+        std::string o = read_string(e, "orientation", where, file),
+                    w = read_string(e, "width_axis", where, file);
+        if (o != "horizontal" && o != "vertical")
+            throw InputError(file, where + ": orientation must be horizontal or vertical");
         if (w != "x" && w != "y") throw InputError(file, where + ": width_axis must be x or y");
         p.orientation = o == "horizontal" ? Orientation::Horizontal : Orientation::Vertical;
         p.width_axis = w == "x" ? 0 : 1;
@@ -147,16 +161,22 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
     int n = int(s.planks.size());
     for (const Json& e : array_field(j, "items", file)) {
         Item it;
-        it.name = e.contains("name") && e["name"].is_string() ? e["name"].get<std::string>() : "item";
-        it.box = {read_vec(e, "min", "item '" + it.name + "'", file), read_vec(e, "max", "item '" + it.name + "'", file)};
+        it.name =
+            e.contains("name") && e["name"].is_string() ? e["name"].get<std::string>() : "item";
+        it.box = {read_vec(e, "min", "item '" + it.name + "'", file),
+                  read_vec(e, "max", "item '" + it.name + "'", file)};
         it.mass_kg = get_number_or(e, "mass_kg", 0, "items", file);
         s.items.push_back(it);
-        s.item_plank.push_back(e.contains("plank") ? read_int(e, "plank", -1, n - 1, "item '" + it.name + "'", file) : -1);
+        s.item_plank.push_back(e.contains("plank")
+                                   ? read_int(e, "plank", -1, n - 1, "item '" + it.name + "'", file)
+                                   : -1);
     }
     for (const Json& e : array_field(j, "avoid", file, false)) {
         Zone z;
-        z.name = e.contains("name") && e["name"].is_string() ? e["name"].get<std::string>() : "avoid";
-        z.box = {read_vec(e, "min", "avoid '" + z.name + "'", file), read_vec(e, "max", "avoid '" + z.name + "'", file)};
+        z.name =
+            e.contains("name") && e["name"].is_string() ? e["name"].get<std::string>() : "avoid";
+        z.box = {read_vec(e, "min", "avoid '" + z.name + "'", file),
+                 read_vec(e, "max", "avoid '" + z.name + "'", file)};
         s.avoid.push_back(z);
     }
     const Json& joints = array_field(j, "joints", file, false);
@@ -164,25 +184,34 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
         std::string where = "joints[" + std::to_string(i) + "]";
         Joint jt;
         std::string kind = read_string(joints[i], "kind", where, file);
-        if (kind == "rest") jt.kind = JointKind::Rest;
-        else if (kind == "stand") jt.kind = JointKind::Stand;
-        else if (kind == "butt") jt.kind = JointKind::Butt;
-        else throw InputError(file, where + ": unknown kind '" + kind + "'");
+        if (kind == "rest")
+            jt.kind = JointKind::Rest;
+        else if (kind == "stand")
+            jt.kind = JointKind::Stand;
+        else if (kind == "butt")
+            jt.kind = JointKind::Butt;
+        else
+            throw InputError(file, where + ": unknown kind '" + kind + "'");
         jt.upper = read_int(joints[i], "upper", 0, n - 1, where, file);
-        jt.lower = read_int(joints[i], "lower", jt.kind == JointKind::Stand ? -1 : 0, n - 1, where, file);
+        jt.lower =
+            read_int(joints[i], "lower", jt.kind == JointKind::Stand ? -1 : 0, n - 1, where, file);
         if (jt.kind != JointKind::Stand) {
             jt.side = read_int(joints[i], "side", -1, 1, where, file);
             if (jt.side == 0) throw InputError(file, where + ": side must be -1 or 1");
         }
         bool upper_h = s.planks[jt.upper].horizontal();
-        bool ok = jt.kind == JointKind::Stand ? !upper_h && (jt.lower < 0 || s.planks[jt.lower].horizontal())
+        bool ok = jt.kind == JointKind::Stand
+                      ? !upper_h && (jt.lower < 0 || s.planks[jt.lower].horizontal())
                   : jt.kind == JointKind::Rest ? upper_h && !s.planks[jt.lower].horizontal()
                                                : upper_h && s.planks[jt.lower].horizontal();
-        if (!ok) throw InputError(file, where + ": the planks' orientations do not fit a " + kind + " joint");
+        if (!ok)
+            throw InputError(file,
+                             where + ": the planks' orientations do not fit a " + kind + " joint");
         if (joints[i].contains("flush")) {
             const Json& f = joints[i]["flush"];
             std::string ax = read_string(f, "axis", where + ".flush", file);
-            if (ax != "x" && ax != "y" && ax != "z") throw InputError(file, where + ".flush: axis must be x, y or z");
+            if (ax != "x" && ax != "y" && ax != "z")
+                throw InputError(file, where + ".flush: axis must be x, y or z");
             jt.flush = true;
             jt.flush_axis = ax == "x" ? 0 : ax == "y" ? 1 : 2;
             jt.flush_side = read_int(f, "side", -1, 1, where + ".flush", file);
@@ -195,18 +224,22 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
             std::string where = "constraints[" + std::to_string(i) + "]";
             LinearConstraint c;
             c.rhs = get_number(cons[i], "rhs", where, file);
-            if (cons[i].contains("kind") && cons[i]["kind"].is_string()) c.kind = cons[i]["kind"].get<std::string>();
+            if (cons[i].contains("kind") && cons[i]["kind"].is_string())
+                c.kind = cons[i]["kind"].get<std::string>();
             if (!cons[i].contains("terms") || !cons[i]["terms"].is_array())
                 throw InputError(file, where + ": 'terms' must be an array");
             for (const Json& t : cons[i]["terms"]) {
-                if (!t.is_array() || t.size() != 3 || !t[0].is_number_integer() || !t[1].is_string() || !t[2].is_number())
-                    throw InputError(file, where + ": each term is [plank, \"x|y|z|length\", coefficient]");
+                if (!t.is_array() || t.size() != 3 || !t[0].is_number_integer() ||
+                    !t[1].is_string() || !t[2].is_number())
+                    throw InputError(
+                        file, where + ": each term is [plank, \"x|y|z|length\", coefficient]");
                 int p = t[0].get<int>();
                 std::string ax = t[1].get<std::string>();
                 int k = ax == "x" ? 0 : ax == "y" ? 1 : ax == "z" ? 2 : ax == "length" ? 3 : -1;
                 double coef = t[2].get<double>();
                 if (p < 0 || p >= n || k < 0 || !std::isfinite(coef))
-                    throw InputError(file, where + ": bad term (plank out of range or unknown variable)");
+                    throw InputError(file,
+                                     where + ": bad term (plank out of range or unknown variable)");
                 c.terms.push_back({var_index(p, k), coef});
             }
             s.constraints.push_back(c);
@@ -217,6 +250,8 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
     return s;
 }
 
-Shelf read_shelf(const std::string& path) { return shelf_from_json(read_json_file(path), path); }
+Shelf read_shelf(const std::string& path) {
+    return shelf_from_json(read_json_file(path), path);
+}
 
 }  // namespace fab::shelf

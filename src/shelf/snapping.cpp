@@ -8,7 +8,9 @@ namespace {
 
 constexpr double kTol = 1e-6;
 
-double end_coord(const Plank& p, int side) { return p.center[p.length_axis()] + side * p.length / 2; }
+double end_coord(const Plank& p, int side) {
+    return p.center[p.length_axis()] + side * p.length / 2;
+}
 
 void set_extent(Plank& p, double lo_v, double hi_v) {
     p.center[p.length_axis()] = (lo_v + hi_v) / 2;
@@ -47,7 +49,8 @@ bool clear(const Shelf& s, const Box& b, int skip_a, int skip_b) {
     for (const Zone& z : s.avoid)
         if (overlaps(b, z.box)) return false;
     for (size_t i = 0; i < s.planks.size(); ++i)
-        if (int(i) != skip_a && int(i) != skip_b && overlaps(b, plank_box(s.planks[i], s.plank))) return false;
+        if (int(i) != skip_a && int(i) != skip_b && overlaps(b, plank_box(s.planks[i], s.plank)))
+            return false;
     return true;
 }
 
@@ -61,10 +64,11 @@ bool has_joints(const Shelf& s, int plank) {
 bool can_extend(const Shelf& s, int i, int side) {
     const Plank& p = s.planks[i];
     for (const Joint& j : s.joints) {
-        if ((j.kind == JointKind::Rest || j.kind == JointKind::Butt) && j.upper == i && j.side == side)
+        if ((j.kind == JointKind::Rest || j.kind == JointKind::Butt) && j.upper == i &&
+            j.side == side)
             return false;
-        if (j.kind == JointKind::Stand && j.lower == i && j.flush && j.flush_axis == p.length_axis() &&
-            j.flush_side == side)
+        if (j.kind == JointKind::Stand && j.lower == i && j.flush &&
+            j.flush_axis == p.length_axis() && j.flush_side == side)
             return false;
     }
     return true;
@@ -79,7 +83,8 @@ bool carry_support(const Shelf& s, int i, int side, double grow, int& index, Pla
     index = -1;
     for (const Joint& j : s.joints) {
         if (j.kind == JointKind::Butt && j.upper == i && j.side == side) return false;
-        if (j.kind == JointKind::Stand && j.lower == i && j.flush && j.flush_axis == ax && j.flush_side == side)
+        if (j.kind == JointKind::Stand && j.lower == i && j.flush && j.flush_axis == ax &&
+            j.flush_side == side)
             return false;
         if (j.kind == JointKind::Rest && j.upper == i && j.side == side) index = j.lower;
     }
@@ -144,7 +149,8 @@ Plank make_vertical(const Plank& a, const PlankStock& st, double lo_a, double z0
 void add_clearing_candidates(const Shelf& s, const Plank& a, double z0, double z1, int side,
                              std::vector<double>& out) {
     int ax = a.length_axis(), b = a.width_axis;
-    double T = s.plank.thickness, bl = a.center[b] - s.plank.width / 2, bh = a.center[b] + s.plank.width / 2;
+    double T = s.plank.thickness, bl = a.center[b] - s.plank.width / 2,
+           bh = a.center[b] + s.plank.width / 2;
     auto consider = [&](const Box& o) {
         if (std::min(o.max.z, z1) - std::max(o.min.z, z0) <= 0.01) return;
         if (std::min(o.max[b], bh) - std::max(o.min[b], bl) <= 0.01) return;
@@ -155,7 +161,9 @@ void add_clearing_candidates(const Shelf& s, const Plank& a, double z0, double z
     for (const Plank& p : s.planks) consider(plank_box(p, s.plank));
 }
 
-bool length_ok(const Shelf& s, const Plank& p) { return p.length <= s.stock.length + kTol; }
+bool length_ok(const Shelf& s, const Plank& p) {
+    return p.length <= s.stock.length + kTol;
+}
 
 SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) {
     const Plank& A = s.planks[e.plank];
@@ -197,7 +205,8 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
         Plank carried_to;
         bool blocked = false;
         for (int sd : {-1, 1}) {
-            double grow = sd < 0 ? lo(nb, s.plank, bl) - vb.min[bl] : vb.max[bl] - hi(nb, s.plank, bl);
+            double grow =
+                sd < 0 ? lo(nb, s.plank, bl) - vb.min[bl] : vb.max[bl] - hi(nb, s.plank, bl);
             if (grow <= kTol || can_extend(s, target, sd)) continue;
             if (!carry_support(s, target, sd, grow, carried, carried_to)) blocked = true;
         }
@@ -237,7 +246,8 @@ SnapOp snap_merge(const Shelf& s, Edge e, int target, const SnapParams& prm) {
     double gap = e.side * (end_coord(nb, -e.side) - end_coord(na, e.side));
     if (gap < -kTol || gap > prm.max_extension) return {};
     Plank m = na;
-    set_extent(m, std::min(end_coord(na, -1), end_coord(nb, -1)), std::max(end_coord(na, 1), end_coord(nb, 1)));
+    set_extent(m, std::min(end_coord(na, -1), end_coord(nb, -1)),
+               std::max(end_coord(na, 1), end_coord(nb, 1)));
     if (!length_ok(s, m) || !clear(s, plank_box(m, s.plank), e.plank, target)) return {};
     SnapOp op;
     op.kind = SnapKind::Merge;
@@ -266,7 +276,8 @@ SnapOp snap_butt(const Shelf& s, Edge e, int target, const SnapParams& prm) {
     if (bh > hi(B, s.plank, b) + kTol && !can_extend(s, target, +1)) return {};
     double ext_b = b2.length - B.length;
     if (ext_b > prm.max_extension || !length_ok(s, a2) || !length_ok(s, b2)) return {};
-    if (!clear(s, plank_box(a2, s.plank), e.plank, target) || !clear(s, plank_box(b2, s.plank), e.plank, target))
+    if (!clear(s, plank_box(a2, s.plank), e.plank, target) ||
+        !clear(s, plank_box(b2, s.plank), e.plank, target))
         return {};
     SnapOp op;
     op.kind = SnapKind::Butt;
@@ -297,7 +308,8 @@ void erase_plank(Shelf& s, int gone, int into) {
 
 bool edge_supported(const Shelf& s, Edge e) {
     for (const Joint& j : s.joints)
-        if ((j.kind == JointKind::Rest || j.kind == JointKind::Butt) && j.upper == e.plank && j.side == e.side)
+        if ((j.kind == JointKind::Rest || j.kind == JointKind::Butt) && j.upper == e.plank &&
+            j.side == e.side)
             return true;
     return false;
 }
@@ -397,9 +409,12 @@ std::vector<LinearConstraint> connection_constraints(const Shelf& s, const Joint
     switch (j.kind) {
         case JointKind::Rest: {  // vertical j.lower under the end j.side of horizontal j.upper
             int a = U.length_axis(), b = U.width_axis;
-            out.push_back(equal(f(j.lower, 2, +1), f(j.upper, 2, -1), "rest: vertical top = plank bottom"));
-            out.push_back(equal(f(j.lower, a, j.side), f(j.upper, a, j.side), "rest: vertical flush with plank end"));
-            out.push_back(equal(var(j.lower, b), var(j.upper, b), "rest: vertical centred on plank width"));
+            out.push_back(
+                equal(f(j.lower, 2, +1), f(j.upper, 2, -1), "rest: vertical top = plank bottom"));
+            out.push_back(equal(f(j.lower, a, j.side), f(j.upper, a, j.side),
+                                "rest: vertical flush with plank end"));
+            out.push_back(
+                equal(var(j.lower, b), var(j.upper, b), "rest: vertical centred on plank width"));
             break;
         }
         case JointKind::Stand: {  // vertical j.upper on horizontal j.lower (or the floor)
@@ -408,18 +423,21 @@ std::vector<LinearConstraint> connection_constraints(const Shelf& s, const Joint
                 break;
             }
             const Plank& L = s.planks[j.lower];
-            out.push_back(equal(f(j.upper, 2, -1), f(j.lower, 2, +1), "stand: vertical bottom = plank top"));
+            out.push_back(
+                equal(f(j.upper, 2, -1), f(j.lower, 2, +1), "stand: vertical bottom = plank top"));
             if (U.width_axis == L.width_axis)
                 out.push_back(equal(var(j.upper, L.width_axis), var(j.lower, L.width_axis),
                                     "stand: parallel planks aligned"));
             if (j.flush)
-                out.push_back(equal(f(j.upper, j.flush_axis, j.flush_side), f(j.lower, j.flush_axis, j.flush_side),
+                out.push_back(equal(f(j.upper, j.flush_axis, j.flush_side),
+                                    f(j.lower, j.flush_axis, j.flush_side),
                                     "stand: vertical flush with plank face"));
             break;
         }
         case JointKind::Butt: {
             int a = U.length_axis();
-            out.push_back(equal(f(j.upper, a, j.side), f(j.lower, a, -j.side), "butt: end touches side"));
+            out.push_back(
+                equal(f(j.upper, a, j.side), f(j.lower, a, -j.side), "butt: end touches side"));
             out.push_back(equal(var(j.upper, 2), var(j.lower, 2), "butt: same level"));
             break;
         }
@@ -433,7 +451,8 @@ std::vector<LinearConstraint> shelf_constraints(const Shelf& s) {
         int p = s.item_plank[k];
         if (p < 0) continue;
         LinearExpr top = face_expr(s.planks[p], p, s.plank, 2, +1);
-        out.push_back(equal(top, LinearExpr{{}, s.items[k].box.min.z}, "item '" + s.items[k].name + "' rests on plank"));
+        out.push_back(equal(top, LinearExpr{{}, s.items[k].box.min.z},
+                            "item '" + s.items[k].name + "' rests on plank"));
     }
     for (const Joint& j : s.joints)
         for (LinearConstraint& c : connection_constraints(s, j)) out.push_back(std::move(c));

@@ -20,9 +20,9 @@
 namespace fab::shelf {
 
 struct SnapParams {
-    double min_vertical = 20;     // mm, shortest vertical plank between two levels
-    double max_extension = 600;   // mm, how far a plank may grow to clear an obstacle
-    double align_tolerance = 0.5; // mm, planks closer than this are aligned
+    double min_vertical = 20;      // mm, shortest vertical plank between two levels
+    double max_extension = 600;    // mm, how far a plank may grow to clear an obstacle
+    double align_tolerance = 0.5;  // mm, planks closer than this are aligned
 };
 
 enum class SnapKind { None, Vertical, Merge, Butt, Pillar };
@@ -65,7 +65,11 @@ std::vector<LinearConstraint> connection_constraints(const Shelf& s, const Joint
 std::vector<LinearConstraint> shelf_constraints(const Shelf& s);
 
 // Extent of a plank along an axis.
-inline double lo(const Plank& p, const PlankStock& st, int axis) { return plank_box(p, st).min[axis]; }
-inline double hi(const Plank& p, const PlankStock& st, int axis) { return plank_box(p, st).max[axis]; }
+inline double lo(const Plank& p, const PlankStock& st, int axis) {
+    return plank_box(p, st).min[axis];
+}
+inline double hi(const Plank& p, const PlankStock& st, int axis) {
+    return plank_box(p, st).max[axis];
+}
 
 }  // namespace fab::shelf

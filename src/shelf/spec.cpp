@@ -50,23 +50,29 @@ void validate(const Spec& s, const std::string& file) {
         const Item& it = s.items[i];
         for (size_t j = i + 1; j < s.items.size(); ++j)
             if (overlaps(it.box, s.items[j].box, 1e-9))
-                throw InputError(file, "items '" + it.name + "' and '" + s.items[j].name + "' overlap");
+                throw InputError(file,
+                                 "items '" + it.name + "' and '" + s.items[j].name + "' overlap");
         for (const Zone& z : s.avoid)
             if (overlaps(it.box, z.box, 1e-9))
-                throw InputError(file, "item '" + it.name + "' is inside avoid zone '" + z.name + "'");
+                throw InputError(file,
+                                 "item '" + it.name + "' is inside avoid zone '" + z.name + "'");
         Vec3 size = it.box.size();
         double shorter = std::min(size.x, size.y), longer = std::max(size.x, size.y);
         if (shorter > w)
-            throw InputError(file, "item '" + it.name + "' cannot be supported: its footprint (" +
-                                       std::to_string(int(size.x)) + " x " + std::to_string(int(size.y)) +
-                                       " mm) is wider than the plank width " + std::to_string(int(w)) + " mm");
+            throw InputError(
+                file, "item '" + it.name + "' cannot be supported: its footprint (" +
+                          std::to_string(int(size.x)) + " x " + std::to_string(int(size.y)) +
+                          " mm) is wider than the plank width " + std::to_string(int(w)) + " mm");
         if (longer > s.stock.length)
-            throw InputError(file, "item '" + it.name + "' cannot be supported: it is longer than the " +
+            throw InputError(file, "item '" + it.name +
+                                       "' cannot be supported: it is longer than the " +
                                        std::to_string(int(s.stock.length)) + " mm stock plank");
         if (it.box.min.z < t + 20)
-            throw InputError(file, "item '" + it.name +
-                                       "' cannot be supported: it is too low for a plank and a pillar under it "
-                                       "(bottom at z = " + std::to_string(it.box.min.z) + " mm)");
+            throw InputError(
+                file, "item '" + it.name +
+                          "' cannot be supported: it is too low for a plank and a pillar under it "
+                          "(bottom at z = " +
+                          std::to_string(it.box.min.z) + " mm)");
         if (s.has_room)
             for (int k = 0; k < 3; ++k)
                 if (it.box.min[k] < s.room.min[k] - 1e-9 || it.box.max[k] > s.room.max[k] + 1e-9)
@@ -80,7 +86,8 @@ Spec parse_spec(const Json& j, const std::string& file) {
     if (!j.is_object()) throw InputError(file, "expected a JSON object with 'items'");
     Spec s;
     if (j.contains("plank")) {
-        s.plank.thickness = get_number_or(j["plank"], "thickness", s.plank.thickness, "plank", file);
+        s.plank.thickness =
+            get_number_or(j["plank"], "thickness", s.plank.thickness, "plank", file);
         s.plank.width = get_number_or(j["plank"], "width", s.plank.width, "plank", file);
     }
     if (j.contains("stock")) {
@@ -94,7 +101,8 @@ Spec parse_spec(const Json& j, const std::string& file) {
     check_positive(s.stock.length, "stock.length", file);
     check_positive(s.wood_density, "wood_density", file);
     check_positive(s.item_density, "item_density", file);
-    if (s.stock.kerf < 0 || s.stock.kerf > 50) throw InputError(file, "'stock.kerf' must be in [0, 50] mm");
+    if (s.stock.kerf < 0 || s.stock.kerf > 50)
+        throw InputError(file, "'stock.kerf' must be in [0, 50] mm");
     if (j.contains("room")) {
         s.has_room = true;
         s.room = get_box(j["room"], "room", file);
@@ -126,6 +134,8 @@ Spec parse_spec(const Json& j, const std::string& file) {
     return s;
 }
 
-Spec read_spec(const std::string& path) { return parse_spec(read_json_file(path), path); }
+Spec read_spec(const std::string& path) {
+    return parse_spec(read_json_file(path), path);
+}
 
 }  // namespace fab::shelf

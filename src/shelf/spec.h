@@ -25,6 +25,8 @@ Spec parse_spec(const Json& j, const std::string& file);
 Spec read_spec(const std::string& path);
 
 // Mass of a box of `density` g/cm^3 (mm^3 -> kg).
-inline double mass_from_volume(double volume_mm3, double density) { return volume_mm3 * density * 1e-6; }
+inline double mass_from_volume(double volume_mm3, double density) {
+    return volume_mm3 * density * 1e-6;
+}
 
 }  // namespace fab::shelf

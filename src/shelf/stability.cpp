@@ -27,7 +27,8 @@ std::vector<int> connected_groups(const Shelf& s, int* count) {
 }
 
 std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
-    std::sort(pts.begin(), pts.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    std::sort(pts.begin(), pts.end(),
+              [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
     pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
     if (pts.size() < 3) return pts;
     std::vector<Vec2> h(2 * pts.size());
@@ -93,7 +94,8 @@ StabilityReport check_stability(const Shelf& s, const StabilityParams& p) {
         c.grounded = !contacts[g].empty();
         c.support = convex_hull(contacts[g]);
         c.com_unloaded = wood_moment[g] / std::max(wood_mass[g], 1e-12);
-        c.com_loaded = (wood_moment[g] + item_moment[g]) / std::max(wood_mass[g] + item_mass[g], 1e-12);
+        c.com_loaded =
+            (wood_moment[g] + item_moment[g]) / std::max(wood_mass[g] + item_mass[g], 1e-12);
         c.margin_loaded = c.grounded ? signed_margin(c.support, c.com_loaded) : -1e9;
         c.margin_unloaded = c.grounded ? signed_margin(c.support, c.com_unloaded) : -1e9;
         double m = std::min(c.margin_loaded, c.margin_unloaded);

@@ -60,7 +60,8 @@ std::string item_names(const Shelf& s, int plank) {
 std::string blocker(const Shelf& s, const Box& b, int self) {
     if (s.has_room)
         for (int k = 0; k < 3; ++k)
-            if (b.min[k] < s.room.min[k] - 1e-6 || b.max[k] > s.room.max[k] + 1e-6) return "the room's walls";
+            if (b.min[k] < s.room.min[k] - 1e-6 || b.max[k] > s.room.max[k] + 1e-6)
+                return "the room's walls";
     for (const Item& it : s.items)
         if (overlaps(b, it.box)) return "item '" + it.name + "'";
     for (const Zone& z : s.avoid)
@@ -81,7 +82,8 @@ std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
         SnapOp g = snap_to_ground(s, e, p);
         if (g.valid()) ops.push_back(g);
     }
-    std::stable_sort(ops.begin(), ops.end(), [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
+    std::stable_sort(ops.begin(), ops.end(),
+                     [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
     return ops;
 }
 
@@ -89,7 +91,8 @@ std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
 Edge dead_edge(const Shelf& s, const SnapParams& p) {
     for (Edge e : free_edges(s)) {
         bool any = snap_to_ground(s, e, p).valid();
-        for (size_t t = 0; t < s.planks.size() && !any; ++t) any = snap_to_plank(s, e, int(t), p).valid();
+        for (size_t t = 0; t < s.planks.size() && !any; ++t)
+            any = snap_to_plank(s, e, int(t), p).valid();
         if (!any) return e;
     }
     return {};
@@ -141,7 +144,8 @@ void make_stable(Shelf& s, const SynthesisParams& p, SynthesisStats* stats) {
                 for (int side : {-1, 1}) {
                     bool has_vertical = false;
                     for (const Joint& j : s.joints)
-                        if (j.kind == JointKind::Rest && j.upper == pl && j.side == side) has_vertical = true;
+                        if (j.kind == JointKind::Rest && j.upper == pl && j.side == side)
+                            has_vertical = true;
                     if (has_vertical) continue;
                     SnapOp op = snap_to_ground(s, {pl, side}, p.snap);
                     if (!op.valid()) continue;
@@ -163,7 +167,6 @@ void make_stable(Shelf& s, const SynthesisParams& p, SynthesisStats* stats) {
         count(stats, SnapKind::Pillar);
     }
 }
-
 
 // Orientation from the footprint: the length along the item's longer side, except that an item
 // fitting the plank width either way follows the orientation most other items impose.
@@ -215,7 +218,9 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
             if (hit.empty()) continue;
         }
         if (!hit.empty())
-            throw InputError("", "item '" + spec.items[k].name + "' cannot be supported: a plank under it would cut into " + hit);
+            throw InputError("", "item '" + spec.items[k].name +
+                                     "' cannot be supported: a plank under it would cut into " +
+                                     hit);
         pl.id = int(s.planks.size());
         s.item_plank[k] = pl.id;
         s.planks.push_back(pl);
@@ -223,11 +228,13 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
     return s;
 }
 
-Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rng, SynthesisStats* stats) {
+Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rng,
+                 SynthesisStats* stats) {
     Shelf s = initial_shelf(spec, p);
     while (!free_edges(s).empty()) {
         Edge dead = dead_edge(s, p.snap);
-        std::vector<SnapOp> ops = dead.plank < 0 ? all_operations(s, p.snap) : std::vector<SnapOp>{};
+        std::vector<SnapOp> ops =
+            dead.plank < 0 ? all_operations(s, p.snap) : std::vector<SnapOp>{};
         // Take the cheapest (or a drawn) operation that leaves every other end some way to be held.
         std::vector<bool> tried(ops.size(), false);
         bool applied = false;
@@ -249,7 +256,8 @@ Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rn
         if (!applied) {
             if (victim.empty()) victim = item_names(s, free_edges(s).front().plank);
             throw InputError("", "item " + victim +
-                                     " cannot be supported: every way to hold an end of its plank runs into an item, "
+                                     " cannot be supported: every way to hold an end of its plank "
+                                     "runs into an item, "
                                      "an avoid zone, the walls or the stock length");
         }
     }
@@ -260,7 +268,8 @@ Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rn
     return s;
 }
 
-Shelf synthesize_variation(const Spec& spec, std::mt19937_64& rng, const SynthesisParams& p, int attempts) {
+Shelf synthesize_variation(const Spec& spec, std::mt19937_64& rng, const SynthesisParams& p,
+                           int attempts) {
     for (int k = 1;; ++k) {
         try {
             return synthesize(spec, p, &rng);

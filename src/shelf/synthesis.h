@@ -15,8 +15,8 @@ namespace fab::shelf {
 struct SynthesisParams {
     SnapParams snap;
     StabilityParams stability;
-    double min_horizontal = 50;           // mm
-    double variation_temperature = 150;   // mm of wood: weight exp(-(cost - best) / T)
+    double min_horizontal = 50;          // mm
+    double variation_temperature = 150;  // mm of wood: weight exp(-(cost - best) / T)
     int max_stability_pillars = 20;
 };
 
@@ -46,6 +46,8 @@ Shelf naive_shelf(const Spec& spec, const SynthesisParams& p = {});
 double wood_length(const Shelf& s);  // mm of plank, the sum of all plank lengths
 
 // A uniform double in [0, 1) from the generator's raw output (same bytes on every platform).
-inline double uniform01(std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; }
+inline double uniform01(std::mt19937_64& g) {
+    return double(g() >> 11) * 0x1.0p-53;
+}
 
 }  // namespace fab::shelf

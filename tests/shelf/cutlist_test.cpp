@@ -1,10 +1,11 @@
 // Cut list on stock planks: kerf accounting, exact optimum where first-fit decreasing is not.
+#include "shelf/cutlist.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "core/error.h"
-#include "shelf/cutlist.h"
 
 using namespace fab::shelf;
 
@@ -24,7 +25,8 @@ TEST(CutList, BranchAndBoundBeatsFirstFitDecreasing) {
     EXPECT_EQ(c.bars.size(), 3u);
     EXPECT_TRUE(c.optimal);
     EXPECT_EQ(c.lower_bound, 3);
-    CutList ffd_only = cut_pieces(pieces({481, 268, 227, 507, 460, 256, 289, 323}), {1000, 0}, {0, 0});
+    CutList ffd_only =
+        cut_pieces(pieces({481, 268, 227, 507, 460, 256, 289, 323}), {1000, 0}, {0, 0});
     EXPECT_EQ(ffd_only.bars.size(), 4u);
     EXPECT_FALSE(ffd_only.optimal);
     for (const StockBar& b : c.bars) {

@@ -1,11 +1,12 @@
 // Editing with topology kept (3.2.2): least-norm solve, Algorithm 9, and the property that random
 // drags never leave an infeasible or disconnected shelf.
+#include "shelf/edit.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "core/error.h"
-#include "shelf/edit.h"
 #include "shelf/feasibility.h"
 #include "shelf/linear_constraints.h"
 #include "shelf/spec.h"
@@ -104,5 +105,5 @@ TEST_P(Drags, ThousandRandomDragsStayFeasibleAndConnected) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shelf, Drags,
-                         ::testing::Values("books_three_levels", "tv_speakers", "window_wall", "pillar_room",
-                                           "random20"));
+                         ::testing::Values("books_three_levels", "tv_speakers", "window_wall",
+                                           "pillar_room", "random20"));

@@ -1,5 +1,7 @@
 // Synthesis (Algorithm 10) on every bundled example: stable, no collision, every item held, less
 // wood than the naive shelf; and the pieces it relies on (snapping, stability, JSON round trip).
+#include "shelf/synthesis.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -9,13 +11,13 @@
 #include "shelf/shelf_json.h"
 #include "shelf/snapping.h"
 #include "shelf/spec.h"
-#include "shelf/synthesis.h"
 
 using namespace fab::shelf;
 
 namespace {
 
-const char* kExamples[] = {"books_three_levels", "tv_speakers", "window_wall", "pillar_room", "random20"};
+const char* kExamples[] = {"books_three_levels", "tv_speakers", "window_wall", "pillar_room",
+                           "random20"};
 
 Spec example(const std::string& name) {
     return read_spec(std::string(FABSYNTH_SOURCE_DIR) + "/examples/shelf/" + name + ".json");
@@ -86,7 +88,8 @@ TEST(Synthesis, TwoItemsAtOneLevelShareOnePlankOnTwoPillars) {
 TEST(Synthesis, SeededVariationsRepeat) {
     Spec spec = example("random20");
     std::mt19937_64 a(11), b(11);
-    EXPECT_EQ(shelf_to_json(synthesize_variation(spec, a)).dump(), shelf_to_json(synthesize_variation(spec, b)).dump());
+    EXPECT_EQ(shelf_to_json(synthesize_variation(spec, a)).dump(),
+              shelf_to_json(synthesize_variation(spec, b)).dump());
 }
 
 TEST(Snapping, PillarCostIsItsHeightAndEmitsFloorConstraint) {
