@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "shelf/snapping.h"
+
 namespace fab::shelf {
 namespace {
 
@@ -147,6 +149,7 @@ Assessment assess(const Shelf& s, const FeasibilityParams& p) {
     a.collisions = int(collisions(s).size());
     a.supported = supported_items(s);
     a.connected = connected(s, p);
+    a.ends_held = free_edges(s).empty();
     StabilityReport st = check_stability(s, p.stability);
     a.stable = st.stable;
     a.margin = st.margin;
@@ -159,7 +162,8 @@ Assessment assess(const Shelf& s, const FeasibilityParams& p) {
     if (a.collisions && a.first_problem.empty()) a.first_problem = "collision";
     if (!a.stable && a.first_problem.empty()) a.first_problem = "unstable";
     a.feasible =
-        ineq && a.collisions == 0 && a.supported == int(s.items.size()) && a.connected && a.stable;
+        ineq && a.collisions == 0 && a.supported == int(s.items.size()) && a.connected &&
+                 a.ends_held && a.stable;
     return a;
 }
 

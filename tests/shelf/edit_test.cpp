@@ -87,7 +87,7 @@ class Drags : public ::testing::TestWithParam<const char*> {};
 TEST_P(Drags, ThousandRandomDragsStayFeasibleAndConnected) {
     Shelf s = synthesize(example(GetParam()));
     std::mt19937_64 rng(42);
-    int reached = 0;
+    int reached = 0, held = 0;
     for (int k = 0; k < 1000; ++k) {
         Move m;
         m.plank = int(rng() % s.planks.size());
@@ -98,10 +98,13 @@ TEST_P(Drags, ThousandRandomDragsStayFeasibleAndConnected) {
         ASSERT_TRUE(a.feasible) << "drag " << k << ": " << a.first_problem;
         ASSERT_TRUE(a.connected) << "drag " << k;
         ASSERT_EQ(a.collisions, 0) << "drag " << k;
+        ASSERT_TRUE(a.ends_held) << "drag " << k;
         reached += r.reached;
+        held += r.dynamic_constraints > 0;
         s = r.shelf;
     }
     EXPECT_GT(reached, 50);  // the drags do move things
+    EXPECT_GT(held, 20);     // and Algorithm 9 had to hold some of them back
 }
 
 INSTANTIATE_TEST_SUITE_P(Shelf, Drags,
