@@ -161,8 +161,7 @@ Assessment assess(const Shelf& s, const FeasibilityParams& p) {
         }
     if (a.collisions && a.first_problem.empty()) a.first_problem = "collision";
     if (!a.stable && a.first_problem.empty()) a.first_problem = "unstable";
-    a.feasible =
-        ineq && a.collisions == 0 && a.supported == int(s.items.size()) && a.connected &&
+    a.feasible = ineq && a.collisions == 0 && a.supported == int(s.items.size()) && a.connected &&
                  a.ends_held && a.stable;
     return a;
 }

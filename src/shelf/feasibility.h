@@ -49,7 +49,8 @@ struct Assessment {
     int collisions = 0;
     int supported = 0;
     bool connected = false;
-    bool ends_held = false;  // every end of every horizontal plank rests on a vertical or a butt joint
+    bool ends_held =
+        false;  // every end of every horizontal plank rests on a vertical or a butt joint
     bool stable = false;
     double margin = 0;
     std::string first_problem;

@@ -22,7 +22,10 @@ Shelf empty_shelf(const Spec& spec) {
 }
 
 // The plank under a set of items (same level): length along `la`, clamped into the room.
-Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double min_len) {
+// `margin` mm of plank beyond the items at each end (where the room allows) leaves room for a
+// vertical plank to stand on the end beside the items (Fig. 3.7 without growing the plank).
+Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double min_len,
+                  double margin) {
     int wa = 1 - la;
     Box u{{1e300, 1e300, 0}, {-1e300, -1e300, 0}};
     for (int k : items)
@@ -32,8 +35,13 @@ Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double 
         }
     Plank p;
     p.width_axis = wa;
-    p.length = std::max(u.max[la] - u.min[la], min_len);
-    p.center[la] = (u.min[la] + u.max[la]) / 2;
+    double lo_l = u.min[la] - margin, hi_l = u.max[la] + margin;
+    if (s.has_room) {
+        lo_l = std::min(u.min[la], std::max(lo_l, s.room.min[la]));
+        hi_l = std::max(u.max[la], std::min(hi_l, s.room.max[la]));
+    }
+    p.length = std::max(hi_l - lo_l, min_len);
+    p.center[la] = (lo_l + hi_l) / 2;
     p.center[wa] = (u.min[wa] + u.max[wa]) / 2;
     p.center.z = s.items[items[0]].box.min.z - s.plank.thickness / 2;
     if (s.has_room) {
@@ -42,9 +50,9 @@ Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double 
         double hi_c = std::min(s.room.max[wa] - W / 2, u.min[wa] + W / 2);
         if (lo_c <= hi_c) p.center[wa] = std::clamp(p.center[wa], lo_c, hi_c);
         double half = p.length / 2;
-        double lo_l = std::max(s.room.min[la] + half, u.max[la] - half);
-        double hi_l = std::min(s.room.max[la] - half, u.min[la] + half);
-        if (lo_l <= hi_l) p.center[la] = std::clamp(p.center[la], lo_l, hi_l);
+        double lo_c2 = std::max(s.room.min[la] + half, u.max[la] - half);
+        double hi_c2 = std::min(s.room.max[la] - half, u.min[la] + half);
+        if (lo_c2 <= hi_c2) p.center[la] = std::clamp(p.center[la], lo_c2, hi_c2);
     }
     return p;
 }
@@ -190,7 +198,7 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
     for (size_t k = 0; k < order.size(); ++k) order[k] = int(k);
     for (int k : order) {
         int la = length_axis_for(spec, size_t(k));
-        Plank pl = plank_under(s, {k}, la, p.min_horizontal);
+        Plank pl = plank_under(s, {k}, la, p.min_horizontal, p.end_margin);
         std::string hit = blocker(s, plank_box(pl, s.plank), -1);
         if (!hit.empty() && hit.rfind("the plank", 0) == 0) {
             // Side by side at one level: share the plank if all the items fit on one.
@@ -201,7 +209,7 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
                 for (size_t q = 0; q < s.items.size(); ++q)
                     if (s.item_plank[q] == int(i)) group.push_back(int(q));
                 int gla = s.planks[i].length_axis();
-                Plank shared = plank_under(s, group, gla, p.min_horizontal);
+                Plank shared = plank_under(s, group, gla, p.min_horizontal, p.end_margin);
                 double wspan = -1e300, wmin = 1e300;
                 for (int q : group) {
                     wspan = std::max(wspan, s.items[q].box.max[1 - gla]);
@@ -283,7 +291,7 @@ Shelf naive_shelf(const Spec& spec, const SynthesisParams& p) {
     Shelf s = empty_shelf(spec);
     for (size_t k = 0; k < spec.items.size(); ++k) {
         int la = length_axis_for(spec, k);
-        Plank pl = plank_under(s, {int(k)}, la, p.min_horizontal);
+        Plank pl = plank_under(s, {int(k)}, la, p.min_horizontal, 0);
         pl.id = int(s.planks.size());
         s.item_plank[k] = pl.id;
         s.planks.push_back(pl);

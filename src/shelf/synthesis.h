@@ -16,6 +16,7 @@ struct SynthesisParams {
     SnapParams snap;
     StabilityParams stability;
     double min_horizontal = 50;          // mm
+    double end_margin = 18;              // mm of plank left beyond the items at each end
     double variation_temperature = 150;  // mm of wood: weight exp(-(cost - best) / T)
     int max_stability_pillars = 20;
 };

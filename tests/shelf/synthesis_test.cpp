@@ -76,10 +76,11 @@ INSTANTIATE_TEST_SUITE_P(Shelf, Examples, ::testing::ValuesIn(kExamples));
 
 TEST(Synthesis, TwoItemsAtOneLevelShareOnePlankOnTwoPillars) {
     Shelf s = synthesize(two_items_one_level());
-    // Merge (cost 200) beats two pillars; then two pillars of 382 mm under the merged plank.
+    // Planks [-18, 318] and [482, 818] (18 mm end margins); merging them (cost 164) beats two
+    // pillars; then two pillars of 382 mm under the merged plank.
     ASSERT_EQ(s.planks.size(), 3u);
-    EXPECT_DOUBLE_EQ(s.planks[0].length, 800.0);
-    EXPECT_DOUBLE_EQ(wood_length(s), 800.0 + 2 * 382.0);
+    EXPECT_DOUBLE_EQ(s.planks[0].length, 836.0);
+    EXPECT_DOUBLE_EQ(wood_length(s), 836.0 + 2 * 382.0);
     EXPECT_EQ(s.item_plank[0], 0);
     EXPECT_EQ(s.item_plank[1], 0);
     EXPECT_DOUBLE_EQ(wood_length(naive_shelf(two_items_one_level())), 600.0 + 4 * 382.0);
@@ -102,8 +103,8 @@ TEST(Snapping, PillarCostIsItsHeightAndEmitsFloorConstraint) {
     fab::shelf::Box v = plank_box(s.planks[2], s.plank);
     EXPECT_DOUBLE_EQ(v.min.z, 0.0);
     EXPECT_DOUBLE_EQ(v.max.z, 382.0);
-    EXPECT_DOUBLE_EQ(v.min.x, 0.0);
-    EXPECT_DOUBLE_EQ(v.max.x, 18.0);
+    EXPECT_DOUBLE_EQ(v.min.x, -18.0);  // flush with the plank end, beside the item
+    EXPECT_DOUBLE_EQ(v.max.x, 0.0);
     s.constraints = shelf_constraints(s);
     std::vector<double> u = state_vector(s);
     for (const LinearConstraint& c : s.constraints) {
@@ -114,10 +115,10 @@ TEST(Snapping, PillarCostIsItsHeightAndEmitsFloorConstraint) {
 }
 
 TEST(Snapping, VerticalIntoAnItemIsRefusedOrMovedPastIt) {
-    // Upper plank directly above an item that covers the lower plank end to end: a vertical can
-    // only stand past the item, which needs both planks extended (Fig. 3.7).
+    // The upper plank ends above the lower plank's item: a vertical there would cut into it, so
+    // the upper plank grows until the vertical stands past the item (Fig. 3.7).
     Spec spec = parse_spec(fab::Json::parse(R"({"items": [
-        {"name": "low", "min": [0, 0, 400], "max": [600, 200, 700]},
+        {"name": "low", "min": [0, 0, 400], "max": [800, 200, 700]},
         {"name": "high", "min": [0, 0, 900], "max": [600, 200, 1000]}]})"),
                            "inline");
     Shelf s = initial_shelf(spec);
@@ -125,8 +126,9 @@ TEST(Snapping, VerticalIntoAnItemIsRefusedOrMovedPastIt) {
     ASSERT_TRUE(op.valid());
     EXPECT_EQ(op.kind, SnapKind::Vertical);
     fab::shelf::Box v = plank_box(op.vertical, s.plank);
-    EXPECT_GE(v.min.x, 600.0 - 1e-9);  // past the item
-    EXPECT_DOUBLE_EQ(op.cost, 18.0 + 18.0 + (891 - 391 - 18));
+    EXPECT_DOUBLE_EQ(v.min.x, 800.0);  // just past the item, on the lower plank's end margin
+    EXPECT_DOUBLE_EQ(op.cost, 200.0 + (891 - 391 - 18));  // upper plank 618 -> 818, vertical 482
+    EXPECT_TRUE(op.flush);
 }
 
 TEST(Stability, MarginOfASymmetricTableIsHalfTheDepth) {
