@@ -82,6 +82,7 @@ struct Joint {
     int side = 0;                // +1/-1: which end of the horizontal plank (Rest, Butt)
     bool flush = false;          // Stand: the vertical is flush with an end/face of `lower`
     int flush_axis = 0, flush_side = 0;
+    double overhang = 0;  // Rest: the plank end sticks out this far past the vertical (mm)
 };
 
 // A linear equality sum(coef * U[var]) = rhs over U(S); var = 4 * plank + (0 x, 1 y, 2 z, 3

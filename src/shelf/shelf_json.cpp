@@ -90,6 +90,7 @@ Json shelf_to_json(const Shelf& s) {
         Json o = {{"kind", joint_name(jt.kind)}, {"upper", jt.upper}, {"lower", jt.lower}};
         if (jt.kind != JointKind::Stand) o["side"] = jt.side;
         if (jt.flush) o["flush"] = {{"axis", axis_name(jt.flush_axis)}, {"side", jt.flush_side}};
+        if (jt.overhang > 0) o["overhang"] = tidy(jt.overhang);
         joints.push_back(o);
     }
     j["joints"] = joints;
@@ -215,6 +216,11 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
             jt.flush = true;
             jt.flush_axis = ax == "x" ? 0 : ax == "y" ? 1 : 2;
             jt.flush_side = read_int(f, "side", -1, 1, where + ".flush", file);
+        }
+        if (joints[i].contains("overhang")) {
+            jt.overhang = get_number(joints[i], "overhang", where, file);
+            if (jt.overhang < 0 || jt.overhang > 1e5)
+                throw InputError(file, where + ": bad overhang");
         }
         s.joints.push_back(jt);
     }

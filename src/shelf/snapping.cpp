@@ -154,11 +154,19 @@ void add_clearing_candidates(const Shelf& s, const Plank& a, double z0, double z
     auto consider = [&](const Box& o) {
         if (std::min(o.max.z, z1) - std::max(o.min.z, z0) <= 0.01) return;
         if (std::min(o.max[b], bh) - std::max(o.min[b], bl) <= 0.01) return;
-        out.push_back(side > 0 ? o.max[ax] : o.min[ax] - T);
+        out.push_back(side > 0 ? o.max[ax] : o.min[ax] - T);  // past it (the plank grows)
+        out.push_back(side > 0 ? o.min[ax] - T : o.max[ax]);  // short of it (the end overhangs)
     };
     for (const Item& it : s.items) consider(it.box);
     for (const Zone& z : s.avoid) consider(z.box);
     for (const Plank& p : s.planks) consider(plank_box(p, s.plank));
+}
+
+// An inward vertical (ext < 0) must lie under the plank.
+bool overhang_out_of(const Plank& a, const Shelf& s, double lo_a, double ext) {
+    if (ext >= 0) return false;
+    int ax = a.length_axis();
+    return lo_a < lo(a, s.plank, ax) - kTol || lo_a + s.plank.thickness > hi(a, s.plank, ax) + kTol;
 }
 
 bool length_ok(const Shelf& s, const Plank& p) {
@@ -188,9 +196,11 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
     SnapOp best;
     for (double lo_a : cands) {
         double t = e.side > 0 ? lo_a + T : lo_a, ext = e.side * (t - e0);
-        if (ext < -kTol || ext > prm.max_extension) continue;
+        if (ext < -prm.max_overhang - kTol || ext > prm.max_extension) continue;
         if (ext > kTol && !can_extend(s, e.plank, e.side)) continue;
+        double overhang = std::max(0.0, -ext);
         Plank a2 = ext > kTol ? extended_to(na, e.side, t) : na;
+        if (lo_a < lo(a2, s.plank, a) - kTol || lo_a + T > hi(a2, s.plank, a) + kTol) continue;
         Plank v = make_vertical(a2, s.plank, lo_a, z0, z1);
         Box vb = plank_box(v, s.plank);
         Plank b2 = nb;
@@ -211,7 +221,7 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
             if (!carry_support(s, target, sd, grow, carried, carried_to)) blocked = true;
         }
         if (blocked) continue;
-        double cost = ext + ext_b + h;
+        double cost = std::max(ext, 0.0) + ext_b + h + prm.overhang_penalty * overhang;
         if (!(cost < best.cost - 1e-9)) continue;
         if (!length_ok(s, a2) || !length_ok(s, b2)) continue;
         if (!clear(s, vb, e.plank, target) || !clear(s, plank_box(a2, s.plank), e.plank, target) ||
@@ -224,6 +234,7 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
         best.new_a = a2;
         best.new_b = b2;
         best.vertical = v;
+        best.overhang = overhang;
         best.carried = carried;
         best.carried_to = carried_to;
         Box bb = plank_box(b2, s.plank);
@@ -348,9 +359,11 @@ SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& prm) {
     SnapOp best;
     for (double lo_a : cands) {
         double t = e.side > 0 ? lo_a + T : lo_a, ext = e.side * (t - e0);
-        if (ext < -kTol || ext > prm.max_extension) continue;
+        if (ext < -prm.max_overhang - kTol || ext > prm.max_extension) continue;
         if (ext > kTol && !can_extend(s, e.plank, e.side)) continue;
-        double cost = z1 + ext;
+        if (overhang_out_of(A, s, lo_a, ext)) continue;
+        double overhang = std::max(0.0, -ext);
+        double cost = z1 + std::max(ext, 0.0) + prm.overhang_penalty * overhang;
         if (!(cost < best.cost - 1e-9)) continue;
         Plank a2 = ext > kTol ? extended_to(A, e.side, t) : A;
         Plank v = make_vertical(a2, s.plank, lo_a, 0, z1);
@@ -362,6 +375,7 @@ SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& prm) {
         best.cost = cost;
         best.new_a = a2;
         best.vertical = v;
+        best.overhang = overhang;
     }
     return best;
 }
@@ -392,7 +406,9 @@ void apply_snap(Shelf& s, const SnapOp& op) {
     int v = int(s.planks.size());
     s.planks.push_back(op.vertical);
     s.planks.back().id = v;
-    s.joints.push_back({JointKind::Rest, A, v, op.edge.side});
+    Joint rest{JointKind::Rest, A, v, op.edge.side};
+    rest.overhang = op.overhang;
+    s.joints.push_back(rest);
     Joint stand{JointKind::Stand, v, B, 0};
     stand.flush = op.flush;
     stand.flush_axis = op.flush_axis;
@@ -411,8 +427,9 @@ std::vector<LinearConstraint> connection_constraints(const Shelf& s, const Joint
             int a = U.length_axis(), b = U.width_axis;
             out.push_back(
                 equal(f(j.lower, 2, +1), f(j.upper, 2, -1), "rest: vertical top = plank bottom"));
-            out.push_back(equal(f(j.lower, a, j.side), f(j.upper, a, j.side),
-                                "rest: vertical flush with plank end"));
+            LinearExpr end = f(j.upper, a, j.side);
+            end.constant -= j.side * j.overhang;
+            out.push_back(equal(f(j.lower, a, j.side), end, "rest: vertical under plank end"));
             out.push_back(
                 equal(var(j.lower, b), var(j.upper, b), "rest: vertical centred on plank width"));
             break;

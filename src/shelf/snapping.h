@@ -23,6 +23,8 @@ struct SnapParams {
     double min_vertical = 20;      // mm, shortest vertical plank between two levels
     double max_extension = 600;    // mm, how far a plank may grow to clear an obstacle
     double align_tolerance = 0.5;  // mm, planks closer than this are aligned
+    double max_overhang = 250;     // mm a plank end may stick out past the vertical under it
+    double overhang_penalty = 1;   // cost per mm of overhang (so flush ends win at equal wood)
 };
 
 enum class SnapKind { None, Vertical, Merge, Butt, Pillar };
@@ -38,9 +40,10 @@ struct SnapOp {
     Edge edge;
     int target = -1;  // the other horizontal plank (-1: ground)
     double cost = std::numeric_limits<double>::infinity();
-    Plank new_a, new_b;  // the edge's plank and the target after the operation
-    Plank vertical;      // the added vertical plank (Vertical, Pillar)
-    int carried = -1;    // a vertical under the target's end that moves with the grown end
+    Plank new_a, new_b;   // the edge's plank and the target after the operation
+    Plank vertical;       // the added vertical plank (Vertical, Pillar)
+    double overhang = 0;  // how far the plank end sticks out past the vertical
+    int carried = -1;     // a vertical under the target's end that moves with the grown end
     Plank carried_to;
     bool flush = false;  // the vertical is flush with a face of the target
     int flush_axis = 0, flush_side = 0;
