@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/progress.h"
 
 namespace fab::shelf {
 namespace {
@@ -239,7 +240,10 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
 Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rng,
                  SynthesisStats* stats) {
     Shelf s = initial_shelf(spec, p);
+    const long ends = long(free_edges(s).size());
+    Progress bar("shelf synthesis", ends);
     while (!free_edges(s).empty()) {
+        bar.set(ends - long(free_edges(s).size()));
         Edge dead = dead_edge(s, p.snap);
         std::vector<SnapOp> ops =
             dead.plank < 0 ? all_operations(s, p.snap) : std::vector<SnapOp>{};
