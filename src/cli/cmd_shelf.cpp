@@ -85,7 +85,12 @@ int run_shelf(const Args& args) {
     Stopwatch sw;
     shelf::Shelf result, naive;
     try {
-        result = shelf::synthesize(spec);
+        bool fallback = false;
+        result = shelf::synthesize_robust(spec, {}, 30, &fallback);
+        if (fallback)
+            std::fprintf(stderr,
+                         "fabsynth: note: the greedy synthesis got stuck; kept the best of 30 "
+                         "random variations\n");
         naive = shelf::naive_shelf(spec);
     } catch (const InputError& e) {
         throw InputError(e.file().empty() ? spec_path : e.file(), e.what());

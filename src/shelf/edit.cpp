@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "shelf/shelf_json.h"
 
 namespace fab::shelf {
 
@@ -58,6 +59,22 @@ EditResult edit_shelf(const Shelf& s, const std::vector<Move>& moves, const Dyna
     r.feasible = assess(r.shelf, p.feasibility).feasible;
     r.seconds = sw.seconds();
     return r;
+}
+
+Json edit_shelf_json(const Json& shelf, const std::vector<Move>& moves, const std::string& file,
+                     const DynamicParams& p) {
+    Shelf s = shelf_from_json(shelf, file);
+    EditResult r;
+    try {
+        r = edit_shelf(s, moves, p);
+    } catch (const InputError& e) {
+        throw InputError(file, e.what());
+    }
+    return {{"shelf", shelf_to_json(r.shelf)},
+            {"reached", r.reached},
+            {"feasible", r.feasible},
+            {"dynamic_constraints", r.dynamic_constraints},
+            {"seconds", r.seconds}};
 }
 
 }  // namespace fab::shelf

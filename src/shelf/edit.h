@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/json_io.h"
 #include "shelf/dynamic_feasibility.h"
 #include "shelf/plank.h"
 
@@ -31,5 +32,10 @@ struct EditResult {
 // feasibility stops or redirects the move where it would break. Throws InputError on a plank id
 // out of range.
 EditResult edit_shelf(const Shelf& s, const std::vector<Move>& moves, const DynamicParams& p = {});
+
+// The same on shelf.json documents (what the web page sends and gets back): {"shelf": {...},
+// "reached", "feasible", "dynamic_constraints", "seconds"}. Throws InputError naming `file`.
+Json edit_shelf_json(const Json& shelf, const std::vector<Move>& moves,
+                     const std::string& file = "shelf.json", const DynamicParams& p = {});
 
 }  // namespace fab::shelf

@@ -138,6 +138,7 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
                   read_vec(j["room"], "max", "room", file)};
     }
     const Json& planks = array_field(j, "planks", file);
+    if (planks.size() > 5000) throw InputError(file, "too many planks (at most 5000)");
     for (size_t i = 0; i < planks.size(); ++i) {
         std::string where = "planks[" + std::to_string(i) + "]";
         const Json& e = planks[i];

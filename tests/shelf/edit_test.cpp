@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "shelf/feasibility.h"
 #include "shelf/linear_constraints.h"
+#include "shelf/shelf_json.h"
 #include "shelf/spec.h"
 #include "shelf/synthesis.h"
 
@@ -79,6 +80,15 @@ TEST(Edit, ParsesMoves) {
     EXPECT_THROW(parse_move("x=1"), fab::InputError);
     EXPECT_THROW(parse_move("1.x=abc"), fab::InputError);
     EXPECT_THROW(edit_shelf(synthesize(example("tv_speakers")), {{999, 0, 1.0}}), fab::InputError);
+}
+
+TEST(Edit, JsonCallForTheWebPage) {
+    Shelf s = synthesize(example("tv_speakers"));
+    fab::Json out = edit_shelf_json(shelf_to_json(s), {{0, 3, 40.0}});
+    EXPECT_TRUE(out["feasible"].get<bool>());
+    Shelf back = shelf_from_json(out["shelf"], "mem");
+    EXPECT_EQ(back.planks.size(), s.planks.size());
+    EXPECT_THROW(edit_shelf_json(fab::Json::parse(R"({"planks": 3})"), {}), fab::InputError);
 }
 
 class Drags : public ::testing::TestWithParam<const char*> {};

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "core/error.h"
 #include "shelf/export.h"
 #include "shelf/feasibility.h"
 #include "shelf/shelf_json.h"
@@ -158,4 +159,16 @@ TEST(Export, ObjHasEightVerticesAndTwelveFacesPerPlank) {
         }
     EXPECT_EQ(v, 8 * s.planks.size());
     EXPECT_EQ(f, 12 * s.planks.size());
+}
+
+TEST(Synthesis, RobustFallbackHoldsALayoutTheGreedyCannot) {
+    Spec spec = read_spec(std::string(FABSYNTH_SOURCE_DIR) + "/tests/shelf/data/greedy_stuck.json");
+    EXPECT_THROW(synthesize(spec), fab::InputError);
+    bool fallback = false;
+    Shelf s = synthesize_robust(spec, {}, 30, &fallback);
+    EXPECT_TRUE(fallback);
+    Assessment a = assess(s);
+    EXPECT_TRUE(a.feasible) << a.first_problem;
+    EXPECT_EQ(a.supported, int(spec.items.size()));
+    EXPECT_LT(wood_length(s), wood_length(naive_shelf(spec)));
 }
