@@ -172,3 +172,21 @@ TEST(Synthesis, RobustFallbackHoldsALayoutTheGreedyCannot) {
     EXPECT_EQ(a.supported, int(spec.items.size()));
     EXPECT_LT(wood_length(s), wood_length(naive_shelf(spec)));
 }
+
+// Metamorphic: moving the whole room (items, zones, walls) moves the shelf, nothing else.
+TEST_P(Examples, TranslatedRoomGivesTheSameShelf) {
+    Spec spec = example(GetParam());
+    Spec moved = spec;
+    const fab::Vec3 d{1024, 512, 0};  // exact in binary: no rounding differences
+    for (Item& it : moved.items) it.box = {it.box.min + d, it.box.max + d};
+    for (Zone& z : moved.avoid) z.box = {z.box.min + d, z.box.max + d};
+    moved.room = {spec.room.min + d, spec.room.max + d};
+    Shelf a = synthesize(spec), b = synthesize(moved);
+    ASSERT_EQ(a.planks.size(), b.planks.size());
+    EXPECT_NEAR(wood_length(a), wood_length(b), 1e-6);
+    for (size_t i = 0; i < a.planks.size(); ++i) {
+        EXPECT_NEAR(a.planks[i].center.x + d.x, b.planks[i].center.x, 1e-6);
+        EXPECT_NEAR(a.planks[i].center.y + d.y, b.planks[i].center.y, 1e-6);
+        EXPECT_NEAR(a.planks[i].center.z, b.planks[i].center.z, 1e-6);
+    }
+}
