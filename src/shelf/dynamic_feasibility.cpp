@@ -72,6 +72,12 @@ DynamicResult dynamic_feasibility(const Shelf& s, const std::vector<LinearConstr
     res.u = base;
     res.start_feasible = check.ok(base);
     if (!res.start_feasible) return res;
+    double step = std::min(p.sample_mm, s.plank.thickness / 2);
+    for (const Item& it : s.items)
+        for (int k = 0; k < 3; ++k) step = std::min(step, it.box.size()[k] / 2);
+    for (const Zone& z : s.avoid)
+        for (int k = 0; k < 3; ++k) step = std::min(step, z.box.size()[k] / 2);
+    step = std::max(step, 0.05);
     std::vector<LinearConstraint> dynamic;
     std::set<std::tuple<int, int, int, int>> added;  // (inequality | pair kind, plank, other, face)
     for (res.rounds = 0; res.rounds < p.max_rounds; ++res.rounds) {
@@ -94,7 +100,7 @@ DynamicResult dynamic_feasibility(const Shelf& s, const std::vector<LinearConstr
             maxd = std::max(maxd, std::abs(d[i] = sol.u[i] - base[i]));
         // Search the first violation: coarse scan, then bisection on alpha (lines 4-12).
         double l = 0, r = 1;
-        int steps = std::max(1, int(std::ceil(maxd / p.sample_mm)));
+        int steps = std::max(1, int(std::ceil(maxd / step)));
         for (int i = 1; i <= steps; ++i) {
             double a = double(i) / steps;
             if (!check.ok(along(base, d, a))) {

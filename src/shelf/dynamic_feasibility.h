@@ -14,8 +14,9 @@ namespace fab::shelf {
 struct DynamicParams {
     FeasibilityParams feasibility;
     double epsilon_mm = 0.01;  // bisection stops when the bracket moves planks less than this
-    double sample_mm = 4;      // coarse scan step before bisecting (no obstacle is skipped over)
-    int max_rounds = 40;       // recursion depth (dynamic constraints added)
+    double sample_mm = 9;  // coarse scan step before bisecting; never more than half the thinnest
+                           // plank, item or zone, so no obstacle is skipped over
+    int max_rounds = 40;   // recursion depth (dynamic constraints added)
 };
 
 struct DynamicResult {
