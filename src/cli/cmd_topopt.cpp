@@ -1,14 +1,160 @@
-#include "cli/commands.h"
+// `fabsynth topopt PROBLEM.json -o OUTDIR` and `fabsynth topopt --preset mbb ... -o OUTDIR`:
+// SIMP topology optimisation, then outline extraction; writes density.png, outline.svg,
+// outline.dxf and result.json into OUTDIR (and --report FILE.json).
+#include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+
+#include "cli/commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_io.h"
+#include "core/progress.h"
+#include "topopt/problem_json.h"
+#include "topopt/topopt.h"
 
 namespace fab::cli {
 
-int run_topopt(const Args& args) {
-    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-        std::printf("fabsynth topopt: topology optimisation is not built in this version yet.\n");
-        return 0;
+namespace {
+
+struct TopoptArgs {
+    std::string problem, preset, out, report, filter, solver = "cholmod";
+    int nelx = 60, nely = 20, max_iter = 0, png_scale = 0;
+    double volfrac = 0, penal = 0, rmin = 0, tol = 0;
+};
+
+topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app) {
+    topopt::Problem p;
+    if (!a.preset.empty()) {
+        if (a.preset != "mbb") throw InputError("", "unknown preset '" + a.preset + "' (known: mbb)");
+        if (!a.problem.empty()) throw InputError("", "give either PROBLEM.json or --preset, not both");
+        p = topopt::mbb_problem(a.nelx, a.nely, 0.5, 3.0, 1.5, topopt::Filter::Sensitivity);
+    } else {
+        if (a.problem.empty()) throw InputError("", "give a PROBLEM.json or --preset mbb (see --help)");
+        if (app.count("--nelx") || app.count("--nely"))
+            throw InputError("", "--nelx/--nely apply to --preset only (a problem file gives its domain in mm)");
+        p = topopt::read_problem(a.problem);
     }
-    return not_built("topopt", "topology optimisation");
+    if (app.count("--volfrac")) p.volfrac = a.volfrac, p.volfrac_schedule.clear();
+    if (app.count("--penal")) p.penal = a.penal;
+    if (app.count("--rmin")) p.rmin = a.rmin;
+    if (app.count("--tol")) p.tol = a.tol;
+    if (app.count("--filter")) p.filter = topopt::parse_filter(a.filter, "");
+    if (app.count("--max-iter")) p.max_iter = a.max_iter;
+    topopt::validate(p);
+    return p;
+}
+
+Json result_json(const topopt::Problem& p, const topopt::Result& r, const topopt::Connectivity& conn,
+                 const Paths& outline) {
+    Json j;
+    j["nelx"] = p.nelx;
+    j["nely"] = p.nely;
+    j["element_size_mm"] = p.h;
+    j["origin_mm"] = {p.origin.x, p.origin.y};
+    j["filter"] = topopt::filter_name(p.filter);
+    j["compliance"] = r.compliance;
+    j["case_compliance"] = r.case_compliance;
+    j["volume_fraction"] = r.volume_fraction;
+    j["iterations"] = r.iterations;
+    j["converged"] = r.converged;
+    j["compliance_history"] = r.compliance_history;
+    j["change_history"] = r.change_history;
+    j["connected"] = conn.connected;
+    j["components"] = conn.components;
+    j["outline_area_mm2"] = area(outline);
+    Json stages = Json::array();
+    for (const auto& s : r.stages)
+        stages.push_back({{"volfrac", s.volfrac}, {"iterations", s.iterations}, {"compliance", s.compliance}});
+    j["stages"] = stages;
+    j["densities"] = r.densities;  // row-major, row 0 at the bottom (y up)
+    return j;
+}
+
+}  // namespace
+
+int run_topopt(const Args& args) {
+    CLI::App app{"fabsynth topopt: 2D SIMP topology optimisation (minimum compliance, top88 formulation)",
+                 "fabsynth topopt"};
+    TopoptArgs a;
+    app.add_option("problem", a.problem, "problem file (JSON, millimetres; see docs/readme/topopt.md)");
+    app.add_option("--preset", a.preset, "built-in problem instead of a file: mbb (top88's MBB half-beam)");
+    app.add_option("--nelx", a.nelx, "preset: elements along x")->check(CLI::Range(1, 100000));
+    app.add_option("--nely", a.nely, "preset: elements along y")->check(CLI::Range(1, 100000));
+    app.add_option("--volfrac", a.volfrac, "target volume fraction in (0, 1] (preset default 0.5)");
+    app.add_option("--penal", a.penal, "SIMP penalty (default 3)");
+    app.add_option("--rmin", a.rmin, "filter radius in elements (preset default 1.5)");
+    app.add_option("--filter", a.filter, "sensitivity | density | none (preset default sensitivity)");
+    app.add_option("--max-iter", a.max_iter, "stop after N iterations (default: 1000 preset, 200 file)");
+    app.add_option("--tol", a.tol, "stop when the max density change is at most this (default 0.01)");
+    app.add_option("--solver", a.solver, "cholmod (default) | eigen");
+    app.add_option("--png-scale", a.png_scale, "pixels per element in density.png (default: auto)");
+    app.add_option("--report", a.report, "write figures (compliance, volume_fraction, iterations, seconds)");
+    app.add_option("-o,--output", a.out, "output directory")->required();
+    try {
+        std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
+        app.parse(reversed);
+    } catch (const CLI::CallForHelp&) {
+        std::printf("%s", app.help().c_str());
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        throw InputError("", std::string(e.what()) + " (see fabsynth topopt --help)");
+    }
+    Stopwatch total;
+    topopt::Problem p = make_problem(a, app);
+    topopt::Options options;
+    if (a.solver == "eigen")
+        options.solver = topopt::Solver::EigenLDLT;
+    else if (a.solver != "cholmod")
+        throw InputError("", "--solver must be cholmod or eigen, got '" + a.solver + "'");
+
+    topopt::Result r;
+    {
+        long budget = long(p.max_iter) * long(std::max<size_t>(1, p.volfrac_schedule.size()));
+        Progress bar("topopt", budget);
+        char note[128];
+        r = topopt::optimize(p, options, [&](const topopt::Iteration& it) {
+            std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration, it.compliance,
+                          it.volume, it.change);
+            bar.set(it.iteration);
+            bar.set_note(note);
+            return true;
+        });
+    }
+    Stopwatch post;
+    Paths shape = topopt::outline(p, r.densities);
+    topopt::Connectivity conn = topopt::check_connectivity(p, r.densities, topopt::support_and_load_points(p));
+    std::filesystem::create_directories(a.out);
+    const std::string dir = a.out + "/";
+    int scale = a.png_scale > 0 ? a.png_scale : std::max(1, std::min(8, 1200 / std::max(p.nelx, p.nely)));
+    write_png(dir + "density.png", topopt::density_image(p, r.densities, scale));
+    write_file_atomic(dir + "outline.svg", topopt::outline_svg(p, shape));
+    write_file_atomic(dir + "outline.dxf", topopt::outline_dxf(p, shape));
+    write_json_file(dir + "result.json", result_json(p, r, conn, shape));
+    const double post_seconds = post.seconds();
+    if (!a.report.empty()) {
+        Json rep;
+        rep["compliance"] = r.compliance;
+        rep["first_compliance"] = r.compliance_history.empty() ? 0.0 : r.compliance_history.front();
+        rep["volume_fraction"] = r.volume_fraction;
+        rep["iterations"] = r.iterations;
+        rep["converged"] = r.converged;
+        rep["connected"] = conn.connected;
+        rep["elements"] = p.elements();
+        rep["load_cases"] = p.loads.size();
+        const double optimise = r.seconds - r.setup_seconds;
+        rep["seconds"] = {{"setup", r.setup_seconds},
+                          {"optimize", optimise},
+                          {"per_iteration", r.iterations ? optimise / r.iterations : 0.0},
+                          {"postprocess", post_seconds},
+                          {"total", total.seconds()}};
+        write_json_file(a.report, rep);
+    }
+    std::printf("compliance %.4f after %d iterations%s, volume %.4f, %s; wrote %s{density.png,outline.svg,"
+                "outline.dxf,result.json}\n",
+                r.compliance, r.iterations, r.converged ? " (converged)" : "", r.volume_fraction,
+                conn.connected ? "supports and loads connected" : "NOT connected", dir.c_str());
+    return 0;
 }
 
 }  // namespace fab::cli

@@ -5,6 +5,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <cstdio>
 
 #include "core/error.h"
 
@@ -131,7 +132,7 @@ long FemSolver::nonzeros() const { return long(impl_->rows.size()); }
 
 double FemSolver::factor_nonzeros() const {
     const Impl& m = *impl_;
-    if (m.solver == Solver::Cholmod) return m.common.lnz;
+    if (m.solver == Solver::Cholmod) { std::fprintf(stderr, "fl %g method %d ordering %d super %d\n", m.common.fl, m.common.selected, m.common.method[m.common.selected].ordering, m.L->is_super); return m.common.lnz; }
     return m.eigen_analysed ? double(m.ldlt.matrixL().nestedExpression().nonZeros()) : 0.0;
 }
 
