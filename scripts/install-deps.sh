@@ -9,6 +9,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libtbb-dev libembree-dev
   nlohmann-json3-dev libcli11-dev libmuparser-dev lib3mf-dev libstb-dev
   libcpp-httplib-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libopenblas0-serial
 )
 if [ "${FABSYNTH_WEB_DEPS:-0}" = 1 ]; then packages+=(chromium nodejs npm); fi
 

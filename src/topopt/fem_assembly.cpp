@@ -1,11 +1,11 @@
 #include "topopt/fem_assembly.h"
 
 #include <cholmod.h>
+#include <omp.h>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
-#include <cstdio>
 
 #include "core/error.h"
 
@@ -64,9 +64,17 @@ struct FemSolver::Impl {
     }
 };
 
+static cholmod_sparse* make_cholmod_pattern(FemSolver::Impl& m) {
+    cholmod_sparse* A = cholmod_allocate_sparse(m.n, m.n, m.rows.size(), 1, 1, -1, CHOLMOD_REAL, &m.common);
+    if (!A) throw std::runtime_error("CHOLMOD: out of memory");
+    std::copy(m.colptr.begin(), m.colptr.end(), static_cast<int*>(A->p));
+    std::copy(m.rows.begin(), m.rows.end(), static_cast<int*>(A->i));
+    return A;
+}
+
 FemSolver::FemSolver(const Problem& p, Solver solver)
     : problem_(p), ke_(q4_stiffness(p.nu)), impl_(std::make_unique<Impl>()) {
-    const int ndof = p.dofs(), ne = p.elements();
+    const int ndof = p.dofs();
     free_index_.assign(ndof, 0);
     for (int d : p.fixed_dofs) free_index_[d] = -1;
     for (int d = 0; d < ndof; ++d)
@@ -80,7 +88,52 @@ FemSolver::FemSolver(const Problem& p, Solver solver)
     m.solver = solver;
     m.n = int(free_.size());
 
-    // Pattern: rows r >= c of every column c, gathered per column then sorted.
+    build_pattern();
+    if (solver != Solver::Cholmod) return;
+
+    // CHOLMOD runs a 4-thread OpenMP team for every supernode; on small 2D supernodes the team
+    // start/stop (futex system calls) costs more than it saves, so its regions run on one thread.
+    omp_set_max_active_levels(0);
+    cholmod_start(&m.common);
+    m.common.print = 0;  // errors become InputError, not stderr noise
+    // Fill-reducing ordering (CHOLMOD's choice of AMD / METIS, postordered) on the natural
+    // numbering, then the free dofs renumbered in that order and analysed again with the natural
+    // ordering: cholmod_factorize then works on our lower triangle directly, without the two
+    // permuted transposes it would otherwise make at every iteration.
+    {
+        cholmod_sparse* A0 = make_cholmod_pattern(m);
+        m.common.nmethods = 1;
+        m.common.method[0].ordering = CHOLMOD_NESDIS;  // best fill on 2D grids (vs AMD, METIS)
+        cholmod_factor* L0 = cholmod_analyze(A0, &m.common);
+        if (!L0) throw std::runtime_error("CHOLMOD ordering failed");
+        const int* perm = static_cast<const int*>(L0->Perm);
+        std::vector<int> reordered(m.n);
+        for (int q = 0; q < m.n; ++q) reordered[q] = free_[perm[q]];
+        cholmod_free_factor(&L0, &m.common);
+        cholmod_free_sparse(&A0, &m.common);
+        free_ = reordered;
+        for (int q = 0; q < m.n; ++q) free_index_[free_[q]] = q;
+    }
+    build_pattern();
+    m.A = make_cholmod_pattern(m);
+    m.common.nmethods = 1;
+    m.common.method[0].ordering = CHOLMOD_NATURAL;
+    m.common.postorder = 0;
+    m.common.supernodal = CHOLMOD_SUPERNODAL;
+    // Coarser supernodes than CHOLMOD's default (4, 16, 48 / 0.8, 0.1, 0.05): fewer, larger BLAS
+    // calls; measured ~15 % faster at 300x100.
+    m.common.nrelax[0] = 8, m.common.nrelax[1] = 32, m.common.nrelax[2] = 64;
+    m.common.zrelax[0] = 0.8, m.common.zrelax[1] = 0.3, m.common.zrelax[2] = 0.1;
+    m.L = cholmod_analyze(m.A, &m.common);  // symbolic factorisation, once
+    if (!m.L) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+}
+
+// Lower triangle of K over the free dofs (in the current numbering) and the scatter map from
+// element matrix entries to its values.
+void FemSolver::build_pattern() {
+    Impl& m = *impl_;
+    const Problem& p = problem_;
+    const int ne = p.elements();
     std::vector<std::vector<int>> cols(m.n);
     for (auto& c : cols) c.reserve(18);
     for (int e = 0; e < ne; ++e) {
@@ -114,17 +167,8 @@ FemSolver::FemSolver(const Problem& p, Solver solver)
             m.scatter[size_t(e) * 36 + k] = int(std::lower_bound(first, last, r) - m.rows.begin());
         }
     }
-
-    if (solver == Solver::Cholmod) {
-        cholmod_start(&m.common);
-        m.common.print = 0;  // errors become InputError, not stderr noise
-        m.A = cholmod_allocate_sparse(m.n, m.n, m.rows.size(), 1, 1, -1, CHOLMOD_REAL, &m.common);
-        std::copy(m.colptr.begin(), m.colptr.end(), static_cast<int*>(m.A->p));
-        std::copy(m.rows.begin(), m.rows.end(), static_cast<int*>(m.A->i));
-        m.L = cholmod_analyze(m.A, &m.common);  // fill-reducing ordering + symbolic, once
-        if (!m.L) throw std::runtime_error("CHOLMOD symbolic analysis failed");
-    }
 }
+
 
 FemSolver::~FemSolver() = default;
 
@@ -132,7 +176,7 @@ long FemSolver::nonzeros() const { return long(impl_->rows.size()); }
 
 double FemSolver::factor_nonzeros() const {
     const Impl& m = *impl_;
-    if (m.solver == Solver::Cholmod) { std::fprintf(stderr, "fl %g method %d ordering %d super %d\n", m.common.fl, m.common.selected, m.common.method[m.common.selected].ordering, m.L->is_super); return m.common.lnz; }
+    if (m.solver == Solver::Cholmod) return m.common.lnz;
     return m.eigen_analysed ? double(m.ldlt.matrixL().nestedExpression().nonZeros()) : 0.0;
 }
 

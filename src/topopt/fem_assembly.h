@@ -33,8 +33,10 @@ public:
     long nonzeros() const;  // stored nonzeros of the lower triangle of K
     double factor_nonzeros() const;  // of the last factor (0 before the first solve)
 
+    struct Impl;  // solver state (CHOLMOD or Eigen), defined in the .cpp
+
 private:
-    struct Impl;
+    void build_pattern();
     const Problem& problem_;
     ElementMatrix ke_;
     std::vector<int> free_;          // free index -> global dof
