@@ -23,17 +23,20 @@ struct TopoptArgs {
     double volfrac = 0, penal = 0, rmin = 0, tol = 0;
 };
 
-topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app) {
+topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app, std::vector<std::vector<Vec2>>& anchors) {
     topopt::Problem p;
     if (!a.preset.empty()) {
         if (a.preset != "mbb") throw InputError("", "unknown preset '" + a.preset + "' (known: mbb)");
         if (!a.problem.empty()) throw InputError("", "give either PROBLEM.json or --preset, not both");
         p = topopt::mbb_problem(a.nelx, a.nely, 0.5, 3.0, 1.5, topopt::Filter::Sensitivity);
+        std::vector<Vec2> symmetry_edge;  // the x-fixed left edge is one support
+        for (int j = 0; j <= p.nely; ++j) symmetry_edge.push_back(p.node_position(0, j));
+        anchors = {symmetry_edge, {p.node_position(p.nelx, 0)}, {p.node_position(0, p.nely)}};
     } else {
         if (a.problem.empty()) throw InputError("", "give a PROBLEM.json or --preset mbb (see --help)");
         if (app.count("--nelx") || app.count("--nely"))
             throw InputError("", "--nelx/--nely apply to --preset only (a problem file gives its domain in mm)");
-        p = topopt::read_problem(a.problem);
+        p = topopt::read_problem(a.problem, &anchors);
     }
     if (app.count("--volfrac")) p.volfrac = a.volfrac, p.volfrac_schedule.clear();
     if (app.count("--penal")) p.penal = a.penal;
@@ -101,7 +104,8 @@ int run_topopt(const Args& args) {
         throw InputError("", std::string(e.what()) + " (see fabsynth topopt --help)");
     }
     Stopwatch total;
-    topopt::Problem p = make_problem(a, app);
+    std::vector<std::vector<Vec2>> anchors;  // supports and loads, one group each
+    topopt::Problem p = make_problem(a, app, anchors);
     topopt::Options options;
     if (a.solver == "eigen")
         options.solver = topopt::Solver::EigenLDLT;
@@ -123,7 +127,7 @@ int run_topopt(const Args& args) {
     }
     Stopwatch post;
     Paths shape = topopt::outline(p, r.densities);
-    topopt::Connectivity conn = topopt::check_connectivity(p, r.densities, topopt::support_and_load_points(p));
+    topopt::Connectivity conn = topopt::check_group_connectivity(p, r.densities, anchors);
     std::filesystem::create_directories(a.out);
     const std::string dir = a.out + "/";
     int scale = a.png_scale > 0 ? a.png_scale : std::max(1, std::min(8, 1200 / std::max(p.nelx, p.nely)));

@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.h"
 
@@ -30,6 +31,7 @@ struct LocalPairs {
     }
 };
 const LocalPairs kPairs;
+constexpr double kMaxResidual = 1e-6;
 
 }  // namespace
 
@@ -172,6 +174,22 @@ void FemSolver::build_pattern() {
 
 FemSolver::~FemSolver() = default;
 
+// ||K u - f|| / ||f|| over the free dofs, K symmetric stored as its lower triangle. A singular K
+// (a part that can move freely) may still factorise with round-off pivots; then u is garbage and
+// this residual is large.
+static double relative_residual(const FemSolver::Impl& m, const double* u, const double* f) {
+    std::vector<double> r(f, f + m.n);
+    for (int c = 0; c < m.n; ++c)
+        for (int k = m.colptr[c]; k < m.colptr[c + 1]; ++k) {
+            int row = m.rows[k];
+            r[row] -= m.values[k] * u[c];
+            if (row != c) r[c] -= m.values[k] * u[row];
+        }
+    double rr = 0, ff = 0;
+    for (int k = 0; k < m.n; ++k) rr += r[k] * r[k], ff += f[k] * f[k];
+    return ff > 0 ? std::sqrt(rr / ff) : std::sqrt(rr);
+}
+
 long FemSolver::nonzeros() const { return long(impl_->rows.size()); }
 
 double FemSolver::factor_nonzeros() const {
@@ -209,8 +227,10 @@ void FemSolver::solve(const std::vector<double>& modulus, std::vector<std::vecto
         if (!cholmod_solve2(CHOLMOD_A, m.L, m.B, nullptr, &m.X, nullptr, &m.Y, &m.E, &m.common))
             throw std::runtime_error("CHOLMOD solve failed");
         const double* x = static_cast<const double*>(m.X->x);
-        for (int t = 0; t < nt; ++t)
+        for (int t = 0; t < nt; ++t) {
+            if (!(relative_residual(m, x + size_t(t) * m.n, b + size_t(t) * m.n) < kMaxResidual)) throw singular;
             for (int k = 0; k < m.n; ++k) u[t][free_[k]] = x[size_t(t) * m.n + k];
+        }
         return;
     }
     auto K = m.eigen_matrix();
@@ -224,6 +244,7 @@ void FemSolver::solve(const std::vector<double>& modulus, std::vector<std::vecto
     for (int t = 0; t < nt; ++t) {
         for (int k = 0; k < m.n; ++k) b[k] = p.loads[t][free_[k]];
         Eigen::VectorXd x = m.ldlt.solve(b);
+        if (!(relative_residual(m, x.data(), b.data()) < kMaxResidual)) throw singular;
         for (int k = 0; k < m.n; ++k) u[t][free_[k]] = x[k];
     }
 }

@@ -85,6 +85,12 @@ struct Reader {
     }
 };
 
+std::vector<Vec2> node_points(const Problem& p, const std::vector<int>& nodes) {
+    std::vector<Vec2> pts;
+    for (int n : nodes) pts.push_back(p.node_position(n % (p.nelx + 1), n / (p.nelx + 1)));
+    return pts;
+}
+
 }  // namespace
 
 Filter parse_filter(const std::string& name, const std::string& file) {
@@ -98,7 +104,8 @@ std::string filter_name(Filter f) {
     return f == Filter::Sensitivity ? "sensitivity" : f == Filter::Density ? "density" : "none";
 }
 
-static Problem parse_problem(const Json& j, const std::string& file) {
+static Problem parse_problem(const Json& j, const std::string& file,
+                             std::vector<std::vector<Vec2>>* anchors) {
     Reader rd{file};
     if (!j.is_object()) throw InputError(file, "expected a JSON object");
     if (!j.contains("domain")) throw InputError(file, "missing field 'domain'");
@@ -147,7 +154,9 @@ static Problem parse_problem(const Json& j, const std::string& file) {
             std::string where = "supports[" + std::to_string(k) + "]";
             std::string fix = s.is_object() ? s.value("fix", "xy") : "xy";
             if (fix != "x" && fix != "y" && fix != "xy") rd.fail(where + ".fix", "expected \"x\", \"y\" or \"xy\"");
-            fix_nodes(p, rd.nodes(p, s, where), fix != "y", fix != "x");
+            std::vector<int> n = rd.nodes(p, s, where);
+            fix_nodes(p, n, fix != "y", fix != "x");
+            if (anchors) anchors->push_back(node_points(p, n));
         }
     }
     if (j.contains("loads")) {
@@ -160,6 +169,7 @@ static Problem parse_problem(const Json& j, const std::string& file) {
             double c = get_number_or(l, "case", 0, where, file);
             if (c < 0 || c > 10000 || c != std::floor(c)) rd.fail(where + ".case", "expected an integer in [0, 10000]");
             add_force(p, int(c), n, f);
+            if (anchors) anchors->push_back(node_points(p, n));
         }
     }
     if (j.contains("passive")) {
@@ -183,14 +193,16 @@ static Problem parse_problem(const Json& j, const std::string& file) {
     return p;
 }
 
-Problem problem_from_json(const Json& j, const std::string& file) {
+Problem problem_from_json(const Json& j, const std::string& file, std::vector<std::vector<Vec2>>* anchors) {
     try {
-        return parse_problem(j, file);
+        return parse_problem(j, file, anchors);
     } catch (const Json::exception& e) {  // a field of the wrong JSON type
         throw InputError(file, std::string("unexpected JSON value: ") + e.what());
     }
 }
 
-Problem read_problem(const std::string& path) { return problem_from_json(read_json_file(path), path); }
+Problem read_problem(const std::string& path, std::vector<std::vector<Vec2>>* anchors) {
+    return problem_from_json(read_json_file(path), path, anchors);
+}
 
 }  // namespace fab::topopt

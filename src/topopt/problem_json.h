@@ -17,8 +17,11 @@
 
 namespace fab::topopt {
 
-Problem problem_from_json(const Json& j, const std::string& file);
-Problem read_problem(const std::string& path);
+// `anchors`, when given, receives one group of mm points per support and per load (their nodes),
+// for check_group_connectivity.
+Problem problem_from_json(const Json& j, const std::string& file,
+                          std::vector<std::vector<Vec2>>* anchors = nullptr);
+Problem read_problem(const std::string& path, std::vector<std::vector<Vec2>>* anchors = nullptr);
 
 Filter parse_filter(const std::string& name, const std::string& file);  // throws InputError
 std::string filter_name(Filter f);

@@ -150,6 +150,12 @@ struct Connectivity {
 Connectivity check_connectivity(const Problem& p, const std::vector<double>& densities,
                                 const std::vector<Vec2>& points, const OutlineParams& params = {});
 
+// The same for groups of points (e.g. every node of one support edge): a group is connected when
+// any of its points touches the main component; `missing` then holds group indices.
+Connectivity check_group_connectivity(const Problem& p, const std::vector<double>& densities,
+                                      const std::vector<std::vector<Vec2>>& groups,
+                                      const OutlineParams& params = {});
+
 // Points of the problem's supports and loads (node positions of fixed dofs and nonzero forces).
 std::vector<Vec2> support_and_load_points(const Problem& p);
 
