@@ -1,0 +1,142 @@
+// End to end: `fabsynth topopt` on the MBB preset and on JSON problems, reading back what it
+// writes (report, DXF, SVG, result JSON), and the exit code 2 for bad problems.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+    int code = -1;
+    std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+class TopoptCli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::temp_directory_path() /
+              ("fabsynth_topopt_" + std::to_string(::getpid()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    Outcome run(const std::string& args) {
+        std::string cmd = std::string(FABSYNTH_BINARY) + " topopt --quiet " + args + " >" +
+                          (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
+        int status = std::system(cmd.c_str());
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stderr")};
+    }
+    fs::path write(const std::string& name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return dir / name;
+    }
+    fs::path dir;
+};
+
+const char* kCantilever = R"({
+  "domain": {"width": 40, "height": 20}, "element_size": 1, "volfrac": 0.4, "max_iter": 30,
+  "material": {"E": 2300, "nu": 0.35},
+  "supports": [{"segment": [[0, 0], [0, 20]], "fix": "xy"}],
+  "loads": [{"point": [40, 10], "force": [0, -10]}]
+})";
+
+}  // namespace
+
+TEST_F(TopoptCli, MbbPresetReproducesTop88AndWritesEverything) {
+    fs::path out = dir / "out", report = dir / "r.json";
+    Outcome r = run("--preset mbb --nelx 60 --nely 20 --volfrac 0.5 --penal 3 --rmin 1.5 --filter sensitivity --report " +
+                report.string() + " -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto rep = nlohmann::json::parse(slurp(report));
+    EXPECT_NEAR(rep["compliance"].get<double>(), 203.1925, 203.1925 * 0.005);
+    EXPECT_NEAR(rep["iterations"].get<int>(), 94, 5);
+    EXPECT_NEAR(rep["volume_fraction"].get<double>(), 0.5, 1e-3);
+    EXPECT_GT(rep["seconds"]["total"].get<double>(), 0.0);
+    EXPECT_TRUE(rep["connected"].get<bool>());
+    auto res = nlohmann::json::parse(slurp(out / "result.json"));
+    EXPECT_EQ(res["densities"].size(), 1200u);
+    EXPECT_EQ(res["compliance_history"].size(), rep["iterations"].get<size_t>());
+    std::string dxf = slurp(out / "outline.dxf"), svg = slurp(out / "outline.svg");
+    EXPECT_NE(dxf.find("AC1009"), std::string::npos);
+    EXPECT_NE(dxf.find("\nPOLYLINE\n"), std::string::npos);
+    EXPECT_EQ(dxf.find("SPLINE"), std::string::npos);
+    EXPECT_NE(svg.find("width=\"60mm\""), std::string::npos);
+    std::string png = slurp(out / "density.png");
+    ASSERT_GT(png.size(), 8u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+TEST_F(TopoptCli, JsonProblemRuns) {
+    fs::path out = dir / "out", report = dir / "r.json";
+    Outcome r = run(write("p.json", kCantilever).string() + " --report " + report.string() + " -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto rep = nlohmann::json::parse(slurp(report));
+    EXPECT_EQ(rep["iterations"].get<int>(), 30);
+    EXPECT_NEAR(rep["volume_fraction"].get<double>(), 0.4, 2e-3);
+    EXPECT_TRUE(rep["connected"].get<bool>());
+    EXPECT_TRUE(fs::exists(out / "outline.dxf"));
+}
+
+TEST_F(TopoptCli, BundledExamplesParse) {
+    for (const char* name : {"bracket", "bridge"}) {
+        fs::path out = dir / name;
+        Outcome r = run(std::string(FABSYNTH_SOURCE_DIR) + "/examples/topopt/" + name + ".json --max-iter 3 -o " +
+                    out.string());
+        EXPECT_EQ(r.code, 0) << name << ": " << r.err;
+        EXPECT_TRUE(fs::exists(out / "density.png")) << name;
+    }
+}
+
+TEST_F(TopoptCli, BadProblemsExitTwoWithOneLineAndNoOutput) {
+    struct Case {
+        std::string json, needle;
+    };
+    std::string base = kCantilever;
+    auto with = [&](const std::string& from, const std::string& to) {
+        std::string s = base;
+        s.replace(s.find(from), from.size(), to);
+        return s;
+    };
+    std::vector<Case> cases = {
+        {"{ \"domain\": ", "JSON syntax error"},
+        {with(R"("supports": [{"segment": [[0, 0], [0, 20]], "fix": "xy"}],)", ""), "no supports"},
+        {with("[40, 10]", "[45, 10]"), "outside the domain"},
+        {with("\"volfrac\": 0.4", "\"volfrac\": 1.5"), "volume fraction"},
+        {with("\"volfrac\": 0.4", "\"volfrac\": 0"), "volume fraction"},
+        {with(R"("fix": "xy")", R"("fix": "x")"), "vertically"},
+        {with("\"domain\": {\"width\": 40", "\"domain\": {\"width\": \"wide\""), "domain.width"},
+    };
+    for (size_t k = 0; k < cases.size(); ++k) {
+        fs::path out = dir / ("out" + std::to_string(k));
+        Outcome r = run(write("bad" + std::to_string(k) + ".json", cases[k].json).string() + " -o " + out.string());
+        EXPECT_EQ(r.code, 2) << cases[k].needle << ": " << r.err;
+        EXPECT_EQ(r.err.rfind("fabsynth: error: ", 0), 0u) << r.err;
+        EXPECT_NE(r.err.find(cases[k].needle), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(out)) << cases[k].needle;
+    }
+    Outcome r = run("--preset mbb --volfrac 1.5 -o " + (dir / "o").string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    r = run("--preset bridge -o " + (dir / "o").string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    r = run("--preset mbb --filter blur -o " + (dir / "o").string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "o"));
+}
