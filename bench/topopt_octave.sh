@@ -50,7 +50,7 @@ for i1 = 1:nelx
 end
 H = sparse(iH,jH,sH); Hs = sum(H,2);
 x = repmat(volfrac,nely,nelx); xPhys = x; loop = 0; change = 1;
-tsetup = toc(t0); t1 = tic; tsolve = 0;
+tsetup = toc(t0); t1 = tic; cpu1 = cputime; tsolve = 0;
 while change > 0.01 && (maxit == 0 || loop < maxit)
   loop = loop + 1;
   sK = reshape(KE(:)*(Emin+xPhys(:)'.^penal*(E0-Emin)),64*nelx*nely,1);
@@ -79,9 +79,9 @@ while change > 0.01 && (maxit == 0 || loop < maxit)
   x = xnew;
   if loop == 1, c1 = c; end
 end
-titer = toc(t1) / loop;
-printf('octave   %4dx%-4d ft=%d rmin=%.1f  it=%4d  c=%.4f  c1=%.4f  %.4f s/it (solve %.0f%%)  setup %.3f s\n', ...
-       nelx, nely, ft, rmin, loop, c, c1, titer, 100*tsolve/toc(t1), tsetup);
+titer = toc(t1) / loop; citer = (cputime - cpu1) / loop;
+printf('octave   %4dx%-4d ft=%d rmin=%.1f  it=%4d  c=%.4f  c1=%.4f  wall %.4f s/it  cpu %.4f s/it (solve %.0f%%)  setup %.3f s\n', ...
+       nelx, nely, ft, rmin, loop, c, c1, titer, citer, 100*tsolve/toc(t1), tsetup);
 end
 OCT
 
@@ -89,7 +89,7 @@ cases=${CASES:-"60 20 1.5 1 0
 60 20 1.5 2 0
 150 50 2 2 20
 300 100 4 2 10"}
-echo "BLAS: $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3)"
+echo "BLAS: $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3); load: $(cut -d' ' -f1-3 /proc/loadavg)"
 while read -r nx ny rmin ft maxit; do
   [ -z "$nx" ] && continue
   (cd "$tmp" && octave-cli --no-gui --quiet --eval "top88b($nx,$ny,0.5,3,$rmin,$ft,$maxit)")
@@ -102,7 +102,8 @@ while read -r nx ny rmin ft maxit; do
 import json, sys
 r = json.load(open(sys.argv[1])); nx, ny, ft, rmin = sys.argv[2:6]
 it = r["iterations"]; s = r["seconds"]
-print("fabsynth %4sx%-4s ft=%s rmin=%.1f  it=%4d  c=%.4f  c1=%.4f  %.4f s/it  setup %.3f s"
-      % (nx, ny, ft, float(rmin), it, r["compliance"], r["first_compliance"], s["per_iteration"], s["setup"]))
+print("fabsynth %4sx%-4s ft=%s rmin=%.1f  it=%4d  c=%.4f  c1=%.4f  wall %.4f s/it  cpu %.4f s/it  setup %.3f s"
+      % (nx, ny, ft, float(rmin), it, r["compliance"], r["first_compliance"], s["per_iteration"],
+         s["cpu_optimize"] / it, s["setup"]))
 PY
 done <<< "$cases"

@@ -3,6 +3,7 @@
 // outline.dxf and result.json into OUTDIR (and --report FILE.json).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
 #include "cli/commands.h"
@@ -46,6 +47,12 @@ topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app, std::vector<std
     if (app.count("--max-iter")) p.max_iter = a.max_iter;
     topopt::validate(p);
     return p;
+}
+
+double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 Json result_json(const topopt::Problem& p, const topopt::Result& r, const topopt::Connectivity& conn,
@@ -113,6 +120,7 @@ int run_topopt(const Args& args) {
         throw InputError("", "--solver must be cholmod or eigen, got '" + a.solver + "'");
 
     topopt::Result r;
+    const double cpu_start = process_cpu_seconds();
     {
         long budget = long(p.max_iter) * long(std::max<size_t>(1, p.volfrac_schedule.size()));
         Progress bar("topopt", budget);
@@ -125,6 +133,7 @@ int run_topopt(const Args& args) {
             return true;
         });
     }
+    const double cpu_seconds = process_cpu_seconds() - cpu_start;
     Stopwatch post;
     Paths shape = topopt::outline(p, r.densities);
     topopt::Connectivity conn = topopt::check_group_connectivity(p, r.densities, anchors);
@@ -150,6 +159,7 @@ int run_topopt(const Args& args) {
         rep["seconds"] = {{"setup", r.setup_seconds},
                           {"optimize", optimise},
                           {"per_iteration", r.iterations ? optimise / r.iterations : 0.0},
+                          {"cpu_optimize", cpu_seconds},
                           {"postprocess", post_seconds},
                           {"total", total.seconds()}};
         write_json_file(a.report, rep);
