@@ -56,8 +56,15 @@ void BM_Solve(benchmark::State& state) {  // one numeric factorisation + solve
 
 }  // namespace
 
-BENCHMARK(BM_Iteration)->Arg(60)->Arg(150)->Arg(300)->Arg(450)->Arg(600)->UseManualTime()
-    ->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_Iteration)
+    ->Arg(60)
+    ->Arg(150)
+    ->Arg(300)
+    ->Arg(450)
+    ->Arg(600)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 BENCHMARK(BM_Solve)->Arg(60)->Arg(150)->Arg(300)->Arg(600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Setup)->Arg(300)->Arg(600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FilterBuild)->Arg(300)->Arg(600)->Unit(benchmark::kMillisecond);

@@ -24,19 +24,24 @@ struct TopoptArgs {
     double volfrac = 0, penal = 0, rmin = 0, tol = 0;
 };
 
-topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app, std::vector<std::vector<Vec2>>& anchors) {
+topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app,
+                             std::vector<std::vector<Vec2>>& anchors) {
     topopt::Problem p;
     if (!a.preset.empty()) {
-        if (a.preset != "mbb") throw InputError("", "unknown preset '" + a.preset + "' (known: mbb)");
-        if (!a.problem.empty()) throw InputError("", "give either PROBLEM.json or --preset, not both");
+        if (a.preset != "mbb")
+            throw InputError("", "unknown preset '" + a.preset + "' (known: mbb)");
+        if (!a.problem.empty())
+            throw InputError("", "give either PROBLEM.json or --preset, not both");
         p = topopt::mbb_problem(a.nelx, a.nely, 0.5, 3.0, 1.5, topopt::Filter::Sensitivity);
         std::vector<Vec2> symmetry_edge;  // the x-fixed left edge is one support
         for (int j = 0; j <= p.nely; ++j) symmetry_edge.push_back(p.node_position(0, j));
         anchors = {symmetry_edge, {p.node_position(p.nelx, 0)}, {p.node_position(0, p.nely)}};
     } else {
-        if (a.problem.empty()) throw InputError("", "give a PROBLEM.json or --preset mbb (see --help)");
+        if (a.problem.empty())
+            throw InputError("", "give a PROBLEM.json or --preset mbb (see --help)");
         if (app.count("--nelx") || app.count("--nely"))
-            throw InputError("", "--nelx/--nely apply to --preset only (a problem file gives its domain in mm)");
+            throw InputError(
+                "", "--nelx/--nely apply to --preset only (a problem file gives its domain in mm)");
         p = topopt::read_problem(a.problem, &anchors);
     }
     if (app.count("--volfrac")) p.volfrac = a.volfrac, p.volfrac_schedule.clear();
@@ -55,8 +60,8 @@ double process_cpu_seconds() {
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-Json result_json(const topopt::Problem& p, const topopt::Result& r, const topopt::Connectivity& conn,
-                 const Paths& outline) {
+Json result_json(const topopt::Problem& p, const topopt::Result& r,
+                 const topopt::Connectivity& conn, const Paths& outline) {
     Json j;
     j["nelx"] = p.nelx;
     j["nely"] = p.nely;
@@ -75,7 +80,8 @@ Json result_json(const topopt::Problem& p, const topopt::Result& r, const topopt
     j["outline_area_mm2"] = area(outline);
     Json stages = Json::array();
     for (const auto& s : r.stages)
-        stages.push_back({{"volfrac", s.volfrac}, {"iterations", s.iterations}, {"compliance", s.compliance}});
+        stages.push_back(
+            {{"volfrac", s.volfrac}, {"iterations", s.iterations}, {"compliance", s.compliance}});
     j["stages"] = stages;
     j["densities"] = r.densities;  // row-major, row 0 at the bottom (y up)
     return j;
@@ -84,22 +90,29 @@ Json result_json(const topopt::Problem& p, const topopt::Result& r, const topopt
 }  // namespace
 
 int run_topopt(const Args& args) {
-    CLI::App app{"fabsynth topopt: 2D SIMP topology optimisation (minimum compliance, top88 formulation)",
-                 "fabsynth topopt"};
+    CLI::App app{
+        "fabsynth topopt: 2D SIMP topology optimisation (minimum compliance, top88 formulation)",
+        "fabsynth topopt"};
     TopoptArgs a;
-    app.add_option("problem", a.problem, "problem file (JSON, millimetres; see docs/readme/topopt.md)");
-    app.add_option("--preset", a.preset, "built-in problem instead of a file: mbb (top88's MBB half-beam)");
+    app.add_option("problem", a.problem,
+                   "problem file (JSON, millimetres; see docs/readme/topopt.md)");
+    app.add_option("--preset", a.preset,
+                   "built-in problem instead of a file: mbb (top88's MBB half-beam)");
     app.add_option("--nelx", a.nelx, "preset: elements along x")->check(CLI::Range(1, 100000));
     app.add_option("--nely", a.nely, "preset: elements along y")->check(CLI::Range(1, 100000));
     app.add_option("--volfrac", a.volfrac, "target volume fraction in (0, 1] (preset default 0.5)");
     app.add_option("--penal", a.penal, "SIMP penalty (default 3)");
     app.add_option("--rmin", a.rmin, "filter radius in elements (preset default 1.5)");
-    app.add_option("--filter", a.filter, "sensitivity | density | none (preset default sensitivity)");
-    app.add_option("--max-iter", a.max_iter, "stop after N iterations (default: 1000 preset, 200 file)");
-    app.add_option("--tol", a.tol, "stop when the max density change is at most this (default 0.01)");
+    app.add_option("--filter", a.filter,
+                   "sensitivity | density | none (preset default sensitivity)");
+    app.add_option("--max-iter", a.max_iter,
+                   "stop after N iterations (default: 1000 preset, 200 file)");
+    app.add_option("--tol", a.tol,
+                   "stop when the max density change is at most this (default 0.01)");
     app.add_option("--solver", a.solver, "cholmod (default) | eigen");
     app.add_option("--png-scale", a.png_scale, "pixels per element in density.png (default: auto)");
-    app.add_option("--report", a.report, "write figures (compliance, volume_fraction, iterations, seconds)");
+    app.add_option("--report", a.report,
+                   "write figures (compliance, volume_fraction, iterations, seconds)");
     app.add_option("-o,--output", a.out, "output directory")->required();
     try {
         std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
@@ -126,8 +139,8 @@ int run_topopt(const Args& args) {
         Progress bar("topopt", budget);
         char note[128];
         r = topopt::optimize(p, options, [&](const topopt::Iteration& it) {
-            std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration, it.compliance,
-                          it.volume, it.change);
+            std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
+                          it.compliance, it.volume, it.change);
             bar.set(it.iteration);
             bar.set_note(note);
             return true;
@@ -139,7 +152,8 @@ int run_topopt(const Args& args) {
     topopt::Connectivity conn = topopt::check_group_connectivity(p, r.densities, anchors);
     std::filesystem::create_directories(a.out);
     const std::string dir = a.out + "/";
-    int scale = a.png_scale > 0 ? a.png_scale : std::max(1, std::min(8, 1200 / std::max(p.nelx, p.nely)));
+    int scale =
+        a.png_scale > 0 ? a.png_scale : std::max(1, std::min(8, 1200 / std::max(p.nelx, p.nely)));
     write_png(dir + "density.png", topopt::density_image(p, r.densities, scale));
     write_file_atomic(dir + "outline.svg", topopt::outline_svg(p, shape));
     write_file_atomic(dir + "outline.dxf", topopt::outline_dxf(p, shape));
@@ -164,10 +178,11 @@ int run_topopt(const Args& args) {
                           {"total", total.seconds()}};
         write_json_file(a.report, rep);
     }
-    std::printf("compliance %.4f after %d iterations%s, volume %.4f, %s; wrote %s{density.png,outline.svg,"
-                "outline.dxf,result.json}\n",
-                r.compliance, r.iterations, r.converged ? " (converged)" : "", r.volume_fraction,
-                conn.connected ? "supports and loads connected" : "NOT connected", dir.c_str());
+    std::printf(
+        "compliance %.4f after %d iterations%s, volume %.4f, %s; wrote %s{density.png,outline.svg,"
+        "outline.dxf,result.json}\n",
+        r.compliance, r.iterations, r.converged ? " (converged)" : "", r.volume_fraction,
+        conn.connected ? "supports and loads connected" : "NOT connected", dir.c_str());
     return 0;
 }
 

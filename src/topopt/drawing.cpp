@@ -37,8 +37,8 @@ std::string fmt(double v) {
 std::string outline_svg(const Problem& p, const Paths& rings) {
     const double w = p.nelx * p.h, hgt = p.nely * p.h;
     std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(w) + "mm\" height=\"" + fmt(hgt) +
-         "mm\" viewBox=\"0 0 " + fmt(w) + " " + fmt(hgt) + "\">\n";
+    s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(w) + "mm\" height=\"" +
+         fmt(hgt) + "mm\" viewBox=\"0 0 " + fmt(w) + " " + fmt(hgt) + "\">\n";
     s += "<title>fabsynth topopt outline</title>\n";
     s += "<path fill=\"none\" stroke=\"#FF0000\" stroke-width=\"0.1\" d=\"";
     for (const Path& ring : rings) {

@@ -67,7 +67,8 @@ struct FemSolver::Impl {
 };
 
 static cholmod_sparse* make_cholmod_pattern(FemSolver::Impl& m) {
-    cholmod_sparse* A = cholmod_allocate_sparse(m.n, m.n, m.rows.size(), 1, 1, -1, CHOLMOD_REAL, &m.common);
+    cholmod_sparse* A =
+        cholmod_allocate_sparse(m.n, m.n, m.rows.size(), 1, 1, -1, CHOLMOD_REAL, &m.common);
     if (!A) throw std::runtime_error("CHOLMOD: out of memory");
     std::copy(m.colptr.begin(), m.colptr.end(), static_cast<int*>(A->p));
     std::copy(m.rows.begin(), m.rows.end(), static_cast<int*>(A->i));
@@ -154,7 +155,8 @@ void FemSolver::build_pattern() {
         m.colptr[c + 1] = m.colptr[c] + int(v.size());
     }
     m.rows.resize(m.colptr[m.n]);
-    for (int c = 0; c < m.n; ++c) std::copy(cols[c].begin(), cols[c].end(), m.rows.begin() + m.colptr[c]);
+    for (int c = 0; c < m.n; ++c)
+        std::copy(cols[c].begin(), cols[c].end(), m.rows.begin() + m.colptr[c]);
     cols = {};
     m.values.assign(m.rows.size(), 0.0);
 
@@ -170,7 +172,6 @@ void FemSolver::build_pattern() {
         }
     }
 }
-
 
 FemSolver::~FemSolver() = default;
 
@@ -190,7 +191,9 @@ static double relative_residual(const FemSolver::Impl& m, const double* u, const
     return ff > 0 ? std::sqrt(rr / ff) : std::sqrt(rr);
 }
 
-long FemSolver::nonzeros() const { return long(impl_->rows.size()); }
+long FemSolver::nonzeros() const {
+    return long(impl_->rows.size());
+}
 
 double FemSolver::factor_nonzeros() const {
     const Impl& m = *impl_;
@@ -209,8 +212,9 @@ void FemSolver::solve(const std::vector<double>& modulus, std::vector<std::vecto
         for (int k = 0; k < 36; ++k)
             if (pos[k] >= 0) m.values[pos[k]] += s * ke_[kPairs.a[k] * 8 + kPairs.b[k]];
     }
-    const InputError singular("", "the stiffness matrix is singular (the structure can move freely: "
-                                  "add supports, or Emin > 0)");
+    const InputError singular("",
+                              "the stiffness matrix is singular (the structure can move freely: "
+                              "add supports, or Emin > 0)");
     u.assign(nt, std::vector<double>(p.dofs(), 0.0));
     if (m.solver == Solver::Cholmod) {
         std::copy(m.values.begin(), m.values.end(), static_cast<double*>(m.A->x));
@@ -228,7 +232,8 @@ void FemSolver::solve(const std::vector<double>& modulus, std::vector<std::vecto
             throw std::runtime_error("CHOLMOD solve failed");
         const double* x = static_cast<const double*>(m.X->x);
         for (int t = 0; t < nt; ++t) {
-            if (!(relative_residual(m, x + size_t(t) * m.n, b + size_t(t) * m.n) < kMaxResidual)) throw singular;
+            if (!(relative_residual(m, x + size_t(t) * m.n, b + size_t(t) * m.n) < kMaxResidual))
+                throw singular;
             for (int k = 0; k < m.n; ++k) u[t][free_[k]] = x[size_t(t) * m.n + k];
         }
         return;

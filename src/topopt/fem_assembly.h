@@ -16,7 +16,7 @@ namespace fab::topopt {
 std::array<int, 8> element_dofs(const Problem& p, int e);
 
 class FemSolver {
-public:
+  public:
     // Throws InputError when the problem is malformed (see validate()).
     FemSolver(const Problem& p, Solver solver);
     ~FemSolver();
@@ -30,17 +30,17 @@ public:
 
     const ElementMatrix& ke() const { return ke_; }
     int free_dofs() const { return int(free_.size()); }
-    long nonzeros() const;  // stored nonzeros of the lower triangle of K
+    long nonzeros() const;           // stored nonzeros of the lower triangle of K
     double factor_nonzeros() const;  // of the last factor (0 before the first solve)
 
     struct Impl;  // solver state (CHOLMOD or Eigen), defined in the .cpp
 
-private:
+  private:
     void build_pattern();
     const Problem& problem_;
     ElementMatrix ke_;
-    std::vector<int> free_;          // free index -> global dof
-    std::vector<int> free_index_;    // global dof -> free index or -1
+    std::vector<int> free_;        // free index -> global dof
+    std::vector<int> free_index_;  // global dof -> free index or -1
     std::unique_ptr<Impl> impl_;
 };
 

@@ -43,14 +43,16 @@ void multiply(const FilterMatrix& H, const std::vector<double>& in, std::vector<
     }
 }
 
-void filter_sensitivities(const FilterMatrix& H, const std::vector<double>& x, std::vector<double>& dc) {
+void filter_sensitivities(const FilterMatrix& H, const std::vector<double>& x,
+                          std::vector<double>& dc) {
     std::vector<double> xdc(H.n), out;
     for (int e = 0; e < H.n; ++e) xdc[e] = x[e] * dc[e];
     multiply(H, xdc, out);
     for (int e = 0; e < H.n; ++e) dc[e] = out[e] / H.hs[e] / std::max(1e-3, x[e]);
 }
 
-void filter_densities(const FilterMatrix& H, const std::vector<double>& x, std::vector<double>& xphys) {
+void filter_densities(const FilterMatrix& H, const std::vector<double>& x,
+                      std::vector<double>& xphys) {
     multiply(H, x, xphys);
     for (int e = 0; e < H.n; ++e) xphys[e] /= H.hs[e];
 }

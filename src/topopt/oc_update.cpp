@@ -20,10 +20,12 @@ double oc_update(const std::vector<double>& x, const std::vector<double>& dc,
         const double inv = 1.0 / std::sqrt(lmid);
         double sum = volume.offset;
         for (size_t e = 0; e < n; ++e) {
-            double v = fixed.empty() || fixed[e] < 0
-                           ? std::max(0.0, std::max(x[e] - params.move,
-                                                    std::min(1.0, std::min(x[e] + params.move, xb[e] * inv))))
-                           : fixed[e];
+            double v =
+                fixed.empty() || fixed[e] < 0
+                    ? std::max(0.0,
+                               std::max(x[e] - params.move,
+                                        std::min(1.0, std::min(x[e] + params.move, xb[e] * inv))))
+                    : fixed[e];
             x_new[e] = v;
             sum += volume.weights[e] * v;
         }

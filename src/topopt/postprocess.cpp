@@ -14,12 +14,14 @@ FloatGrid density_grid(const Problem& p, const std::vector<double>& densities) {
     frame.width = p.nelx;
     frame.height = p.nely;
     FloatGrid g(frame, 0.0f);
-    for (int e = 0; e < p.elements() && e < int(densities.size()); ++e) g.data[e] = float(densities[e]);
+    for (int e = 0; e < p.elements() && e < int(densities.size()); ++e)
+        g.data[e] = float(densities[e]);
     return g;
 }
 
 namespace {
-FloatGrid prepared(const Problem& p, const std::vector<double>& densities, const OutlineParams& params) {
+FloatGrid prepared(const Problem& p, const std::vector<double>& densities,
+                   const OutlineParams& params) {
     FloatGrid g = density_grid(p, densities);
     return params.smooth ? box_smooth(g) : g;
 }
@@ -61,7 +63,8 @@ Connectivity check_group_connectivity(const Problem& p, const std::vector<double
                 for (int di = -1; di <= 0; ++di) {
                     int label = comp.labels.get(i + di, j + dj, 0);
                     auto& t = touching[k];
-                    if (label > 0 && std::find(t.begin(), t.end(), label) == t.end()) t.push_back(label);
+                    if (label > 0 && std::find(t.begin(), t.end(), label) == t.end())
+                        t.push_back(label);
                 }
         }
         for (int label : touching[k]) ++votes[label];

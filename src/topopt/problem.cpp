@@ -60,22 +60,30 @@ void validate(const Problem& p) {
     require(p.nelx >= 1 && p.nely >= 1, "the grid needs at least 1x1 elements, got " +
                                             std::to_string(p.nelx) + "x" + std::to_string(p.nely));
     require(long(p.nelx) * p.nely <= kMaxElements,
-            "the grid is too large (" + std::to_string(long(p.nelx) * p.nely) + " elements, at most " +
-                std::to_string(kMaxElements) + ")");
+            "the grid is too large (" + std::to_string(long(p.nelx) * p.nely) +
+                " elements, at most " + std::to_string(kMaxElements) + ")");
     require(std::isfinite(p.h) && p.h > 0, "element size must be positive, got " + num(p.h));
     require(std::isfinite(p.origin.x) && std::isfinite(p.origin.y), "domain origin is not finite");
-    require(std::isfinite(p.E0) && p.E0 > 0, "Young's modulus E0 must be positive, got " + num(p.E0));
+    require(std::isfinite(p.E0) && p.E0 > 0,
+            "Young's modulus E0 must be positive, got " + num(p.E0));
     require(std::isfinite(p.Emin) && p.Emin >= 0 && p.Emin < p.E0,
             "Emin must be in [0, E0), got " + num(p.Emin));
-    require(std::isfinite(p.nu) && p.nu > -1 && p.nu < 0.5, "Poisson's ratio must be in (-1, 0.5), got " + num(p.nu));
-    require(std::isfinite(p.thickness) && p.thickness > 0, "thickness must be positive, got " + num(p.thickness));
-    require(std::isfinite(p.penal) && p.penal >= 1 && p.penal <= 10, "penalty must be in [1, 10], got " + num(p.penal));
+    require(std::isfinite(p.nu) && p.nu > -1 && p.nu < 0.5,
+            "Poisson's ratio must be in (-1, 0.5), got " + num(p.nu));
+    require(std::isfinite(p.thickness) && p.thickness > 0,
+            "thickness must be positive, got " + num(p.thickness));
+    require(std::isfinite(p.penal) && p.penal >= 1 && p.penal <= 10,
+            "penalty must be in [1, 10], got " + num(p.penal));
     require(p.filter == Filter::None || (std::isfinite(p.rmin) && p.rmin > 0 && p.rmin <= 100),
             "filter radius rmin must be in (0, 100] elements, got " + num(p.rmin));
     require(std::isfinite(p.tol) && p.tol > 0, "tol must be positive, got " + num(p.tol));
-    require(p.max_iter >= 1 && p.max_iter <= 100000, "max_iter must be in [1, 100000], got " + std::to_string(p.max_iter));
-    std::vector<double> targets = p.volfrac_schedule.empty() ? std::vector<double>{p.volfrac} : p.volfrac_schedule;
-    for (double v : targets) require(std::isfinite(v) && v > 0 && v <= 1, "volume fraction must be in (0, 1], got " + num(v));
+    require(p.max_iter >= 1 && p.max_iter <= 100000,
+            "max_iter must be in [1, 100000], got " + std::to_string(p.max_iter));
+    std::vector<double> targets =
+        p.volfrac_schedule.empty() ? std::vector<double>{p.volfrac} : p.volfrac_schedule;
+    for (double v : targets)
+        require(std::isfinite(v) && v > 0 && v <= 1,
+                "volume fraction must be in (0, 1], got " + num(v));
     require(p.passive.empty() || int(p.passive.size()) == p.elements(),
             "passive mask has " + std::to_string(p.passive.size()) + " entries, the grid has " +
                 std::to_string(p.elements()) + " elements");
@@ -87,10 +95,12 @@ void validate(const Problem& p) {
                 "the passive solid regions alone (" + num(double(solid) / p.elements()) +
                     " of the domain) exceed the volume fraction " + num(v));
 
-    require(!p.fixed_dofs.empty(), "no supports: the structure is free to move (fix some degrees of freedom)");
+    require(!p.fixed_dofs.empty(),
+            "no supports: the structure is free to move (fix some degrees of freedom)");
     std::vector<char> fixed(p.dofs(), 0);
     for (int d : p.fixed_dofs) {
-        require(d >= 0 && d < p.dofs(), "fixed degree of freedom " + std::to_string(d) + " is outside the grid (0.." +
+        require(d >= 0 && d < p.dofs(), "fixed degree of freedom " + std::to_string(d) +
+                                            " is outside the grid (0.." +
                                             std::to_string(p.dofs() - 1) + ")");
         fixed[d] = 1;
     }
@@ -100,14 +110,17 @@ void validate(const Problem& p) {
     require(!p.loads.empty(), "no loads: give at least one load case");
     for (size_t t = 0; t < p.loads.size(); ++t) {
         const auto& f = p.loads[t];
-        require(int(f.size()) == p.dofs(), "load case " + std::to_string(t + 1) + " has " + std::to_string(f.size()) +
-                                               " entries, the grid has " + std::to_string(p.dofs()) + " dofs");
+        require(int(f.size()) == p.dofs(),
+                "load case " + std::to_string(t + 1) + " has " + std::to_string(f.size()) +
+                    " entries, the grid has " + std::to_string(p.dofs()) + " dofs");
         bool any = false;
         for (int d = 0; d < p.dofs(); ++d) {
-            require(std::isfinite(f[d]), "load case " + std::to_string(t + 1) + " has a non-finite force");
+            require(std::isfinite(f[d]),
+                    "load case " + std::to_string(t + 1) + " has a non-finite force");
             if (f[d] != 0 && !fixed[d]) any = true;
         }
-        require(any, "load case " + std::to_string(t + 1) + " has no force on a free degree of freedom");
+        require(any,
+                "load case " + std::to_string(t + 1) + " has no force on a free degree of freedom");
     }
 }
 
@@ -129,13 +142,14 @@ Problem mbb_problem(int nelx, int nely, double volfrac, double penal, double rmi
 }
 
 std::pair<int, int> nearest_node(const Problem& p, Vec2 q) {
-    int i = int(std::lround((q.x - p.origin.x) / p.h)), j = int(std::lround((q.y - p.origin.y) / p.h));
+    int i = int(std::lround((q.x - p.origin.x) / p.h)),
+        j = int(std::lround((q.y - p.origin.y) / p.h));
     return {std::clamp(i, 0, p.nelx), std::clamp(j, 0, p.nely)};
 }
 
 bool inside_domain(const Problem& p, Vec2 q, double slack) {
-    return q.x >= p.origin.x - slack && q.y >= p.origin.y - slack && q.x <= p.origin.x + p.nelx * p.h + slack &&
-           q.y <= p.origin.y + p.nely * p.h + slack;
+    return q.x >= p.origin.x - slack && q.y >= p.origin.y - slack &&
+           q.x <= p.origin.x + p.nelx * p.h + slack && q.y <= p.origin.y + p.nely * p.h + slack;
 }
 
 std::vector<int> nodes_in_region(const Problem& p, const Paths& region) {

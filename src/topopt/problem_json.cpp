@@ -24,16 +24,19 @@ struct Reader {
     Path polygon(const Json& j, const std::string& where) const {
         if (!j.is_array() || j.size() < 3) fail(where, "expected a polygon of at least 3 points");
         Path path;
-        for (size_t k = 0; k < j.size(); ++k) path.push_back(point(j[k], where + "[" + std::to_string(k) + "]"));
+        for (size_t k = 0; k < j.size(); ++k)
+            path.push_back(point(j[k], where + "[" + std::to_string(k) + "]"));
         return path;
     }
     // A region: "rect": [[x0, y0], [x1, y1]], "circle": {"center", "radius"} or "polygon".
     bool region(const Json& j, const std::string& where, Paths& out) const {
         if (j.contains("rect")) {
             const Json& r = j["rect"];
-            if (!r.is_array() || r.size() != 2) fail(where + ".rect", "expected [[x0, y0], [x1, y1]]");
+            if (!r.is_array() || r.size() != 2)
+                fail(where + ".rect", "expected [[x0, y0], [x1, y1]]");
             Vec2 a = point(r[0], where + ".rect[0]"), b = point(r[1], where + ".rect[1]");
-            out = {rectangle({std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)})};
+            out = {rectangle({std::min(a.x, b.x), std::min(a.y, b.y)},
+                             {std::max(a.x, b.x), std::max(a.y, b.y)})};
             return true;
         }
         if (j.contains("circle")) {
@@ -55,7 +58,8 @@ struct Reader {
         if (!j.is_object()) fail(where, "expected an object");
         auto check_inside = [&](Vec2 q, const std::string& w) {
             if (!inside_domain(p, q, 1e-6 * p.h))
-                fail(w, "(" + std::to_string(q.x) + ", " + std::to_string(q.y) + ") mm is outside the domain");
+                fail(w, "(" + std::to_string(q.x) + ", " + std::to_string(q.y) +
+                            ") mm is outside the domain");
         };
         if (j.contains("point")) {
             Vec2 q = point(j["point"], where + ".point");
@@ -65,7 +69,8 @@ struct Reader {
         }
         if (j.contains("segment")) {
             const Json& s = j["segment"];
-            if (!s.is_array() || s.size() != 2) fail(where + ".segment", "expected [[x0, y0], [x1, y1]]");
+            if (!s.is_array() || s.size() != 2)
+                fail(where + ".segment", "expected [[x0, y0], [x1, y1]]");
             Vec2 a = point(s[0], where + ".segment[0]"), b = point(s[1], where + ".segment[1]");
             check_inside(a, where + ".segment[0]");
             check_inside(b, where + ".segment[1]");
@@ -78,7 +83,9 @@ struct Reader {
             Bounds2 b = bounds(shape);
             check_inside(b.center(), where);
             std::vector<int> n = nodes_in_region(p, shape);
-            if (n.empty()) fail(where, "the region contains no node of the grid (make it larger than an element)");
+            if (n.empty())
+                fail(where,
+                     "the region contains no node of the grid (make it larger than an element)");
             return n;
         }
         fail(where, "expected one of point, segment, rect, circle, polygon");
@@ -113,9 +120,11 @@ static Problem parse_problem(const Json& j, const std::string& file,
     Problem p;
     p.h = get_number_or(j, "element_size", 1.0, "", file);
     if (p.h <= 0) rd.fail("element_size", "must be positive");
-    double w = get_number(d, "width", "domain", file), hgt = get_number(d, "height", "domain", file);
+    double w = get_number(d, "width", "domain", file),
+           hgt = get_number(d, "height", "domain", file);
     if (w <= 0 || hgt <= 0) rd.fail("domain", "width and height must be positive");
-    if (w / p.h > 1e5 || hgt / p.h > 1e5) rd.fail("domain", "too many elements for this element size");
+    if (w / p.h > 1e5 || hgt / p.h > 1e5)
+        rd.fail("domain", "too many elements for this element size");
     if (d.contains("origin")) p.origin = rd.point(d["origin"], "domain.origin");
     p.nelx = std::max(1, int(std::lround(w / p.h)));
     p.nely = std::max(1, int(std::lround(hgt / p.h)));
@@ -128,7 +137,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
     }
     p.volfrac = get_number_or(j, "volfrac", p.volfrac, "", file);
     if (j.contains("volfrac_schedule")) {
-        if (!j["volfrac_schedule"].is_array()) rd.fail("volfrac_schedule", "expected an array of numbers");
+        if (!j["volfrac_schedule"].is_array())
+            rd.fail("volfrac_schedule", "expected an array of numbers");
         for (const Json& v : j["volfrac_schedule"]) {
             if (!v.is_number()) rd.fail("volfrac_schedule", "expected an array of numbers");
             p.volfrac_schedule.push_back(v.get<double>());
@@ -145,7 +155,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
         p.filter = parse_filter(j["filter"].get<std::string>(), file);
     }
     // The grid must be known before places can be turned into nodes.
-    if (long(p.nelx) * p.nely > 4'000'000) rd.fail("domain", "too many elements (at most 4 000 000)");
+    if (long(p.nelx) * p.nely > 4'000'000)
+        rd.fail("domain", "too many elements (at most 4 000 000)");
 
     if (j.contains("supports")) {
         if (!j["supports"].is_array()) rd.fail("supports", "expected an array");
@@ -153,7 +164,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
             const Json& s = j["supports"][k];
             std::string where = "supports[" + std::to_string(k) + "]";
             std::string fix = s.is_object() ? s.value("fix", "xy") : "xy";
-            if (fix != "x" && fix != "y" && fix != "xy") rd.fail(where + ".fix", "expected \"x\", \"y\" or \"xy\"");
+            if (fix != "x" && fix != "y" && fix != "xy")
+                rd.fail(where + ".fix", "expected \"x\", \"y\" or \"xy\"");
             std::vector<int> n = rd.nodes(p, s, where);
             fix_nodes(p, n, fix != "y", fix != "x");
             if (anchors) anchors->push_back(node_points(p, n));
@@ -167,7 +179,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
             std::vector<int> n = rd.nodes(p, l, where);
             Vec2 f = rd.point(l.value("force", Json()), where + ".force");
             double c = get_number_or(l, "case", 0, where, file);
-            if (c < 0 || c > 10000 || c != std::floor(c)) rd.fail(where + ".case", "expected an integer in [0, 10000]");
+            if (c < 0 || c > 10000 || c != std::floor(c))
+                rd.fail(where + ".case", "expected an integer in [0, 10000]");
             add_force(p, int(c), n, f);
             if (anchors) anchors->push_back(node_points(p, n));
         }
@@ -179,9 +192,11 @@ static Problem parse_problem(const Json& j, const std::string& file,
             std::string where = "passive[" + std::to_string(k) + "]";
             if (!r.is_object()) rd.fail(where, "expected an object");
             std::string type = r.value("type", "void");
-            if (type != "void" && type != "solid") rd.fail(where + ".type", "expected \"void\" or \"solid\"");
+            if (type != "void" && type != "solid")
+                rd.fail(where + ".type", "expected \"void\" or \"solid\"");
             Paths shape;
-            if (!rd.region(r, where, shape)) rd.fail(where, "expected one of rect, circle, polygon");
+            if (!rd.region(r, where, shape))
+                rd.fail(where, "expected one of rect, circle, polygon");
             set_passive(p, shape, type == "void" ? Passive::Void : Passive::Solid);
         }
     }
@@ -193,7 +208,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
     return p;
 }
 
-Problem problem_from_json(const Json& j, const std::string& file, std::vector<std::vector<Vec2>>* anchors) {
+Problem problem_from_json(const Json& j, const std::string& file,
+                          std::vector<std::vector<Vec2>>* anchors) {
     try {
         return parse_problem(j, file, anchors);
     } catch (const Json::exception& e) {  // a field of the wrong JSON type

@@ -64,14 +64,16 @@ VolumeMap volume_map(const Problem& p, const FilterMatrix& H, const std::vector<
         v.weights.assign(ne, 1.0);
         return v;
     }
-    // sum_i xPhys_i = sum_{i free} (H x)_i / Hs_i + #solid = sum_j x_j sum_{i free} H_ij / Hs_i + #solid
+    // sum_i xPhys_i = sum_{i free} (H x)_i / Hs_i + #solid = sum_j x_j sum_{i free} H_ij / Hs_i +
+    // #solid
     v.weights.assign(ne, 0.0);
     for (int i = 0; i < ne; ++i) {
         if (!fixed.empty() && fixed[i] >= 0) {
             v.offset += fixed[i];
             continue;
         }
-        for (int k = H.rowptr[i]; k < H.rowptr[i + 1]; ++k) v.weights[H.cols[k]] += H.weights[k] / H.hs[i];
+        for (int k = H.rowptr[i]; k < H.rowptr[i + 1]; ++k)
+            v.weights[H.cols[k]] += H.weights[k] / H.hs[i];
     }
     return v;
 }
@@ -84,13 +86,14 @@ Result optimize(const Problem& p, const Options& options, const ProgressCallback
     Result result;
     const int ne = p.elements();
     FemSolver fem(p, options.solver);
-    const FilterMatrix H = p.filter == Filter::None ? FilterMatrix{} : build_filter(p.nelx, p.nely, p.rmin);
+    const FilterMatrix H =
+        p.filter == Filter::None ? FilterMatrix{} : build_filter(p.nelx, p.nely, p.rmin);
     const std::vector<double> fixed = passive_values(p);
     const VolumeMap volume = volume_map(p, H, fixed);
     result.setup_seconds = total.seconds();
 
-    const std::vector<double> targets = p.volfrac_schedule.empty() ? std::vector<double>{p.volfrac}
-                                                                   : p.volfrac_schedule;
+    const std::vector<double> targets =
+        p.volfrac_schedule.empty() ? std::vector<double>{p.volfrac} : p.volfrac_schedule;
     std::vector<double> x(ne, targets.front()), xphys, x_new, modulus(ne), dc(ne), dv(ne), ce;
     apply_passive(fixed, x);
     xphys = x;  // top88 line 30: xPhys = x (no filtering of the initial design)
@@ -101,7 +104,8 @@ Result optimize(const Problem& p, const Options& options, const ProgressCallback
         stage.volfrac = targets[s];
         bool converged = false;
         for (int it = 0; it < p.max_iter; ++it) {
-            for (int e = 0; e < ne; ++e) modulus[e] = p.Emin + std::pow(xphys[e], p.penal) * (p.E0 - p.Emin);
+            for (int e = 0; e < ne; ++e)
+                modulus[e] = p.Emin + std::pow(xphys[e], p.penal) * (p.E0 - p.Emin);
             fem.solve(modulus, u);
             element_energies(p, fem.ke(), u, modulus, ce, result.case_compliance);
             double c = 0;

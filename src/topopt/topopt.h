@@ -30,11 +30,11 @@ enum class Passive : std::uint8_t { Free = 0, Void = 1, Solid = 2 };
 
 struct Problem {
     int nelx = 60, nely = 20;
-    double h = 1.0;     // element size, mm
-    Vec2 origin{};      // mm position of node (0, 0)
-    double E0 = 1.0;    // Young's modulus of solid material (any consistent unit)
-    double Emin = 1e-9; // modulus of void (modified SIMP)
-    double nu = 0.3;    // Poisson's ratio
+    double h = 1.0;          // element size, mm
+    Vec2 origin{};           // mm position of node (0, 0)
+    double E0 = 1.0;         // Young's modulus of solid material (any consistent unit)
+    double Emin = 1e-9;      // modulus of void (modified SIMP)
+    double nu = 0.3;         // Poisson's ratio
     double thickness = 1.0;  // plane-stress thickness (scales K; top88 uses 1)
     double penal = 3.0;
     double volfrac = 0.5;  // target volume fraction in (0, 1]
@@ -45,7 +45,7 @@ struct Problem {
     // Load cases: each a vector of 2 * (nelx + 1) * (nely + 1) nodal forces. The objective is the
     // sum of the cases' compliances f_t . u_t.
     std::vector<std::vector<double>> loads;
-    double tol = 0.01;   // stop when the max density change is below tol
+    double tol = 0.01;  // stop when the max density change is below tol
     int max_iter = 1000;
     // Optional continuation on the volume target: when non-empty, the optimiser runs to
     // convergence for each target in turn, warm-started from the previous one (e.g. the thesis's
@@ -68,11 +68,11 @@ struct Options {
 
 // What the progress callback sees after each iteration (numbers as top88 prints them).
 struct Iteration {
-    int iteration = 0;     // 1-based
-    double compliance = 0; // objective at the densities used for this iteration's analysis
-    double volume = 0;     // mean physical density after the update
-    double change = 0;     // max |x_new - x|
-    int stage = 0;         // index into volfrac_schedule (0 without a schedule)
+    int iteration = 0;      // 1-based
+    double compliance = 0;  // objective at the densities used for this iteration's analysis
+    double volume = 0;      // mean physical density after the update
+    double change = 0;      // max |x_new - x|
+    int stage = 0;          // index into volfrac_schedule (0 without a schedule)
 };
 // Return false to stop early (the result then holds the last completed iteration).
 using ProgressCallback = std::function<bool(const Iteration&)>;
@@ -85,17 +85,17 @@ struct Stage {
 };
 
 struct Result {
-    std::vector<double> densities;  // physical densities (filtered when Filter::Density)
+    std::vector<double> densities;           // physical densities (filtered when Filter::Density)
     std::vector<double> compliance_history;  // one per iteration
     std::vector<double> change_history;
-    std::vector<double> case_compliance;     // per load case, at the last analysis
-    double compliance = 0;       // last entry of compliance_history (top88's final "Obj")
-    double volume_fraction = 0;  // mean of densities
-    int iterations = 0;          // total over stages
-    bool converged = false;      // change < tol (last stage) rather than max_iter / callback
-    std::vector<Stage> stages;   // one per volfrac_schedule entry (one entry without schedule)
-    double setup_seconds = 0;    // element matrix, pattern, symbolic analysis, filter
-    double seconds = 0;          // total wall time
+    std::vector<double> case_compliance;  // per load case, at the last analysis
+    double compliance = 0;                // last entry of compliance_history (top88's final "Obj")
+    double volume_fraction = 0;           // mean of densities
+    int iterations = 0;                   // total over stages
+    bool converged = false;     // change < tol (last stage) rather than max_iter / callback
+    std::vector<Stage> stages;  // one per volfrac_schedule entry (one entry without schedule)
+    double setup_seconds = 0;   // element matrix, pattern, symbolic analysis, filter
+    double seconds = 0;         // total wall time
 };
 
 // Checks the problem (sizes, volfrac in (0, 1], supports that remove rigid-body motion, loads
@@ -107,7 +107,8 @@ Result optimize(const Problem& problem, const Options& options = {},
 void validate(const Problem& problem);
 
 // Compliance of each load case for given physical densities (no optimisation).
-std::vector<double> evaluate_compliance(const Problem& problem, const std::vector<double>& densities,
+std::vector<double> evaluate_compliance(const Problem& problem,
+                                        const std::vector<double>& densities,
                                         const Options& options = {});
 
 // ---- building problems from millimetre geometry -------------------------------------------
@@ -138,12 +139,13 @@ struct OutlineParams {
     float iso = 0.25f;   // contour isovalue
 };
 // Closed outline (mm, outers CCW, holes CW) of the material: smoothing then marching squares.
-Paths outline(const Problem& p, const std::vector<double>& densities, const OutlineParams& params = {});
+Paths outline(const Problem& p, const std::vector<double>& densities,
+              const OutlineParams& params = {});
 
 struct Connectivity {
-    bool connected = false;     // every point lies in one solid component
-    int components = 0;         // solid components in the (smoothed, thresholded) field
-    std::vector<int> missing;   // indices of points not in the main component
+    bool connected = false;    // every point lies in one solid component
+    int components = 0;        // solid components in the (smoothed, thresholded) field
+    std::vector<int> missing;  // indices of points not in the main component
 };
 // Is every point (supports, load points, mm) on one connected solid component of the field
 // (smoothed and thresholded as `params`, 8-connected)?

@@ -1,7 +1,6 @@
 // End to end: `fabsynth topopt` on the MBB preset and on JSON problems, reading back what it
 // writes (report, DXF, SVG, result JSON), and the exit code 2 for bad problems.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,7 +28,7 @@ std::string slurp(const fs::path& p) {
 }
 
 class TopoptCli : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         dir = fs::temp_directory_path() /
               ("fabsynth_topopt_" + std::to_string(::getpid()) + "_" +
@@ -62,8 +61,10 @@ const char* kCantilever = R"({
 
 TEST_F(TopoptCli, MbbPresetReproducesTop88AndWritesEverything) {
     fs::path out = dir / "out", report = dir / "r.json";
-    Outcome r = run("--preset mbb --nelx 60 --nely 20 --volfrac 0.5 --penal 3 --rmin 1.5 --filter sensitivity --report " +
-                report.string() + " -o " + out.string());
+    Outcome r =
+        run("--preset mbb --nelx 60 --nely 20 --volfrac 0.5 --penal 3 --rmin 1.5 --filter "
+            "sensitivity --report " +
+            report.string() + " -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
     auto rep = nlohmann::json::parse(slurp(report));
     EXPECT_NEAR(rep["compliance"].get<double>(), 203.1925, 203.1925 * 0.005);
@@ -86,7 +87,8 @@ TEST_F(TopoptCli, MbbPresetReproducesTop88AndWritesEverything) {
 
 TEST_F(TopoptCli, JsonProblemRuns) {
     fs::path out = dir / "out", report = dir / "r.json";
-    Outcome r = run(write("p.json", kCantilever).string() + " --report " + report.string() + " -o " + out.string());
+    Outcome r = run(write("p.json", kCantilever).string() + " --report " + report.string() +
+                    " -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
     auto rep = nlohmann::json::parse(slurp(report));
     EXPECT_EQ(rep["iterations"].get<int>(), 30);
@@ -98,8 +100,8 @@ TEST_F(TopoptCli, JsonProblemRuns) {
 TEST_F(TopoptCli, BundledExamplesParse) {
     for (const char* name : {"bracket", "bridge"}) {
         fs::path out = dir / name;
-        Outcome r = run(std::string(FABSYNTH_SOURCE_DIR) + "/examples/topopt/" + name + ".json --max-iter 3 -o " +
-                    out.string());
+        Outcome r = run(std::string(FABSYNTH_SOURCE_DIR) + "/examples/topopt/" + name +
+                        ".json --max-iter 3 -o " + out.string());
         EXPECT_EQ(r.code, 0) << name << ": " << r.err;
         EXPECT_TRUE(fs::exists(out / "density.png")) << name;
     }
@@ -126,7 +128,8 @@ TEST_F(TopoptCli, BadProblemsExitTwoWithOneLineAndNoOutput) {
     };
     for (size_t k = 0; k < cases.size(); ++k) {
         fs::path out = dir / ("out" + std::to_string(k));
-        Outcome r = run(write("bad" + std::to_string(k) + ".json", cases[k].json).string() + " -o " + out.string());
+        Outcome r = run(write("bad" + std::to_string(k) + ".json", cases[k].json).string() +
+                        " -o " + out.string());
         EXPECT_EQ(r.code, 2) << cases[k].needle << ": " << r.err;
         EXPECT_EQ(r.err.rfind("fabsynth: error: ", 0), 0u) << r.err;
         EXPECT_NE(r.err.find(cases[k].needle), std::string::npos) << r.err;

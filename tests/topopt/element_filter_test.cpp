@@ -14,7 +14,8 @@ using namespace fab::topopt;
 TEST(Q4Element, ClosedFormEqualsGaussQuadrature) {
     for (double nu : {0.0, 0.3, 0.35, 0.45}) {
         ElementMatrix a = q4_stiffness(nu), b = q4_stiffness_by_quadrature(nu);
-        for (int k = 0; k < 64; ++k) EXPECT_NEAR(a[k], b[k], 1e-12) << "nu " << nu << " entry " << k;
+        for (int k = 0; k < 64; ++k)
+            EXPECT_NEAR(a[k], b[k], 1e-12) << "nu " << nu << " entry " << k;
     }
 }
 
@@ -63,7 +64,8 @@ TEST(Filter, SymmetricAndPreservesUniformField) {
         return 0.0;
     };
     for (int r = 0; r < H.n; ++r)
-        for (int k = H.rowptr[r]; k < H.rowptr[r + 1]; ++k) EXPECT_EQ(weight(H.cols[k], r), H.weights[k]);
+        for (int k = H.rowptr[r]; k < H.rowptr[r + 1]; ++k)
+            EXPECT_EQ(weight(H.cols[k], r), H.weights[k]);
     std::vector<double> x(H.n, 0.37), y;
     filter_densities(H, x, y);
     for (double v : y) EXPECT_NEAR(v, 0.37, 1e-15);

@@ -102,6 +102,6 @@ TEST(Drawings, DensityImageIsUpright) {
     Image img = density_image(p, x, 3);
     ASSERT_EQ(img.width, 12);
     ASSERT_EQ(img.height, 6);
-    EXPECT_EQ(img.at(1, 1).r, 0);      // picture top-left: black
-    EXPECT_EQ(img.at(1, 4).r, 255);    // bottom-left: white
+    EXPECT_EQ(img.at(1, 1).r, 0);    // picture top-left: black
+    EXPECT_EQ(img.at(1, 4).r, 255);  // bottom-left: white
 }

@@ -76,7 +76,8 @@ TEST(Metamorphic, MirroredMbbGivesSameComplianceAndMirroredDesign) {
     double worst = 0;
     for (int j = 0; j < p.nely; ++j)
         for (int i = 0; i < p.nelx; ++i)
-            worst = std::max(worst, std::abs(a.densities[p.element(i, j)] - b.densities[p.element(p.nelx - 1 - i, j)]));
+            worst = std::max(worst, std::abs(a.densities[p.element(i, j)] -
+                                             b.densities[p.element(p.nelx - 1 - i, j)]));
     EXPECT_LT(worst, 1e-3);
 }
 
@@ -115,7 +116,8 @@ TEST(Schedule, EachStageReachesItsVolume) {
     }
     EXPECT_LT(r.stages[0].compliance, r.stages[1].compliance);  // less material, less stiff
     EXPECT_LT(r.stages[1].compliance, r.stages[2].compliance);
-    EXPECT_EQ(r.iterations, r.stages[0].iterations + r.stages[1].iterations + r.stages[2].iterations);
+    EXPECT_EQ(r.iterations,
+              r.stages[0].iterations + r.stages[1].iterations + r.stages[2].iterations);
 }
 
 TEST(Solver, EigenFallbackAgreesWithCholmod) {
@@ -124,7 +126,8 @@ TEST(Solver, EigenFallbackAgreesWithCholmod) {
     Result a = optimize(p, {Solver::Cholmod}), b = optimize(p, {Solver::EigenLDLT});
     ASSERT_EQ(a.compliance_history.size(), b.compliance_history.size());
     for (size_t k = 0; k < a.compliance_history.size(); ++k)
-        EXPECT_NEAR(a.compliance_history[k], b.compliance_history[k], 1e-8 * a.compliance_history[k]);
+        EXPECT_NEAR(a.compliance_history[k], b.compliance_history[k],
+                    1e-8 * a.compliance_history[k]);
 }
 
 TEST(Callback, SeesEveryIterationAndCanStop) {
@@ -165,7 +168,8 @@ TEST(BadProblem, SupportsThatLetItSlideOrRotate) {
     EXPECT_NE(error_of(p).find("vertically"), std::string::npos) << error_of(p);
     p.fixed_dofs = {2 * p.node(3, 0), 2 * p.node(3, 0) + 1};  // one pin: free to rotate
     EXPECT_NE(error_of(p).find("rotate"), std::string::npos) << error_of(p);
-    p.fixed_dofs = {2 * p.node(3, 0) + 1, 2 * p.node(9, 0) + 1, 2 * p.node(3, 0)};  // pin + roller: fine
+    p.fixed_dofs = {2 * p.node(3, 0) + 1, 2 * p.node(9, 0) + 1,
+                    2 * p.node(3, 0)};  // pin + roller: fine
     EXPECT_EQ(error_of(p), "");
 }
 
