@@ -158,6 +158,20 @@ Connectivity check_group_connectivity(const Problem& p, const std::vector<double
                                       const std::vector<std::vector<Vec2>>& groups,
                                       const OutlineParams& params = {});
 
+// Thesis 2.1.4.2 (chassis): optimise for each volume target of `schedule` in turn (decreasing,
+// warm-started) and keep the last stage before the first one whose structure no longer joins
+// every anchor group. `volfrac` is the chosen target (0 when even the first stage
+// is disconnected, then `result` holds that first stage).
+struct VolumeSearch {
+    double volfrac = 0;
+    bool connected = false;
+    Result result;  // densities/compliance of the chosen stage; stages = all stages run
+};
+VolumeSearch smallest_connected_volume(const Problem& p, const std::vector<double>& schedule,
+                                       const std::vector<std::vector<Vec2>>& anchor_groups,
+                                       const Options& options = {},
+                                       const OutlineParams& params = {});
+
 // Points of the problem's supports and loads (node positions of fixed dofs and nonzero forces).
 std::vector<Vec2> support_and_load_points(const Problem& p);
 

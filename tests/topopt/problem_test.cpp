@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "topopt/topopt.h"
@@ -208,4 +209,36 @@ TEST(BadProblem, SingularStiffnessFromFloatingPart) {
     p.Emin = 1e-9;  // modified SIMP: the soft void holds it
     p.max_iter = 2;
     EXPECT_EQ(error_of(p), "");
+}
+
+TEST(VolumeSearch, KeepsTheLastConnectedStage) {
+    // A cantilever clamped on the left, loaded at the right middle: thin enough, it breaks.
+    Problem p;
+    p.nelx = 60;
+    p.nely = 30;
+    p.rmin = 1.5;
+    p.filter = Filter::Sensitivity;
+    p.max_iter = 40;
+    std::vector<fab::Vec2> edge;
+    for (int j = 0; j <= p.nely; ++j) {
+        fix_nodes(p, {p.node(0, j)}, true, true);
+        edge.push_back(p.node_position(0, j));
+    }
+    add_force(p, 0, {p.node(p.nelx, p.nely / 2)}, {0, -1});
+    const std::vector<std::vector<fab::Vec2>> anchors = {edge,
+                                                         {p.node_position(p.nelx, p.nely / 2)}};
+    const std::vector<double> schedule = {0.3, 0.2, 0.1, 0.05, 0.02, 0.01};
+    VolumeSearch v = smallest_connected_volume(p, schedule, anchors);
+    ASSERT_TRUE(v.connected);
+    EXPECT_TRUE(check_group_connectivity(p, v.result.densities, anchors).connected);
+    EXPECT_NEAR(v.result.volume_fraction, v.volfrac, 2e-3);
+    // 1 % of the domain cannot bridge 60 elements: the search stopped before the end, and the
+    // next target gave a disconnected structure.
+    size_t k = 0;
+    while (schedule[k] != v.volfrac) ++k;
+    ASSERT_LT(k + 1, schedule.size()) << v.volfrac;
+    EXPECT_GT(k, 0u);
+    EXPECT_FALSE(check_group_connectivity(p, v.result.stages[k + 1].densities, anchors).connected);
+    std::printf("smallest connected volume fraction: %g\n", v.volfrac);
+    EXPECT_THROW(smallest_connected_volume(p, {0.1, 0.2}, anchors), fab::InputError);
 }
