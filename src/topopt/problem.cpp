@@ -11,7 +11,8 @@ namespace fab::topopt {
 
 namespace {
 
-constexpr long kMaxElements = 4'000'000;
+constexpr long kMaxElements = 1'000'000;   // the factor of K then needs ~2 GB
+constexpr double kMaxFilterEntries = 1e8;  // weights stored by the filter matrix
 
 void require(bool ok, const std::string& what) {
     if (!ok) throw InputError("", what);
@@ -76,6 +77,13 @@ void validate(const Problem& p) {
             "penalty must be in [1, 10], got " + num(p.penal));
     require(p.filter == Filter::None || (std::isfinite(p.rmin) && p.rmin > 0 && p.rmin <= 100),
             "filter radius rmin must be in (0, 100] elements, got " + num(p.rmin));
+    if (p.filter != Filter::None) {
+        double side = 2.0 * std::max(0.0, std::ceil(p.rmin) - 1) + 1;
+        require(side * side * double(p.elements()) <= kMaxFilterEntries,
+                "filter radius " + num(p.rmin) + " is too large for a " + std::to_string(p.nelx) +
+                    "x" + std::to_string(p.nely) +
+                    " grid (the filter would hold over 1e8 weights)");
+    }
     require(std::isfinite(p.tol) && p.tol > 0, "tol must be positive, got " + num(p.tol));
     require(p.max_iter >= 1 && p.max_iter <= 100000,
             "max_iter must be in [1, 100000], got " + std::to_string(p.max_iter));

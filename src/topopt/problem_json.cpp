@@ -155,8 +155,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
         p.filter = parse_filter(j["filter"].get<std::string>(), file);
     }
     // The grid must be known before places can be turned into nodes.
-    if (long(p.nelx) * p.nely > 4'000'000)
-        rd.fail("domain", "too many elements (at most 4 000 000)");
+    if (long(p.nelx) * p.nely > 1'000'000)
+        rd.fail("domain", "too many elements (at most 1 000 000): use a larger element_size");
 
     if (j.contains("supports")) {
         if (!j["supports"].is_array()) rd.fail("supports", "expected an array");
