@@ -92,7 +92,9 @@ cases=${CASES:-"60 20 1.5 1 0
 echo "BLAS: $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3); load: $(cut -d' ' -f1-3 /proc/loadavg)"
 while read -r nx ny rmin ft maxit; do
   [ -z "$nx" ] && continue
-  (cd "$tmp" && octave-cli --no-gui --quiet --eval "top88b($nx,$ny,0.5,3,$rmin,$ft,$maxit)")
+  # (Octave 7 prints a harmless "ignoring const execution_exception" at exit; drop it.)
+  (cd "$tmp" && octave-cli --no-gui --quiet --eval "top88b($nx,$ny,0.5,3,$rmin,$ft,$maxit)" 2>&1) |
+    grep -v "ignoring const execution_exception"
   filter=$([ "$ft" = 1 ] && echo sensitivity || echo density)
   extra=()
   [ "$maxit" != 0 ] && extra=(--max-iter "$maxit")
