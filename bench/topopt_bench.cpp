@@ -1,10 +1,12 @@
 // Time per SIMP iteration of the MBB half-beam (density filter, rmin scaled with the mesh as in
 // top88's 300x100 / rmin 4 case) from 60x20 to 600x200, plus the once-only setup stages.
 //   build/bench/topopt_bench --benchmark_counters_tabular=true
-// "Time" is wall time per optimisation iteration (setup excluded), "CPU" the process CPU time.
+// BM_Iteration: "Time" is wall time per optimisation iteration (setup excluded), cpu_per_it_s
+// the process CPU time per iteration (the machine may be shared: CPU time is the steadier figure).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <ctime>
 
 #include "topopt/fem_assembly.h"
 #include "topopt/filters.h"
@@ -19,16 +21,31 @@ Problem mbb(int nelx) {
     return mbb_problem(nelx, nely, 0.5, 3.0, std::max(1.5, 4.0 * nelx / 300.0), Filter::Density);
 }
 
+double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// Runs of 1 and 1 + kIters iterations; their difference is kIters iterations without setup.
 void BM_Iteration(benchmark::State& state) {
+    constexpr int kIters = 5;
     Problem p = mbb(int(state.range(0)));
-    p.max_iter = 5;
-    double setup = 0;
+    double setup = 0, cpu_per_it = 0;
     for (auto _ : state) {
-        Result r = optimize(p);
-        state.SetIterationTime((r.seconds - r.setup_seconds) / r.iterations);
-        setup = r.setup_seconds;
+        p.max_iter = 1;
+        double c0 = process_cpu_seconds();
+        Result one = optimize(p);
+        double c1 = process_cpu_seconds();
+        p.max_iter = 1 + kIters;
+        Result more = optimize(p);
+        double c2 = process_cpu_seconds();
+        state.SetIterationTime((more.seconds - one.seconds) / kIters);
+        cpu_per_it = ((c2 - c1) - (c1 - c0)) / kIters;
+        setup = more.setup_seconds;
     }
     state.counters["elements"] = p.elements();
+    state.counters["cpu_per_it_s"] = cpu_per_it;
     state.counters["setup_s"] = setup;
 }
 
