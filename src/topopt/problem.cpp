@@ -149,6 +149,22 @@ Problem mbb_problem(int nelx, int nely, double volfrac, double penal, double rmi
     return p;
 }
 
+Problem chassis_problem(Vec2 origin, Vec2 size, double element_mm) {
+    Problem p;
+    p.h = element_mm;
+    p.origin = origin;
+    p.nelx = std::max(1, int(std::ceil(size.x / element_mm - 1e-9)));
+    p.nely = std::max(1, int(std::ceil(size.y / element_mm - 1e-9)));
+    p.E0 = 2300.0;
+    p.Emin = 1e-9 * p.E0;
+    p.nu = 0.35;
+    p.penal = 3.0;
+    p.filter = Filter::Density;
+    p.rmin = 1.5;
+    p.volfrac = 0.10;
+    return p;
+}
+
 std::pair<int, int> nearest_node(const Problem& p, Vec2 q) {
     int i = int(std::lround((q.x - p.origin.x) / p.h)),
         j = int(std::lround((q.y - p.origin.y) / p.h));

@@ -117,6 +117,12 @@ std::vector<double> evaluate_compliance(const Problem& problem,
 // edge, y fixed at the bottom-right node, unit downward load at the top-left node.
 Problem mbb_problem(int nelx, int nely, double volfrac, double penal, double rmin, Filter filter);
 
+// A chassis domain with the thesis's settings (2.1.4.2): 2 mm elements, ABS (E = 2300 MPa,
+// nu = 0.35), Emin = 1e-9 E, penalty 3, density filter rmin 1.5 elements, target 10 % of the
+// area; the grid covers [origin, origin + size] (rounded up to whole elements). Supports, loads
+// (one case per recorded time frame) and passive regions are added by the caller.
+Problem chassis_problem(Vec2 origin, Vec2 size, double element_mm = 2.0);
+
 // Nearest node to a point (clamped to the grid), as (i, j).
 std::pair<int, int> nearest_node(const Problem& p, Vec2 point);
 bool inside_domain(const Problem& p, Vec2 point, double slack_mm = 1e-9);

@@ -10,6 +10,7 @@
 
 using namespace fab::topopt;
 using fab::circle;
+using fab::Paths;
 using fab::rectangle;
 
 namespace {
@@ -241,4 +242,42 @@ TEST(VolumeSearch, KeepsTheLastConnectedStage) {
     EXPECT_FALSE(check_group_connectivity(p, v.result.stages[k + 1].densities, anchors).connected);
     std::printf("smallest connected volume fraction: %g\n", v.volfrac);
     EXPECT_THROW(smallest_connected_volume(p, {0.1, 0.2}, anchors), fab::InputError);
+}
+
+TEST(Chassis, ThesisDefaultsAndFourHingeForces) {
+    Problem p = chassis_problem({-20, -10}, {81, 40});  // 2 mm: 41 x 20 elements
+    EXPECT_EQ(p.nelx, 41);
+    EXPECT_EQ(p.nely, 20);
+    EXPECT_EQ(p.E0, 2300.0);
+    EXPECT_EQ(p.nu, 0.35);
+    EXPECT_EQ(p.volfrac, 0.10);
+    // Anchored at two points, four time frames of a hinge force turning around.
+    auto [ai, aj] = nearest_node(p, {-20, -10});
+    auto [bi, bj] = nearest_node(p, {-20, 30});
+    fix_nodes(p, {p.node(ai, aj), p.node(bi, bj)}, true, true);
+    auto [hi, hj] = nearest_node(p, {60, 10});
+    for (int t = 0; t < 4; ++t)
+        add_force(p, t, {p.node(hi, hj)}, {std::cos(t * 1.5708), std::sin(t * 1.5708)});
+    // At 10 % this small grid only grows grey one-element members, which the 0.25 contour
+    // of the smoothed field no longer joins (the thesis would then stop reducing); 25 % is solid.
+    p.volfrac = 0.25;
+    p.max_iter = 300;
+    Result r = optimize(p);
+    EXPECT_EQ(r.case_compliance.size(), 4u);
+    EXPECT_NEAR(r.volume_fraction, 0.25, 2e-3);
+    Connectivity c = check_connectivity(p, r.densities, support_and_load_points(p));
+    EXPECT_TRUE(c.connected);
+    if (!c.connected) {
+        for (int j = p.nely - 1; j >= 0; --j) {
+            for (int i = 0; i < p.nelx; ++i)
+                std::putchar(r.densities[p.element(i, j)] > 0.5   ? '#'
+                             : r.densities[p.element(i, j)] > 0.1 ? '+'
+                                                                  : '.');
+            std::putchar('\n');
+        }
+        for (int m : c.missing) std::printf("missing %d\n", m);
+        std::printf("iterations %d volume %g\n", r.iterations, r.volume_fraction);
+    }
+    Paths shape = outline(p, r.densities);
+    EXPECT_GT(area(shape), 0.2 * 82 * 40);
 }
