@@ -143,3 +143,47 @@ TEST_F(TopoptCli, BadProblemsExitTwoWithOneLineAndNoOutput) {
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_FALSE(fs::exists(dir / "o"));
 }
+
+TEST_F(TopoptCli, HostileJsonGetsExitTwoNeverACrash) {
+    const std::string d = R"("domain": {"width": 10, "height": 10})";
+    const std::string ok =
+        R"("supports": [{"segment": [[0, 0], [0, 10]]}], "loads": [{"point": [10, 5], "force": [0, 1]}])";
+    auto obj = [](std::initializer_list<std::string> parts) {  // "{" part, part, ... "}"
+        std::string s = "{";
+        for (const std::string& x : parts) s += (s.size() > 1 ? ", " : "") + x;
+        return s += "}";
+    };
+    std::string more_loads = ok;
+    more_loads.pop_back();
+    more_loads += R"(, {"point": [1, 1], "force": [0, 1], "case": 2.5}])";
+    const std::vector<std::string> bad = {
+        "",
+        "[]",
+        R"({"domain": {"width": 1e308, "height": 1}})",
+        R"({"domain": [10, 10]})",
+        obj({d, R"("supports": "abc")"}),
+        obj({d, R"("supports": [{"point": [0, 0]}], "loads": [{"point": [1, 1]}])"}),
+        obj({d, ok, R"("passive": [{"type": 3, "rect": [[0, 0], [1, 1]]}])"}),
+        obj({d, ok, R"("passive": [{"type": "void", "rect": [[0, 0]]}])"}),
+        obj({d, ok, R"("element_size": 0)"}),
+        obj({d, ok, R"("max_iter": 1e12)"}),
+        obj({d, ok, R"("filter": 7)"}),
+        obj({d, R"("supports": [{"point": [0, 0], "fix": "z"}])"}),
+        obj({d, R"("supports": [{"point": ["a", 0]}])"}),
+        obj({d, more_loads}),
+        obj({d, ok, R"("material": {"nu": 0.5})"}),
+        obj({d, ok, R"("volfrac_schedule": [0.3, "x"])"}),
+    };
+    for (size_t k = 0; k < bad.size(); ++k) {
+        const std::string id = std::to_string(k);  // (not "o" + to_string: GCC 12 -Wrestrict noise)
+        fs::path out = dir / ("o" + id);
+        Outcome r = run(write("h" + id + ".json", bad[k]).string() + " -o " + out.string());
+        EXPECT_EQ(r.code, 2) << bad[k] << "\n" << r.err;
+        EXPECT_EQ(r.err.rfind("fabsynth: error: ", 0), 0u) << bad[k] << "\n" << r.err;
+        EXPECT_FALSE(fs::exists(out)) << bad[k];
+    }
+    // The good core of those files does run.
+    Outcome r = run(write("good.json", obj({d, ok, R"("max_iter": 2)"})).string() + " -o " +
+                    (dir / "good").string());
+    EXPECT_EQ(r.code, 0) << r.err;
+}
