@@ -239,8 +239,8 @@ Paths contour(const FloatGrid& g, float iso) {
         if (key % 2 == 0) i2 = i + 1; else j2 = j + 1;
         float a = val(i, j), b = val(i2, j2);
         double t;
-        if (std::isinf(a)) t = 0.0;
-        else if (std::isinf(b)) t = 1.0;
+        if (std::isinf(a)) t = 1.0;  // a lies outside the grid: the crossing sits on b
+        else if (std::isinf(b)) t = 0.0;
         else t = (iso - a) / (b - a);
         t = std::clamp(t, 0.0, 1.0);
         Vec2 pa = g.frame.center(i, j), pb = g.frame.center(i2, j2);

@@ -49,3 +49,14 @@ TEST(Bitmap, ContourOfRasterRecoversArea) {
     EXPECT_NEAR(area(c), area(shape), 0.01 * area(shape));
     EXPECT_EQ(c.size(), 2u);
 }
+
+TEST(Bitmap, ContourOfMaskTouchingTheBorderStaysInsideTheGrid) {
+    GridFrame f{{0, 0}, 1.0, 10, 10};
+    Bitmap b(f, 1);  // every pixel set: the ring runs through the border pixel centres
+    Paths c = contour(b);
+    ASSERT_EQ(c.size(), 1u);
+    Bounds2 bb = bounds(c);
+    EXPECT_DOUBLE_EQ(bb.min.x, 0.5);
+    EXPECT_DOUBLE_EQ(bb.max.x, 9.5);
+    EXPECT_NEAR(area(c), 81.0, 1e-9);
+}
