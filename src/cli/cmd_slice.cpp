@@ -1,14 +1,96 @@
-#include "cli/commands.h"
+// fabsynth slice MESH[:EXTRUDER]... -o OUT.gcode [--config F] [--set K=V]... [--report R.json]
+//                 [--preview DIR] [--preview-layers 0,5,10-20] [--no-center] [--date D]
 #include <cstdio>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "cli/slice_args.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_io.h"
+#include "slicer/preview.h"
+#include "slicer/slice_pipeline.h"
 
 namespace fab::cli {
 
+namespace {
+
+std::vector<int> parse_layer_list(const std::string& text) {
+    std::vector<int> out;
+    std::stringstream ss(text);
+    std::string part;
+    while (std::getline(ss, part, ',')) {
+        if (part.empty()) continue;
+        size_t dash = part.find('-');
+        try {
+            if (dash == std::string::npos) {
+                out.push_back(std::stoi(part));
+            } else {
+                int a = std::stoi(part.substr(0, dash)), b = std::stoi(part.substr(dash + 1));
+                for (int k = a; k <= b && out.size() < 1000000; ++k) out.push_back(k);
+            }
+        } catch (...) {
+            throw InputError("", "--preview-layers: expected a list like 0,5,10-20, got '" + text + "'");
+        }
+    }
+    return out;
+}
+
+Json report_json(const slicer::SliceResult& r) {
+    Json j;
+    j["layers"] = r.figures.layers;
+    j["filament_mm"] = r.figures.filament_mm;
+    j["print_time_s"] = r.figures.print_time_s;
+    j["travel_mm"] = r.figures.travel_mm;
+    j["support_points"] = r.figures.support_points;
+    j["seconds"] = r.figures.seconds;
+    j["warnings"] = r.warnings;
+    return j;
+}
+
+}  // namespace
+
 int run_slice(const Args& args) {
-    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-        std::printf("fabsynth slice: the slicer is not built in this version yet.\n");
+    SliceArgs a = parse_slice_args(args, "slice");
+    if (a.help) {
+        std::printf(
+            "usage: fabsynth slice MESH[:EXTRUDER]... -o OUT.gcode [options]\n\n"
+            "Slices meshes (STL/OBJ/3MF/AMF) into G-code for an FFF printer with one or more\n"
+            "extruders. MESH:2 prints that mesh with extruder 2 (1-based, like PrusaSlicer); a\n"
+            "3MF/AMF with per-volume extruders assigns them itself.\n\n"
+            "options:\n"
+            "  -o, --output FILE        G-code to write (required)\n"
+            "  --config FILE, --load FILE  settings from a PrusaSlicer .ini or a JSON object\n"
+            "  --set KEY=VALUE          one setting (repeatable); --key-name VALUE works too\n"
+            "  --report FILE.json       figures: layers, filament_mm, print_time_s, travel_mm,\n"
+            "                           support_points, seconds per stage\n"
+            "  --preview DIR            one PNG per layer (paths by type and extruder)\n"
+            "  --preview-layers LIST    only these layers, e.g. 0,5,10-20\n"
+            "  --no-center              keep the model's XY position (still dropped to z=0)\n"
+            "  --date TEXT              header date (\"2024-01-01 at 00:00:00 UTC\"), for repeatable bytes\n");
+        print_settings_help();
         return 0;
     }
-    return not_built("slice", "the slicer");
+    if (a.meshes.empty()) throw InputError("", "slice: no mesh given (see fabsynth slice --help)");
+    if (a.output.empty()) throw InputError("", "slice: -o OUT.gcode is required");
+    warn_settings(a.settings);
+    slicer::SliceOptions o;
+    o.center = a.center;
+    o.date_time = a.date;
+    o.generator = std::string("fabsynth ") + FABSYNTH_VERSION;
+    Model model = load_slice_model(a, o.source_name);
+    if (o.source_name.empty()) o.source_name = "model";
+    std::string file_for_errors = a.meshes.size() == 1 ? a.meshes[0].first : "";
+    slicer::SliceResult r = slicer::slice(model, a.settings.settings, [&] {
+        slicer::SliceOptions oo = o;
+        oo.source_name = file_for_errors.empty() ? o.source_name : file_for_errors;
+        return oo;
+    }());
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
+    write_file_atomic(a.output, r.gcode);
+    if (!a.preview_dir.empty()) slicer::write_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
+    if (!a.report.empty()) write_json_file(a.report, report_json(r));
+    return 0;
 }
 
 }  // namespace fab::cli

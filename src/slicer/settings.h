@@ -160,6 +160,7 @@ const std::vector<SettingInfo>& setting_table();
 struct SettingsLoader {
     PrintSettings settings;
     std::vector<std::string> unknown_keys;
+    std::vector<std::string> warnings;  // e.g. an unsupported fill pattern replaced
     void set(const std::string& key, const std::string& value, const std::string& file = "");
     void load_ini(const std::string& path);   // PrusaSlicer config bundle / exported .ini
     void load_json(const std::string& path);  // {"key": value, ...}

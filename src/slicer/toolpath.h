@@ -44,6 +44,7 @@ struct ExtrusionPath {
     bool closed = false;  // a loop: the writer returns to polyline[0]
     double speed = 0;     // mm/s; 0 = the speed of the role from the settings
     int depth = 0;        // perimeters: 0 external, 1, 2... inwards (ordering, inclusion tree)
+    int island = 0;       // which island of the layer (connected part of a region) it belongs to
 };
 
 // The region of one extruder on one layer (what the slice of its volumes covers, overlaps

@@ -1,0 +1,493 @@
+#include "slicer/gcode_writer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+#include "slicer/flow.h"
+#include "slicer/time_estimate.h"
+
+namespace fab::slicer {
+
+namespace {
+
+// Fixed-point text with trailing zeros (and the leading zero) removed: 0.350 -> ".35".
+void append_number(std::string& out, double v, int decimals) {
+    static const long long pow10[] = {1, 10, 100, 1000, 10000, 100000, 1000000};
+    long long scale = pow10[decimals];
+    long long n = std::llround(v * double(scale));
+    if (n < 0) {
+        out += '-';
+        n = -n;
+    }
+    long long ip = n / scale, fp = n % scale;
+    if (ip != 0 || fp == 0) out += std::to_string(ip);
+    if (fp != 0) {
+        char buf[8];
+        int d = decimals;
+        while (fp % 10 == 0) fp /= 10, --d;
+        std::snprintf(buf, sizeof buf, "%0*lld", d, fp);
+        out += '.';
+        out += buf;
+    }
+}
+
+std::string number(double v, int decimals) {
+    std::string s;
+    append_number(s, v, decimals);
+    return s;
+}
+
+std::string now_text() {
+    std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[64];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d at %H:%M:%S UTC", &tm);
+    return buf;
+}
+
+double role_speed(const PrintSettings& s, const ExtrusionPath& e, bool first_layer) {
+    double v = e.speed;
+    if (v <= 0) {
+        switch (e.role) {
+            case Role::ExternalPerimeter:
+                v = s.external_perimeter_speed.of(s.perimeter_speed);
+                if (e.closed && perimeter(e.polyline) <= 2 * kPi * 6.5)
+                    v = s.small_perimeter_speed.of(s.perimeter_speed);
+                break;
+            case Role::Perimeter:
+                v = s.perimeter_speed;
+                if (e.closed && perimeter(e.polyline) <= 2 * kPi * 6.5)
+                    v = s.small_perimeter_speed.of(s.perimeter_speed);
+                break;
+            case Role::InternalInfill: v = s.infill_speed; break;
+            case Role::SolidInfill: v = s.solid_infill_speed.of(s.infill_speed); break;
+            case Role::TopSolidInfill:
+                v = s.top_solid_infill_speed.of(s.solid_infill_speed.of(s.infill_speed));
+                break;
+            case Role::BridgeInfill: v = s.bridge_speed; break;
+            case Role::GapFill: v = s.gap_fill_speed; break;
+            case Role::SkirtBrim:
+            case Role::SupportMaterial: v = s.support_material_speed; break;
+            default: v = s.perimeter_speed; break;
+        }
+    }
+    if (first_layer && s.first_layer_speed.value > 0) v = s.first_layer_speed.of(v);
+    return std::max(v, 0.1);
+}
+
+class Writer {
+public:
+    Writer(const PrintSettings& s, int tools) : s_(s), retracted_(size_t(tools), 0), filament_(size_t(tools), 0) {
+        no_e_ = s.gcode_flavor == GcodeFlavor::NoExtrusion;
+        relative_e_ = s.use_relative_e_distances;
+    }
+
+    std::string out;
+    std::vector<Move> moves;
+    double travel_mm = 0;
+    const std::vector<double>& filament() const { return filament_; }
+
+    void raw(const std::string& text) {
+        out += text;
+        if (!text.empty() && text.back() != '\n') out += '\n';
+    }
+    void set_tool(int t) { tool_ = t; }
+    int tool() const { return tool_; }
+
+    Vec2 machine(Vec2 p) const {
+        if (s_.tool_offset_mode == ToolOffsetMode::Firmware || tool_ < 0) return p;
+        Vec2 o = per_extruder(s_.extruder_offset, tool_);
+        return p - o;
+    }
+
+    void move_z(double z) {
+        z_ = z;
+        double zz = z + s_.z_offset;
+        out += "G1 Z";
+        append_number(out, zz, 3);
+        feed_line(s_.travel_speed_z > 0 ? s_.travel_speed_z : s_.travel_speed, true);
+        moves.push_back({{0, 0, zz - machine_z_}, 0, s_.travel_speed_z > 0 ? s_.travel_speed_z : s_.travel_speed, false});
+        machine_z_ = zz;
+    }
+
+    void retract(double length) {
+        if (tool_ < 0 || length <= 0) return;
+        double& r = retracted_[size_t(tool_)];
+        double extra = length - r;
+        if (extra <= 1e-9) return;
+        double speed = per_extruder(s_.retract_speed, tool_);
+        if (!no_e_) {
+            e_ -= extra;
+            out += "G1 E";
+            append_number(out, relative_e_ ? -extra : e_, 5);
+            feed_line(speed, true);
+            if (!relative_e_) {
+                out += "G92 E0\n";
+                e_ = 0;
+            }
+        }
+        moves.push_back({{0, 0, 0}, -extra, speed, false});
+        r = length;
+        double lift = per_extruder(s_.retract_lift, tool_);
+        if (lift > 0 && !lifted_) {
+            lifted_ = true;
+            out += "G1 Z";
+            append_number(out, z_ + s_.z_offset + lift, 3);
+            feed_line(s_.travel_speed, true);
+            moves.push_back({{0, 0, lift}, 0, s_.travel_speed, false});
+            machine_z_ += lift;
+        }
+    }
+
+    void unretract() {
+        if (tool_ < 0) return;
+        if (lifted_) {
+            lifted_ = false;
+            out += "G1 Z";
+            append_number(out, z_ + s_.z_offset, 3);
+            feed_line(s_.travel_speed, true);
+            moves.push_back({{0, 0, z_ + s_.z_offset - machine_z_}, 0, s_.travel_speed, false});
+            machine_z_ = z_ + s_.z_offset;
+        }
+        double& r = retracted_[size_t(tool_)];
+        if (r <= 0) return;
+        double amount = r + per_extruder(s_.retract_restart_extra, tool_);
+        filament_[size_t(tool_)] += amount - r;
+        double speed = per_extruder(s_.deretract_speed, tool_);
+        if (speed <= 0) speed = per_extruder(s_.retract_speed, tool_);
+        if (!no_e_) {
+            e_ += amount;
+            out += "G1 E";
+            append_number(out, relative_e_ ? amount : e_, 5);
+            feed_line(speed, true);
+        }
+        moves.push_back({{0, 0, 0}, amount, speed, false});
+        r = 0;
+    }
+
+    void travel_to(Vec2 p) {
+        Vec2 m = machine(p);
+        double d = has_pos_ ? distance(m, pos_) : 1e9;
+        if (has_pos_ && d < 1e-4) return;
+        if (d > per_extruder(s_.retract_before_travel, tool_)) retract(per_extruder(s_.retract_length, tool_));
+        out += "G1 X";
+        append_number(out, m.x, 3);
+        out += " Y";
+        append_number(out, m.y, 3);
+        feed_line(s_.travel_speed, true);
+        if (has_pos_) {
+            moves.push_back({{m.x - pos_.x, m.y - pos_.y, 0}, 0, s_.travel_speed, false});
+            travel_mm += d;
+        }
+        pos_ = m;
+        has_pos_ = true;
+    }
+
+    void extrude(const ExtrusionPath& e, double speed, double e_per_mm) {
+        if (e.role != role_) {
+            role_ = e.role;
+            out += ";TYPE:";
+            out += role_name(e.role);
+            out += '\n';
+        }
+        if (std::abs(e.width - width_) > 1e-6) {
+            width_ = e.width;
+            out += ";WIDTH:" + number(e.width, 3) + "\n";
+        }
+        travel_to(e.polyline.front());
+        unretract();
+        if (std::abs(speed * 60 - feed_) > 1e-6) {
+            out += "G1";
+            feed_line(speed, true);
+        }
+        size_t n = e.polyline.size();
+        size_t count = e.closed ? n : n - 1;
+        for (size_t k = 1; k <= count; ++k) {
+            Vec2 m = machine(e.polyline[k % n]);
+            double len = distance(m, pos_);
+            if (len < 1e-5) continue;
+            double de = len * e_per_mm;
+            out += "G1 X";
+            append_number(out, m.x, 3);
+            out += " Y";
+            append_number(out, m.y, 3);
+            if (!no_e_) {
+                e_ += de;
+                out += " E";
+                append_number(out, relative_e_ ? de : e_, 5);
+            }
+            out += '\n';
+            filament_[size_t(tool_)] += de;
+            moves.push_back({{m.x - pos_.x, m.y - pos_.y, 0}, de, speed, true});
+            pos_ = m;
+        }
+    }
+
+    void reset_feed() { feed_ = -1; }
+
+private:
+    void feed_line(double mm_s, bool newline) {
+        double f = mm_s * 60;
+        out += " F";
+        append_number(out, f, 3);
+        feed_ = f;
+        if (newline) out += '\n';
+    }
+
+    const PrintSettings& s_;
+    std::vector<double> retracted_, filament_;
+    int tool_ = -1;
+    double e_ = 0, z_ = 0, machine_z_ = 0, feed_ = -1, width_ = -1;
+    Role role_ = Role::Refill;
+    bool has_pos_ = false, lifted_ = false, no_e_ = false, relative_e_ = false;
+    Vec2 pos_;
+};
+
+bool mentions(const std::string& text, const char* code) {
+    size_t at = 0;
+    std::string c = code;
+    while ((at = text.find(c, at)) != std::string::npos) {
+        bool start = at == 0 || text[at - 1] == '\n' || text[at - 1] == ' ';
+        if (start) return true;
+        ++at;
+    }
+    return false;
+}
+
+}  // namespace
+
+std::string format_duration(double seconds) {
+    long t = std::lround(std::max(0.0, seconds));
+    long d = t / 86400, h = (t / 3600) % 24, m = (t / 60) % 60, s = t % 60;
+    std::string out;
+    if (d) out += std::to_string(d) + "d ";
+    if (d || h) out += std::to_string(h) + "h ";
+    if (d || h || m) out += std::to_string(m) + "m ";
+    out += std::to_string(s) + "s";
+    return out;
+}
+
+std::string expand_placeholders(const std::string& text, const PrintSettings& s,
+                                const PlaceholderContext& c) {
+    std::string out;
+    const auto& table = setting_table();
+    for (size_t k = 0; k < text.size(); ++k) {
+        char open = text[k];
+        if (open != '[' && open != '{') {
+            out += open;
+            continue;
+        }
+        char close = open == '[' ? ']' : '}';
+        size_t end = text.find(close, k + 1);
+        if (end == std::string::npos || end - k > 64) {
+            out += open;
+            continue;
+        }
+        std::string name = text.substr(k + 1, end - k - 1);
+        int index = -1;
+        if (open == '{') {
+            size_t b = name.find('[');
+            if (b != std::string::npos && name.back() == ']') {
+                index = std::atoi(name.substr(b + 1).c_str());
+                name = name.substr(0, b);
+            }
+        } else {
+            size_t u = name.rfind('_');
+            if (u != std::string::npos && u + 1 < name.size() &&
+                name.find_first_not_of("0123456789", u + 1) == std::string::npos) {
+                std::string base = name.substr(0, u);
+                bool known = std::any_of(table.begin(), table.end(),
+                                         [&](const SettingInfo& i) { return base == i.name; });
+                if (known) {
+                    index = std::atoi(name.substr(u + 1).c_str());
+                    name = base;
+                }
+            }
+        }
+        std::string value;
+        bool found = true;
+        if (name == "current_extruder") value = std::to_string(c.current_extruder);
+        else if (name == "next_extruder") value = std::to_string(c.next_extruder);
+        else if (name == "previous_extruder") value = std::to_string(c.previous_extruder);
+        else if (name == "layer_num") value = std::to_string(c.layer_num);
+        else if (name == "layer_z") value = number(c.layer_z, 3);
+        else if (name == "input_filename_base") value = c.input_filename_base;
+        else {
+            auto it = std::find_if(table.begin(), table.end(),
+                                   [&](const SettingInfo& i) { return name == i.name; });
+            if (it == table.end()) {
+                found = false;
+            } else {
+                value = format_setting(s, *it);
+                if (it->type == SettingType::Floats || it->type == SettingType::Points) {
+                    int i = index >= 0 ? index : c.current_extruder;
+                    std::vector<std::string> parts;
+                    size_t a = 0;
+                    while (true) {
+                        size_t b = value.find(',', a);
+                        parts.push_back(value.substr(a, b == std::string::npos ? b : b - a));
+                        if (b == std::string::npos) break;
+                        a = b + 1;
+                    }
+                    value = parts[std::min(parts.size() - 1, size_t(std::max(0, i)))];
+                }
+            }
+        }
+        if (!found) {
+            out += open;
+            continue;
+        }
+        out += value;
+        k = end;
+    }
+    return out;
+}
+
+GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s,
+                        const GcodeOptions& o) {
+    int tools = 1;
+    std::vector<char> used;
+    for (const Layer& l : layers)
+        for (const ExtrusionPath& e : l.paths) tools = std::max(tools, e.extruder + 1);
+    used.assign(size_t(tools), 0);
+    int first_tool = -1;
+    for (const Layer& l : layers)
+        for (const ExtrusionPath& e : l.paths) {
+            used[size_t(e.extruder)] = 1;
+            if (first_tool < 0) first_tool = e.extruder;
+        }
+    if (first_tool < 0) first_tool = 0;
+    bool multi = std::count(used.begin(), used.end(), 1) > 1 || tools > 1;
+
+    Writer w(s, tools);
+    PlaceholderContext ctx;
+    ctx.current_extruder = first_tool;
+    ctx.next_extruder = first_tool;
+    ctx.input_filename_base = o.source_name;
+
+    double flh = first_layer_height(s);
+    auto width_line = [&](const char* what, Role r, bool first) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "; %s extrusion width = %.2fmm\n", what,
+                      extrusion_width(s, r, first_tool, first, flh));
+        w.out += buf;
+    };
+    w.out += "; generated by " + o.generator + " on " +
+             (o.date_time.empty() ? now_text() : o.date_time) + "\n\n; \n\n";
+    width_line("external perimeters", Role::ExternalPerimeter, false);
+    width_line("perimeters", Role::Perimeter, false);
+    width_line("infill", Role::InternalInfill, false);
+    width_line("solid infill", Role::SolidInfill, false);
+    width_line("top infill", Role::TopSolidInfill, false);
+    if (s.support_material) width_line("support material", Role::SupportMaterial, false);
+    width_line("first layer", Role::Perimeter, true);
+    w.out += "\nM107\n";
+
+    auto temp_cmd = [&](const char* code, int t, double value, const char* comment) {
+        std::string line = code;
+        if (multi) line += " T" + std::to_string(t);
+        line += " S" + number(value, 0) + " ; " + comment + "\n";
+        w.out += line;
+    };
+    double bed = per_extruder(s.first_layer_bed_temperature, first_tool);
+    bool start_sets_bed = mentions(s.start_gcode, "M190") || mentions(s.start_gcode, "M140");
+    bool start_sets_temp = mentions(s.start_gcode, "M104") || mentions(s.start_gcode, "M109");
+    if (bed > 0 && !start_sets_bed) w.out += "M190 S" + number(bed, 0) + " ; set bed temperature and wait for it to be reached\n";
+    if (!start_sets_temp)
+        for (int t = 0; t < tools; ++t)
+            if (used[size_t(t)]) temp_cmd("M104", t, per_extruder(s.first_layer_temperature, t), "set temperature");
+    w.out += ";TYPE:Custom\n";
+    w.raw(expand_placeholders(s.start_gcode, s, ctx));
+    if (!start_sets_temp)
+        for (int t = 0; t < tools; ++t)
+            if (used[size_t(t)])
+                temp_cmd("M109", t, per_extruder(s.first_layer_temperature, t),
+                         "set temperature and wait for it to be reached");
+    w.out += "G21 ; set units to millimeters\nG90 ; use absolute coordinates\n";
+    w.out += s.use_relative_e_distances ? "M83 ; use relative distances for extrusion\n"
+                                        : "M82 ; use absolute distances for extrusion\n";
+    w.out += "G92 E0\n";
+    if (multi) w.out += "T" + std::to_string(first_tool) + "\n";
+    w.set_tool(first_tool);
+
+    bool fan_on = false;
+    for (const Layer& layer : layers) {
+        w.out += ";LAYER_CHANGE\n;Z:" + number(layer.z, 3) + "\n;HEIGHT:" + number(layer.height, 3) + "\n";
+        ctx.layer_num = layer.index;
+        ctx.layer_z = layer.z;
+        if (!s.before_layer_gcode.empty()) w.raw(expand_placeholders(s.before_layer_gcode, s, ctx));
+        if (per_extruder(s.retract_layer_change, w.tool()) > 0)
+            w.retract(per_extruder(s.retract_length, w.tool()));
+        w.move_z(layer.z);
+        if (!s.layer_gcode.empty()) w.raw(expand_placeholders(s.layer_gcode, s, ctx));
+        if (layer.index == 1) {
+            for (int t = 0; t < tools; ++t)
+                if (used[size_t(t)] && per_extruder(s.temperature, t) != per_extruder(s.first_layer_temperature, t))
+                    temp_cmd("M104", t, per_extruder(s.temperature, t), "set temperature");
+            double b = per_extruder(s.bed_temperature, first_tool);
+            if (b != bed) w.out += "M140 S" + number(b, 0) + " ; set bed temperature\n";
+        }
+        if (s.cooling && !fan_on && (s.fan_always_on || layer.index >= s.disable_fan_first_layers) &&
+            s.max_fan_speed > 0) {
+            w.out += "M106 S" + number(255 * s.max_fan_speed / 100, 0) + "\n";
+            fan_on = true;
+        }
+        for (const ExtrusionPath& e : layer.paths) {
+            if (e.polyline.size() < 2) continue;
+            if (e.extruder != w.tool()) {
+                ctx.previous_extruder = w.tool();
+                ctx.next_extruder = e.extruder;
+                w.retract(per_extruder(s.retract_length_toolchange, w.tool()));
+                w.out += "; tool change\n";
+                if (!s.toolchange_gcode.empty()) w.raw(expand_placeholders(s.toolchange_gcode, s, ctx));
+                else w.out += "T" + std::to_string(e.extruder) + "\n";
+                w.set_tool(e.extruder);
+                w.reset_feed();
+                ctx.current_extruder = e.extruder;
+            }
+            Flow f;
+            f.width = e.width;
+            f.height = e.height;
+            f.bridge = e.role == Role::BridgeInfill && layer.index > 0;
+            double e_per_mm = f.mm3_per_mm() * filament_per_mm3(s, e.extruder);
+            w.extrude(e, role_speed(s, e, layer.index == 0), e_per_mm);
+        }
+    }
+    w.retract(per_extruder(s.retract_length, w.tool()));
+    if (fan_on) w.out += "M107\n";
+    w.out += ";TYPE:Custom\n";
+    w.raw(expand_placeholders(s.end_gcode, s, ctx));
+
+    GcodeOutput out;
+    out.filament_mm = w.filament();
+    out.print_time_s = estimate_time(w.moves, machine_limits(s));
+    out.travel_mm = w.travel_mm;
+    std::string mm, cm3, g;
+    double grams = 0;
+    for (size_t t = 0; t < out.filament_mm.size(); ++t) {
+        double d = per_extruder(s.filament_diameter, int(t));
+        double v = out.filament_mm[t] * kPi / 4 * d * d / 1000;
+        grams += v * per_extruder(s.filament_density, int(t));
+        mm += (t ? ", " : "") + number(out.filament_mm[t], 2);
+        cm3 += (t ? ", " : "") + number(v, 2);
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.2f", grams);
+    w.out += "; filament used [mm] = " + mm + "\n; filament used [cm3] = " + cm3 +
+             "\n; total filament used [g] = " + buf + "\n; estimated printing time (normal mode) = " +
+             format_duration(out.print_time_s) + "\n\n; prusaslicer_config = begin\n";
+    std::vector<SettingInfo> sorted = setting_table();
+    std::sort(sorted.begin(), sorted.end(), [](const SettingInfo& a, const SettingInfo& b) {
+        return std::string(a.name) < b.name;
+    });
+    for (const SettingInfo& i : sorted) w.out += std::string("; ") + i.name + " = " + format_setting(s, i) + "\n";
+    w.out += "; prusaslicer_config = end\n";
+    out.text = std::move(w.out);
+    return out;
+}
+
+}  // namespace fab::slicer

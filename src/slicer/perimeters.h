@@ -1,0 +1,33 @@
+// Perimeters and shells (thesis §2: "perimeters ... obtained by offsetting the polygons by half
+// the diameter of the extruder; shells ... offsetting the perimeters inwards"), with
+// PrusaSlicer's classic spacing: the external loop at w_ext / 2 inside the slice, the next at
+// (s_ext + s) / 2 further in, then every s. Parts too thin for a loop are dropped by an
+// opening (offset in, offset out) as PrusaSlicer does; they become thin walls when enabled.
+#pragma once
+#include <vector>
+
+#include "core/polygon.h"
+#include "slicer/flow.h"
+#include "slicer/toolpath.h"
+
+namespace fab::slicer {
+
+struct PerimeterParams {
+    int count = 3;
+    Flow external, perimeter;  // widths/spacings of the loops
+    double solid_spacing = 0.41;       // spacing of solid infill (for the infill inset)
+    FloatOrPercent infill_overlap{25, true};
+    bool thin_walls = true;
+    int extruder = 0;
+};
+
+struct PerimeterResult {
+    std::vector<ExtrusionPath> loops;  // closed loops; depth 0 = external (CCW outer, CW holes)
+    std::vector<ExtrusionPath> thin_walls;  // open single beads in parts too thin for a loop
+    Paths infill_area;  // where infill goes (includes the overlap with the innermost loop)
+};
+
+// One island (or several) of a layer region.
+PerimeterResult make_perimeters(const Paths& slices, const PerimeterParams& p);
+
+}  // namespace fab::slicer

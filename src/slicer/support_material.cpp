@@ -1,0 +1,89 @@
+#include "slicer/support_material.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "slicer/flow.h"
+#include "slicer/infill.h"
+
+namespace fab::slicer {
+
+namespace {
+Paths layer_union(const Layer& l) {
+    Paths u;
+    for (const LayerRegion& r : l.regions) u.insert(u.end(), r.slices.begin(), r.slices.end());
+    return l.regions.size() > 1 ? normalize(u) : u;
+}
+}  // namespace
+
+std::vector<Paths> support_regions(const std::vector<Layer>& layers, const std::vector<Vec3>& points,
+                                   const PrintSettings& s) {
+    size_t n = layers.size();
+    std::vector<Paths> object(n), contact(n), out(n);
+    for (size_t l = 0; l < n; ++l) object[l] = layer_union(layers[l]);
+    const double we = extrusion_width(s, Role::ExternalPerimeter, 0, false, first_layer_height(s));
+    const double radius = std::max(s.support_material_spacing, 1.0);
+    tbb::parallel_for(size_t(1), std::max<size_t>(n, 1), [&](size_t l) {
+        Paths c = difference(object[l], offset(object[l - 1], we / 2));
+        c = offset(offset(c, -we / 4), we / 4);  // no slivers along slopes
+        Paths disks;
+        for (const Vec3& p : points)
+            if (std::abs(p.z - layers[l].z) < 1e-6) disks.push_back(circle({p.x, p.y}, radius, 16));
+        contact[l] = unite(c, disks);
+    });
+    const double xy_gap = s.support_material_xy_spacing.of(we);
+    const int gap = std::max(0, int(std::lround(s.support_material_contact_distance / s.layer_height)));
+    Paths current;
+    for (size_t k = n; k-- > 0;) {
+        size_t above = k + 1 + size_t(gap);
+        if (above < n && !contact[above].empty())
+            current = unite(current, contact[above]);
+        if (current.empty()) continue;
+        current = difference(current, offset(object[k], xy_gap));
+        // later layers of the gap must not touch the object above either
+        for (size_t g = 1; g <= size_t(gap) && k + g < n; ++g)
+            current = difference(current, object[k + g]);
+        current = clean(current, 0.01);
+        out[k] = current;
+    }
+    return out;
+}
+
+void add_support_material(std::vector<Layer>& layers, const std::vector<Vec3>& points,
+                          const PrintSettings& s) {
+    std::vector<Paths> regions = support_regions(layers, points, s);
+    int extruder = std::max(0, s.support_material_extruder - 1);
+    tbb::parallel_for(size_t(0), layers.size(), [&](size_t l) {
+        if (regions[l].empty()) return;
+        Layer& layer = layers[l];
+        Flow f = role_flow(s, Role::SupportMaterial, extruder, layer);
+        Paths area = offset(regions[l], -f.width / 2);
+        for (Path& ring : area) {
+            if (ring.size() < 3 || std::abs(signed_area(ring)) < f.width * f.width) continue;
+            ExtrusionPath e;
+            e.polyline = ring;
+            e.role = Role::SupportMaterial;
+            e.extruder = extruder;
+            e.width = f.width;
+            e.height = f.height;
+            e.closed = true;
+            e.island = -1;
+            layer.paths.push_back(std::move(e));
+        }
+        InfillParams p;
+        p.pattern = FillPattern::Rectilinear;
+        p.flow = f;
+        p.density = std::min(1.0, f.spacing() / (s.support_material_spacing + f.spacing()));
+        p.angle_deg = s.support_material_angle + 90;
+        p.role = Role::SupportMaterial;
+        p.extruder = extruder;
+        p.layer_index = 0;
+        auto lines = fill_area(area, p);
+        for (ExtrusionPath& e : lines) e.island = -1;
+        layer.paths.insert(layer.paths.end(), lines.begin(), lines.end());
+    });
+}
+
+}  // namespace fab::slicer
