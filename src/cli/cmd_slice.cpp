@@ -1,5 +1,6 @@
 // fabsynth slice MESH[:EXTRUDER]... -o OUT.gcode [--config F] [--set K=V]... [--report R.json]
 //                 [--preview DIR] [--preview-layers 0,5,10-20] [--no-center] [--date D]
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -8,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "slicer/gcode_reader.h"
 #include "slicer/preview.h"
 #include "slicer/slice_pipeline.h"
 
@@ -50,7 +52,35 @@ Json report_json(const slicer::SliceResult& r) {
 
 }  // namespace
 
+// `fabsynth slice --compare-gcode OURS.gcode THEIRS.gcode`: the figures of the PrusaSlicer
+// comparison (bench/compare_prusaslicer.sh) as one JSON line.
+int compare_gcode(const std::string& a, const std::string& b) {
+    slicer::GcodeInfo ga = slicer::read_gcode(read_file(a)), gb = slicer::read_gcode(read_file(b));
+    auto ious = slicer::compare_external_regions(ga, gb, 0.1);
+    double sum = 0, mn = 1;
+    for (const auto& l : ious) sum += l.iou, mn = std::min(mn, l.iou);
+    auto total = [](const std::vector<double>& v) {
+        double t = 0;
+        for (double x : v) t += x;
+        return t;
+    };
+    Json j;
+    j["layers"] = {ga.layers.size(), gb.layers.size()};
+    j["iou_mean"] = ious.empty() ? 0.0 : sum / double(ious.size());
+    j["iou_min"] = ious.empty() ? 0.0 : mn;
+    j["filament_mm"] = {total(ga.filament_mm), total(gb.filament_mm)};
+    j["z_increasing"] = {ga.z_increasing, gb.z_increasing};
+    j["xy_min"] = {ga.xy.min.x, ga.xy.min.y};
+    j["xy_max"] = {ga.xy.max.x, ga.xy.max.y};
+    Json per = Json::array();
+    for (const auto& l : ious) per.push_back({l.z, l.iou});
+    j["per_layer"] = per;
+    std::printf("%s\n", j.dump().c_str());
+    return 0;
+}
+
 int run_slice(const Args& args) {
+    if (args.size() == 3 && args[0] == "--compare-gcode") return compare_gcode(args[1], args[2]);
     SliceArgs a = parse_slice_args(args, "slice");
     if (a.help) {
         std::printf(

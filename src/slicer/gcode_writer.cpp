@@ -40,6 +40,14 @@ std::string number(double v, int decimals) {
     return s;
 }
 
+// Comment values keep the leading zero (";Z:0.35"), as PrusaSlicer writes them.
+std::string comment_number(double v, int decimals) {
+    std::string s = number(v, decimals);
+    if (s[0] == '.') s.insert(0, "0");
+    if (s.rfind("-.", 0) == 0) s.insert(1, "0");
+    return s;
+}
+
 std::string now_text() {
     std::time_t t = std::time(nullptr);
     std::tm tm{};
@@ -196,7 +204,7 @@ public:
         }
         if (std::abs(e.width - width_) > 1e-6) {
             width_ = e.width;
-            out += ";WIDTH:" + number(e.width, 3) + "\n";
+            out += ";WIDTH:" + comment_number(e.width, 3) + "\n";
         }
         travel_to(e.polyline.front());
         unretract();
@@ -416,7 +424,8 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
 
     bool fan_on = false;
     for (const Layer& layer : layers) {
-        w.out += ";LAYER_CHANGE\n;Z:" + number(layer.z, 3) + "\n;HEIGHT:" + number(layer.height, 3) + "\n";
+        w.out += ";LAYER_CHANGE\n;Z:" + comment_number(layer.z, 3) + "\n;HEIGHT:" +
+                 comment_number(layer.height, 3) + "\n";
         ctx.layer_num = layer.index;
         ctx.layer_z = layer.z;
         if (!s.before_layer_gcode.empty()) w.raw(expand_placeholders(s.before_layer_gcode, s, ctx));

@@ -32,7 +32,7 @@ std::vector<ExtrusionPath> make_skirt(const Paths& footprint, const PrintSetting
     Path hull = convex_hull(pts);
     if (hull.size() < 3) return out;
     double len = 0;
-    double dist = s.skirt_distance + f.width / 2;
+    double dist = s.skirt_distance + f.spacing();  // PrusaSlicer's first loop distance
     for (int i = 0; i < s.skirts || (s.min_skirt_length > 0 &&
                                      len * f.mm3_per_mm() * filament_per_mm3(s, extruder) <
                                          s.min_skirt_length);

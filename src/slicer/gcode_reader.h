@@ -1,0 +1,48 @@
+// Reading G-code back (ours or PrusaSlicer's): extrusion segments per layer with their ;TYPE:,
+// tool and filament, plus the checks the tests and the PrusaSlicer comparison need (Z never
+// decreasing between layers, moves inside the bed, tools used) and the region enclosed by the
+// external perimeters of a layer, rasterised for intersection-over-union comparisons.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/bitmap.h"
+#include "core/polygon.h"
+
+namespace fab::slicer {
+
+struct GcodeSegment {
+    Vec2 a, b;
+    double e = 0;  // filament pushed (mm)
+    int tool = 0;
+    std::string type;  // the last ;TYPE: seen
+};
+
+struct GcodeLayer {
+    double z = 0;
+    std::vector<GcodeSegment> extrusions;
+    std::vector<Path> external_loops;  // consecutive External perimeter moves, one per loop
+};
+
+struct GcodeInfo {
+    std::vector<GcodeLayer> layers;  // in file order, one per distinct print Z with extrusion
+    std::vector<double> filament_mm;  // net E per tool
+    Bounds2 xy;                       // every XY position the head visits (after G28 homing: x,y known)
+    bool z_increasing = true;         // the Z of successive extruding layers never decreases
+    long moves = 0;
+};
+
+GcodeInfo read_gcode(const std::string& text);
+
+// Region enclosed by the external perimeter loops of a layer (even-odd), at `pixel` mm.
+Bitmap external_region(const GcodeLayer& layer, const GridFrame& frame);
+
+struct LayerIoU {
+    double z;
+    double iou;
+};
+// Per-layer IoU of the external-perimeter regions of two G-codes, layers matched by Z (0.01 mm);
+// a layer present in one file only scores 0.
+std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b, double pixel = 0.1);
+
+}  // namespace fab::slicer
