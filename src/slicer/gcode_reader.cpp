@@ -63,7 +63,6 @@ GcodeInfo read_gcode(const std::string& text) {
         if (line[0] == ';') {
             if (line.rfind(";TYPE:", 0) == 0) {
                 type = std::string(line.substr(6));
-                in_loop = false;
             }
             continue;
         }
@@ -110,7 +109,8 @@ GcodeInfo read_gcode(const std::string& text) {
                 last_layer_z = std::max(last_layer_z, nz);
                 GcodeLayer& L = layer_at(nz);
                 L.extrusions.push_back({pos, np, de, tool, type});
-                if (type == "External perimeter") {
+                // PrusaSlicer marks overhanging parts of loops "Overhang perimeter"
+                if (type == "External perimeter" || type == "Overhang perimeter") {
                     if (!in_loop || L.external_loops.empty() ||
                         distance(L.external_loops.back().back(), pos) > 1e-6)
                         L.external_loops.push_back({pos});

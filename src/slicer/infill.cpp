@@ -69,7 +69,7 @@ std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p) {
             break;
         case FillPattern::Honeycomb: honeycomb = true; break;
         default:  // rectilinear, line, monotonic, concentric (as rectilinear)
-            sets = {{base + (p.layer_index % 2 ? 90.0 : 0.0), s, 0}};
+            sets = {{base + (p.pattern != FillPattern::Line && p.layer_index % 2 ? 90.0 : 0.0), s, 0}};
             break;
     }
     Paths pieces;
@@ -132,7 +132,7 @@ double bridge_angle(const Paths& area, const Paths& below) {
 
 SurfaceClasses classify_fill(const Paths& fill, const Paths& top_surface,
                              const Paths& bottom_surface, const Paths& shell, double density,
-                             double solid_below_area, bool first_layer) {
+                             double solid_below_area, bool first_layer, double area_inset) {
     SurfaceClasses c;
     if (fill.empty()) return c;
     c.top = intersection(fill, top_surface);
@@ -150,7 +150,8 @@ SurfaceClasses classify_fill(const Paths& fill, const Paths& top_surface,
     Paths small;
     for (const PolygonWithHoles& part : to_polygons(sparse)) {
         Paths one = to_paths({part});
-        if (area(one) <= solid_below_area && density > 0) small.insert(small.end(), one.begin(), one.end());
+        double a = area_inset > 0 ? area(offset(one, -area_inset)) : area(one);
+        if (a <= solid_below_area && density > 0) small.insert(small.end(), one.begin(), one.end());
         else c.sparse.insert(c.sparse.end(), one.begin(), one.end());
     }
     if (!small.empty()) c.solid = unite(c.solid, small);

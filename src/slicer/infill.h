@@ -36,6 +36,7 @@ struct SurfaceClasses {
 // `shell` = the union of top/bottom surfaces within the solid layer counts.
 SurfaceClasses classify_fill(const Paths& fill, const Paths& top_surface,
                              const Paths& bottom_surface, const Paths& shell, double density,
-                             double solid_below_area, bool first_layer);
+                             double solid_below_area, bool first_layer, double area_inset = 0);
+// (`area_inset`: sparse parts are measured without the infill/perimeter overlap, as PrusaSlicer)
 
 }  // namespace fab::slicer

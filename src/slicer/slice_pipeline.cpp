@@ -168,19 +168,59 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             }
         }
     });
-    // solid shells and infill
+    // top and bottom surfaces grow into the infill by PrusaSlicer's EXTERNAL_INFILL_MARGIN
+    // (3 mm) so that they are anchored; solid shells project the grown surfaces
+    constexpr double kExternalMargin = 3.0;
+    // (the surfaces are those of the fill areas: slivers under the perimeters do not count)
+    std::vector<Paths> top_grown(n), bottom_grown(n);
     tbb::parallel_for(size_t(0), n, [&](size_t l) {
-        Layer& layer = layers[l];
+        Paths fill;
+        for (const IslandWork& w : work[l]) fill.insert(fill.end(), w.fill.begin(), w.fill.end());
+        if (work[l].size() > 1) fill = normalize(fill);
+        auto grow = [&](const Paths& surface) {
+            Paths here = intersection(fill, surface);
+            here = offset(offset(here, -0.05), 0.05);
+            return here.empty() ? here : intersection(offset(here, kExternalMargin), fill);
+        };
+        top_grown[l] = grow(top[l]);
+        bottom_grown[l] = l == 0 ? fill : grow(bottom[l]);
+    });
+    std::vector<std::vector<SurfaceClasses>> classes(n);
+    tbb::parallel_for(size_t(0), n, [&](size_t l) {
         Paths shell;
         for (int j = 0; j < s.top_solid_layers && l + size_t(j) < n; ++j)
-            shell.insert(shell.end(), top[l + size_t(j)].begin(), top[l + size_t(j)].end());
+            shell.insert(shell.end(), top_grown[l + size_t(j)].begin(), top_grown[l + size_t(j)].end());
         for (int j = 0; j < s.bottom_solid_layers && size_t(j) <= l; ++j)
-            shell.insert(shell.end(), bottom[l - size_t(j)].begin(), bottom[l - size_t(j)].end());
+            shell.insert(shell.end(), bottom_grown[l - size_t(j)].begin(), bottom_grown[l - size_t(j)].end());
         shell = normalize(shell);
-        for (const IslandWork& w : work[l]) {
-            if (w.fill.empty()) continue;
-            SurfaceClasses c = classify_fill(w.fill, top[l], bottom[l], shell, s.fill_density,
-                                             s.solid_infill_below_area, l == 0);
+        double sp = role_flow(s, Role::Perimeter, 0, layers[l]).spacing();
+        double overlap = s.perimeters > 0 ? s.infill_overlap.of(sp) : 0;
+        for (const IslandWork& w : work[l])
+            classes[l].push_back(classify_fill(w.fill, top_grown[l], bottom_grown[l], shell, s.fill_density,
+                                               s.solid_infill_below_area, l == 0, overlap));
+    });
+    // solid infill resting on sparse infill is printed as a bridge (PrusaSlicer's bridge over infill)
+    if (s.fill_density < 0.9999) {
+        std::vector<Paths> sparse(n);
+        for (size_t l = 0; l < n; ++l)
+            for (const SurfaceClasses& c : classes[l]) sparse[l].insert(sparse[l].end(), c.sparse.begin(), c.sparse.end());
+        tbb::parallel_for(size_t(1), std::max<size_t>(n, 1), [&](size_t l) {
+            if (sparse[l - 1].empty()) return;
+            for (SurfaceClasses& c : classes[l]) {
+                if (c.solid.empty()) continue;
+                Paths over = intersection(c.solid, sparse[l - 1]);
+                over = offset(offset(over, -0.2), 0.2);
+                if (area(over) < 1.0) continue;
+                c.solid = difference(c.solid, over);
+                c.bridge = unite(c.bridge, over);
+            }
+        });
+    }
+    tbb::parallel_for(size_t(0), n, [&](size_t l) {
+        Layer& layer = layers[l];
+        for (size_t k = 0; k < work[l].size(); ++k) {
+            const IslandWork& w = work[l][k];
+            const SurfaceClasses& c = classes[l][k];
             auto add = [&](const Paths& area, Role role, FillPattern pattern, double density, double angle) {
                 if (area.empty()) return;
                 InfillParams ip;
@@ -199,7 +239,6 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             add(c.top, Role::TopSolidInfill, s.top_fill_pattern, 1.0, s.fill_angle);
             if (!c.bridge.empty()) {
                 double angle = s.bridge_angle != 0 ? s.bridge_angle : bridge_angle(c.bridge, all[l - 1]);
-                InfillParams ip;
                 add(c.bridge, Role::BridgeInfill, FillPattern::Line, 1.0, angle);
             }
             add(c.solid, Role::SolidInfill, l == 0 ? s.bottom_fill_pattern : FillPattern::Rectilinear, 1.0,
