@@ -64,14 +64,19 @@ Chains chain_segments(const std::vector<Segment>& segs) {
     std::vector<std::pair<std::uint64_t, int>> by_start(segs.size());
     for (size_t k = 0; k < segs.size(); ++k) by_start[k] = {segs[k].start_edge, int(k)};
     std::sort(by_start.begin(), by_start.end());
+    std::vector<std::pair<std::uint64_t, int>> by_end(segs.size());
+    for (size_t k = 0; k < segs.size(); ++k) by_end[k] = {segs[k].end_edge, int(k)};
+    std::sort(by_end.begin(), by_end.end());
     std::vector<char> used(segs.size(), 0);
-    auto next_of = [&](std::uint64_t edge) {
-        auto it = std::lower_bound(by_start.begin(), by_start.end(),
+    auto find_in = [&](const std::vector<std::pair<std::uint64_t, int>>& index, std::uint64_t edge) {
+        auto it = std::lower_bound(index.begin(), index.end(),
                                    std::make_pair(edge, std::numeric_limits<int>::min()));
-        for (; it != by_start.end() && it->first == edge; ++it)
+        for (; it != index.end() && it->first == edge; ++it)
             if (!used[size_t(it->second)]) return it->second;
         return -1;
     };
+    auto next_of = [&](std::uint64_t edge) { return find_in(by_start, edge); };
+    auto prev_of = [&](std::uint64_t edge) { return find_in(by_end, edge); };
     Chains out;
     for (size_t s0 = 0; s0 < segs.size(); ++s0) {
         if (used[s0]) continue;
@@ -95,6 +100,17 @@ Chains chain_segments(const std::vector<Segment>& segs) {
             chain.pop_back();  // the last point repeats the first
             if (chain.size() >= 3) out.closed.push_back(std::move(chain));
         } else {
+            // extend backwards from the first segment so that an open chain comes out whole
+            Path head;
+            while (true) {
+                int p = prev_of(first);
+                if (p < 0) break;
+                used[size_t(p)] = 1;
+                head.push_back(segs[size_t(p)].a);
+                first = segs[size_t(p)].start_edge;
+            }
+            std::reverse(head.begin(), head.end());
+            chain.insert(chain.begin(), head.begin(), head.end());
             out.open.push_back(std::move(chain));
         }
     }

@@ -1,0 +1,176 @@
+// Slicing, perimeters, infill and support points on known shapes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/mesh_io.h"
+#include "slicer/flow.h"
+#include "slicer/infill.h"
+#include "slicer/mesh_slicer.h"
+#include "slicer/perimeters.h"
+#include "slicer/slice_pipeline.h"
+#include "slicer/support_points.h"
+#include "test_util.h"
+
+namespace fab::slicer {
+namespace {
+
+using test::box_mesh;
+
+TEST(MeshSlicer, CubeLayersAreSquaresOfTheRightArea) {
+    PrintSettings s;
+    auto heights = layer_heights(20.0, s);
+    // 0.35 + 65 * 0.3 = 19.85: the next mid-height (20.0) is not below the top
+    ASSERT_EQ(heights.size(), 66u);
+    EXPECT_NEAR(heights.back().first, 19.85, 1e-9);
+    std::vector<double> zs;
+    for (auto [z, h] : heights) zs.push_back(z - h / 2);
+    SlicedMesh sm = slice_mesh(box_mesh({0, 0, 0}, {20, 20, 20}), zs);
+    ASSERT_EQ(sm.layers.size(), 66u);
+    for (const Paths& l : sm.layers) {
+        ASSERT_EQ(l.size(), 1u);
+        EXPECT_NEAR(area(l), 400.0, 1e-6);
+        Bounds2 b = bounds(l);
+        EXPECT_NEAR(b.min.x, 0, 1e-6);
+        EXPECT_NEAR(b.max.y, 20, 1e-6);
+    }
+    EXPECT_EQ(sm.joined_gaps, 0);
+}
+
+TEST(MeshSlicer, TranslatedMeshGivesTheSameRegions) {  // metamorphic
+    Mesh m = read_stl(std::string(FABSYNTH_SHARED_DATA) + "/meshes/prusa_bunny.stl");
+    std::vector<double> zs;
+    Bounds3 b = m.bounds();
+    for (double z = b.min.z + 0.1; z < b.max.z; z += 1.7) zs.push_back(z);
+    Mesh moved = m;
+    moved.translate({17.25, -8.5, 0});
+    SlicedMesh a = slice_mesh(m, zs), c = slice_mesh(moved, zs);
+    for (size_t k = 0; k < zs.size(); ++k) {
+        Paths back = translate(c.layers[k], {-17.25, 8.5});
+        EXPECT_LT(area(symmetric_difference(a.layers[k], back)), 1e-3) << "z = " << zs[k];
+        EXPECT_NEAR(area(a.layers[k]), area(c.layers[k]), 1e-3);
+    }
+}
+
+TEST(MeshSlicer, OpenDuplicateAndDegenerateTrianglesAreHandled) {
+    Mesh m = box_mesh({0, 0, 0}, {10, 10, 10});
+    Mesh open = m;
+    open.triangles.erase(open.triangles.begin() + 6);  // a hole in a side wall
+    Mesh dup = m;
+    dup.triangles.push_back(dup.triangles[7]);
+    dup.vertices.push_back({5, 5, 5});
+    dup.triangles.push_back({8, 8, 1});  // degenerate
+    MeshSliceParams wide;
+    wide.max_join_gap = 10;  // the missing triangle leaves a gap of 8 mm at z = 2
+    SlicedMesh so = slice_mesh(open, {2.0, 5.0}, wide), sd = slice_mesh(dup, {2.0, 5.0});
+    EXPECT_EQ(slice_mesh(open, {2.0}).dropped_chains, 1);  // default: too far to join, dropped
+    EXPECT_GT(so.joined_gaps, 0);
+    for (int k = 0; k < 2; ++k) {
+        EXPECT_NEAR(area(so.layers[size_t(k)]), 100.0, 1e-6);
+        EXPECT_NEAR(area(sd.layers[size_t(k)]), 100.0, 1e-6);
+    }
+}
+
+TEST(Perimeters, LoopsAtPrusaSlicerOffsets) {
+    PerimeterParams p;
+    p.count = 3;
+    p.external = {0.45, 0.2};
+    p.perimeter = {0.45, 0.2};
+    p.solid_spacing = p.perimeter.spacing();
+    PerimeterResult r = make_perimeters({rectangle({0, 0}, {20, 20})}, p);
+    ASSERT_EQ(r.loops.size(), 3u);
+    const double s = 0.45 - 0.2 * (1 - kPi / 4);  // spacing
+    const double inset[3] = {0.225, 0.225 + s, 0.225 + 2 * s};
+    for (int k = 0; k < 3; ++k) {
+        Bounds2 b = bounds(r.loops[size_t(k)].polyline);
+        EXPECT_NEAR(b.min.x, inset[k], 1e-5);
+        EXPECT_NEAR(b.max.y, 20 - inset[k], 1e-5);
+        EXPECT_EQ(r.loops[size_t(k)].role, k == 0 ? Role::ExternalPerimeter : Role::Perimeter);
+        EXPECT_TRUE(r.loops[size_t(k)].closed);
+    }
+    // infill: half a spacing inside the last loop, minus the 25 % overlap
+    double fill_inset = inset[2] + s / 2 - 0.25 * (s / 2 + s / 2);
+    EXPECT_NEAR(bounds(r.infill_area).min.x, fill_inset, 1e-5);
+    // a 0.5 mm wall is too thin for any loop: no loops, no infill
+    PerimeterResult thin = make_perimeters({rectangle({0, 0}, {0.5, 20})}, p);
+    EXPECT_TRUE(thin.loops.empty());
+}
+
+TEST(Infill, DensityGivesLineLength) {
+    InfillParams p;
+    p.flow = {0.45, 0.2};
+    p.pattern = FillPattern::Rectilinear;
+    p.density = 0.2;
+    Paths sq{rectangle({0, 0}, {40, 40})};
+    auto length = [](const std::vector<ExtrusionPath>& v) {
+        double l = 0;
+        for (const ExtrusionPath& e : v)
+            for (size_t k = 1; k < e.polyline.size(); ++k) l += distance(e.polyline[k - 1], e.polyline[k]);
+        return l;
+    };
+    double expected = 1600 / (p.flow.spacing() / 0.2);  // area / line pitch
+    for (FillPattern f : {FillPattern::Rectilinear, FillPattern::Grid, FillPattern::Triangles,
+                          FillPattern::Stars, FillPattern::Honeycomb}) {
+        p.pattern = f;
+        auto lines = fill_area(sq, p);
+        EXPECT_NEAR(length(lines) / expected, 1.0, 0.06) << int(f);
+        for (const ExtrusionPath& e : lines)
+            for (const Vec2& q : e.polyline) EXPECT_NE(point_in_polygon(q, offset(sq, 1e-4)[0]), 0);
+    }
+}
+
+TEST(Infill, ClassifiesTopBottomAndSparse) {
+    Paths fill{rectangle({0, 0}, {10, 10})};
+    Paths top{rectangle({0, 0}, {5, 10})};
+    SurfaceClasses c = classify_fill(fill, top, {}, {rectangle({5, 0}, {7, 10})}, 0.2, 0, false);
+    EXPECT_NEAR(area(c.top), 50, 1e-6);
+    EXPECT_NEAR(area(c.solid), 20, 1e-6);
+    EXPECT_NEAR(area(c.sparse), 30, 1e-6);
+    SurfaceClasses big = classify_fill(fill, {}, {}, {}, 0.2, 70, false);
+    EXPECT_NEAR(area(big.sparse), 100, 1e-6);
+    SurfaceClasses small = classify_fill({rectangle({0, 0}, {8, 8})}, {}, {}, {}, 0.2, 70, false);
+    EXPECT_NEAR(area(small.solid), 64, 1e-6);  // below solid_infill_below_area: solid
+    EXPECT_TRUE(small.sparse.empty());
+}
+
+TEST(SupportPoints, NoneOnTheCubeSomeOnTheCuraSupportModel) {
+    PrintSettings s;
+    SliceOptions o;
+    o.write_gcode = false;
+    SliceResult cube = slice(test::model_of(box_mesh({0, 0, 0}, {20, 20, 20})), s, o);
+    EXPECT_EQ(cube.figures.support_points, 0);
+    Model m = read_model(std::string(FABSYNTH_SHARED_DATA) + "/meshes/cura_support.stl");
+    SliceResult r = slice(m, s, o);
+    EXPECT_GT(r.figures.support_points, 10);
+    long sum = 0;
+    for (int c : r.support_points_per_layer) sum += c;
+    EXPECT_EQ(sum, r.figures.support_points);
+    // every point lies on a layer above the first, on a path of that layer
+    for (const Vec3& p : r.support_points) EXPECT_GT(p.z, r.layers[0].z);
+}
+
+TEST(SupportPoints, HangingSlabNeedsPointsAtMostTauApartOnItsPerimeter) {
+    // a 20 x 20 slab from z = 5 over a 4 x 4 pillar: its first layer hangs in the air
+    Model m = test::model_of(box_mesh({8, 8, 0}, {12, 12, 5}));
+    m.volumes.push_back({"slab", 1, box_mesh({0, 0, 5}, {20, 20, 6})});
+    PrintSettings s;
+    s.layer_height = 0.2;
+    s.first_layer_height = {0.2, false};
+    SliceOptions o;
+    o.write_gcode = false;
+    SliceResult r = slice(m, s, o);
+    ASSERT_GT(r.figures.support_points, 0);
+    int first_slab_layer = -1;
+    for (size_t k = 0; k < r.layers.size(); ++k)
+        if (r.layers[k].z > 5.0 + 1e-9) {
+            first_slab_layer = int(k);
+            break;
+        }
+    ASSERT_GE(first_slab_layer, 0);
+    // only the first slab layer hangs; the perimeter (~78 mm) needs about 78 / 2 points
+    EXPECT_GT(r.support_points_per_layer[size_t(first_slab_layer)], 30);
+    for (size_t k = size_t(first_slab_layer) + 1; k < r.layers.size(); ++k) EXPECT_EQ(r.support_points_per_layer[k], 0);
+}
+
+}  // namespace
+}  // namespace fab::slicer
