@@ -13,32 +13,59 @@ Paths inset(const Paths& p, double distance, double min_spacing) {
     return offset(offset(p, -(distance + min_spacing / 2 - kTiny)), min_spacing / 2 - kTiny);
 }
 
-// A centre line of a thin strip: the strip shrunk until it nearly vanishes, then its longest
-// ring opened into a polyline. Good for straight thin walls; curved ones get several pieces.
-std::vector<Path> thin_centrelines(const Paths& thin, double width) {
-    std::vector<Path> out;
-    for (const PolygonWithHoles& part : to_polygons(thin)) {
-        Paths one = to_paths({part});
-        double a = area(one);
-        double len = perimeter(part.outer) / 2;
-        if (len < width || a < width * width * 0.5) continue;
-        double thickness = a / len;
-        if (thickness < width * 0.3) continue;
-        Paths core = offset(one, -thickness / 2 + 0.01);
-        for (const Path& ring : core) {
-            if (!is_ccw(ring) || ring.size() < 2) continue;
-            // the two long sides of the shrunk strip run along the centre line: keep half
-            Path line;
-            size_t far = 0;
-            double best = -1;
-            for (size_t k = 0; k < ring.size(); ++k) {
-                double d = distance(ring[0], ring[k]);
-                if (d > best) best = d, far = k;
-            }
-            for (size_t k = 0; k <= far; ++k) line.push_back(ring[k]);
-            if (perimeter(line) - distance(line.front(), line.back()) < 0 || line.size() < 2) continue;
-            if (distance(line.front(), line.back()) >= width) out.push_back(std::move(line));
+// Mean thickness of a strip-like region: twice its area over its boundary length.
+double mean_thickness(const Paths& p) {
+    double len = 0;
+    for (const Path& r : p) len += perimeter(r);
+    return len > 0 ? 2 * area(p) / len : 0;
+}
+
+// How many beads of about `width` fit across a wall of thickness t: Arachne splits a bead a
+// little before 1.5 widths (calibrated on PrusaSlicer 2.5's output for a 1.05 mm wall).
+int bead_count(double t, double width) { return std::max(1, int(std::floor(t / width + 0.6))); }
+
+ExtrusionPath bead(Path line, double width, double height, int extruder, bool closed) {
+    ExtrusionPath e;
+    e.polyline = std::move(line);
+    e.role = Role::ExternalPerimeter;
+    e.extruder = extruder;
+    e.width = width;
+    e.height = height;
+    e.closed = closed;
+    return e;
+}
+
+// Walls too thin for the classic loops, printed as PrusaSlicer's Arachne generator does: two beads
+// sharing the thickness (a loop half a bead inside the outline), or one bead along the middle (closed
+// around a hole, open along a strip).
+std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double width, double height,
+                                           double min_bead, int extruder) {
+    std::vector<ExtrusionPath> out;
+    if (t < min_bead) return out;
+    if (bead_count(t, width) >= 2) {
+        // two beads overlapping by their rounded sides fill the wall edge to edge
+        double w = 0.5 * (t + height * (1 - kPi / 4));
+        for (Path& ring : offset(part, -w / 2))
+            if (ring.size() >= 3) out.push_back(bead(std::move(ring), w, height, extruder, true));
+        return out;
+    }
+    Paths core = offset(part, -t / 2 + std::min(0.02, t / 8));
+    bool ring_shaped = false;
+    for (const PolygonWithHoles& pw : to_polygons(part)) ring_shaped = ring_shaped || !pw.holes.empty();
+    for (Path& r : core) {
+        if (r.size() < 3 || !is_ccw(r)) continue;
+        if (ring_shaped) {
+            out.push_back(bead(std::move(r), t, height, extruder, true));
+            continue;
         }
+        // a strip: its shrunk outline runs along the middle twice; keep one way
+        size_t far = 0;
+        double best = -1;
+        for (size_t k = 0; k < r.size(); ++k)
+            if (double d = distance(r[0], r[k]); d > best) best = d, far = k;
+        if (best < width) continue;
+        Path line(r.begin(), r.begin() + long(far) + 1);
+        out.push_back(bead(std::move(line), t, height, extruder, false));
     }
     return out;
 }
@@ -56,17 +83,20 @@ PerimeterResult make_perimeters(const Paths& slices, const PerimeterParams& p) {
             double min_spacing = se * (1 - kInsetOverlapTolerance);
             loops = p.thin_walls ? inset(last, we / 2, min_spacing) : offset(last, -we / 2);
             if (p.thin_walls) {
+                const double min_bead = 0.85 * (p.external.width / 1.125);  // min_bead_width 85 %
+                double t = mean_thickness(slices);
+                if (p.count >= 2 && bead_count(t, we) == 2) {  // the whole island is a thin wall
+                    out.thin_walls = thin_wall_beads(slices, t, we, p.external.height, min_bead, p.extruder);
+                    return out;
+                }
                 Paths covered = offset(loops, we / 2 + min_spacing / 2);
                 Paths thin = difference(last, covered);
-                thin = offset(offset(thin, -we * 0.25), we * 0.25);  // ignore slivers
-                for (Path& line : thin_centrelines(thin, we)) {
-                    ExtrusionPath e;
-                    e.polyline = std::move(line);
-                    e.role = Role::ExternalPerimeter;
-                    e.extruder = p.extruder;
-                    e.width = we;
-                    e.height = p.external.height;
-                    out.thin_walls.push_back(std::move(e));
+                thin = offset(offset(thin, -min_bead / 2), min_bead / 2);  // ignore slivers
+                for (const PolygonWithHoles& part : to_polygons(thin)) {
+                    Paths one = to_paths({part});
+                    auto beads = thin_wall_beads(one, mean_thickness(one), we, p.external.height,
+                                                 min_bead, p.extruder);
+                    out.thin_walls.insert(out.thin_walls.end(), beads.begin(), beads.end());
                 }
             }
         } else {
