@@ -38,7 +38,7 @@ GcodeInfo read_gcode(const std::string& text) {
     GcodeInfo g;
     Vec2 pos;
     double z = 0, e = 0, last_layer_z = -1e9;
-    bool relative_e = false, pos_known = false, in_loop = false;
+    bool relative_e = false, pos_known = false;
     int tool = 0;
     std::string type;
     std::map<long, size_t> by_z;  // z in 1/100 mm -> layer
@@ -51,6 +51,16 @@ GcodeInfo read_gcode(const std::string& text) {
             g.layers.back().z = double(key) / 100;
         }
         return g.layers[it->second];
+    };
+    struct Chain {
+        Path points;
+        double z = 0;
+        bool ext = false, over = false, peri = false;
+    } chain;
+    auto finish_chain = [&] {
+        if (chain.points.size() >= 2 && (chain.ext || (chain.over && !chain.peri)))
+            layer_at(chain.z).external_loops.push_back(chain.points);
+        chain = Chain{};
     };
     size_t start = 0;
     while (start < text.size()) {
@@ -69,7 +79,6 @@ GcodeInfo read_gcode(const std::string& text) {
         if (line[0] == 'T' && line.size() > 1 && std::isdigit((unsigned char)line[1])) {
             tool = std::atoi(std::string(line.substr(1)).c_str());
             if (size_t(tool) >= g.filament_mm.size()) g.filament_mm.resize(size_t(tool) + 1, 0);
-            in_loop = false;
             continue;
         }
         if (line.rfind("M83", 0) == 0) relative_e = true;
@@ -109,22 +118,30 @@ GcodeInfo read_gcode(const std::string& text) {
                 last_layer_z = std::max(last_layer_z, nz);
                 GcodeLayer& L = layer_at(nz);
                 L.extrusions.push_back({pos, np, de, tool, type});
-                // PrusaSlicer marks overhanging parts of loops "Overhang perimeter"
-                if (type == "External perimeter" || type == "Overhang perimeter") {
-                    if (!in_loop || L.external_loops.empty() ||
-                        distance(L.external_loops.back().back(), pos) > 1e-6)
-                        L.external_loops.push_back({pos});
-                    L.external_loops.back().push_back(np);
-                    in_loop = true;
+                // A chain of contiguous perimeter moves is an external loop when it has External
+                // perimeter moves, or only "Overhang perimeter" ones (PrusaSlicer's type for the
+                // overhanging parts of any loop)
+                bool ext = type == "External perimeter", over = type == "Overhang perimeter";
+                if (ext || over || type == "Perimeter") {
+                    if (!chain.points.empty() && (distance(chain.points.back(), pos) > 1e-6 || chain.z != nz))
+                        finish_chain();
+                    if (chain.points.empty()) chain.points.push_back(pos), chain.z = nz;
+                    chain.points.push_back(np);
+                    chain.ext = chain.ext || ext;
+                    chain.over = chain.over || over;
+                    chain.peri = chain.peri || type == "Perimeter";
+                } else {
+                    finish_chain();
                 }
             } else if (de <= 1e-9) {
-                in_loop = false;
+                finish_chain();
             }
         }
         pos = np;
         z = nz;
         e = ne;
     }
+    finish_chain();
     std::sort(g.layers.begin(), g.layers.end(), [](const GcodeLayer& a, const GcodeLayer& b) { return a.z < b.z; });
     return g;
 }

@@ -41,7 +41,8 @@ ExtrusionPath bead(Path line, double width, double height, int extruder, bool cl
 std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double width, double height,
                                            double min_bead, int extruder) {
     std::vector<ExtrusionPath> out;
-    if (t < min_bead) return out;
+    if (t < min_bead * 0.25 / 0.85) return out;  // below min_feature_size (25 % of the nozzle)
+    const double single = std::max(t, min_bead);  // thinner features get the minimum bead
     if (bead_count(t, width) >= 2) {
         // two beads overlapping by their rounded sides fill the wall edge to edge
         double w = 0.5 * (t + height * (1 - kPi / 4));
@@ -55,7 +56,7 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
     for (Path& r : core) {
         if (r.size() < 3 || !is_ccw(r)) continue;
         if (ring_shaped) {
-            out.push_back(bead(std::move(r), t, height, extruder, true));
+            out.push_back(bead(std::move(r), single, height, extruder, true));
             continue;
         }
         // a strip: its shrunk outline runs along the middle twice; keep one way
@@ -63,9 +64,12 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
         double best = -1;
         for (size_t k = 0; k < r.size(); ++k)
             if (double d = distance(r[0], r[k]); d > best) best = d, far = k;
-        if (best < width) continue;
+        if (best < width) {  // a small blob: one small loop
+            out.push_back(bead(std::move(r), single, height, extruder, true));
+            continue;
+        }
         Path line(r.begin(), r.begin() + long(far) + 1);
-        out.push_back(bead(std::move(line), t, height, extruder, false));
+        out.push_back(bead(std::move(line), single, height, extruder, false));
     }
     return out;
 }
@@ -91,7 +95,8 @@ PerimeterResult make_perimeters(const Paths& slices, const PerimeterParams& p) {
                 }
                 Paths covered = offset(loops, we / 2 + min_spacing / 2);
                 Paths thin = difference(last, covered);
-                thin = offset(offset(thin, -min_bead / 2), min_bead / 2);  // ignore slivers
+                const double min_feature = min_bead * 0.25 / 0.85;
+                thin = offset(offset(thin, -min_feature / 2), min_feature / 2);  // ignore slivers
                 for (const PolygonWithHoles& part : to_polygons(thin)) {
                     Paths one = to_paths({part});
                     auto beads = thin_wall_beads(one, mean_thickness(one), we, p.external.height,
