@@ -57,8 +57,11 @@ Json report_json(const slicer::SliceResult& r) {
 int compare_gcode(const std::string& a, const std::string& b) {
     slicer::GcodeInfo ga = slicer::read_gcode(read_file(a)), gb = slicer::read_gcode(read_file(b));
     auto ious = slicer::compare_external_regions(ga, gb, 0.1);
-    double sum = 0, mn = 1;
-    for (const auto& l : ious) sum += l.iou, mn = std::min(mn, l.iou);
+    double sum = 0, mn = 1, mn_big = 1;
+    for (const auto& l : ious) {
+        sum += l.iou, mn = std::min(mn, l.iou);
+        if (l.union_mm2 >= 1.0) mn_big = std::min(mn_big, l.iou);  // 100 pixels or more
+    }
     auto total = [](const std::vector<double>& v) {
         double t = 0;
         for (double x : v) t += x;
@@ -68,12 +71,13 @@ int compare_gcode(const std::string& a, const std::string& b) {
     j["layers"] = {ga.layers.size(), gb.layers.size()};
     j["iou_mean"] = ious.empty() ? 0.0 : sum / double(ious.size());
     j["iou_min"] = ious.empty() ? 0.0 : mn;
+    j["iou_min_1mm2"] = ious.empty() ? 0.0 : mn_big;
     j["filament_mm"] = {total(ga.filament_mm), total(gb.filament_mm)};
     j["z_increasing"] = {ga.z_increasing, gb.z_increasing};
     j["xy_min"] = {ga.xy.min.x, ga.xy.min.y};
     j["xy_max"] = {ga.xy.max.x, ga.xy.max.y};
     Json per = Json::array();
-    for (const auto& l : ious) per.push_back({l.z, l.iou});
+    for (const auto& l : ious) per.push_back({l.z, l.iou, l.union_mm2});
     j["per_layer"] = per;
     std::printf("%s\n", j.dump().c_str());
     return 0;

@@ -177,6 +177,7 @@ std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeIn
             uni += ra.data[i] || rb.data[i];
         }
         out[k].iou = uni ? double(inter) / double(uni) : 1.0;
+        out[k].union_mm2 = double(uni) * pixel * pixel;
     });
     return out;
 }

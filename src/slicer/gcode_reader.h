@@ -40,6 +40,7 @@ Bitmap external_region(const GcodeLayer& layer, const GridFrame& frame);
 struct LayerIoU {
     double z;
     double iou;
+    double union_mm2 = 0;  // area of the union of both regions
 };
 // Per-layer IoU of the external-perimeter regions of two G-codes, layers matched by Z (0.01 mm);
 // a layer present in one file only scores 0.

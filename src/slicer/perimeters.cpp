@@ -50,6 +50,12 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
             if (ring.size() >= 3) out.push_back(bead(std::move(ring), w, height, extruder, true));
         return out;
     }
+    Bounds2 b = bounds(part);
+    if (std::max(b.size().x, b.size().y) < 2 * width) {  // a small blob: a dot at its middle
+        Path dot = circle(b.center(), 0.05, 6);
+        out.push_back(bead(std::move(dot), single, height, extruder, true));
+        return out;
+    }
     Paths core = offset(part, -t / 2 + std::min(0.02, t / 8));
     bool ring_shaped = false;
     for (const PolygonWithHoles& pw : to_polygons(part)) ring_shaped = ring_shaped || !pw.holes.empty();
