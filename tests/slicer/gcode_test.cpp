@@ -106,8 +106,8 @@ TEST(Slice, TwoVolumeModelEqualsTwoStlsAndUsesBothExtruders) {
     SliceOptions o;
     o.date_time = "2024-01-01 at 00:00:00 UTC";
     Model two;
-    two.volumes.push_back({"a", 1, read_stl(kData + "/meshes/dual/dual_cyl_a.stl")});
-    two.volumes.push_back({"b", 2, read_stl(kData + "/meshes/dual/dual_cyl_b.stl")});
+    two.volumes.push_back({"a", 1, 0, read_stl(kData + "/meshes/dual/dual_cyl_a.stl")});
+    two.volumes.push_back({"b", 2, 0, read_stl(kData + "/meshes/dual/dual_cyl_b.stl")});
     SliceResult r = slice(two, s, o);
     GcodeInfo g = read_gcode(r.gcode);
     ASSERT_EQ(g.filament_mm.size(), 2u);
@@ -133,8 +133,8 @@ TEST(Slice, ExtruderOffsetsInSoftwareShiftTheSecondTool) {
     s.extruder_offset = {{0, 0}, {15, -5}};
     SliceOptions o;
     Model two;
-    two.volumes.push_back({"a", 1, read_stl(kData + "/meshes/dual/dual_checker_a.stl")});
-    two.volumes.push_back({"b", 2, read_stl(kData + "/meshes/dual/dual_checker_b.stl")});
+    two.volumes.push_back({"a", 1, 0, read_stl(kData + "/meshes/dual/dual_checker_a.stl")});
+    two.volumes.push_back({"b", 2, 0, read_stl(kData + "/meshes/dual/dual_checker_b.stl")});
     SliceResult soft = slice(two, s, o);
     s.tool_offset_mode = ToolOffsetMode::Firmware;
     SliceResult firm = slice(two, s, o);

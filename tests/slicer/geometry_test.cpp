@@ -152,7 +152,7 @@ TEST(SupportPoints, NoneOnTheCubeSomeOnTheCuraSupportModel) {
 TEST(SupportPoints, HangingSlabNeedsPointsAtMostTauApartOnItsPerimeter) {
     // a 20 x 20 slab from z = 5 over a 4 x 4 pillar: its first layer hangs in the air
     Model m = test::model_of(box_mesh({8, 8, 0}, {12, 12, 5}));
-    m.volumes.push_back({"slab", 1, box_mesh({0, 0, 5}, {20, 20, 6})});
+    m.volumes.push_back({"slab", 1, 0, box_mesh({0, 0, 5}, {20, 20, 6})});
     PrintSettings s;
     s.layer_height = 0.2;
     s.first_layer_height = {0.2, false};

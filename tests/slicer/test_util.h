@@ -20,7 +20,7 @@ inline Mesh box_mesh(Vec3 a, Vec3 b) {
 
 inline Model model_of(Mesh m, int extruder = 1) {
     Model model;
-    model.volumes.push_back({"box", extruder, std::move(m)});
+    model.volumes.push_back({"box", extruder, 0, std::move(m)});
     return model;
 }
 
