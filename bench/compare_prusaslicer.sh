@@ -31,8 +31,11 @@ printf '%-28s %6s %6s %8s %7s %7s %8s %7s %7s %7s %9s %9s %4s %4s\n' mesh layers
 for m in "$meshes"/*.stl "$meshes"/*.obj "$meshes"/*.3mf; do
   [ -f "$m" ] || continue
   name=$(basename "$m")
-  /usr/bin/time -f '%e %M' -o "$tmp/t_fs" "$bin" slice "$m" -o "$tmp/fs.gcode" "${fs_args[@]}" --quiet 2>"$tmp/err_fs" || { echo "$name: fabsynth failed: $(tail -1 "$tmp/err_fs")"; continue; }
-  /usr/bin/time -f '%e %M' -o "$tmp/t_ps" prusa-slicer --export-gcode "${ps_args[@]}" --center 100,100 -o "$tmp/ps.gcode" "$m" >/dev/null 2>"$tmp/err_ps" || { echo "$name: prusa-slicer failed"; continue; }
+  # single meshes are centred on the bed by both; a 3MF's objects keep their places in both
+  place_fs=(); place_ps=(--center 100,100)
+  case "$m" in *.3mf|*.amf) place_fs=(--no-center); place_ps=(--dont-arrange) ;; esac
+  /usr/bin/time -f '%e %M' -o "$tmp/t_fs" "$bin" slice "$m" -o "$tmp/fs.gcode" "${fs_args[@]}" "${place_fs[@]}" --quiet 2>"$tmp/err_fs" || { echo "$name: fabsynth failed: $(tail -1 "$tmp/err_fs")"; continue; }
+  /usr/bin/time -f '%e %M' -o "$tmp/t_ps" prusa-slicer --export-gcode "${ps_args[@]}" "${place_ps[@]}" -o "$tmp/ps.gcode" "$m" >/dev/null 2>"$tmp/err_ps" || { echo "$name: prusa-slicer failed"; continue; }
   "$bin" slice --compare-gcode "$tmp/fs.gcode" "$tmp/ps.gcode" > "$tmp/cmp.json"
   read -r tfs mfs < <(tail -1 "$tmp/t_fs")
   read -r tps mps < <(tail -1 "$tmp/t_ps")

@@ -146,11 +146,38 @@ GcodeInfo read_gcode(const std::string& text) {
     return g;
 }
 
+namespace {
+// Loops printed in several pieces (a seam gap, a type change mid-loop, an interrupted loop) are
+// stitched end to start when the ends are within `gap`, so each loop closes on itself.
+Paths stitch_loops(const std::vector<Path>& chains, double gap) {
+    std::vector<Path> open(chains.begin(), chains.end());
+    std::vector<char> alive(open.size(), 1);
+    Paths out;
+    for (size_t i = 0; i < open.size(); ++i) {
+        while (alive[i]) {
+            double best = gap;
+            int best_j = -1;
+            for (size_t j = 0; j < open.size(); ++j) {
+                if (!alive[j] || open[j].empty()) continue;
+                double d = distance(open[i].back(), open[j].front());
+                if (j == i && open[i].size() >= 3) d = std::min(d, gap * 0.999);  // close itself last
+                if (d < best || (j == i && best_j < 0 && d <= best)) best = d, best_j = int(j);
+            }
+            if (best_j < 0 || size_t(best_j) == i) {
+                alive[i] = 0;
+                if (open[i].size() >= 3) out.push_back(open[i]);
+            } else {
+                open[i].insert(open[i].end(), open[size_t(best_j)].begin(), open[size_t(best_j)].end());
+                alive[size_t(best_j)] = 0;
+            }
+        }
+    }
+    return out;
+}
+}  // namespace
+
 Bitmap external_region(const GcodeLayer& layer, const GridFrame& frame) {
-    Paths loops;
-    for (const Path& p : layer.external_loops)
-        if (p.size() >= 3) loops.push_back(p);
-    return rasterize(loops, frame, FillRule::EvenOdd);
+    return rasterize(stitch_loops(layer.external_loops, 1.0), frame, FillRule::EvenOdd);
 }
 
 std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b, double pixel) {

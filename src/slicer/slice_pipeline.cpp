@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -33,6 +34,15 @@ Model place_on_bed(Model model, const PrintSettings& s, bool center, const std::
                     throw InputError(file, "mesh '" + v.name + "' has a triangle with a bad vertex index");
     }
     if (triangles == 0) throw InputError(file, "the model has no triangles");
+    // every object (3MF build item / AMF object) rests on the bed, as PrusaSlicer places them;
+    // the volumes of one object keep their relative positions
+    std::map<int, double> object_min_z;
+    for (const Volume& v : model.volumes) {
+        Bounds3 vb = v.mesh.bounds();
+        auto [it, fresh] = object_min_z.try_emplace(v.object, vb.min.z);
+        if (!fresh) it->second = std::min(it->second, vb.min.z);
+    }
+    for (Volume& v : model.volumes) v.mesh.translate({0, 0, -object_min_z[v.object]});
     Bounds3 b = model.bounds();
     if (b.size().z <= 1e-6) throw InputError(file, "the model is flat (zero height)");
     Bounds2 bed;
