@@ -1,5 +1,7 @@
 #include "slicer/infill.h"
 
+#include "slicer/infill_connect.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -89,6 +91,8 @@ std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p) {
             pieces.insert(pieces.end(), clipped.begin(), clipped.end());
         }
     }
+    if (p.role == Role::InternalInfill && pieces.size() > 1)
+        pieces = connect_along_boundary(pieces, area, 3 * s);
     const double min_len = p.flow.width * 0.5;
     for (Path& piece : pieces) {
         if (piece.size() < 2 || total_length({piece}) < min_len) continue;
