@@ -32,7 +32,8 @@ std::vector<int> parse_layer_list(const std::string& text) {
                 for (int k = a; k <= b && out.size() < 1000000; ++k) out.push_back(k);
             }
         } catch (...) {
-            throw InputError("", "--preview-layers: expected a list like 0,5,10-20, got '" + text + "'");
+            throw InputError(
+                "", "--preview-layers: expected a list like 0,5,10-20, got '" + text + "'");
         }
     }
     return out;
@@ -101,7 +102,8 @@ int run_slice(const Args& args) {
             "  --preview DIR            one PNG per layer (paths by type and extruder)\n"
             "  --preview-layers LIST    only these layers, e.g. 0,5,10-20\n"
             "  --no-center              keep the model's XY position (still dropped to z=0)\n"
-            "  --date TEXT              header date (\"2024-01-01 at 00:00:00 UTC\"), for repeatable bytes\n");
+            "  --date TEXT              header date (\"2024-01-01 at 00:00:00 UTC\"), for "
+            "repeatable bytes\n");
         print_settings_help();
         return 0;
     }
@@ -120,9 +122,11 @@ int run_slice(const Args& args) {
         oo.source_name = file_for_errors.empty() ? o.source_name : file_for_errors;
         return oo;
     }());
-    for (const std::string& w : r.warnings) std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
+    for (const std::string& w : r.warnings)
+        std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
     write_file_atomic(a.output, r.gcode);
-    if (!a.preview_dir.empty()) slicer::write_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
+    if (!a.preview_dir.empty())
+        slicer::write_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
     if (!a.report.empty()) write_json_file(a.report, report_json(r));
     return 0;
 }

@@ -18,12 +18,14 @@ int run_supports(const Args& args) {
             "Slices the model without support and lists the points that need support (thesis\n"
             "1.7.1, Algorithm 1: nozzle-disk coverage against the layer below, 50 %% rule on\n"
             "0.05 mm images, segments resampled at 5 mm, cancelling distance 2 mm).\n"
-            "Output JSON: {\"points\": [[x,y,z],...], \"per_layer\": [n0, n1, ...], \"layers\": N}\n\n"
+            "Output JSON: {\"points\": [[x,y,z],...], \"per_layer\": [n0, n1, ...], \"layers\": "
+            "N}\n\n"
             "options: -o FILE, --report FILE.json, --config FILE, --set KEY=VALUE, --no-center\n");
         print_settings_help();
         return 0;
     }
-    if (a.meshes.empty()) throw InputError("", "supports: no mesh given (see fabsynth supports --help)");
+    if (a.meshes.empty())
+        throw InputError("", "supports: no mesh given (see fabsynth supports --help)");
     if (a.output.empty()) throw InputError("", "supports: -o POINTS.json is required");
     warn_settings(a.settings);
     slicer::SliceOptions o;
@@ -35,7 +37,8 @@ int run_supports(const Args& args) {
     slicer::PrintSettings s = a.settings.settings;
     s.support_material = false;
     slicer::SliceResult r = slicer::slice(model, s, o);
-    for (const std::string& w : r.warnings) std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
+    for (const std::string& w : r.warnings)
+        std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
     Json j;
     j["points"] = Json::array();
     for (const Vec3& p : r.support_points) j["points"].push_back({p.x, p.y, p.z});

@@ -11,7 +11,8 @@ namespace fab::cli {
 SliceArgs parse_slice_args(const Args& args, const char* command) {
     SliceArgs a;
     auto need = [&](size_t& k, const std::string& opt) -> std::string {
-        if (k + 1 >= args.size()) throw InputError("", std::string(command) + ": " + opt + " needs a value");
+        if (k + 1 >= args.size())
+            throw InputError("", std::string(command) + ": " + opt + " needs a value");
         return args[++k];
     };
     const auto& table = slicer::setting_table();
@@ -24,28 +25,42 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
             x = x.substr(0, x.find('='));
             has_inline = true;
         }
-        auto value = [&](const std::string& opt) { return has_inline ? inline_value : need(k, opt); };
-        if (x == "-h" || x == "--help") a.help = true;
-        else if (x == "-o" || x == "--output") a.output = value(x);
-        else if (x == "--config" || x == "--load") a.settings.load(value(x));
+        auto value = [&](const std::string& opt) {
+            return has_inline ? inline_value : need(k, opt);
+        };
+        if (x == "-h" || x == "--help")
+            a.help = true;
+        else if (x == "-o" || x == "--output")
+            a.output = value(x);
+        else if (x == "--config" || x == "--load")
+            a.settings.load(value(x));
         else if (x == "--set") {
             std::string kv = need(k, x);
             size_t eq = kv.find('=');
-            if (eq == std::string::npos) throw InputError("", "--set expects KEY=VALUE, got '" + kv + "'");
+            if (eq == std::string::npos)
+                throw InputError("", "--set expects KEY=VALUE, got '" + kv + "'");
             a.settings.set(kv.substr(0, eq), kv.substr(eq + 1));
-        } else if (x == "--report") a.report = value(x);
-        else if (x == "--preview") a.preview_dir = value(x);
-        else if (x == "--preview-layers") a.preview_layers = value(x);
-        else if (x == "--no-center" || x == "--dont-arrange") a.center = false;
-        else if (x == "--date") a.date = value(x);
-        else if (x == "--export-gcode" || x == "-g") continue;  // PrusaSlicer habit
+        } else if (x == "--report")
+            a.report = value(x);
+        else if (x == "--preview")
+            a.preview_dir = value(x);
+        else if (x == "--preview-layers")
+            a.preview_layers = value(x);
+        else if (x == "--no-center" || x == "--dont-arrange")
+            a.center = false;
+        else if (x == "--date")
+            a.date = value(x);
+        else if (x == "--export-gcode" || x == "-g")
+            continue;  // PrusaSlicer habit
         else if (x.rfind("--", 0) == 0) {
             std::string key = x.substr(2);
             for (char& c : key)
                 if (c == '-') c = '_';
             bool known = false;
             for (const auto& i : table) known = known || key == i.name;
-            if (!known) throw InputError("", std::string(command) + ": unknown option '" + x + "' (see --help)");
+            if (!known)
+                throw InputError(
+                    "", std::string(command) + ": unknown option '" + x + "' (see --help)");
             a.settings.set(key, value(x));
         } else {
             int extruder = 0;
@@ -70,7 +85,8 @@ Model load_slice_model(const SliceArgs& a, std::string& source_name) {
         Model m = read_model(path);
         if (m.volumes.empty()) throw InputError(path, "the file holds no mesh");
         for (Volume& v : m.volumes) {
-            if (v.mesh.triangles.empty()) throw InputError(path, "mesh '" + v.name + "' has no triangles");
+            if (v.mesh.triangles.empty())
+                throw InputError(path, "mesh '" + v.name + "' has no triangles");
             if (extruder > 0) v.extruder = extruder;
             all.volumes.push_back(std::move(v));
         }
@@ -80,7 +96,9 @@ Model load_slice_model(const SliceArgs& a, std::string& source_name) {
 }
 
 void print_settings_help() {
-    std::printf("\nsettings (PrusaSlicer 2.5 names and CLI defaults; --set KEY=VALUE or --key-name VALUE):\n");
+    std::printf(
+        "\nsettings (PrusaSlicer 2.5 names and CLI defaults; --set KEY=VALUE or --key-name "
+        "VALUE):\n");
     for (const auto& i : slicer::setting_table()) {
         std::string d = i.default_text;
         if (d.size() > 30) d = d.substr(0, 27) + "...";
@@ -91,12 +109,14 @@ void print_settings_help() {
 void warn_settings(const slicer::SettingsLoader& l) {
     if (!l.unknown_keys.empty()) {
         std::string list;
-        for (size_t k = 0; k < l.unknown_keys.size() && k < 8; ++k) list += (k ? ", " : "") + l.unknown_keys[k];
+        for (size_t k = 0; k < l.unknown_keys.size() && k < 8; ++k)
+            list += (k ? ", " : "") + l.unknown_keys[k];
         if (l.unknown_keys.size() > 8) list += ", ...";
         std::fprintf(stderr, "fabsynth: warning: %zu setting(s) not supported, ignored: %s\n",
                      l.unknown_keys.size(), list.c_str());
     }
-    for (const std::string& w : l.warnings) std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
+    for (const std::string& w : l.warnings)
+        std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
 }
 
 }  // namespace fab::cli

@@ -2,7 +2,9 @@
 
 namespace fab::slicer {
 
-double first_layer_height(const PrintSettings& s) { return s.first_layer_height.of(s.layer_height); }
+double first_layer_height(const PrintSettings& s) {
+    return s.first_layer_height.of(s.layer_height);
+}
 
 double extrusion_width(const PrintSettings& s, Role role, int extruder, bool first_layer,
                        double flh) {
@@ -11,15 +13,29 @@ double extrusion_width(const PrintSettings& s, Role role, int extruder, bool fir
         return s.first_layer_extrusion_width.of(flh);
     const FloatOrPercent* opt = nullptr;
     switch (role) {
-        case Role::ExternalPerimeter: opt = &s.external_perimeter_extrusion_width; break;
-        case Role::Perimeter: opt = &s.perimeter_extrusion_width; break;
-        case Role::InternalInfill: opt = &s.infill_extrusion_width; break;
+        case Role::ExternalPerimeter:
+            opt = &s.external_perimeter_extrusion_width;
+            break;
+        case Role::Perimeter:
+            opt = &s.perimeter_extrusion_width;
+            break;
+        case Role::InternalInfill:
+            opt = &s.infill_extrusion_width;
+            break;
         case Role::SolidInfill:
         case Role::BridgeInfill:
-        case Role::GapFill: opt = &s.solid_infill_extrusion_width; break;
-        case Role::TopSolidInfill: opt = &s.top_infill_extrusion_width; break;
-        case Role::SupportMaterial: opt = &s.support_material_extrusion_width; break;
-        default: opt = &s.perimeter_extrusion_width; break;
+        case Role::GapFill:
+            opt = &s.solid_infill_extrusion_width;
+            break;
+        case Role::TopSolidInfill:
+            opt = &s.top_infill_extrusion_width;
+            break;
+        case Role::SupportMaterial:
+            opt = &s.support_material_extrusion_width;
+            break;
+        default:
+            opt = &s.perimeter_extrusion_width;
+            break;
     }
     if (opt->value > 0) return opt->of(nozzle);
     if (s.extrusion_width.value > 0) return s.extrusion_width.of(nozzle);

@@ -14,7 +14,8 @@ struct Flow {
     bool bridge = false;
     double spacing() const { return bridge ? width + 0.05 : width - height * (1 - kPi / 4); }
     double mm3_per_mm() const {
-        return bridge ? kPi / 4 * width * width : (width - height) * height + kPi / 4 * height * height;
+        return bridge ? kPi / 4 * width * width
+                      : (width - height) * height + kPi / 4 * height * height;
     }
 };
 

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <map>
 
 namespace fab::slicer {
@@ -23,8 +23,8 @@ bool field(std::string_view line, char letter, double& out) {
             // from_chars does not accept a leading '+' nor ".5"-style values on all libs: patch
             std::string tmp(b, size_t(std::find(b, e, ' ') - b));
             if (tmp.empty()) return false;
-            if (tmp[0] == '.') tmp.insert(0, "0");
-            if (tmp.rfind("-.", 0) == 0) tmp.insert(1, "0");
+            if (tmp[0] == '.') tmp = "0" + tmp;
+            if (tmp.rfind("-.", 0) == 0) tmp = "-0" + tmp.substr(1);
             auto r = std::from_chars(tmp.data(), tmp.data() + tmp.size(), out);
             return r.ec == std::errc();
         }
@@ -123,7 +123,8 @@ GcodeInfo read_gcode(const std::string& text) {
                 // overhanging parts of any loop)
                 bool ext = type == "External perimeter", over = type == "Overhang perimeter";
                 if (ext || over || type == "Perimeter") {
-                    if (!chain.points.empty() && (distance(chain.points.back(), pos) > 1e-6 || chain.z != nz))
+                    if (!chain.points.empty() &&
+                        (distance(chain.points.back(), pos) > 1e-6 || chain.z != nz))
                         finish_chain();
                     if (chain.points.empty()) chain.points.push_back(pos), chain.z = nz;
                     chain.points.push_back(np);
@@ -142,7 +143,8 @@ GcodeInfo read_gcode(const std::string& text) {
         e = ne;
     }
     finish_chain();
-    std::sort(g.layers.begin(), g.layers.end(), [](const GcodeLayer& a, const GcodeLayer& b) { return a.z < b.z; });
+    std::sort(g.layers.begin(), g.layers.end(),
+              [](const GcodeLayer& a, const GcodeLayer& b) { return a.z < b.z; });
     return g;
 }
 
@@ -160,14 +162,16 @@ Paths stitch_loops(const std::vector<Path>& chains, double gap) {
             for (size_t j = 0; j < open.size(); ++j) {
                 if (!alive[j] || open[j].empty()) continue;
                 double d = distance(open[i].back(), open[j].front());
-                if (j == i && open[i].size() >= 3) d = std::min(d, gap * 0.999);  // close itself last
+                if (j == i && open[i].size() >= 3)
+                    d = std::min(d, gap * 0.999);  // close itself last
                 if (d < best || (j == i && best_j < 0 && d <= best)) best = d, best_j = int(j);
             }
             if (best_j < 0 || size_t(best_j) == i) {
                 alive[i] = 0;
                 if (open[i].size() >= 3) out.push_back(open[i]);
             } else {
-                open[i].insert(open[i].end(), open[size_t(best_j)].begin(), open[size_t(best_j)].end());
+                open[i].insert(open[i].end(), open[size_t(best_j)].begin(),
+                               open[size_t(best_j)].end());
                 alive[size_t(best_j)] = 0;
             }
         }
@@ -180,13 +184,15 @@ Bitmap external_region(const GcodeLayer& layer, const GridFrame& frame) {
     return rasterize(stitch_loops(layer.external_loops, 1.0), frame, FillRule::EvenOdd);
 }
 
-std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b, double pixel) {
+std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b,
+                                               double pixel) {
     std::map<long, std::pair<const GcodeLayer*, const GcodeLayer*>> pairs;
     for (const GcodeLayer& l : a.layers)
         if (!l.external_loops.empty()) pairs[std::lround(l.z * 100)].first = &l;
     for (const GcodeLayer& l : b.layers)
         if (!l.external_loops.empty()) pairs[std::lround(l.z * 100)].second = &l;
-    std::vector<std::pair<long, std::pair<const GcodeLayer*, const GcodeLayer*>>> list(pairs.begin(), pairs.end());
+    std::vector<std::pair<long, std::pair<const GcodeLayer*, const GcodeLayer*>>> list(
+        pairs.begin(), pairs.end());
     std::vector<LayerIoU> out(list.size());
     tbb::parallel_for(size_t(0), list.size(), [&](size_t k) {
         auto [la, lb] = list[k].second;

@@ -25,10 +25,10 @@ struct GcodeLayer {
 };
 
 struct GcodeInfo {
-    std::vector<GcodeLayer> layers;  // in file order, one per distinct print Z with extrusion
+    std::vector<GcodeLayer> layers;   // in file order, one per distinct print Z with extrusion
     std::vector<double> filament_mm;  // net E per tool
-    Bounds2 xy;                       // every XY position the head visits (after G28 homing: x,y known)
-    bool z_increasing = true;         // the Z of successive extruding layers never decreases
+    Bounds2 xy;                // every XY position the head visits (after G28 homing: x,y known)
+    bool z_increasing = true;  // the Z of successive extruding layers never decreases
     long moves = 0;
 };
 
@@ -44,6 +44,7 @@ struct LayerIoU {
 };
 // Per-layer IoU of the external-perimeter regions of two G-codes, layers matched by Z (0.01 mm);
 // a layer present in one file only scores 0.
-std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b, double pixel = 0.1);
+std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b,
+                                               double pixel = 0.1);
 
 }  // namespace fab::slicer

@@ -43,8 +43,8 @@ std::string number(double v, int decimals) {
 // Comment values keep the leading zero (";Z:0.35"), as PrusaSlicer writes them.
 std::string comment_number(double v, int decimals) {
     std::string s = number(v, decimals);
-    if (s[0] == '.') s.insert(0, "0");
-    if (s.rfind("-.", 0) == 0) s.insert(1, "0");
+    if (s[0] == '.') s = "0" + s;
+    if (s.rfind("-.", 0) == 0) s = "-0" + s.substr(1);
     return s;
 }
 
@@ -71,16 +71,28 @@ double role_speed(const PrintSettings& s, const ExtrusionPath& e, bool first_lay
                 if (e.closed && perimeter(e.polyline) <= 2 * kPi * 6.5)
                     v = s.small_perimeter_speed.of(s.perimeter_speed);
                 break;
-            case Role::InternalInfill: v = s.infill_speed; break;
-            case Role::SolidInfill: v = s.solid_infill_speed.of(s.infill_speed); break;
+            case Role::InternalInfill:
+                v = s.infill_speed;
+                break;
+            case Role::SolidInfill:
+                v = s.solid_infill_speed.of(s.infill_speed);
+                break;
             case Role::TopSolidInfill:
                 v = s.top_solid_infill_speed.of(s.solid_infill_speed.of(s.infill_speed));
                 break;
-            case Role::BridgeInfill: v = s.bridge_speed; break;
-            case Role::GapFill: v = s.gap_fill_speed; break;
+            case Role::BridgeInfill:
+                v = s.bridge_speed;
+                break;
+            case Role::GapFill:
+                v = s.gap_fill_speed;
+                break;
             case Role::SkirtBrim:
-            case Role::SupportMaterial: v = s.support_material_speed; break;
-            default: v = s.perimeter_speed; break;
+            case Role::SupportMaterial:
+                v = s.support_material_speed;
+                break;
+            default:
+                v = s.perimeter_speed;
+                break;
         }
     }
     if (first_layer && s.first_layer_speed.value > 0) v = s.first_layer_speed.of(v);
@@ -88,8 +100,9 @@ double role_speed(const PrintSettings& s, const ExtrusionPath& e, bool first_lay
 }
 
 class Writer {
-public:
-    Writer(const PrintSettings& s, int tools) : s_(s), retracted_(size_t(tools), 0), filament_(size_t(tools), 0) {
+  public:
+    Writer(const PrintSettings& s, int tools)
+        : s_(s), retracted_(size_t(tools), 0), filament_(size_t(tools), 0) {
         no_e_ = s.gcode_flavor == GcodeFlavor::NoExtrusion;
         relative_e_ = s.use_relative_e_distances;
     }
@@ -118,7 +131,10 @@ public:
         out += "G1 Z";
         append_number(out, zz, 3);
         feed_line(s_.travel_speed_z > 0 ? s_.travel_speed_z : s_.travel_speed, true);
-        moves.push_back({{0, 0, zz - machine_z_}, 0, s_.travel_speed_z > 0 ? s_.travel_speed_z : s_.travel_speed, false});
+        moves.push_back({{0, 0, zz - machine_z_},
+                         0,
+                         s_.travel_speed_z > 0 ? s_.travel_speed_z : s_.travel_speed,
+                         false});
         machine_z_ = zz;
     }
 
@@ -181,7 +197,8 @@ public:
         Vec2 m = machine(p);
         double d = has_pos_ ? distance(m, pos_) : 1e9;
         if (has_pos_ && d < 1e-4) return;
-        if (d > per_extruder(s_.retract_before_travel, tool_)) retract(per_extruder(s_.retract_length, tool_));
+        if (d > per_extruder(s_.retract_before_travel, tool_))
+            retract(per_extruder(s_.retract_length, tool_));
         out += "G1 X";
         append_number(out, m.x, 3);
         out += " Y";
@@ -237,7 +254,7 @@ public:
 
     void reset_feed() { feed_ = -1; }
 
-private:
+  private:
     void feed_line(double mm_s, bool newline) {
         double f = mm_s * 60;
         out += " F";
@@ -318,12 +335,18 @@ std::string expand_placeholders(const std::string& text, const PrintSettings& s,
         }
         std::string value;
         bool found = true;
-        if (name == "current_extruder") value = std::to_string(c.current_extruder);
-        else if (name == "next_extruder") value = std::to_string(c.next_extruder);
-        else if (name == "previous_extruder") value = std::to_string(c.previous_extruder);
-        else if (name == "layer_num") value = std::to_string(c.layer_num);
-        else if (name == "layer_z") value = number(c.layer_z, 3);
-        else if (name == "input_filename_base") value = c.input_filename_base;
+        if (name == "current_extruder")
+            value = std::to_string(c.current_extruder);
+        else if (name == "next_extruder")
+            value = std::to_string(c.next_extruder);
+        else if (name == "previous_extruder")
+            value = std::to_string(c.previous_extruder);
+        else if (name == "layer_num")
+            value = std::to_string(c.layer_num);
+        else if (name == "layer_z")
+            value = number(c.layer_z, 3);
+        else if (name == "input_filename_base")
+            value = c.input_filename_base;
         else {
             auto it = std::find_if(table.begin(), table.end(),
                                    [&](const SettingInfo& i) { return name == i.name; });
@@ -404,10 +427,13 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
     double bed = per_extruder(s.first_layer_bed_temperature, first_tool);
     bool start_sets_bed = mentions(s.start_gcode, "M190") || mentions(s.start_gcode, "M140");
     bool start_sets_temp = mentions(s.start_gcode, "M104") || mentions(s.start_gcode, "M109");
-    if (bed > 0 && !start_sets_bed) w.out += "M190 S" + number(bed, 0) + " ; set bed temperature and wait for it to be reached\n";
+    if (bed > 0 && !start_sets_bed)
+        w.out +=
+            "M190 S" + number(bed, 0) + " ; set bed temperature and wait for it to be reached\n";
     if (!start_sets_temp)
         for (int t = 0; t < tools; ++t)
-            if (used[size_t(t)]) temp_cmd("M104", t, per_extruder(s.first_layer_temperature, t), "set temperature");
+            if (used[size_t(t)])
+                temp_cmd("M104", t, per_extruder(s.first_layer_temperature, t), "set temperature");
     w.out += ";TYPE:Custom\n";
     w.raw(expand_placeholders(s.start_gcode, s, ctx));
     if (!start_sets_temp)
@@ -424,8 +450,8 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
 
     bool fan_on = false;
     for (const Layer& layer : layers) {
-        w.out += ";LAYER_CHANGE\n;Z:" + comment_number(layer.z, 3) + "\n;HEIGHT:" +
-                 comment_number(layer.height, 3) + "\n";
+        w.out += ";LAYER_CHANGE\n;Z:" + comment_number(layer.z, 3) +
+                 "\n;HEIGHT:" + comment_number(layer.height, 3) + "\n";
         ctx.layer_num = layer.index;
         ctx.layer_z = layer.z;
         if (!s.before_layer_gcode.empty()) w.raw(expand_placeholders(s.before_layer_gcode, s, ctx));
@@ -435,13 +461,14 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
         if (!s.layer_gcode.empty()) w.raw(expand_placeholders(s.layer_gcode, s, ctx));
         if (layer.index == 1) {
             for (int t = 0; t < tools; ++t)
-                if (used[size_t(t)] && per_extruder(s.temperature, t) != per_extruder(s.first_layer_temperature, t))
+                if (used[size_t(t)] &&
+                    per_extruder(s.temperature, t) != per_extruder(s.first_layer_temperature, t))
                     temp_cmd("M104", t, per_extruder(s.temperature, t), "set temperature");
             double b = per_extruder(s.bed_temperature, first_tool);
             if (b != bed) w.out += "M140 S" + number(b, 0) + " ; set bed temperature\n";
         }
-        if (s.cooling && !fan_on && (s.fan_always_on || layer.index >= s.disable_fan_first_layers) &&
-            s.max_fan_speed > 0) {
+        if (s.cooling && !fan_on &&
+            (s.fan_always_on || layer.index >= s.disable_fan_first_layers) && s.max_fan_speed > 0) {
             w.out += "M106 S" + number(255 * s.max_fan_speed / 100, 0) + "\n";
             fan_on = true;
         }
@@ -452,8 +479,10 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
                 ctx.next_extruder = e.extruder;
                 w.retract(per_extruder(s.retract_length_toolchange, w.tool()));
                 w.out += "; tool change\n";
-                if (!s.toolchange_gcode.empty()) w.raw(expand_placeholders(s.toolchange_gcode, s, ctx));
-                else w.out += "T" + std::to_string(e.extruder) + "\n";
+                if (!s.toolchange_gcode.empty())
+                    w.raw(expand_placeholders(s.toolchange_gcode, s, ctx));
+                else
+                    w.out += 'T', w.out += std::to_string(e.extruder), w.out += '\n';
                 w.set_tool(e.extruder);
                 w.reset_feed();
                 ctx.current_extruder = e.extruder;
@@ -481,19 +510,22 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
         double d = per_extruder(s.filament_diameter, int(t));
         double v = out.filament_mm[t] * kPi / 4 * d * d / 1000;
         grams += v * per_extruder(s.filament_density, int(t));
-        mm += (t ? ", " : "") + number(out.filament_mm[t], 2);
-        cm3 += (t ? ", " : "") + number(v, 2);
+        if (t) mm += ", ", cm3 += ", ";
+        mm += number(out.filament_mm[t], 2);
+        cm3 += number(v, 2);
     }
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.2f", grams);
     w.out += "; filament used [mm] = " + mm + "\n; filament used [cm3] = " + cm3 +
-             "\n; total filament used [g] = " + buf + "\n; estimated printing time (normal mode) = " +
-             format_duration(out.print_time_s) + "\n\n; prusaslicer_config = begin\n";
+             "\n; total filament used [g] = " + buf +
+             "\n; estimated printing time (normal mode) = " + format_duration(out.print_time_s) +
+             "\n\n; prusaslicer_config = begin\n";
     std::vector<SettingInfo> sorted = setting_table();
     std::sort(sorted.begin(), sorted.end(), [](const SettingInfo& a, const SettingInfo& b) {
         return std::string(a.name) < b.name;
     });
-    for (const SettingInfo& i : sorted) w.out += std::string("; ") + i.name + " = " + format_setting(s, i) + "\n";
+    for (const SettingInfo& i : sorted)
+        w.out += std::string("; ") + i.name + " = " + format_setting(s, i) + "\n";
     w.out += "; prusaslicer_config = end\n";
     out.text = std::move(w.out);
     return out;

@@ -14,8 +14,8 @@
 namespace fab::slicer {
 
 struct GcodeOptions {
-    std::string date_time;    // "YYYY-MM-DD at HH:MM:SS UTC"; empty = now
-    std::string source_name;  // [input_filename_base]
+    std::string date_time;               // "YYYY-MM-DD at HH:MM:SS UTC"; empty = now
+    std::string source_name;             // [input_filename_base]
     std::string generator = "fabsynth";  // "fabsynth 0.1.0" (the CLI adds its version)
 };
 

@@ -1,9 +1,9 @@
 #include "slicer/infill.h"
 
-#include "slicer/infill_connect.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "slicer/infill_connect.h"
 
 namespace fab::slicer {
 
@@ -62,16 +62,21 @@ std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p) {
     double base = p.angle_deg;
     bool honeycomb = false;
     switch (p.pattern) {
-        case FillPattern::Grid: sets = {{base, 2 * s, 0}, {base + 90, 2 * s, 0}}; break;
+        case FillPattern::Grid:
+            sets = {{base, 2 * s, 0}, {base + 90, 2 * s, 0}};
+            break;
         case FillPattern::Triangles:
             sets = {{base, 3 * s, 0}, {base + 60, 3 * s, 0}, {base + 120, 3 * s, 0}};
             break;
         case FillPattern::Stars:
             sets = {{base, 3 * s, 0}, {base + 60, 3 * s, 0}, {base + 120, 3 * s, 1.5 * s}};
             break;
-        case FillPattern::Honeycomb: honeycomb = true; break;
+        case FillPattern::Honeycomb:
+            honeycomb = true;
+            break;
         default:  // rectilinear, line, monotonic, concentric (as rectilinear)
-            sets = {{base + (p.pattern != FillPattern::Line && p.layer_index % 2 ? 90.0 : 0.0), s, 0}};
+            sets = {
+                {base + (p.pattern != FillPattern::Line && p.layer_index % 2 ? 90.0 : 0.0), s, 0}};
             break;
     }
     Paths pieces;
@@ -155,8 +160,10 @@ SurfaceClasses classify_fill(const Paths& fill, const Paths& top_surface,
     for (const PolygonWithHoles& part : to_polygons(sparse)) {
         Paths one = to_paths({part});
         double a = area_inset > 0 ? area(offset(one, -area_inset)) : area(one);
-        if (a <= solid_below_area && density > 0) small.insert(small.end(), one.begin(), one.end());
-        else c.sparse.insert(c.sparse.end(), one.begin(), one.end());
+        if (a <= solid_below_area && density > 0)
+            small.insert(small.end(), one.begin(), one.end());
+        else
+            c.sparse.insert(c.sparse.end(), one.begin(), one.end());
     }
     if (!small.empty()) c.solid = unite(c.solid, small);
     return c;

@@ -58,7 +58,8 @@ Path arc(const Path& ring, const std::vector<double>& cum, double from, double t
 
 }  // namespace
 
-Paths connect_along_boundary(const Paths& lines, const Paths& area, double max_link, double on_boundary) {
+Paths connect_along_boundary(const Paths& lines, const Paths& area, double max_link,
+                             double on_boundary) {
     if (lines.size() < 2) return lines;
     std::vector<std::vector<double>> cum(area.size());
     for (size_t r = 0; r < area.size(); ++r) {
@@ -81,7 +82,8 @@ Paths connect_along_boundary(const Paths& lines, const Paths& area, double max_l
         std::vector<int> on;
         for (size_t k = 0; k < ends.size(); ++k)
             if (ends[k].ring == int(r)) on.push_back(int(k));
-        std::sort(on.begin(), on.end(), [&](int a, int b) { return ends[size_t(a)].s < ends[size_t(b)].s; });
+        std::sort(on.begin(), on.end(),
+                  [&](int a, int b) { return ends[size_t(a)].s < ends[size_t(b)].s; });
         double total = cum[r].back();
         for (size_t k = 0; k < on.size() && on.size() >= 2; ++k) {
             int a = on[k], b = on[(k + 1) % on.size()];
@@ -91,7 +93,8 @@ Paths connect_along_boundary(const Paths& lines, const Paths& area, double max_l
             if (len <= max_link) links.push_back({len, a, b, int(r), sa, sb});
         }
     }
-    std::stable_sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.length < y.length; });
+    std::stable_sort(links.begin(), links.end(),
+                     [](const Link& x, const Link& y) { return x.length < y.length; });
     std::vector<int> parent(lines.size());
     std::iota(parent.begin(), parent.end(), 0);
     auto find = [&](int x) {
@@ -122,8 +125,10 @@ Paths connect_along_boundary(const Paths& lines, const Paths& area, double max_l
         while (true) {
             used[size_t(line)] = 1;
             const Path& P = lines[size_t(line)];
-            if (enter_back) chain.insert(chain.end(), P.rbegin(), P.rend());
-            else chain.insert(chain.end(), P.begin(), P.end());
+            if (enter_back)
+                chain.insert(chain.end(), P.rbegin(), P.rend());
+            else
+                chain.insert(chain.end(), P.begin(), P.end());
             size_t exit = end_index(line, !enter_back);
             int lk = link_of[exit];
             if (lk < 0) break;

@@ -68,7 +68,8 @@ Chains chain_segments(const std::vector<Segment>& segs) {
     for (size_t k = 0; k < segs.size(); ++k) by_end[k] = {segs[k].end_edge, int(k)};
     std::sort(by_end.begin(), by_end.end());
     std::vector<char> used(segs.size(), 0);
-    auto find_in = [&](const std::vector<std::pair<std::uint64_t, int>>& index, std::uint64_t edge) {
+    auto find_in = [&](const std::vector<std::pair<std::uint64_t, int>>& index,
+                       std::uint64_t edge) {
         auto it = std::lower_bound(index.begin(), index.end(),
                                    std::make_pair(edge, std::numeric_limits<int>::min()));
         for (; it != index.end() && it->first == edge; ++it)
@@ -175,7 +176,8 @@ SlicedMesh slice_mesh(const Mesh& input, const std::vector<double>& zs,
     // Bucket triangles by the planes they span.
     std::vector<int> order(zs.size());
     for (size_t k = 0; k < zs.size(); ++k) order[k] = int(k);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return zs[size_t(a)] < zs[size_t(b)]; });
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return zs[size_t(a)] < zs[size_t(b)]; });
     std::vector<double> sorted_z(zs.size());
     for (size_t k = 0; k < zs.size(); ++k) sorted_z[k] = zs[size_t(order[k])];
     std::vector<std::vector<int>> buckets(zs.size());

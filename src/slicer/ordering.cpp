@@ -22,7 +22,8 @@ size_t nearest_vertex(const Path& p, Vec2 q) {
 size_t rear_vertex(const Path& p) {
     size_t best = 0;
     for (size_t k = 1; k < p.size(); ++k)
-        if (p[k].y > p[best].y + 1e-9 || (std::abs(p[k].y - p[best].y) <= 1e-9 && p[k].x < p[best].x))
+        if (p[k].y > p[best].y + 1e-9 ||
+            (std::abs(p[k].y - p[best].y) <= 1e-9 && p[k].x < p[best].x))
             best = k;
     return best;
 }
@@ -39,8 +40,10 @@ size_t seam_vertex(const ExtrusionPath& loop, const PrintSettings& s, const Orde
                    int layer_index, size_t loop_index) {
     const Path& p = loop.polyline;
     switch (s.seam_position) {
-        case SeamPosition::Nearest: return nearest_vertex(p, st.position);
-        case SeamPosition::Rear: return rear_vertex(p);
+        case SeamPosition::Nearest:
+            return nearest_vertex(p, st.position);
+        case SeamPosition::Rear:
+            return rear_vertex(p);
         case SeamPosition::Random:
             return size_t(mix(std::uint64_t(layer_index) * 1000003ULL + loop_index) % p.size());
         case SeamPosition::Aligned:
@@ -63,7 +66,9 @@ void rotate_to(ExtrusionPath& loop, size_t k) {
     std::rotate(loop.polyline.begin(), loop.polyline.begin() + long(k), loop.polyline.end());
 }
 
-Vec2 end_point(const ExtrusionPath& e) { return e.closed ? e.polyline.front() : e.polyline.back(); }
+Vec2 end_point(const ExtrusionPath& e) {
+    return e.closed ? e.polyline.front() : e.polyline.back();
+}
 
 // Nearest-neighbour chaining of open paths (reversed when entered from the end).
 void chain_open(std::vector<ExtrusionPath>& paths, Vec2& pos, std::vector<ExtrusionPath>& out) {
@@ -105,9 +110,12 @@ void order_layer(Layer& layer, const PrintSettings& s, OrderState& st) {
         std::vector<ExtrusionPath> skirt, support;
         std::map<int, std::vector<ExtrusionPath>> islands;
         for (ExtrusionPath& e : paths) {
-            if (e.role == Role::SkirtBrim) skirt.push_back(std::move(e));
-            else if (e.role == Role::SupportMaterial) support.push_back(std::move(e));
-            else islands[e.island].push_back(std::move(e));
+            if (e.role == Role::SkirtBrim)
+                skirt.push_back(std::move(e));
+            else if (e.role == Role::SupportMaterial)
+                support.push_back(std::move(e));
+            else
+                islands[e.island].push_back(std::move(e));
         }
         // skirt/brim in the order made (outer skirt first, brim inside out), from the nearest point
         for (ExtrusionPath& e : skirt) {
@@ -126,7 +134,8 @@ void order_layer(Layer& layer, const PrintSettings& s, OrderState& st) {
                 if (done[k]) continue;
                 for (const ExtrusionPath& e : *isl[k]) {
                     if (e.depth != 0 || !e.closed) continue;
-                    double d = distance(e.polyline[nearest_vertex(e.polyline, st.position)], st.position);
+                    double d =
+                        distance(e.polyline[nearest_vertex(e.polyline, st.position)], st.position);
                     if (d < bd) bd = d, best = k;
                 }
                 if (bd == std::numeric_limits<double>::max()) best = k;
@@ -134,11 +143,12 @@ void order_layer(Layer& layer, const PrintSettings& s, OrderState& st) {
             done[best] = 1;
             std::vector<ExtrusionPath> loops, fills;
             for (ExtrusionPath& e : *isl[best]) (e.closed ? loops : fills).push_back(std::move(e));
-            std::stable_sort(loops.begin(), loops.end(), [&](const ExtrusionPath& a, const ExtrusionPath& b) {
-                if (a.depth != b.depth)
-                    return s.external_perimeters_first ? a.depth < b.depth : a.depth > b.depth;
-                return perimeter(a.polyline) > perimeter(b.polyline);
-            });
+            std::stable_sort(
+                loops.begin(), loops.end(), [&](const ExtrusionPath& a, const ExtrusionPath& b) {
+                    if (a.depth != b.depth)
+                        return s.external_perimeters_first ? a.depth < b.depth : a.depth > b.depth;
+                    return perimeter(a.polyline) > perimeter(b.polyline);
+                });
             auto emit_loops = [&] {
                 for (ExtrusionPath& e : loops) {
                     rotate_to(e, seam_vertex(e, s, st, layer.index, loop_counter++));

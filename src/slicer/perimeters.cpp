@@ -22,7 +22,9 @@ double mean_thickness(const Paths& p) {
 
 // How many beads of about `width` fit across a wall of thickness t: Arachne splits a bead a
 // little before 1.5 widths (calibrated on PrusaSlicer 2.5's output for a 1.05 mm wall).
-int bead_count(double t, double width) { return std::max(1, int(std::floor(t / width + 0.6))); }
+int bead_count(double t, double width) {
+    return std::max(1, int(std::floor(t / width + 0.6)));
+}
 
 ExtrusionPath bead(Path line, double width, double height, int extruder, bool closed) {
     ExtrusionPath e;
@@ -36,12 +38,12 @@ ExtrusionPath bead(Path line, double width, double height, int extruder, bool cl
 }
 
 // Walls too thin for the classic loops, printed as PrusaSlicer's Arachne generator does: two beads
-// sharing the thickness (a loop half a bead inside the outline), or one bead along the middle (closed
-// around a hole, open along a strip).
+// sharing the thickness (a loop half a bead inside the outline), or one bead along the middle
+// (closed around a hole, open along a strip).
 std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double width, double height,
                                            double min_bead, int extruder) {
     std::vector<ExtrusionPath> out;
-    if (t < min_bead * 0.25 / 0.85) return out;  // below min_feature_size (25 % of the nozzle)
+    if (t < min_bead * 0.25 / 0.85) return out;   // below min_feature_size (25 % of the nozzle)
     const double single = std::max(t, min_bead);  // thinner features get the minimum bead
     if (bead_count(t, width) >= 2) {
         // two beads overlapping by their rounded sides fill the wall edge to edge
@@ -58,7 +60,8 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
     }
     Paths core = offset(part, -t / 2 + std::min(0.02, t / 8));
     bool ring_shaped = false;
-    for (const PolygonWithHoles& pw : to_polygons(part)) ring_shaped = ring_shaped || !pw.holes.empty();
+    for (const PolygonWithHoles& pw : to_polygons(part))
+        ring_shaped = ring_shaped || !pw.holes.empty();
     for (Path& r : core) {
         if (r.size() < 3 || !is_ccw(r)) continue;
         if (ring_shaped) {
@@ -96,7 +99,8 @@ PerimeterResult make_perimeters(const Paths& slices, const PerimeterParams& p) {
                 const double min_bead = 0.85 * (p.external.width / 1.125);  // min_bead_width 85 %
                 double t = mean_thickness(slices);
                 if (p.count >= 2 && bead_count(t, we) == 2) {  // the whole island is a thin wall
-                    out.thin_walls = thin_wall_beads(slices, t, we, p.external.height, min_bead, p.extruder);
+                    out.thin_walls =
+                        thin_wall_beads(slices, t, we, p.external.height, min_bead, p.extruder);
                     return out;
                 }
                 Paths covered = offset(loops, we / 2 + min_spacing / 2);

@@ -14,8 +14,8 @@ namespace fab::slicer {
 
 struct PerimeterParams {
     int count = 3;
-    Flow external, perimeter;  // widths/spacings of the loops
-    double solid_spacing = 0.41;       // spacing of solid infill (for the infill inset)
+    Flow external, perimeter;     // widths/spacings of the loops
+    double solid_spacing = 0.41;  // spacing of solid infill (for the infill inset)
     FloatOrPercent infill_overlap{25, true};
     bool thin_walls = true;
     int extruder = 0;

@@ -11,17 +11,39 @@ namespace fab::slicer {
 Rgb role_color(Role r, int extruder) {
     Rgb c;
     switch (r) {
-        case Role::ExternalPerimeter: c = {255, 125, 56}; break;
-        case Role::Perimeter: c = {255, 230, 77}; break;
-        case Role::InternalInfill: c = {176, 48, 41}; break;
-        case Role::SolidInfill: c = {150, 84, 204}; break;
-        case Role::TopSolidInfill: c = {240, 64, 64}; break;
-        case Role::BridgeInfill: c = {77, 128, 186}; break;
-        case Role::GapFill: c = {255, 255, 255}; break;
-        case Role::SkirtBrim: c = {0, 135, 110}; break;
-        case Role::SupportMaterial: c = {0, 255, 0}; break;
-        case Role::Rampart: c = {200, 0, 0}; break;
-        case Role::Refill: c = {0, 0, 0}; break;
+        case Role::ExternalPerimeter:
+            c = {255, 125, 56};
+            break;
+        case Role::Perimeter:
+            c = {255, 230, 77};
+            break;
+        case Role::InternalInfill:
+            c = {176, 48, 41};
+            break;
+        case Role::SolidInfill:
+            c = {150, 84, 204};
+            break;
+        case Role::TopSolidInfill:
+            c = {240, 64, 64};
+            break;
+        case Role::BridgeInfill:
+            c = {77, 128, 186};
+            break;
+        case Role::GapFill:
+            c = {255, 255, 255};
+            break;
+        case Role::SkirtBrim:
+            c = {0, 135, 110};
+            break;
+        case Role::SupportMaterial:
+            c = {0, 255, 0};
+            break;
+        case Role::Rampart:
+            c = {200, 0, 0};
+            break;
+        case Role::Refill:
+            c = {0, 0, 0};
+            break;
     }
     if (extruder > 0) {  // tint towards blue (T1), green (T2), ...
         static const Rgb tints[] = {{40, 80, 255}, {20, 180, 60}, {200, 40, 200}};
@@ -78,7 +100,8 @@ std::vector<std::string> write_previews(const std::vector<Layer>& layers, const 
     std::vector<int> idx = which;
     if (idx.empty())
         for (size_t k = 0; k < layers.size(); ++k) idx.push_back(int(k));
-    idx.erase(std::remove_if(idx.begin(), idx.end(), [&](int k) { return k < 0 || size_t(k) >= layers.size(); }),
+    idx.erase(std::remove_if(idx.begin(), idx.end(),
+                             [&](int k) { return k < 0 || size_t(k) >= layers.size(); }),
               idx.end());
     std::vector<std::string> files(idx.size());
     tbb::parallel_for(size_t(0), idx.size(), [&](size_t k) {

@@ -18,10 +18,10 @@ namespace fab::slicer {
 namespace {
 
 using PS = PrintSettings;
-using Field = std::variant<double PS::*, FloatOrPercent PS::*, int PS::*, bool PS::*,
-                           std::string PS::*, std::vector<double> PS::*, std::vector<Vec2> PS::*,
-                           FillPattern PS::*, SeamPosition PS::*, GcodeFlavor PS::*,
-                           ToolOffsetMode PS::*>;
+using Field =
+    std::variant<double PS::*, FloatOrPercent PS::*, int PS::*, bool PS::*, std::string PS::*,
+                 std::vector<double> PS::*, std::vector<Vec2> PS::*, FillPattern PS::*,
+                 SeamPosition PS::*, GcodeFlavor PS::*, ToolOffsetMode PS::*>;
 
 struct Row {
     SettingInfo info;
@@ -29,110 +29,246 @@ struct Row {
 };
 
 constexpr double kBig = 1e9;
-constexpr const char* kPatterns = "rectilinear|grid|triangles|stars|honeycomb|line|monotonic|concentric";
+constexpr const char* kPatterns =
+    "rectilinear|grid|triangles|stars|honeycomb|line|monotonic|concentric";
 constexpr const char* kFlavors =
-    "reprap|reprapfirmware|marlin|marlin2|klipper|sailfish|makerware|repetier|smoothie|no-extrusion";
+    "reprap|reprapfirmware|marlin|marlin2|klipper|sailfish|makerware|repetier|smoothie|no-"
+    "extrusion";
 
 using T = SettingType;
 const std::vector<Row>& rows() {
     static const std::vector<Row> table = {
-        {{"layer_height", T::Float, "0.3", 0.01, 10, nullptr, "Layer height (mm)"}, &PS::layer_height},
-        {{"first_layer_height", T::FloatOrPercent, "0.35", 0.01, 10, nullptr, "First layer height (mm or % of layer_height)"}, &PS::first_layer_height},
-        {{"perimeters", T::Int, "3", 0, 1000, nullptr, "Number of perimeters (shells)"}, &PS::perimeters},
-        {{"top_solid_layers", T::Int, "3", 0, 1000, nullptr, "Solid layers at the top"}, &PS::top_solid_layers},
-        {{"bottom_solid_layers", T::Int, "3", 0, 1000, nullptr, "Solid layers at the bottom"}, &PS::bottom_solid_layers},
-        {{"fill_density", T::Percent, "20%", 0, 100, nullptr, "Sparse infill density"}, &PS::fill_density},
-        {{"fill_pattern", T::Enum, "stars", 0, 0, kPatterns, "Sparse infill pattern"}, &PS::fill_pattern},
-        {{"top_fill_pattern", T::Enum, "monotonic", 0, 0, kPatterns, "Top solid infill pattern"}, &PS::top_fill_pattern},
-        {{"bottom_fill_pattern", T::Enum, "monotonic", 0, 0, kPatterns, "Bottom solid infill pattern"}, &PS::bottom_fill_pattern},
-        {{"fill_angle", T::Float, "45", -360, 360, nullptr, "Infill angle (degrees)"}, &PS::fill_angle},
-        {{"bridge_angle", T::Float, "0", -360, 360, nullptr, "Bridging angle (0 = automatic)"}, &PS::bridge_angle},
-        {{"infill_overlap", T::FloatOrPercent, "25%", 0, kBig, nullptr, "Infill/perimeter overlap (mm or % of perimeter width)"}, &PS::infill_overlap},
-        {{"solid_infill_below_area", T::Float, "70", 0, kBig, nullptr, "Sparse areas smaller than this (mm^2) are solid"}, &PS::solid_infill_below_area},
-        {{"thin_walls", T::Bool, "1", 0, 1, nullptr, "Detect walls thinner than two perimeters"}, &PS::thin_walls},
-        {{"gap_fill_enabled", T::Bool, "1", 0, 1, nullptr, "Fill gaps between perimeters"}, &PS::gap_fill_enabled},
-        {{"external_perimeters_first", T::Bool, "0", 0, 1, nullptr, "Print the external perimeter first"}, &PS::external_perimeters_first},
-        {{"infill_first", T::Bool, "0", 0, 1, nullptr, "Print infill before perimeters"}, &PS::infill_first},
-        {{"slice_closing_radius", T::Float, "0.049", 0, 10, nullptr, "Gaps smaller than twice this are closed (mm)"}, &PS::slice_closing_radius},
-        {{"xy_size_compensation", T::Float, "0", -10, 10, nullptr, "Grow (+) or shrink (-) every slice (mm)"}, &PS::xy_size_compensation},
-        {{"elefant_foot_compensation", T::Float, "0", 0, 10, nullptr, "Shrink the first layer (mm)"}, &PS::elefant_foot_compensation},
-        {{"extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "Default extrusion width (0 = auto, % of nozzle)"}, &PS::extrusion_width},
-        {{"first_layer_extrusion_width", T::FloatOrPercent, "200%", 0, kBig, nullptr, "First layer width (% of first layer height)"}, &PS::first_layer_extrusion_width},
-        {{"perimeter_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "Perimeter width"}, &PS::perimeter_extrusion_width},
-        {{"external_perimeter_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "External perimeter width"}, &PS::external_perimeter_extrusion_width},
-        {{"infill_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "Infill width"}, &PS::infill_extrusion_width},
-        {{"solid_infill_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "Solid infill width"}, &PS::solid_infill_extrusion_width},
-        {{"top_infill_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "Top infill width"}, &PS::top_infill_extrusion_width},
-        {{"support_material_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "Support width"}, &PS::support_material_extrusion_width},
-        {{"nozzle_diameter", T::Floats, "0.4", 0.05, 5, nullptr, "Nozzle diameter per extruder (mm)"}, &PS::nozzle_diameter},
-        {{"filament_diameter", T::Floats, "1.75", 0.1, 10, nullptr, "Filament diameter per extruder (mm)"}, &PS::filament_diameter},
-        {{"extrusion_multiplier", T::Floats, "1", 0, 10, nullptr, "Flow multiplier per extruder"}, &PS::extrusion_multiplier},
-        {{"filament_density", T::Floats, "0", 0, 100, nullptr, "Filament density (g/cm^3)"}, &PS::filament_density},
-        {{"extruder_offset", T::Points, "0x0", -kBig, kBig, nullptr, "Offset of each extruder from extruder 1 (mm)"}, &PS::extruder_offset},
-        {{"temperature", T::Floats, "200", 0, 500, nullptr, "Nozzle temperature per extruder"}, &PS::temperature},
-        {{"first_layer_temperature", T::Floats, "200", 0, 500, nullptr, "First layer nozzle temperature"}, &PS::first_layer_temperature},
-        {{"bed_temperature", T::Floats, "0", 0, 300, nullptr, "Bed temperature"}, &PS::bed_temperature},
-        {{"first_layer_bed_temperature", T::Floats, "0", 0, 300, nullptr, "First layer bed temperature"}, &PS::first_layer_bed_temperature},
-        {{"retract_length", T::Floats, "2", 0, 1000, nullptr, "Retraction length (mm of filament)"}, &PS::retract_length},
-        {{"retract_speed", T::Floats, "40", 0.1, 1000, nullptr, "Retraction speed (mm/s)"}, &PS::retract_speed},
-        {{"deretract_speed", T::Floats, "0", 0, 1000, nullptr, "Deretraction speed (0 = retract_speed)"}, &PS::deretract_speed},
-        {{"retract_lift", T::Floats, "0", 0, 100, nullptr, "Z lift on retraction (mm)"}, &PS::retract_lift},
-        {{"retract_length_toolchange", T::Floats, "10", 0, 1000, nullptr, "Retraction before a tool change"}, &PS::retract_length_toolchange},
-        {{"retract_before_travel", T::Floats, "2", 0, 1000, nullptr, "Retract only on travels longer than this (mm)"}, &PS::retract_before_travel},
-        {{"retract_restart_extra", T::Floats, "0", -1000, 1000, nullptr, "Extra filament pushed after a retraction"}, &PS::retract_restart_extra},
-        {{"retract_layer_change", T::Floats, "0", 0, 1, nullptr, "Retract on layer change"}, &PS::retract_layer_change},
-        {{"tool_offset_mode", T::Enum, "software", 0, 0, "software|firmware", "Extruder offsets applied in the G-code (software) or by the firmware"}, &PS::tool_offset_mode},
-        {{"bed_shape", T::Points, "0x0,200x0,200x200,0x200", -kBig, kBig, nullptr, "Bed outline (mm)"}, &PS::bed_shape},
-        {{"max_print_height", T::Float, "200", 0, kBig, nullptr, "Maximum print height (mm)"}, &PS::max_print_height},
+        {{"layer_height", T::Float, "0.3", 0.01, 10, nullptr, "Layer height (mm)"},
+         &PS::layer_height},
+        {{"first_layer_height", T::FloatOrPercent, "0.35", 0.01, 10, nullptr,
+          "First layer height (mm or % of layer_height)"},
+         &PS::first_layer_height},
+        {{"perimeters", T::Int, "3", 0, 1000, nullptr, "Number of perimeters (shells)"},
+         &PS::perimeters},
+        {{"top_solid_layers", T::Int, "3", 0, 1000, nullptr, "Solid layers at the top"},
+         &PS::top_solid_layers},
+        {{"bottom_solid_layers", T::Int, "3", 0, 1000, nullptr, "Solid layers at the bottom"},
+         &PS::bottom_solid_layers},
+        {{"fill_density", T::Percent, "20%", 0, 100, nullptr, "Sparse infill density"},
+         &PS::fill_density},
+        {{"fill_pattern", T::Enum, "stars", 0, 0, kPatterns, "Sparse infill pattern"},
+         &PS::fill_pattern},
+        {{"top_fill_pattern", T::Enum, "monotonic", 0, 0, kPatterns, "Top solid infill pattern"},
+         &PS::top_fill_pattern},
+        {{"bottom_fill_pattern", T::Enum, "monotonic", 0, 0, kPatterns,
+          "Bottom solid infill pattern"},
+         &PS::bottom_fill_pattern},
+        {{"fill_angle", T::Float, "45", -360, 360, nullptr, "Infill angle (degrees)"},
+         &PS::fill_angle},
+        {{"bridge_angle", T::Float, "0", -360, 360, nullptr, "Bridging angle (0 = automatic)"},
+         &PS::bridge_angle},
+        {{"infill_overlap", T::FloatOrPercent, "25%", 0, kBig, nullptr,
+          "Infill/perimeter overlap (mm or % of perimeter width)"},
+         &PS::infill_overlap},
+        {{"solid_infill_below_area", T::Float, "70", 0, kBig, nullptr,
+          "Sparse areas smaller than this (mm^2) are solid"},
+         &PS::solid_infill_below_area},
+        {{"thin_walls", T::Bool, "1", 0, 1, nullptr, "Detect walls thinner than two perimeters"},
+         &PS::thin_walls},
+        {{"gap_fill_enabled", T::Bool, "1", 0, 1, nullptr, "Fill gaps between perimeters"},
+         &PS::gap_fill_enabled},
+        {{"external_perimeters_first", T::Bool, "0", 0, 1, nullptr,
+          "Print the external perimeter first"},
+         &PS::external_perimeters_first},
+        {{"infill_first", T::Bool, "0", 0, 1, nullptr, "Print infill before perimeters"},
+         &PS::infill_first},
+        {{"slice_closing_radius", T::Float, "0.049", 0, 10, nullptr,
+          "Gaps smaller than twice this are closed (mm)"},
+         &PS::slice_closing_radius},
+        {{"xy_size_compensation", T::Float, "0", -10, 10, nullptr,
+          "Grow (+) or shrink (-) every slice (mm)"},
+         &PS::xy_size_compensation},
+        {{"elefant_foot_compensation", T::Float, "0", 0, 10, nullptr,
+          "Shrink the first layer (mm)"},
+         &PS::elefant_foot_compensation},
+        {{"extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr,
+          "Default extrusion width (0 = auto, % of nozzle)"},
+         &PS::extrusion_width},
+        {{"first_layer_extrusion_width", T::FloatOrPercent, "200%", 0, kBig, nullptr,
+          "First layer width (% of first layer height)"},
+         &PS::first_layer_extrusion_width},
+        {{"perimeter_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "Perimeter width"},
+         &PS::perimeter_extrusion_width},
+        {{"external_perimeter_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr,
+          "External perimeter width"},
+         &PS::external_perimeter_extrusion_width},
+        {{"infill_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr, "Infill width"},
+         &PS::infill_extrusion_width},
+        {{"solid_infill_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr,
+          "Solid infill width"},
+         &PS::solid_infill_extrusion_width},
+        {{"top_infill_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr,
+          "Top infill width"},
+         &PS::top_infill_extrusion_width},
+        {{"support_material_extrusion_width", T::FloatOrPercent, "0", 0, kBig, nullptr,
+          "Support width"},
+         &PS::support_material_extrusion_width},
+        {{"nozzle_diameter", T::Floats, "0.4", 0.05, 5, nullptr,
+          "Nozzle diameter per extruder (mm)"},
+         &PS::nozzle_diameter},
+        {{"filament_diameter", T::Floats, "1.75", 0.1, 10, nullptr,
+          "Filament diameter per extruder (mm)"},
+         &PS::filament_diameter},
+        {{"extrusion_multiplier", T::Floats, "1", 0, 10, nullptr, "Flow multiplier per extruder"},
+         &PS::extrusion_multiplier},
+        {{"filament_density", T::Floats, "0", 0, 100, nullptr, "Filament density (g/cm^3)"},
+         &PS::filament_density},
+        {{"extruder_offset", T::Points, "0x0", -kBig, kBig, nullptr,
+          "Offset of each extruder from extruder 1 (mm)"},
+         &PS::extruder_offset},
+        {{"temperature", T::Floats, "200", 0, 500, nullptr, "Nozzle temperature per extruder"},
+         &PS::temperature},
+        {{"first_layer_temperature", T::Floats, "200", 0, 500, nullptr,
+          "First layer nozzle temperature"},
+         &PS::first_layer_temperature},
+        {{"bed_temperature", T::Floats, "0", 0, 300, nullptr, "Bed temperature"},
+         &PS::bed_temperature},
+        {{"first_layer_bed_temperature", T::Floats, "0", 0, 300, nullptr,
+          "First layer bed temperature"},
+         &PS::first_layer_bed_temperature},
+        {{"retract_length", T::Floats, "2", 0, 1000, nullptr, "Retraction length (mm of filament)"},
+         &PS::retract_length},
+        {{"retract_speed", T::Floats, "40", 0.1, 1000, nullptr, "Retraction speed (mm/s)"},
+         &PS::retract_speed},
+        {{"deretract_speed", T::Floats, "0", 0, 1000, nullptr,
+          "Deretraction speed (0 = retract_speed)"},
+         &PS::deretract_speed},
+        {{"retract_lift", T::Floats, "0", 0, 100, nullptr, "Z lift on retraction (mm)"},
+         &PS::retract_lift},
+        {{"retract_length_toolchange", T::Floats, "10", 0, 1000, nullptr,
+          "Retraction before a tool change"},
+         &PS::retract_length_toolchange},
+        {{"retract_before_travel", T::Floats, "2", 0, 1000, nullptr,
+          "Retract only on travels longer than this (mm)"},
+         &PS::retract_before_travel},
+        {{"retract_restart_extra", T::Floats, "0", -1000, 1000, nullptr,
+          "Extra filament pushed after a retraction"},
+         &PS::retract_restart_extra},
+        {{"retract_layer_change", T::Floats, "0", 0, 1, nullptr, "Retract on layer change"},
+         &PS::retract_layer_change},
+        {{"tool_offset_mode", T::Enum, "software", 0, 0, "software|firmware",
+          "Extruder offsets applied in the G-code (software) or by the firmware"},
+         &PS::tool_offset_mode},
+        {{"bed_shape", T::Points, "0x0,200x0,200x200,0x200", -kBig, kBig, nullptr,
+          "Bed outline (mm)"},
+         &PS::bed_shape},
+        {{"max_print_height", T::Float, "200", 0, kBig, nullptr, "Maximum print height (mm)"},
+         &PS::max_print_height},
         {{"z_offset", T::Float, "0", -100, 100, nullptr, "Added to every Z"}, &PS::z_offset},
         {{"gcode_flavor", T::Enum, "reprap", 0, 0, kFlavors, "G-code flavour"}, &PS::gcode_flavor},
-        {{"use_relative_e_distances", T::Bool, "0", 0, 1, nullptr, "M83 relative E"}, &PS::use_relative_e_distances},
-        {{"gcode_label_objects", T::Bool, "0", 0, 1, nullptr, "Label objects (M486 / EXCLUDE_OBJECT)"}, &PS::gcode_label_objects},
-        {{"gcode_comments", T::Bool, "0", 0, 1, nullptr, "Verbose G-code comments"}, &PS::gcode_comments},
-        {{"start_gcode", T::String, "G28 ; home all axes\\nG1 Z5 F5000 ; lift nozzle\\n", 0, 0, nullptr, "Start G-code (placeholders [key])"}, &PS::start_gcode},
-        {{"end_gcode", T::String, "M104 S0 ; turn off temperature\\nG28 X0  ; home X axis\\nM84     ; disable motors\\n", 0, 0, nullptr, "End G-code"}, &PS::end_gcode},
-        {{"before_layer_gcode", T::String, "", 0, 0, nullptr, "G-code before each layer change"}, &PS::before_layer_gcode},
-        {{"layer_gcode", T::String, "", 0, 0, nullptr, "G-code after each layer change"}, &PS::layer_gcode},
-        {{"toolchange_gcode", T::String, "", 0, 0, nullptr, "G-code at a tool change (empty: T[next_extruder])"}, &PS::toolchange_gcode},
-        {{"perimeter_speed", T::Float, "60", 0, 10000, nullptr, "Perimeter speed (mm/s)"}, &PS::perimeter_speed},
-        {{"external_perimeter_speed", T::FloatOrPercent, "50%", 0, 10000, nullptr, "External perimeter speed (% of perimeter_speed)"}, &PS::external_perimeter_speed},
-        {{"small_perimeter_speed", T::FloatOrPercent, "15", 0, 10000, nullptr, "Small perimeters (r <= 6.5 mm)"}, &PS::small_perimeter_speed},
-        {{"infill_speed", T::Float, "80", 0, 10000, nullptr, "Sparse infill speed"}, &PS::infill_speed},
-        {{"solid_infill_speed", T::FloatOrPercent, "20", 0, 10000, nullptr, "Solid infill speed (% of infill_speed)"}, &PS::solid_infill_speed},
-        {{"top_solid_infill_speed", T::FloatOrPercent, "15", 0, 10000, nullptr, "Top solid infill speed (% of solid)"}, &PS::top_solid_infill_speed},
+        {{"use_relative_e_distances", T::Bool, "0", 0, 1, nullptr, "M83 relative E"},
+         &PS::use_relative_e_distances},
+        {{"gcode_label_objects", T::Bool, "0", 0, 1, nullptr,
+          "Label objects (M486 / EXCLUDE_OBJECT)"},
+         &PS::gcode_label_objects},
+        {{"gcode_comments", T::Bool, "0", 0, 1, nullptr, "Verbose G-code comments"},
+         &PS::gcode_comments},
+        {{"start_gcode", T::String, "G28 ; home all axes\\nG1 Z5 F5000 ; lift nozzle\\n", 0, 0,
+          nullptr, "Start G-code (placeholders [key])"},
+         &PS::start_gcode},
+        {{"end_gcode", T::String,
+          "M104 S0 ; turn off temperature\\nG28 X0  ; home X axis\\nM84     ; disable motors\\n", 0,
+          0, nullptr, "End G-code"},
+         &PS::end_gcode},
+        {{"before_layer_gcode", T::String, "", 0, 0, nullptr, "G-code before each layer change"},
+         &PS::before_layer_gcode},
+        {{"layer_gcode", T::String, "", 0, 0, nullptr, "G-code after each layer change"},
+         &PS::layer_gcode},
+        {{"toolchange_gcode", T::String, "", 0, 0, nullptr,
+          "G-code at a tool change (empty: T[next_extruder])"},
+         &PS::toolchange_gcode},
+        {{"perimeter_speed", T::Float, "60", 0, 10000, nullptr, "Perimeter speed (mm/s)"},
+         &PS::perimeter_speed},
+        {{"external_perimeter_speed", T::FloatOrPercent, "50%", 0, 10000, nullptr,
+          "External perimeter speed (% of perimeter_speed)"},
+         &PS::external_perimeter_speed},
+        {{"small_perimeter_speed", T::FloatOrPercent, "15", 0, 10000, nullptr,
+          "Small perimeters (r <= 6.5 mm)"},
+         &PS::small_perimeter_speed},
+        {{"infill_speed", T::Float, "80", 0, 10000, nullptr, "Sparse infill speed"},
+         &PS::infill_speed},
+        {{"solid_infill_speed", T::FloatOrPercent, "20", 0, 10000, nullptr,
+          "Solid infill speed (% of infill_speed)"},
+         &PS::solid_infill_speed},
+        {{"top_solid_infill_speed", T::FloatOrPercent, "15", 0, 10000, nullptr,
+          "Top solid infill speed (% of solid)"},
+         &PS::top_solid_infill_speed},
         {{"bridge_speed", T::Float, "60", 0, 10000, nullptr, "Bridge speed"}, &PS::bridge_speed},
-        {{"gap_fill_speed", T::Float, "20", 0, 10000, nullptr, "Gap fill speed"}, &PS::gap_fill_speed},
-        {{"support_material_speed", T::Float, "60", 0, 10000, nullptr, "Support material speed"}, &PS::support_material_speed},
+        {{"gap_fill_speed", T::Float, "20", 0, 10000, nullptr, "Gap fill speed"},
+         &PS::gap_fill_speed},
+        {{"support_material_speed", T::Float, "60", 0, 10000, nullptr, "Support material speed"},
+         &PS::support_material_speed},
         {{"travel_speed", T::Float, "130", 1, 10000, nullptr, "Travel speed"}, &PS::travel_speed},
-        {{"travel_speed_z", T::Float, "0", 0, 10000, nullptr, "Z travel speed (0 = travel_speed limited by Z)"}, &PS::travel_speed_z},
-        {{"first_layer_speed", T::FloatOrPercent, "30", 0, 10000, nullptr, "First layer speed (mm/s or %)"}, &PS::first_layer_speed},
-        {{"machine_max_acceleration_extruding", T::Float, "1500", 1, 1e6, nullptr, "Acceleration while extruding (time estimate)"}, &PS::max_acceleration_extruding},
-        {{"machine_max_acceleration_travel", T::Float, "1500", 1, 1e6, nullptr, "Travel acceleration"}, &PS::max_acceleration_travel},
-        {{"machine_max_acceleration_x", T::Float, "9000", 1, 1e6, nullptr, "X acceleration"}, &PS::max_acceleration_x},
-        {{"machine_max_acceleration_y", T::Float, "9000", 1, 1e6, nullptr, "Y acceleration"}, &PS::max_acceleration_y},
-        {{"machine_max_acceleration_z", T::Float, "500", 1, 1e6, nullptr, "Z acceleration"}, &PS::max_acceleration_z},
-        {{"machine_max_feedrate_x", T::Float, "500", 1, 1e5, nullptr, "X feedrate limit (mm/s)"}, &PS::max_feedrate_x},
-        {{"machine_max_feedrate_y", T::Float, "500", 1, 1e5, nullptr, "Y feedrate limit"}, &PS::max_feedrate_y},
-        {{"machine_max_feedrate_z", T::Float, "12", 0.1, 1e5, nullptr, "Z feedrate limit"}, &PS::max_feedrate_z},
-        {{"machine_max_feedrate_e", T::Float, "120", 0.1, 1e5, nullptr, "E feedrate limit"}, &PS::max_feedrate_e},
+        {{"travel_speed_z", T::Float, "0", 0, 10000, nullptr,
+          "Z travel speed (0 = travel_speed limited by Z)"},
+         &PS::travel_speed_z},
+        {{"first_layer_speed", T::FloatOrPercent, "30", 0, 10000, nullptr,
+          "First layer speed (mm/s or %)"},
+         &PS::first_layer_speed},
+        {{"machine_max_acceleration_extruding", T::Float, "1500", 1, 1e6, nullptr,
+          "Acceleration while extruding (time estimate)"},
+         &PS::max_acceleration_extruding},
+        {{"machine_max_acceleration_travel", T::Float, "1500", 1, 1e6, nullptr,
+          "Travel acceleration"},
+         &PS::max_acceleration_travel},
+        {{"machine_max_acceleration_x", T::Float, "9000", 1, 1e6, nullptr, "X acceleration"},
+         &PS::max_acceleration_x},
+        {{"machine_max_acceleration_y", T::Float, "9000", 1, 1e6, nullptr, "Y acceleration"},
+         &PS::max_acceleration_y},
+        {{"machine_max_acceleration_z", T::Float, "500", 1, 1e6, nullptr, "Z acceleration"},
+         &PS::max_acceleration_z},
+        {{"machine_max_feedrate_x", T::Float, "500", 1, 1e5, nullptr, "X feedrate limit (mm/s)"},
+         &PS::max_feedrate_x},
+        {{"machine_max_feedrate_y", T::Float, "500", 1, 1e5, nullptr, "Y feedrate limit"},
+         &PS::max_feedrate_y},
+        {{"machine_max_feedrate_z", T::Float, "12", 0.1, 1e5, nullptr, "Z feedrate limit"},
+         &PS::max_feedrate_z},
+        {{"machine_max_feedrate_e", T::Float, "120", 0.1, 1e5, nullptr, "E feedrate limit"},
+         &PS::max_feedrate_e},
         {{"machine_max_jerk_x", T::Float, "10", 0, 1e4, nullptr, "X jerk (mm/s)"}, &PS::max_jerk_x},
         {{"machine_max_jerk_y", T::Float, "10", 0, 1e4, nullptr, "Y jerk (mm/s)"}, &PS::max_jerk_y},
         {{"skirts", T::Int, "1", 0, 100, nullptr, "Skirt loops"}, &PS::skirts},
-        {{"skirt_distance", T::Float, "6", 0, 1000, nullptr, "Skirt distance from the object (mm)"}, &PS::skirt_distance},
-        {{"skirt_height", T::Int, "1", 0, 10000, nullptr, "Skirt height (layers)"}, &PS::skirt_height},
-        {{"min_skirt_length", T::Float, "0", 0, kBig, nullptr, "Minimal filament for the skirt (mm)"}, &PS::min_skirt_length},
+        {{"skirt_distance", T::Float, "6", 0, 1000, nullptr, "Skirt distance from the object (mm)"},
+         &PS::skirt_distance},
+        {{"skirt_height", T::Int, "1", 0, 10000, nullptr, "Skirt height (layers)"},
+         &PS::skirt_height},
+        {{"min_skirt_length", T::Float, "0", 0, kBig, nullptr,
+          "Minimal filament for the skirt (mm)"},
+         &PS::min_skirt_length},
         {{"brim_width", T::Float, "0", 0, 1000, nullptr, "Brim width (mm)"}, &PS::brim_width},
-        {{"seam_position", T::Enum, "aligned", 0, 0, "aligned|nearest|rear|random", "Where loops start"}, &PS::seam_position},
-        {{"avoid_crossing_perimeters", T::Bool, "0", 0, 1, nullptr, "Route travels inside the slices"}, &PS::avoid_crossing_perimeters},
-        {{"support_material", T::Bool, "0", 0, 1, nullptr, "Generate support material"}, &PS::support_material},
-        {{"support_material_auto", T::Bool, "1", 0, 1, nullptr, "Automatic supports"}, &PS::support_material_auto},
-        {{"support_material_spacing", T::Float, "2.5", 0.1, 100, nullptr, "Support line spacing (mm)"}, &PS::support_material_spacing},
-        {{"support_material_contact_distance", T::Float, "0.2", 0, 10, nullptr, "Gap between support and object (mm)"}, &PS::support_material_contact_distance},
-        {{"support_material_angle", T::Float, "0", -360, 360, nullptr, "Support pattern angle"}, &PS::support_material_angle},
-        {{"support_material_xy_spacing", T::FloatOrPercent, "50%", 0, kBig, nullptr, "XY gap support/object (% of external perimeter width)"}, &PS::support_material_xy_spacing},
-        {{"support_material_extruder", T::Int, "1", 0, 64, nullptr, "Support extruder (0 = current)"}, &PS::support_material_extruder},
+        {{"seam_position", T::Enum, "aligned", 0, 0, "aligned|nearest|rear|random",
+          "Where loops start"},
+         &PS::seam_position},
+        {{"avoid_crossing_perimeters", T::Bool, "0", 0, 1, nullptr,
+          "Route travels inside the slices"},
+         &PS::avoid_crossing_perimeters},
+        {{"support_material", T::Bool, "0", 0, 1, nullptr, "Generate support material"},
+         &PS::support_material},
+        {{"support_material_auto", T::Bool, "1", 0, 1, nullptr, "Automatic supports"},
+         &PS::support_material_auto},
+        {{"support_material_spacing", T::Float, "2.5", 0.1, 100, nullptr,
+          "Support line spacing (mm)"},
+         &PS::support_material_spacing},
+        {{"support_material_contact_distance", T::Float, "0.2", 0, 10, nullptr,
+          "Gap between support and object (mm)"},
+         &PS::support_material_contact_distance},
+        {{"support_material_angle", T::Float, "0", -360, 360, nullptr, "Support pattern angle"},
+         &PS::support_material_angle},
+        {{"support_material_xy_spacing", T::FloatOrPercent, "50%", 0, kBig, nullptr,
+          "XY gap support/object (% of external perimeter width)"},
+         &PS::support_material_xy_spacing},
+        {{"support_material_extruder", T::Int, "1", 0, 64, nullptr,
+          "Support extruder (0 = current)"},
+         &PS::support_material_extruder},
         {{"cooling", T::Bool, "1", 0, 1, nullptr, "Enable the fan"}, &PS::cooling},
-        {{"disable_fan_first_layers", T::Int, "3", 0, 1000, nullptr, "Fan off for the first layers"}, &PS::disable_fan_first_layers},
+        {{"disable_fan_first_layers", T::Int, "3", 0, 1000, nullptr,
+          "Fan off for the first layers"},
+         &PS::disable_fan_first_layers},
         {{"fan_always_on", T::Bool, "0", 0, 1, nullptr, "Keep the fan on"}, &PS::fan_always_on},
         {{"max_fan_speed", T::Float, "100", 0, 100, nullptr, "Fan speed (%)"}, &PS::max_fan_speed},
     };
@@ -194,9 +330,12 @@ std::string unescape(std::string v) {
 std::string escape(const std::string& v) {
     std::string out;
     for (char c : v) {
-        if (c == '\n') out += "\\n";
-        else if (c == '\\') out += "\\\\";
-        else out += c;
+        if (c == '\n')
+            out += "\\n";
+        else if (c == '\\')
+            out += "\\\\";
+        else
+            out += c;
     }
     return out;
 }
@@ -206,7 +345,8 @@ struct Parser {
     const std::string& file;
 
     [[noreturn]] void fail(const std::string& value, const std::string& why) const {
-        throw InputError(file, "setting '" + std::string(info.name) + "' = '" + value + "': " + why);
+        throw InputError(file,
+                         "setting '" + std::string(info.name) + "' = '" + value + "': " + why);
     }
     double number(const std::string& v) const {
         double d;
@@ -256,12 +396,14 @@ const std::vector<SettingInfo>& setting_table() {
     return infos;
 }
 
-PrintSettings default_settings() { return PrintSettings{}; }
+PrintSettings default_settings() {
+    return PrintSettings{};
+}
 
 void SettingsLoader::set(const std::string& key, const std::string& raw, const std::string& file) {
     const auto& table = rows();
-    auto it = std::find_if(table.begin(), table.end(),
-                           [&](const Row& r) { return key == r.info.name; });
+    auto it =
+        std::find_if(table.begin(), table.end(), [&](const Row& r) { return key == r.info.name; });
     if (it == table.end()) {
         if (std::find(unknown_keys.begin(), unknown_keys.end(), key) == unknown_keys.end())
             unknown_keys.push_back(key);
@@ -288,9 +430,12 @@ void SettingsLoader::set(const std::string& key, const std::string& raw, const s
                 if (d != std::floor(d)) p.fail(value, "expected an integer");
                 s.*member = int(d);
             } else if constexpr (std::is_same_v<V, bool>) {
-                if (value == "1" || value == "true") s.*member = true;
-                else if (value == "0" || value == "false") s.*member = false;
-                else p.fail(value, "expected 0 or 1");
+                if (value == "1" || value == "true")
+                    s.*member = true;
+                else if (value == "0" || value == "false")
+                    s.*member = false;
+                else
+                    p.fail(value, "expected 0 or 1");
             } else if constexpr (std::is_same_v<V, std::string>) {
                 s.*member = value;
             } else if constexpr (std::is_same_v<V, std::vector<double>>) {
@@ -308,8 +453,7 @@ void SettingsLoader::set(const std::string& key, const std::string& raw, const s
                     (value == "teacup" || value == "mach3" || value == "machinekit")) {
                     k = 0;  // plain RepRap G-code
                 }
-                if (k < 0)
-                    p.fail(value, std::string("expected one of ") + it->info.enum_values);
+                if (k < 0) p.fail(value, std::string("expected one of ") + it->info.enum_values);
                 s.*member = static_cast<V>(k);
             }
         },
@@ -347,7 +491,10 @@ void SettingsLoader::load_json(const std::string& path) {
             throw InputError(path, "setting '" + key + "': expected a number, string or array");
         };
         if (v.is_array()) {
-            for (size_t k = 0; k < v.size(); ++k) text += (k ? "," : "") + scalar(v[k]);
+            for (size_t k = 0; k < v.size(); ++k) {
+                if (k) text += ',';
+                text += scalar(v[k]);
+            }
         } else {
             text = scalar(v);
         }
@@ -358,8 +505,10 @@ void SettingsLoader::load_json(const std::string& path) {
 
 void SettingsLoader::load(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
-    if (ext == ".json") load_json(path);
-    else load_ini(path);
+    if (ext == ".json")
+        load_json(path);
+    else
+        load_ini(path);
 }
 
 std::string format_setting(const PrintSettings& s, const SettingInfo& info) {
@@ -372,7 +521,8 @@ std::string format_setting(const PrintSettings& s, const SettingInfo& info) {
             using V = std::remove_cvref_t<decltype(s.*member)>;
             const V& v = s.*member;
             if constexpr (std::is_same_v<V, double>) {
-                return info.type == SettingType::Percent ? fmt_double(v * 100) + "%" : fmt_double(v);
+                return info.type == SettingType::Percent ? fmt_double(v * 100) + "%"
+                                                         : fmt_double(v);
             } else if constexpr (std::is_same_v<V, FloatOrPercent>) {
                 return fmt_double(v.value) + (v.percent ? "%" : "");
             } else if constexpr (std::is_same_v<V, int>) {
@@ -383,12 +533,19 @@ std::string format_setting(const PrintSettings& s, const SettingInfo& info) {
                 return escape(v);
             } else if constexpr (std::is_same_v<V, std::vector<double>>) {
                 std::string out;
-                for (size_t k = 0; k < v.size(); ++k) out += (k ? "," : "") + fmt_double(v[k]);
+                for (size_t k = 0; k < v.size(); ++k) {
+                    if (k) out += ',';
+                    out += fmt_double(v[k]);
+                }
                 return out;
             } else if constexpr (std::is_same_v<V, std::vector<Vec2>>) {
                 std::string out;
-                for (size_t k = 0; k < v.size(); ++k)
-                    out += (k ? "," : "") + fmt_double(v[k].x) + "x" + fmt_double(v[k].y);
+                for (size_t k = 0; k < v.size(); ++k) {
+                    if (k) out += ',';
+                    out += fmt_double(v[k].x);
+                    out += 'x';
+                    out += fmt_double(v[k].y);
+                }
                 return out;
             } else {
                 return split(info.enum_values, '|')[size_t(v)];

@@ -17,10 +17,29 @@ struct FloatOrPercent {
     double of(double base) const { return percent ? value * base / 100.0 : value; }
 };
 
-enum class FillPattern { Rectilinear, Grid, Triangles, Stars, Honeycomb, Line, Monotonic, Concentric };
+enum class FillPattern {
+    Rectilinear,
+    Grid,
+    Triangles,
+    Stars,
+    Honeycomb,
+    Line,
+    Monotonic,
+    Concentric
+};
 enum class SeamPosition { Aligned, Nearest, Rear, Random };
-enum class GcodeFlavor { RepRap, RepRapFirmware, Marlin, Marlin2, Klipper, Sailfish, MakerWare,
-                         Repetier, Smoothie, NoExtrusion };
+enum class GcodeFlavor {
+    RepRap,
+    RepRapFirmware,
+    Marlin,
+    Marlin2,
+    Klipper,
+    Sailfish,
+    MakerWare,
+    Repetier,
+    Smoothie,
+    NoExtrusion
+};
 enum class ToolOffsetMode { Software, Firmware };
 
 struct PrintSettings {
@@ -34,16 +53,16 @@ struct PrintSettings {
     FillPattern fill_pattern = FillPattern::Stars;
     FillPattern top_fill_pattern = FillPattern::Monotonic;
     FillPattern bottom_fill_pattern = FillPattern::Monotonic;
-    double fill_angle = 45;                       // degrees
-    double bridge_angle = 0;                      // degrees, 0 = automatic
-    FloatOrPercent infill_overlap{25, true};      // % of the perimeter extrusion width
-    double solid_infill_below_area = 70;          // mm^2: smaller sparse areas are made solid
+    double fill_angle = 45;                   // degrees
+    double bridge_angle = 0;                  // degrees, 0 = automatic
+    FloatOrPercent infill_overlap{25, true};  // % of the perimeter extrusion width
+    double solid_infill_below_area = 70;      // mm^2: smaller sparse areas are made solid
     bool thin_walls = true;
     bool gap_fill_enabled = true;
     bool external_perimeters_first = false;
     bool infill_first = false;
-    double slice_closing_radius = 0.049;  // mm
-    double xy_size_compensation = 0;      // mm
+    double slice_closing_radius = 0.049;   // mm
+    double xy_size_compensation = 0;       // mm
     double elefant_foot_compensation = 0;  // mm
 
     // extrusion widths (0 = automatic, PrusaSlicer's Flow::auto_extrusion_width)
@@ -73,7 +92,7 @@ struct PrintSettings {
     std::vector<double> retract_length_toolchange{10};
     std::vector<double> retract_before_travel{2};
     std::vector<double> retract_restart_extra{0};
-    std::vector<double> retract_layer_change{0};  // bools as 0/1
+    std::vector<double> retract_layer_change{0};                 // bools as 0/1
     ToolOffsetMode tool_offset_mode = ToolOffsetMode::Software;  // fabsynth key
 
     // printer
@@ -85,7 +104,8 @@ struct PrintSettings {
     bool gcode_label_objects = false;
     bool gcode_comments = false;
     std::string start_gcode = "G28 ; home all axes\nG1 Z5 F5000 ; lift nozzle\n";
-    std::string end_gcode = "M104 S0 ; turn off temperature\nG28 X0  ; home X axis\nM84     ; disable motors\n";
+    std::string end_gcode =
+        "M104 S0 ; turn off temperature\nG28 X0  ; home X axis\nM84     ; disable motors\n";
     std::string before_layer_gcode;
     std::string layer_gcode;
     std::string toolchange_gcode;

@@ -6,7 +6,8 @@
 namespace fab::slicer {
 
 Path convex_hull(std::vector<Vec2> pts) {
-    std::sort(pts.begin(), pts.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    std::sort(pts.begin(), pts.end(),
+              [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
     pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
     if (pts.size() < 3) return pts;
     Path h(2 * pts.size());
@@ -33,9 +34,9 @@ std::vector<ExtrusionPath> make_skirt(const Paths& footprint, const PrintSetting
     if (hull.size() < 3) return out;
     double len = 0;
     double dist = s.skirt_distance + f.spacing();  // PrusaSlicer's first loop distance
-    for (int i = 0; i < s.skirts || (s.min_skirt_length > 0 &&
-                                     len * f.mm3_per_mm() * filament_per_mm3(s, extruder) <
-                                         s.min_skirt_length);
+    for (int i = 0; i < s.skirts ||
+                    (s.min_skirt_length > 0 &&
+                     len * f.mm3_per_mm() * filament_per_mm3(s, extruder) < s.min_skirt_length);
          ++i) {
         Paths ring = offset({hull}, dist + i * f.spacing(), JoinType::Round, 3, 0.02);
         for (Path& r : ring) {
@@ -55,8 +56,8 @@ std::vector<ExtrusionPath> make_skirt(const Paths& footprint, const PrintSetting
     return out;
 }
 
-std::vector<ExtrusionPath> make_brim(const Paths& first_layer, const PrintSettings& s, const Flow& f,
-                                     int extruder) {
+std::vector<ExtrusionPath> make_brim(const Paths& first_layer, const PrintSettings& s,
+                                     const Flow& f, int extruder) {
     std::vector<ExtrusionPath> out;
     if (s.brim_width <= 0 || first_layer.empty()) return out;
     Paths outers;

@@ -15,7 +15,7 @@ Path convex_hull(std::vector<Vec2> points);
 std::vector<ExtrusionPath> make_skirt(const Paths& footprint, const PrintSettings& s, const Flow& f,
                                       int extruder);
 // Brim loops (innermost first) around the outer contours of the first layer.
-std::vector<ExtrusionPath> make_brim(const Paths& first_layer, const PrintSettings& s, const Flow& f,
-                                     int extruder);
+std::vector<ExtrusionPath> make_brim(const Paths& first_layer, const PrintSettings& s,
+                                     const Flow& f, int extruder);
 
 }  // namespace fab::slicer

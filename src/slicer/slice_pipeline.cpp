@@ -31,7 +31,8 @@ Model place_on_bed(Model model, const PrintSettings& s, bool center, const std::
         for (const auto& t : v.mesh.triangles)
             for (int i : t)
                 if (i < 0 || size_t(i) >= v.mesh.vertices.size())
-                    throw InputError(file, "mesh '" + v.name + "' has a triangle with a bad vertex index");
+                    throw InputError(
+                        file, "mesh '" + v.name + "' has a triangle with a bad vertex index");
     }
     if (triangles == 0) throw InputError(file, "the model has no triangles");
     // every object (3MF build item / AMF object) rests on the bed, as PrusaSlicer places them;
@@ -65,8 +66,8 @@ Model place_on_bed(Model model, const PrintSettings& s, bool center, const std::
                             Vec2{vb.max.x, vb.max.y}, Vec2{vb.min.x, vb.max.y}}) {
             if (point_in_polygon(corner - o, bed_poly) == 0) {
                 Vec3 sz = model.bounds().size();
-                throw InputError(file, "the model (" + std::to_string(int(std::ceil(sz.x))) + " x " +
-                                           std::to_string(int(std::ceil(sz.y))) +
+                throw InputError(file, "the model (" + std::to_string(int(std::ceil(sz.x))) +
+                                           " x " + std::to_string(int(std::ceil(sz.y))) +
                                            " mm) does not fit on the bed");
             }
         }
@@ -111,9 +112,9 @@ std::vector<Layer> make_layers(const Model& placed, const PrintSettings& s,
     for (const Volume& v : placed.volumes) {
         SlicedMesh sm = slice_mesh(v.mesh, zs, mp);
         if (sm.joined_gaps > 0 || sm.dropped_chains > 0)
-            warnings.push_back("mesh '" + v.name + "' is not closed: " + std::to_string(sm.joined_gaps) +
-                               " gaps closed, " + std::to_string(sm.dropped_chains) +
-                               " open contours dropped");
+            warnings.push_back(
+                "mesh '" + v.name + "' is not closed: " + std::to_string(sm.joined_gaps) +
+                " gaps closed, " + std::to_string(sm.dropped_chains) + " open contours dropped");
         vols.push_back({std::max(0, v.extruder - 1), std::move(sm.layers)});
     }
     RegionsResult rr = resolve_regions(vols, layers.size());
@@ -171,8 +172,10 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             pp.extruder = r.extruder;
             for (const PolygonWithHoles& part : to_polygons(r.slices)) {
                 PerimeterResult pr = make_perimeters(to_paths({part}), pp);
-                for (ExtrusionPath& e : pr.loops) e.island = island, layer.paths.push_back(std::move(e));
-                for (ExtrusionPath& e : pr.thin_walls) e.island = island, layer.paths.push_back(std::move(e));
+                for (ExtrusionPath& e : pr.loops)
+                    e.island = island, layer.paths.push_back(std::move(e));
+                for (ExtrusionPath& e : pr.thin_walls)
+                    e.island = island, layer.paths.push_back(std::move(e));
                 work[l].push_back({r.extruder, island, std::move(pr.infill_area)});
                 ++island;
             }
@@ -199,21 +202,26 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
     tbb::parallel_for(size_t(0), n, [&](size_t l) {
         Paths shell;
         for (int j = 0; j < s.top_solid_layers && l + size_t(j) < n; ++j)
-            shell.insert(shell.end(), top_grown[l + size_t(j)].begin(), top_grown[l + size_t(j)].end());
+            shell.insert(shell.end(), top_grown[l + size_t(j)].begin(),
+                         top_grown[l + size_t(j)].end());
         for (int j = 0; j < s.bottom_solid_layers && size_t(j) <= l; ++j)
-            shell.insert(shell.end(), bottom_grown[l - size_t(j)].begin(), bottom_grown[l - size_t(j)].end());
+            shell.insert(shell.end(), bottom_grown[l - size_t(j)].begin(),
+                         bottom_grown[l - size_t(j)].end());
         shell = normalize(shell);
         double sp = role_flow(s, Role::Perimeter, 0, layers[l]).spacing();
         double overlap = s.perimeters > 0 ? s.infill_overlap.of(sp) : 0;
         for (const IslandWork& w : work[l])
-            classes[l].push_back(classify_fill(w.fill, top_grown[l], bottom_grown[l], shell, s.fill_density,
-                                               s.solid_infill_below_area, l == 0, overlap));
+            classes[l].push_back(classify_fill(w.fill, top_grown[l], bottom_grown[l], shell,
+                                               s.fill_density, s.solid_infill_below_area, l == 0,
+                                               overlap));
     });
-    // solid infill resting on sparse infill is printed as a bridge (PrusaSlicer's bridge over infill)
+    // solid infill resting on sparse infill is printed as a bridge (PrusaSlicer's bridge over
+    // infill)
     if (s.fill_density < 0.9999) {
         std::vector<Paths> sparse(n);
         for (size_t l = 0; l < n; ++l)
-            for (const SurfaceClasses& c : classes[l]) sparse[l].insert(sparse[l].end(), c.sparse.begin(), c.sparse.end());
+            for (const SurfaceClasses& c : classes[l])
+                sparse[l].insert(sparse[l].end(), c.sparse.begin(), c.sparse.end());
         tbb::parallel_for(size_t(1), std::max<size_t>(n, 1), [&](size_t l) {
             if (sparse[l - 1].empty()) return;
             for (SurfaceClasses& c : classes[l]) {
@@ -231,7 +239,8 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
         for (size_t k = 0; k < work[l].size(); ++k) {
             const IslandWork& w = work[l][k];
             const SurfaceClasses& c = classes[l][k];
-            auto add = [&](const Paths& area, Role role, FillPattern pattern, double density, double angle) {
+            auto add = [&](const Paths& area, Role role, FillPattern pattern, double density,
+                           double angle) {
                 if (area.empty()) return;
                 InfillParams ip;
                 ip.pattern = pattern;
@@ -248,11 +257,12 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             };
             add(c.top, Role::TopSolidInfill, s.top_fill_pattern, 1.0, s.fill_angle);
             if (!c.bridge.empty()) {
-                double angle = s.bridge_angle != 0 ? s.bridge_angle : bridge_angle(c.bridge, all[l - 1]);
+                double angle =
+                    s.bridge_angle != 0 ? s.bridge_angle : bridge_angle(c.bridge, all[l - 1]);
                 add(c.bridge, Role::BridgeInfill, FillPattern::Line, 1.0, angle);
             }
-            add(c.solid, Role::SolidInfill, l == 0 ? s.bottom_fill_pattern : FillPattern::Rectilinear, 1.0,
-                s.fill_angle);
+            add(c.solid, Role::SolidInfill,
+                l == 0 ? s.bottom_fill_pattern : FillPattern::Rectilinear, 1.0, s.fill_angle);
             add(c.sparse, Role::InternalInfill, s.fill_pattern, s.fill_density, s.fill_angle);
         }
     });
@@ -273,7 +283,8 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             std::vector<ExtrusionPath> keep;
             for (ExtrusionPath& e : skirt) {  // loops off the bed are dropped
                 Bounds2 b = bounds(e.polyline);
-                if (b.min.x >= bed.min.x && b.min.y >= bed.min.y && b.max.x <= bed.max.x && b.max.y <= bed.max.y)
+                if (b.min.x >= bed.min.x && b.min.y >= bed.min.y && b.max.x <= bed.max.x &&
+                    b.max.y <= bed.max.y)
                     keep.push_back(std::move(e));
             }
             if (l == 0) keep.insert(keep.end(), brim.begin(), brim.end());

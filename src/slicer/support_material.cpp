@@ -18,8 +18,8 @@ Paths layer_union(const Layer& l) {
 }
 }  // namespace
 
-std::vector<Paths> support_regions(const std::vector<Layer>& layers, const std::vector<Vec3>& points,
-                                   const PrintSettings& s) {
+std::vector<Paths> support_regions(const std::vector<Layer>& layers,
+                                   const std::vector<Vec3>& points, const PrintSettings& s) {
     size_t n = layers.size();
     std::vector<Paths> object(n), contact(n), out(n);
     for (size_t l = 0; l < n; ++l) object[l] = layer_union(layers[l]);
@@ -34,12 +34,12 @@ std::vector<Paths> support_regions(const std::vector<Layer>& layers, const std::
         contact[l] = unite(c, disks);
     });
     const double xy_gap = s.support_material_xy_spacing.of(we);
-    const int gap = std::max(0, int(std::lround(s.support_material_contact_distance / s.layer_height)));
+    const int gap =
+        std::max(0, int(std::lround(s.support_material_contact_distance / s.layer_height)));
     Paths current;
     for (size_t k = n; k-- > 0;) {
         size_t above = k + 1 + size_t(gap);
-        if (above < n && !contact[above].empty())
-            current = unite(current, contact[above]);
+        if (above < n && !contact[above].empty()) current = unite(current, contact[above]);
         if (current.empty()) continue;
         current = difference(current, offset(object[k], xy_gap));
         // later layers of the gap must not touch the object above either

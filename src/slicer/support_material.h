@@ -14,8 +14,8 @@
 namespace fab::slicer {
 
 // Support regions per layer (for tests and previews).
-std::vector<Paths> support_regions(const std::vector<Layer>& layers, const std::vector<Vec3>& points,
-                                   const PrintSettings& s);
+std::vector<Paths> support_regions(const std::vector<Layer>& layers,
+                                   const std::vector<Vec3>& points, const PrintSettings& s);
 // Appends Role::SupportMaterial paths to each layer.
 void add_support_material(std::vector<Layer>& layers, const std::vector<Vec3>& points,
                           const PrintSettings& s);

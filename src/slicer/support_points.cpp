@@ -64,7 +64,8 @@ std::vector<TestedPath> test_layer(const Layer& layer, const Layer* below,
     }
     if (!below || out.empty()) return out;  // the first layer rests on the bed
     Paths support;
-    for (const LayerRegion& r : below->regions) support.insert(support.end(), r.slices.begin(), r.slices.end());
+    for (const LayerRegion& r : below->regions)
+        support.insert(support.end(), r.slices.begin(), r.slices.end());
     const double r = p.nozzle_diameter / 2;
     b.min -= Vec2{r + p.pixel, r + p.pixel};
     b.max += Vec2{r + p.pixel, r + p.pixel};
@@ -88,7 +89,9 @@ std::vector<TestedPath> test_layer(const Layer& layer, const Layer* below,
     return out;
 }
 
-std::int64_t cell_key(long i, long j) { return (std::int64_t(i) << 32) ^ std::int64_t(std::uint32_t(j)); }
+std::int64_t cell_key(long i, long j) {
+    return (std::int64_t(i) << 32) ^ std::int64_t(std::uint32_t(j));
+}
 
 }  // namespace
 

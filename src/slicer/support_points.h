@@ -14,15 +14,15 @@
 namespace fab::slicer {
 
 struct SupportPointParams {
-    double nozzle_diameter = 0.4;    // disk diameter (mm)
+    double nozzle_diameter = 0.4;       // disk diameter (mm)
     double unsupported_fraction = 0.5;  // more than this outside: unsupported
-    double pixel = 0.05;             // image resolution (mm)
-    double max_segment = 5.0;        // resampling threshold (mm)
-    double tau = 2.0;                // cancelling distance (mm)
+    double pixel = 0.05;                // image resolution (mm)
+    double max_segment = 5.0;           // resampling threshold (mm)
+    double tau = 2.0;                   // cancelling distance (mm)
 };
 
 struct SupportPoints {
-    std::vector<Vec3> points;  // in selection order (perimeters first)
+    std::vector<Vec3> points;    // in selection order (perimeters first)
     std::vector<int> per_layer;  // count per layer index
 };
 

@@ -55,9 +55,11 @@ double run(std::vector<Block>& blocks, double jerk) {
     }
     // backward then forward pass
     for (size_t k = n; k-- > 0;)
-        vmax[k] = std::min(vmax[k], std::sqrt(vmax[k + 1] * vmax[k + 1] + 2 * blocks[k].accel * blocks[k].length));
+        vmax[k] = std::min(
+            vmax[k], std::sqrt(vmax[k + 1] * vmax[k + 1] + 2 * blocks[k].accel * blocks[k].length));
     for (size_t k = 0; k < n; ++k)
-        vmax[k + 1] = std::min(vmax[k + 1], std::sqrt(vmax[k] * vmax[k] + 2 * blocks[k].accel * blocks[k].length));
+        vmax[k + 1] = std::min(
+            vmax[k + 1], std::sqrt(vmax[k] * vmax[k] + 2 * blocks[k].accel * blocks[k].length));
     double t = 0;
     for (size_t k = 0; k < n; ++k) {
         blocks[k].entry = vmax[k];

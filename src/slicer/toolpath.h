@@ -29,7 +29,9 @@ constexpr int kRoleCount = 11;
 
 // PrusaSlicer's name for the role, as written after ";TYPE:".
 std::string_view role_name(Role r);
-inline bool is_perimeter(Role r) { return r == Role::ExternalPerimeter || r == Role::Perimeter; }
+inline bool is_perimeter(Role r) {
+    return r == Role::ExternalPerimeter || r == Role::Perimeter;
+}
 inline bool is_infill(Role r) {
     return r == Role::InternalInfill || r == Role::SolidInfill || r == Role::TopSolidInfill ||
            r == Role::BridgeInfill || r == Role::GapFill;

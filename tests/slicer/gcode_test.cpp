@@ -54,8 +54,10 @@ TEST(GcodeWriter, PlaceholdersAndDurations) {
     s.first_layer_temperature = {215, 240};
     PlaceholderContext c;
     c.current_extruder = 1;
-    EXPECT_EQ(expand_placeholders("M109 S[first_layer_temperature] T[current_extruder] {temperature[0]} [unknown]", s, c),
-              "M109 S240 T1 200 [unknown]");
+    EXPECT_EQ(
+        expand_placeholders(
+            "M109 S[first_layer_temperature] T[current_extruder] {temperature[0]} [unknown]", s, c),
+        "M109 S240 T1 200 [unknown]");
     EXPECT_EQ(expand_placeholders("[first_layer_temperature_0]", s, c), "215");
     EXPECT_EQ(format_duration(3723), "1h 2m 3s");
     EXPECT_EQ(format_duration(59.6), "1m 0s");
@@ -146,7 +148,8 @@ TEST(Slice, ExtruderOffsetsInSoftwareShiftTheSecondTool) {
                 if (e.tool == tool && e.type != "Skirt/Brim") b.add(e.a), b.add(e.b);
         return b;
     };
-    Bounds2 s1 = tool_bounds(gs, 1), f1 = tool_bounds(gf, 1), s0 = tool_bounds(gs, 0), f0 = tool_bounds(gf, 0);
+    Bounds2 s1 = tool_bounds(gs, 1), f1 = tool_bounds(gf, 1), s0 = tool_bounds(gs, 0),
+            f0 = tool_bounds(gf, 0);
     EXPECT_NEAR(f1.min.x - s1.min.x, 15, 1e-3);
     EXPECT_NEAR(f1.min.y - s1.min.y, -5, 1e-3);
     EXPECT_NEAR(f0.min.x, s0.min.x, 1e-9);
@@ -181,16 +184,21 @@ TEST(Cli, BadMeshesExitTwoWithoutOutput) {
         for (const auto& entry : fs::directory_iterator(dir))
             EXPECT_EQ(entry.path().string().find("out.gcode"), std::string::npos) << entry.path();
     }
-    EXPECT_EQ(test::run_cli("slice " + bad[0]), 2);                  // no -o
+    EXPECT_EQ(test::run_cli("slice " + bad[0]), 2);                   // no -o
     EXPECT_EQ(test::run_cli("slice x.stl -o y.gcode --bogus 1"), 2);  // unknown option
 }
 
 TEST(Cli, SameBytesWithOneAndTwoThreads) {
     auto dir = test::temp_dir("threads");
     std::string mesh = kData + "/meshes/prusa_bunny.stl";
-    std::string common = " --date '2024-01-01 at 00:00:00 UTC' --set seam_position=random --set support_material=1";
-    ASSERT_EQ(test::run_cli("slice " + mesh + " -o " + (dir / "t1.gcode").string() + " --threads 1" + common), 0);
-    ASSERT_EQ(test::run_cli("slice " + mesh + " -o " + (dir / "t2.gcode").string() + " --threads 2" + common), 0);
+    std::string common =
+        " --date '2024-01-01 at 00:00:00 UTC' --set seam_position=random --set support_material=1";
+    ASSERT_EQ(test::run_cli("slice " + mesh + " -o " + (dir / "t1.gcode").string() +
+                            " --threads 1" + common),
+              0);
+    ASSERT_EQ(test::run_cli("slice " + mesh + " -o " + (dir / "t2.gcode").string() +
+                            " --threads 2" + common),
+              0);
     std::string a = test::slurp(dir / "t1.gcode"), b = test::slurp(dir / "t2.gcode");
     EXPECT_GT(a.size(), 100000u);
     EXPECT_TRUE(a == b);
@@ -203,9 +211,9 @@ TEST(Cli, SupportsWritesPointsAndPreviewWritesPngs) {
     std::string text = test::slurp(pts);
     EXPECT_NE(text.find("\"per_layer\""), std::string::npos);
     EXPECT_NE(text.find("\"points\": [\n    ["), std::string::npos);
-    ASSERT_EQ(test::run_cli("slice " + kData + "/meshes/prusa_20mm_cube.obj -o " + (dir / "c.gcode").string() +
-                            " --preview " + (dir / "prev").string() + " --preview-layers 0,2-3 --report " +
-                            (dir / "r.json").string()),
+    ASSERT_EQ(test::run_cli("slice " + kData + "/meshes/prusa_20mm_cube.obj -o " +
+                            (dir / "c.gcode").string() + " --preview " + (dir / "prev").string() +
+                            " --preview-layers 0,2-3 --report " + (dir / "r.json").string()),
               0);
     EXPECT_TRUE(fs::exists(dir / "prev" / "layer_0000.png"));
     EXPECT_TRUE(fs::exists(dir / "prev" / "layer_0003.png"));

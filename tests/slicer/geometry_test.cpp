@@ -105,7 +105,8 @@ TEST(Infill, DensityGivesLineLength) {
     auto length = [](const std::vector<ExtrusionPath>& v) {
         double l = 0;
         for (const ExtrusionPath& e : v)
-            for (size_t k = 1; k < e.polyline.size(); ++k) l += distance(e.polyline[k - 1], e.polyline[k]);
+            for (size_t k = 1; k < e.polyline.size(); ++k)
+                l += distance(e.polyline[k - 1], e.polyline[k]);
         return l;
     };
     double expected = 1600 / (p.flow.spacing() / 0.2);  // area / line pitch
@@ -169,7 +170,8 @@ TEST(SupportPoints, HangingSlabNeedsPointsAtMostTauApartOnItsPerimeter) {
     ASSERT_GE(first_slab_layer, 0);
     // only the first slab layer hangs; the perimeter (~78 mm) needs about 78 / 2 points
     EXPECT_GT(r.support_points_per_layer[size_t(first_slab_layer)], 30);
-    for (size_t k = size_t(first_slab_layer) + 1; k < r.layers.size(); ++k) EXPECT_EQ(r.support_points_per_layer[k], 0);
+    for (size_t k = size_t(first_slab_layer) + 1; k < r.layers.size(); ++k)
+        EXPECT_EQ(r.support_points_per_layer[k], 0);
 }
 
 }  // namespace

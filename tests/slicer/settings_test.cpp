@@ -20,7 +20,8 @@ TEST(Settings, DefaultsArePrusaSlicerCliDefaults) {
     EXPECT_DOUBLE_EQ(s.skirt_distance, 6);
     EXPECT_EQ(s.gcode_flavor, GcodeFlavor::RepRap);
     // every table default formats back to its own text
-    for (const SettingInfo& i : setting_table()) EXPECT_EQ(format_setting(s, i), i.default_text) << i.name;
+    for (const SettingInfo& i : setting_table())
+        EXPECT_EQ(format_setting(s, i), i.default_text) << i.name;
 }
 
 TEST(Settings, SetParsesTypesAndRejectsBadValues) {
