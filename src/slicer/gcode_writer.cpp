@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -448,6 +449,15 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
     if (multi) w.out += "T" + std::to_string(first_tool) + "\n";
     w.set_tool(first_tool);
 
+    // object labels, so that a host can cancel the object (one object: the whole model)
+    const bool klipper = s.gcode_flavor == GcodeFlavor::Klipper;
+    const std::string label = o.source_name.empty() ? "model" : o.source_name;
+    std::string object_name;
+    for (char c : label) object_name += std::isalnum((unsigned char)c) ? c : '_';
+    if (s.gcode_label_objects) {
+        if (klipper) w.out += "EXCLUDE_OBJECT_DEFINE NAME=" + object_name + "\n";
+        else w.out += "M486 T1\n";
+    }
     bool fan_on = false;
     for (const Layer& layer : layers) {
         w.out += ";LAYER_CHANGE\n;Z:" + comment_number(layer.z, 3) +
@@ -472,6 +482,10 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
             w.out += "M106 S" + number(255 * s.max_fan_speed / 100, 0) + "\n";
             fan_on = true;
         }
+        if (s.gcode_label_objects) {
+            if (klipper) w.out += "EXCLUDE_OBJECT_START NAME=" + object_name + "\n";
+            else w.out += "M486 S0\n";
+        }
         for (const ExtrusionPath& e : layer.paths) {
             if (e.polyline.size() < 2) continue;
             if (e.extruder != w.tool()) {
@@ -493,6 +507,10 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
             f.bridge = e.role == Role::BridgeInfill && layer.index > 0;
             double e_per_mm = f.mm3_per_mm() * filament_per_mm3(s, e.extruder);
             w.extrude(e, role_speed(s, e, layer.index == 0), e_per_mm);
+        }
+        if (s.gcode_label_objects) {
+            if (klipper) w.out += "EXCLUDE_OBJECT_END NAME=" + object_name + "\n";
+            else w.out += "M486 S-1\n";
         }
     }
     w.retract(per_extruder(s.retract_length, w.tool()));

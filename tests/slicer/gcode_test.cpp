@@ -63,6 +63,24 @@ TEST(GcodeWriter, PlaceholdersAndDurations) {
     EXPECT_EQ(format_duration(59.6), "1m 0s");
 }
 
+TEST(GcodeWriter, ObjectLabelsByFlavor) {
+    PrintSettings s;
+    s.gcode_label_objects = true;
+    Layer l;
+    l.z = l.height = 0.35;
+    ExtrusionPath e;
+    e.polyline = {{50, 50}, {60, 50}};
+    l.paths.push_back(e);
+    std::string marlin = write_gcode({l}, s, {"d", "part"}).text;
+    EXPECT_NE(marlin.find("M486 T1\n"), std::string::npos);
+    EXPECT_LT(marlin.find("M486 S0\n"), marlin.find("G1 X60 Y50"));
+    EXPECT_GT(marlin.find("M486 S-1\n"), marlin.find("G1 X60 Y50"));
+    s.gcode_flavor = GcodeFlavor::Klipper;
+    std::string klipper = write_gcode({l}, s, {"d", "my part"}).text;
+    EXPECT_NE(klipper.find("EXCLUDE_OBJECT_DEFINE NAME=my_part\n"), std::string::npos);
+    EXPECT_NE(klipper.find("EXCLUDE_OBJECT_START NAME=my_part\n"), std::string::npos);
+}
+
 TEST(TimeEstimate, TrapezoidWithJerk) {
     MachineLimits m;
     m.accel_extruding = 1000;
@@ -128,6 +146,14 @@ TEST(Slice, TwoVolumeModelEqualsTwoStlsAndUsesBothExtruders) {
     std::string cli = test::slurp(out);
     // the header names the generator with its version; the rest is identical
     EXPECT_EQ(cli.substr(cli.find('\n')), r.gcode.substr(r.gcode.find('\n')));
+    // and a two-volume 3MF with PrusaSlicer's per-volume extruders gives the same G-code
+    std::string three = (dir / "two.3mf").string(), out3 = (dir / "three.gcode").string();
+    write_3mf(three, two);
+    ASSERT_EQ(test::run_cli("slice " + three + " --config " + (dir / "p.ini").string() + " -o " +
+                            out3 + " --date '2024-01-01 at 00:00:00 UTC'"),
+              0);
+    std::string from3mf = test::slurp(out3);
+    EXPECT_EQ(from3mf.substr(from3mf.find('\n')), cli.substr(cli.find('\n')));
 }
 
 TEST(Slice, ExtruderOffsetsInSoftwareShiftTheSecondTool) {
