@@ -37,6 +37,54 @@ ExtrusionPath bead(Path line, double width, double height, int extruder, bool cl
     return e;
 }
 
+double polyline_length(const Path& p) {
+    double l = 0;
+    for (size_t k = 1; k < p.size(); ++k) l += distance(p[k - 1], p[k]);
+    return l;
+}
+
+// Point at arc length `s` along an open polyline.
+Vec2 at_length(const Path& p, double s) {
+    for (size_t k = 1; k < p.size(); ++k) {
+        double l = distance(p[k - 1], p[k]);
+        if (s <= l || k + 1 == p.size()) return l > 0 ? p[k - 1] + (p[k] - p[k - 1]) * std::min(1.0, s / l) : p[k];
+        s -= l;
+    }
+    return p.back();
+}
+
+// The middle line of an elongated ring: its two ends are the farthest pair of vertices (two
+// sweeps), its two sides are walked at the same fraction of their lengths and averaged.
+Path strip_midline(const Path& ring) {
+    size_t n = ring.size();
+    if (n < 3) return {};
+    auto farthest = [&](size_t from) {
+        size_t best = from;
+        double bd = -1;
+        for (size_t k = 0; k < n; ++k)
+            if (double d = distance(ring[from], ring[k]); d > bd) bd = d, best = k;
+        return best;
+    };
+    size_t a = farthest(0), b = farthest(a);
+    Path side1, side2;
+    for (size_t k = a;; k = (k + 1) % n) {
+        side1.push_back(ring[k]);
+        if (k == b) break;
+    }
+    for (size_t k = a;; k = (k + n - 1) % n) {
+        side2.push_back(ring[k]);
+        if (k == b) break;
+    }
+    double l1 = polyline_length(side1), l2 = polyline_length(side2);
+    int samples = std::clamp(int(std::max(l1, l2) / 0.25), 2, 4000);
+    Path mid;
+    for (int i = 0; i <= samples; ++i) {
+        double f = double(i) / samples;
+        mid.push_back((at_length(side1, f * l1) + at_length(side2, f * l2)) * 0.5);
+    }
+    return douglas_peucker(mid, 0.01, false);
+}
+
 // Walls too thin for the classic loops, printed as PrusaSlicer's Arachne generator does: two beads
 // sharing the thickness (a loop half a bead inside the outline), or one bead along the middle
 // (closed around a hole, open along a strip).
@@ -58,27 +106,20 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
         out.push_back(bead(std::move(dot), single, height, extruder, true));
         return out;
     }
-    Paths core = offset(part, -t / 2 + std::min(0.02, t / 8));
     bool ring_shaped = false;
     for (const PolygonWithHoles& pw : to_polygons(part))
         ring_shaped = ring_shaped || !pw.holes.empty();
-    for (Path& r : core) {
-        if (r.size() < 3 || !is_ccw(r)) continue;
-        if (ring_shaped) {
-            out.push_back(bead(std::move(r), single, height, extruder, true));
-            continue;
-        }
-        // a strip: its shrunk outline runs along the middle twice; keep one way
-        size_t far = 0;
-        double best = -1;
-        for (size_t k = 0; k < r.size(); ++k)
-            if (double d = distance(r[0], r[k]); d > best) best = d, far = k;
-        if (best < width) {  // a small blob: one small loop
-            out.push_back(bead(std::move(r), single, height, extruder, true));
-            continue;
-        }
-        Path line(r.begin(), r.begin() + long(far) + 1);
-        out.push_back(bead(std::move(line), single, height, extruder, false));
+    if (ring_shaped) {  // a thin ring: one closed bead along its middle
+        for (Path& r : offset(part, -t / 2 + std::min(0.02, t / 8)))
+            if (r.size() >= 3 && is_ccw(r)) out.push_back(bead(std::move(r), single, height, extruder, true));
+        return out;
+    }
+    // a strip of varying thickness: the middle of its two sides (nothing vanishes where it is
+    // thinner than on average)
+    for (const PolygonWithHoles& pw : to_polygons(part)) {
+        Path line = strip_midline(pw.outer);
+        if (line.size() >= 2 && polyline_length(line) >= width)
+            out.push_back(bead(std::move(line), single, height, extruder, false));
     }
     return out;
 }
