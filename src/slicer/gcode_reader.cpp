@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
 namespace fab::slicer {
@@ -30,6 +31,45 @@ bool field(std::string_view line, char letter, double& out) {
         }
     }
     return false;
+}
+
+double distance_to(const Path& p, Vec2 q) {
+    double best = std::numeric_limits<double>::max();
+    for (size_t k = 1; k < p.size(); ++k) {
+        Vec2 a = p[k - 1], d = p[k] - a;
+        double l2 = dot(d, d);
+        double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
+        best = std::min(best, distance(q, a + d * t));
+    }
+    return best;
+}
+
+// An overhang-only loop that runs within a bead spacing of another loop all along is an inner
+// perimeter that PrusaSlicer typed "Overhang perimeter", not an external one: drop it.
+void drop_inner_overhang_loops(GcodeLayer& L) {
+    std::vector<char> keep(L.external_loops.size(), 1);
+    for (size_t i = 0; i < L.external_loops.size(); ++i) {
+        if (!L.overhang_only[i]) continue;
+        const Path& c = L.external_loops[i];
+        double len = 0;
+        for (size_t k = 1; k < c.size(); ++k) len += distance(c[k - 1], c[k]);
+        if (len < 1.0) continue;
+        for (size_t j = 0; j < L.external_loops.size() && keep[i]; ++j) {
+            if (j == i || !keep[j]) continue;
+            size_t near = 0;
+            for (const Vec2& q : c) near += distance_to(L.external_loops[j], q) < 0.6;
+            double area_i = std::abs(signed_area(c)),
+                   area_j = std::abs(signed_area(L.external_loops[j]));
+            if (near >= c.size() * 9 / 10 && area_i < area_j) keep[i] = 0;
+        }
+    }
+    std::vector<Path> loops;
+    std::vector<char> flags;
+    for (size_t i = 0; i < keep.size(); ++i)
+        if (keep[i])
+            loops.push_back(std::move(L.external_loops[i])), flags.push_back(L.overhang_only[i]);
+    L.external_loops = std::move(loops);
+    L.overhang_only = std::move(flags);
 }
 
 }  // namespace
@@ -58,8 +98,11 @@ GcodeInfo read_gcode(const std::string& text) {
         bool ext = false, over = false, peri = false;
     } chain;
     auto finish_chain = [&] {
-        if (chain.points.size() >= 2 && (chain.ext || (chain.over && !chain.peri)))
-            layer_at(chain.z).external_loops.push_back(chain.points);
+        if (chain.points.size() >= 2 && (chain.ext || (chain.over && !chain.peri))) {
+            GcodeLayer& L = layer_at(chain.z);
+            L.external_loops.push_back(chain.points);
+            L.overhang_only.push_back(!chain.ext);
+        }
         chain = Chain{};
     };
     size_t start = 0;
@@ -143,6 +186,7 @@ GcodeInfo read_gcode(const std::string& text) {
         e = ne;
     }
     finish_chain();
+    for (GcodeLayer& L : g.layers) drop_inner_overhang_loops(L);
     std::sort(g.layers.begin(), g.layers.end(),
               [](const GcodeLayer& a, const GcodeLayer& b) { return a.z < b.z; });
     return g;

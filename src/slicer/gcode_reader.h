@@ -22,6 +22,7 @@ struct GcodeLayer {
     double z = 0;
     std::vector<GcodeSegment> extrusions;
     std::vector<Path> external_loops;  // consecutive External perimeter moves, one per loop
+    std::vector<char> overhang_only;   // per loop: typed "Overhang perimeter" only (PrusaSlicer)
 };
 
 struct GcodeInfo {

@@ -47,7 +47,8 @@ double polyline_length(const Path& p) {
 Vec2 at_length(const Path& p, double s) {
     for (size_t k = 1; k < p.size(); ++k) {
         double l = distance(p[k - 1], p[k]);
-        if (s <= l || k + 1 == p.size()) return l > 0 ? p[k - 1] + (p[k] - p[k - 1]) * std::min(1.0, s / l) : p[k];
+        if (s <= l || k + 1 == p.size())
+            return l > 0 ? p[k - 1] + (p[k] - p[k - 1]) * std::min(1.0, s / l) : p[k];
         s -= l;
     }
     return p.back();
@@ -111,7 +112,8 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
         ring_shaped = ring_shaped || !pw.holes.empty();
     if (ring_shaped) {  // a thin ring: one closed bead along its middle
         for (Path& r : offset(part, -t / 2 + std::min(0.02, t / 8)))
-            if (r.size() >= 3 && is_ccw(r)) out.push_back(bead(std::move(r), single, height, extruder, true));
+            if (r.size() >= 3 && is_ccw(r))
+                out.push_back(bead(std::move(r), single, height, extruder, true));
         return out;
     }
     // a strip of varying thickness: the middle of its two sides (nothing vanishes where it is
