@@ -116,6 +116,18 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
                 out.push_back(bead(std::move(r), single, height, extruder, true));
         return out;
     }
+    // a compact blob (a cone tip): one loop around its middle, like Arachne's closed bead
+    double len = 0;
+    for (const Path& r : part) len += perimeter(r);
+    if (len > 0 && 4 * kPi * area(part) / (len * len) > 0.5) {
+        double w = std::min(width, std::max(b.size().x, b.size().y) / 2);
+        for (Path& r : offset(part, -w / 2))
+            if (r.size() >= 3 && is_ccw(r))
+                out.push_back(bead(std::move(r), w, height, extruder, true));
+        if (out.empty())
+            out.push_back(bead(circle(b.center(), 0.05, 6), single, height, extruder, true));
+        return out;
+    }
     // a strip of varying thickness: the middle of its two sides (nothing vanishes where it is
     // thinner than on average)
     for (const PolygonWithHoles& pw : to_polygons(part)) {
