@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Side-by-side with PrusaSlicer 2.5 (issue 3, "Done when"): slices every mesh of
+# ../shared/data/meshes with both tools at the same settings and prints, per mesh, the IoU of the
+# regions enclosed by the external perimeters layer by layer (rasterised at 0.1 mm; mean, min, and
+# min over the layers whose regions cover at least 1 mm^2 = 100 pixels, below which a feature is
+# a few pixels and the IoU measures the rasterisation more than the slicers),
+# the filament ratio, the ratio of the printing-time estimates, the wall-time ratio and both peak memories (/usr/bin/time), plus whether
+# every move of our G-code is inside the bed and Z increases.
+# usage: bench/compare_prusaslicer.sh [build/fabsynth] [extra settings, e.g. "perimeters=3"]
+set -euo pipefail
+bin=${1:-build/fabsynth}
+here=$(cd "$(dirname "$0")/.." && pwd)
+meshes=${MESHES:-$here/../shared/data/meshes}
+if ! command -v prusa-slicer >/dev/null; then
+  apt-get -o DPkg::Lock::Timeout=600 install -y --no-install-recommends prusa-slicer >/dev/null
+fi
+if [ ! -x /usr/bin/time ]; then
+  apt-get -o DPkg::Lock::Timeout=600 install -y --no-install-recommends time >/dev/null
+fi
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+settings=(perimeters=2 fill_density=20% layer_height=0.2 ${2:-})
+ps_args=()
+fs_args=()
+for kv in "${settings[@]}"; do
+  k=${kv%%=*}; v=${kv#*=}
+  ps_args+=("--${k//_/-}" "$v")
+  fs_args+=(--set "$k=$v")
+done
+printf '%-28s %6s %6s %8s %7s %7s %8s %8s %7s %7s %7s %9s %9s %4s %4s\n' mesh layers ps_lay iou_mean iou_min min_1mm2 filament est_time time_fs time_ps t_ratio mem_fs_MB mem_ps_MB bed z_up
+for m in "$meshes"/*.stl "$meshes"/*.obj "$meshes"/*.3mf; do
+  [ -f "$m" ] || continue
+  name=$(basename "$m")
+  # single meshes are centred on the bed by both; a 3MF's objects keep their places in both
+  place_fs=(); place_ps=(--center 100,100)
+  case "$m" in *.3mf|*.amf) place_fs=(--no-center); place_ps=(--dont-arrange) ;; esac
+  /usr/bin/time -f '%e %M' -o "$tmp/t_fs" "$bin" slice "$m" -o "$tmp/fs.gcode" "${fs_args[@]}" "${place_fs[@]}" --quiet 2>"$tmp/err_fs" || { echo "$name: fabsynth failed: $(tail -1 "$tmp/err_fs")"; continue; }
+  /usr/bin/time -f '%e %M' -o "$tmp/t_ps" prusa-slicer --export-gcode "${ps_args[@]}" "${place_ps[@]}" -o "$tmp/ps.gcode" "$m" >/dev/null 2>"$tmp/err_ps" || { echo "$name: prusa-slicer failed"; continue; }
+  "$bin" slice --compare-gcode "$tmp/fs.gcode" "$tmp/ps.gcode" > "$tmp/cmp.json"
+  read -r tfs mfs < <(tail -1 "$tmp/t_fs")
+  read -r tps mps < <(tail -1 "$tmp/t_ps")
+  python3 - "$tmp/cmp.json" "$name" "$tfs" "$mfs" "$tps" "$mps" "$tmp/fs.gcode" "$tmp/ps.gcode" <<'PY'
+import json, re, sys
+j = json.load(open(sys.argv[1]))
+def est(path):  # "; estimated printing time (normal mode) = 1h 2m 3s" in seconds
+    with open(path, errors="replace") as f:
+        for line in f:
+            if line.startswith("; estimated printing time (normal mode)"):
+                units = {"d": 86400, "h": 3600, "m": 60, "s": 1}
+                return sum(int(n) * units[u] for n, u in re.findall(r"(\d+)([dhms])", line.split("=")[1]))
+    return 0
+ea, eb = est(sys.argv[7]), est(sys.argv[8])
+name, tfs, mfs, tps, mps = sys.argv[2], float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6])
+fa, fb = j["filament_mm"]
+bed = j["xy_min"][0] >= 0 and j["xy_min"][1] >= 0 and j["xy_max"][0] <= 200 and j["xy_max"][1] <= 200
+print("%-28s %6d %6d %8.4f %7.4f %7.4f %8.3f %8.3f %7.2f %7.2f %7.2f %9.1f %9.1f %4s %4s" % (
+    name, j["layers"][0], j["layers"][1], j["iou_mean"], j["iou_min"], j["iou_min_1mm2"], fa / fb if fb else 0, ea / eb if eb else 0,
+    tfs, tps, tfs / tps if tps else 0, mfs / 1024, mps / 1024, "ok" if bed else "NO",
+    "ok" if j["z_increasing"][0] else "NO"))
+PY
+done

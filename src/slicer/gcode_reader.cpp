@@ -1,0 +1,262 @@
+#include "slicer/gcode_reader.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+
+namespace fab::slicer {
+
+namespace {
+
+bool field(std::string_view line, char letter, double& out) {
+    for (size_t k = 0; k < line.size(); ++k) {
+        if (line[k] == ';') return false;
+        if ((line[k] == letter) && (k == 0 || line[k - 1] == ' ')) {
+            const char* b = line.data() + k + 1;
+            const char* e = line.data() + line.size();
+            const char* semi = static_cast<const char*>(std::memchr(b, ';', size_t(e - b)));
+            if (semi) e = semi;
+            // from_chars does not accept a leading '+' nor ".5"-style values on all libs: patch
+            std::string tmp(b, size_t(std::find(b, e, ' ') - b));
+            if (tmp.empty()) return false;
+            if (tmp[0] == '.') tmp = "0" + tmp;
+            if (tmp.rfind("-.", 0) == 0) tmp = "-0" + tmp.substr(1);
+            auto r = std::from_chars(tmp.data(), tmp.data() + tmp.size(), out);
+            return r.ec == std::errc();
+        }
+    }
+    return false;
+}
+
+double distance_to(const Path& p, Vec2 q) {
+    double best = std::numeric_limits<double>::max();
+    for (size_t k = 1; k < p.size(); ++k) {
+        Vec2 a = p[k - 1], d = p[k] - a;
+        double l2 = dot(d, d);
+        double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
+        best = std::min(best, distance(q, a + d * t));
+    }
+    return best;
+}
+
+// An overhang-only loop that runs within a bead spacing of another loop all along is an inner
+// perimeter that PrusaSlicer typed "Overhang perimeter", not an external one: drop it.
+void drop_inner_overhang_loops(GcodeLayer& L) {
+    std::vector<char> keep(L.external_loops.size(), 1);
+    for (size_t i = 0; i < L.external_loops.size(); ++i) {
+        if (!L.overhang_only[i]) continue;
+        const Path& c = L.external_loops[i];
+        double len = 0;
+        for (size_t k = 1; k < c.size(); ++k) len += distance(c[k - 1], c[k]);
+        if (len < 1.0) continue;
+        for (size_t j = 0; j < L.external_loops.size() && keep[i]; ++j) {
+            if (j == i || !keep[j]) continue;
+            size_t near = 0;
+            for (const Vec2& q : c) near += distance_to(L.external_loops[j], q) < 0.6;
+            double area_i = std::abs(signed_area(c)),
+                   area_j = std::abs(signed_area(L.external_loops[j]));
+            if (near >= c.size() * 9 / 10 && area_i < area_j) keep[i] = 0;
+        }
+    }
+    std::vector<Path> loops;
+    std::vector<char> flags;
+    for (size_t i = 0; i < keep.size(); ++i)
+        if (keep[i])
+            loops.push_back(std::move(L.external_loops[i])), flags.push_back(L.overhang_only[i]);
+    L.external_loops = std::move(loops);
+    L.overhang_only = std::move(flags);
+}
+
+}  // namespace
+
+GcodeInfo read_gcode(const std::string& text) {
+    GcodeInfo g;
+    Vec2 pos;
+    double z = 0, e = 0, last_layer_z = -1e9;
+    bool relative_e = false, pos_known = false;
+    int tool = 0;
+    std::string type;
+    std::map<long, size_t> by_z;  // z in 1/100 mm -> layer
+    auto layer_at = [&](double zz) -> GcodeLayer& {
+        long key = std::lround(zz * 100);
+        auto it = by_z.find(key);
+        if (it == by_z.end()) {
+            it = by_z.emplace(key, g.layers.size()).first;
+            g.layers.push_back({});
+            g.layers.back().z = double(key) / 100;
+        }
+        return g.layers[it->second];
+    };
+    struct Chain {
+        Path points;
+        double z = 0;
+        bool ext = false, over = false, peri = false;
+    } chain;
+    auto finish_chain = [&] {
+        if (chain.points.size() >= 2 && (chain.ext || (chain.over && !chain.peri))) {
+            GcodeLayer& L = layer_at(chain.z);
+            L.external_loops.push_back(chain.points);
+            L.overhang_only.push_back(!chain.ext);
+        }
+        chain = Chain{};
+    };
+    size_t start = 0;
+    while (start < text.size()) {
+        size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        std::string_view line(text.data() + start, end - start);
+        start = end + 1;
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        if (line.empty()) continue;
+        if (line[0] == ';') {
+            if (line.rfind(";TYPE:", 0) == 0) {
+                type = std::string(line.substr(6));
+            }
+            continue;
+        }
+        if (line[0] == 'T' && line.size() > 1 && std::isdigit((unsigned char)line[1])) {
+            tool = std::atoi(std::string(line.substr(1)).c_str());
+            if (size_t(tool) >= g.filament_mm.size()) g.filament_mm.resize(size_t(tool) + 1, 0);
+            continue;
+        }
+        if (line.rfind("M83", 0) == 0) relative_e = true;
+        if (line.rfind("M82", 0) == 0) relative_e = false;
+        if (line.rfind("G92", 0) == 0) {
+            double v;
+            if (field(line, 'E', v)) e = v;
+            continue;
+        }
+        if (line.rfind("G28", 0) == 0) {
+            pos_known = false;
+            continue;
+        }
+        bool g1 = line.rfind("G1 ", 0) == 0 || line.rfind("G0 ", 0) == 0 || line == "G1";
+        if (!g1) continue;
+        ++g.moves;
+        double x = pos.x, y = pos.y, nz = z, ne = e, v;
+        bool has_xy = false;
+        if (field(line, 'X', v)) x = v, has_xy = true;
+        if (field(line, 'Y', v)) y = v, has_xy = true;
+        if (field(line, 'Z', v)) nz = v;
+        double de = 0;
+        if (field(line, 'E', v)) {
+            de = relative_e ? v : v - e;
+            ne = relative_e ? e + v : v;
+        }
+        if (size_t(tool) >= g.filament_mm.size()) g.filament_mm.resize(size_t(tool) + 1, 0);
+        g.filament_mm[size_t(tool)] += de;
+        Vec2 np{x, y};
+        if (has_xy) {
+            bool had = pos_known;
+            double tmp;
+            if (field(line, 'X', tmp) && field(line, 'Y', tmp)) pos_known = true;
+            if (pos_known) g.xy.add(np);
+            if (de > 1e-9 && had && distance(np, pos) > 0) {
+                if (nz < last_layer_z - 1e-6) g.z_increasing = false;
+                last_layer_z = std::max(last_layer_z, nz);
+                GcodeLayer& L = layer_at(nz);
+                L.extrusions.push_back({pos, np, de, tool, type});
+                // A chain of contiguous perimeter moves is an external loop when it has External
+                // perimeter moves, or only "Overhang perimeter" ones (PrusaSlicer's type for the
+                // overhanging parts of any loop)
+                bool ext = type == "External perimeter", over = type == "Overhang perimeter";
+                if (ext || over || type == "Perimeter") {
+                    if (!chain.points.empty() &&
+                        (distance(chain.points.back(), pos) > 1e-6 || chain.z != nz))
+                        finish_chain();
+                    if (chain.points.empty()) chain.points.push_back(pos), chain.z = nz;
+                    chain.points.push_back(np);
+                    chain.ext = chain.ext || ext;
+                    chain.over = chain.over || over;
+                    chain.peri = chain.peri || type == "Perimeter";
+                } else {
+                    finish_chain();
+                }
+            } else if (de <= 1e-9) {
+                finish_chain();
+            }
+        }
+        pos = np;
+        z = nz;
+        e = ne;
+    }
+    finish_chain();
+    for (GcodeLayer& L : g.layers) drop_inner_overhang_loops(L);
+    std::sort(g.layers.begin(), g.layers.end(),
+              [](const GcodeLayer& a, const GcodeLayer& b) { return a.z < b.z; });
+    return g;
+}
+
+namespace {
+// Loops printed in several pieces (a seam gap, a type change mid-loop, an interrupted loop) are
+// stitched end to start when the ends are within `gap`, so each loop closes on itself.
+Paths stitch_loops(const std::vector<Path>& chains, double gap) {
+    std::vector<Path> open(chains.begin(), chains.end());
+    std::vector<char> alive(open.size(), 1);
+    Paths out;
+    for (size_t i = 0; i < open.size(); ++i) {
+        while (alive[i]) {
+            double best = gap;
+            int best_j = -1;
+            for (size_t j = 0; j < open.size(); ++j) {
+                if (!alive[j] || open[j].empty()) continue;
+                double d = distance(open[i].back(), open[j].front());
+                if (j == i && open[i].size() >= 3)
+                    d = std::min(d, gap * 0.999);  // close itself last
+                if (d < best || (j == i && best_j < 0 && d <= best)) best = d, best_j = int(j);
+            }
+            if (best_j < 0 || size_t(best_j) == i) {
+                alive[i] = 0;
+                if (open[i].size() >= 3) out.push_back(open[i]);
+            } else {
+                open[i].insert(open[i].end(), open[size_t(best_j)].begin(),
+                               open[size_t(best_j)].end());
+                alive[size_t(best_j)] = 0;
+            }
+        }
+    }
+    return out;
+}
+}  // namespace
+
+Bitmap external_region(const GcodeLayer& layer, const GridFrame& frame) {
+    return rasterize(stitch_loops(layer.external_loops, 1.0), frame, FillRule::EvenOdd);
+}
+
+std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b,
+                                               double pixel) {
+    std::map<long, std::pair<const GcodeLayer*, const GcodeLayer*>> pairs;
+    for (const GcodeLayer& l : a.layers)
+        if (!l.external_loops.empty()) pairs[std::lround(l.z * 100)].first = &l;
+    for (const GcodeLayer& l : b.layers)
+        if (!l.external_loops.empty()) pairs[std::lround(l.z * 100)].second = &l;
+    std::vector<std::pair<long, std::pair<const GcodeLayer*, const GcodeLayer*>>> list(
+        pairs.begin(), pairs.end());
+    std::vector<LayerIoU> out(list.size());
+    tbb::parallel_for(size_t(0), list.size(), [&](size_t k) {
+        auto [la, lb] = list[k].second;
+        out[k].z = double(list[k].first) / 100;
+        if (!la || !lb) return;
+        Bounds2 bb;
+        for (const GcodeLayer* l : {la, lb})
+            for (const Path& p : l->external_loops)
+                for (const Vec2& q : p) bb.add(q);
+        GridFrame f = GridFrame::covering(bb, pixel, 2);
+        Bitmap ra = external_region(*la, f), rb = external_region(*lb, f);
+        long inter = 0, uni = 0;
+        for (size_t i = 0; i < ra.data.size(); ++i) {
+            inter += ra.data[i] && rb.data[i];
+            uni += ra.data[i] || rb.data[i];
+        }
+        out[k].iou = uni ? double(inter) / double(uni) : 1.0;
+        out[k].union_mm2 = double(uni) * pixel * pixel;
+    });
+    return out;
+}
+
+}  // namespace fab::slicer
