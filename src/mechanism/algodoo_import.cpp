@@ -1,0 +1,338 @@
+// Algodoo .phn reader: a tokenizer that tracks braces, brackets, parentheses and strings (code
+// blocks such as `(e)=>{ x = "};" }` are skipped whole), then a mapping of geometries to parts.
+#include "mechanism/algodoo_import.h"
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "core/error.h"
+
+namespace fab::mechanism {
+
+namespace {
+
+struct Value {
+    enum Type { Number, Bool, String, Array, Code } type = Code;
+    double number = 0;
+    bool boolean = false;
+    std::string text;
+    std::vector<Value> items;
+};
+
+using Fields = std::map<std::string, Value>;
+
+class Parser {
+public:
+    Parser(const std::string& text, const std::string& file) : s_(text), file_(file) {
+        if (s_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;
+    }
+
+    // Calls `on_statement(name, fields)` for every `Name { k := v; ... };` at top level.
+    template <class F>
+    void statements(F on_statement) {
+        for (;;) {
+            skip_space();
+            if (pos_ >= s_.size()) return;
+            std::string name = identifier();
+            if (name.empty()) fail("expected a statement");
+            skip_space();
+            if (peek("->")) {  // FileInfo -> {...}, Sim -> {...}: not needed
+                pos_ += 2;
+                skip_space();
+                skip_balanced();
+            } else if (peek("{")) {
+                on_statement(name, block());
+            } else if (peek("=") || peek(":=")) {  // top-level assignment
+                pos_ += peek(":=") ? 2 : 1;
+                value();
+            } else {
+                fail("unexpected text after '" + name + "'");
+            }
+            skip_space();
+            if (peek(";")) ++pos_;
+        }
+    }
+
+private:
+    const std::string& s_;
+    const std::string& file_;
+    size_t pos_ = 0;
+    int depth_ = 0;
+
+    [[noreturn]] void fail(const std::string& what) const {
+        size_t line = 1;
+        for (size_t k = 0; k < pos_ && k < s_.size(); ++k) line += s_[k] == '\n';
+        throw InputError(file_, "line " + std::to_string(line) + ": " + what);
+    }
+    bool peek(const char* t) const { return s_.compare(pos_, std::char_traits<char>::length(t), t) == 0; }
+    void skip_space() {
+        while (pos_ < s_.size()) {
+            if (std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+            else if (peek("//")) { while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_; }
+            else if (peek("/*")) {
+                size_t e = s_.find("*/", pos_ + 2);
+                pos_ = e == std::string::npos ? s_.size() : e + 2;
+            } else break;
+        }
+    }
+    std::string identifier() {
+        size_t b = pos_;
+        while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_' || s_[pos_] == '.'))
+            ++pos_;
+        return s_.substr(b, pos_ - b);
+    }
+    void skip_string() {
+        char q = s_[pos_++];
+        while (pos_ < s_.size() && s_[pos_] != q) pos_ += s_[pos_] == '\\' ? 2 : 1;
+        if (pos_ >= s_.size()) fail("unterminated string");
+        ++pos_;
+    }
+    // Skips one balanced (...), [...] or {...} group, tracking strings.
+    void skip_balanced() {
+        std::string stack;
+        do {
+            if (pos_ >= s_.size()) fail("unbalanced brackets");
+            char c = s_[pos_];
+            if (c == '"' || c == '\'') { skip_string(); continue; }
+            if (c == '(' || c == '[' || c == '{') stack.push_back(c == '(' ? ')' : c == '[' ? ']' : '}');
+            else if (c == ')' || c == ']' || c == '}') {
+                if (stack.empty() || stack.back() != c) fail("unbalanced brackets");
+                stack.pop_back();
+            }
+            ++pos_;
+            if (stack.size() > 256) fail("brackets nested too deeply");
+        } while (!stack.empty());
+    }
+    Fields block() {
+        ++pos_;  // '{'
+        Fields f;
+        for (;;) {
+            skip_space();
+            if (pos_ >= s_.size()) fail("unterminated block");
+            if (peek("}")) { ++pos_; return f; }
+            if (peek(";")) { ++pos_; continue; }
+            std::string key = identifier();
+            if (key.empty()) fail("expected a field name");
+            skip_space();
+            if (peek(":=")) pos_ += 2;
+            else if (peek("=")) ++pos_;
+            else if (peek("->")) { pos_ += 2; skip_space(); skip_balanced(); continue; }
+            else fail("expected ':=' after '" + key + "'");
+            f[key] = value();
+        }
+    }
+    Value value() {
+        if (++depth_ > 64) fail("values nested too deeply");
+        skip_space();
+        Value v;
+        if (pos_ >= s_.size()) fail("missing value");
+        char c = s_[pos_];
+        if (c == '[') {
+            v.type = Value::Array;
+            ++pos_;
+            for (;;) {
+                skip_space();
+                if (peek("]")) { ++pos_; break; }
+                v.items.push_back(value());
+                skip_space();
+                if (peek(",")) ++pos_;
+                else if (!peek("]")) fail("expected ',' or ']' in array");
+            }
+        } else if (c == '"') {
+            size_t b = pos_;
+            skip_string();
+            v.type = Value::String;
+            v.text = s_.substr(b + 1, pos_ - b - 2);
+        } else if (c == '(' || c == '{') {  // code: (e)=>{...} or {...}
+            skip_balanced();
+            skip_space();
+            if (peek("=>")) { pos_ += 2; skip_space(); if (peek("{")) skip_balanced(); }
+        } else if (peek("+inf") || peek("-inf") || peek("inf")) {
+            v.type = Value::Number;
+            v.number = c == '-' ? -INFINITY : INFINITY;
+            pos_ += c == 'i' ? 3 : 4;
+        } else if (peek("NaN") || peek("nan")) {
+            v.type = Value::Number;
+            v.number = NAN;
+            pos_ += 3;
+        } else if (std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.') {
+            const char* b = s_.c_str() + pos_;
+            char* e = nullptr;
+            v.type = Value::Number;
+            v.number = std::strtod(b, &e);
+            if (e == b) fail("bad number");
+            pos_ += static_cast<size_t>(e - b);
+        } else {
+            std::string id = identifier();
+            if (id.empty()) fail(std::string("unexpected character '") + c + "'");
+            if (id == "true" || id == "false") { v.type = Value::Bool; v.boolean = id == "true"; }
+            else { v.type = Value::String; v.text = id; }
+            skip_space();
+            if (peek("(")) skip_balanced();  // a call such as math.toRad(3)
+        }
+        // Trailing operators of an expression (rare) are not interpreted: skip to ; , ] }.
+        skip_space();
+        while (pos_ < s_.size() && !peek(";") && !peek(",") && !peek("]") && !peek("}")) {
+            if (s_[pos_] == '(' || s_[pos_] == '[' || s_[pos_] == '{') skip_balanced();
+            else if (s_[pos_] == '"') skip_string();
+            else ++pos_;
+        }
+        --depth_;
+        return v;
+    }
+};
+
+struct Geom {
+    int id = 0, body = 0;
+    bool glued = false;
+    Vec2 pos;
+    double angle = 0;
+    unsigned collide = 1;
+    double density = 2.0;
+    Paths local;  // metres, local frame
+};
+
+double num(const Fields& f, const char* key, double fallback) {
+    auto it = f.find(key);
+    return it != f.end() && it->second.type == Value::Number ? it->second.number : fallback;
+}
+bool flag(const Fields& f, const char* key, bool fallback) {
+    auto it = f.find(key);
+    return it != f.end() && it->second.type == Value::Bool ? it->second.boolean : fallback;
+}
+Vec2 vec(const Fields& f, const char* key, const std::string& file, const std::string& what) {
+    auto it = f.find(key);
+    if (it == f.end()) return {};
+    const Value& v = it->second;
+    if (v.type != Value::Array || v.items.size() != 2 || v.items[0].type != Value::Number ||
+        v.items[1].type != Value::Number)
+        throw InputError(file, what + ": '" + key + "' is not a pair of numbers");
+    return {v.items[0].number, v.items[1].number};
+}
+
+Paths surfaces(const Value& v, const std::string& file, const std::string& what) {
+    Paths out;
+    if (v.type != Value::Array) throw InputError(file, what + ": 'surfaces' is not an array");
+    for (const Value& loop : v.items) {
+        Path ring;
+        if (loop.type != Value::Array) throw InputError(file, what + ": surface loop is not an array");
+        for (const Value& p : loop.items) {
+            if (p.type != Value::Array || p.items.size() != 2 || p.items[0].type != Value::Number ||
+                p.items[1].type != Value::Number)
+                throw InputError(file, what + ": surface point is not a pair of numbers");
+            ring.push_back({p.items[0].number, p.items[1].number});
+        }
+        if (ring.size() < 3) throw InputError(file, what + ": surface loop with fewer than 3 points");
+        out.push_back(ring);
+    }
+    if (out.empty()) throw InputError(file, what + ": polygon without surfaces");
+    if (!is_ccw(out[0])) out[0] = reversed(out[0]);
+    for (size_t k = 1; k < out.size(); ++k)
+        if (is_ccw(out[k])) out[k] = reversed(out[k]);
+    return out;
+}
+
+}  // namespace
+
+Scene parse_phn(const std::string& text, const std::string& file) {
+    constexpr double kMm = 1000.0;  // Algodoo metres → mm
+    std::vector<Geom> geoms;
+    std::vector<Fields> hinges, fixjoints;
+    Parser parser(text, file);
+    parser.statements([&](const std::string& name, const Fields& f) {
+        std::string what = name + " #" + std::to_string(geoms.size() + hinges.size() + fixjoints.size() + 1);
+        if (name == "Scene.addHinge") { hinges.push_back(f); return; }
+        if (name == "Scene.addFixjoint") { fixjoints.push_back(f); return; }
+        if (name != "Scene.addBox" && name != "Scene.addCircle" && name != "Scene.addPolygon") return;
+        Geom g;
+        g.id = static_cast<int>(num(f, "geomID", 0));
+        g.body = static_cast<int>(num(f, "body", g.id));
+        g.glued = flag(f, "glued", false) || g.body == 0;
+        g.pos = vec(f, "pos", file, what);
+        g.angle = num(f, "angle", 0);
+        g.collide = static_cast<unsigned>(num(f, "collideSet", 1));
+        g.density = num(f, "density", 2.0);
+        if (name == "Scene.addBox") {
+            Vec2 s = vec(f, "size", file, what);
+            g.local = {rectangle(s * -0.5, s * 0.5)};
+        } else if (name == "Scene.addCircle") {
+            double r = num(f, "radius", 0);
+            if (!(r > 0)) throw InputError(file, what + ": circle needs a positive radius");
+            g.local = {circle({0, 0}, r, 48)};
+        } else {
+            auto it = f.find("surfaces");
+            if (it == f.end()) throw InputError(file, what + ": polygon without 'surfaces'");
+            g.local = surfaces(it->second, file, what);
+        }
+        geoms.push_back(g);
+    });
+
+    Scene scene;
+    scene.name = "algodoo";
+    // Geometries → parts: one part per body id for dynamic bodies, one per glued geometry.
+    std::map<int, int> part_of_geom, part_of_body;
+    std::vector<std::vector<Paths>> world;
+    for (const Geom& g : geoms) {
+        Paths w = g.local;
+        for (Path& ring : w)
+            for (Vec2& v : ring) v = (g.pos + rotate(v, g.angle)) * kMm;
+        int idx;
+        if (!g.glued && part_of_body.count(g.body)) {
+            idx = part_of_body[g.body];
+        } else {
+            idx = static_cast<int>(scene.parts.size());
+            Part p;
+            p.name = (g.glued ? "base" : "body") + std::to_string(g.glued ? g.id : g.body);
+            p.is_static = g.glued;
+            p.collide = g.collide;
+            p.density = g.density;
+            p.pose = {g.pos * kMm, g.angle};
+            scene.parts.push_back(p);
+            world.emplace_back();
+            if (!g.glued) part_of_body[g.body] = idx;
+        }
+        part_of_geom[g.id] = idx;
+        world[idx].push_back(w);
+    }
+    for (size_t i = 0; i < scene.parts.size(); ++i) {
+        Part& p = scene.parts[i];
+        Paths all;
+        for (const Paths& w : world[i]) all = all.empty() ? w : unite(all, w);
+        p.shape = all;  // in the frame of the part's first geometry
+        for (Path& ring : p.shape)
+            for (Vec2& v : ring) v = apply_inverse(p.pose, v);
+    }
+    auto joint_from = [&](const Fields& f, JointKind kind, const std::string& what) {
+        int g0 = static_cast<int>(num(f, "geom0", -1)), g1 = static_cast<int>(num(f, "geom1", 0));
+        if (!part_of_geom.count(g0)) throw InputError(file, what + ": joint on missing geometry " + std::to_string(g0));
+        if (g1 != 0 && !part_of_geom.count(g1))
+            throw InputError(file, what + ": joint on missing geometry " + std::to_string(g1));
+        Joint j;
+        j.kind = kind;
+        j.a = part_of_geom[g0];
+        j.b = g1 == 0 ? kBackground : part_of_geom[g1];
+        const Geom* geom0 = nullptr;
+        for (const Geom& g : geoms)
+            if (g.id == g0) geom0 = &g;
+        Vec2 local = vec(f, "geom0pos", file, what);
+        j.anchor = (geom0->pos + rotate(local, geom0->angle)) * kMm;
+        if (kind == JointKind::Hinge && flag(f, "motor", false)) {
+            j.motor.on = true;
+            double speed = num(f, "motorSpeed", 0);
+            j.motor.speed_deg_s = rad2deg(flag(f, "ccw", true) ? speed : -speed);
+            j.motor.max_torque = 1e7;
+        }
+        double size = num(f, "size", 0);
+        if (size > 0 && std::isfinite(size)) j.axle_diameter = 5.0;  // printable axle, not the drawn size
+        if (j.a == j.b) return;  // fixjoint inside one body: already one part
+        scene.joints.push_back(j);
+    };
+    for (size_t k = 0; k < hinges.size(); ++k) joint_from(hinges[k], JointKind::Hinge, "hinge #" + std::to_string(k + 1));
+    for (size_t k = 0; k < fixjoints.size(); ++k)
+        joint_from(fixjoints[k], JointKind::Fixed, "fixjoint #" + std::to_string(k + 1));
+    if (scene.parts.empty()) throw InputError(file, "the scene has no boxes, circles or polygons");
+    return scene;
+}
+
+}  // namespace fab::mechanism

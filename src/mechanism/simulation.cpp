@@ -1,0 +1,154 @@
+// The only Box2D translation unit. One simulation unit is 10 mm (Box2D is tuned for 0.1–10 units).
+#include "mechanism/simulation.h"
+
+#include <box2d/box2d.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "mechanism/convex_decomposition.h"
+
+namespace fab::mechanism {
+
+namespace {
+
+constexpr double kUnit = 10.0;  // mm per Box2D unit
+
+b2Vec2 to_b2(Vec2 p) { return {static_cast<float>(p.x / kUnit), static_cast<float>(p.y / kUnit)}; }
+Vec2 from_b2(b2Vec2 p) { return {p.x * kUnit, p.y * kUnit}; }
+
+double angle_diff(double a, double b) {
+    double d = std::fmod(a - b, 2 * kPi);
+    if (d > kPi) d -= 2 * kPi;
+    if (d < -kPi) d += 2 * kPi;
+    return std::abs(d);
+}
+
+// Box2D refuses polygons whose hull degenerates; keep only pieces it will accept as given.
+bool acceptable(const Path& p) {
+    if (p.size() < 3 || p.size() > static_cast<size_t>(b2_maxPolygonVertices)) return false;
+    const double weld = 0.5 * b2_linearSlop * kUnit * 2;  // twice Box2D's weld distance, in mm
+    for (size_t i = 0; i < p.size(); ++i)
+        for (size_t j = i + 1; j < p.size(); ++j)
+            if (distance(p[i], p[j]) < weld) return false;
+    return signed_area(p) / (kUnit * kUnit) > 100 * b2_epsilon;
+}
+
+}  // namespace
+
+Simulation simulate(const Scene& scene, const SimulationParams& params) {
+    b2World world(b2Vec2(static_cast<float>(scene.gravity.x / kUnit), static_cast<float>(scene.gravity.y / kUnit)));
+    world.SetAllowSleeping(false);
+    b2BodyDef ground_def;
+    b2Body* ground = world.CreateBody(&ground_def);
+    const int n = static_cast<int>(scene.parts.size());
+    std::vector<b2Body*> bodies(n);
+    for (int i = 0; i < n; ++i) {
+        const Part& part = scene.parts[i];
+        b2BodyDef def;
+        def.type = part.is_static ? b2_staticBody : b2_dynamicBody;
+        def.position = to_b2(part.pose.position);
+        def.angle = static_cast<float>(part.pose.angle);
+        def.userData.pointer = static_cast<uintptr_t>(i + 1);
+        bodies[i] = world.CreateBody(&def);
+        int pieces = 0;
+        for (const Path& piece : convex_decomposition(part.shape)) {
+            if (!acceptable(piece)) continue;
+            std::vector<b2Vec2> v;
+            for (Vec2 p : piece) v.push_back(to_b2(p));
+            b2PolygonShape shape;
+            shape.Set(v.data(), static_cast<int32>(v.size()));  // convex, welded: its hull is itself
+            b2FixtureDef fd;
+            fd.shape = &shape;
+            fd.density = static_cast<float>(part.density);
+            fd.friction = 0.3f;
+            fd.restitution = 0.0f;
+            fd.filter.categoryBits = static_cast<uint16>(part.collide & 0xFFFF);
+            fd.filter.maskBits = static_cast<uint16>(part.collide & 0xFFFF);
+            bodies[i]->CreateFixture(&fd);
+            ++pieces;
+        }
+        if (pieces == 0) throw std::runtime_error("part '" + part.name + "' has no simulable piece");
+    }
+    std::vector<b2Joint*> joints;
+    for (const Joint& j : scene.joints) {
+        b2Body* a = bodies[j.a];
+        b2Body* b = j.b == kBackground ? ground : bodies[j.b];
+        if (j.kind == JointKind::Hinge) {
+            b2RevoluteJointDef def;
+            def.Initialize(a, b, to_b2(j.anchor));
+            def.collideConnected = false;
+            if (j.motor.on) {
+                def.enableMotor = true;
+                def.motorSpeed = static_cast<float>(-deg2rad(j.motor.speed_deg_s));  // Box2D drives ωb − ωa
+                def.maxMotorTorque = static_cast<float>(j.motor.max_torque);
+            }
+            joints.push_back(world.CreateJoint(&def));
+        } else {
+            b2WeldJointDef def;
+            def.Initialize(a, b, to_b2(j.anchor));
+            def.collideConnected = false;
+            joints.push_back(world.CreateJoint(&def));
+        }
+    }
+
+    Simulation sim;
+    for (int i = 0; i < n; ++i)
+        for (int k = i + 1; k < n; ++k)
+            if (scene.parts[i].collide & scene.parts[k].collide & 0xFFFF) sim.colliding.insert({i, k});
+    const double dt = 1.0 / params.frequency;
+    const double max_time = params.max_time > 0 ? params.max_time : scene.max_time;
+    const int max_frames = std::max(2, static_cast<int>(std::floor(max_time * params.frequency)) + 1);
+    const int min_gap = std::max(1, static_cast<int>(params.min_recurrence_s * params.frequency));
+    const float sub_dt = static_cast<float>(dt / params.substeps);
+    auto snapshot = [&](double time, const std::vector<Vec2>& reactions) {
+        Frame f;
+        f.time = time;
+        for (b2Body* b : bodies) f.poses.push_back({from_b2(b->GetPosition()), b->GetAngle()});
+        f.reactions = reactions;
+        return f;
+    };
+    std::vector<Vec2> reactions(scene.joints.size());
+    sim.frames.push_back(snapshot(0, reactions));
+    auto same = [&](const Frame& a, const Frame& b) {
+        for (int i = 0; i < n; ++i) {
+            if (scene.parts[i].is_static) continue;
+            if (distance(a.poses[i].position, b.poses[i].position) > params.recurrence_mm) return false;
+            if (rad2deg(angle_diff(a.poses[i].angle, b.poses[i].angle)) > params.recurrence_deg) return false;
+        }
+        return true;
+    };
+    for (int frame = 1; frame < max_frames; ++frame) {
+        std::fill(reactions.begin(), reactions.end(), Vec2{});
+        for (int s = 0; s < params.substeps; ++s) {
+            world.Step(sub_dt, params.velocity_iterations, params.position_iterations);
+            for (size_t k = 0; k < joints.size(); ++k)
+                if (scene.joints[k].b == kBackground)
+                    reactions[k] += Vec2{joints[k]->GetReactionForce(1.0f / sub_dt).x,
+                                         joints[k]->GetReactionForce(1.0f / sub_dt).y} *
+                                    (kUnit / params.substeps);
+            for (b2Contact* c = world.GetContactList(); c; c = c->GetNext()) {
+                if (!c->IsTouching() || !c->IsEnabled()) continue;
+                int i = static_cast<int>(c->GetFixtureA()->GetBody()->GetUserData().pointer) - 1;
+                int k = static_cast<int>(c->GetFixtureB()->GetBody()->GetUserData().pointer) - 1;
+                if (i < 0 || k < 0 || i == k) continue;
+                sim.contacts.insert({std::min(i, k), std::max(i, k)});
+            }
+        }
+        Frame f = snapshot(frame * dt, reactions);
+        bool finite = true;
+        for (const Pose& p : f.poses) finite &= std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.angle);
+        if (!finite) throw std::runtime_error("the simulation diverged (non-finite poses)");
+        for (int k = 0; k + min_gap <= frame; ++k)
+            if (same(sim.frames[k], f)) {
+                sim.periodic = true;
+                sim.recurred_frame = k;
+                return sim;
+            }
+        sim.frames.push_back(std::move(f));
+    }
+    return sim;
+}
+
+}  // namespace fab::mechanism
