@@ -1,0 +1,166 @@
+#include "mechanism/analysis.h"
+
+#include <algorithm>
+#include <map>
+
+#include "mechanism/sweep.h"
+
+namespace fab::mechanism {
+
+const char* edge_kind_name(EdgeKind k) {
+    switch (k) {
+        case EdgeKind::H: return "H";
+        case EdgeKind::O: return "O";
+        case EdgeKind::C: return "C";
+    }
+    return "?";
+}
+
+int Analysis::node_of_part(int part) const {
+    if (part == kBackground) return chassis;
+    for (int k = 0; k < nodes(); ++k)
+        if (part_of_node[k] == part) return k;
+    return -1;
+}
+
+namespace {
+
+double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+    Vec2 ab = b - a;
+    double t = std::clamp(dot(p - a, ab) / std::max(dot(ab, ab), 1e-30), 0.0, 1.0);
+    return distance(p, a + ab * t);
+}
+
+}  // namespace
+
+Vec2 innermost_point(const Paths& shape) {
+    Bounds2 b = bounds(shape);
+    Vec2 best = b.center();
+    double best_d = -1;
+    const int n = 24;
+    for (int iy = 0; iy <= n; ++iy)
+        for (int ix = 0; ix <= n; ++ix) {
+            Vec2 p{b.min.x + (b.max.x - b.min.x) * ix / n, b.min.y + (b.max.y - b.min.y) * iy / n};
+            if (!point_in_paths(p, shape)) continue;
+            double d = 1e300;
+            for (const Path& ring : shape)
+                for (size_t k = 0; k < ring.size(); ++k)
+                    d = std::min(d, segment_distance(p, ring[k], ring[(k + 1) % ring.size()]));
+            if (d > best_d) best_d = d, best = p;
+        }
+    return best;
+}
+
+void anchor_static_parts(Scene& scene) {
+    for (size_t i = 0; i < scene.parts.size(); ++i) {
+        const Part& p = scene.parts[i];
+        if (!p.is_static || p.hidden) continue;
+        bool anchored = false;
+        for (const Joint& j : scene.joints)
+            anchored |= j.kind == JointKind::Fixed && ((j.a == static_cast<int>(i) && j.b == kBackground) ||
+                                                       (j.b == static_cast<int>(i) && j.a == kBackground));
+        if (anchored) continue;
+        Joint j;
+        j.kind = JointKind::Fixed;
+        j.a = static_cast<int>(i);
+        j.b = kBackground;
+        j.anchor = apply(p.pose, innermost_point(p.shape));
+        scene.joints.push_back(j);
+    }
+}
+
+Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams& params) {
+    Analysis an;
+    for (size_t i = 0; i < scene.parts.size(); ++i)
+        if (!scene.parts[i].hidden) {
+            an.part_of_node.push_back(static_cast<int>(i));
+            an.names.push_back(scene.parts[i].name);
+        }
+    const int m = an.nodes();
+    bool background = false;
+    for (const Joint& j : scene.joints) {
+        bool visible = !scene.parts[j.a].hidden && (j.b == kBackground || !scene.parts[j.b].hidden);
+        background |= visible && (j.a == kBackground || j.b == kBackground);
+    }
+    if (background) {
+        an.chassis = m;
+        an.part_of_node.push_back(-1);
+        an.names.push_back("chassis");
+    }
+    std::map<std::pair<int, int>, Edge> edges;
+    // H: joints between visible parts (or a visible part and the background).
+    for (size_t k = 0; k < scene.joints.size(); ++k) {
+        const Joint& j = scene.joints[k];
+        int a = an.node_of_part(j.a), b = an.node_of_part(j.b);
+        if (a < 0 || b < 0 || a == b) continue;
+        Edge& e = edges[{std::min(a, b), std::max(a, b)}];
+        e.a = std::min(a, b);
+        e.b = std::max(a, b);
+        e.kind = EdgeKind::H;
+        e.joints.push_back(static_cast<int>(k));
+    }
+    // Sweeps of every part in every other part's frame (only for pairs that may meet).
+    std::map<std::pair<int, int>, Paths> swept;  // (i, j) → sweep of j in i's frame, nodes
+    auto shape = [&](int node) -> const Paths& { return scene.parts[an.part_of_node[node]].shape; };
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) {
+            if (i == j) continue;
+            auto track = relative_track(sim, an.part_of_node[i], an.part_of_node[j]);
+            if (!may_meet(shape(i), shape(j), track, params.axle_diameter)) continue;
+            swept[{i, j}] = sweep(shape(j), track, params.max_step);
+        }
+    auto sweep_of = [&](int i, int j) -> const Paths* {
+        auto it = swept.find({i, j});
+        return it == swept.end() ? nullptr : &it->second;
+    };
+    // O and C.
+    for (int i = 0; i < m; ++i)
+        for (int j = i + 1; j < m; ++j) {
+            if (edges.count({i, j})) continue;
+            int pi = an.part_of_node[i], pj = an.part_of_node[j];
+            if (sim.colliding.count({std::min(pi, pj), std::max(pi, pj)})) {
+                if (sim.contacts.count({std::min(pi, pj), std::max(pi, pj)}))
+                    edges[{i, j}] = Edge{i, j, EdgeKind::C, {}};
+                continue;
+            }
+            const Paths* s = sweep_of(i, j);
+            if (s && area(intersection(shape(i), *s)) > params.overlap_area)
+                edges[{i, j}] = Edge{i, j, EdgeKind::O, {}};
+        }
+    for (auto& [key, e] : edges) an.edges.push_back(e);
+    // Erasing: Pj erases Pi if Pi \ sweep(Pj) = ∅ and (Pi, Pj) ∉ H.
+    for (const Edge& e : an.edges) {
+        if (e.kind != EdgeKind::O) continue;
+        for (auto [i, j] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
+            const Paths* s = sweep_of(i, j);
+            if (!s) continue;
+            double left = area(difference(shape(i), *s));
+            if (left <= params.erase_fraction * area(shape(i))) an.erasing.push_back({j, i});
+        }
+    }
+    // Detachment: Pj's sweep crosses the axle disk of the joint between Pi and Pk.
+    for (size_t k = 0; k < scene.joints.size(); ++k) {
+        const Joint& joint = scene.joints[k];
+        int a = an.node_of_part(joint.a), b = an.node_of_part(joint.b);
+        if (a < 0 || b < 0 || a == b) continue;
+        int frame_node = a == an.chassis ? b : a;  // the joint is fixed in this part's frame
+        const Part& fp = scene.parts[an.part_of_node[frame_node]];
+        Paths disk{circle(apply_inverse(fp.pose, joint.anchor), 0.5 * params.axle_diameter, 32)};
+        for (int j = 0; j < m; ++j) {
+            if (j == a || j == b) continue;
+            bool shares_axle = false;  // j is jointed at the same place to a or b
+            for (const Joint& o : scene.joints) {
+                int oa = an.node_of_part(o.a), ob = an.node_of_part(o.b);
+                bool touches = (oa == j && (ob == a || ob == b)) || (ob == j && (oa == a || oa == b));
+                shares_axle |= touches && distance(o.anchor, joint.anchor) < params.axle_diameter;
+            }
+            if (shares_axle) continue;
+            const Paths* s = sweep_of(frame_node, j);
+            if (s && area(intersection(disk, *s)) > params.overlap_area)
+                an.detaching.push_back({j, a, b, static_cast<int>(k)});
+        }
+    }
+    return an;
+}
+
+}  // namespace fab::mechanism

@@ -1,0 +1,32 @@
+// Depth intervals (thesis 2.1.2.4–5): integer l_i ≤ h_i in [0, 2N] under inclusion (strict),
+// layering by overlap (a free layer between) or by hinge (adjacent), and interaction (a shared
+// end layer) rules, minimising Σ|I(Pi)| with Gecode branch and bound under a time limit.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "mechanism/layout_graph.h"
+
+namespace fab::mechanism {
+
+struct CspParams {
+    double seconds = 30.0;        // time limit; the best solution found is returned
+    bool chassis_includes_all = true;  // the chassis sandwiches every part (2.1.4)
+};
+
+struct DepthLayout {
+    std::vector<int> l, h;      // per node
+    bool feasible = false;
+    bool optimal = false;       // the search finished: the minimum is proven
+    bool timed_out = false;
+    int total = 0;              // Σ (h_i − l_i + 1) = Σ|I(Pi)|
+    long solutions = 0;
+    double seconds = 0;
+    std::vector<int> conflict;  // infeasible: nodes of a minimal set of contradicting rules
+    std::vector<std::string> conflict_rules;
+};
+
+DepthLayout solve_depths(const LayoutGraph& graph, const std::vector<std::string>& names,
+                         const CspParams& params = {});
+
+}  // namespace fab::mechanism
