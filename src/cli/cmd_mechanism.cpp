@@ -1,14 +1,70 @@
-#include "cli/commands.h"
+// fabsynth mechanism SCENE -o OUTDIR: a 2D mechanism (JSON or Algodoo) → printable 3D parts.
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/json_io.h"
+#include "mechanism/export.h"
+#include "mechanism/pipeline.h"
 
 namespace fab::cli {
 
 int run_mechanism(const Args& args) {
-    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-        std::printf("fabsynth mechanism: the mechanism pipeline is not built in this version yet.\n");
+    CLI::App app{"fabsynth mechanism: a 2D mechanism (our JSON, Algodoo .phn/.phz) → printable pre-assembled "
+                 "3D parts and chassis (thesis 2.1)"};
+    std::string scene_path, outdir, report_path;
+    double fit = 150, max_time = -1, csp_seconds = 30;
+    bool no_fit = false, no_verify = false;
+    long seed = 0;
+    app.add_option("scene", scene_path, "scene file (.json, .phn, .phz)")->required();
+    app.add_option("-o,--output", outdir, "output directory")->required();
+    app.add_option("--fit", fit, "rescale so the bounding box fits a square of this side (mm)")->default_val(150);
+    app.add_flag("--no-fit", no_fit, "keep the scene's own scale");
+    app.add_option("--max-time", max_time, "simulation length limit in seconds (default: the scene's, 10 s)");
+    app.add_option("--csp-seconds", csp_seconds, "time limit of the depth CSP (best found is kept)")->default_val(30);
+    app.add_option("--report", report_path, "write the run's figures as JSON");
+    app.add_flag("--no-verify", no_verify, "skip the 3D collision check over all frames");
+    app.add_option("--seed", seed, "accepted for uniformity; the pipeline is deterministic");
+    std::vector<std::string> argv_s{"fabsynth mechanism"};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    try {
+        app.parse(static_cast<int>(argv.size()), argv.data());
+    } catch (const CLI::CallForHelp& e) {
+        std::printf("%s", app.help().c_str());
         return 0;
+    } catch (const CLI::ParseError& e) {
+        throw InputError("", std::string(e.what()) + " (see fabsynth mechanism --help)");
     }
-    return not_built("mechanism", "the mechanism pipeline");
+    if (!(fit > 0) || fit > 10000) throw InputError("", "--fit must be in (0, 10000] mm");
+    if (!(csp_seconds > 0)) throw InputError("", "--csp-seconds must be positive");
+    if (max_time != -1 && !(max_time > 0 && max_time <= 600)) throw InputError("", "--max-time must be in (0, 600] s");
+
+    mechanism::Scene scene = mechanism::read_scene(scene_path);
+    mechanism::PipelineParams params;
+    params.fit = !no_fit;
+    params.fit_params.size_mm = fit;
+    params.simulation.max_time = max_time;
+    params.csp.seconds = csp_seconds;
+    params.verify = !no_verify;
+    mechanism::PipelineResult r = mechanism::run_pipeline(scene, params, scene_path);
+    Json report = mechanism::report_json(r);
+    report["scene"] = scene_path;
+    auto ex = mechanism::write_outputs(r, outdir, report);
+    if (!ex.wrote_3mf) {
+        report["note"] = "mechanism.3mf not written: " + ex.note_3mf + " (parts/*.stl are)";
+        write_json_file(outdir + "/report.json", report);
+    }
+    if (!report_path.empty()) write_json_file(report_path, report);
+    std::printf("%s: %d parts, layers_total %d%s, %zu inclusions, %zu layerings, collisions %d, %s, %.2f s\n",
+                scene_path.c_str(), report["parts"].get<int>(), r.depth.total,
+                r.depth.optimal ? " (optimal)" : " (not proven optimal)", r.graph.inclusions.size(),
+                r.graph.layerings.size(), r.verification.collisions,
+                r.watertight() ? "watertight" : "NOT watertight", r.seconds["total"].get<double>());
+    return 0;
 }
 
 }  // namespace fab::cli

@@ -1,0 +1,44 @@
+// Chassis synthesis (thesis 2.1.4): a 2D outline over the mechanism's bounding area, holding the
+// background joints, anchored on the user's base region (static parts). With the topopt module:
+// 2 mm grid, loads = background joint reactions over all frames, ABS (E = 2.3 GPa, ν = 0.35),
+// area target from 10 % down until the structure disconnects (the last connected one is kept),
+// 3×3 box smoothing, contour at 0.25. The chassis sandwiches the mechanism as two plates.
+#pragma once
+#include <string>
+
+#include "mechanism/analysis.h"
+#include "mechanism/part_geometry.h"
+
+namespace fab::mechanism {
+
+struct ChassisParams {
+    double grid_mm = 2.0;
+    double young_mpa = 2300.0;   // ABS
+    double poisson = 0.35;
+    double start_fraction = 0.10;
+    double fraction_step = 0.01;
+    double min_fraction = 0.02;
+    int smoothing = 3;           // box filter size
+    double iso = 0.25;
+    double margin_mm = 8.0;      // around the mechanism's bounding box
+    double strut_width = 6.0;    // fallback outline: bars between joints and base
+    bool use_topopt = true;
+};
+
+struct ChassisResult {
+    ChassisShape shape;
+    std::string method;          // "topopt", "struts" or "none"
+    double area_mm2 = 0;
+    double volume_fraction = 0;
+    int load_cases = 0;
+    double seconds = 0;
+    bool connected = true;
+};
+
+ChassisResult synthesize_chassis(const Scene& scene, const Simulation& sim, const Analysis& an,
+                                 const ChassisParams& params = {}, const GeometryParams& geometry = {});
+
+// The bars-and-disks outline used when topology optimisation is not available or fails.
+Paths strut_chassis(const std::vector<Vec2>& joints, const Paths& base, double width, double joint_radius);
+
+}  // namespace fab::mechanism

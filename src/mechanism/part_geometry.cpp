@@ -1,0 +1,303 @@
+#include "mechanism/part_geometry.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "mechanism/sweep.h"
+
+namespace fab::mechanism {
+
+double z_bottom(int l, const GeometryParams& g) { return (g.t + g.s) * l; }
+double z_top(int h, const GeometryParams& g) { return (g.t + g.s) * (h + 1) - g.s; }
+
+namespace {
+
+enum class FeatureType { Bulge, Hole, Pin, Fin };
+
+struct Feature {
+    FeatureType type;
+    Paths shape;             // owner's frame
+    double z0, z1;           // where it is material (or removed, for holes)
+    double cz0, cz1;         // where it carves others (fins: wider than z0..z1)
+    int partner = -1;        // pins: the node whose sweep does not cut it
+};
+
+struct Range {
+    double z0, z1;
+    bool contains(double z) const { return z > z0 && z < z1; }
+};
+
+class Builder {
+public:
+    Builder(const Scene& scene, const Simulation& sim, const Analysis& an, const LayoutGraph& graph,
+            const DepthLayout& depth, const ChassisShape& chassis, const GeometryParams& g)
+        : scene_(scene), sim_(sim), an_(an), graph_(graph), depth_(depth), chassis_(chassis), g_(g),
+          n_(an.nodes()), features_(n_), own_(n_) {}
+
+    std::vector<PartSolid> run() {
+        ancestors();
+        own_ranges();
+        joint_features();
+        fin_features();
+        breakpoints();
+        std::vector<PartSolid> out;
+        for (int i = 0; i < n_; ++i) out.push_back(solid(i));
+        return out;
+    }
+
+private:
+    const Scene& scene_;
+    const Simulation& sim_;
+    const Analysis& an_;
+    const LayoutGraph& graph_;
+    const DepthLayout& depth_;
+    const ChassisShape& chassis_;
+    const GeometryParams& g_;
+    int n_;
+    std::vector<std::vector<Feature>> features_;
+    std::vector<std::vector<Range>> own_;
+    std::vector<std::vector<char>> ancestor_;  // ancestor_[i][j]: j includes i (transitively)
+    std::vector<double> zs_;
+    std::map<std::tuple<int, int, int>, Paths> sweep_cache_;
+    std::vector<std::vector<Paths>> variants_;  // per node: distinct uncarved carving sections
+
+    int part(int node) const { return an_.part_of_node[node]; }
+    Pose pose0(int node) const {
+        return part(node) < 0 ? Pose{} : sim_.frames[0].poses[part(node)];
+    }
+    Paths to_local(int node, const Paths& world) const {
+        Paths out = world;
+        Pose p = pose0(node);
+        for (Path& ring : out)
+            for (Vec2& v : ring) v = apply_inverse(p, v);
+        return out;
+    }
+    Paths disk(int node, Vec2 world_centre, double r) const {
+        return to_local(node, {circle(world_centre, r, g_.circle_segments)});
+    }
+    Paths square(int owner, int node, Vec2 world_centre, double half) const {
+        // Axis-aligned in the owner's frame, expressed in `node`'s frame.
+        Pose po = pose0(owner);
+        Path sq;
+        for (Vec2 c : {Vec2{-half, -half}, Vec2{half, -half}, Vec2{half, half}, Vec2{-half, half}})
+            sq.push_back(world_centre + rotate(c, po.angle));
+        return to_local(node, {sq});
+    }
+    bool includes(int a, int b) const {  // I(a) ⊃ I(b) strictly
+        return depth_.l[a] < depth_.l[b] && depth_.h[a] > depth_.h[b];
+    }
+
+    void ancestors() {
+        ancestor_.assign(n_, std::vector<char>(n_, 0));
+        for (int i = 0; i < n_; ++i)
+            for (int j = 0; j < n_; ++j) ancestor_[i][j] = i != j && includes(j, i);
+    }
+
+    void own_ranges() {
+        for (int i = 0; i < n_; ++i) {
+            int l = depth_.l[i], h = depth_.h[i];
+            if (i == an_.chassis && !chassis_.crankshaft) {
+                own_[i] = {{z_bottom(l, g_), z_top(l, g_)}, {z_bottom(h, g_), z_top(h, g_)}};
+            } else {
+                own_[i] = {{z_bottom(l, g_), z_top(h, g_)}};
+            }
+        }
+    }
+
+    void add(int node, FeatureType type, Paths shape, double z0, double z1, int partner = -1) {
+        features_[node].push_back({type, std::move(shape), z0, z1, z0, z1, partner});
+    }
+
+    void joint_features() {
+        const double r = 0.5 * g_.axle_diameter;
+        for (const Joint& j : scene_.joints) {
+            int a = an_.node_of_part(j.a), b = an_.node_of_part(j.b);
+            if (a < 0 || b < 0 || a == b) continue;
+            const bool fixed = j.kind == JointKind::Fixed;
+            auto shape = [&](int owner, int node, double radius) {
+                return fixed ? square(owner, node, j.anchor, radius) : disk(node, j.anchor, radius);
+            };
+            int owner = a, holed = b;
+            if (includes(b, a) || (!includes(a, b) && depth_.l[b] < depth_.l[a])) std::swap(owner, holed);
+            if (includes(owner, holed)) {
+                double z0 = z_bottom(depth_.l[holed], g_) - g_.s, z1 = z_top(depth_.h[holed], g_) + g_.s;
+                if (owner == an_.chassis && !chassis_.crankshaft) {
+                    z0 = z_top(depth_.l[owner], g_);
+                    z1 = z_bottom(depth_.h[owner], g_);
+                }
+                add(owner, FeatureType::Pin, shape(owner, owner, r), z0, z1, holed);
+                add(owner, FeatureType::Bulge, shape(owner, owner, r + g_.hinge_wall), -1e9, 1e9);
+                add(holed, FeatureType::Bulge, shape(owner, holed, r + g_.s + g_.hinge_wall), -1e9, 1e9);
+                add(holed, FeatureType::Hole, shape(owner, holed, r + g_.s), -1e9, 1e9);
+            } else {  // layered: a pin from the lower part up through the upper one, with a lip
+                double top = z_top(depth_.h[holed], g_), bottom = z_bottom(depth_.l[holed], g_);
+                double lip0 = std::max(bottom + 0.5 * (top - bottom), top - g_.lip_height);
+                add(owner, FeatureType::Pin, shape(owner, owner, r), z_top(depth_.h[owner], g_),
+                    lip0, holed);
+                add(owner, FeatureType::Pin, shape(owner, owner, r + g_.lip_extra), lip0, top, holed);
+                add(owner, FeatureType::Bulge, shape(owner, owner, r + g_.hinge_wall), -1e9, 1e9);
+                add(holed, FeatureType::Bulge,
+                    shape(owner, holed, r + g_.lip_extra + g_.s + g_.hinge_wall), -1e9, 1e9);
+                add(holed, FeatureType::Hole, shape(owner, holed, r + g_.s), -1e9, lip0 - g_.s);
+                add(holed, FeatureType::Hole, shape(owner, holed, r + g_.lip_extra + g_.s), lip0 - g_.s, 1e9);
+            }
+        }
+    }
+
+    // Free assemblies (components of the H graph without the chassis) get fins where they touch
+    // parts that are not free.
+    void fin_features() {
+        std::vector<int> comp(n_, -1);
+        for (int s = 0; s < n_; ++s) {
+            if (comp[s] >= 0) continue;
+            std::vector<int> stack{s};
+            while (!stack.empty()) {
+                int v = stack.back();
+                stack.pop_back();
+                if (comp[v] >= 0) continue;
+                comp[v] = s;
+                for (const Edge& e : an_.edges)
+                    if (e.kind == EdgeKind::H && (e.a == v || e.b == v)) stack.push_back(e.a == v ? e.b : e.a);
+            }
+        }
+        if (an_.chassis < 0) return;
+        auto is_free = [&](int v) { return comp[v] != comp[an_.chassis]; };
+        for (const Edge& e : an_.edges) {
+            if (e.kind != EdgeKind::C || is_free(e.a) == is_free(e.b)) continue;
+            int x = is_free(e.a) ? e.a : e.b, y = x == e.a ? e.b : e.a;
+            int slot = -1;  // a layer both parts occupy
+            for (int k : {depth_.l[x], depth_.h[x]})
+                if (k >= depth_.l[y] && k <= depth_.h[y]) slot = k;
+            if (slot < 0) continue;
+            const Paths& sx = scene_.parts[part(x)].shape;
+            auto track = relative_track(sim_, part(x), part(y));
+            Paths near = offset(sweep(scene_.parts[part(y)].shape, track, 1.0), g_.fin_width + 0.6);
+            Paths fin = intersection(difference(offset(sx, g_.fin_width), sx), near);
+            if (area(fin) < 0.5) continue;
+            double zc = z_bottom(slot, g_) + 0.5 * g_.t;
+            Feature f{FeatureType::Fin, fin, zc - 0.5 * g_.fin_thickness, zc + 0.5 * g_.fin_thickness,
+                      zc - 0.5 * g_.fin_thickness - g_.fin_z_clearance,
+                      zc + 0.5 * g_.fin_thickness + g_.fin_z_clearance, -1};
+            features_[x].push_back(f);
+        }
+    }
+
+    void breakpoints() {
+        std::set<double> z;
+        auto put = [&](double v) { if (v > -1e8 && v < 1e8) z.insert(std::round(v * 1e6) / 1e6); };
+        for (int i = 0; i < n_; ++i) {
+            for (const Range& r : own_[i]) put(r.z0), put(r.z1);
+            for (const Feature& f : features_[i]) put(f.z0), put(f.z1), put(f.cz0), put(f.cz1);
+        }
+        zs_.assign(z.begin(), z.end());
+    }
+
+    bool owns(int i, double z) const {
+        for (const Range& r : own_[i])
+            if (r.contains(z)) return true;
+        return false;
+    }
+
+    // The part's material at height z before carving (carving = true: as seen by the parts it
+    // carves, where fins count over their wider groove range).
+    Paths uncarved(int i, double z, bool carving, bool with_pins) const {
+        Paths base;
+        if (owns(i, z)) {
+            base = i == an_.chassis ? chassis_.outline : scene_.parts[part(i)].shape;
+            for (const Feature& f : features_[i])
+                if (f.type == FeatureType::Bulge) base = unite(base, f.shape);
+        }
+        for (const Feature& f : features_[i])
+            if (f.type == FeatureType::Fin && z > (carving ? f.cz0 : f.z0) && z < (carving ? f.cz1 : f.z1))
+                base = unite(base, f.shape);
+        for (const Feature& f : features_[i])
+            if (f.type == FeatureType::Hole && z > f.z0 && z < f.z1) base = difference(base, f.shape);
+        if (with_pins)
+            for (const Feature& f : features_[i])
+                if (f.type == FeatureType::Pin && z > f.z0 && z < f.z1) base = unite(base, f.shape);
+        return base;
+    }
+
+    int variant(int j, const Paths& section) {
+        if (variants_.empty()) variants_.resize(n_);
+        auto& vs = variants_[j];
+        for (size_t k = 0; k < vs.size(); ++k)
+            if (vs[k] == section) return static_cast<int>(k);
+        vs.push_back(section);
+        return static_cast<int>(vs.size()) - 1;
+    }
+
+    const Paths& carving_sweep(int i, int j, int var) {
+        auto key = std::make_tuple(i, j, var);
+        auto it = sweep_cache_.find(key);
+        if (it != sweep_cache_.end()) return it->second;
+        const Paths& shape = variants_[j][var];
+        int pi = part(i) < 0 ? kBackground : part(i);
+        auto track = relative_track(sim_, pi, part(j));
+        Paths out;
+        const Paths& fixed = i == an_.chassis ? chassis_.outline : scene_.parts[part(i)].shape;
+        if (may_meet(fixed, shape, track, g_.axle_diameter + g_.hinge_wall + g_.clearance + 2) || i == an_.chassis)
+            out = offset(sweep(shape, track, g_.sweep_step), g_.clearance, JoinType::Round, 3.0, 0.02);
+        return sweep_cache_.emplace(key, std::move(out)).first->second;
+    }
+
+    PartSolid solid(int i) {
+        PartSolid ps;
+        ps.node = i;
+        ps.part = part(i);
+        ps.name = an_.names[i];
+        ps.pose = pose0(i);
+        for (const Feature& f : features_[i]) {
+            ps.fins += f.type == FeatureType::Fin;
+            ps.pins += f.type == FeatureType::Pin;
+            ps.holes += f.type == FeatureType::Hole;
+        }
+        for (size_t k = 0; k + 1 < zs_.size(); ++k) {
+            double z0 = zs_[k], z1 = zs_[k + 1], zm = 0.5 * (z0 + z1);
+            Paths mine = uncarved(i, zm, false, false);
+            std::vector<const Feature*> pins;
+            for (const Feature& f : features_[i])
+                if (f.type == FeatureType::Pin && zm > f.z0 && zm < f.z1) pins.push_back(&f);
+            if (mine.empty() && pins.empty()) {
+                if (!ps.slabs.empty()) ps.slabs.push_back({z0, z1, {}});
+                continue;
+            }
+            // Carvers: every other part with material here that does not include this one.
+            std::vector<std::pair<int, Paths>> cuts;
+            for (int j = 0; j < n_; ++j) {
+                if (j == i || ancestor_[i][j] || j == an_.chassis) continue;
+                Paths sj = uncarved(j, zm, true, true);
+                if (sj.empty()) continue;
+                const Paths& cut = carving_sweep(i, j, variant(j, sj));
+                if (!cut.empty()) cuts.push_back({j, cut});
+            }
+            Paths all;
+            for (auto& [j, c] : cuts) all.insert(all.end(), c.begin(), c.end());
+            Paths section = all.empty() ? mine : difference(mine, all);
+            for (const Feature* p : pins) {
+                Paths others;
+                for (auto& [j, c] : cuts)
+                    if (j != p->partner) others.insert(others.end(), c.begin(), c.end());
+                section = unite(section, others.empty() ? p->shape : difference(p->shape, others));
+            }
+            section = clean(section, 0.002);
+            if (!ps.slabs.empty() && ps.slabs.back().section == section && ps.slabs.back().z1 == z0)
+                ps.slabs.back().z1 = z1;
+            else
+                ps.slabs.push_back({z0, z1, section});
+        }
+        while (!ps.slabs.empty() && ps.slabs.back().section.empty()) ps.slabs.pop_back();
+        return ps;
+    }
+};
+
+}  // namespace
+
+std::vector<PartSolid> build_parts(const Scene& scene, const Simulation& sim, const Analysis& an,
+                                   const LayoutGraph& graph, const DepthLayout& depth,
+                                   const ChassisShape& chassis, const GeometryParams& params) {
+    return Builder(scene, sim, an, graph, depth, chassis, params).run();
+}
+
+}  // namespace fab::mechanism

@@ -1,0 +1,53 @@
+// The whole of thesis 2.1 as one call: fit → simulate → analyse → orient → depth CSP → chassis →
+// part geometry → meshes → verification. Each stage is its own header; this only chains them.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/json_io.h"
+#include "core/mesh.h"
+#include "mechanism/analysis.h"
+#include "mechanism/chassis.h"
+#include "mechanism/depth_csp.h"
+#include "mechanism/fit.h"
+#include "mechanism/layout_graph.h"
+#include "mechanism/part_geometry.h"
+#include "mechanism/simulation.h"
+#include "mechanism/verification.h"
+
+namespace fab::mechanism {
+
+struct PipelineParams {
+    bool fit = true;
+    FitParams fit_params;
+    SimulationParams simulation;
+    AnalysisParams analysis;
+    CspParams csp;
+    ChassisParams chassis;
+    GeometryParams geometry;
+    VerificationParams verification;
+    bool verify = true;
+};
+
+struct PipelineResult {
+    Scene scene;  // after fitting and anchoring
+    double fit_scale = 1.0;
+    Simulation simulation;
+    Analysis analysis;
+    LayoutGraph graph;
+    DepthLayout depth;
+    ChassisResult chassis;
+    std::vector<PartSolid> solids;
+    std::vector<Mesh> meshes;  // per solid, placed as printed (world x, y at time 0; z from layout)
+    std::vector<MeshCheck> checks;
+    Verification verification;
+    Json seconds = Json::object();
+    bool watertight() const;
+};
+
+// Throws InputError(file, ...) when no depth layout exists (thesis Fig. 2.6), naming the parts.
+PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std::string& file = "");
+
+Json report_json(const PipelineResult& r);
+
+}  // namespace fab::mechanism
