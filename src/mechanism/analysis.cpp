@@ -99,19 +99,15 @@ Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams
         e.kind = EdgeKind::H;
         e.joints.push_back(static_cast<int>(k));
     }
-    // Sweeps of every part in every other part's frame (only for pairs that may meet).
-    std::map<std::pair<int, int>, Paths> swept;  // (i, j) → sweep of j in i's frame, nodes
+    // Poses of every part in every other part's frame (interpolated for sweeps).
     auto shape = [&](int node) -> const Paths& { return scene.parts[an.part_of_node[node]].shape; };
-    for (int i = 0; i < m; ++i)
-        for (int j = 0; j < m; ++j) {
-            if (i == j) continue;
-            auto track = relative_track(sim, an.part_of_node[i], an.part_of_node[j]);
-            if (!may_meet(shape(i), shape(j), track, params.axle_diameter)) continue;
-            swept[{i, j}] = sweep(shape(j), track, params.max_step);
-        }
-    auto sweep_of = [&](int i, int j) -> const Paths* {
-        auto it = swept.find({i, j});
-        return it == swept.end() ? nullptr : &it->second;
+    std::map<std::pair<int, int>, std::vector<Pose>> poses;  // (i, j) → poses of j in i's frame
+    auto poses_of = [&](int i, int j) -> const std::vector<Pose>& {
+        auto it = poses.find({i, j});
+        if (it != poses.end()) return it->second;
+        auto track = relative_track(sim, an.part_of_node[i], an.part_of_node[j]);
+        return poses.emplace(std::make_pair(i, j), densify(track, shape_radius(shape(j)), params.max_step))
+            .first->second;
     };
     // O and C.
     for (int i = 0; i < m; ++i)
@@ -123,8 +119,7 @@ Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams
                     edges[{i, j}] = Edge{i, j, EdgeKind::C, {}};
                 continue;
             }
-            const Paths* s = sweep_of(i, j);
-            if (s && area(intersection(shape(i), *s)) > params.overlap_area)
+            if (sweep_overlaps(shape(i), shape(j), poses_of(i, j), params.overlap_area))
                 edges[{i, j}] = Edge{i, j, EdgeKind::O, {}};
         }
     for (auto& [key, e] : edges) an.edges.push_back(e);
@@ -132,9 +127,7 @@ Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams
     for (const Edge& e : an.edges) {
         if (e.kind != EdgeKind::O) continue;
         for (auto [i, j] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
-            const Paths* s = sweep_of(i, j);
-            if (!s) continue;
-            double left = area(difference(shape(i), *s));
+            double left = area(subtract_sweep(shape(i), shape(j), poses_of(i, j)));
             if (left <= params.erase_fraction * area(shape(i))) an.erasing.push_back({j, i});
         }
     }
@@ -155,8 +148,7 @@ Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams
                 shares_axle |= touches && distance(o.anchor, joint.anchor) < params.axle_diameter;
             }
             if (shares_axle) continue;
-            const Paths* s = sweep_of(frame_node, j);
-            if (s && area(intersection(disk, *s)) > params.overlap_area)
+            if (sweep_overlaps(disk, shape(j), poses_of(frame_node, j), params.overlap_area))
                 an.detaching.push_back({j, a, b, static_cast<int>(k)});
         }
     }

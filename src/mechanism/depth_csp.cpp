@@ -58,6 +58,13 @@ std::vector<int> topological(int n, const std::vector<Rule>& rules) {
     return order;
 }
 
+int longest(const std::vector<std::vector<int>>& next, int v, int guard = 0) {
+    if (guard > static_cast<int>(next.size())) return 0;  // cycles cannot occur; be safe anyway
+    int best = 0;
+    for (int c : next[v]) best = std::max(best, 1 + longest(next, c, guard + 1));
+    return best;
+}
+
 class DepthSpace : public IntMinimizeSpace {
 public:
     IntVarArray l, h;
@@ -79,6 +86,16 @@ public:
                     rel(*this, (la == lb) || (la == hb) || (ha == lb) || (ha == hb));
                     break;
             }
+        }
+        // Implied bounds that help the search: a part including a chain of d parts spans at
+        // least 2d + 1 layers, and a part below a chain of a ancestors starts at layer a or later.
+        std::vector<std::vector<int>> ch(n), pa(n);
+        for (const Rule& r : rules)
+            if (r.kind == RuleKind::Inclusion) ch[r.a].push_back(r.b), pa[r.b].push_back(r.a);
+        for (int i = 0; i < n; ++i) {
+            int d = longest(ch, i), a = longest(pa, i);
+            rel(*this, h[i] - l[i] >= 2 * d);
+            rel(*this, l[i] >= a);
         }
         rel(*this, min(l) == 0);  // depth is translation invariant
         rel(*this, total == sum(h) - sum(l) + n);

@@ -59,8 +59,18 @@ private:
     std::vector<std::vector<Range>> own_;
     std::vector<std::vector<char>> ancestor_;  // ancestor_[i][j]: j includes i (transitively)
     std::vector<double> zs_;
-    std::map<std::tuple<int, int, int>, Paths> sweep_cache_;
     std::vector<std::vector<Paths>> variants_;  // per node: distinct uncarved carving sections
+    std::vector<std::vector<Paths>> dilated_;   // the same, dilated by the clearance
+    std::map<std::pair<int, int>, std::vector<Pose>> poses_;
+    std::map<std::vector<long>, Paths> carved_;      // per part: own-section variant + cuts → result
+    std::vector<Paths> own_variants_;
+
+    int variant_of_own(int, const Paths& section) {
+        for (size_t k = 0; k < own_variants_.size(); ++k)
+            if (own_variants_[k] == section) return static_cast<int>(k);
+        own_variants_.push_back(section);
+        return static_cast<int>(own_variants_.size()) - 1;
+    }
 
     int part(int node) const { return an_.part_of_node[node]; }
     Pose pose0(int node) const {
@@ -171,9 +181,10 @@ private:
                 if (k >= depth_.l[y] && k <= depth_.h[y]) slot = k;
             if (slot < 0) continue;
             const Paths& sx = scene_.parts[part(x)].shape;
-            auto track = relative_track(sim_, part(x), part(y));
-            Paths near = offset(sweep(scene_.parts[part(y)].shape, track, 1.0), g_.fin_width + 0.6);
-            Paths fin = intersection(difference(offset(sx, g_.fin_width), sx), near);
+            const Paths near = offset(scene_.parts[part(y)].shape, g_.fin_width + 0.6);
+            auto poses = densify(relative_track(sim_, part(x), part(y)), shape_radius(near), 1.0);
+            Paths ring = difference(offset(sx, g_.fin_width), sx);
+            Paths fin = difference(ring, subtract_sweep(ring, near, poses));
             if (area(fin) < 0.5) continue;
             double zc = z_bottom(slot, g_) + 0.5 * g_.t;
             Feature f{FeatureType::Fin, fin, zc - 0.5 * g_.fin_thickness, zc + 0.5 * g_.fin_thickness,
@@ -220,26 +231,32 @@ private:
     }
 
     int variant(int j, const Paths& section) {
-        if (variants_.empty()) variants_.resize(n_);
+        if (variants_.empty()) variants_.resize(n_), dilated_.resize(n_);
         auto& vs = variants_[j];
         for (size_t k = 0; k < vs.size(); ++k)
             if (vs[k] == section) return static_cast<int>(k);
         vs.push_back(section);
+        dilated_[j].push_back(offset(section, g_.clearance, JoinType::Round, 3.0, 0.02));
         return static_cast<int>(vs.size()) - 1;
     }
 
-    const Paths& carving_sweep(int i, int j, int var) {
-        auto key = std::make_tuple(i, j, var);
-        auto it = sweep_cache_.find(key);
-        if (it != sweep_cache_.end()) return it->second;
-        const Paths& shape = variants_[j][var];
+    const std::vector<Pose>& poses(int i, int j) {
+        auto key = std::make_pair(i, j);
+        auto it = poses_.find(key);
+        if (it != poses_.end()) return it->second;
         int pi = part(i) < 0 ? kBackground : part(i);
-        auto track = relative_track(sim_, pi, part(j));
-        Paths out;
-        const Paths& fixed = i == an_.chassis ? chassis_.outline : scene_.parts[part(i)].shape;
-        if (may_meet(fixed, shape, track, g_.axle_diameter + g_.hinge_wall + g_.clearance + 2) || i == an_.chassis)
-            out = offset(sweep(shape, track, g_.sweep_step), g_.clearance, JoinType::Round, 3.0, 0.02);
-        return sweep_cache_.emplace(key, std::move(out)).first->second;
+        double r = shape_radius(scene_.parts[part(j)].shape) + g_.fin_width + g_.clearance + 1;
+        return poses_.emplace(key, densify(relative_track(sim_, pi, part(j)), r, g_.sweep_step)).first->second;
+    }
+
+    struct Cut {
+        int j, var;
+    };
+    Paths carve(int i, const Paths& target, const std::vector<Cut>& cuts, int skip) {
+        Paths out = target;
+        for (const Cut& c : cuts)
+            if (c.j != skip) out = subtract_sweep(out, dilated_[c.j][c.var], poses(i, c.j));
+        return out;
     }
 
     PartSolid solid(int i) {
@@ -264,22 +281,23 @@ private:
                 continue;
             }
             // Carvers: every other part with material here that does not include this one.
-            std::vector<std::pair<int, Paths>> cuts;
+            std::vector<Cut> cuts;
+            std::vector<long> key{i, variant_of_own(i, mine)};
             for (int j = 0; j < n_; ++j) {
                 if (j == i || ancestor_[i][j] || j == an_.chassis) continue;
                 Paths sj = uncarved(j, zm, true, true);
                 if (sj.empty()) continue;
-                const Paths& cut = carving_sweep(i, j, variant(j, sj));
-                if (!cut.empty()) cuts.push_back({j, cut});
+                cuts.push_back({j, variant(j, sj)});
+                key.insert(key.end(), {j, cuts.back().var});
             }
-            Paths all;
-            for (auto& [j, c] : cuts) all.insert(all.end(), c.begin(), c.end());
-            Paths section = all.empty() ? mine : difference(mine, all);
-            for (const Feature* p : pins) {
-                Paths others;
-                for (auto& [j, c] : cuts)
-                    if (j != p->partner) others.insert(others.end(), c.begin(), c.end());
-                section = unite(section, others.empty() ? p->shape : difference(p->shape, others));
+            for (const Feature* p : pins) key.push_back(-1 - (p - features_[i].data()));
+            Paths section;
+            if (auto it = carved_.find(key); it != carved_.end()) {
+                section = it->second;
+            } else {
+                section = carve(i, mine, cuts, -1);
+                for (const Feature* p : pins) section = unite(section, carve(i, p->shape, cuts, p->partner));
+                carved_[key] = section;
             }
             section = clean(section, 0.002);
             if (!ps.slabs.empty() && ps.slabs.back().section == section && ps.slabs.back().z1 == z0)

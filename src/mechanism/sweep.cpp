@@ -13,71 +13,104 @@ std::vector<Pose> relative_track(const Simulation& sim, int i, int j) {
     return out;
 }
 
-namespace {
-
-double radius(const Paths& p) {
+double shape_radius(const Paths& p) {
     double r = 0;
     for (const Path& ring : p)
         for (Vec2 v : ring) r = std::max(r, norm(v));
     return r;
 }
 
-Vec2 centre_of(const Paths& p) { return bounds(p).center(); }
+std::vector<Pose> densify(const std::vector<Pose>& track, double r, double max_step) {
+    std::vector<Pose> out;
+    if (track.empty()) return out;
+    out.push_back(track[0]);
+    auto moved = [&](const Pose& a, const Pose& b) {
+        return distance(a.position, b.position) + std::abs(b.angle - a.angle) * r;
+    };
+    for (size_t t = 1; t < track.size(); ++t) {
+        const Pose& a = track[t - 1];
+        const Pose& b = track[t];
+        int steps = std::clamp(static_cast<int>(std::ceil(moved(a, b) / max_step)), 1, 2000);
+        for (int s = 1; s <= steps; ++s) {
+            double u = static_cast<double>(s) / steps;
+            Pose p{a.position * (1 - u) + b.position * u, a.angle * (1 - u) + b.angle * u};
+            if (moved(out.back(), p) < 0.02) continue;
+            out.push_back(p);
+        }
+    }
+    return out;
+}
+
+namespace {
+
+bool boxes_meet(const Bounds2& a, const Bounds2& b) {
+    return !a.empty() && !b.empty() && a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y &&
+           b.min.y <= a.max.y;
+}
+
+Bounds2 moved_bounds(const Bounds2& local_box, double radius, const Pose& p) {
+    // A conservative box: the circle around the moved centre of the local box.
+    Vec2 c = apply(p, local_box.center());
+    double r = std::min(radius, 0.5 * norm(local_box.size()));
+    Bounds2 b;
+    b.add(c - Vec2{r, r});
+    b.add(c + Vec2{r, r});
+    return b;
+}
 
 }  // namespace
 
-Paths unite_all(std::vector<Paths> sets) {
+Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& poses) {
+    if (target.empty() || shape.empty()) return target;
+    const Bounds2 local = bounds(shape);
+    const double r = 0.5 * norm(local.size());
+    Bounds2 tb = bounds(target);
+    Paths batch;
+    int in_batch = 0;
+    auto flush = [&] {
+        if (batch.empty()) return;
+        target = difference(target, batch);
+        batch.clear();
+        in_batch = 0;
+        tb = bounds(target);
+    };
+    for (const Pose& p : poses) {
+        if (!boxes_meet(moved_bounds(local, r, p), tb)) continue;
+        Paths copy = transformed(shape, p);
+        batch.insert(batch.end(), copy.begin(), copy.end());
+        if (++in_batch == 8) flush();
+        if (target.empty()) return target;
+    }
+    flush();
+    return target;
+}
+
+bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses, double min_area) {
+    if (target.empty() || shape.empty()) return false;
+    const Bounds2 local = bounds(shape);
+    const double r = 0.5 * norm(local.size());
+    const Bounds2 tb = bounds(target);
+    for (const Pose& p : poses) {
+        if (!boxes_meet(moved_bounds(local, r, p), tb)) continue;
+        if (area(intersection(target, transformed(shape, p))) > min_area) return true;
+    }
+    return false;
+}
+
+Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses) {
+    std::vector<Paths> sets;
+    for (const Pose& p : poses) sets.push_back(transformed(shape, p));
     if (sets.empty()) return {};
     while (sets.size() > 1) {
         std::vector<Paths> next;
         for (size_t k = 0; k < sets.size(); k += 4) {
             Paths group;
-            for (size_t m = k; m < std::min(sets.size(), k + 4); ++m)
-                group.insert(group.end(), sets[m].begin(), sets[m].end());
+            for (size_t m = k; m < std::min(sets.size(), k + 4); ++m) group.insert(group.end(), sets[m].begin(), sets[m].end());
             next.push_back(unite(group));
         }
         sets.swap(next);
     }
     return unite(sets[0]);
-}
-
-Paths sweep(const Paths& shape, const std::vector<Pose>& track, double max_step_mm) {
-    if (track.empty() || shape.empty()) return {};
-    const double r = radius(shape);
-    std::vector<Paths> copies;
-    Pose last = track[0];
-    copies.push_back(transformed(shape, last));
-    for (size_t t = 1; t < track.size(); ++t) {
-        const Pose& a = track[t - 1];
-        const Pose& b = track[t];
-        double move = distance(a.position, b.position) + std::abs(b.angle - a.angle) * r;
-        int steps = std::clamp(static_cast<int>(std::ceil(move / max_step_mm)), 1, 2000);
-        for (int s = 1; s <= steps; ++s) {
-            double u = static_cast<double>(s) / steps;
-            Pose p{a.position * (1 - u) + b.position * u, a.angle * (1 - u) + b.angle * u};
-            if (distance(p.position, last.position) + std::abs(p.angle - last.angle) * r < 0.02) continue;
-            copies.push_back(transformed(shape, p));
-            last = p;
-        }
-    }
-    return unite_all(std::move(copies));
-}
-
-bool may_meet(const Paths& fixed, const Paths& moving, const std::vector<Pose>& track, double margin) {
-    Bounds2 bf = bounds(fixed);
-    Vec2 cf = bf.center();
-    double rf = norm(bf.size()) * 0.5;
-    Vec2 cm = centre_of(moving);
-    double rm = norm(bounds(moving).size()) * 0.5;
-    for (const Pose& p : track)
-        if (distance(apply(p, cm), cf) <= rf + rm + margin) return true;
-    // Between frames a fast part could pass through: also test the midpoints.
-    for (size_t t = 1; t < track.size(); ++t) {
-        Vec2 mid = (apply(track[t - 1], cm) + apply(track[t], cm)) * 0.5;
-        if (distance(mid, cf) <= rf + rm + margin + distance(apply(track[t - 1], cm), apply(track[t], cm)))
-            return true;
-    }
-    return false;
 }
 
 }  // namespace fab::mechanism

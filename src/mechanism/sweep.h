@@ -1,5 +1,7 @@
 // Time sweeps of a part seen from another part's frame: ∪t (M_i^t)^-1 M_j^t P_j (thesis 2.1.2.1),
 // with in-between poses interpolated so that no point jumps more than max_step between copies.
+// The sweep is never built as one huge union (copies of a gear overlap massively): the tests
+// and the carving below work copy by copy against the (small) target, with bounding-box culling.
 #pragma once
 #include <vector>
 
@@ -9,11 +11,17 @@ namespace fab::mechanism {
 
 // Pose of part j in the frame of part i at every frame; i = kBackground gives world poses.
 std::vector<Pose> relative_track(const Simulation& sim, int i, int j);
-// The union of `shape` placed at every pose of `track` (and in between, by interpolation).
-Paths sweep(const Paths& shape, const std::vector<Pose>& track, double max_step_mm = 1.0);
-// Whether the shape's bounding circle comes within `margin` of the other's along the track.
-bool may_meet(const Paths& fixed, const Paths& moving, const std::vector<Pose>& track, double margin);
-// Balanced union of many path sets (much faster than one huge union when copies overlap).
-Paths unite_all(std::vector<Paths> sets);
+// The track's poses plus interpolated ones, so that a shape of the given radius (about its
+// frame origin) moves at most max_step between consecutive poses; near-duplicates are dropped.
+std::vector<Pose> densify(const std::vector<Pose>& track, double radius, double max_step);
+double shape_radius(const Paths& shape);
+
+// target \ ∪ copies of shape at the poses.
+Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& poses);
+// Whether some copy of shape overlaps target by more than min_area.
+bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses,
+                    double min_area);
+// The sweep as one region (unions in a balanced tree); only for small pose sets.
+Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses);
 
 }  // namespace fab::mechanism
