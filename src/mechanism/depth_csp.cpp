@@ -67,18 +67,20 @@ int longest(const std::vector<std::vector<int>>& next, int v, int guard = 0) {
 
 class DepthSpace : public IntMinimizeSpace {
 public:
-    IntVarArray l, h;
+    IntVarArray l, h, size;  // size = h − l + 1 = |I(P)|
     IntVar total;
 
     DepthSpace(int n, const std::vector<Rule>& rules, const std::vector<int>& order)
-        : l(*this, n, 0, 2 * n), h(*this, n, 0, 2 * n), total(*this, n, n * (2 * n + 1)) {
-        for (int i = 0; i < n; ++i) rel(*this, l[i] <= h[i]);
+        : l(*this, n, 0, 2 * n), h(*this, n, 0, 2 * n), size(*this, n, 1, 2 * n + 1),
+          total(*this, n, n * (2 * n + 1)) {
+        for (int i = 0; i < n; ++i) rel(*this, h[i] == l[i] + size[i] - 1);
         for (const Rule& r : rules) {
             IntVar la = l[r.a], ha = h[r.a], lb = l[r.b], hb = h[r.b];
             switch (r.kind) {
                 case RuleKind::Inclusion:
                     rel(*this, la < lb);
                     rel(*this, ha > hb);
+                    rel(*this, size[r.a] >= size[r.b] + 2);  // implied; strengthens the bound
                     break;
                 case RuleKind::LayerO: rel(*this, (la > hb + 1) || (lb > ha + 1)); break;
                 case RuleKind::LayerH: rel(*this, (la == hb + 1) || (lb == ha + 1)); break;
@@ -94,18 +96,19 @@ public:
             if (r.kind == RuleKind::Inclusion) ch[r.a].push_back(r.b), pa[r.b].push_back(r.a);
         for (int i = 0; i < n; ++i) {
             int d = longest(ch, i), a = longest(pa, i);
-            rel(*this, h[i] - l[i] >= 2 * d);
+            rel(*this, size[i] >= 2 * d + 1);
             rel(*this, l[i] >= a);
         }
         rel(*this, min(l) == 0);  // depth is translation invariant
-        rel(*this, total == sum(h) - sum(l) + n);
+        linear(*this, size, IRT_EQ, total);
         IntVarArgs vars;
-        for (int v : order) vars << l[v] << h[v];
+        for (int v : order) vars << size[v] << l[v];
         branch(*this, vars, INT_VAR_NONE(), INT_VAL_MIN());
     }
     DepthSpace(DepthSpace& s) : IntMinimizeSpace(s) {
         l.update(*this, s.l);
         h.update(*this, s.h);
+        size.update(*this, s.size);
         total.update(*this, s.total);
     }
     Space* copy() override { return new DepthSpace(*this); }
@@ -158,6 +161,7 @@ DepthLayout solve_depths(const LayoutGraph& graph, const std::vector<std::string
         ++out.solutions;
     }
     out.timed_out = engine.stopped();
+    out.search_nodes = static_cast<long>(engine.statistics().node);
     if (best) {
         out.feasible = true;
         out.optimal = !out.timed_out;

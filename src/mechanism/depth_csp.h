@@ -21,6 +21,7 @@ struct DepthLayout {
     bool timed_out = false;
     int total = 0;              // Σ (h_i − l_i + 1) = Σ|I(Pi)|
     long solutions = 0;
+    long search_nodes = 0;
     double seconds = 0;
     std::vector<int> conflict;  // infeasible: nodes of a minimal set of contradicting rules
     std::vector<std::string> conflict_rules;

@@ -52,7 +52,7 @@ Json layout_json(const PipelineResult& r) {
         j["detaching"].push_back({{"detacher", an.names[d.detacher]}, {"a", an.names[d.a]}, {"b", an.names[d.b]}});
     j["contradictions"] = r.graph.log;
     j["csp"] = {{"optimal", r.depth.optimal}, {"timed_out", r.depth.timed_out}, {"layers_total", r.depth.total},
-                {"solutions", r.depth.solutions}, {"seconds", r.depth.seconds}};
+                {"solutions", r.depth.solutions}, {"search_nodes", r.depth.search_nodes}, {"seconds", r.depth.seconds}};
     return j;
 }
 

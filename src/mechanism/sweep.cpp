@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace fab::mechanism {
 
@@ -48,22 +49,16 @@ bool boxes_meet(const Bounds2& a, const Bounds2& b) {
            b.min.y <= a.max.y;
 }
 
-Bounds2 moved_bounds(const Bounds2& local_box, double radius, const Pose& p) {
-    // A conservative box: the circle around the moved centre of the local box.
-    Vec2 c = apply(p, local_box.center());
-    double r = std::min(radius, 0.5 * norm(local_box.size()));
-    Bounds2 b;
-    b.add(c - Vec2{r, r});
-    b.add(c + Vec2{r, r});
-    return b;
+// The shape (radius r about its origin) placed with its origin at c can reach the box.
+bool near(Vec2 c, double r, const Bounds2& b) {
+    return c.x + r >= b.min.x && c.x - r <= b.max.x && c.y + r >= b.min.y && c.y - r <= b.max.y;
 }
 
 }  // namespace
 
 Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& poses) {
     if (target.empty() || shape.empty()) return target;
-    const Bounds2 local = bounds(shape);
-    const double r = 0.5 * norm(local.size());
+    const double r = shape_radius(shape);
     Bounds2 tb = bounds(target);
     Paths batch;
     int in_batch = 0;
@@ -75,10 +70,11 @@ Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& 
         tb = bounds(target);
     };
     for (const Pose& p : poses) {
-        if (!boxes_meet(moved_bounds(local, r, p), tb)) continue;
+        if (!near(p.position, r, tb)) continue;
         Paths copy = transformed(shape, p);
+        if (!boxes_meet(bounds(copy), tb)) continue;
         batch.insert(batch.end(), copy.begin(), copy.end());
-        if (++in_batch == 8) flush();
+        if (++in_batch == 4) flush();
         if (target.empty()) return target;
     }
     flush();
@@ -87,12 +83,13 @@ Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& 
 
 bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses, double min_area) {
     if (target.empty() || shape.empty()) return false;
-    const Bounds2 local = bounds(shape);
-    const double r = 0.5 * norm(local.size());
+    const double r = shape_radius(shape);
     const Bounds2 tb = bounds(target);
     for (const Pose& p : poses) {
-        if (!boxes_meet(moved_bounds(local, r, p), tb)) continue;
-        if (area(intersection(target, transformed(shape, p))) > min_area) return true;
+        if (!near(p.position, r, tb)) continue;
+        Paths copy = transformed(shape, p);
+        if (!boxes_meet(bounds(copy), tb)) continue;
+        if (area(intersection(target, copy)) > min_area) return true;
     }
     return false;
 }
