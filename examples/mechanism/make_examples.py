@@ -1,0 +1,147 @@
+#!/usr/bin/env python3
+"""Writes the JSON examples of this folder (kept beside them so they can be regenerated/tweaked).
+Coordinates in mm, angles in degrees; see docs/readme/mechanism.md for the format."""
+import json, math
+
+def circ_int(p0, r0, p1, r1, upper=True):
+    dx, dy = p1[0] - p0[0], p1[1] - p0[1]
+    d = math.hypot(dx, dy)
+    a = (r0 * r0 - r1 * r1 + d * d) / (2 * d)
+    h = math.sqrt(max(r0 * r0 - a * a, 0))
+    mx, my = p0[0] + a * dx / d, p0[1] + a * dy / d
+    s = 1 if upper else -1
+    return [round(mx - s * h * dy / d, 4), round(my + s * h * dx / d, 4)]
+
+def r4(p): return [round(p[0], 4), round(p[1], 4)]
+
+def save(name, scene):
+    json.dump(scene, open(name + ".json", "w"), indent=1)
+
+def fourbar(prefix, o1, o2, crank, coupler, rocker, speed=180, up=True):
+    a = r4([o1[0], o1[1] + crank])
+    b = circ_int(a, coupler, o2, rocker, up)
+    parts = [
+        {"name": prefix + "crank", "bar": [o1, a], "width": 10, "collide": 0},
+        {"name": prefix + "coupler", "bar": [a, b], "width": 8, "collide": 0},
+        {"name": prefix + "rocker", "bar": [o2, b], "width": 8, "collide": 0}]
+    joints = [
+        {"type": "hinge", "a": prefix + "crank", "b": "background", "anchor": o1, "motor": {"speed": speed}},
+        {"type": "hinge", "a": prefix + "crank", "b": prefix + "coupler", "anchor": a},
+        {"type": "hinge", "a": prefix + "coupler", "b": prefix + "rocker", "anchor": b},
+        {"type": "hinge", "a": prefix + "rocker", "b": "background", "anchor": o2}]
+    return parts, joints
+
+# Four-bar crank-rocker on a static base.
+p, j = fourbar("", [0, 0], [100, 0], 30, 100, 80)
+p.append({"name": "base", "box": [130, 10], "center": [50, -45], "static": True, "collide": 0})
+save("fourbar", {"name": "fourbar", "simulation": {"max_time": 8}, "parts": p, "joints": j})
+
+# Crank-slider: the slider runs between two static guides (contacts).
+a = [0, 25]; sx = math.sqrt(80 ** 2 - 25 ** 2)
+save("crank_slider", {"name": "crank_slider", "simulation": {"max_time": 8}, "parts": [
+    {"name": "crank", "bar": [[0, 0], a], "width": 10, "collide": 0},
+    {"name": "rod", "bar": [a, [sx, 0]], "width": 8, "collide": 0},
+    {"name": "slider", "box": [24, 12], "center": [sx, 0], "collide": 1},
+    {"name": "guide_top", "box": [110, 6], "center": [sx, 9.2], "static": True, "collide": 1},
+    {"name": "guide_bottom", "box": [110, 6], "center": [sx, -9.2], "static": True, "collide": 1}],
+    "joints": [
+    {"type": "hinge", "a": "crank", "b": "background", "anchor": [0, 0], "motor": {"speed": 180}},
+    {"type": "hinge", "a": "crank", "b": "rod", "anchor": a},
+    {"type": "hinge", "a": "rod", "b": "slider", "anchor": [sx, 0]}]})
+
+# Gear train with a cyclic interaction: four equal gears on a square mesh in a ring; the
+# diagonal pairs overlap (they are in other collision groups) and the drive is a motor.
+m, z = 3.0, 16
+pitch = m * z  # centre distance of two meshing gears
+centres = [[0, 0], [pitch, 0], [pitch, pitch], [0, pitch]]
+masks = [1 | 2, 1 | 4, 4 | 8, 2 | 8]  # neighbours share a bit, diagonals do not
+parts, joints = [], []
+for k, c in enumerate(centres):
+    name = "gear%d" % k
+    parts.append({"name": name, "gear": z, "module": m, "center": c, "angle": (0 if k % 2 == 0 else 180.0 / z),
+                  "collide": masks[k]})
+    joints.append({"type": "hinge", "a": name, "b": "background", "anchor": c})
+joints[0]["motor"] = {"speed": 90}
+parts.append({"name": "base", "box": [30, 8], "center": [pitch / 2, -35], "static": True, "collide": 0})
+save("gear_train", {"name": "gear_train", "simulation": {"max_time": 4.5}, "parts": parts, "joints": joints})
+
+# Scissor linkage: no chassis; driven by a hidden anchor and a hidden crank (simulated only).
+w = 40
+bars = {"b1": [[0, 0], [w, w]], "b2": [[w, 0], [0, w]], "b3": [[0, w], [w, 2 * w]], "b4": [[w, w], [0, 2 * w]]}
+parts = [{"name": n, "bar": e, "width": 6, "collide": 0} for n, e in bars.items()]
+parts.append({"name": "hidden_anchor", "circle": 3, "center": [0, 0], "static": True, "hidden": True, "collide": 0})
+parts.append({"name": "hidden_crank", "bar": [[w, -8], [w, 0]], "width": 4, "hidden": True, "collide": 0})
+joints = [
+    {"type": "hinge", "a": "b1", "b": "b2", "anchor": [w / 2, w / 2]},
+    {"type": "hinge", "a": "b3", "b": "b4", "anchor": [w / 2, 1.5 * w]},
+    {"type": "hinge", "a": "b1", "b": "b4", "anchor": [w, w]},
+    {"type": "hinge", "a": "b2", "b": "b3", "anchor": [0, w]},
+    {"type": "hinge", "a": "b1", "b": "hidden_anchor", "anchor": [0, 0]},
+    {"type": "hinge", "a": "hidden_crank", "b": "background", "anchor": [w, -8], "motor": {"speed": 120}},
+    {"type": "hinge", "a": "b2", "b": "hidden_crank", "anchor": [w, 0]}]
+save("scissor", {"name": "scissor", "simulation": {"max_time": 4}, "parts": parts, "joints": joints})
+
+# A wheel with an arm passing over its axle: the wheel is carved for the arm (thesis Fig. 2.2).
+pin = [20, 0]; rocker_g = [100, -60]; q = [100, 0]
+save("wheel_arm", {"name": "wheel_arm", "simulation": {"max_time": 4}, "parts": [
+    {"name": "wheel", "circle": 32, "center": [0, 0], "collide": 0},
+    {"name": "arm", "bar": [pin, q], "width": 8, "collide": 0},
+    {"name": "rocker", "bar": [rocker_g, q], "width": 8, "collide": 0},
+    {"name": "base", "box": [40, 8], "center": [40, -75], "static": True, "collide": 0}], "joints": [
+    {"type": "hinge", "a": "wheel", "b": "background", "anchor": [0, 0], "motor": {"speed": 180}},
+    {"type": "hinge", "a": "wheel", "b": "arm", "anchor": pin},
+    {"type": "hinge", "a": "arm", "b": "rocker", "anchor": q},
+    {"type": "hinge", "a": "rocker", "b": "background", "anchor": rocker_g}]})
+
+# Three-leg crankshaft (thesis Fig. 2.3): three couplers on one crank sweep across each other's
+# crank pins, so they are layered and the crank includes them all.
+rp, leg, rk = 7.0, 70.0, 40.0
+parts = [{"name": "crank", "circle": 13, "center": [0, 0], "collide": 0}]
+joints = [{"type": "hinge", "a": "crank", "b": "background", "anchor": [0, 0], "motor": {"speed": 180}}]
+for k in range(3):
+    ang = math.radians(90 + 120 * k)
+    d = [math.cos(ang), math.sin(ang)]; pr = [-d[1], d[0]]
+    pa = r4([rp * d[0], rp * d[1]])
+    qa = r4([pa[0] + leg * d[0], pa[1] + leg * d[1]])
+    g = r4([qa[0] + rk * pr[0], qa[1] + rk * pr[1]])
+    parts.append({"name": "leg%d" % k, "bar": [pa, qa], "width": 8, "collide": 0})
+    parts.append({"name": "rocker%d" % k, "bar": [g, qa], "width": 8, "collide": 0})
+    joints += [{"type": "hinge", "a": "leg%d" % k, "b": "crank", "anchor": pa},
+               {"type": "hinge", "a": "leg%d" % k, "b": "rocker%d" % k, "anchor": qa},
+               {"type": "hinge", "a": "rocker%d" % k, "b": "background", "anchor": g}]
+save("three_leg", {"name": "three_leg", "simulation": {"max_time": 4}, "parts": parts, "joints": joints})
+
+# Scotch yoke: the yoke has no joint at all, it is held by contacts (guides, crank pin): fins.
+yoke_outline = [[8, -40], [32, -40], [32, 40], [8, 40]]
+save("yoke_fins", {"name": "yoke_fins", "simulation": {"max_time": 4}, "parts": [
+    {"name": "crank", "bar": [[0, 0], [20, 0]], "width": 10, "collide": 0},
+    {"name": "crank_pin", "circle": 4, "center": [20, 0], "collide": 1},
+    {"name": "yoke", "polygon": yoke_outline, "holes": [{"box": [8.6, 52], "center": [20, 0]}], "collide": 1},
+    {"name": "guide_top", "box": [120, 6], "center": [20, 43.2], "static": True, "collide": 1},
+    {"name": "guide_bottom", "box": [120, 6], "center": [20, -43.2], "static": True, "collide": 1}], "joints": [
+    {"type": "hinge", "a": "crank", "b": "background", "anchor": [0, 0], "motor": {"speed": 180}},
+    {"type": "fixed", "a": "crank_pin", "b": "crank", "anchor": [20, 0]}]})
+
+# A larger machine (≥ 15 parts): three four-bars driven by one shaft line, a crank-slider and a
+# gear pair, like the thesis's Frogger in spirit.
+parts, joints = [], []
+for k, (x0, up) in enumerate([(0, True), (140, True), (280, False)]):
+    p, j = fourbar("fb%d_" % k, [x0, 0], [x0 + 90, 0], 25, 90, 70, 180, up)
+    parts += p; joints += j
+a = [0, -90 + 20]; sx = math.sqrt(70 ** 2 - 20 ** 2)
+parts += [{"name": "sl_crank", "bar": [[0, -90], a], "width": 10, "collide": 0},
+          {"name": "sl_rod", "bar": [a, [sx, -90]], "width": 8, "collide": 0},
+          {"name": "sl_slider", "box": [22, 12], "center": [sx, -90], "collide": 1},
+          {"name": "sl_guide_top", "box": [90, 6], "center": [sx, -90 + 9.2], "static": True, "collide": 1},
+          {"name": "sl_guide_bottom", "box": [90, 6], "center": [sx, -90 - 9.2], "static": True, "collide": 1}]
+joints += [{"type": "hinge", "a": "sl_crank", "b": "background", "anchor": [0, -90], "motor": {"speed": 180}},
+           {"type": "hinge", "a": "sl_crank", "b": "sl_rod", "anchor": a},
+           {"type": "hinge", "a": "sl_rod", "b": "sl_slider", "anchor": [sx, -90]}]
+m, z = 4.0, 16
+for k, c in enumerate([[220, -90], [220 + m * z, -90]]):
+    parts.append({"name": "gear%d" % k, "gear": z, "module": m, "center": c, "angle": 0 if k == 0 else 180.0 / z,
+                  "collide": 2})
+    joints.append({"type": "hinge", "a": "gear%d" % k, "b": "background", "anchor": c})
+joints[-2]["motor"] = {"speed": 180}
+parts.append({"name": "base", "box": [120, 8], "center": [180, -150], "static": True, "collide": 0})
+save("machine", {"name": "machine", "simulation": {"max_time": 4}, "parts": parts, "joints": joints})
