@@ -67,10 +67,23 @@ public:
         }
         std::sort(hits.begin(), hits.end(), [](auto& p, auto& q) { return p.first < q.first; });
         std::vector<IP> out;
+        auto far = [](IP p, IP q) { return std::abs(p.x - q.x) > kSnap || std::abs(p.y - q.y) > kSnap; };
         for (auto& [t, p] : hits)
-            if ((out.empty() || !(out.back() == p)) && !(p == a) && !(p == b)) out.push_back(p);
+            if ((out.empty() || !(out.back() == p)) && far(p, a) && far(p, b)) out.push_back(p);
         return out;
     }
+    // A point of this grid within kSnap of p (p itself when none).
+    IP snap(IP p) const {
+        for (I64 cx = p.x / kCell - 1; cx <= p.x / kCell + 1; ++cx)
+            for (I64 cy = p.y / kCell - 1; cy <= p.y / kCell + 1; ++cy) {
+                auto it = cells_.find(key(cx, cy));
+                if (it == cells_.end()) continue;
+                for (IP q : it->second)
+                    if (std::abs(q.x - p.x) <= kSnap && std::abs(q.y - p.y) <= kSnap) return q;
+            }
+        return p;
+    }
+    static constexpr I64 kSnap = 4;  // integer units: Clipper rounding of recomputed vertices
 
 private:
     static constexpr I64 kCell = 1'000'000;  // 1 mm
@@ -122,6 +135,48 @@ std::vector<IP> refined(IP a, IP b, const PointGrid& grid) {
 
 }  // namespace
 
+Paths separate_touching_vertices(const Paths& section) {
+    const double delta = 6.0 / kClipperScale;  // more than the on-segment tolerance
+    std::map<IP, int> count;
+    for (const Path& ring : section)
+        for (Vec2 v : ring) ++count[to_ip(v)];
+    // Vertices lying on another edge (T-touch): pushed off that edge, into its material side.
+    std::map<IP, Vec2> push;
+    PointGrid grid;
+    grid.add(to_rings(section));
+    for (const Path& ring : section)
+        for (size_t k = 0; k < ring.size(); ++k) {
+            IP a = to_ip(ring[k]), b = to_ip(ring[(k + 1) % ring.size()]);
+            Vec2 d = ring[(k + 1) % ring.size()] - ring[k];
+            if (norm(d) <= 0) continue;
+            for (IP p : grid.on_segment(a, b)) push[p] = perp(d / norm(d)) * delta;
+        }
+    bool shared = false;
+    for (auto& [p, c] : count) shared |= c > 1;
+    if (!shared && push.empty()) return section;
+    Paths out = section;
+    for (size_t r = 0; r < section.size(); ++r) {
+        const Path& ring = section[r];
+        const size_t n = ring.size();
+        for (size_t k = 0; k < n; ++k) {
+            IP ip = to_ip(ring[k]);
+            if (auto it = push.find(ip); it != push.end()) {
+                out[r][k] = ring[k] + it->second;
+                continue;
+            }
+            if (count[ip] < 2) continue;
+            // Shared vertex: each occurrence moves into its own material (the left side).
+            Vec2 a = ring[(k + n - 1) % n], p = ring[k], b = ring[(k + 1) % n];
+            Vec2 d1 = p - a, d2 = b - p;
+            if (norm(d1) <= 0 || norm(d2) <= 0) continue;
+            Vec2 inward = perp(d1 / norm(d1)) + perp(d2 / norm(d2));
+            if (norm(inward) < 1e-9) inward = perp(d1 / norm(d1));
+            out[r][k] = p + inward / norm(inward) * delta;
+        }
+    }
+    return out;
+}
+
 Mesh layered_mesh(const std::vector<Slab>& slabs) {
     MeshBuilder mb;
     const size_t n = slabs.size();
@@ -139,6 +194,20 @@ Mesh layered_mesh(const std::vector<Slab>& slabs) {
         down[k] = to_rings(below.empty() ? above : difference(above, below));
         if (k > 0) grids[k].add(rings[k - 1]);
         if (k < n) grids[k].add(rings[k]);
+        // Cap vertices that Clipper recomputed a few units off a wall vertex snap onto it.
+        for (auto* caps : {&up[k], &down[k]}) {
+            std::vector<IRing> snapped;
+            for (const IRing& r : *caps) {
+                IRing q;
+                for (IP p : r) {
+                    IP s = grids[k].snap(p);
+                    if (q.empty() || !(q.back() == s)) q.push_back(s);
+                }
+                while (q.size() > 1 && q.front() == q.back()) q.pop_back();
+                if (q.size() >= 3) snapped.push_back(q);
+            }
+            caps->swap(snapped);
+        }
         grids[k].add(up[k]);
         grids[k].add(down[k]);
     }

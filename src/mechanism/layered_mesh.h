@@ -9,4 +9,9 @@ namespace fab::mechanism {
 
 Mesh layered_mesh(const std::vector<Slab>& slabs);
 
+// Clipper output may have rings touching at a vertex; a prism over such a section is not
+// manifold along the vertical edge through that vertex. Each occurrence of a shared vertex is
+// moved a few nanometres into its own material, which separates them.
+Paths separate_touching_vertices(const Paths& section);
+
 }  // namespace fab::mechanism

@@ -126,17 +126,21 @@ private:
     }
 
     std::vector<Candidate> ordered(const std::set<std::pair<int, int>>& req) const {
-        std::vector<Candidate> chassis, hc, hf, oc, of;
+        std::vector<Candidate> chassis, hc, hf, oc, of, o_torn, h_torn;
         for (const Edge& e : an_.edges) {
             if (e.kind == EdgeKind::C || removed_.count({e.a, e.b})) continue;
             Candidate c{e.a, e.b, e.kind, e.a == an_.chassis || e.b == an_.chassis};
-            bool constrained = req.count({e.a, e.b}) || req.count({e.b, e.a});
+            bool ab = req.count({e.a, e.b}), ba = req.count({e.b, e.a});
             if (c.chassis) chassis.push_back(c);
-            else if (e.kind == EdgeKind::H) (constrained ? hc : hf).push_back(c);
-            else (constrained ? oc : of).push_back(c);
+            else if (ab && ba) (e.kind == EdgeKind::H ? h_torn : o_torn).push_back(c);
+            else if (e.kind == EdgeKind::H) (ab || ba ? hc : hf).push_back(c);
+            else (ab || ba ? oc : of).push_back(c);
         }
+        // Edges whose constraints ask for both orientations are a certain contradiction; they
+        // come last, O before H, so that layering an O edge (which removes the detachment
+        // constraints between its parts) gets the chance to make the H edge orientable first.
         std::vector<Candidate> all;
-        for (auto* g : {&chassis, &hc, &hf, &oc, &of}) all.insert(all.end(), g->begin(), g->end());
+        for (auto* g : {&chassis, &hc, &hf, &oc, &of, &o_torn, &h_torn}) all.insert(all.end(), g->begin(), g->end());
         return all;
     }
 

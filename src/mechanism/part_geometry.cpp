@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "mechanism/layered_mesh.h"
 #include "mechanism/sweep.h"
 
 namespace fab::mechanism {
@@ -299,7 +300,10 @@ private:
                 for (const Feature* p : pins) section = unite(section, carve(i, p->shape, cuts, p->partner));
                 carved_[key] = section;
             }
-            section = clean(section, 0.002);
+            // A tiny erosion separates rings that touch at a point (carving leaves such pinches,
+            // e.g. two carved sweeps meeting), which would make the mesh non-manifold along the
+            // vertical edge through the pinch: touching holes merge, pinched material parts.
+            section = separate_touching_vertices(clean(offset(section, -0.003), 0.002));
             if (!ps.slabs.empty() && ps.slabs.back().section == section && ps.slabs.back().z1 == z0)
                 ps.slabs.back().z1 = z1;
             else
