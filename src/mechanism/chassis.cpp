@@ -2,7 +2,9 @@
 
 #include <algorithm>
 
+#include "core/error.h"
 #include "core/progress.h"
+#include "topopt/topopt.h"
 
 namespace fab::mechanism {
 
@@ -29,6 +31,92 @@ Paths strut_chassis(const std::vector<Vec2>& joints, const Paths& base, double w
     return out;
 }
 
+namespace {
+
+struct Loads {
+    std::vector<Vec2> joints;           // background joints of moving parts (world, mm)
+    std::vector<std::vector<Vec2>> forces;  // per selected frame, per joint: force on the chassis
+};
+
+Loads background_loads(const Scene& scene, const Simulation& sim, int max_cases) {
+    Loads out;
+    std::vector<int> idx;
+    for (size_t k = 0; k < scene.joints.size(); ++k) {
+        const Joint& j = scene.joints[k];
+        if (j.b != kBackground || scene.parts[j.a].hidden || scene.parts[j.a].is_static) continue;
+        idx.push_back(static_cast<int>(k));
+        out.joints.push_back(j.anchor);
+    }
+    const int frames = static_cast<int>(sim.frames.size());
+    const int cases = std::min(max_cases, std::max(0, frames - 1));
+    for (int c = 0; c < cases; ++c) {
+        const Frame& f = sim.frames[1 + static_cast<long>(c) * (frames - 1) / cases];
+        std::vector<Vec2> forces;
+        for (int k : idx) forces.push_back(f.reactions[k]);
+        out.forces.push_back(forces);
+    }
+    return out;
+}
+
+}  // namespace
+
+// Thesis 2.1.4.2: SIMP over the bounding area, all frames' joint reactions as load cases, volume
+// target from 10 % down while the structure stays connected.
+Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams& params, double joint_radius,
+                     Bounds2 area_box, ChassisResult& out) {
+    namespace to = fab::topopt;
+    to::Problem p;
+    p.h = params.grid_mm;
+    area_box.add(bounds(base));
+    for (Vec2 j : loads.joints) area_box.add(j);
+    p.origin = area_box.min - Vec2{params.margin_mm, params.margin_mm};
+    Vec2 size = area_box.size() + Vec2{2 * params.margin_mm, 2 * params.margin_mm};
+    p.nelx = std::max(4, static_cast<int>(std::ceil(size.x / p.h)));
+    p.nely = std::max(4, static_cast<int>(std::ceil(size.y / p.h)));
+    p.E0 = params.young_mpa;
+    p.Emin = params.young_mpa * 1e-6;
+    p.nu = params.poisson;
+    p.rmin = 1.5;
+    p.filter = to::Filter::Density;
+    p.tol = params.tolerance;
+    p.max_iter = params.max_iterations;
+    to::fix_nodes(p, to::nodes_in_region(p, base), true, true);
+    to::set_passive(p, base, to::Passive::Solid);
+    double fmax = 0;
+    for (const auto& fs : loads.forces)
+        for (Vec2 f : fs) fmax = std::max(fmax, norm(f));
+    if (fmax <= 0) fmax = 1;
+    for (size_t c = 0; c < loads.forces.size(); ++c)
+        for (size_t k = 0; k < loads.joints.size(); ++k) {
+            Paths disk{circle(loads.joints[k], joint_radius, 24)};
+            to::set_passive(p, disk, to::Passive::Solid);
+            auto nodes = to::nodes_near_segment(p, loads.joints[k], loads.joints[k], std::max(joint_radius, p.h));
+            to::add_force(p, static_cast<int>(c), nodes, loads.forces[c][k] / fmax);
+        }
+    if (p.loads.empty()) throw InputError("", "no load on the chassis");
+    // The targets: from 10 % down, never below what the passive (joint, base) regions take.
+    long solid = std::count(p.passive.begin(), p.passive.end(), to::Passive::Solid);
+    double floor_fraction = std::max(params.min_fraction, static_cast<double>(solid) / p.elements() + 0.01);
+    for (double v = std::max(params.start_fraction, floor_fraction + params.fraction_step); v >= floor_fraction - 1e-9;
+         v -= params.fraction_step)
+        p.volfrac_schedule.push_back(v);
+    to::Result r = to::optimize(p);
+    std::vector<Vec2> points = loads.joints;
+    points.push_back(innermost_point(base));
+    const std::vector<double>* keep = nullptr;
+    for (const to::Stage& st : r.stages) {
+        if (!to::check_connectivity(p, st.densities, points).connected) {
+            out.connected = keep != nullptr;
+            break;
+        }
+        keep = &st.densities;
+        out.volume_fraction = st.volfrac;
+    }
+    if (!keep) keep = &r.stages.front().densities;
+    out.load_cases = static_cast<int>(loads.forces.size());
+    return to::outline(p, *keep);
+}
+
 ChassisResult synthesize_chassis(const Scene& scene, const Simulation& sim, const Analysis& an,
                                  const ChassisParams& params, const GeometryParams& geometry) {
     Stopwatch sw;
@@ -45,10 +133,33 @@ ChassisResult synthesize_chassis(const Scene& scene, const Simulation& sim, cons
     }
     for (const Part& p : scene.parts)
         if (p.is_static && !p.hidden) base = unite(base, transformed(p.shape, p.pose));
-    (void)sim;
+    const Bounds2 box = scene_bounds(scene);
+    if (base.empty()) {  // no base drawn: a small stand under the middle of the mechanism
+        Vec2 c{box.center().x, box.min.y - 6};
+        base = {rectangle(c - Vec2{12, 3}, c + Vec2{12, 3})};
+    }
     const double jr = 0.5 * geometry.axle_diameter + geometry.hinge_wall + 1.0;
-    out.shape.outline = strut_chassis(joints, base, params.strut_width, jr);
-    out.method = "struts";
+    Paths disks;
+    for (Vec2 j : joints) disks = unite(disks, {circle(j, jr, 48)});
+    Loads loads = background_loads(scene, sim, params.max_load_cases);
+    if (params.use_topopt && !loads.joints.empty()) {
+        try {
+            Paths shape = topopt_chassis(base, loads, params, jr, box, out);
+            out.shape.outline = unite(unite(shape, base), disks);
+            out.method = "topopt";
+        } catch (const InputError& e) {
+            out.method = "";
+            out.note = "topology optimisation failed: ";
+            out.note.append(e.what());
+        }
+    }
+    if (out.method.empty()) {
+        out.shape.outline = strut_chassis(joints, base, params.strut_width, jr);
+        out.method = "struts";
+    }
+    // One piece: anything the contour left apart from the main component is bridged by struts.
+    if (to_polygons(out.shape.outline).size() > 1)
+        out.shape.outline = unite(out.shape.outline, strut_chassis(joints, base, params.strut_width, jr));
     out.area_mm2 = area(out.shape.outline);
     out.seconds = sw.seconds();
     return out;

@@ -16,7 +16,10 @@ struct ChassisParams {
     double young_mpa = 2300.0;   // ABS
     double poisson = 0.35;
     double start_fraction = 0.10;
-    double fraction_step = 0.01;
+    double fraction_step = 0.02;
+    int max_iterations = 30;     // per volume target
+    double tolerance = 0.03;     // density change that ends a target's iterations
+    int max_load_cases = 8;      // frames sampled uniformly over the period as load cases
     double min_fraction = 0.02;
     int smoothing = 3;           // box filter size
     double iso = 0.25;
@@ -33,6 +36,7 @@ struct ChassisResult {
     int load_cases = 0;
     double seconds = 0;
     bool connected = true;
+    std::string note;
 };
 
 ChassisResult synthesize_chassis(const Scene& scene, const Simulation& sim, const Analysis& an,

@@ -78,6 +78,9 @@ Json report_json(const PipelineResult& r) {
     j["collisions"] = r.verification.collisions;
     j["chassis_area_mm2"] = r.chassis.area_mm2;
     j["chassis_method"] = r.chassis.method;
+    if (!r.chassis.note.empty()) j["chassis_note"] = r.chassis.note;
+    j["chassis_volume_fraction"] = r.chassis.volume_fraction;
+    j["chassis_load_cases"] = r.chassis.load_cases;
     j["chassis"] = r.analysis.chassis >= 0;
     j["watertight"] = r.watertight();
     j["frames"] = r.simulation.frames.size();
