@@ -145,3 +145,74 @@ for k, c in enumerate([[220, -90], [220 + m * z, -90]]):
 joints[-2]["motor"] = {"speed": 180}
 parts.append({"name": "base", "box": [120, 8], "center": [180, -150], "static": True, "collide": 0})
 save("machine", {"name": "machine", "simulation": {"max_time": 4}, "parts": parts, "joints": joints})
+
+# ---- Algodoo scenes (.phn), written in Algodoo's format (metres, radians) --------------------
+def phn_geom(kind, gid, body, pos, angle, collide, glued, shape):
+    s = "Scene.add%s {\n    geomID := %d;\n    body := %d;\n    pos := [%.6f, %.6f];\n    angle := %.6f;\n" % (
+        kind, gid, body, pos[0], pos[1], angle)
+    s += "    collideSet := %d;\n    glued := %s;\n    density := 2.0;\n    friction := 0.5;\n" % (
+        collide, "true" if glued else "false")
+    s += "    restitution := 0.5;\n    zDepth := 1.0;\n    onCollide := (e)=>{};\n" + shape + "\n};\n"
+    return s
+
+def phn_box(gid, body, a, b, width, collide=0, glued=False):
+    c = [(a[0] + b[0]) / 2000, (a[1] + b[1]) / 2000]
+    length = math.hypot(b[0] - a[0], b[1] - a[1]) / 1000
+    ang = math.atan2(b[1] - a[1], b[0] - a[0])
+    return phn_geom("Box", gid, body, c, ang, collide, glued, "    size := [%.6f, %.6f]" % (length + width / 1000, width / 1000))
+
+def phn_hinge(g0, g0pos, g1, g1pos, motor=False, speed=0.0, ccw=True, kind="Hinge"):
+    s = "Scene.add%s {\n    geom0 := %d;\n    geom0pos := [%.6f, %.6f];\n    geom1 := %d;\n    geom1pos := [%.6f, %.6f];\n" % (
+        kind, g0, g0pos[0], g0pos[1], g1, g1pos[0], g1pos[1])
+    if kind == "Hinge":
+        s += "    motor := %s;\n    motorSpeed := %.6f;\n    motorTorque := 100.0;\n    ccw := %s;\n" % (
+            "true" if motor else "false", speed, "true" if ccw else "false")
+    s += "    size := 0.02;\n    distanceLimit := +inf;\n    impulseLimit := +inf\n};\n"
+    return s
+
+def local(a, b, p):  # point p (mm) in the frame of the box from a to b (metres)
+    c = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2]
+    ang = math.atan2(b[1] - a[1], b[0] - a[0])
+    d = [p[0] - c[0], p[1] - c[1]]
+    return [(math.cos(-ang) * d[0] - math.sin(-ang) * d[1]) / 1000, (math.sin(-ang) * d[0] + math.cos(-ang) * d[1]) / 1000]
+
+head = "\ufeff// FileVersion 21\n// %s: written by hand for fabsynth (not exported from Algodoo)\n\nSim -> {\n    frequency = 60.0\n};\n"
+
+# Four-bar with a glued base (boxes and hinges only).
+o1, o2, a = [0, 0], [100, 0], [0, 30]
+b = circ_int(a, 100, o2, 80)
+bars = {1: (o1, a, 10), 2: (a, b, 8), 3: (o2, b, 8)}
+s = head % "four-bar linkage"
+for g, (p, q, w) in bars.items(): s += phn_box(g, g, p, q, w)
+s += phn_box(4, 0, [-15, -45], [115, -45], 10, glued=True)
+s += phn_hinge(1, local(o1, a, o1), 0, [0, 0], True, math.pi, True)
+s += phn_hinge(1, local(o1, a, a), 2, local(a, b, a))
+s += phn_hinge(2, local(a, b, b), 3, local(o2, b, b))
+s += phn_hinge(3, local(o2, b, o2), 0, [o2[0] / 1000, o2[1] / 1000])
+open("fourbar.phn", "w").write(s)
+
+# Crank-slider: the slider box collides with two glued guides.
+a = [0, 25]; sx = math.sqrt(80 ** 2 - 25 ** 2); sl = [sx, 0]
+s = head % "crank-slider"
+s += phn_box(1, 1, [0, 0], a, 10) + phn_box(2, 2, a, sl, 8)
+s += phn_box(3, 3, [sx - 12, 0], [sx + 12, 0], 12, collide=1)
+s += phn_box(4, 0, [sx - 55, 9.2], [sx + 55, 9.2], 6, collide=1, glued=True)
+s += phn_box(5, 0, [sx - 55, -9.2], [sx + 55, -9.2], 6, collide=1, glued=True)
+s += phn_hinge(1, local([0, 0], a, [0, 0]), 0, [0, 0], True, math.pi, True)
+s += phn_hinge(1, local([0, 0], a, a), 2, local(a, sl, a))
+s += phn_hinge(2, local(a, sl, sl), 3, [0, 0])
+open("crank_slider.phn", "w").write(s)
+
+# Scotch yoke: a polygon with a hole (the yoke), a circle pin fixed to the crank.
+s = head % "Scotch yoke held by contacts"
+s += phn_box(1, 1, [0, 0], [20, 0], 10)
+s += phn_geom("Circle", 2, 2, [0.020, 0], 0, 1, False, "    radius := 0.004")
+outer = [[-0.012, -0.040], [0.012, -0.040], [0.012, 0.040], [-0.012, 0.040]]
+hole = [[-0.0043, 0.026], [0.0043, 0.026], [0.0043, -0.026], [-0.0043, -0.026]]
+surf = "    surfaces := [%s]" % ", ".join("[" + ", ".join("[%.6f, %.6f]" % tuple(p) for p in ring) + "]" for ring in (outer, hole))
+s += phn_geom("Polygon", 3, 3, [0.020, 0], 0, 1, False, surf)
+s += phn_box(4, 0, [-40, 43.2], [80, 43.2], 6, collide=1, glued=True)
+s += phn_box(5, 0, [-40, -43.2], [80, -43.2], 6, collide=1, glued=True)
+s += phn_hinge(1, local([0, 0], [20, 0], [0, 0]), 0, [0, 0], True, math.pi, True)
+s += phn_hinge(2, [0, 0], 1, local([0, 0], [20, 0], [20, 0]), kind="Fixjoint")
+open("yoke.phn", "w").write(s)

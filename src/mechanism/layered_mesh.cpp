@@ -180,16 +180,41 @@ Paths separate_touching_vertices(const Paths& section) {
 Mesh layered_mesh(const std::vector<Slab>& slabs) {
     MeshBuilder mb;
     const size_t n = slabs.size();
+    // Sections of consecutive slabs come from different Clipper operations: a vertex both share
+    // may be rounded one unit apart. Snap each slab's vertices onto the slab below's.
     std::vector<std::vector<IRing>> rings(n);
-    for (size_t k = 0; k < n; ++k) rings[k] = to_rings(slabs[k].section);
+    std::vector<Paths> sections(n);
+    for (size_t k = 0; k < n; ++k) {
+        rings[k] = to_rings(slabs[k].section);
+        if (k > 0 && !rings[k - 1].empty()) {
+            PointGrid below;
+            below.add(rings[k - 1]);
+            std::vector<IRing> snapped;
+            for (const IRing& r : rings[k]) {
+                IRing q;
+                for (IP p : r) {
+                    IP s = below.snap(p);
+                    if (q.empty() || !(q.back() == s)) q.push_back(s);
+                }
+                while (q.size() > 1 && q.front() == q.back()) q.pop_back();
+                if (q.size() >= 3) snapped.push_back(q);
+            }
+            rings[k].swap(snapped);
+        }
+        for (const IRing& r : rings[k]) {
+            Path ring;
+            for (IP p : r) ring.push_back({p.x / kClipperScale, p.y / kClipperScale});
+            sections[k].push_back(ring);
+        }
+    }
     std::vector<PointGrid> grids(n + 1);
     std::vector<double> zl(n + 1);
     for (size_t k = 0; k <= n; ++k) zl[k] = k < n ? slabs[k].z0 : slabs[n - 1].z1;
     // Caps at every level: below \ above faces up, above \ below faces down.
     std::vector<std::vector<IRing>> up(n + 1), down(n + 1);
     for (size_t k = 0; k <= n; ++k) {
-        Paths below = k > 0 ? slabs[k - 1].section : Paths{};
-        Paths above = k < n ? slabs[k].section : Paths{};
+        Paths below = k > 0 ? sections[k - 1] : Paths{};
+        Paths above = k < n ? sections[k] : Paths{};
         up[k] = to_rings(above.empty() ? below : difference(below, above));
         down[k] = to_rings(below.empty() ? above : difference(above, below));
         if (k > 0) grids[k].add(rings[k - 1]);

@@ -1,0 +1,153 @@
+// End to end on every bundled example: proven-optimal layouts, watertight meshes, no collision
+// over all frames; a mirrored mechanism gives the same figures; meshes of carved stacks close.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "mechanism/layered_mesh.h"
+#include "mechanism/pipeline.h"
+
+using namespace fab;
+using namespace fab::mechanism;
+
+namespace {
+
+std::string example(const std::string& name) {
+    return std::string(FABSYNTH_SOURCE_DIR) + "/examples/mechanism/" + name;
+}
+
+PipelineResult run(const std::string& path) {
+    PipelineParams p;
+    p.csp.seconds = 30;
+    return run_pipeline(read_scene(path), p, path);
+}
+
+Scene mirrored(Scene s) {
+    for (Part& p : s.parts) {
+        for (Path& ring : p.shape) {
+            for (Vec2& v : ring) v.x = -v.x;
+            ring = reversed(ring);
+        }
+        p.pose.position.x = -p.pose.position.x;
+        p.pose.angle = -p.pose.angle;
+    }
+    for (Joint& j : s.joints) {
+        j.anchor.x = -j.anchor.x;
+        j.motor.speed_deg_s = -j.motor.speed_deg_s;
+    }
+    return s;
+}
+
+}  // namespace
+
+class Examples : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Examples, OptimalWatertightCollisionFree) {
+    PipelineResult r = run(example(GetParam()));
+    EXPECT_TRUE(r.depth.optimal);
+    EXPECT_EQ(r.verification.collisions, 0) << (r.verification.examples.empty() ? "" : r.verification.examples[0].a + " / " + r.verification.examples[0].b);
+    for (size_t k = 0; k < r.meshes.size(); ++k) {
+        EXPECT_TRUE(r.checks[k].watertight()) << r.solids[k].name << ": open " << r.checks[k].open_edges
+                                              << ", non-manifold " << r.checks[k].non_manifold_edges;
+        EXPECT_GT(r.meshes[k].volume(), 0) << r.solids[k].name;
+    }
+    // Every part lies within its interval's z range.
+    for (const PartSolid& s : r.solids) {
+        if (s.part < 0 || s.slabs.empty()) continue;
+        EXPECT_GE(s.slabs.front().z0, z_bottom(r.depth.l[s.node], {}) - 1e-9) << s.name;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Mechanism, Examples,
+                         ::testing::Values("fourbar.json", "crank_slider.json", "gear_train.json", "scissor.json",
+                                           "wheel_arm.json", "three_leg.json", "yoke_fins.json", "machine.json",
+                                           "fourbar.phn", "crank_slider.phn", "yoke.phn"),
+                         [](const auto& info) {
+                             std::string n = info.param;
+                             for (char& c : n) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return n;
+                         });
+
+TEST(Pipeline, SpecificExamplesBehaveAsDesigned) {
+    PipelineResult yoke = run(example("yoke_fins.json"));
+    int fins = 0;
+    for (const PartSolid& s : yoke.solids) fins += s.name == "yoke" ? s.fins : 0;
+    EXPECT_GE(fins, 2);  // the free yoke is held by fins in both guides
+    PipelineResult scissor = run(example("scissor.json"));
+    EXPECT_EQ(scissor.analysis.chassis, -1);  // no chassis: hidden driver only
+    EXPECT_EQ(scissor.solids.size(), 4u);
+    PipelineResult machine = run(example("machine.json"));
+    EXPECT_GE(machine.solids.size(), 16u);
+    EXPECT_EQ(machine.chassis.method, "topopt");
+}
+
+TEST(Pipeline, MirroredMechanismGivesTheSameFigures) {
+    Scene s = read_scene(example("wheel_arm.json"));
+    PipelineParams p;
+    PipelineResult a = run_pipeline(s, p), b = run_pipeline(mirrored(s), p);
+    Json ja = report_json(a), jb = report_json(b);
+    for (const char* k : {"parts", "layers_total", "inclusions", "layerings", "csp_optimal", "collisions", "watertight"})
+        EXPECT_EQ(ja[k], jb[k]) << k;
+    EXPECT_EQ(a.simulation.frames.size(), b.simulation.frames.size());
+}
+
+TEST(LayeredMesh, CarvedStackIsClosedWithTheRightVolume) {
+    Paths plate = {rectangle({0, 0}, {40, 20})};
+    Paths slot = difference(plate, {rectangle({10, 5}, {30, 15})});
+    Paths pinched = difference(plate, {rectangle({0, 5}, {20, 15}), rectangle({20, 0}, {30, 5})});
+    std::vector<Slab> slabs{{0, 2, plate}, {2, 2.4, slot}, {2.4, 4.4, slot}, {4.4, 5, pinched}, {5, 7, plate}};
+    Mesh m = layered_mesh(slabs);
+    MeshCheck c = check_mesh(m);
+    EXPECT_TRUE(c.watertight()) << c.open_edges << " " << c.non_manifold_edges;
+    double expect = 0;
+    for (const Slab& s : slabs) expect += area(s.section) * (s.z1 - s.z0);
+    EXPECT_NEAR(m.volume(), expect, 1e-6 * expect);
+}
+
+TEST(Cli, BadScenesExitTwoWithoutOutput) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / "fabsynth_mechanism_cli";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    auto write = [&](const std::string& name, const std::string& text) {
+        std::FILE* f = std::fopen((dir / name).c_str(), "w");
+        std::fputs(text.c_str(), f);
+        std::fclose(f);
+        return (dir / name).string();
+    };
+    const std::string bin = FABSYNTH_BINARY;
+    std::vector<std::string> bad = {
+        write("empty.json", R"({"parts": []})"),
+        write("cross.json", R"({"parts": [{"name": "x", "polygon": [[0,0],[10,10],[10,0],[0,10]]}]})"),
+        write("ghost.json", R"({"parts": [{"name": "x", "box": [5, 5]}], "joints": [{"a": "x", "b": "y", "anchor": [0, 0]}]})"),
+        write("nan.phn", "Scene.addBox { geomID := 1; body := 1; pos := [NaN, 0]; size := [1, 1] };"),
+        write("broken.json", "{\"parts\": [")};
+    for (const std::string& scene : bad) {
+        fs::path out = dir / "out";
+        std::string cmd = bin + " mechanism " + scene + " -o " + out.string() + " 2>" + (dir / "err.txt").string();
+        int rc = std::system(cmd.c_str());
+        EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2) << scene;
+        EXPECT_FALSE(fs::exists(out)) << scene;
+        std::FILE* f = std::fopen((dir / "err.txt").c_str(), "r");
+        char line[512] = {0};
+        ASSERT_TRUE(std::fgets(line, sizeof line, f));
+        std::fclose(f);
+        EXPECT_EQ(std::string(line).rfind("fabsynth: error: " + scene, 0), 0u) << line;
+    }
+}
+
+TEST(Cli, WritesEveryOutput) {
+    namespace fs = std::filesystem;
+    fs::path out = fs::temp_directory_path() / "fabsynth_mechanism_out";
+    fs::remove_all(out);
+    std::string cmd = std::string(FABSYNTH_BINARY) + " mechanism " + example("fourbar.json") + " -o " + out.string() +
+                      " --quiet > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    for (const char* f : {"layout.json", "frames.json", "layout.svg", "report.json", "parts/crank.stl", "parts/chassis.stl"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    Json report = read_json_file((out / "report.json").string());
+    EXPECT_EQ(report["collisions"], 0);
+    EXPECT_EQ(report["csp_optimal"], true);
+    EXPECT_EQ(report["parts"], 4);
+}
