@@ -136,7 +136,7 @@ std::vector<IP> refined(IP a, IP b, const PointGrid& grid) {
 }  // namespace
 
 Paths separate_touching_vertices(const Paths& section) {
-    const double delta = 6.0 / kClipperScale;  // more than the on-segment tolerance
+    const double delta = 50.0 / kClipperScale;  // far more than the snapping and on-segment tolerances
     std::map<IP, int> count;
     for (const Path& ring : section)
         for (Vec2 v : ring) ++count[to_ip(v)];
@@ -154,25 +154,27 @@ Paths separate_touching_vertices(const Paths& section) {
     bool shared = false;
     for (auto& [p, c] : count) shared |= c > 1;
     if (!shared && push.empty()) return section;
-    Paths out = section;
-    for (size_t r = 0; r < section.size(); ++r) {
-        const Path& ring = section[r];
+    Paths out;
+    for (const Path& ring : section) {
         const size_t n = ring.size();
+        Path q;
         for (size_t k = 0; k < n; ++k) {
             IP ip = to_ip(ring[k]);
             if (auto it = push.find(ip); it != push.end()) {
-                out[r][k] = ring[k] + it->second;
+                q.push_back(ring[k] + it->second);
                 continue;
             }
-            if (count[ip] < 2) continue;
-            // Shared vertex: each occurrence moves into its own material (the left side).
             Vec2 a = ring[(k + n - 1) % n], p = ring[k], b = ring[(k + 1) % n];
-            Vec2 d1 = p - a, d2 = b - p;
-            if (norm(d1) <= 0 || norm(d2) <= 0) continue;
-            Vec2 inward = perp(d1 / norm(d1)) + perp(d2 / norm(d2));
-            if (norm(inward) < 1e-9) inward = perp(d1 / norm(d1));
-            out[r][k] = p + inward / norm(inward) * delta;
+            if (count[ip] < 2 || norm(p - a) < 3 * delta || norm(b - p) < 3 * delta) {
+                q.push_back(p);
+                continue;
+            }
+            // Shared vertex: cut the corner of this occurrence by a tiny chord. The ring does
+            // not cross itself, so the chords of the occurrences lie in disjoint sectors.
+            q.push_back(p + (a - p) / norm(a - p) * delta);
+            q.push_back(p + (b - p) / norm(b - p) * delta);
         }
+        out.push_back(q);
     }
     return out;
 }

@@ -95,7 +95,9 @@ TEST(Pipeline, MirroredMechanismGivesTheSameFigures) {
 TEST(LayeredMesh, CarvedStackIsClosedWithTheRightVolume) {
     Paths plate = {rectangle({0, 0}, {40, 20})};
     Paths slot = difference(plate, {rectangle({10, 5}, {30, 15})});
-    Paths pinched = difference(plate, {rectangle({0, 5}, {20, 15}), rectangle({20, 0}, {30, 5})});
+    // Two cut-outs touching at (20, 14): part_geometry separates such touching vertices.
+    Paths pinched = separate_touching_vertices(
+        difference(plate, {rectangle({0, 6}, {20, 14}), rectangle({20, 14}, {34, 20})}));
     std::vector<Slab> slabs{{0, 2, plate}, {2, 2.4, slot}, {2.4, 4.4, slot}, {4.4, 5, pinched}, {5, 7, plate}};
     Mesh m = layered_mesh(slabs);
     MeshCheck c = check_mesh(m);
