@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/vec.h"
@@ -34,6 +35,13 @@ struct Volume {
     std::string name;
     int extruder = 1;  // 1-based, like PrusaSlicer
     Mesh mesh;
+    int object = 0;  // index of the object (3MF build item, AMF instance) it belongs to
+
+    Volume() = default;
+    Volume(std::string n, int e, Mesh m, int o = 0)
+        : name(std::move(n)), extruder(e), mesh(std::move(m)), object(o) {}
+    // {name, extruder, object, mesh}: the order callers used while `object` came before `mesh`.
+    Volume(std::string n, int e, int o, Mesh m) : Volume(std::move(n), e, std::move(m), o) {}
 };
 struct Model {
     std::vector<Volume> volumes;
@@ -45,6 +53,7 @@ struct MeshCheck {
     long non_manifold_edges = 0; // edges used by more than two triangles
     long degenerate_triangles = 0;
     long duplicate_triangles = 0;
+    long parts = 0;  // shells: triangles joined across edges used exactly twice (admesh's parts)
     bool watertight() const { return open_edges == 0 && non_manifold_edges == 0; }
 };
 
