@@ -186,7 +186,7 @@ ExportResult write_outputs(const PipelineResult& r, const std::string& outdir, c
         std::string name = file_name(r.solids[k].name);
         while (!used.insert(name).second) name += "_";
         write_stl((fs::path(outdir) / "parts" / (name + ".stl")).string(), r.meshes[k]);
-        model.volumes.push_back({r.solids[k].name, 1, r.meshes[k]});
+        model.volumes.push_back(Volume(r.solids[k].name, 1, r.meshes[k], static_cast<int>(k)));  // one object each
     }
     try {
         write_3mf((fs::path(outdir) / "mechanism.3mf").string(), model);
