@@ -124,7 +124,10 @@ std::string layout_svg(const PipelineResult& r) {
         for (const Path& ring : transformed(part.shape, part.pose)) {
             for (size_t k = 0; k < ring.size(); ++k) {
                 Vec2 q{pad + (ring[k].x - b.min.x) * scale, pad + 10 + (b.max.y - ring[k].y) * scale};
-                d += (k ? "L" : "M") + fmt(q.x) + "," + fmt(q.y);
+                d += k ? 'L' : 'M';
+                d += fmt(q.x);
+                d += ',';
+                d += fmt(q.y);
             }
             d += "Z";
         }
