@@ -39,7 +39,8 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         for (int v : r.depth.conflict) parts += (parts.empty() ? "" : ", ") + r.analysis.names[v];
         for (const std::string& s : r.depth.conflict_rules) rules += (rules.empty() ? "" : "; ") + s;
         if (r.depth.timed_out)
-            throw InputError(file, "no depth layout found within the CSP time limit (raise --csp-seconds)");
+            throw InputError(file, "no depth layout found within the CSP time limit (raise --csp-seconds); "
+                                   "the rules most likely in conflict involve parts " + parts + " (" + rules + ")");
         throw InputError(file, "no depth layout exists (thesis Fig. 2.6): parts " + parts +
                                    " cannot be layered or included (" + rules + ")");
     }
