@@ -49,20 +49,20 @@ save("crank_slider", {"name": "crank_slider", "simulation": {"max_time": 8}, "pa
     {"type": "hinge", "a": "crank", "b": "rod", "anchor": a},
     {"type": "hinge", "a": "rod", "b": "slider", "anchor": [sx, 0]}]})
 
-# Gear train with a cyclic interaction: four equal gears on a square mesh in a ring; the
-# diagonal pairs overlap (they are in other collision groups) and the drive is a motor.
-m, z = 3.0, 16
-pitch = m * z  # centre distance of two meshing gears
-centres = [[0, 0], [pitch, 0], [pitch, pitch], [0, pitch]]
-masks = [1 | 2, 1 | 4, 4 | 8, 2 | 8]  # neighbours share a bit, diagonals do not
-parts, joints = [], []
-for k, c in enumerate(centres):
-    name = "gear%d" % k
-    parts.append({"name": name, "gear": z, "module": m, "center": c, "angle": (0 if k % 2 == 0 else 180.0 / z),
-                  "collide": masks[k]})
-    joints.append({"type": "hinge", "a": name, "b": "background", "anchor": c})
-joints[0]["motor"] = {"speed": 90}
-parts.append({"name": "base", "box": [30, 8], "center": [pitch / 2, -35], "static": True, "collide": 0})
+# Gear train with a cyclic interaction: the driver X meshes G1 and G2, which overlap each other
+# (other collision groups) and each sweep across the other's axle: G1 and G2 must be layered,
+# and X spans both layers (thesis 2.1.5, "Gear Train": layering between the two central gears).
+m, z = 2.5, 20
+d = m * z  # centre distance of two meshing gears
+g1, g2 = [0, 0], [20, 0]
+x = [10, round(math.sqrt(d * d - 10 * 10), 4)]
+parts = [{"name": "G1", "gear": z, "module": m, "center": g1, "collide": 1},
+         {"name": "G2", "gear": z, "module": m, "center": g2, "angle": 9.0, "collide": 2},
+         {"name": "X", "gear": z, "module": m, "center": x, "collide": 3},
+         {"name": "base", "box": [40, 8], "center": [10, -45], "static": True, "collide": 0}]
+joints = [{"type": "hinge", "a": "X", "b": "background", "anchor": x, "motor": {"speed": 90}},
+          {"type": "hinge", "a": "G1", "b": "background", "anchor": g1},
+          {"type": "hinge", "a": "G2", "b": "background", "anchor": g2}]
 save("gear_train", {"name": "gear_train", "simulation": {"max_time": 4.5}, "parts": parts, "joints": joints})
 
 # Scissor linkage: no chassis; driven by a hidden anchor and a hidden crank (simulated only).

@@ -77,6 +77,9 @@ TEST(Pipeline, SpecificExamplesBehaveAsDesigned) {
     PipelineResult scissor = run(example("scissor.json"));
     EXPECT_EQ(scissor.analysis.chassis, -1);  // no chassis: hidden driver only
     EXPECT_EQ(scissor.solids.size(), 4u);
+    PipelineResult gears = run(example("gear_train.json"));
+    ASSERT_EQ(gears.graph.layerings.size(), 1u);  // the two central gears
+    EXPECT_EQ(gears.analysis.names[gears.graph.layerings[0].a] + gears.analysis.names[gears.graph.layerings[0].b], "G1G2");
     PipelineResult machine = run(example("machine.json"));
     EXPECT_GE(machine.solids.size(), 16u);
     EXPECT_EQ(machine.chassis.method, "topopt");
