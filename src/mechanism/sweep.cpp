@@ -1,0 +1,113 @@
+#include "mechanism/sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace fab::mechanism {
+
+std::vector<Pose> relative_track(const Simulation& sim, int i, int j) {
+    std::vector<Pose> out;
+    out.reserve(sim.frames.size());
+    for (const Frame& f : sim.frames)
+        out.push_back(i == kBackground ? f.poses[j] : relative(f.poses[i], f.poses[j]));
+    return out;
+}
+
+double shape_radius(const Paths& p) {
+    double r = 0;
+    for (const Path& ring : p)
+        for (Vec2 v : ring) r = std::max(r, norm(v));
+    return r;
+}
+
+std::vector<Pose> densify(const std::vector<Pose>& track, double r, double max_step) {
+    std::vector<Pose> out;
+    if (track.empty()) return out;
+    out.push_back(track[0]);
+    auto moved = [&](const Pose& a, const Pose& b) {
+        return distance(a.position, b.position) + std::abs(b.angle - a.angle) * r;
+    };
+    for (size_t t = 1; t < track.size(); ++t) {
+        const Pose& a = track[t - 1];
+        const Pose& b = track[t];
+        int steps = std::clamp(static_cast<int>(std::ceil(moved(a, b) / max_step)), 1, 2000);
+        for (int s = 1; s <= steps; ++s) {
+            double u = static_cast<double>(s) / steps;
+            Pose p{a.position * (1 - u) + b.position * u, a.angle * (1 - u) + b.angle * u};
+            if (moved(out.back(), p) < 0.02) continue;
+            out.push_back(p);
+        }
+    }
+    return out;
+}
+
+namespace {
+
+bool boxes_meet(const Bounds2& a, const Bounds2& b) {
+    return !a.empty() && !b.empty() && a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y &&
+           b.min.y <= a.max.y;
+}
+
+// The shape (radius r about its origin) placed with its origin at c can reach the box.
+bool near(Vec2 c, double r, const Bounds2& b) {
+    return c.x + r >= b.min.x && c.x - r <= b.max.x && c.y + r >= b.min.y && c.y - r <= b.max.y;
+}
+
+}  // namespace
+
+Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& poses) {
+    if (target.empty() || shape.empty()) return target;
+    const double r = shape_radius(shape);
+    Bounds2 tb = bounds(target);
+    Paths batch;
+    int in_batch = 0;
+    auto flush = [&] {
+        if (batch.empty()) return;
+        target = difference(target, batch);
+        batch.clear();
+        in_batch = 0;
+        tb = bounds(target);
+    };
+    for (const Pose& p : poses) {
+        if (!near(p.position, r, tb)) continue;
+        Paths copy = transformed(shape, p);
+        if (!boxes_meet(bounds(copy), tb)) continue;
+        batch.insert(batch.end(), copy.begin(), copy.end());
+        if (++in_batch == 4) flush();
+        if (target.empty()) return target;
+    }
+    flush();
+    return target;
+}
+
+bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses, double min_area) {
+    if (target.empty() || shape.empty()) return false;
+    const double r = shape_radius(shape);
+    const Bounds2 tb = bounds(target);
+    for (const Pose& p : poses) {
+        if (!near(p.position, r, tb)) continue;
+        Paths copy = transformed(shape, p);
+        if (!boxes_meet(bounds(copy), tb)) continue;
+        if (area(intersection(target, copy)) > min_area) return true;
+    }
+    return false;
+}
+
+Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses) {
+    std::vector<Paths> sets;
+    for (const Pose& p : poses) sets.push_back(transformed(shape, p));
+    if (sets.empty()) return {};
+    while (sets.size() > 1) {
+        std::vector<Paths> next;
+        for (size_t k = 0; k < sets.size(); k += 4) {
+            Paths group;
+            for (size_t m = k; m < std::min(sets.size(), k + 4); ++m) group.insert(group.end(), sets[m].begin(), sets[m].end());
+            next.push_back(unite(group));
+        }
+        sets.swap(next);
+    }
+    return unite(sets[0]);
+}
+
+}  // namespace fab::mechanism
