@@ -1,0 +1,1 @@
+fabsynth_module(slicer fabsynth_core embree3)

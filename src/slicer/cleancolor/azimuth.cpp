@@ -1,0 +1,110 @@
+// Thesis 1.2 "Optimizing print azimuth": Θmin = argmin_Θ (I_R(Θ) + I_L(Θ)) on layer images.
+#include "slicer/cleancolor/azimuth.h"
+
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+#include "core/bitmap.h"
+
+namespace fab::cleancolor {
+
+Vec2 layers_center(const std::vector<ColorLayer>& layers) {
+    Bounds2 b;
+    for (const ColorLayer& l : layers)
+        for (const Paths& r : l.regions) b.add(bounds(r));
+    return b.empty() ? Vec2{} : b.center();
+}
+
+void rotate_layers(std::vector<ColorLayer>& layers, double theta_deg, Vec2 center) {
+    const double t = deg2rad(theta_deg);
+    for (ColorLayer& l : layers) {
+        for (Paths& r : l.regions) r = rotate(r, t, center);
+        for (Stroke& s : l.strokes)
+            for (Vec2& p : s.points) p = center + rotate(p - center, t);
+    }
+}
+
+namespace {
+
+std::vector<int> sampled_layers(size_t n, int max_layers) {
+    std::vector<int> idx;
+    if (max_layers <= 0 || int(n) <= max_layers) {
+        for (size_t k = 0; k < n; ++k) idx.push_back(int(k));
+        return idx;
+    }
+    for (int k = 0; k < max_layers; ++k) idx.push_back(int((k + 0.5) * n / max_layers));
+    return idx;
+}
+
+double layer_interference(const ColorLayer& layer, const std::vector<Vec2>& offsets, double t,
+                          Vec2 center, double res) {
+    const int ne = int(layer.regions.size());
+    std::vector<Paths> rot(ne);
+    Bounds2 b;
+    for (int e = 0; e < ne; ++e) {
+        rot[e] = rotate(layer.regions[e], t, center);
+        b.add(bounds(rot[e]));
+    }
+    if (b.empty()) return 0;
+    // Frame anchored at the turned layer's own corner: translating the input changes nothing.
+    GridFrame f = GridFrame::covering(b, res, 2);
+    std::vector<Bitmap> img(ne);
+    for (int e = 0; e < ne; ++e) img[e] = rasterize(rot[e], f);
+    long count = 0;
+    for (int e = 0; e < ne; ++e)
+        for (int i = 0; i < int(offsets.size()) && i < ne; ++i) {
+            if (i == e) continue;
+            Vec2 d = offsets[i] - offsets[e];
+            int si = int(std::lround(d.x / res)), sj = int(std::lround(d.y / res));
+            for (int j = 0; j < f.height; ++j)
+                for (int k = 0; k < f.width; ++k) {
+                    if (!img[e].at(k, j)) continue;
+                    int a = k + si, c = j + sj;  // idle nozzle i's pixel
+                    if (!f.inside(a, c)) continue;
+                    for (int o = 0; o < ne; ++o)
+                        if (o != i && img[o].at(a, c)) {
+                            ++count;
+                            break;
+                        }
+                }
+        }
+    return count * res * res;
+}
+
+}  // namespace
+
+double interference_volume(const std::vector<ColorLayer>& layers, const std::vector<Vec2>& offsets,
+                           double theta_deg, const AzimuthParams& params) {
+    const std::vector<int> idx = sampled_layers(layers.size(), params.max_layers);
+    const Vec2 center = layers_center(layers);
+    const double t = deg2rad(theta_deg);
+    std::vector<double> v(idx.size());
+    tbb::parallel_for(size_t(0), idx.size(), [&](size_t k) {
+        const ColorLayer& l = layers[idx[k]];
+        v[k] = layer_interference(l, offsets, t, center, params.resolution) * l.height;
+    });
+    double sum = 0;
+    for (double x : v) sum += x;
+    return idx.empty() ? 0 : sum * double(layers.size()) / double(idx.size());
+}
+
+AzimuthResult optimize_azimuth(const std::vector<ColorLayer>& layers,
+                               const std::vector<Vec2>& offsets, const AzimuthParams& params) {
+    AzimuthResult r;
+    const double step = params.step_deg > 0 ? params.step_deg : 10;
+    for (double a = 0; a < 360 - 1e-9; a += step) {
+        r.angles_deg.push_back(a);
+        r.volumes.push_back(interference_volume(layers, offsets, a, params));
+    }
+    r.volume_at_zero = r.volumes.empty() ? 0 : r.volumes[0];
+    r.volume_best = r.volume_at_zero;
+    for (size_t k = 0; k < r.volumes.size(); ++k)
+        if (r.volumes[k] < r.volume_best - 1e-9) {  // ties keep the smaller angle
+            r.volume_best = r.volumes[k];
+            r.best_deg = r.angles_deg[k];
+        }
+    return r;
+}
+
+}  // namespace fab::cleancolor

@@ -1,0 +1,134 @@
+// Thesis 1.4.3 "Ordering of perimeters": inclusion tree by flood fill, post-order traversal.
+#include "slicer/cleancolor/inclusion_tree.h"
+
+#include <algorithm>
+#include <functional>
+#include <set>
+
+#include "core/bitmap.h"
+#include "slicer/cleancolor/raster_util.h"
+
+namespace fab::cleancolor {
+
+double stroke_length(const Stroke& s) {
+    double len = 0;
+    const Path& p = s.points;
+    for (size_t k = 1; k < p.size(); ++k) len += distance(p[k - 1], p[k]);
+    if (s.closed && p.size() > 2) len += distance(p.back(), p.front());
+    return len;
+}
+
+InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const InclusionParams& params) {
+    InclusionTree tree;
+    Bounds2 b;
+    for (const Stroke& s : strokes) b.add(bounds(s.points));
+    if (b.empty()) {
+        tree.nodes.push_back({});
+        return tree;
+    }
+    const GridFrame frame = GridFrame::covering(b, params.resolution, 3);
+    const int w = frame.width, h = frame.height;
+    // Path pixels carry their stroke index; the rest are labelled by zone (flood fill).
+    LabelGrid path(frame, -1), zone(frame, -1);
+    for (int s = 0; s < int(strokes.size()); ++s)
+        if (strokes[s].closed)
+            for_each_path_pixel(frame, strokes[s].points, true, [&](int i, int j) {
+                if (frame.inside(i, j)) path.at(i, j) = s;
+            });
+    int zones = 0;
+    std::vector<std::pair<int, int>> stack;
+    for (int j0 = 0; j0 < h; ++j0)
+        for (int i0 = 0; i0 < w; ++i0) {
+            if (path.at(i0, j0) >= 0 || zone.at(i0, j0) >= 0) continue;
+            const int z = zones++;
+            zone.at(i0, j0) = z;
+            stack.push_back({i0, j0});
+            while (!stack.empty()) {
+                auto [i, j] = stack.back();
+                stack.pop_back();
+                const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+                for (int k = 0; k < 4; ++k) {
+                    int a = i + di[k], c = j + dj[k];
+                    if (!frame.inside(a, c) || path.at(a, c) >= 0 || zone.at(a, c) >= 0) continue;
+                    zone.at(a, c) = z;
+                    stack.push_back({a, c});
+                }
+            }
+        }
+    // Graph: zone nodes [0, zones), path nodes zones + stroke index.
+    const int n = zones + int(strokes.size());
+    std::vector<std::set<int>> adj(n);
+    auto link = [&](int a, int c) {
+        if (a == c) return;
+        adj[a].insert(c);
+        adj[c].insert(a);
+    };
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            int p = path.at(i, j);
+            if (p < 0) continue;
+            for (int dj = -1; dj <= 1; ++dj)
+                for (int di = -1; di <= 1; ++di) {
+                    int a = i + di, c = j + dj;
+                    if (!frame.inside(a, c)) continue;
+                    if (path.at(a, c) >= 0) link(zones + p, zones + path.at(a, c));
+                    else if (di == 0 || dj == 0) link(zones + p, zone.at(a, c));
+                }
+        }
+    // Open paths hang under the zone of their first point that is not on a cyclic path.
+    std::vector<std::vector<int>> open_in_zone(zones);
+    for (int s = 0; s < int(strokes.size()); ++s) {
+        if (strokes[s].closed) continue;
+        int z = 0;
+        for (Vec2 p : strokes[s].points) {
+            int i = frame.col(p.x), j = frame.row(p.y);
+            if (frame.inside(i, j) && zone.at(i, j) >= 0) {
+                z = zone.at(i, j);
+                break;
+            }
+        }
+        open_in_zone[z].push_back(s);
+    }
+    // Breadth-first from the zone touching the border (pixel (0,0) is in it: margin).
+    std::vector<int> node_of(n, -1);
+    std::vector<double> len(strokes.size());
+    for (size_t s = 0; s < strokes.size(); ++s) len[s] = stroke_length(strokes[s]);
+    tree.nodes.push_back({true, -1, -1, {}});
+    node_of[zone.at(0, 0)] = 0;
+    std::vector<int> queue{zone.at(0, 0)};
+    for (size_t q = 0; q < queue.size(); ++q) {
+        const int g = queue[q], t = node_of[g];
+        auto add_child = [&](int graph_node, bool is_zone, int stroke) {
+            int id = int(tree.nodes.size());
+            tree.nodes.push_back({is_zone, stroke, t, {}});
+            tree.nodes[t].children.push_back(id);
+            if (graph_node >= 0) {
+                node_of[graph_node] = id;
+                queue.push_back(graph_node);
+            }
+        };
+        for (int m : adj[g])
+            if (node_of[m] < 0) add_child(m, m < zones, m < zones ? -1 : m - zones);
+        if (g < zones)
+            for (int s : open_in_zone[g]) add_child(-1, false, s);
+    }
+    // Children by decreasing length (a zone counts the length of the paths it contains).
+    std::vector<double> weight(tree.nodes.size(), 0);
+    for (int id = int(tree.nodes.size()) - 1; id >= 0; --id) {
+        InclusionNode& nd = tree.nodes[id];
+        if (!nd.zone) weight[id] = len[nd.stroke];
+        else
+            for (int c : nd.children) weight[id] += weight[c];
+    }
+    for (InclusionNode& nd : tree.nodes)
+        std::stable_sort(nd.children.begin(), nd.children.end(),
+                         [&](int a, int c) { return weight[a] > weight[c]; });
+    std::function<void(int)> visit = [&](int id) {
+        for (int c : tree.nodes[id].children) visit(c);
+        if (!tree.nodes[id].zone) tree.order.push_back(tree.nodes[id].stroke);
+    };
+    visit(0);
+    return tree;
+}
+
+}  // namespace fab::cleancolor

@@ -1,0 +1,283 @@
+// Thesis 1.4.4 "Navigation": the navigation graph (nodes, pathways, edges, edge costs).
+#include "slicer/cleancolor/navigation_graph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "slicer/cleancolor/feature_transform.h"
+#include "slicer/cleancolor/raster_util.h"
+
+namespace fab::cleancolor {
+
+namespace {
+
+struct Builder {
+    NavigationGraph& g;
+    std::vector<int> head, next;  // nodes per cell (linked lists)
+    std::vector<char> rampart;
+
+    int add(int cell, int stroke, NodeKind kind) {
+        for (int n = head[cell]; n >= 0; n = next[n])
+            if (g.stroke[n] == stroke) return n;  // one node per stroke (or -1) per cell
+        int id = g.size();
+        g.cell.push_back(cell);
+        g.stroke.push_back(stroke);
+        g.kind.push_back(kind);
+        g.visibility.push_back(0);
+        rampart.push_back(0);
+        next.push_back(head[cell]);
+        head[cell] = id;
+        return id;
+    }
+};
+
+// Colour index per world pixel (-1 empty), the slice image of 1.4.1.
+LabelGrid colour_image(const std::vector<Paths>& regions, double res) {
+    Bounds2 b;
+    for (const Paths& r : regions) b.add(bounds(r));
+    if (b.empty()) b.add(Vec2{0, 0});
+    LabelGrid img(GridFrame::covering(b, res, 2), -1);
+    for (int e = 0; e < int(regions.size()); ++e) {
+        if (regions[e].empty()) continue;
+        Bitmap m = rasterize(regions[e], img.frame);
+        for (size_t k = 0; k < m.data.size(); ++k)
+            if (m.data[k]) img.data[k] = e;
+    }
+    return img;
+}
+
+}  // namespace
+
+NavigationGraph navigation_graph(const NavigationInput& in, const NavigationParams& p) {
+    NavigationGraph g;
+    const double res = p.resolution;
+    std::vector<Vec2> off = in.offsets;
+    if (off.empty()) off.push_back({0, 0});
+    const int ne = int(off.size());
+    auto ext = [&](const Stroke& s) { return std::clamp(s.extruder, 0, ne - 1); };
+
+    Bounds2 b, world;
+    for (const Stroke& s : in.strokes)
+        for (Vec2 q : s.points) {
+            world.add(q);
+            for (int i = 0; i < ne; ++i)
+                if (i == ext(s) || s.closed) b.add(q - off[i]);
+        }
+    for (const Path& ring : in.channel)
+        for (Vec2 q : ring)
+            for (int i = 0; i < ne; ++i) b.add(q - off[i]);
+    for (const Paths& r : in.regions) world.add(bounds(r));
+    if (b.empty()) return g;
+    const double radius_px = p.go_around * p.nozzle / res;
+    g.frame = GridFrame::covering(b, res, int(std::ceil(radius_px)) + 4);
+    const GridFrame& f = g.frame;
+    const int w = f.width, h = f.height;
+    const double extent = std::max({world.size().x, world.size().y, 1.0});
+    g.stroke_nodes.resize(in.strokes.size());
+
+    Builder bl{g, std::vector<int>(size_t(w) * h, -1), {}, {}};
+    auto cell_of = [&](int i, int j) { return j * w + i; };
+
+    // Print nodes (carriage cells while printing) and ghost nodes (other extruders' frames).
+    for (int s = 0; s < int(in.strokes.size()); ++s) {
+        const Stroke& st = in.strokes[s];
+        if (st.points.empty()) continue;
+        const int e = ext(st);
+        const bool seams = st.closed && st.role != Role::Rampart && p.seam == SeamMode::Hidden;
+        std::vector<double> vis;
+        if (seams) vis = seam_costs(st.points, material_on_left(st.points, in.regions[e]), p.seam_params);
+        auto add_print = [&](Vec2 q, double v) {
+            int i = f.col(q.x - off[e].x), j = f.row(q.y - off[e].y);
+            if (!f.inside(i, j)) return;
+            int n = bl.add(cell_of(i, j), s, NodeKind::Print);
+            if (g.stroke_nodes[s].empty() || g.stroke_nodes[s].back() != n) {
+                if (std::find(g.stroke_nodes[s].begin(), g.stroke_nodes[s].end(), n) ==
+                    g.stroke_nodes[s].end())
+                    g.stroke_nodes[s].push_back(n);
+            }
+            if (p.seam == SeamMode::Occlusion && in.ao && st.closed && st.role != Role::Rampart)
+                v = in.ao(q);
+            g.visibility[n] = float(v);
+        };
+        if (st.role == Role::Rampart) {  // fixed start: only its first point
+            add_print(st.points.front(), 0);
+            continue;
+        }
+        if (!st.closed) {
+            add_print(st.points.front(), 0);
+            add_print(st.points.back(), 0);
+            continue;
+        }
+        const size_t n = st.points.size();
+        const double near_vertex = 2 * res;
+        for (size_t k = 0; k < n; ++k) {
+            Vec2 a = st.points[k], c = st.points[(k + 1) % n];
+            double len = distance(a, c);
+            int steps = std::max(1, int(std::ceil(len / (res * 0.7))));
+            for (int t = 0; t < steps; ++t) {
+                double u = double(t) / steps;
+                Vec2 q = a + (c - a) * u;
+                double v = 1.0;
+                if (seams) {
+                    if (u * len <= near_vertex) v = vis[k];
+                    else if ((1 - u) * len <= near_vertex) v = vis[(k + 1) % n];
+                } else {
+                    v = st.role == Role::ExternalPerimeter ? 1.0 : 0.3;
+                    if (p.seam == SeamMode::Nearest) v = 0;
+                }
+                add_print(q, v);
+            }
+        }
+        for (int i = 0; i < ne; ++i) {
+            if (i == e) continue;
+            for_each_path_pixel(f, translate(Paths{st.points}, off[i] * -1.0)[0], true, [&](int a, int c) {
+                if (f.inside(a, c)) bl.add(cell_of(a, c), -1, NodeKind::Ghost);
+            });
+        }
+    }
+    const int sites_end = g.size();
+    std::vector<int> sites(g.cell.begin(), g.cell.end());
+    std::vector<int> near = nearest_site_transform(w, h, sites);
+    auto dist_px = [&](int cell) {
+        int s = near[cell];
+        if (s < 0) return 1e9;
+        return std::hypot(double(cell % w - s % w), double(cell / w - s / w));
+    };
+    // Go-around pathways: cells at go_around distance. Medial pathways: both sides of cell
+    // edges where the closest sites are far apart.
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            const int c = cell_of(i, j);
+            const double d = dist_px(c);
+            if (d >= radius_px && d < 1e8) {
+                bool edge = (i > 0 && dist_px(c - 1) < radius_px) ||
+                            (i + 1 < w && dist_px(c + 1) < radius_px) ||
+                            (j > 0 && dist_px(c - w) < radius_px) ||
+                            (j + 1 < h && dist_px(c + w) < radius_px);
+                if (edge) bl.add(c, -1, NodeKind::GoAround);
+            }
+            for (int dir = 0; dir < 2; ++dir) {
+                int a = i + (dir == 0), bj = j + (dir == 1);
+                if (a >= w || bj >= h) continue;
+                const int c2 = cell_of(a, bj);
+                const int s1 = near[c], s2 = near[c2];
+                if (s1 < 0 || s2 < 0 || s1 == s2) continue;
+                const double d2 = dist_px(c2), dm = std::min(d, d2);
+                if (dm < 2) continue;
+                const double sep = std::hypot(double(s1 % w - s2 % w), double(s1 / w - s2 / w));
+                if (sep > std::max(3.0, 0.5 * dm)) {
+                    bl.add(c, -1, NodeKind::Medial);
+                    bl.add(c2, -1, NodeKind::Medial);
+                }
+            }
+        }
+    // Rampart circulation pathways in every extruder's frame.
+    for (const Path& ring : in.channel)
+        for (int i = 0; i < ne; ++i)
+            for_each_path_pixel(f, translate(Paths{ring}, off[i] * -1.0)[0], true, [&](int a, int c) {
+                if (!f.inside(a, c)) return;
+                int n = bl.add(cell_of(a, c), -1, NodeKind::Rampart);
+                bl.rampart[n] = 1;
+            });
+
+    // Penalty per carriage cell: Σ_i Mi · ao at nozzle i's position.
+    const LabelGrid colour = colour_image(in.regions, res);
+    std::vector<float> pen(size_t(w) * h, 0.f);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            Vec2 q = f.center(i, j);
+            float sum = 0;
+            for (int e = 0; e < ne; ++e) {
+                Vec2 x = q + off[e];
+                int c = colour.get(colour.frame.col(x.x), colour.frame.row(x.y), -1);
+                if (c >= 0 && c != e) sum += float(p.mismatch * (in.ao ? in.ao(x) : 1.0));
+            }
+            pen[cell_of(i, j)] = sum;
+        }
+
+    // Edges.
+    struct E {
+        int a, b;
+    };
+    std::vector<E> edges;
+    const int n_nodes = g.size();
+    for (int n = 0; n < n_nodes; ++n) {
+        const int ci = g.cell[n] % w, cj = g.cell[n] / w;
+        for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di) {
+                int a = ci + di, c = cj + dj;
+                if (!f.inside(a, c)) continue;
+                for (int m = bl.head[cell_of(a, c)]; m >= 0; m = bl.next[m])
+                    if (m != n) edges.push_back({n, m});
+            }
+    }
+    auto in_N = [&](int n) { return n >= sites_end || bl.rampart[n]; };
+    std::unordered_map<int, std::vector<int>> groups;
+    for (int n = 0; n < n_nodes; ++n) {
+        if (!in_N(n)) continue;
+        int s = near[g.cell[n]];
+        if (s < 0 || s == g.cell[n]) continue;
+        for (int m = bl.head[s]; m >= 0; m = bl.next[m]) {
+            edges.push_back({n, m});
+            edges.push_back({m, n});
+        }
+        groups[s].push_back(n);
+    }
+    for (auto& [s, grp] : groups) {
+        if (grp.size() < 2) continue;
+        const int si = s % w, sj = s / w;
+        auto dir = [&](int n) {
+            Vec2 v(g.cell[n] % w - si, g.cell[n] / w - sj);
+            return v / std::max(1e-9, norm(v));
+        };
+        std::sort(grp.begin(), grp.end(), [&](int a, int c) {
+            Vec2 u = dir(a), v = dir(c);
+            return std::atan2(u.y, u.x) < std::atan2(v.y, v.x);
+        });
+        const int k = int(grp.size()), reach = std::min(k - 1, 12);
+        for (int x = 0; x < k; ++x)
+            for (int y = 1; y <= reach; ++y) {
+                int a = grp[x], c = grp[(x + y) % k];
+                if (a == c || (k <= reach + 1 && (x + y) >= k)) continue;
+                if (dot(dir(a), dir(c)) > 0.5) {
+                    edges.push_back({a, c});
+                    edges.push_back({c, a});
+                }
+            }
+    }
+    // Costs and CSR.
+    auto edge_cost = [&](int a, int c) {
+        const int ai = g.cell[a] % w, aj = g.cell[a] / w, bi = g.cell[c] % w, bj = g.cell[c] / w;
+        const int steps = std::max(std::abs(bi - ai), std::abs(bj - aj));
+        float m = 0;
+        if (steps <= 1) m = pen[g.cell[c]];
+        else
+            for (int t = 1; t <= steps; ++t) {
+                int x = ai + int(std::lround(double(bi - ai) * t / steps));
+                int y = aj + int(std::lround(double(bj - aj) * t / steps));
+                m += pen[cell_of(x, y)];
+            }
+        double len = std::hypot(double(bi - ai), double(bj - aj)) * res;
+        double z = 0;
+        if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];
+        if (g.stroke[c] >= 0 && g.stroke[a] < 0) z = g.visibility[c];
+        double cost = p.wd * len / extent + m + z;
+        if (bl.rampart[a] && bl.rampart[c]) cost /= p.rampart_discount;
+        return float(cost);
+    };
+    g.first.assign(n_nodes + 1, 0);
+    for (const E& e : edges) ++g.first[e.a + 1];
+    for (int n = 0; n < n_nodes; ++n) g.first[n + 1] += g.first[n];
+    g.target.resize(edges.size());
+    g.cost.resize(edges.size());
+    std::vector<int> fill(g.first.begin(), g.first.end() - 1);
+    for (const E& e : edges) {
+        int k = fill[e.a]++;
+        g.target[k] = e.b;
+        g.cost[k] = edge_cost(e.a, e.b);
+    }
+    return g;
+}
+
+}  // namespace fab::cleancolor

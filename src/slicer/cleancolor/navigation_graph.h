@@ -1,0 +1,63 @@
+// The sparse navigation graph of one layer (thesis 1.4.4). Nodes sit at integer cells of a grid
+// over carriage positions (extruder 0's frame) at `resolution`; several nodes may share a cell.
+//  - print nodes: cyclic print paths rasterised (the carriage cells while printing them), only
+//    the end points of open paths;
+//  - ghost nodes: every cyclic print path seen in the frame of each other extruder;
+//  - from the distance field of print+ghost nodes: go-around pathways at `go_around` × nozzle,
+//    medial pathways between print paths; and the rampart channel in every extruder's frame.
+// Edges (both ways): nodes in neighbouring cells; n → G(d(n)) for the pathway nodes N; n → m for
+// m ∈ N with the same closest node and d(n)·d(m) > 0.5. Cost of p → q:
+//   Wd·|pq|/extent + Σ_i M_i(q+δ_i)·ao(q+δ_i) + Z(p→q),  M_i = 10 over a mismatching colour,
+// Z = visibility of the print-path end of an edge entering or leaving a print path, rampart
+// edges 10× cheaper. Long edges sum M over the cells they cross.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include "core/bitmap.h"
+#include "slicer/cleancolor/seams.h"
+#include "slicer/cleancolor/types.h"
+
+namespace fab::cleancolor {
+
+struct NavigationParams {
+    double resolution = 0.05;      // planner_resolution, mm (thesis: 0.05)
+    double nozzle = 0.4;           // nozzle width, mm
+    double go_around = 4;          // go-around distance in nozzle widths (thesis: 4)
+    double wd = 0.1;               // Wd, travel length weight (thesis: 0.1)
+    double mismatch = 10;          // Mi over a mismatching colour (thesis: 10)
+    double rampart_discount = 10;  // rampart edges this many times cheaper (thesis: 10)
+    SeamMode seam = SeamMode::Hidden;
+    SeamParams seam_params;
+};
+
+struct NavigationInput {
+    std::vector<Stroke> strokes;       // the layer's print paths (rampart walls included)
+    std::vector<Paths> regions;        // per extruder: colour regions of the slice (world)
+    std::vector<Vec2> offsets;         // per extruder, offsets[0] = 0
+    Paths channel;                     // rampart circulation rings (world), may be empty
+    std::function<double(Vec2)> ao;    // visibility in [0, 1] at a world point; empty: 1
+};
+
+enum class NodeKind : unsigned char { Print, Ghost, GoAround, Medial, Rampart };
+
+struct NavigationGraph {
+    GridFrame frame;             // carriage positions
+    std::vector<int> cell;       // per node: j * width + i
+    std::vector<int> stroke;     // per node: print path index, -1 for navigation nodes
+    std::vector<NodeKind> kind;
+    std::vector<int> first;      // CSR: edges of node n are [first[n], first[n+1])
+    std::vector<int> target;
+    std::vector<float> cost;
+    std::vector<std::vector<int>> stroke_nodes;  // per stroke: its print nodes
+    std::vector<float> visibility;               // per node: Z weight of print nodes (0..1)
+
+    int size() const { return int(cell.size()); }
+    Vec2 position(int node) const {
+        return frame.center(cell[node] % frame.width, cell[node] / frame.width);
+    }
+};
+
+NavigationGraph navigation_graph(const NavigationInput& in, const NavigationParams& params = {});
+
+}  // namespace fab::cleancolor

@@ -1,0 +1,38 @@
+// Ooze metrics of a multi-extruder G-code (thesis 1.1, Case 1 and Case 2), on layer images:
+//  - ooze_travel_mm (Case 1): during travel every nozzle oozes; length of nozzle paths over a
+//    region already printed in a different colour (this layer so far, or the layer below);
+//  - ooze_print_mm (Case 2): while one tool extrudes, length of the idle nozzles' paths over such
+//    a region.
+// Auxiliary structures (rampart, refill, wipe tower, skirt/brim, custom start code) are not part
+// of the coloured regions: they are recognised by their ;TYPE:.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "slicer/cleancolor/gcode_reader.h"
+
+namespace fab::cleancolor {
+
+struct OozeParams {
+    std::vector<Vec2> offsets{{0, 0}};  // per tool: nozzle = carriage + offset
+    double resolution = 0.1;            // mm per pixel of the layer images
+    double default_width = 0.45;        // extrusion width when the file has no ;WIDTH:
+};
+
+struct OozeReport {
+    int layers = 0;
+    double ooze_travel_mm = 0, ooze_print_mm = 0;
+    std::vector<double> travel_by_layer, print_by_layer;
+    std::vector<double> travel_by_tool, print_by_tool;  // by the oozing nozzle
+    std::vector<double> filament_mm;                    // per tool
+    double travel_mm = 0;                               // carriage travel length
+    double print_time_s = 0;     // the file's own estimate when present, else ours
+    double move_time_s = 0;      // ours: length / feedrate summed (same rule for every slicer)
+    int tool_changes = 0;
+};
+
+bool is_auxiliary_type(const std::string& type);
+
+OozeReport analyze_ooze(const GcodeProgram& program, const OozeParams& params = {});
+
+}  // namespace fab::cleancolor

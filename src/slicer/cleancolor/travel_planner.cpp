@@ -1,0 +1,212 @@
+// Thesis 1.4.4: constrained Dijkstra across all paths of a layer, backtracked to travel moves.
+#include "slicer/cleancolor/travel_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+namespace fab::cleancolor {
+
+Path start_closed_at(const Path& ring, Vec2 near) {
+    const size_t n = ring.size();
+    if (n < 2) return ring;
+    size_t best = 0;
+    double best_d = 1e300, best_t = 0;
+    for (size_t k = 0; k < n; ++k) {
+        Vec2 a = ring[k], b = ring[(k + 1) % n], ab = b - a;
+        double l2 = dot(ab, ab), t = l2 > 0 ? std::clamp(dot(near - a, ab) / l2, 0.0, 1.0) : 0;
+        double d = distance(near, a + ab * t);
+        if (d < best_d) best_d = d, best = k, best_t = t;
+    }
+    Vec2 a = ring[best], b = ring[(best + 1) % n];
+    Vec2 q = a + (b - a) * best_t;
+    Path out;
+    out.push_back(q);
+    for (size_t k = 1; k <= n; ++k) {
+        Vec2 v = ring[(best + k) % n];
+        if (distance(v, out.back()) > 1e-9) out.push_back(v);
+    }
+    if (out.size() > 1 && distance(out.back(), q) < 1e-9) out.pop_back();
+    return out;
+}
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Phase {
+    std::vector<std::pair<int, int>> log;  // (node, pred) in settle order; pred -1 = source
+    int entry = -1, exit = -1;             // open paths
+    int pred_of(int node) const {
+        auto it = std::lower_bound(log.begin(), log.end(), std::make_pair(node, -2));
+        return it != log.end() && it->first == node ? it->second : -1;
+    }
+};
+
+Path simplify_open(const Path& p, double tol) {
+    if (p.size() <= 2) return p;
+    return douglas_peucker(p, tol, false);
+}
+
+}  // namespace
+
+std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
+                              const Bitmap* channel_mask, PlannerStats* stats) {
+    std::vector<Move> out;
+    std::vector<Vec2> off = in.offsets;
+    if (off.empty()) off.push_back({0, 0});
+    const int ne = int(off.size());
+    const NavigationGraph g = navigation_graph(in, params.nav);
+    const int n = g.size();
+    const int paths = int(in.strokes.size());
+    if (stats) stats->nodes = n, stats->edges = long(g.target.size());
+
+    std::vector<float> dist(n, kInf);
+    std::vector<int> pred(n, -1), settled_at(n, -1);
+    std::vector<int> touched;
+    std::vector<Phase> phases(paths);
+    std::vector<std::pair<int, float>> sources;
+    if (n > 0) {
+        int best = 0;
+        for (int k = 1; k < n; ++k)
+            if (distance(g.position(k), start) < distance(g.position(best), start)) best = k;
+        sources.push_back({best, 0.f});
+    }
+    using QE = std::pair<float, int>;
+    for (int k = 0; k < paths && n > 0; ++k) {
+        const Stroke& st = in.strokes[k];
+        const std::vector<int>& targets = g.stroke_nodes[k];
+        const bool cyclic = st.closed && st.role != Role::Rampart && targets.size() > 1;
+        for (int t : touched) dist[t] = kInf, pred[t] = -1;
+        touched.clear();
+        std::priority_queue<QE, std::vector<QE>, std::greater<QE>> heap;
+        for (auto [s, c] : sources) {
+            if (c < dist[s]) {
+                if (dist[s] == kInf) touched.push_back(s);
+                dist[s] = c;
+                pred[s] = -1;
+                heap.push({c, s});
+            }
+        }
+        size_t remaining = targets.size();
+        Phase& ph = phases[k];
+        while (!heap.empty() && remaining > 0) {
+            auto [d, x] = heap.top();
+            heap.pop();
+            if (settled_at[x] == k || d > dist[x]) continue;
+            settled_at[x] = k;
+            ph.log.push_back({x, pred[x]});
+            if (g.stroke[x] == k) {
+                --remaining;
+                if (!cyclic) {
+                    ph.entry = x;
+                    break;
+                }
+            }
+            for (int e = g.first[x]; e < g.first[x + 1]; ++e) {
+                const int y = g.target[e];
+                if (cyclic && g.stroke[x] == k && g.stroke[y] == k) continue;
+                const float c = d + g.cost[e];
+                if (c < dist[y]) {
+                    if (dist[y] == kInf) touched.push_back(y);
+                    dist[y] = c;
+                    pred[y] = x;
+                    heap.push({c, y});
+                }
+            }
+        }
+        if (stats) stats->settled += long(ph.log.size());
+        std::vector<std::pair<int, float>> next;
+        for (int t : targets)
+            if (settled_at[t] == k) next.push_back({t, dist[t]});
+        if (next.empty() && !targets.empty()) {
+            // Disconnected: jump straight from the cheapest source to the first target node.
+            if (stats) ++stats->fallbacks;
+            auto src = *std::min_element(sources.begin(), sources.end(),
+                                         [](auto& a, auto& b) { return a.second < b.second; });
+            int t = targets.front();
+            ph.log.push_back({src.first, -1});
+            ph.log.push_back({t, src.first});
+            ph.entry = t;
+            next.push_back({t, src.second + 1000.f});
+        }
+        if (!cyclic && ph.entry >= 0) {
+            ph.exit = ph.entry;
+            if (targets.size() == 2) ph.exit = targets[0] == ph.entry ? targets[1] : targets[0];
+            next = {{ph.exit, dist[ph.entry] == kInf ? next.front().second : dist[ph.entry]}};
+        }
+        std::sort(ph.log.begin(), ph.log.end());
+        if (!next.empty()) sources = next;
+    }
+
+    // Backtrack from the cheapest end.
+    std::vector<int> entry(paths, -1);
+    std::vector<std::vector<int>> chain(paths);
+    int cur = -1;
+    if (!sources.empty())
+        cur = std::min_element(sources.begin(), sources.end(),
+                               [](auto& a, auto& b) { return a.second < b.second; })->first;
+    for (int k = paths - 1; k >= 0 && cur >= 0; --k) {
+        const Phase& ph = phases[k];
+        const bool open_like = ph.exit >= 0;
+        int x = open_like ? ph.entry : cur;
+        if (x < 0) continue;
+        entry[k] = x;
+        std::vector<int>& c = chain[k];
+        c.push_back(x);
+        for (int guard = 0; guard < n + 1; ++guard) {
+            int p = ph.pred_of(x);
+            if (p < 0) break;
+            c.push_back(p);
+            x = p;
+        }
+        std::reverse(c.begin(), c.end());
+        cur = c.front();
+    }
+
+    // Moves.
+    Vec2 carriage = start;
+    const double tol = params.nav.resolution * 0.5;
+    for (int k = 0; k < paths; ++k) {
+        const Stroke& st = in.strokes[k];
+        if (st.points.empty()) continue;
+        const int e = std::clamp(st.extruder, 0, ne - 1);
+        Move pr;
+        pr.travel = false;
+        pr.extruder = e;
+        pr.role = st.role;
+        pr.width = st.width;
+        pr.closed = st.closed;
+        pr.points = st.points;
+        if (entry[k] >= 0) {
+            Vec2 at = g.position(entry[k]) + off[e];
+            if (st.closed && st.role != Role::Rampart) pr.points = start_closed_at(st.points, at);
+            else if (!st.closed && distance(at, st.points.back()) < distance(at, st.points.front()))
+                std::reverse(pr.points.begin(), pr.points.end());
+        }
+        Path travel{carriage};
+        const std::vector<int>& c = chain[k];
+        for (size_t v = 1; v + 1 < c.size(); ++v) travel.push_back(g.position(c[v]));
+        travel.push_back(pr.points.front() - off[e]);
+        std::vector<Move> pieces;
+        if (params.refill && channel_mask && params.layer_index >= params.refill_params.skip_layers) {
+            pieces = split_refills(travel, e, *channel_mask, off, params.refill_params);
+        } else {
+            Move t;
+            t.travel = true;
+            t.extruder = e;
+            t.points = travel;
+            pieces.push_back(t);
+        }
+        for (Move& m : pieces) {
+            m.points = simplify_open(m.points, tol);
+            out.push_back(std::move(m));
+        }
+        carriage = (pr.closed ? pr.points.front() : pr.points.back()) - off[e];
+        out.push_back(std::move(pr));
+    }
+    return out;
+}
+
+}  // namespace fab::cleancolor

@@ -1,0 +1,40 @@
+// Navigation between print paths (thesis 1.4.4, "Shortest path optimization"): one Dijkstra
+// through the navigation graph from the layer's start, through every print path in the given
+// order, backtracked into travel moves. Open paths count as visited at the first end point
+// reached and the search resumes from the other end; cyclic paths are visited once all their
+// nodes are settled, and the next search starts from all of them with their costs (the nozzle
+// comes back to its entry point after printing the cycle). Rampart walls keep their start.
+#pragma once
+#include <vector>
+
+#include "core/bitmap.h"
+#include "slicer/cleancolor/navigation_graph.h"
+#include "slicer/cleancolor/refill.h"
+#include "slicer/cleancolor/types.h"
+
+namespace fab::cleancolor {
+
+struct PlannerParams {
+    NavigationParams nav;
+    bool refill = true;
+    RefillParams refill_params;
+    int layer_index = 0;  // refill is off on the first layers
+};
+
+struct PlannerStats {
+    int nodes = 0;
+    long edges = 0;
+    long settled = 0;
+    int fallbacks = 0;  // paths reached by a straight travel (graph disconnected)
+};
+
+// `in.strokes` must already be in print order. `start` is the carriage position before the layer.
+// Returns print moves (cyclic ones starting at the chosen point) with travel/refill moves
+// between them.
+std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
+                              const Bitmap* channel_mask = nullptr, PlannerStats* stats = nullptr);
+
+// Rotates a closed path so it starts at the projection of `near` onto it.
+Path start_closed_at(const Path& ring, Vec2 near);
+
+}  // namespace fab::cleancolor
