@@ -93,4 +93,50 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     return r;
 }
 
+GcodeProgram program_from_plans(const std::vector<LayerPlan>& plans, const std::vector<Vec2>& offsets,
+                                double travel_speed, double print_speed) {
+    GcodeProgram prog;
+    const int tools = std::max<int>(1, int(offsets.size()));
+    prog.filament_mm.assign(tools, 0.0);
+    Vec2 carriage;
+    bool have = false;
+    int tool = 0;
+    for (size_t l = 0; l < plans.size(); ++l) {
+        for (const Move& m : plans[l].moves) {
+            if (m.points.empty()) continue;
+            const int e = std::clamp(m.extruder, 0, tools - 1);
+            if (!m.travel && e != tool) ++prog.tool_changes, tool = e;
+            const Vec2 o = m.travel ? Vec2{} : offsets[e];
+            std::vector<Vec2> pts;
+            double move_len = 0;
+            for (size_t k = 1; k < m.points.size(); ++k) move_len += distance(m.points[k - 1], m.points[k]);
+            for (Vec2 p : m.points) pts.push_back(p - o);
+            if (m.closed && pts.size() > 2) pts.push_back(pts.front());
+            for (size_t k = 0; k < pts.size(); ++k) {
+                const Vec2 p = pts[k];
+                if (have && p != carriage) {
+                    GcodeSegment s;
+                    s.from = carriage, s.to = p, s.z = plans[l].z, s.layer = int(l);
+                    s.tool = tool;
+                    s.extrude = !m.travel && k > 0;
+                    s.width = m.width;
+                    s.type = m.travel ? "" : role_name(m.role);
+                    if (s.extrude) {
+                        const double len = distance(s.from, s.to);
+                        s.e = m.filament_mm > 0 && move_len > 0
+                                  ? m.filament_mm * len / move_len
+                                  : len * m.width * plans[l].height / (kPi * 1.75 * 1.75 / 4);
+                        prog.filament_mm[tool] += s.e;
+                    }
+                    s.feedrate = m.speed > 0 ? m.speed : (m.travel ? travel_speed : print_speed);
+                    prog.segments.push_back(s);
+                }
+                carriage = p, have = true;
+            }
+        }
+    }
+    prog.layers = int(plans.size());
+    return prog;
+}
+
 }  // namespace fab::cleancolor

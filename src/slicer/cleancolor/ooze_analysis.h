@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "slicer/cleancolor/gcode_reader.h"
+#include "slicer/cleancolor/types.h"
 
 namespace fab::cleancolor {
 
@@ -34,5 +35,10 @@ struct OozeReport {
 bool is_auxiliary_type(const std::string& type);
 
 OozeReport analyze_ooze(const GcodeProgram& program, const OozeParams& params = {});
+
+// The moves of planned layers as the segments a G-code of them would have (carriage frame),
+// so our own plans are measured by exactly the same rule as any G-code.
+GcodeProgram program_from_plans(const std::vector<LayerPlan>& plans, const std::vector<Vec2>& offsets,
+                                double travel_speed = 120, double print_speed = 40);
 
 }  // namespace fab::cleancolor

@@ -41,7 +41,7 @@ Paths silhouette(const std::vector<ColorLayer>& layers) {
 Rampart rampart_from_silhouette(const Paths& sil, const RampartParams& params) {
     Rampart r;
     r.silhouette = sil;
-    const double arc = 0.02;
+    const double arc = 0.005;
     r.inner_wall = outers_only(offset(sil, params.gap, JoinType::Round, 3.0, arc));
     r.outer_wall =
         outers_only(offset(sil, params.gap + params.spacing, JoinType::Round, 3.0, arc));

@@ -72,6 +72,7 @@ std::vector<Move> split_refills(const Path& travel, int next_extruder, const Bit
             m.extruder = who[k];
             for (size_t v = k; v <= e; ++v) m.points.push_back(travel[v] + offsets[who[k]]);
             m.speed = refill_speed(len, params);
+            m.filament_mm = params.extrusion_speed * len / m.speed;  // e · time
             out.push_back(std::move(m));
             start = e;
         }

@@ -37,6 +37,7 @@ struct Move {
     bool closed = false;  // print of a cyclic path (returns to points.front())
     double width = 0.45;
     double speed = 0;  // mm/s; 0 = the role's default
+    double filament_mm = 0;  // > 0: filament pushed over the whole move (refill), else from width
 };
 
 struct LayerPlan {

@@ -1,0 +1,205 @@
+// Clean Color stages without navigation: ordering (thesis 1.4.3), rampart (1.3), azimuth (1.2),
+// refill (1.4.5) and seams (1.6).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "slicer/cleancolor/azimuth.h"
+#include "slicer/cleancolor/inclusion_tree.h"
+#include "slicer/cleancolor/rampart.h"
+#include "slicer/cleancolor/refill.h"
+#include "slicer/cleancolor/seams.h"
+
+using namespace fab;
+using namespace fab::cleancolor;
+
+namespace {
+
+Stroke ring(Vec2 a, Vec2 b, int extruder = 0) {
+    Stroke s;
+    s.points = rectangle(a, b);
+    s.closed = true;
+    s.extruder = extruder;
+    return s;
+}
+
+// Open zigzag of `rows` horizontal lines between x0 and x1 starting at y0, 1 mm apart.
+Stroke zigzag(double x0, double x1, double y0, int rows) {
+    Stroke s;
+    s.closed = false;
+    s.role = Role::Infill;
+    for (int r = 0; r < rows; ++r) {
+        double y = y0 + r;
+        if (r % 2 == 0) s.points.insert(s.points.end(), {{x0, y}, {x1, y}});
+        else s.points.insert(s.points.end(), {{x1, y}, {x0, y}});
+    }
+    return s;
+}
+
+}  // namespace
+
+// Thesis Figure 1.10: A encloses zone Z1 holding B, C, F0, F1; B encloses D which encloses F2.
+// Children are printed by decreasing length, the tree in post-order: F0,F1,F2,D,B,C,A.
+TEST(CleanColorOrdering, ThesisFigure110Example) {
+    std::vector<Stroke> s(7);
+    s[0] = ring({0, 0}, {40, 40});     // A (160 mm)
+    s[1] = ring({2, 2}, {22, 22});     // B (80 mm)
+    s[2] = ring({25, 30}, {30, 35});   // C (20 mm)
+    s[3] = ring({5, 5}, {19, 19});     // D (56 mm)
+    s[4] = zigzag(24, 38, 2, 9);       // F0 (9 x 14 + 8 = 134 mm)
+    s[5] = zigzag(24, 38, 12, 7);      // F1 (7 x 14 + 6 = 104 mm)
+    s[6] = zigzag(8, 16, 8, 3);        // F2, inside D
+    InclusionTree t = inclusion_tree(s);
+    const std::vector<int> expected = {4, 5, 6, 3, 1, 2, 0};
+    EXPECT_EQ(t.order, expected);
+    // The root zone has exactly one child: A.
+    ASSERT_EQ(t.nodes[0].children.size(), 1u);
+    EXPECT_EQ(t.nodes[t.nodes[0].children[0]].stroke, 0);
+}
+
+TEST(CleanColorOrdering, ShorterInfillGoesAfterLongerPaths) {
+    // Same layout with F0 made short: B's branch now comes first among Z1's children.
+    std::vector<Stroke> s = {ring({0, 0}, {40, 40}), ring({2, 2}, {22, 22}), zigzag(26, 30, 26, 1)};
+    InclusionTree t = inclusion_tree(s);
+    EXPECT_EQ(t.order, (std::vector<int>{1, 2, 0}));
+}
+
+TEST(CleanColorOrdering, SideBySidePartsAreSiblingsOfTheRoot) {
+    std::vector<Stroke> s = {ring({0, 0}, {5, 5}), ring({10, 0}, {30, 5}), ring({1, 1}, {4, 4})};
+    InclusionTree t = inclusion_tree(s);
+    EXPECT_EQ(t.nodes[0].children.size(), 2u);
+    EXPECT_EQ(t.order, (std::vector<int>{1, 2, 0}));  // longer part first, inner before outer
+}
+
+TEST(CleanColorRampart, WallsOfASquarePart) {
+    ColorLayer l;
+    l.regions = {{rectangle({0, 0}, {20, 20})}, {}};
+    Rampart r = rampart({l});
+    ASSERT_EQ(r.inner_wall.size(), 1u);
+    ASSERT_EQ(r.outer_wall.size(), 1u);
+    // Offset of a 20 mm square by d with round corners: 400 + 80 d + π d².
+    auto expected = [](double d) { return 400 + 80 * d + kPi * d * d; };
+    // (Round joins are polygons within 0.005 mm of the arc: a little less area than the disc.)
+    EXPECT_NEAR(area(r.inner_wall), expected(2), 0.06);
+    EXPECT_NEAR(area(r.outer_wall), expected(6), 0.15);
+    EXPECT_NEAR(perimeter(r.inner_wall[0]), 80 + 4 * kPi, 0.02);
+    EXPECT_NEAR(perimeter(r.outer_wall[0]), 80 + 12 * kPi, 0.02);
+    EXPECT_NEAR(area(r.channel), expected(4), 0.1);
+}
+
+TEST(CleanColorRampart, HolesOfTheSilhouetteAreRemoved) {
+    ColorLayer a, b;
+    Path hole = reversed(rectangle({5, 5}, {15, 15}));
+    a.regions = {{rectangle({0, 0}, {20, 20}), hole}, {}};
+    b.regions = {{}, {rectangle({30, 0}, {31, 1})}};  // another layer, another colour, far away
+    Paths sil = silhouette({a, b});
+    EXPECT_EQ(sil.size(), 2u);
+    EXPECT_NEAR(area(sil), 401, 1e-6);
+}
+
+TEST(CleanColorRampart, EachWallStartsWhereTheIdleNozzleMeetsTheRampartFirst) {
+    ColorLayer l;
+    l.regions = {{rectangle({0, 0}, {20, 20})}, {}};
+    Rampart r = rampart({l});
+    std::vector<Stroke> s = rampart_strokes(r, {{0, 0}, {33, 0}});
+    ASSERT_EQ(s.size(), 2u);
+    // Inner wall by the left extruder 0: the right one idles at +33 -> start at the rightmost point.
+    EXPECT_EQ(s[0].extruder, 0);
+    EXPECT_NEAR(s[0].points.front().x, 22, 1e-3);
+    // Outer wall by the right extruder 1: start at the leftmost point.
+    EXPECT_EQ(s[1].extruder, 1);
+    EXPECT_NEAR(s[1].points.front().x, -6, 1e-3);
+    EXPECT_EQ(s[0].role, Role::Rampart);
+}
+
+namespace {
+
+// A bar along X in colour 0 and a small far square in colour 1, `layers` layers of 0.2 mm.
+std::vector<ColorLayer> bar_layers(Vec2 shift, int layers = 5) {
+    std::vector<ColorLayer> out;
+    for (int k = 0; k < layers; ++k) {
+        ColorLayer l;
+        l.z = 0.2 * (k + 1);
+        l.height = 0.2;
+        l.regions = {translate({rectangle({0, 0}, {30, 2})}, shift),
+                     translate({rectangle({0, 40}, {1, 41})}, shift)};
+        out.push_back(l);
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(CleanColorAzimuth, PicksTheAngleThatMinimisesInterference) {
+    std::vector<Vec2> off = {{0, 0}, {10, 0}};
+    AzimuthResult r = optimize_azimuth(bar_layers({0, 0}), off);
+    ASSERT_EQ(r.volumes.size(), 36u);
+    // At 0° the idle nozzle's ghost of the bar overlaps 20 x 2 mm of it, on 5 layers of 0.2 mm.
+    EXPECT_NEAR(r.volume_at_zero, 20 * 2 * 0.2 * 5, 0.5);
+    // Turned by θ the ghost is the bar shifted (10 cos θ, -10 sin θ) in its own frame: overlap
+    // (30 - 10 cos θ)(2 - 10 sin θ) while 10 sin θ < 2, i.e. up to 11.5°. At 10°: 5.2 mm² a layer.
+    const double s10 = 10 * std::sin(deg2rad(10)), c10 = 10 * std::cos(deg2rad(10));
+    EXPECT_NEAR(r.volumes[1], (30 - c10) * (2 - s10) * 0.2 * 5, 0.4);
+    // From 20° on the ghost misses the bar: the first angle without interference is chosen.
+    EXPECT_EQ(r.best_deg, 20);
+    EXPECT_NEAR(r.volume_best, 0, 1e-9);
+    EXPECT_NEAR(r.volumes[9], 0, 1e-9);  // 90°
+    EXPECT_NEAR(r.volumes[18], r.volume_at_zero, 1e-9);  // 180°: the same picture mirrored
+}
+
+TEST(CleanColorAzimuth, InterferenceIsInvariantUnderTranslation) {
+    std::vector<Vec2> off = {{0, 0}, {10, 0}};
+    for (double a : {0.0, 30.0, 130.0}) {
+        double v0 = interference_volume(bar_layers({0, 0}), off, a);
+        double v1 = interference_volume(bar_layers({123.4, -56.7}), off, a);
+        EXPECT_NEAR(v0, v1, 1e-6 + 1e-6 * v0) << a;
+    }
+}
+
+TEST(CleanColorRefill, SpeedFormulaOfTheThesis) {
+    RefillParams p;  // v = 2 mm³, e = 2 mm/s, f = 1.75 mm
+    // s = L e π f² / (4 v)
+    EXPECT_NEAR(refill_speed(10, p), 10 * 2 * kPi * 1.75 * 1.75 / 8, 1e-9);
+    EXPECT_NEAR(refill_speed(10, p), 24.053, 1e-3);
+    EXPECT_NEAR(refill_speed(40, p), 96.211, 1e-3);
+    EXPECT_EQ(refill_speed(100, p), 120);  // capped
+    EXPECT_NEAR(refill_filament(p), 2 / (kPi * 1.75 * 1.75 / 4), 1e-12);
+}
+
+TEST(CleanColorRefill, TravelInsideTheChannelBecomesARefill) {
+    GridFrame f{{-10, -10}, 0.1, 300, 200};
+    Bitmap channel = rasterize({rectangle({0, 0}, {100, 1})}, f);  // a strip 0 <= x <= 100
+    Path travel;
+    for (int k = 0; k <= 30; ++k) travel.push_back({-5 + k * 0.5, 0.5});  // x from -5 to 10
+    RefillParams p;
+    std::vector<Move> m = split_refills(travel, 0, channel, {{0, 0}}, p);
+    ASSERT_EQ(m.size(), 2u);
+    EXPECT_TRUE(m[0].travel);
+    EXPECT_FALSE(m[1].travel);
+    EXPECT_EQ(m[1].role, Role::Refill);
+    EXPECT_NEAR(m[1].points.front().x, 0, 0.51);
+    const double len = m[1].points.back().x - m[1].points.front().x;
+    EXPECT_NEAR(m[1].speed, refill_speed(len, p), 1e-9);
+    EXPECT_NEAR(m[1].filament_mm, refill_filament(p), 1e-9);  // under the cap: exactly v
+}
+
+TEST(CleanColorSeams, ConcaveCornerOfAnLShape) {
+    // L shape, counter-clockwise: the only concave (reflex) corner is (10, 10).
+    Path l = {{0, 0}, {20, 0}, {20, 10}, {10, 10}, {10, 20}, {0, 20}};
+    EXPECT_EQ(seam_vertex(l, true), 3);
+    // Rotated start and reversed orientation (a hole-like ring with material on the right).
+    Path r = reversed(l);
+    EXPECT_EQ(r[seam_vertex(r, false)], (Vec2{10, 10}));
+    // Material on the other side: the L's outer corners become concave; (10,10) is now convex.
+    EXPECT_NE(l[seam_vertex(l, false)], (Vec2{10, 10}));
+    EXPECT_TRUE(material_on_left(l, {l}));
+    EXPECT_FALSE(material_on_left(r, {l}));
+}
+
+TEST(CleanColorSeams, ASquareHasNoConcaveCornerButConvexOnesBeatStraightSides) {
+    Path sq = rectangle({0, 0}, {10, 10});
+    std::vector<double> c = seam_costs(sq, true);
+    for (double v : c) EXPECT_LT(v, 1.0);  // every vertex is a corner
+    Path circle_ring = circle({0, 0}, 10, 360);
+    for (double v : seam_costs(circle_ring, true)) EXPECT_EQ(v, 1.0);  // smooth: no corner
+}
