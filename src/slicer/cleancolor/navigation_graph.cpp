@@ -90,7 +90,9 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         auto add_print = [&](Vec2 q, double v) {
             int i = f.col(q.x - off[e].x), j = f.row(q.y - off[e].y);
             if (!f.inside(i, j)) return;
+            const int before = g.size();
             int n = bl.add(cell_of(i, j), s, NodeKind::Print);
+            const bool fresh = n >= before;
             if (g.stroke_nodes[s].empty() || g.stroke_nodes[s].back() != n) {
                 if (std::find(g.stroke_nodes[s].begin(), g.stroke_nodes[s].end(), n) ==
                     g.stroke_nodes[s].end())
@@ -98,7 +100,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             }
             if (p.seam == SeamMode::Occlusion && in.ao && st.closed && st.role != Role::Rampart)
                 v = in.ao(q);
-            g.visibility[n] = float(v);
+            g.visibility[n] = fresh ? float(v) : std::min(g.visibility[n], float(v));
         };
         if (st.role == Role::Rampart) {  // fixed start: only its first point
             add_print(st.points.front(), 0);
@@ -110,7 +112,16 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             continue;
         }
         const size_t n = st.points.size();
-        const double near_vertex = 2 * res;
+        // Seam costs spread from each vertex over `window` mm, rising to 1, so that the
+        // pathways reaching the path near a corner can take it.
+        const double spread = std::max(p.seam_params.window, 2 * res);
+        auto seam_cost_at = [&](size_t k, double along, double len) {
+            double v = 1.0;
+            if (along <= spread) v = std::min(v, vis[k] + (1 - vis[k]) * along / spread);
+            const size_t k2 = (k + 1) % n;
+            if (len - along <= spread) v = std::min(v, vis[k2] + (1 - vis[k2]) * (len - along) / spread);
+            return v;
+        };
         for (size_t k = 0; k < n; ++k) {
             Vec2 a = st.points[k], c = st.points[(k + 1) % n];
             double len = distance(a, c);
@@ -119,10 +130,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 double u = double(t) / steps;
                 Vec2 q = a + (c - a) * u;
                 double v = 1.0;
-                if (seams) {
-                    if (u * len <= near_vertex) v = vis[k];
-                    else if ((1 - u) * len <= near_vertex) v = vis[(k + 1) % n];
-                } else {
+                if (seams) v = seam_cost_at(k, u * len, len);
+                else {
                     v = st.role == Role::ExternalPerimeter ? 1.0 : 0.3;
                     if (p.seam == SeamMode::Nearest) v = 0;
                 }

@@ -33,6 +33,21 @@ Path start_closed_at(const Path& ring, Vec2 near) {
 
 namespace {
 
+// The entry point moved to the best corner (lowest seam cost) within `window` of it, if any.
+Path snap_seam(const Stroke& st, const Paths& solid, Vec2 at, const PlannerParams& params) {
+    const std::vector<double> c =
+        seam_costs(st.points, material_on_left(st.points, solid), params.nav.seam_params);
+    int best = -1;
+    for (int k = 0; k < int(st.points.size()); ++k)
+        if (distance(st.points[k], at) <= params.nav.seam_params.window + params.nav.resolution &&
+            c[k] < 1.0 && (best < 0 || c[k] < c[best]))
+            best = k;
+    if (best < 0) return start_closed_at(st.points, at);
+    Path out(st.points.begin() + best, st.points.end());
+    out.insert(out.end(), st.points.begin(), st.points.begin() + best);
+    return out;
+}
+
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 struct Phase {
@@ -181,7 +196,10 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         pr.points = st.points;
         if (entry[k] >= 0) {
             Vec2 at = g.position(entry[k]) + off[e];
-            if (st.closed && st.role != Role::Rampart) pr.points = start_closed_at(st.points, at);
+            if (st.closed && st.role != Role::Rampart) {
+                pr.points = start_closed_at(st.points, at);
+                if (params.nav.seam == SeamMode::Hidden) pr.points = snap_seam(st, in.regions[e], at, params);
+            }
             else if (!st.closed && distance(at, st.points.back()) < distance(at, st.points.front()))
                 std::reverse(pr.points.begin(), pr.points.end());
         }

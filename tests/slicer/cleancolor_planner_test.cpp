@@ -1,0 +1,178 @@
+// Navigation (thesis 1.4.4) and ooze metrics (Case 1 / Case 2) on constructed layers and G-code.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "slicer/cleancolor/ooze_analysis.h"
+#include "slicer/cleancolor/travel_planner.h"
+
+using namespace fab;
+using namespace fab::cleancolor;
+
+namespace {
+
+Stroke ring(Vec2 a, Vec2 b, int extruder, Role role = Role::ExternalPerimeter) {
+    Stroke s;
+    s.points = rectangle(a, b);
+    s.closed = true;
+    s.extruder = extruder;
+    s.role = role;
+    return s;
+}
+
+// Solid fill of a rectangle by open lines 0.45 mm apart, in colour `extruder`.
+std::vector<Stroke> fill(Vec2 a, Vec2 b, int extruder) {
+    std::vector<Stroke> out;
+    for (double y = a.y + 0.45; y < b.y - 0.3; y += 0.45) {
+        Stroke s;
+        s.closed = false;
+        s.extruder = extruder;
+        s.role = Role::SolidInfill;
+        s.points = {{a.x + 0.45, y}, {b.x - 0.45, y}};
+        out.push_back(s);
+    }
+    return out;
+}
+
+// Colour 1 square in the middle printed first, then two colour 0 squares left and right of it:
+// going from the left square to the right one in a straight line crosses the middle square.
+NavigationInput three_squares() {
+    NavigationInput in;
+    in.offsets = {{0, 0}, {0, 18}};
+    in.regions = {{rectangle({0, 0}, {10, 10}), rectangle({30, 0}, {40, 10})},
+                  {rectangle({15, 0}, {25, 10})}};
+    for (const Stroke& s : fill({15, 0}, {25, 10}, 1)) in.strokes.push_back(s);
+    in.strokes.push_back(ring({15, 0}, {25, 10}, 1));
+    in.strokes.push_back(ring({0, 0}, {10, 10}, 0));
+    in.strokes.push_back(ring({30, 0}, {40, 10}, 0));
+    return in;
+}
+
+OozeReport measure(const std::vector<Move>& moves, const std::vector<Vec2>& offsets) {
+    LayerPlan plan;
+    plan.z = 0.2, plan.height = 0.2;
+    plan.moves = moves;
+    OozeParams p;
+    p.offsets = offsets;
+    p.resolution = 0.05;
+    return analyze_ooze(program_from_plans({plan}, offsets), p);
+}
+
+}  // namespace
+
+TEST(CleanColorPlanner, TravelGoesAroundADifferentColour) {
+    NavigationInput in = three_squares();
+    PlannerParams params;
+    params.refill = false;
+    PlannerStats stats;
+    std::vector<Move> moves = plan_travel(in, {20, -5}, params, nullptr, &stats);
+    EXPECT_EQ(stats.fallbacks, 0);
+    EXPECT_GT(stats.nodes, 1000);
+    // Every stroke printed once, in order.
+    int prints = 0;
+    for (const Move& m : moves) prints += !m.travel;
+    EXPECT_EQ(prints, int(in.strokes.size()));
+    OozeReport r = measure(moves, in.offsets);
+    EXPECT_EQ(r.ooze_travel_mm, 0.0);
+
+    // The same order with straight travels crosses the middle square: the metric sees it.
+    std::vector<Move> straight;
+    for (const Move& m : moves)
+        if (!m.travel) {
+            if (!straight.empty()) {
+                Move t;
+                t.travel = true;
+                Vec2 from = straight.back().closed ? straight.back().points.front()
+                                                   : straight.back().points.back();
+                t.points = {from - in.offsets[straight.back().extruder],
+                            m.points.front() - in.offsets[m.extruder]};
+                straight.push_back(t);
+            }
+            straight.push_back(m);
+        }
+    OozeReport s = measure(straight, in.offsets);
+    EXPECT_GT(s.ooze_travel_mm, 9.0);  // the whole 10 mm of the middle square, minus its border
+}
+
+TEST(CleanColorPlanner, CyclicPathsStartAtTheirConcaveCorner) {
+    NavigationInput in;
+    in.offsets = {{0, 0}};
+    Path l = {{0, 0}, {20, 0}, {20, 10}, {10, 10}, {10, 20}, {0, 20}};
+    in.regions = {{l}};
+    Stroke s;
+    s.points = l;
+    s.closed = true;
+    s.role = Role::ExternalPerimeter;
+    in.strokes = {s};
+    PlannerParams params;
+    params.refill = false;
+    for (Vec2 start : {Vec2{-5, -5}, Vec2{25, -3}, Vec2{-3, 25}}) {
+        std::vector<Move> moves = plan_travel(in, start, params);
+        ASSERT_EQ(moves.size(), 2u);
+        EXPECT_NEAR(distance(moves[1].points.front(), {10, 10}), 0, 0.1) << start.x << "," << start.y;
+    }
+    params.nav.seam = SeamMode::Nearest;  // without seam costs: the nearest point
+    std::vector<Move> moves = plan_travel(in, {25, -3}, params);
+    EXPECT_NEAR(distance(moves[1].points.front(), {20, 0}), 0, 0.2);
+}
+
+TEST(CleanColorPlanner, OpenPathsArePrintedFromTheNearerEnd) {
+    NavigationInput in;
+    in.offsets = {{0, 0}};
+    in.regions = {{rectangle({0, 0}, {10, 10})}};
+    Stroke a;
+    a.closed = false;
+    a.role = Role::Infill;
+    a.points = {{1, 5}, {9, 5}};
+    in.strokes = {a};
+    std::vector<Move> moves = plan_travel(in, {12, 5}, PlannerParams{});
+    ASSERT_EQ(moves.size(), 2u);
+    EXPECT_NEAR(moves[1].points.front().x, 9, 1e-9);
+}
+
+// Hand-written G-code: T1 sits 10 mm right of T0.
+TEST(CleanColorOoze, HandWrittenGcodeWithKnownAnswer) {
+    const std::string g =
+        "M82\nG92 E0\nG1 Z0.2 F600\nT0\n"
+        ";TYPE:External perimeter\n;WIDTH:0.4\n"
+        "G1 X0 Y0 F1200\nG1 X20 Y0 E1\n"                // T0 line y = 0, x 0..20
+        "G1 X20 Y-20\nG1 X-10 Y-20\nG1 X-10 Y-1\n"      // travels clear of everything
+        "T1\n;TYPE:Skirt/Brim\n"
+        "G1 X10 Y-1 E1.5\n"                              // T1 skirt y = -1, x 0..20: auxiliary
+        "G1 X-20 Y-1\nG1 X-20 Y5\nG1 X10 Y5\n"          // travels clear of everything
+        ";TYPE:Perimeter\n"
+        "G1 X-10 Y5 E2\n"                                // T1 line y = 5, x 20..0
+        "G1 X-10 Y8\nG1 X5 Y8\n"                         // travels clear of everything
+        "G1 X5 Y-5\n"  // T0 at x 5 crosses y = 5 (colour 1), T1 at x 15 crosses y = 0 (colour 0)
+        "T0\n;TYPE:Perimeter\n"
+        "G1 X5 Y-2\nG1 X5 Y2 E2.5\n";                   // T0 prints; idle T1 crosses y = 0
+    GcodeProgram p = parse_gcode(g);
+    EXPECT_EQ(p.layers, 1);
+    EXPECT_EQ(p.tool_changes, 2);
+    ASSERT_EQ(p.filament_mm.size(), 2u);
+    EXPECT_NEAR(p.filament_mm[0], 1.5, 1e-12);  // 1 + (2.5 - 2)
+    EXPECT_NEAR(p.filament_mm[1], 1.0, 1e-12);  // (1.5 - 1) + (2 - 1.5)
+    OozeParams op;
+    op.offsets = {{0, 0}, {10, 0}};
+    op.resolution = 0.05;
+    OozeReport r = analyze_ooze(p, op);
+    EXPECT_NEAR(r.ooze_travel_mm, 0.8, 0.06);  // two crossings of 0.4 mm wide lines
+    EXPECT_NEAR(r.travel_by_tool[0], 0.4, 0.03);
+    EXPECT_NEAR(r.travel_by_tool[1], 0.4, 0.03);
+    EXPECT_NEAR(r.ooze_print_mm, 0.4, 0.03);
+    EXPECT_NEAR(r.print_by_tool[1], 0.4, 0.03);
+    // Counted as a colour the skirt would have added T0 crossing y = -1 during the travel.
+}
+
+TEST(CleanColorOoze, MalformedGcodeNamesTheLine) {
+    EXPECT_THROW(parse_gcode("G1 X0\nG1 Xabc\n", "bad.gcode"), InputError);
+    try {
+        parse_gcode("G1 X0\nG1 Xabc\n", "bad.gcode");
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos);
+    }
+    EXPECT_NEAR(parse_duration("1h 2m 3s"), 3723, 1e-9);
+    EXPECT_NEAR(parse_duration("1d 0h 0m 5s"), 86405, 1e-9);
+    EXPECT_LT(parse_duration("soon"), 0);
+}
