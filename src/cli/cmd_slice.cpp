@@ -6,10 +6,12 @@
 
 #include "cli/commands.h"
 #include "cli/slice_args.h"
+#include "cli/slice_clean_color.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "slicer/gcode_reader.h"
+#include "slicer/cleancolor/cc_preview.h"
 #include "slicer/preview.h"
 #include "slicer/slice_pipeline.h"
 
@@ -81,7 +83,12 @@ int compare_gcode(const std::string& a, const std::string& b) {
 
 int run_slice(const Args& args) {
     if (args.size() == 3 && args[0] == "--compare-gcode") return compare_gcode(args[1], args[2]);
-    SliceArgs a = parse_slice_args(args, "slice");
+    for (const std::string& x : args)
+        if (x == "--analyze") return run_slice_analyze(args);
+    Args rest = args;
+    cleancolor::CleanColorParams cc;
+    take_clean_color_args(rest, cc);
+    SliceArgs a = parse_slice_args(rest, "slice");
     if (a.help) {
         std::printf(
             "usage: fabsynth slice MESH[:EXTRUDER]... -o OUT.gcode [options]\n\n"
@@ -99,6 +106,7 @@ int run_slice(const Args& args) {
             "  --no-center              keep the model's XY position (still dropped to z=0)\n"
             "  --date TEXT              header date (\"2024-01-01 at 00:00:00 UTC\"), for repeatable bytes\n");
         print_settings_help();
+        print_clean_color_help();
         return 0;
     }
     if (a.meshes.empty()) throw InputError("", "slice: no mesh given (see fabsynth slice --help)");
@@ -111,15 +119,22 @@ int run_slice(const Args& args) {
     Model model = load_slice_model(a, o.source_name);
     if (o.source_name.empty()) o.source_name = "model";
     std::string file_for_errors = a.meshes.size() == 1 ? a.meshes[0].first : "";
-    slicer::SliceResult r = slicer::slice(model, a.settings.settings, [&] {
-        slicer::SliceOptions oo = o;
-        oo.source_name = file_for_errors.empty() ? o.source_name : file_for_errors;
-        return oo;
-    }());
+    slicer::SliceOptions oo = o;
+    oo.source_name = file_for_errors.empty() ? o.source_name : file_for_errors;
+    cleancolor::CleanColorFigures ccf;
+    slicer::SliceResult r = cc.any() ? cleancolor::slice_clean_color(model, a.settings.settings, oo, cc, ccf)
+                                     : slicer::slice(model, a.settings.settings, oo);
     for (const std::string& w : r.warnings) std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
     write_file_atomic(a.output, r.gcode);
-    if (!a.preview_dir.empty()) slicer::write_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
-    if (!a.report.empty()) write_json_file(a.report, report_json(r));
+    if (!a.preview_dir.empty()) {
+        if (cc.any()) cleancolor::write_clean_color_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
+        else slicer::write_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
+    }
+    if (!a.report.empty()) {
+        Json j = report_json(r);
+        if (cc.any()) j.update(clean_color_report(ccf));
+        write_json_file(a.report, j);
+    }
     return 0;
 }
 

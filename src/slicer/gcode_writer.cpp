@@ -195,6 +195,33 @@ public:
         has_pos_ = true;
     }
 
+    // A planned travel (Clean Color): one retraction when long, then straight moves.
+    void travel_along(const ExtrusionPath& e) {
+        double len = 0;
+        Vec2 at = pos_;
+        for (const Vec2& p : e.polyline) {
+            Vec2 m = machine(p);
+            if (has_pos_) len += distance(at, m);
+            at = m;
+        }
+        if (len > per_extruder(s_.retract_before_travel, tool_)) retract(per_extruder(s_.retract_length, tool_));
+        for (const Vec2& p : e.polyline) {
+            Vec2 m = machine(p);
+            if (has_pos_ && distance(m, pos_) < 1e-4) continue;
+            out += "G1 X";
+            append_number(out, m.x, 3);
+            out += " Y";
+            append_number(out, m.y, 3);
+            feed_line(s_.travel_speed, true);
+            if (has_pos_) {
+                moves.push_back({{m.x - pos_.x, m.y - pos_.y, 0}, 0, s_.travel_speed, false});
+                travel_mm += distance(m, pos_);
+            }
+            pos_ = m;
+            has_pos_ = true;
+        }
+    }
+
     void extrude(const ExtrusionPath& e, double speed, double e_per_mm) {
         if (e.role != role_) {
             role_ = e.role;
@@ -457,6 +484,10 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
                 w.set_tool(e.extruder);
                 w.reset_feed();
                 ctx.current_extruder = e.extruder;
+            }
+            if (e.travel) {
+                w.travel_along(e);
+                continue;
             }
             Flow f;
             f.width = e.width;

@@ -45,6 +45,9 @@ struct ExtrusionPath {
     double speed = 0;     // mm/s; 0 = the speed of the role from the settings
     int depth = 0;        // perimeters: 0 external, 1, 2... inwards (ordering, inclusion tree)
     int island = 0;       // which island of the layer (connected part of a region) it belongs to
+    // Clean Color (thesis 1.4.4): a planned travel, followed point by point without extruding
+    // (one retraction for the whole polyline); its extruder is the one active afterwards.
+    bool travel = false;
 };
 
 // The region of one extruder on one layer (what the slice of its volumes covers, overlaps

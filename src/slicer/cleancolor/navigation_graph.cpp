@@ -147,12 +147,19 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     }
     const int sites_end = g.size();
     std::vector<int> sites(g.cell.begin(), g.cell.end());
+    // End points of open paths are sites (pathways go around them) but no medial pathways are
+    // drawn between them: the Voronoi network of infill ends would be most of the graph.
+    std::vector<char> open_end(size_t(w) * h, 0);
+    for (int n = 0; n < sites_end; ++n)
+        if (g.stroke[n] >= 0 && !in.strokes[g.stroke[n]].closed) open_end[g.cell[n]] = 1;
     std::vector<int> near = nearest_site_transform(w, h, sites);
-    auto dist_px = [&](int cell) {
-        int s = near[cell];
-        if (s < 0) return 1e9;
-        return std::hypot(double(cell % w - s % w), double(cell / w - s / w));
-    };
+    std::vector<float> dist(size_t(w) * h, 1e9f);  // to the closest print/ghost node, pixels
+    for (size_t c = 0; c < dist.size(); ++c) {
+        const int s = near[c];
+        if (s >= 0) dist[c] = float(std::hypot(double(int(c % w) - s % w), double(int(c / w) - s / w)));
+    }
+    auto dist_px = [&](int cell) { return double(dist[cell]); };
+    const double min_medial = std::max(2.0, p.nozzle / res);
     // Go-around pathways: cells at go_around distance. Medial pathways: both sides of cell
     // edges where the closest sites are far apart.
     for (int j = 0; j < h; ++j)
@@ -171,11 +178,13 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 if (a >= w || bj >= h) continue;
                 const int c2 = cell_of(a, bj);
                 const int s1 = near[c], s2 = near[c2];
-                if (s1 < 0 || s2 < 0 || s1 == s2) continue;
+                if (s1 < 0 || s2 < 0 || s1 == s2 || open_end[s1] || open_end[s2]) continue;
+                // Gaps narrower than two nozzle widths get no pathway (nothing travels between
+                // neighbouring perimeters); sites must see the cell at more than ~60° apart.
                 const double d2 = dist_px(c2), dm = std::min(d, d2);
-                if (dm < 2) continue;
+                if (dm < min_medial) continue;
                 const double sep = std::hypot(double(s1 % w - s2 % w), double(s1 / w - s2 / w));
-                if (sep > std::max(3.0, 0.5 * dm)) {
+                if (sep > std::max(4.0, dm)) {
                     bl.add(c, -1, NodeKind::Medial);
                     bl.add(c2, -1, NodeKind::Medial);
                 }
@@ -221,7 +230,12 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                     if (m != n) edges.push_back({n, m});
             }
     }
-    auto in_N = [&](int n) { return n >= sites_end || bl.rampart[n]; };
+    // Pathway nodes near the print connect to it; farther ones only to their neighbours (the
+    // medial curves cross the go-around rings, which link them to everything else).
+    const double link_radius = 1.5 * radius_px + 2;
+    auto in_N = [&](int n) {
+        return bl.rampart[n] || (n >= sites_end && dist[g.cell[n]] <= link_radius);
+    };
     std::unordered_map<int, std::vector<int>> groups;
     for (int n = 0; n < n_nodes; ++n) {
         if (!in_N(n)) continue;
@@ -232,6 +246,42 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             edges.push_back({m, n});
         }
         groups[s].push_back(n);
+    }
+    // Open-path ends (infill) link to the closest nodes around them, and cyclic paths have
+    // rungs every millimetre to their neighbours, one per quadrant: no pathway runs in gaps
+    // narrower than two nozzle widths (nested perimeters) nor reaches small infill cells.
+    const int window = int(std::ceil(2 * p.nozzle / res)) + 2;
+    auto link_around = [&](int n, bool any_kind) {
+        const int ci = g.cell[n] % w, cj = g.cell[n] / w;
+        int best[4] = {-1, -1, -1, -1};
+        long best_d[4] = {1L << 40, 1L << 40, 1L << 40, 1L << 40};
+        for (int dj = -window; dj <= window; ++dj)
+            for (int di = -window; di <= window; ++di) {
+                const int a = ci + di, c = cj + dj;
+                if (!f.inside(a, c) || std::abs(di) + std::abs(dj) <= 2) continue;
+                const long d2 = long(di) * di + long(dj) * dj;
+                if (d2 > long(window) * window) continue;
+                const int q = (di >= 0 ? 0 : 1) + (dj >= 0 ? 0 : 2);
+                for (int m = bl.head[cell_of(a, c)]; m >= 0; m = bl.next[m])
+                    if (g.stroke[m] != g.stroke[n] && (any_kind || g.kind[m] == NodeKind::Print) &&
+                        g.kind[m] != NodeKind::Ghost && d2 < best_d[q])
+                        best_d[q] = d2, best[q] = m;
+            }
+        for (int m : best)
+            if (m >= 0) {
+                edges.push_back({n, m});
+                edges.push_back({m, n});
+            }
+    };
+    const int rung_every = std::max(1, int(std::lround(1.0 / res)));
+    for (int s = 0; s < int(in.strokes.size()); ++s) {
+        const std::vector<int>& nodes = g.stroke_nodes[s];
+        if (!in.strokes[s].closed || in.strokes[s].role == Role::Rampart) {
+            for (int n : nodes) link_around(n, false);
+            continue;
+        }
+        for (size_t k = 0; k < nodes.size(); ++k)  // good seam corners get their own ways in
+            if (k % rung_every == 0 || g.visibility[nodes[k]] < 0.5f) link_around(nodes[k], g.visibility[nodes[k]] < 0.5f);
     }
     for (auto& [s, grp] : groups) {
         if (grp.size() < 2) continue;
@@ -244,7 +294,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             Vec2 u = dir(a), v = dir(c);
             return std::atan2(u.y, u.x) < std::atan2(v.y, v.x);
         });
-        const int k = int(grp.size()), reach = std::min(k - 1, 12);
+        const int k = int(grp.size()), reach = std::min(k - 1, 6);
         for (int x = 0; x < k; ++x)
             for (int y = 1; y <= reach; ++y) {
                 int a = grp[x], c = grp[(x + y) % k];
@@ -261,12 +311,14 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         const int steps = std::max(std::abs(bi - ai), std::abs(bj - aj));
         float m = 0;
         if (steps <= 1) m = pen[g.cell[c]];
-        else
-            for (int t = 1; t <= steps; ++t) {
+        else {  // sampled every `stride` cells, weighted by the stride
+            const int stride = steps > 16 ? 2 : 1;
+            for (int t = stride; t <= steps; t += stride) {
                 int x = ai + int(std::lround(double(bi - ai) * t / steps));
                 int y = aj + int(std::lround(double(bj - aj) * t / steps));
-                m += pen[cell_of(x, y)];
+                m += stride * pen[cell_of(x, y)];
             }
+        }
         double len = std::hypot(double(bi - ai), double(bj - aj)) * res;
         double z = 0;
         if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <cstdio>
+#include <cstdlib>
 
 namespace fab::cleancolor {
 
@@ -106,13 +108,16 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         }
         size_t remaining = targets.size();
         Phase& ph = phases[k];
+        float bound = kInf;  // cyclic: entries costlier than the best + slack are not candidates
         while (!heap.empty() && remaining > 0) {
             auto [d, x] = heap.top();
             heap.pop();
             if (settled_at[x] == k || d > dist[x]) continue;
+            if (d > bound) break;
             settled_at[x] = k;
             ph.log.push_back({x, pred[x]});
             if (g.stroke[x] == k) {
+                if (remaining == targets.size()) bound = d + float(params.entry_slack);
                 --remaining;
                 if (!cyclic) {
                     ph.entry = x;
@@ -132,12 +137,14 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             }
         }
         if (stats) stats->settled += long(ph.log.size());
+        if (std::getenv("FAB_CC_DEBUG")) std::fprintf(stderr, "phase %d role %d cyclic %d targets %zu settled %zu\n", k, int(st.role), int(cyclic), targets.size(), ph.log.size());
         std::vector<std::pair<int, float>> next;
         for (int t : targets)
             if (settled_at[t] == k) next.push_back({t, dist[t]});
         if (next.empty() && !targets.empty()) {
             // Disconnected: jump straight from the cheapest source to the first target node.
             if (stats) ++stats->fallbacks;
+            if (std::getenv("FAB_CC_DEBUG")) std::fprintf(stderr, "fallback phase %d role %d closed %d first (%.2f,%.2f) targets %zu\n", k, int(st.role), int(st.closed), st.points.front().x, st.points.front().y, targets.size());
             auto src = *std::min_element(sources.begin(), sources.end(),
                                          [](auto& a, auto& b) { return a.second < b.second; });
             int t = targets.front();
@@ -193,6 +200,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         pr.role = st.role;
         pr.width = st.width;
         pr.closed = st.closed;
+        pr.source = k;
         pr.points = st.points;
         if (entry[k] >= 0) {
             Vec2 at = g.position(entry[k]) + off[e];

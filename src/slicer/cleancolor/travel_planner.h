@@ -19,6 +19,10 @@ struct PlannerParams {
     bool refill = true;
     RefillParams refill_params;
     int layer_index = 0;  // refill is off on the first layers
+    // A cyclic path's search stops once the heap passes the cost of its first settled node plus
+    // this slack (the thesis settles all its nodes; entries costlier by more than one visibility
+    // unit are never chosen in practice, and the search stays local).
+    double entry_slack = 1.0;
 };
 
 struct PlannerStats {

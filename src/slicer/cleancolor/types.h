@@ -38,6 +38,7 @@ struct Move {
     double width = 0.45;
     double speed = 0;  // mm/s; 0 = the role's default
     double filament_mm = 0;  // > 0: filament pushed over the whole move (refill), else from width
+    int source = -1;         // print: index of the stroke it prints
 };
 
 struct LayerPlan {
