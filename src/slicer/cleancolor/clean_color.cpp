@@ -83,7 +83,8 @@ double refill_width(double filament, double length, double h, const slicer::Prin
 
 void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& rampart_walls,
                 const Rampart* ramp, const Bitmap* mask, const std::vector<Vec2>& off,
-                const std::vector<Paths>& regions, const CleanColorParams& p,
+                const std::vector<Paths>& regions, const std::vector<Paths>* below,
+                const CleanColorParams& p,
                 const slicer::PrintSettings& s, const VisibilityGrid* ao, PlannerStats& stats) {
     // Strokes: wiping structures first (rampart, skirt), then the part in inclusion order.
     std::vector<slicer::ExtrusionPath> src;
@@ -120,6 +121,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     NavigationInput in;
     in.offsets = off;
     in.regions = regions;
+    if (below) in.regions_below = *below;
     std::vector<int> stroke_src;
     for (size_t k = 0; k < fixed.size(); ++k) in.strokes.push_back(fixed[k]), stroke_src.push_back(fixed_src[k]);
     for (int k : order) in.strokes.push_back(rest[k]), stroke_src.push_back(rest_src[k]);
@@ -138,7 +140,17 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     pp.refill_params = p.refill_params;
     pp.layer_index = index;
     Vec2 start = in.strokes.empty() ? Vec2{} : in.strokes.front().points.front() - off[std::clamp(in.strokes.front().extruder, 0, int(off.size()) - 1)];
-    std::vector<Move> moves = plan_travel(in, start, pp, mask, &stats);
+    // Every layer starts at the first rampart wall's start (the same on all layers) and ends
+    // there, so layers are planned independently.
+    std::vector<Move> moves;
+    if (!rampart_walls.empty()) {
+        const Stroke& w0 = rampart_walls.front();
+        const int e0 = std::clamp(w0.extruder, 0, int(off.size()) - 1);
+        Vec2 finish = w0.points.front() - off[e0];
+        moves = plan_travel(in, finish, pp, mask, &stats, &finish, e0);
+    } else {
+        moves = plan_travel(in, start, pp, mask, &stats);
+    }
     for (const Move& m : moves) {
         slicer::ExtrusionPath e;
         e.extruder = m.extruder;
@@ -225,7 +237,8 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
         Progress progress("clean color", long(r.layers.size()));
         tbb::parallel_for(size_t(0), r.layers.size(), [&](size_t l) {
             plan_layer(r.layers[l], int(l), walls, p.rampart ? &ramp : nullptr, p.rampart ? &mask : nullptr,
-                       off, cl[l].regions, p, s, use_ao ? &ao : nullptr, stats[l]);
+                       off, cl[l].regions, l > 0 ? &cl[l - 1].regions : nullptr, p, s,
+                       use_ao ? &ao : nullptr, stats[l]);
             progress.advance();
         });
         for (const PlannerStats& st : stats) {

@@ -32,18 +32,24 @@ struct Builder {
     }
 };
 
-// Colour index per world pixel (-1 empty), the slice image of 1.4.1.
-LabelGrid colour_image(const std::vector<Paths>& regions, double res) {
+// Colours present per world pixel (bit e: colour e, in this slice or the one below), the slice
+// image of 1.4.1.
+Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below, double res) {
     Bounds2 b;
     for (const Paths& r : regions) b.add(bounds(r));
+    for (const Paths& r : below) b.add(bounds(r));
     if (b.empty()) b.add(Vec2{0, 0});
-    LabelGrid img(GridFrame::covering(b, res, 2), -1);
-    for (int e = 0; e < int(regions.size()); ++e) {
-        if (regions[e].empty()) continue;
-        Bitmap m = rasterize(regions[e], img.frame);
-        for (size_t k = 0; k < m.data.size(); ++k)
-            if (m.data[k]) img.data[k] = e;
-    }
+    Bitmap img(GridFrame::covering(b, res, 2), 0);
+    auto add = [&](const std::vector<Paths>& set) {
+        for (int e = 0; e < int(set.size()) && e < 8; ++e) {
+            if (set[e].empty()) continue;
+            Bitmap m = rasterize(set[e], img.frame);
+            for (size_t k = 0; k < m.data.size(); ++k)
+                if (m.data[k]) img.data[k] |= std::uint8_t(1u << e);
+        }
+    };
+    add(regions);
+    add(below);
     return img;
 }
 
@@ -200,7 +206,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             });
 
     // Penalty per carriage cell: Σ_i Mi · ao at nozzle i's position.
-    const LabelGrid colour = colour_image(in.regions, res);
+    const Bitmap colour = colour_image(in.regions, in.regions_below, res);
     std::vector<float> pen(size_t(w) * h, 0.f);
     for (int j = 0; j < h; ++j)
         for (int i = 0; i < w; ++i) {
@@ -208,8 +214,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             float sum = 0;
             for (int e = 0; e < ne; ++e) {
                 Vec2 x = q + off[e];
-                int c = colour.get(colour.frame.col(x.x), colour.frame.row(x.y), -1);
-                if (c >= 0 && c != e) sum += float(p.mismatch * (in.ao ? in.ao(x) : 1.0));
+                const unsigned c = colour.get(colour.frame.col(x.x), colour.frame.row(x.y), 0);
+                if (c & ~(1u << e)) sum += float(p.mismatch * (in.ao ? in.ao(x) : 1.0));
             }
             pen[cell_of(i, j)] = sum;
         }

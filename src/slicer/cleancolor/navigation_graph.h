@@ -7,7 +7,8 @@
 //    medial pathways between print paths; and the rampart channel in every extruder's frame.
 // Edges (both ways): nodes in neighbouring cells; n → G(d(n)) for the pathway nodes N; n → m for
 // m ∈ N with the same closest node and d(n)·d(m) > 0.5. Cost of p → q:
-//   Wd·|pq|/extent + Σ_i M_i(q+δ_i)·ao(q+δ_i) + Z(p→q),  M_i = 10 over a mismatching colour,
+//   Wd·|pq|/extent + Σ_i M_i(q+δ_i)·ao(q+δ_i) + Z(p→q),  M_i = 10 over a mismatching colour
+// (of this slice or of the one below, where a string would land before being covered),
 // Z = visibility of the print-path end of an edge entering or leaving a print path, rampart
 // edges 10× cheaper. Long edges sum M over the cells they cross.
 #pragma once
@@ -34,6 +35,7 @@ struct NavigationParams {
 struct NavigationInput {
     std::vector<Stroke> strokes;       // the layer's print paths (rampart walls included)
     std::vector<Paths> regions;        // per extruder: colour regions of the slice (world)
+    std::vector<Paths> regions_below;  // per extruder, the layer below: ooze lands there too
     std::vector<Vec2> offsets;         // per extruder, offsets[0] = 0
     Paths channel;                     // rampart circulation rings (world), may be empty
     std::function<double(Vec2)> ao;    // visibility in [0, 1] at a world point; empty: 1

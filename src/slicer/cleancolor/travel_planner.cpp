@@ -5,8 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <queue>
-#include <cstdio>
-#include <cstdlib>
 
 namespace fab::cleancolor {
 
@@ -69,7 +67,8 @@ Path simplify_open(const Path& p, double tol) {
 }  // namespace
 
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
-                              const Bitmap* channel_mask, PlannerStats* stats) {
+                              const Bitmap* channel_mask, PlannerStats* stats, const Vec2* finish,
+                              int finish_extruder) {
     std::vector<Move> out;
     std::vector<Vec2> off = in.offsets;
     if (off.empty()) off.push_back({0, 0});
@@ -82,19 +81,25 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     std::vector<float> dist(n, kInf);
     std::vector<int> pred(n, -1), settled_at(n, -1);
     std::vector<int> touched;
-    std::vector<Phase> phases(paths);
-    std::vector<std::pair<int, float>> sources;
-    if (n > 0) {
+    auto nearest_node = [&](Vec2 q) {
         int best = 0;
         for (int k = 1; k < n; ++k)
-            if (distance(g.position(k), start) < distance(g.position(best), start)) best = k;
-        sources.push_back({best, 0.f});
-    }
+            if (distance(g.position(k), q) < distance(g.position(best), q)) best = k;
+        return best;
+    };
+    // One phase per path, and a last one to `finish` when given.
+    const int phase_count = paths + (finish && n > 0 ? 1 : 0);
+    std::vector<Phase> phases(phase_count);
+    std::vector<std::pair<int, float>> sources;
+    if (n > 0) sources.push_back({nearest_node(start), 0.f});
+    const std::vector<int> finish_targets = finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
     using QE = std::pair<float, int>;
-    for (int k = 0; k < paths && n > 0; ++k) {
-        const Stroke& st = in.strokes[k];
-        const std::vector<int>& targets = g.stroke_nodes[k];
-        const bool cyclic = st.closed && st.role != Role::Rampart && targets.size() > 1;
+    for (int k = 0; k < phase_count && n > 0; ++k) {
+        const bool is_finish = k == paths;
+        const std::vector<int>& targets = is_finish ? finish_targets : g.stroke_nodes[k];
+        const bool cyclic = !is_finish && in.strokes[k].closed && in.strokes[k].role != Role::Rampart &&
+                            targets.size() > 1;
+        auto is_target = [&](int x) { return is_finish ? x == targets[0] : g.stroke[x] == k; };
         for (int t : touched) dist[t] = kInf, pred[t] = -1;
         touched.clear();
         std::priority_queue<QE, std::vector<QE>, std::greater<QE>> heap;
@@ -116,7 +121,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             if (d > bound) break;
             settled_at[x] = k;
             ph.log.push_back({x, pred[x]});
-            if (g.stroke[x] == k) {
+            if (is_target(x)) {
                 if (remaining == targets.size()) bound = d + float(params.entry_slack);
                 --remaining;
                 if (!cyclic) {
@@ -137,14 +142,12 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             }
         }
         if (stats) stats->settled += long(ph.log.size());
-        if (std::getenv("FAB_CC_DEBUG")) std::fprintf(stderr, "phase %d role %d cyclic %d targets %zu settled %zu\n", k, int(st.role), int(cyclic), targets.size(), ph.log.size());
         std::vector<std::pair<int, float>> next;
         for (int t : targets)
             if (settled_at[t] == k) next.push_back({t, dist[t]});
         if (next.empty() && !targets.empty()) {
             // Disconnected: jump straight from the cheapest source to the first target node.
             if (stats) ++stats->fallbacks;
-            if (std::getenv("FAB_CC_DEBUG")) std::fprintf(stderr, "fallback phase %d role %d closed %d first (%.2f,%.2f) targets %zu\n", k, int(st.role), int(st.closed), st.points.front().x, st.points.front().y, targets.size());
             auto src = *std::min_element(sources.begin(), sources.end(),
                                          [](auto& a, auto& b) { return a.second < b.second; });
             int t = targets.front();
@@ -163,13 +166,13 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     }
 
     // Backtrack from the cheapest end.
-    std::vector<int> entry(paths, -1);
-    std::vector<std::vector<int>> chain(paths);
+    std::vector<int> entry(phase_count, -1);
+    std::vector<std::vector<int>> chain(phase_count);
     int cur = -1;
     if (!sources.empty())
         cur = std::min_element(sources.begin(), sources.end(),
                                [](auto& a, auto& b) { return a.second < b.second; })->first;
-    for (int k = paths - 1; k >= 0 && cur >= 0; --k) {
+    for (int k = phase_count - 1; k >= 0 && cur >= 0; --k) {
         const Phase& ph = phases[k];
         const bool open_like = ph.exit >= 0;
         int x = open_like ? ph.entry : cur;
@@ -231,6 +234,17 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         }
         carriage = (pr.closed ? pr.points.front() : pr.points.back()) - off[e];
         out.push_back(std::move(pr));
+    }
+    if (phase_count > paths) {
+        Path travel{carriage};
+        const std::vector<int>& c = chain[paths];
+        for (size_t v = 1; v + 1 < c.size(); ++v) travel.push_back(g.position(c[v]));
+        travel.push_back(*finish);
+        Move t;
+        t.travel = true;
+        t.extruder = std::clamp(finish_extruder, 0, ne - 1);
+        t.points = simplify_open(travel, tol);
+        if (t.points.size() >= 2) out.push_back(std::move(t));
     }
     return out;
 }

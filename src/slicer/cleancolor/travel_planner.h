@@ -34,9 +34,11 @@ struct PlannerStats {
 
 // `in.strokes` must already be in print order. `start` is the carriage position before the layer.
 // Returns print moves (cyclic ones starting at the chosen point) with travel/refill moves
-// between them.
+// between them; with `finish`, a last travel to that carriage position (the next layer's start,
+// so that layers can be planned in parallel), for `finish_extruder`.
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
-                              const Bitmap* channel_mask = nullptr, PlannerStats* stats = nullptr);
+                              const Bitmap* channel_mask = nullptr, PlannerStats* stats = nullptr,
+                              const Vec2* finish = nullptr, int finish_extruder = 0);
 
 // Rotates a closed path so it starts at the projection of `near` onto it.
 Path start_closed_at(const Path& ring, Vec2 near);
