@@ -162,7 +162,9 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     std::vector<float> dist(size_t(w) * h, 1e9f);  // to the closest print/ghost node, pixels
     for (size_t c = 0; c < dist.size(); ++c) {
         const int s = near[c];
-        if (s >= 0) dist[c] = float(std::hypot(double(int(c % w) - s % w), double(int(c / w) - s / w)));
+        if (s < 0) continue;
+        const int di = int(c % w) - s % w, dj = int(c / w) - s / w;
+        dist[c] = std::sqrt(float(di * di + dj * dj));
     }
     auto dist_px = [&](int cell) { return double(dist[cell]); };
     const double min_medial = std::max(2.0, p.nozzle / res);

@@ -53,10 +53,6 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 struct Phase {
     std::vector<std::pair<int, int>> log;  // (node, pred) in settle order; pred -1 = source
     int entry = -1, exit = -1;             // open paths
-    int pred_of(int node) const {
-        auto it = std::lower_bound(log.begin(), log.end(), std::make_pair(node, -2));
-        return it != log.end() && it->first == node ? it->second : -1;
-    }
 };
 
 Path simplify_open(const Path& p, double tol) {
@@ -161,7 +157,6 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             if (targets.size() == 2) ph.exit = targets[0] == ph.entry ? targets[1] : targets[0];
             next = {{ph.exit, dist[ph.entry] == kInf ? next.front().second : dist[ph.entry]}};
         }
-        std::sort(ph.log.begin(), ph.log.end());
         if (!next.empty()) sources = next;
     }
 
@@ -172,20 +167,23 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     if (!sources.empty())
         cur = std::min_element(sources.begin(), sources.end(),
                                [](auto& a, auto& b) { return a.second < b.second; })->first;
+    std::vector<int> pred_of(n, -2);  // one phase's predecessors at a time
     for (int k = phase_count - 1; k >= 0 && cur >= 0; --k) {
         const Phase& ph = phases[k];
         const bool open_like = ph.exit >= 0;
         int x = open_like ? ph.entry : cur;
         if (x < 0) continue;
+        for (auto [y, p] : ph.log) pred_of[y] = p;
         entry[k] = x;
         std::vector<int>& c = chain[k];
         c.push_back(x);
         for (int guard = 0; guard < n + 1; ++guard) {
-            int p = ph.pred_of(x);
+            int p = pred_of[x];
             if (p < 0) break;
             c.push_back(p);
             x = p;
         }
+        for (auto [y, p] : ph.log) pred_of[y] = -2;
         std::reverse(c.begin(), c.end());
         cur = c.front();
     }
