@@ -118,6 +118,19 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     std::vector<int> order(rest.size());
     for (size_t k = 0; k < order.size(); ++k) order[k] = int(k);
     if (p.ordering) order = inclusion_tree(rest, p.inclusion).order;
+    if (p.group_extruders && !order.empty()) {
+        // One colour after the other (each in inclusion order), starting with the extruder
+        // that printed last (the outer rampart wall, or alternating without a rampart).
+        const int ne = int(off.size());
+        const int first = rampart_walls.empty() ? index % ne : rampart_walls.back().extruder;
+        std::vector<int> grouped;
+        for (int g = 0; g < ne; ++g)
+            for (int k : order)
+                if (rest[k].extruder == (first + g) % ne) grouped.push_back(k);
+        for (int k : order)
+            if (rest[k].extruder < 0 || rest[k].extruder >= ne) grouped.push_back(k);
+        order = grouped;
+    }
     NavigationInput in;
     in.offsets = off;
     in.regions = regions;

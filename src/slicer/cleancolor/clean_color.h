@@ -23,6 +23,7 @@ struct CleanColorParams {
     bool rampart = false;
     RampartParams rampart_params;
     bool ordering = false;  // inclusion tree; off: the slicer's own ordering
+    bool group_extruders = true;  // one colour after the other on a layer (one tool change)
     InclusionParams inclusion;
     bool planner = false;  // navigation graph travels; off: straight travels
     NavigationParams nav;  // nav.seam: hidden (curvature) / occlusion (AO) / nearest

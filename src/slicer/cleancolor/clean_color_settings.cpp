@@ -16,11 +16,13 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"rampart_spacing", "4", "mm between the two walls"},
         {"rampart_speed", "120", "mm/s"},
         {"inclusion_ordering", "0", "inclusion-tree order of paths, inner first (1.4.3)"},
+        {"group_extruders", "1", "print one colour after the other on each layer (each in inclusion order)"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
         {"planner_resolution", "0.05", "mm per cell of the navigation grid"},
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
-        {"travel_weight", "0.1", "Wd: weight of travel length against ooze penalties"},
-        {"mismatch_penalty", "10", "Mi: penalty of a nozzle over another colour"},
+        {"travel_weight", "1", "Wd: cost of 1 mm of travel"},
+        {"mismatch_penalty", "20", "Mi: cost of 1 mm of a nozzle over another colour (x visibility)"},
+        {"seam_weight", "100", "cost of a fully visible seam (Z term)"},
         {"refill", "0", "re-prime the idle nozzle while it circulates in the rampart (1.4.5)"},
         {"refill_volume", "2", "mm^3 pushed per refill"},
         {"refill_extrusion_speed", "2", "mm/s of filament during refill"},
@@ -64,6 +66,8 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
     else if (k == "rampart_speed") p.rampart_params.speed = number(k, v, 1, 1000);
     else if (k == "inclusion_ordering") p.ordering = flag(k, v);
     else if (k == "travel_planner") p.planner = flag(k, v);
+    else if (k == "group_extruders") p.group_extruders = flag(k, v);
+    else if (k == "seam_weight") p.nav.seam_weight = number(k, v, 0, 1e6);
     else if (k == "planner_resolution") p.nav.resolution = p.inclusion.resolution = number(k, v, 0.01, 1);
     else if (k == "go_around") p.nav.go_around = number(k, v, 0.5, 50);
     else if (k == "travel_weight") p.nav.wd = number(k, v, 0, 1000);

@@ -79,7 +79,6 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     g.frame = GridFrame::covering(b, res, int(std::ceil(radius_px)) + 4);
     const GridFrame& f = g.frame;
     const int w = f.width, h = f.height;
-    const double extent = std::max({world.size().x, world.size().y, 1.0});
     g.stroke_nodes.resize(in.strokes.size());
 
     Builder bl{g, std::vector<int>(size_t(w) * h, -1), {}, {}};
@@ -331,7 +330,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         double z = 0;
         if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];
         if (g.stroke[c] >= 0 && g.stroke[a] < 0) z = g.visibility[c];
-        double cost = p.wd * len / extent + m + z;
+        double cost = p.wd * len + m * res + p.seam_weight * z;
         if (bl.rampart[a] && bl.rampart[c]) cost /= p.rampart_discount;
         return float(cost);
     };

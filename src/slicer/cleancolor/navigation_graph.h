@@ -6,8 +6,9 @@
 //  - from the distance field of print+ghost nodes: go-around pathways at `go_around` × nozzle,
 //    medial pathways between print paths; and the rampart channel in every extruder's frame.
 // Edges (both ways): nodes in neighbouring cells; n → G(d(n)) for the pathway nodes N; n → m for
-// m ∈ N with the same closest node and d(n)·d(m) > 0.5. Cost of p → q:
-//   Wd·|pq|/extent + Σ_i M_i(q+δ_i)·ao(q+δ_i) + Z(p→q),  M_i = 10 over a mismatching colour
+// m ∈ N with the same closest node and d(n)·d(m) > 0.5. Cost of p → q (thesis form, weights
+// per mm, see NavigationParams):
+//   Wd·|pq| + Σ_i M_i(q+δ_i)·ao(q+δ_i)·cell + seam_weight·Z(p→q),  M_i over a mismatching colour
 // (of this slice or of the one below, where a string would land before being covered),
 // Z = visibility of the print-path end of an edge entering or leaving a print path, rampart
 // edges 10× cheaper. Long edges sum M over the cells they cross.
@@ -25,8 +26,13 @@ struct NavigationParams {
     double resolution = 0.05;      // planner_resolution, mm (thesis: 0.05)
     double nozzle = 0.4;           // nozzle width, mm
     double go_around = 4;          // go-around distance in nozzle widths (thesis: 4)
-    double wd = 0.1;               // Wd, travel length weight (thesis: 0.1)
-    double mismatch = 10;          // Mi over a mismatching colour (thesis: 10)
+    // Weights in physical units. The thesis uses Wd = 0.1 over the slice extent, Mi = 10 per
+    // 0.05 mm node and Z in [0, 1] with ambient occlusion making the part's interior free; with
+    // a penalty everywhere those weights make 400 mm detours to save 0.1 mm of ooze, so the
+    // defaults here price travel per mm and ooze per mm: 1 mm of ooze ~ 20 mm of detour.
+    double wd = 1.0;               // travel cost per mm
+    double mismatch = 20;          // per mm of a nozzle over a mismatching colour (× visibility)
+    double seam_weight = 100;      // Z factor: a fully visible seam costs 100 mm of travel
     double rampart_discount = 10;  // rampart edges this many times cheaper (thesis: 10)
     SeamMode seam = SeamMode::Hidden;
     SeamParams seam_params;

@@ -118,7 +118,8 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             settled_at[x] = k;
             ph.log.push_back({x, pred[x]});
             if (is_target(x)) {
-                if (remaining == targets.size()) bound = d + float(params.entry_slack);
+                if (remaining == targets.size())
+                    bound = d + float(params.entry_slack * params.nav.seam_weight);
                 --remaining;
                 if (!cyclic) {
                     ph.entry = x;
@@ -150,7 +151,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             ph.log.push_back({src.first, -1});
             ph.log.push_back({t, src.first});
             ph.entry = t;
-            next.push_back({t, src.second + 1000.f});
+            next.push_back({t, src.second + 1e6f});
         }
         if (!cyclic && ph.entry >= 0) {
             ph.exit = ph.entry;

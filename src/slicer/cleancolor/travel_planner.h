@@ -20,8 +20,8 @@ struct PlannerParams {
     RefillParams refill_params;
     int layer_index = 0;  // refill is off on the first layers
     // A cyclic path's search stops once the heap passes the cost of its first settled node plus
-    // this slack (the thesis settles all its nodes; entries costlier by more than one visibility
-    // unit are never chosen in practice, and the search stays local).
+    // this slack × seam_weight (the thesis settles all its nodes; entries costlier by more than
+    // the worst seam are never worth it, and the search stays local).
     double entry_slack = 1.0;
 };
 
