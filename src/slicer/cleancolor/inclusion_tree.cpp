@@ -120,9 +120,50 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
         else
             for (int c : nd.children) weight[id] += weight[c];
     }
-    for (InclusionNode& nd : tree.nodes)
-        std::stable_sort(nd.children.begin(), nd.children.end(),
-                         [&](int a, int c) { return weight[a] > weight[c]; });
+    // The open paths (infill lines) of a zone form one child: their total length ranks it among
+    // the others (the thesis's F0, F1 are whole infills), inside it they are chained nearest
+    // first from the longest one.
+    for (InclusionNode& nd : tree.nodes) {
+        std::vector<int> open, other;
+        for (int c : nd.children)
+            (!tree.nodes[c].zone && !strokes[tree.nodes[c].stroke].closed ? open : other).push_back(c);
+        std::stable_sort(other.begin(), other.end(), [&](int a, int c) { return weight[a] > weight[c]; });
+        std::stable_sort(open.begin(), open.end(), [&](int a, int c) { return weight[a] > weight[c]; });
+        std::vector<int> chain;
+        if (!open.empty()) {
+            std::vector<char> used(open.size(), 0);
+            chain.push_back(open[0]);
+            used[0] = 1;
+            Vec2 at = strokes[tree.nodes[open[0]].stroke].points.back();
+            for (size_t step = 1; step < open.size(); ++step) {
+                size_t best = 0;
+                double best_d = 1e300;
+                bool flip = false;
+                for (size_t k = 0; k < open.size(); ++k) {
+                    if (used[k]) continue;
+                    const Path& q = strokes[tree.nodes[open[k]].stroke].points;
+                    double d0 = distance(at, q.front()), d1 = distance(at, q.back());
+                    if (std::min(d0, d1) < best_d) best_d = std::min(d0, d1), best = k, flip = d1 < d0;
+                }
+                used[best] = 1;
+                chain.push_back(open[best]);
+                const Path& q = strokes[tree.nodes[open[best]].stroke].points;
+                at = flip ? q.front() : q.back();
+            }
+        }
+        double open_weight = 0;
+        for (int c : open) open_weight += weight[c];
+        nd.children.clear();
+        bool placed = chain.empty();
+        for (int c : other) {
+            if (!placed && open_weight >= weight[c]) {
+                nd.children.insert(nd.children.end(), chain.begin(), chain.end());
+                placed = true;
+            }
+            nd.children.push_back(c);
+        }
+        if (!placed) nd.children.insert(nd.children.end(), chain.begin(), chain.end());
+    }
     std::function<void(int)> visit = [&](int id) {
         for (int c : tree.nodes[id].children) visit(c);
         if (!tree.nodes[id].zone) tree.order.push_back(tree.nodes[id].stroke);
