@@ -96,8 +96,8 @@ VisibilityGrid ambient_occlusion(const std::vector<const Mesh*>& meshes, const V
         const double area = norm(nrm) / 2;
         if (area <= 0) return;
         nrm = normalized(nrm);
-        int m = std::clamp(int(std::ceil(std::sqrt(area / (p.cell * p.cell) * 2))), 1,
-                           std::max(1, int(std::sqrt(double(p.max_samples_per_triangle)))));
+        const double longest = std::max({norm(tr.b - tr.a), norm(tr.c - tr.b), norm(tr.a - tr.c)});
+        int m = std::clamp(int(std::ceil(2 * longest / p.cell)), 1, std::max(1, p.max_subdivision));
         RTCIntersectContext ctx;
         for (int a = 0; a < m; ++a)
             for (int b = 0; a + b < m; ++b) {

@@ -14,7 +14,7 @@ struct VisibilityParams {
     double cell = 1.0;         // mm, sparse grid cell
     int rays = 32;             // per sample
     double max_distance = 30;  // mm, rays longer than this escape
-    int max_samples_per_triangle = 16;
+    int max_subdivision = 64;  // a triangle is sampled on an m x m barycentric grid, m <= this
 };
 
 struct VisibilityGrid {
