@@ -119,7 +119,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             ph.log.push_back({x, pred[x]});
             if (is_target(x)) {
                 if (remaining == targets.size())
-                    bound = d + float(params.entry_slack * params.nav.seam_weight);
+                    bound = d + float(params.entry_slack_mm * params.nav.wd);
                 --remaining;
                 if (!cyclic) {
                     ph.entry = x;

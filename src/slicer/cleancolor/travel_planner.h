@@ -19,10 +19,11 @@ struct PlannerParams {
     bool refill = true;
     RefillParams refill_params;
     int layer_index = 0;  // refill is off on the first layers
-    // A cyclic path's search stops once the heap passes the cost of its first settled node plus
-    // this slack × seam_weight (the thesis settles all its nodes; entries costlier by more than
-    // the worst seam are never worth it, and the search stays local).
-    double entry_slack = 1.0;
+    // A cyclic path's search stops once the heap passes the cost of its first settled node (the
+    // cheapest entry) plus this many mm of travel: the thesis settles all its nodes so that a
+    // costlier entry nearer the next path can win; farther than this it never does in practice,
+    // and the search stays local.
+    double entry_slack_mm = 20;
 };
 
 struct PlannerStats {
