@@ -4,7 +4,9 @@
 # same extruder offset and layer height; every G-code measured by the same reader
 # (fabsynth slice --analyze): ooze_travel_mm, ooze_print_mm, filament per extruder, print time
 # (each slicer's own estimate) and slicing wall time.
-# usage: bench/clean_color.sh [BUILD_DIR] [OUT_DIR]   (OFFSETS="33x0 18x0" EXAMPLES="heart slabs rose")
+# usage: bench/clean_color.sh [BUILD_DIR] [OUT_DIR]
+#   env: OFFSETS="33x0 18x0" EXAMPLES="heart slabs rose" CC_SET="planner_resolution=0.1" (extra
+#   --set for the --clean-color runs)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -51,7 +53,7 @@ for off in $offsets; do
     row "$tag fabsynth" "$out/$tag.plain.gcode" "$s" "$off"
     s=$(timed "$bin" slice "$a:1" "$b:2" -o "$out/$tag.cc.gcode" --set "extruder_offset=0x0,$off" \
         --layer-height $lh --first-layer-height $lh --clean-color --report "$out/$tag.cc.json" \
-        --date "2024-01-01 at 00:00:00 UTC")
+        ${CC_SET:+--set "$CC_SET"} --date "2024-01-01 at 00:00:00 UTC")
     row "$tag fabsynth --clean-color" "$out/$tag.cc.gcode" "$s" "$off"
     if [ $have_prusa = 1 ]; then
       python3 "$here/bench/stl2amf.py" "$out/$ex.amf" "$a" "$b"

@@ -32,24 +32,24 @@ struct Builder {
     }
 };
 
-// Colours present per world pixel (bit e: colour e, in this slice or the one below), the slice
-// image of 1.4.1.
+// Colours present per world pixel (bit e: colour e in this slice, bit 4 + e: in the one below),
+// the slice image of 1.4.1.
 Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below, double res) {
     Bounds2 b;
     for (const Paths& r : regions) b.add(bounds(r));
     for (const Paths& r : below) b.add(bounds(r));
     if (b.empty()) b.add(Vec2{0, 0});
     Bitmap img(GridFrame::covering(b, res, 2), 0);
-    auto add = [&](const std::vector<Paths>& set) {
-        for (int e = 0; e < int(set.size()) && e < 8; ++e) {
+    auto add = [&](const std::vector<Paths>& set, int shift) {
+        for (int e = 0; e < int(set.size()) && e < 4; ++e) {
             if (set[e].empty()) continue;
             Bitmap m = rasterize(set[e], img.frame);
             for (size_t k = 0; k < m.data.size(); ++k)
-                if (m.data[k]) img.data[k] |= std::uint8_t(1u << e);
+                if (m.data[k]) img.data[k] |= std::uint8_t(1u << (e + shift));
         }
     };
-    add(regions);
-    add(below);
+    add(regions, 0);
+    add(below, 4);
     return img;
 }
 
@@ -215,8 +215,12 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             float sum = 0;
             for (int e = 0; e < ne; ++e) {
                 Vec2 x = q + off[e];
+                // Over another colour of this slice, or of the one below where this slice will
+                // not bury the string under the nozzle's own colour.
                 const unsigned c = colour.get(colour.frame.col(x.x), colour.frame.row(x.y), 0);
-                if (c & ~(1u << e)) sum += float(p.mismatch * (in.ao ? in.ao(x) : 1.0));
+                const unsigned here = c & 15u, below = c >> 4, own = 1u << e;
+                if ((here & ~own) || ((below & ~own) && !(here & own)))
+                    sum += float(p.mismatch * (in.ao ? in.ao(x) : 1.0));
             }
             pen[cell_of(i, j)] = sum;
         }
@@ -237,11 +241,13 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                     if (m != n) edges.push_back({n, m});
             }
     }
-    // Pathway nodes near the print connect to it; farther ones only to their neighbours (the
-    // medial curves cross the go-around rings, which link them to everything else).
+    // Pathway nodes near the print connect to it; of the farther ones (medial curves far from
+    // everything, e.g. between a small part and its ghost) one in 16 does, enough to link them.
     const double link_radius = 1.5 * radius_px + 2;
     auto in_N = [&](int n) {
-        return bl.rampart[n] || (n >= sites_end && dist[g.cell[n]] <= link_radius);
+        if (bl.rampart[n]) return true;
+        if (n < sites_end) return false;
+        return dist[g.cell[n]] <= link_radius || (unsigned(g.cell[n]) * 2654435761u) >> 28 == 0;
     };
     std::unordered_map<int, std::vector<int>> groups;
     for (int n = 0; n < n_nodes; ++n) {
@@ -280,10 +286,36 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 edges.push_back({m, n});
             }
     };
+    // The fixed start of a rampart wall links to the closest pathway node of every kind around
+    // it (the channel is half the wall spacing away, beyond the rungs' reach).
+    auto link_fixed = [&](int n, int radius) {
+        const int ci = g.cell[n] % w, cj = g.cell[n] / w;
+        int best[5] = {-1, -1, -1, -1, -1};
+        long best_d[5] = {1L << 40, 1L << 40, 1L << 40, 1L << 40, 1L << 40};
+        for (int dj = -radius; dj <= radius; ++dj)
+            for (int di = -radius; di <= radius; ++di) {
+                const int a = ci + di, c = cj + dj;
+                if (!f.inside(a, c)) continue;
+                const long d2 = long(di) * di + long(dj) * dj;
+                for (int m = bl.head[cell_of(a, c)]; m >= 0; m = bl.next[m]) {
+                    const int k = int(g.kind[m]);
+                    if (m != n && g.kind[m] != NodeKind::Ghost && d2 < best_d[k]) best_d[k] = d2, best[k] = m;
+                }
+            }
+        for (int m : best)
+            if (m >= 0) {
+                edges.push_back({n, m});
+                edges.push_back({m, n});
+            }
+    };
     const int rung_every = std::max(1, int(std::lround(1.0 / res)));
     for (int s = 0; s < int(in.strokes.size()); ++s) {
         const std::vector<int>& nodes = g.stroke_nodes[s];
-        if (!in.strokes[s].closed || in.strokes[s].role == Role::Rampart) {
+        if (in.strokes[s].role == Role::Rampart) {
+            for (int n : nodes) link_fixed(n, int(std::ceil(p.fixed_link_radius / res)));
+            continue;
+        }
+        if (!in.strokes[s].closed) {
             for (int n : nodes) link_around(n, false);
             continue;
         }

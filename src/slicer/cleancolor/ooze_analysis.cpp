@@ -49,9 +49,10 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     if (b.empty()) return r;
     const double res = params.resolution;
     const GridFrame f = GridFrame::covering(b, res, 8);
-    std::vector<Bitmap> cur(tools, Bitmap(f, 0)), prev(tools, Bitmap(f, 0));
-    int layer = 0;
-    // Length of nozzle i's path a→b over another colour.
+    // Per layer: `fin` is what the layer prints in the end, `cur` what is printed so far, `prev`
+    // the layer below. A nozzle is over another colour where this layer already has it, or
+    // where the layer below has it and this layer will not cover it with the nozzle's own one.
+    std::vector<Bitmap> cur(tools, Bitmap(f, 0)), prev(tools, Bitmap(f, 0)), fin(tools, Bitmap(f, 0));
     auto over_other = [&](Vec2 a, Vec2 c, int i) {
         const double len = distance(a, c);
         const int steps = std::max(1, int(std::ceil(len / res)));
@@ -61,34 +62,45 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
             Vec2 q = a + (c - a) * ((t + 0.5) / steps);
             int x = f.col(q.x), y = f.row(q.y);
             if (!f.inside(x, y)) continue;
+            const bool own_here = fin[i].at(x, y) != 0;
             for (int o = 0; o < tools; ++o)
-                if (o != i && (cur[o].at(x, y) || prev[o].at(x, y))) {
+                if (o != i && (cur[o].at(x, y) || (prev[o].at(x, y) && !own_here))) {
                     sum += step;
                     break;
                 }
         }
         return sum;
     };
-    for (const GcodeSegment& s : prog.segments) {
-        if (s.layer != layer) {
-            for (int t = 0; t < tools; ++t) {
-                std::swap(prev[t], cur[t]);
-                std::fill(cur[t].data.begin(), cur[t].data.end(), 0);
+    auto width_of = [&](const GcodeSegment& s) { return s.width > 0 ? s.width : params.default_width; };
+    const size_t n = prog.segments.size();
+    for (size_t begin = 0; begin < n;) {
+        size_t end = begin;
+        const int layer = prog.segments[begin].layer;
+        while (end < n && prog.segments[end].layer == layer) ++end;
+        for (int t = 0; t < tools; ++t) {
+            std::fill(cur[t].data.begin(), cur[t].data.end(), 0);
+            std::fill(fin[t].data.begin(), fin[t].data.end(), 0);
+        }
+        for (size_t k = begin; k < end; ++k) {
+            const GcodeSegment& s = prog.segments[k];
+            if (s.extrude && !is_auxiliary_type(s.type))
+                stamp_segment(fin[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
+        }
+        const int L = std::min(layer, int(r.travel_by_layer.size()) - 1);
+        for (size_t k = begin; k < end; ++k) {
+            const GcodeSegment& s = prog.segments[k];
+            for (int i = 0; i < tools; ++i) {
+                if (s.extrude && i == s.tool) continue;
+                double d = over_other(s.from + off[i], s.to + off[i], i);
+                if (d == 0) continue;
+                if (s.extrude) r.print_by_tool[i] += d, r.print_by_layer[L] += d, r.ooze_print_mm += d;
+                else r.travel_by_tool[i] += d, r.travel_by_layer[L] += d, r.ooze_travel_mm += d;
             }
-            layer = s.layer;
+            if (s.extrude && !is_auxiliary_type(s.type))
+                stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
         }
-        const int L = std::min(s.layer, int(r.travel_by_layer.size()) - 1);
-        for (int i = 0; i < tools; ++i) {
-            if (s.extrude && i == s.tool) continue;
-            double d = over_other(s.from + off[i], s.to + off[i], i);
-            if (d == 0) continue;
-            if (s.extrude) r.print_by_tool[i] += d, r.print_by_layer[L] += d, r.ooze_print_mm += d;
-            else r.travel_by_tool[i] += d, r.travel_by_layer[L] += d, r.ooze_travel_mm += d;
-        }
-        if (s.extrude && !is_auxiliary_type(s.type)) {
-            double w = s.width > 0 ? s.width : params.default_width;
-            stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool], w);
-        }
+        std::swap(prev, fin);
+        begin = end;
     }
     return r;
 }

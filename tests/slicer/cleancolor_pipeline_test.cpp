@@ -1,0 +1,91 @@
+// Clean Color end to end on the bundled two-colour examples: the G-code is read back and
+// measured by the same analysis as any other slicer's output.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "core/mesh_io.h"
+#include "slicer/cleancolor/clean_color.h"
+
+using namespace fab;
+using namespace fab::cleancolor;
+
+namespace {
+
+Model two_colour(const std::string& name) {
+    Model m;
+    for (int k = 0; k < 2; ++k) {
+        std::string path = std::string(FABSYNTH_SOURCE_DIR) + "/examples/slice/cc_" + name +
+                           (k == 0 ? "_a.stl" : "_b.stl");
+        Model part = read_model(path);
+        for (Volume& v : part.volumes) {
+            v.extruder = k + 1;
+            m.volumes.push_back(v);
+        }
+    }
+    return m;
+}
+
+slicer::PrintSettings settings() {
+    slicer::SettingsLoader l;
+    l.set("extruder_offset", "0x0,33x0");
+    l.set("layer_height", "0.2");
+    l.set("first_layer_height", "0.2");
+    return l.settings;
+}
+
+int count(const std::string& text, const std::string& what) {
+    int n = 0;
+    for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+}
+
+}  // namespace
+
+TEST(CleanColorPipeline, RoseWithEveryStage) {
+    const Model m = two_colour("rose");
+    const slicer::PrintSettings s = settings();
+    CleanColorParams p = CleanColorParams::all_on();
+    p.nav.resolution = 0.1;  // keeps the test fast; the metrics match 0.05 on this model
+    CleanColorFigures f;
+    slicer::SliceResult r = slice_clean_color(m, s, {}, p, f);
+    const int layers = r.figures.layers;
+    ASSERT_GT(layers, 50);
+    // Two rampart walls on every layer, refills only from layer skip_layers on.
+    EXPECT_EQ(count(r.gcode, ";LAYER_CHANGE"), layers);
+    EXPECT_GE(count(r.gcode, ";TYPE:Rampart"), layers);
+    EXPECT_GT(count(r.gcode, ";TYPE:Refill"), 0);
+    const size_t first_refill = r.gcode.find(";TYPE:Refill");
+    size_t layer_starts = 0;
+    for (size_t at = r.gcode.find(";LAYER_CHANGE"); at < first_refill; at = r.gcode.find(";LAYER_CHANGE", at + 1))
+        ++layer_starts;
+    EXPECT_GT(layer_starts, size_t(p.refill_params.skip_layers));
+    EXPECT_EQ(f.planner_fallbacks, 0);
+    ASSERT_EQ(f.rampart_filament_mm.size(), 2u);
+    EXPECT_GT(f.rampart_filament_mm[0], 0);
+    EXPECT_GT(f.rampart_filament_mm[1], 0);
+
+    // The same model without Clean Color oozes more while travelling (the rose fits inside the
+    // spacing: all its defects are Case 1).
+    slicer::SliceResult plain = slicer::slice(m, s);
+    OozeParams op;
+    op.offsets = {{0, 0}, {33, 0}};
+    OozeReport base = analyze_ooze(parse_gcode(plain.gcode), op);
+    EXPECT_GT(base.ooze_travel_mm, 5);
+    EXPECT_LT(f.ooze.ooze_travel_mm, 0.6 * base.ooze_travel_mm);
+}
+
+TEST(CleanColorPipeline, AzimuthNeverIncreasesCase2Ooze) {
+    const Model m = two_colour("slabs");
+    const slicer::PrintSettings s = settings();
+    CleanColorParams p;
+    p.azimuth = true;
+    CleanColorFigures f;
+    slicer::SliceResult turned = slice_clean_color(m, s, {}, p, f);
+    EXPECT_LE(f.interference_best_mm3, f.interference_at_zero_mm3);
+    slicer::SliceResult plain = slicer::slice(m, s);
+    OozeParams op;
+    op.offsets = {{0, 0}, {33, 0}};
+    OozeReport at_zero = analyze_ooze(parse_gcode(plain.gcode), op);
+    EXPECT_LE(f.ooze.ooze_print_mm, at_zero.ooze_print_mm);
+}
