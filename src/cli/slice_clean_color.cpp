@@ -19,7 +19,8 @@ void take_clean_color_args(Args& args, cleancolor::CleanColorParams& p) {
         if (x == "--set" && k + 1 < args.size()) {
             const std::string& kv = args[k + 1];
             size_t eq = kv.find('=');
-            if (eq != std::string::npos && cleancolor::apply_clean_color_setting(p, kv.substr(0, eq), kv.substr(eq + 1))) {
+            if (eq != std::string::npos &&
+                cleancolor::apply_clean_color_setting(p, kv.substr(0, eq), kv.substr(eq + 1))) {
                 ++k;
                 continue;
             }
@@ -35,7 +36,8 @@ void take_clean_color_args(Args& args, cleancolor::CleanColorParams& p) {
             for (const auto& s : cleancolor::clean_color_settings()) mine = mine || key == s.name;
             if (mine && key != "seam_position") {
                 if (!inline_value) {
-                    if (k + 1 >= args.size()) throw InputError("", "slice: " + x + " needs a value");
+                    if (k + 1 >= args.size())
+                        throw InputError("", "slice: " + x + " needs a value");
                     value = args[++k];
                 }
                 cleancolor::apply_clean_color_setting(p, key, value);
@@ -89,7 +91,8 @@ std::vector<Vec2> parse_offsets(const std::string& text) {
     size_t k = 0;
     while (k <= text.size()) {
         size_t comma = text.find(',', k);
-        std::string item = text.substr(k, comma == std::string::npos ? std::string::npos : comma - k);
+        std::string item =
+            text.substr(k, comma == std::string::npos ? std::string::npos : comma - k);
         size_t x = item.find_first_of("xX");
         char* e1 = nullptr;
         char* e2 = nullptr;
@@ -101,7 +104,8 @@ std::vector<Vec2> parse_offsets(const std::string& text) {
             if (sa.empty() || sb.empty() || *e1 || *e2) x = std::string::npos;
         }
         if (x == std::string::npos)
-            throw InputError("", "extruder_offset: expected a list like 0x0,33x0, got '" + text + "'");
+            throw InputError("",
+                             "extruder_offset: expected a list like 0x0,33x0, got '" + text + "'");
         out.push_back({a, b});
         if (comma == std::string::npos) break;
         k = comma + 1;
@@ -117,12 +121,16 @@ int run_slice_analyze(const Args& args) {
     for (size_t k = 0; k < args.size(); ++k) {
         const std::string& x = args[k];
         auto need = [&]() -> std::string {
-            if (k + 1 >= args.size()) throw InputError("", "slice --analyze: " + x + " needs a value");
+            if (k + 1 >= args.size())
+                throw InputError("", "slice --analyze: " + x + " needs a value");
             return args[++k];
         };
-        if (x == "--analyze") file = need();
-        else if (x == "--report") report = need();
-        else if (x == "--set" || x.rfind("--extruder-offset", 0) == 0 || x.rfind("--extruder_offset", 0) == 0) {
+        if (x == "--analyze")
+            file = need();
+        else if (x == "--report")
+            report = need();
+        else if (x == "--set" || x.rfind("--extruder-offset", 0) == 0 ||
+                 x.rfind("--extruder_offset", 0) == 0) {
             std::string kv = x == "--set" ? need() : x;
             if (x != "--set" && kv.find('=') == std::string::npos) kv = "extruder_offset=" + need();
             size_t eq = kv.find('=');
@@ -130,13 +138,18 @@ int run_slice_analyze(const Args& args) {
             if (key.rfind("--", 0) == 0) key = key.substr(2);
             for (char& c : key)
                 if (c == '-') c = '_';
-            if (key == "extruder_offset") p.offsets = parse_offsets(kv.substr(eq + 1));
-            else if (key == "analysis_resolution") p.resolution = std::atof(kv.substr(eq + 1).c_str());
-            else throw InputError("", "slice --analyze: unknown setting '" + key + "'");
-        } else throw InputError("", "slice --analyze: unknown option '" + x + "'");
+            if (key == "extruder_offset")
+                p.offsets = parse_offsets(kv.substr(eq + 1));
+            else if (key == "analysis_resolution")
+                p.resolution = std::atof(kv.substr(eq + 1).c_str());
+            else
+                throw InputError("", "slice --analyze: unknown setting '" + key + "'");
+        } else
+            throw InputError("", "slice --analyze: unknown option '" + x + "'");
     }
     if (file.empty()) throw InputError("", "slice --analyze needs a G-code file");
-    if (!(p.resolution >= 0.01 && p.resolution <= 5)) throw InputError("", "analysis_resolution: expected 0.01..5 mm");
+    if (!(p.resolution >= 0.01 && p.resolution <= 5))
+        throw InputError("", "analysis_resolution: expected 0.01..5 mm");
     cleancolor::OozeReport r = cleancolor::analyze_ooze(cleancolor::read_gcode(file), p);
     Json j = ooze_json(r);
     if (!report.empty()) write_json_file(report, j);

@@ -30,8 +30,10 @@ Stroke zigzag(double x0, double x1, double y0, int rows) {
     s.role = Role::Infill;
     for (int r = 0; r < rows; ++r) {
         double y = y0 + r;
-        if (r % 2 == 0) s.points.insert(s.points.end(), {{x0, y}, {x1, y}});
-        else s.points.insert(s.points.end(), {{x1, y}, {x0, y}});
+        if (r % 2 == 0)
+            s.points.insert(s.points.end(), {{x0, y}, {x1, y}});
+        else
+            s.points.insert(s.points.end(), {{x1, y}, {x0, y}});
     }
     return s;
 }
@@ -42,13 +44,13 @@ Stroke zigzag(double x0, double x1, double y0, int rows) {
 // Children are printed by decreasing length, the tree in post-order: F0,F1,F2,D,B,C,A.
 TEST(CleanColorOrdering, ThesisFigure110Example) {
     std::vector<Stroke> s(7);
-    s[0] = ring({0, 0}, {40, 40});     // A (160 mm)
-    s[1] = ring({2, 2}, {22, 22});     // B (80 mm)
-    s[2] = ring({25, 30}, {30, 35});   // C (20 mm)
-    s[3] = ring({5, 5}, {19, 19});     // D (56 mm)
-    s[4] = zigzag(24, 38, 2, 9);       // F0 (9 x 14 + 8 = 134 mm)
-    s[5] = zigzag(24, 38, 12, 7);      // F1 (7 x 14 + 6 = 104 mm)
-    s[6] = zigzag(8, 16, 8, 3);        // F2, inside D
+    s[0] = ring({0, 0}, {40, 40});    // A (160 mm)
+    s[1] = ring({2, 2}, {22, 22});    // B (80 mm)
+    s[2] = ring({25, 30}, {30, 35});  // C (20 mm)
+    s[3] = ring({5, 5}, {19, 19});    // D (56 mm)
+    s[4] = zigzag(24, 38, 2, 9);      // F0 (9 x 14 + 8 = 134 mm)
+    s[5] = zigzag(24, 38, 12, 7);     // F1 (7 x 14 + 6 = 104 mm)
+    s[6] = zigzag(8, 16, 8, 3);       // F2, inside D
     InclusionTree t = inclusion_tree(s);
     const std::vector<int> expected = {4, 5, 6, 3, 1, 2, 0};
     EXPECT_EQ(t.order, expected);
@@ -103,7 +105,8 @@ TEST(CleanColorRampart, EachWallStartsWhereTheIdleNozzleMeetsTheRampartFirst) {
     Rampart r = rampart({l});
     std::vector<Stroke> s = rampart_strokes(r, {{0, 0}, {33, 0}});
     ASSERT_EQ(s.size(), 2u);
-    // Inner wall by the left extruder 0: the right one idles at +33 -> start at the rightmost point.
+    // Inner wall by the left extruder 0: the right one idles at +33 -> start at the rightmost
+    // point.
     EXPECT_EQ(s[0].extruder, 0);
     EXPECT_NEAR(s[0].points.front().x, 22, 1e-3);
     // Outer wall by the right extruder 1: start at the leftmost point.
@@ -143,7 +146,7 @@ TEST(CleanColorAzimuth, PicksTheAngleThatMinimisesInterference) {
     // From 20° on the ghost misses the bar: the first angle without interference is chosen.
     EXPECT_EQ(r.best_deg, 20);
     EXPECT_NEAR(r.volume_best, 0, 1e-9);
-    EXPECT_NEAR(r.volumes[9], 0, 1e-9);  // 90°
+    EXPECT_NEAR(r.volumes[9], 0, 1e-9);                  // 90°
     EXPECT_NEAR(r.volumes[18], r.volume_at_zero, 1e-9);  // 180°: the same picture mirrored
 }
 

@@ -57,7 +57,8 @@ TEST(CleanColorPipeline, RoseWithEveryStage) {
     EXPECT_GT(count(r.gcode, ";TYPE:Refill"), 0);
     const size_t first_refill = r.gcode.find(";TYPE:Refill");
     size_t layer_starts = 0;
-    for (size_t at = r.gcode.find(";LAYER_CHANGE"); at < first_refill; at = r.gcode.find(";LAYER_CHANGE", at + 1))
+    for (size_t at = r.gcode.find(";LAYER_CHANGE"); at < first_refill;
+         at = r.gcode.find(";LAYER_CHANGE", at + 1))
         ++layer_starts;
     EXPECT_GT(layer_starts, size_t(p.refill_params.skip_layers));
     EXPECT_EQ(f.planner_fallbacks, 0);

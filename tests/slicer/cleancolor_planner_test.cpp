@@ -110,7 +110,8 @@ TEST(CleanColorPlanner, CyclicPathsStartAtTheirConcaveCorner) {
     for (Vec2 start : {Vec2{-5, -5}, Vec2{25, -3}, Vec2{-3, 25}}) {
         std::vector<Move> moves = plan_travel(in, start, params);
         ASSERT_EQ(moves.size(), 2u);
-        EXPECT_NEAR(distance(moves[1].points.front(), {10, 10}), 0, 0.1) << start.x << "," << start.y;
+        EXPECT_NEAR(distance(moves[1].points.front(), {10, 10}), 0, 0.1)
+            << start.x << "," << start.y;
     }
     params.nav.seam = SeamMode::Nearest;  // without seam costs: the nearest point
     std::vector<Move> moves = plan_travel(in, {25, -3}, params);
@@ -136,17 +137,17 @@ TEST(CleanColorOoze, HandWrittenGcodeWithKnownAnswer) {
     const std::string g =
         "M82\nG92 E0\nG1 Z0.2 F600\nT0\n"
         ";TYPE:External perimeter\n;WIDTH:0.4\n"
-        "G1 X0 Y0 F1200\nG1 X20 Y0 E1\n"                // T0 line y = 0, x 0..20
-        "G1 X20 Y-20\nG1 X-10 Y-20\nG1 X-10 Y-1\n"      // travels clear of everything
+        "G1 X0 Y0 F1200\nG1 X20 Y0 E1\n"            // T0 line y = 0, x 0..20
+        "G1 X20 Y-20\nG1 X-10 Y-20\nG1 X-10 Y-1\n"  // travels clear of everything
         "T1\n;TYPE:Skirt/Brim\n"
-        "G1 X10 Y-1 E1.5\n"                              // T1 skirt y = -1, x 0..20: auxiliary
-        "G1 X-20 Y-1\nG1 X-20 Y5\nG1 X10 Y5\n"          // travels clear of everything
+        "G1 X10 Y-1 E1.5\n"                     // T1 skirt y = -1, x 0..20: auxiliary
+        "G1 X-20 Y-1\nG1 X-20 Y5\nG1 X10 Y5\n"  // travels clear of everything
         ";TYPE:Perimeter\n"
-        "G1 X-10 Y5 E2\n"                                // T1 line y = 5, x 20..0
-        "G1 X-10 Y8\nG1 X5 Y8\n"                         // travels clear of everything
+        "G1 X-10 Y5 E2\n"         // T1 line y = 5, x 20..0
+        "G1 X-10 Y8\nG1 X5 Y8\n"  // travels clear of everything
         "G1 X5 Y-5\n"  // T0 at x 5 crosses y = 5 (colour 1), T1 at x 15 crosses y = 0 (colour 0)
         "T0\n;TYPE:Perimeter\n"
-        "G1 X5 Y-2\nG1 X5 Y2 E2.5\n";                   // T0 prints; idle T1 crosses y = 0
+        "G1 X5 Y-2\nG1 X5 Y2 E2.5\n";  // T0 prints; idle T1 crosses y = 0
     GcodeProgram p = parse_gcode(g);
     EXPECT_EQ(p.layers, 1);
     EXPECT_EQ(p.tool_changes, 2);

@@ -14,7 +14,8 @@ void add_box(Mesh& m, Vec3 a, Vec3 b) {
     for (int k = 0; k < 8; ++k)
         m.vertices.push_back({k & 1 ? b.x : a.x, k & 2 ? b.y : a.y, k & 4 ? b.z : a.z});
     // Outward faces as quads of corner indices (counter-clockwise seen from outside).
-    const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                         {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
     for (const auto& f : q) {
         m.triangles.push_back({base + f[0], base + f[1], base + f[2]});
         m.triangles.push_back({base + f[0], base + f[2], base + f[3]});
@@ -25,8 +26,8 @@ void add_box(Mesh& m, Vec3 a, Vec3 b) {
 
 TEST(CleanColorVisibility, ConcaveCornerIsDarkerThanOpenFaces) {
     Mesh m;
-    add_box(m, {0, 0, 0}, {20, 20, 2});   // floor
-    add_box(m, {0, 0, 2}, {2, 20, 12});   // a wall standing on it along x = 0..2
+    add_box(m, {0, 0, 0}, {20, 20, 2});  // floor
+    add_box(m, {0, 0, 2}, {2, 20, 12});  // a wall standing on it along x = 0..2
     ASSERT_GT(m.volume(), 0);
     VisibilityParams p;
     p.cell = 1.0;

@@ -1,9 +1,9 @@
 // Thesis 1.2 "Optimizing print azimuth": Θmin = argmin_Θ (I_R(Θ) + I_L(Θ)) on layer images.
 #include "slicer/cleancolor/azimuth.h"
 
-#include <cmath>
-
 #include <tbb/parallel_for.h>
+
+#include <cmath>
 
 #include "core/bitmap.h"
 

@@ -10,10 +10,11 @@
 
 namespace fab::cleancolor {
 
-Image render_clean_color_layer(const slicer::Layer& layer, const Bounds2& view, double pixels_per_mm = 10,
-                               int max_size = 1600);
+Image render_clean_color_layer(const slicer::Layer& layer, const Bounds2& view,
+                               double pixels_per_mm = 10, int max_size = 1600);
 // DIR/layer_0000.png ... for the chosen layers (all when empty); returns the files.
 std::vector<std::string> write_clean_color_previews(const std::vector<slicer::Layer>& layers,
-                                                    const std::string& dir, const std::vector<int>& which);
+                                                    const std::string& dir,
+                                                    const std::vector<int>& which);
 
 }  // namespace fab::cleancolor

@@ -2,15 +2,15 @@
 // -> navigation (+ seams, AO) -> refill -> G-code -> ooze metrics.
 #include "slicer/cleancolor/clean_color.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
-
 #include "core/progress.h"
+#include "slicer/cleancolor/travel_planner.h"
 #include "slicer/flow.h"
 #include "slicer/gcode_writer.h"
-#include "slicer/cleancolor/travel_planner.h"
 
 namespace fab::cleancolor {
 
@@ -28,15 +28,16 @@ std::vector<ColorLayer> color_layers(const std::vector<slicer::Layer>& layers, i
         out[l].regions.resize(std::max(1, extruders));
         for (const slicer::LayerRegion& r : layers[l].regions)
             if (r.extruder >= 0 && r.extruder < int(out[l].regions.size()))
-                out[l].regions[r.extruder].insert(out[l].regions[r.extruder].end(), r.slices.begin(),
-                                                  r.slices.end());
+                out[l].regions[r.extruder].insert(out[l].regions[r.extruder].end(),
+                                                  r.slices.begin(), r.slices.end());
     }
     return out;
 }
 
 std::vector<Vec2> extruder_offsets(const slicer::PrintSettings& s, int extruders) {
     std::vector<Vec2> off;
-    for (int e = 0; e < std::max(1, extruders); ++e) off.push_back(slicer::per_extruder(s.extruder_offset, e));
+    for (int e = 0; e < std::max(1, extruders); ++e)
+        off.push_back(slicer::per_extruder(s.extruder_offset, e));
     Vec2 o0 = off[0];
     for (Vec2& v : off) v -= o0;
     return off;
@@ -47,17 +48,24 @@ namespace {
 Role planner_role(const slicer::ExtrusionPath& e) {
     using R = slicer::Role;
     switch (e.role) {
-        case R::ExternalPerimeter: return Role::ExternalPerimeter;
-        case R::Perimeter: return Role::Perimeter;
-        case R::InternalInfill: return Role::Infill;
+        case R::ExternalPerimeter:
+            return Role::ExternalPerimeter;
+        case R::Perimeter:
+            return Role::Perimeter;
+        case R::InternalInfill:
+            return Role::Infill;
         case R::SolidInfill:
         case R::TopSolidInfill:
         case R::BridgeInfill:
-        case R::GapFill: return Role::SolidInfill;
+        case R::GapFill:
+            return Role::SolidInfill;
         case R::SkirtBrim:
-        case R::Rampart: return Role::Rampart;  // wiping structures: printed first, fixed start
-        case R::Refill: return Role::Refill;
-        default: return Role::Other;
+        case R::Rampart:
+            return Role::Rampart;  // wiping structures: printed first, fixed start
+        case R::Refill:
+            return Role::Refill;
+        default:
+            return Role::Other;
     }
 }
 
@@ -76,7 +84,8 @@ Bitmap channel_mask(const Rampart& r, double width, double res) {
 }
 
 // Bead width giving `filament` mm of filament over `length` mm at layer height h.
-double refill_width(double filament, double length, double h, const slicer::PrintSettings& s, int e) {
+double refill_width(double filament, double length, double h, const slicer::PrintSettings& s,
+                    int e) {
     double mm3_per_mm = filament / slicer::filament_per_mm3(s, e) / std::max(length, 1e-6);
     return std::max(0.05, (mm3_per_mm - kPi / 4 * h * h) / h + h);
 }
@@ -84,8 +93,8 @@ double refill_width(double filament, double length, double h, const slicer::Prin
 void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& rampart_walls,
                 const Rampart* ramp, const Bitmap* mask, const std::vector<Vec2>& off,
                 const std::vector<Paths>& regions, const std::vector<Paths>* below,
-                const CleanColorParams& p,
-                const slicer::PrintSettings& s, const VisibilityGrid* ao, PlannerStats& stats) {
+                const CleanColorParams& p, const slicer::PrintSettings& s, const VisibilityGrid* ao,
+                PlannerStats& stats) {
     // Strokes: wiping structures first (rampart, skirt), then the part in inclusion order.
     std::vector<slicer::ExtrusionPath> src;
     std::vector<Stroke> fixed, rest;
@@ -136,7 +145,8 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     in.regions = regions;
     if (below) in.regions_below = *below;
     std::vector<int> stroke_src;
-    for (size_t k = 0; k < fixed.size(); ++k) in.strokes.push_back(fixed[k]), stroke_src.push_back(fixed_src[k]);
+    for (size_t k = 0; k < fixed.size(); ++k)
+        in.strokes.push_back(fixed[k]), stroke_src.push_back(fixed_src[k]);
     for (int k : order) in.strokes.push_back(rest[k]), stroke_src.push_back(rest_src[k]);
     std::vector<slicer::ExtrusionPath> out;
     if (!p.planner) {
@@ -152,7 +162,10 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     pp.refill = p.refill && ramp;
     pp.refill_params = p.refill_params;
     pp.layer_index = index;
-    Vec2 start = in.strokes.empty() ? Vec2{} : in.strokes.front().points.front() - off[std::clamp(in.strokes.front().extruder, 0, int(off.size()) - 1)];
+    Vec2 start = in.strokes.empty()
+                     ? Vec2{}
+                     : in.strokes.front().points.front() -
+                           off[std::clamp(in.strokes.front().extruder, 0, int(off.size()) - 1)];
     // Every layer starts at the first rampart wall's start (the same on all layers) and ends
     // there, so layers are planned independently.
     std::vector<Move> moves;
@@ -170,14 +183,16 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
         e.height = layer.height;
         if (m.travel) {
             e.travel = true;
-            for (Vec2 q : m.points) e.polyline.push_back(q + off[std::clamp(m.extruder, 0, int(off.size()) - 1)]);
+            for (Vec2 q : m.points)
+                e.polyline.push_back(q + off[std::clamp(m.extruder, 0, int(off.size()) - 1)]);
             if (e.polyline.size() < 2) continue;
         } else if (m.role == Role::Refill) {
             e.role = slicer::Role::Refill;
             e.polyline = m.points;
             e.speed = m.speed;
             double len = 0;
-            for (size_t k = 1; k < m.points.size(); ++k) len += distance(m.points[k - 1], m.points[k]);
+            for (size_t k = 1; k < m.points.size(); ++k)
+                len += distance(m.points[k - 1], m.points[k]);
             e.width = refill_width(m.filament_mm, len, layer.height, s, m.extruder);
         } else {
             e = src[stroke_src[m.source]];
@@ -230,7 +245,8 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
     if (p.rampart) {
         ramp = rampart(cl, p.rampart_params);
         RampartParams rp = p.rampart_params;
-        rp.width = slicer::extrusion_width(s, slicer::Role::Perimeter, 0, false, slicer::first_layer_height(s));
+        rp.width = slicer::extrusion_width(s, slicer::Role::Perimeter, 0, false,
+                                           slicer::first_layer_height(s));
         walls = rampart_strokes(ramp, off, rp);
         mask = channel_mask(ramp, rp.width, 0.1);
         fig.seconds["rampart"] = sw.seconds();
@@ -249,9 +265,10 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
         std::vector<PlannerStats> stats(r.layers.size());
         Progress progress("clean color", long(r.layers.size()));
         tbb::parallel_for(size_t(0), r.layers.size(), [&](size_t l) {
-            plan_layer(r.layers[l], int(l), walls, p.rampart ? &ramp : nullptr, p.rampart ? &mask : nullptr,
-                       off, cl[l].regions, l > 0 ? &cl[l - 1].regions : nullptr, p, s,
-                       use_ao ? &ao : nullptr, stats[l]);
+            plan_layer(r.layers[l], int(l), walls, p.rampart ? &ramp : nullptr,
+                       p.rampart ? &mask : nullptr, off, cl[l].regions,
+                       l > 0 ? &cl[l - 1].regions : nullptr, p, s, use_ao ? &ao : nullptr,
+                       stats[l]);
             progress.advance();
         });
         for (const PlannerStats& st : stats) {

@@ -22,7 +22,7 @@ struct CleanColorParams {
     AzimuthParams azimuth_params;
     bool rampart = false;
     RampartParams rampart_params;
-    bool ordering = false;  // inclusion tree; off: the slicer's own ordering
+    bool ordering = false;        // inclusion tree; off: the slicer's own ordering
     bool group_extruders = true;  // one colour after the other on a layer (one tool change)
     InclusionParams inclusion;
     bool planner = false;  // navigation graph travels; off: straight travels
@@ -37,7 +37,7 @@ struct CleanColorParams {
 struct CleanColorFigures {
     double azimuth_deg = 0;
     double interference_at_zero_mm3 = 0, interference_best_mm3 = 0;
-    OozeReport ooze;                       // of the written G-code
+    OozeReport ooze;                                              // of the written G-code
     std::vector<double> rampart_filament_mm, refill_filament_mm;  // per extruder
     long planner_nodes = 0, planner_edges = 0, planner_settled = 0;
     int planner_fallbacks = 0;

@@ -16,19 +16,22 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"rampart_spacing", "4", "mm between the two walls"},
         {"rampart_speed", "120", "mm/s"},
         {"inclusion_ordering", "0", "inclusion-tree order of paths, inner first (1.4.3)"},
-        {"group_extruders", "1", "print one colour after the other on each layer (each in inclusion order)"},
+        {"group_extruders", "1",
+         "print one colour after the other on each layer (each in inclusion order)"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
         {"planner_resolution", "0.05", "mm per cell of the navigation grid"},
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
         {"travel_weight", "1", "Wd: cost of 1 mm of travel"},
-        {"mismatch_penalty", "20", "Mi: cost of 1 mm of a nozzle over another colour (x visibility)"},
+        {"mismatch_penalty", "20",
+         "Mi: cost of 1 mm of a nozzle over another colour (x visibility)"},
         {"seam_weight", "100", "cost of a fully visible seam (Z term)"},
         {"refill", "0", "re-prime the idle nozzle while it circulates in the rampart (1.4.5)"},
         {"refill_volume", "2", "mm^3 pushed per refill"},
         {"refill_extrusion_speed", "2", "mm/s of filament during refill"},
         {"refill_max_speed", "120", "mm/s cap of the refill travel speed"},
         {"refill_skip_layers", "2", "no refill on the first layers"},
-        {"seam_position", "hidden", "with Clean Color: hidden (concave corners, 1.6) | occlusion (AO) | nearest"},
+        {"seam_position", "hidden",
+         "with Clean Color: hidden (concave corners, 1.6) | occlusion (AO) | nearest"},
         {"ao_rays", "32", "rays per surface sample of the ambient occlusion"},
         {"ao_cell", "1", "mm, cell of the sparse visibility grid"},
     };
@@ -41,8 +44,8 @@ double number(const std::string& key, const std::string& v, double lo, double hi
     char* end = nullptr;
     double x = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
-        throw InputError("", "setting '" + key + "': expected a number in [" + std::to_string(lo) + ", " +
-                                 std::to_string(hi) + "], got '" + v + "'");
+        throw InputError("", "setting '" + key + "': expected a number in [" + std::to_string(lo) +
+                                 ", " + std::to_string(hi) + "], got '" + v + "'");
     return x;
 }
 
@@ -58,25 +61,44 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
     if (k == "clean_color") {
         bool on = flag(k, v);
         p.azimuth = p.rampart = p.ordering = p.planner = p.refill = on;
-    } else if (k == "azimuth_optimization") p.azimuth = flag(k, v);
-    else if (k == "azimuth_step") p.azimuth_params.step_deg = number(k, v, 0.5, 180);
-    else if (k == "rampart") p.rampart = flag(k, v);
-    else if (k == "rampart_gap") p.rampart_params.gap = number(k, v, 0.2, 50);
-    else if (k == "rampart_spacing") p.rampart_params.spacing = number(k, v, 0.5, 50);
-    else if (k == "rampart_speed") p.rampart_params.speed = number(k, v, 1, 1000);
-    else if (k == "inclusion_ordering") p.ordering = flag(k, v);
-    else if (k == "travel_planner") p.planner = flag(k, v);
-    else if (k == "group_extruders") p.group_extruders = flag(k, v);
-    else if (k == "seam_weight") p.nav.seam_weight = number(k, v, 0, 1e6);
-    else if (k == "planner_resolution") p.nav.resolution = p.inclusion.resolution = number(k, v, 0.01, 1);
-    else if (k == "go_around") p.nav.go_around = number(k, v, 0.5, 50);
-    else if (k == "travel_weight") p.nav.wd = number(k, v, 0, 1000);
-    else if (k == "mismatch_penalty") p.nav.mismatch = number(k, v, 0, 1e6);
-    else if (k == "refill") p.refill = flag(k, v);
-    else if (k == "refill_volume") p.refill_params.volume = number(k, v, 0.01, 100);
-    else if (k == "refill_extrusion_speed") p.refill_params.extrusion_speed = number(k, v, 0.01, 100);
-    else if (k == "refill_max_speed") p.refill_params.max_speed = number(k, v, 1, 1000);
-    else if (k == "refill_skip_layers") p.refill_params.skip_layers = int(number(k, v, 0, 1e6));
+    } else if (k == "azimuth_optimization")
+        p.azimuth = flag(k, v);
+    else if (k == "azimuth_step")
+        p.azimuth_params.step_deg = number(k, v, 0.5, 180);
+    else if (k == "rampart")
+        p.rampart = flag(k, v);
+    else if (k == "rampart_gap")
+        p.rampart_params.gap = number(k, v, 0.2, 50);
+    else if (k == "rampart_spacing")
+        p.rampart_params.spacing = number(k, v, 0.5, 50);
+    else if (k == "rampart_speed")
+        p.rampart_params.speed = number(k, v, 1, 1000);
+    else if (k == "inclusion_ordering")
+        p.ordering = flag(k, v);
+    else if (k == "travel_planner")
+        p.planner = flag(k, v);
+    else if (k == "group_extruders")
+        p.group_extruders = flag(k, v);
+    else if (k == "seam_weight")
+        p.nav.seam_weight = number(k, v, 0, 1e6);
+    else if (k == "planner_resolution")
+        p.nav.resolution = p.inclusion.resolution = number(k, v, 0.01, 1);
+    else if (k == "go_around")
+        p.nav.go_around = number(k, v, 0.5, 50);
+    else if (k == "travel_weight")
+        p.nav.wd = number(k, v, 0, 1000);
+    else if (k == "mismatch_penalty")
+        p.nav.mismatch = number(k, v, 0, 1e6);
+    else if (k == "refill")
+        p.refill = flag(k, v);
+    else if (k == "refill_volume")
+        p.refill_params.volume = number(k, v, 0.01, 100);
+    else if (k == "refill_extrusion_speed")
+        p.refill_params.extrusion_speed = number(k, v, 0.01, 100);
+    else if (k == "refill_max_speed")
+        p.refill_params.max_speed = number(k, v, 1, 1000);
+    else if (k == "refill_skip_layers")
+        p.refill_params.skip_layers = int(number(k, v, 0, 1e6));
     else if (k == "seam_position") {
         if (v == "hidden" || v == "occlusion") {
             p.nav.seam = v == "hidden" ? SeamMode::Hidden : SeamMode::Occlusion;
@@ -84,10 +106,12 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         }
         p.nav.seam = SeamMode::Nearest;  // the slicer's own values (aligned, nearest, ...)
         return false;
-    }
-    else if (k == "ao_rays") p.visibility.rays = int(number(k, v, 1, 4096));
-    else if (k == "ao_cell") p.visibility.cell = number(k, v, 0.05, 100);
-    else return false;
+    } else if (k == "ao_rays")
+        p.visibility.rays = int(number(k, v, 1, 4096));
+    else if (k == "ao_cell")
+        p.visibility.cell = number(k, v, 0.05, 100);
+    else
+        return false;
     return true;
 }
 

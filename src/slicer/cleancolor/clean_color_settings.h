@@ -17,6 +17,7 @@ const std::vector<CleanColorSetting>& clean_color_settings();
 
 // Applies a Clean Color key; false when the key is not one (seam_position only claims its
 // Clean Color values hidden/occlusion). Bad values throw InputError.
-bool apply_clean_color_setting(CleanColorParams& p, const std::string& key, const std::string& value);
+bool apply_clean_color_setting(CleanColorParams& p, const std::string& key,
+                               const std::string& value);
 
 }  // namespace fab::cleancolor

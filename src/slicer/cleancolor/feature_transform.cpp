@@ -18,7 +18,7 @@ std::vector<int> nearest_site_transform(int w, int h, const std::vector<int>& si
         long d = d2(i, j, s);
         if (d < best) best = d, site = s;
     };
-    auto relax = [&](int i, int j, const int (*nb)[2], int count) {
+    auto relax = [&](int i, int j, const int(*nb)[2], int count) {
         std::size_t k = std::size_t(j) * w + i;
         int site = near[k];
         long best = site >= 0 ? d2(i, j, site) : (1L << 62);

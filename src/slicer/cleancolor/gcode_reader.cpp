@@ -66,10 +66,13 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
             line.resize(sc);
         }
         if (!comment.empty()) {
-            if (comment.rfind("TYPE:", 0) == 0) type = comment.substr(5);
-            else if (comment.rfind("WIDTH:", 0) == 0) width = std::atof(comment.c_str() + 6);
+            if (comment.rfind("TYPE:", 0) == 0)
+                type = comment.substr(5);
+            else if (comment.rfind("WIDTH:", 0) == 0)
+                width = std::atof(comment.c_str() + 6);
             const std::string key = " estimated printing time (normal mode) = ";
-            if (comment.rfind(key, 0) == 0) prog.footer_time_s = parse_duration(comment.substr(key.size()));
+            if (comment.rfind(key, 0) == 0)
+                prog.footer_time_s = parse_duration(comment.substr(key.size()));
             if (comment.rfind("TIME:", 0) == 0 && prog.footer_time_s < 0)  // CuraEngine header
                 prog.footer_time_s = std::atof(comment.c_str() + 5);
         }
@@ -85,7 +88,8 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
         }
         if (cmd == 'T') {
             int t = int(code);
-            if (t < 0 || t > 63) throw InputError(name, "line " + std::to_string(line_no) + ": bad tool");
+            if (t < 0 || t > 63)
+                throw InputError(name, "line " + std::to_string(line_no) + ": bad tool");
             if (t != tool) ++prog.tool_changes;
             tool = t;
             if (int(prog.filament_mm.size()) <= tool) prog.filament_mm.resize(tool + 1, 0.0);
@@ -106,15 +110,18 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
             if (c != 'X' && c != 'Y' && c != 'Z' && c != 'E' && c != 'F') continue;
             double v;
             if (!word_value(line, q + 1, v))
-                throw InputError(name, "line " + std::to_string(line_no) + ": bad number after " + c);
+                throw InputError(name,
+                                 "line " + std::to_string(line_no) + ": bad number after " + c);
             if (c == 'X') hx = true, vx = v;
             if (c == 'Y') hy = true, vy = v;
             if (c == 'Z') hz = true, vz = v;
             if (c == 'E') he = true, ve = v;
             if (c == 'F') hf = true, vf = v;
         }
-        if (g == 90) abs_xyz = true, abs_e = true;
-        else if (g == 91) abs_xyz = false, abs_e = false;
+        if (g == 90)
+            abs_xyz = true, abs_e = true;
+        else if (g == 91)
+            abs_xyz = false, abs_e = false;
         else if (g == 92) {
             if (he) e = ve;
             if (hx) x = vx;
@@ -157,6 +164,8 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
     return prog;
 }
 
-GcodeProgram read_gcode(const std::string& path) { return parse_gcode(read_file(path), path); }
+GcodeProgram read_gcode(const std::string& path) {
+    return parse_gcode(read_file(path), path);
+}
 
 }  // namespace fab::cleancolor

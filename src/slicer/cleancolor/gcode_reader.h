@@ -16,10 +16,10 @@ struct GcodeSegment {
     int layer = 0;  // 0-based, counted on extruding moves
     int tool = 0;
     bool extrude = false;
-    double e = 0;          // filament length pushed over this segment (net of nothing)
-    double feedrate = 0;   // mm/s
-    double width = 0;      // from ;WIDTH:, 0 when unknown
-    std::string type;      // ;TYPE: value (PrusaSlicer) or Cura's ;TYPE:
+    double e = 0;         // filament length pushed over this segment (net of nothing)
+    double feedrate = 0;  // mm/s
+    double width = 0;     // from ;WIDTH:, 0 when unknown
+    std::string type;     // ;TYPE: value (PrusaSlicer) or Cura's ;TYPE:
 };
 
 struct GcodeProgram {

@@ -71,8 +71,10 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
                 for (int di = -1; di <= 1; ++di) {
                     int a = i + di, c = j + dj;
                     if (!frame.inside(a, c)) continue;
-                    if (path.at(a, c) >= 0) link(zones + p, zones + path.at(a, c));
-                    else if (di == 0 || dj == 0) link(zones + p, zone.at(a, c));
+                    if (path.at(a, c) >= 0)
+                        link(zones + p, zones + path.at(a, c));
+                    else if (di == 0 || dj == 0)
+                        link(zones + p, zone.at(a, c));
                 }
         }
     // Open paths hang under the zone of their first point that is not on a cyclic path.
@@ -116,7 +118,8 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
     std::vector<double> weight(tree.nodes.size(), 0);
     for (int id = int(tree.nodes.size()) - 1; id >= 0; --id) {
         InclusionNode& nd = tree.nodes[id];
-        if (!nd.zone) weight[id] = len[nd.stroke];
+        if (!nd.zone)
+            weight[id] = len[nd.stroke];
         else
             for (int c : nd.children) weight[id] += weight[c];
     }
@@ -126,9 +129,12 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
     for (InclusionNode& nd : tree.nodes) {
         std::vector<int> open, other;
         for (int c : nd.children)
-            (!tree.nodes[c].zone && !strokes[tree.nodes[c].stroke].closed ? open : other).push_back(c);
-        std::stable_sort(other.begin(), other.end(), [&](int a, int c) { return weight[a] > weight[c]; });
-        std::stable_sort(open.begin(), open.end(), [&](int a, int c) { return weight[a] > weight[c]; });
+            (!tree.nodes[c].zone && !strokes[tree.nodes[c].stroke].closed ? open : other)
+                .push_back(c);
+        std::stable_sort(other.begin(), other.end(),
+                         [&](int a, int c) { return weight[a] > weight[c]; });
+        std::stable_sort(open.begin(), open.end(),
+                         [&](int a, int c) { return weight[a] > weight[c]; });
         std::vector<int> chain;
         if (!open.empty()) {
             std::vector<char> used(open.size(), 0);
@@ -143,7 +149,8 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
                     if (used[k]) continue;
                     const Path& q = strokes[tree.nodes[open[k]].stroke].points;
                     double d0 = distance(at, q.front()), d1 = distance(at, q.back());
-                    if (std::min(d0, d1) < best_d) best_d = std::min(d0, d1), best = k, flip = d1 < d0;
+                    if (std::min(d0, d1) < best_d)
+                        best_d = std::min(d0, d1), best = k, flip = d1 < d0;
                 }
                 used[best] = 1;
                 chain.push_back(open[best]);

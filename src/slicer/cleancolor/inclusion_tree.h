@@ -26,7 +26,8 @@ struct InclusionTree {
     std::vector<int> order;            // stroke indices in print order (post-order)
 };
 
-InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const InclusionParams& params = {});
+InclusionTree inclusion_tree(const std::vector<Stroke>& strokes,
+                             const InclusionParams& params = {});
 
 // Polyline length (closed adds the closing segment).
 double stroke_length(const Stroke& s);

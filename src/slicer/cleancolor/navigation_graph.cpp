@@ -34,7 +34,8 @@ struct Builder {
 
 // Colours present per world pixel (bit e: colour e in this slice, bit 4 + e: in the one below),
 // the slice image of 1.4.1.
-Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below, double res) {
+Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below,
+                    double res) {
     Bounds2 b;
     for (const Paths& r : regions) b.add(bounds(r));
     for (const Paths& r : below) b.add(bounds(r));
@@ -91,7 +92,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         const int e = ext(st);
         const bool seams = st.closed && st.role != Role::Rampart && p.seam == SeamMode::Hidden;
         std::vector<double> vis;
-        if (seams) vis = seam_costs(st.points, material_on_left(st.points, in.regions[e]), p.seam_params);
+        if (seams)
+            vis = seam_costs(st.points, material_on_left(st.points, in.regions[e]), p.seam_params);
         auto add_print = [&](Vec2 q, double v) {
             int i = f.col(q.x - off[e].x), j = f.row(q.y - off[e].y);
             if (!f.inside(i, j)) return;
@@ -124,7 +126,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             double v = 1.0;
             if (along <= spread) v = std::min(v, vis[k] + (1 - vis[k]) * along / spread);
             const size_t k2 = (k + 1) % n;
-            if (len - along <= spread) v = std::min(v, vis[k2] + (1 - vis[k2]) * (len - along) / spread);
+            if (len - along <= spread)
+                v = std::min(v, vis[k2] + (1 - vis[k2]) * (len - along) / spread);
             return v;
         };
         for (size_t k = 0; k < n; ++k) {
@@ -135,7 +138,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 double u = double(t) / steps;
                 Vec2 q = a + (c - a) * u;
                 double v = 1.0;
-                if (seams) v = seam_cost_at(k, u * len, len);
+                if (seams)
+                    v = seam_cost_at(k, u * len, len);
                 else {
                     v = st.role == Role::ExternalPerimeter ? 1.0 : 0.3;
                     if (p.seam == SeamMode::Nearest) v = 0;
@@ -145,9 +149,10 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         }
         for (int i = 0; i < ne; ++i) {
             if (i == e) continue;
-            for_each_path_pixel(f, translate(Paths{st.points}, off[i] * -1.0)[0], true, [&](int a, int c) {
-                if (f.inside(a, c)) bl.add(cell_of(a, c), -1, NodeKind::Ghost);
-            });
+            for_each_path_pixel(f, translate(Paths{st.points}, off[i] * -1.0)[0], true,
+                                [&](int a, int c) {
+                                    if (f.inside(a, c)) bl.add(cell_of(a, c), -1, NodeKind::Ghost);
+                                });
         }
     }
     const int sites_end = g.size();
@@ -200,11 +205,12 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     // Rampart circulation pathways in every extruder's frame.
     for (const Path& ring : in.channel)
         for (int i = 0; i < ne; ++i)
-            for_each_path_pixel(f, translate(Paths{ring}, off[i] * -1.0)[0], true, [&](int a, int c) {
-                if (!f.inside(a, c)) return;
-                int n = bl.add(cell_of(a, c), -1, NodeKind::Rampart);
-                bl.rampart[n] = 1;
-            });
+            for_each_path_pixel(f, translate(Paths{ring}, off[i] * -1.0)[0], true,
+                                [&](int a, int c) {
+                                    if (!f.inside(a, c)) return;
+                                    int n = bl.add(cell_of(a, c), -1, NodeKind::Rampart);
+                                    bl.rampart[n] = 1;
+                                });
 
     // Penalty per carriage cell: Σ_i Mi · ao at nozzle i's position.
     const Bitmap colour = colour_image(in.regions, in.regions_below, res);
@@ -299,7 +305,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 const long d2 = long(di) * di + long(dj) * dj;
                 for (int m = bl.head[cell_of(a, c)]; m >= 0; m = bl.next[m]) {
                     const int k = int(g.kind[m]);
-                    if (m != n && g.kind[m] != NodeKind::Ghost && d2 < best_d[k]) best_d[k] = d2, best[k] = m;
+                    if (m != n && g.kind[m] != NodeKind::Ghost && d2 < best_d[k])
+                        best_d[k] = d2, best[k] = m;
                 }
             }
         for (int m : best)
@@ -320,7 +327,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             continue;
         }
         for (size_t k = 0; k < nodes.size(); ++k)  // good seam corners get their own ways in
-            if (k % rung_every == 0 || g.visibility[nodes[k]] < 0.5f) link_around(nodes[k], g.visibility[nodes[k]] < 0.5f);
+            if (k % rung_every == 0 || g.visibility[nodes[k]] < 0.5f)
+                link_around(nodes[k], g.visibility[nodes[k]] < 0.5f);
     }
     for (auto& [s, grp] : groups) {
         if (grp.size() < 2) continue;
@@ -349,7 +357,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         const int ai = g.cell[a] % w, aj = g.cell[a] / w, bi = g.cell[c] % w, bj = g.cell[c] / w;
         const int steps = std::max(std::abs(bi - ai), std::abs(bj - aj));
         float m = 0;
-        if (steps <= 1) m = pen[g.cell[c]];
+        if (steps <= 1)
+            m = pen[g.cell[c]];
         else {  // sampled every `stride` cells, weighted by the stride
             const int stride = steps > 16 ? 2 : 1;
             for (int t = stride; t <= steps; t += stride) {

@@ -23,17 +23,17 @@
 namespace fab::cleancolor {
 
 struct NavigationParams {
-    double resolution = 0.05;      // planner_resolution, mm (thesis: 0.05)
-    double nozzle = 0.4;           // nozzle width, mm
-    double go_around = 4;          // go-around distance in nozzle widths (thesis: 4)
+    double resolution = 0.05;  // planner_resolution, mm (thesis: 0.05)
+    double nozzle = 0.4;       // nozzle width, mm
+    double go_around = 4;      // go-around distance in nozzle widths (thesis: 4)
     // Weights in physical units. The thesis uses Wd = 0.1 over the slice extent, Mi = 10 per
     // 0.05 mm node and Z in [0, 1] with ambient occlusion making the part's interior free; with
     // a penalty everywhere those weights make 400 mm detours to save 0.1 mm of ooze, so the
     // defaults here price travel per mm and ooze per mm: 1 mm of ooze ~ 20 mm of detour.
-    double wd = 1.0;               // travel cost per mm
-    double mismatch = 20;          // per mm of a nozzle over a mismatching colour (× visibility)
-    double seam_weight = 100;      // Z factor: a fully visible seam costs 100 mm of travel
-    double rampart_discount = 10;  // rampart edges this many times cheaper (thesis: 10)
+    double wd = 1.0;                 // travel cost per mm
+    double mismatch = 20;            // per mm of a nozzle over a mismatching colour (× visibility)
+    double seam_weight = 100;        // Z factor: a fully visible seam costs 100 mm of travel
+    double rampart_discount = 10;    // rampart edges this many times cheaper (thesis: 10)
     double fixed_link_radius = 3.0;  // mm: rampart wall starts link to pathways this close
     SeamMode seam = SeamMode::Hidden;
     SeamParams seam_params;
@@ -51,11 +51,11 @@ struct NavigationInput {
 enum class NodeKind : unsigned char { Print, Ghost, GoAround, Medial, Rampart };
 
 struct NavigationGraph {
-    GridFrame frame;             // carriage positions
-    std::vector<int> cell;       // per node: j * width + i
-    std::vector<int> stroke;     // per node: print path index, -1 for navigation nodes
+    GridFrame frame;          // carriage positions
+    std::vector<int> cell;    // per node: j * width + i
+    std::vector<int> stroke;  // per node: print path index, -1 for navigation nodes
     std::vector<NodeKind> kind;
-    std::vector<int> first;      // CSR: edges of node n are [first[n], first[n+1])
+    std::vector<int> first;  // CSR: edges of node n are [first[n], first[n+1])
     std::vector<int> target;
     std::vector<float> cost;
     std::vector<std::vector<int>> stroke_nodes;  // per stroke: its print nodes

@@ -13,8 +13,8 @@ bool is_auxiliary_type(const std::string& type) {
     std::string t;
     for (char c : type) t += char(std::tolower((unsigned char)c));
     if (t.empty()) return true;  // start code before any feature
-    static const char* aux[] = {"skirt", "brim", "wipe tower", "prime-tower", "prime tower",
-                                "rampart", "refill", "custom", "wipe"};
+    static const char* aux[] = {"skirt",   "brim",   "wipe tower", "prime-tower", "prime tower",
+                                "rampart", "refill", "custom",     "wipe"};
     for (const char* a : aux)
         if (t.find(a) != std::string::npos) return true;
     return false;
@@ -52,7 +52,8 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     // Per layer: `fin` is what the layer prints in the end, `cur` what is printed so far, `prev`
     // the layer below. A nozzle is over another colour where this layer already has it, or
     // where the layer below has it and this layer will not cover it with the nozzle's own one.
-    std::vector<Bitmap> cur(tools, Bitmap(f, 0)), prev(tools, Bitmap(f, 0)), fin(tools, Bitmap(f, 0));
+    std::vector<Bitmap> cur(tools, Bitmap(f, 0)), prev(tools, Bitmap(f, 0)),
+        fin(tools, Bitmap(f, 0));
     auto over_other = [&](Vec2 a, Vec2 c, int i) {
         const double len = distance(a, c);
         const int steps = std::max(1, int(std::ceil(len / res)));
@@ -71,7 +72,9 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
         }
         return sum;
     };
-    auto width_of = [&](const GcodeSegment& s) { return s.width > 0 ? s.width : params.default_width; };
+    auto width_of = [&](const GcodeSegment& s) {
+        return s.width > 0 ? s.width : params.default_width;
+    };
     const size_t n = prog.segments.size();
     for (size_t begin = 0; begin < n;) {
         size_t end = begin;
@@ -93,8 +96,10 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
                 if (s.extrude && i == s.tool) continue;
                 double d = over_other(s.from + off[i], s.to + off[i], i);
                 if (d == 0) continue;
-                if (s.extrude) r.print_by_tool[i] += d, r.print_by_layer[L] += d, r.ooze_print_mm += d;
-                else r.travel_by_tool[i] += d, r.travel_by_layer[L] += d, r.ooze_travel_mm += d;
+                if (s.extrude)
+                    r.print_by_tool[i] += d, r.print_by_layer[L] += d, r.ooze_print_mm += d;
+                else
+                    r.travel_by_tool[i] += d, r.travel_by_layer[L] += d, r.ooze_travel_mm += d;
             }
             if (s.extrude && !is_auxiliary_type(s.type))
                 stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
@@ -105,8 +110,9 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     return r;
 }
 
-GcodeProgram program_from_plans(const std::vector<LayerPlan>& plans, const std::vector<Vec2>& offsets,
-                                double travel_speed, double print_speed) {
+GcodeProgram program_from_plans(const std::vector<LayerPlan>& plans,
+                                const std::vector<Vec2>& offsets, double travel_speed,
+                                double print_speed) {
     GcodeProgram prog;
     const int tools = std::max<int>(1, int(offsets.size()));
     prog.filament_mm.assign(tools, 0.0);
@@ -121,7 +127,8 @@ GcodeProgram program_from_plans(const std::vector<LayerPlan>& plans, const std::
             const Vec2 o = m.travel ? Vec2{} : offsets[e];
             std::vector<Vec2> pts;
             double move_len = 0;
-            for (size_t k = 1; k < m.points.size(); ++k) move_len += distance(m.points[k - 1], m.points[k]);
+            for (size_t k = 1; k < m.points.size(); ++k)
+                move_len += distance(m.points[k - 1], m.points[k]);
             for (Vec2 p : m.points) pts.push_back(p - o);
             if (m.closed && pts.size() > 2) pts.push_back(pts.front());
             for (size_t k = 0; k < pts.size(); ++k) {

@@ -27,8 +27,8 @@ struct OozeReport {
     std::vector<double> travel_by_tool, print_by_tool;  // by the oozing nozzle
     std::vector<double> filament_mm;                    // per tool
     double travel_mm = 0;                               // carriage travel length
-    double print_time_s = 0;     // the file's own estimate when present, else ours
-    double move_time_s = 0;      // ours: length / feedrate summed (same rule for every slicer)
+    double print_time_s = 0;  // the file's own estimate when present, else ours
+    double move_time_s = 0;   // ours: length / feedrate summed (same rule for every slicer)
     int tool_changes = 0;
 };
 
@@ -38,7 +38,8 @@ OozeReport analyze_ooze(const GcodeProgram& program, const OozeParams& params = 
 
 // The moves of planned layers as the segments a G-code of them would have (carriage frame),
 // so our own plans are measured by exactly the same rule as any G-code.
-GcodeProgram program_from_plans(const std::vector<LayerPlan>& plans, const std::vector<Vec2>& offsets,
-                                double travel_speed = 120, double print_speed = 40);
+GcodeProgram program_from_plans(const std::vector<LayerPlan>& plans,
+                                const std::vector<Vec2>& offsets, double travel_speed = 120,
+                                double print_speed = 40);
 
 }  // namespace fab::cleancolor

@@ -43,8 +43,7 @@ Rampart rampart_from_silhouette(const Paths& sil, const RampartParams& params) {
     r.silhouette = sil;
     const double arc = 0.005;
     r.inner_wall = outers_only(offset(sil, params.gap, JoinType::Round, 3.0, arc));
-    r.outer_wall =
-        outers_only(offset(sil, params.gap + params.spacing, JoinType::Round, 3.0, arc));
+    r.outer_wall = outers_only(offset(sil, params.gap + params.spacing, JoinType::Round, 3.0, arc));
     r.channel =
         outers_only(offset(sil, params.gap + params.spacing / 2, JoinType::Round, 3.0, arc));
     return r;
@@ -89,13 +88,20 @@ std::vector<Stroke> rampart_strokes(const Rampart& r, const std::vector<Vec2>& o
 
 const char* role_name(Role r) {
     switch (r) {
-        case Role::ExternalPerimeter: return "External perimeter";
-        case Role::Perimeter: return "Perimeter";
-        case Role::Infill: return "Internal infill";
-        case Role::SolidInfill: return "Solid infill";
-        case Role::Rampart: return "Rampart";
-        case Role::Refill: return "Refill";
-        case Role::Other: return "Other";
+        case Role::ExternalPerimeter:
+            return "External perimeter";
+        case Role::Perimeter:
+            return "Perimeter";
+        case Role::Infill:
+            return "Internal infill";
+        case Role::SolidInfill:
+            return "Solid infill";
+        case Role::Rampart:
+            return "Rampart";
+        case Role::Refill:
+            return "Refill";
+        case Role::Other:
+            return "Other";
     }
     return "Other";
 }

@@ -8,8 +8,10 @@ namespace fab::cleancolor {
 void stamp_segment(Bitmap& image, Vec2 a, Vec2 b, double width, std::uint8_t value) {
     const GridFrame& f = image.frame;
     const double r = width / 2, r2 = r * r;
-    int i0 = std::max(0, f.col(std::min(a.x, b.x) - r)), i1 = std::min(f.width - 1, f.col(std::max(a.x, b.x) + r));
-    int j0 = std::max(0, f.row(std::min(a.y, b.y) - r)), j1 = std::min(f.height - 1, f.row(std::max(a.y, b.y) + r));
+    int i0 = std::max(0, f.col(std::min(a.x, b.x) - r)),
+        i1 = std::min(f.width - 1, f.col(std::max(a.x, b.x) + r));
+    int j0 = std::max(0, f.row(std::min(a.y, b.y) - r)),
+        j1 = std::min(f.height - 1, f.row(std::max(a.y, b.y) + r));
     Vec2 ab = b - a;
     double len2 = dot(ab, ab);
     for (int j = j0; j <= j1; ++j)

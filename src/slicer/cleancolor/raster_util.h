@@ -17,8 +17,14 @@ void for_each_line_pixel(int i0, int j0, int i1, int j1, F&& f) {
         f(i0, j0);
         if (i0 == i1 && j0 == j1) return;
         int e2 = 2 * err;
-        if (e2 > -dj) { err -= dj; i0 += si; }
-        if (e2 < di) { err += di; j0 += sj; }
+        if (e2 > -dj) {
+            err -= dj;
+            i0 += si;
+        }
+        if (e2 < di) {
+            err += di;
+            j0 += sj;
+        }
     }
 }
 

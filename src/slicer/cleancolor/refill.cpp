@@ -38,7 +38,8 @@ std::vector<Move> split_refills(const Path& travel, int next_extruder, const Bit
     // Longest-first is not needed: one pass, preferring next_extruder at every vertex.
     std::vector<int> who(n, -1);
     for (size_t k = 0; k < n; ++k) {
-        if (in_channel(k, next_extruder)) who[k] = next_extruder;
+        if (in_channel(k, next_extruder))
+            who[k] = next_extruder;
         else
             for (int e = 0; e < int(offsets.size()); ++e)
                 if (in_channel(k, e)) {

@@ -11,12 +11,12 @@
 namespace fab::cleancolor {
 
 struct RefillParams {
-    double volume = 2.0;             // v, mm³ (thesis: 2)
-    double extrusion_speed = 2.0;    // e, mm/s of filament (thesis: 2)
-    double filament_diameter = 1.75; // f, mm
-    double max_speed = 120;          // mm/s (thesis: 120)
-    int skip_layers = 2;             // no refill on the first layers (close to the bed)
-    double min_length = 1.0;         // channel pieces shorter than this stay travel, mm
+    double volume = 2.0;              // v, mm³ (thesis: 2)
+    double extrusion_speed = 2.0;     // e, mm/s of filament (thesis: 2)
+    double filament_diameter = 1.75;  // f, mm
+    double max_speed = 120;           // mm/s (thesis: 120)
+    int skip_layers = 2;              // no refill on the first layers (close to the bed)
+    double min_length = 1.0;          // channel pieces shorter than this stay travel, mm
 };
 
 double refill_speed(double length, const RefillParams& params = {});

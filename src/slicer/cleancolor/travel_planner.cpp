@@ -88,13 +88,14 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     std::vector<Phase> phases(phase_count);
     std::vector<std::pair<int, float>> sources;
     if (n > 0) sources.push_back({nearest_node(start), 0.f});
-    const std::vector<int> finish_targets = finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
+    const std::vector<int> finish_targets =
+        finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
     using QE = std::pair<float, int>;
     for (int k = 0; k < phase_count && n > 0; ++k) {
         const bool is_finish = k == paths;
         const std::vector<int>& targets = is_finish ? finish_targets : g.stroke_nodes[k];
-        const bool cyclic = !is_finish && in.strokes[k].closed && in.strokes[k].role != Role::Rampart &&
-                            targets.size() > 1;
+        const bool cyclic = !is_finish && in.strokes[k].closed &&
+                            in.strokes[k].role != Role::Rampart && targets.size() > 1;
         auto is_target = [&](int x) { return is_finish ? x == targets[0] : g.stroke[x] == k; };
         for (int t : touched) dist[t] = kInf, pred[t] = -1;
         touched.clear();
@@ -166,8 +167,9 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     std::vector<std::vector<int>> chain(phase_count);
     int cur = -1;
     if (!sources.empty())
-        cur = std::min_element(sources.begin(), sources.end(),
-                               [](auto& a, auto& b) { return a.second < b.second; })->first;
+        cur = std::min_element(sources.begin(), sources.end(), [](auto& a, auto& b) {
+                  return a.second < b.second;
+              })->first;
     std::vector<int> pred_of(n, -2);  // one phase's predecessors at a time
     for (int k = phase_count - 1; k >= 0 && cur >= 0; --k) {
         const Phase& ph = phases[k];
@@ -208,9 +210,10 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             Vec2 at = g.position(entry[k]) + off[e];
             if (st.closed && st.role != Role::Rampart) {
                 pr.points = start_closed_at(st.points, at);
-                if (params.nav.seam == SeamMode::Hidden) pr.points = snap_seam(st, in.regions[e], at, params);
-            }
-            else if (!st.closed && distance(at, st.points.back()) < distance(at, st.points.front()))
+                if (params.nav.seam == SeamMode::Hidden)
+                    pr.points = snap_seam(st, in.regions[e], at, params);
+            } else if (!st.closed &&
+                       distance(at, st.points.back()) < distance(at, st.points.front()))
                 std::reverse(pr.points.begin(), pr.points.end());
         }
         Path travel{carriage};
@@ -218,7 +221,8 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         for (size_t v = 1; v + 1 < c.size(); ++v) travel.push_back(g.position(c[v]));
         travel.push_back(pr.points.front() - off[e]);
         std::vector<Move> pieces;
-        if (params.refill && channel_mask && params.layer_index >= params.refill_params.skip_layers) {
+        if (params.refill && channel_mask &&
+            params.layer_index >= params.refill_params.skip_layers) {
             pieces = split_refills(travel, e, *channel_mask, off, params.refill_params);
         } else {
             Move t;

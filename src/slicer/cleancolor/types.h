@@ -21,8 +21,8 @@ struct Stroke {
 };
 
 struct ColorLayer {
-    double z = 0;       // top of the layer, mm
-    double height = 0;  // layer thickness, mm
+    double z = 0;                 // top of the layer, mm
+    double height = 0;            // layer thickness, mm
     std::vector<Paths> regions;   // per extruder: the slice area of that colour
     std::vector<Stroke> strokes;  // print paths, any order
 };
@@ -31,12 +31,12 @@ struct ColorLayer {
 // the chosen start point first) or a travel of the carriage reference (extruder 0's frame).
 struct Move {
     bool travel = false;
-    Path points;         // print: deposit positions; travel: carriage positions
-    int extruder = 0;    // print: the active extruder; travel: the extruder active afterwards
+    Path points;       // print: deposit positions; travel: carriage positions
+    int extruder = 0;  // print: the active extruder; travel: the extruder active afterwards
     Role role = Role::Perimeter;
     bool closed = false;  // print of a cyclic path (returns to points.front())
     double width = 0.45;
-    double speed = 0;  // mm/s; 0 = the role's default
+    double speed = 0;        // mm/s; 0 = the role's default
     double filament_mm = 0;  // > 0: filament pushed over the whole move (refill), else from width
     int source = -1;         // print: index of the stroke it prints
 };

@@ -2,12 +2,11 @@
 #include "slicer/cleancolor/visibility.h"
 
 #include <embree3/rtcore.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <tbb/parallel_for.h>
 
 namespace fab::cleancolor {
 
@@ -53,7 +52,8 @@ Vec3 to_frame(Vec3 d, Vec3 nrm) {
 
 }  // namespace
 
-VisibilityGrid ambient_occlusion(const std::vector<const Mesh*>& meshes, const VisibilityParams& p) {
+VisibilityGrid ambient_occlusion(const std::vector<const Mesh*>& meshes,
+                                 const VisibilityParams& p) {
     VisibilityGrid grid;
     grid.cell = p.cell;
     RTCDevice device = rtcNewDevice(nullptr);
@@ -65,15 +65,17 @@ VisibilityGrid ambient_occlusion(const std::vector<const Mesh*>& meshes, const V
     for (const Mesh* m : meshes) {
         if (!m || m->triangles.empty()) continue;
         RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m->vertices.size()));
+        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               m->vertices.size()));
         for (size_t k = 0; k < m->vertices.size(); ++k) {
             v[3 * k] = float(m->vertices[k].x);
             v[3 * k + 1] = float(m->vertices[k].y);
             v[3 * k + 2] = float(m->vertices[k].z);
         }
-        unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m->triangles.size()));
+        unsigned* idx = static_cast<unsigned*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(unsigned), m->triangles.size()));
         for (size_t k = 0; k < m->triangles.size(); ++k) {
             for (int c = 0; c < 3; ++c) idx[3 * k + c] = unsigned(m->triangles[k][c]);
             tris.push_back({m->vertices[m->triangles[k][0]], m->vertices[m->triangles[k][1]],
