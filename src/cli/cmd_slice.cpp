@@ -34,7 +34,8 @@ std::vector<int> parse_layer_list(const std::string& text) {
                 for (int k = a; k <= b && out.size() < 1000000; ++k) out.push_back(k);
             }
         } catch (...) {
-            throw InputError("", "--preview-layers: expected a list like 0,5,10-20, got '" + text + "'");
+            throw InputError(
+                "", "--preview-layers: expected a list like 0,5,10-20, got '" + text + "'");
         }
     }
     return out;
@@ -59,8 +60,11 @@ Json report_json(const slicer::SliceResult& r) {
 int compare_gcode(const std::string& a, const std::string& b) {
     slicer::GcodeInfo ga = slicer::read_gcode(read_file(a)), gb = slicer::read_gcode(read_file(b));
     auto ious = slicer::compare_external_regions(ga, gb, 0.1);
-    double sum = 0, mn = 1;
-    for (const auto& l : ious) sum += l.iou, mn = std::min(mn, l.iou);
+    double sum = 0, mn = 1, mn_big = 1;
+    for (const auto& l : ious) {
+        sum += l.iou, mn = std::min(mn, l.iou);
+        if (l.union_mm2 >= 1.0) mn_big = std::min(mn_big, l.iou);  // 100 pixels or more
+    }
     auto total = [](const std::vector<double>& v) {
         double t = 0;
         for (double x : v) t += x;
@@ -70,12 +74,13 @@ int compare_gcode(const std::string& a, const std::string& b) {
     j["layers"] = {ga.layers.size(), gb.layers.size()};
     j["iou_mean"] = ious.empty() ? 0.0 : sum / double(ious.size());
     j["iou_min"] = ious.empty() ? 0.0 : mn;
+    j["iou_min_1mm2"] = ious.empty() ? 0.0 : mn_big;
     j["filament_mm"] = {total(ga.filament_mm), total(gb.filament_mm)};
     j["z_increasing"] = {ga.z_increasing, gb.z_increasing};
     j["xy_min"] = {ga.xy.min.x, ga.xy.min.y};
     j["xy_max"] = {ga.xy.max.x, ga.xy.max.y};
     Json per = Json::array();
-    for (const auto& l : ious) per.push_back({l.z, l.iou});
+    for (const auto& l : ious) per.push_back({l.z, l.iou, l.union_mm2});
     j["per_layer"] = per;
     std::printf("%s\n", j.dump().c_str());
     return 0;
@@ -104,7 +109,8 @@ int run_slice(const Args& args) {
             "  --preview DIR            one PNG per layer (paths by type and extruder)\n"
             "  --preview-layers LIST    only these layers, e.g. 0,5,10-20\n"
             "  --no-center              keep the model's XY position (still dropped to z=0)\n"
-            "  --date TEXT              header date (\"2024-01-01 at 00:00:00 UTC\"), for repeatable bytes\n");
+            "  --date TEXT              header date (\"2024-01-01 at 00:00:00 UTC\"), for "
+            "repeatable bytes\n");
         print_settings_help();
         print_clean_color_help();
         return 0;
@@ -124,7 +130,8 @@ int run_slice(const Args& args) {
     cleancolor::CleanColorFigures ccf;
     slicer::SliceResult r = cc.any() ? cleancolor::slice_clean_color(model, a.settings.settings, oo, cc, ccf)
                                      : slicer::slice(model, a.settings.settings, oo);
-    for (const std::string& w : r.warnings) std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
+    for (const std::string& w : r.warnings)
+        std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
     write_file_atomic(a.output, r.gcode);
     if (!a.preview_dir.empty()) {
         if (cc.any()) cleancolor::write_clean_color_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));

@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstring>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <map>
 
 namespace fab::slicer {
@@ -23,13 +24,52 @@ bool field(std::string_view line, char letter, double& out) {
             // from_chars does not accept a leading '+' nor ".5"-style values on all libs: patch
             std::string tmp(b, size_t(std::find(b, e, ' ') - b));
             if (tmp.empty()) return false;
-            if (tmp[0] == '.') tmp.insert(0, "0");
-            if (tmp.rfind("-.", 0) == 0) tmp.insert(1, "0");
+            if (tmp[0] == '.') tmp = "0" + tmp;
+            if (tmp.rfind("-.", 0) == 0) tmp = "-0" + tmp.substr(1);
             auto r = std::from_chars(tmp.data(), tmp.data() + tmp.size(), out);
             return r.ec == std::errc();
         }
     }
     return false;
+}
+
+double distance_to(const Path& p, Vec2 q) {
+    double best = std::numeric_limits<double>::max();
+    for (size_t k = 1; k < p.size(); ++k) {
+        Vec2 a = p[k - 1], d = p[k] - a;
+        double l2 = dot(d, d);
+        double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
+        best = std::min(best, distance(q, a + d * t));
+    }
+    return best;
+}
+
+// An overhang-only loop that runs within a bead spacing of another loop all along is an inner
+// perimeter that PrusaSlicer typed "Overhang perimeter", not an external one: drop it.
+void drop_inner_overhang_loops(GcodeLayer& L) {
+    std::vector<char> keep(L.external_loops.size(), 1);
+    for (size_t i = 0; i < L.external_loops.size(); ++i) {
+        if (!L.overhang_only[i]) continue;
+        const Path& c = L.external_loops[i];
+        double len = 0;
+        for (size_t k = 1; k < c.size(); ++k) len += distance(c[k - 1], c[k]);
+        if (len < 1.0) continue;
+        for (size_t j = 0; j < L.external_loops.size() && keep[i]; ++j) {
+            if (j == i || !keep[j]) continue;
+            size_t near = 0;
+            for (const Vec2& q : c) near += distance_to(L.external_loops[j], q) < 0.6;
+            double area_i = std::abs(signed_area(c)),
+                   area_j = std::abs(signed_area(L.external_loops[j]));
+            if (near >= c.size() * 9 / 10 && area_i < area_j) keep[i] = 0;
+        }
+    }
+    std::vector<Path> loops;
+    std::vector<char> flags;
+    for (size_t i = 0; i < keep.size(); ++i)
+        if (keep[i])
+            loops.push_back(std::move(L.external_loops[i])), flags.push_back(L.overhang_only[i]);
+    L.external_loops = std::move(loops);
+    L.overhang_only = std::move(flags);
 }
 
 }  // namespace
@@ -38,7 +78,7 @@ GcodeInfo read_gcode(const std::string& text) {
     GcodeInfo g;
     Vec2 pos;
     double z = 0, e = 0, last_layer_z = -1e9;
-    bool relative_e = false, pos_known = false, in_loop = false;
+    bool relative_e = false, pos_known = false;
     int tool = 0;
     std::string type;
     std::map<long, size_t> by_z;  // z in 1/100 mm -> layer
@@ -52,6 +92,19 @@ GcodeInfo read_gcode(const std::string& text) {
         }
         return g.layers[it->second];
     };
+    struct Chain {
+        Path points;
+        double z = 0;
+        bool ext = false, over = false, peri = false;
+    } chain;
+    auto finish_chain = [&] {
+        if (chain.points.size() >= 2 && (chain.ext || (chain.over && !chain.peri))) {
+            GcodeLayer& L = layer_at(chain.z);
+            L.external_loops.push_back(chain.points);
+            L.overhang_only.push_back(!chain.ext);
+        }
+        chain = Chain{};
+    };
     size_t start = 0;
     while (start < text.size()) {
         size_t end = text.find('\n', start);
@@ -63,14 +116,12 @@ GcodeInfo read_gcode(const std::string& text) {
         if (line[0] == ';') {
             if (line.rfind(";TYPE:", 0) == 0) {
                 type = std::string(line.substr(6));
-                in_loop = false;
             }
             continue;
         }
         if (line[0] == 'T' && line.size() > 1 && std::isdigit((unsigned char)line[1])) {
             tool = std::atoi(std::string(line.substr(1)).c_str());
             if (size_t(tool) >= g.filament_mm.size()) g.filament_mm.resize(size_t(tool) + 1, 0);
-            in_loop = false;
             continue;
         }
         if (line.rfind("M83", 0) == 0) relative_e = true;
@@ -110,39 +161,82 @@ GcodeInfo read_gcode(const std::string& text) {
                 last_layer_z = std::max(last_layer_z, nz);
                 GcodeLayer& L = layer_at(nz);
                 L.extrusions.push_back({pos, np, de, tool, type});
-                if (type == "External perimeter") {
-                    if (!in_loop || L.external_loops.empty() ||
-                        distance(L.external_loops.back().back(), pos) > 1e-6)
-                        L.external_loops.push_back({pos});
-                    L.external_loops.back().push_back(np);
-                    in_loop = true;
+                // A chain of contiguous perimeter moves is an external loop when it has External
+                // perimeter moves, or only "Overhang perimeter" ones (PrusaSlicer's type for the
+                // overhanging parts of any loop)
+                bool ext = type == "External perimeter", over = type == "Overhang perimeter";
+                if (ext || over || type == "Perimeter") {
+                    if (!chain.points.empty() &&
+                        (distance(chain.points.back(), pos) > 1e-6 || chain.z != nz))
+                        finish_chain();
+                    if (chain.points.empty()) chain.points.push_back(pos), chain.z = nz;
+                    chain.points.push_back(np);
+                    chain.ext = chain.ext || ext;
+                    chain.over = chain.over || over;
+                    chain.peri = chain.peri || type == "Perimeter";
+                } else {
+                    finish_chain();
                 }
             } else if (de <= 1e-9) {
-                in_loop = false;
+                finish_chain();
             }
         }
         pos = np;
         z = nz;
         e = ne;
     }
-    std::sort(g.layers.begin(), g.layers.end(), [](const GcodeLayer& a, const GcodeLayer& b) { return a.z < b.z; });
+    finish_chain();
+    for (GcodeLayer& L : g.layers) drop_inner_overhang_loops(L);
+    std::sort(g.layers.begin(), g.layers.end(),
+              [](const GcodeLayer& a, const GcodeLayer& b) { return a.z < b.z; });
     return g;
 }
 
+namespace {
+// Loops printed in several pieces (a seam gap, a type change mid-loop, an interrupted loop) are
+// stitched end to start when the ends are within `gap`, so each loop closes on itself.
+Paths stitch_loops(const std::vector<Path>& chains, double gap) {
+    std::vector<Path> open(chains.begin(), chains.end());
+    std::vector<char> alive(open.size(), 1);
+    Paths out;
+    for (size_t i = 0; i < open.size(); ++i) {
+        while (alive[i]) {
+            double best = gap;
+            int best_j = -1;
+            for (size_t j = 0; j < open.size(); ++j) {
+                if (!alive[j] || open[j].empty()) continue;
+                double d = distance(open[i].back(), open[j].front());
+                if (j == i && open[i].size() >= 3)
+                    d = std::min(d, gap * 0.999);  // close itself last
+                if (d < best || (j == i && best_j < 0 && d <= best)) best = d, best_j = int(j);
+            }
+            if (best_j < 0 || size_t(best_j) == i) {
+                alive[i] = 0;
+                if (open[i].size() >= 3) out.push_back(open[i]);
+            } else {
+                open[i].insert(open[i].end(), open[size_t(best_j)].begin(),
+                               open[size_t(best_j)].end());
+                alive[size_t(best_j)] = 0;
+            }
+        }
+    }
+    return out;
+}
+}  // namespace
+
 Bitmap external_region(const GcodeLayer& layer, const GridFrame& frame) {
-    Paths loops;
-    for (const Path& p : layer.external_loops)
-        if (p.size() >= 3) loops.push_back(p);
-    return rasterize(loops, frame, FillRule::EvenOdd);
+    return rasterize(stitch_loops(layer.external_loops, 1.0), frame, FillRule::EvenOdd);
 }
 
-std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b, double pixel) {
+std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeInfo& b,
+                                               double pixel) {
     std::map<long, std::pair<const GcodeLayer*, const GcodeLayer*>> pairs;
     for (const GcodeLayer& l : a.layers)
         if (!l.external_loops.empty()) pairs[std::lround(l.z * 100)].first = &l;
     for (const GcodeLayer& l : b.layers)
         if (!l.external_loops.empty()) pairs[std::lround(l.z * 100)].second = &l;
-    std::vector<std::pair<long, std::pair<const GcodeLayer*, const GcodeLayer*>>> list(pairs.begin(), pairs.end());
+    std::vector<std::pair<long, std::pair<const GcodeLayer*, const GcodeLayer*>>> list(
+        pairs.begin(), pairs.end());
     std::vector<LayerIoU> out(list.size());
     tbb::parallel_for(size_t(0), list.size(), [&](size_t k) {
         auto [la, lb] = list[k].second;
@@ -160,6 +254,7 @@ std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeIn
             uni += ra.data[i] || rb.data[i];
         }
         out[k].iou = uni ? double(inter) / double(uni) : 1.0;
+        out[k].union_mm2 = double(uni) * pixel * pixel;
     });
     return out;
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slicer/infill_connect.h"
+
 namespace fab::slicer {
 
 namespace {
@@ -60,16 +62,21 @@ std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p) {
     double base = p.angle_deg;
     bool honeycomb = false;
     switch (p.pattern) {
-        case FillPattern::Grid: sets = {{base, 2 * s, 0}, {base + 90, 2 * s, 0}}; break;
+        case FillPattern::Grid:
+            sets = {{base, 2 * s, 0}, {base + 90, 2 * s, 0}};
+            break;
         case FillPattern::Triangles:
             sets = {{base, 3 * s, 0}, {base + 60, 3 * s, 0}, {base + 120, 3 * s, 0}};
             break;
         case FillPattern::Stars:
             sets = {{base, 3 * s, 0}, {base + 60, 3 * s, 0}, {base + 120, 3 * s, 1.5 * s}};
             break;
-        case FillPattern::Honeycomb: honeycomb = true; break;
+        case FillPattern::Honeycomb:
+            honeycomb = true;
+            break;
         default:  // rectilinear, line, monotonic, concentric (as rectilinear)
-            sets = {{base + (p.layer_index % 2 ? 90.0 : 0.0), s, 0}};
+            sets = {
+                {base + (p.pattern != FillPattern::Line && p.layer_index % 2 ? 90.0 : 0.0), s, 0}};
             break;
     }
     Paths pieces;
@@ -89,6 +96,8 @@ std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p) {
             pieces.insert(pieces.end(), clipped.begin(), clipped.end());
         }
     }
+    if (p.role == Role::InternalInfill && pieces.size() > 1)
+        pieces = connect_along_boundary(pieces, area, 3 * s);
     const double min_len = p.flow.width * 0.5;
     for (Path& piece : pieces) {
         if (piece.size() < 2 || total_length({piece}) < min_len) continue;
@@ -132,7 +141,7 @@ double bridge_angle(const Paths& area, const Paths& below) {
 
 SurfaceClasses classify_fill(const Paths& fill, const Paths& top_surface,
                              const Paths& bottom_surface, const Paths& shell, double density,
-                             double solid_below_area, bool first_layer) {
+                             double solid_below_area, bool first_layer, double area_inset) {
     SurfaceClasses c;
     if (fill.empty()) return c;
     c.top = intersection(fill, top_surface);
@@ -150,8 +159,11 @@ SurfaceClasses classify_fill(const Paths& fill, const Paths& top_surface,
     Paths small;
     for (const PolygonWithHoles& part : to_polygons(sparse)) {
         Paths one = to_paths({part});
-        if (area(one) <= solid_below_area && density > 0) small.insert(small.end(), one.begin(), one.end());
-        else c.sparse.insert(c.sparse.end(), one.begin(), one.end());
+        double a = area_inset > 0 ? area(offset(one, -area_inset)) : area(one);
+        if (a <= solid_below_area && density > 0)
+            small.insert(small.end(), one.begin(), one.end());
+        else
+            c.sparse.insert(c.sparse.end(), one.begin(), one.end());
     }
     if (!small.empty()) c.solid = unite(c.solid, small);
     return c;

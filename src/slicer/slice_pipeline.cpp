@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -30,9 +31,19 @@ Model place_on_bed(Model model, const PrintSettings& s, bool center, const std::
         for (const auto& t : v.mesh.triangles)
             for (int i : t)
                 if (i < 0 || size_t(i) >= v.mesh.vertices.size())
-                    throw InputError(file, "mesh '" + v.name + "' has a triangle with a bad vertex index");
+                    throw InputError(
+                        file, "mesh '" + v.name + "' has a triangle with a bad vertex index");
     }
     if (triangles == 0) throw InputError(file, "the model has no triangles");
+    // every object (3MF build item / AMF object) rests on the bed, as PrusaSlicer places them;
+    // the volumes of one object keep their relative positions
+    std::map<int, double> object_min_z;
+    for (const Volume& v : model.volumes) {
+        Bounds3 vb = v.mesh.bounds();
+        auto [it, fresh] = object_min_z.try_emplace(v.object, vb.min.z);
+        if (!fresh) it->second = std::min(it->second, vb.min.z);
+    }
+    for (Volume& v : model.volumes) v.mesh.translate({0, 0, -object_min_z[v.object]});
     Bounds3 b = model.bounds();
     if (b.size().z <= 1e-6) throw InputError(file, "the model is flat (zero height)");
     Bounds2 bed;
@@ -55,8 +66,8 @@ Model place_on_bed(Model model, const PrintSettings& s, bool center, const std::
                             Vec2{vb.max.x, vb.max.y}, Vec2{vb.min.x, vb.max.y}}) {
             if (point_in_polygon(corner - o, bed_poly) == 0) {
                 Vec3 sz = model.bounds().size();
-                throw InputError(file, "the model (" + std::to_string(int(std::ceil(sz.x))) + " x " +
-                                           std::to_string(int(std::ceil(sz.y))) +
+                throw InputError(file, "the model (" + std::to_string(int(std::ceil(sz.x))) +
+                                           " x " + std::to_string(int(std::ceil(sz.y))) +
                                            " mm) does not fit on the bed");
             }
         }
@@ -101,9 +112,9 @@ std::vector<Layer> make_layers(const Model& placed, const PrintSettings& s,
     for (const Volume& v : placed.volumes) {
         SlicedMesh sm = slice_mesh(v.mesh, zs, mp);
         if (sm.joined_gaps > 0 || sm.dropped_chains > 0)
-            warnings.push_back("mesh '" + v.name + "' is not closed: " + std::to_string(sm.joined_gaps) +
-                               " gaps closed, " + std::to_string(sm.dropped_chains) +
-                               " open contours dropped");
+            warnings.push_back(
+                "mesh '" + v.name + "' is not closed: " + std::to_string(sm.joined_gaps) +
+                " gaps closed, " + std::to_string(sm.dropped_chains) + " open contours dropped");
         vols.push_back({std::max(0, v.extruder - 1), std::move(sm.layers)});
     }
     RegionsResult rr = resolve_regions(vols, layers.size());
@@ -161,27 +172,75 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             pp.extruder = r.extruder;
             for (const PolygonWithHoles& part : to_polygons(r.slices)) {
                 PerimeterResult pr = make_perimeters(to_paths({part}), pp);
-                for (ExtrusionPath& e : pr.loops) e.island = island, layer.paths.push_back(std::move(e));
-                for (ExtrusionPath& e : pr.thin_walls) e.island = island, layer.paths.push_back(std::move(e));
+                for (ExtrusionPath& e : pr.loops)
+                    e.island = island, layer.paths.push_back(std::move(e));
+                for (ExtrusionPath& e : pr.thin_walls)
+                    e.island = island, layer.paths.push_back(std::move(e));
                 work[l].push_back({r.extruder, island, std::move(pr.infill_area)});
                 ++island;
             }
         }
     });
-    // solid shells and infill
+    // top and bottom surfaces grow into the infill by PrusaSlicer's EXTERNAL_INFILL_MARGIN
+    // (3 mm) so that they are anchored; solid shells project the grown surfaces
+    constexpr double kExternalMargin = 3.0;
+    // (the surfaces are those of the fill areas: slivers under the perimeters do not count)
+    std::vector<Paths> top_grown(n), bottom_grown(n);
     tbb::parallel_for(size_t(0), n, [&](size_t l) {
-        Layer& layer = layers[l];
+        Paths fill;
+        for (const IslandWork& w : work[l]) fill.insert(fill.end(), w.fill.begin(), w.fill.end());
+        if (work[l].size() > 1) fill = normalize(fill);
+        auto grow = [&](const Paths& surface) {
+            Paths here = intersection(fill, surface);
+            here = offset(offset(here, -0.05), 0.05);
+            return here.empty() ? here : intersection(offset(here, kExternalMargin), fill);
+        };
+        top_grown[l] = grow(top[l]);
+        bottom_grown[l] = l == 0 ? fill : grow(bottom[l]);
+    });
+    std::vector<std::vector<SurfaceClasses>> classes(n);
+    tbb::parallel_for(size_t(0), n, [&](size_t l) {
         Paths shell;
         for (int j = 0; j < s.top_solid_layers && l + size_t(j) < n; ++j)
-            shell.insert(shell.end(), top[l + size_t(j)].begin(), top[l + size_t(j)].end());
+            shell.insert(shell.end(), top_grown[l + size_t(j)].begin(),
+                         top_grown[l + size_t(j)].end());
         for (int j = 0; j < s.bottom_solid_layers && size_t(j) <= l; ++j)
-            shell.insert(shell.end(), bottom[l - size_t(j)].begin(), bottom[l - size_t(j)].end());
+            shell.insert(shell.end(), bottom_grown[l - size_t(j)].begin(),
+                         bottom_grown[l - size_t(j)].end());
         shell = normalize(shell);
-        for (const IslandWork& w : work[l]) {
-            if (w.fill.empty()) continue;
-            SurfaceClasses c = classify_fill(w.fill, top[l], bottom[l], shell, s.fill_density,
-                                             s.solid_infill_below_area, l == 0);
-            auto add = [&](const Paths& area, Role role, FillPattern pattern, double density, double angle) {
+        double sp = role_flow(s, Role::Perimeter, 0, layers[l]).spacing();
+        double overlap = s.perimeters > 0 ? s.infill_overlap.of(sp) : 0;
+        for (const IslandWork& w : work[l])
+            classes[l].push_back(classify_fill(w.fill, top_grown[l], bottom_grown[l], shell,
+                                               s.fill_density, s.solid_infill_below_area, l == 0,
+                                               overlap));
+    });
+    // solid infill resting on sparse infill is printed as a bridge (PrusaSlicer's bridge over
+    // infill)
+    if (s.fill_density < 0.9999) {
+        std::vector<Paths> sparse(n);
+        for (size_t l = 0; l < n; ++l)
+            for (const SurfaceClasses& c : classes[l])
+                sparse[l].insert(sparse[l].end(), c.sparse.begin(), c.sparse.end());
+        tbb::parallel_for(size_t(1), std::max<size_t>(n, 1), [&](size_t l) {
+            if (sparse[l - 1].empty()) return;
+            for (SurfaceClasses& c : classes[l]) {
+                if (c.solid.empty()) continue;
+                Paths over = intersection(c.solid, sparse[l - 1]);
+                over = offset(offset(over, -0.2), 0.2);
+                if (area(over) < 1.0) continue;
+                c.solid = difference(c.solid, over);
+                c.bridge = unite(c.bridge, over);
+            }
+        });
+    }
+    tbb::parallel_for(size_t(0), n, [&](size_t l) {
+        Layer& layer = layers[l];
+        for (size_t k = 0; k < work[l].size(); ++k) {
+            const IslandWork& w = work[l][k];
+            const SurfaceClasses& c = classes[l][k];
+            auto add = [&](const Paths& area, Role role, FillPattern pattern, double density,
+                           double angle) {
                 if (area.empty()) return;
                 InfillParams ip;
                 ip.pattern = pattern;
@@ -198,12 +257,12 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             };
             add(c.top, Role::TopSolidInfill, s.top_fill_pattern, 1.0, s.fill_angle);
             if (!c.bridge.empty()) {
-                double angle = s.bridge_angle != 0 ? s.bridge_angle : bridge_angle(c.bridge, all[l - 1]);
-                InfillParams ip;
+                double angle =
+                    s.bridge_angle != 0 ? s.bridge_angle : bridge_angle(c.bridge, all[l - 1]);
                 add(c.bridge, Role::BridgeInfill, FillPattern::Line, 1.0, angle);
             }
-            add(c.solid, Role::SolidInfill, l == 0 ? s.bottom_fill_pattern : FillPattern::Rectilinear, 1.0,
-                s.fill_angle);
+            add(c.solid, Role::SolidInfill,
+                l == 0 ? s.bottom_fill_pattern : FillPattern::Rectilinear, 1.0, s.fill_angle);
             add(c.sparse, Role::InternalInfill, s.fill_pattern, s.fill_density, s.fill_angle);
         }
     });
@@ -224,7 +283,8 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             std::vector<ExtrusionPath> keep;
             for (ExtrusionPath& e : skirt) {  // loops off the bed are dropped
                 Bounds2 b = bounds(e.polyline);
-                if (b.min.x >= bed.min.x && b.min.y >= bed.min.y && b.max.x <= bed.max.x && b.max.y <= bed.max.y)
+                if (b.min.x >= bed.min.x && b.min.y >= bed.min.y && b.max.x <= bed.max.x &&
+                    b.max.y <= bed.max.y)
                     keep.push_back(std::move(e));
             }
             if (l == 0) keep.insert(keep.end(), brim.begin(), brim.end());
