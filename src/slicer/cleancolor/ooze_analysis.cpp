@@ -1,0 +1,161 @@
+#include "slicer/cleancolor/ooze_analysis.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "core/bitmap.h"
+#include "slicer/cleancolor/raster_util.h"
+
+namespace fab::cleancolor {
+
+bool is_auxiliary_type(const std::string& type) {
+    std::string t;
+    for (char c : type) t += char(std::tolower((unsigned char)c));
+    if (t.empty()) return true;  // start code before any feature
+    static const char* aux[] = {"skirt",   "brim",   "wipe tower", "prime-tower", "prime tower",
+                                "rampart", "refill", "custom",     "wipe"};
+    for (const char* a : aux)
+        if (t.find(a) != std::string::npos) return true;
+    return false;
+}
+
+OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
+    OozeReport r;
+    r.layers = prog.layers;
+    r.filament_mm = prog.filament_mm;
+    r.tool_changes = prog.tool_changes;
+    std::vector<Vec2> off = params.offsets;
+    int tools = int(std::max(prog.filament_mm.size(), off.size()));
+    for (const GcodeSegment& s : prog.segments) tools = std::max(tools, s.tool + 1);
+    off.resize(tools, Vec2{0, 0});
+    r.filament_mm.resize(tools, 0.0);
+    r.travel_by_tool.assign(tools, 0);
+    r.print_by_tool.assign(tools, 0);
+    r.travel_by_layer.assign(std::max(prog.layers, 1), 0);
+    r.print_by_layer.assign(std::max(prog.layers, 1), 0);
+
+    Bounds2 b;
+    for (const GcodeSegment& s : prog.segments) {
+        const double len = distance(s.from, s.to);
+        if (s.feedrate > 0) r.move_time_s += len / s.feedrate;
+        if (!s.extrude) r.travel_mm += len;
+        if (s.extrude && !is_auxiliary_type(s.type)) {
+            b.add(s.from + off[s.tool]);
+            b.add(s.to + off[s.tool]);
+        }
+    }
+    r.print_time_s = prog.footer_time_s >= 0 ? prog.footer_time_s : r.move_time_s;
+    if (b.empty()) return r;
+    const double res = params.resolution;
+    const GridFrame f = GridFrame::covering(b, res, 8);
+    // Per layer: `fin` is what the layer prints in the end, `cur` what is printed so far, `prev`
+    // the layer below. A nozzle is over another colour where this layer already has it, or
+    // where the layer below has it and this layer will not cover it with the nozzle's own one.
+    std::vector<Bitmap> cur(tools, Bitmap(f, 0)), prev(tools, Bitmap(f, 0)),
+        fin(tools, Bitmap(f, 0));
+    auto over_other = [&](Vec2 a, Vec2 c, int i) {
+        const double len = distance(a, c);
+        const int steps = std::max(1, int(std::ceil(len / res)));
+        const double step = len / steps;
+        double sum = 0;
+        for (int t = 0; t < steps; ++t) {
+            Vec2 q = a + (c - a) * ((t + 0.5) / steps);
+            int x = f.col(q.x), y = f.row(q.y);
+            if (!f.inside(x, y)) continue;
+            const bool own_here = fin[i].at(x, y) != 0;
+            for (int o = 0; o < tools; ++o)
+                if (o != i && (cur[o].at(x, y) || (prev[o].at(x, y) && !own_here))) {
+                    sum += step;
+                    break;
+                }
+        }
+        return sum;
+    };
+    auto width_of = [&](const GcodeSegment& s) {
+        return s.width > 0 ? s.width : params.default_width;
+    };
+    const size_t n = prog.segments.size();
+    for (size_t begin = 0; begin < n;) {
+        size_t end = begin;
+        const int layer = prog.segments[begin].layer;
+        while (end < n && prog.segments[end].layer == layer) ++end;
+        for (int t = 0; t < tools; ++t) {
+            std::fill(cur[t].data.begin(), cur[t].data.end(), 0);
+            std::fill(fin[t].data.begin(), fin[t].data.end(), 0);
+        }
+        for (size_t k = begin; k < end; ++k) {
+            const GcodeSegment& s = prog.segments[k];
+            if (s.extrude && !is_auxiliary_type(s.type))
+                stamp_segment(fin[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
+        }
+        const int L = std::min(layer, int(r.travel_by_layer.size()) - 1);
+        for (size_t k = begin; k < end; ++k) {
+            const GcodeSegment& s = prog.segments[k];
+            for (int i = 0; i < tools; ++i) {
+                if (s.extrude && i == s.tool) continue;
+                double d = over_other(s.from + off[i], s.to + off[i], i);
+                if (d == 0) continue;
+                if (s.extrude)
+                    r.print_by_tool[i] += d, r.print_by_layer[L] += d, r.ooze_print_mm += d;
+                else
+                    r.travel_by_tool[i] += d, r.travel_by_layer[L] += d, r.ooze_travel_mm += d;
+            }
+            if (s.extrude && !is_auxiliary_type(s.type))
+                stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
+        }
+        std::swap(prev, fin);
+        begin = end;
+    }
+    return r;
+}
+
+GcodeProgram program_from_plans(const std::vector<LayerPlan>& plans,
+                                const std::vector<Vec2>& offsets, double travel_speed,
+                                double print_speed) {
+    GcodeProgram prog;
+    const int tools = std::max<int>(1, int(offsets.size()));
+    prog.filament_mm.assign(tools, 0.0);
+    Vec2 carriage;
+    bool have = false;
+    int tool = 0;
+    for (size_t l = 0; l < plans.size(); ++l) {
+        for (const Move& m : plans[l].moves) {
+            if (m.points.empty()) continue;
+            const int e = std::clamp(m.extruder, 0, tools - 1);
+            if (!m.travel && e != tool) ++prog.tool_changes, tool = e;
+            const Vec2 o = m.travel ? Vec2{} : offsets[e];
+            std::vector<Vec2> pts;
+            double move_len = 0;
+            for (size_t k = 1; k < m.points.size(); ++k)
+                move_len += distance(m.points[k - 1], m.points[k]);
+            for (Vec2 p : m.points) pts.push_back(p - o);
+            if (m.closed && pts.size() > 2) pts.push_back(pts.front());
+            for (size_t k = 0; k < pts.size(); ++k) {
+                const Vec2 p = pts[k];
+                if (have && p != carriage) {
+                    GcodeSegment s;
+                    s.from = carriage, s.to = p, s.z = plans[l].z, s.layer = int(l);
+                    s.tool = tool;
+                    s.extrude = !m.travel && k > 0;
+                    s.width = m.width;
+                    s.type = m.travel ? "" : role_name(m.role);
+                    if (s.extrude) {
+                        const double len = distance(s.from, s.to);
+                        s.e = m.filament_mm > 0 && move_len > 0
+                                  ? m.filament_mm * len / move_len
+                                  : len * m.width * plans[l].height / (kPi * 1.75 * 1.75 / 4);
+                        prog.filament_mm[tool] += s.e;
+                    }
+                    s.feedrate = m.speed > 0 ? m.speed : (m.travel ? travel_speed : print_speed);
+                    prog.segments.push_back(s);
+                }
+                carriage = p, have = true;
+            }
+        }
+    }
+    prog.layers = int(plans.size());
+    return prog;
+}
+
+}  // namespace fab::cleancolor
