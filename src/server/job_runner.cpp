@@ -1,0 +1,259 @@
+#include "server/job_runner.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <new>
+
+#include "core/error.h"
+#include "core/progress.h"
+
+namespace fab::server {
+
+namespace {
+
+constexpr int kEventFd = 3;  // in the child
+
+void write_all(int fd, const std::string& s) {
+    size_t done = 0;
+    while (done < s.size()) {
+        ssize_t n = ::write(fd, s.data() + done, s.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return;
+        done += static_cast<size_t>(n);
+    }
+}
+
+void send_event(const Json& j) { write_all(kEventFd, j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"); }
+
+[[noreturn]] void child_main(const PipelineFn& fn, JobContext ctx, const JobLimits& limits,
+                             int event_fd, int log_fd) {
+    ::setpgid(0, 0);
+    int devnull = ::open("/dev/null", O_RDONLY);
+    ::dup2(devnull, 0);
+    ::dup2(log_fd, 1);
+    ::dup2(log_fd, 2);
+    ::dup2(event_fd, kEventFd);
+    ::close_range(kEventFd + 1, ~0U, 0);  // the listening socket and other jobs' pipes
+    if (limits.memory_mb > 0) {
+        rlim_t bytes = static_cast<rlim_t>(limits.memory_mb) << 20;
+        rlimit as{bytes, bytes};
+        ::setrlimit(RLIMIT_AS, &as);
+    }
+    rlim_t cpu = static_cast<rlim_t>(limits.seconds) + 2;
+    rlimit cpu_limit{cpu, cpu + 2};
+    ::setrlimit(RLIMIT_CPU, &cpu_limit);
+    set_progress_mode(ProgressMode::Always);
+
+    ctx.progress = [](double f, const std::string& note) {
+        send_event({{"progress", f}, {"note", note}});
+    };
+    ctx.preview = [](const Json& p) { send_event({{"preview", p}}); };
+    int code = 3;
+    try {
+        Json figures = fn(ctx);
+        send_event({{"result", figures.is_null() ? Json::object() : figures}});
+        code = 0;
+    } catch (const InputError& e) {
+        send_event({{"error", e.line()}, {"kind", "input"}});
+    } catch (const NotAvailable& e) {
+        send_event({{"error", e.what()}, {"kind", "unavailable"}});
+    } catch (const std::bad_alloc&) {
+        send_event({{"error", "out of memory (limit " + std::to_string(limits.memory_mb) + " MB)"},
+                    {"kind", "memory"}});
+    } catch (const std::exception& e) {
+        send_event({{"error", std::string("internal error: ") + e.what()}, {"kind", "internal"}});
+    } catch (...) {
+        send_event({{"error", "internal error: unknown exception"}, {"kind", "internal"}});
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::_exit(code);
+}
+
+// Collects the child's stderr: progress redraws go to on_progress, the rest to the log.
+class LogSink {
+public:
+    LogSink(const RunEvents& ev, size_t cap) : events_(ev), cap_(cap) {}
+    void feed(const char* data, size_t n) {
+        for (size_t i = 0; i < n; ++i) {
+            char c = data[i];
+            if (c == '\r' || c == '\n') {
+                flush_segment(c == '\n');
+            } else {
+                segment_ += c;
+            }
+        }
+    }
+    void finish() { flush_segment(true); }
+    std::string log;
+
+private:
+    void flush_segment(bool newline) {
+        double f = 0;
+        std::string note;
+        if (parse_progress_line(segment_, f, note)) {
+            if (events_.on_progress) events_.on_progress(f, note);
+            last_bar_ = segment_;
+            if (newline) append(last_bar_ + "\n");  // a finished bar stays in the log
+        } else if (!segment_.empty() || newline) {
+            append(segment_ + (newline ? "\n" : ""));
+        }
+        segment_.clear();
+    }
+    void append(const std::string& s) {
+        if (log.size() < cap_) log += s.substr(0, cap_ - log.size());
+    }
+    const RunEvents& events_;
+    size_t cap_;
+    std::string segment_, last_bar_;
+};
+
+void handle_event_line(const std::string& line, const RunEvents& events, RunOutcome& out,
+                       bool& got_result) {
+    Json j = Json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return;
+    if (j.contains("progress") && events.on_progress)
+        events.on_progress(j["progress"].get<double>(), j.value("note", ""));
+    if (j.contains("preview") && events.on_preview) events.on_preview(j["preview"]);
+    if (j.contains("result")) {
+        out.ok = true;
+        out.figures = j["result"];
+        got_result = true;
+    }
+    if (j.contains("error")) {
+        out.ok = false;
+        out.error = j.value("error", "");
+        out.error_kind = j.value("kind", "internal");
+        got_result = true;
+    }
+}
+
+}  // namespace
+
+bool parse_progress_line(const std::string& s, double& fraction, std::string& note) {
+    size_t open = s.find(" [");
+    if (open == std::string::npos) return false;
+    size_t close = s.find("] ", open);
+    if (close == std::string::npos) return false;
+    for (size_t i = open + 2; i < close; ++i)
+        if (s[i] != '#' && s[i] != '.') return false;
+    size_t pct = s.find('%', close);
+    if (pct == std::string::npos) return false;
+    int percent = 0;
+    if (std::sscanf(s.c_str() + close + 2, "%d", &percent) != 1) return false;
+    fraction = percent / 100.0;
+    // After "NN%" comes "  1.3s note\x1b[K".
+    size_t secs_end = s.find('s', pct);
+    std::string rest = secs_end == std::string::npos ? "" : s.substr(secs_end + 1);
+    size_t esc = rest.find("\x1b[K");
+    if (esc != std::string::npos) rest.erase(esc);
+    rest.erase(0, rest.find_first_not_of(' '));
+    std::string label = s.substr(0, open);
+    label.erase(label.find_last_not_of(' ') + 1);
+    note = rest.empty() ? label : label + ": " + rest;
+    return true;
+}
+
+RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLimits& limits,
+                        const RunEvents& events) {
+    RunOutcome out;
+    int ev[2], er[2];
+    if (::pipe2(ev, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
+    if (::pipe2(er, O_CLOEXEC) != 0) {
+        ::close(ev[0]);
+        ::close(ev[1]);
+        throw std::runtime_error("pipe failed");
+    }
+    std::fflush(nullptr);
+    pid_t pid = ::fork();
+    if (pid < 0) {
+        for (int fd : {ev[0], ev[1], er[0], er[1]}) ::close(fd);
+        throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+    }
+    if (pid == 0) child_main(fn, ctx, limits, ev[1], er[1]);
+    ::setpgid(pid, pid);  // also done in the child; whichever runs first
+    ::close(ev[1]);
+    ::close(er[1]);
+
+    using Clock = std::chrono::steady_clock;
+    auto deadline = Clock::now() + std::chrono::duration<double>(limits.seconds);
+    LogSink sink(events, limits.log_bytes);
+    std::string ev_buf;
+    bool got_result = false, timed_out = false, cancelled = false;
+    pollfd fds[2] = {{ev[0], POLLIN, 0}, {er[0], POLLIN, 0}};
+    int open_fds = 2;
+    char buf[8192];
+    while (open_fds > 0) {
+        int r = ::poll(fds, 2, 100);
+        if (r < 0 && errno != EINTR) break;
+        for (int k = 0; k < 2; ++k) {
+            if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            ssize_t n = ::read(fds[k].fd, buf, sizeof buf);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) {
+                ::close(fds[k].fd);
+                fds[k].fd = -1;
+                --open_fds;
+                continue;
+            }
+            if (k == 1) {
+                sink.feed(buf, static_cast<size_t>(n));
+                continue;
+            }
+            ev_buf.append(buf, static_cast<size_t>(n));
+            for (size_t nl; (nl = ev_buf.find('\n')) != std::string::npos;) {
+                handle_event_line(ev_buf.substr(0, nl), events, out, got_result);
+                ev_buf.erase(0, nl + 1);
+            }
+        }
+        if (!timed_out && !cancelled && Clock::now() > deadline) {
+            timed_out = true;
+            ::kill(-pid, SIGKILL);
+            ::kill(pid, SIGKILL);
+        }
+        if (!timed_out && !cancelled && events.cancelled && events.cancelled()) {
+            cancelled = true;
+            ::kill(-pid, SIGKILL);
+            ::kill(pid, SIGKILL);
+        }
+    }
+    for (auto& f : fds)
+        if (f.fd >= 0) ::close(f.fd);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    sink.finish();
+    out.log = std::move(sink.log);
+
+    auto fail = [&](std::string kind, std::string msg) {
+        out.ok = false;
+        out.error_kind = std::move(kind);
+        out.error = std::move(msg);
+    };
+    char secs[32];
+    std::snprintf(secs, sizeof secs, "%g", limits.seconds);
+    if (timed_out) {
+        fail("timeout", std::string("time limit of ") + secs + " s exceeded");
+    } else if (cancelled) {
+        fail("cancelled", "cancelled");
+    } else if (WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU) {
+        fail("timeout", std::string("CPU time limit of ") + secs + " s exceeded");
+    } else if (WIFSIGNALED(status)) {
+        fail("crash", std::string("the job crashed (") + strsignal(WTERMSIG(status)) + ")");
+    } else if (!got_result) {
+        fail("crash", "the job ended without a result (exit code " +
+                          std::to_string(WEXITSTATUS(status)) + ")");
+    }
+    return out;
+}
+
+}  // namespace fab::server
