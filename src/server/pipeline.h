@@ -29,6 +29,12 @@ struct JobContext {
     std::filesystem::path input(const std::string& name) const { return input_dir / name; }
     std::filesystem::path output(const std::string& name) const { return output_dir / name; }
     int run(const std::vector<std::string>& args) const;  // run_command or NotAvailable
+
+    // Helpers for jobs_*.cpp: the first uploaded file ending in `ext` (empty if none); a JSON
+    // value written into input_dir (returns its path); a JSON file of output_dir ({} if absent).
+    std::string first_input(const std::string& ext) const;
+    std::string write_input_json(const std::string& name, const Json& value) const;
+    Json read_output_json(const std::string& name) const;
 };
 
 // Returns the run's figures (DESIGN.md "Report figures"), shown by the page and the API.

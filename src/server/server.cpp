@@ -256,6 +256,13 @@ struct Server::Impl {
         http.Get("/api/pipelines", wrap([this](const httplib::Request&, httplib::Response& res) {
             send_json(res, 200, pipelines_json());
         }));
+        http.Get(R"(/api/examples/(.+))", wrap([this](const httplib::Request& req, httplib::Response& res) {
+            auto path = resolve_inside(options.jobs.examples_dir, std::string(req.matches[1]));
+            std::error_code ec;
+            if (!path || !fs::is_regular_file(*path, ec))
+                throw RequestError(404, "no example '" + std::string(req.matches[1]) + "'");
+            res.set_content(fab::read_file(path->string()), mime_for(*path));
+        }));
         http.Get("/api/jobs", wrap([this](const httplib::Request&, httplib::Response& res) {
             send_json(res, 200, {{"jobs", manager.list()}});
         }));

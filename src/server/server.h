@@ -2,6 +2,7 @@
 //
 //   GET  /api/session               CSRF token, version, the pipelines of this build
 //   GET  /api/pipelines             the same list with example parameters
+//   GET  /api/examples/PATH         a bundled example file (examples/PATH)
 //   POST /api/<pipeline>            start a job: JSON {"params":{…},"example":bool} or
 //                                   multipart/form-data (a "params" field + file parts)
 //   GET  /api/jobs, /api/jobs/ID    status, progress, preview, figures, files

@@ -1,0 +1,68 @@
+// The server's JSON API: session (CSRF token), jobs (start, poll until done), output files.
+let csrf = null;
+
+export async function session() {
+  const s = await api('/api/session');
+  csrf = s.csrf;
+  return s;
+}
+
+export async function api(path, { method = 'GET', json, form } = {}) {
+  const headers = {};
+  let body;
+  if (method !== 'GET') headers['X-CSRF-Token'] = csrf || '';
+  if (json !== undefined) {
+    headers['Content-Type'] = 'application/json';
+    body = JSON.stringify(json);
+  } else if (form) {
+    body = form;
+  }
+  const res = await fetch(path, { method, headers, body, credentials: 'same-origin' });
+  const type = res.headers.get('Content-Type') || '';
+  const data = type.startsWith('application/json') ? await res.json() : await res.text();
+  if (!res.ok) throw new Error((data && data.error) || `HTTP ${res.status}`);
+  return data;
+}
+
+// Starts a job and polls it until it ends; onUpdate(job) after every change. Resolves with the
+// final job (status done, failed or cancelled). `files` (File objects) go up as multipart.
+export async function runJob(pipeline, params, { files = [], example = false, onUpdate = () => {} } = {}) {
+  let started;
+  if (files.length) {
+    const form = new FormData();
+    form.append('params', JSON.stringify(params));
+    if (example) form.append('example', '1');
+    for (const f of files) form.append('file', f, f.name);
+    started = await api('/api/' + pipeline, { method: 'POST', form });
+  } else {
+    started = await api('/api/' + pipeline, { method: 'POST', json: { params, example } });
+  }
+  let last = -1;
+  for (;;) {
+    const job = await api('/api/jobs/' + started.id);
+    if (job.version !== last) {
+      last = job.version;
+      onUpdate(job);
+    }
+    if (job.status !== 'queued' && job.status !== 'running') return job;
+    await new Promise((r) => setTimeout(r, 200));
+  }
+}
+
+export function fileUrl(job, name) {
+  return `/api/jobs/${job.id}/files/${name.split('/').map(encodeURIComponent).join('/')}`;
+}
+
+export async function fetchText(job, name) {
+  const r = await fetch(fileUrl(job, name));
+  if (!r.ok) throw new Error(`cannot fetch ${name}`);
+  return r.text();
+}
+
+export async function fetchJson(job, name) {
+  return JSON.parse(await fetchText(job, name));
+}
+
+export function escapeHtml(s) {
+  return String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' })[c]);
+}

@@ -1,0 +1,180 @@
+// Shelf tab: items (blue) and avoid zones (red) as boxes in 3D — drag them to place them — then
+// synthesise; drag a plank (along z for shelves, x for uprights) and `shelf-edit` moves it with
+// the rest of the shelf following, topology and feasibility kept. Cut list below.
+import { api, escapeHtml, fetchJson, fetchText, runJob } from '../api.js';
+import { JobView } from '../jobview.js';
+import { loadThree, View3D } from '../view3d.js';
+
+const EXAMPLE = 'shelf/books_three_levels.json';
+
+// Shelf files are in mm with z up; the scene has y up: (x, y, z)_mm → (x, z, y).
+const toScene = (v) => [v[0], v[2], v[1]];
+
+export async function init(panel, pipeline) {
+  panel.innerHTML = `
+    <div class="controls">
+      <div class="row"><button class="load-example">Load example</button>
+        <label class="upload">spec <input type="file" accept=".json"></label></div>
+      <button class="primary run">Synthesise</button>
+      <p class="hint">Before synthesis drag items/zones to place them. After it, drag a plank: the
+        shelf follows through <code>shelf-edit</code>. Drag empty space to turn the view.</p>
+      <div class="edit-status job-status"></div>
+      <textarea name="spec" spellcheck="false"></textarea>
+    </div>
+    <div class="view">
+      <canvas class="scene" width="900" height="560"></canvas>
+      <div class="cutlist"></div>
+    </div>`;
+  const q = (s) => panel.querySelector(s);
+  const canvas = q('canvas.scene');
+  const view = new JobView(q('.view'));
+  const THREE = await loadThree();
+  if (!THREE) {
+    canvas.replaceWith(Object.assign(document.createElement('div'), { className: 'notice', textContent: 'The 3D view needs three.js: run scripts/web-deps.sh (make web).' }));
+    return;
+  }
+  const v3 = new View3D(THREE, canvas);
+  let spec = null, shelf = null, edits = 0;
+
+  const specFromText = () => { spec = JSON.parse(q('[name=spec]').value); };
+  const specToText = () => { q('[name=spec]').value = JSON.stringify(spec, null, 1); };
+
+  function drawScene() {
+    v3.clear();
+    const items = shelf ? shelf.items : spec?.items || [];
+    items.forEach((it, k) => v3.box(toScene(it.min), toScene(it.max), { color: 0x4a78c8, opacity: 0.55, userData: { draggable: !shelf, kind: 'item', index: k } }));
+    (shelf ? shelf.avoid || [] : spec?.avoid || []).forEach((z, k) =>
+      v3.box(toScene(z.min), toScene(z.max), { color: 0xd04040, opacity: 0.3, userData: { draggable: !shelf, kind: 'avoid', index: k } }));
+    if (shelf)
+      for (const p of shelf.planks) {
+        const half = p.size.map((s) => s / 2);
+        const min = p.center.map((c, i) => c - half[i]), max = p.center.map((c, i) => c + half[i]);
+        v3.box(toScene(min), toScene(max), { color: 0xc8a070, userData: { draggable: true, kind: 'plank', plank: p } });
+      }
+    canvas.dataset.planks = shelf ? shelf.planks.length : 0;
+    canvas.dataset.meshes = v3.content.children.length;
+    v3.render();
+  }
+
+  function frameAll() {
+    const room = (shelf || spec)?.room;
+    const boxes = [...(shelf?.planks || []).map((p) => [p.center.map((c, i) => c - p.size[i] / 2), p.center.map((c, i) => c + p.size[i] / 2)]),
+      ...((shelf || spec)?.items || []).map((i) => [i.min, i.max])];
+    if (!boxes.length && room) boxes.push([room.min, room.max]);
+    if (!boxes.length) return;
+    const min = [0, 1, 2].map((a) => Math.min(...boxes.map((b) => b[0][a]))), max = [0, 1, 2].map((a) => Math.max(...boxes.map((b) => b[1][a])));
+    const s0 = toScene(min), s1 = toScene(max);
+    v3.fit(s0.map((v, i) => Math.min(v, s1[i])), s0.map((v, i) => Math.max(v, s1[i])));
+  }
+
+  // Dragging: items and zones move in x/z (mm) before synthesis; a plank moves along the axis
+  // that keeps its role (horizontal: z, vertical: x) and is committed through shelf-edit on release.
+  v3.onDragStart = (ev, hit) => {
+    const ud = hit.object.userData;
+    const start = v3.pointOnViewPlane(ev, hit.object.position.clone());
+    const origin = hit.object.position.clone();
+    if (!start) return null;
+    const axes = ud.kind === 'plank' ? (ud.plank.orientation === 'horizontal' ? ['z'] : ['x']) : ['x', 'z'];
+    const delta = { x: 0, z: 0 };
+    return {
+      move(e) {
+        const p = v3.pointOnViewPlane(e, origin);
+        if (!p) return;
+        delta.x = axes.includes('x') ? Math.round(p.x - start.x) : 0;
+        delta.z = axes.includes('z') ? Math.round(p.y - start.y) : 0;  // mm z is scene y
+        hit.object.position.set(origin.x + delta.x, origin.y + delta.z, origin.z);
+      },
+      async end() {
+        if (!delta.x && !delta.z) return;
+        if (ud.kind !== 'plank') {
+          const list = ud.kind === 'item' ? spec.items : spec.avoid;
+          const b = list[ud.index];
+          b.min[0] += delta.x; b.max[0] += delta.x; b.min[2] += delta.z; b.max[2] += delta.z;
+          specToText();
+          drawScene();
+          return;
+        }
+        const axis = axes[0];
+        await editPlank(ud.plank.id, axis, axis === 'x' ? delta.x : delta.z);
+      },
+    };
+  };
+
+  async function editPlank(id, axis, amount) {
+    const status = q('.edit-status');
+    status.classList.remove('failed');
+    status.textContent = `moving plank ${id} by ${amount} mm along ${axis}…`;
+    canvas.dataset.editState = 'running';
+    try {
+      const job = await runJob('shelf-edit', { shelf, moves: [`${id}.${axis}=${amount}`] });
+      if (job.status !== 'done') throw new Error(job.error || job.status);
+      shelf = await fetchJson(job, 'shelf.json');
+      edits += 1;
+      const f = job.figures;
+      status.textContent = `plank ${id}: ${f.reached ? 'moved in full' : 'stopped where the shelf would break'}, ` +
+        `${f.feasible ? 'feasible' : 'NOT feasible'} (${f.dynamic_constraints} dynamic constraints)`;
+      canvas.dataset.feasible = f.feasible;
+      canvas.dataset.edits = edits;
+      canvas.dataset.editState = 'done';
+    } catch (e) {
+      status.classList.add('failed');
+      status.textContent = 'edit failed: ' + e.message;
+      canvas.dataset.editState = 'failed';
+    }
+    drawScene();
+  }
+
+  async function loadExample() {
+    spec = await api('/api/examples/' + EXAMPLE);
+    shelf = null;
+    specToText();
+    drawScene();
+    frameAll();
+    view.start();
+    view.status.textContent = 'example loaded: ' + EXAMPLE;
+  }
+  q('.load-example').onclick = loadExample;
+  q('[name=spec]').onchange = () => {
+    try { specFromText(); shelf = null; drawScene(); frameAll(); } catch (e) { view.fail('spec JSON: ' + e.message); }
+  };
+  q('input[type=file]').onchange = async (ev) => {
+    const f = ev.target.files[0];
+    if (!f) return;
+    q('[name=spec]').value = await f.text();
+    q('[name=spec]').onchange();
+  };
+
+  q('.run').onclick = async () => {
+    try { specFromText(); } catch (e) { return view.fail('spec JSON: ' + e.message); }
+    q('.run').disabled = true;
+    view.start();
+    canvas.dataset.state = 'running';
+    try {
+      const job = await runJob('shelf', { spec }, { onUpdate: (j) => view.update(j) });
+      view.finish(job);
+      if (job.status === 'done') {
+        shelf = await fetchJson(job, 'shelf.json');
+        edits = 0;
+        canvas.dataset.feasible = job.figures.stable;
+        drawScene();
+        frameAll();
+        showCutlist(await fetchText(job, 'cutlist.csv').catch(() => ''));
+      }
+      canvas.dataset.state = job.status;
+    } catch (e) {
+      view.fail(e.message);
+      canvas.dataset.state = 'failed';
+    } finally {
+      q('.run').disabled = false;
+    }
+  };
+
+  function showCutlist(csv) {
+    const rows = csv.trim().split('\n').filter(Boolean).map((l) => l.split(','));
+    if (!rows.length) return;
+    q('.cutlist').innerHTML = '<h3>Cut list</h3><table class="cutlist">' + rows.map((r, k) =>
+      '<tr>' + r.map((c) => (k ? '<td>' : '<th>') + escapeHtml(c)).join('') + '</tr>').join('') + '</table>';
+  }
+
+  await loadExample();
+}

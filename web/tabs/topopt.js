@@ -1,0 +1,172 @@
+// Topopt tab: place supports and loads on the design domain, run SIMP, watch compliance fall and
+// see the density field (drawn from result.json) with its outline and drawings.
+import { fetchJson, runJob } from '../api.js';
+import { JobView } from '../jobview.js';
+
+export async function init(panel, pipeline) {
+  panel.innerHTML = `
+    <div class="controls">
+      <div class="row"><button class="load-example">Load example (MBB beam)</button></div>
+      <label>width (mm) <input type="number" name="width" value="60" min="4" max="400"></label>
+      <label>height (mm) <input type="number" name="height" value="20" min="4" max="400"></label>
+      <label>volume fraction <input type="range" name="volfrac" min="0.1" max="0.9" step="0.05" value="0.5"><output>0.5</output></label>
+      <label>penalty <input type="number" name="penal" value="3" step="0.5" min="1" max="6"></label>
+      <label>filter radius (el.) <input type="number" name="rmin" value="1.5" step="0.1" min="1" max="6"></label>
+      <label>max iterations <input type="number" name="max_iter" value="200" min="1" max="1000"></label>
+      <div class="row">Click the domain to add:
+        <select name="tool">
+          <option value="x">roller (fix x)</option><option value="y">roller (fix y)</option>
+          <option value="xy">pin (fix x and y)</option><option value="load">load (down)</option>
+        </select>
+        <button class="clear">clear</button></div>
+      <button class="primary run">Run</button>
+      <p class="hint">Supports are green, loads red arrows. Problem JSON as the CLI reads it:</p>
+      <textarea name="problem" spellcheck="false"></textarea>
+    </div>
+    <div class="view">
+      <canvas class="domain" width="900" height="340"></canvas>
+      <canvas class="history" width="900" height="120"></canvas>
+    </div>`;
+  const q = (s) => panel.querySelector(s);
+  const canvas = q('canvas.domain');
+  const history = q('canvas.history');
+  const view = new JobView(q('.view'));
+  const vol = q('[name=volfrac]');
+  vol.oninput = () => { vol.nextElementSibling.textContent = vol.value; sync(); };
+  let problem = structuredClone(pipeline.example_params.problem);
+  let densities = null;
+  let compliance = [];
+
+  const fromInputs = () => {
+    for (const k of ['volfrac', 'penal', 'rmin', 'max_iter']) problem[k] = Number(q(`[name=${k}]`).value);
+    problem.domain = { width: Number(q('[name=width]').value), height: Number(q('[name=height]').value) };
+  };
+  const toInputs = () => {
+    q('[name=width]').value = problem.domain.width;
+    q('[name=height]').value = problem.domain.height;
+    for (const k of ['volfrac', 'penal', 'rmin', 'max_iter']) if (k in problem) q(`[name=${k}]`).value = problem[k];
+    vol.nextElementSibling.textContent = vol.value;
+  };
+  const sync = () => { fromInputs(); q('[name=problem]').value = JSON.stringify(problem, null, 1); draw(); };
+  for (const k of ['width', 'height', 'penal', 'rmin', 'max_iter']) q(`[name=${k}]`).onchange = () => { densities = null; sync(); };
+  q('[name=problem]').onchange = () => {
+    try { problem = JSON.parse(q('[name=problem]').value); toInputs(); densities = null; draw(); }
+    catch (e) { view.fail('problem JSON: ' + e.message); }
+  };
+  q('.load-example').onclick = () => { problem = structuredClone(pipeline.example_params.problem); densities = null; toInputs(); sync(); };
+  q('.clear').onclick = () => { problem.supports = []; problem.loads = []; densities = null; sync(); };
+
+  // mm → canvas pixels, y up.
+  const frame = () => {
+    const w = problem.domain.width, h = problem.domain.height, pad = 24;
+    const s = Math.min((canvas.width - 2 * pad) / w, (canvas.height - 2 * pad) / h);
+    return { s, x: (x) => pad + x * s, y: (y) => pad + (h - y) * s, w, h, pad };
+  };
+  canvas.onclick = (ev) => {
+    const f = frame();
+    const r = canvas.getBoundingClientRect();
+    const px = (ev.clientX - r.left) * canvas.width / r.width, py = (ev.clientY - r.top) * canvas.height / r.height;
+    const e = problem.element_size || 1;
+    const x = Math.round(Math.min(f.w, Math.max(0, (px - f.pad) / f.s)) / e) * e;
+    const y = Math.round(Math.min(f.h, Math.max(0, f.h - (py - f.pad) / f.s)) / e) * e;
+    const tool = q('[name=tool]').value;
+    if (tool === 'load') (problem.loads ||= []).push({ case: 0, point: [x, y], force: [0, -1] });
+    else (problem.supports ||= []).push({ point: [x, y], fix: tool });
+    densities = null;
+    sync();
+  };
+
+  function draw() {
+    const g = canvas.getContext('2d');
+    const f = frame();
+    g.fillStyle = '#fafafa';
+    g.fillRect(0, 0, canvas.width, canvas.height);
+    const e = problem.element_size || 1;
+    if (densities) {
+      const nx = densities.nelx, ny = densities.nely;
+      for (let j = 0; j < ny; ++j)
+        for (let i = 0; i < nx; ++i) {
+          const v = Math.round(255 * (1 - densities.values[j * nx + i]));
+          g.fillStyle = `rgb(${v},${v},${v})`;
+          g.fillRect(f.x(i * e) - 0.5, f.y((j + 1) * e) - 0.5, e * f.s + 1, e * f.s + 1);
+        }
+    }
+    g.strokeStyle = '#888';
+    g.strokeRect(f.x(0), f.y(f.h), f.w * f.s, f.h * f.s);
+    g.lineWidth = 4;
+    g.strokeStyle = '#2a2';
+    g.fillStyle = '#2a2';
+    for (const sp of problem.supports || []) {
+      if (sp.segment) {
+        g.beginPath(); g.moveTo(f.x(sp.segment[0][0]), f.y(sp.segment[0][1])); g.lineTo(f.x(sp.segment[1][0]), f.y(sp.segment[1][1])); g.stroke();
+      } else if (sp.point) {
+        g.beginPath(); g.arc(f.x(sp.point[0]), f.y(sp.point[1]), 6, 0, 7); g.fill();
+      }
+    }
+    g.strokeStyle = '#d22';
+    g.lineWidth = 3;
+    for (const l of problem.loads || []) {
+      if (!l.point) continue;
+      const x = f.x(l.point[0]), y = f.y(l.point[1]);
+      const n = Math.hypot(...l.force) || 1, dx = 30 * l.force[0] / n, dy = -30 * l.force[1] / n;
+      g.beginPath(); g.moveTo(x - dx, y - dy); g.lineTo(x, y); g.stroke();
+      g.beginPath(); g.arc(x, y, 4, 0, 7); g.stroke();
+    }
+    g.lineWidth = 1;
+  }
+
+  function drawHistory() {
+    const g = history.getContext('2d');
+    g.fillStyle = '#fff';
+    g.fillRect(0, 0, history.width, history.height);
+    g.fillStyle = '#555';
+    g.fillText(compliance.length ? `compliance ${compliance[compliance.length - 1].toPrecision(5)} after ${compliance.length} iterations` : 'compliance', 8, 14);
+    if (compliance.length < 2) return;
+    const max = Math.max(...compliance), min = Math.min(...compliance);
+    g.strokeStyle = '#36c';
+    g.beginPath();
+    compliance.forEach((c, k) => {
+      const x = 8 + (history.width - 16) * k / (compliance.length - 1);
+      const y = 20 + (history.height - 28) * (max === min ? 0.5 : (max - c) / (max - min));
+      k ? g.lineTo(x, history.height - y + 12) : g.moveTo(x, history.height - y + 12);
+    });
+    g.stroke();
+  }
+
+  q('.run').onclick = async () => {
+    fromInputs();
+    q('.run').disabled = true;
+    view.start();
+    compliance = [];
+    densities = null;
+    draw();
+    drawHistory();
+    canvas.dataset.state = 'running';
+    try {
+      const job = await runJob('topopt', { problem }, {
+        onUpdate: (j) => {
+          view.update(j);
+          const m = /\bc ([0-9.eE+-]+)/.exec(j.note || '');  // the CLI's bar: "it 12  c 203.1 ..."
+          if (m) { compliance.push(Number(m[1])); drawHistory(); }
+        },
+      });
+      view.finish(job);
+      if (job.status === 'done') {
+        const r = await fetchJson(job, 'result.json');
+        densities = { nelx: r.nelx, nely: r.nely, values: r.densities };
+        if (r.compliance_history) compliance = r.compliance_history;
+        drawHistory();
+        draw();
+      }
+      canvas.dataset.state = job.status;
+    } catch (e) {
+      view.fail(e.message);
+      canvas.dataset.state = 'failed';
+    } finally {
+      q('.run').disabled = false;
+    }
+  };
+  toInputs();
+  sync();
+  drawHistory();
+}
