@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps configure build test demo bench fuzz clean format
+.PHONY: all deps configure build test test-web web demo bench fuzz clean format
 
 all: build
 
@@ -18,6 +18,16 @@ build: configure
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# The web app's npm dependencies (three.js → web/vendor/) and its browser tests (playwright-core
+# driving Debian's chromium; node, npm and chromium come from FABSYNTH_WEB_DEPS=1 install-deps).
+web:
+	@FABSYNTH_WEB_DEPS=1 bash scripts/install-deps.sh
+	@bash scripts/web-deps.sh
+
+test-web: build web
+	@bash scripts/web-deps.sh --tests
+	@node tests/web/run.mjs $(BUILD)/fabsynth out/web
 
 demo: build
 	@bash scripts/demo.sh $(BUILD)/fabsynth out

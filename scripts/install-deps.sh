@@ -10,7 +10,12 @@ packages=(
   nlohmann-json3-dev libcli11-dev libmuparser-dev lib3mf-dev libstb-dev
   libcpp-httplib-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
-if [ "${FABSYNTH_WEB_DEPS:-0}" = 1 ]; then packages+=(chromium nodejs npm); fi
+if [ "${FABSYNTH_WEB_DEPS:-0}" = 1 ]; then
+  packages+=(chromium)
+  # node/npm: Debian's packages unless a node with npm is already there (e.g. NodeSource's nodejs,
+  # which bundles npm and conflicts with Debian's npm package).
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -176,5 +176,15 @@ export async function init(panel, pipeline) {
       '<tr>' + r.map((c) => (k ? '<td>' : '<th>') + escapeHtml(c)).join('') + '</tr>').join('') + '</table>';
   }
 
+  // Hooks for tests/web: the current shelf, and where a plank's centre is on screen.
+  canvas.shelfState = () => shelf;
+  canvas.plankOnScreen = (orientation) => {
+    const meshes = v3.content.children.filter((m) => m.userData.kind === 'plank' && m.userData.plank.orientation === orientation);
+    if (!meshes.length) return null;
+    const m = meshes.reduce((a, b) => (b.position.y > a.position.y ? b : a));
+    const p = m.position.clone().project(v3.camera);
+    const r = canvas.getBoundingClientRect();
+    return { id: m.userData.plank.id, x: r.left + (p.x + 1) / 2 * r.width, y: r.top + (1 - p.y) / 2 * r.height };
+  };
   await loadExample();
 }

@@ -1,0 +1,90 @@
+// Furniture tab: the design's parameters as sliders (value and bounds), the optimiser with live
+// progress, the suggested designs as thumbnails (preview + cutting plan); pick one to see it big
+// and download its SVG/DXF/OBJ.
+import { api, escapeHtml, fileUrl, runJob } from '../api.js';
+import { JobView } from '../jobview.js';
+
+export async function init(panel, pipeline) {
+  panel.innerHTML = `
+    <div class="controls">
+      <div class="row"><select name="example">${pipeline.example_files.map((f) => `<option>${f}</option>`).join('')}</select>
+        <button class="load-example">Load example</button></div>
+      <div class="params"></div>
+      <label>board W×H (mm) <input name="board" value="${escapeHtml(pipeline.example_params.board || '2500x1250')}"></label>
+      <label>suggestions <input type="number" name="suggestions" value="${pipeline.example_params.suggestions || 4}" min="1" max="12"></label>
+      <label>rounds <input type="number" name="rounds" value="${pipeline.example_params.rounds || 2}" min="1" max="20"></label>
+      <button class="primary run">Optimise</button>
+    </div>
+    <div class="view">
+      <div class="thumbs"></div>
+      <div class="picked"></div>
+    </div>`;
+  const q = (s) => panel.querySelector(s);
+  const view = new JobView(q('.view'));
+  let design = null;
+
+  function showParams() {
+    q('.params').innerHTML = (design.parameters || []).map((p, k) => `
+      <fieldset data-k="${k}"><legend>${escapeHtml(p.name)} <output>${p.value}</output></legend>
+        <input type="range" name="value" min="${p.min}" max="${p.max}" value="${p.value}" step="any">
+        <label>min <input type="number" name="min" value="${p.min}"></label>
+        <label>max <input type="number" name="max" value="${p.max}"></label></fieldset>`).join('');
+    for (const fs of q('.params').querySelectorAll('fieldset')) {
+      const p = design.parameters[fs.dataset.k];
+      for (const input of fs.querySelectorAll('input')) input.oninput = () => {
+        p[input.name] = Number(input.value);
+        if (input.name !== 'value') { fs.querySelector('[name=value]').min = p.min; fs.querySelector('[name=value]').max = p.max; }
+        fs.querySelector('output').textContent = Math.round(p.value);
+      };
+    }
+  }
+  async function loadExample() {
+    design = await api('/api/examples/' + q('[name=example]').value);
+    showParams();
+  }
+  q('.load-example').onclick = loadExample;
+
+  function pick(job, k, d) {
+    for (const t of q('.thumbs').children) t.classList.toggle('picked', Number(t.dataset.k) === k);
+    const names = job.files.map((f) => f.name).filter((n) => new RegExp(`_${k}\\.`).test(n));
+    const params = d && d.parameters ? Object.entries(d.parameters).map(([n, v]) => `${escapeHtml(n)} = ${Number(v).toFixed(1)}`).join(', ') : '';
+    q('.picked').innerHTML = `<h3>Suggestion ${k}${d && d.usage ? ` — usage ${Number(d.usage).toFixed(3)}` : ''}</h3><p class="hint">${params}</p>
+      <div class="pictures">${names.filter((n) => /\.(png|svg)$/.test(n)).map((n) => `<figure><img src="${fileUrl(job, n)}" alt="${n}"><figcaption>${n}</figcaption></figure>`).join('')}</div>
+      <div class="files">Download: ${names.map((n) => `<a href="${fileUrl(job, n)}?download=1" download="${n}">${n}</a>`).join('')}</div>`;
+    q('.picked').dataset.picked = k;
+  }
+
+  q('.run').onclick = async () => {
+    q('.run').disabled = true;
+    view.start();
+    q('.thumbs').innerHTML = q('.picked').innerHTML = '';
+    q('.thumbs').dataset.state = 'running';
+    try {
+      const params = { design, board: q('[name=board]').value, suggestions: Number(q('[name=suggestions]').value), rounds: Number(q('[name=rounds]').value) };
+      const job = await runJob('furniture', params, { onUpdate: (j) => view.update(j) });
+      view.finish(job, { pictures: false, skipFigures: ['designs'] });
+      if (job.status === 'done') {
+        const designs = job.figures.designs || [];
+        const previews = job.files.map((f) => f.name).filter((n) => /^preview_\d+\.png$/.test(n)).sort((a, b) => parseInt(a.slice(8)) - parseInt(b.slice(8)));
+        q('.thumbs').innerHTML = previews.map((n) => {
+          const k = parseInt(n.slice(8));
+          const cut = job.files.some((f) => f.name === `cut_${k}.svg`) ? `<img src="${fileUrl(job, `cut_${k}.svg`)}" alt="cut_${k}.svg">` : '';
+          return `<div class="thumb" data-k="${k}"><img src="${fileUrl(job, n)}" alt="${n}">${cut}<div class="hint">#${k}</div></div>`;
+        }).join('');
+        for (const t of q('.thumbs').children) {
+          const k = Number(t.dataset.k);
+          t.onclick = () => pick(job, k, designs.find((d) => d.index === k) || designs[k]);
+        }
+        q('.thumbs').dataset.count = previews.length;
+        if (previews.length) q('.thumbs').firstElementChild.click();
+      }
+      q('.thumbs').dataset.state = job.status;
+    } catch (e) {
+      view.fail(e.message);
+      q('.thumbs').dataset.state = 'failed';
+    } finally {
+      q('.run').disabled = false;
+    }
+  };
+  await loadExample();
+}
