@@ -1,5 +1,5 @@
 // fabsynth web app: one tab per pipeline, each running jobs through the local server's JSON API.
-import { api, escapeHtml, session } from './api.js';
+import { escapeHtml, session } from './api.js';
 
 const TABS = [
   ['slice', 'Slice', './tabs/slice.js'],
@@ -31,7 +31,7 @@ async function main() {
     started.add(name);
     const panel = panels.querySelector(`[data-tab="${name}"]`);
     const [, , module] = TABS.find((t) => t[0] === name);
-    if (!available.has(name)) return showMissing(panel, name);
+    if (!available.has(name)) return showMissing(panel, s.missing[name] || `'${name}' is not in this build`);
     try {
       const tab = await import(module);
       await tab.init(panel, available.get(name), s);
@@ -58,15 +58,9 @@ async function main() {
   select(TABS.some((t) => t[0] === first) ? first : (TABS.find((t) => available.has(t[0])) || TABS[0])[0]);
 }
 
-// The server says why a tab is empty: POST /api/<name> answers 404 "'<name>' is not in this build".
-async function showMissing(panel, name) {
+// The server says why a tab is empty (GET /api/session "missing": "'slice' is not in this build").
+function showMissing(panel, msg) {
   panel.classList.add('missing');
-  let msg = `'${name}' is not in this build`;
-  try {
-    await api('/api/' + name, { method: 'POST', json: {} });
-  } catch (e) {
-    msg = e.message;
-  }
   panel.innerHTML = `<div class="notice missing-message"><strong>${escapeHtml(msg)}.</strong>
     This pipeline has not been merged into this build of fabsynth yet; the other tabs work.</div>`;
   panel.dataset.ready = 'missing';

@@ -68,6 +68,8 @@ const char* mime_for(const fs::path& p) {
     return "application/octet-stream";
 }
 
+std::string not_in_build(const std::string& pipeline) { return "'" + pipeline + "' is not in this build"; }
+
 }  // namespace
 
 struct Server::Impl {
@@ -137,14 +139,17 @@ struct Server::Impl {
                                  {"title", p.title},
                                  {"example_params", p.example_params},
                                  {"example_files", p.example_files}});
-        return {{"available", available}, {"known", known_pipelines()}};
+        Json missing = Json::object();
+        for (const std::string& name : known_pipelines())
+            if (!registry.find(name)) missing[name] = not_in_build(name);
+        return {{"available", available}, {"known", known_pipelines()}, {"missing", missing}};
     }
 
     void submit(const httplib::Request& req, httplib::Response& res, const std::string& pipeline) {
         if (!registry.find(pipeline)) {
             bool known = std::find(known_pipelines().begin(), known_pipelines().end(), pipeline) !=
                          known_pipelines().end();
-            send_error(res, 404, known ? "'" + pipeline + "' is not in this build"
+            send_error(res, 404, known ? not_in_build(pipeline)
                                        : "no pipeline named '" + pipeline + "'");
             return;
         }

@@ -114,6 +114,7 @@ TEST_F(ServerTest, SessionListsPipelinesAndTheCsrfToken) {
     EXPECT_EQ(j["available"][2]["name"], "fake");
     EXPECT_EQ(j["available"][2]["example_params"]["text"], "hello");
     EXPECT_EQ(j["known"].size(), 5u);
+    EXPECT_EQ(j["missing"]["slice"], "'slice' is not in this build");
     EXPECT_EQ(r->get_header_value("X-Frame-Options"), "DENY");
 }
 

@@ -72,21 +72,23 @@ export const tabTests = {
     for (const name of ['shelf.json', 'cutlist.csv', 'shelf.obj'])
       sameBytes(env, 'shelf', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
 
-    // Drag the highest horizontal plank up by ~60 px; the shelf must follow and stay feasible.
+    // Drag the lowest horizontal plank left by 25 px; the shelf must follow and stay feasible.
     const before = await page.evaluate((sel) => JSON.stringify(document.querySelector(sel).shelfState().planks), `${panel} canvas.scene`);
+    await page.locator(`${panel} canvas.scene`).scrollIntoViewIfNeeded();
     const at = await page.evaluate((sel) => document.querySelector(sel).plankOnScreen('horizontal'), `${panel} canvas.scene`);
     check('shelf: found a plank to drag', !!at, JSON.stringify(at));
     if (!at) return;
     await page.mouse.move(at.x, at.y);
     await page.mouse.down();
-    for (let k = 1; k <= 6; ++k) await page.mouse.move(at.x, at.y - 10 * k);
+    for (let k = 1; k <= 5; ++k) await page.mouse.move(at.x - 5 * k, at.y);
     await page.mouse.up();
     await page.waitForFunction((sel) => {
       const s = document.querySelector(sel).dataset.editState;
       return s === 'done' || s === 'failed';
     }, `${panel} canvas.scene`, { timeout: 30000 });
     const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), `${panel} canvas.scene`);
-    check('shelf: drag ran shelf-edit', ds.editState === 'done' && ds.edits === '1', await page.textContent(`${panel} .edit-status`));
+    const status = await page.textContent(`${panel} .edit-status`);
+    check('shelf: drag ran shelf-edit', ds.editState === 'done' && ds.edits === '1', status);
     check('shelf: shelf still feasible after the drag', ds.feasible === 'true');
     const after = await page.evaluate((sel) => JSON.stringify(document.querySelector(sel).shelfState().planks), `${panel} canvas.scene`);
     check('shelf: the drag changed the shelf', before !== after);

@@ -1,5 +1,5 @@
 // Shelf tab: items (blue) and avoid zones (red) as boxes in 3D — drag them to place them — then
-// synthesise; drag a plank (along z for shelves, x for uprights) and `shelf-edit` moves it with
+// synthesise; drag a plank (sideways or up/down) and `shelf-edit` moves it with
 // the rest of the shelf following, topology and feasibility kept. Cut list below.
 import { api, escapeHtml, fetchJson, fetchText, runJob } from '../api.js';
 import { JobView } from '../jobview.js';
@@ -16,8 +16,8 @@ export async function init(panel, pipeline) {
       <div class="row"><button class="load-example">Load example</button>
         <label class="upload">spec <input type="file" accept=".json"></label></div>
       <button class="primary run">Synthesise</button>
-      <p class="hint">Before synthesis drag items/zones to place them. After it, drag a plank: the
-        shelf follows through <code>shelf-edit</code>. Drag empty space to turn the view.</p>
+      <p class="hint">Before synthesis drag items/zones to place them. After it, drag a plank
+        sideways or up/down: the shelf follows through <code>shelf-edit</code>. Drag empty space to turn the view.</p>
       <div class="edit-status job-status"></div>
       <textarea name="spec" spellcheck="false"></textarea>
     </div>
@@ -67,21 +67,23 @@ export async function init(panel, pipeline) {
     v3.fit(s0.map((v, i) => Math.min(v, s1[i])), s0.map((v, i) => Math.max(v, s1[i])));
   }
 
-  // Dragging: items and zones move in x/z (mm) before synthesis; a plank moves along the axis
-  // that keeps its role (horizontal: z, vertical: x) and is committed through shelf-edit on release.
+  // Dragging: items and zones move in x/z (mm) before synthesis; a plank moves along x or z
+  // (whichever was dragged more) and is committed through shelf-edit on release.
   v3.onDragStart = (ev, hit) => {
     const ud = hit.object.userData;
     const start = v3.pointOnViewPlane(ev, hit.object.position.clone());
     const origin = hit.object.position.clone();
     if (!start) return null;
-    const axes = ud.kind === 'plank' ? (ud.plank.orientation === 'horizontal' ? ['z'] : ['x']) : ['x', 'z'];
+    const plank = ud.kind === 'plank';  // a plank moves along one axis: the one dragged most
+    const axes = ['x', 'z'];
     const delta = { x: 0, z: 0 };
     return {
       move(e) {
         const p = v3.pointOnViewPlane(e, origin);
         if (!p) return;
-        delta.x = axes.includes('x') ? Math.round(p.x - start.x) : 0;
-        delta.z = axes.includes('z') ? Math.round(p.y - start.y) : 0;  // mm z is scene y
+        delta.x = Math.round(p.x - start.x);
+        delta.z = Math.round(p.y - start.y);  // mm z is scene y
+        if (plank) Math.abs(delta.x) > Math.abs(delta.z) ? (delta.z = 0) : (delta.x = 0);
         hit.object.position.set(origin.x + delta.x, origin.y + delta.z, origin.z);
       },
       async end() {
@@ -94,7 +96,7 @@ export async function init(panel, pipeline) {
           drawScene();
           return;
         }
-        const axis = axes[0];
+        const axis = delta.x ? 'x' : 'z';
         await editPlank(ud.plank.id, axis, axis === 'x' ? delta.x : delta.z);
       },
     };
@@ -181,7 +183,7 @@ export async function init(panel, pipeline) {
   canvas.plankOnScreen = (orientation) => {
     const meshes = v3.content.children.filter((m) => m.userData.kind === 'plank' && m.userData.plank.orientation === orientation);
     if (!meshes.length) return null;
-    const m = meshes.reduce((a, b) => (b.position.y > a.position.y ? b : a));
+    const m = meshes.reduce((a, b) => (b.position.y < a.position.y ? b : a));  // the lowest
     const p = m.position.clone().project(v3.camera);
     const r = canvas.getBoundingClientRect();
     return { id: m.userData.plank.id, x: r.left + (p.x + 1) / 2 * r.width, y: r.top + (1 - p.y) / 2 * r.height };
