@@ -1,14 +1,70 @@
-#include "cli/commands.h"
+// `fabsynth nest INSTANCE.json -o OUT.json [--svg OUT.svg] [--seconds S]`: strip packing with the
+// furniture docking engine; the result is validated exactly before it is written.
+#include <CLI/CLI.hpp>
 #include <cstdio>
+
+#include "cli/commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_io.h"
+#include "core/progress.h"
+#include "furniture/nest.h"
 
 namespace fab::cli {
 
 int run_nest(const Args& args) {
-    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-        std::printf("fabsynth nest: the nesting engine is not built in this version yet.\n");
+    CLI::App app{"Strip packing of polygons (the furniture docking engine, thesis 2.2.3.2)", "fabsynth nest"};
+    std::string input, output, svg, report, check;
+    furniture::NestParams params;
+    app.add_option("instance", input, "strip-packing instance (JSON: strip_height, items)")->required();
+    app.add_option("-o,--output", output, "result JSON {length, density, placements}")->required();
+    app.add_option("--svg", svg, "picture of the packing");
+    app.add_option("--seconds", params.seconds, "time budget in seconds")->capture_default_str();
+    app.add_option("--dockings", params.max_dockings, "budget in dockings per search (repeatable; overrides --seconds)");
+    app.add_option("--rows", params.rows, "raster rows across the strip (0: chosen per instance)")->capture_default_str();
+    app.add_option("--chains", params.chains, "independent searches run in parallel")->capture_default_str();
+    app.add_option("--seed", params.seed, "random seed")->capture_default_str();
+    app.add_option("--report", report, "figures: length, density, dockings, seconds");
+    std::vector<std::string> rev(args.rbegin(), args.rend());
+    try {
+        app.parse(rev);
+    } catch (const CLI::CallForHelp&) {
+        std::printf("%s", app.help().c_str());
         return 0;
+    } catch (const CLI::ParseError& e) {
+        throw InputError("", std::string("nest: ") + e.what());
     }
-    return not_built("nest", "the nesting engine");
+    if (!(params.seconds > 0) && params.max_dockings < 0) throw InputError("", "--seconds must be positive");
+    if (params.chains < 1 || params.chains > 64) throw InputError("", "--chains must be in 1..64");
+    if (params.rows < 0 || params.rows > 4000) throw InputError("", "--rows must be in 0..4000");
+    furniture::NestInstance inst = furniture::read_nest_instance(input);
+    furniture::NestResult r;
+    {
+        Progress bar("nest " + (inst.name.empty() ? input : inst.name), 1000);
+        r = furniture::nest(inst, params, [&](double t, double d) {
+            char note[64];
+            std::snprintf(note, sizeof note, "best density %.2f %%", 100 * d);
+            bar.set_note(note);
+            bar.set(params.max_dockings < 0 ? long(1000 * std::min(1.0, t / params.seconds)) : 0);
+        });
+    }
+    furniture::NestCheck c = furniture::validate_nest(inst, r);
+    if (!c.ok()) {
+        std::fprintf(stderr, "fabsynth: internal error: packing failed validation (%d overlaps, %d outside)\n",
+                     c.overlapping_pairs, c.outside);
+        return 1;
+    }
+    write_json_file(output, furniture::nest_to_json(r));
+    if (!svg.empty()) write_file_atomic(svg, furniture::nest_svg(inst, r));
+    if (!report.empty()) {
+        Json j{{"instance", inst.name},       {"length", r.length},   {"density", r.density},
+               {"pixel", r.pixel},            {"dockings", r.dockings}, {"seconds", r.seconds},
+               {"placements", r.placements.size()}, {"validated", true}};
+        write_json_file(report, j);
+    }
+    std::printf("%s: length %.6g, density %.2f %% (%zu copies, %ld dockings, %.1f s)\n",
+                inst.name.c_str(), r.length, 100 * r.density, r.placements.size(), r.dockings, r.seconds);
+    return 0;
 }
 
 }  // namespace fab::cli

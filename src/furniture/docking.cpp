@@ -1,0 +1,124 @@
+#include "furniture/docking.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "furniture/heightfield.h"
+
+namespace fab::furniture {
+
+double Layout::wastage() const {
+    if (!ok) return 1.0;
+    double box = 0;
+    for (const Extent& e : used) box += double(e.w) * e.h;
+    return box > 0 ? 1.0 - double(part_pixels) / box : 1.0;
+}
+
+double layout_wastage(const Layout& l) { return l.wastage(); }
+
+namespace {
+
+struct Candidate {
+    double w = 2;  // wastage
+    long e = std::numeric_limits<long>::max();
+    int orientation = -1, x = 0, y = 0;
+    bool better_than(const Candidate& o) const {
+        if (w < o.w - 1e-12) return true;
+        if (w > o.w + 1e-12) return false;
+        return e < o.e;
+    }
+};
+
+struct BoardState {
+    Board board;
+    HeightFields hf;
+    Extent used;
+    long pixels = 0;
+};
+
+void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, const DockingParams& prm,
+              Candidate& best) {
+    if (x < 0 || y < 0 || x + p.w > s.board.w || y + p.h > s.board.h) return;
+    Candidate c;
+    c.orientation = o, c.x = x, c.y = y;
+    double bw = std::max(s.used.w, x + p.w);
+    double bh = prm.fixed_height ? s.board.h : std::max(s.used.h, y + p.h);
+    c.w = 1.0 - double(s.pixels + p.pixels) / (bw * bh);
+    if (prm.enclosed_area) {
+        c.e = std::max(0L, right_area_gain(s.hf, p, x, y) - p.pixels) +
+              std::max(0L, top_area_gain(s.hf, p, x, y) - p.pixels);
+    } else {
+        c.e = 0;
+    }
+    if (c.better_than(best)) best = c;
+}
+
+Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingParams& prm) {
+    Candidate best;
+    const int stride = std::max(1, prm.stride);
+    for (int o = 0; o < int(part.orientations.size()); ++o) {
+        const RasterPart& p = part.orientations[o];
+        if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;
+        // Drops from the right, at each row where the part can stand.
+        int ymax = std::min(s.board.h - p.h, s.used.h);
+        for (int y = 0; y <= ymax; ++y) {
+            bool step = y > 0 && (s.hf.right[y] != s.hf.right[y - 1] ||
+                                  (y + p.h < s.board.h && s.hf.right[y + p.h] != s.hf.right[y + p.h - 1]));
+            if (y % stride != 0 && !step && y != ymax) continue;
+            consider(s, p, o, dock_from_right(s.hf, p, y), y, prm, best);
+        }
+        // Drops from the top, at each column.
+        int xmax = std::min(s.board.w - p.w, s.used.w);
+        for (int x = 0; x <= xmax; ++x) {
+            bool step = x > 0 && (s.hf.top[x] != s.hf.top[x - 1] ||
+                                  (x + p.w < s.board.w && s.hf.top[x + p.w] != s.hf.top[x + p.w - 1]));
+            if (x % stride != 0 && !step && x != xmax) continue;
+            consider(s, p, o, x, dock_from_top(s.hf, p, x), prm, best);
+        }
+    }
+    return best;
+}
+
+}  // namespace
+
+Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order,
+            const std::vector<Board>& boards, const DockingParams& params) {
+    Layout l;
+    l.parts.assign(parts.size(), {});
+    l.ok = !boards.empty();
+    size_t current = 0;
+    std::vector<BoardState> states;
+    auto open = [&](size_t k) {
+        BoardState s;
+        s.board = boards[k];
+        s.hf = HeightFields(boards[k].w, boards[k].h);
+        states.push_back(std::move(s));
+    };
+    if (l.ok) open(0);
+    for (int idx : order) {
+        if (!l.ok) break;
+        const PartRasters& part = parts[idx];
+        Candidate c = best_drop(states[current], part, params);
+        while (c.orientation < 0 && current + 1 < boards.size()) {
+            open(++current);
+            c = best_drop(states[current], part, params);
+        }
+        if (c.orientation < 0) {
+            l.ok = false;
+            break;
+        }
+        BoardState& s = states[current];
+        const RasterPart& p = part.orientations[c.orientation];
+        add_part(s.hf, p, c.x, c.y);
+        s.used.w = std::max(s.used.w, c.x + p.w);
+        s.used.h = std::max(s.used.h, c.y + p.h);
+        s.pixels += p.pixels;
+        l.part_pixels += p.pixels;
+        l.parts[idx] = {int(current), c.orientation, c.x, c.y};
+    }
+    for (const BoardState& s : states)
+        l.used.push_back(params.fixed_height ? Extent{s.used.w, s.board.h} : s.used);
+    return l;
+}
+
+}  // namespace fab::furniture

@@ -1,0 +1,25 @@
+// Docking (thesis 2.2.3.2, Algorithm 8): parts are placed in a given order, each dropped from the
+// right or from the top of the layout at every drop location (side, position, orientation); the
+// drop with the best docking criterion (wastage W, then enclosed area E) is kept. Docking
+// positions come from the maintained right/top height-fields. When a part fits nowhere on a
+// board, the next board takes it (overflow, Figure 2.22d).
+#pragma once
+#include <vector>
+
+#include "furniture/layout.h"
+
+namespace fab::furniture {
+
+struct DockingParams {
+    bool enclosed_area = true;  // the E tie-breaker of 2.2.3.2 (off: baseline of Figure 2.24a)
+    bool fixed_height = false;  // strip packing: the bounding box always spans the board height
+    int stride = 1;             // evaluate every stride-th drop position (plus height-field steps)
+};
+
+Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order,
+            const std::vector<Board>& boards, const DockingParams& params = {});
+
+// W(L) for a layout of `parts` (1 when the layout failed).
+double layout_wastage(const Layout& l);
+
+}  // namespace fab::furniture

@@ -1,0 +1,312 @@
+#include "furniture/nest.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "furniture/docking.h"
+#include "furniture/orderings.h"
+
+namespace fab::furniture {
+
+double NestInstance::item_area() const {
+    double a = 0;
+    for (const NestItem& it : items) a += it.demand * std::abs(signed_area(it.shape));
+    return a;
+}
+
+NestInstance parse_nest_instance(const Json& j, const std::string& file) {
+    NestInstance inst;
+    if (!j.is_object()) throw InputError(file, "expected a JSON object with 'strip_height' and 'items'");
+    inst.name = j.value("name", std::string{});
+    inst.strip_height = get_number(j, "strip_height", "", file);
+    if (!(inst.strip_height > 0)) throw InputError(file, "'strip_height' must be positive");
+    if (!j.contains("items") || !j["items"].is_array() || j["items"].empty())
+        throw InputError(file, "'items' must be a non-empty array");
+    int index = 0;
+    for (const Json& ji : j["items"]) {
+        std::string where = "items[" + std::to_string(index++) + "]";
+        NestItem it;
+        it.id = int(get_number(ji, "id", where, file));
+        it.demand = int(get_number_or(ji, "demand", 1, where, file));
+        if (it.demand < 0 || it.demand > 100000) throw InputError(file, where + ": bad 'demand'");
+        if (ji.contains("allowed_orientations")) {
+            if (!ji["allowed_orientations"].is_array())
+                throw InputError(file, where + ".allowed_orientations: expected an array of degrees");
+            for (const Json& o : ji["allowed_orientations"]) {
+                if (!o.is_number()) throw InputError(file, where + ".allowed_orientations: expected numbers");
+                it.orientations.push_back(o.get<double>());
+            }
+        }
+        if (it.orientations.empty()) it.orientations = {0.0};
+        const Json* data = ji.contains("shape") && ji["shape"].is_object() && ji["shape"].contains("data")
+                               ? &ji["shape"]["data"]
+                               : nullptr;
+        if (!data || !data->is_array()) throw InputError(file, where + ".shape.data: expected a polygon");
+        for (const Json& p : *data) {
+            if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+                throw InputError(file, where + ".shape.data: expected [x, y] pairs");
+            it.shape.push_back({p[0].get<double>(), p[1].get<double>()});
+        }
+        if (it.shape.size() > 1 && it.shape.front() == it.shape.back()) it.shape.pop_back();
+        if (it.shape.size() < 3 || std::abs(signed_area(it.shape)) <= 0)
+            throw InputError(file, where + ".shape.data: degenerate polygon");
+        if (signed_area(it.shape) < 0) it.shape = reversed(it.shape);
+        Bounds2 b = bounds(it.shape);
+        double ext = std::min(b.size().x, b.size().y);
+        (void)ext;
+        inst.items.push_back(std::move(it));
+    }
+    return inst;
+}
+
+NestInstance read_nest_instance(const std::string& path) { return parse_nest_instance(read_json_file(path), path); }
+
+Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
+    for (const NestItem& it : inst.items)
+        if (it.id == p.item) {
+            Path r;
+            double a = deg2rad(p.rotation), c = std::cos(a), s = std::sin(a);
+            if (std::fmod(p.rotation, 90.0) == 0) {  // exact quarter turns
+                int q = ((int(p.rotation / 90.0) % 4) + 4) % 4;
+                c = q == 0 ? 1 : q == 2 ? -1 : 0;
+                s = q == 1 ? 1 : q == 3 ? -1 : 0;
+            }
+            for (Vec2 v : it.shape) r.push_back(Vec2{c * v.x - s * v.y, s * v.x + c * v.y} + p.translation);
+            return r;
+        }
+    return {};
+}
+
+namespace {
+
+struct Copy {
+    int item_index;
+};
+
+int auto_rows(const NestInstance& inst) {
+    // Enough rows that the smallest item spans a dozen pixels, within [120, 240].
+    double smallest = 1e300;
+    for (const NestItem& it : inst.items) {
+        Bounds2 b = bounds(it.shape);
+        smallest = std::min(smallest, std::min(b.size().x, b.size().y));
+    }
+    int rows = int(std::ceil(12.0 * inst.strip_height / smallest));
+    return std::clamp(rows, 120, 240);
+}
+
+struct Chain {
+    std::vector<int> order;
+    Layout layout;
+    long dockings = 0;
+};
+
+}  // namespace
+
+NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
+    Stopwatch sw;
+    NestResult result;
+    const int rows = params.rows > 0 ? params.rows : auto_rows(inst);
+    const double pixel = inst.strip_height / rows;
+    result.pixel = pixel;
+    std::vector<PartRasters> kinds;
+    for (const NestItem& it : inst.items) kinds.push_back(rasterize_orientations({it.shape}, pixel, it.orientations));
+    std::vector<PartRasters> parts;
+    std::vector<int> kind_of;
+    long width = 0;
+    for (size_t k = 0; k < inst.items.size(); ++k)
+        for (int d = 0; d < inst.items[k].demand; ++d) {
+            parts.push_back(kinds[k]);
+            kind_of.push_back(int(k));
+            int m = 0;
+            for (const RasterPart& r : kinds[k].orientations) m = std::max(m, std::max(r.w, r.h));
+            width += m;
+        }
+    if (parts.empty()) throw InputError("", "the instance has no item to place");
+    for (size_t k = 0; k < kinds.size(); ++k) {
+        bool fits = false;
+        for (const RasterPart& r : kinds[k].orientations) fits = fits || r.h <= rows;
+        if (!fits)
+            throw InputError("", "item " + std::to_string(inst.items[k].id) + " is taller than the strip in every allowed orientation");
+    }
+    std::vector<Board> boards{{int(width) + 1, rows}};
+    DockingParams dp;
+    dp.fixed_height = true;
+    // Start from decreasing area (a classic first-fit order), then explore swaps.
+    std::vector<int> start = identity_order(int(parts.size()));
+    std::stable_sort(start.begin(), start.end(), [&](int a, int b) { return parts[a].area > parts[b].area; });
+
+    const int chains = std::max(1, params.chains);
+    std::vector<Chain> results(chains);
+    std::mutex mutex;
+    double best_density = 0;
+    const double area = inst.item_area();
+    tbb::parallel_for(0, chains, [&](int c) {
+        Rng rng(derive_seed(params.seed, c));
+        Chain ch;
+        ch.order = start;
+        if (c > 0) shuffle(ch.order, rng);
+        ch.layout = dock(parts, ch.order, boards, dp);
+        ch.dockings = 1;
+        const int n = int(parts.size());
+        while ((params.max_dockings < 0 || ch.dockings < params.max_dockings) &&
+               (params.max_dockings >= 0 || sw.seconds() < params.seconds) && n > 1) {
+            std::vector<int> order = ch.order;
+            int a = rng.below(n), b = rng.below(n - 1);
+            if (b >= a) ++b;
+            if (rng.below(2) == 0) {
+                std::swap(order[a], order[b]);
+            } else {  // move one part elsewhere in the order
+                int v = order[a];
+                order.erase(order.begin() + a);
+                order.insert(order.begin() + b, v);
+            }
+            Layout l = dock(parts, order, boards, dp);
+            ++ch.dockings;
+            if (l.ok && l.wastage() <= ch.layout.wastage() + 1e-12) {
+                ch.order = std::move(order);
+                ch.layout = std::move(l);
+                if (progress) {
+                    std::lock_guard<std::mutex> lock(mutex);
+                    double d = area / (ch.layout.used[0].w * pixel * inst.strip_height);
+                    if (d > best_density) best_density = d;
+                    progress(sw.seconds(), best_density);
+                }
+            }
+        }
+        results[c] = std::move(ch);
+    });
+    int best = 0;
+    for (int c = 1; c < chains; ++c)
+        if (results[c].layout.wastage() < results[best].layout.wastage() - 1e-12) best = c;
+    const Layout& l = results[best].layout;
+    for (long c : {0L}) (void)c;
+    double length = 0;
+    for (size_t k = 0; k < parts.size(); ++k) {
+        const Placement& p = l.parts[k];
+        const RasterPart& r = parts[k].orientations[p.orientation];
+        NestPlacement np;
+        np.item = inst.items[kind_of[k]].id;
+        np.rotation = r.rotation_deg;
+        np.translation = placement_translation(r, pixel, p.x, p.y);
+        result.placements.push_back(np);
+        length = std::max(length, bounds(placed_shape(inst, np)).max.x);
+    }
+    for (const Chain& ch : results) result.dockings += ch.dockings;
+    result.length = length;
+    result.density = area / (length * inst.strip_height);
+    result.seconds = sw.seconds();
+    return result;
+}
+
+NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double tol) {
+    NestCheck check;
+    std::vector<Path> shapes;
+    std::vector<Bounds2> boxes;
+    const double eps = 1e-9 * std::max(inst.strip_height, r.length);
+    for (const NestPlacement& p : r.placements) {
+        const NestItem* item = nullptr;
+        for (const NestItem& it : inst.items)
+            if (it.id == p.item) item = &it;
+        if (!item) {
+            ++check.wrong_count;
+            shapes.push_back({});
+            boxes.push_back({});
+            continue;
+        }
+        bool allowed = false;
+        for (double o : item->orientations) allowed = allowed || std::abs(o - p.rotation) < 1e-9;
+        if (!allowed) ++check.bad_orientation;
+        shapes.push_back(placed_shape(inst, p));
+        Bounds2 b = bounds(shapes.back());
+        boxes.push_back(b);
+        if (b.min.x < -eps || b.min.y < -eps || b.max.x > r.length + eps || b.max.y > inst.strip_height + eps)
+            ++check.outside;
+    }
+    for (const NestItem& it : inst.items) {
+        int n = 0;
+        for (const NestPlacement& p : r.placements) n += p.item == it.id;
+        if (n != it.demand) ++check.wrong_count;
+    }
+    for (size_t a = 0; a < shapes.size(); ++a)
+        for (size_t b = a + 1; b < shapes.size(); ++b) {
+            if (boxes[a].empty() || boxes[b].empty()) continue;
+            if (boxes[a].max.x <= boxes[b].min.x || boxes[b].max.x <= boxes[a].min.x ||
+                boxes[a].max.y <= boxes[b].min.y || boxes[b].max.y <= boxes[a].min.y)
+                continue;
+            double overlap = std::abs(area(intersection({shapes[a]}, {shapes[b]})));
+            check.max_overlap_area = std::max(check.max_overlap_area, overlap);
+            if (overlap > tol * std::min(std::abs(signed_area(shapes[a])), std::abs(signed_area(shapes[b]))))
+                ++check.overlapping_pairs;
+        }
+    return check;
+}
+
+Json nest_to_json(const NestResult& r) {
+    Json j;
+    j["length"] = r.length;
+    j["density"] = r.density;
+    Json arr = Json::array();
+    for (const NestPlacement& p : r.placements)
+        arr.push_back({{"item", p.item}, {"rotation", p.rotation}, {"translation", {p.translation.x, p.translation.y}}});
+    j["placements"] = arr;
+    return j;
+}
+
+NestResult nest_from_json(const Json& j, const NestInstance& inst, const std::string& file) {
+    NestResult r;
+    r.length = get_number(j, "length", "", file);
+    r.density = get_number_or(j, "density", 0, "", file);
+    if (!j.contains("placements") || !j["placements"].is_array()) throw InputError(file, "'placements' must be an array");
+    int k = 0;
+    for (const Json& p : j["placements"]) {
+        std::string where = "placements[" + std::to_string(k++) + "]";
+        NestPlacement np;
+        np.item = int(get_number(p, "item", where, file));
+        np.rotation = get_number(p, "rotation", where, file);
+        if (!p.contains("translation") || !p["translation"].is_array() || p["translation"].size() != 2)
+            throw InputError(file, where + ".translation: expected [x, y]");
+        np.translation = {p["translation"][0].get<double>(), p["translation"][1].get<double>()};
+        r.placements.push_back(np);
+    }
+    (void)inst;
+    return r;
+}
+
+std::string nest_svg(const NestInstance& inst, const NestResult& r) {
+    const double H = inst.strip_height, L = std::max(r.length, 1e-9);
+    const double scale = 1000.0 / std::max(L, H);
+    char buf[256];
+    std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    std::snprintf(buf, sizeof buf,
+                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.1f\" height=\"%.1f\" viewBox=\"0 0 %.6g %.6g\">\n",
+                  L * scale, H * scale, L, H);
+    s += buf;
+    std::snprintf(buf, sizeof buf, "<g transform=\"translate(0 %.6g) scale(1 -1)\">\n", H);
+    s += buf;
+    std::snprintf(buf, sizeof buf,
+                  "<rect x=\"0\" y=\"0\" width=\"%.6g\" height=\"%.6g\" fill=\"#f4f4f4\" stroke=\"#000\" stroke-width=\"%.4g\"/>\n",
+                  L, H, H / 400);
+    s += buf;
+    for (const NestPlacement& p : r.placements) {
+        Path shape = placed_shape(inst, p);
+        std::string d;
+        for (size_t k = 0; k < shape.size(); ++k) {
+            std::snprintf(buf, sizeof buf, "%s%.6g %.6g ", k ? "L" : "M", shape[k].x, shape[k].y);
+            d += buf;
+        }
+        int hue = (p.item * 67) % 360;
+        std::snprintf(buf, sizeof buf, "<path d=\"%sZ\" fill=\"hsl(%d,60%%,70%%)\" stroke=\"#333\" stroke-width=\"%.4g\"/>\n",
+                      d.c_str(), hue, H / 800);
+        s += buf;
+    }
+    s += "</g>\n</svg>\n";
+    return s;
+}
+
+}  // namespace fab::furniture

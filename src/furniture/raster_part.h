@@ -1,0 +1,37 @@
+// Parts as bitmaps in material space (thesis 2.2.3, "Bitmaps"): each outline is rasterised at
+// `pixel` mm per pixel in each allowed orientation, conservatively (a pixel is set when its square
+// overlaps the part's interior), so parts whose pixels are disjoint never overlap.
+#pragma once
+#include <vector>
+
+#include "core/polygon.h"
+
+namespace fab::furniture {
+
+// One orientation of one part: a w x h bitmap stored as row runs, with the four profiles the
+// docking height-fields need.
+struct RasterPart {
+    int w = 0, h = 0;
+    long pixels = 0;                          // set pixels
+    std::vector<std::vector<int>> runs;       // per row: [x0, x1, x2, x3, ...) half-open runs
+    std::vector<int> left, right;             // per row: first set x, last set x + 1 (w, 0 if empty)
+    std::vector<int> bottom, top;             // per column: first set y, last set y + 1
+    double rotation_deg = 0;                  // rotation applied to the outline (CCW about origin)
+    Vec2 offset;                              // outline coords (after rotation) of pixel (0,0)'s corner
+    bool at(int x, int y) const;
+};
+
+struct PartRasters {
+    std::vector<RasterPart> orientations;  // one per allowed orientation
+    double area = 0;                       // exact outline area
+};
+
+// Rasterises `outline` (outers CCW, holes CW) for each rotation in degrees.
+RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_deg);
+PartRasters rasterize_orientations(const Paths& outline, double pixel,
+                                   const std::vector<double>& rotations_deg);
+
+// The placement of a rasterised part at pixel (x, y) as "rotate, then translate" in outline units.
+Vec2 placement_translation(const RasterPart& r, double pixel, int x, int y);
+
+}  // namespace fab::furniture
