@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "furniture/heightfield.h"
+#include "furniture/occupancy.h"
 
 namespace fab::furniture {
 
@@ -21,17 +22,20 @@ namespace {
 struct Candidate {
     double w = 2;  // wastage
     long e = std::numeric_limits<long>::max();
+    long tie = 0;
     int orientation = -1, x = 0, y = 0;
     bool better_than(const Candidate& o) const {
         if (w < o.w - 1e-12) return true;
         if (w > o.w + 1e-12) return false;
-        return e < o.e;
+        if (e != o.e) return e < o.e;
+        return tie < o.tie;
     }
 };
 
 struct BoardState {
     Board board;
     HeightFields hf;
+    Occupancy occ;  // only with settle > 0
     Extent used;
     long pixels = 0;
 };
@@ -39,6 +43,13 @@ struct BoardState {
 void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, const DockingParams& prm,
               Candidate& best) {
     if (x < 0 || y < 0 || x + p.w > s.board.w || y + p.h > s.board.h) return;
+    for (int k = 0; k < prm.settle; ++k) {
+        int dx = s.occ.free_left(p, x, y);
+        x -= dx;
+        int dy = s.occ.free_down(p, x, y);
+        y -= dy;
+        if (dx == 0 && dy == 0) break;
+    }
     Candidate c;
     c.orientation = o, c.x = x, c.y = y;
     double bw = std::max(s.used.w, x + p.w);
@@ -50,6 +61,7 @@ void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, con
     } else {
         c.e = 0;
     }
+    if (prm.prefer_left) c.tie = long(x + p.w) * (s.board.h + 1) + y + p.h;
     if (c.better_than(best)) best = c;
 }
 
@@ -92,6 +104,7 @@ Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order
         BoardState s;
         s.board = boards[k];
         s.hf = HeightFields(boards[k].w, boards[k].h);
+        if (params.settle > 0) s.occ = Occupancy(boards[k].w, boards[k].h);
         states.push_back(std::move(s));
     };
     if (l.ok) open(0);
@@ -110,6 +123,7 @@ Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order
         BoardState& s = states[current];
         const RasterPart& p = part.orientations[c.orientation];
         add_part(s.hf, p, c.x, c.y);
+        if (params.settle > 0) s.occ.add(p, c.x, c.y);
         s.used.w = std::max(s.used.w, c.x + p.w);
         s.used.h = std::max(s.used.h, c.y + p.h);
         s.pixels += p.pixels;

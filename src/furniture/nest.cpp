@@ -137,6 +137,9 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     std::vector<Board> boards{{int(width) + 1, rows}};
     DockingParams dp;
     dp.fixed_height = true;
+    dp.prefer_left = true;
+
+
     // Start from decreasing area (a classic first-fit order), then explore swaps.
     std::vector<int> start = identity_order(int(parts.size()));
     std::stable_sort(start.begin(), start.end(), [&](int a, int b) { return parts[a].area > parts[b].area; });

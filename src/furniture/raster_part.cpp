@@ -97,6 +97,14 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
             }
         }
     }
+    part.col_runs.assign(part.w, {});
+    for (int i = 0; i < part.w; ++i) {
+        bool inside = false;
+        for (int j = 0; j <= part.h; ++j) {
+            bool v = j < part.h && bm.at(x0 + i, y0 + j);
+            if (v != inside) part.col_runs[i].push_back(j), inside = v;
+        }
+    }
     return part;
 }
 

@@ -14,6 +14,7 @@ struct RasterPart {
     int w = 0, h = 0;
     long pixels = 0;                          // set pixels
     std::vector<std::vector<int>> runs;       // per row: [x0, x1, x2, x3, ...) half-open runs
+    std::vector<std::vector<int>> col_runs;   // per column: [y0, y1, ...) half-open runs
     std::vector<int> left, right;             // per row: first set x, last set x + 1 (w, 0 if empty)
     std::vector<int> bottom, top;             // per column: first set y, last set y + 1
     double rotation_deg = 0;                  // rotation applied to the outline (CCW about origin)

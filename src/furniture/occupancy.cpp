@@ -1,0 +1,79 @@
+#include "furniture/occupancy.h"
+
+#include <algorithm>
+#include <bit>
+
+namespace fab::furniture {
+
+Occupancy::Occupancy(int w, int h)
+    : w_(w), h_(h), rw_((w + 63) / 64), cw_((h + 63) / 64), rows_(size_t(h) * rw_, 0), cols_(size_t(w) * cw_, 0) {}
+
+void Occupancy::add(const RasterPart& p, int x, int y) {
+    for (int r = 0; r < p.h; ++r) {
+        const auto& run = p.runs[r];
+        std::uint64_t* row = &rows_[size_t(y + r) * rw_];
+        for (size_t k = 0; k + 1 < run.size(); k += 2)
+            for (int i = x + run[k]; i < x + run[k + 1]; ++i) {
+                row[i >> 6] |= std::uint64_t(1) << (i & 63);
+                cols_[size_t(i) * cw_ + ((y + r) >> 6)] |= std::uint64_t(1) << ((y + r) & 63);
+            }
+    }
+}
+
+bool Occupancy::any_in_row(int y, int x0, int x1) const {
+    if (x0 >= x1) return false;
+    const std::uint64_t* row = &rows_[size_t(y) * rw_];
+    int w0 = x0 >> 6, w1 = (x1 - 1) >> 6;
+    for (int k = w0; k <= w1; ++k) {
+        std::uint64_t m = ~std::uint64_t(0);
+        if (k == w0) m &= ~std::uint64_t(0) << (x0 & 63);
+        if (k == w1 && ((x1 & 63) != 0)) m &= ~std::uint64_t(0) >> (64 - (x1 & 63));
+        if (row[k] & m) return true;
+    }
+    return false;
+}
+
+bool Occupancy::collides(const RasterPart& p, int x, int y) const {
+    for (int r = 0; r < p.h; ++r) {
+        const auto& run = p.runs[r];
+        for (size_t k = 0; k + 1 < run.size(); k += 2)
+            if (any_in_row(y + r, x + run[k], x + run[k + 1])) return true;
+    }
+    return false;
+}
+
+namespace {
+int prev_set(const std::uint64_t* bits, int x) {  // largest set index < x, or -1
+    if (x <= 0) return -1;
+    int k = (x - 1) >> 6;
+    std::uint64_t m = bits[k] & (~std::uint64_t(0) >> (63 - ((x - 1) & 63)));
+    while (true) {
+        if (m) return k * 64 + 63 - std::countl_zero(m);
+        if (--k < 0) return -1;
+        m = bits[k];
+    }
+}
+}  // namespace
+
+int Occupancy::prev_in_row(int y, int x) const { return prev_set(&rows_[size_t(y) * rw_], x); }
+int Occupancy::prev_in_col(int x, int y) const { return prev_set(&cols_[size_t(x) * cw_], y); }
+
+int Occupancy::free_left(const RasterPart& p, int x, int y) const {
+    int d = x;
+    for (int r = 0; r < p.h && d > 0; ++r) {
+        const auto& run = p.runs[r];
+        for (size_t k = 0; k + 1 < run.size(); k += 2) d = std::min(d, x + run[k] - prev_in_row(y + r, x + run[k]) - 1);
+    }
+    return std::max(d, 0);
+}
+
+int Occupancy::free_down(const RasterPart& p, int x, int y) const {
+    int d = y;
+    for (int c = 0; c < p.w && d > 0; ++c) {
+        const auto& run = p.col_runs[c];
+        for (size_t k = 0; k + 1 < run.size(); k += 2) d = std::min(d, y + run[k] - prev_in_col(x + c, y + run[k]) - 1);
+    }
+    return std::max(d, 0);
+}
+
+}  // namespace fab::furniture

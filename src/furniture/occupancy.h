@@ -1,0 +1,34 @@
+// The occupied pixels of one board as row and column bitsets, for the exact moves of sliding
+// (Algorithm 4) and settling docked parts: collision tests and free intervals to the left/below.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "furniture/raster_part.h"
+
+namespace fab::furniture {
+
+class Occupancy {
+public:
+    Occupancy() = default;
+    Occupancy(int w, int h);
+    int width() const { return w_; }
+    int height() const { return h_; }
+
+    void add(const RasterPart& p, int x, int y);
+    bool collides(const RasterPart& p, int x, int y) const;
+    bool inside(const RasterPart& p, int x, int y) const { return x >= 0 && y >= 0 && x + p.w <= w_ && y + p.h <= h_; }
+    // How far the part can move left (down) from (x, y) before touching a pixel or the border.
+    int free_left(const RasterPart& p, int x, int y) const;
+    int free_down(const RasterPart& p, int x, int y) const;
+    bool get(int x, int y) const { return (rows_[size_t(y) * rw_ + (x >> 6)] >> (x & 63)) & 1; }
+
+private:
+    bool any_in_row(int y, int x0, int x1) const;
+    int prev_in_row(int y, int x) const;  // largest set x' < x, or -1
+    int prev_in_col(int x, int y) const;
+    int w_ = 0, h_ = 0, rw_ = 0, cw_ = 0;
+    std::vector<std::uint64_t> rows_, cols_;
+};
+
+}  // namespace fab::furniture
