@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/bitmap.h"
 
 namespace fab::furniture {
 
@@ -50,6 +49,61 @@ bool RasterPart::at(int x, int y) const {
     return false;
 }
 
+namespace {
+
+// Pixel runs of `shape` along rows (or columns when `transpose`): pixel (i, j) is set when its
+// centre origin + (i + 0.5, j + 0.5) * pixel lies inside (non-zero winding).
+std::vector<std::vector<int>> scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines,
+                                        bool transpose) {
+    std::vector<std::vector<int>> runs(n_lines);
+    struct Edge {
+        double y0, y1, x0, slope;
+        int dir;
+    };
+    std::vector<Edge> edges;
+    for (const Path& ring : shape)
+        for (size_t k = 0, n = ring.size(); k < n; ++k) {
+            Vec2 a = ring[k], b = ring[(k + 1) % n];
+            if (transpose) std::swap(a.x, a.y), std::swap(b.x, b.y);
+            Vec2 o = transpose ? Vec2{origin.y, origin.x} : origin;
+            a = (a - o) / pixel, b = (b - o) / pixel;
+            if (a.y == b.y) continue;
+            int dir = b.y > a.y ? 1 : -1;
+            if (a.y > b.y) std::swap(a, b);
+            edges.push_back({a.y, b.y, a.x, (b.x - a.x) / (b.y - a.y), dir});
+        }
+    std::vector<std::pair<double, int>> xs;
+    for (int j = 0; j < n_lines; ++j) {
+        double y = j + 0.5;
+        xs.clear();
+        for (const Edge& e : edges)
+            if (y >= e.y0 && y < e.y1) xs.push_back({e.x0 + (y - e.y0) * e.slope, e.dir});
+        std::sort(xs.begin(), xs.end());
+        int winding = 0;
+        for (size_t k = 0; k < xs.size(); ++k) {
+            int before = winding;
+            winding += xs[k].second;
+            if (before == 0 && winding != 0) {
+                runs[j].push_back(int(std::ceil(xs[k].first - 0.5)));
+            } else if (before != 0 && winding == 0) {
+                int end = int(std::ceil(xs[k].first - 0.5));
+                if (end <= runs[j].back()) runs[j].pop_back();
+                else runs[j].push_back(end);
+            }
+        }
+        // Merge touching runs.
+        std::vector<int> merged;
+        for (size_t k = 0; k + 1 < runs[j].size(); k += 2) {
+            if (!merged.empty() && runs[j][k] <= merged.back()) merged.back() = std::max(merged.back(), runs[j][k + 1]);
+            else merged.push_back(runs[j][k]), merged.push_back(runs[j][k + 1]);
+        }
+        runs[j] = merged;
+    }
+    return runs;
+}
+
+}  // namespace
+
 RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_deg) {
     RasterPart part;
     part.rotation_deg = rotation_deg;
@@ -60,50 +114,37 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
     Bounds2 b = bounds(rotated);
     if (b.empty()) return part;
     Paths grown = dilate_by_square(rotated, pixel * (0.5 - 1e-6));
-    GridFrame frame;
-    frame.pixel = pixel;
-    frame.origin = {std::floor(b.min.x / pixel) * pixel - pixel, std::floor(b.min.y / pixel) * pixel - pixel};
-    frame.width = int(std::ceil((b.max.x - frame.origin.x) / pixel)) + 2;
-    frame.height = int(std::ceil((b.max.y - frame.origin.y) / pixel)) + 2;
-    Bitmap bm = rasterize(grown, frame);
-    int x0 = frame.width, x1 = -1, y0 = frame.height, y1 = -1;
-    for (int j = 0; j < frame.height; ++j)
-        for (int i = 0; i < frame.width; ++i)
-            if (bm.at(i, j)) {
-                x0 = std::min(x0, i), x1 = std::max(x1, i);
-                y0 = std::min(y0, j), y1 = std::max(y1, j);
-            }
+    Vec2 origin{std::floor(b.min.x / pixel) * pixel - pixel, std::floor(b.min.y / pixel) * pixel - pixel};
+    int fw = int(std::ceil((b.max.x - origin.x) / pixel)) + 2;
+    int fh = int(std::ceil((b.max.y - origin.y) / pixel)) + 2;
+    auto rows = scan_runs(grown, origin, pixel, fh, false);
+    auto cols = scan_runs(grown, origin, pixel, fw, true);
+    int x0 = fw, x1 = -1, y0 = fh, y1 = -1;
+    for (int j = 0; j < fh; ++j)
+        if (!rows[j].empty()) {
+            y0 = std::min(y0, j), y1 = std::max(y1, j);
+            x0 = std::min(x0, rows[j].front()), x1 = std::max(x1, rows[j].back() - 1);
+        }
     if (x1 < 0) return part;
     part.w = x1 - x0 + 1;
     part.h = y1 - y0 + 1;
-    part.offset = {frame.origin.x + x0 * pixel, frame.origin.y + y0 * pixel};
-    part.runs.assign(part.h, {});
+    part.offset = {origin.x + x0 * pixel, origin.y + y0 * pixel};
+    part.runs.assign(rows.begin() + y0, rows.begin() + y1 + 1);
+    part.col_runs.assign(cols.begin() + x0, cols.begin() + x1 + 1);
     part.left.assign(part.h, part.w);
     part.right.assign(part.h, 0);
     part.bottom.assign(part.w, part.h);
     part.top.assign(part.w, 0);
     for (int j = 0; j < part.h; ++j) {
-        auto& run = part.runs[j];
-        bool inside = false;
-        for (int i = 0; i <= part.w; ++i) {
-            bool v = i < part.w && bm.at(x0 + i, y0 + j);
-            if (v != inside) run.push_back(i), inside = v;
-            if (v) {
-                ++part.pixels;
-                part.left[j] = std::min(part.left[j], i);
-                part.right[j] = i + 1;
-                part.bottom[i] = std::min(part.bottom[i], j);
-                part.top[i] = j + 1;
-            }
-        }
+        for (int& v : part.runs[j]) v -= x0;
+        const auto& r = part.runs[j];
+        for (size_t k = 0; k + 1 < r.size(); k += 2) part.pixels += r[k + 1] - r[k];
+        if (!r.empty()) part.left[j] = r.front(), part.right[j] = r.back();
     }
-    part.col_runs.assign(part.w, {});
     for (int i = 0; i < part.w; ++i) {
-        bool inside = false;
-        for (int j = 0; j <= part.h; ++j) {
-            bool v = j < part.h && bm.at(x0 + i, y0 + j);
-            if (v != inside) part.col_runs[i].push_back(j), inside = v;
-        }
+        for (int& v : part.col_runs[i]) v -= y0;
+        const auto& r = part.col_runs[i];
+        if (!r.empty()) part.bottom[i] = r.front(), part.top[i] = r.back();
     }
     return part;
 }

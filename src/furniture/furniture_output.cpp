@@ -1,0 +1,145 @@
+#include "furniture/furniture_output.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/mesh_io.h"
+#include "furniture/docking.h"
+#include "furniture/model_export.h"
+#include "furniture/slide.h"
+
+namespace fab::furniture {
+
+std::vector<Board> to_pixels(const std::vector<BoardMm>& boards, double pixel) {
+    std::vector<Board> b;
+    for (const BoardMm& m : boards) b.push_back({int(std::floor(m.w / pixel + 1e-9)), int(std::floor(m.h / pixel + 1e-9))});
+    return b;
+}
+
+void check_parts_fit(const Design& d, const std::vector<BoardMm>& boards, double pixel) {
+    DesignModel model(d);
+    std::vector<PartGeometry> g = model.evaluate(model.initial());
+    std::vector<Board> px = to_pixels(boards, pixel);
+    for (size_t i = 0; i < g.size(); ++i) {
+        RasterPart r = rasterize_part(g[i].outline, pixel, 0);
+        bool fits = false;
+        for (const Board& b : px) fits = fits || (r.w <= b.w && r.h <= b.h) || (r.h <= b.w && r.w <= b.h);
+        if (!fits) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "part '%s' (%.1f x %.1f mm) fits on no board in any orientation",
+                          d.parts[i].name.c_str(), g[i].box.size().x, g[i].box.size().y);
+            throw InputError(d.file, buf);
+        }
+    }
+}
+
+namespace {
+
+double exact_usage(const std::vector<PlacedPart>& placed, int boards) {
+    std::vector<Bounds2> box(boards);
+    double a = 0;
+    for (const PlacedPart& p : placed) {
+        box[p.board].add(bounds(p.outline));
+        a += area(p.outline);
+    }
+    double total = 0;
+    for (const Bounds2& b : box)
+        if (!b.empty()) total += b.max.x * b.max.y;  // from the board's origin
+    return total > 0 ? a / total : 0;
+}
+
+}  // namespace
+
+FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const Suggestion& s, const OutputOptions& o) {
+    FinalPlan fp;
+    DesignModel model(d);
+    fp.geometry = model.evaluate(s.x);
+    JointParams jp;
+    jp.kind = o.joints;
+    fp.joints = add_joints(fp.geometry, d.thickness, jp);
+    std::vector<PartRasters> rasters;
+    ExplorationParams ep;
+    std::vector<std::string> names;
+    std::vector<Paths> outlines;
+    for (size_t i = 0; i < fp.geometry.size(); ++i) {
+        fp.geometry[i].outline = fp.joints.outlines[i];
+        fp.geometry[i].area = area(fp.joints.outlines[i]);
+        names.push_back(d.parts[i].name);
+        outlines.push_back(fp.joints.outlines[i]);
+        rasters.push_back(rasterize_orientations(outlines.back(), o.pixel, ep.orientations));
+    }
+    std::vector<Board> px = to_pixels(boards, o.pixel);
+    // Joints add tabs: slide the optimised layout so the grown parts do not overlap.
+    fp.layout = slide(s.layout, s.order, rasters, px);
+    Layout docked = dock(rasters, s.order, px, ep.docking);
+    if (!fp.layout.ok || (docked.ok && docked.wastage() < fp.layout.wastage())) fp.layout = docked;
+    if (!fp.layout.ok) throw InputError(d.file, "the parts with their joints no longer fit on the boards");
+    fp.placed = place_parts(names, outlines, rasters, fp.layout, o.pixel);
+    for (size_t i = 0; i < fp.placed.size(); ++i) {
+        const Placement& p = fp.layout.parts[i];
+        const RasterPart& r = rasters[i].orientations[p.orientation];
+        Paths marks = fp.joints.marks[i];
+        if (!marks.empty())
+            fp.placed[i].marks = translate(rotate(marks, deg2rad(r.rotation_deg)), placement_translation(r, o.pixel, p.x, p.y));
+    }
+    fp.usage = exact_usage(fp.placed, int(boards.size()));
+    return fp;
+}
+
+Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, const MinWastageResult& r,
+                       const std::string& outdir, const OutputOptions& o) {
+    Json rep;
+    rep["design"] = d.name;
+    rep["parts"] = d.parts.size();
+    rep["boards"] = Json::array();
+    for (const BoardMm& b : boards) rep["boards"].push_back({b.w, b.h});
+    rep["thickness"] = d.thickness;
+    rep["resolution"] = o.pixel;
+    rep["usage_identity"] = r.usage_identity;
+    rep["usage_before"] = r.initial.usage();
+    rep["usage_after"] = r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
+    rep["dockings"] = r.dockings;
+    rep["slides"] = r.slides;
+    rep["designs"] = Json::array();
+    DesignModel model(d);
+    for (size_t k = 0; k < r.suggestions.size(); ++k) {
+        const Suggestion& s = r.suggestions[k];
+        std::string tag = std::to_string(k + 1);
+        Json params = Json::object();
+        for (size_t i = 0; i < d.parameters.size(); ++i) params[d.parameters[i].name] = s.x[i];
+        Json dj{{"design", d.name}, {"parameters", params}, {"usage", s.usage()}};
+        Json cons = Json::array();
+        bool all = true;
+        std::vector<ConstraintValue> cv = model.constraints(s.x);
+        for (size_t c = 0; c < cv.size(); ++c) {
+            cons.push_back({{"constraint", d.constraints[c].text}, {"lhs_minus_rhs", cv[c].g}, {"satisfied", cv[c].satisfied()}});
+            all = all && cv[c].satisfied();
+        }
+        dj["constraints"] = cons;
+        dj["feasible"] = all && model.feasible(s.x);
+        write_json_file(outdir + "/design_" + tag + ".json", dj);
+        FinalPlan fp = final_plan(d, boards, s, o);
+        PlanOptions po;
+        po.kerf = o.kerf;
+        write_file_atomic(outdir + "/cut_" + tag + ".svg", cutting_svg(fp.placed, boards, po));
+        write_file_atomic(outdir + "/cut_" + tag + ".dxf", cutting_dxf(fp.placed, boards, po));
+        write_obj(outdir + "/model_" + tag + ".obj", assembled_mesh(fp.geometry, d.thickness));
+        write_png(outdir + "/preview_" + tag + ".png", preview_image(fp.geometry, d.thickness, fp.placed, boards));
+        Json parts = Json::array();
+        for (const PlacedPart& p : fp.placed) parts.push_back({{"name", p.name}, {"board", p.board}, {"area_mm2", area(p.outline)}});
+        rep["designs"].push_back({{"suggestion", k + 1},
+                                  {"parameters", params},
+                                  {"usage", s.usage()},
+                                  {"usage_with_joints", fp.usage},
+                                  {"feasible", dj["feasible"]},
+                                  {"finger_joints", fp.joints.finger_joints},
+                                  {"cross_halvings", fp.joints.cross_halvings},
+                                  {"dowel_joints", fp.joints.dowel_joints},
+                                  {"parts", parts}});
+    }
+    return rep;
+}
+
+}  // namespace fab::furniture
