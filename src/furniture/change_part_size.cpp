@@ -90,6 +90,19 @@ SizeChange change_part_sizes(const DesignModel& model, const std::vector<double>
     if (cols == 0) return out;
     std::vector<double> j = size_jacobian(model, x, free);
     std::vector<double> d = least_norm_solve(j, rows, cols, lambda);
+    // Coupled sizes make the least-squares step move the requested sizes by only part of lambda;
+    // scale it so the most-moved requested size changes by the full amount (one pixel).
+    double ratio = 0;
+    for (int r = 0; r < rows; ++r) {
+        if (lambda[r] == 0) continue;
+        double achieved = 0;
+        for (int c = 0; c < cols; ++c) achieved += j[size_t(r) * cols + c] * d[c];
+        ratio = std::max(ratio, achieved / lambda[r]);
+    }
+    if (ratio > 1e-6 && ratio < 1) {
+        double scale = std::min(1.0 / ratio, 16.0);
+        for (double& v : d) v *= scale;
+    }
     for (int c = 0; c < cols; ++c) out.x[free[c]] += d[c];
     for (int r = 0; r < rows; ++r) {
         double achieved = 0;

@@ -55,6 +55,7 @@ void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, con
     double bw = std::max(s.used.w, x + p.w);
     double bh = prm.fixed_height ? s.board.h : std::max(s.used.h, y + p.h);
     c.w = 1.0 - double(s.pixels + p.pixels) / (bw * bh);
+    if (c.w > best.w + 1e-12) return;  // E only breaks ties
     if (prm.enclosed_area) {
         c.e = std::max(0L, right_area_gain(s.hf, p, x, y) - p.pixels) +
               std::max(0L, top_area_gain(s.hf, p, x, y) - p.pixels);
@@ -67,7 +68,7 @@ void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, con
 
 Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingParams& prm) {
     Candidate best;
-    const int stride = std::max(1, prm.stride);
+    const int stride = prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 512);
     for (int o = 0; o < int(part.orientations.size()); ++o) {
         const RasterPart& p = part.orientations[o];
         if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;

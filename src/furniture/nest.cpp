@@ -138,6 +138,7 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     DockingParams dp;
     dp.fixed_height = true;
     dp.prefer_left = true;
+    dp.stride = 1;
 
 
     // Start from decreasing area (a classic first-fit order), then explore swaps.

@@ -8,20 +8,31 @@ namespace fab::furniture {
 Occupancy::Occupancy(int w, int h)
     : w_(w), h_(h), rw_((w + 63) / 64), cw_((h + 63) / 64), rows_(size_t(h) * rw_, 0), cols_(size_t(w) * cw_, 0) {}
 
+namespace {
+void set_range(std::uint64_t* bits, int a, int b) {  // bits [a, b)
+    for (int k = a >> 6; a < b; ++k) {
+        int lo = a & 63, hi = std::min(64, b - (k << 6));
+        std::uint64_t m = (hi == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << hi) - 1)) & (~std::uint64_t(0) << lo);
+        bits[k] |= m;
+        a = (k + 1) << 6;
+    }
+}
+}  // namespace
+
 void Occupancy::add(const RasterPart& p, int x, int y) {
     for (int r = 0; r < p.h; ++r) {
         const auto& run = p.runs[r];
-        std::uint64_t* row = &rows_[size_t(y + r) * rw_];
-        for (size_t k = 0; k + 1 < run.size(); k += 2)
-            for (int i = x + run[k]; i < x + run[k + 1]; ++i) {
-                row[i >> 6] |= std::uint64_t(1) << (i & 63);
-                cols_[size_t(i) * cw_ + ((y + r) >> 6)] |= std::uint64_t(1) << ((y + r) & 63);
-            }
+        for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&rows_[size_t(y + r) * rw_], x + run[k], x + run[k + 1]);
+    }
+    for (int c = 0; c < p.w; ++c) {
+        const auto& run = p.col_runs[c];
+        for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&cols_[size_t(x + c) * cw_], y + run[k], y + run[k + 1]);
     }
 }
 
 bool Occupancy::any_in_row(int y, int x0, int x1) const {
-    if (x0 >= x1) return false;
+    x1 = std::min(x1, w_);
+    if (x0 >= x1 || y >= h_) return false;
     const std::uint64_t* row = &rows_[size_t(y) * rw_];
     int w0 = x0 >> 6, w1 = (x1 - 1) >> 6;
     for (int k = w0; k <= w1; ++k) {
@@ -55,8 +66,12 @@ int prev_set(const std::uint64_t* bits, int x) {  // largest set index < x, or -
 }
 }  // namespace
 
-int Occupancy::prev_in_row(int y, int x) const { return prev_set(&rows_[size_t(y) * rw_], x); }
-int Occupancy::prev_in_col(int x, int y) const { return prev_set(&cols_[size_t(x) * cw_], y); }
+int Occupancy::prev_in_row(int y, int x) const {
+    return y >= h_ ? -1 : prev_set(&rows_[size_t(y) * rw_], std::min(x, w_));
+}
+int Occupancy::prev_in_col(int x, int y) const {
+    return x >= w_ ? -1 : prev_set(&cols_[size_t(x) * cw_], std::min(y, h_));
+}
 
 int Occupancy::free_left(const RasterPart& p, int x, int y) const {
     int d = x;

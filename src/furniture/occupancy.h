@@ -16,7 +16,7 @@ public:
     int height() const { return h_; }
 
     void add(const RasterPart& p, int x, int y);
-    bool collides(const RasterPart& p, int x, int y) const;
+    bool collides(const RasterPart& p, int x, int y) const;  // pixels beyond the grid are free
     bool inside(const RasterPart& p, int x, int y) const { return x >= 0 && y >= 0 && x + p.w <= w_ && y + p.h <= h_; }
     // How far the part can move left (down) from (x, y) before touching a pixel or the border.
     int free_left(const RasterPart& p, int x, int y) const;

@@ -10,8 +10,8 @@ namespace {
 
 // Smallest d > 0 such that the part at (x + d, y) (or (x, y + d)) no longer overlaps; -1 if none
 // within the board.
-int decollide(const Occupancy& occ, const RasterPart& p, int x, int y, bool horizontal) {
-    int limit = horizontal ? occ.width() - p.w - x : occ.height() - p.h - y;
+int decollide(const Occupancy& occ, const Board& board, const RasterPart& p, int x, int y, bool horizontal) {
+    int limit = horizontal ? board.w - p.w - x : board.h - p.h - y;
     for (int d = 1; d <= limit; ++d)
         if (!occ.collides(p, horizontal ? x + d : x, horizontal ? y : y + d)) return d;
     return -1;
@@ -26,8 +26,16 @@ Layout slide(const Layout& current, const std::vector<int>& order, const std::ve
     l.used.assign(current.used.size(), {});
     l.ok = current.ok;
     if (!l.ok) return l;
+    // The grids only cover what the layout can reach: its previous extent plus the largest part.
+    int grow_w = 0, grow_h = 0;
+    for (size_t k = 0; k < parts.size(); ++k) {
+        const RasterPart& p = parts[k].orientations[current.parts[k].orientation];
+        grow_w = std::max(grow_w, p.w), grow_h = std::max(grow_h, p.h);
+    }
     std::vector<Occupancy> occ;
-    for (size_t b = 0; b < current.used.size(); ++b) occ.emplace_back(boards[b].w, boards[b].h);
+    for (size_t b = 0; b < current.used.size(); ++b)
+        occ.emplace_back(std::min(boards[b].w, current.used[b].w + 2 * grow_w + 2),
+                         std::min(boards[b].h, current.used[b].h + 2 * grow_h + 2));
     for (int idx : order) {
         Placement& pl = l.parts[idx];
         const RasterPart& p = parts[idx].orientations[pl.orientation];
@@ -41,8 +49,8 @@ Layout slide(const Layout& current, const std::vector<int>& order, const std::ve
         };
         for (int it = 0; it < params.iterations; ++it) {
             bool hit = o.collides(p, x, y);
-            int dx = hit ? decollide(o, p, x, y, true) : -o.free_left(p, x, y);
-            int dy = hit ? decollide(o, p, x, y, false) : -o.free_down(p, x, y);
+            int dx = hit ? decollide(o, board, p, x, y, true) : -o.free_left(p, x, y);
+            int dy = hit ? decollide(o, board, p, x, y, false) : -o.free_down(p, x, y);
             bool okx = !(hit && dx < 0), oky = !(hit && dy < 0);
             if (!okx && !oky) return l.ok = false, l;
             if (okx && oky && dx == 0 && dy == 0) break;
@@ -52,7 +60,7 @@ Layout slide(const Layout& current, const std::vector<int>& order, const std::ve
             else if (dx < dy && dx != 0) x += dx;  // tie: favour the move to the left/bottom
             else y += dy;
         }
-        if (o.collides(p, x, y)) return l.ok = false, l;
+        if (o.collides(p, x, y) || x + p.w > o.width() || y + p.h > o.height()) return l.ok = false, l;
         o.add(p, x, y);
         pl.x = x, pl.y = y;
         used.w = std::max(used.w, x + p.w);
