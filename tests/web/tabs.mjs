@@ -33,7 +33,80 @@ function sameBytes(env, tab, name, a, b) {
   env.check(`${tab}: download ${name} equals the CLI output`, Buffer.compare(a, b) === 0, `${a.length} vs ${b.length} bytes`);
 }
 
+// The G-code without its first line (generation date) and with the job's input paths reduced to
+// file names, so the server's and the CLI's files compare.
+function normaliseGcode(buf) {
+  return buf.toString().split('\n').slice(1).join('\n').replace(/[^\s;:"']*\/(dual_[a-z_]+\.stl)/g, '$1');
+}
+
 export const tabTests = {
+  async slice(env, panel) {
+    const { page, check } = env;
+    const state = await runAndWait(env, panel, '.run', 'canvas.layers', 240000);
+    check('slice: job done', state === 'done', await page.textContent(`${panel} .job-status`));
+    const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), `${panel} canvas.layers`);
+    check('slice: layers drawn from the G-code', Number(ds.layers) > 10, `${ds.layers} layers`);
+    check('slice: paths typed (perimeters, infill)', /External perimeter/.test(ds.types) && /infill/.test(ds.types), ds.types);
+    check('slice: both extruders used', ds.tools === '0,1' || ds.tools === '1,0', ds.tools);
+    const cov = await coverage(env, `${panel} canvas.layers`);
+    check('slice: layer canvas drawn', cov > 0.01, `coverage ${cov.toFixed(3)}`);
+    check('slice: layers figure shown', Number(await figure(env, panel, 'layers')) === Number(ds.layers), await figure(env, panel, 'layers'));
+    const out = path.join(env.tmp, 'out.gcode');
+    cli(env, ['slice', 'examples/slice/dual_checker_a.stl:1', 'examples/slice/dual_checker_b.stl:2', '-o', out,
+      '--set', 'layer_height=0.2', '--set', 'fill_density=20%', '--set', 'perimeters=2', '--quiet']);
+    const a = normaliseGcode(await download(env, panel, 'out.gcode')), b = normaliseGcode(fs.readFileSync(out));
+    check('slice: download out.gcode equals the CLI output (but for the date line)', a === b, `${a.length} vs ${b.length} chars`);
+  },
+
+  async mechanism(env, panel) {
+    const { page, check } = env;
+    const state = await runAndWait(env, panel, '.run', 'canvas.scene', 240000);
+    check('mechanism: job done', state === 'done', await page.textContent(`${panel} .job-status`));
+    const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), `${panel} canvas.scene`);
+    check('mechanism: parts shown in 3D', Number(ds.parts) > 1, `${ds.parts} parts`);
+    check('mechanism: simulated frames loaded', Number(ds.frames) > 1, `${ds.frames} frames`);
+    const cov = await coverage(env, `${panel} canvas.scene`);
+    check('mechanism: 3D canvas drawn', cov > 0.02, `coverage ${cov.toFixed(3)}`);
+    const f0 = ds.frame;
+    await page.waitForTimeout(600);
+    const f1 = await page.getAttribute(`${panel} canvas.scene`, 'data-frame');
+    check('mechanism: parts animate over the frames', f0 !== f1, `frame ${f0} → ${f1}`);
+    check('mechanism: 2D design drawn', (await coverage(env, `${panel} canvas.scene2d`)) > 0.01);
+    check('mechanism: collisions figure is 0', (await figure(env, panel, 'collisions')) === '0', await figure(env, panel, 'collisions'));
+    await checkPictures(env, panel, 'mechanism', ['layout.svg']);
+    const out = path.join(env.tmp, 'mechanism');
+    cli(env, ['mechanism', 'examples/mechanism/fourbar.json', '-o', out, '--fit', '150', '--quiet']);
+    for (const name of ['frames.json', 'layout.json', 'mechanism.3mf'])
+      if (fs.existsSync(path.join(out, name)))
+        sameBytes(env, 'mechanism', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
+  },
+
+  async furniture(env, panel) {
+    const { page, check } = env;
+    const state = await runAndWait(env, panel, '.run', '.thumbs', 240000);
+    check('furniture: job done', state === 'done', await page.textContent(`${panel} .job-status`));
+    const n = Number(await page.getAttribute(`${panel} .thumbs`, 'data-count'));
+    check('furniture: suggestions shown as thumbnails', n > 0, `${n} thumbnails`);
+    const thumbs = await page.evaluate(async (sel) => {
+      const imgs = [...document.querySelectorAll(`${sel} .thumbs img`)];
+      await Promise.all(imgs.map((i) => (i.complete ? null : new Promise((r) => { i.onload = i.onerror = r; }))));
+      return imgs.filter((i) => i.naturalWidth > 0).length;
+    }, panel);
+    check('furniture: thumbnails loaded', thumbs >= n, `${thumbs} images`);
+    await page.click(`${panel} .thumbs .thumb:last-child`);
+    const picked = await page.getAttribute(`${panel} .picked`, 'data-picked');
+    check('furniture: picking a suggestion shows it', picked !== null, `picked ${picked}`);
+    const before = Number(await figure(env, panel, 'usage_before')), after = Number(await figure(env, panel, 'usage_after'));
+    check('furniture: usage figures shown', before > 0 && after >= before, `${before} → ${after}`);
+    const out = path.join(env.tmp, 'furniture');
+    cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2', '--quiet']);
+    const name = `cut_${picked}.svg`;
+    const href = await page.getAttribute(`${panel} .picked .files a[download="${name}"]`, 'href');
+    if (href && fs.existsSync(path.join(out, name)))
+      sameBytes(env, 'furniture', name, await fetchBytes(env, href.replace('?download=1', '')), fs.readFileSync(path.join(out, name)));
+    else check(`furniture: ${name} offered for download`, false, href || 'no link');
+  },
+
   async topopt(env, panel) {
     const { page, check } = env;
     await page.click(`${panel} .load-example`);

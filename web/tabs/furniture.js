@@ -73,7 +73,7 @@ export async function init(panel, pipeline) {
         }).join('');
         for (const t of q('.thumbs').children) {
           const k = Number(t.dataset.k);
-          t.onclick = () => pick(job, k, designs.find((d) => d.index === k) || designs[k]);
+          t.onclick = () => pick(job, k, designs.find((d) => d.suggestion === k));
         }
         q('.thumbs').dataset.count = previews.length;
         if (previews.length) q('.thumbs').firstElementChild.click();

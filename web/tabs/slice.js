@@ -19,7 +19,7 @@ export async function init(panel, pipeline) {
       <label>meshes <input type="file" multiple accept=".stl,.obj,.3mf,.amf"></label>
       <div class="meshes"></div>
       <label>layer height (mm) <input type="number" name="layer_height" value="0.2" step="0.05" min="0.05" max="0.6"></label>
-      <label>infill density <input type="number" name="fill_density" value="0.2" step="0.05" min="0" max="1"></label>
+      <label>infill density <input name="fill_density" value="20%" size="5"></label>
       <label>perimeters <input type="number" name="perimeters" value="2" min="0" max="10"></label>
       <label>Clean Color (rampart + refill) <input type="checkbox" name="clean_color"></label>
       <button class="primary run">Slice</button>
@@ -81,7 +81,7 @@ export async function init(panel, pipeline) {
     if (!meshes.length) return view.fail('load the example or choose mesh files first');
     const settings = {
       layer_height: Number(q('[name=layer_height]').value),
-      fill_density: Number(q('[name=fill_density]').value),
+      fill_density: q('[name=fill_density]').value,
       perimeters: Number(q('[name=perimeters]').value),
     };
     const params = { settings, clean_color: q('[name=clean_color]').checked, extruders: meshes.map((m) => m.extruder) };
