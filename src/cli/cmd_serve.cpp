@@ -21,9 +21,9 @@ void on_signal(int) {
 // `fabsynth ARGS…` inside a job's child process: the same code path as the command line.
 int run_command(const std::vector<std::string>& args) {
     static const std::vector<std::pair<std::string, int (*)(const Args&)>> commands = {
-        {"slice", run_slice},   {"supports", run_supports}, {"topopt", run_topopt},
-        {"mechanism", run_mechanism}, {"furniture", run_furniture}, {"nest", run_nest},
-        {"shelf", run_shelf},   {"shelf-edit", run_shelf_edit}, {"info", run_info}};
+        {"slice", run_slice},         {"supports", run_supports},     {"topopt", run_topopt},
+        {"mechanism", run_mechanism}, {"furniture", run_furniture},   {"nest", run_nest},
+        {"shelf", run_shelf},         {"shelf-edit", run_shelf_edit}, {"info", run_info}};
     if (args.empty()) throw InputError("", "no command");
     for (const auto& [name, fn] : commands)
         if (name == args[0]) return fn(apply_common_options(Args(args.begin() + 1, args.end())));
@@ -46,13 +46,17 @@ int run_serve(const Args& args) {
     std::string workdir, web, examples;
     double job_seconds = 600;
     size_t job_memory = 4096;
-    app.add_option("--host", o.host, "address to listen on (loopback by default)")->capture_default_str();
+    app.add_option("--host", o.host, "address to listen on (loopback by default)")
+        ->capture_default_str();
     app.add_option("--port", o.port, "TCP port (0: any free port)")->capture_default_str();
-    app.add_option("--workdir", workdir, "where jobs keep inputs and outputs (default: a new dir in $TMPDIR)");
+    app.add_option("--workdir", workdir,
+                   "where jobs keep inputs and outputs (default: a new dir in $TMPDIR)");
     app.add_option("--token", o.token, "secret every request must carry; required off loopback");
-    app.add_option("--max-body", o.max_body_mb, "largest request body in MB")->capture_default_str();
+    app.add_option("--max-body", o.max_body_mb, "largest request body in MB")
+        ->capture_default_str();
     app.add_option("--jobs", o.jobs.workers, "jobs running at once")->capture_default_str();
-    app.add_option("--job-seconds", job_seconds, "wall-clock limit of one job")->capture_default_str();
+    app.add_option("--job-seconds", job_seconds, "wall-clock limit of one job")
+        ->capture_default_str();
     app.add_option("--job-memory", job_memory, "address-space limit of one job in MB (0: none)")
         ->capture_default_str();
     app.add_option("--web", web, "folder of the web app (default: the source tree's web/)");
@@ -72,13 +76,15 @@ int run_serve(const Args& args) {
     }
     o.web_dir = web.empty() ? fab::server::default_web_dir() : std::filesystem::path(web);
     o.jobs.workdir = make_workdir(workdir);
-    o.jobs.examples_dir = examples.empty() ? fab::server::default_examples_dir() : std::filesystem::path(examples);
+    o.jobs.examples_dir =
+        examples.empty() ? fab::server::default_examples_dir() : std::filesystem::path(examples);
     o.jobs.limits.seconds = job_seconds;
     o.jobs.limits.memory_mb = job_memory;
     o.jobs.run_command = run_command;
     fab::server::validate(o);
     if (!std::filesystem::is_directory(o.web_dir)) {
-        std::fprintf(stderr, "fabsynth serve: no web app at %s (API only)\n", o.web_dir.string().c_str());
+        std::fprintf(stderr, "fabsynth serve: no web app at %s (API only)\n",
+                     o.web_dir.string().c_str());
         o.web_dir.clear();
     }
 
@@ -91,10 +97,11 @@ int run_serve(const Args& args) {
     } catch (const std::runtime_error& e) {
         throw InputError("", e.what());
     }
-    std::string shown_host = fab::server::is_wildcard_address(o.host) ? "<this machine's address>" : o.host;
+    std::string shown_host =
+        fab::server::is_wildcard_address(o.host) ? "<this machine's address>" : o.host;
     if (shown_host.find(':') != std::string::npos) shown_host = "[" + shown_host + "]";
-    std::printf("fabsynth serve: http://%s:%d/%s  (work dir %s; pipelines:", shown_host.c_str(), port,
-                o.token.empty() ? "" : "?token=…", o.jobs.workdir.string().c_str());
+    std::printf("fabsynth serve: http://%s:%d/%s  (work dir %s; pipelines:", shown_host.c_str(),
+                port, o.token.empty() ? "" : "?token=…", o.jobs.workdir.string().c_str());
     for (const auto& [name, p] : registry.all()) std::printf(" %s", name.c_str());
     std::printf(")\n");
     std::fflush(stdout);

@@ -15,11 +15,16 @@ using Clock = std::chrono::steady_clock;
 
 const char* to_string(JobStatus s) {
     switch (s) {
-        case JobStatus::Queued: return "queued";
-        case JobStatus::Running: return "running";
-        case JobStatus::Done: return "done";
-        case JobStatus::Failed: return "failed";
-        case JobStatus::Cancelled: return "cancelled";
+        case JobStatus::Queued:
+            return "queued";
+        case JobStatus::Running:
+            return "running";
+        case JobStatus::Done:
+            return "done";
+        case JobStatus::Failed:
+            return "failed";
+        case JobStatus::Cancelled:
+            return "cancelled";
     }
     return "?";
 }
@@ -36,7 +41,9 @@ struct JobManager::Job {
     Clock::time_point created = Clock::now(), started, finished;
     long version = 0;
     bool cancel = false;
-    bool finished_state() const { return status != JobStatus::Queued && status != JobStatus::Running; }
+    bool finished_state() const {
+        return status != JobStatus::Queued && status != JobStatus::Running;
+    }
 };
 
 JobManager::JobManager(const Registry& registry, JobManagerOptions options)
@@ -72,7 +79,8 @@ std::string JobManager::submit(const std::string& pipeline, const Json& params,
             return kv.second->status == JobStatus::Queued;
         });
         if (waiting >= options_.max_queued)
-            throw RequestError(503, "too many jobs waiting (" + std::to_string(waiting) + "); try later");
+            throw RequestError(
+                503, "too many jobs waiting (" + std::to_string(waiting) + "); try later");
     }
     auto job = std::make_shared<Job>();
     job->id = random_hex(8);
@@ -85,10 +93,12 @@ std::string JobManager::submit(const std::string& pipeline, const Json& params,
         auto safe = sanitize_upload_name(client_name);
         if (!safe) throw RequestError(400, "bad upload file name '" + client_name + "'");
         std::string name = *safe;
-        for (int k = 1; std::find(job->inputs.begin(), job->inputs.end(), name) != job->inputs.end(); ++k) {
+        for (int k = 1;
+             std::find(job->inputs.begin(), job->inputs.end(), name) != job->inputs.end(); ++k) {
             size_t dot = safe->rfind('.');
-            name = dot == std::string::npos ? *safe + "-" + std::to_string(k)
-                                            : safe->substr(0, dot) + "-" + std::to_string(k) + safe->substr(dot);
+            name = dot == std::string::npos
+                       ? *safe + "-" + std::to_string(k)
+                       : safe->substr(0, dot) + "-" + std::to_string(k) + safe->substr(dot);
         }
         auto path = resolve_inside(job->dir / "in", name);
         if (!path) throw RequestError(400, "bad upload file name '" + client_name + "'");
@@ -206,8 +216,8 @@ static Json list_files(const fs::path& root, const std::string& id) {
     Json files = Json::array();
     std::error_code ec;
     std::vector<fs::path> paths;
-    for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
-         it.increment(ec))
+    for (auto it = fs::recursive_directory_iterator(root, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
         if (it->is_regular_file()) paths.push_back(it->path());
     std::sort(paths.begin(), paths.end());
     for (const fs::path& p : paths) {
@@ -224,9 +234,15 @@ Json JobManager::describe_locked(const Job& j) const {
     double elapsed = j.status == JobStatus::Queued ? 0
                      : j.finished_state()          ? secs(j.finished - j.started)
                                                    : secs(Clock::now() - j.started);
-    Json d = {{"id", j.id},         {"pipeline", j.pipeline}, {"status", to_string(j.status)},
-              {"progress", j.progress}, {"note", j.note},   {"elapsed_s", elapsed},
-              {"inputs", j.inputs}, {"params", j.params},   {"version", j.version}};
+    Json d = {{"id", j.id},
+              {"pipeline", j.pipeline},
+              {"status", to_string(j.status)},
+              {"progress", j.progress},
+              {"note", j.note},
+              {"elapsed_s", elapsed},
+              {"inputs", j.inputs},
+              {"params", j.params},
+              {"version", j.version}};
     if (!j.preview.is_null()) d["preview"] = j.preview;
     if (j.finished_state()) {
         d["figures"] = j.figures;
@@ -253,7 +269,9 @@ Json JobManager::list() const {
     Json out = Json::array();
     for (const std::string& id : order_) {
         const Job& j = *jobs_.at(id);
-        out.push_back({{"id", j.id}, {"pipeline", j.pipeline}, {"status", to_string(j.status)},
+        out.push_back({{"id", j.id},
+                       {"pipeline", j.pipeline},
+                       {"status", to_string(j.status)},
                        {"progress", j.progress}});
     }
     return out;
@@ -287,7 +305,8 @@ std::optional<fs::path> JobManager::output_dir(const std::string& id) const {
     return it->second->dir / "out";
 }
 
-long JobManager::wait_change(const std::string& id, long version, std::chrono::milliseconds timeout) const {
+long JobManager::wait_change(const std::string& id, long version,
+                             std::chrono::milliseconds timeout) const {
     std::unique_lock<std::mutex> lock(mutex_);
     auto current = [&]() -> long {
         auto it = jobs_.find(id);

@@ -26,16 +26,16 @@ struct RequestError : std::runtime_error {
 };
 
 struct Upload {
-    std::string name;     // as the client sent it (sanitised before use)
+    std::string name;  // as the client sent it (sanitised before use)
     std::string content;
 };
 
 struct JobManagerOptions {
-    std::filesystem::path workdir;          // jobs go to workdir/jobs/<id>/
-    std::filesystem::path examples_dir;     // Pipeline::example_files are relative to it
+    std::filesystem::path workdir;       // jobs go to workdir/jobs/<id>/
+    std::filesystem::path examples_dir;  // Pipeline::example_files are relative to it
     int workers = 2;
     JobLimits limits;
-    size_t max_queued = 32;                 // more waiting jobs → 503
+    size_t max_queued = 32;  // more waiting jobs → 503
     size_t keep_jobs = 200;
     std::function<int(const std::vector<std::string>&)> run_command;
 };
@@ -44,7 +44,7 @@ enum class JobStatus { Queued, Running, Done, Failed, Cancelled };
 const char* to_string(JobStatus s);
 
 class JobManager {
-public:
+  public:
     JobManager(const Registry& registry, JobManagerOptions options);
     ~JobManager();  // cancels running jobs, joins the workers
     JobManager(const JobManager&) = delete;
@@ -63,7 +63,7 @@ public:
     // Blocks until the job's state changes past `version` or timeout; returns the new version.
     long wait_change(const std::string& id, long version, std::chrono::milliseconds timeout) const;
 
-private:
+  private:
     struct Job;
     void worker_loop();
     void run_job(const std::shared_ptr<Job>& job);

@@ -32,7 +32,9 @@ void write_all(int fd, const std::string& s) {
     }
 }
 
-void send_event(const Json& j) { write_all(kEventFd, j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"); }
+void send_event(const Json& j) {
+    write_all(kEventFd, j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n");
+}
 
 [[noreturn]] void child_main(const PipelineFn& fn, JobContext ctx, const JobLimits& limits,
                              int event_fd, int log_fd) {
@@ -81,7 +83,7 @@ void send_event(const Json& j) { write_all(kEventFd, j.dump(-1, ' ', false, Json
 
 // Collects the child's stderr: progress redraws go to on_progress, the rest to the log.
 class LogSink {
-public:
+  public:
     LogSink(const RunEvents& ev, size_t cap) : events_(ev), cap_(cap) {}
     void feed(const char* data, size_t n) {
         for (size_t i = 0; i < n; ++i) {
@@ -96,7 +98,7 @@ public:
     void finish() { flush_segment(true); }
     std::string log;
 
-private:
+  private:
     void flush_segment(bool newline) {
         double f = 0;
         std::string note;

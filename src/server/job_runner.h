@@ -13,8 +13,8 @@
 namespace fab::server {
 
 struct JobLimits {
-    double seconds = 600;        // wall clock; the child also gets RLIMIT_CPU slightly above it
-    size_t memory_mb = 4096;     // RLIMIT_AS of the child; 0 = unlimited
+    double seconds = 600;          // wall clock; the child also gets RLIMIT_CPU slightly above it
+    size_t memory_mb = 4096;       // RLIMIT_AS of the child; 0 = unlimited
     size_t log_bytes = 256 << 10;  // kept of the child's stderr/stdout
 };
 

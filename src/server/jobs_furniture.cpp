@@ -11,8 +11,8 @@ namespace {
 std::string integer_arg(const Json& params, const char* key, int lo, int hi) {
     const Json& v = params[key];
     if (!v.is_number_integer() || v.get<int>() < lo || v.get<int>() > hi)
-        throw InputError("params", std::string("'") + key + "' must be an integer in [" + std::to_string(lo) +
-                                       ", " + std::to_string(hi) + "]");
+        throw InputError("params", std::string("'") + key + "' must be an integer in [" +
+                                       std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return std::to_string(v.get<int>());
 }
 
@@ -24,17 +24,22 @@ Json run_furniture_job(JobContext& ctx) {
         design = ctx.write_input_json("design.json", ctx.params["design"]);
     }
     std::string out = ctx.output_dir.string();
-    std::vector<std::string> args = {"furniture", design, "-o", out, "--report", out + "/report.json"};
+    std::vector<std::string> args = {"furniture", design,     "-o",
+                                     out,         "--report", out + "/report.json"};
     if (ctx.params.contains("board")) {
         const Json& b = ctx.params["board"];
         for (const Json& one : b.is_array() ? b : Json::array({b})) {
-            if (!one.is_string()) throw InputError("params", "'board' must be \"WxH\" or a list of them");
+            if (!one.is_string())
+                throw InputError("params", "'board' must be \"WxH\" or a list of them");
             args.insert(args.end(), {"--board", one.get<std::string>()});
         }
     }
-    if (ctx.params.contains("suggestions")) args.insert(args.end(), {"--suggestions", integer_arg(ctx.params, "suggestions", 1, 32)});
-    if (ctx.params.contains("rounds")) args.insert(args.end(), {"--rounds", integer_arg(ctx.params, "rounds", 1, 100)});
-    if (ctx.params.contains("seed")) args.insert(args.end(), {"--seed", integer_arg(ctx.params, "seed", 0, 1 << 30)});
+    if (ctx.params.contains("suggestions"))
+        args.insert(args.end(), {"--suggestions", integer_arg(ctx.params, "suggestions", 1, 32)});
+    if (ctx.params.contains("rounds"))
+        args.insert(args.end(), {"--rounds", integer_arg(ctx.params, "rounds", 1, 100)});
+    if (ctx.params.contains("seed"))
+        args.insert(args.end(), {"--seed", integer_arg(ctx.params, "seed", 0, 1 << 30)});
     ctx.run(args);
     return ctx.read_output_json("report.json");
 }
@@ -42,8 +47,11 @@ Json run_furniture_job(JobContext& ctx) {
 }  // namespace
 
 void register_jobs_furniture(Registry& r) {
-    r.add({"furniture", "Furniture", run_furniture_job,
-           Json{{"board", "2500x1250"}, {"suggestions", 4}, {"rounds", 2}}, {"furniture/bookshelf.json"}});
+    r.add({"furniture",
+           "Furniture",
+           run_furniture_job,
+           Json{{"board", "2500x1250"}, {"suggestions", 4}, {"rounds", 2}},
+           {"furniture/bookshelf.json"}});
 }
 
 }  // namespace fab::server

@@ -14,11 +14,13 @@ Json run_mechanism_job(JobContext& ctx) {
         if (scene.empty()) scene = ctx.first_input(ext);
     if (scene.empty()) {
         if (!ctx.params.contains("scene") || !ctx.params["scene"].is_object())
-            throw InputError("params", "give 'scene' (an object) or upload a .json/.phn/.phz scene");
+            throw InputError("params",
+                             "give 'scene' (an object) or upload a .json/.phn/.phz scene");
         scene = ctx.write_input_json("scene.json", ctx.params["scene"]);
     }
     std::string out = ctx.output_dir.string();
-    std::vector<std::string> args = {"mechanism", scene, "-o", out, "--report", out + "/report.json"};
+    std::vector<std::string> args = {"mechanism", scene,      "-o",
+                                     out,         "--report", out + "/report.json"};
     if (ctx.params.contains("fit")) {
         if (!ctx.params["fit"].is_number() || ctx.params["fit"].get<double>() <= 0)
             throw InputError("params", "'fit' must be a positive number of mm");
@@ -31,7 +33,10 @@ Json run_mechanism_job(JobContext& ctx) {
 }  // namespace
 
 void register_jobs_mechanism(Registry& r) {
-    r.add({"mechanism", "Mechanism", run_mechanism_job, Json{{"fit", 150}},
+    r.add({"mechanism",
+           "Mechanism",
+           run_mechanism_job,
+           Json{{"fit", 150}},
            {"mechanism/fourbar.json", "mechanism/crank_slider.json"}});
 }
 

@@ -37,10 +37,13 @@ Json run_shelf_edit_job(JobContext& ctx) {
     }
     const Json& moves = ctx.params.value("moves", Json::array());
     if (!moves.is_array() || moves.empty())
-        throw InputError("params", "'moves' must be a non-empty array of \"PLANK.AXIS=DELTA\" strings");
+        throw InputError("params",
+                         "'moves' must be a non-empty array of \"PLANK.AXIS=DELTA\" strings");
     std::string out = ctx.output_dir.string();
-    std::vector<std::string> args = {"shelf-edit", shelf, "-o", out + "/shelf.json", "--png",
-                                     out + "/views.png", "--report", out + "/report.json"};
+    std::vector<std::string> args = {"shelf-edit", shelf,
+                                     "-o",         out + "/shelf.json",
+                                     "--png",      out + "/views.png",
+                                     "--report",   out + "/report.json"};
     for (const Json& m : moves) {
         if (!m.is_string()) throw InputError("params", "'moves' entries must be strings");
         args.insert(args.end(), {"--move", m.get<std::string>()});

@@ -29,15 +29,18 @@ Json run_slice_job(JobContext& ctx) {
     std::vector<std::string> meshes;
     for (const std::string& name : ctx.inputs)
         if (is_mesh(name)) meshes.push_back(ctx.input(name).string());
-    if (meshes.empty()) throw InputError("params", "upload at least one mesh (.stl, .obj, .3mf, .amf)");
+    if (meshes.empty())
+        throw InputError("params", "upload at least one mesh (.stl, .obj, .3mf, .amf)");
     const Json extruders = ctx.params.value("extruders", Json::array());
-    if (!extruders.is_array()) throw InputError("params", "'extruders' must be an array of integers");
+    if (!extruders.is_array())
+        throw InputError("params", "'extruders' must be an array of integers");
     std::string out = ctx.output_dir.string();
     std::vector<std::string> args = {"slice"};
     for (size_t k = 0; k < meshes.size(); ++k) {
         std::string arg = meshes[k];
         if (k < extruders.size()) {
-            if (!extruders[k].is_number_integer() || extruders[k].get<int>() < 1 || extruders[k].get<int>() > 16)
+            if (!extruders[k].is_number_integer() || extruders[k].get<int>() < 1 ||
+                extruders[k].get<int>() > 16)
                 throw InputError("params", "'extruders' entries must be integers in [1, 16]");
             arg += ":" + std::to_string(extruders[k].get<int>());
         }
@@ -46,9 +49,11 @@ Json run_slice_job(JobContext& ctx) {
     args.insert(args.end(), {"-o", out + "/out.gcode", "--report", out + "/report.json"});
     const Json settings = ctx.params.value("settings", Json::object());
     if (!settings.is_object()) throw InputError("params", "'settings' must be an object");
-    for (const auto& [key, value] : settings.items()) args.insert(args.end(), {"--set", key + "=" + setting_text(value)});
+    for (const auto& [key, value] : settings.items())
+        args.insert(args.end(), {"--set", key + "=" + setting_text(value)});
     if (ctx.params.value("clean_color", false)) args.push_back("--clean-color");
-    if (ctx.params.contains("date")) args.insert(args.end(), {"--date", ctx.params["date"].get<std::string>()});
+    if (ctx.params.contains("date"))
+        args.insert(args.end(), {"--date", ctx.params["date"].get<std::string>()});
     ctx.run(args);
     return ctx.read_output_json("report.json");
 }
@@ -56,7 +61,9 @@ Json run_slice_job(JobContext& ctx) {
 }  // namespace
 
 void register_jobs_slicer(Registry& r) {
-    r.add({"slice", "Slice", run_slice_job,
+    r.add({"slice",
+           "Slice",
+           run_slice_job,
            Json{{"settings", {{"layer_height", 0.2}, {"fill_density", "20%"}, {"perimeters", 2}}}},
            {"slice/dual_checker_a.stl", "slice/dual_checker_b.stl"}});
 }

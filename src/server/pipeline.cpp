@@ -11,7 +11,8 @@ int JobContext::run(const std::vector<std::string>& args) const {
 
 std::string JobContext::first_input(const std::string& ext) const {
     for (const std::string& name : inputs)
-        if (name.size() >= ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0)
+        if (name.size() >= ext.size() &&
+            name.compare(name.size() - ext.size(), ext.size(), ext) == 0)
             return input(name).string();
     return "";
 }

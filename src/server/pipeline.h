@@ -16,10 +16,10 @@ namespace fab::server {
 // Everything a job function may use. It runs in a child process of the server (see
 // job_runner.h): it may throw, crash or run out of memory without harming the server.
 struct JobContext {
-    Json params;                            // the request's "params" object
-    std::filesystem::path input_dir;        // uploads (sanitised names) and example files
-    std::vector<std::string> inputs;        // file names in input_dir, in upload order
-    std::filesystem::path output_dir;       // every file written here is downloadable
+    Json params;                       // the request's "params" object
+    std::filesystem::path input_dir;   // uploads (sanitised names) and example files
+    std::vector<std::string> inputs;   // file names in input_dir, in upload order
+    std::filesystem::path output_dir;  // every file written here is downloadable
     std::function<void(double fraction, const std::string& note)> progress;
     std::function<void(const Json& preview)> preview;  // live partial result for the page
     // Runs `fabsynth ARGS...` in this process (the CLI's own code path, so downloads match the
@@ -41,15 +41,15 @@ struct JobContext {
 using PipelineFn = std::function<Json(JobContext&)>;
 
 struct Pipeline {
-    std::string name;     // URL segment: POST /api/<name>
-    std::string title;    // tab title
+    std::string name;   // URL segment: POST /api/<name>
+    std::string title;  // tab title
     PipelineFn run;
-    Json example_params = Json::object();   // what "Load example" fills in
+    Json example_params = Json::object();    // what "Load example" fills in
     std::vector<std::string> example_files;  // relative to the examples dir, copied into in/
 };
 
 class Registry {
-public:
+  public:
     void add(Pipeline p) { pipelines_[p.name] = std::move(p); }
     const Pipeline* find(const std::string& name) const {
         auto it = pipelines_.find(name);
@@ -57,7 +57,7 @@ public:
     }
     const std::map<std::string, Pipeline>& all() const { return pipelines_; }
 
-private:
+  private:
     std::map<std::string, Pipeline> pipelines_;
 };
 

@@ -32,14 +32,14 @@ bool is_wildcard_address(const std::string& host);  // 0.0.0.0, ::
 // the loopback names with the bound port; on a specific address only that address; on a wildcard
 // bind any host (a token is mandatory there, so a rebinding page cannot authenticate).
 class HostPolicy {
-public:
+  public:
     HostPolicy(std::string bound_host, int port);
     bool host_allowed(const std::string& host_header) const;
     // An absent Origin (non-browser clients, same-origin GET) is allowed; a present one must be
     // http://<an allowed host>.
     bool origin_allowed(const std::string& origin_header) const;
 
-private:
+  private:
     std::string bound_;
     int port_;
 };

@@ -18,8 +18,12 @@ namespace fab::server {
 
 namespace fs = std::filesystem;
 
-fs::path default_web_dir() { return FABSYNTH_WEB_DIR; }
-fs::path default_examples_dir() { return FABSYNTH_EXAMPLES_DIR; }
+fs::path default_web_dir() {
+    return FABSYNTH_WEB_DIR;
+}
+fs::path default_examples_dir() {
+    return FABSYNTH_EXAMPLES_DIR;
+}
 
 void validate(const ServerOptions& o) {
     if (o.port < 0 || o.port > 65535) throw InputError("", "--port must be in 0..65535");
@@ -68,13 +72,18 @@ const char* mime_for(const fs::path& p) {
     return "application/octet-stream";
 }
 
-std::string not_in_build(const std::string& pipeline) { return "'" + pipeline + "' is not in this build"; }
+std::string not_in_build(const std::string& pipeline) {
+    return "'" + pipeline + "' is not in this build";
+}
 
 }  // namespace
 
 struct Server::Impl {
     Impl(const Registry& r, ServerOptions o)
-        : registry(r), options(std::move(o)), policy(options.host, options.port), manager(r, options.jobs) {}
+        : registry(r),
+          options(std::move(o)),
+          policy(options.host, options.port),
+          manager(r, options.jobs) {}
 
     const Registry& registry;
     ServerOptions options;
@@ -89,7 +98,8 @@ struct Server::Impl {
         if (options.token.empty()) return true;
         std::string auth = req.get_header_value("Authorization");
         const std::string bearer = "Bearer ";
-        if (auth.rfind(bearer, 0) == 0 && constant_time_equal(auth.substr(bearer.size()), options.token))
+        if (auth.rfind(bearer, 0) == 0 &&
+            constant_time_equal(auth.substr(bearer.size()), options.token))
             return true;
         if (req.has_header("X-Fabsynth-Token") &&
             constant_time_equal(req.get_header_value("X-Fabsynth-Token"), options.token))
@@ -101,12 +111,15 @@ struct Server::Impl {
     httplib::Server::HandlerResponse guard(const httplib::Request& req, httplib::Response& res) {
         using HR = httplib::Server::HandlerResponse;
         if (!policy.host_allowed(req.get_header_value("Host"))) {
-            send_error(res, 403, "Host header '" + req.get_header_value("Host") +
-                                     "' does not name this server (DNS rebinding protection)");
+            send_error(res, 403,
+                       "Host header '" + req.get_header_value("Host") +
+                           "' does not name this server (DNS rebinding protection)");
             return HR::Handled;
         }
         if (!policy.origin_allowed(req.get_header_value("Origin"))) {
-            send_error(res, 403, "cross-origin request from '" + req.get_header_value("Origin") + "' refused");
+            send_error(
+                res, 403,
+                "cross-origin request from '" + req.get_header_value("Origin") + "' refused");
             return HR::Handled;
         }
         if (!token_ok(req)) {
@@ -117,15 +130,17 @@ struct Server::Impl {
                 res.set_redirect(req.path, 303);
                 return HR::Handled;
             }
-            send_error(res, 401, "this server needs its token (open /?token=T once, or send "
-                                 "'Authorization: Bearer T')");
+            send_error(res, 401,
+                       "this server needs its token (open /?token=T once, or send "
+                       "'Authorization: Bearer T')");
             return HR::Handled;
         }
         bool safe = req.method == "GET" || req.method == "HEAD" || req.method == "OPTIONS";
         if (!safe) {
             bool bearer = !options.token.empty() && req.has_header("Authorization");
             if (!bearer && !constant_time_equal(req.get_header_value("X-CSRF-Token"), csrf)) {
-                send_error(res, 403, "missing or wrong X-CSRF-Token header (GET /api/session gives it)");
+                send_error(res, 403,
+                           "missing or wrong X-CSRF-Token header (GET /api/session gives it)");
                 return HR::Handled;
             }
         }
@@ -149,8 +164,8 @@ struct Server::Impl {
         if (!registry.find(pipeline)) {
             bool known = std::find(known_pipelines().begin(), known_pipelines().end(), pipeline) !=
                          known_pipelines().end();
-            send_error(res, 404, known ? not_in_build(pipeline)
-                                       : "no pipeline named '" + pipeline + "'");
+            send_error(res, 404,
+                       known ? not_in_build(pipeline) : "no pipeline named '" + pipeline + "'");
             return;
         }
         Json params = Json::object();
@@ -169,17 +184,21 @@ struct Server::Impl {
         } else {
             std::string type = req.get_header_value("Content-Type");
             if (type.rfind("application/json", 0) != 0)
-                throw RequestError(415, "send application/json or multipart/form-data, not '" + type + "'");
+                throw RequestError(
+                    415, "send application/json or multipart/form-data, not '" + type + "'");
             Json body = parse_body_json(req.body, "the request body");
-            if (!body.is_object()) throw RequestError(400, "the request body must be a JSON object");
+            if (!body.is_object())
+                throw RequestError(400, "the request body must be a JSON object");
             if (body.contains("params")) params = body["params"];
             if (body.contains("example")) {
-                if (!body["example"].is_boolean()) throw RequestError(400, "'example' must be true or false");
+                if (!body["example"].is_boolean())
+                    throw RequestError(400, "'example' must be true or false");
                 example = body["example"].get<bool>();
             }
         }
         std::string id = manager.submit(pipeline, params, uploads, example);
-        if (options.log_requests) std::fprintf(stderr, "serve: job %s (%s) queued\n", id.c_str(), pipeline.c_str());
+        if (options.log_requests)
+            std::fprintf(stderr, "serve: job %s (%s) queued\n", id.c_str(), pipeline.c_str());
         send_json(res, 202, {{"id", id}, {"status", "queued"}, {"url", "/api/jobs/" + id}});
     }
 
@@ -188,7 +207,8 @@ struct Server::Impl {
         try {
             return Json::parse(text);
         } catch (const Json::parse_error& e) {
-            throw RequestError(400, what + " is not valid JSON (error at byte " + std::to_string(e.byte) + ")");
+            throw RequestError(
+                400, what + " is not valid JSON (error at byte " + std::to_string(e.byte) + ")");
         }
     }
 
@@ -198,7 +218,8 @@ struct Server::Impl {
         if (!dir) throw RequestError(404, "no job " + id);
         auto path = resolve_inside(*dir, rel);
         std::error_code ec;
-        if (!path || !fs::is_regular_file(*path, ec)) throw RequestError(404, "no output file '" + rel + "'");
+        if (!path || !fs::is_regular_file(*path, ec))
+            throw RequestError(404, "no output file '" + rel + "'");
         std::string bytes;
         try {
             bytes = fab::read_file(path->string());
@@ -216,20 +237,23 @@ struct Server::Impl {
         if (!manager.describe(id)) throw RequestError(404, "no job " + id);
         auto version = std::make_shared<long>(-2);
         res.set_header("Cache-Control", "no-store");
-        res.set_chunked_content_provider("text/event-stream", [this, id, version](size_t, httplib::DataSink& sink) {
-            if (*version != -2) *version = manager.wait_change(id, *version, std::chrono::seconds(10));
-            auto d = manager.describe(id);
-            if (!d) {
-                sink.done();
+        res.set_chunked_content_provider(
+            "text/event-stream", [this, id, version](size_t, httplib::DataSink& sink) {
+                if (*version != -2)
+                    *version = manager.wait_change(id, *version, std::chrono::seconds(10));
+                auto d = manager.describe(id);
+                if (!d) {
+                    sink.done();
+                    return true;
+                }
+                *version = (*d)["version"].get<long>();
+                std::string msg =
+                    "data: " + d->dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
+                if (!sink.write(msg.data(), msg.size())) return false;
+                std::string status = (*d)["status"];
+                if (status != "queued" && status != "running") sink.done();
                 return true;
-            }
-            *version = (*d)["version"].get<long>();
-            std::string msg = "data: " + d->dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
-            if (!sink.write(msg.data(), msg.size())) return false;
-            std::string status = (*d)["status"];
-            if (status != "queued" && status != "running") sink.done();
-            return true;
-        });
+            });
     }
 
     // Runs a handler, turning RequestError into its status and anything else into 500.
@@ -250,45 +274,53 @@ struct Server::Impl {
 
     void routes() {
         http.Get("/api/session", wrap([this](const httplib::Request&, httplib::Response& res) {
-            Json j = pipelines_json();
-            j["csrf"] = csrf;
-            j["version"] = FABSYNTH_VERSION;
-            j["limits"] = {{"max_body_mb", options.max_body_mb},
-                           {"job_seconds", options.jobs.limits.seconds},
-                           {"job_memory_mb", options.jobs.limits.memory_mb}};
-            send_json(res, 200, j);
-        }));
+                     Json j = pipelines_json();
+                     j["csrf"] = csrf;
+                     j["version"] = FABSYNTH_VERSION;
+                     j["limits"] = {{"max_body_mb", options.max_body_mb},
+                                    {"job_seconds", options.jobs.limits.seconds},
+                                    {"job_memory_mb", options.jobs.limits.memory_mb}};
+                     send_json(res, 200, j);
+                 }));
         http.Get("/api/pipelines", wrap([this](const httplib::Request&, httplib::Response& res) {
-            send_json(res, 200, pipelines_json());
-        }));
-        http.Get(R"(/api/examples/(.+))", wrap([this](const httplib::Request& req, httplib::Response& res) {
-            auto path = resolve_inside(options.jobs.examples_dir, std::string(req.matches[1]));
-            std::error_code ec;
-            if (!path || !fs::is_regular_file(*path, ec))
-                throw RequestError(404, "no example '" + std::string(req.matches[1]) + "'");
-            res.set_content(fab::read_file(path->string()), mime_for(*path));
-        }));
+                     send_json(res, 200, pipelines_json());
+                 }));
+        http.Get(
+            R"(/api/examples/(.+))",
+            wrap([this](const httplib::Request& req, httplib::Response& res) {
+                auto path = resolve_inside(options.jobs.examples_dir, std::string(req.matches[1]));
+                std::error_code ec;
+                if (!path || !fs::is_regular_file(*path, ec))
+                    throw RequestError(404, "no example '" + std::string(req.matches[1]) + "'");
+                res.set_content(fab::read_file(path->string()), mime_for(*path));
+            }));
         http.Get("/api/jobs", wrap([this](const httplib::Request&, httplib::Response& res) {
-            send_json(res, 200, {{"jobs", manager.list()}});
-        }));
-        http.Get(R"(/api/jobs/([^/]+))", wrap([this](const httplib::Request& req, httplib::Response& res) {
-            auto d = manager.describe(req.matches[1]);
-            if (!d) throw RequestError(404, "no job " + std::string(req.matches[1]));
-            send_json(res, 200, *d);
-        }));
-        http.Get(R"(/api/jobs/([^/]+)/events)", wrap([this](const httplib::Request& req, httplib::Response& res) {
-            events(res, req.matches[1]);
-        }));
-        http.Get(R"(/api/jobs/([^/]+)/files/(.+))", wrap([this](const httplib::Request& req, httplib::Response& res) {
-            send_file(req, res, req.matches[1], req.matches[2]);
-        }));
-        http.Post(R"(/api/jobs/([^/]+)/cancel)", wrap([this](const httplib::Request& req, httplib::Response& res) {
-            if (!manager.cancel(req.matches[1])) throw RequestError(404, "no job " + std::string(req.matches[1]));
-            send_json(res, 200, *manager.describe(req.matches[1]));
-        }));
-        http.Post(R"(/api/([a-z0-9-]+))", wrap([this](const httplib::Request& req, httplib::Response& res) {
-            submit(req, res, req.matches[1]);
-        }));
+                     send_json(res, 200, {{"jobs", manager.list()}});
+                 }));
+        http.Get(R"(/api/jobs/([^/]+))",
+                 wrap([this](const httplib::Request& req, httplib::Response& res) {
+                     auto d = manager.describe(req.matches[1]);
+                     if (!d) throw RequestError(404, "no job " + std::string(req.matches[1]));
+                     send_json(res, 200, *d);
+                 }));
+        http.Get(R"(/api/jobs/([^/]+)/events)",
+                 wrap([this](const httplib::Request& req, httplib::Response& res) {
+                     events(res, req.matches[1]);
+                 }));
+        http.Get(R"(/api/jobs/([^/]+)/files/(.+))",
+                 wrap([this](const httplib::Request& req, httplib::Response& res) {
+                     send_file(req, res, req.matches[1], req.matches[2]);
+                 }));
+        http.Post(R"(/api/jobs/([^/]+)/cancel)",
+                  wrap([this](const httplib::Request& req, httplib::Response& res) {
+                      if (!manager.cancel(req.matches[1]))
+                          throw RequestError(404, "no job " + std::string(req.matches[1]));
+                      send_json(res, 200, *manager.describe(req.matches[1]));
+                  }));
+        http.Post(R"(/api/([a-z0-9-]+))",
+                  wrap([this](const httplib::Request& req, httplib::Response& res) {
+                      submit(req, res, req.matches[1]);
+                  }));
         http.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
             if (!res.body.empty()) return;
             std::string msg = res.status == 413   ? "request body too large"
@@ -296,16 +328,17 @@ struct Server::Impl {
                                                   : "HTTP " + std::to_string(res.status);
             send_error(res, res.status, msg);
         });
-        http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-            std::string what = "unknown";
-            try {
-                std::rethrow_exception(ep);
-            } catch (const std::exception& e) {
-                what = e.what();
-            } catch (...) {
-            }
-            send_error(res, 500, "internal error: " + what);
-        });
+        http.set_exception_handler(
+            [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+                std::string what = "unknown";
+                try {
+                    std::rethrow_exception(ep);
+                } catch (const std::exception& e) {
+                    what = e.what();
+                } catch (...) {
+                }
+                send_error(res, 500, "internal error: " + what);
+            });
     }
 };
 
@@ -313,7 +346,9 @@ Server::Server(const Registry& registry, ServerOptions options) {
     validate(options);
     impl_ = std::make_unique<Impl>(registry, std::move(options));
     Impl& s = *impl_;
-    s.http.new_task_queue = [n = s.options.http_threads] { return new httplib::ThreadPool(std::max(2, n)); };
+    s.http.new_task_queue = [n = s.options.http_threads] {
+        return new httplib::ThreadPool(std::max(2, n));
+    };
     s.http.set_payload_max_length(s.options.max_body_mb << 20);
     s.http.set_read_timeout(30);
     s.http.set_default_headers({{"X-Content-Type-Options", "nosniff"},
@@ -323,26 +358,30 @@ Server::Server(const Registry& registry, ServerOptions options) {
                                  "default-src 'self'; img-src 'self' data: blob:; style-src 'self' "
                                  "'unsafe-inline'; frame-ancestors 'none'; base-uri 'none'; "
                                  "form-action 'self'"}});
-    s.http.set_pre_routing_handler([&s](const httplib::Request& req, httplib::Response& res) {
-        return s.guard(req, res);
-    });
+    s.http.set_pre_routing_handler(
+        [&s](const httplib::Request& req, httplib::Response& res) { return s.guard(req, res); });
     if (s.options.log_requests)
         s.http.set_logger([](const httplib::Request& req, const httplib::Response& res) {
-            std::fprintf(stderr, "serve: %s %s -> %d\n", req.method.c_str(), req.path.c_str(), res.status);
+            std::fprintf(stderr, "serve: %s %s -> %d\n", req.method.c_str(), req.path.c_str(),
+                         res.status);
         });
     s.routes();
     if (!s.options.web_dir.empty() && !s.http.set_mount_point("/", s.options.web_dir.string()))
         throw InputError(s.options.web_dir.string(), "web directory not found");
 }
 
-Server::~Server() { stop(); }
+Server::~Server() {
+    stop();
+}
 
 int Server::bind() {
     Impl& s = *impl_;
-    int port = s.options.port == 0 ? s.http.bind_to_any_port(s.options.host)
-                                   : (s.http.bind_to_port(s.options.host, s.options.port) ? s.options.port : -1);
+    int port = s.options.port == 0
+                   ? s.http.bind_to_any_port(s.options.host)
+                   : (s.http.bind_to_port(s.options.host, s.options.port) ? s.options.port : -1);
     if (port < 0)
-        throw std::runtime_error("cannot listen on " + s.options.host + ":" + std::to_string(s.options.port) +
+        throw std::runtime_error("cannot listen on " + s.options.host + ":" +
+                                 std::to_string(s.options.port) +
                                  " (in use, or not an address of this machine)");
     s.bound_port = port;
     s.policy = HostPolicy(s.options.host, port);
@@ -364,7 +403,11 @@ void Server::stop() {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
     impl_->http.stop();
 }
-const std::string& Server::csrf_token() const { return impl_->csrf; }
-JobManager& Server::jobs() { return impl_->manager; }
+const std::string& Server::csrf_token() const {
+    return impl_->csrf;
+}
+JobManager& Server::jobs() {
+    return impl_->manager;
+}
 
 }  // namespace fab::server

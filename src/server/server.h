@@ -39,7 +39,7 @@ struct ServerOptions {
 void validate(const ServerOptions& options);
 
 class Server {
-public:
+  public:
     Server(const Registry& registry, ServerOptions options);
     ~Server();
     Server(const Server&) = delete;
@@ -51,7 +51,7 @@ public:
     const std::string& csrf_token() const;
     JobManager& jobs();
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -62,7 +62,9 @@ TEST(JobRunner, ExceptionsBecomeErrorsWithKinds) {
     EXPECT_EQ(a.error_kind, "internal");
     EXPECT_EQ(a.error, "internal error: kaput");
     RunOutcome b = run_isolated(
-        [](JobContext&) -> fab::Json { throw fab::InputError("plate.json", "field 'nelx': expected a number"); },
+        [](JobContext&) -> fab::Json {
+            throw fab::InputError("plate.json", "field 'nelx': expected a number");
+        },
         ctx, {}, {});
     EXPECT_EQ(b.error_kind, "input");
     EXPECT_EQ(b.error, "plate.json: field 'nelx': expected a number");
@@ -115,7 +117,9 @@ TEST(JobRunner, CancelStopsARunningJob) {
     JobContext ctx = make_context();
     RunEvents ev;
     auto t0 = std::chrono::steady_clock::now();
-    ev.cancelled = [&] { return std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(200); };
+    ev.cancelled = [&] {
+        return std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(200);
+    };
     RunOutcome out = run_isolated(
         [](JobContext&) -> fab::Json {
             std::this_thread::sleep_for(std::chrono::seconds(20));
@@ -155,7 +159,9 @@ TEST(JobRunner, ProgressBarsOnStderrBecomeProgressAndOtherTextTheLog) {
 TEST(ParseProgressLine, ReadsTheCoreProgressFormat) {
     double f = -1;
     std::string note;
-    ASSERT_TRUE(parse_progress_line("slicing            [#########.....................]  30%    1.2s layer 12\x1b[K", f, note));
+    ASSERT_TRUE(parse_progress_line(
+        "slicing            [#########.....................]  30%    1.2s layer 12\x1b[K", f,
+        note));
     EXPECT_DOUBLE_EQ(f, 0.30);
     EXPECT_EQ(note, "slicing: layer 12");
     EXPECT_FALSE(parse_progress_line("warning: [x] 5% of faces flipped", f, note));

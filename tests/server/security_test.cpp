@@ -38,7 +38,7 @@ TEST(SanitizeUploadName, CapsLengthKeepingExtension) {
 }
 
 class ResolveInside : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         root = fs::temp_directory_path() / ("fab_resolve_" + random_hex(4));
         fs::create_directories(root / "out/sub");

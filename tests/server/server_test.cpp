@@ -19,7 +19,9 @@ namespace {
 
 Registry fake_registry() {
     Registry r;
-    r.add({"fake", "Fake", [](JobContext& c) {
+    r.add({"fake",
+           "Fake",
+           [](JobContext& c) {
                std::string text = c.params.value("text", "");
                if (text == "bad") throw fab::InputError("params", "text must not be 'bad'");
                c.progress(0.5, "half way");
@@ -32,18 +34,27 @@ Registry fake_registry() {
                }
                return Json{{"length", text.size()}, {"inputs", c.inputs}};
            },
-           Json{{"text", "hello"}}, {}});
-    r.add({"boom", "Boom", [](JobContext&) -> Json { throw std::runtime_error("the pipeline exploded"); }, {}, {}});
+           Json{{"text", "hello"}},
+           {}});
+    r.add({"boom",
+           "Boom",
+           [](JobContext&) -> Json { throw std::runtime_error("the pipeline exploded"); },
+           {},
+           {}});
     r.add({"crash", "Crash", [](JobContext&) -> Json { std::abort(); }, {}, {}});
-    r.add({"sleepy", "Sleepy", [](JobContext&) -> Json {
+    r.add({"sleepy",
+           "Sleepy",
+           [](JobContext&) -> Json {
                std::this_thread::sleep_for(std::chrono::seconds(30));
                return {};
-           }, {}, {}});
+           },
+           {},
+           {}});
     return r;
 }
 
 class ServerTest : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override { start({}); }
     void TearDown() override { shutdown(); }
 
@@ -144,8 +155,9 @@ TEST_F(ServerTest, DownloadsCannotLeaveTheJobDirectory) {
     std::string id = submit("fake", {{"text", "x"}});
     ASSERT_EQ(wait_finished(id)["status"], "done");
     std::ofstream(workdir / "jobs" / id / "params_copy.txt") << "outside out/";
-    for (const char* evil : {"/files/../params.json", "/files/..%2Fparams.json", "/files/%2E%2E/params.json",
-                             "/files/sub/..%2F..%2Fparams.json", "/files/..%5Cparams.json"}) {
+    for (const char* evil :
+         {"/files/../params.json", "/files/..%2Fparams.json", "/files/%2E%2E/params.json",
+          "/files/sub/..%2F..%2Fparams.json", "/files/..%5Cparams.json"}) {
         auto r = client->Get(("/api/jobs/" + id + evil).c_str());
         ASSERT_TRUE(r);
         EXPECT_EQ(r->status, 404) << evil << " → " << r->body;
@@ -180,7 +192,8 @@ TEST_F(ServerTest, MalformedRequestsGet400WithAMessage) {
     auto bad_json = client->Post("/api/fake", csrf(), "{\"params\": {", "application/json");
     ASSERT_TRUE(bad_json);
     EXPECT_EQ(bad_json->status, 400);
-    EXPECT_EQ(Json::parse(bad_json->body)["error"], "the request body is not valid JSON (error at byte 13)");
+    EXPECT_EQ(Json::parse(bad_json->body)["error"],
+              "the request body is not valid JSON (error at byte 13)");
     auto not_object = client->Post("/api/fake", csrf(), R"({"params": [1,2]})", "application/json");
     EXPECT_EQ(not_object->status, 400);
     EXPECT_EQ(Json::parse(not_object->body)["error"], "'params' must be a JSON object");
@@ -188,7 +201,8 @@ TEST_F(ServerTest, MalformedRequestsGet400WithAMessage) {
     EXPECT_EQ(bad_flag->status, 400);
     auto wrong_type = client->Post("/api/fake", csrf(), "text=1", "text/plain");
     EXPECT_EQ(wrong_type->status, 415);
-    auto bad_name = client->Post("/api/fake", csrf(), httplib::MultipartFormDataItems{{"f", "x", "..", ""}});
+    auto bad_name =
+        client->Post("/api/fake", csrf(), httplib::MultipartFormDataItems{{"f", "x", "..", ""}});
     EXPECT_EQ(bad_name->status, 400);
     EXPECT_EQ(Json::parse(bad_name->body)["error"], "bad upload file name '..'");
     auto no_job = client->Get("/api/jobs/0123456789abcdef");
@@ -225,7 +239,8 @@ TEST_F(ServerTest, FailingAndCrashingJobsLeaveTheServerAnswering) {
 
 TEST_F(ServerTest, ConcurrentJobsRunInTheirOwnDirectories) {
     std::vector<std::string> ids;
-    for (int k = 0; k < 4; ++k) ids.push_back(submit("fake", {{"text", "job" + std::to_string(k)}}));
+    for (int k = 0; k < 4; ++k)
+        ids.push_back(submit("fake", {{"text", "job" + std::to_string(k)}}));
     for (int k = 0; k < 4; ++k) {
         Json j = wait_finished(ids[k]);
         ASSERT_EQ(j["status"], "done");
@@ -265,11 +280,13 @@ TEST_F(ServerTest, StateChangingRequestsNeedTheCsrfToken) {
 }
 
 TEST_F(ServerTest, ForeignHostAndOriginAreRefused) {
-    auto rebinding = client->Get("/api/session", {{"Host", "evil.example:" + std::to_string(port)}});
+    auto rebinding =
+        client->Get("/api/session", {{"Host", "evil.example:" + std::to_string(port)}});
     ASSERT_TRUE(rebinding);
     EXPECT_EQ(rebinding->status, 403);
-    auto cross = client->Post("/api/fake", {{"Origin", "http://evil.example"}, {"X-CSRF-Token", server->csrf_token()}},
-                              "{}", "application/json");
+    auto cross = client->Post(
+        "/api/fake", {{"Origin", "http://evil.example"}, {"X-CSRF-Token", server->csrf_token()}},
+        "{}", "application/json");
     EXPECT_EQ(cross->status, 403);
     auto same = client->Post("/api/fake",
                              {{"Origin", "http://localhost:" + std::to_string(port)},
@@ -287,7 +304,8 @@ TEST_F(ServerTest, TokenIsRequiredEverywhereWhenSet) {
     EXPECT_EQ(wrong->status, 401);
     auto right = client->Get("/api/session", {{"Authorization", "Bearer correct-horse-battery"}});
     EXPECT_EQ(right->status, 200);
-    auto cookie = client->Get("/api/session", {{"Cookie", "a=b; fabsynth_token=correct-horse-battery"}});
+    auto cookie =
+        client->Get("/api/session", {{"Cookie", "a=b; fabsynth_token=correct-horse-battery"}});
     EXPECT_EQ(cookie->status, 200);
     auto login = client->Get("/?token=correct-horse-battery");
     EXPECT_EQ(login->status, 303);
