@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -36,6 +37,16 @@ void send_event(const Json& j) {
     write_all(kEventFd, j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n");
 }
 
+// "…/jobs/<id>/in/problem.json: …" → "problem.json: …": the user knows the file by its name.
+std::string without_job_dirs(std::string text, const JobContext& ctx) {
+    for (const auto& dir : {ctx.input_dir, ctx.output_dir}) {
+        const std::string prefix = dir.string() + "/";
+        for (size_t at; !dir.empty() && (at = text.find(prefix)) != std::string::npos;)
+            text.erase(at, prefix.size());
+    }
+    return text;
+}
+
 [[noreturn]] void child_main(const PipelineFn& fn, JobContext ctx, const JobLimits& limits,
                              int event_fd, int log_fd) {
     ::setpgid(0, 0);
@@ -50,7 +61,9 @@ void send_event(const Json& j) {
         rlimit as{bytes, bytes};
         ::setrlimit(RLIMIT_AS, &as);
     }
-    rlim_t cpu = static_cast<rlim_t>(limits.seconds) + 2;
+    // CPU time adds up over threads: allow every core busy for the whole wall-clock limit.
+    long cores = std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN));
+    rlim_t cpu = static_cast<rlim_t>(limits.seconds * double(cores)) + 2;
     rlimit cpu_limit{cpu, cpu + 2};
     ::setrlimit(RLIMIT_CPU, &cpu_limit);
     set_progress_mode(ProgressMode::Always);
@@ -65,7 +78,7 @@ void send_event(const Json& j) {
         send_event({{"result", figures.is_null() ? Json::object() : figures}});
         code = 0;
     } catch (const InputError& e) {
-        send_event({{"error", e.line()}, {"kind", "input"}});
+        send_event({{"error", without_job_dirs(e.line(), ctx)}, {"kind", "input"}});
     } catch (const NotAvailable& e) {
         send_event({{"error", e.what()}, {"kind", "unavailable"}});
     } catch (const std::bad_alloc&) {

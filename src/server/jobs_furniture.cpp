@@ -38,6 +38,17 @@ Json run_furniture_job(JobContext& ctx) {
         args.insert(args.end(), {"--suggestions", integer_arg(ctx.params, "suggestions", 1, 32)});
     if (ctx.params.contains("rounds"))
         args.insert(args.end(), {"--rounds", integer_arg(ctx.params, "rounds", 1, 100)});
+    if (ctx.params.contains("explorations"))
+        args.insert(args.end(), {"--explorations", integer_arg(ctx.params, "explorations", 1, 16)});
+    if (ctx.params.contains("iterations"))
+        args.insert(args.end(), {"--iterations", integer_arg(ctx.params, "iterations", 1, 100)});
+    if (ctx.params.contains("resolution")) {
+        const Json& v = ctx.params["resolution"];
+        if (!v.is_number() || v.get<double>() < 0.1 || v.get<double>() > 50)
+            throw InputError("params",
+                             "'resolution' must be a number of mm per pixel in [0.1, 50]");
+        args.insert(args.end(), {"--resolution", v.dump()});
+    }
     if (ctx.params.contains("seed"))
         args.insert(args.end(), {"--seed", integer_arg(ctx.params, "seed", 0, 1 << 30)});
     ctx.run(args);
@@ -50,7 +61,12 @@ void register_jobs_furniture(Registry& r) {
     r.add({"furniture",
            "Furniture",
            run_furniture_job,
-           Json{{"board", "2500x1250"}, {"suggestions", 4}, {"rounds", 2}},
+           Json{{"board", "2500x1250"},
+                {"suggestions", 4},
+                {"rounds", 2},
+                {"explorations", 2},
+                {"iterations", 2},
+                {"resolution", 5}},
            {"furniture/bookshelf.json"}});
 }
 

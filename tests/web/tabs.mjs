@@ -99,7 +99,8 @@ export const tabTests = {
     const before = Number(await figure(env, panel, 'usage_before')), after = Number(await figure(env, panel, 'usage_after'));
     check('furniture: usage figures shown', before > 0 && after >= before, `${before} → ${after}`);
     const out = path.join(env.tmp, 'furniture');
-    cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2', '--quiet']);
+    cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2',
+      '--explorations', '2', '--iterations', '2', '--resolution', '5', '--quiet']);
     const name = `cut_${picked}.svg`;
     const href = await page.getAttribute(`${panel} .picked .files a[download="${name}"]`, 'href');
     if (href && fs.existsSync(path.join(out, name)))

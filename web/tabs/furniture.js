@@ -13,6 +13,10 @@ export async function init(panel, pipeline) {
       <label>board W×H (mm) <input name="board" value="${escapeHtml(pipeline.example_params.board || '2500x1250')}"></label>
       <label>suggestions <input type="number" name="suggestions" value="${pipeline.example_params.suggestions || 4}" min="1" max="12"></label>
       <label>rounds <input type="number" name="rounds" value="${pipeline.example_params.rounds || 2}" min="1" max="20"></label>
+      <label>explorations <input type="number" name="explorations" value="${pipeline.example_params.explorations || 2}" min="1" max="16"></label>
+      <label>iterations <input type="number" name="iterations" value="${pipeline.example_params.iterations || 2}" min="1" max="100"></label>
+      <label>raster (mm/px) <input type="number" name="resolution" value="${pipeline.example_params.resolution || 5}" step="0.5" min="0.5" max="50"></label>
+      <p class="hint">A finer raster and more rounds find better designs but take longer.</p>
       <button class="primary run">Optimise</button>
     </div>
     <div class="view">
@@ -60,7 +64,9 @@ export async function init(panel, pipeline) {
     q('.thumbs').innerHTML = q('.picked').innerHTML = '';
     q('.thumbs').dataset.state = 'running';
     try {
-      const params = { design, board: q('[name=board]').value, suggestions: Number(q('[name=suggestions]').value), rounds: Number(q('[name=rounds]').value) };
+      const params = { design, board: q('[name=board]').value, suggestions: Number(q('[name=suggestions]').value), rounds: Number(q('[name=rounds]').value),
+        explorations: Number(q('[name=explorations]').value), iterations: Number(q('[name=iterations]').value),
+        resolution: Number(q('[name=resolution]').value) };
       const job = await runJob('furniture', params, { onUpdate: (j) => view.update(j) });
       view.finish(job, { pictures: false, skipFigures: ['designs'] });
       if (job.status === 'done') {
