@@ -76,9 +76,18 @@ export const tabTests = {
     await checkPictures(env, panel, 'mechanism', ['layout.svg']);
     const out = path.join(env.tmp, 'mechanism');
     cli(env, ['mechanism', 'examples/mechanism/fourbar.json', '-o', out, '--fit', '150', '--quiet']);
-    for (const name of ['frames.json', 'layout.json', 'mechanism.3mf'])
+    for (const name of ['frames.json', 'mechanism.3mf'])
       if (fs.existsSync(path.join(out, name)))
         sameBytes(env, 'mechanism', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
+    // layout.json records stage timings: equal but for "seconds".
+    const strip = (buf) => JSON.stringify(JSON.parse(buf.toString()), (k, v) => (k === 'seconds' ? undefined : v));
+    const layout = strip(await download(env, panel, 'layout.json')), cliLayout = strip(fs.readFileSync(path.join(out, 'layout.json')));
+    check('mechanism: download layout.json equals the CLI output (but for timings)', layout === cliLayout);
+    const stls = fs.readdirSync(path.join(out, 'parts')).filter((f) => f.endsWith('.stl'));
+    const links = await page.$$eval(`${panel} .files a`, (as) => as.map((a) => a.dataset.name));
+    for (const f of stls)
+      sameBytes(env, 'mechanism', 'parts/' + f, await download(env, panel, 'parts/' + f), fs.readFileSync(path.join(out, 'parts', f)));
+    check('mechanism: every part STL offered', stls.every((f) => links.includes('parts/' + f)), `${stls.length} parts`);
   },
 
   async furniture(env, panel) {
