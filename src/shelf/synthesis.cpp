@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/progress.h"
 
 namespace fab::shelf {
 namespace {
@@ -22,7 +23,10 @@ Shelf empty_shelf(const Spec& spec) {
 }
 
 // The plank under a set of items (same level): length along `la`, clamped into the room.
-Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double min_len) {
+// `margin` mm of plank beyond the items at each end (where the room allows) leaves room for a
+// vertical plank to stand on the end beside the items (Fig. 3.7 without growing the plank).
+Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double min_len,
+                  double margin) {
     int wa = 1 - la;
     Box u{{1e300, 1e300, 0}, {-1e300, -1e300, 0}};
     for (int k : items)
@@ -32,8 +36,13 @@ Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double 
         }
     Plank p;
     p.width_axis = wa;
-    p.length = std::max(u.max[la] - u.min[la], min_len);
-    p.center[la] = (u.min[la] + u.max[la]) / 2;
+    double lo_l = u.min[la] - margin, hi_l = u.max[la] + margin;
+    if (s.has_room) {
+        lo_l = std::min(u.min[la], std::max(lo_l, s.room.min[la]));
+        hi_l = std::max(u.max[la], std::min(hi_l, s.room.max[la]));
+    }
+    p.length = std::max(hi_l - lo_l, min_len);
+    p.center[la] = (lo_l + hi_l) / 2;
     p.center[wa] = (u.min[wa] + u.max[wa]) / 2;
     p.center.z = s.items[items[0]].box.min.z - s.plank.thickness / 2;
     if (s.has_room) {
@@ -42,9 +51,9 @@ Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double 
         double hi_c = std::min(s.room.max[wa] - W / 2, u.min[wa] + W / 2);
         if (lo_c <= hi_c) p.center[wa] = std::clamp(p.center[wa], lo_c, hi_c);
         double half = p.length / 2;
-        double lo_l = std::max(s.room.min[la] + half, u.max[la] - half);
-        double hi_l = std::min(s.room.max[la] - half, u.min[la] + half);
-        if (lo_l <= hi_l) p.center[la] = std::clamp(p.center[la], lo_l, hi_l);
+        double lo_c2 = std::max(s.room.min[la] + half, u.max[la] - half);
+        double hi_c2 = std::min(s.room.max[la] - half, u.min[la] + half);
+        if (lo_c2 <= hi_c2) p.center[la] = std::clamp(p.center[la], lo_c2, hi_c2);
     }
     return p;
 }
@@ -60,7 +69,8 @@ std::string item_names(const Shelf& s, int plank) {
 std::string blocker(const Shelf& s, const Box& b, int self) {
     if (s.has_room)
         for (int k = 0; k < 3; ++k)
-            if (b.min[k] < s.room.min[k] - 1e-6 || b.max[k] > s.room.max[k] + 1e-6) return "the room's walls";
+            if (b.min[k] < s.room.min[k] - 1e-6 || b.max[k] > s.room.max[k] + 1e-6)
+                return "the room's walls";
     for (const Item& it : s.items)
         if (overlaps(b, it.box)) return "item '" + it.name + "'";
     for (const Zone& z : s.avoid)
@@ -81,7 +91,8 @@ std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
         SnapOp g = snap_to_ground(s, e, p);
         if (g.valid()) ops.push_back(g);
     }
-    std::stable_sort(ops.begin(), ops.end(), [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
+    std::stable_sort(ops.begin(), ops.end(),
+                     [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
     return ops;
 }
 
@@ -89,7 +100,8 @@ std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
 Edge dead_edge(const Shelf& s, const SnapParams& p) {
     for (Edge e : free_edges(s)) {
         bool any = snap_to_ground(s, e, p).valid();
-        for (size_t t = 0; t < s.planks.size() && !any; ++t) any = snap_to_plank(s, e, int(t), p).valid();
+        for (size_t t = 0; t < s.planks.size() && !any; ++t)
+            any = snap_to_plank(s, e, int(t), p).valid();
         if (!any) return e;
     }
     return {};
@@ -141,7 +153,8 @@ void make_stable(Shelf& s, const SynthesisParams& p, SynthesisStats* stats) {
                 for (int side : {-1, 1}) {
                     bool has_vertical = false;
                     for (const Joint& j : s.joints)
-                        if (j.kind == JointKind::Rest && j.upper == pl && j.side == side) has_vertical = true;
+                        if (j.kind == JointKind::Rest && j.upper == pl && j.side == side)
+                            has_vertical = true;
                     if (has_vertical) continue;
                     SnapOp op = snap_to_ground(s, {pl, side}, p.snap);
                     if (!op.valid()) continue;
@@ -163,7 +176,6 @@ void make_stable(Shelf& s, const SynthesisParams& p, SynthesisStats* stats) {
         count(stats, SnapKind::Pillar);
     }
 }
-
 
 // Orientation from the footprint: the length along the item's longer side, except that an item
 // fitting the plank width either way follows the orientation most other items impose.
@@ -187,7 +199,7 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
     for (size_t k = 0; k < order.size(); ++k) order[k] = int(k);
     for (int k : order) {
         int la = length_axis_for(spec, size_t(k));
-        Plank pl = plank_under(s, {k}, la, p.min_horizontal);
+        Plank pl = plank_under(s, {k}, la, p.min_horizontal, p.end_margin);
         std::string hit = blocker(s, plank_box(pl, s.plank), -1);
         if (!hit.empty() && hit.rfind("the plank", 0) == 0) {
             // Side by side at one level: share the plank if all the items fit on one.
@@ -198,7 +210,7 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
                 for (size_t q = 0; q < s.items.size(); ++q)
                     if (s.item_plank[q] == int(i)) group.push_back(int(q));
                 int gla = s.planks[i].length_axis();
-                Plank shared = plank_under(s, group, gla, p.min_horizontal);
+                Plank shared = plank_under(s, group, gla, p.min_horizontal, p.end_margin);
                 double wspan = -1e300, wmin = 1e300;
                 for (int q : group) {
                     wspan = std::max(wspan, s.items[q].box.max[1 - gla]);
@@ -215,7 +227,9 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
             if (hit.empty()) continue;
         }
         if (!hit.empty())
-            throw InputError("", "item '" + spec.items[k].name + "' cannot be supported: a plank under it would cut into " + hit);
+            throw InputError("", "item '" + spec.items[k].name +
+                                     "' cannot be supported: a plank under it would cut into " +
+                                     hit);
         pl.id = int(s.planks.size());
         s.item_plank[k] = pl.id;
         s.planks.push_back(pl);
@@ -223,11 +237,16 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
     return s;
 }
 
-Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rng, SynthesisStats* stats) {
+Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rng,
+                 SynthesisStats* stats) {
     Shelf s = initial_shelf(spec, p);
+    const long ends = long(free_edges(s).size());
+    Progress bar("shelf synthesis", ends);
     while (!free_edges(s).empty()) {
+        bar.set(ends - long(free_edges(s).size()));
         Edge dead = dead_edge(s, p.snap);
-        std::vector<SnapOp> ops = dead.plank < 0 ? all_operations(s, p.snap) : std::vector<SnapOp>{};
+        std::vector<SnapOp> ops =
+            dead.plank < 0 ? all_operations(s, p.snap) : std::vector<SnapOp>{};
         // Take the cheapest (or a drawn) operation that leaves every other end some way to be held.
         std::vector<bool> tried(ops.size(), false);
         bool applied = false;
@@ -249,7 +268,8 @@ Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rn
         if (!applied) {
             if (victim.empty()) victim = item_names(s, free_edges(s).front().plank);
             throw InputError("", "item " + victim +
-                                     " cannot be supported: every way to hold an end of its plank runs into an item, "
+                                     " cannot be supported: every way to hold an end of its plank "
+                                     "runs into an item, "
                                      "an avoid zone, the walls or the stock length");
         }
     }
@@ -260,11 +280,46 @@ Shelf synthesize(const Spec& spec, const SynthesisParams& p, std::mt19937_64* rn
     return s;
 }
 
+Shelf synthesize_variation(const Spec& spec, std::mt19937_64& rng, const SynthesisParams& p,
+                           int attempts) {
+    for (int k = 1;; ++k) {
+        try {
+            return synthesize(spec, p, &rng);
+        } catch (const InputError&) {
+            if (k >= attempts) throw;
+        }
+    }
+}
+
+Shelf synthesize_robust(const Spec& spec, const SynthesisParams& p, int attempts,
+                        bool* used_variation) {
+    if (used_variation) *used_variation = false;
+    try {
+        return synthesize(spec, p);
+    } catch (const InputError& greedy_failure) {
+        SynthesisParams q = p;
+        q.variation_temperature = 50;
+        std::mt19937_64 rng(1);
+        Shelf best;
+        double best_wood = 1e300;
+        for (int k = 0; k < attempts; ++k) {
+            try {
+                Shelf s = synthesize(spec, q, &rng);
+                if (wood_length(s) < best_wood) best_wood = wood_length(s), best = std::move(s);
+            } catch (const InputError&) {
+            }
+        }
+        if (best_wood == 1e300) throw;
+        if (used_variation) *used_variation = true;
+        return best;
+    }
+}
+
 Shelf naive_shelf(const Spec& spec, const SynthesisParams& p) {
     Shelf s = empty_shelf(spec);
     for (size_t k = 0; k < spec.items.size(); ++k) {
         int la = length_axis_for(spec, k);
-        Plank pl = plank_under(s, {int(k)}, la, p.min_horizontal);
+        Plank pl = plank_under(s, {int(k)}, la, p.min_horizontal, 0);
         pl.id = int(s.planks.size());
         s.item_plank[k] = pl.id;
         s.planks.push_back(pl);

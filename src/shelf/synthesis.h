@@ -15,8 +15,9 @@ namespace fab::shelf {
 struct SynthesisParams {
     SnapParams snap;
     StabilityParams stability;
-    double min_horizontal = 50;           // mm
-    double variation_temperature = 150;   // mm of wood: weight exp(-(cost - best) / T)
+    double min_horizontal = 50;          // mm
+    double end_margin = 18;              // mm of plank left beyond the items at each end
+    double variation_temperature = 150;  // mm of wood: weight exp(-(cost - best) / T)
     int max_stability_pillars = 20;
 };
 
@@ -35,12 +36,25 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p = {});
 Shelf synthesize(const Spec& spec, const SynthesisParams& p = {}, std::mt19937_64* rng = nullptr,
                  SynthesisStats* stats = nullptr);
 
+// A random variation; a draw that paints itself into a corner (an end no operation can hold any
+// more) is retried with the generator's next numbers, up to `attempts` times.
+Shelf synthesize_variation(const Spec& spec, std::mt19937_64& rng, const SynthesisParams& p = {},
+                           int attempts = 10);
+
+// Algorithm 10, and when the greedy choice paints itself into a corner, the least-wood of up to
+// `attempts` random variations (low temperature, fixed seed: repeatable). Throws the greedy
+// run's InputError when none succeeds.
+Shelf synthesize_robust(const Spec& spec, const SynthesisParams& p = {}, int attempts = 30,
+                        bool* used_variation = nullptr);
+
 // The baseline: one plank per item on two pillars of its own.
 Shelf naive_shelf(const Spec& spec, const SynthesisParams& p = {});
 
 double wood_length(const Shelf& s);  // mm of plank, the sum of all plank lengths
 
 // A uniform double in [0, 1) from the generator's raw output (same bytes on every platform).
-inline double uniform01(std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; }
+inline double uniform01(std::mt19937_64& g) {
+    return double(g() >> 11) * 0x1.0p-53;
+}
 
 }  // namespace fab::shelf
