@@ -19,10 +19,11 @@ struct PlannerParams {
     bool refill = true;
     RefillParams refill_params;
     int layer_index = 0;  // refill is off on the first layers
-    // A cyclic path's search stops once the heap passes the cost of its first settled node plus
-    // this slack (the thesis settles all its nodes; entries costlier by more than one visibility
-    // unit are never chosen in practice, and the search stays local).
-    double entry_slack = 1.0;
+    // A cyclic path's search stops once the heap passes the cost of its first settled node (the
+    // cheapest entry) plus this many mm of travel: the thesis settles all its nodes so that a
+    // costlier entry nearer the next path can win; farther than this it never does in practice,
+    // and the search stays local.
+    double entry_slack_mm = 20;
 };
 
 struct PlannerStats {
@@ -34,9 +35,11 @@ struct PlannerStats {
 
 // `in.strokes` must already be in print order. `start` is the carriage position before the layer.
 // Returns print moves (cyclic ones starting at the chosen point) with travel/refill moves
-// between them.
+// between them; with `finish`, a last travel to that carriage position (the next layer's start,
+// so that layers can be planned in parallel), for `finish_extruder`.
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
-                              const Bitmap* channel_mask = nullptr, PlannerStats* stats = nullptr);
+                              const Bitmap* channel_mask = nullptr, PlannerStats* stats = nullptr,
+                              const Vec2* finish = nullptr, int finish_extruder = 0);
 
 // Rotates a closed path so it starts at the projection of `near` onto it.
 Path start_closed_at(const Path& ring, Vec2 near);
