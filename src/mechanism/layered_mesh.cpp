@@ -67,10 +67,23 @@ public:
         }
         std::sort(hits.begin(), hits.end(), [](auto& p, auto& q) { return p.first < q.first; });
         std::vector<IP> out;
+        auto far = [](IP p, IP q) { return std::abs(p.x - q.x) > kSnap || std::abs(p.y - q.y) > kSnap; };
         for (auto& [t, p] : hits)
-            if ((out.empty() || !(out.back() == p)) && !(p == a) && !(p == b)) out.push_back(p);
+            if ((out.empty() || !(out.back() == p)) && far(p, a) && far(p, b)) out.push_back(p);
         return out;
     }
+    // A point of this grid within kSnap of p (p itself when none).
+    IP snap(IP p) const {
+        for (I64 cx = p.x / kCell - 1; cx <= p.x / kCell + 1; ++cx)
+            for (I64 cy = p.y / kCell - 1; cy <= p.y / kCell + 1; ++cy) {
+                auto it = cells_.find(key(cx, cy));
+                if (it == cells_.end()) continue;
+                for (IP q : it->second)
+                    if (std::abs(q.x - p.x) <= kSnap && std::abs(q.y - p.y) <= kSnap) return q;
+            }
+        return p;
+    }
+    static constexpr I64 kSnap = 4;  // integer units: Clipper rounding of recomputed vertices
 
 private:
     static constexpr I64 kCell = 1'000'000;  // 1 mm
@@ -122,23 +135,106 @@ std::vector<IP> refined(IP a, IP b, const PointGrid& grid) {
 
 }  // namespace
 
+Paths separate_touching_vertices(const Paths& section) {
+    const double delta = 50.0 / kClipperScale;  // far more than the snapping and on-segment tolerances
+    std::map<IP, int> count;
+    for (const Path& ring : section)
+        for (Vec2 v : ring) ++count[to_ip(v)];
+    // Vertices lying on another edge (T-touch): pushed off that edge, into its material side.
+    std::map<IP, Vec2> push;
+    PointGrid grid;
+    grid.add(to_rings(section));
+    for (const Path& ring : section)
+        for (size_t k = 0; k < ring.size(); ++k) {
+            IP a = to_ip(ring[k]), b = to_ip(ring[(k + 1) % ring.size()]);
+            Vec2 d = ring[(k + 1) % ring.size()] - ring[k];
+            if (norm(d) <= 0) continue;
+            for (IP p : grid.on_segment(a, b)) push[p] = perp(d / norm(d)) * delta;
+        }
+    bool shared = false;
+    for (auto& [p, c] : count) shared |= c > 1;
+    if (!shared && push.empty()) return section;
+    Paths out;
+    for (const Path& ring : section) {
+        const size_t n = ring.size();
+        Path q;
+        for (size_t k = 0; k < n; ++k) {
+            IP ip = to_ip(ring[k]);
+            if (auto it = push.find(ip); it != push.end()) {
+                q.push_back(ring[k] + it->second);
+                continue;
+            }
+            Vec2 a = ring[(k + n - 1) % n], p = ring[k], b = ring[(k + 1) % n];
+            if (count[ip] < 2 || norm(p - a) < 3 * delta || norm(b - p) < 3 * delta) {
+                q.push_back(p);
+                continue;
+            }
+            // Shared vertex: cut the corner of this occurrence by a tiny chord. The ring does
+            // not cross itself, so the chords of the occurrences lie in disjoint sectors.
+            q.push_back(p + (a - p) / norm(a - p) * delta);
+            q.push_back(p + (b - p) / norm(b - p) * delta);
+        }
+        out.push_back(q);
+    }
+    return out;
+}
+
 Mesh layered_mesh(const std::vector<Slab>& slabs) {
     MeshBuilder mb;
     const size_t n = slabs.size();
+    // Sections of consecutive slabs come from different Clipper operations: a vertex both share
+    // may be rounded one unit apart. Snap each slab's vertices onto the slab below's.
     std::vector<std::vector<IRing>> rings(n);
-    for (size_t k = 0; k < n; ++k) rings[k] = to_rings(slabs[k].section);
+    std::vector<Paths> sections(n);
+    for (size_t k = 0; k < n; ++k) {
+        rings[k] = to_rings(slabs[k].section);
+        if (k > 0 && !rings[k - 1].empty()) {
+            PointGrid below;
+            below.add(rings[k - 1]);
+            std::vector<IRing> snapped;
+            for (const IRing& r : rings[k]) {
+                IRing q;
+                for (IP p : r) {
+                    IP s = below.snap(p);
+                    if (q.empty() || !(q.back() == s)) q.push_back(s);
+                }
+                while (q.size() > 1 && q.front() == q.back()) q.pop_back();
+                if (q.size() >= 3) snapped.push_back(q);
+            }
+            rings[k].swap(snapped);
+        }
+        for (const IRing& r : rings[k]) {
+            Path ring;
+            for (IP p : r) ring.push_back({p.x / kClipperScale, p.y / kClipperScale});
+            sections[k].push_back(ring);
+        }
+    }
     std::vector<PointGrid> grids(n + 1);
     std::vector<double> zl(n + 1);
     for (size_t k = 0; k <= n; ++k) zl[k] = k < n ? slabs[k].z0 : slabs[n - 1].z1;
     // Caps at every level: below \ above faces up, above \ below faces down.
     std::vector<std::vector<IRing>> up(n + 1), down(n + 1);
     for (size_t k = 0; k <= n; ++k) {
-        Paths below = k > 0 ? slabs[k - 1].section : Paths{};
-        Paths above = k < n ? slabs[k].section : Paths{};
+        Paths below = k > 0 ? sections[k - 1] : Paths{};
+        Paths above = k < n ? sections[k] : Paths{};
         up[k] = to_rings(above.empty() ? below : difference(below, above));
         down[k] = to_rings(below.empty() ? above : difference(above, below));
         if (k > 0) grids[k].add(rings[k - 1]);
         if (k < n) grids[k].add(rings[k]);
+        // Cap vertices that Clipper recomputed a few units off a wall vertex snap onto it.
+        for (auto* caps : {&up[k], &down[k]}) {
+            std::vector<IRing> snapped;
+            for (const IRing& r : *caps) {
+                IRing q;
+                for (IP p : r) {
+                    IP s = grids[k].snap(p);
+                    if (q.empty() || !(q.back() == s)) q.push_back(s);
+                }
+                while (q.size() > 1 && q.front() == q.back()) q.pop_back();
+                if (q.size() >= 3) snapped.push_back(q);
+            }
+            caps->swap(snapped);
+        }
         grids[k].add(up[k]);
         grids[k].add(down[k]);
     }

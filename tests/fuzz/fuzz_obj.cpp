@@ -1,0 +1,16 @@
+// libFuzzer target: Wavefront OBJ. Only InputError may escape parse_obj; check_mesh runs on what it
+// returns.
+#include <string>
+
+#include "core/error.h"
+#include "fuzz_limits.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
+    try {
+        std::string in(reinterpret_cast<const char*>(data), size);
+        fab::Model model = fab::parse_obj(in, "fuzz.obj", fuzz_limits());
+        for (const fab::Volume& v : model.volumes) fab::check_mesh(v.mesh);
+    } catch (const fab::InputError&) {
+    }
+    return 0;
+}
