@@ -84,6 +84,8 @@ int run_furniture(const Args& args) {
     }
     std::vector<furniture::BoardMm> boards_mm;
     for (const std::string& s : board_specs) boards_mm.push_back(parse_board(s));
+    if (boards_mm.empty())
+        for (auto [w, h] : design.boards) boards_mm.push_back({w, h});
     if (boards_mm.empty()) boards_mm.push_back({1220, 2440});
     furniture::check_parts_fit(design, boards_mm, params.exploration.pixel);
 

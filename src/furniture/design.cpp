@@ -86,6 +86,15 @@ Design parse_design(const Json& j, const std::string& file) {
     if (!j.is_object()) throw InputError(file, "a design is a JSON object with 'parameters' and 'parts'");
     d.name = j.value("name", std::string("design"));
     if (j.contains("thickness")) d.thickness = get_number(j, "thickness", "", file);
+    if (j.contains("boards")) {
+        if (!j["boards"].is_array()) throw InputError(file, "'boards' must be an array of [width, height] in mm");
+        for (const Json& b : j["boards"]) {
+            if (!b.is_array() || b.size() != 2 || !b[0].is_number() || !b[1].is_number() || !(b[0].get<double>() > 0) ||
+                !(b[1].get<double>() > 0))
+                throw InputError(file, "'boards': expected [width, height] pairs of positive mm");
+            d.boards.push_back({b[0].get<double>(), b[1].get<double>()});
+        }
+    }
     std::set<std::string> names{"t", "thickness", "pi", "_pi", "_e"};
     auto claim = [&](const std::string& n, const std::string& where) {
         if (!is_identifier(n)) throw InputError(file, where + ": '" + n + "' is not a valid name");

@@ -58,6 +58,7 @@ struct Design {
     std::vector<PartDef> parts;
     std::vector<Constraint> constraints;
     double thickness = 18;  // mm; the CLI's --thickness overrides
+    std::vector<std::pair<double, double>> boards;  // suggested master boards (mm); --board overrides
 };
 
 Design parse_design(const Json& j, const std::string& file);

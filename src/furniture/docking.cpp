@@ -68,7 +68,7 @@ void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, con
 
 Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingParams& prm) {
     Candidate best;
-    const int stride = prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 512);
+    const int stride = prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 256);
     for (int o = 0; o < int(part.orientations.size()); ++o) {
         const RasterPart& p = part.orientations[o];
         if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;

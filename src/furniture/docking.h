@@ -13,7 +13,7 @@ namespace fab::furniture {
 struct DockingParams {
     bool enclosed_area = true;  // the E tie-breaker of 2.2.3.2 (off: baseline of Figure 2.24a)
     bool fixed_height = false;  // strip packing: the bounding box always spans the board height
-    int stride = 0;             // every stride-th drop position (plus height-field steps); 0: board/512
+    int stride = 0;             // every stride-th drop position (plus height-field steps); 0: board/256
     int settle = 0;             // extra alternating left/down moves after docking (fills concavities)
     bool prefer_left = false;   // last tie-breaker: the smallest right edge x + w, then y + h
 };

@@ -15,7 +15,7 @@ namespace fab::furniture {
 struct MinWastageParams {
     int rounds = 3;        // G
     int keep = 4;          // K (--suggestions)
-    int explorations = 4;  // exploration threads per kept design and round
+    int explorations = 2;  // exploration threads per kept design and round
     std::uint64_t seed = 1;
     ExplorationParams exploration;
 };

@@ -42,6 +42,20 @@ void ear_clip(Path ring, std::vector<std::array<Vec2, 3>>& out) {
     if (v.size() == 3 && cross(v[1] - v[0], v[2] - v[1]) > 0) out.push_back({v[0], v[1], v[2]});
 }
 
+// Fills a triangle given in picture coordinates (y down) — one bounding box scan per triangle.
+void fill_triangle(Image& img, Vec2 a, Vec2 b, Vec2 c, Rgb color) {
+    int x0 = std::max(0, int(std::floor(std::min({a.x, b.x, c.x})))), x1 = std::min(img.width - 1, int(std::ceil(std::max({a.x, b.x, c.x}))));
+    int y0 = std::max(0, int(std::floor(std::min({a.y, b.y, c.y})))), y1 = std::min(img.height - 1, int(std::ceil(std::max({a.y, b.y, c.y}))));
+    double area2 = cross(b - a, c - a);
+    if (std::abs(area2) < 1e-12) return;
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            Vec2 p{x + 0.5, y + 0.5};
+            double w0 = cross(b - a, p - a) / area2, w1 = cross(c - b, p - b) / area2, w2 = cross(a - c, p - c) / area2;
+            if (w0 >= 0 && w1 >= 0 && w2 >= 0) img.at(x, y) = color;
+        }
+}
+
 }  // namespace
 
 std::vector<std::array<Vec2, 3>> triangulate(const Paths& shape) {
@@ -130,12 +144,14 @@ Image preview_image(const std::vector<PartGeometry>& parts, double thickness, co
     if (!vb.empty()) {
         double s = 0.9 * half / std::max(vb.size().x, vb.size().y);
         Vec2 o = vb.center() - Vec2{half / 2.0, H / 2.0} / s;
+        auto pic = [&](Vec2 q) { return Vec2{(q.x - o.x) * s, H - (q.y - o.y) * s}; };
         for (const Face& f : faces) {
             int hue = (f.part * 53) % 360;
             double r = 0.55 + 0.3 * std::cos(deg2rad(hue)), g = 0.55 + 0.3 * std::cos(deg2rad(hue - 120)),
                    bl = 0.55 + 0.3 * std::cos(deg2rad(hue + 120));
             Rgb c{std::uint8_t(255 * r * f.shade), std::uint8_t(255 * g * f.shade), std::uint8_t(255 * bl * f.shade)};
-            img.fill_polygon(f.poly, s, o, c);
+            const Path& t = f.poly.front();
+            fill_triangle(img, pic(t[0]), pic(t[1]), pic(t[2]), c);
         }
     }
     // Right: the boards and the parts cut from them.

@@ -19,6 +19,65 @@ void set_range(std::uint64_t* bits, int a, int b) {  // bits [a, b)
 }
 }  // namespace
 
+void Occupancy::reset(int w, int h) {
+    w_ = w, h_ = h, rw_ = (w + 63) / 64, cw_ = (h + 63) / 64;
+    rows_.assign(size_t(h) * rw_, 0);
+    cols_.assign(size_t(w) * cw_, 0);
+}
+
+int Occupancy::first_set(const std::uint64_t* bits, int n, int a, int b) {
+    b = std::min(b, n);
+    for (int i = a; i < b;) {
+        std::uint64_t m = bits[i >> 6] >> (i & 63);
+        if (m) {
+            int r = i + std::countr_zero(m);
+            return r < b ? r : -1;
+        }
+        i = ((i >> 6) + 1) << 6;
+    }
+    return -1;
+}
+
+int Occupancy::first_clear(const std::uint64_t* bits, int n, int a) {
+    for (int i = a; i < n;) {
+        std::uint64_t m = ~bits[i >> 6] >> (i & 63);
+        if (m) return std::min(n, i + std::countr_zero(m));
+        i = ((i >> 6) + 1) << 6;
+    }
+    return std::max(a, n);
+}
+
+int Occupancy::decollide(const RasterPart& p, int x, int y, bool horizontal) const {
+    int d = 0;
+    const auto& lines = horizontal ? p.runs : p.col_runs;
+    const int base_line = horizontal ? y : x;
+    const int n_lines = horizontal ? h_ : w_;
+    const int len = horizontal ? w_ : h_;
+    for (int guard = 0; guard < 1000000; ++guard) {
+        bool moved = false;
+        const int shift = (horizontal ? x : y) + d;
+        for (size_t l = 0; l < lines.size(); ++l) {
+            int line = base_line + int(l);
+            if (line >= n_lines) break;
+            const std::uint64_t* bits = horizontal ? &rows_[size_t(line) * rw_] : &cols_[size_t(line) * cw_];
+            const auto& run = lines[l];
+            for (size_t k = 0; k + 1 < run.size(); k += 2) {
+                int hit = first_set(bits, len, shift + run[k], shift + run[k + 1]);
+                if (hit < 0) continue;
+                d = std::max(d + 1, first_clear(bits, len, hit) - run[k] - (horizontal ? x : y));
+                moved = true;
+                break;
+            }
+            if (moved) break;
+        }
+        if (!moved) return d;
+    }
+    return d;
+}
+
+int Occupancy::decollide_right(const RasterPart& p, int x, int y) const { return decollide(p, x, y, true); }
+int Occupancy::decollide_up(const RasterPart& p, int x, int y) const { return decollide(p, x, y, false); }
+
 void Occupancy::add(const RasterPart& p, int x, int y) {
     for (int r = 0; r < p.h; ++r) {
         const auto& run = p.runs[r];

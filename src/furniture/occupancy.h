@@ -12,6 +12,7 @@ class Occupancy {
 public:
     Occupancy() = default;
     Occupancy(int w, int h);
+    void reset(int w, int h);  // clears, reusing the storage
     int width() const { return w_; }
     int height() const { return h_; }
 
@@ -21,12 +22,20 @@ public:
     // How far the part can move left (down) from (x, y) before touching a pixel or the border.
     int free_left(const RasterPart& p, int x, int y) const;
     int free_down(const RasterPart& p, int x, int y) const;
+    // Smallest d > 0 with the part at (x + d, y) (resp. (x, y + d)) free of overlap, ignoring the
+    // board's limits; the overlapping pixels are jumped over run by run.
+    int decollide_right(const RasterPart& p, int x, int y) const;
+    int decollide_up(const RasterPart& p, int x, int y) const;
     bool get(int x, int y) const { return (rows_[size_t(y) * rw_ + (x >> 6)] >> (x & 63)) & 1; }
 
 private:
     bool any_in_row(int y, int x0, int x1) const;
     int prev_in_row(int y, int x) const;  // largest set x' < x, or -1
     int prev_in_col(int x, int y) const;
+    // First set bit in [a, b) of a row/column (-1 if none) and first clear bit >= a.
+    static int first_set(const std::uint64_t* bits, int n, int a, int b);
+    static int first_clear(const std::uint64_t* bits, int n, int a);
+    int decollide(const RasterPart& p, int x, int y, bool horizontal) const;
     int w_ = 0, h_ = 0, rw_ = 0, cw_ = 0;
     std::vector<std::uint64_t> rows_, cols_;
 };

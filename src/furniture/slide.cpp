@@ -12,9 +12,8 @@ namespace {
 // within the board.
 int decollide(const Occupancy& occ, const Board& board, const RasterPart& p, int x, int y, bool horizontal) {
     int limit = horizontal ? board.w - p.w - x : board.h - p.h - y;
-    for (int d = 1; d <= limit; ++d)
-        if (!occ.collides(p, horizontal ? x + d : x, horizontal ? y : y + d)) return d;
-    return -1;
+    int d = horizontal ? occ.decollide_right(p, x, y) : occ.decollide_up(p, x, y);
+    return d <= limit ? d : -1;
 }
 
 }  // namespace
@@ -32,10 +31,11 @@ Layout slide(const Layout& current, const std::vector<int>& order, const std::ve
         const RasterPart& p = parts[k].orientations[current.parts[k].orientation];
         grow_w = std::max(grow_w, p.w), grow_h = std::max(grow_h, p.h);
     }
-    std::vector<Occupancy> occ;
+    thread_local std::vector<Occupancy> occ;  // storage reused across calls
+    if (occ.size() < current.used.size()) occ.resize(current.used.size());
     for (size_t b = 0; b < current.used.size(); ++b)
-        occ.emplace_back(std::min(boards[b].w, current.used[b].w + 2 * grow_w + 2),
-                         std::min(boards[b].h, current.used[b].h + 2 * grow_h + 2));
+        occ[b].reset(std::min(boards[b].w, current.used[b].w + 2 * grow_w + 2),
+                     std::min(boards[b].h, current.used[b].h + 2 * grow_h + 2));
     for (int idx : order) {
         Placement& pl = l.parts[idx];
         const RasterPart& p = parts[idx].orientations[pl.orientation];
