@@ -102,6 +102,8 @@ int run_furniture(const Args& args) {
                                         });
     }
     double seconds = sw.seconds();
+    if (result.suggestions.empty() || !result.suggestions.front().layout.ok)
+        throw InputError(input, "docking finds no layout of the parts on the given boards; add a --board or enlarge it");
     std::filesystem::create_directories(outdir);
     furniture::OutputOptions oo;
     oo.kerf = kerf;

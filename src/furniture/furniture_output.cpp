@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/mesh_io.h"
 #include "furniture/docking.h"
+#include "furniture/orderings.h"
 #include "furniture/model_export.h"
 #include "furniture/slide.h"
 
@@ -75,7 +76,12 @@ FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const 
     fp.layout = slide(s.layout, s.order, rasters, px);
     Layout docked = dock(rasters, s.order, px, ep.docking);
     if (!fp.layout.ok || (docked.ok && docked.wastage() < fp.layout.wastage())) fp.layout = docked;
-    if (!fp.layout.ok) throw InputError(d.file, "the parts with their joints no longer fit on the boards");
+    for (int attempt = 0; !fp.layout.ok && attempt < 8; ++attempt) {  // tabs may need another order
+        Rng rng(derive_seed(7, std::uint64_t(attempt)));
+        fp.layout = explore_orderings(rasters, s.order, px, ep.docking, {}, rng).layout;
+    }
+    if (!fp.layout.ok)
+        throw InputError(d.file, "the parts with their joints no longer fit on the boards (try --joints none or another --board)");
     fp.placed = place_parts(names, outlines, rasters, fp.layout, o.pixel);
     for (size_t i = 0; i < fp.placed.size(); ++i) {
         const Placement& p = fp.layout.parts[i];
@@ -97,8 +103,10 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
     for (const BoardMm& b : boards) rep["boards"].push_back({b.w, b.h});
     rep["thickness"] = d.thickness;
     rep["resolution"] = o.pixel;
-    rep["usage_identity"] = r.usage_identity;
-    rep["usage_before"] = r.initial.usage();
+    // Before: the starting design docked in identity order (Algorithm 2, line 1); the same design
+    // with the best docking order found is reported apart, to separate order and design gains.
+    rep["usage_before"] = r.usage_identity > 0 ? r.usage_identity : r.initial.usage();
+    rep["usage_before_best_order"] = r.initial.usage();
     rep["usage_after"] = r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
     rep["dockings"] = r.dockings;
     rep["slides"] = r.slides;
