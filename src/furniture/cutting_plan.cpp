@@ -36,7 +36,7 @@ std::vector<PlacedPart> place_parts(const std::vector<std::string>& names, const
 
 Paths cut_paths(const Paths& outline, double kerf) {
     if (kerf <= 0) return outline;
-    return offset(outline, kerf / 2, JoinType::Round, 3.0, 0.01);
+    return offset(outline, kerf / 2, JoinType::Round, 3.0, 0.001);
 }
 
 namespace {

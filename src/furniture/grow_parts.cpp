@@ -1,5 +1,3 @@
-#include <cstdio>
-#include <cstdlib>
 #include "furniture/grow_parts.h"
 
 #include "furniture/change_part_size.h"
@@ -22,10 +20,8 @@ void grow_parts(Explorer& ex, DesignState& best, DesignState& current) {
             double step = 1;
             for (int k = 0; k < ex.params.max_grow_steps; ++k) {
                 SizeChange c = change_part_size(ex.model, e.x, ex.free, ex.plane_size(e.layout, s), step * px);
-                if (getenv("FDEBUG")) fprintf(stderr, "grow s=%d step=%g ok=%d\n", s, step, c.ok);
                 if (!c.ok) break;
                 Layout l = ex.slide(e.layout, c.x);
-                if (getenv("FDEBUG")) fprintf(stderr, "  slide ok=%d w=%g (we %g, cur %g)\n", l.ok, l.wastage(), we, current.wastage());
                 if (l.wastage() > we) l = ex.dock(c.x);
                 if (l.wastage() < we) {
                     we = l.wastage();

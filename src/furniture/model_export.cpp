@@ -82,7 +82,11 @@ Mesh part_mesh(const PartGeometry& g, double thickness) {
     Mesh m;
     Vec3 n = normalized(cross(g.u, g.v));
     auto at = [&](Vec2 p, double z) { return g.origin + g.u * p.x + g.v * p.y + n * z; };
-    for (const auto& t : triangulate(g.outline)) {
+    std::vector<std::array<Vec2, 3>> caps = triangulate(g.outline);
+    std::vector<Vec2> cap_points;
+    for (const auto& t : caps)
+        for (Vec2 p : t) cap_points.push_back(p);
+    for (const auto& t : caps) {
         int base = int(m.vertices.size());
         for (int k = 0; k < 3; ++k) m.vertices.push_back(at(t[k], thickness));
         for (int k = 0; k < 3; ++k) m.vertices.push_back(at(t[k], 0));
@@ -91,14 +95,26 @@ Mesh part_mesh(const PartGeometry& g, double thickness) {
     }
     for (const Path& ring : g.outline)
         for (size_t k = 0, s = ring.size(); k < s; ++k) {
-            Vec2 a = ring[k], b = ring[(k + 1) % s];
-            int base = int(m.vertices.size());
-            m.vertices.push_back(at(a, 0));
-            m.vertices.push_back(at(b, 0));
-            m.vertices.push_back(at(b, thickness));
-            m.vertices.push_back(at(a, thickness));
-            m.triangles.push_back({base, base + 1, base + 2});
-            m.triangles.push_back({base, base + 2, base + 3});
+            Vec2 a0 = ring[k], b0 = ring[(k + 1) % s];
+            // Split the wall where cap vertices lie on the edge (no T-junctions: watertight).
+            std::vector<double> cuts{0, 1};
+            double len2 = dot(b0 - a0, b0 - a0);
+            for (Vec2 p : cap_points) {
+                double u = len2 > 0 ? dot(p - a0, b0 - a0) / len2 : 0;
+                if (u > 1e-9 && u < 1 - 1e-9 && distance(a0 + (b0 - a0) * u, p) < 1e-7) cuts.push_back(u);
+            }
+            std::sort(cuts.begin(), cuts.end());
+            cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+            for (size_t c = 0; c + 1 < cuts.size(); ++c) {
+                Vec2 a = a0 + (b0 - a0) * cuts[c], b = a0 + (b0 - a0) * cuts[c + 1];
+                int base = int(m.vertices.size());
+                m.vertices.push_back(at(a, 0));
+                m.vertices.push_back(at(b, 0));
+                m.vertices.push_back(at(b, thickness));
+                m.vertices.push_back(at(a, thickness));
+                m.triangles.push_back({base, base + 1, base + 2});
+                m.triangles.push_back({base, base + 2, base + 3});
+            }
         }
     merge_vertices(m, 1e-9);
     return m;

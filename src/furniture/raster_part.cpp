@@ -8,37 +8,6 @@ namespace fab::furniture {
 
 namespace {
 
-// Minkowski sum of the outline with the axis-aligned square [-r, r]^2: the union of the outline
-// and of the convex hull of each edge swept by the square.
-Paths dilate_by_square(const Paths& outline, double r) {
-    Paths pieces = outline;
-    for (const Path& ring : outline) {
-        for (size_t k = 0, n = ring.size(); k < n; ++k) {
-            Vec2 a = ring[k], b = ring[(k + 1) % n];
-            std::vector<Vec2> pts;
-            for (Vec2 c : {a, b})
-                for (Vec2 d : {Vec2{-r, -r}, Vec2{r, -r}, Vec2{r, r}, Vec2{-r, r}}) pts.push_back(c + d);
-            // Convex hull (monotone chain) of the eight corners.
-            std::sort(pts.begin(), pts.end(),
-                      [](Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
-            Path hull(16);
-            int m = 0;
-            for (int pass = 0; pass < 2; ++pass) {
-                int start = m;
-                for (int i = 0; i < 8; ++i) {
-                    Vec2 p = pass == 0 ? pts[i] : pts[7 - i];
-                    while (m >= start + 2 && cross(hull[m - 1] - hull[m - 2], p - hull[m - 2]) <= 0) --m;
-                    hull[m++] = p;
-                }
-                --m;
-            }
-            hull.resize(m);
-            pieces.push_back(hull);
-        }
-    }
-    return unite(pieces);
-}
-
 }  // namespace
 
 bool RasterPart::at(int x, int y) const {
@@ -51,53 +20,77 @@ bool RasterPart::at(int x, int y) const {
 
 namespace {
 
-// Pixel runs of `shape` along rows (or columns when `transpose`): pixel (i, j) is set when its
-// centre origin + (i + 0.5, j + 0.5) * pixel lies inside (non-zero winding).
+// Conservative pixel runs of `shape` along rows (or columns when `transpose`): pixel i of line j is
+// set when the open square (i, i + 1) x (j, j + 1) (pixel units from `origin`) meets the shape's
+// interior. Within a line's strip the shape's x-extent is covered by its cross-sections at the
+// strip's borders and at every vertex height inside, plus the x-ranges of the edges crossing the
+// strip (between two such heights cross-sections move linearly along fixed edges).
 std::vector<std::vector<int>> scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines,
                                         bool transpose) {
     std::vector<std::vector<int>> runs(n_lines);
     struct Edge {
-        double y0, y1, x0, slope;
+        Vec2 a, b;  // a.y < b.y
         int dir;
     };
     std::vector<Edge> edges;
+    std::vector<double> vertex_y;
     for (const Path& ring : shape)
         for (size_t k = 0, n = ring.size(); k < n; ++k) {
             Vec2 a = ring[k], b = ring[(k + 1) % n];
             if (transpose) std::swap(a.x, a.y), std::swap(b.x, b.y);
             Vec2 o = transpose ? Vec2{origin.y, origin.x} : origin;
             a = (a - o) / pixel, b = (b - o) / pixel;
+            vertex_y.push_back(a.y);
             if (a.y == b.y) continue;
             int dir = b.y > a.y ? 1 : -1;
             if (a.y > b.y) std::swap(a, b);
-            edges.push_back({a.y, b.y, a.x, (b.x - a.x) / (b.y - a.y), dir});
+            edges.push_back({a, b, dir});
         }
+    std::sort(vertex_y.begin(), vertex_y.end());
+    const double eps = 1e-9;
+    std::vector<std::pair<double, double>> spans;
     std::vector<std::pair<double, int>> xs;
-    for (int j = 0; j < n_lines; ++j) {
-        double y = j + 0.5;
+    auto section = [&](double y) {  // open intervals of the interior at height y
         xs.clear();
         for (const Edge& e : edges)
-            if (y >= e.y0 && y < e.y1) xs.push_back({e.x0 + (y - e.y0) * e.slope, e.dir});
+            if (y >= e.a.y && y < e.b.y) xs.push_back({e.a.x + (y - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y), e.dir});
         std::sort(xs.begin(), xs.end());
         int winding = 0;
-        for (size_t k = 0; k < xs.size(); ++k) {
+        double start = 0;
+        for (auto [x, d] : xs) {
             int before = winding;
-            winding += xs[k].second;
-            if (before == 0 && winding != 0) {
-                runs[j].push_back(int(std::ceil(xs[k].first - 0.5)));
-            } else if (before != 0 && winding == 0) {
-                int end = int(std::ceil(xs[k].first - 0.5));
-                if (end <= runs[j].back()) runs[j].pop_back();
-                else runs[j].push_back(end);
-            }
+            winding += d;
+            if (before == 0 && winding != 0) start = x;
+            else if (before != 0 && winding == 0 && x > start) spans.push_back({start, x});
         }
-        // Merge touching runs.
-        std::vector<int> merged;
-        for (size_t k = 0; k + 1 < runs[j].size(); k += 2) {
-            if (!merged.empty() && runs[j][k] <= merged.back()) merged.back() = std::max(merged.back(), runs[j][k + 1]);
-            else merged.push_back(runs[j][k]), merged.push_back(runs[j][k + 1]);
+    };
+    for (int j = 0; j < n_lines; ++j) {
+        const double y0 = j, y1 = j + 1;
+        spans.clear();
+        section(y0 + eps);
+        section(y1 - eps);
+        for (auto it = std::upper_bound(vertex_y.begin(), vertex_y.end(), y0); it != vertex_y.end() && *it < y1; ++it) {
+            if (*it - eps > y0) section(*it - eps);
+            if (*it + eps < y1) section(*it + eps);
         }
-        runs[j] = merged;
+        for (const Edge& e : edges) {
+            if (e.b.y <= y0 || e.a.y >= y1) continue;
+            double ta = std::max(y0, e.a.y), tb = std::min(y1, e.b.y);
+            double xa = e.a.x + (ta - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y);
+            double xb = e.a.x + (tb - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y);
+            if (xa > xb) std::swap(xa, xb);
+            if (xb > xa) spans.push_back({xa, xb});
+        }
+        std::vector<std::pair<int, int>> px;
+        for (auto [a, b] : spans) {
+            int i0 = int(std::floor(a + eps)), i1 = int(std::ceil(b - eps));
+            if (i1 > i0) px.push_back({i0, i1});
+        }
+        std::sort(px.begin(), px.end());
+        for (auto [i0, i1] : px) {
+            if (!runs[j].empty() && i0 <= runs[j].back()) runs[j].back() = std::max(runs[j].back(), i1);
+            else runs[j].push_back(i0), runs[j].push_back(i1);
+        }
     }
     return runs;
 }
@@ -113,7 +106,7 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
             for (Vec2& p : ring) p = {std::round(p.x * 1e9) / 1e9, std::round(p.y * 1e9) / 1e9};
     Bounds2 b = bounds(rotated);
     if (b.empty()) return part;
-    Paths grown = dilate_by_square(rotated, pixel * (0.5 - 1e-6));
+    const Paths& grown = rotated;
     Vec2 origin{std::floor(b.min.x / pixel) * pixel - pixel, std::floor(b.min.y / pixel) * pixel - pixel};
     int fw = int(std::ceil((b.max.x - origin.x) / pixel)) + 2;
     int fh = int(std::ceil((b.max.y - origin.y) / pixel)) + 2;

@@ -1,0 +1,108 @@
+// Docking (Algorithm 8), height-fields and ExploreOrderings on rectangle sets.
+#include <gtest/gtest.h>
+
+#include "furniture/docking.h"
+#include "furniture/heightfield.h"
+#include "furniture/occupancy.h"
+#include "furniture/orderings.h"
+
+using namespace fab;
+using namespace fab::furniture;
+
+namespace {
+
+PartRasters rect_part(double w, double h, double pixel = 1.0) {
+    return rasterize_orientations({rectangle({0, 0}, {w, h})}, pixel, {0, 90, 180, 270});
+}
+
+bool overlap(const Layout& l, const std::vector<PartRasters>& parts, size_t a, size_t b) {
+    const Placement &pa = l.parts[a], &pb = l.parts[b];
+    if (pa.board != pb.board) return false;
+    const RasterPart &ra = parts[a].orientations[pa.orientation], &rb = parts[b].orientations[pb.orientation];
+    for (int y = 0; y < ra.h; ++y)
+        for (int x = 0; x < ra.w; ++x)
+            if (ra.at(x, y) && rb.at(pa.x + x - pb.x, pa.y + y - pb.y)) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST(Raster, RectangleIsExactAndConservative) {
+    RasterPart r = rasterize_part({rectangle({0, 0}, {10, 4})}, 0.5, 0);
+    EXPECT_EQ(r.w, 20);
+    EXPECT_EQ(r.h, 8);
+    EXPECT_EQ(r.pixels, 160);
+    RasterPart q = rasterize_part({rectangle({0.2, 0}, {10.2, 4})}, 0.5, 90);  // straddles pixels
+    EXPECT_EQ(q.w, 8);
+    EXPECT_EQ(q.h, 21);
+}
+
+TEST(Docking, PlacesRectanglesWithoutOverlapInsideTheBoard) {
+    Rng rng(3);
+    std::vector<PartRasters> parts;
+    for (int i = 0; i < 25; ++i) parts.push_back(rect_part(5 + rng.below(40), 5 + rng.below(30)));
+    std::vector<Board> boards{{200, 150}};
+    Layout l = dock(parts, identity_order(int(parts.size())), boards);
+    ASSERT_TRUE(l.ok);
+    for (size_t a = 0; a < parts.size(); ++a) {
+        const RasterPart& r = parts[a].orientations[l.parts[a].orientation];
+        EXPECT_GE(l.parts[a].x, 0);
+        EXPECT_GE(l.parts[a].y, 0);
+        EXPECT_LE(l.parts[a].x + r.w, l.used[0].w);
+        EXPECT_LE(l.parts[a].y + r.h, l.used[0].h);
+        for (size_t b = a + 1; b < parts.size(); ++b) EXPECT_FALSE(overlap(l, parts, a, b)) << a << " " << b;
+    }
+}
+
+TEST(Docking, HeightFieldDropMatchesMovingTheBitmap) {
+    // Dropping from the right stops where moving the part left pixel by pixel first collides.
+    Rng rng(11);
+    std::vector<PartRasters> parts;
+    for (int i = 0; i < 10; ++i) parts.push_back(rasterize_orientations({circle({0, 0}, 4 + rng.below(8), 20)}, 1.0, {0}));
+    Layout l = dock(parts, identity_order(10), {{120, 60}});
+    ASSERT_TRUE(l.ok);
+    HeightFields hf(120, 60);
+    Occupancy occ(120, 60);
+    for (int i = 0; i < 10; ++i) {
+        const RasterPart& r = parts[i].orientations[0];
+        add_part(hf, r, l.parts[i].x, l.parts[i].y);
+        occ.add(r, l.parts[i].x, l.parts[i].y);
+    }
+    const RasterPart& probe = parts[3].orientations[0];
+    for (int y = 0; y + probe.h <= 60; y += 3) {
+        int x = 120 - probe.w;
+        while (x > 0 && !occ.collides(probe, x - 1, y)) --x;
+        bool blocked_from_right = false;
+        for (int xx = x; xx <= 120 - probe.w; ++xx) blocked_from_right = blocked_from_right || occ.collides(probe, xx, y);
+        if (!blocked_from_right) EXPECT_EQ(dock_from_right(hf, probe, y), x) << "row " << y;
+    }
+}
+
+TEST(Docking, PerfectTilingRectanglesReachHighUsage) {
+    // A 60 x 40 rectangle cut into 10 pieces (guillotine cuts): a perfect packing exists.
+    std::vector<std::array<int, 4>> cuts{{0, 0, 20, 15},  {20, 0, 25, 15}, {45, 0, 15, 15}, {0, 15, 30, 10},
+                                         {30, 15, 30, 10}, {0, 25, 12, 15}, {12, 25, 18, 15}, {30, 25, 10, 15},
+                                         {40, 25, 10, 15}, {50, 25, 10, 15}};
+    std::vector<PartRasters> parts;
+    for (auto c : cuts) parts.push_back(rect_part(c[2], c[3]));
+    std::vector<Board> boards{{60, 40}};
+    double best = 0;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        Rng rng(seed);
+        OrderingsParams op;
+        op.iterations = 400;
+        OrderedLayout o = explore_orderings(parts, identity_order(10), boards, {}, op, rng);
+        best = std::max(best, o.layout.usage());
+    }
+    EXPECT_GE(best, 0.93);
+}
+
+TEST(Docking, OverflowsToTheNextBoard) {
+    std::vector<PartRasters> parts(4, rect_part(30, 30));
+    Layout l = dock(parts, identity_order(4), {{60, 35}, {60, 35}});
+    ASSERT_TRUE(l.ok);
+    int on_second = 0;
+    for (const Placement& p : l.parts) on_second += p.board == 1;
+    EXPECT_EQ(on_second, 2);
+    EXPECT_FALSE(dock(parts, identity_order(4), {{60, 35}}).ok);
+}

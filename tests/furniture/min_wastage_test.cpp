@@ -1,0 +1,79 @@
+// MinWastage end to end on the bundled bookshelf: constraints respected by every suggestion,
+// usage improved, and the same seed giving identical bytes with 1 and 2 threads.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "furniture/design.h"
+#include "furniture/furniture_output.h"
+#include "furniture/min_wastage.h"
+
+using namespace fab;
+using namespace fab::furniture;
+
+namespace {
+std::string example(const std::string& name) { return std::string(FABSYNTH_SOURCE_DIR) + "/examples/furniture/" + name + ".json"; }
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+MinWastageParams small() {
+    MinWastageParams p;
+    p.rounds = 1;
+    p.keep = 3;
+    p.explorations = 2;
+    p.exploration.pixel = 4;
+    p.seed = 9;
+    return p;
+}
+}  // namespace
+
+TEST(MinWastage, EverySuggestionSatisfiesAllConstraints) {
+    for (const char* name : {"bookshelf", "stylised_chair"}) {
+        Design d = read_design(example(name));
+        MinWastageParams p = small();
+        std::vector<BoardMm> boards;
+        for (auto [w, h] : d.boards) boards.push_back({w, h});
+        if (boards.empty()) boards.push_back({1220, 2440});
+        MinWastageResult r = min_wastage(d, to_pixels(boards, p.exploration.pixel), p);
+        ASSERT_FALSE(r.suggestions.empty()) << name;
+        DesignModel m(d);
+        for (const Suggestion& s : r.suggestions) {
+            EXPECT_TRUE(s.layout.ok);
+            EXPECT_TRUE(m.feasible(s.x, 1e-6)) << name;
+            for (const ConstraintValue& c : m.constraints(s.x)) EXPECT_TRUE(c.satisfied(1e-6)) << name;
+            for (size_t i = 0; i < s.x.size(); ++i) {
+                EXPECT_GE(s.x[i], d.parameters[i].min - 1e-9);
+                EXPECT_LE(s.x[i], d.parameters[i].max + 1e-9);
+            }
+        }
+        EXPECT_GE(r.suggestions.front().usage(), r.usage_identity) << name;
+        EXPECT_GE(r.suggestions.front().usage(), r.initial.usage()) << name;
+    }
+}
+
+TEST(MinWastage, SameSeedSameBytesWithOneAndTwoThreads) {
+    auto dir = std::filesystem::temp_directory_path() / "fabsynth_furniture_det";
+    std::filesystem::remove_all(dir);
+    std::string files[] = {"design_1.json", "cut_1.dxf", "cut_1.svg", "model_1.obj", "design_2.json"};
+    std::string outputs[2][5];
+    for (int threads = 1; threads <= 2; ++threads) {
+        auto out = dir / ("t" + std::to_string(threads));
+        std::string cmd = std::string(FABSYNTH_BINARY) + " furniture " + example("bookshelf") + " -o " + out.string() +
+                          " --resolution 4 --rounds 2 --explorations 2 --suggestions 2 --seed 42 --quiet --threads " +
+                          std::to_string(threads);
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        for (int k = 0; k < 5; ++k) outputs[threads - 1][k] = slurp(out / files[k]);
+    }
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_FALSE(outputs[0][k].empty()) << files[k];
+        EXPECT_EQ(outputs[0][k], outputs[1][k]) << files[k];
+    }
+}

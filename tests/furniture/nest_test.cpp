@@ -1,0 +1,85 @@
+// `nest` on the shared strip-packing instances (ESICUP set via jagua-rs/sparrow; Hopper's
+// rectangle instances via OR-Datasets): exact validation, rotation semantics, metamorphic check.
+#include <gtest/gtest.h>
+
+#include "furniture/nest.h"
+
+using namespace fab;
+using namespace fab::furniture;
+
+namespace {
+std::string instance(const std::string& name) { return std::string(FABSYNTH_SHARED_DATA) + "/nesting/" + name + ".json"; }
+
+NestParams quick(long dockings) {
+    NestParams p;
+    p.max_dockings = dockings;
+    p.chains = 2;
+    p.seed = 5;
+    return p;
+}
+}  // namespace
+
+TEST(Nest, RotationIsCounterClockwiseAboutTheOriginThenTranslation) {
+    NestInstance inst;
+    inst.strip_height = 10;
+    inst.items.push_back({7, 1, {0, 90}, rectangle({0, 0}, {4, 2})});
+    Path p = placed_shape(inst, {7, 90, {3, 1}});
+    Bounds2 b = bounds(p);
+    EXPECT_DOUBLE_EQ(b.min.x, 1);  // x in [-2, 0] after the turn, then + 3
+    EXPECT_DOUBLE_EQ(b.max.x, 3);
+    EXPECT_DOUBLE_EQ(b.min.y, 1);
+    EXPECT_DOUBLE_EQ(b.max.y, 5);
+}
+
+TEST(Nest, HopperRectanglesValidateExactly) {
+    NestInstance inst = read_nest_instance(instance("hopper_n1a"));
+    NestResult r = nest(inst, quick(150));
+    NestCheck c = validate_nest(inst, r);
+    EXPECT_EQ(c.overlapping_pairs, 0);
+    EXPECT_EQ(c.outside, 0);
+    EXPECT_EQ(c.bad_orientation, 0);
+    EXPECT_EQ(c.wrong_count, 0);
+    EXPECT_EQ(r.placements.size(), 17u);
+    EXPECT_GT(r.density, 0.8);
+    EXPECT_LE(r.density, 1.0);
+    // Same seed and budget: the same packing.
+    NestResult again = nest(inst, quick(150));
+    EXPECT_EQ(nest_to_json(again).dump(), nest_to_json(r).dump());
+}
+
+TEST(Nest, ValidatorCatchesOverlapsAndBadOrientations) {
+    NestInstance inst = read_nest_instance(instance("shirts"));
+    NestResult r = nest(inst, quick(4));
+    ASSERT_TRUE(validate_nest(inst, r).ok());
+    NestResult bad = r;
+    bad.placements[1].translation = bad.placements[0].translation;
+    bad.placements[1].item = bad.placements[0].item;
+    bad.placements[1].rotation = bad.placements[0].rotation;
+    EXPECT_GT(validate_nest(inst, bad).overlapping_pairs, 0);
+    bad = r;
+    bad.placements[0].rotation = 90;  // shirts allow 0/180 only
+    EXPECT_GT(validate_nest(inst, bad).bad_orientation, 0);
+}
+
+TEST(Nest, RotatedInstancePacksAlike) {
+    // Metamorphic: every item turned by 180 degrees (allowed orientations 0/180 unchanged as a
+    // set) packs to a valid layout of nearly the same length.
+    NestInstance inst = read_nest_instance(instance("albano"));
+    NestInstance turned = inst;
+    for (NestItem& it : turned.items)
+        for (Vec2& v : it.shape) v = {-v.x + 5000, -v.y + 3000};
+    NestResult a = nest(inst, quick(60)), b = nest(turned, quick(60));
+    EXPECT_TRUE(validate_nest(turned, b).ok());
+    EXPECT_NEAR(b.length / a.length, 1.0, 0.04);
+    EXPECT_NEAR(b.density, a.density, 0.04);
+}
+
+TEST(Nest, JsonRoundTripsAndRejectsGarbage) {
+    NestInstance inst = read_nest_instance(instance("hopper_n1a"));
+    NestResult r = nest(inst, quick(3));
+    NestResult back = nest_from_json(nest_to_json(r), inst, "r.json");
+    EXPECT_TRUE(validate_nest(inst, back).ok());
+    EXPECT_THROW(parse_nest_instance(Json::parse(R"({"strip_height": -1, "items": []})"), "x.json"), std::exception);
+    EXPECT_THROW(parse_nest_instance(Json::parse(R"({"strip_height": 5, "items": [{"id": 0, "shape": {"data": [[0,0],[1,1]]}}]})"), "x.json"),
+                 std::exception);
+}
