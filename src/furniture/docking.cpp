@@ -131,6 +131,7 @@ Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order
         l.part_pixels += p.pixels;
         l.parts[idx] = {int(current), c.orientation, c.x, c.y};
     }
+    for (const BoardState& s : states) l.profile_area += s.hf.right_area;
     for (const BoardState& s : states)
         l.used.push_back(params.fixed_height ? Extent{s.used.w, s.board.h} : s.used);
     return l;

@@ -172,7 +172,10 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             }
             Layout l = dock(parts, order, boards, dp);
             ++ch.dockings;
-            if (l.ok && l.wastage() <= ch.layout.wastage() + 1e-12) {
+            // Shorter, or as short and more compact (parts further left): a gentler landscape
+            // than the length alone, whose plateaus are wide.
+            double w = l.wastage(), wc = ch.layout.wastage();
+            if (l.ok && (w < wc - 1e-12 || (w <= wc + 1e-12 && l.profile_area <= ch.layout.profile_area))) {
                 ch.order = std::move(order);
                 ch.layout = std::move(l);
                 if (progress) {

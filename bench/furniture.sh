@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# MinWastage figures: usage before/after on every bundled example (default settings: G = 3,
+# K = 4, 0.5 mm/pixel), and the run time for generated designs of 4, 8, 16 and 32 parts.
+# usage: bench/furniture.sh [path/to/fabsynth] [examples|scaling|all]
+set -euo pipefail
+bin=${1:-build/fabsynth}
+what=${2:-all}
+out=${BENCH_OUT:-bench-out/furniture}
+mkdir -p "$out"
+if [ "$what" = examples ] || [ "$what" = all ]; then
+    printf '| example | parts | usage before (identity order) | before, best order | after | gain | wall s | cpu s |\n|---|---|---|---|---|---|---|---|\n'
+    for f in examples/furniture/*.json; do
+        name=$(basename "$f" .json)
+        /usr/bin/time -f "%e %U %S" -o "$out/$name.time" "$bin" furniture "$f" -o "$out/$name" --quiet >/dev/null
+        python3 - "$out/$name/report.json" "$name" "$out/$name.time" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
+print(f"| {sys.argv[2]} | {r['parts']} | {r['usage_before']:.3f} | {r['usage_before_best_order']:.3f} | {r['usage_after']:.3f} | {r['usage_after']-r['usage_before']:+.3f} | {wall:.0f} | {user+sys_:.0f} |")
+PY
+    done
+fi
+if [ "$what" = scaling ] || [ "$what" = all ]; then
+    printf '\n| parts | K | usage before | after | wall s | cpu s |\n|---|---|---|---|---|---|\n'
+    for n in 4 8 16 32; do
+        python3 - "$n" "$out/scaling_$n.json" <<'PY'
+import json, sys
+n = int(sys.argv[1]); shelves = n - 2
+params = [{"name": "H", "value": 1800, "min": 1500, "max": 2000}, {"name": "D", "value": 300, "min": 250, "max": 350}]
+parts = [{"name": "side_l", "rect": {"w": "D", "h": "H"}}, {"name": "side_r", "rect": {"w": "D", "h": "H"}}]
+for i in range(shelves):
+    params.append({"name": f"w{i}", "value": 500 + 37 * (i % 7), "min": 400, "max": 800})
+    parts.append({"name": f"shelf{i}", "rect": {"w": f"w{i}", "h": f"D - {10 * (i % 3)}"}})
+boards = [[1220, 2440]] * max(1, (n + 11) // 12)
+json.dump({"name": f"scaling_{n}", "thickness": 18, "boards": boards, "parameters": params, "parts": parts,
+           "constraints": ["H >= 4*D"]}, open(sys.argv[2], "w"), indent=1)
+PY
+        /usr/bin/time -f "%e %U %S" -o "$out/scaling_$n.time" "$bin" furniture "$out/scaling_$n.json" -o "$out/scaling_$n" --suggestions 4 --quiet >/dev/null
+        python3 - "$out/scaling_$n/report.json" "$n" "$out/scaling_$n.time" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
+print(f"| {sys.argv[2]} | 4 | {r['usage_before']:.3f} | {r['usage_after']:.3f} | {wall:.1f} | {user+sys_:.1f} |")
+PY
+    done
+fi
