@@ -6,7 +6,8 @@
 set -euo pipefail
 bin=${1:-build/fabsynth}
 out=${BENCH_OUT:-bench-out/dxf}
-if ! python3 -c "import ezdxf" 2>/dev/null || ! command -v librecad >/dev/null; then
+py=/usr/bin/python3; [ -x "$py" ] || py=python3
+if ! "$py" -c "import ezdxf" 2>/dev/null || ! command -v librecad >/dev/null; then
     apt-get -o DPkg::Lock::Timeout=600 install -y --no-install-recommends python3-ezdxf librecad >/dev/null
 fi
 mkdir -p "$out"
@@ -14,7 +15,7 @@ for f in examples/furniture/*.json; do
     name=$(basename "$f" .json)
     "$bin" furniture "$f" -o "$out/$name" --resolution 2 --rounds 1 --explorations 1 --suggestions 2 --quiet >/dev/null
 done
-python3 - "$out" <<'PY'
+"$py" - "$out" <<'PY'
 import glob, json, os, sys
 import ezdxf
 bad = 0
