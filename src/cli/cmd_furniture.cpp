@@ -84,6 +84,8 @@ int run_furniture(const Args& args) {
     }
     std::vector<furniture::BoardMm> boards_mm;
     for (const std::string& s : board_specs) boards_mm.push_back(parse_board(s));
+    if (boards_mm.empty())
+        for (auto [w, h] : design.boards) boards_mm.push_back({w, h});
     if (boards_mm.empty()) boards_mm.push_back({1220, 2440});
     furniture::check_parts_fit(design, boards_mm, params.exploration.pixel);
 
@@ -100,6 +102,8 @@ int run_furniture(const Args& args) {
                                         });
     }
     double seconds = sw.seconds();
+    if (result.suggestions.empty() || !result.suggestions.front().layout.ok)
+        throw InputError(input, "docking finds no layout of the parts on the given boards; add a --board or enlarge it");
     std::filesystem::create_directories(outdir);
     furniture::OutputOptions oo;
     oo.kerf = kerf;

@@ -68,7 +68,7 @@ void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, con
 
 Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingParams& prm) {
     Candidate best;
-    const int stride = prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 512);
+    const int stride = prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 256);
     for (int o = 0; o < int(part.orientations.size()); ++o) {
         const RasterPart& p = part.orientations[o];
         if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;
@@ -131,6 +131,7 @@ Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order
         l.part_pixels += p.pixels;
         l.parts[idx] = {int(current), c.orientation, c.x, c.y};
     }
+    for (const BoardState& s : states) l.profile_area += s.hf.right_area;
     for (const BoardState& s : states)
         l.used.push_back(params.fixed_height ? Extent{s.used.w, s.board.h} : s.used);
     return l;
