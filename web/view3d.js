@@ -55,7 +55,7 @@ export class View3D {
     const T = this.THREE;
     this.target.set((min[0] + max[0]) / 2, (min[1] + max[1]) / 2, (min[2] + max[2]) / 2);
     const r = new T.Vector3(max[0] - min[0], max[1] - min[1], max[2] - min[2]).length() / 2;
-    this.orbit.radius = Math.max(1, r / Math.sin((this.camera.fov * Math.PI) / 360)) * 1.05;
+    this.orbit.radius = Math.max(1, r / Math.sin((this.camera.fov * Math.PI) / 360)) * 0.8;
     this.render();
   }
 

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <set>
 #include <thread>
 
 #include "core/atomic_file.h"
@@ -147,13 +148,27 @@ struct Server::Impl {
         return HR::Unhandled;
     }
 
+    // Every bundled example in the folders of a pipeline's example files (for the tab's menu).
+    Json examples_beside(const std::vector<std::string>& files) const {
+        std::set<std::string> dirs, found;
+        for (const std::string& f : files) dirs.insert(fs::path(f).parent_path().generic_string());
+        for (const std::string& d : dirs) {
+            std::error_code ec;
+            for (const auto& e : fs::directory_iterator(options.jobs.examples_dir / d, ec))
+                if (e.is_regular_file() && e.path().extension() != ".py")
+                    found.insert((fs::path(d) / e.path().filename()).generic_string());
+        }
+        return Json(std::vector<std::string>(found.begin(), found.end()));
+    }
+
     Json pipelines_json() const {
         Json available = Json::array();
         for (const auto& [name, p] : registry.all())
             available.push_back({{"name", name},
                                  {"title", p.title},
                                  {"example_params", p.example_params},
-                                 {"example_files", p.example_files}});
+                                 {"example_files", p.example_files},
+                                 {"examples", examples_beside(p.example_files)}});
         Json missing = Json::object();
         for (const std::string& name : known_pipelines())
             if (!registry.find(name)) missing[name] = not_in_build(name);

@@ -7,7 +7,7 @@ import { JobView } from '../jobview.js';
 export async function init(panel, pipeline) {
   panel.innerHTML = `
     <div class="controls">
-      <div class="row"><select name="example">${pipeline.example_files.map((f) => `<option>${f}</option>`).join('')}</select>
+      <div class="row"><select name="example">${(pipeline.examples || pipeline.example_files).filter((f) => f.endsWith('.json')).map((f) => `<option ${f === pipeline.example_files[0] ? 'selected' : ''}>${f}</option>`).join('')}</select>
         <button class="load-example">Load example</button></div>
       <div class="params"></div>
       <label>board W×H (mm) <input name="board" value="${escapeHtml(pipeline.example_params.board || '2500x1250')}"></label>

@@ -10,7 +10,7 @@ const PALETTE = [0x4e79a7, 0xf28e2b, 0x59a14f, 0xb07aa1, 0xedc948, 0x76b7b2, 0xf
 export async function init(panel, pipeline) {
   panel.innerHTML = `
     <div class="controls">
-      <div class="row"><select name="example">${pipeline.example_files.map((f) => `<option>${f}</option>`).join('')}</select>
+      <div class="row"><select name="example">${(pipeline.examples || pipeline.example_files).filter((f) => f.endsWith('.json')).map((f) => `<option ${f === pipeline.example_files[0] ? 'selected' : ''}>${f}</option>`).join('')}</select>
         <button class="load-example">Load example</button></div>
       <label>scene <input type="file" accept=".json,.phn,.phz"></label>
       <label>fit to (mm) <input type="number" name="fit" value="150" min="10" max="1000"></label>
