@@ -155,7 +155,17 @@ void JobManager::worker_loop() {
             ++job->version;
         }
         changed_.notify_all();
-        run_job(job);
+        try {
+            run_job(job);
+        } catch (const std::exception& e) {  // never lose a worker thread
+            std::lock_guard<std::mutex> lock(mutex_);
+            job->status = JobStatus::Failed;
+            job->error = std::string("internal error: ") + e.what();
+            job->error_kind = "internal";
+            job->finished = Clock::now();
+            ++job->version;
+        }
+        changed_.notify_all();
     }
 }
 
@@ -195,8 +205,11 @@ void JobManager::run_job(const std::shared_ptr<Job>& job) {
         out.error_kind = "internal";
         out.error = std::string("could not start the job: ") + e.what();
     }
-    std::error_code ec;
-    fab::write_file_atomic((job->dir / "log.txt").string(), out.log);
+    try {
+        fab::write_file_atomic((job->dir / "log.txt").string(), out.log);
+    } catch (const std::exception&) {
+        // the log stays available through the API; a full disk must not stop the worker
+    }
     update([&](Job& j) {
         j.finished = Clock::now();
         j.log = out.log;
