@@ -111,15 +111,17 @@ export const tabTests = {
     }, panel);
     check('furniture: thumbnails loaded', thumbs >= n, `${thumbs} images`);
     await page.click(`${panel} .thumbs .thumb:last-child`);
-    const picked = await page.getAttribute(`${panel} .picked`, 'data-picked');
+    const picked = await page.getAttribute(`${panel} .choice`, 'data-picked');
     check('furniture: picking a suggestion shows it', picked !== null, `picked ${picked}`);
+    const still = (await page.$$(`${panel} .thumbs .thumb`)).length;
+    check('furniture: thumbnails stay after picking', still === n, `${still} thumbnails`);
     const before = Number(await figure(env, panel, 'usage_before')), after = Number(await figure(env, panel, 'usage_after'));
     check('furniture: usage figures shown', before > 0 && after >= before, `${before} → ${after}`);
     const out = path.join(env.tmp, 'furniture');
     cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2',
       '--explorations', '2', '--iterations', '2', '--resolution', '5', '--quiet']);
     const name = `cut_${picked}.svg`;
-    const href = await page.getAttribute(`${panel} .picked .files a[download="${name}"]`, 'href');
+    const href = await page.getAttribute(`${panel} .choice .files a[download="${name}"]`, 'href');
     if (href && fs.existsSync(path.join(out, name)))
       sameBytes(env, 'furniture', name, await fetchBytes(env, href.replace('?download=1', '')), fs.readFileSync(path.join(out, name)));
     else check(`furniture: ${name} offered for download`, false, href || 'no link');

@@ -21,7 +21,7 @@ export async function init(panel, pipeline) {
     </div>
     <div class="view">
       <div class="thumbs"></div>
-      <div class="picked"></div>
+      <div class="choice"></div>
     </div>`;
   const q = (s) => panel.querySelector(s);
   const view = new JobView(q('.view'));
@@ -52,16 +52,16 @@ export async function init(panel, pipeline) {
     for (const t of q('.thumbs').children) t.classList.toggle('picked', Number(t.dataset.k) === k);
     const names = job.files.map((f) => f.name).filter((n) => new RegExp(`_${k}\\.`).test(n));
     const params = d && d.parameters ? Object.entries(d.parameters).map(([n, v]) => `${escapeHtml(n)} = ${Number(v).toFixed(1)}`).join(', ') : '';
-    q('.picked').innerHTML = `<h3>Suggestion ${k}${d && d.usage ? ` — usage ${Number(d.usage).toFixed(3)}` : ''}</h3><p class="hint">${params}</p>
+    q('.choice').innerHTML = `<h3>Suggestion ${k}${d && d.usage ? ` — usage ${Number(d.usage).toFixed(3)}` : ''}</h3><p class="hint">${params}</p>
       <div class="pictures">${names.filter((n) => /\.(png|svg)$/.test(n)).map((n) => `<figure><img src="${fileUrl(job, n)}" alt="${n}"><figcaption>${n}</figcaption></figure>`).join('')}</div>
       <div class="files">Download: ${names.map((n) => `<a href="${fileUrl(job, n)}?download=1" download="${n}">${n}</a>`).join('')}</div>`;
-    q('.picked').dataset.picked = k;
+    q('.choice').dataset.picked = k;
   }
 
   q('.run').onclick = async () => {
     q('.run').disabled = true;
     view.start();
-    q('.thumbs').innerHTML = q('.picked').innerHTML = '';
+    q('.thumbs').innerHTML = q('.choice').innerHTML = '';
     q('.thumbs').dataset.state = 'running';
     try {
       const params = { design, board: q('[name=board]').value, suggestions: Number(q('[name=suggestions]').value), rounds: Number(q('[name=rounds]').value),
