@@ -11,7 +11,12 @@ packages=(
   libcpp-httplib-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopenblas0-serial
 )
-if [ "${FABSYNTH_WEB_DEPS:-0}" = 1 ]; then packages+=(chromium nodejs npm); fi
+if [ "${FABSYNTH_WEB_DEPS:-0}" = 1 ]; then
+  packages+=(chromium)
+  # node/npm: Debian's packages unless a node with npm is already there (e.g. NodeSource's nodejs,
+  # which bundles npm and conflicts with Debian's npm package).
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
+fi
 
 installed=$(dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null | awk '/install ok installed/ {print $1}')
 missing=()

@@ -1,0 +1,189 @@
+// One scenario per tab: load the example, run it, check what the page shows and what it offers
+// for download against the CLI run on the same input.
+import fs from 'node:fs';
+import path from 'node:path';
+import { cli, coverage, download, fetchBytes, picturesShown } from './run.mjs';
+
+async function runAndWait(env, panel, button, canvas, timeout = 120000) {
+  await env.page.click(`${panel} ${button}`);
+  await env.page.waitForFunction((sel) => {
+    const s = document.querySelector(sel)?.dataset.state;
+    return s && s !== 'running';
+  }, `${panel} ${canvas}`, { timeout });
+  return env.page.getAttribute(`${panel} ${canvas}`, 'data-state');
+}
+
+async function figure(env, panel, name) {
+  return env.page.evaluate(([sel, n]) => {
+    for (const tr of document.querySelectorAll(`${sel} .figures tr`))
+      if (tr.cells[0].textContent === n) return tr.cells[1].textContent;
+    return null;
+  }, [panel, name]);
+}
+
+async function checkPictures(env, panel, tab, expected) {
+  const pics = await picturesShown(env, panel);
+  for (const name of expected) {
+    const p = pics.find((x) => x.name === name);
+    env.check(`${tab}: picture ${name} shown`, !!p && p.ok);
+  }
+}
+
+function sameBytes(env, tab, name, a, b) {
+  env.check(`${tab}: download ${name} equals the CLI output`, Buffer.compare(a, b) === 0, `${a.length} vs ${b.length} bytes`);
+}
+
+// The G-code without its first line (generation date) and with the job's input paths reduced to
+// file names, so the server's and the CLI's files compare.
+function normaliseGcode(buf) {
+  return buf.toString().split('\n').slice(1).join('\n').replace(/[^\s;:"']*\/(dual_[a-z_]+\.stl)/g, '$1');
+}
+
+export const tabTests = {
+  async slice(env, panel) {
+    const { page, check } = env;
+    const state = await runAndWait(env, panel, '.run', 'canvas.layers', 240000);
+    check('slice: job done', state === 'done', await page.textContent(`${panel} .job-status`));
+    const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), `${panel} canvas.layers`);
+    check('slice: layers drawn from the G-code', Number(ds.layers) > 10, `${ds.layers} layers`);
+    check('slice: paths typed (perimeters, infill)', /External perimeter/.test(ds.types) && /infill/.test(ds.types), ds.types);
+    check('slice: both extruders used', ds.tools === '0,1' || ds.tools === '1,0', ds.tools);
+    const cov = await coverage(env, `${panel} canvas.layers`);
+    check('slice: layer canvas drawn', cov > 0.01, `coverage ${cov.toFixed(3)}`);
+    check('slice: layers figure shown', Number(await figure(env, panel, 'layers')) === Number(ds.layers), await figure(env, panel, 'layers'));
+    const out = path.join(env.tmp, 'out.gcode');
+    cli(env, ['slice', 'examples/slice/dual_checker_a.stl:1', 'examples/slice/dual_checker_b.stl:2', '-o', out,
+      '--set', 'layer_height=0.2', '--set', 'fill_density=20%', '--set', 'perimeters=2', '--quiet']);
+    const a = normaliseGcode(await download(env, panel, 'out.gcode')), b = normaliseGcode(fs.readFileSync(out));
+    check('slice: download out.gcode equals the CLI output (but for the date line)', a === b, `${a.length} vs ${b.length} chars`);
+    if (!process.env.FABSYNTH_WEB_SLOW) return;  // Clean Color takes ~1 min on the example
+    await page.check(`${panel} [name=clean_color]`);
+    const cc = await runAndWait(env, panel, '.run', 'canvas.layers', 600000);
+    check('slice: Clean Color job done', cc === 'done', await page.textContent(`${panel} .job-status`));
+    const types = await page.getAttribute(`${panel} canvas.layers`, 'data-types');
+    check('slice: rampart and refill drawn', /Rampart/.test(types) && /Refill/.test(types), types);
+    check('slice: ooze figures shown', (await figure(env, panel, 'ooze_travel_mm')) !== null);
+    await page.uncheck(`${panel} [name=clean_color]`);
+  },
+
+  async mechanism(env, panel) {
+    const { page, check } = env;
+    const state = await runAndWait(env, panel, '.run', 'canvas.scene', 240000);
+    check('mechanism: job done', state === 'done', await page.textContent(`${panel} .job-status`));
+    const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), `${panel} canvas.scene`);
+    check('mechanism: parts shown in 3D', Number(ds.parts) > 1, `${ds.parts} parts`);
+    check('mechanism: simulated frames loaded', Number(ds.frames) > 1, `${ds.frames} frames`);
+    const cov = await coverage(env, `${panel} canvas.scene`);
+    check('mechanism: 3D canvas drawn', cov > 0.02, `coverage ${cov.toFixed(3)}`);
+    const f0 = ds.frame;
+    await page.waitForTimeout(600);
+    const f1 = await page.getAttribute(`${panel} canvas.scene`, 'data-frame');
+    check('mechanism: parts animate over the frames', f0 !== f1, `frame ${f0} → ${f1}`);
+    check('mechanism: 2D design drawn', (await coverage(env, `${panel} canvas.scene2d`)) > 0.01);
+    check('mechanism: collisions figure is 0', (await figure(env, panel, 'collisions')) === '0', await figure(env, panel, 'collisions'));
+    await checkPictures(env, panel, 'mechanism', ['layout.svg']);
+    const out = path.join(env.tmp, 'mechanism');
+    cli(env, ['mechanism', 'examples/mechanism/fourbar.json', '-o', out, '--fit', '150', '--quiet']);
+    for (const name of ['frames.json', 'mechanism.3mf'])
+      if (fs.existsSync(path.join(out, name)))
+        sameBytes(env, 'mechanism', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
+    // layout.json records stage timings: equal but for "seconds".
+    const strip = (buf) => JSON.stringify(JSON.parse(buf.toString()), (k, v) => (k === 'seconds' ? undefined : v));
+    const layout = strip(await download(env, panel, 'layout.json')), cliLayout = strip(fs.readFileSync(path.join(out, 'layout.json')));
+    check('mechanism: download layout.json equals the CLI output (but for timings)', layout === cliLayout);
+    const stls = fs.readdirSync(path.join(out, 'parts')).filter((f) => f.endsWith('.stl'));
+    const links = await page.$$eval(`${panel} .files a`, (as) => as.map((a) => a.dataset.name));
+    for (const f of stls)
+      sameBytes(env, 'mechanism', 'parts/' + f, await download(env, panel, 'parts/' + f), fs.readFileSync(path.join(out, 'parts', f)));
+    check('mechanism: every part STL offered', stls.every((f) => links.includes('parts/' + f)), `${stls.length} parts`);
+  },
+
+  async furniture(env, panel) {
+    const { page, check } = env;
+    const state = await runAndWait(env, panel, '.run', '.thumbs', 240000);
+    check('furniture: job done', state === 'done', await page.textContent(`${panel} .job-status`));
+    const n = Number(await page.getAttribute(`${panel} .thumbs`, 'data-count'));
+    check('furniture: suggestions shown as thumbnails', n > 0, `${n} thumbnails`);
+    const thumbs = await page.evaluate(async (sel) => {
+      const imgs = [...document.querySelectorAll(`${sel} .thumbs img`)];
+      await Promise.all(imgs.map((i) => (i.complete ? null : new Promise((r) => { i.onload = i.onerror = r; }))));
+      return imgs.filter((i) => i.naturalWidth > 0).length;
+    }, panel);
+    check('furniture: thumbnails loaded', thumbs >= n, `${thumbs} images`);
+    await page.click(`${panel} .thumbs .thumb:last-child`);
+    const picked = await page.getAttribute(`${panel} .choice`, 'data-picked');
+    check('furniture: picking a suggestion shows it', picked !== null, `picked ${picked}`);
+    const still = (await page.$$(`${panel} .thumbs .thumb`)).length;
+    check('furniture: thumbnails stay after picking', still === n, `${still} thumbnails`);
+    const before = Number(await figure(env, panel, 'usage_before')), after = Number(await figure(env, panel, 'usage_after'));
+    check('furniture: usage figures shown', before > 0 && after >= before, `${before} → ${after}`);
+    const out = path.join(env.tmp, 'furniture');
+    cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2',
+      '--explorations', '2', '--iterations', '2', '--resolution', '5', '--quiet']);
+    const name = `cut_${picked}.svg`;
+    const href = await page.getAttribute(`${panel} .choice .files a[download="${name}"]`, 'href');
+    if (href && fs.existsSync(path.join(out, name)))
+      sameBytes(env, 'furniture', name, await fetchBytes(env, href.replace('?download=1', '')), fs.readFileSync(path.join(out, name)));
+    else check(`furniture: ${name} offered for download`, false, href || 'no link');
+  },
+
+  async topopt(env, panel) {
+    const { page, check } = env;
+    await page.click(`${panel} .load-example`);
+    const state = await runAndWait(env, panel, '.run', 'canvas.domain');
+    check('topopt: job done', state === 'done', await page.textContent(`${panel} .job-status`));
+    const cov = await coverage(env, `${panel} canvas.domain`);
+    check('topopt: density drawn on the canvas', cov > 0.2, `coverage ${cov.toFixed(3)}`);
+    const hist = await coverage(env, `${panel} canvas.history`);
+    check('topopt: compliance history drawn', hist > 0.005, `coverage ${hist.toFixed(4)}`);
+    const c = Number(await figure(env, panel, 'compliance'));
+    check('topopt: compliance figure shown', c > 0, String(c));
+    await checkPictures(env, panel, 'topopt', ['density.png', 'outline.svg']);
+    const problem = await page.inputValue(`${panel} textarea[name=problem]`);
+    const file = path.join(env.tmp, 'problem.json');
+    fs.writeFileSync(file, problem);
+    const out = path.join(env.tmp, 'topopt');
+    cli(env, ['topopt', file, '-o', out, '--quiet']);
+    for (const name of ['outline.svg', 'outline.dxf', 'density.png'])
+      sameBytes(env, 'topopt', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
+  },
+
+  async shelf(env, panel) {
+    const { page, check } = env;
+    await page.waitForFunction((sel) => Number(document.querySelector(sel).dataset.meshes) > 0, `${panel} canvas.scene`);
+    const state = await runAndWait(env, panel, '.run', 'canvas.scene');
+    check('shelf: synthesis done', state === 'done', await page.textContent(`${panel} .job-status`));
+    const planks = Number(await page.getAttribute(`${panel} canvas.scene`, 'data-planks'));
+    check('shelf: planks shown in 3D', planks > 0, `${planks} planks`);
+    const cov = await coverage(env, `${panel} canvas.scene`);
+    check('shelf: 3D canvas drawn', cov > 0.05, `coverage ${cov.toFixed(3)}`);
+    check('shelf: stable', (await figure(env, panel, 'stable')) === 'true');
+    check('shelf: cut list shown', (await page.$$(`${panel} table.cutlist tr`)).length > 1);
+    await checkPictures(env, panel, 'shelf', ['views.png']);
+    const out = path.join(env.tmp, 'shelf');
+    cli(env, ['shelf', 'examples/shelf/books_three_levels.json', '-o', out]);
+    for (const name of ['shelf.json', 'cutlist.csv', 'shelf.obj'])
+      sameBytes(env, 'shelf', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
+
+    // Drag the lowest horizontal plank left by 25 px; the shelf must follow and stay feasible.
+    const before = await page.evaluate((sel) => JSON.stringify(document.querySelector(sel).shelfState().planks), `${panel} canvas.scene`);
+    await page.locator(`${panel} canvas.scene`).scrollIntoViewIfNeeded();
+    const at = await page.evaluate((sel) => document.querySelector(sel).plankOnScreen('horizontal'), `${panel} canvas.scene`);
+    check('shelf: found a plank to drag', !!at, JSON.stringify(at));
+    if (!at) return;
+    await page.mouse.move(at.x, at.y);
+    await page.mouse.down();
+    for (let k = 1; k <= 5; ++k) await page.mouse.move(at.x - 5 * k, at.y);
+    await page.mouse.up();
+    await page.waitForFunction((sel) => {
+      const s = document.querySelector(sel).dataset.editState;
+      return s === 'done' || s === 'failed';
+    }, `${panel} canvas.scene`, { timeout: 30000 });
+    const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), `${panel} canvas.scene`);
+    const status = await page.textContent(`${panel} .edit-status`);
+    check('shelf: drag ran shelf-edit', ds.editState === 'done' && ds.edits === '1', status);
+    check('shelf: shelf still feasible after the drag', ds.feasible === 'true');
+    const after = await page.evaluate((sel) => JSON.stringify(document.querySelector(sel).shelfState().planks), `${panel} canvas.scene`);
+    check('shelf: the drag changed the shelf', before !== after);
+  },
+};
