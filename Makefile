@@ -16,8 +16,10 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-test: build
+# The whole suite: CTest (GoogleTest) then the browser tests of the web app.
+test: build web
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+	@$(MAKE) --no-print-directory test-web
 
 # The web app's npm dependencies (three.js → web/vendor/) and its browser tests (playwright-core
 # driving Debian's chromium; node, npm and chromium come from FABSYNTH_WEB_DEPS=1 install-deps).
@@ -29,7 +31,7 @@ test-web: build web
 	@bash scripts/web-deps.sh --tests
 	@node tests/web/run.mjs $(BUILD)/fabsynth out/web
 
-demo: build
+demo: build web
 	@bash scripts/demo.sh $(BUILD)/fabsynth out
 
 bench: build

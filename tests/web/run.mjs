@@ -97,7 +97,9 @@ async function main() {
     fs.rmSync(env.tmp, { recursive: true, force: true });
   }
   const failed = results.filter((r) => !r.ok);
-  console.log(`web tests: ${results.length - failed.length}/${results.length} passed; screenshots in ${outDir}`);
+  console.log(`screenshots in ${outDir}`);
+  // The plain closing line CI reads: 'N passed, N failed'.
+  console.log(`web: ${results.length - failed.length} passed, ${failed.length} failed`);
   process.exit(failed.length ? 1 : 0);
 }
 
