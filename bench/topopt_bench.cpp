@@ -31,14 +31,15 @@ double process_cpu_seconds() {
 void BM_Iteration(benchmark::State& state) {
     constexpr int kIters = 5;
     Problem p = mbb(int(state.range(0)));
+    const Options options{Solver(state.range(1))};
     double setup = 0, cpu_per_it = 0;
     for (auto _ : state) {
         p.max_iter = 1;
         double c0 = process_cpu_seconds();
-        Result one = optimize(p);
+        Result one = optimize(p, options);
         double c1 = process_cpu_seconds();
         p.max_iter = 1 + kIters;
-        Result more = optimize(p);
+        Result more = optimize(p, options);
         double c2 = process_cpu_seconds();
         state.SetIterationTime((more.seconds - one.seconds) / kIters);
         cpu_per_it = ((c2 - c1) - (c1 - c0)) / kIters;
@@ -73,16 +74,26 @@ void BM_Solve(benchmark::State& state) {  // one numeric factorisation + solve
 
 }  // namespace
 
+// Second argument: the solver (0 CHOLMOD, 2 MGCG).
 BENCHMARK(BM_Iteration)
-    ->Arg(60)
-    ->Arg(150)
-    ->Arg(300)
-    ->Arg(450)
-    ->Arg(600)
+    ->ArgsProduct({{60, 150, 300, 450, 600}, {int(Solver::Cholmod), int(Solver::Mgcg)}})
+    ->ArgNames({"nelx", "solver"})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
 BENCHMARK(BM_Solve)->Arg(60)->Arg(150)->Arg(300)->Arg(600)->Unit(benchmark::kMillisecond);
+
+// One MGCG solve from a cold start (no warm start: the first iteration's cost), uniform 0.125.
+void BM_MgcgSolve(benchmark::State& state) {
+    Problem p = mbb(int(state.range(0)));
+    std::vector<double> modulus(p.elements(), 0.125);
+    std::vector<std::vector<double>> u;
+    for (auto _ : state) {
+        FemSolver fem(p, Solver::Mgcg);
+        fem.solve(modulus, u);
+    }
+}
+BENCHMARK(BM_MgcgSolve)->Arg(60)->Arg(150)->Arg(300)->Arg(600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Setup)->Arg(300)->Arg(600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FilterBuild)->Arg(300)->Arg(600)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "topopt/mgcg.h"
 
 namespace fab::topopt {
 
@@ -32,6 +33,7 @@ struct LocalPairs {
 };
 const LocalPairs kPairs;
 constexpr double kMaxResidual = 1e-6;
+constexpr int kMgcgAutoElements = 1 << 30;  // set from the measurements in topopt.md
 
 }  // namespace
 
@@ -75,8 +77,23 @@ static cholmod_sparse* make_cholmod_pattern(FemSolver::Impl& m) {
     return A;
 }
 
-FemSolver::FemSolver(const Problem& p, Solver solver)
+Solver resolve_solver(const Problem& p, Solver requested) {
+    if (requested == Solver::Auto)
+        return p.elements() >= kMgcgAutoElements && mgcg_levels(p.nelx, p.nely) >= 3
+                   ? Solver::Mgcg
+                   : Solver::Cholmod;
+    if (requested == Solver::Mgcg && mgcg_levels(p.nelx, p.nely) < 2) return Solver::Cholmod;
+    return requested;
+}
+
+FemSolver::FemSolver(const Problem& p, Solver requested)
     : problem_(p), ke_(q4_stiffness(p.nu)), impl_(std::make_unique<Impl>()) {
+    const Solver solver = resolve_solver(p, requested);
+    impl_->solver = solver;
+    if (solver == Solver::Mgcg) {
+        mgcg_ = std::make_unique<MgcgSolver>(p, ke_);
+        return;
+    }
     const int ndof = p.dofs();
     free_index_.assign(ndof, 0);
     for (int d : p.fixed_dofs) free_index_[d] = -1;
@@ -88,7 +105,6 @@ FemSolver::FemSolver(const Problem& p, Solver solver)
             free_index_[d] = -1;
         }
     Impl& m = *impl_;
-    m.solver = solver;
     m.n = int(free_.size());
 
     build_pattern();
@@ -202,6 +218,10 @@ double FemSolver::factor_nonzeros() const {
 }
 
 void FemSolver::solve(const std::vector<double>& modulus, std::vector<std::vector<double>>& u) {
+    if (mgcg_) {
+        mgcg_->solve(modulus, u);
+        return;
+    }
     Impl& m = *impl_;
     const Problem& p = problem_;
     const int ne = p.elements(), nt = int(p.loads.size());

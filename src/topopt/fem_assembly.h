@@ -1,7 +1,8 @@
-// Finite-element analysis on the regular grid: the sparse pattern of K over the free degrees of
-// freedom is built once, with its symbolic factorisation (CHOLMOD, or Eigen's SimplicialLDLT);
-// each call then only scatters the element moduli into the values, refactorises numerically and
-// solves every load case against the one factor. CHOLMOD and Eigen stay inside the .cpp.
+// Finite-element analysis on the regular grid (Solver::Mgcg delegates to mgcg.h): the sparse
+// pattern of K over the free degrees of freedom is built once, with its symbolic factorisation
+// (CHOLMOD, or Eigen's SimplicialLDLT); each call then only scatters the element moduli into the
+// values, refactorises numerically and solves every load case against the one factor. CHOLMOD and
+// Eigen stay inside the .cpp.
 #pragma once
 #include <array>
 #include <memory>
@@ -14,6 +15,8 @@ namespace fab::topopt {
 
 // Global dofs of element e in the local order of q4_stiffness.
 std::array<int, 8> element_dofs(const Problem& p, int e);
+
+class MgcgSolver;
 
 class FemSolver {
   public:
@@ -42,6 +45,7 @@ class FemSolver {
     std::vector<int> free_;        // free index -> global dof
     std::vector<int> free_index_;  // global dof -> free index or -1
     std::unique_ptr<Impl> impl_;
+    std::unique_ptr<MgcgSolver> mgcg_;  // when the resolved solver is Solver::Mgcg
 };
 
 }  // namespace fab::topopt

@@ -60,11 +60,19 @@ struct Problem {
     Vec2 node_position(int i, int j) const { return {origin.x + i * h, origin.y + j * h}; }
 };
 
-enum class Solver { Cholmod, EigenLDLT };
+// Cholmod: sparse Cholesky refactorised every iteration (exact). EigenLDLT: Eigen's simplicial
+// LDLT (fallback). Mgcg: multigrid-preconditioned CG (Amir, Aage & Lazarov 2014; mgcg.h), for
+// grids that halve at least once; iterative to a relative residual of 1e-9. Auto: Mgcg where
+// measured faster (large grids that coarsen), else Cholmod.
+enum class Solver { Cholmod, EigenLDLT, Mgcg, Auto };
 
 struct Options {
     Solver solver = Solver::Cholmod;
 };
+
+// The solver `Auto` resolves to for this grid (others are returned unchanged; Mgcg falls back
+// to Cholmod on a grid that cannot be coarsened).
+Solver resolve_solver(const Problem& p, Solver requested);
 
 // What the progress callback sees after each iteration (numbers as top88 prints them).
 struct Iteration {
