@@ -19,7 +19,7 @@ namespace fab::cli {
 namespace {
 
 struct TopoptArgs {
-    std::string problem, preset, out, report, filter, solver = "cholmod";
+    std::string problem, preset, out, report, filter, solver = "auto";
     int nelx = 60, nely = 20, max_iter = 0, png_scale = 0;
     double volfrac = 0, penal = 0, rmin = 0, tol = 0;
 };
@@ -109,7 +109,9 @@ int run_topopt(const Args& args) {
                    "stop after N iterations (default: 1000 preset, 200 file)");
     app.add_option("--tol", a.tol,
                    "stop when the max density change is at most this (default 0.01)");
-    app.add_option("--solver", a.solver, "cholmod (default) | eigen");
+    app.add_option("--solver", a.solver,
+                   "auto (default: mgcg on large grids that halve, else cholmod) | cholmod | "
+                   "mgcg (multigrid CG) | eigen");
     app.add_option("--png-scale", a.png_scale, "pixels per element in density.png (default: auto)");
     app.add_option("--report", a.report,
                    "write figures (compliance, volume_fraction, iterations, seconds)");
@@ -129,8 +131,13 @@ int run_topopt(const Args& args) {
     topopt::Options options;
     if (a.solver == "eigen")
         options.solver = topopt::Solver::EigenLDLT;
+    else if (a.solver == "mgcg")
+        options.solver = topopt::Solver::Mgcg;
+    else if (a.solver == "auto")
+        options.solver = topopt::Solver::Auto;
     else if (a.solver != "cholmod")
-        throw InputError("", "--solver must be cholmod or eigen, got '" + a.solver + "'");
+        throw InputError("",
+                         "--solver must be auto, cholmod, mgcg or eigen, got '" + a.solver + "'");
 
     topopt::Result r;
     const double cpu_start = process_cpu_seconds();

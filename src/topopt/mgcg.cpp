@@ -1,6 +1,7 @@
 #include "topopt/mgcg.h"
 
 #include <cholmod.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -21,6 +22,7 @@ struct Level {
     int nx = 0, ny = 0;
     std::vector<char> fixed;       // per dof
     std::vector<double> cells;     // 64 per cell (levels >= 1), rows/columns of fixed dofs zero
+    std::vector<float> cells_f;    // the same in single precision, for apply (bandwidth)
     std::vector<char> dirty;       // per cell: touches a fine fixed dof (built explicitly)
     std::vector<double> inv_diag;  // Jacobi, 0 at fixed dofs
     std::vector<double> x, b, r;   // V-cycle work vectors
@@ -98,6 +100,8 @@ struct MgcgSolver::Impl {
     std::array<Mat8, 4> child_P;
     std::vector<double> scale;              // E_e * thickness of the fine elements
     std::vector<std::vector<double>> warm;  // previous displacements per load case
+    std::vector<int> fixed0;                // fixed fine dofs
+    std::vector<double> f, r, z, d, q;      // CG vectors
 
     // Coarsest level: lower triangle in compressed columns, CHOLMOD factor.
     std::vector<int> colptr, rows, scatter, diag_pos;
@@ -146,6 +150,8 @@ void MgcgSolver::Impl::setup() {
         }
     }
     for (int d : p.fixed_dofs) lev[0].fixed[d] = 1;
+    for (int d = 0; d < lev[0].dofs(); ++d)
+        if (lev[0].fixed[d]) fixed0.push_back(d);
     // A coarse dof is fixed when the fine dof at the same place is (injection).
     for (int l = 1; l < levels; ++l) {
         const Level& F = lev[l - 1];
@@ -226,6 +232,7 @@ void MgcgSolver::Impl::build_coarse_pattern() {
     for (int c = 0; c < n; ++c)
         if (C.fixed[c]) diag_pos.push_back(position(c, c));
 
+    omp_set_max_active_levels(0);  // as in fem_assembly.cpp: CHOLMOD's OpenMP teams cost more here
     cholmod_start(&common);
     common.print = 0;
     A = cholmod_allocate_sparse(n, n, rows.size(), 1, 1, -1, CHOLMOD_REAL, &common);
@@ -276,6 +283,8 @@ void MgcgSolver::Impl::update(const std::vector<double>& modulus) {
                 mask(C.cell_dofs(i, j), C.fixed, K);
             }
     }
+    for (size_t l = 1; l + 1 < lev.size(); ++l)
+        lev[l].cells_f.assign(lev[l].cells.begin(), lev[l].cells.end());
     for (size_t l = 0; l + 1 < lev.size(); ++l) {
         Level& Lv = lev[l];
         std::vector<double>& d = Lv.inv_diag;
@@ -304,27 +313,53 @@ void MgcgSolver::Impl::update(const std::vector<double>& modulus) {
     if (common.status < 0) throw std::runtime_error("CHOLMOD factorisation failed");
 }
 
-// y = A_l x (x zero at fixed dofs; y is then zero there too).
-void MgcgSolver::Impl::apply(int l, const std::vector<double>& x, std::vector<double>& y) const {
+namespace {
+
+// y += s K xe scattered to the cell's dofs: lo, lo + 1, lo + 2, lo + 3 (lower nodes), hi + 2,
+// hi + 3, hi, hi + 1 (upper right, upper left).
+template <class T>
+inline void cell_product(const T* K, double s, const double* __restrict x, double* __restrict y,
+                         int lo, int hi) {
+    const double xe[8] = {x[lo],     x[lo + 1], x[lo + 2], x[lo + 3],
+                          x[hi + 2], x[hi + 3], x[hi],     x[hi + 1]};
+    double ye[8];
+    for (int a = 0; a < 8; ++a) {
+        double v = 0;
+        for (int b = 0; b < 8; ++b) v += double(K[a * 8 + b]) * xe[b];
+        ye[a] = s * v;
+    }
+    y[lo] += ye[0], y[lo + 1] += ye[1], y[lo + 2] += ye[2], y[lo + 3] += ye[3];
+    y[hi + 2] += ye[4], y[hi + 3] += ye[5], y[hi] += ye[6], y[hi + 1] += ye[7];
+}
+
+}  // namespace
+
+// y = A_l x (x zero at fixed dofs; y is then zero there too): the fine level matrix-free
+// (E_e KE), coarse levels from their single-precision cell matrices. Compiled twice (AVX2/FMA
+// and baseline x86-64; the loader picks one): this is the solver's hot spot.
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("arch=haswell", "default")))
+#endif
+void MgcgSolver::Impl::apply(int l, const std::vector<double>& xv, std::vector<double>& yv) const {
     const Level& Lv = lev[l];
-    std::fill(y.begin(), y.end(), 0.0);
+    const double* __restrict x = xv.data();
+    double* __restrict y = yv.data();
+    std::fill(yv.begin(), yv.end(), 0.0);
+    const int nx = Lv.nx, row = 2 * (nx + 1);
+    if (l == 0) {
+        double K0[64];
+        std::copy(ke.begin(), ke.end(), K0);
+        for (int j = 0; j < Lv.ny; ++j)
+            for (int i = 0; i < nx; ++i)
+                cell_product(K0, scale[j * nx + i], x, y, j * row + 2 * i, (j + 1) * row + 2 * i);
+        for (int d : fixed0) y[d] = 0.0;
+        return;
+    }
+    const float* K = Lv.cells_f.data();
     for (int j = 0; j < Lv.ny; ++j)
-        for (int i = 0; i < Lv.nx; ++i) {
-            auto d = Lv.cell_dofs(i, j);
-            double xe[8], ye[8];
-            for (int a = 0; a < 8; ++a) xe[a] = x[d[a]];
-            const double* K = l == 0 ? ke.data() : &Lv.cells[size_t(j * Lv.nx + i) * 64];
-            for (int a = 0; a < 8; ++a) {
-                double s = 0;
-                for (int b = 0; b < 8; ++b) s += K[a * 8 + b] * xe[b];
-                ye[a] = s;
-            }
-            const double s = l == 0 ? scale[j * Lv.nx + i] : 1.0;
-            for (int a = 0; a < 8; ++a) y[d[a]] += s * ye[a];
-        }
-    if (l == 0)
-        for (size_t k = 0; k < y.size(); ++k)
-            if (Lv.fixed[k]) y[k] = 0.0;
+        for (int i = 0; i < nx; ++i)
+            cell_product(K + size_t(j * nx + i) * 64, 1.0, x, y, j * row + 2 * i,
+                         (j + 1) * row + 2 * i);
 }
 
 // coarse = P^T fine (bilinear weights over the node grids), zero at coarse fixed dofs.
@@ -409,7 +444,8 @@ void MgcgSolver::Impl::vcycle(int l) {
 int MgcgSolver::Impl::pcg(const std::vector<double>& f_full, std::vector<double>& u) {
     Level& F = lev[0];
     const size_t n = F.x.size();
-    std::vector<double> f(f_full), r(n), z(n), d(n), q(n);
+    f = f_full;
+    r.resize(n), z.resize(n), d.resize(n), q.resize(n);
     for (size_t k = 0; k < n; ++k)
         if (F.fixed[k]) f[k] = 0.0, u[k] = 0.0;
     const double fnorm = std::sqrt(dot(f, f));
