@@ -14,10 +14,10 @@
 namespace fab::topopt {
 
 struct MgcgParams {
-    double rel_tol = 1e-9;         // ||f - K u|| / ||f|| at which CG stops
+    double rel_tol = 1e-8;         // ||f - K u|| / ||f|| at which CG stops
     int max_iter = 2000;           // CG iterations per load case before giving up (singular K)
-    int smooth = 2;                // Jacobi sweeps before and after the coarse correction
-    double omega = 0.6;            // Jacobi damping
+    int smooth = 1;                // Jacobi sweeps before and after the coarse correction
+    double omega = 0.8;            // Jacobi damping
     int min_coarse_elements = 16;  // stop coarsening below this many cells per level
 };
 
