@@ -33,7 +33,9 @@ struct LocalPairs {
 };
 const LocalPairs kPairs;
 constexpr double kMaxResidual = 1e-6;
-constexpr int kMgcgAutoElements = 1 << 30;  // set from the measurements in topopt.md
+// Solver::Auto takes MGCG from this size (measured faster from 60x20 up, docs/readme/topopt.md;
+// the direct solve is kept where both take milliseconds).
+constexpr int kMgcgAutoElements = 5000;
 
 }  // namespace
 
@@ -79,7 +81,7 @@ static cholmod_sparse* make_cholmod_pattern(FemSolver::Impl& m) {
 
 Solver resolve_solver(const Problem& p, Solver requested) {
     if (requested == Solver::Auto)
-        return p.elements() >= kMgcgAutoElements && mgcg_levels(p.nelx, p.nely) >= 3
+        return p.elements() >= kMgcgAutoElements && mgcg_levels(p.nelx, p.nely) >= 2
                    ? Solver::Mgcg
                    : Solver::Cholmod;
     if (requested == Solver::Mgcg && mgcg_levels(p.nelx, p.nely) < 2) return Solver::Cholmod;

@@ -57,4 +57,26 @@ TEST(Mgcg, AutoKeepsCholmodOnSmallOrOddGrids) {
               Solver::Cholmod);
     EXPECT_EQ(resolve_solver(mbb_problem(61, 20, 0.5, 3, 1.5, Filter::Density), Solver::Mgcg),
               Solver::Cholmod);
+    EXPECT_EQ(resolve_solver(mbb_problem(150, 50, 0.5, 3, 2, Filter::Density), Solver::Auto),
+              Solver::Mgcg);
+    EXPECT_EQ(resolve_solver(mbb_problem(151, 50, 0.5, 3, 2, Filter::Density), Solver::Auto),
+              Solver::Cholmod);
+}
+
+// The reference top88 figures of mbb_test.cpp (Octave 7.3), reached with MGCG instead.
+TEST(Mgcg, Top88DensityFilter150x50) {
+    Problem p = mbb_problem(150, 50, 0.5, 3.0, 2.0, Filter::Density);
+    Result r = optimize(p, {Solver::Mgcg});
+    EXPECT_TRUE(r.converged);
+    EXPECT_NEAR(r.compliance, 200.8855, 200.8855 * 0.005);
+    EXPECT_NEAR(r.iterations, 391, 5);
+}
+
+TEST(Mgcg, Top88DensityFilter300x100StoppedAt40) {
+    Problem p = mbb_problem(300, 100, 0.5, 3.0, 4.0, Filter::Density);
+    p.max_iter = 40;
+    Result r = optimize(p, {Solver::Mgcg});
+    EXPECT_EQ(r.iterations, 40);
+    EXPECT_NEAR(r.compliance, 207.0004, 207.0004 * 0.005);
+    EXPECT_NEAR(r.compliance_history.at(0), 1052.1190, 1052.1190 * 1e-4);
 }
