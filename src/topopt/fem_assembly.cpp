@@ -221,7 +221,16 @@ double FemSolver::factor_nonzeros() const {
 
 void FemSolver::solve(const std::vector<double>& modulus, std::vector<std::vector<double>>& u) {
     if (mgcg_) {
-        mgcg_->solve(modulus, u);
+        try {
+            mgcg_->solve(modulus, u);
+            return;
+        } catch (const InputError&) {
+            mgcg_.reset();
+            fallback_ = std::make_unique<FemSolver>(problem_, Solver::Cholmod);
+        }
+    }
+    if (fallback_) {
+        fallback_->solve(modulus, u);
         return;
     }
     Impl& m = *impl_;

@@ -46,6 +46,9 @@ class FemSolver {
     std::vector<int> free_index_;  // global dof -> free index or -1
     std::unique_ptr<Impl> impl_;
     std::unique_ptr<MgcgSolver> mgcg_;  // when the resolved solver is Solver::Mgcg
+    // MGCG that does not converge (a singular or extremely ill-conditioned K, e.g. a part held
+    // only by Emin material) hands over to CHOLMOD for this and every later solve.
+    std::unique_ptr<FemSolver> fallback_;
 };
 
 }  // namespace fab::topopt

@@ -453,20 +453,33 @@ int MgcgSolver::Impl::pcg(const std::vector<double>& f_full, std::vector<double>
         std::fill(u.begin(), u.end(), 0.0);
         return 0;
     }
-    apply(0, u, q);
-    for (size_t k = 0; k < n; ++k) r[k] = f[k] - q[k];
+    auto true_residual = [&] {
+        apply(0, u, q);
+        for (size_t k = 0; k < n; ++k) r[k] = f[k] - q[k];
+        return std::sqrt(dot(r, r));
+    };
+    true_residual();
     double rz = 0;
-    for (int it = 0; it < params.max_iter; ++it) {
-        if (std::sqrt(dot(r, r)) <= params.rel_tol * fnorm) return it;
+    bool restart = true;
+    // The recursive residual can drift from f - K u (badly so when K is singular and u grows
+    // without bound): at convergence it is checked against the true one, and CG restarted from
+    // the true residual when they disagree; a few failed restarts mean K is singular.
+    for (int it = 0, restarts = 0; it < params.max_iter && restarts <= 2; ++it) {
+        if (std::sqrt(dot(r, r)) <= params.rel_tol * fnorm) {
+            if (true_residual() <= 10 * params.rel_tol * fnorm) return it;
+            restart = true;
+            ++restarts;
+        }
         F.b = r;
         vcycle(0);
         z.swap(F.x);
         F.x.assign(n, 0.0);
         const double rz_new = dot(r, z);
-        if (it == 0)
+        if (restart)
             d = z;
         else
             for (size_t k = 0; k < n; ++k) d[k] = z[k] + (rz_new / rz) * d[k];
+        restart = false;
         rz = rz_new;
         apply(0, d, q);
         const double dq = dot(d, q);

@@ -15,7 +15,7 @@ namespace fab::topopt {
 
 struct MgcgParams {
     double rel_tol = 1e-8;         // ||f - K u|| / ||f|| at which CG stops
-    int max_iter = 2000;           // CG iterations per load case before giving up (singular K)
+    int max_iter = 500;            // CG iterations per load case before giving up (singular K)
     int smooth = 1;                // Jacobi sweeps before and after the coarse correction
     double omega = 0.8;            // Jacobi damping
     int min_coarse_elements = 16;  // stop coarsening below this many cells per level
@@ -32,7 +32,8 @@ class MgcgSolver {
     MgcgSolver& operator=(const MgcgSolver&) = delete;
 
     // Same contract as FemSolver::solve: u[t] full-length, zero at fixed dofs; throws InputError
-    // when K is singular (coarse factorisation fails or CG does not converge).
+    // when K is singular (coarse factorisation fails) or CG does not converge (FemSolver then
+    // falls back to CHOLMOD).
     void solve(const std::vector<double>& modulus, std::vector<std::vector<double>>& u);
 
     int levels() const;

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "core/error.h"
+#include "core/polygon.h"
 #include "topopt/fem_assembly.h"
 #include "topopt/topopt.h"
 
@@ -79,4 +81,26 @@ TEST(Mgcg, Top88DensityFilter300x100StoppedAt40) {
     EXPECT_EQ(r.iterations, 40);
     EXPECT_NEAR(r.compliance, 207.0004, 207.0004 * 0.005);
     EXPECT_NEAR(r.compliance_history.at(0), 1052.1190, 1052.1190 * 1e-4);
+}
+
+TEST(Mgcg, SingularIsAnInputErrorAndIllConditionedFallsBackToCholmod) {
+    // As BadProblem.SingularStiffnessFromFloatingPart: Emin = 0, a void column, the right floats.
+    Problem p;
+    p.nelx = 20;
+    p.nely = 10;
+    p.Emin = 0.0;
+    for (int j = 0; j <= p.nely; ++j) fix_nodes(p, {p.node(0, j)}, true, true);
+    add_force(p, 0, {p.node(p.nelx, p.nely)}, {0, -1});
+    set_passive(p, {fab::rectangle({10, 0}, {11, 10})}, Passive::Void);
+    p.max_iter = 2;
+    std::string error;
+    try {
+        optimize(p, {Solver::Mgcg});
+    } catch (const fab::InputError& e) {
+        error = e.what();
+    }
+    EXPECT_NE(error.find("singular"), std::string::npos) << error;
+    p.Emin = 1e-9;  // held only by 1e-9 material: CG stalls, CHOLMOD takes over and solves it
+    Result mg = optimize(p, {Solver::Mgcg}), direct = optimize(p, {Solver::Cholmod});
+    EXPECT_NEAR(mg.compliance, direct.compliance, 1e-9 * direct.compliance);
 }
