@@ -141,7 +141,26 @@ TEST_F(TopoptCli, BadProblemsExitTwoWithOneLineAndNoOutput) {
     EXPECT_EQ(r.code, 2) << r.err;
     r = run("--preset mbb --filter blur -o " + (dir / "o").string());
     EXPECT_EQ(r.code, 2) << r.err;
+    r = run("--preset mbb --solver multigrid -o " + (dir / "o").string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--solver must be auto, cholmod, mgcg or eigen"), std::string::npos)
+        << r.err;
     EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST_F(TopoptCli, MgcgSolverGivesTheCholmodFigures) {
+    std::string a = (dir / "a").string(), b = (dir / "b").string();
+    const std::string mbb = "--preset mbb --nelx 60 --nely 20 --filter density --max-iter 20 ";
+    ASSERT_EQ(run(mbb + "--solver mgcg --report " + a + ".json -o " + a).code, 0);
+    ASSERT_EQ(run(mbb + "--solver cholmod --report " + b + ".json -o " + b).code, 0);
+    auto compliance = [](const std::string& file) {
+        std::string text = slurp(file);
+        auto at = text.find("\"compliance\"");
+        return at == std::string::npos ? -1.0 : std::stod(text.substr(text.find(':', at) + 1));
+    };
+    const double ca = compliance(a + ".json"), cb = compliance(b + ".json");
+    EXPECT_GT(cb, 0);
+    EXPECT_NEAR(ca, cb, 1e-6 * cb);
 }
 
 TEST_F(TopoptCli, HostileJsonGetsExitTwoNeverACrash) {
