@@ -1,8 +1,9 @@
 // Time per SIMP iteration of the MBB half-beam (density filter, rmin scaled with the mesh as in
 // top88's 300x100 / rmin 4 case) from 60x20 to 600x200, plus the once-only setup stages.
 //   build/bench/topopt_bench --benchmark_counters_tabular=true
-// BM_Iteration: "Time" is wall time per optimisation iteration (setup excluded), cpu_per_it_s
-// the process CPU time per iteration (the machine may be shared: CPU time is the steadier figure).
+// BM_Iteration/nelx:N/solver:S (S = 0 CHOLMOD, 2 MGCG): "Time" is wall time per optimisation
+// iteration (setup excluded), cpu_per_it_s the process CPU time per iteration (the machine may
+// be shared: CPU time is the steadier figure).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
