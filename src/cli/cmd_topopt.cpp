@@ -176,6 +176,10 @@ int run_topopt(const Args& args) {
         rep["connected"] = conn.connected;
         rep["elements"] = p.elements();
         rep["load_cases"] = p.loads.size();
+        const topopt::Solver used = topopt::resolve_solver(p, options.solver);
+        rep["solver"] = used == topopt::Solver::Mgcg        ? "mgcg"
+                        : used == topopt::Solver::EigenLDLT ? "eigen"
+                                                            : "cholmod";
         const double optimise = r.seconds - r.setup_seconds;
         rep["seconds"] = {{"setup", r.setup_seconds},
                           {"optimize", optimise},

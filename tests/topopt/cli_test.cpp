@@ -161,6 +161,8 @@ TEST_F(TopoptCli, MgcgSolverGivesTheCholmodFigures) {
     const double ca = compliance(a + ".json"), cb = compliance(b + ".json");
     EXPECT_GT(cb, 0);
     EXPECT_NEAR(ca, cb, 1e-6 * cb);
+    EXPECT_NE(slurp(a + ".json").find("\"solver\": \"mgcg\""), std::string::npos);
+    EXPECT_NE(slurp(b + ".json").find("\"solver\": \"cholmod\""), std::string::npos);
 }
 
 TEST_F(TopoptCli, HostileJsonGetsExitTwoNeverACrash) {
