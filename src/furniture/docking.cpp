@@ -66,7 +66,25 @@ void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, con
     if (c.better_than(best)) best = c;
 }
 
+// Maximum of v over every window [i, i + len), i in [0, n): for rectangles, the docking position
+// at every drop location in O(board) (a monotone deque).
+void window_max(const std::vector<int>& v, int len, int n, std::vector<int>& out) {
+    out.assign(std::max(n, 0), 0);
+    std::vector<int> dq;
+    size_t head = 0;
+    for (int i = 0; i < n + len - 1 && i < int(v.size()); ++i) {
+        while (dq.size() > head && v[dq.back()] <= v[i]) dq.pop_back();
+        dq.push_back(i);
+        int start = i - len + 1;
+        if (start >= 0) {
+            while (dq[head] < start) ++head;
+            if (start < n) out[start] = v[dq[head]];
+        }
+    }
+}
+
 Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingParams& prm) {
+    thread_local std::vector<int> wmax_r, wmax_t;
     Candidate best;
     const int stride = prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 256);
     for (int o = 0; o < int(part.orientations.size()); ++o) {
@@ -74,19 +92,21 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
         if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;
         // Drops from the right, at each row where the part can stand.
         int ymax = std::min(s.board.h - p.h, s.used.h);
+        if (p.full && ymax >= 0) window_max(s.hf.right, p.h, ymax + 1, wmax_r);
+        int xmax = std::min(s.board.w - p.w, s.used.w);
+        if (p.full && xmax >= 0) window_max(s.hf.top, p.w, xmax + 1, wmax_t);
         for (int y = 0; y <= ymax; ++y) {
             bool step = y > 0 && (s.hf.right[y] != s.hf.right[y - 1] ||
                                   (y + p.h < s.board.h && s.hf.right[y + p.h] != s.hf.right[y + p.h - 1]));
             if (y % stride != 0 && !step && y != ymax) continue;
-            consider(s, p, o, dock_from_right(s.hf, p, y), y, prm, best);
+            consider(s, p, o, p.full ? wmax_r[y] : dock_from_right(s.hf, p, y), y, prm, best);
         }
         // Drops from the top, at each column.
-        int xmax = std::min(s.board.w - p.w, s.used.w);
         for (int x = 0; x <= xmax; ++x) {
             bool step = x > 0 && (s.hf.top[x] != s.hf.top[x - 1] ||
                                   (x + p.w < s.board.w && s.hf.top[x + p.w] != s.hf.top[x + p.w - 1]));
             if (x % stride != 0 && !step && x != xmax) continue;
-            consider(s, p, o, x, dock_from_top(s.hf, p, x), prm, best);
+            consider(s, p, o, x, p.full ? wmax_t[x] : dock_from_top(s.hf, p, x), prm, best);
         }
     }
     return best;

@@ -134,6 +134,7 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
         for (size_t k = 0; k + 1 < r.size(); k += 2) part.pixels += r[k + 1] - r[k];
         if (!r.empty()) part.left[j] = r.front(), part.right[j] = r.back();
     }
+    part.full = part.pixels == long(part.w) * part.h;
     for (int i = 0; i < part.w; ++i) {
         for (int& v : part.col_runs[i]) v -= y0;
         const auto& r = part.col_runs[i];

@@ -18,6 +18,7 @@ struct RasterPart {
     std::vector<int> left, right;             // per row: first set x, last set x + 1 (w, 0 if empty)
     std::vector<int> bottom, top;             // per column: first set y, last set y + 1
     double rotation_deg = 0;                  // rotation applied to the outline (CCW about origin)
+    bool full = false;                        // every pixel of the w x h box is set (a rectangle)
     Vec2 offset;                              // outline coords (after rotation) of pixel (0,0)'s corner
     bool at(int x, int y) const;
 };

@@ -74,7 +74,9 @@ TEST(Docking, HeightFieldDropMatchesMovingTheBitmap) {
         while (x > 0 && !occ.collides(probe, x - 1, y)) --x;
         bool blocked_from_right = false;
         for (int xx = x; xx <= 120 - probe.w; ++xx) blocked_from_right = blocked_from_right || occ.collides(probe, xx, y);
-        if (!blocked_from_right) EXPECT_EQ(dock_from_right(hf, probe, y), x) << "row " << y;
+        if (!blocked_from_right) {
+            EXPECT_EQ(dock_from_right(hf, probe, y), x) << "row " << y;
+        }
     }
 }
 
