@@ -57,9 +57,6 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
         if (it.shape.size() < 3 || std::abs(signed_area(it.shape)) <= 0)
             throw InputError(file, where + ".shape.data: degenerate polygon");
         if (signed_area(it.shape) < 0) it.shape = reversed(it.shape);
-        Bounds2 b = bounds(it.shape);
-        double ext = std::min(b.size().x, b.size().y);
-        (void)ext;
         inst.items.push_back(std::move(it));
     }
     return inst;
@@ -84,10 +81,6 @@ Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
 }
 
 namespace {
-
-struct Copy {
-    int item_index;
-};
 
 int auto_rows(const NestInstance& inst) {
     // Enough rows that the smallest item spans a dozen pixels, within [120, 240].
@@ -192,7 +185,6 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     for (int c = 1; c < chains; ++c)
         if (results[c].layout.wastage() < results[best].layout.wastage() - 1e-12) best = c;
     const Layout& l = results[best].layout;
-    for (long c : {0L}) (void)c;
     double length = 0;
     for (size_t k = 0; k < parts.size(); ++k) {
         const Placement& p = l.parts[k];
