@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # MinWastage figures: usage before/after on every bundled example (default settings: G = 3,
 # K = 4, 0.5 mm/pixel), and the run time for generated designs of 4, 8, 16 and 32 parts.
-# usage: bench/furniture.sh [path/to/fabsynth] [examples|scaling|all]
+# usage: [FURNITURE_FLAGS="--resolution 1"] bench/furniture.sh [path/to/fabsynth] [examples|scaling|all]
 set -euo pipefail
 bin=${1:-build/fabsynth}
 what=${2:-all}
@@ -11,7 +11,7 @@ if [ "$what" = examples ] || [ "$what" = all ]; then
     printf '| example | parts | usage before (identity order) | before, best order | after | gain | wall s | cpu s |\n|---|---|---|---|---|---|---|---|\n'
     for f in examples/furniture/*.json; do
         name=$(basename "$f" .json)
-        /usr/bin/time -f "%e %U %S" -o "$out/$name.time" "$bin" furniture "$f" -o "$out/$name" --quiet >/dev/null
+        /usr/bin/time -f "%e %U %S" -o "$out/$name.time" "$bin" furniture "$f" -o "$out/$name" ${FURNITURE_FLAGS:-} --quiet >/dev/null
         python3 - "$out/$name/report.json" "$name" "$out/$name.time" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
@@ -34,7 +34,7 @@ boards = [[1220, 2440]] * max(1, (n + 11) // 12)
 json.dump({"name": f"scaling_{n}", "thickness": 18, "boards": boards, "parameters": params, "parts": parts,
            "constraints": ["H >= 4*D"]}, open(sys.argv[2], "w"), indent=1)
 PY
-        /usr/bin/time -f "%e %U %S" -o "$out/scaling_$n.time" "$bin" furniture "$out/scaling_$n.json" -o "$out/scaling_$n" --suggestions 4 --quiet >/dev/null
+        /usr/bin/time -f "%e %U %S" -o "$out/scaling_$n.time" "$bin" furniture "$out/scaling_$n.json" -o "$out/scaling_$n" --suggestions 4 ${FURNITURE_FLAGS:-} --quiet >/dev/null
         python3 - "$out/scaling_$n/report.json" "$n" "$out/scaling_$n.time" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
