@@ -107,7 +107,6 @@ Design parse_design(const Json& j, const std::string& file) {
         q.name = p.value("name", std::string{});
         std::string where = "parameter '" + q.name + "'";
         claim(q.name, where);
-        claim(q.name + "0", where);
         q.value = get_number(p, "value", where, file);
         q.min = get_number_or(p, "min", q.value, where, file);
         q.max = get_number_or(p, "max", q.value, where, file);
@@ -241,7 +240,8 @@ struct DesignModel::Impl {
     void compile(mu::Parser& p, const std::string& expr, size_t n_vars, const std::string& where,
                  const std::string& file) {
         try {
-            for (size_t i = 0; i < n_vars; ++i) p.DefineVar(var_names[i], &vars[i]);
+            for (size_t i = 0; i < n_vars; ++i)
+                if (!var_names[i].empty()) p.DefineVar(var_names[i], &vars[i]);
             p.SetExpr(expr);
             (void)p.Eval();
         } catch (mu::Parser::exception_type& e) {
@@ -262,7 +262,11 @@ DesignModel::DesignModel(const Design& d, double arc_tolerance) : design_(d), im
     m.arc_tol = arc_tolerance;
     m.n_params = d.parameters.size();
     for (const Parameter& p : d.parameters) m.var_names.push_back(p.name);
-    for (const Parameter& p : d.parameters) m.var_names.push_back(p.name + "0");
+    // p0 = the starting value of p, unless another parameter or a derived value has that name.
+    std::set<std::string> taken{"t"};
+    for (const Parameter& p : d.parameters) taken.insert(p.name);
+    for (const Derived& v : d.derived) taken.insert(v.name);
+    for (const Parameter& p : d.parameters) m.var_names.push_back(taken.count(p.name + "0") ? "" : p.name + "0");
     m.var_names.push_back("t");
     for (const Derived& v : d.derived) m.var_names.push_back(v.name);
     m.vars.assign(m.var_names.size(), 0);
@@ -406,7 +410,7 @@ double DesignModel::value_of(const std::string& name, const std::vector<double>&
     const Impl& m = *impl_;
     m.set(x);
     for (size_t i = 0; i < m.var_names.size(); ++i)
-        if (m.var_names[i] == name) return m.vars[i];
+        if (!name.empty() && m.var_names[i] == name) return m.vars[i];
     throw InputError(design_.file, "no variable named '" + name + "'");
 }
 
