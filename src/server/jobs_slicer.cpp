@@ -42,7 +42,8 @@ Json run_slice_job(JobContext& ctx) {
             if (!extruders[k].is_number_integer() || extruders[k].get<int>() < 1 ||
                 extruders[k].get<int>() > 16)
                 throw InputError("params", "'extruders' entries must be integers in [1, 16]");
-            arg += ":" + std::to_string(extruders[k].get<int>());
+            arg += ':';  // appended in two steps: GCC 12 warns (-Wrestrict, a false positive) on ":" + string
+            arg += std::to_string(extruders[k].get<int>());
         }
         args.push_back(arg);
     }

@@ -65,7 +65,9 @@ TEST(MinWastage, SameSeedSameBytesWithOneAndTwoThreads) {
     std::string files[] = {"design_1.json", "cut_1.dxf", "cut_1.svg", "model_1.obj", "design_2.json"};
     std::string outputs[2][5];
     for (int threads = 1; threads <= 2; ++threads) {
-        auto out = dir / ("t" + std::to_string(threads));
+        std::string name = "t";  // not "t" + string: GCC 12 -Wrestrict false positive
+        name += std::to_string(threads);
+        auto out = dir / name;
         std::string cmd = std::string(FABSYNTH_BINARY) + " furniture " + example("bookshelf") + " -o " + out.string() +
                           " --resolution 4 --rounds 2 --explorations 2 --suggestions 2 --seed 42 --quiet --threads " +
                           std::to_string(threads);
