@@ -19,8 +19,8 @@ namespace fab::cli {
 namespace {
 
 struct TopoptArgs {
-    std::string problem, preset, out, report, filter, solver = "auto";
-    int nelx = 60, nely = 20, max_iter = 0, png_scale = 0;
+    std::string problem, preset, out, report, filter, solver = "auto", live;
+    int nelx = 60, nely = 20, max_iter = 0, png_scale = 0, live_every = 5;
     double volfrac = 0, penal = 0, rmin = 0, tol = 0;
 };
 
@@ -115,6 +115,11 @@ int run_topopt(const Args& args) {
     app.add_option("--png-scale", a.png_scale, "pixels per element in density.png (default: auto)");
     app.add_option("--report", a.report,
                    "write figures (compliance, volume_fraction, iterations, seconds)");
+    app.add_option("--live", a.live,
+                   "while optimising, keep FILE.json updated with the current densities "
+                   "(iteration, nelx, nely, densities; replaced atomically)");
+    app.add_option("--live-every", a.live_every, "iterations between --live updates (default 5)")
+        ->check(CLI::Range(1, 100000));
     app.add_option("-o,--output", a.out, "output directory")->required();
     try {
         std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
@@ -150,6 +155,13 @@ int run_topopt(const Args& args) {
                           it.compliance, it.volume, it.change);
             bar.set(it.iteration);
             bar.set_note(note);
+            if (!a.live.empty() && it.densities &&
+                (it.iteration == 1 || it.iteration % a.live_every == 0))
+                write_json_file(a.live, {{"iteration", it.iteration},
+                                         {"compliance", it.compliance},
+                                         {"nelx", p.nelx},
+                                         {"nely", p.nely},
+                                         {"densities", *it.densities}});
             return true;
         });
     }

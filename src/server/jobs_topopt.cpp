@@ -33,7 +33,8 @@ Json run_topopt_job(JobContext& ctx) {
         problem = ctx.write_input_json("problem.json", ctx.params["problem"]);
     }
     std::string out = ctx.output_dir.string();
-    ctx.run({"topopt", problem, "-o", out, "--report", out + "/report.json"});
+    ctx.run({"topopt", problem, "-o", out, "--report", out + "/report.json", "--live",
+             out + "/live.json"});
     return ctx.read_output_json("report.json");
 }
 

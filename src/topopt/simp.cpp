@@ -136,7 +136,7 @@ Result optimize(const Problem& p, const Options& options, const ProgressCallback
             ++result.iterations;
             stage.iterations = it + 1;
             stage.compliance = c;
-            if (progress && !progress({result.iterations, c, mean, change, int(s)})) {
+            if (progress && !progress({result.iterations, c, mean, change, int(s), &xphys})) {
                 stopped = true;
                 break;
             }

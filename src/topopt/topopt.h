@@ -81,6 +81,9 @@ struct Iteration {
     double volume = 0;      // mean physical density after the update
     double change = 0;      // max |x_new - x|
     int stage = 0;          // index into volfrac_schedule (0 without a schedule)
+    // The physical densities after this iteration (layout of Result::densities); valid only
+    // during the callback. Lets a caller show the design converging.
+    const std::vector<double>* densities = nullptr;
 };
 // Return false to stop early (the result then holds the last completed iteration).
 using ProgressCallback = std::function<bool(const Iteration&)>;

@@ -85,6 +85,22 @@ TEST_F(TopoptCli, MbbPresetReproducesTop88AndWritesEverything) {
     EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 
+TEST_F(TopoptCli, LiveFileHoldsTheDensitiesOfTheLatestSnapshot) {
+    fs::path out = dir / "out", live = dir / "live.json";
+    Outcome r = run(write("p.json", kCantilever).string() + " --live " + live.string() +
+                    " --live-every 7 -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(slurp(live));
+    EXPECT_EQ(j["iteration"].get<int>(), 28);  // 30 iterations: the last multiple of 7
+    EXPECT_EQ(j["nelx"].get<int>(), 40);
+    EXPECT_EQ(j["nely"].get<int>(), 20);
+    ASSERT_EQ(j["densities"].size(), 800u);
+    double mean = 0;
+    for (double v : j["densities"]) mean += v;
+    EXPECT_NEAR(mean / 800, 0.4, 0.01);  // the volume constraint holds at every iteration
+    EXPECT_FALSE(fs::exists(live.string() + ".tmp." + std::to_string(::getpid())));
+}
+
 TEST_F(TopoptCli, JsonProblemRuns) {
     fs::path out = dir / "out", report = dir / "r.json";
     Outcome r = run(write("p.json", kCantilever).string() + " --report " + report.string() +

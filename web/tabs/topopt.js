@@ -133,7 +133,29 @@ export async function init(panel, pipeline) {
     g.stroke();
   }
 
+  // While the job runs, the command keeps live.json (current densities) up to date: draw it, one
+  // fetch at a time, so the user watches the design converge.
+  let liveBusy = false, liveIteration = 0;
+  async function showLive(job) {
+    if (liveBusy || job.status !== 'running') return;
+    liveBusy = true;
+    try {
+      const r = await fetchJson(job, 'live.json');
+      if (r.iteration > liveIteration && canvas.dataset.state === 'running') {
+        liveIteration = r.iteration;
+        densities = { nelx: r.nelx, nely: r.nely, values: r.densities };
+        canvas.dataset.live = String(r.iteration);
+        draw();
+      }
+    } catch (e) {
+      // not written yet
+    } finally {
+      liveBusy = false;
+    }
+  }
+
   q('.run').onclick = async () => {
+    liveIteration = 0;
     fromInputs();
     q('.run').disabled = true;
     view.start();
@@ -148,6 +170,7 @@ export async function init(panel, pipeline) {
           view.update(j);
           const m = /\bc ([0-9.eE+-]+)/.exec(j.note || '');  // the CLI's bar: "it 12  c 203.1 ..."
           if (m) { compliance.push(Number(m[1])); drawHistory(); }
+          showLive(j);
         },
       });
       view.finish(job);
