@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "shelf/snapping.h"
+#include "shelf/spec.h"
 
 namespace fab::shelf {
 namespace {
@@ -119,15 +120,7 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
     if (!j.is_object() || !j.contains("planks"))
         throw InputError(file, "not a fabsynth shelf (expected an object with 'planks')");
     Shelf s;
-    if (j.contains("plank")) {
-        s.plank.thickness =
-            get_number_or(j["plank"], "thickness", s.plank.thickness, "plank", file);
-        s.plank.width = get_number_or(j["plank"], "width", s.plank.width, "plank", file);
-    }
-    if (j.contains("stock")) {
-        s.stock.length = get_number_or(j["stock"], "length", s.stock.length, "stock", file);
-        s.stock.kerf = get_number_or(j["stock"], "kerf", s.stock.kerf, "stock", file);
-    }
+    read_plank_and_stock(j, file, s.plank, s.stock);
     if (!(s.plank.thickness > 0) || !(s.plank.width > 0) || !(s.stock.length > 0) ||
         s.stock.kerf < 0)
         throw InputError(file, "plank and stock sizes must be positive");

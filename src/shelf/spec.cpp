@@ -82,18 +82,21 @@ void validate(const Spec& s, const std::string& file) {
 
 }  // namespace
 
+void read_plank_and_stock(const Json& j, const std::string& file, PlankStock& plank, Stock& stock) {
+    if (j.contains("plank")) {
+        plank.thickness = get_number_or(j["plank"], "thickness", plank.thickness, "plank", file);
+        plank.width = get_number_or(j["plank"], "width", plank.width, "plank", file);
+    }
+    if (j.contains("stock")) {
+        stock.length = get_number_or(j["stock"], "length", stock.length, "stock", file);
+        stock.kerf = get_number_or(j["stock"], "kerf", stock.kerf, "stock", file);
+    }
+}
+
 Spec parse_spec(const Json& j, const std::string& file) {
     if (!j.is_object()) throw InputError(file, "expected a JSON object with 'items'");
     Spec s;
-    if (j.contains("plank")) {
-        s.plank.thickness =
-            get_number_or(j["plank"], "thickness", s.plank.thickness, "plank", file);
-        s.plank.width = get_number_or(j["plank"], "width", s.plank.width, "plank", file);
-    }
-    if (j.contains("stock")) {
-        s.stock.length = get_number_or(j["stock"], "length", s.stock.length, "stock", file);
-        s.stock.kerf = get_number_or(j["stock"], "kerf", s.stock.kerf, "stock", file);
-    }
+    read_plank_and_stock(j, file, s.plank, s.stock);
     s.wood_density = get_number_or(j, "wood_density", s.wood_density, "", file);
     s.item_density = get_number_or(j, "item_density", s.item_density, "", file);
     check_positive(s.plank.thickness, "plank.thickness", file);

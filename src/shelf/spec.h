@@ -22,6 +22,9 @@ struct Spec {
 // Parses and validates; every problem throws InputError(file, ...) naming the item or field:
 // malformed boxes, overlapping items, an item in an avoid zone, an item no plank can hold.
 Spec parse_spec(const Json& j, const std::string& file);
+// The optional "plank" {thickness, width} and "stock" {length, kerf} objects of a spec or a
+// shelf.json, over the defaults already in `plank` and `stock` (callers validate).
+void read_plank_and_stock(const Json& j, const std::string& file, PlankStock& plank, Stock& stock);
 Spec read_spec(const std::string& path);
 
 // Mass of a box of `density` g/cm^3 (mm^3 -> kg).
