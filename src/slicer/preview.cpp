@@ -89,11 +89,20 @@ Image render_layer(const Layer& layer, const Bounds2& view, const PreviewParams&
 
 std::vector<std::string> write_previews(const std::vector<Layer>& layers, const std::string& dir,
                                         const std::vector<int>& which, const PreviewParams& p) {
+    return write_layer_pngs(layers, dir, which, true, [&](const Layer& l, const Bounds2& view) {
+        return render_layer(l, view, p);
+    });
+}
+
+std::vector<std::string> write_layer_pngs(const std::vector<Layer>& layers, const std::string& dir,
+                                          const std::vector<int>& which, bool view_includes_travel,
+                                          const LayerRenderer& render) {
     std::filesystem::create_directories(dir);
     Bounds2 view;
     for (const Layer& l : layers)
         for (const ExtrusionPath& e : l.paths)
-            for (const Vec2& q : e.polyline) view.add(q);
+            if (view_includes_travel || !e.travel)
+                for (const Vec2& q : e.polyline) view.add(q);
     if (view.empty()) view.add({0, 0}), view.add({1, 1});
     view.min -= Vec2{2, 2};
     view.max += Vec2{2, 2};
@@ -108,7 +117,7 @@ std::vector<std::string> write_previews(const std::vector<Layer>& layers, const 
         char name[32];
         std::snprintf(name, sizeof name, "layer_%04d.png", idx[k]);
         files[k] = (std::filesystem::path(dir) / name).string();
-        write_png(files[k], render_layer(layers[size_t(idx[k])], view, p));
+        write_png(files[k], render(layers[size_t(idx[k])], view));
     });
     return files;
 }

@@ -1,10 +1,8 @@
 #include "slicer/cleancolor/cc_preview.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
-#include <cstdio>
-#include <filesystem>
+
+#include "slicer/preview.h"
 
 namespace fab::cleancolor {
 
@@ -56,29 +54,10 @@ Image render_clean_color_layer(const slicer::Layer& layer, const Bounds2& view, 
 std::vector<std::string> write_clean_color_previews(const std::vector<slicer::Layer>& layers,
                                                     const std::string& dir,
                                                     const std::vector<int>& which) {
-    std::filesystem::create_directories(dir);
-    Bounds2 view;
-    for (const slicer::Layer& l : layers)
-        for (const slicer::ExtrusionPath& e : l.paths)
-            if (!e.travel)
-                for (const Vec2& q : e.polyline) view.add(q);
-    if (view.empty()) view.add({0, 0}), view.add({1, 1});
-    view.min -= Vec2{2, 2};
-    view.max += Vec2{2, 2};
-    std::vector<int> idx = which;
-    if (idx.empty())
-        for (size_t k = 0; k < layers.size(); ++k) idx.push_back(int(k));
-    idx.erase(std::remove_if(idx.begin(), idx.end(),
-                             [&](int k) { return k < 0 || size_t(k) >= layers.size(); }),
-              idx.end());
-    std::vector<std::string> files(idx.size());
-    tbb::parallel_for(size_t(0), idx.size(), [&](size_t k) {
-        char name[32];
-        std::snprintf(name, sizeof name, "layer_%04d.png", idx[k]);
-        files[k] = (std::filesystem::path(dir) / name).string();
-        write_png(files[k], render_clean_color_layer(layers[size_t(idx[k])], view));
-    });
-    return files;
+    return slicer::write_layer_pngs(layers, dir, which, false,
+                                    [](const slicer::Layer& l, const Bounds2& view) {
+                                        return render_clean_color_layer(l, view);
+                                    });
 }
 
 }  // namespace fab::cleancolor
