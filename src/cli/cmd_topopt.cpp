@@ -153,8 +153,7 @@ int run_topopt(const Args& args) {
         r = topopt::optimize(p, options, [&](const topopt::Iteration& it) {
             std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
                           it.compliance, it.volume, it.change);
-            bar.set(it.iteration);
-            bar.set_note(note);
+            // live.json first: the page fetches it only once the bar shows an iteration.
             if (!a.live.empty() && it.densities &&
                 (it.iteration == 1 || it.iteration % a.live_every == 0))
                 write_json_file(a.live, {{"iteration", it.iteration},
@@ -162,6 +161,8 @@ int run_topopt(const Args& args) {
                                          {"nelx", p.nelx},
                                          {"nely", p.nely},
                                          {"densities", *it.densities}});
+            bar.set(it.iteration);
+            bar.set_note(note);
             return true;
         });
     }

@@ -137,7 +137,8 @@ export async function init(panel, pipeline) {
   // fetch at a time, so the user watches the design converge.
   let liveBusy = false, liveIteration = 0;
   async function showLive(job) {
-    if (liveBusy || job.status !== 'running') return;
+    // The command writes live.json before its bar shows 'it N', so no fetch can miss (404).
+    if (liveBusy || job.status !== 'running' || !/\bit \d+/.test(job.note || '')) return;
     liveBusy = true;
     try {
       const r = await fetchJson(job, 'live.json');
