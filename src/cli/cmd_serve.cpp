@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "cli/parse_args.h"
 #include "core/error.h"
 #include "server/security.h"
 #include "server/server.h"
@@ -62,18 +63,7 @@ int run_serve(const Args& args) {
     app.add_option("--web", web, "folder of the web app (default: the source tree's web/)");
     app.add_option("--examples", examples, "folder of the bundled examples");
     app.add_flag("--log", o.log_requests, "print one line per request on stderr");
-    std::vector<std::string> argv_s = {"fabsynth serve"};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& s : argv_s) argv.push_back(s.data());
-    try {
-        app.parse(static_cast<int>(argv.size()), argv.data());
-    } catch (const CLI::CallForHelp&) {
-        std::printf("%s", app.help().c_str());
-        return 0;
-    } catch (const CLI::ParseError& e) {
-        throw InputError("", e.what());
-    }
+    if (!parse_args(app, args, "serve")) return 0;
     o.web_dir = web.empty() ? fab::server::default_web_dir() : std::filesystem::path(web);
     o.jobs.workdir = make_workdir(workdir);
     o.jobs.examples_dir =

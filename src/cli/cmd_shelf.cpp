@@ -1,12 +1,13 @@
 // `fabsynth shelf SPEC.json -o OUTDIR [--variations N] [--seed S] [--report FILE]`:
 // a shelf synthesised from the boxes it must hold (thesis chapter 3).
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <random>
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/parse_args.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/progress.h"
@@ -17,69 +18,32 @@
 namespace fab::cli {
 namespace {
 
-const char* kUsage =
-    "usage: fabsynth shelf SPEC.json -o OUTDIR [--variations N] [--seed S] [--report FILE.json]\n"
-    "Synthesises a shelf of wooden planks holding every item of SPEC.json and keeping clear of "
-    "its\n"
+const char* kAbout =
+    "Synthesises a shelf of wooden planks holding every item of SPEC.json and keeping clear of its "
     "avoid zones (thesis ch. 3, Algorithm 10). SPEC.json: {\"items\": [{\"name\", \"min\": "
-    "[x,y,z],\n"
-    "\"max\": [x,y,z], \"mass_kg\"?}], \"avoid\": [...], \"plank\": {\"thickness\": 18, \"width\": "
-    "250},\n"
-    "\"stock\": {\"length\": 2400, \"kerf\": 3}, \"room\"?: {\"min\", \"max\"}} in mm, z up, floor "
-    "at z = 0.\n"
-    "Writes OUTDIR/shelf.json (editable with `fabsynth shelf-edit`), shelf.obj, shelf.3mf, "
-    "views.png,\n"
-    "cutlist.csv, cutlist.svg and report.json.\n"
-    "  -o, --output DIR    output folder (required)\n"
-    "  --variations N      also draw N random variations (OUTDIR/variations/NN/), favouring less "
-    "wood\n"
-    "  --seed S            seed of the variations (default 1; same seed, same bytes)\n"
-    "  --report FILE       also write the figures to FILE\n";
-
-long parse_long(const std::string& opt, const std::string& v, long lo, long hi) {
-    char* end = nullptr;
-    long x = std::strtol(v.c_str(), &end, 10);
-    if (v.empty() || *end || x < lo || x > hi)
-        throw InputError("", opt + " expects an integer in [" + std::to_string(lo) + ", " +
-                                 std::to_string(hi) + "]");
-    return x;
-}
+    "[x,y,z], "
+    "\"max\": [x,y,z], \"mass_kg\"?}], \"avoid\": [...], \"plank\": {\"thickness\": 18, "
+    "\"width\": 250}, \"stock\": {\"length\": 2400, \"kerf\": 3}, \"room\"?: {\"min\", "
+    "\"max\"}} in mm, z up, floor at z = 0. Writes OUTDIR/shelf.json (editable with `fabsynth "
+    "shelf-edit`), shelf.obj, shelf.3mf, views.png, cutlist.csv, cutlist.svg and report.json.";
 
 }  // namespace
 
 int run_shelf(const Args& args) {
+    CLI::App app{kAbout, "fabsynth shelf"};
     std::string spec_path, out, report_path;
     long variations = 0;
     unsigned long long seed = 1;
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= args.size()) throw InputError("", a + " needs a value");
-            return args[++i];
-        };
-        if (a == "--help" || a == "-h") {
-            std::printf("%s", kUsage);
-            return 0;
-        } else if (a == "-o" || a == "--output") {
-            out = value();
-        } else if (a == "--variations") {
-            variations = parse_long(a, value(), 0, 1000);
-        } else if (a == "--seed") {
-            seed = (unsigned long long)parse_long(a, value(), 0, 0x7fffffffffffffffL);
-        } else if (a == "--report") {
-            report_path = value();
-        } else if (!a.empty() && a[0] == '-') {
-            throw InputError("", "unknown option '" + a + "' (see fabsynth shelf --help)");
-        } else if (spec_path.empty()) {
-            spec_path = a;
-        } else {
-            throw InputError("", "more than one SPEC.json given");
-        }
-    }
-    if (spec_path.empty() || out.empty()) {
-        std::fprintf(stderr, "%s", kUsage);
-        return 2;
-    }
+    app.add_option("spec", spec_path, "the boxes to hold and the zones to avoid (JSON)")
+        ->required();
+    app.add_option("-o,--output", out, "output folder")->required();
+    app.add_option("--variations", variations,
+                   "also draw N random variations (OUTDIR/variations/NN/), favouring less wood")
+        ->check(CLI::Range(0, 1000));
+    app.add_option("--seed", seed, "seed of the variations (same seed, same bytes)")
+        ->capture_default_str();
+    app.add_option("--report", report_path, "also write the figures to FILE");
+    if (!parse_args(app, args, "shelf")) return 0;
     Stopwatch total;
     shelf::Spec spec = shelf::read_spec(spec_path);
     Stopwatch sw;

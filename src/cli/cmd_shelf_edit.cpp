@@ -1,9 +1,11 @@
 // `fabsynth shelf-edit SHELF.json --move PLANK.AXIS=DELTA [--move ...] -o NEW.json`: moves planks
 // of a synthesised shelf keeping its topology (thesis 3.2.2, Algorithm 9).
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/parse_args.h"
 #include "core/atomic_file.h"
 #include "core/bitmap.h"
 #include "core/error.h"
@@ -15,49 +17,30 @@
 namespace fab::cli {
 namespace {
 
-const char* kUsage =
-    "usage: fabsynth shelf-edit SHELF.json --move PLANK.AXIS=DELTA [--move ...] -o NEW.json\n"
-    "          [--png VIEWS.png] [--report FILE.json]\n"
+const char* kAbout =
     "Moves plank variables of a shelf written by `fabsynth shelf` (AXIS: x, y, z or length; DELTA "
-    "in\n"
-    "mm). The other planks follow by the least-norm change that keeps every connection; the move\n"
-    "stops or slides where a plank would enter an item or an avoid zone, stop holding its item,\n"
-    "or make the shelf tip over.\n";
+    "in "
+    "mm). The other planks follow by the least-norm change that keeps every connection; the move "
+    "stops or slides where a plank would enter an item or an avoid zone, stop holding its item, or "
+    "make the shelf tip over.";
 
 }  // namespace
 
 int run_shelf_edit(const Args& args) {
+    CLI::App app{kAbout, "fabsynth shelf-edit"};
     std::string in, out, png, report_path;
+    std::vector<std::string> move_specs;
+    app.add_option("shelf", in, "a shelf.json written by `fabsynth shelf`")->required();
+    app.add_option("--move", move_specs, "PLANK.AXIS=DELTA, e.g. p3.z=40 (repeat for more)")
+        ->required()
+        ->allow_extra_args(false);
+    app.add_option("-o,--output", out, "the edited shelf.json")->required();
+    app.add_option("--png", png, "also draw the edited shelf's views");
+    app.add_option("--report", report_path,
+                   "write the figures (reached, feasible, solves) as JSON");
+    if (!parse_args(app, args, "shelf-edit")) return 0;
     std::vector<shelf::Move> moves;
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= args.size()) throw InputError("", a + " needs a value");
-            return args[++i];
-        };
-        if (a == "--help" || a == "-h") {
-            std::printf("%s", kUsage);
-            return 0;
-        } else if (a == "-o" || a == "--output") {
-            out = value();
-        } else if (a == "--move") {
-            moves.push_back(shelf::parse_move(value()));
-        } else if (a == "--png") {
-            png = value();
-        } else if (a == "--report") {
-            report_path = value();
-        } else if (!a.empty() && a[0] == '-') {
-            throw InputError("", "unknown option '" + a + "' (see fabsynth shelf-edit --help)");
-        } else if (in.empty()) {
-            in = a;
-        } else {
-            throw InputError("", "more than one SHELF.json given");
-        }
-    }
-    if (in.empty() || out.empty() || moves.empty()) {
-        std::fprintf(stderr, "%s", kUsage);
-        return 2;
-    }
+    for (const std::string& m : move_specs) moves.push_back(shelf::parse_move(m));
     shelf::Shelf s = shelf::read_shelf(in);
     shelf::EditResult r;
     try {

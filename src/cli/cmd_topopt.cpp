@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "cli/parse_args.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
@@ -121,15 +122,7 @@ int run_topopt(const Args& args) {
     app.add_option("--live-every", a.live_every, "iterations between --live updates (default 5)")
         ->check(CLI::Range(1, 100000));
     app.add_option("-o,--output", a.out, "output directory")->required();
-    try {
-        std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
-        app.parse(reversed);
-    } catch (const CLI::CallForHelp&) {
-        std::printf("%s", app.help().c_str());
-        return 0;
-    } catch (const CLI::ParseError& e) {
-        throw InputError("", std::string(e.what()) + " (see fabsynth topopt --help)");
-    }
+    if (!parse_args(app, args, "topopt")) return 0;
     Stopwatch total;
     std::vector<std::vector<Vec2>> anchors;  // supports and loads, one group each
     topopt::Problem p = make_problem(a, app, anchors);

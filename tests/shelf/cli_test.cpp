@@ -63,6 +63,15 @@ TEST(ShelfCli, WritesEveryOutputAndTheShelfReadsBack) {
                   " --move 0.length=60 --move 0.x=10 -o " + (d / "edited.json").string()),
               0);
     EXPECT_TRUE(fab::shelf::assess(fab::shelf::read_shelf((d / "edited.json").string())).feasible);
+    // Options may come before the positional argument; one --move takes one value.
+    ASSERT_EQ(run("shelf-edit --move 0.length=60 --move 0.x=10 " +
+                  (d / "out" / "shelf.json").string() + " -o " + (d / "edited2.json").string()),
+              0);
+    EXPECT_EQ(slurp(d / "edited.json"), slurp(d / "edited2.json"));
+    EXPECT_EQ(run("shelf-edit " + (d / "out" / "shelf.json").string() +
+                  " --move 0.x=1 --bogus -o " + (d / "edited3.json").string()),
+              2);
+    EXPECT_FALSE(fs::exists(d / "edited3.json"));
     fs::remove_all(d);
 }
 
