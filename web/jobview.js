@@ -58,6 +58,23 @@ export class JobView {
       `<a href="${fileUrl(job, f.name)}?download=1" download="${escapeHtml(f.name.split('/').pop())}" data-name="${escapeHtml(f.name)}">${escapeHtml(f.name)}</a>`).join('') : '';
   }
 
+  // Runs one job of a tab: `body` starts it, shows its results and returns it. The button is
+  // disabled meanwhile; `marker.dataset.state` follows the job (running, then done or failed), which
+  // is what the browser tests wait on.
+  async run(button, marker, body) {
+    button.disabled = true;
+    this.start();
+    marker.dataset.state = 'running';
+    try {
+      marker.dataset.state = (await body()).status;
+    } catch (e) {
+      this.fail(e.message);
+      marker.dataset.state = 'failed';
+    } finally {
+      button.disabled = false;
+    }
+  }
+
   fail(message) {
     this.root.dataset.state = 'failed';
     this.status.classList.add('failed');

@@ -59,11 +59,8 @@ export async function init(panel, pipeline) {
   }
 
   q('.run').onclick = async () => {
-    q('.run').disabled = true;
-    view.start();
     q('.thumbs').innerHTML = q('.choice').innerHTML = '';
-    q('.thumbs').dataset.state = 'running';
-    try {
+    await view.run(q('.run'), q('.thumbs'), async () => {
       const params = { design, board: q('[name=board]').value, suggestions: Number(q('[name=suggestions]').value), rounds: Number(q('[name=rounds]').value),
         explorations: Number(q('[name=explorations]').value), iterations: Number(q('[name=iterations]').value),
         resolution: Number(q('[name=resolution]').value) };
@@ -84,13 +81,8 @@ export async function init(panel, pipeline) {
         q('.thumbs').dataset.count = previews.length;
         if (previews.length) q('.thumbs').firstElementChild.click();
       }
-      q('.thumbs').dataset.state = job.status;
-    } catch (e) {
-      view.fail(e.message);
-      q('.thumbs').dataset.state = 'failed';
-    } finally {
-      q('.run').disabled = false;
-    }
+      return job;
+    });
   };
   await loadExample();
 }

@@ -112,11 +112,8 @@ export async function init(panel, pipeline) {
   q('[name=play]').onchange = play;
 
   q('.run').onclick = async () => {
-    q('.run').disabled = true;
-    view.start();
-    canvas.dataset.state = 'running';
     clearInterval(timer);
-    try {
+    await view.run(q('.run'), canvas, async () => {
       const params = { fit: Number(q('[name=fit]').value) };
       let job;
       if (upload) job = await runJob('mechanism', params, { files: [upload], onUpdate: (j) => view.update(j) });
@@ -154,13 +151,8 @@ export async function init(panel, pipeline) {
         canvas.dataset.frames = frames.frames.length;
         play();
       }
-      canvas.dataset.state = job.status;
-    } catch (e) {
-      view.fail(e.message);
-      canvas.dataset.state = 'failed';
-    } finally {
-      q('.run').disabled = false;
-    }
+      return job;
+    });
   };
   await loadExample();
 }

@@ -148,10 +148,7 @@ export async function init(panel, pipeline) {
 
   q('.run').onclick = async () => {
     try { specFromText(); } catch (e) { return view.fail('spec JSON: ' + e.message); }
-    q('.run').disabled = true;
-    view.start();
-    canvas.dataset.state = 'running';
-    try {
+    await view.run(q('.run'), canvas, async () => {
       const job = await runJob('shelf', { spec }, { onUpdate: (j) => view.update(j) });
       view.finish(job);
       if (job.status === 'done') {
@@ -162,13 +159,8 @@ export async function init(panel, pipeline) {
         frameAll();
         showCutlist(await fetchText(job, 'cutlist.csv').catch(() => ''));
       }
-      canvas.dataset.state = job.status;
-    } catch (e) {
-      view.fail(e.message);
-      canvas.dataset.state = 'failed';
-    } finally {
-      q('.run').disabled = false;
-    }
+      return job;
+    });
   };
 
   function showCutlist(csv) {

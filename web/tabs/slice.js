@@ -85,10 +85,7 @@ export async function init(panel, pipeline) {
       perimeters: Number(q('[name=perimeters]').value),
     };
     const params = { settings, clean_color: q('[name=clean_color]').checked, extruders: meshes.map((m) => m.extruder) };
-    q('.run').disabled = true;
-    view.start();
-    canvas.dataset.state = 'running';
-    try {
+    await view.run(q('.run'), canvas, async () => {
       const files = meshes.filter((m) => m.file).map((m) => m.file);
       const job = await runJob('slice', params, { files, example: !files.length, onUpdate: (j) => view.update(j) });
       view.finish(job);
@@ -101,13 +98,8 @@ export async function init(panel, pipeline) {
         canvas.dataset.types = [...new Set(layers.flatMap((l) => l.segments.map((s) => s.type)))].join(',');
         canvas.dataset.tools = [...new Set(layers.flatMap((l) => l.segments.map((s) => s.tool)))].join(',');
       }
-      canvas.dataset.state = job.status;
-    } catch (e) {
-      view.fail(e.message);
-      canvas.dataset.state = 'failed';
-    } finally {
-      q('.run').disabled = false;
-    }
+      return job;
+    });
   };
   q('.load-example').onclick();
 }

@@ -158,14 +158,11 @@ export async function init(panel, pipeline) {
   q('.run').onclick = async () => {
     liveIteration = 0;
     fromInputs();
-    q('.run').disabled = true;
-    view.start();
     compliance = [];
     densities = null;
     draw();
     drawHistory();
-    canvas.dataset.state = 'running';
-    try {
+    await view.run(q('.run'), canvas, async () => {
       const job = await runJob('topopt', { problem }, {
         onUpdate: (j) => {
           view.update(j);
@@ -182,13 +179,8 @@ export async function init(panel, pipeline) {
         drawHistory();
         draw();
       }
-      canvas.dataset.state = job.status;
-    } catch (e) {
-      view.fail(e.message);
-      canvas.dataset.state = 'failed';
-    } finally {
-      q('.run').disabled = false;
-    }
+      return job;
+    });
   };
   toInputs();
   sync();
