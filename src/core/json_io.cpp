@@ -40,6 +40,27 @@ double get_number_or(const Json& j, const char* key, double fallback, const std:
     return get_number(j, key, where, file);
 }
 
+Json member_or(const Json& j, const char* key, const Json& fallback) {
+    return j.is_object() && j.contains(key) ? j.at(key) : fallback;
+}
+
+std::string get_string_or(const Json& j, const char* key, const std::string& fallback,
+                          const std::string& where, const std::string& file) {
+    if (!j.is_object() || !j.contains(key)) return fallback;
+    const Json& v = j.at(key);
+    if (!v.is_string()) throw InputError(file, "field '" + field_name(where, key) + "': expected a string");
+    return v.get<std::string>();
+}
+
+bool get_bool_or(const Json& j, const char* key, bool fallback, const std::string& where,
+                 const std::string& file) {
+    if (!j.is_object() || !j.contains(key)) return fallback;
+    const Json& v = j.at(key);
+    if (v.is_boolean()) return v.get<bool>();
+    if (v.is_number() && (v.get<double>() == 0 || v.get<double>() == 1)) return v.get<double>() == 1;
+    throw InputError(file, "field '" + field_name(where, key) + "': expected true or false");
+}
+
 void write_json_file(const std::string& path, const Json& j) { write_file_atomic(path, j.dump(2) + "\n"); }
 
 }  // namespace fab

@@ -27,8 +27,8 @@ std::vector<VertexExpr> parse_ring(const Json& j, const std::string& where, cons
     std::vector<VertexExpr> ring;
     if (j.is_object() && j.contains("circle")) {
         const Json& c = j["circle"];
-        std::string x = expr_of(c.value("x", Json(0)), where + ".circle.x", file);
-        std::string y = expr_of(c.value("y", Json(0)), where + ".circle.y", file);
+        std::string x = expr_of(member_or(c, "x", Json(0)), where + ".circle.x", file);
+        std::string y = expr_of(member_or(c, "y", Json(0)), where + ".circle.y", file);
         if (!c.contains("r")) throw InputError(file, where + ".circle: missing 'r'");
         std::string r = expr_of(c["r"], where + ".circle.r", file);
         ring.push_back({"(" + x + ")-(" + r + ")", y, "1"});
@@ -39,8 +39,8 @@ std::vector<VertexExpr> parse_ring(const Json& j, const std::string& where, cons
         const Json& r = j["rect"];
         for (const char* k : {"w", "h"})
             if (!r.contains(k)) throw InputError(file, where + ".rect: missing '" + k + "'");
-        std::string x = expr_of(r.value("x", Json(0)), where + ".rect.x", file);
-        std::string y = expr_of(r.value("y", Json(0)), where + ".rect.y", file);
+        std::string x = expr_of(member_or(r, "x", Json(0)), where + ".rect.x", file);
+        std::string y = expr_of(member_or(r, "y", Json(0)), where + ".rect.y", file);
         std::string w = expr_of(r["w"], where + ".rect.w", file), h = expr_of(r["h"], where + ".rect.h", file);
         std::string x1 = "(" + x + ")+(" + w + ")", y1 = "(" + y + ")+(" + h + ")";
         return {{x, y, ""}, {x1, y, ""}, {x1, y1, ""}, {x, y1, ""}};
@@ -84,7 +84,7 @@ Design parse_design(const Json& j, const std::string& file) {
     Design d;
     d.file = file;
     if (!j.is_object()) throw InputError(file, "a design is a JSON object with 'parameters' and 'parts'");
-    d.name = j.value("name", std::string("design"));
+    d.name = get_string_or(j, "name", "design", "", file);
     if (j.contains("thickness")) d.thickness = get_number(j, "thickness", "", file);
     if (j.contains("boards")) {
         if (!j["boards"].is_array()) throw InputError(file, "'boards' must be an array of [width, height] in mm");
@@ -104,13 +104,13 @@ Design parse_design(const Json& j, const std::string& file) {
         throw InputError(file, "'parameters' must be an array");
     for (const Json& p : j["parameters"]) {
         Parameter q;
-        q.name = p.value("name", std::string{});
+        q.name = get_string_or(p, "name", "", "parameters", file);
         std::string where = "parameter '" + q.name + "'";
         claim(q.name, where);
         q.value = get_number(p, "value", where, file);
         q.min = get_number_or(p, "min", q.value, where, file);
         q.max = get_number_or(p, "max", q.value, where, file);
-        q.fixed = p.value("fixed", false);
+        q.fixed = get_bool_or(p, "fixed", false, where, file);
         if (!(q.min <= q.max)) throw InputError(file, where + ": empty range [" + std::to_string(q.min) + ", " + std::to_string(q.max) + "]");
         if (q.value < q.min || q.value > q.max) throw InputError(file, where + ": value outside [min, max]");
         d.parameters.push_back(q);
@@ -119,9 +119,9 @@ Design parse_design(const Json& j, const std::string& file) {
         if (!j["derived"].is_array()) throw InputError(file, "'derived' must be an array");
         for (const Json& p : j["derived"]) {
             Derived v;
-            v.name = p.value("name", std::string{});
+            v.name = get_string_or(p, "name", "", "derived", file);
             claim(v.name, "derived '" + v.name + "'");
-            v.expr = expr_of(p.value("expr", Json()), "derived '" + v.name + "'.expr", file);
+            v.expr = expr_of(member_or(p, "expr", Json()), "derived '" + v.name + "'.expr", file);
             d.derived.push_back(v);
         }
     }
@@ -130,7 +130,7 @@ Design parse_design(const Json& j, const std::string& file) {
     std::set<std::string> part_names;
     for (const Json& p : j["parts"]) {
         PartDef part;
-        part.name = p.value("name", "part" + std::to_string(d.parts.size()));
+        part.name = get_string_or(p, "name", "part" + std::to_string(d.parts.size()), "parts", file);
         std::string where = "part '" + part.name + "'";
         if (!part_names.insert(part.name).second) throw InputError(file, where + ": name used twice");
         part.outline = parse_ring(p, where, file);

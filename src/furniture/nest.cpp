@@ -23,7 +23,7 @@ double NestInstance::item_area() const {
 NestInstance parse_nest_instance(const Json& j, const std::string& file) {
     NestInstance inst;
     if (!j.is_object()) throw InputError(file, "expected a JSON object with 'strip_height' and 'items'");
-    inst.name = j.value("name", std::string{});
+    inst.name = get_string_or(j, "name", "", "", file);
     inst.strip_height = get_number(j, "strip_height", "", file);
     if (!(inst.strip_height > 0)) throw InputError(file, "'strip_height' must be positive");
     if (!j.contains("items") || !j["items"].is_array() || j["items"].empty())

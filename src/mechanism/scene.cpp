@@ -172,8 +172,8 @@ Part read_part(const Reader& r, const Json& j, const std::string& where) {
     if (pieces.size() > 1)
         r.fail(where, "part '" + part.name + "' is made of " + std::to_string(pieces.size()) +
                           " separate pieces (a part must be one piece)");
-    part.is_static = j.value("static", false);
-    part.hidden = j.value("hidden", false);
+    part.is_static = get_bool_or(j, "static", false, where, r.file);
+    part.hidden = get_bool_or(j, "hidden", false, where, r.file);
     part.collide = static_cast<unsigned>(r.number_or(j, "collide", 1, where));
     part.density = r.number_or(j, "density", 1.0, where);
     // The local frame: origin at the area centroid, axes of the world.
@@ -195,7 +195,7 @@ Part read_part(const Reader& r, const Json& j, const std::string& where) {
 Joint read_joint(const Reader& r, const Json& j, const Scene& scene, const std::string& where) {
     if (!j.is_object()) r.fail(where, "expected a joint object");
     Joint joint;
-    std::string type = j.value("type", "hinge");
+    std::string type = get_string_or(j, "type", "hinge", where, r.file);
     if (type == "hinge") joint.kind = JointKind::Hinge;
     else if (type == "fixed") joint.kind = JointKind::Fixed;
     else r.fail(where + ".type", "unknown joint type '" + type + "' (hinge or fixed)");
@@ -229,7 +229,7 @@ Scene parse_scene_json(const std::string& text, const std::string& file) {
     Reader r{file};
     if (!root.is_object()) r.fail("scene", "expected a JSON object");
     Scene scene;
-    scene.name = root.value("name", std::string("mechanism"));
+    scene.name = get_string_or(root, "name", "mechanism", "", file);
     if (!root.contains("parts") || !root["parts"].is_array()) r.fail("scene", "needs a 'parts' array");
     for (size_t k = 0; k < root["parts"].size(); ++k)
         scene.parts.push_back(read_part(r, root["parts"][k], "parts[" + std::to_string(k) + "]"));

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "core/json_io.h"
 #include "server/pipeline.h"
 
 namespace fab::server {
@@ -52,7 +53,7 @@ Json run_slice_job(JobContext& ctx) {
     if (!settings.is_object()) throw InputError("params", "'settings' must be an object");
     for (const auto& [key, value] : settings.items())
         args.insert(args.end(), {"--set", key + "=" + setting_text(value)});
-    if (ctx.params.value("clean_color", false)) args.push_back("--clean-color");
+    if (get_bool_or(ctx.params, "clean_color", false, "", "params")) args.push_back("--clean-color");
     if (ctx.params.contains("date"))
         args.insert(args.end(), {"--date", ctx.params["date"].get<std::string>()});
     ctx.run(args);

@@ -482,7 +482,9 @@ void SettingsLoader::load_ini(const std::string& path) {
 void SettingsLoader::load_json(const std::string& path) {
     Json j = read_json_file(path);
     if (!j.is_object()) throw InputError(path, "expected a JSON object of settings");
-    for (auto& [key, v] : j.items()) {
+    for (auto& item : j.items()) {
+        const std::string key = item.key();  // not a structured binding: clang < 16 cannot capture those
+        const Json& v = item.value();
         std::string text;
         auto scalar = [&](const Json& x) -> std::string {
             if (x.is_string()) return x.get<std::string>();

@@ -41,7 +41,7 @@ struct Reader {
         }
         if (j.contains("circle")) {
             const Json& c = j["circle"];
-            Vec2 center = point(c.value("center", Json()), where + ".circle.center");
+            Vec2 center = point(member_or(c, "center", Json()), where + ".circle.center");
             double r = get_number(c, "radius", where + ".circle", file);
             if (r <= 0) fail(where + ".circle.radius", "must be positive");
             out = {circle(center, r, 64)};
@@ -163,7 +163,7 @@ static Problem parse_problem(const Json& j, const std::string& file,
         for (size_t k = 0; k < j["supports"].size(); ++k) {
             const Json& s = j["supports"][k];
             std::string where = "supports[" + std::to_string(k) + "]";
-            std::string fix = s.is_object() ? s.value("fix", "xy") : "xy";
+            std::string fix = get_string_or(s, "fix", "xy", where, file);
             if (fix != "x" && fix != "y" && fix != "xy")
                 rd.fail(where + ".fix", "expected \"x\", \"y\" or \"xy\"");
             std::vector<int> n = rd.nodes(p, s, where);
@@ -177,7 +177,7 @@ static Problem parse_problem(const Json& j, const std::string& file,
             const Json& l = j["loads"][k];
             std::string where = "loads[" + std::to_string(k) + "]";
             std::vector<int> n = rd.nodes(p, l, where);
-            Vec2 f = rd.point(l.value("force", Json()), where + ".force");
+            Vec2 f = rd.point(member_or(l, "force", Json()), where + ".force");
             double c = get_number_or(l, "case", 0, where, file);
             if (c < 0 || c > 10000 || c != std::floor(c))
                 rd.fail(where + ".case", "expected an integer in [0, 10000]");
@@ -191,7 +191,7 @@ static Problem parse_problem(const Json& j, const std::string& file,
             const Json& r = j["passive"][k];
             std::string where = "passive[" + std::to_string(k) + "]";
             if (!r.is_object()) rd.fail(where, "expected an object");
-            std::string type = r.value("type", "void");
+            std::string type = get_string_or(r, "type", "void", where, file);
             if (type != "void" && type != "solid")
                 rd.fail(where + ".type", "expected \"void\" or \"solid\"");
             Paths shape;

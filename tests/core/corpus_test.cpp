@@ -2,8 +2,14 @@
 // hand-made hostile files) must either load or throw InputError naming the file, nothing else.
 // Each file's name says what it guards.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -18,7 +24,7 @@ TEST(Corpus, EveryFileLoadsOrIsAnInputError) {
     int files = 0;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         const std::string path = entry.path().string();
-        if (entry.path().extension() == ".md") continue;
+        if (entry.path().extension() == ".md" || entry.is_directory()) continue;
         ++files;
         MeshReadLimits lim;
         lim.max_inflated_bytes = 64 << 20;
@@ -34,4 +40,37 @@ TEST(Corpus, EveryFileLoadsOrIsAnInputError) {
         }
     }
     EXPECT_GE(files, 1);
+}
+
+// commands/<command>/*.json: inputs of one subcommand that once escaped as an internal error (a
+// JSON field of the wrong type). Each must give exit code 2, one error line naming the file, and no
+// output.
+TEST(Corpus, CommandInputsWithWrongTypesExitTwoNamingTheFile) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(FABSYNTH_SOURCE_DIR) / "tests/core/corpus/commands";
+    const fs::path tmp =
+        fs::temp_directory_path() / ("fabsynth_corpus_" + std::to_string(::getpid()));
+    fs::create_directories(tmp);
+    int files = 0;
+    for (const auto& command : fs::directory_iterator(dir))
+        for (const auto& entry : fs::directory_iterator(command.path())) {
+            ++files;
+            const std::string cmd = command.path().filename().string(),
+                              path = entry.path().string();
+            const fs::path out = tmp / "out", err = tmp / "err.txt";
+            std::string line = std::string(FABSYNTH_BINARY) + " " + cmd + " " + path + " -o " +
+                               out.string() + " --quiet 2>" + err.string();
+            int status = std::system(line.c_str());
+            ASSERT_TRUE(WIFEXITED(status)) << path;
+            EXPECT_EQ(WEXITSTATUS(status), 2) << path;
+            std::ifstream in(err);
+            std::stringstream buffer;
+            buffer << in.rdbuf();
+            const std::string text = buffer.str();
+            EXPECT_EQ(text.rfind("fabsynth: error: " + path + ": ", 0), 0u) << text;
+            EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+            EXPECT_FALSE(fs::exists(out)) << path;
+        }
+    EXPECT_GE(files, 8);
+    fs::remove_all(tmp);
 }
