@@ -60,10 +60,21 @@ Json report_json(const slicer::SliceResult& r) {
 int compare_gcode(const std::string& a, const std::string& b) {
     slicer::GcodeInfo ga = slicer::read_gcode(read_file(a)), gb = slicer::read_gcode(read_file(b));
     auto ious = slicer::compare_external_regions(ga, gb, 0.1);
-    double sum = 0, mn = 1, mn_big = 1;
+    // The rule of the comparison: every layer has IoU >= 0.90, except that a layer whose regions
+    // cover less than 1 mm^2 (100 pixels at 0.1 mm) may instead have boundaries that are on
+    // average less than half a pixel (0.05 mm) apart: on a 0.3 mm^2 sliver a 0.015 mm shift
+    // already costs 0.1 of IoU, which measures the rasterisation, not the slicers.
+    double sum = 0, mn = 1, mn_big = 1, worst_small_dev = 0;
+    int below = 0, excused = 0;
     for (const auto& l : ious) {
         sum += l.iou, mn = std::min(mn, l.iou);
         if (l.union_mm2 >= 1.0) mn_big = std::min(mn_big, l.iou);  // 100 pixels or more
+        if (l.iou >= 0.90) continue;
+        ++below;
+        if (l.union_mm2 < 1.0 && l.deviation_mm <= 0.05) {
+            ++excused;
+            worst_small_dev = std::max(worst_small_dev, l.deviation_mm);
+        }
     }
     auto total = [](const std::vector<double>& v) {
         double t = 0;
@@ -75,12 +86,16 @@ int compare_gcode(const std::string& a, const std::string& b) {
     j["iou_mean"] = ious.empty() ? 0.0 : sum / double(ious.size());
     j["iou_min"] = ious.empty() ? 0.0 : mn;
     j["iou_min_1mm2"] = ious.empty() ? 0.0 : mn_big;
+    j["layers_below_0.90"] = below;
+    j["small_layers_within_half_pixel"] = excused;  // of those, < 1 mm^2 and deviation <= 0.05
+    j["small_layers_max_deviation_mm"] = worst_small_dev;
+    j["rule_pass"] = !ious.empty() && below == excused;
     j["filament_mm"] = {total(ga.filament_mm), total(gb.filament_mm)};
     j["z_increasing"] = {ga.z_increasing, gb.z_increasing};
     j["xy_min"] = {ga.xy.min.x, ga.xy.min.y};
     j["xy_max"] = {ga.xy.max.x, ga.xy.max.y};
     Json per = Json::array();
-    for (const auto& l : ious) per.push_back({l.z, l.iou, l.union_mm2});
+    for (const auto& l : ious) per.push_back({l.z, l.iou, l.union_mm2, l.deviation_mm});
     j["per_layer"] = per;
     std::printf("%s\n", j.dump().c_str());
     return 0;

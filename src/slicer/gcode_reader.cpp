@@ -247,7 +247,8 @@ std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeIn
             for (const Path& p : l->external_loops)
                 for (const Vec2& q : p) bb.add(q);
         GridFrame f = GridFrame::covering(bb, pixel, 2);
-        Bitmap ra = external_region(*la, f), rb = external_region(*lb, f);
+        Paths pa = stitch_loops(la->external_loops, 1.0), pb = stitch_loops(lb->external_loops, 1.0);
+        Bitmap ra = rasterize(pa, f, FillRule::EvenOdd), rb = rasterize(pb, f, FillRule::EvenOdd);
         long inter = 0, uni = 0;
         for (size_t i = 0; i < ra.data.size(); ++i) {
             inter += ra.data[i] && rb.data[i];
@@ -255,6 +256,11 @@ std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeIn
         }
         out[k].iou = uni ? double(inter) / double(uni) : 1.0;
         out[k].union_mm2 = double(uni) * pixel * pixel;
+        double length = 0;
+        for (const Paths* ps : {&pa, &pb})
+            for (const Path& r : *ps) length += perimeter(r);
+        out[k].deviation_mm =
+            length > 0 ? double(uni - inter) * pixel * pixel / (0.5 * length) : 0.0;
     });
     return out;
 }

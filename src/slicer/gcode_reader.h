@@ -42,6 +42,10 @@ struct LayerIoU {
     double z;
     double iou;
     double union_mm2 = 0;  // area of the union of both regions
+    // mean distance between the two boundaries: area of the symmetric difference over the mean
+    // length of the two boundaries (mm); tells a real difference from rasterisation on regions
+    // of a few pixels
+    double deviation_mm = 0;
 };
 // Per-layer IoU of the external-perimeter regions of two G-codes, layers matched by Z (0.01 mm);
 // a layer present in one file only scores 0.

@@ -20,10 +20,60 @@ double mean_thickness(const Paths& p) {
     return len > 0 ? 2 * area(p) / len : 0;
 }
 
-// How many beads of about `width` fit across a wall of thickness t: Arachne splits a bead a
-// little before 1.5 widths (calibrated on PrusaSlicer 2.5's output for a 1.05 mm wall).
-int bead_count(double t, double width) {
-    return std::max(1, int(std::floor(t / width + 0.6)));
+// The largest disk inside a region (its local thickness at the thickest place, as Arachne's
+// medial axis sees it): radius by bisection on inward offsets, centre = the centroid of what
+// is left just before it vanishes.
+struct Inscribed {
+    double radius = 0;
+    Vec2 centre;
+};
+Inscribed inscribed_disk(const Paths& p) {
+    Bounds2 b = bounds(p);
+    double lo = 0, hi = 0.5 * std::min(b.size().x, b.size().y) + 1e-6;
+    Paths last;
+    for (int it = 0; it < 14 && hi - lo > 0.002; ++it) {
+        double mid = 0.5 * (lo + hi);
+        Paths in = offset(p, -mid);
+        if (area(in) > 0) {
+            lo = mid;
+            last = std::move(in);
+        } else {
+            hi = mid;
+        }
+    }
+    Inscribed out;
+    out.radius = lo;
+    if (last.empty()) {
+        out.centre = b.center();
+        return out;
+    }
+    double a = 0;
+    Vec2 c;
+    for (const Path& r : last) {
+        for (size_t k = 0; k < r.size(); ++k) {
+            const Vec2 &u = r[k], &v = r[(k + 1) % r.size()];
+            double w = cross(u, v);
+            a += w;
+            c = c + (u + v) * w;
+        }
+    }
+    out.centre = std::abs(a) > 1e-12 ? c * (1.0 / (3 * a)) : bounds(last).center();
+    return out;
+}
+
+// How many beads of `width` fit across a wall of thickness t, Arachne's distributed rule as
+// PrusaSlicer 2.5 sets it up: the beads that fit whole, plus one more when the rest reaches the
+// split threshold 2 min_bead / width - 1 after an odd count (a middle bead splits in two) or
+// the add threshold min_bead / width after an even count (a middle bead is added). Checked on
+// PrusaSlicer's output: 0.45 mm beads split a 0.681 mm sliver in two but not a 0.656 mm
+// crescent (threshold 0.68); a kite 1.27 mm across gets a middle bead.
+int bead_count(double t, double width, double min_bead) {
+    int n = int(std::floor(t / width));
+    double split = std::clamp(2 * min_bead / width - 1, 0.01, 0.99);
+    double add = std::clamp(min_bead / width, 0.01, 0.99);
+    double rest = t / width - n;
+    n += rest >= (n % 2 == 1 ? split : add) ? 1 : 0;
+    return std::max(1, n);
 }
 
 ExtrusionPath bead(Path line, double width, double height, int extruder, bool closed) {
@@ -88,22 +138,26 @@ Path strip_midline(const Path& ring) {
 
 // Walls too thin for the classic loops, printed as PrusaSlicer's Arachne generator does: two beads
 // sharing the thickness (a loop half a bead inside the outline), or one bead along the middle
-// (closed around a hole, open along a strip).
+// (closed around a hole, open along a strip). The bead count follows the thickest place
+// (the inscribed disk, diameter d), where Arachne's medial axis decides it; the width of a
+// single open bead follows the mean thickness t.
 std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double width, double height,
                                            double min_bead, int extruder) {
     std::vector<ExtrusionPath> out;
-    if (t < min_bead * 0.25 / 0.85) return out;   // below min_feature_size (25 % of the nozzle)
+    const Inscribed disk = inscribed_disk(part);
+    const double d = std::max(t, 2 * disk.radius);
+    if (d < min_bead * 0.25 / 0.85) return out;   // below min_feature_size (25 % of the nozzle)
     const double single = std::max(t, min_bead);  // thinner features get the minimum bead
-    if (bead_count(t, width) >= 2) {
+    if (bead_count(d, width, min_bead) >= 2) {
         // two beads overlapping by their rounded sides fill the wall edge to edge
-        double w = 0.5 * (t + height * (1 - kPi / 4));
+        double w = 0.5 * (d + height * (1 - kPi / 4));
         for (Path& ring : offset(part, -w / 2))
             if (ring.size() >= 3) out.push_back(bead(std::move(ring), w, height, extruder, true));
-        return out;
+        if (!out.empty()) return out;
     }
     Bounds2 b = bounds(part);
     if (std::max(b.size().x, b.size().y) < 2 * width) {  // a small blob: a dot at its middle
-        Path dot = circle(b.center(), 0.05, 6);
+        Path dot = circle(disk.centre, 0.05, 6);
         out.push_back(bead(std::move(dot), single, height, extruder, true));
         return out;
     }
@@ -125,7 +179,7 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
             if (r.size() >= 3 && is_ccw(r))
                 out.push_back(bead(std::move(r), w, height, extruder, true));
         if (out.empty())
-            out.push_back(bead(circle(b.center(), 0.05, 6), single, height, extruder, true));
+            out.push_back(bead(circle(disk.centre, 0.05, 6), single, height, extruder, true));
         return out;
     }
     // a strip of varying thickness: the middle of its two sides (nothing vanishes where it is
@@ -139,21 +193,54 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
 }
 }  // namespace
 
-PerimeterResult make_perimeters(const Paths& slices, const PerimeterParams& p) {
+PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
     PerimeterResult out;
     const double we = p.external.width, se = p.external.spacing();
     const double sp = p.perimeter.spacing();
+    Paths slices;
+    if (p.thin_walls) {  // Arachne drops islands below (bead spacing / 2)^2 (small_area_length)
+        for (const PolygonWithHoles& part : to_polygons(input))
+            if (std::abs(signed_area(part.outer)) >= 0.25 * se * se) {
+                Paths one = to_paths({part});
+                slices.insert(slices.end(), one.begin(), one.end());
+            }
+        if (slices.empty()) return out;
+    } else {
+        slices = input;
+    }
     Paths last = slices;
     int done = 0;
     for (int i = 0; i < p.count; ++i) {
         Paths loops;
         if (i == 0) {
             double min_spacing = se * (1 - kInsetOverlapTolerance);
-            loops = p.thin_walls ? inset(last, we / 2, min_spacing) : offset(last, -we / 2);
+            loops = offset(last, -we / 2);
             if (p.thin_walls) {
-                const double min_bead = 0.85 * (p.external.width / 1.125);  // min_bead_width 85 %
+                const double min_bead = 0.85 * p.nozzle;  // PrusaSlicer's min_bead_width 85 %
+                // Two beads need a thickness of 2 min_bead (bead_count's split threshold):
+                // thinner strips get one bead (a thin wall below), except at wedge tips
+                // steeper than Arachne's wall_transition_angle (10 deg), where the two beads
+                // run on to the tip; such a tip is at most (2 min_bead - w) / (2 tan 5 deg)
+                // long (checked on a bunny ear: PrusaSlicer's loop runs to the tip).
+                min_spacing = std::max(0.0, 2 * min_bead - we);
+                Paths opened = inset(last, we / 2, min_spacing);
+                Paths tips;
+                const double max_tip = min_spacing / (2 * std::tan(deg2rad(5.0)));
+                for (const PolygonWithHoles& piece :
+                     to_polygons(difference(loops, offset(opened, 0.01)))) {
+                    Bounds2 b = bounds(piece.outer);
+                    if (std::max(b.size().x, b.size().y) <= max_tip) {
+                        Paths one = to_paths({piece});
+                        tips.insert(tips.end(), one.begin(), one.end());
+                    }
+                }
+                loops = tips.empty() ? opened : unite(opened, offset(tips, 0.02));
+                // the whole island is a thin wall when two beads fill it at its thickest place
+                // (a kite-shaped spike tip 2.8 widths across gets the classic outer loop and
+                // a middle bead in Arachne; a strip 2.3 widths across gets two beads)
                 double t = mean_thickness(slices);
-                if (p.count >= 2 && bead_count(t, we) == 2) {  // the whole island is a thin wall
+                if (p.count >= 2 && bead_count(t, we, min_bead) <= 2 &&
+                    bead_count(std::max(t, 2 * inscribed_disk(slices).radius), we, min_bead) == 2) {
                     out.thin_walls =
                         thin_wall_beads(slices, t, we, p.external.height, min_bead, p.extruder);
                     return out;

@@ -18,6 +18,7 @@ struct PerimeterParams {
     double solid_spacing = 0.41;  // spacing of solid infill (for the infill inset)
     FloatOrPercent infill_overlap{25, true};
     bool thin_walls = true;
+    double nozzle = 0.4;  // nozzle diameter: Arachne's min_bead_width (85 %) and min_feature_size
     int extruder = 0;
 };
 

@@ -169,6 +169,7 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             pp.solid_spacing = role_flow(s, Role::SolidInfill, r.extruder, layer).spacing();
             pp.infill_overlap = s.infill_overlap;
             pp.thin_walls = s.thin_walls;
+            pp.nozzle = per_extruder(s.nozzle_diameter, r.extruder);
             pp.extruder = r.extruder;
             for (const PolygonWithHoles& part : to_polygons(r.slices)) {
                 PerimeterResult pr = make_perimeters(to_paths({part}), pp);

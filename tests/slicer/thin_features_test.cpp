@@ -1,0 +1,101 @@
+// Thin features as PrusaSlicer 2.5's Arachne prints them (the tip layers of the PrusaSlicer
+// comparison): bead counts by the split/add thresholds, the inscribed disk, wedge tips, small
+// islands dropped.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "slicer/perimeters.h"
+
+namespace fab::slicer {
+namespace {
+
+PerimeterParams two_perimeters() {
+    PerimeterParams p;
+    p.count = 2;
+    p.external = {0.45, 0.2};
+    p.perimeter = {0.45, 0.2};
+    p.solid_spacing = p.perimeter.spacing();
+    p.nozzle = 0.4;
+    return p;
+}
+
+double loop_area(const std::vector<ExtrusionPath>& paths) {
+    double a = 0;
+    for (const ExtrusionPath& e : paths)
+        if (e.closed) a += signed_area(e.polyline);
+    return a;
+}
+
+TEST(ThinFeatures, StripSplitsIntoTwoBeadsAtTwiceTheMinimumBead) {
+    // min_bead = 0.34: one bead up to 0.68 mm, two beads (one loop) above
+    PerimeterParams p = two_perimeters();
+    PerimeterResult one = make_perimeters({rectangle({0, 0}, {0.66, 10})}, p);
+    ASSERT_EQ(one.thin_walls.size(), 1u);
+    EXPECT_FALSE(one.thin_walls[0].closed);
+    EXPECT_NEAR(bounds(one.thin_walls[0].polyline).center().x, 0.33, 0.01);
+    EXPECT_TRUE(one.loops.empty());
+    PerimeterResult two = make_perimeters({rectangle({0, 0}, {0.70, 10})}, p);
+    ASSERT_EQ(two.thin_walls.size(), 1u);
+    EXPECT_TRUE(two.thin_walls[0].closed);
+    // the two beads share the thickness: w = (t + h (1 - pi/4)) / 2, the loop w/2 inside
+    double w = 0.5 * (0.70 + 0.2 * (1 - kPi / 4));
+    EXPECT_NEAR(bounds(two.thin_walls[0].polyline).min.x, w / 2, 1e-3);
+    EXPECT_NEAR(two.thin_walls[0].width, w, 2e-3);  // the inscribed disk is found to 0.002 mm
+}
+
+TEST(ThinFeatures, KiteTwoPointEightWidthsAcrossGetsTheClassicOuterLoop) {
+    // the slice of a spike of slic3r_spikey_top 1.9 mm below its tip (inscribed diameter
+    // 1.27 mm): Arachne adds a middle bead, so the outer loop is the plain w/2 offset
+    Path kite = {{100, 89.239}, {100.865, 89.52}, {100, 91.464}, {99.135, 89.52}};
+    PerimeterResult r = make_perimeters({kite}, two_perimeters());
+    EXPECT_TRUE(r.thin_walls.empty());
+    ASSERT_EQ(r.loops.size(), 1u);
+    EXPECT_EQ(r.loops[0].role, Role::ExternalPerimeter);
+    EXPECT_NEAR(loop_area(r.loops), area(offset({kite}, -0.225)), 1e-3);
+}
+
+TEST(ThinFeatures, SmallBlobIsADotAtTheCentreOfItsInscribedDisk) {
+    // base 0.8, height 0.5: incentre at (0.4, r), r = area / half-perimeter
+    Path tri = {{0, 0}, {0.8, 0}, {0.4, 0.5}};
+    double r = 0.2 / (0.5 * (0.8 + 2 * std::hypot(0.4, 0.5)));
+    PerimeterResult res = make_perimeters({tri}, two_perimeters());
+    ASSERT_EQ(res.thin_walls.size(), 1u);
+    Vec2 c = bounds(res.thin_walls[0].polyline).center();
+    EXPECT_NEAR(c.x, 0.4, 0.005);
+    EXPECT_NEAR(c.y, r, 0.005);  // the bounding-box centre would be 0.25
+}
+
+TEST(ThinFeatures, IslandsBelowArachnesSmallAreaAreDropped) {
+    // (spacing / 2)^2 = 0.041 mm^2: a 0.18 x 0.2 mm island prints nothing, 0.25 x 0.25 does
+    PerimeterParams p = two_perimeters();
+    PerimeterResult tiny = make_perimeters({rectangle({0, 0}, {0.18, 0.2})}, p);
+    EXPECT_TRUE(tiny.loops.empty());
+    EXPECT_TRUE(tiny.thin_walls.empty());
+    PerimeterResult small = make_perimeters({rectangle({0, 0}, {0.25, 0.25})}, p);
+    EXPECT_EQ(small.thin_walls.size(), 1u);
+}
+
+TEST(ThinFeatures, SteepWedgeTipKeepsTwoBeadsAThinStripGetsOne) {
+    PerimeterParams p = two_perimeters();
+    // a wedge of 17 degrees (steeper than the 10 degree transition angle): the outer loop runs
+    // on to where its two sides meet, 0.225 / sin(8.5 deg) from the apex
+    double half = std::tan(deg2rad(8.5));
+    Path wedge = {{0, 0}, {8 * half, 8}, {-8 * half, 8}};
+    PerimeterResult w = make_perimeters({wedge}, p);
+    ASSERT_FALSE(w.loops.empty());
+    double tip = bounds(w.loops[0].polyline).min.y;
+    EXPECT_NEAR(tip, 0.225 / std::sin(deg2rad(8.5)), 0.05);
+    // a 10 x 10 square with a 0.6 mm wide, 8 mm long strip: the loop stays out of the strip,
+    // which is one open bead
+    Paths l = unite({rectangle({0, 0}, {10, 10})}, {rectangle({10, 4}, {18, 4.6})});
+    PerimeterResult s = make_perimeters(l, p);
+    ASSERT_FALSE(s.loops.empty());
+    EXPECT_LT(bounds(s.loops[0].polyline).max.x, 10.5);
+    ASSERT_EQ(s.thin_walls.size(), 1u);
+    EXPECT_FALSE(s.thin_walls[0].closed);
+    EXPECT_GT(bounds(s.thin_walls[0].polyline).max.x, 17.5);
+}
+
+}  // namespace
+}  // namespace fab::slicer
