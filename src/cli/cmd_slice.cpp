@@ -48,6 +48,7 @@ Json report_json(const slicer::SliceResult& r) {
     j["print_time_s"] = r.figures.print_time_s;
     j["travel_mm"] = r.figures.travel_mm;
     j["support_points"] = r.figures.support_points;
+    j["routed_travels"] = r.figures.routed_travels;
     j["seconds"] = r.figures.seconds;
     j["warnings"] = r.warnings;
     return j;

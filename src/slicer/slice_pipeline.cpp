@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "slicer/avoid_crossing.h"
 #include "slicer/flow.h"
 #include "slicer/gcode_writer.h"
 #include "slicer/infill.h"
@@ -331,6 +332,15 @@ SliceResult slice(const Model& model, const PrintSettings& s, const SliceOptions
     }
     if (o.after_toolpaths) o.after_toolpaths(r.layers, s);
     order_layers(r.layers, s);
+    if (s.avoid_crossing_perimeters && !r.layers.empty()) {
+        // inside the centre line of the external perimeter, where its loops start and end
+        Layer normal;
+        normal.index = 1;
+        normal.height = s.layer_height;
+        double w = role_flow(s, Role::ExternalPerimeter, 0, normal).width;
+        AvoidCrossingFigures ac = avoid_crossing_perimeters(r.layers, 0.5 * w - 0.02);
+        r.figures.routed_travels = ac.routed;
+    }
     r.figures.seconds["ordering"] = sw.seconds();
     sw.reset();
     r.figures.layers = int(r.layers.size());

@@ -32,6 +32,7 @@ struct SliceFigures {
     double print_time_s = 0;
     double travel_mm = 0;
     long support_points = 0;
+    long routed_travels = 0;  // avoid_crossing_perimeters: travels kept inside their island
     std::map<std::string, double> seconds;  // per stage and "total"
 };
 
