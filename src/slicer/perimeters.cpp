@@ -1,5 +1,7 @@
 #include "slicer/perimeters.h"
 
+#include "slicer/gap_fill.h"
+
 #include <algorithm>
 
 namespace fab::slicer {
@@ -7,6 +9,8 @@ namespace fab::slicer {
 namespace {
 constexpr double kInsetOverlapTolerance = 0.4;  // PrusaSlicer INSET_OVERLAP_TOLERANCE
 constexpr double kTiny = 1e-6;
+
+void append(Paths& to, const Paths& more) { to.insert(to.end(), more.begin(), more.end()); }
 
 // Offset inwards by `distance` removing parts narrower than `min_spacing`.
 Paths inset(const Paths& p, double distance, double min_spacing) {
@@ -87,55 +91,6 @@ ExtrusionPath bead(Path line, double width, double height, int extruder, bool cl
     return e;
 }
 
-double polyline_length(const Path& p) {
-    double l = 0;
-    for (size_t k = 1; k < p.size(); ++k) l += distance(p[k - 1], p[k]);
-    return l;
-}
-
-// Point at arc length `s` along an open polyline.
-Vec2 at_length(const Path& p, double s) {
-    for (size_t k = 1; k < p.size(); ++k) {
-        double l = distance(p[k - 1], p[k]);
-        if (s <= l || k + 1 == p.size())
-            return l > 0 ? p[k - 1] + (p[k] - p[k - 1]) * std::min(1.0, s / l) : p[k];
-        s -= l;
-    }
-    return p.back();
-}
-
-// The middle line of an elongated ring: its two ends are the farthest pair of vertices (two
-// sweeps), its two sides are walked at the same fraction of their lengths and averaged.
-Path strip_midline(const Path& ring) {
-    size_t n = ring.size();
-    if (n < 3) return {};
-    auto farthest = [&](size_t from) {
-        size_t best = from;
-        double bd = -1;
-        for (size_t k = 0; k < n; ++k)
-            if (double d = distance(ring[from], ring[k]); d > bd) bd = d, best = k;
-        return best;
-    };
-    size_t a = farthest(0), b = farthest(a);
-    Path side1, side2;
-    for (size_t k = a;; k = (k + 1) % n) {
-        side1.push_back(ring[k]);
-        if (k == b) break;
-    }
-    for (size_t k = a;; k = (k + n - 1) % n) {
-        side2.push_back(ring[k]);
-        if (k == b) break;
-    }
-    double l1 = polyline_length(side1), l2 = polyline_length(side2);
-    int samples = std::clamp(int(std::max(l1, l2) / 0.25), 2, 4000);
-    Path mid;
-    for (int i = 0; i <= samples; ++i) {
-        double f = double(i) / samples;
-        mid.push_back((at_length(side1, f * l1) + at_length(side2, f * l2)) * 0.5);
-    }
-    return douglas_peucker(mid, 0.01, false);
-}
-
 // Walls too thin for the classic loops, printed as PrusaSlicer's Arachne generator does: two beads
 // sharing the thickness (a loop half a bead inside the outline), or one bead along the middle
 // (closed around a hole, open along a strip). The bead count follows the thickest place
@@ -209,6 +164,7 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
         slices = input;
     }
     Paths last = slices;
+    Paths gaps;
     int done = 0;
     for (int i = 0; i < p.count; ++i) {
         Paths loops;
@@ -259,6 +215,10 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
         } else {
             double distance = i == 1 ? 0.5 * (se + sp) : sp;
             loops = inset(last, distance, sp * (1 - kInsetOverlapTolerance));
+            // a gap: inside the previous bead where this loop did not fit
+            if (p.gap_fill && !loops.empty())
+                append(gaps, difference(offset(last, -(i == 1 ? se : sp) / 2),
+                                        offset(loops, sp / 2)));
         }
         if (loops.empty()) break;
         Paths region = loops;
@@ -284,6 +244,16 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
     double min_fill = p.solid_spacing * (1 - kInsetOverlapTolerance);
     Paths base = done == 0 ? slices : last;
     out.infill_area = offset(offset(base, -ins - min_fill / 2), min_fill / 2);
+    if (p.gap_fill && done > 0) {
+        // and inside the innermost bead where infill does not fit
+        append(gaps, difference(offset(last, -(done == 1 ? se : sp) / 2), out.infill_area));
+        GapFillParams g;
+        g.min_width = 0.2 * p.perimeter.width * (1 - kInsetOverlapTolerance);
+        g.max_width = 2 * sp;
+        g.height = p.perimeter.height;
+        g.extruder = p.extruder;
+        out.gap_fill = gap_fill(gaps, g);
+    }
     return out;
 }
 

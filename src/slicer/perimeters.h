@@ -18,6 +18,7 @@ struct PerimeterParams {
     double solid_spacing = 0.41;  // spacing of solid infill (for the infill inset)
     FloatOrPercent infill_overlap{25, true};
     bool thin_walls = true;
+    bool gap_fill = true;  // gap_fill_enabled
     double nozzle = 0.4;  // nozzle diameter: Arachne's min_bead_width (85 %) and min_feature_size
     int extruder = 0;
 };
@@ -25,6 +26,7 @@ struct PerimeterParams {
 struct PerimeterResult {
     std::vector<ExtrusionPath> loops;  // closed loops; depth 0 = external (CCW outer, CW holes)
     std::vector<ExtrusionPath> thin_walls;  // open single beads in parts too thin for a loop
+    std::vector<ExtrusionPath> gap_fill;    // variable-width beads in gaps between loops
     Paths infill_area;  // where infill goes (includes the overlap with the innermost loop)
 };
 

@@ -171,12 +171,15 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             pp.infill_overlap = s.infill_overlap;
             pp.thin_walls = s.thin_walls;
             pp.nozzle = per_extruder(s.nozzle_diameter, r.extruder);
+            pp.gap_fill = s.gap_fill_enabled;
             pp.extruder = r.extruder;
             for (const PolygonWithHoles& part : to_polygons(r.slices)) {
                 PerimeterResult pr = make_perimeters(to_paths({part}), pp);
                 for (ExtrusionPath& e : pr.loops)
                     e.island = island, layer.paths.push_back(std::move(e));
                 for (ExtrusionPath& e : pr.thin_walls)
+                    e.island = island, layer.paths.push_back(std::move(e));
+                for (ExtrusionPath& e : pr.gap_fill)
                     e.island = island, layer.paths.push_back(std::move(e));
                 work[l].push_back({r.extruder, island, std::move(pr.infill_area)});
                 ++island;

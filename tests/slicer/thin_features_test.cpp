@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "slicer/gap_fill.h"
 #include "slicer/perimeters.h"
 
 namespace fab::slicer {
@@ -95,6 +96,58 @@ TEST(ThinFeatures, SteepWedgeTipKeepsTwoBeadsAThinStripGetsOne) {
     ASSERT_EQ(s.thin_walls.size(), 1u);
     EXPECT_FALSE(s.thin_walls[0].closed);
     EXPECT_GT(bounds(s.thin_walls[0].polyline).max.x, 17.5);
+}
+
+}  // namespace
+}  // namespace fab::slicer
+
+namespace fab::slicer {
+namespace {
+
+// The area of `r` printed by nobody: not under a perimeter bead, a thin wall nor the infill.
+Paths uncovered(const Paths& island, const PerimeterResult& r) {
+    Paths covered = r.infill_area;
+    auto stroke = [&](const ExtrusionPath& e) {
+        Path line = e.polyline;
+        if (e.closed) line.push_back(line.front());
+        Flow f{e.width, e.height};
+        covered = unite(covered, offset_polylines({line}, f.spacing() / 2));
+    };
+    for (const ExtrusionPath& e : r.loops) stroke(e);
+    for (const ExtrusionPath& e : r.thin_walls) stroke(e);
+    return difference(island, covered);
+}
+
+TEST(GapFill, WedgeGapIsFilledWithItsVolume) {
+    // a wedge 30 mm long, 3 mm at the base: two loops run down it, then one, then none; the
+    // strips between them get gap fill
+    PerimeterParams p = two_perimeters();
+    Path wedge = {{0, 0}, {3, 0}, {1.5, 30}};
+    PerimeterResult r = make_perimeters({wedge}, p);
+    ASSERT_FALSE(r.gap_fill.empty());
+    double volume = 0;
+    for (const ExtrusionPath& e : r.gap_fill) {
+        EXPECT_EQ(e.role, Role::GapFill);
+        EXPECT_FALSE(e.closed);
+        Flow f{e.width, e.height};
+        volume += polyline_length(e.polyline) * f.mm3_per_mm();
+    }
+    GapFillParams g;
+    g.min_width = 0.2 * 0.45 * 0.6;
+    g.max_width = 2 * p.perimeter.spacing();
+    // the gaps between perimeters: what nothing covers inside the external loop
+    Paths inside_external;
+    for (const ExtrusionPath& e : r.loops)
+        if (e.role == Role::ExternalPerimeter) inside_external.push_back(e.polyline);
+    inside_external = offset(inside_external, -p.external.spacing() / 2);
+    double gap = area(gap_regions(intersection(uncovered({wedge}, r), inside_external), g));
+    EXPECT_GT(gap, 0.5);
+    EXPECT_NEAR(volume, gap * 0.2, 0.15 * gap * 0.2);
+    // every gap-fill bead lies inside the wedge
+    for (const ExtrusionPath& e : r.gap_fill)
+        for (const Vec2& q : e.polyline) EXPECT_NE(point_in_polygon(q, wedge), 0);
+    p.gap_fill = false;
+    EXPECT_TRUE(make_perimeters({wedge}, p).gap_fill.empty());
 }
 
 }  // namespace
