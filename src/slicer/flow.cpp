@@ -31,6 +31,7 @@ double extrusion_width(const PrintSettings& s, Role role, int extruder, bool fir
             opt = &s.top_infill_extrusion_width;
             break;
         case Role::SupportMaterial:
+        case Role::SupportMaterialInterface:
             opt = &s.support_material_extrusion_width;
             break;
         default:
@@ -39,7 +40,9 @@ double extrusion_width(const PrintSettings& s, Role role, int extruder, bool fir
     }
     if (opt->value > 0) return opt->of(nozzle);
     if (s.extrusion_width.value > 0) return s.extrusion_width.of(nozzle);
-    if (role == Role::TopSolidInfill || role == Role::SupportMaterial) return nozzle;
+    if (role == Role::TopSolidInfill || role == Role::SupportMaterial ||
+        role == Role::SupportMaterialInterface)
+        return nozzle;
     if (role == Role::SkirtBrim) return extrusion_width(s, Role::Perimeter, extruder, false, flh);
     return 1.125 * nozzle;
 }

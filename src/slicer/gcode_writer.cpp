@@ -91,6 +91,9 @@ double role_speed(const PrintSettings& s, const ExtrusionPath& e, bool first_lay
             case Role::SupportMaterial:
                 v = s.support_material_speed;
                 break;
+            case Role::SupportMaterialInterface:
+                v = s.support_material_interface_speed.of(s.support_material_speed);
+                break;
             default:
                 v = s.perimeter_speed;
                 break;

@@ -112,7 +112,7 @@ void order_layer(Layer& layer, const PrintSettings& s, OrderState& st) {
         for (ExtrusionPath& e : paths) {
             if (e.role == Role::SkirtBrim)
                 skirt.push_back(std::move(e));
-            else if (e.role == Role::SupportMaterial)
+            else if (e.role == Role::SupportMaterial || e.role == Role::SupportMaterialInterface)
                 support.push_back(std::move(e));
             else
                 islands[e.island].push_back(std::move(e));

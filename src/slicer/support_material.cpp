@@ -18,8 +18,8 @@ Paths layer_union(const Layer& l) {
 }
 }  // namespace
 
-std::vector<Paths> support_regions(const std::vector<Layer>& layers,
-                                   const std::vector<Vec3>& points, const PrintSettings& s) {
+SupportLayers support_layers(const std::vector<Layer>& layers, const std::vector<Vec3>& points,
+                             const PrintSettings& s) {
     size_t n = layers.size();
     std::vector<Paths> object(n), contact(n), out(n);
     for (size_t l = 0; l < n; ++l) object[l] = layer_union(layers[l]);
@@ -48,41 +48,88 @@ std::vector<Paths> support_regions(const std::vector<Layer>& layers,
         current = clean(current, 0.01);
         out[k] = current;
     }
-    return out;
+    // interface: the support within interface_layers layers under a contact area of the object
+    SupportLayers r;
+    r.interface.resize(n);
+    const size_t layers_dense = size_t(std::max(0, s.support_material_interface_layers));
+    tbb::parallel_for(size_t(0), n, [&](size_t k) {
+        if (out[k].empty() || layers_dense == 0) return;
+        Paths under;
+        for (size_t j = 0; j < layers_dense; ++j) {
+            size_t c = k + 1 + size_t(gap) + j;
+            if (c < n && !contact[c].empty()) {  // under the object, not the disks' rims
+                Paths touching = intersection(contact[c], object[c]);
+                under.insert(under.end(), touching.begin(), touching.end());
+            }
+        }
+        if (under.empty()) return;
+        r.interface[k] = clean(intersection(out[k], normalize(under)), 0.01);
+        if (!r.interface[k].empty()) out[k] = clean(difference(out[k], r.interface[k]), 0.01);
+    });
+    r.base = std::move(out);
+    return r;
+}
+
+std::vector<Paths> support_regions(const std::vector<Layer>& layers,
+                                   const std::vector<Vec3>& points, const PrintSettings& s) {
+    SupportLayers r = support_layers(layers, points, s);
+    for (size_t k = 0; k < r.base.size(); ++k)
+        if (!r.interface[k].empty()) r.base[k] = unite(r.base[k], r.interface[k]);
+    return r.base;
 }
 
 void add_support_material(std::vector<Layer>& layers, const std::vector<Vec3>& points,
                           const PrintSettings& s) {
-    std::vector<Paths> regions = support_regions(layers, points, s);
+    SupportLayers regions = support_layers(layers, points, s);
     int extruder = std::max(0, s.support_material_extruder - 1);
+    int interface_extruder = std::max(0, s.support_material_interface_extruder - 1);
     tbb::parallel_for(size_t(0), layers.size(), [&](size_t l) {
-        if (regions[l].empty()) return;
         Layer& layer = layers[l];
-        Flow f = role_flow(s, Role::SupportMaterial, extruder, layer);
-        Paths area = offset(regions[l], -f.width / 2);
-        for (Path& ring : area) {
-            if (ring.size() < 3 || std::abs(signed_area(ring)) < f.width * f.width) continue;
-            ExtrusionPath e;
-            e.polyline = ring;
-            e.role = Role::SupportMaterial;
-            e.extruder = extruder;
-            e.width = f.width;
-            e.height = f.height;
-            e.closed = true;
-            e.island = -1;
-            layer.paths.push_back(std::move(e));
+        if (!regions.base[l].empty()) {
+            Flow f = role_flow(s, Role::SupportMaterial, extruder, layer);
+            Paths area = offset(regions.base[l], -f.width / 2);
+            for (Path& ring : area) {
+                if (ring.size() < 3 || std::abs(signed_area(ring)) < f.width * f.width) continue;
+                ExtrusionPath e;
+                e.polyline = ring;
+                e.role = Role::SupportMaterial;
+                e.extruder = extruder;
+                e.width = f.width;
+                e.height = f.height;
+                e.closed = true;
+                e.island = -1;
+                layer.paths.push_back(std::move(e));
+            }
+            InfillParams p;
+            p.pattern = FillPattern::Rectilinear;
+            p.flow = f;
+            p.density = std::min(1.0, f.spacing() / (s.support_material_spacing + f.spacing()));
+            p.angle_deg = s.support_material_angle + 90;
+            p.role = Role::SupportMaterial;
+            p.extruder = extruder;
+            p.layer_index = 0;
+            auto lines = fill_area(area, p);
+            for (ExtrusionPath& e : lines) e.island = -1;
+            layer.paths.insert(layer.paths.end(), lines.begin(), lines.end());
         }
-        InfillParams p;
-        p.pattern = FillPattern::Rectilinear;
-        p.flow = f;
-        p.density = std::min(1.0, f.spacing() / (s.support_material_spacing + f.spacing()));
-        p.angle_deg = s.support_material_angle + 90;
-        p.role = Role::SupportMaterial;
-        p.extruder = extruder;
-        p.layer_index = 0;
-        auto lines = fill_area(area, p);
-        for (ExtrusionPath& e : lines) e.island = -1;
-        layer.paths.insert(layer.paths.end(), lines.begin(), lines.end());
+        if (!regions.interface[l].empty()) {
+            // dense lines across the base pattern, reaching the edge of the region
+            Flow f = role_flow(s, Role::SupportMaterialInterface, interface_extruder, layer);
+            InfillParams p;
+            p.pattern = FillPattern::Rectilinear;
+            p.flow = f;
+            p.density = s.support_material_interface_spacing > 0
+                            ? std::min(1.0, f.spacing() / (s.support_material_interface_spacing +
+                                                           f.spacing()))
+                            : 1.0;
+            p.angle_deg = s.support_material_angle;
+            p.role = Role::SupportMaterialInterface;
+            p.extruder = interface_extruder;
+            p.layer_index = 0;
+            auto lines = fill_area(offset(regions.interface[l], -f.spacing() / 2), p);
+            for (ExtrusionPath& e : lines) e.island = -1;
+            layer.paths.insert(layer.paths.end(), lines.begin(), lines.end());
+        }
     });
 }
 

@@ -24,8 +24,8 @@ struct TestedPath {
 };
 
 bool considered(Role r) {
-    return r != Role::SkirtBrim && r != Role::SupportMaterial && r != Role::Rampart &&
-           r != Role::Refill;
+    return r != Role::SkirtBrim && r != Role::SupportMaterial &&
+           r != Role::SupportMaterialInterface && r != Role::Rampart && r != Role::Refill;
 }
 
 // Segment endpoints after splitting segments longer than max_segment into equal parts.

@@ -26,6 +26,8 @@ std::string_view role_name(Role r) {
             return "Rampart";
         case Role::Refill:
             return "Refill";
+        case Role::SupportMaterialInterface:
+            return "Support material interface";
     }
     return "Perimeter";
 }

@@ -24,8 +24,9 @@ enum class Role {
     SupportMaterial,
     Rampart,  // reserved for Clean Color
     Refill,   // reserved for Clean Color
+    SupportMaterialInterface,
 };
-constexpr int kRoleCount = 11;
+constexpr int kRoleCount = 12;
 
 // PrusaSlicer's name for the role, as written after ";TYPE:".
 std::string_view role_name(Role r);
