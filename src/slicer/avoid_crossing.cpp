@@ -23,7 +23,9 @@ bool inside(const PolygonWithHoles& r, Vec2 p) {
     return true;
 }
 
-double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+double orient(Vec2 a, Vec2 b, Vec2 c) {
+    return cross(b - a, c - a);
+}
 
 // Proper crossing of segments p-q and u-v (touching and collinear overlaps do not count).
 bool crosses(Vec2 p, Vec2 q, Vec2 u, Vec2 v) {
@@ -141,8 +143,8 @@ AvoidCrossingFigures avoid_crossing_perimeters(std::vector<Layer>& layers, doubl
                 int ia = island_of(a);
                 if (ia >= 0 && distance(a, b) > 1e-3 &&
                     !segment_inside(islands[size_t(ia)], a, b)) {
-                    Path route = island_of(b) == ia ? route_inside(islands[size_t(ia)], a, b)
-                                                    : Path{};
+                    Path route =
+                        island_of(b) == ia ? route_inside(islands[size_t(ia)], a, b) : Path{};
                     if (route.size() > 1) {
                         ExtrusionPath t;
                         t.travel = true;

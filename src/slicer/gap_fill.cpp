@@ -123,7 +123,8 @@ std::vector<ExtrusionPath> gap_fill(const Paths& gaps, const GapFillParams& p) {
         for (size_t k = 1; k < mid.size(); ++k) {
             double l = distance(mid[k - 1], mid[k]);
             int n = std::max(1, int(std::ceil(l / 0.2)));
-            for (int i = 1; i <= n; ++i) line.push_back(mid[k - 1] + (mid[k] - mid[k - 1]) * (double(i) / n));
+            for (int i = 1; i <= n; ++i)
+                line.push_back(mid[k - 1] + (mid[k] - mid[k - 1]) * (double(i) / n));
         }
         std::vector<double> t(line.size());
         for (size_t k = 0; k < line.size(); ++k)

@@ -247,7 +247,8 @@ std::vector<LayerIoU> compare_external_regions(const GcodeInfo& a, const GcodeIn
             for (const Path& p : l->external_loops)
                 for (const Vec2& q : p) bb.add(q);
         GridFrame f = GridFrame::covering(bb, pixel, 2);
-        Paths pa = stitch_loops(la->external_loops, 1.0), pb = stitch_loops(lb->external_loops, 1.0);
+        Paths pa = stitch_loops(la->external_loops, 1.0),
+              pb = stitch_loops(lb->external_loops, 1.0);
         Bitmap ra = rasterize(pa, f, FillRule::EvenOdd), rb = rasterize(pb, f, FillRule::EvenOdd);
         long inter = 0, uni = 0;
         for (size_t i = 0; i < ra.data.size(); ++i) {

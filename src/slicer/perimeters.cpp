@@ -1,8 +1,8 @@
 #include "slicer/perimeters.h"
 
-#include "slicer/gap_fill.h"
-
 #include <algorithm>
+
+#include "slicer/gap_fill.h"
 
 namespace fab::slicer {
 
@@ -10,7 +10,9 @@ namespace {
 constexpr double kInsetOverlapTolerance = 0.4;  // PrusaSlicer INSET_OVERLAP_TOLERANCE
 constexpr double kTiny = 1e-6;
 
-void append(Paths& to, const Paths& more) { to.insert(to.end(), more.begin(), more.end()); }
+void append(Paths& to, const Paths& more) {
+    to.insert(to.end(), more.begin(), more.end());
+}
 
 // Offset inwards by `distance` removing parts narrower than `min_spacing`.
 Paths inset(const Paths& p, double distance, double min_spacing) {
@@ -217,8 +219,8 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
             loops = inset(last, distance, sp * (1 - kInsetOverlapTolerance));
             // a gap: inside the previous bead where this loop did not fit
             if (p.gap_fill && !loops.empty())
-                append(gaps, difference(offset(last, -(i == 1 ? se : sp) / 2),
-                                        offset(loops, sp / 2)));
+                append(gaps,
+                       difference(offset(last, -(i == 1 ? se : sp) / 2), offset(loops, sp / 2)));
         }
         if (loops.empty()) break;
         Paths region = loops;

@@ -19,7 +19,7 @@ struct PerimeterParams {
     FloatOrPercent infill_overlap{25, true};
     bool thin_walls = true;
     bool gap_fill = true;  // gap_fill_enabled
-    double nozzle = 0.4;  // nozzle diameter: Arachne's min_bead_width (85 %) and min_feature_size
+    double nozzle = 0.4;   // nozzle diameter: Arachne's min_bead_width (85 %) and min_feature_size
     int extruder = 0;
 };
 

@@ -1,7 +1,8 @@
 // avoid_crossing_perimeters: travels routed inside the island (a U shape), end to end too.
+#include "slicer/avoid_crossing.h"
+
 #include <gtest/gtest.h>
 
-#include "slicer/avoid_crossing.h"
 #include "slicer/slice_pipeline.h"
 #include "test_util.h"
 
@@ -72,7 +73,8 @@ TEST(AvoidCrossing, SlicedUHasNoTravelOutsideItsIslands) {
     EXPECT_GT(r.figures.routed_travels, 0);
     for (const Layer& l : r.layers) {
         Paths all;
-        for (const LayerRegion& g : l.regions) all.insert(all.end(), g.slices.begin(), g.slices.end());
+        for (const LayerRegion& g : l.regions)
+            all.insert(all.end(), g.slices.begin(), g.slices.end());
         Paths region = offset(normalize(all), 1e-3);
         for (size_t k = 1; k < l.paths.size(); ++k) {
             const ExtrusionPath& prev = l.paths[k - 1];
