@@ -149,6 +149,7 @@ struct PrintSettings {
     FloatOrPercent support_material_xy_spacing{50, true};  // % of external perimeter width
     int support_material_extruder = 1;                     // 1-based, 0 = current
     int support_material_interface_layers = 3;             // dense layers under the contact
+    int support_material_bottom_interface_layers = -1;     // on the object; -1 = as the top
     double support_material_interface_spacing = 0;         // 0 = solid
     int support_material_interface_extruder = 1;           // 1-based, 0 = current
     FloatOrPercent support_material_interface_speed{100, true};  // % of support_material_speed

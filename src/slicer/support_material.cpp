@@ -52,9 +52,14 @@ SupportLayers support_layers(const std::vector<Layer>& layers, const std::vector
     SupportLayers r;
     r.interface.resize(n);
     const size_t layers_dense = size_t(std::max(0, s.support_material_interface_layers));
+    const size_t layers_bottom = s.support_material_bottom_interface_layers < 0
+                                     ? layers_dense
+                                     : size_t(s.support_material_bottom_interface_layers);
     tbb::parallel_for(size_t(0), n, [&](size_t k) {
-        if (out[k].empty() || layers_dense == 0) return;
-        Paths under;
+        if (out[k].empty() || (layers_dense == 0 && layers_bottom == 0)) return;
+        Paths under;  // contact areas above, and the object's top surfaces below
+        for (size_t j = 1; j <= layers_bottom && j <= k; ++j)
+            under.insert(under.end(), object[k - j].begin(), object[k - j].end());
         for (size_t j = 0; j < layers_dense; ++j) {
             size_t c = k + 1 + size_t(gap) + j;
             if (c < n && !contact[c].empty()) {  // under the object, not the disks' rims

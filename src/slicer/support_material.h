@@ -5,7 +5,8 @@
 // filled with rectilinear lines every support_material_spacing plus a sheath loop (PrusaSlicer's
 // grid style). The top support_material_interface_layers layers under each contact area are
 // interface layers: dense lines (support_material_interface_spacing, 0 = solid) across the
-// base pattern, so that the underside of the object rests on a closed surface.
+// base pattern, so that the underside of the object rests on a closed surface; likewise the
+// support_material_bottom_interface_layers layers where support stands on the object.
 #pragma once
 #include <vector>
 

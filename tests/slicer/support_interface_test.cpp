@@ -16,14 +16,19 @@ struct RoleLength {
 };
 
 // Support extrusion length per layer for the slab over a pillar, layer 0.2 mm.
-std::vector<RoleLength> support_lengths(int interface_layers, int& first_slab_layer) {
+// With `plate`, the pillar stands on a 30 x 30 x 1 plate (wider than the support disks round
+// the slab) and the support stands on the plate.
+std::vector<RoleLength> support_lengths(int interface_layers, int& first_slab_layer,
+                                        bool plate = false, int bottom_layers = -1) {
     Model m = test::model_of(box_mesh({8, 8, 0}, {12, 12, 5}));
     m.volumes.push_back({"slab", 1, 0, box_mesh({0, 0, 5}, {20, 20, 6})});
+    if (plate) m.volumes.push_back({"plate", 1, 0, box_mesh({-5, -5, 0}, {25, 25, 1})});
     PrintSettings s;
     s.layer_height = 0.2;
     s.first_layer_height = {0.2, false};
     s.support_material = true;
     s.support_material_interface_layers = interface_layers;
+    s.support_material_bottom_interface_layers = bottom_layers;
     SliceOptions o;
     o.write_gcode = false;
     SliceResult r = slice(m, s, o);
@@ -63,6 +68,23 @@ TEST(SupportInterface, ThreeDenseLayersUnderTheContactSparseBelow) {
     std::vector<RoleLength> without = support_lengths(0, top);
     for (const RoleLength& l : without) EXPECT_EQ(l.interface, 0.0);
     EXPECT_LT(without[size_t(top - 2)].base, 0.35 * solid);
+}
+
+TEST(SupportInterface, SupportStandingOnTheObjectStartsWithDenseLayers) {
+    int top = -1;
+    std::vector<RoleLength> on = support_lengths(3, top, true);
+    // the plate ends at z = 1 (layer 4, layers of 0.2 from 0.2): layers 5-7 are bottom
+    // interface, 8 is sparse
+    const double solid = (400 - 5.0 * 5.0) / Flow{0.4, 0.2}.spacing();
+    for (int k = 0; k <= 4; ++k) EXPECT_EQ(on[size_t(k)].interface + on[size_t(k)].base, 0.0);
+    for (int k = 5; k <= 7; ++k) EXPECT_GT(on[size_t(k)].interface, 0.85 * solid) << k;
+    EXPECT_EQ(on[8].interface, 0.0);
+    EXPECT_GT(on[8].base, 0.0);
+    // bottom interface layers 0: sparse right on the plate, the top interfaces stay
+    std::vector<RoleLength> off = support_lengths(3, top, true, 0);
+    EXPECT_EQ(off[5].interface, 0.0);
+    EXPECT_GT(off[5].base, 0.0);
+    EXPECT_GT(off[size_t(top - 2)].interface, 0.85 * solid);
 }
 
 }  // namespace
