@@ -67,18 +67,19 @@ Inscribed inscribed_disk(const Paths& p) {
     return out;
 }
 
-// How many beads of `width` fit across a wall of thickness t, Arachne's distributed rule as
-// PrusaSlicer 2.5 sets it up: the beads that fit whole, plus one more when the rest reaches the
-// split threshold 2 min_bead / width - 1 after an odd count (a middle bead splits in two) or
-// the add threshold min_bead / width after an even count (a middle bead is added). Checked on
-// PrusaSlicer's output: 0.45 mm beads split a 0.681 mm sliver in two but not a 0.656 mm
-// crescent (threshold 0.68); a kite 1.27 mm across gets a middle bead.
-int bead_count(double t, double width, double min_bead) {
-    int n = int(std::floor(t / width));
-    double split = std::clamp(2 * min_bead / width - 1, 0.01, 0.99);
-    double add = std::clamp(min_bead / width, 0.01, 0.99);
-    double rest = t / width - n;
-    n += rest >= (n % 2 == 1 ? split : add) ? 1 : 0;
+// How many beads fit across a wall of thickness t, Arachne's distributed rule with the intent
+// PrusaSlicer 2.5 gives its thresholds: as many beads at the bead spacing as fit whole, then one
+// more when the rest lets the middle bead split in two beads of at least min_bead each (after an
+// odd count) or leaves room for a middle bead of min_bead (after an even count). Checked on
+// PrusaSlicer's output: a 0.656 mm crescent keeps one bead, a 0.681 mm sliver gets two, a
+// 1.05 mm wall two, a kite 1.27 mm across three, a 1.13 mm ring at 0.3 mm layers three.
+int bead_count(double t, double spacing, double min_bead) {
+    int n = int(std::floor(t / spacing));
+    double rest = t - n * spacing;
+    if (n % 2 == 1)
+        n += rest + spacing >= 2 * min_bead - 1e-9 ? 1 : 0;
+    else
+        n += rest >= min_bead - 1e-9 ? 1 : 0;
     return std::max(1, n);
 }
 
@@ -105,7 +106,7 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
     const double d = std::max(t, 2 * disk.radius);
     if (d < min_bead * 0.25 / 0.85) return out;   // below min_feature_size (25 % of the nozzle)
     const double single = std::max(t, min_bead);  // thinner features get the minimum bead
-    if (bead_count(d, width, min_bead) >= 2) {
+    if (bead_count(d, width - height * (1 - kPi / 4), min_bead) >= 2) {
         // two beads overlapping by their rounded sides fill the wall edge to edge
         double w = 0.5 * (d + height * (1 - kPi / 4));
         for (Path& ring : offset(part, -w / 2))
@@ -197,8 +198,8 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
                 // (a kite-shaped spike tip 2.8 widths across gets the classic outer loop and
                 // a middle bead in Arachne; a strip 2.3 widths across gets two beads)
                 double t = mean_thickness(slices);
-                if (p.count >= 2 && bead_count(t, we, min_bead) <= 2 &&
-                    bead_count(std::max(t, 2 * inscribed_disk(slices).radius), we, min_bead) == 2) {
+                if (p.count >= 2 && bead_count(t, se, min_bead) <= 2 &&
+                    bead_count(std::max(t, 2 * inscribed_disk(slices).radius), se, min_bead) == 2) {
                     out.thin_walls =
                         thin_wall_beads(slices, t, we, p.external.height, min_bead, p.extruder);
                     return out;

@@ -56,6 +56,33 @@ TEST(ThinFeatures, KiteTwoPointEightWidthsAcrossGetsTheClassicOuterLoop) {
     EXPECT_NEAR(loop_area(r.loops), area(offset({kite}, -0.225)), 1e-3);
 }
 
+TEST(ThinFeatures, RingThreeBeadsAcrossKeepsTheClassicLoops) {
+    // the top of prusa_torus at PrusaSlicer's default 0.3 mm layers: a ring 1.13 mm thick is
+    // two spacings plus more than min_bead, so three beads: the outer loops at w/2, not two
+    // widened beads
+    PerimeterParams p = two_perimeters();
+    p.count = 3;
+    p.external = {0.45, 0.3};
+    p.perimeter = {0.45, 0.3};
+    Paths ring = difference({circle({0, 0}, 12, 256)}, {circle({0, 0}, 10.87, 256)});
+    PerimeterResult r = make_perimeters(ring, p);
+    EXPECT_TRUE(r.thin_walls.empty());
+    ASSERT_GE(r.loops.size(), 2u);
+    for (const ExtrusionPath& e : r.loops) {
+        if (e.role != Role::ExternalPerimeter) continue;
+        Bounds2 b = bounds(e.polyline);
+        double radius = 0.5 * b.size().x;
+        EXPECT_TRUE(std::abs(radius - (12 - 0.225)) < 0.01 ||
+                    std::abs(radius - (10.87 + 0.225)) < 0.01)
+            << radius;
+    }
+    // 0.05 mm thinner (1.08 = two spacings + 0.31 < min_bead): two beads share it
+    Paths thinner = difference({circle({0, 0}, 12, 256)}, {circle({0, 0}, 10.92, 256)});
+    PerimeterResult t = make_perimeters(thinner, p);
+    EXPECT_TRUE(t.loops.empty());
+    EXPECT_EQ(t.thin_walls.size(), 2u);
+}
+
 TEST(ThinFeatures, SmallBlobIsADotAtTheCentreOfItsInscribedDisk) {
     // base 0.8, height 0.5: incentre at (0.4, r), r = area / half-perimeter
     Path tri = {{0, 0}, {0.8, 0}, {0.4, 0.5}};
