@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "slicer/avoid_crossing.h"
 #include "slicer/flow.h"
 #include "slicer/gcode_writer.h"
 #include "slicer/infill.h"
@@ -169,12 +170,16 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             pp.solid_spacing = role_flow(s, Role::SolidInfill, r.extruder, layer).spacing();
             pp.infill_overlap = s.infill_overlap;
             pp.thin_walls = s.thin_walls;
+            pp.nozzle = per_extruder(s.nozzle_diameter, r.extruder);
+            pp.gap_fill = s.gap_fill_enabled;
             pp.extruder = r.extruder;
             for (const PolygonWithHoles& part : to_polygons(r.slices)) {
                 PerimeterResult pr = make_perimeters(to_paths({part}), pp);
                 for (ExtrusionPath& e : pr.loops)
                     e.island = island, layer.paths.push_back(std::move(e));
                 for (ExtrusionPath& e : pr.thin_walls)
+                    e.island = island, layer.paths.push_back(std::move(e));
+                for (ExtrusionPath& e : pr.gap_fill)
                     e.island = island, layer.paths.push_back(std::move(e));
                 work[l].push_back({r.extruder, island, std::move(pr.infill_area)});
                 ++island;
@@ -330,6 +335,15 @@ SliceResult slice(const Model& model, const PrintSettings& s, const SliceOptions
     }
     if (o.after_toolpaths) o.after_toolpaths(r.layers, s);
     order_layers(r.layers, s);
+    if (s.avoid_crossing_perimeters && !r.layers.empty()) {
+        // inside the centre line of the external perimeter, where its loops start and end
+        Layer normal;
+        normal.index = 1;
+        normal.height = s.layer_height;
+        double w = role_flow(s, Role::ExternalPerimeter, 0, normal).width;
+        AvoidCrossingFigures ac = avoid_crossing_perimeters(r.layers, 0.5 * w - 0.02);
+        r.figures.routed_travels = ac.routed;
+    }
     r.figures.seconds["ordering"] = sw.seconds();
     sw.reset();
     r.figures.layers = int(r.layers.size());
