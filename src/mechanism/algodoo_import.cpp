@@ -6,7 +6,9 @@
 #include <map>
 #include <memory>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/zip_reader.h"
 
 namespace fab::mechanism {
 
@@ -333,6 +335,23 @@ Scene parse_phn(const std::string& text, const std::string& file) {
         joint_from(fixjoints[k], JointKind::Fixed, "fixjoint #" + std::to_string(k + 1));
     if (scene.parts.empty()) throw InputError(file, "the scene has no boxes, circles or polygons");
     return scene;
+}
+
+// .phz: a zip archive holding scene.phn, read with core's capped ZIP reader (fab::ZipReader).
+std::string read_zip_entry(const std::string& archive_bytes, const std::string& entry, const std::string& file,
+                           size_t max_bytes) {
+    MeshReadLimits limits;
+    limits.max_inflated_bytes = static_cast<long long>(max_bytes);
+    limits.max_entries = 10000;
+    ZipReader zip(archive_bytes, file, limits);
+    const ZipEntry* e = zip.find(entry);
+    if (!e) throw InputError(file, "zip archive has no " + entry);
+    return zip.read(*e);
+}
+
+Scene read_phz(const std::string& path) {
+    const std::string bytes = read_file(path);
+    return parse_phn(read_zip_entry(bytes, "scene.phn", path), path);
 }
 
 }  // namespace fab::mechanism

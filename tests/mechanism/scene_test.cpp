@@ -1,5 +1,6 @@
 // Scene reading: our JSON, Algodoo .phn (the shared example), .phz, and bad scenes.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstdint>
@@ -104,16 +105,20 @@ TEST(Algodoo, ReadsAStoredZip) {
     auto u16 = [](uint32_t v) { return std::string{char(v & 255), char(v >> 8 & 255)}; };
     auto u32 = [&](uint32_t v) { return u16(v & 0xFFFF) + u16(v >> 16); };
     std::string name = "scene.phn", zip;
-    zip += u32(0x04034b50) + u16(20) + u16(0) + u16(0) + u32(0) + u32(0) + u32(phn.size()) + u32(phn.size()) +
+    const uint32_t crc = crc32(0, reinterpret_cast<const Bytef*>(phn.data()), phn.size());
+    zip += u32(0x04034b50) + u16(20) + u16(0) + u16(0) + u32(0) + u32(crc) + u32(phn.size()) + u32(phn.size()) +
            u16(name.size()) + u16(0) + name + phn;
     uint32_t cd = zip.size();
-    zip += u32(0x02014b50) + u16(20) + u16(20) + u16(0) + u16(0) + u32(0) + u32(0) + u32(phn.size()) +
+    zip += u32(0x02014b50) + u16(20) + u16(20) + u16(0) + u16(0) + u32(0) + u32(crc) + u32(phn.size()) +
            u32(phn.size()) + u16(name.size()) + u16(0) + u16(0) + u16(0) + u16(0) + u32(0) + u32(0) + name;
     uint32_t cd_size = zip.size() - cd;
     zip += u32(0x06054b50) + u16(0) + u16(0) + u16(1) + u16(1) + u32(cd_size) + u32(cd) + u16(0);
     EXPECT_EQ(read_zip_entry(zip, "scene.phn", "t.phz"), phn);
     EXPECT_THROW(read_zip_entry(zip, "other.phn", "t.phz"), InputError);
     EXPECT_THROW(read_zip_entry(zip.substr(0, zip.size() - 30), "scene.phn", "t.phz"), InputError);
+    std::string corrupt = zip;
+    corrupt[30 + name.size()] ^= 1;  // first byte of the entry: the CRC no longer matches
+    EXPECT_THROW(read_zip_entry(corrupt, "scene.phn", "t.phz"), InputError);
 }
 
 TEST(Fit, ScalesIntoTheSquare) {
