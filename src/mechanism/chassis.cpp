@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "topopt/load_reduction.h"
 #include "topopt/topopt.h"
 
 namespace fab::mechanism {
@@ -38,7 +39,7 @@ struct Loads {
     std::vector<std::vector<Vec2>> forces;  // per selected frame, per joint: force on the chassis
 };
 
-Loads background_loads(const Scene& scene, const Simulation& sim, int max_cases) {
+Loads background_loads(const Scene& scene, const Simulation& sim) {
     Loads out;
     std::vector<int> idx;
     for (size_t k = 0; k < scene.joints.size(); ++k) {
@@ -47,12 +48,11 @@ Loads background_loads(const Scene& scene, const Simulation& sim, int max_cases)
         idx.push_back(static_cast<int>(k));
         out.joints.push_back(j.anchor);
     }
-    const int frames = static_cast<int>(sim.frames.size());
-    const int cases = std::min(max_cases, std::max(0, frames - 1));
-    for (int c = 0; c < cases; ++c) {
-        const Frame& f = sim.frames[1 + static_cast<long>(c) * (frames - 1) / cases];
+    // Every simulated frame is a load case (frame 0 is the rest pose, before any step: no
+    // reactions yet).
+    for (size_t t = 1; t < sim.frames.size(); ++t) {
         std::vector<Vec2> forces;
-        for (int k : idx) forces.push_back(f.reactions[k]);
+        for (int k : idx) forces.push_back(sim.frames[t].reactions[k]);
         out.forces.push_back(forces);
     }
     return out;
@@ -86,13 +86,29 @@ Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams&
     for (const auto& fs : loads.forces)
         for (Vec2 f : fs) fmax = std::max(fmax, norm(f));
     if (fmax <= 0) fmax = 1;
-    for (size_t c = 0; c < loads.forces.size(); ++c)
+    // All T frames as load cases (E = Σ_t f_t·u_t), reduced exactly to at most 2 per joint
+    // (load_reduction.h): one factorisation of K and a few right-hand sides per iteration.
+    to::SparseLoads cases;
+    std::vector<std::vector<int>> joint_nodes;
+    for (Vec2 j : loads.joints) {
+        to::set_passive(p, {circle(j, joint_radius, 24)}, to::Passive::Solid);
+        joint_nodes.push_back(to::nodes_near_segment(p, j, j, std::max(joint_radius, p.h)));
+        for (int n : joint_nodes.back()) cases.dofs.insert(cases.dofs.end(), {2 * n, 2 * n + 1});
+    }
+    for (const std::vector<Vec2>& fs : loads.forces) {
+        std::vector<double> f;
         for (size_t k = 0; k < loads.joints.size(); ++k) {
-            Paths disk{circle(loads.joints[k], joint_radius, 24)};
-            to::set_passive(p, disk, to::Passive::Solid);
-            auto nodes = to::nodes_near_segment(p, loads.joints[k], loads.joints[k], std::max(joint_radius, p.h));
-            to::add_force(p, static_cast<int>(c), nodes, loads.forces[c][k] / fmax);
+            const double share = 1.0 / std::max<size_t>(1, joint_nodes[k].size());
+            for (size_t n = 0; n < joint_nodes[k].size(); ++n)
+                f.insert(f.end(), {fs[k].x / fmax * share, fs[k].y / fmax * share});
         }
+        cases.cases.push_back(std::move(f));
+    }
+    Stopwatch reduce;
+    const to::LoadReduction reduced = to::reduce_load_cases(cases);
+    p.loads = to::dense_loads(reduced.reduced, p.dofs());
+    out.reduced_cases = static_cast<int>(p.loads.size());
+    out.reduction_seconds = reduce.seconds();
     if (p.loads.empty()) throw InputError("", "no load on the chassis");
     // The targets: from 10 % down, never below what the passive (joint, base) regions take.
     long solid = std::count(p.passive.begin(), p.passive.end(), to::Passive::Solid);
@@ -114,6 +130,8 @@ Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams&
     }
     if (!keep) keep = &r.stages.front().densities;
     out.load_cases = static_cast<int>(loads.forces.size());
+    out.grid = {p.nelx, p.nely};
+    out.optimisation_seconds = r.seconds;
     return to::outline(p, *keep);
 }
 
@@ -141,7 +159,7 @@ ChassisResult synthesize_chassis(const Scene& scene, const Simulation& sim, cons
     const double jr = 0.5 * geometry.axle_diameter + geometry.hinge_wall + 1.0;
     Paths disks;
     for (Vec2 j : joints) disks = unite(disks, {circle(j, jr, 48)});
-    Loads loads = background_loads(scene, sim, params.max_load_cases);
+    Loads loads = background_loads(scene, sim);
     if (params.use_topopt && !loads.joints.empty()) {
         try {
             Paths shape = topopt_chassis(base, loads, params, jr, box, out);

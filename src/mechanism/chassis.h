@@ -1,9 +1,11 @@
 // Chassis synthesis (thesis 2.1.4): a 2D outline over the mechanism's bounding area, holding the
 // background joints, anchored on the user's base region (static parts). With the topopt module:
-// 2 mm grid, loads = background joint reactions over all frames, ABS (E = 2.3 GPa, ν = 0.35),
+// 2 mm grid, loads = background joint reactions of every frame (reduced exactly to a few
+// right-hand sides, topopt/load_reduction.h), ABS (E = 2.3 GPa, ν = 0.35),
 // area target from 10 % down until the structure disconnects (the last connected one is kept),
 // 3×3 box smoothing, contour at 0.25. The chassis sandwiches the mechanism as two plates.
 #pragma once
+#include <array>
 #include <string>
 
 #include "mechanism/analysis.h"
@@ -19,7 +21,6 @@ struct ChassisParams {
     double fraction_step = 0.02;
     int max_iterations = 30;     // per volume target
     double tolerance = 0.03;     // density change that ends a target's iterations
-    int max_load_cases = 8;      // frames sampled uniformly over the period as load cases
     double min_fraction = 0.02;
     int smoothing = 3;           // box filter size
     double iso = 0.25;
@@ -33,7 +34,10 @@ struct ChassisResult {
     std::string method;          // "topopt", "struts" or "none"
     double area_mm2 = 0;
     double volume_fraction = 0;
-    int load_cases = 0;
+    int load_cases = 0;          // T: every simulated frame's background reactions
+    int reduced_cases = 0;       // the exactly equivalent right-hand sides solved per iteration
+    std::array<int, 2> grid{0, 0};
+    double reduction_seconds = 0, optimisation_seconds = 0;
     double seconds = 0;
     bool connected = true;
     std::string note;

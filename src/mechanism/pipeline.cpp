@@ -82,6 +82,9 @@ Json report_json(const PipelineResult& r) {
     if (!r.chassis.note.empty()) j["chassis_note"] = r.chassis.note;
     j["chassis_volume_fraction"] = r.chassis.volume_fraction;
     j["chassis_load_cases"] = r.chassis.load_cases;
+    j["chassis_reduced_cases"] = r.chassis.reduced_cases;
+    j["chassis_grid"] = r.chassis.grid;
+    j["chassis_crankshaft"] = r.chassis.shape.crankshaft;
     j["chassis"] = r.analysis.chassis >= 0;
     j["watertight"] = r.watertight();
     j["frames"] = r.simulation.frames.size();

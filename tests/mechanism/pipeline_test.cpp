@@ -52,6 +52,15 @@ TEST_P(Examples, OptimalWatertightCollisionFree) {
                                               << ", non-manifold " << r.checks[k].non_manifold_edges;
         EXPECT_GT(r.meshes[k].volume(), 0) << r.solids[k].name;
     }
+    // The chassis carries every frame's reactions (T − 1 steps after the rest pose), solved as at
+    // most two equivalent right-hand sides per background joint.
+    if (r.chassis.method == "topopt") {
+        EXPECT_EQ(r.chassis.load_cases, static_cast<int>(r.simulation.frames.size()) - 1);
+        int background = 0;
+        for (const Joint& j : r.scene.joints) background += j.b == kBackground && !r.scene.parts[j.a].is_static;
+        EXPECT_GE(r.chassis.reduced_cases, 1);
+        EXPECT_LE(r.chassis.reduced_cases, 2 * background);
+    }
     // Every part lies within its interval's z range.
     for (const PartSolid& s : r.solids) {
         if (s.part < 0 || s.slabs.empty()) continue;
