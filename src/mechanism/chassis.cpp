@@ -58,6 +58,45 @@ Loads background_loads(const Scene& scene, const Simulation& sim) {
     return out;
 }
 
+// Runs the volume schedule warm-started, checking each finished stage's connectivity; stops
+// after the first stage whose connectedness equals `stop_when`.
+struct StageCheck {
+    double volfrac = 0;
+    bool connected = false;
+    std::vector<double> densities;
+    double seconds = 0;
+};
+
+std::vector<StageCheck> run_checked(fab::topopt::Problem p, const std::vector<double>& schedule,
+                                    const std::vector<std::vector<Vec2>>& groups, bool stop_when) {
+    namespace to = fab::topopt;
+    p.volfrac_schedule = schedule;
+    std::vector<StageCheck> out;
+    std::vector<double> last;
+    int current = 0;
+    Stopwatch sw;
+    auto finish = [&] {
+        out.push_back({schedule[current], to::check_group_connectivity(p, last, groups).connected, last,
+                       sw.seconds()});
+        sw.reset();
+        return out.back().connected == stop_when;
+    };
+    bool stopped = false;
+    to::optimize(p, {}, [&](const to::Iteration& it) {
+        if (it.stage != current) {
+            if (finish()) {
+                stopped = true;
+                return false;
+            }
+            current = it.stage;
+        }
+        last = *it.densities;
+        return true;
+    });
+    if (!stopped && !last.empty()) finish();
+    return out;
+}
+
 }  // namespace
 
 // Thesis 2.1.4.2: SIMP over the bounding area, all frames' joint reactions as load cases, volume
@@ -113,25 +152,54 @@ Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams&
     // The targets: from 10 % down, never below what the passive (joint, base) regions take.
     long solid = std::count(p.passive.begin(), p.passive.end(), to::Passive::Solid);
     double floor_fraction = std::max(params.min_fraction, static_cast<double>(solid) / p.elements() + 0.01);
-    for (double v = std::max(params.start_fraction, floor_fraction + params.fraction_step); v >= floor_fraction - 1e-9;
-         v -= params.fraction_step)
-        p.volfrac_schedule.push_back(v);
-    to::Result r = to::optimize(p);
-    std::vector<Vec2> points = loads.joints;
-    points.push_back(innermost_point(base));
-    const std::vector<double>* keep = nullptr;
-    for (const to::Stage& st : r.stages) {
-        if (!to::check_connectivity(p, st.densities, points).connected) {
-            out.connected = keep != nullptr;
-            break;
-        }
-        keep = &st.densities;
-        out.volume_fraction = st.volfrac;
+    const double start = std::max(params.start_fraction, floor_fraction + params.fraction_step);
+    std::vector<double> down, up;
+    for (double v = start; v >= floor_fraction - 1e-9; v -= params.fraction_step) down.push_back(v);
+    for (double v = start + params.raise_step; v <= params.max_fraction + 1e-9; v += params.raise_step)
+        up.push_back(v);
+    // Connected = every background joint and at least one anchor (a static part) on one solid
+    // component.
+    std::vector<std::vector<Vec2>> groups;
+    for (Vec2 j : loads.joints) groups.push_back({j});
+    groups.emplace_back();
+    for (const PolygonWithHoles& piece : to_polygons(base)) {
+        Paths one{piece.outer};
+        one.insert(one.end(), piece.holes.begin(), piece.holes.end());
+        groups.back().push_back(innermost_point(one));
     }
-    if (!keep) keep = &r.stages.front().densities;
+    std::vector<StageCheck> stages = run_checked(p, down, groups, false);
+    double seconds = 0;
+    for (const StageCheck& st : stages) seconds += st.seconds;
+    const std::vector<double>* keep = nullptr;
+    if (stages.front().connected) {
+        for (const StageCheck& st : stages)
+            if (st.connected) keep = &st.densities, out.volume_fraction = st.volfrac;
+    } else if (!up.empty()) {
+        // Too little material at 10 % to join joints this far apart (thesis's rule presumes the
+        // start connects): raise the target step by step to the first connected structure.
+        std::vector<StageCheck> more = run_checked(p, up, groups, true);
+        for (const StageCheck& st : more) seconds += st.seconds;
+        if (more.back().connected) {
+            out.note = "10 % area was disconnected; raised to the first connected target";
+            stages = std::move(more);
+            keep = &stages.back().densities;
+            out.volume_fraction = stages.back().volfrac;
+        }
+    }
+    out.connected = keep != nullptr;
+    if (!keep) keep = &stages.front().densities;
+    out.stages = static_cast<int>(stages.size());
+    out.picture = to::density_image(p, *keep, 4);
+    for (Vec2 j : loads.joints) {
+        Vec2 px = (j - p.origin) / p.h * 4.0;
+        for (int d = -3; d <= 3; ++d) {
+            out.picture.set(int(px.x) + d, out.picture.height - 1 - int(px.y), {220, 30, 30});
+            out.picture.set(int(px.x), out.picture.height - 1 - int(px.y) + d, {220, 30, 30});
+        }
+    }
+    out.optimisation_seconds = seconds;
     out.load_cases = static_cast<int>(loads.forces.size());
     out.grid = {p.nelx, p.nely};
-    out.optimisation_seconds = r.seconds;
     return to::outline(p, *keep);
 }
 

@@ -3,11 +3,14 @@
 // 2 mm grid, loads = background joint reactions of every frame (reduced exactly to a few
 // right-hand sides, topopt/load_reduction.h), ABS (E = 2.3 GPa, ν = 0.35),
 // area target from 10 % down until the structure disconnects (the last connected one is kept),
-// 3×3 box smoothing, contour at 0.25. The chassis sandwiches the mechanism as two plates.
+// 3×3 box smoothing, contour at 0.25. When 10 % cannot join the joints (joints far apart for
+// their area), the target rises instead, to the first connected structure. The chassis sandwiches
+// the mechanism as two plates, or is a crankshaft (see part_geometry.h).
 #pragma once
 #include <array>
 #include <string>
 
+#include "core/bitmap.h"
 #include "mechanism/analysis.h"
 #include "mechanism/part_geometry.h"
 
@@ -22,6 +25,8 @@ struct ChassisParams {
     int max_iterations = 30;     // per volume target
     double tolerance = 0.03;     // density change that ends a target's iterations
     double min_fraction = 0.02;
+    double max_fraction = 0.40;  // when 10 % is disconnected, targets rise up to this
+    double raise_step = 0.04;    // … in these steps
     int smoothing = 3;           // box filter size
     double iso = 0.25;
     double margin_mm = 8.0;      // around the mechanism's bounding box
@@ -35,12 +40,14 @@ struct ChassisResult {
     double area_mm2 = 0;
     double volume_fraction = 0;
     int load_cases = 0;          // T: every simulated frame's background reactions
+    int stages = 0;              // volume targets optimised
     int reduced_cases = 0;       // the exactly equivalent right-hand sides solved per iteration
     std::array<int, 2> grid{0, 0};
     double reduction_seconds = 0, optimisation_seconds = 0;
     double seconds = 0;
     bool connected = true;
     std::string note;
+    Image picture;               // the kept densities (4 px per element), joints in red
 };
 
 ChassisResult synthesize_chassis(const Scene& scene, const Simulation& sim, const Analysis& an,

@@ -200,6 +200,7 @@ ExportResult write_outputs(const PipelineResult& r, const std::string& outdir, c
     write_json_file((fs::path(outdir) / "layout.json").string(), layout_json(r));
     write_json_file((fs::path(outdir) / "frames.json").string(), frames_json(r));
     write_file_atomic((fs::path(outdir) / "layout.svg").string(), layout_svg(r));
+    if (r.chassis.picture.width > 0) write_png((fs::path(outdir) / "chassis.png").string(), r.chassis.picture);
     write_json_file((fs::path(outdir) / "report.json").string(), report);
     return ex;
 }

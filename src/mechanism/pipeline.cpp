@@ -83,6 +83,9 @@ Json report_json(const PipelineResult& r) {
     j["chassis_volume_fraction"] = r.chassis.volume_fraction;
     j["chassis_load_cases"] = r.chassis.load_cases;
     j["chassis_reduced_cases"] = r.chassis.reduced_cases;
+    j["chassis_connected"] = r.chassis.connected;
+    j["chassis_stages"] = r.chassis.stages;
+    j["chassis_optimisation_seconds"] = r.chassis.optimisation_seconds;
     j["chassis_grid"] = r.chassis.grid;
     j["chassis_crankshaft"] = r.chassis.shape.crankshaft;
     j["chassis"] = r.analysis.chassis >= 0;

@@ -92,6 +92,10 @@ TEST(Pipeline, SpecificExamplesBehaveAsDesigned) {
     PipelineResult machine = run(example("machine.json"));
     EXPECT_GE(machine.solids.size(), 16u);
     EXPECT_EQ(machine.chassis.method, "topopt");
+    // Its joints lie 150 mm apart: 10 % cannot join them, the target rises to a connected one.
+    EXPECT_TRUE(machine.chassis.connected);
+    EXPECT_GT(machine.chassis.volume_fraction, 0.10);
+    EXPECT_LE(machine.chassis.volume_fraction, 0.40);
 }
 
 TEST(Pipeline, MirroredMechanismGivesTheSameFigures) {
