@@ -111,6 +111,19 @@ for k in range(3):
                {"type": "hinge", "a": "rocker%d" % k, "b": "background", "anchor": g}]
 save("three_leg", {"name": "three_leg", "simulation": {"max_time": 4}, "parts": parts, "joints": joints})
 
+# Mixer: three beaters on the corners of a triangle, each sweeping over the other two axles. They
+# are layered; the middle one's axle is crossed above and below, so no plate can reach it: the
+# chassis becomes a crankshaft, holding it from the free layer next to it (thesis 2.1.4).
+parts, joints = [], []
+for k in range(3):
+    ang = math.radians(90 + 120 * k)
+    o = r4([17.32 * math.cos(ang), 17.32 * math.sin(ang)])
+    tip = r4([o[0] + 40 * math.cos(ang + 2.0), o[1] + 40 * math.sin(ang + 2.0)])
+    parts.append({"name": "beater%d" % k, "bar": [o, tip], "width": 8, "collide": 0})
+    joints.append({"type": "hinge", "a": "beater%d" % k, "b": "background", "anchor": o, "motor": {"speed": 180}})
+parts.append({"name": "base", "box": [60, 8], "center": [0, -75], "static": True, "collide": 0})
+save("mixer", {"name": "mixer", "simulation": {"max_time": 4}, "parts": parts, "joints": joints})
+
 # Scotch yoke: the yoke has no joint at all, it is held by contacts (guides, crank pin): fins.
 yoke_outline = [[8, -40], [32, -40], [32, 40], [8, 40]]
 save("yoke_fins", {"name": "yoke_fins", "simulation": {"max_time": 4}, "parts": [

@@ -17,10 +17,11 @@ namespace {
 
 using namespace Gecode;
 
-enum class RuleKind { Inclusion, LayerO, LayerH, Interact };
+enum class RuleKind { Inclusion, LayerO, LayerH, Interact, Axle };
 struct Rule {
     RuleKind kind;
     int a, b;
+    std::vector<int> others = {};  // Axle: the coverers (b is the first)
 };
 
 std::vector<Rule> rules_of(const LayoutGraph& g, const CspParams& params) {
@@ -34,6 +35,8 @@ std::vector<Rule> rules_of(const LayoutGraph& g, const CspParams& params) {
     for (const Layering& l : g.layerings)
         rules.push_back({l.kind == EdgeKind::H ? RuleKind::LayerH : RuleKind::LayerO, l.a, l.b});
     for (auto [a, b] : g.interactions) rules.push_back({RuleKind::Interact, a, b});
+    for (const AxleRule& r : params.axle_holds)
+        if (!r.coverers.empty()) rules.push_back({RuleKind::Axle, r.node, r.coverers.front(), r.coverers});
     return rules;
 }
 
@@ -87,6 +90,19 @@ public:
                 case RuleKind::Interact:
                     rel(*this, (la == lb) || (la == hb) || (ha == lb) || (ha == hb));
                     break;
+                case RuleKind::Axle: {
+                    // No coverer in layer la − 1, or none in layer ha + 1.
+                    BoolVarArgs below, above;
+                    for (int v : r.others) {
+                        below << expr(*this, l[v] > la - 1 || h[v] < la - 1);
+                        above << expr(*this, l[v] > ha + 1 || h[v] < ha + 1);
+                    }
+                    BoolVar free_below(*this, 0, 1), free_above(*this, 0, 1);
+                    rel(*this, BOT_AND, below, free_below);
+                    rel(*this, BOT_AND, above, free_above);
+                    rel(*this, free_below || free_above);
+                    break;
+                }
             }
         }
         // Implied bounds that help the search: a part including a chain of d parts spans at
@@ -134,6 +150,7 @@ const char* rule_name(RuleKind k) {
         case RuleKind::LayerO: return "layered (overlap) with";
         case RuleKind::LayerH: return "layered (hinge) with";
         case RuleKind::Interact: return "interacts with";
+        case RuleKind::Axle: return "needs a chassis layer next to it, free of";
     }
     return "?";
 }

@@ -9,9 +9,17 @@
 
 namespace fab::mechanism {
 
+// A part held by the chassis through an axle that other parts sweep over (crankshaft.h): the layer
+// just below or just above the part must be free of those coverers, so the chassis can reach it.
+struct AxleRule {
+    int node = -1;
+    std::vector<int> coverers;
+};
+
 struct CspParams {
     double seconds = 30.0;        // time limit; the best solution found is returned
     bool chassis_includes_all = true;  // the chassis sandwiches every part (2.1.4)
+    std::vector<AxleRule> axle_holds;
 };
 
 struct DepthLayout {

@@ -51,6 +51,13 @@ Json layout_json(const PipelineResult& r) {
     for (const Detach& d : an.detaching)
         j["detaching"].push_back({{"detacher", an.names[d.detacher]}, {"a", an.names[d.a]}, {"b", an.names[d.b]}});
     j["contradictions"] = r.graph.log;
+    j["chassis"] = {{"kind", r.chassis_kind()}, {"axles", Json::array()}};
+    for (const AxleHold& h : r.chassis_plan.holds) {
+        Json cov = Json::array();
+        for (int v : h.coverers) cov.push_back(an.names[v]);
+        j["chassis"]["axles"].push_back(
+            {{"part", an.names[h.node]}, {"held_by", hold_name(h.by)}, {"layer", h.layer}, {"crossed_by", cov}});
+    }
     j["csp"] = {{"optimal", r.depth.optimal}, {"timed_out", r.depth.timed_out}, {"layers_total", r.depth.total},
                 {"solutions", r.depth.solutions}, {"search_nodes", r.depth.search_nodes}, {"seconds", r.depth.seconds}};
     return j;

@@ -231,6 +231,17 @@ private:
         return base;
     }
 
+    // A crankshaft chassis reaches into the layers between parts: at z0..z1 it must keep the
+    // layer spacing s from every part above and below, so it is carved by their material anywhere
+    // in (z0 − s, z1 + s), not only at its own height.
+    Paths uncarved_near(int j, double z0, double z1) const {
+        Paths out;
+        for (size_t k = 0; k + 1 < zs_.size(); ++k)
+            if (zs_[k + 1] > z0 - g_.s + 1e-9 && zs_[k] < z1 + g_.s - 1e-9)
+                out = unite(out, uncarved(j, 0.5 * (zs_[k] + zs_[k + 1]), true, true));
+        return out;
+    }
+
     int variant(int j, const Paths& section) {
         if (variants_.empty()) variants_.resize(n_), dilated_.resize(n_);
         auto& vs = variants_[j];
@@ -286,7 +297,8 @@ private:
             std::vector<long> key{i, variant_of_own(i, mine)};
             for (int j = 0; j < n_; ++j) {
                 if (j == i || ancestor_[i][j] || j == an_.chassis) continue;
-                Paths sj = uncarved(j, zm, true, true);
+                Paths sj = i == an_.chassis && chassis_.crankshaft ? uncarved_near(j, z0, z1)
+                                                                   : uncarved(j, zm, true, true);
                 if (sj.empty()) continue;
                 cuts.push_back({j, variant(j, sj)});
                 key.insert(key.end(), {j, cuts.back().var});

@@ -44,7 +44,8 @@ struct PartSolid {
 
 struct ChassisShape {
     Paths outline;          // world, mm; empty when there is no chassis
-    bool crankshaft = false;  // extruded over its interval and carved, instead of two plates
+    bool crankshaft = false;  // extruded over its interval and carved (keeping the layer spacing
+                              // from the parts above and below), instead of two plates
 };
 
 double z_bottom(int l, const GeometryParams& g);  // (t+s)·l

@@ -3,8 +3,14 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "mechanism/layered_mesh.h"
+#include "mechanism/stack_pieces.h"
 
 namespace fab::mechanism {
+
+std::string PipelineResult::chassis_kind() const {
+    if (analysis.chassis < 0) return "none";
+    return chassis_plan.crankshaft ? "crankshaft" : "plates";
+}
 
 bool PipelineResult::watertight() const {
     for (const MeshCheck& c : checks)
@@ -44,18 +50,72 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         throw InputError(file, "no depth layout exists (thesis Fig. 2.6): parts " + parts +
                                    " cannot be layered or included (" + rules + ")");
     }
+    // Plates or crankshaft (crankshaft.h); an axle that no chassis layer can reach asks the CSP
+    // again for a layout with a free layer next to its part.
+    sw.reset();
+    std::vector<AxleHold> holds = axle_coverers(r.scene, r.simulation, r.analysis, params.geometry);
+    r.chassis_plan = plan_chassis(holds, r.depth, r.analysis.chassis);
+    if (r.chassis_plan.unheld > 0) {
+        CspParams again = params.csp;
+        again.axle_holds = axle_rules(r.chassis_plan);
+        DepthLayout d = solve_depths(r.graph, r.analysis.names, again);
+        if (d.feasible) {
+            r.depth = d;
+            r.chassis_plan = plan_chassis(holds, r.depth, r.analysis.chassis);
+        }
+    }
+    r.seconds["chassis_plan"] = sw.seconds();
     sw.reset();
     r.chassis = synthesize_chassis(r.scene, r.simulation, r.analysis, params.chassis, params.geometry);
+    r.chassis.shape.crankshaft = r.chassis_plan.crankshaft;
     r.seconds["chassis"] = sw.seconds();
     progress.advance();
     sw.reset();
-    r.solids = build_parts(r.scene, r.simulation, r.analysis, r.graph, r.depth, r.chassis.shape, params.geometry);
-    for (const PartSolid& s : r.solids) {
+    auto mesh_of = [](const PartSolid& s) {
         Mesh m = layered_mesh(s.slabs);
         m.rotate_z(s.pose.angle, {0, 0, 0});
         m.translate({s.pose.position.x, s.pose.position.y, 0});
-        r.checks.push_back(check_mesh(m));
-        r.meshes.push_back(std::move(m));
+        return m;
+    };
+    auto build = [&] {
+        r.solids = build_parts(r.scene, r.simulation, r.analysis, r.graph, r.depth, r.chassis.shape, params.geometry);
+        r.meshes.clear();
+        r.checks.clear();
+        for (const PartSolid& s : r.solids) {
+            r.meshes.push_back(mesh_of(s));
+            r.checks.push_back(check_mesh(r.meshes.back()));
+        }
+    };
+    build();
+    auto chassis_solid = [&]() -> int {
+        for (size_t k = 0; k < r.solids.size(); ++k)
+            if (r.solids[k].part < 0) return static_cast<int>(k);
+        return -1;
+    };
+    if (int c = chassis_solid(); c >= 0) {
+        // Plates joined by no free axle column fall apart: the chassis cannot sandwich the
+        // mechanism, it must be a crankshaft joining them around the parts.
+        const int lc = r.depth.l[r.analysis.chassis], hc = r.depth.h[r.analysis.chassis];
+        const GeometryParams& g = params.geometry;
+        StackPieces pieces = stack_pieces(r.solids[c].slabs);
+        if (!r.chassis.shape.crankshaft &&
+            !pieces.joins(z_bottom(lc, g), z_top(lc, g), z_bottom(hc, g), z_top(hc, g), r.solids[c].slabs)) {
+            r.chassis_plan.plates_apart = true;
+            r.chassis_plan.crankshaft = r.chassis.shape.crankshaft = true;
+            build();
+            c = chassis_solid();
+            pieces = stack_pieces(r.solids[c].slabs);
+        }
+        // Axle pieces cut by sweeps above and below (inside a part's hole) would print loose:
+        // only the chassis body is kept.
+        if (pieces.volume.size() > 1) {
+            const int keep = pieces.largest();
+            for (size_t p = 0; p < pieces.volume.size(); ++p)
+                if (static_cast<int>(p) != keep) ++r.chassis_plan.fragments, r.chassis_plan.fragment_mm3 += pieces.volume[p];
+            r.solids[c].slabs = keep_piece(r.solids[c].slabs, pieces, keep);
+            r.meshes[c] = mesh_of(r.solids[c]);
+            r.checks[c] = check_mesh(r.meshes[c]);
+        }
     }
     r.seconds["geometry"] = sw.seconds();
     progress.advance();
@@ -87,7 +147,13 @@ Json report_json(const PipelineResult& r) {
     j["chassis_stages"] = r.chassis.stages;
     j["chassis_optimisation_seconds"] = r.chassis.optimisation_seconds;
     j["chassis_grid"] = r.chassis.grid;
-    j["chassis_crankshaft"] = r.chassis.shape.crankshaft;
+    j["chassis_kind"] = r.chassis_kind();
+    j["axles_unheld"] = r.chassis_plan.unheld;
+    for (size_t k = 0; k < r.solids.size(); ++k)
+        if (r.solids[k].part < 0) j["chassis_pieces"] = r.checks[k].parts;
+    j["chassis_plates_apart"] = r.chassis_plan.plates_apart;
+    j["chassis_fragments_removed"] = r.chassis_plan.fragments;
+    j["chassis_fragments_mm3"] = r.chassis_plan.fragment_mm3;
     j["chassis"] = r.analysis.chassis >= 0;
     j["watertight"] = r.watertight();
     j["frames"] = r.simulation.frames.size();

@@ -8,6 +8,7 @@
 #include "core/mesh.h"
 #include "mechanism/analysis.h"
 #include "mechanism/chassis.h"
+#include "mechanism/crankshaft.h"
 #include "mechanism/depth_csp.h"
 #include "mechanism/fit.h"
 #include "mechanism/layout_graph.h"
@@ -36,6 +37,7 @@ struct PipelineResult {
     Analysis analysis;
     LayoutGraph graph;
     DepthLayout depth;
+    ChassisPlan chassis_plan;  // plates or crankshaft, and what holds each background axle
     ChassisResult chassis;
     std::vector<PartSolid> solids;
     std::vector<Mesh> meshes;  // per solid, placed as printed (world x, y at time 0; z from layout)
@@ -43,6 +45,7 @@ struct PipelineResult {
     Verification verification;
     Json seconds = Json::object();
     bool watertight() const;
+    std::string chassis_kind() const;  // "none", "plates" or "crankshaft"
 };
 
 // Throws InputError(file, ...) when no depth layout exists (thesis Fig. 2.6), naming the parts.

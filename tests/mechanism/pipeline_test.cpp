@@ -7,6 +7,7 @@
 
 #include "mechanism/layered_mesh.h"
 #include "mechanism/pipeline.h"
+#include "mechanism/stack_pieces.h"
 
 using namespace fab;
 using namespace fab::mechanism;
@@ -61,6 +62,12 @@ TEST_P(Examples, OptimalWatertightCollisionFree) {
         EXPECT_GE(r.chassis.reduced_cases, 1);
         EXPECT_LE(r.chassis.reduced_cases, 2 * background);
     }
+    // The chassis prints as one piece, and every background axle is held by a plate or a layer.
+    for (size_t k = 0; k < r.solids.size(); ++k)
+        if (r.solids[k].part < 0) {
+            EXPECT_EQ(r.checks[k].parts, 1) << "chassis pieces";
+        }
+    EXPECT_EQ(r.chassis_plan.unheld, 0);
     // Every part lies within its interval's z range.
     for (const PartSolid& s : r.solids) {
         if (s.part < 0 || s.slabs.empty()) continue;
@@ -70,7 +77,7 @@ TEST_P(Examples, OptimalWatertightCollisionFree) {
 
 INSTANTIATE_TEST_SUITE_P(Mechanism, Examples,
                          ::testing::Values("fourbar.json", "crank_slider.json", "gear_train.json", "scissor.json",
-                                           "wheel_arm.json", "three_leg.json", "yoke_fins.json", "machine.json",
+                                           "wheel_arm.json", "three_leg.json", "yoke_fins.json", "machine.json", "mixer.json",
                                            "fourbar.phn", "crank_slider.phn", "yoke.phn"),
                          [](const auto& info) {
                              std::string n = info.param;
@@ -96,6 +103,45 @@ TEST(Pipeline, SpecificExamplesBehaveAsDesigned) {
     EXPECT_TRUE(machine.chassis.connected);
     EXPECT_GT(machine.chassis.volume_fraction, 0.10);
     EXPECT_LE(machine.chassis.volume_fraction, 0.40);
+}
+
+// Chassis kind (thesis 2.1.4): the mixer's middle beater has its axle crossed by the beaters above
+// and below, so only a crankshaft layer next to it can hold it; the crank-slider's plates share no
+// free axle column (each guide hangs from a different plate), so they are joined as a crankshaft;
+// the three-leg keeps plates (its crankshaft is the crank) and loses the axle pieces left loose
+// between its legs.
+TEST(Pipeline, ChassisKinds) {
+    PipelineResult mixer = run(example("mixer.json"));
+    EXPECT_EQ(mixer.chassis_kind(), "crankshaft");
+    EXPECT_FALSE(mixer.chassis_plan.plates_apart);
+    int by_layer = 0;
+    for (const AxleHold& h : mixer.chassis_plan.holds) {
+        if (h.by != AxleHold::By::Layer) continue;
+        ++by_layer;
+        EXPECT_EQ(h.coverers.size(), 2u);
+        EXPECT_TRUE(h.layer == mixer.depth.l[h.node] - 1 || h.layer == mixer.depth.h[h.node] + 1);
+    }
+    EXPECT_EQ(by_layer, 1);
+    EXPECT_EQ(mixer.verification.collisions, 0);
+    PipelineResult slider = run(example("crank_slider.json"));
+    EXPECT_EQ(slider.chassis_kind(), "crankshaft");
+    EXPECT_TRUE(slider.chassis_plan.plates_apart);
+    PipelineResult legs = run(example("three_leg.json"));
+    EXPECT_EQ(legs.chassis_kind(), "plates");
+    EXPECT_EQ(legs.chassis_plan.fragments, 2);
+}
+
+TEST(StackPieces, SeparatesWhatOnlyTouchesAcrossAGap) {
+    Paths sq = {rectangle({0, 0}, {10, 10})}, far = {rectangle({20, 0}, {30, 10})};
+    std::vector<Slab> slabs{{0, 2, unite(sq, far)}, {2, 4, sq}, {4, 5, {}}, {5, 7, sq}};
+    StackPieces p = stack_pieces(slabs);
+    ASSERT_EQ(p.volume.size(), 3u);  // the column 0..4, the far block, the block above the gap
+    EXPECT_NEAR(p.volume[p.largest()], 400.0, 1e-6);
+    EXPECT_FALSE(p.joins(0, 2, 5, 7, slabs));
+    EXPECT_TRUE(p.joins(0, 2, 2, 4, slabs));
+    std::vector<Slab> kept = keep_piece(slabs, p, p.largest());
+    ASSERT_EQ(kept.size(), 2u);
+    EXPECT_NEAR(area(kept[0].section), 100.0, 1e-6);
 }
 
 TEST(Pipeline, MirroredMechanismGivesTheSameFigures) {
