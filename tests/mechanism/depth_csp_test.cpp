@@ -91,3 +91,47 @@ TEST(DepthCsp, RulesMeanWhatTheThesisSays) {
     EXPECT_EQ(d.total, 3 + 1 + 1);
     EXPECT_EQ(*std::min_element(d.l.begin(), d.l.end()), 0);
 }
+
+// The axle rule (crankshaft.h): a part held by the chassis needs a neighbouring layer free of the
+// parts crossing its axle. B adjacent (by hinge) to A and to C, A and C apart: B's neighbours are
+// always A and C, so no chassis layer can reach B's axle.
+TEST(DepthCsp, AxleRuleNamesAnUnreachableAxle) {
+    LayoutGraph g;
+    g.nodes = 4;
+    g.chassis = 0;
+    g.layerings = {{1, 2, EdgeKind::H}, {2, 3, EdgeKind::H}, {1, 3, EdgeKind::O}};
+    const std::vector<std::string> names{"chassis", "A", "B", "C"};
+    DepthLayout free = solve_depths(g, names);
+    ASSERT_TRUE(free.feasible);
+    CspParams p;
+    p.axle_holds = {{2, {1, 3}}};
+    DepthLayout held = solve_depths(g, names, p);
+    EXPECT_FALSE(held.feasible);
+    bool named = false;
+    for (const std::string& r : held.conflict_rules) named |= r.find("B needs a chassis layer") == 0;
+    EXPECT_TRUE(named);
+}
+
+// Three parts layered by overlap have free layers between them: every axle is reachable at the
+// same optimum, and the solution leaves a coverer-free layer next to each part.
+TEST(DepthCsp, AxleRuleKeepsTheOptimumWhenLayersAreFree) {
+    LayoutGraph g;
+    g.nodes = 4;
+    g.chassis = 0;
+    g.layerings = {{1, 2, EdgeKind::O}, {2, 3, EdgeKind::O}, {1, 3, EdgeKind::O}};
+    const std::vector<std::string> names{"chassis", "A", "B", "C"};
+    CspParams p;
+    p.axle_holds = {{1, {2, 3}}, {2, {1, 3}}, {3, {1, 2}}};
+    DepthLayout a = solve_depths(g, names), b = solve_depths(g, names, p);
+    ASSERT_TRUE(b.feasible);
+    EXPECT_TRUE(b.optimal);
+    EXPECT_EQ(b.total, a.total);
+    for (const AxleRule& r : p.axle_holds) {
+        auto occupied = [&](int layer) {
+            for (int v : r.coverers)
+                if (b.l[v] <= layer && layer <= b.h[v]) return true;
+            return false;
+        };
+        EXPECT_TRUE(!occupied(b.l[r.node] - 1) || !occupied(b.h[r.node] + 1)) << names[r.node];
+    }
+}
