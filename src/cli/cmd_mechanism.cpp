@@ -26,6 +26,10 @@ int run_mechanism(const Args& args) {
     app.add_option("--csp-seconds", csp_seconds, "time limit of the depth CSP (best found is kept)")->default_val(30);
     app.add_option("--report", report_path, "write the run's figures as JSON");
     app.add_flag("--no-verify", no_verify, "skip the 3D collision check over all frames");
+    double verify_step = 2.0;
+    app.add_option("--verify-step", verify_step,
+                   "also check poses between frames so no point moves more than this (mm; 0: frames only)")
+        ->default_val(2.0);
     app.add_option("--seed", seed, "accepted for uniformity; the pipeline is deterministic");
     std::vector<std::string> argv_s{"fabsynth mechanism"};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -50,6 +54,8 @@ int run_mechanism(const Args& args) {
     params.simulation.max_time = max_time;
     params.csp.seconds = csp_seconds;
     params.verify = !no_verify;
+    if (!(verify_step >= 0)) throw InputError("", "--verify-step must be ≥ 0");
+    params.verification.max_step = verify_step;
     mechanism::PipelineResult r = mechanism::run_pipeline(scene, params, scene_path);
     Json report = mechanism::report_json(r);
     report["scene"] = scene_path;

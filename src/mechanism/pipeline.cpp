@@ -137,6 +137,7 @@ Json report_json(const PipelineResult& r) {
     j["layerings"] = r.graph.layerings.size();
     j["csp_optimal"] = r.depth.optimal;
     j["collisions"] = r.verification.collisions;
+    j["intersection_tests"] = r.verification.poses_checked;
     j["chassis_area_mm2"] = r.chassis.area_mm2;
     j["chassis_method"] = r.chassis.method;
     if (!r.chassis.note.empty()) j["chassis_note"] = r.chassis.note;

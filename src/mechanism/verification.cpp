@@ -1,5 +1,7 @@
 #include "mechanism/verification.h"
 
+#include "mechanism/sweep.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -18,8 +20,6 @@ Circle bounding(const Paths& p) {
     return {b.center(), 0.5 * norm(b.size())};
 }
 
-Pose pose_at(const PartSolid& s, const Frame& f) { return s.part < 0 ? Pose{} : f.poses[s.part]; }
-
 }  // namespace
 
 Verification verify(const std::vector<PartSolid>& solids, const Simulation& sim,
@@ -35,29 +35,65 @@ Verification verify(const std::vector<PartSolid>& solids, const Simulation& sim,
     std::vector<Collision> worst(pairs.size());
     std::vector<char> hit(pairs.size(), 0);
     const int stride = std::max(1, params.frame_stride);
+    // Pair (i, j) is checked in i's frame: j at its pose relative to i, every frame (and the
+    // in-between poses, linearly interpolated as for carving, sweep.h). `frame_of` maps a checked
+    // pose back to the frame it follows, for the report.
+    std::vector<long> checked(pairs.size(), 0);
     tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
         auto [i, j] = pairs[k];
         const auto& A = solids[i].slabs;
         const auto& B = solids[j].slabs;
+        const int pi = solids[i].part < 0 ? kBackground : solids[i].part;
+        const int pj = solids[j].part < 0 ? kBackground : solids[j].part;
+        std::vector<Pose> track;
+        std::vector<int> frame_of;
         for (size_t t = 0; t < sim.frames.size(); t += stride) {
-            Pose pa = pose_at(solids[i], sim.frames[t]), pb = pose_at(solids[j], sim.frames[t]);
+            const Frame& f = sim.frames[t];
+            const Pose wi = pi == kBackground ? Pose{} : f.poses[pi], wj = pj == kBackground ? Pose{} : f.poses[pj];
+            track.push_back(relative(wi, wj));
+            frame_of.push_back(static_cast<int>(t));
+        }
+        double r = 0;
+        for (const Circle& c : circles[j]) r = std::max(r, norm(c.c) + c.r);
+        auto moved = [&](const Pose& p, const Pose& q) {
+            return distance(p.position, q.position) + std::abs(q.angle - p.angle) * r;
+        };
+        // In-between poses move every point of j by at most d from the frame before them, so a
+        // slab pair needs them only where j's slab dilated by d meets i's slab at that frame.
+        double d = 0;
+        for (size_t t = 0; t + 1 < track.size(); ++t) d = std::max(d, moved(track[t], track[t + 1]));
+        const bool between = params.max_step > 0 && d > params.max_step;
+        std::vector<Paths> dilated(B.size());
+        auto test = [&](size_t a, size_t b, const Pose& pb, int frame, double z0, double z1) {
+            ++checked[k];
+            double ar = area(intersection(A[a].section, transformed(B[b].section, pb)));
+            if (ar > params.area_tolerance && ar > worst[k].area) {
+                hit[k] = 1;
+                worst[k] = {solids[i].name, solids[j].name, frame, 0.5 * (z0 + z1), ar};
+            }
+        };
+        for (size_t t = 0; t < track.size(); ++t) {
+            const Pose pb = track[t];
+            std::vector<Pose> seg;
+            if (between && t + 1 < track.size()) seg = densify({track[t], track[t + 1]}, r, params.max_step);
             for (size_t a = 0; a < A.size(); ++a) {
                 if (A[a].section.empty()) continue;
                 for (size_t b = 0; b < B.size(); ++b) {
                     if (B[b].section.empty()) continue;
                     double z0 = std::max(A[a].z0, B[b].z0), z1 = std::min(A[a].z1, B[b].z1);
                     if (z1 - z0 < 1e-6) continue;
-                    Vec2 ca = apply(pa, circles[i][a].c), cb = apply(pb, circles[j][b].c);
-                    if (distance(ca, cb) > circles[i][a].r + circles[j][b].r) continue;
-                    double ar = area(intersection(transformed(A[a].section, pa), transformed(B[b].section, pb)));
-                    if (ar > params.area_tolerance && ar > worst[k].area) {
-                        hit[k] = 1;
-                        worst[k] = {solids[i].name, solids[j].name, static_cast<int>(t), 0.5 * (z0 + z1), ar};
-                    }
+                    Vec2 cb = apply(pb, circles[j][b].c);
+                    const double gap = distance(circles[i][a].c, cb) - circles[i][a].r - circles[j][b].r;
+                    if (gap <= 0) test(a, b, pb, frame_of[t], z0, z1);
+                    if (seg.size() <= 2 || gap > d) continue;
+                    if (dilated[b].empty()) dilated[b] = offset(B[b].section, d, JoinType::Miter);
+                    if (area(intersection(A[a].section, transformed(dilated[b], pb))) <= 0) continue;
+                    for (size_t s2 = 1; s2 + 1 < seg.size(); ++s2) test(a, b, seg[s2], frame_of[t], z0, z1);
                 }
             }
         }
     });
+    for (long c : checked) out.poses_checked += c;
     for (size_t k = 0; k < pairs.size(); ++k)
         if (hit[k]) {
             ++out.collisions;

@@ -215,3 +215,24 @@ TEST(Cli, WritesEveryOutput) {
     EXPECT_EQ(report["csp_optimal"], true);
     EXPECT_EQ(report["parts"], 4);
 }
+
+// A bar turning 0.5 rad between two frames sweeps through a block it clears at both frames: the
+// frames alone miss it, the in-between poses (verification max_step) find it.
+TEST(Verification, InBetweenPosesCatchWhatFramesMiss) {
+    PartSolid bar, block;
+    bar.name = "bar", bar.part = 0, bar.node = 0;
+    block.name = "block", block.part = 1, block.node = 1;
+    bar.slabs = {{0, 2, {rectangle({0, -0.5}, {40, 0.5})}}};
+    const Vec2 c{30 * std::cos(0.25), 30 * std::sin(0.25)};
+    block.slabs = {{0, 2, {rectangle(c - Vec2{1, 1}, c + Vec2{1, 1})}}};
+    Simulation sim;
+    for (double a : {0.0, 0.5}) sim.frames.push_back({0, {Pose{{0, 0}, a}, Pose{}}, {}});
+    VerificationParams frames_only;
+    frames_only.max_step = 0;
+    EXPECT_EQ(verify({bar, block}, sim, frames_only).collisions, 0);
+    Verification v = verify({bar, block}, sim);  // default: 2 mm between checks
+    EXPECT_EQ(v.collisions, 1);
+    ASSERT_EQ(v.examples.size(), 1u);
+    EXPECT_EQ(v.examples[0].frame, 0);
+    EXPECT_GT(v.examples[0].area, 0.5);
+}
