@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "mechanism/layered_mesh.h"
 #include "mechanism/pipeline.h"
@@ -18,10 +19,14 @@ std::string example(const std::string& name) {
     return std::string(FABSYNTH_SOURCE_DIR) + "/examples/mechanism/" + name;
 }
 
-PipelineResult run(const std::string& path) {
+// Each example runs once per test binary (the suites below share the results).
+const PipelineResult& run(const std::string& path) {
+    static std::map<std::string, PipelineResult> done;
+    auto it = done.find(path);
+    if (it != done.end()) return it->second;
     PipelineParams p;
     p.csp.seconds = 30;
-    return run_pipeline(read_scene(path), p, path);
+    return done.emplace(path, run_pipeline(read_scene(path), p, path)).first->second;
 }
 
 Scene mirrored(Scene s) {
@@ -45,7 +50,7 @@ Scene mirrored(Scene s) {
 class Examples : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Examples, OptimalWatertightCollisionFree) {
-    PipelineResult r = run(example(GetParam()));
+    const PipelineResult& r = run(example(GetParam()));
     EXPECT_TRUE(r.depth.optimal);
     EXPECT_EQ(r.verification.collisions, 0) << (r.verification.examples.empty() ? "" : r.verification.examples[0].a + " / " + r.verification.examples[0].b);
     for (size_t k = 0; k < r.meshes.size(); ++k) {
@@ -86,17 +91,17 @@ INSTANTIATE_TEST_SUITE_P(Mechanism, Examples,
                          });
 
 TEST(Pipeline, SpecificExamplesBehaveAsDesigned) {
-    PipelineResult yoke = run(example("yoke_fins.json"));
+    const PipelineResult& yoke = run(example("yoke_fins.json"));
     int fins = 0;
     for (const PartSolid& s : yoke.solids) fins += s.name == "yoke" ? s.fins : 0;
     EXPECT_GE(fins, 2);  // the free yoke is held by fins in both guides
-    PipelineResult scissor = run(example("scissor.json"));
+    const PipelineResult& scissor = run(example("scissor.json"));
     EXPECT_EQ(scissor.analysis.chassis, -1);  // no chassis: hidden driver only
     EXPECT_EQ(scissor.solids.size(), 4u);
-    PipelineResult gears = run(example("gear_train.json"));
+    const PipelineResult& gears = run(example("gear_train.json"));
     ASSERT_EQ(gears.graph.layerings.size(), 1u);  // the two central gears
     EXPECT_EQ(gears.analysis.names[gears.graph.layerings[0].a] + gears.analysis.names[gears.graph.layerings[0].b], "G1G2");
-    PipelineResult machine = run(example("machine.json"));
+    const PipelineResult& machine = run(example("machine.json"));
     EXPECT_GE(machine.solids.size(), 16u);
     EXPECT_EQ(machine.chassis.method, "topopt");
     // Its joints lie 150 mm apart: 10 % cannot join them, the target rises to a connected one.
@@ -111,7 +116,7 @@ TEST(Pipeline, SpecificExamplesBehaveAsDesigned) {
 // the three-leg keeps plates (its crankshaft is the crank) and loses the axle pieces left loose
 // between its legs.
 TEST(Pipeline, ChassisKinds) {
-    PipelineResult mixer = run(example("mixer.json"));
+    const PipelineResult& mixer = run(example("mixer.json"));
     EXPECT_EQ(mixer.chassis_kind(), "crankshaft");
     EXPECT_FALSE(mixer.chassis_plan.plates_apart);
     int by_layer = 0;
@@ -123,10 +128,10 @@ TEST(Pipeline, ChassisKinds) {
     }
     EXPECT_EQ(by_layer, 1);
     EXPECT_EQ(mixer.verification.collisions, 0);
-    PipelineResult slider = run(example("crank_slider.json"));
+    const PipelineResult& slider = run(example("crank_slider.json"));
     EXPECT_EQ(slider.chassis_kind(), "crankshaft");
     EXPECT_TRUE(slider.chassis_plan.plates_apart);
-    PipelineResult legs = run(example("three_leg.json"));
+    const PipelineResult& legs = run(example("three_leg.json"));
     EXPECT_EQ(legs.chassis_kind(), "plates");
     EXPECT_EQ(legs.chassis_plan.fragments, 2);
 }
