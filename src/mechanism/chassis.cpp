@@ -144,8 +144,7 @@ Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams&
         cases.cases.push_back(std::move(f));
     }
     Stopwatch reduce;
-    const to::LoadReduction reduced = to::reduce_load_cases(cases);
-    p.loads = to::dense_loads(reduced.reduced, p.dofs());
+    p.loads = to::dense_loads(params.reduce_loads ? to::reduce_load_cases(cases).reduced : cases, p.dofs());
     out.reduced_cases = static_cast<int>(p.loads.size());
     out.reduction_seconds = reduce.seconds();
     if (p.loads.empty()) throw InputError("", "no load on the chassis");

@@ -32,6 +32,7 @@ struct ChassisParams {
     double margin_mm = 8.0;      // around the mechanism's bounding box
     double strut_width = 6.0;    // fallback outline: bars between joints and base
     bool use_topopt = true;
+    bool reduce_loads = true;    // false: all T load cases as right-hand sides (same result, slower)
 };
 
 struct ChassisResult {

@@ -2,6 +2,7 @@
 // over all frames; a mirrored mechanism gives the same figures; meshes of carved stacks close.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -134,6 +135,22 @@ TEST(Pipeline, ChassisKinds) {
     const PipelineResult& legs = run(example("three_leg.json"));
     EXPECT_EQ(legs.chassis_kind(), "plates");
     EXPECT_EQ(legs.chassis_plan.fragments, 2);
+}
+
+// The chassis with all T frames as right-hand sides and with the exactly reduced ones: the same
+// structure (the optimiser sees the same compliance and sensitivities).
+TEST(Pipeline, ReducedLoadCasesGiveTheSameChassis) {
+    const PipelineResult& r = run(example("crank_slider.json"));
+    ChassisParams all;
+    all.reduce_loads = false;
+    ChassisResult full = synthesize_chassis(r.scene, r.simulation, r.analysis, all);
+    EXPECT_EQ(full.load_cases, r.chassis.load_cases);
+    EXPECT_EQ(full.reduced_cases, r.chassis.load_cases);  // T right-hand sides
+    EXPECT_EQ(r.chassis.reduced_cases, 2);
+    EXPECT_DOUBLE_EQ(full.volume_fraction, r.chassis.volume_fraction);
+    EXPECT_NEAR(full.area_mm2, r.chassis.area_mm2, 1e-6 * r.chassis.area_mm2);
+    std::printf("chassis of crank_slider: T = %d right-hand sides %.2f s, reduced to %d: %.2f s\n",
+                full.load_cases, full.optimisation_seconds, r.chassis.reduced_cases, r.chassis.optimisation_seconds);
 }
 
 TEST(StackPieces, SeparatesWhatOnlyTouchesAcrossAGap) {
