@@ -25,7 +25,8 @@ std::vector<AxleHold> axle_coverers(const Scene& scene, const Simulation& sim, c
             const int pv = an.part_of_node[v];
             if (v == node || v == an.chassis || pv < 0) continue;
             const Paths& shape = scene.parts[pv].shape;
-            auto poses = densify(relative_track(sim, kBackground, pv), shape_radius(shape), g.sweep_step);
+            auto poses =
+                densify(relative_track(sim, kBackground, pv), shape_radius(shape), g.sweep_step);
             if (sweep_overlaps(axle, shape, poses, 1e-3)) h.coverers.push_back(v);
         }
         out.push_back(std::move(h));
@@ -70,16 +71,21 @@ ChassisPlan plan_chassis(std::vector<AxleHold> holds, const DepthLayout& depth, 
 std::vector<AxleRule> axle_rules(const ChassisPlan& plan) {
     std::vector<AxleRule> out;
     for (const AxleHold& h : plan.holds)
-        if (h.by == AxleHold::By::Nothing && !h.coverers.empty()) out.push_back({h.node, h.coverers});
+        if (h.by == AxleHold::By::Nothing && !h.coverers.empty())
+            out.push_back({h.node, h.coverers});
     return out;
 }
 
 const char* hold_name(AxleHold::By by) {
     switch (by) {
-        case AxleHold::By::BottomPlate: return "bottom plate";
-        case AxleHold::By::TopPlate: return "top plate";
-        case AxleHold::By::Layer: return "chassis layer";
-        case AxleHold::By::Nothing: return "nothing";
+        case AxleHold::By::BottomPlate:
+            return "bottom plate";
+        case AxleHold::By::TopPlate:
+            return "top plate";
+        case AxleHold::By::Layer:
+            return "chassis layer";
+        case AxleHold::By::Nothing:
+            return "nothing";
     }
     return "?";
 }

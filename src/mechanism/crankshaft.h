@@ -20,12 +20,12 @@
 namespace fab::mechanism {
 
 struct AxleHold {
-    int joint = -1;              // scene joint index
-    int node = -1;               // the part held by the chassis
+    int joint = -1;  // scene joint index
+    int node = -1;   // the part held by the chassis
     Vec2 anchor;
-    std::vector<int> coverers;   // nodes whose sweep passes over the axle (world frame)
+    std::vector<int> coverers;  // nodes whose sweep passes over the axle (world frame)
     enum class By { BottomPlate, TopPlate, Layer, Nothing } by = By::Nothing;
-    int layer = -1;              // the chassis layer the axle starts from
+    int layer = -1;  // the chassis layer the axle starts from
 };
 
 // The coverers of every background joint's axle (independent of the layout).

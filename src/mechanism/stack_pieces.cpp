@@ -31,7 +31,9 @@ StackPieces stack_pieces(const std::vector<Slab>& slabs) {
         for (int a : of_slab[s])
             for (int b : of_slab[s + 1]) {
                 const Bounds2 ba = bounds(out.regions[a].shape), bb = bounds(out.regions[b].shape);
-                if (ba.max.x < bb.min.x || bb.max.x < ba.min.x || ba.max.y < bb.min.y || bb.max.y < ba.min.y) continue;
+                if (ba.max.x < bb.min.x || bb.max.x < ba.min.x || ba.max.y < bb.min.y ||
+                    bb.max.y < ba.min.y)
+                    continue;
                 if (area(intersection(out.regions[a].shape, out.regions[b].shape)) > 1e-6)
                     parent[root(parent, a)] = root(parent, b);
             }
@@ -51,10 +53,13 @@ StackPieces stack_pieces(const std::vector<Slab>& slabs) {
 }
 
 int StackPieces::largest() const {
-    return volume.empty() ? -1 : static_cast<int>(std::max_element(volume.begin(), volume.end()) - volume.begin());
+    return volume.empty()
+               ? -1
+               : static_cast<int>(std::max_element(volume.begin(), volume.end()) - volume.begin());
 }
 
-bool StackPieces::joins(double za0, double za1, double zb0, double zb1, const std::vector<Slab>& slabs) const {
+bool StackPieces::joins(double za0, double za1, double zb0, double zb1,
+                        const std::vector<Slab>& slabs) const {
     std::vector<char> in_a(volume.size(), 0), in_b(volume.size(), 0);
     for (const Region& r : regions) {
         const Slab& s = slabs[r.slab];
@@ -70,7 +75,8 @@ std::vector<Slab> keep_piece(const std::vector<Slab>& slabs, const StackPieces& 
     std::vector<Slab> out = slabs;
     for (Slab& s : out) s.section.clear();
     for (const StackPieces::Region& r : pieces.regions)
-        if (r.piece == piece) out[r.slab].section.insert(out[r.slab].section.end(), r.shape.begin(), r.shape.end());
+        if (r.piece == piece)
+            out[r.slab].section.insert(out[r.slab].section.end(), r.shape.begin(), r.shape.end());
     while (!out.empty() && out.back().section.empty()) out.pop_back();
     while (!out.empty() && out.front().section.empty()) out.erase(out.begin());
     return out;

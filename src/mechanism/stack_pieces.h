@@ -19,7 +19,8 @@ struct StackPieces {
     std::vector<double> volume;  // per piece, mm³
     int largest() const;
     // Whether one piece has material both in [za0, za1] and in [zb0, zb1].
-    bool joins(double za0, double za1, double zb0, double zb1, const std::vector<Slab>& slabs) const;
+    bool joins(double za0, double za1, double zb0, double zb1,
+               const std::vector<Slab>& slabs) const;
 };
 
 StackPieces stack_pieces(const std::vector<Slab>& slabs);

@@ -15,7 +15,8 @@ LoadReduction reduce_load_cases(const SparseLoads& loads, double rel_tol) {
     Eigen::MatrixXd F(m, T);
     for (int t = 0; t < T; ++t) {
         if (static_cast<int>(loads.cases[t].size()) != m)
-            throw InputError("", "load case " + std::to_string(t) + " has the wrong number of forces");
+            throw InputError("",
+                             "load case " + std::to_string(t) + " has the wrong number of forces");
         for (int k = 0; k < m; ++k) F(k, t) = loads.cases[t][k];
     }
     if (m == 0 || T == 0) return out;

@@ -20,9 +20,9 @@ struct SparseLoads {
 };
 
 struct LoadReduction {
-    SparseLoads reduced;         // r cases on the same dofs, G Gᵀ = F Fᵀ up to the dropped part
-    int original_cases = 0;      // T
-    double dropped_fraction = 0; // Σ of the dropped eigenvalues / trace(F Fᵀ) (rank cut-off)
+    SparseLoads reduced;     // r cases on the same dofs, G Gᵀ = F Fᵀ up to the dropped part
+    int original_cases = 0;  // T
+    double dropped_fraction = 0;  // Σ of the dropped eigenvalues / trace(F Fᵀ) (rank cut-off)
 };
 
 // Eigenvalues below rel_tol · λ_max are dropped (they are rounding noise of a rank-deficient F).

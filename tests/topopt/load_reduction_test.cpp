@@ -1,10 +1,11 @@
 // Many load cases reduced to a few with the same summed compliance (load_reduction.h): the
 // optimiser must take exactly the same path with the reduced cases as with all of them.
+#include "topopt/load_reduction.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "topopt/load_reduction.h"
 #include "topopt/topopt.h"
 
 using namespace fab::topopt;
@@ -37,7 +38,8 @@ Case rotating_loads(int frames) {
         std::vector<double> f;
         for (size_t k = 0; k < groups.size(); ++k) {
             // Each group turns at its own frequency: the cases span exactly 2 directions per group.
-            double fx = std::cos((k + 1) * a + 0.3 * k), fy = (1 + 0.5 * k) * std::sin((k + 1) * a + 0.7 + k);
+            double fx = std::cos((k + 1) * a + 0.3 * k),
+                   fy = (1 + 0.5 * k) * std::sin((k + 1) * a + 0.7 + k);
             for (size_t n = 0; n < groups[k].size(); ++n)
                 f.insert(f.end(), {fx / groups[k].size(), fy / groups[k].size()});
         }
@@ -65,7 +67,8 @@ TEST(LoadReduction, SameOptimisationAsAllCases) {
     Result ra = optimize(all), rr = optimize(reduced);
     ASSERT_EQ(ra.compliance_history.size(), rr.compliance_history.size());
     for (size_t k = 0; k < ra.compliance_history.size(); ++k)
-        EXPECT_NEAR(rr.compliance_history[k], ra.compliance_history[k], 1e-9 * ra.compliance_history[k]);
+        EXPECT_NEAR(rr.compliance_history[k], ra.compliance_history[k],
+                    1e-9 * ra.compliance_history[k]);
     double worst = 0;
     for (size_t e = 0; e < ra.densities.size(); ++e)
         worst = std::max(worst, std::abs(ra.densities[e] - rr.densities[e]));
