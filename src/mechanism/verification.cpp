@@ -31,7 +31,12 @@ Verification verify(const std::vector<PartSolid>& solids, const Simulation& sim,
         for (const Slab& s : solids[i].slabs) circles[i].push_back(bounding(s.section));
     std::vector<std::pair<int, int>> pairs;
     for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
+        for (int j = i + 1; j < n; ++j) {
+            // The chassis (large sections, many slabs) is always the frame of reference: only
+            // the moving part's slabs get dilated for the in-between test.
+            if (solids[j].part < 0) pairs.push_back({j, i});
+            else pairs.push_back({i, j});
+        }
     std::vector<Collision> worst(pairs.size());
     std::vector<char> hit(pairs.size(), 0);
     const int stride = std::max(1, params.frame_stride);
