@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "topopt/load_reduction.h"
 #include "topopt/topopt.h"
 
 namespace fab::mechanism {
@@ -38,7 +39,7 @@ struct Loads {
     std::vector<std::vector<Vec2>> forces;  // per selected frame, per joint: force on the chassis
 };
 
-Loads background_loads(const Scene& scene, const Simulation& sim, int max_cases) {
+Loads background_loads(const Scene& scene, const Simulation& sim) {
     Loads out;
     std::vector<int> idx;
     for (size_t k = 0; k < scene.joints.size(); ++k) {
@@ -47,14 +48,52 @@ Loads background_loads(const Scene& scene, const Simulation& sim, int max_cases)
         idx.push_back(static_cast<int>(k));
         out.joints.push_back(j.anchor);
     }
-    const int frames = static_cast<int>(sim.frames.size());
-    const int cases = std::min(max_cases, std::max(0, frames - 1));
-    for (int c = 0; c < cases; ++c) {
-        const Frame& f = sim.frames[1 + static_cast<long>(c) * (frames - 1) / cases];
+    // Every simulated frame is a load case (frame 0 is the rest pose, before any step: no
+    // reactions yet).
+    for (size_t t = 1; t < sim.frames.size(); ++t) {
         std::vector<Vec2> forces;
-        for (int k : idx) forces.push_back(f.reactions[k]);
+        for (int k : idx) forces.push_back(sim.frames[t].reactions[k]);
         out.forces.push_back(forces);
     }
+    return out;
+}
+
+// Runs the volume schedule warm-started, checking each finished stage's connectivity; stops
+// after the first stage whose connectedness equals `stop_when`.
+struct StageCheck {
+    double volfrac = 0;
+    bool connected = false;
+    std::vector<double> densities;
+    double seconds = 0;
+};
+
+std::vector<StageCheck> run_checked(fab::topopt::Problem p, const std::vector<double>& schedule,
+                                    const std::vector<std::vector<Vec2>>& groups, bool stop_when) {
+    namespace to = fab::topopt;
+    p.volfrac_schedule = schedule;
+    std::vector<StageCheck> out;
+    std::vector<double> last;
+    int current = 0;
+    Stopwatch sw;
+    auto finish = [&] {
+        out.push_back({schedule[current], to::check_group_connectivity(p, last, groups).connected, last,
+                       sw.seconds()});
+        sw.reset();
+        return out.back().connected == stop_when;
+    };
+    bool stopped = false;
+    to::optimize(p, {}, [&](const to::Iteration& it) {
+        if (it.stage != current) {
+            if (finish()) {
+                stopped = true;
+                return false;
+            }
+            current = it.stage;
+        }
+        last = *it.densities;
+        return true;
+    });
+    if (!stopped && !last.empty()) finish();
     return out;
 }
 
@@ -86,34 +125,80 @@ Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams&
     for (const auto& fs : loads.forces)
         for (Vec2 f : fs) fmax = std::max(fmax, norm(f));
     if (fmax <= 0) fmax = 1;
-    for (size_t c = 0; c < loads.forces.size(); ++c)
+    // All T frames as load cases (E = Σ_t f_t·u_t), reduced exactly to at most 2 per joint
+    // (load_reduction.h): one factorisation of K and a few right-hand sides per iteration.
+    to::SparseLoads cases;
+    std::vector<std::vector<int>> joint_nodes;
+    for (Vec2 j : loads.joints) {
+        to::set_passive(p, {circle(j, joint_radius, 24)}, to::Passive::Solid);
+        joint_nodes.push_back(to::nodes_near_segment(p, j, j, std::max(joint_radius, p.h)));
+        for (int n : joint_nodes.back()) cases.dofs.insert(cases.dofs.end(), {2 * n, 2 * n + 1});
+    }
+    for (const std::vector<Vec2>& fs : loads.forces) {
+        std::vector<double> f;
         for (size_t k = 0; k < loads.joints.size(); ++k) {
-            Paths disk{circle(loads.joints[k], joint_radius, 24)};
-            to::set_passive(p, disk, to::Passive::Solid);
-            auto nodes = to::nodes_near_segment(p, loads.joints[k], loads.joints[k], std::max(joint_radius, p.h));
-            to::add_force(p, static_cast<int>(c), nodes, loads.forces[c][k] / fmax);
+            const double share = 1.0 / std::max<size_t>(1, joint_nodes[k].size());
+            for (size_t n = 0; n < joint_nodes[k].size(); ++n)
+                f.insert(f.end(), {fs[k].x / fmax * share, fs[k].y / fmax * share});
         }
+        cases.cases.push_back(std::move(f));
+    }
+    Stopwatch reduce;
+    p.loads = to::dense_loads(params.reduce_loads ? to::reduce_load_cases(cases).reduced : cases, p.dofs());
+    out.reduced_cases = static_cast<int>(p.loads.size());
+    out.reduction_seconds = reduce.seconds();
     if (p.loads.empty()) throw InputError("", "no load on the chassis");
     // The targets: from 10 % down, never below what the passive (joint, base) regions take.
     long solid = std::count(p.passive.begin(), p.passive.end(), to::Passive::Solid);
     double floor_fraction = std::max(params.min_fraction, static_cast<double>(solid) / p.elements() + 0.01);
-    for (double v = std::max(params.start_fraction, floor_fraction + params.fraction_step); v >= floor_fraction - 1e-9;
-         v -= params.fraction_step)
-        p.volfrac_schedule.push_back(v);
-    to::Result r = to::optimize(p);
-    std::vector<Vec2> points = loads.joints;
-    points.push_back(innermost_point(base));
-    const std::vector<double>* keep = nullptr;
-    for (const to::Stage& st : r.stages) {
-        if (!to::check_connectivity(p, st.densities, points).connected) {
-            out.connected = keep != nullptr;
-            break;
-        }
-        keep = &st.densities;
-        out.volume_fraction = st.volfrac;
+    const double start = std::max(params.start_fraction, floor_fraction + params.fraction_step);
+    std::vector<double> down, up;
+    for (double v = start; v >= floor_fraction - 1e-9; v -= params.fraction_step) down.push_back(v);
+    for (double v = start + params.raise_step; v <= params.max_fraction + 1e-9; v += params.raise_step)
+        up.push_back(v);
+    // Connected = every background joint and at least one anchor (a static part) on one solid
+    // component.
+    std::vector<std::vector<Vec2>> groups;
+    for (Vec2 j : loads.joints) groups.push_back({j});
+    groups.emplace_back();
+    for (const PolygonWithHoles& piece : to_polygons(base)) {
+        Paths one{piece.outer};
+        one.insert(one.end(), piece.holes.begin(), piece.holes.end());
+        groups.back().push_back(innermost_point(one));
     }
-    if (!keep) keep = &r.stages.front().densities;
+    std::vector<StageCheck> stages = run_checked(p, down, groups, false);
+    double seconds = 0;
+    for (const StageCheck& st : stages) seconds += st.seconds;
+    const std::vector<double>* keep = nullptr;
+    if (stages.front().connected) {
+        for (const StageCheck& st : stages)
+            if (st.connected) keep = &st.densities, out.volume_fraction = st.volfrac;
+    } else if (!up.empty()) {
+        // Too little material at 10 % to join joints this far apart (thesis's rule presumes the
+        // start connects): raise the target step by step to the first connected structure.
+        std::vector<StageCheck> more = run_checked(p, up, groups, true);
+        for (const StageCheck& st : more) seconds += st.seconds;
+        if (more.back().connected) {
+            out.note = "10 % area was disconnected; raised to the first connected target";
+            stages = std::move(more);
+            keep = &stages.back().densities;
+            out.volume_fraction = stages.back().volfrac;
+        }
+    }
+    out.connected = keep != nullptr;
+    if (!keep) keep = &stages.front().densities;
+    out.stages = static_cast<int>(stages.size());
+    out.picture = to::density_image(p, *keep, 4);
+    for (Vec2 j : loads.joints) {
+        Vec2 px = (j - p.origin) / p.h * 4.0;
+        for (int d = -3; d <= 3; ++d) {
+            out.picture.set(int(px.x) + d, out.picture.height - 1 - int(px.y), {220, 30, 30});
+            out.picture.set(int(px.x), out.picture.height - 1 - int(px.y) + d, {220, 30, 30});
+        }
+    }
+    out.optimisation_seconds = seconds;
     out.load_cases = static_cast<int>(loads.forces.size());
+    out.grid = {p.nelx, p.nely};
     return to::outline(p, *keep);
 }
 
@@ -141,7 +226,7 @@ ChassisResult synthesize_chassis(const Scene& scene, const Simulation& sim, cons
     const double jr = 0.5 * geometry.axle_diameter + geometry.hinge_wall + 1.0;
     Paths disks;
     for (Vec2 j : joints) disks = unite(disks, {circle(j, jr, 48)});
-    Loads loads = background_loads(scene, sim, params.max_load_cases);
+    Loads loads = background_loads(scene, sim);
     if (params.use_topopt && !loads.joints.empty()) {
         try {
             Paths shape = topopt_chassis(base, loads, params, jr, box, out);
