@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/parse_args.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "mechanism/export.h"
@@ -31,18 +32,7 @@ int run_mechanism(const Args& args) {
                    "also check poses between frames so no point moves more than this (mm; 0: frames only)")
         ->default_val(2.0);
     app.add_option("--seed", seed, "accepted for uniformity; the pipeline is deterministic");
-    std::vector<std::string> argv_s{"fabsynth mechanism"};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    try {
-        app.parse(static_cast<int>(argv.size()), argv.data());
-    } catch (const CLI::CallForHelp& e) {
-        std::printf("%s", app.help().c_str());
-        return 0;
-    } catch (const CLI::ParseError& e) {
-        throw InputError("", std::string(e.what()) + " (see fabsynth mechanism --help)");
-    }
+    if (!parse_args(app, args, "mechanism")) return 0;
     if (!(fit > 0) || fit > 10000) throw InputError("", "--fit must be in (0, 10000] mm");
     if (!(csp_seconds > 0)) throw InputError("", "--csp-seconds must be positive");
     if (max_time != -1 && !(max_time > 0 && max_time <= 600)) throw InputError("", "--max-time must be in (0, 600] s");
