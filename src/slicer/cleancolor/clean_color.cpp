@@ -2,6 +2,7 @@
 // -> navigation (+ seams, AO) -> refill -> G-code -> ooze metrics.
 #include "slicer/cleancolor/clean_color.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -94,7 +95,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
                 const Rampart* ramp, const Bitmap* mask, const std::vector<Vec2>& off,
                 const std::vector<Paths>& regions, const std::vector<Paths>* below,
                 const CleanColorParams& p, const slicer::PrintSettings& s, const VisibilityGrid* ao,
-                PlannerStats& stats) {
+                PlannerStats& stats, NavigationScratch& scratch) {
     // Strokes: wiping structures first (rampart, skirt), then the part in inclusion order.
     std::vector<slicer::ExtrusionPath> src;
     std::vector<Stroke> fixed, rest;
@@ -159,6 +160,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     if (ao) in.ao = [ao, z](Vec2 q) { return double(ao->at({q.x, q.y, z})); };
     PlannerParams pp;
     pp.nav = p.nav;
+    pp.entry_slack_mm = p.entry_slack_mm;
     pp.refill = p.refill && ramp;
     pp.refill_params = p.refill_params;
     pp.layer_index = index;
@@ -173,9 +175,9 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
         const Stroke& w0 = rampart_walls.front();
         const int e0 = std::clamp(w0.extruder, 0, int(off.size()) - 1);
         Vec2 finish = w0.points.front() - off[e0];
-        moves = plan_travel(in, finish, pp, mask, &stats, &finish, e0);
+        moves = plan_travel(in, finish, pp, mask, &stats, &finish, e0, &scratch);
     } else {
-        moves = plan_travel(in, start, pp, mask, &stats);
+        moves = plan_travel(in, start, pp, mask, &stats, nullptr, 0, &scratch);
     }
     for (const Move& m : moves) {
         slicer::ExtrusionPath e;
@@ -264,11 +266,12 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
     if (p.any()) {
         std::vector<PlannerStats> stats(r.layers.size());
         Progress progress("clean color", long(r.layers.size()));
+        tbb::enumerable_thread_specific<NavigationScratch> scratch;  // grid buffers per thread
         tbb::parallel_for(size_t(0), r.layers.size(), [&](size_t l) {
             plan_layer(r.layers[l], int(l), walls, p.rampart ? &ramp : nullptr,
                        p.rampart ? &mask : nullptr, off, cl[l].regions,
-                       l > 0 ? &cl[l - 1].regions : nullptr, p, s, use_ao ? &ao : nullptr,
-                       stats[l]);
+                       l > 0 ? &cl[l - 1].regions : nullptr, p, s, use_ao ? &ao : nullptr, stats[l],
+                       scratch.local());
             progress.advance();
         });
         for (const PlannerStats& st : stats) {

@@ -25,8 +25,9 @@ struct CleanColorParams {
     bool ordering = false;        // inclusion tree; off: the slicer's own ordering
     bool group_extruders = true;  // one colour after the other on a layer (one tool change)
     InclusionParams inclusion;
-    bool planner = false;  // navigation graph travels; off: straight travels
-    NavigationParams nav;  // nav.seam: hidden (curvature) / occlusion (AO) / nearest
+    bool planner = false;        // navigation graph travels; off: straight travels
+    NavigationParams nav;        // nav.seam: hidden (curvature) / occlusion (AO) / nearest
+    double entry_slack_mm = 20;  // PlannerParams::entry_slack_mm
     bool refill = false;
     RefillParams refill_params;
     VisibilityParams visibility;

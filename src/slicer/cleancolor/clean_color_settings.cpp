@@ -21,6 +21,8 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
         {"planner_resolution", "0.05", "mm per cell of the navigation grid"},
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
+        {"entry_slack", "20",
+         "mm: a cyclic path's other entries are tried up to this much travel beyond the cheapest"},
         {"travel_weight", "1", "Wd: cost of 1 mm of travel"},
         {"mismatch_penalty", "20",
          "Mi: cost of 1 mm of a nozzle over another colour (x visibility)"},
@@ -85,6 +87,8 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.nav.resolution = p.inclusion.resolution = number(k, v, 0.01, 1);
     else if (k == "go_around")
         p.nav.go_around = number(k, v, 0.5, 50);
+    else if (k == "entry_slack")
+        p.entry_slack_mm = number(k, v, 0, 1000);
     else if (k == "travel_weight")
         p.nav.wd = number(k, v, 0, 1000);
     else if (k == "mismatch_penalty")

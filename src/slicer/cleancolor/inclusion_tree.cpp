@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <functional>
-#include <set>
 
 #include "core/bitmap.h"
 #include "slicer/cleancolor/raster_util.h"
@@ -41,27 +40,36 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
         for (int i0 = 0; i0 < w; ++i0) {
             if (path.at(i0, j0) >= 0 || zone.at(i0, j0) >= 0) continue;
             const int z = zones++;
-            zone.at(i0, j0) = z;
+            // Scanline span fill of the 4-connected zone.
             stack.push_back({i0, j0});
             while (!stack.empty()) {
                 auto [i, j] = stack.back();
                 stack.pop_back();
-                const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-                for (int k = 0; k < 4; ++k) {
-                    int a = i + di[k], c = j + dj[k];
-                    if (!frame.inside(a, c) || path.at(a, c) >= 0 || zone.at(a, c) >= 0) continue;
-                    zone.at(a, c) = z;
-                    stack.push_back({a, c});
+                if (path.at(i, j) >= 0 || zone.at(i, j) >= 0) continue;
+                int l = i, r = i;
+                while (l > 0 && path.at(l - 1, j) < 0 && zone.at(l - 1, j) < 0) --l;
+                while (r + 1 < w && path.at(r + 1, j) < 0 && zone.at(r + 1, j) < 0) ++r;
+                for (int k = l; k <= r; ++k) zone.at(k, j) = z;
+                for (int c : {j - 1, j + 1}) {
+                    if (c < 0 || c >= h) continue;
+                    bool open = false;  // one seed per run of free pixels
+                    for (int k = l; k <= r; ++k) {
+                        const bool free = path.at(k, c) < 0 && zone.at(k, c) < 0;
+                        if (free && !open) stack.push_back({k, c});
+                        open = free;
+                    }
                 }
             }
         }
     // Graph: zone nodes [0, zones), path nodes zones + stroke index.
     const int n = zones + int(strokes.size());
-    std::vector<std::set<int>> adj(n);
+    // Links gathered as pairs (consecutive duplicates dropped), then sorted: adjacency lists in
+    // increasing order, as a set would give them, without a tree insertion per pixel.
+    std::vector<std::pair<int, int>> links;
     auto link = [&](int a, int c) {
         if (a == c) return;
-        adj[a].insert(c);
-        adj[c].insert(a);
+        if (!links.empty() && links.back() == std::pair<int, int>{a, c}) return;
+        links.push_back({a, c});
     };
     for (int j = 0; j < h; ++j)
         for (int i = 0; i < w; ++i) {
@@ -77,6 +85,12 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
                         link(zones + p, zone.at(a, c));
                 }
         }
+    std::vector<std::vector<int>> adj(n);
+    for (auto [a, c] : links) adj[a].push_back(c), adj[c].push_back(a);
+    for (std::vector<int>& v : adj) {
+        std::sort(v.begin(), v.end());
+        v.erase(std::unique(v.begin(), v.end()), v.end());
+    }
     // Open paths hang under the zone of their first point that is not on a cyclic path.
     std::vector<std::vector<int>> open_in_zone(zones);
     for (int s = 0; s < int(strokes.size()); ++s) {

@@ -14,7 +14,8 @@ namespace {
 
 struct Builder {
     NavigationGraph& g;
-    std::vector<int> head, next;  // nodes per cell (linked lists)
+    std::vector<int>& head;  // first node per cell (linked lists through next)
+    std::vector<int> next;
     std::vector<char> rampart;
 
     int add(int cell, int stroke, NodeKind kind) {
@@ -35,12 +36,21 @@ struct Builder {
 // Colours present per world pixel (bit e: colour e in this slice, bit 4 + e: in the one below),
 // the slice image of 1.4.1.
 Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below,
-                    double res) {
+                    const GridFrame& lattice) {
     Bounds2 b;
     for (const Paths& r : regions) b.add(bounds(r));
     for (const Paths& r : below) b.add(bounds(r));
-    if (b.empty()) b.add(Vec2{0, 0});
-    Bitmap img(GridFrame::covering(b, res, 2), 0);
+    if (b.empty()) b.add(lattice.center(0, 0));
+    // Covering b, its pixels on the lattice's (whole-pixel shifts from the carriage grid).
+    const double res = lattice.pixel;
+    GridFrame f;
+    f.pixel = res;
+    const int i0 = int(std::floor((b.min.x - lattice.origin.x) / res)) - 2;
+    const int j0 = int(std::floor((b.min.y - lattice.origin.y) / res)) - 2;
+    f.origin = {lattice.origin.x + i0 * res, lattice.origin.y + j0 * res};
+    f.width = int(std::ceil((b.max.x - f.origin.x) / res)) + 2;
+    f.height = int(std::ceil((b.max.y - f.origin.y) / res)) + 2;
+    Bitmap img(f, 0);
     auto add = [&](const std::vector<Paths>& set, int shift) {
         for (int e = 0; e < int(set.size()) && e < 4; ++e) {
             if (set[e].empty()) continue;
@@ -56,8 +66,11 @@ Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>&
 
 }  // namespace
 
-NavigationGraph navigation_graph(const NavigationInput& in, const NavigationParams& p) {
+NavigationGraph navigation_graph(const NavigationInput& in, const NavigationParams& p,
+                                 NavigationScratch* scratch) {
     NavigationGraph g;
+    NavigationScratch own;
+    NavigationScratch& sc = scratch ? *scratch : own;
     const double res = p.resolution;
     std::vector<Vec2> off = in.offsets;
     if (off.empty()) off.push_back({0, 0});
@@ -82,7 +95,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     const int w = f.width, h = f.height;
     g.stroke_nodes.resize(in.strokes.size());
 
-    Builder bl{g, std::vector<int>(size_t(w) * h, -1), {}, {}};
+    if (sc.head.size() < size_t(w) * h) sc.head.resize(size_t(w) * h, -1);
+    Builder bl{g, sc.head, {}, {}};
     auto cell_of = [&](int i, int j) { return j * w + i; };
 
     // Print nodes (carriage cells while printing) and ghost nodes (other extruders' frames).
@@ -156,49 +170,57 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         }
     }
     const int sites_end = g.size();
-    std::vector<int> sites(g.cell.begin(), g.cell.end());
     // End points of open paths are sites (pathways go around them) but no medial pathways are
     // drawn between them: the Voronoi network of infill ends would be most of the graph.
-    std::vector<char> open_end(size_t(w) * h, 0);
+    std::vector<char> open_node(size_t(sites_end), 0);
     for (int n = 0; n < sites_end; ++n)
-        if (g.stroke[n] >= 0 && !in.strokes[g.stroke[n]].closed) open_end[g.cell[n]] = 1;
-    std::vector<int> near = nearest_site_transform(w, h, sites);
-    std::vector<float> dist(size_t(w) * h, 1e9f);  // to the closest print/ghost node, pixels
-    for (size_t c = 0; c < dist.size(); ++c) {
-        const int s = near[c];
-        if (s < 0) continue;
-        const int di = int(c % w) - s % w, dj = int(c / w) - s / w;
-        dist[c] = std::sqrt(float(di * di + dj * dj));
-    }
-    auto dist_px = [&](int cell) { return double(dist[cell]); };
+        open_node[n] = g.stroke[n] >= 0 && !in.strokes[g.stroke[n]].closed;
+    auto open_end = [&](int cell) {
+        for (int m = bl.head[cell]; m >= 0; m = bl.next[m])
+            if (m < sites_end && open_node[m]) return true;
+        return false;
+    };
+    // Nearest print/ghost node of every cell (all nodes so far are sites).
+    std::vector<SiteXY>& near = sc.near;
+    nearest_sites(
+        w, h, [&](size_t k) { return bl.head[k] >= 0; }, near);
+    auto site_cell = [&](int c) { return near[c].x < 0 ? -1 : near[c].y * w + near[c].x; };
+    constexpr long kFar = 1L << 40;
+    auto dist2 = [&](int i, int j) {  // squared pixels to the closest site
+        const SiteXY s = near[size_t(j) * w + i];
+        if (s.x < 0) return kFar;
+        const long di = i - s.x, dj = j - s.y;
+        return di * di + dj * dj;
+    };
     const double min_medial = std::max(2.0, p.nozzle / res);
+    const double r2 = radius_px * radius_px, min_medial2 = min_medial * min_medial;
     // Go-around pathways: cells at go_around distance. Medial pathways: both sides of cell
     // edges where the closest sites are far apart.
     for (int j = 0; j < h; ++j)
         for (int i = 0; i < w; ++i) {
             const int c = cell_of(i, j);
-            const double d = dist_px(c);
-            if (d >= radius_px && d < 1e8) {
-                bool edge = (i > 0 && dist_px(c - 1) < radius_px) ||
-                            (i + 1 < w && dist_px(c + 1) < radius_px) ||
-                            (j > 0 && dist_px(c - w) < radius_px) ||
-                            (j + 1 < h && dist_px(c + w) < radius_px);
+            const long d = dist2(i, j);
+            if (d >= r2 && d < kFar) {
+                bool edge = (i > 0 && dist2(i - 1, j) < r2) ||
+                            (i + 1 < w && dist2(i + 1, j) < r2) ||
+                            (j > 0 && dist2(i, j - 1) < r2) || (j + 1 < h && dist2(i, j + 1) < r2);
                 if (edge) bl.add(c, -1, NodeKind::GoAround);
             }
+            if (d < min_medial2 || d >= kFar) continue;
             for (int dir = 0; dir < 2; ++dir) {
                 int a = i + (dir == 0), bj = j + (dir == 1);
                 if (a >= w || bj >= h) continue;
-                const int c2 = cell_of(a, bj);
-                const int s1 = near[c], s2 = near[c2];
-                if (s1 < 0 || s2 < 0 || s1 == s2 || open_end[s1] || open_end[s2]) continue;
+                const SiteXY s1 = near[c], s2 = near[cell_of(a, bj)];
+                if (s2.x < 0 || (s1.x == s2.x && s1.y == s2.y)) continue;
                 // Gaps narrower than two nozzle widths get no pathway (nothing travels between
                 // neighbouring perimeters); sites must see the cell at more than ~60° apart.
-                const double d2 = dist_px(c2), dm = std::min(d, d2);
-                if (dm < min_medial) continue;
-                const double sep = std::hypot(double(s1 % w - s2 % w), double(s1 / w - s2 / w));
-                if (sep > std::max(4.0, dm)) {
+                const long d2 = dist2(a, bj), dm = std::min(d, d2);
+                if (dm < min_medial2) continue;
+                const long sx = s1.x - s2.x, sy = s1.y - s2.y, sep = sx * sx + sy * sy;
+                if (sep > std::max(16L, dm) && !open_end(s1.y * w + s1.x) &&
+                    !open_end(s2.y * w + s2.x)) {
                     bl.add(c, -1, NodeKind::Medial);
-                    bl.add(c2, -1, NodeKind::Medial);
+                    bl.add(cell_of(a, bj), -1, NodeKind::Medial);
                 }
             }
         }
@@ -212,24 +234,39 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                                     bl.rampart[n] = 1;
                                 });
 
-    // Penalty per carriage cell: Σ_i Mi · ao at nozzle i's position.
-    const Bitmap colour = colour_image(in.regions, in.regions_below, res);
-    std::vector<float> pen(size_t(w) * h, 0.f);
-    for (int j = 0; j < h; ++j)
-        for (int i = 0; i < w; ++i) {
-            Vec2 q = f.center(i, j);
-            float sum = 0;
-            for (int e = 0; e < ne; ++e) {
-                Vec2 x = q + off[e];
-                // Over another colour of this slice, or of the one below where this slice will
-                // not bury the string under the nozzle's own colour.
-                const unsigned c = colour.get(colour.frame.col(x.x), colour.frame.row(x.y), 0);
-                const unsigned here = c & 15u, below = c >> 4, own = 1u << e;
-                if ((here & ~own) || ((below & ~own) && !(here & own)))
-                    sum += float(p.mismatch * (in.ao ? in.ao(x) : 1.0));
-            }
-            pen[cell_of(i, j)] = sum;
+    // Penalty of a carriage cell: Σ_i Mi · ao at nozzle i's position, looked up in the colour
+    // image (its pixels on the same lattice as the carriage grid, nozzle i shifted by whole
+    // pixels: offsets are rounded to the resolution).
+    const Bitmap colour = colour_image(in.regions, in.regions_below, f);
+    std::vector<int> shift_i(ne), shift_j(ne);
+    for (int e = 0; e < ne; ++e) {
+        shift_i[e] = int(std::lround((f.origin.x + off[e].x - colour.frame.origin.x) / res));
+        shift_j[e] = int(std::lround((f.origin.y + off[e].y - colour.frame.origin.y) / res));
+    }
+    if (sc.pen.size() < size_t(w) * h) {
+        sc.pen.resize(size_t(w) * h);
+        sc.pen_stamp.resize(size_t(w) * h, 0);
+    }
+    if (++sc.generation == 0) {  // wrapped: forget every stamp
+        std::fill(sc.pen_stamp.begin(), sc.pen_stamp.end(), 0);
+        sc.generation = 1;
+    }
+    auto pen_at_ij = [&](int i, int j) {
+        const size_t cell = size_t(j) * w + i;
+        if (sc.pen_stamp[cell] == sc.generation) return sc.pen[cell];
+        float sum = 0;
+        for (int e = 0; e < ne; ++e) {
+            // Over another colour of this slice, or of the one below where this slice will
+            // not bury the string under the nozzle's own colour.
+            const unsigned c = colour.get(i + shift_i[e], j + shift_j[e], 0);
+            const unsigned here = c & 15u, below = c >> 4, own = 1u << e;
+            if ((here & ~own) || ((below & ~own) && !(here & own)))
+                sum += float(p.mismatch * (in.ao ? in.ao(f.center(i, j) + off[e]) : 1.0));
         }
+        sc.pen_stamp[cell] = sc.generation;
+        sc.pen[cell] = sum;
+        return sum;
+    };
 
     // Edges.
     struct E {
@@ -253,12 +290,13 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     auto in_N = [&](int n) {
         if (bl.rampart[n]) return true;
         if (n < sites_end) return false;
-        return dist[g.cell[n]] <= link_radius || (unsigned(g.cell[n]) * 2654435761u) >> 28 == 0;
+        return dist2(g.cell[n] % w, g.cell[n] / w) <= link_radius * link_radius ||
+               (unsigned(g.cell[n]) * 2654435761u) >> 28 == 0;
     };
     std::unordered_map<int, std::vector<int>> groups;
     for (int n = 0; n < n_nodes; ++n) {
         if (!in_N(n)) continue;
-        int s = near[g.cell[n]];
+        int s = site_cell(g.cell[n]);
         if (s < 0 || s == g.cell[n]) continue;
         for (int m = bl.head[s]; m >= 0; m = bl.next[m]) {
             edges.push_back({n, m});
@@ -358,16 +396,18 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         const int steps = std::max(std::abs(bi - ai), std::abs(bj - aj));
         float m = 0;
         if (steps <= 1)
-            m = pen[g.cell[c]];
+            m = pen_at_ij(bi, bj);
         else {  // sampled every `stride` cells, weighted by the stride
             const int stride = steps > 16 ? 2 : 1;
-            for (int t = stride; t <= steps; t += stride) {
-                int x = ai + int(std::lround(double(bi - ai) * t / steps));
-                int y = aj + int(std::lround(double(bj - aj) * t / steps));
-                m += stride * pen[cell_of(x, y)];
-            }
+            // a + round(d · t / steps), halves away from zero (as std::lround), in integers
+            auto at = [steps](int a0, int d, int t) {
+                const int q = (2 * std::abs(d) * t + steps) / (2 * steps);
+                return a0 + (d < 0 ? -q : q);
+            };
+            for (int t = stride; t <= steps; t += stride)
+                m += stride * pen_at_ij(at(ai, bi - ai, t), at(aj, bj - aj, t));
         }
-        double len = std::hypot(double(bi - ai), double(bj - aj)) * res;
+        double len = std::sqrt(double((bi - ai) * (bi - ai) + (bj - aj) * (bj - aj))) * res;
         double z = 0;
         if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];
         if (g.stroke[c] >= 0 && g.stroke[a] < 0) z = g.visibility[c];
@@ -381,11 +421,25 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     g.target.resize(edges.size());
     g.cost.resize(edges.size());
     std::vector<int> fill(g.first.begin(), g.first.end() - 1);
-    for (const E& e : edges) {
-        int k = fill[e.a]++;
-        g.target[k] = e.b;
-        g.cost[k] = edge_cost(e.a, e.b);
+    for (const E& e : edges) g.target[fill[e.a]++] = e.b;
+    // Edges were gathered with repeats (the same pair from several rules): one of each, in
+    // increasing target order, costed once.
+    int kept = 0;
+    for (int n = 0; n < n_nodes; ++n) {
+        const int b0 = g.first[n], b1 = g.first[n + 1];
+        std::sort(g.target.begin() + b0, g.target.begin() + b1);
+        g.first[n] = kept;
+        for (int k = b0; k < b1; ++k)
+            if (k == b0 || g.target[k] != g.target[k - 1]) {
+                g.target[kept] = g.target[k];
+                g.cost[kept] = edge_cost(n, g.target[k]);
+                ++kept;
+            }
     }
+    g.first[n_nodes] = kept;
+    g.target.resize(kept);
+    g.cost.resize(kept);
+    for (int c : g.cell) sc.head[c] = -1;  // the buffer stays all -1 for the next layer
     return g;
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/bitmap.h"
+#include "slicer/cleancolor/feature_transform.h"
 #include "slicer/cleancolor/seams.h"
 #include "slicer/cleancolor/types.h"
 
@@ -67,6 +68,17 @@ struct NavigationGraph {
     }
 };
 
-NavigationGraph navigation_graph(const NavigationInput& in, const NavigationParams& params = {});
+// Grid-sized buffers reused from one layer to the next (one per thread): no per-layer allocation
+// of the dense arrays. `head` is left all -1 between calls.
+struct NavigationScratch {
+    std::vector<int> head;     // per cell: first node of the cell, -1
+    std::vector<SiteXY> near;  // per cell: nearest print/ghost node cell
+    std::vector<float> pen;    // per cell: penalty, valid where pen_stamp == generation
+    std::vector<std::uint32_t> pen_stamp;
+    std::uint32_t generation = 0;
+};
+
+NavigationGraph navigation_graph(const NavigationInput& in, const NavigationParams& params = {},
+                                 NavigationScratch* scratch = nullptr);
 
 }  // namespace fab::cleancolor

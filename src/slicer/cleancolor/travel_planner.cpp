@@ -64,12 +64,12 @@ Path simplify_open(const Path& p, double tol) {
 
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
                               const Bitmap* channel_mask, PlannerStats* stats, const Vec2* finish,
-                              int finish_extruder) {
+                              int finish_extruder, NavigationScratch* scratch) {
     std::vector<Move> out;
     std::vector<Vec2> off = in.offsets;
     if (off.empty()) off.push_back({0, 0});
     const int ne = int(off.size());
-    const NavigationGraph g = navigation_graph(in, params.nav);
+    const NavigationGraph g = navigation_graph(in, params.nav, scratch);
     const int n = g.size();
     const int paths = int(in.strokes.size());
     if (stats) stats->nodes = n, stats->edges = long(g.target.size());

@@ -39,7 +39,8 @@ struct PlannerStats {
 // so that layers can be planned in parallel), for `finish_extruder`.
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
                               const Bitmap* channel_mask = nullptr, PlannerStats* stats = nullptr,
-                              const Vec2* finish = nullptr, int finish_extruder = 0);
+                              const Vec2* finish = nullptr, int finish_extruder = 0,
+                              NavigationScratch* scratch = nullptr);
 
 // Rotates a closed path so it starts at the projection of `near` onto it.
 Path start_closed_at(const Path& ring, Vec2 near);
