@@ -63,6 +63,20 @@ Json ooze_json(const cleancolor::OozeReport& r) {
     j["print_time_s"] = r.print_time_s;
     j["move_time_s"] = r.move_time_s;
     j["tool_changes"] = r.tool_changes;
+    Json t = Json::array();  // the worst travels, to see where Case 1 ooze comes from
+    for (size_t k = 0; k < r.travels.size() && k < 40; ++k) {
+        const cleancolor::OozeTravel& o = r.travels[k];
+        t.push_back({{"layer", o.layer},
+                     {"segment", o.first_segment},
+                     {"nozzle", o.nozzle},
+                     {"active", o.active},
+                     {"from", {o.from.x, o.from.y}},
+                     {"to", {o.to.x, o.to.y}},
+                     {"mm", o.mm},
+                     {"next_type", o.next_type}});
+    }
+    j["ooze_travels"] = t;
+    j["ooze_travel_count"] = r.travels.size();
     return j;
 }
 

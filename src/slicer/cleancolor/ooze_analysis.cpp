@@ -76,6 +76,17 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
         return s.width > 0 ? s.width : params.default_width;
     };
     const size_t n = prog.segments.size();
+    std::vector<OozeTravel> run(tools);  // the travel in progress, per nozzle
+    bool in_travel = false;
+    auto close_travel = [&](const std::string& next_type) {
+        if (!in_travel) return;
+        for (OozeTravel& t : run)
+            if (t.mm > 0) {
+                t.next_type = next_type;
+                r.travels.push_back(t);
+            }
+        in_travel = false;
+    };
     for (size_t begin = 0; begin < n;) {
         size_t end = begin;
         const int layer = prog.segments[begin].layer;
@@ -92,9 +103,19 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
         const int L = std::min(layer, int(r.travel_by_layer.size()) - 1);
         for (size_t k = begin; k < end; ++k) {
             const GcodeSegment& s = prog.segments[k];
+            if (s.extrude)
+                close_travel(s.type);
+            else if (!in_travel) {
+                in_travel = true;
+                for (int i = 0; i < tools; ++i)
+                    run[i] = {L, k, i, s.tool, s.from + off[i], s.to + off[i], 0, ""};
+            }
+            if (!s.extrude)
+                for (int i = 0; i < tools; ++i) run[i].to = s.to + off[i];
             for (int i = 0; i < tools; ++i) {
                 if (s.extrude && i == s.tool) continue;
                 double d = over_other(s.from + off[i], s.to + off[i], i);
+                if (!s.extrude) run[i].mm += d;
                 if (d == 0) continue;
                 if (s.extrude)
                     r.print_by_tool[i] += d, r.print_by_layer[L] += d, r.ooze_print_mm += d;
@@ -104,9 +125,12 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
             if (s.extrude && !is_auxiliary_type(s.type))
                 stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
         }
+        close_travel("");
         std::swap(prev, fin);
         begin = end;
     }
+    std::stable_sort(r.travels.begin(), r.travels.end(),
+                     [](const OozeTravel& a, const OozeTravel& b) { return a.mm > b.mm; });
     return r;
 }
 

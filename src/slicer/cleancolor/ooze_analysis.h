@@ -20,6 +20,17 @@ struct OozeParams {
     double default_width = 0.45;        // extrusion width when the file has no ;WIDTH:
 };
 
+// One travel (consecutive non-extruding moves) during which a nozzle passed over another colour.
+struct OozeTravel {
+    int layer = 0;
+    size_t first_segment = 0;  // index in GcodeProgram::segments
+    int nozzle = 0;            // the oozing one
+    int active = 0;            // the tool active during the travel
+    Vec2 from, to;             // the nozzle's positions at the travel's ends (world)
+    double mm = 0;             // length over another colour
+    std::string next_type;     // ;TYPE: of the extrusion after it
+};
+
 struct OozeReport {
     int layers = 0;
     double ooze_travel_mm = 0, ooze_print_mm = 0;
@@ -30,6 +41,7 @@ struct OozeReport {
     double print_time_s = 0;  // the file's own estimate when present, else ours
     double move_time_s = 0;   // ours: length / feedrate summed (same rule for every slicer)
     int tool_changes = 0;
+    std::vector<OozeTravel> travels;  // every oozing travel, longest first
 };
 
 bool is_auxiliary_type(const std::string& type);
