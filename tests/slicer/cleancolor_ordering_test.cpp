@@ -162,8 +162,8 @@ TEST(CleanColorAzimuth, InterferenceIsInvariantUnderTranslation) {
 TEST(CleanColorRefill, SpeedFormulaOfTheThesis) {
     RefillParams p;  // v = 2 mm³, e = 2 mm/s, f = 1.75 mm
     // s = L e π f² / (4 v)
-    EXPECT_NEAR(refill_speed(10, p), 10 * 2 * kPi * 1.75 * 1.75 / 8, 1e-9);
-    EXPECT_NEAR(refill_speed(10, p), 24.053, 1e-3);
+    EXPECT_NEAR(refill_speed(20, p), 20 * 2 * kPi * 1.75 * 1.75 / 8, 1e-9);
+    EXPECT_NEAR(refill_speed(20, p), 48.106, 1e-3);
     EXPECT_NEAR(refill_speed(40, p), 96.211, 1e-3);
     EXPECT_EQ(refill_speed(100, p), 120);  // capped
     EXPECT_NEAR(refill_filament(p), 2 / (kPi * 1.75 * 1.75 / 4), 1e-12);
@@ -183,7 +183,20 @@ TEST(CleanColorRefill, TravelInsideTheChannelBecomesARefill) {
     EXPECT_NEAR(m[1].points.front().x, 0, 0.51);
     const double len = m[1].points.back().x - m[1].points.front().x;
     EXPECT_NEAR(m[1].speed, refill_speed(len, p), 1e-9);
-    EXPECT_NEAR(m[1].filament_mm, refill_filament(p), 1e-9);  // under the cap: exactly v
+    // ~10 mm of channel: a little under v (the bead would be wider than max_width).
+    EXPECT_NEAR(m[1].filament_mm, refill_volume(len, p) / (kPi * 1.75 * 1.75 / 4), 1e-9);
+    EXPECT_GT(m[1].filament_mm, 0.9 * refill_filament(p));
+}
+
+TEST(CleanColorRefill, ShortPiecesPushLessThanAWideBead) {
+    RefillParams p;  // max_width 1 mm at h = 0.2: 0.8 · 0.2 + π/4 · 0.04 = 0.1914 mm³/mm
+    const double area = 0.8 * 0.2 + kPi / 4 * 0.04;
+    EXPECT_NEAR(refill_volume(1, p), area, 1e-12);  // not 2 mm³ over 1 mm (10 mm wide)
+    EXPECT_NEAR(refill_volume(5, p), 5 * area, 1e-12);
+    EXPECT_EQ(refill_volume(20, p), 2.0);  // long pieces: the thesis's v
+    // The speed follows from the volume pushed: same e, so the same bead, on every short piece.
+    EXPECT_NEAR(refill_speed(1, p), refill_speed(5, p), 1e-9);
+    EXPECT_NEAR(refill_speed(1, p), 2 * kPi * 1.75 * 1.75 / (4 * area), 1e-9);
 }
 
 TEST(CleanColorSeams, ConcaveCornerOfAnLShape) {

@@ -2,6 +2,7 @@
 // measured by the same analysis as any other slicer's output.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <regex>
 
 #include "core/mesh_io.h"
@@ -61,6 +62,16 @@ TEST(CleanColorPipeline, RoseWithEveryStage) {
          at = r.gcode.find(";LAYER_CHANGE", at + 1))
         ++layer_starts;
     EXPECT_GT(layer_starts, size_t(p.refill_params.skip_layers));
+    // Every refill bead within max_width (the writer derives E from that width).
+    double widest = 0;
+    for (size_t at = r.gcode.find(";TYPE:Refill"); at != std::string::npos;
+         at = r.gcode.find(";TYPE:Refill", at + 1)) {
+        const size_t w = r.gcode.find(";WIDTH:", at);
+        const size_t next = r.gcode.find(";TYPE:", at + 1);
+        if (w < next) widest = std::max(widest, std::stod(r.gcode.substr(w + 7, 12)));
+    }
+    EXPECT_GT(widest, 0.1);
+    EXPECT_LE(widest, p.refill_params.max_width + 1e-3);
     EXPECT_EQ(f.planner_fallbacks, 0);
     ASSERT_EQ(f.rampart_filament_mm.size(), 2u);
     EXPECT_GT(f.rampart_filament_mm[0], 0);

@@ -163,6 +163,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     pp.entry_slack_mm = p.entry_slack_mm;
     pp.refill = p.refill && ramp;
     pp.refill_params = p.refill_params;
+    pp.refill_params.layer_height = layer.height;
     pp.layer_index = index;
     Vec2 start = in.strokes.empty()
                      ? Vec2{}

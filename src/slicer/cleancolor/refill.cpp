@@ -6,9 +6,16 @@
 
 namespace fab::cleancolor {
 
-double refill_speed(double length, const RefillParams& p) {
+double refill_volume(double length, const RefillParams& p) {
+    const double h = p.layer_height;
+    const double area = (p.max_width - h) * h + kPi / 4 * h * h;  // bead of max_width (flow.h)
+    return std::min(p.volume, length * std::max(area, 1e-6));
+}
+
+double refill_speed(double length, const RefillParams& p, double volume) {
     const double f = p.filament_diameter;
-    const double s = length * p.extrusion_speed * kPi * f * f / (4 * p.volume);
+    const double v = volume > 0 ? volume : refill_volume(length, p);
+    const double s = length * p.extrusion_speed * kPi * f * f / (4 * v);
     return std::min(s, p.max_speed);
 }
 
