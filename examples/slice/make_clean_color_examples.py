@@ -3,7 +3,10 @@
   cc_heart_{a,b}.stl  a body larger than the extruder spacing (thesis: dragon-heart): a tube of
                       60 mm with a core and an outer band in the second colour;
   cc_slabs_{a,b}.stl  thin interleaved colour slabs (thesis: crystal), 1.6 mm thick;
-  cc_rose_{a,b}.stl   a small model inside the spacing (thesis: rose): a 14 mm star on a disc.
+  cc_rose_{a,b}.stl   a small model inside the spacing (thesis: rose): a 14 mm star on a disc;
+  cc_bars_{a,b}.stl   two 60 x 8 mm bars side by side, one per colour (thesis Fig. 1.4/1.5: a
+                      part longer than the spacing): at 0° each bar lies under the idle nozzle's
+                      ghost of itself, turned about Z it does not, so the azimuth matters.
 Every volume is a set of closed prisms that touch the other colour only along faces.
 Usage: make_clean_color_examples.py [OUTDIR]"""
 import math
@@ -114,6 +117,9 @@ def main():
     b = prism(star(7, 3.5, 6), 3, 10)
     write_stl(os.path.join(out, "cc_rose_a.stl"), a, "cc_rose_a")
     write_stl(os.path.join(out, "cc_rose_b.stl"), b, "cc_rose_b")
+    # Bars: 60 mm along X, 8 mm wide, 5 mm tall, touching along y = 0.
+    write_stl(os.path.join(out, "cc_bars_a.stl"), box(-30, -8, 0, 30, 0, 5), "cc_bars_a")
+    write_stl(os.path.join(out, "cc_bars_b.stl"), box(-30, 0, 0, 30, 8, 5), "cc_bars_b")
 
 
 if __name__ == "__main__":

@@ -101,3 +101,25 @@ TEST(CleanColorPipeline, AzimuthNeverIncreasesCase2Ooze) {
     OozeReport at_zero = analyze_ooze(parse_gcode(plain.gcode), op);
     EXPECT_LE(f.ooze.ooze_print_mm, at_zero.ooze_print_mm);
 }
+
+TEST(CleanColorPipeline, AzimuthTurnsBarsLongerThanTheSpacing) {
+    // Two 60 mm bars along X, 33 mm between the nozzles: at 0° the idle nozzle's ghost of each
+    // bar lies over the bar itself (27 mm of overlap, the other colour for that nozzle). Turned
+    // by 20° or more the bar's chord along X (8 mm / sin Θ) is shorter than the spacing.
+    const Model m = two_colour("bars");
+    const slicer::PrintSettings s = settings();
+    CleanColorParams p;
+    p.azimuth = true;
+    CleanColorFigures f;
+    slicer::SliceResult turned = slice_clean_color(m, s, {}, p, f);
+    EXPECT_EQ(f.azimuth_deg, 20);  // the first 10° step clear of the ghost (ties keep the smaller)
+    // (A + 33x) ∩ A plus (B - 33x) ∩ B: 2 × 27 × 8 mm² over the 5 mm height.
+    EXPECT_NEAR(f.interference_at_zero_mm3, 2 * 27 * 8 * 5, 0.05 * 2160);
+    EXPECT_EQ(f.interference_best_mm3, 0);
+    slicer::SliceResult plain = slicer::slice(m, s);
+    OozeParams op;
+    op.offsets = {{0, 0}, {33, 0}};
+    OozeReport at_zero = analyze_ooze(parse_gcode(plain.gcode), op);
+    EXPECT_GT(at_zero.ooze_print_mm, 1000);  // Case 2 at 0°: metres of idle nozzle over a bar
+    EXPECT_LT(f.ooze.ooze_print_mm, 0.01 * at_zero.ooze_print_mm);
+}
