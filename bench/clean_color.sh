@@ -5,8 +5,10 @@
 # (fabsynth slice --analyze): ooze_travel_mm, ooze_print_mm, filament per extruder, print time
 # (each slicer's own estimate) and slicing wall time.
 # usage: bench/clean_color.sh [BUILD_DIR] [OUT_DIR]
-#   env: OFFSETS="33x0 18x0" EXAMPLES="heart slabs rose" CC_SET="planner_resolution=0.1" (extra
-#   --set for the --clean-color runs)
+#   env: OFFSETS="33x0 18x0" EXAMPLES="heart slabs rose bars" CC_SET="planner_resolution=0.1"
+#   (extra --set for the --clean-color runs)
+# A second table gives, per example, the azimuth chosen and the overhead of Clean Color over our
+# plain slicing: filament (total, and what the rampart and the refills take) and print time.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -14,7 +16,7 @@ out="${2:-$here/build/bench_clean_color}"
 bin="$build/fabsynth"
 mkdir -p "$out"
 offsets="${OFFSETS:-33x0 18x0}"
-examples="${EXAMPLES:-heart slabs rose}"
+examples="${EXAMPLES:-heart slabs rose bars}"
 lh=0.2
 have_prusa=1
 command -v prusa-slicer >/dev/null || have_prusa=0
@@ -23,7 +25,7 @@ common_prusa=(--nozzle-diameter 0.4,0.4 --filament-diameter 1.75,1.75 --temperat
 
 row() {  # name gcode seconds offset
   local m
-  m=$("$bin" slice --analyze "$2" --set "extruder_offset=0x0,$4")
+  m=$("$bin" slice --analyze "$2" --set "extruder_offset=0x0,$4" --report "$2.ooze.json")
   python3 - "$1" "$3" "$m" <<'PY'
 import json, sys
 name, secs, m = sys.argv[1], float(sys.argv[2]), json.loads(sys.argv[3])
@@ -64,5 +66,25 @@ for off in $offsets; do
           --use-relative-e-distances --layer-gcode "G92 E0" --export-gcode -o "$out/$tag.prusa_tower.gcode" "$out/$ex.amf")
       row "$tag PrusaSlicer wipe tower" "$out/$tag.prusa_tower.gcode" "$s" "$off"
     fi
+  done
+done
+
+echo
+echo "| example | azimuth ° | interference mm³ at 0° / chosen | filament m plain → cc (×) | rampart m | refill m | print time plain → cc (×) |"
+echo "|---|---|---|---|---|---|---|"
+for off in $offsets; do
+  for ex in $examples; do
+    tag="${ex}@${off}"
+    python3 - "$tag" "$out/$tag.plain.gcode.ooze.json" "$out/$tag.cc.gcode.ooze.json" "$out/$tag.cc.json" <<'PY'
+import json, sys
+tag, plain, cc, rep = sys.argv[1], *(json.load(open(f)) for f in sys.argv[2:])
+fp, fc = sum(plain["filament_mm"]) / 1000, sum(cc["filament_mm"]) / 1000
+tp, tc = plain["print_time_s"], cc["print_time_s"]
+hm = lambda t: f"{int(t // 3600)}h{int(t % 3600 // 60):02d}m"
+print(f"| {tag} | {rep['azimuth_deg']:.0f} | {rep['interference_mm3_at_0']:.0f} / "
+      f"{rep['interference_mm3_at_azimuth']:.0f} | {fp:.2f} → {fc:.2f} (×{fc / fp:.2f}) | "
+      f"{sum(rep['rampart_filament_mm']) / 1000:.2f} | {sum(rep['refill_filament_mm']) / 1000:.2f} | "
+      f"{hm(tp)} → {hm(tc)} (×{tc / tp:.2f}) |")
+PY
   done
 done
