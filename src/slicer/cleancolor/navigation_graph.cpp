@@ -411,10 +411,9 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         double z = 0;
         if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];
         if (g.stroke[c] >= 0 && g.stroke[a] < 0) z = g.visibility[c];
-        // Rampart edges are cheaper to travel (thesis: 10×), not cheaper to ooze on: a route
-        // along one nozzle's channel may drag the other over the part, at the full penalty.
-        const double travel = bl.rampart[a] && bl.rampart[c] ? len / p.rampart_discount : len;
-        return float(p.wd * travel + m * res + p.seam_weight * z);
+        double cost = p.wd * len + m * res + p.seam_weight * z;
+        if (bl.rampart[a] && bl.rampart[c]) cost /= p.rampart_discount;
+        return float(cost);
     };
     g.first.assign(n_nodes + 1, 0);
     for (const E& e : edges) ++g.first[e.a + 1];
