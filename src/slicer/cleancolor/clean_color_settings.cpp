@@ -32,6 +32,8 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"refill_extrusion_speed", "2", "mm/s of filament during refill"},
         {"refill_max_speed", "120", "mm/s cap of the refill travel speed"},
         {"refill_skip_layers", "2", "no refill on the first layers"},
+        {"refill_max_width", "1",
+         "mm: short channel pieces push less than refill_volume, no bead wider than this"},
         {"seam_position", "hidden",
          "with Clean Color: hidden (concave corners, 1.6) | occlusion (AO) | nearest"},
         {"ao_rays", "32", "rays per surface sample of the ambient occlusion"},
@@ -87,6 +89,8 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.nav.resolution = p.inclusion.resolution = number(k, v, 0.01, 1);
     else if (k == "go_around")
         p.nav.go_around = number(k, v, 0.5, 50);
+    else if (k == "refill_max_width")
+        p.refill_params.max_width = number(k, v, 0.1, 20);
     else if (k == "entry_slack")
         p.entry_slack_mm = number(k, v, 0, 1000);
     else if (k == "travel_weight")
