@@ -40,31 +40,55 @@ struct BoardState {
     long pixels = 0;
 };
 
-void consider(const BoardState& s, const RasterPart& p, int o, int x, int y, const DockingParams& prm,
-              Candidate& best) {
-    if (x < 0 || y < 0 || x + p.w > s.board.w || y + p.h > s.board.h) return;
-    for (int k = 0; k < prm.settle; ++k) {
-        int dx = s.occ.free_left(p, x, y);
-        x -= dx;
-        int dy = s.occ.free_down(p, x, y);
-        y -= dy;
-        if (dx == 0 && dy == 0) break;
-    }
-    Candidate c;
-    c.orientation = o, c.x = x, c.y = y;
-    double bw = std::max(s.used.w, x + p.w);
-    double bh = prm.fixed_height ? s.board.h : std::max(s.used.h, y + p.h);
-    c.w = 1.0 - double(s.pixels + p.pixels) / (bw * bh);
-    if (c.w > best.w + 1e-12) return;  // E only breaks ties
-    if (prm.enclosed_area) {
-        c.e = std::max(0L, right_area_gain(s.hf, p, x, y) - p.pixels) +
-              std::max(0L, top_area_gain(s.hf, p, x, y) - p.pixels);
-    } else {
-        c.e = 0;
-    }
-    if (prm.prefer_left) c.tie = long(x + p.w) * (s.board.h + 1) + y + p.h;
-    if (c.better_than(best)) best = c;
+// The enclosed area E of 2.2.3.2 for the part at (x, y); `right_gain` / `top_gain` >= 0 when
+// already known (rectangles docked against a window maximum: from prefix sums).
+long enclosed_area(const BoardState& s, const RasterPart& p, int x, int y, long right_gain, long top_gain) {
+    if (right_gain < 0) right_gain = right_area_gain(s.hf, p, x, y);
+    if (top_gain < 0) top_gain = top_area_gain(s.hf, p, x, y);
+    return std::max(0L, right_gain - p.pixels) + std::max(0L, top_gain - p.pixels);
 }
+
+// One drop location. E only breaks ties of W, so it is computed lazily: for the candidate that
+// becomes best only once another drop ties with it.
+struct Drop {
+    const BoardState& s;
+    const DockingParams& prm;
+    Candidate& best;
+    const RasterPart* best_part = nullptr;
+    long best_right = -1, best_top = -1;  // known gains of the best candidate (or -1)
+
+    void consider(const RasterPart& p, int o, int x, int y, long right_gain = -1, long top_gain = -1) {
+        if (x < 0 || y < 0 || x + p.w > s.board.w || y + p.h > s.board.h) return;
+        for (int k = 0; k < prm.settle; ++k) {
+            int dx = s.occ.free_left(p, x, y);
+            x -= dx;
+            int dy = s.occ.free_down(p, x, y);
+            y -= dy;
+            if (dx == 0 && dy == 0) break;
+            right_gain = top_gain = -1;
+        }
+        Candidate c;
+        c.orientation = o, c.x = x, c.y = y;
+        double bw = std::max(s.used.w, x + p.w);
+        double bh = prm.fixed_height ? s.board.h : std::max(s.used.h, y + p.h);
+        c.w = 1.0 - double(s.pixels + p.pixels) / (bw * bh);
+        if (c.w > best.w + 1e-12) return;
+        if (prm.prefer_left) c.tie = long(x + p.w) * (s.board.h + 1) + y + p.h;
+        const bool tie = c.w >= best.w - 1e-12;
+        if (!prm.enclosed_area) {
+            c.e = 0;
+        } else if (tie) {
+            if (best.e == std::numeric_limits<long>::max() && best_part)
+                best.e = enclosed_area(s, *best_part, best.x, best.y, best_right, best_top);
+            c.e = enclosed_area(s, p, x, y, right_gain, top_gain);
+        }
+        if (!tie || c.better_than(best)) {
+            best = c;
+            best_part = &p;
+            best_right = right_gain, best_top = top_gain;
+        }
+    }
+};
 
 // Maximum of v over every window [i, i + len), i in [0, n): for rectangles, the docking position
 // at every drop location in O(board) (a monotone deque).
@@ -83,13 +107,28 @@ void window_max(const std::vector<int>& v, int len, int n, std::vector<int>& out
     }
 }
 
+void prefix_sums(const std::vector<int>& v, std::vector<long>& out) {
+    out.resize(v.size() + 1);
+    out[0] = 0;
+    for (size_t i = 0; i < v.size(); ++i) out[i + 1] = out[i] + v[i];
+}
+
 Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingParams& prm) {
     thread_local std::vector<int> wmax_r, wmax_t;
+    thread_local std::vector<long> sum_r, sum_t;
     Candidate best;
+    Drop drop{s, prm, best};
     const int stride = prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 256);
+    bool sums = false;
     for (int o = 0; o < int(part.orientations.size()); ++o) {
         const RasterPart& p = part.orientations[o];
         if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;
+        // Rectangles: docking positions at every drop location from sliding-window maxima of the
+        // height-fields, and the area below the height-field in the drop direction from prefix sums.
+        if (p.full && !sums && prm.enclosed_area && prm.settle == 0) {
+            prefix_sums(s.hf.right, sum_r), prefix_sums(s.hf.top, sum_t);
+            sums = true;
+        }
         // Drops from the right, at each row where the part can stand.
         int ymax = std::min(s.board.h - p.h, s.used.h);
         if (p.full && ymax >= 0) window_max(s.hf.right, p.h, ymax + 1, wmax_r);
@@ -99,14 +138,24 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
             bool step = y > 0 && (s.hf.right[y] != s.hf.right[y - 1] ||
                                   (y + p.h < s.board.h && s.hf.right[y + p.h] != s.hf.right[y + p.h - 1]));
             if (y % stride != 0 && !step && y != ymax) continue;
-            consider(s, p, o, p.full ? wmax_r[y] : dock_from_right(s.hf, p, y), y, prm, best);
+            if (p.full) {
+                const int x = wmax_r[y];
+                drop.consider(p, o, x, y, sums ? long(p.h) * (x + p.w) - (sum_r[y + p.h] - sum_r[y]) : -1);
+            } else {
+                drop.consider(p, o, dock_from_right(s.hf, p, y), y);
+            }
         }
         // Drops from the top, at each column.
         for (int x = 0; x <= xmax; ++x) {
             bool step = x > 0 && (s.hf.top[x] != s.hf.top[x - 1] ||
                                   (x + p.w < s.board.w && s.hf.top[x + p.w] != s.hf.top[x + p.w - 1]));
             if (x % stride != 0 && !step && x != xmax) continue;
-            consider(s, p, o, x, p.full ? wmax_t[x] : dock_from_top(s.hf, p, x), prm, best);
+            if (p.full) {
+                const int y = wmax_t[x];
+                drop.consider(p, o, x, y, -1, sums ? long(p.w) * (y + p.h) - (sum_t[x + p.w] - sum_t[x]) : -1);
+            } else {
+                drop.consider(p, o, x, dock_from_top(s.hf, p, x));
+            }
         }
     }
     return best;

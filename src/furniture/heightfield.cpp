@@ -20,6 +20,12 @@ int dock_from_top(const HeightFields& hf, const RasterPart& p, int x) {
 
 long right_area_gain(const HeightFields& hf, const RasterPart& p, int x, int y) {
     long gain = 0;
+    if (p.full) {  // branch-free, vectorised
+        const int* f = hf.right.data() + y;
+        const int e = x + p.w;
+        for (int r = 0; r < p.h; ++r) gain += std::max(0, e - f[r]);
+        return gain;
+    }
     for (int r = 0; r < p.h; ++r)
         if (p.right[r] > 0) gain += std::max(0, x + p.right[r] - hf.right[y + r]);
     return gain;
@@ -27,6 +33,12 @@ long right_area_gain(const HeightFields& hf, const RasterPart& p, int x, int y) 
 
 long top_area_gain(const HeightFields& hf, const RasterPart& p, int x, int y) {
     long gain = 0;
+    if (p.full) {
+        const int* f = hf.top.data() + x;
+        const int e = y + p.h;
+        for (int c = 0; c < p.w; ++c) gain += std::max(0, e - f[c]);
+        return gain;
+    }
     for (int c = 0; c < p.w; ++c)
         if (p.top[c] > 0) gain += std::max(0, y + p.top[c] - hf.top[x + c]);
     return gain;

@@ -56,11 +56,11 @@ int Occupancy::decollide(const RasterPart& p, int x, int y, bool horizontal) con
     for (int guard = 0; guard < 1000000; ++guard) {
         bool moved = false;
         const int shift = (horizontal ? x : y) + d;
-        for (size_t l = 0; l < lines.size(); ++l) {
-            int line = base_line + int(l);
+        for (int l = 0; l < lines.size(); ++l) {
+            int line = base_line + l;
             if (line >= n_lines) break;
             const std::uint64_t* bits = horizontal ? &rows_[size_t(line) * rw_] : &cols_[size_t(line) * cw_];
-            const auto& run = lines[l];
+            auto run = lines[l];
             for (size_t k = 0; k + 1 < run.size(); k += 2) {
                 int hit = first_set(bits, len, shift + run[k], shift + run[k + 1]);
                 if (hit < 0) continue;
@@ -80,11 +80,11 @@ int Occupancy::decollide_up(const RasterPart& p, int x, int y) const { return de
 
 void Occupancy::add(const RasterPart& p, int x, int y) {
     for (int r = 0; r < p.h; ++r) {
-        const auto& run = p.runs[r];
+        auto run = p.runs[r];
         for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&rows_[size_t(y + r) * rw_], x + run[k], x + run[k + 1]);
     }
     for (int c = 0; c < p.w; ++c) {
-        const auto& run = p.col_runs[c];
+        auto run = p.col_runs[c];
         for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&cols_[size_t(x + c) * cw_], y + run[k], y + run[k + 1]);
     }
 }
@@ -105,7 +105,7 @@ bool Occupancy::any_in_row(int y, int x0, int x1) const {
 
 bool Occupancy::collides(const RasterPart& p, int x, int y) const {
     for (int r = 0; r < p.h; ++r) {
-        const auto& run = p.runs[r];
+        auto run = p.runs[r];
         for (size_t k = 0; k + 1 < run.size(); k += 2)
             if (any_in_row(y + r, x + run[k], x + run[k + 1])) return true;
     }
@@ -135,7 +135,7 @@ int Occupancy::prev_in_col(int x, int y) const {
 int Occupancy::free_left(const RasterPart& p, int x, int y) const {
     int d = x;
     for (int r = 0; r < p.h && d > 0; ++r) {
-        const auto& run = p.runs[r];
+        auto run = p.runs[r];
         for (size_t k = 0; k + 1 < run.size(); k += 2) d = std::min(d, x + run[k] - prev_in_row(y + r, x + run[k]) - 1);
     }
     return std::max(d, 0);
@@ -144,7 +144,7 @@ int Occupancy::free_left(const RasterPart& p, int x, int y) const {
 int Occupancy::free_down(const RasterPart& p, int x, int y) const {
     int d = y;
     for (int c = 0; c < p.w && d > 0; ++c) {
-        const auto& run = p.col_runs[c];
+        auto run = p.col_runs[c];
         for (size_t k = 0; k + 1 < run.size(); k += 2) d = std::min(d, y + run[k] - prev_in_col(x + c, y + run[k]) - 1);
     }
     return std::max(d, 0);

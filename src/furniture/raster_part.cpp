@@ -3,16 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace fab::furniture {
-
-namespace {
-
-}  // namespace
 
 bool RasterPart::at(int x, int y) const {
     if (y < 0 || y >= h) return false;
-    const auto& r = runs[y];
+    auto r = runs[y];
     for (size_t k = 0; k + 1 < r.size(); k += 2)
         if (x >= r[k] && x < r[k + 1]) return true;
     return false;
@@ -20,25 +15,27 @@ bool RasterPart::at(int x, int y) const {
 
 namespace {
 
+constexpr double kEps = 1e-9;
+
+struct Edge {
+    Vec2 a, b;  // a.y < b.y, pixel units
+    int dir;
+};
+
 // Conservative pixel runs of `shape` along rows (or columns when `transpose`): pixel i of line j is
 // set when the open square (i, i + 1) x (j, j + 1) (pixel units from `origin`) meets the shape's
 // interior. Within a line's strip the shape's x-extent is covered by its cross-sections at the
 // strip's borders and at every vertex height inside, plus the x-ranges of the edges crossing the
-// strip (between two such heights cross-sections move linearly along fixed edges).
-std::vector<std::vector<int>> scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines,
-                                        bool transpose) {
-    std::vector<std::vector<int>> runs(n_lines);
-    struct Edge {
-        Vec2 a, b;  // a.y < b.y
-        int dir;
-    };
+// strip (between two such heights cross-sections move linearly along fixed edges). Edges are
+// swept bottom to top so each line only looks at the edges crossing its strip.
+RunLines scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines, bool transpose) {
     std::vector<Edge> edges;
     std::vector<double> vertex_y;
+    const Vec2 o = transpose ? Vec2{origin.y, origin.x} : origin;
     for (const Path& ring : shape)
         for (size_t k = 0, n = ring.size(); k < n; ++k) {
             Vec2 a = ring[k], b = ring[(k + 1) % n];
             if (transpose) std::swap(a.x, a.y), std::swap(b.x, b.y);
-            Vec2 o = transpose ? Vec2{origin.y, origin.x} : origin;
             a = (a - o) / pixel, b = (b - o) / pixel;
             vertex_y.push_back(a.y);
             if (a.y == b.y) continue;
@@ -47,13 +44,16 @@ std::vector<std::vector<int>> scan_runs(const Paths& shape, Vec2 origin, double 
             edges.push_back({a, b, dir});
         }
     std::sort(vertex_y.begin(), vertex_y.end());
-    const double eps = 1e-9;
+    std::sort(edges.begin(), edges.end(), [](const Edge& p, const Edge& q) { return p.a.y < q.a.y; });
+    std::vector<const Edge*> active;
     std::vector<std::pair<double, double>> spans;
     std::vector<std::pair<double, int>> xs;
+    std::vector<std::pair<int, int>> px;
     auto section = [&](double y) {  // open intervals of the interior at height y
         xs.clear();
-        for (const Edge& e : edges)
-            if (y >= e.a.y && y < e.b.y) xs.push_back({e.a.x + (y - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y), e.dir});
+        for (const Edge* e : active)
+            if (y >= e->a.y && y < e->b.y)
+                xs.push_back({e->a.x + (y - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y), e->dir});
         std::sort(xs.begin(), xs.end());
         int winding = 0;
         double start = 0;
@@ -64,35 +64,87 @@ std::vector<std::vector<int>> scan_runs(const Paths& shape, Vec2 origin, double 
             else if (before != 0 && winding == 0 && x > start) spans.push_back({start, x});
         }
     };
+    RunLines runs;
+    runs.start.reserve(n_lines + 1);
+    size_t next = 0;
     for (int j = 0; j < n_lines; ++j) {
         const double y0 = j, y1 = j + 1;
-        spans.clear();
-        section(y0 + eps);
-        section(y1 - eps);
-        for (auto it = std::upper_bound(vertex_y.begin(), vertex_y.end(), y0); it != vertex_y.end() && *it < y1; ++it) {
-            if (*it - eps > y0) section(*it - eps);
-            if (*it + eps < y1) section(*it + eps);
+        while (next < edges.size() && edges[next].a.y < y1) active.push_back(&edges[next++]);
+        std::erase_if(active, [&](const Edge* e) { return e->b.y <= y0; });
+        if (active.empty()) {
+            runs.end_line();
+            continue;
         }
-        for (const Edge& e : edges) {
-            if (e.b.y <= y0 || e.a.y >= y1) continue;
-            double ta = std::max(y0, e.a.y), tb = std::min(y1, e.b.y);
-            double xa = e.a.x + (ta - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y);
-            double xb = e.a.x + (tb - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y);
+        spans.clear();
+        section(y0 + kEps);
+        section(y1 - kEps);
+        for (auto it = std::upper_bound(vertex_y.begin(), vertex_y.end(), y0); it != vertex_y.end() && *it < y1; ++it) {
+            if (*it - kEps > y0) section(*it - kEps);
+            if (*it + kEps < y1) section(*it + kEps);
+        }
+        for (const Edge* e : active) {
+            double ta = std::max(y0, e->a.y), tb = std::min(y1, e->b.y);
+            double xa = e->a.x + (ta - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y);
+            double xb = e->a.x + (tb - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y);
             if (xa > xb) std::swap(xa, xb);
             if (xb > xa) spans.push_back({xa, xb});
         }
-        std::vector<std::pair<int, int>> px;
+        px.clear();
         for (auto [a, b] : spans) {
-            int i0 = int(std::floor(a + eps)), i1 = int(std::ceil(b - eps));
+            int i0 = int(std::floor(a + kEps)), i1 = int(std::ceil(b - kEps));
             if (i1 > i0) px.push_back({i0, i1});
         }
         std::sort(px.begin(), px.end());
+        const int line_start = runs.start.back();
         for (auto [i0, i1] : px) {
-            if (!runs[j].empty() && i0 <= runs[j].back()) runs[j].back() = std::max(runs[j].back(), i1);
-            else runs[j].push_back(i0), runs[j].push_back(i1);
+            if (int(runs.v.size()) > line_start && i0 <= runs.v.back()) runs.v.back() = std::max(runs.v.back(), i1);
+            else runs.v.push_back(i0), runs.v.push_back(i1);
         }
+        runs.end_line();
     }
     return runs;
+}
+
+// A single axis-parallel rectangle: the pixel range [floor(lo + eps), ceil(hi - eps)) on each
+// axis, which is what scan_runs gives for it.
+bool axis_rectangle(const Paths& shape, Bounds2& box) {
+    if (shape.size() != 1 || shape[0].size() != 4) return false;
+    const Path& r = shape[0];
+    for (size_t k = 0; k < 4; ++k) {
+        const Vec2 &a = r[k], &b = r[(k + 1) % 4];
+        if (a.x != b.x && a.y != b.y) return false;
+    }
+    box = bounds(shape);
+    return box.size().x > 0 && box.size().y > 0;
+}
+
+RunLines crop(const RunLines& in, int first, int last, int shift) {
+    RunLines out;
+    out.start.reserve(last - first + 2);
+    out.v.reserve(in.start[last + 1] - in.start[first]);
+    for (int j = first; j <= last; ++j) {
+        for (int v : in[j]) out.v.push_back(v - shift);
+        out.end_line();
+    }
+    return out;
+}
+
+void fill_profiles(RasterPart& part) {
+    part.left.assign(part.h, part.w);
+    part.right.assign(part.h, 0);
+    part.bottom.assign(part.w, part.h);
+    part.top.assign(part.w, 0);
+    part.pixels = 0;
+    for (int j = 0; j < part.h; ++j) {
+        auto r = part.runs[j];
+        for (size_t k = 0; k + 1 < r.size(); k += 2) part.pixels += r[k + 1] - r[k];
+        if (!r.empty()) part.left[j] = r.front(), part.right[j] = r.back();
+    }
+    for (int i = 0; i < part.w; ++i) {
+        auto r = part.col_runs[i];
+        if (!r.empty()) part.bottom[i] = r.front(), part.top[i] = r.back();
+    }
+    part.full = part.pixels == long(part.w) * part.h;
 }
 
 }  // namespace
@@ -106,40 +158,41 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
             for (Vec2& p : ring) p = {std::round(p.x * 1e9) / 1e9, std::round(p.y * 1e9) / 1e9};
     Bounds2 b = bounds(rotated);
     if (b.empty()) return part;
-    const Paths& grown = rotated;
     Vec2 origin{std::floor(b.min.x / pixel) * pixel - pixel, std::floor(b.min.y / pixel) * pixel - pixel};
+    Bounds2 box;
+    if (axis_rectangle(rotated, box)) {
+        const Vec2 lo = (box.min - origin) / pixel, hi = (box.max - origin) / pixel;
+        const int x0 = int(std::floor(lo.x + kEps)), x1 = int(std::ceil(hi.x - kEps));
+        const int y0 = int(std::floor(lo.y + kEps)), y1 = int(std::ceil(hi.y - kEps));
+        if (x1 > x0 && y1 > y0) {
+            part.w = x1 - x0, part.h = y1 - y0;
+            part.offset = {origin.x + x0 * pixel, origin.y + y0 * pixel};
+            part.runs.v.reserve(2 * part.h);
+            for (int j = 0; j < part.h; ++j) part.runs.v.push_back(0), part.runs.v.push_back(part.w), part.runs.end_line();
+            for (int i = 0; i < part.w; ++i)
+                part.col_runs.v.push_back(0), part.col_runs.v.push_back(part.h), part.col_runs.end_line();
+            fill_profiles(part);
+            return part;
+        }
+    }
     int fw = int(std::ceil((b.max.x - origin.x) / pixel)) + 2;
     int fh = int(std::ceil((b.max.y - origin.y) / pixel)) + 2;
-    auto rows = scan_runs(grown, origin, pixel, fh, false);
-    auto cols = scan_runs(grown, origin, pixel, fw, true);
+    RunLines rows = scan_runs(rotated, origin, pixel, fh, false);
+    RunLines cols = scan_runs(rotated, origin, pixel, fw, true);
     int x0 = fw, x1 = -1, y0 = fh, y1 = -1;
-    for (int j = 0; j < fh; ++j)
-        if (!rows[j].empty()) {
-            y0 = std::min(y0, j), y1 = std::max(y1, j);
-            x0 = std::min(x0, rows[j].front()), x1 = std::max(x1, rows[j].back() - 1);
-        }
+    for (int j = 0; j < fh; ++j) {
+        auto r = rows[j];
+        if (r.empty()) continue;
+        y0 = std::min(y0, j), y1 = std::max(y1, j);
+        x0 = std::min(x0, r.front()), x1 = std::max(x1, r.back() - 1);
+    }
     if (x1 < 0) return part;
     part.w = x1 - x0 + 1;
     part.h = y1 - y0 + 1;
     part.offset = {origin.x + x0 * pixel, origin.y + y0 * pixel};
-    part.runs.assign(rows.begin() + y0, rows.begin() + y1 + 1);
-    part.col_runs.assign(cols.begin() + x0, cols.begin() + x1 + 1);
-    part.left.assign(part.h, part.w);
-    part.right.assign(part.h, 0);
-    part.bottom.assign(part.w, part.h);
-    part.top.assign(part.w, 0);
-    for (int j = 0; j < part.h; ++j) {
-        for (int& v : part.runs[j]) v -= x0;
-        const auto& r = part.runs[j];
-        for (size_t k = 0; k + 1 < r.size(); k += 2) part.pixels += r[k + 1] - r[k];
-        if (!r.empty()) part.left[j] = r.front(), part.right[j] = r.back();
-    }
-    part.full = part.pixels == long(part.w) * part.h;
-    for (int i = 0; i < part.w; ++i) {
-        for (int& v : part.col_runs[i]) v -= y0;
-        const auto& r = part.col_runs[i];
-        if (!r.empty()) part.bottom[i] = r.front(), part.top[i] = r.back();
-    }
+    part.runs = crop(rows, y0, y1, x0);
+    part.col_runs = crop(cols, x0, x1, y0);
+    fill_profiles(part);
     return part;
 }
 

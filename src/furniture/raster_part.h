@@ -2,24 +2,37 @@
 // `pixel` mm per pixel in each allowed orientation, conservatively (a pixel is set when its square
 // overlaps the part's interior), so parts whose pixels are disjoint never overlap.
 #pragma once
+#include <span>
 #include <vector>
 
 #include "core/polygon.h"
 
 namespace fab::furniture {
 
+// Half-open pixel runs [x0, x1, x2, x3, ...) of every line (row or column) of a bitmap, stored
+// contiguously: line i holds values [start[i], start[i + 1]) of `v`.
+struct RunLines {
+    std::vector<int> start{0};
+    std::vector<int> v;
+    int size() const { return int(start.size()) - 1; }
+    std::span<const int> operator[](int i) const {
+        return {v.data() + start[i], size_t(start[i + 1] - start[i])};
+    }
+    void end_line() { start.push_back(int(v.size())); }
+};
+
 // One orientation of one part: a w x h bitmap stored as row runs, with the four profiles the
-// docking height-fields need.
+// docking height-fields need (per-orientation precomputed bottom/left/top/right profiles).
 struct RasterPart {
     int w = 0, h = 0;
-    long pixels = 0;                          // set pixels
-    std::vector<std::vector<int>> runs;       // per row: [x0, x1, x2, x3, ...) half-open runs
-    std::vector<std::vector<int>> col_runs;   // per column: [y0, y1, ...) half-open runs
-    std::vector<int> left, right;             // per row: first set x, last set x + 1 (w, 0 if empty)
-    std::vector<int> bottom, top;             // per column: first set y, last set y + 1
-    double rotation_deg = 0;                  // rotation applied to the outline (CCW about origin)
-    bool full = false;                        // every pixel of the w x h box is set (a rectangle)
-    Vec2 offset;                              // outline coords (after rotation) of pixel (0,0)'s corner
+    long pixels = 0;               // set pixels
+    RunLines runs;                 // per row
+    RunLines col_runs;             // per column
+    std::vector<int> left, right;  // per row: first set x, last set x + 1 (w, 0 if empty)
+    std::vector<int> bottom, top;  // per column: first set y, last set y + 1
+    double rotation_deg = 0;       // rotation applied to the outline (CCW about origin)
+    bool full = false;             // every pixel of the w x h box is set (a rectangle)
+    Vec2 offset;                   // outline coords (after rotation) of pixel (0,0)'s corner
     bool at(int x, int y) const;
 };
 

@@ -13,16 +13,16 @@ namespace {
 // Pixel runs of a placed part along rows (axis 0) or columns (axis 1), in board coordinates.
 struct Lines {
     int first = 0;
-    std::vector<const std::vector<int>*> runs;
+    const RunLines* runs = nullptr;
     int shift = 0;  // added to run coordinates
+    int size() const { return runs ? runs->size() : 0; }
 };
 
 Lines lines_of(const RasterPart& p, const Placement& pl, int axis) {
     Lines l;
     l.first = axis == 0 ? pl.y : pl.x;
     l.shift = axis == 0 ? pl.x : pl.y;
-    const auto& src = axis == 0 ? p.runs : p.col_runs;
-    for (const auto& r : src) l.runs.push_back(&r);
+    l.runs = axis == 0 ? &p.runs : &p.col_runs;
     return l;
 }
 
@@ -39,10 +39,11 @@ Contacts gather_contacts(const Layout& l, const std::vector<PartRasters>& parts,
     for (int i = 0; i < n; ++i) {
         if (l.parts[i].board != board) continue;
         bool near = false, at_far = false;
-        for (const auto* r : lines[i].runs) {
-            if (r->empty()) continue;
-            near = near || r->front() + lines[i].shift == 0;
-            at_far = at_far || r->back() + lines[i].shift == far;
+        for (int k = 0; k < lines[i].size(); ++k) {
+            auto r = (*lines[i].runs)[k];
+            if (r.empty()) continue;
+            near = near || r.front() + lines[i].shift == 0;
+            at_far = at_far || r.back() + lines[i].shift == far;
         }
         if (near) c.near_border.push_back(i);
         if (at_far) c.far_border.push_back(i);
@@ -53,11 +54,11 @@ Contacts gather_contacts(const Layout& l, const std::vector<PartRasters>& parts,
             // b (from) touches a (to) on b's near side: an end of a's run meets a start of b's.
             const Lines &la = lines[a], &lb = lines[b];
             int lo = std::max(la.first, lb.first);
-            int hi = std::min(la.first + int(la.runs.size()), lb.first + int(lb.runs.size()));
+            int hi = std::min(la.first + la.size(), lb.first + lb.size());
             bool touch = false;
             for (int line = lo; line < hi && !touch; ++line) {
-                const auto& ra = *la.runs[line - la.first];
-                const auto& rb = *lb.runs[line - lb.first];
+                auto ra = (*la.runs)[line - la.first];
+                auto rb = (*lb.runs)[line - lb.first];
                 for (size_t i = 1; i < ra.size() && !touch; i += 2)
                     for (size_t k = 0; k < rb.size() && !touch; k += 2)
                         touch = ra[i] + la.shift == rb[k] + lb.shift;

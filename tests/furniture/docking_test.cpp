@@ -37,6 +37,24 @@ TEST(Raster, RectangleIsExactAndConservative) {
     EXPECT_EQ(q.h, 21);
 }
 
+TEST(Raster, RectangleShortcutMatchesTheGeneralScan) {
+    // A collinear extra vertex sends the same rectangle through the polygon scan.
+    for (double dx : {0.0, 0.2, 0.25, 0.49})
+        for (double deg : {0.0, 90.0, 180.0, 270.0}) {
+            Path r = rectangle({dx, 0.1}, {10.3 + dx, 4});
+            Path five{r[0], (r[0] + r[1]) * 0.5, r[1], r[2], r[3]};
+            RasterPart a = rasterize_part({r}, 0.5, deg), b = rasterize_part({five}, 0.5, deg);
+            ASSERT_EQ(a.w, b.w) << dx << " " << deg;
+            ASSERT_EQ(a.h, b.h);
+            EXPECT_EQ(a.pixels, b.pixels);
+            EXPECT_EQ(a.runs.v, b.runs.v);
+            EXPECT_EQ(a.col_runs.v, b.col_runs.v);
+            EXPECT_NEAR(a.offset.x, b.offset.x, 1e-12);
+            EXPECT_NEAR(a.offset.y, b.offset.y, 1e-12);
+            EXPECT_TRUE(a.full && b.full);
+        }
+}
+
 TEST(Docking, PlacesRectanglesWithoutOverlapInsideTheBoard) {
     Rng rng(3);
     std::vector<PartRasters> parts;
