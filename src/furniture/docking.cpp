@@ -91,20 +91,23 @@ struct Drop {
 };
 
 // Maximum of v over every window [i, i + len), i in [0, n): for rectangles, the docking position
-// at every drop location in O(board) (a monotone deque).
+// at every drop location in O(board) (van Herk / Gil-Werman: running maxima forward and backward
+// within blocks of `len`, two comparisons per window, no branches to mispredict).
 void window_max(const std::vector<int>& v, int len, int n, std::vector<int>& out) {
-    out.assign(std::max(n, 0), 0);
-    std::vector<int> dq;
-    size_t head = 0;
-    for (int i = 0; i < n + len - 1 && i < int(v.size()); ++i) {
-        while (dq.size() > head && v[dq.back()] <= v[i]) dq.pop_back();
-        dq.push_back(i);
-        int start = i - len + 1;
-        if (start >= 0) {
-            while (dq[head] < start) ++head;
-            if (start < n) out[start] = v[dq[head]];
-        }
+    thread_local std::vector<int> fwd, bwd;
+    n = std::max(0, std::min(n, int(v.size()) - len + 1));
+    out.resize(n);
+    if (n == 0) return;
+    const int m = n + len - 1;
+    fwd.resize(m), bwd.resize(m);
+    for (int b = 0; b < m; b += len) {
+        const int e = std::min(m, b + len);
+        fwd[b] = v[b];
+        for (int i = b + 1; i < e; ++i) fwd[i] = std::max(fwd[i - 1], v[i]);
+        bwd[e - 1] = v[e - 1];
+        for (int i = e - 2; i >= b; --i) bwd[i] = std::max(bwd[i + 1], v[i]);
     }
+    for (int i = 0; i < n; ++i) out[i] = std::max(bwd[i], fwd[i + len - 1]);
 }
 
 void prefix_sums(const std::vector<int>& v, std::vector<long>& out) {
@@ -123,6 +126,7 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
     for (int o = 0; o < int(part.orientations.size()); ++o) {
         const RasterPart& p = part.orientations[o];
         if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;
+        if (p.same_as >= 0) continue;  // same drops, same scores: the earlier orientation wins ties
         // Rectangles: docking positions at every drop location from sliding-window maxima of the
         // height-fields, and the area below the height-field in the drop direction from prefix sums.
         if (p.full && !sums && prm.enclosed_area && prm.settle == 0) {

@@ -1,5 +1,7 @@
 #include "furniture/furniture_output.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -111,8 +113,11 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
     rep["dockings"] = r.dockings;
     rep["slides"] = r.slides;
     rep["designs"] = Json::array();
-    DesignModel model(d);
-    for (size_t k = 0; k < r.suggestions.size(); ++k) {
+    // Suggestions are written in parallel (each with its own design model: muparser is not
+    // thread-safe); the report lists them in rank order.
+    std::vector<Json> entries(r.suggestions.size());
+    tbb::parallel_for(size_t(0), r.suggestions.size(), [&](size_t k) {
+        DesignModel model(d);
         const Suggestion& s = r.suggestions[k];
         std::string tag = std::to_string(k + 1);
         Json params = Json::object();
@@ -137,16 +142,17 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
         write_png(outdir + "/preview_" + tag + ".png", preview_image(fp.geometry, d.thickness, fp.placed, boards));
         Json parts = Json::array();
         for (const PlacedPart& p : fp.placed) parts.push_back({{"name", p.name}, {"board", p.board}, {"area_mm2", area(p.outline)}});
-        rep["designs"].push_back({{"suggestion", k + 1},
-                                  {"parameters", params},
-                                  {"usage", s.usage()},
-                                  {"usage_with_joints", fp.usage},
-                                  {"feasible", dj["feasible"]},
-                                  {"finger_joints", fp.joints.finger_joints},
-                                  {"cross_halvings", fp.joints.cross_halvings},
-                                  {"dowel_joints", fp.joints.dowel_joints},
-                                  {"parts", parts}});
-    }
+        entries[k] = {{"suggestion", k + 1},
+                      {"parameters", params},
+                      {"usage", s.usage()},
+                      {"usage_with_joints", fp.usage},
+                      {"feasible", dj["feasible"]},
+                      {"finger_joints", fp.joints.finger_joints},
+                      {"cross_halvings", fp.joints.cross_halvings},
+                      {"dowel_joints", fp.joints.dowel_joints},
+                      {"parts", parts}};
+    });
+    for (Json& e : entries) rep["designs"].push_back(std::move(e));
     return rep;
 }
 

@@ -145,6 +145,12 @@ void fill_profiles(RasterPart& part) {
         if (!r.empty()) part.bottom[i] = r.front(), part.top[i] = r.back();
     }
     part.full = part.pixels == long(part.w) * part.h;
+    part.left_far = part.left, part.right_far = part.right;
+    part.bottom_far = part.bottom, part.top_far = part.top;
+    for (int j = 0; j < part.h; ++j)
+        if (part.runs[j].empty()) part.left_far[j] = RasterPart::kFar, part.right_far[j] = -RasterPart::kFar;
+    for (int i = 0; i < part.w; ++i)
+        if (part.col_runs[i].empty()) part.bottom_far[i] = RasterPart::kFar, part.top_far[i] = -RasterPart::kFar;
 }
 
 }  // namespace
@@ -200,7 +206,14 @@ PartRasters rasterize_orientations(const Paths& outline, double pixel,
                                    const std::vector<double>& rotations_deg) {
     PartRasters r;
     r.area = std::abs(area(outline));
-    for (double deg : rotations_deg) r.orientations.push_back(rasterize_part(outline, pixel, deg));
+    for (double deg : rotations_deg) {
+        RasterPart p = rasterize_part(outline, pixel, deg);
+        for (int k = 0; k < int(r.orientations.size()) && p.same_as < 0; ++k) {
+            const RasterPart& q = r.orientations[k];
+            if (q.same_as < 0 && q.w == p.w && q.h == p.h && q.runs.v == p.runs.v) p.same_as = k;
+        }
+        r.orientations.push_back(std::move(p));
+    }
     return r;
 }
 

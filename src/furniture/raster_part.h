@@ -30,9 +30,14 @@ struct RasterPart {
     RunLines col_runs;             // per column
     std::vector<int> left, right;  // per row: first set x, last set x + 1 (w, 0 if empty)
     std::vector<int> bottom, top;  // per column: first set y, last set y + 1
+    // The same profiles with empty lines pushed out of reach (+/- kFar), so the height-field
+    // loops need no test and vectorise.
+    std::vector<int> left_far, right_far, bottom_far, top_far;
+    static constexpr int kFar = 1 << 29;
     double rotation_deg = 0;       // rotation applied to the outline (CCW about origin)
     bool full = false;             // every pixel of the w x h box is set (a rectangle)
     Vec2 offset;                   // outline coords (after rotation) of pixel (0,0)'s corner
+    int same_as = -1;              // an earlier orientation with the very same bitmap (docking skips it)
     bool at(int x, int y) const;
 };
 
