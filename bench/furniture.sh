@@ -8,14 +8,15 @@ what=${2:-all}
 out=${BENCH_OUT:-bench-out/furniture}
 mkdir -p "$out"
 if [ "$what" = examples ] || [ "$what" = all ]; then
-    printf '| example | parts | usage before (identity order) | before, best order | after | gain | wall s | cpu s |\n|---|---|---|---|---|---|---|---|\n'
+    printf '| example | parts | identity order | usage before (same packing effort) | after | gain | after, with joints | constraints | wall s | cpu s |\n|---|---|---|---|---|---|---|---|---|---|\n'
     for f in examples/furniture/*.json; do
         name=$(basename "$f" .json)
         /usr/bin/time -f "%e %U %S" -o "$out/$name.time" "$bin" furniture "$f" -o "$out/$name" ${FURNITURE_FLAGS:-} --quiet >/dev/null
         python3 - "$out/$name/report.json" "$name" "$out/$name.time" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
-print(f"| {sys.argv[2]} | {r['parts']} | {r['usage_before']:.3f} | {r['usage_before_best_order']:.3f} | {r['usage_after']:.3f} | {r['usage_after']-r['usage_before']:+.3f} | {wall:.0f} | {user+sys_:.0f} |")
+ok = all(d['feasible'] for d in r['designs'])
+print(f"| {sys.argv[2]} | {r['parts']} | {r['usage_before_identity_order']:.3f} | {r['usage_before']:.3f} | {r['usage_after']:.3f} | {r['usage_after']-r['usage_before']:+.3f} | {r['designs'][0]['usage_with_joints']:.3f} | {'all satisfied' if ok else 'VIOLATED'} ({len(r['designs'])} designs) | {wall:.0f} | {user+sys_:.0f} |")
 PY
     done
 fi

@@ -105,10 +105,11 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
     for (const BoardMm& b : boards) rep["boards"].push_back({b.w, b.h});
     rep["thickness"] = d.thickness;
     rep["resolution"] = o.pixel;
-    // Before: the starting design docked in identity order (Algorithm 2, line 1); the same design
-    // with the best docking order found is reported apart, to separate order and design gains.
-    rep["usage_before"] = r.usage_identity > 0 ? r.usage_identity : r.initial.usage();
-    rep["usage_before_best_order"] = r.initial.usage();
+    // Before: the starting design packed with the same docking + ordering effort as the
+    // suggestions (G x T ExploreOrderings), so the gain is the design's; the identity order
+    // (Algorithm 2, line 1) is reported apart.
+    rep["usage_before"] = r.initial.usage();
+    rep["usage_before_identity_order"] = r.usage_identity;
     rep["usage_after"] = r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
     rep["dockings"] = r.dockings;
     rep["slides"] = r.slides;

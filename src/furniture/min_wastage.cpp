@@ -55,8 +55,25 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
         long n = 1;
         for (int g = 0; g < params.rounds; ++g) planned += n * T, n = std::min<long>(params.keep, n * T + n);
     }
+    // The honest baseline: the starting design itself given the same packing effort as any one
+    // suggestion's lineage (G rounds of T ExploreOrderings each), so that "usage before" and
+    // "usage after" differ by design changes only (Table 2.1 compares designs, not orders).
+    {
+        const int B = std::max(1, params.rounds) * T;
+        std::vector<OrderedLayout> base(B);
+        tbb::parallel_for(0, B, [&](int b) {
+            DesignModel model(design);
+            Explorer ex(model, boards, ep, identity_order(int(design.parts.size())),
+                        Rng(derive_seed(params.seed, 0x5eed0000u + std::uint64_t(b))));
+            base[b] = explore_orderings(ex.rasters(model.initial()), ex.order, boards, ep.docking, {}, ex.rng);
+        });
+        for (OrderedLayout& o : base)
+            if (o.layout.ok && o.layout.wastage() < result.initial.layout.wastage() - 1e-12)
+                result.initial = {result.initial.x, o.order, o.layout};
+        kept = {result.initial};
+    }
     std::mutex mutex;
-    double best_usage = result.usage_identity;
+    double best_usage = result.initial.usage();
     for (int g = 0; g < params.rounds; ++g) {
         const int tasks = int(kept.size()) * T;
         std::vector<TaskResult> out(tasks);
@@ -81,7 +98,6 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
         });
         std::vector<Suggestion> all = kept;
         for (TaskResult& r : out) {
-            if (g == 0 && r.explored.usage() > result.initial.usage()) result.initial = r.explored;
             all.push_back(r.explored);
             all.push_back(r.improved);
             result.dockings += r.dockings;

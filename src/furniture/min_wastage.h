@@ -29,7 +29,7 @@ struct Suggestion {
 
 struct MinWastageResult {
     std::vector<Suggestion> suggestions;  // best first
-    Suggestion initial;                   // the starting design with the best order found
+    Suggestion initial;                   // the starting design with the best order of G x T explorations
     double usage_identity = 0;            // starting design docked in identity order
     long dockings = 0, slides = 0, tasks = 0;
 };
