@@ -22,8 +22,14 @@ int run_nest(const Args& args) {
     app.add_option("--seconds", params.seconds, "time budget in seconds")->capture_default_str();
     app.add_option("--dockings", params.max_dockings, "budget in dockings per search (repeatable; overrides --seconds)");
     app.add_option("--rows", params.rows, "raster rows across the strip (0: chosen per instance)")->capture_default_str();
+    app.add_option("--pixel", params.pixel, "raster scale in instance units (overrides --rows; 0: chosen per instance)");
     app.add_option("--chains", params.chains, "independent searches run in parallel")->capture_default_str();
     app.add_option("--seed", params.seed, "random seed")->capture_default_str();
+    app.add_option("--criterion", params.criterion, "docking ties: 0 E then right edge, 1 right edge first, 2 E of the right height-field")
+        ->capture_default_str();
+    app.add_option("--settle", params.settle, "left/down moves after each drop")->capture_default_str();
+    app.add_option("--temperature", params.temperature, "annealing temperature (relative length; 0: descent only)")
+        ->capture_default_str();
     app.add_option("--report", report, "figures: length, density, dockings, seconds");
     std::vector<std::string> rev(args.rbegin(), args.rend());
     try {

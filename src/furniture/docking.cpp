@@ -24,9 +24,11 @@ struct Candidate {
     long e = std::numeric_limits<long>::max();
     long tie = 0;
     int orientation = -1, x = 0, y = 0;
+    bool left_first = false;
     bool better_than(const Candidate& o) const {
         if (w < o.w - 1e-12) return true;
         if (w > o.w + 1e-12) return false;
+        if (left_first && tie != o.tie) return tie < o.tie;
         if (e != o.e) return e < o.e;
         return tie < o.tie;
     }
@@ -42,10 +44,17 @@ struct BoardState {
 
 // The enclosed area E of 2.2.3.2 for the part at (x, y); `right_gain` / `top_gain` >= 0 when
 // already known (rectangles docked against a window maximum: from prefix sums).
-long enclosed_area(const BoardState& s, const RasterPart& p, int x, int y, long right_gain, long top_gain) {
-    if (right_gain < 0) right_gain = right_area_gain(s.hf, p, x, y);
-    if (top_gain < 0) top_gain = top_area_gain(s.hf, p, x, y);
-    return std::max(0L, right_gain - p.pixels) + std::max(0L, top_gain - p.pixels);
+long enclosed_area(const BoardState& s, const RasterPart& p, int x, int y, long right_gain, long top_gain, int sides) {
+    long e = 0;
+    if (sides & 1) {
+        if (right_gain < 0) right_gain = right_area_gain(s.hf, p, x, y);
+        e += std::max(0L, right_gain - p.pixels);
+    }
+    if (sides & 2) {
+        if (top_gain < 0) top_gain = top_area_gain(s.hf, p, x, y);
+        e += std::max(0L, top_gain - p.pixels);
+    }
+    return e;
 }
 
 // One drop location. E only breaks ties of W, so it is computed lazily: for the candidate that
@@ -74,13 +83,14 @@ struct Drop {
         c.w = 1.0 - double(s.pixels + p.pixels) / (bw * bh);
         if (c.w > best.w + 1e-12) return;
         if (prm.prefer_left) c.tie = long(x + p.w) * (s.board.h + 1) + y + p.h;
+        c.left_first = prm.left_before_e;
         const bool tie = c.w >= best.w - 1e-12;
         if (!prm.enclosed_area) {
             c.e = 0;
         } else if (tie) {
             if (best.e == std::numeric_limits<long>::max() && best_part)
-                best.e = enclosed_area(s, *best_part, best.x, best.y, best_right, best_top);
-            c.e = enclosed_area(s, p, x, y, right_gain, top_gain);
+                best.e = enclosed_area(s, *best_part, best.x, best.y, best_right, best_top, prm.e_sides);
+            c.e = enclosed_area(s, p, x, y, right_gain, top_gain, prm.e_sides);
         }
         if (!tie || c.better_than(best)) {
             best = c;

@@ -16,6 +16,8 @@ struct DockingParams {
     int stride = 0;             // every stride-th drop position (plus height-field steps); 0: board/256
     int settle = 0;             // extra alternating left/down moves after docking (fills concavities)
     bool prefer_left = false;   // last tie-breaker: the smallest right edge x + w, then y + h
+    bool left_before_e = false; // with prefer_left: the right edge breaks ties before E
+    int e_sides = 3;            // height-fields counted in E: 1 right, 2 top, 3 both
 };
 
 Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order,

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "furniture/compaction.h"
 #include "furniture/docking.h"
 #include "furniture/orderings.h"
 
@@ -82,20 +83,37 @@ Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
 
 namespace {
 
-int auto_rows(const NestInstance& inst) {
-    // Enough rows that the smallest item spans a dozen pixels, within [120, 240].
+// Raster scale: enough rows that the smallest item spans a dozen pixels, within [120, 240]. When
+// every coordinate is an integer, the pixel is snapped to a unit fraction 1/k (or a whole number
+// of units) so that vertices and axis-parallel edges fall on pixel borders: conservative
+// rasterisation then loses nothing along them.
+double auto_pixel(const NestInstance& inst, int rows) {
+    const double H = inst.strip_height;
+    if (rows > 0) return H / rows;
     double smallest = 1e300;
+    bool integral = true;
     for (const NestItem& it : inst.items) {
         Bounds2 b = bounds(it.shape);
         smallest = std::min(smallest, std::min(b.size().x, b.size().y));
+        for (Vec2 v : it.shape) integral = integral && v.x == std::round(v.x) && v.y == std::round(v.y);
     }
-    int rows = int(std::ceil(12.0 * inst.strip_height / smallest));
-    return std::clamp(rows, 120, 240);
+    const int target = std::clamp(int(std::ceil(12.0 * H / smallest)), 120, 240);
+    if (!integral) return H / target;
+    double best = H / target, best_gap = 1e300;
+    auto offer = [&](double pixel) {
+        const double r = std::floor(H / pixel + 1e-9);
+        if (r < 100 || r > 260) return;
+        if (std::abs(r - target) < best_gap) best = pixel, best_gap = std::abs(r - target);
+    };
+    for (int k = 1; k <= 64; ++k) offer(1.0 / k);
+    for (int m = 2; m <= 100000 && H / m >= 100; ++m) offer(m);
+    return best;
 }
 
 struct Chain {
     std::vector<int> order;
     Layout layout;
+    Layout compacted;  // the shortest compaction of the layouts found best along the way
     long dockings = 0;
 };
 
@@ -104,8 +122,8 @@ struct Chain {
 NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
     Stopwatch sw;
     NestResult result;
-    const int rows = params.rows > 0 ? params.rows : auto_rows(inst);
-    const double pixel = inst.strip_height / rows;
+    const double pixel = params.pixel > 0 ? params.pixel : auto_pixel(inst, params.rows);
+    const int rows = int(std::floor(inst.strip_height / pixel + 1e-9));
     result.pixel = pixel;
     std::vector<PartRasters> kinds;
     for (const NestItem& it : inst.items) kinds.push_back(rasterize_orientations({it.shape}, pixel, it.orientations));
@@ -121,6 +139,7 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             width += m;
         }
     if (parts.empty()) throw InputError("", "the instance has no item to place");
+    if (rows < 8 || rows > 4000) throw InputError("", "the raster scale gives " + std::to_string(rows) + " rows across the strip (8..4000)");
     for (size_t k = 0; k < kinds.size(); ++k) {
         bool fits = false;
         for (const RasterPart& r : kinds[k].orientations) fits = fits || r.h <= rows;
@@ -132,6 +151,9 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     dp.fixed_height = true;
     dp.prefer_left = true;
     dp.stride = 1;
+    dp.settle = params.settle;
+    dp.left_before_e = params.criterion == 1;
+    if (params.criterion == 2) dp.e_sides = 1;
 
 
     // Start from decreasing area (a classic first-fit order), then explore swaps.
@@ -145,15 +167,22 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const double area = inst.item_area();
     tbb::parallel_for(0, chains, [&](int c) {
         Rng rng(derive_seed(params.seed, c));
-        Chain ch;
+        Chain ch;  // the best found
         ch.order = start;
         if (c > 0) shuffle(ch.order, rng);
         ch.layout = dock(parts, ch.order, boards, dp);
         ch.dockings = 1;
+        Chain cur = ch;  // the annealing walk
         const int n = int(parts.size());
+        // Shorter, or as short and more compact (parts further left): a gentler landscape than
+        // the length alone, whose plateaus are wide.
+        auto no_worse = [](const Layout& a, const Layout& b) {
+            double w = a.wastage(), wb = b.wastage();
+            return w < wb - 1e-12 || (w <= wb + 1e-12 && a.profile_area <= b.profile_area);
+        };
         while ((params.max_dockings < 0 || ch.dockings < params.max_dockings) &&
                (params.max_dockings >= 0 || sw.seconds() < params.seconds) && n > 1) {
-            std::vector<int> order = ch.order;
+            std::vector<int> order = cur.order;
             int a = rng.below(n), b = rng.below(n - 1);
             if (b >= a) ++b;
             if (rng.below(2) == 0) {
@@ -165,16 +194,31 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             }
             Layout l = dock(parts, order, boards, dp);
             ++ch.dockings;
-            // Shorter, or as short and more compact (parts further left): a gentler landscape
-            // than the length alone, whose plateaus are wide.
-            double w = l.wastage(), wc = ch.layout.wastage();
-            if (l.ok && (w < wc - 1e-12 || (w <= wc + 1e-12 && l.profile_area <= ch.layout.profile_area))) {
-                ch.order = std::move(order);
-                ch.layout = std::move(l);
+            if (!l.ok) continue;
+            bool take = no_worse(l, cur.layout);
+            if (!take && params.temperature > 0) {
+                const double progress_done = params.max_dockings >= 0 ? double(ch.dockings) / params.max_dockings
+                                                                       : sw.seconds() / params.seconds;
+                const double t = params.temperature * std::max(0.0, 1.0 - progress_done);
+                const double d = double(l.used[0].w - cur.layout.used[0].w) / cur.layout.used[0].w;
+                take = t > 0 && rng.uniform() < std::exp(-std::max(d, 1e-4) / t);
+            }
+            if (!take) continue;
+            cur.order = std::move(order);
+            cur.layout = std::move(l);
+            if (no_worse(cur.layout, ch.layout)) {
+                const bool shorter = cur.layout.used[0].w < ch.layout.used[0].w;
+                ch.order = cur.order;
+                ch.layout = cur.layout;
+                if (params.compact && shorter) {
+                    Layout c = ch.layout;
+                    compact_strip(c, parts, boards[0]);
+                    if (!ch.compacted.ok || c.used[0].w < ch.compacted.used[0].w) ch.compacted = std::move(c);
+                }
                 if (progress) {
                     std::lock_guard<std::mutex> lock(mutex);
-                    double d = area / (ch.layout.used[0].w * pixel * inst.strip_height);
-                    if (d > best_density) best_density = d;
+                    double dens = area / (ch.layout.used[0].w * pixel * inst.strip_height);
+                    if (dens > best_density) best_density = dens;
                     progress(sw.seconds(), best_density);
                 }
             }
@@ -184,7 +228,12 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     int best = 0;
     for (int c = 1; c < chains; ++c)
         if (results[c].layout.wastage() < results[best].layout.wastage() - 1e-12) best = c;
-    const Layout& l = results[best].layout;
+    Layout l = results[best].layout;
+    if (params.compact) {
+        compact_strip(l, parts, boards[0]);
+        for (const Chain& ch : results)
+            if (ch.compacted.ok && ch.compacted.used[0].w < l.used[0].w) l = ch.compacted;
+    }
     double length = 0;
     for (size_t k = 0; k < parts.size(); ++k) {
         const Placement& p = l.parts[k];

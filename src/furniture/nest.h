@@ -47,8 +47,14 @@ struct NestParams {
     double seconds = 60;      // time budget
     long max_dockings = -1;   // budget in dockings per chain (repeatable runs); -1: time only
     int rows = 0;             // raster rows across the strip; 0: chosen per instance
+    double pixel = 0;         // raster scale in instance units (overrides rows); 0: chosen per instance
     std::uint64_t seed = 1;
     int chains = 2;           // independent searches run in parallel
+    int criterion = 0;        // docking ties: 0 E then right edge, 1 right edge then E, 2 right-field E only
+    bool compact = true;      // final compaction: parts re-placed in holes further left
+    int settle = 0;           // alternating left/down moves after each drop (fills concavities)
+    double temperature = 0.01;  // annealing: a move lengthening the strip by a fraction d is taken
+                                // with probability exp(-d / T), T falling linearly to 0; 0: descent only
 };
 
 // Called with (seconds elapsed, best density so far).

@@ -9,11 +9,12 @@ Occupancy::Occupancy(int w, int h)
     : w_(w), h_(h), rw_((w + 63) / 64), cw_((h + 63) / 64), rows_(size_t(h) * rw_, 0), cols_(size_t(w) * cw_, 0) {}
 
 namespace {
-void set_range(std::uint64_t* bits, int a, int b) {  // bits [a, b)
+void set_range(std::uint64_t* bits, int a, int b, bool on = true) {  // bits [a, b)
     for (int k = a >> 6; a < b; ++k) {
         int lo = a & 63, hi = std::min(64, b - (k << 6));
         std::uint64_t m = (hi == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << hi) - 1)) & (~std::uint64_t(0) << lo);
-        bits[k] |= m;
+        if (on) bits[k] |= m;
+        else bits[k] &= ~m;
         a = (k + 1) << 6;
     }
 }
@@ -78,14 +79,17 @@ int Occupancy::decollide(const RasterPart& p, int x, int y, bool horizontal) con
 int Occupancy::decollide_right(const RasterPart& p, int x, int y) const { return decollide(p, x, y, true); }
 int Occupancy::decollide_up(const RasterPart& p, int x, int y) const { return decollide(p, x, y, false); }
 
-void Occupancy::add(const RasterPart& p, int x, int y) {
+void Occupancy::add(const RasterPart& p, int x, int y) { paint(p, x, y, true); }
+void Occupancy::remove(const RasterPart& p, int x, int y) { paint(p, x, y, false); }
+
+void Occupancy::paint(const RasterPart& p, int x, int y, bool on) {
     for (int r = 0; r < p.h; ++r) {
         auto run = p.runs[r];
-        for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&rows_[size_t(y + r) * rw_], x + run[k], x + run[k + 1]);
+        for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&rows_[size_t(y + r) * rw_], x + run[k], x + run[k + 1], on);
     }
     for (int c = 0; c < p.w; ++c) {
         auto run = p.col_runs[c];
-        for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&cols_[size_t(x + c) * cw_], y + run[k], y + run[k + 1]);
+        for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&cols_[size_t(x + c) * cw_], y + run[k], y + run[k + 1], on);
     }
 }
 

@@ -17,6 +17,7 @@ public:
     int height() const { return h_; }
 
     void add(const RasterPart& p, int x, int y);
+    void remove(const RasterPart& p, int x, int y);  // clears the part's pixels (parts never overlap)
     bool collides(const RasterPart& p, int x, int y) const;  // pixels beyond the grid are free
     bool inside(const RasterPart& p, int x, int y) const { return x >= 0 && y >= 0 && x + p.w <= w_ && y + p.h <= h_; }
     // How far the part can move left (down) from (x, y) before touching a pixel or the border.
@@ -36,6 +37,7 @@ private:
     static int first_set(const std::uint64_t* bits, int n, int a, int b);
     static int first_clear(const std::uint64_t* bits, int n, int a);
     int decollide(const RasterPart& p, int x, int y, bool horizontal) const;
+    void paint(const RasterPart& p, int x, int y, bool on);
     int w_ = 0, h_ = 0, rw_ = 0, cw_ = 0;
     std::vector<std::uint64_t> rows_, cols_;
 };

@@ -2,7 +2,11 @@
 // rectangle instances via OR-Datasets): exact validation, rotation semantics, metamorphic check.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "furniture/compaction.h"
 #include "furniture/nest.h"
+#include "furniture/occupancy.h"
 
 using namespace fab;
 using namespace fab::furniture;
@@ -82,4 +86,36 @@ TEST(Nest, JsonRoundTripsAndRejectsGarbage) {
     EXPECT_THROW(parse_nest_instance(Json::parse(R"({"strip_height": -1, "items": []})"), "x.json"), std::exception);
     EXPECT_THROW(parse_nest_instance(Json::parse(R"({"strip_height": 5, "items": [{"id": 0, "shape": {"data": [[0,0],[1,1]]}}]})"), "x.json"),
                  std::exception);
+}
+
+TEST(Compaction, FillsAHoleBehindThePartsAndKeepsThemApart) {
+    // A U-shaped part opening upward is hidden behind a tall bar; a small square docked last at
+    // the far right fits in the U. Compaction must move it there and shorten the strip.
+    Paths u{{{0, 0}, {10, 0}, {10, 10}, {7, 10}, {7, 3}, {3, 3}, {3, 10}, {0, 10}}};
+    std::vector<PartRasters> parts{rasterize_orientations(u, 1.0, {0}),
+                                   rasterize_orientations({rectangle({0, 0}, {3, 10})}, 1.0, {0}),
+                                   rasterize_orientations({rectangle({0, 0}, {4, 4})}, 1.0, {0})};
+    Layout l;
+    l.ok = true;
+    l.parts = {{0, 0, 0, 0}, {0, 0, 10, 0}, {0, 0, 13, 0}};
+    l.used = {{17, 10}};
+    Board board{40, 10};
+    EXPECT_GT(compact_strip(l, parts, board), 0);
+    EXPECT_EQ(l.used[0].w, 13);
+    EXPECT_EQ(l.parts[2].x, 3);  // inside the U: x in [3, 7), y from 3
+    EXPECT_EQ(l.parts[2].y, 3);
+    Occupancy occ(40, 10);
+    for (int i = 0; i < 3; ++i) {
+        const RasterPart& r = parts[i].orientations[l.parts[i].orientation];
+        EXPECT_FALSE(occ.collides(r, l.parts[i].x, l.parts[i].y)) << i;
+        occ.add(r, l.parts[i].x, l.parts[i].y);
+    }
+}
+
+TEST(Nest, IntegerInstancesSnapThePixelToAUnitFraction) {
+    NestInstance inst = read_nest_instance(instance("jakobs1"));
+    NestResult r = nest(inst, quick(50));
+    const double k = 1.0 / r.pixel;
+    EXPECT_NEAR(k, std::round(k), 1e-9);  // 40.004 high: 1/6 unit per pixel, not 40.004 / 240
+    EXPECT_TRUE(validate_nest(inst, r).ok());
 }
