@@ -35,10 +35,13 @@ Spot leftmost_free(const Occupancy& occ, const PartRasters& part, int rows, int 
 
 }  // namespace
 
-int compact_strip(Layout& l, const std::vector<PartRasters>& parts, const Board& board, const CompactionParams& params) {
+int compact_strip(Layout& l, const std::vector<PartRasters>& parts, const Board& board,
+                  const CompactionParams& params) {
     if (!l.ok || l.used.size() != 1) return 0;
     const int n = int(parts.size());
-    auto raster = [&](int i) -> const RasterPart& { return parts[i].orientations[l.parts[i].orientation]; };
+    auto raster = [&](int i) -> const RasterPart& {
+        return parts[i].orientations[l.parts[i].orientation];
+    };
     int width = 0;
     for (int i = 0; i < n; ++i) width = std::max(width, l.parts[i].x + raster(i).w);
     Occupancy occ(width, board.h);
@@ -55,7 +58,8 @@ int compact_strip(Layout& l, const std::vector<PartRasters>& parts, const Board&
             Placement& p = l.parts[i];
             occ.remove(raster(i), p.x, p.y);
             Spot s = leftmost_free(occ, parts[i], board.h, p.x + raster(i).w);
-            if (s.orientation >= 0) p.orientation = s.orientation, p.x = s.x, p.y = s.y, ++moved_now;
+            if (s.orientation >= 0)
+                p.orientation = s.orientation, p.x = s.x, p.y = s.y, ++moved_now;
             occ.add(raster(i), p.x, p.y);
         }
         moved += moved_now;

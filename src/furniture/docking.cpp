@@ -15,7 +15,9 @@ double Layout::wastage() const {
     return box > 0 ? 1.0 - double(part_pixels) / box : 1.0;
 }
 
-double layout_wastage(const Layout& l) { return l.wastage(); }
+double layout_wastage(const Layout& l) {
+    return l.wastage();
+}
 
 namespace {
 
@@ -44,7 +46,8 @@ struct BoardState {
 
 // The enclosed area E of 2.2.3.2 for the part at (x, y); `right_gain` / `top_gain` >= 0 when
 // already known (rectangles docked against a window maximum: from prefix sums).
-long enclosed_area(const BoardState& s, const RasterPart& p, int x, int y, long right_gain, long top_gain, int sides) {
+long enclosed_area(const BoardState& s, const RasterPart& p, int x, int y, long right_gain,
+                   long top_gain, int sides) {
     long e = 0;
     if (sides & 1) {
         if (right_gain < 0) right_gain = right_area_gain(s.hf, p, x, y);
@@ -66,7 +69,8 @@ struct Drop {
     const RasterPart* best_part = nullptr;
     long best_right = -1, best_top = -1;  // known gains of the best candidate (or -1)
 
-    void consider(const RasterPart& p, int o, int x, int y, long right_gain = -1, long top_gain = -1) {
+    void consider(const RasterPart& p, int o, int x, int y, long right_gain = -1,
+                  long top_gain = -1) {
         if (x < 0 || y < 0 || x + p.w > s.board.w || y + p.h > s.board.h) return;
         for (int k = 0; k < prm.settle; ++k) {
             int dx = s.occ.free_left(p, x, y);
@@ -89,7 +93,8 @@ struct Drop {
             c.e = 0;
         } else if (tie) {
             if (best.e == std::numeric_limits<long>::max() && best_part)
-                best.e = enclosed_area(s, *best_part, best.x, best.y, best_right, best_top, prm.e_sides);
+                best.e =
+                    enclosed_area(s, *best_part, best.x, best.y, best_right, best_top, prm.e_sides);
             c.e = enclosed_area(s, p, x, y, right_gain, top_gain, prm.e_sides);
         }
         if (!tie || c.better_than(best)) {
@@ -131,14 +136,16 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
     thread_local std::vector<long> sum_r, sum_t;
     Candidate best;
     Drop drop{s, prm, best};
-    const int stride = prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 256);
+    const int stride =
+        prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 256);
     bool sums = false;
     for (int o = 0; o < int(part.orientations.size()); ++o) {
         const RasterPart& p = part.orientations[o];
         if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;
         if (p.same_as >= 0) continue;  // same drops, same scores: the earlier orientation wins ties
         // Rectangles: docking positions at every drop location from sliding-window maxima of the
-        // height-fields, and the area below the height-field in the drop direction from prefix sums.
+        // height-fields, and the area below the height-field in the drop direction from prefix
+        // sums.
         if (p.full && !sums && prm.enclosed_area && prm.settle == 0) {
             prefix_sums(s.hf.right, sum_r), prefix_sums(s.hf.top, sum_t);
             sums = true;
@@ -149,24 +156,28 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
         int xmax = std::min(s.board.w - p.w, s.used.w);
         if (p.full && xmax >= 0) window_max(s.hf.top, p.w, xmax + 1, wmax_t);
         for (int y = 0; y <= ymax; ++y) {
-            bool step = y > 0 && (s.hf.right[y] != s.hf.right[y - 1] ||
-                                  (y + p.h < s.board.h && s.hf.right[y + p.h] != s.hf.right[y + p.h - 1]));
+            bool step =
+                y > 0 && (s.hf.right[y] != s.hf.right[y - 1] ||
+                          (y + p.h < s.board.h && s.hf.right[y + p.h] != s.hf.right[y + p.h - 1]));
             if (y % stride != 0 && !step && y != ymax) continue;
             if (p.full) {
                 const int x = wmax_r[y];
-                drop.consider(p, o, x, y, sums ? long(p.h) * (x + p.w) - (sum_r[y + p.h] - sum_r[y]) : -1);
+                drop.consider(p, o, x, y,
+                              sums ? long(p.h) * (x + p.w) - (sum_r[y + p.h] - sum_r[y]) : -1);
             } else {
                 drop.consider(p, o, dock_from_right(s.hf, p, y), y);
             }
         }
         // Drops from the top, at each column.
         for (int x = 0; x <= xmax; ++x) {
-            bool step = x > 0 && (s.hf.top[x] != s.hf.top[x - 1] ||
-                                  (x + p.w < s.board.w && s.hf.top[x + p.w] != s.hf.top[x + p.w - 1]));
+            bool step =
+                x > 0 && (s.hf.top[x] != s.hf.top[x - 1] ||
+                          (x + p.w < s.board.w && s.hf.top[x + p.w] != s.hf.top[x + p.w - 1]));
             if (x % stride != 0 && !step && x != xmax) continue;
             if (p.full) {
                 const int y = wmax_t[x];
-                drop.consider(p, o, x, y, -1, sums ? long(p.w) * (y + p.h) - (sum_t[x + p.w] - sum_t[x]) : -1);
+                drop.consider(p, o, x, y, -1,
+                              sums ? long(p.w) * (y + p.h) - (sum_t[x + p.w] - sum_t[x]) : -1);
             } else {
                 drop.consider(p, o, x, dock_from_top(s.hf, p, x));
             }

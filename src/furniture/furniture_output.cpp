@@ -9,15 +9,16 @@
 #include "core/error.h"
 #include "core/mesh_io.h"
 #include "furniture/docking.h"
-#include "furniture/orderings.h"
 #include "furniture/model_export.h"
+#include "furniture/orderings.h"
 #include "furniture/slide.h"
 
 namespace fab::furniture {
 
 std::vector<Board> to_pixels(const std::vector<BoardMm>& boards, double pixel) {
     std::vector<Board> b;
-    for (const BoardMm& m : boards) b.push_back({int(std::floor(m.w / pixel + 1e-9)), int(std::floor(m.h / pixel + 1e-9))});
+    for (const BoardMm& m : boards)
+        b.push_back({int(std::floor(m.w / pixel + 1e-9)), int(std::floor(m.h / pixel + 1e-9))});
     return b;
 }
 
@@ -28,10 +29,12 @@ void check_parts_fit(const Design& d, const std::vector<BoardMm>& boards, double
     for (size_t i = 0; i < g.size(); ++i) {
         RasterPart r = rasterize_part(g[i].outline, pixel, 0);
         bool fits = false;
-        for (const Board& b : px) fits = fits || (r.w <= b.w && r.h <= b.h) || (r.h <= b.w && r.w <= b.h);
+        for (const Board& b : px)
+            fits = fits || (r.w <= b.w && r.h <= b.h) || (r.h <= b.w && r.w <= b.h);
         if (!fits) {
             char buf[160];
-            std::snprintf(buf, sizeof buf, "part '%s' (%.1f x %.1f mm) fits on no board in any orientation",
+            std::snprintf(buf, sizeof buf,
+                          "part '%s' (%.1f x %.1f mm) fits on no board in any orientation",
                           d.parts[i].name.c_str(), g[i].box.size().x, g[i].box.size().y);
             throw InputError(d.file, buf);
         }
@@ -55,7 +58,8 @@ double exact_usage(const std::vector<PlacedPart>& placed, int boards) {
 
 }  // namespace
 
-FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const Suggestion& s, const OutputOptions& o) {
+FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const Suggestion& s,
+                     const OutputOptions& o) {
     FinalPlan fp;
     DesignModel model(d);
     fp.geometry = model.evaluate(s.x);
@@ -83,21 +87,25 @@ FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const 
         fp.layout = explore_orderings(rasters, s.order, px, ep.docking, {}, rng).layout;
     }
     if (!fp.layout.ok)
-        throw InputError(d.file, "the parts with their joints no longer fit on the boards (try --joints none or another --board)");
+        throw InputError(d.file,
+                         "the parts with their joints no longer fit on the boards (try --joints "
+                         "none or another --board)");
     fp.placed = place_parts(names, outlines, rasters, fp.layout, o.pixel);
     for (size_t i = 0; i < fp.placed.size(); ++i) {
         const Placement& p = fp.layout.parts[i];
         const RasterPart& r = rasters[i].orientations[p.orientation];
         Paths marks = fp.joints.marks[i];
         if (!marks.empty())
-            fp.placed[i].marks = translate(rotate(marks, deg2rad(r.rotation_deg)), placement_translation(r, o.pixel, p.x, p.y));
+            fp.placed[i].marks = translate(rotate(marks, deg2rad(r.rotation_deg)),
+                                           placement_translation(r, o.pixel, p.x, p.y));
     }
     fp.usage = exact_usage(fp.placed, int(boards.size()));
     return fp;
 }
 
-Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, const MinWastageResult& r,
-                       const std::string& outdir, const OutputOptions& o) {
+Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
+                       const MinWastageResult& r, const std::string& outdir,
+                       const OutputOptions& o) {
     Json rep;
     rep["design"] = d.name;
     rep["parts"] = d.parts.size();
@@ -128,7 +136,9 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
         bool all = true;
         std::vector<ConstraintValue> cv = model.constraints(s.x);
         for (size_t c = 0; c < cv.size(); ++c) {
-            cons.push_back({{"constraint", d.constraints[c].text}, {"lhs_minus_rhs", cv[c].g}, {"satisfied", cv[c].satisfied()}});
+            cons.push_back({{"constraint", d.constraints[c].text},
+                            {"lhs_minus_rhs", cv[c].g},
+                            {"satisfied", cv[c].satisfied()}});
             all = all && cv[c].satisfied();
         }
         dj["constraints"] = cons;
@@ -140,9 +150,11 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
         write_file_atomic(outdir + "/cut_" + tag + ".svg", cutting_svg(fp.placed, boards, po));
         write_file_atomic(outdir + "/cut_" + tag + ".dxf", cutting_dxf(fp.placed, boards, po));
         write_obj(outdir + "/model_" + tag + ".obj", assembled_mesh(fp.geometry, d.thickness));
-        write_png(outdir + "/preview_" + tag + ".png", preview_image(fp.geometry, d.thickness, fp.placed, boards));
+        write_png(outdir + "/preview_" + tag + ".png",
+                  preview_image(fp.geometry, d.thickness, fp.placed, boards));
         Json parts = Json::array();
-        for (const PlacedPart& p : fp.placed) parts.push_back({{"name", p.name}, {"board", p.board}, {"area_mm2", area(p.outline)}});
+        for (const PlacedPart& p : fp.placed)
+            parts.push_back({{"name", p.name}, {"board", p.board}, {"area_mm2", area(p.outline)}});
         entries[k] = {{"suggestion", k + 1},
                       {"parameters", params},
                       {"usage", s.usage()},

@@ -28,7 +28,8 @@ std::vector<Suggestion> keep_bests(std::vector<Suggestion> all, int k) {
     for (Suggestion& s : all) {
         if (int(kept.size()) >= k) break;
         bool same = false;
-        for (const Suggestion& t : kept) same = same || (t.x == s.x && std::abs(t.usage() - s.usage()) < 1e-12);
+        for (const Suggestion& t : kept)
+            same = same || (t.x == s.x && std::abs(t.usage() - s.usage()) < 1e-12);
         if (!same && s.layout.ok) kept.push_back(std::move(s));
     }
     return kept;
@@ -36,8 +37,8 @@ std::vector<Suggestion> keep_bests(std::vector<Suggestion> all, int k) {
 
 }  // namespace
 
-MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boards, const MinWastageParams& params,
-                             const MinWastageProgress& progress) {
+MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boards,
+                             const MinWastageParams& params, const MinWastageProgress& progress) {
     MinWastageResult result;
     const ExplorationParams& ep = params.exploration;
     std::vector<Suggestion> kept;
@@ -53,7 +54,8 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
     long planned = 0, done = 0;
     {
         long n = 1;
-        for (int g = 0; g < params.rounds; ++g) planned += n * T, n = std::min<long>(params.keep, n * T + n);
+        for (int g = 0; g < params.rounds; ++g)
+            planned += n * T, n = std::min<long>(params.keep, n * T + n);
     }
     // The honest baseline: the starting design itself given the same packing effort as any one
     // suggestion's lineage (G rounds of T ExploreOrderings each), so that "usage before" and
@@ -65,7 +67,8 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
             DesignModel model(design);
             Explorer ex(model, boards, ep, identity_order(int(design.parts.size())),
                         Rng(derive_seed(params.seed, 0x5eed0000u + std::uint64_t(b))));
-            base[b] = explore_orderings(ex.rasters(model.initial()), ex.order, boards, ep.docking, {}, ex.rng);
+            base[b] = explore_orderings(ex.rasters(model.initial()), ex.order, boards, ep.docking,
+                                        {}, ex.rng);
         });
         for (OrderedLayout& o : base)
             if (o.layout.ok && o.layout.wastage() < result.initial.layout.wastage() - 1e-12)
@@ -82,11 +85,13 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
             DesignModel model(design);
             Rng rng(derive_seed(params.seed, std::uint64_t(g) * 100003u + std::uint64_t(task)));
             Explorer ex(model, boards, ep, from.order, rng);
-            OrderedLayout o = explore_orderings(ex.rasters(from.x), from.order, boards, ep.docking, {}, ex.rng);
+            OrderedLayout o =
+                explore_orderings(ex.rasters(from.x), from.order, boards, ep.docking, {}, ex.rng);
             ex.order = o.order;
             TaskResult& r = out[task];
             r.explored = {from.x, o.order, o.layout};
-            if (o.layout.wastage() > from.layout.wastage() && from.order == o.order) r.explored = from;
+            if (o.layout.wastage() > from.layout.wastage() && from.order == o.order)
+                r.explored = from;
             DesignState start{from.x, o.layout};
             DesignState best = improve_design(ex, start);
             r.improved = {best.x, ex.order, best.layout};

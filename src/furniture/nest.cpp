@@ -23,7 +23,8 @@ double NestInstance::item_area() const {
 
 NestInstance parse_nest_instance(const Json& j, const std::string& file) {
     NestInstance inst;
-    if (!j.is_object()) throw InputError(file, "expected a JSON object with 'strip_height' and 'items'");
+    if (!j.is_object())
+        throw InputError(file, "expected a JSON object with 'strip_height' and 'items'");
     inst.name = j.value("name", std::string{});
     inst.strip_height = get_number(j, "strip_height", "", file);
     if (!(inst.strip_height > 0)) throw InputError(file, "'strip_height' must be positive");
@@ -38,17 +39,21 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
         if (it.demand < 0 || it.demand > 100000) throw InputError(file, where + ": bad 'demand'");
         if (ji.contains("allowed_orientations")) {
             if (!ji["allowed_orientations"].is_array())
-                throw InputError(file, where + ".allowed_orientations: expected an array of degrees");
+                throw InputError(file,
+                                 where + ".allowed_orientations: expected an array of degrees");
             for (const Json& o : ji["allowed_orientations"]) {
-                if (!o.is_number()) throw InputError(file, where + ".allowed_orientations: expected numbers");
+                if (!o.is_number())
+                    throw InputError(file, where + ".allowed_orientations: expected numbers");
                 it.orientations.push_back(o.get<double>());
             }
         }
         if (it.orientations.empty()) it.orientations = {0.0};
-        const Json* data = ji.contains("shape") && ji["shape"].is_object() && ji["shape"].contains("data")
-                               ? &ji["shape"]["data"]
-                               : nullptr;
-        if (!data || !data->is_array()) throw InputError(file, where + ".shape.data: expected a polygon");
+        const Json* data =
+            ji.contains("shape") && ji["shape"].is_object() && ji["shape"].contains("data")
+                ? &ji["shape"]["data"]
+                : nullptr;
+        if (!data || !data->is_array())
+            throw InputError(file, where + ".shape.data: expected a polygon");
         for (const Json& p : *data) {
             if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
                 throw InputError(file, where + ".shape.data: expected [x, y] pairs");
@@ -63,7 +68,9 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
     return inst;
 }
 
-NestInstance read_nest_instance(const std::string& path) { return parse_nest_instance(read_json_file(path), path); }
+NestInstance read_nest_instance(const std::string& path) {
+    return parse_nest_instance(read_json_file(path), path);
+}
 
 Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
     for (const NestItem& it : inst.items)
@@ -75,7 +82,8 @@ Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
                 c = q == 0 ? 1 : q == 2 ? -1 : 0;
                 s = q == 1 ? 1 : q == 3 ? -1 : 0;
             }
-            for (Vec2 v : it.shape) r.push_back(Vec2{c * v.x - s * v.y, s * v.x + c * v.y} + p.translation);
+            for (Vec2 v : it.shape)
+                r.push_back(Vec2{c * v.x - s * v.y, s * v.x + c * v.y} + p.translation);
             return r;
         }
     return {};
@@ -95,7 +103,8 @@ double auto_pixel(const NestInstance& inst, int rows) {
     for (const NestItem& it : inst.items) {
         Bounds2 b = bounds(it.shape);
         smallest = std::min(smallest, std::min(b.size().x, b.size().y));
-        for (Vec2 v : it.shape) integral = integral && v.x == std::round(v.x) && v.y == std::round(v.y);
+        for (Vec2 v : it.shape)
+            integral = integral && v.x == std::round(v.x) && v.y == std::round(v.y);
     }
     const int target = std::clamp(int(std::ceil(12.0 * H / smallest)), 120, 240);
     if (!integral) return H / target;
@@ -126,7 +135,8 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const int rows = int(std::floor(inst.strip_height / pixel + 1e-9));
     result.pixel = pixel;
     std::vector<PartRasters> kinds;
-    for (const NestItem& it : inst.items) kinds.push_back(rasterize_orientations({it.shape}, pixel, it.orientations));
+    for (const NestItem& it : inst.items)
+        kinds.push_back(rasterize_orientations({it.shape}, pixel, it.orientations));
     std::vector<PartRasters> parts;
     std::vector<int> kind_of;
     long width = 0;
@@ -139,12 +149,15 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             width += m;
         }
     if (parts.empty()) throw InputError("", "the instance has no item to place");
-    if (rows < 8 || rows > 4000) throw InputError("", "the raster scale gives " + std::to_string(rows) + " rows across the strip (8..4000)");
+    if (rows < 8 || rows > 4000)
+        throw InputError("", "the raster scale gives " + std::to_string(rows) +
+                                 " rows across the strip (8..4000)");
     for (size_t k = 0; k < kinds.size(); ++k) {
         bool fits = false;
         for (const RasterPart& r : kinds[k].orientations) fits = fits || r.h <= rows;
         if (!fits)
-            throw InputError("", "item " + std::to_string(inst.items[k].id) + " is taller than the strip in every allowed orientation");
+            throw InputError("", "item " + std::to_string(inst.items[k].id) +
+                                     " is taller than the strip in every allowed orientation");
     }
     std::vector<Board> boards{{int(width) + 1, rows}};
     DockingParams dp;
@@ -155,10 +168,10 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     dp.left_before_e = params.criterion == 1;
     if (params.criterion == 2) dp.e_sides = 1;
 
-
     // Start from decreasing area (a classic first-fit order), then explore swaps.
     std::vector<int> start = identity_order(int(parts.size()));
-    std::stable_sort(start.begin(), start.end(), [&](int a, int b) { return parts[a].area > parts[b].area; });
+    std::stable_sort(start.begin(), start.end(),
+                     [&](int a, int b) { return parts[a].area > parts[b].area; });
 
     const int chains = std::max(1, params.chains);
     std::vector<Chain> results(chains);
@@ -197,8 +210,9 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             if (!l.ok) continue;
             bool take = no_worse(l, cur.layout);
             if (!take && params.temperature > 0) {
-                const double progress_done = params.max_dockings >= 0 ? double(ch.dockings) / params.max_dockings
-                                                                       : sw.seconds() / params.seconds;
+                const double progress_done = params.max_dockings >= 0
+                                                 ? double(ch.dockings) / params.max_dockings
+                                                 : sw.seconds() / params.seconds;
                 const double t = params.temperature * std::max(0.0, 1.0 - progress_done);
                 const double d = double(l.used[0].w - cur.layout.used[0].w) / cur.layout.used[0].w;
                 take = t > 0 && rng.uniform() < std::exp(-std::max(d, 1e-4) / t);
@@ -213,7 +227,8 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
                 if (params.compact && shorter) {
                     Layout c = ch.layout;
                     compact_strip(c, parts, boards[0]);
-                    if (!ch.compacted.ok || c.used[0].w < ch.compacted.used[0].w) ch.compacted = std::move(c);
+                    if (!ch.compacted.ok || c.used[0].w < ch.compacted.used[0].w)
+                        ch.compacted = std::move(c);
                 }
                 if (progress) {
                     std::lock_guard<std::mutex> lock(mutex);
@@ -273,7 +288,8 @@ NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double to
         shapes.push_back(placed_shape(inst, p));
         Bounds2 b = bounds(shapes.back());
         boxes.push_back(b);
-        if (b.min.x < -eps || b.min.y < -eps || b.max.x > r.length + eps || b.max.y > inst.strip_height + eps)
+        if (b.min.x < -eps || b.min.y < -eps || b.max.x > r.length + eps ||
+            b.max.y > inst.strip_height + eps)
             ++check.outside;
     }
     for (const NestItem& it : inst.items) {
@@ -289,7 +305,8 @@ NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double to
                 continue;
             double overlap = std::abs(area(intersection({shapes[a]}, {shapes[b]})));
             check.max_overlap_area = std::max(check.max_overlap_area, overlap);
-            if (overlap > tol * std::min(std::abs(signed_area(shapes[a])), std::abs(signed_area(shapes[b]))))
+            if (overlap >
+                tol * std::min(std::abs(signed_area(shapes[a])), std::abs(signed_area(shapes[b]))))
                 ++check.overlapping_pairs;
         }
     return check;
@@ -301,7 +318,9 @@ Json nest_to_json(const NestResult& r) {
     j["density"] = r.density;
     Json arr = Json::array();
     for (const NestPlacement& p : r.placements)
-        arr.push_back({{"item", p.item}, {"rotation", p.rotation}, {"translation", {p.translation.x, p.translation.y}}});
+        arr.push_back({{"item", p.item},
+                       {"rotation", p.rotation},
+                       {"translation", {p.translation.x, p.translation.y}}});
     j["placements"] = arr;
     return j;
 }
@@ -310,14 +329,16 @@ NestResult nest_from_json(const Json& j, const NestInstance& inst, const std::st
     NestResult r;
     r.length = get_number(j, "length", "", file);
     r.density = get_number_or(j, "density", 0, "", file);
-    if (!j.contains("placements") || !j["placements"].is_array()) throw InputError(file, "'placements' must be an array");
+    if (!j.contains("placements") || !j["placements"].is_array())
+        throw InputError(file, "'placements' must be an array");
     int k = 0;
     for (const Json& p : j["placements"]) {
         std::string where = "placements[" + std::to_string(k++) + "]";
         NestPlacement np;
         np.item = int(get_number(p, "item", where, file));
         np.rotation = get_number(p, "rotation", where, file);
-        if (!p.contains("translation") || !p["translation"].is_array() || p["translation"].size() != 2)
+        if (!p.contains("translation") || !p["translation"].is_array() ||
+            p["translation"].size() != 2)
             throw InputError(file, where + ".translation: expected [x, y]");
         np.translation = {p["translation"][0].get<double>(), p["translation"][1].get<double>()};
         r.placements.push_back(np);
@@ -332,13 +353,15 @@ std::string nest_svg(const NestInstance& inst, const NestResult& r) {
     char buf[256];
     std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     std::snprintf(buf, sizeof buf,
-                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.1f\" height=\"%.1f\" viewBox=\"0 0 %.6g %.6g\">\n",
+                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.1f\" height=\"%.1f\" "
+                  "viewBox=\"0 0 %.6g %.6g\">\n",
                   L * scale, H * scale, L, H);
     s += buf;
     std::snprintf(buf, sizeof buf, "<g transform=\"translate(0 %.6g) scale(1 -1)\">\n", H);
     s += buf;
     std::snprintf(buf, sizeof buf,
-                  "<rect x=\"0\" y=\"0\" width=\"%.6g\" height=\"%.6g\" fill=\"#f4f4f4\" stroke=\"#000\" stroke-width=\"%.4g\"/>\n",
+                  "<rect x=\"0\" y=\"0\" width=\"%.6g\" height=\"%.6g\" fill=\"#f4f4f4\" "
+                  "stroke=\"#000\" stroke-width=\"%.4g\"/>\n",
                   L, H, H / 400);
     s += buf;
     for (const NestPlacement& p : r.placements) {
@@ -349,8 +372,10 @@ std::string nest_svg(const NestInstance& inst, const NestResult& r) {
             d += buf;
         }
         int hue = (p.item * 67) % 360;
-        std::snprintf(buf, sizeof buf, "<path d=\"%sZ\" fill=\"hsl(%d,60%%,70%%)\" stroke=\"#333\" stroke-width=\"%.4g\"/>\n",
-                      d.c_str(), hue, H / 800);
+        std::snprintf(
+            buf, sizeof buf,
+            "<path d=\"%sZ\" fill=\"hsl(%d,60%%,70%%)\" stroke=\"#333\" stroke-width=\"%.4g\"/>\n",
+            d.c_str(), hue, H / 800);
         s += buf;
     }
     s += "</g>\n</svg>\n";

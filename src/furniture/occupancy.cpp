@@ -6,15 +6,23 @@
 namespace fab::furniture {
 
 Occupancy::Occupancy(int w, int h)
-    : w_(w), h_(h), rw_((w + 63) / 64), cw_((h + 63) / 64), rows_(size_t(h) * rw_, 0), cols_(size_t(w) * cw_, 0) {}
+    : w_(w),
+      h_(h),
+      rw_((w + 63) / 64),
+      cw_((h + 63) / 64),
+      rows_(size_t(h) * rw_, 0),
+      cols_(size_t(w) * cw_, 0) {}
 
 namespace {
 void set_range(std::uint64_t* bits, int a, int b, bool on = true) {  // bits [a, b)
     for (int k = a >> 6; a < b; ++k) {
         int lo = a & 63, hi = std::min(64, b - (k << 6));
-        std::uint64_t m = (hi == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << hi) - 1)) & (~std::uint64_t(0) << lo);
-        if (on) bits[k] |= m;
-        else bits[k] &= ~m;
+        std::uint64_t m = (hi == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << hi) - 1)) &
+                          (~std::uint64_t(0) << lo);
+        if (on)
+            bits[k] |= m;
+        else
+            bits[k] &= ~m;
         a = (k + 1) << 6;
     }
 }
@@ -60,7 +68,8 @@ int Occupancy::decollide(const RasterPart& p, int x, int y, bool horizontal) con
         for (int l = 0; l < lines.size(); ++l) {
             int line = base_line + l;
             if (line >= n_lines) break;
-            const std::uint64_t* bits = horizontal ? &rows_[size_t(line) * rw_] : &cols_[size_t(line) * cw_];
+            const std::uint64_t* bits =
+                horizontal ? &rows_[size_t(line) * rw_] : &cols_[size_t(line) * cw_];
             auto run = lines[l];
             for (size_t k = 0; k + 1 < run.size(); k += 2) {
                 int hit = first_set(bits, len, shift + run[k], shift + run[k + 1]);
@@ -76,20 +85,30 @@ int Occupancy::decollide(const RasterPart& p, int x, int y, bool horizontal) con
     return d;
 }
 
-int Occupancy::decollide_right(const RasterPart& p, int x, int y) const { return decollide(p, x, y, true); }
-int Occupancy::decollide_up(const RasterPart& p, int x, int y) const { return decollide(p, x, y, false); }
+int Occupancy::decollide_right(const RasterPart& p, int x, int y) const {
+    return decollide(p, x, y, true);
+}
+int Occupancy::decollide_up(const RasterPart& p, int x, int y) const {
+    return decollide(p, x, y, false);
+}
 
-void Occupancy::add(const RasterPart& p, int x, int y) { paint(p, x, y, true); }
-void Occupancy::remove(const RasterPart& p, int x, int y) { paint(p, x, y, false); }
+void Occupancy::add(const RasterPart& p, int x, int y) {
+    paint(p, x, y, true);
+}
+void Occupancy::remove(const RasterPart& p, int x, int y) {
+    paint(p, x, y, false);
+}
 
 void Occupancy::paint(const RasterPart& p, int x, int y, bool on) {
     for (int r = 0; r < p.h; ++r) {
         auto run = p.runs[r];
-        for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&rows_[size_t(y + r) * rw_], x + run[k], x + run[k + 1], on);
+        for (size_t k = 0; k + 1 < run.size(); k += 2)
+            set_range(&rows_[size_t(y + r) * rw_], x + run[k], x + run[k + 1], on);
     }
     for (int c = 0; c < p.w; ++c) {
         auto run = p.col_runs[c];
-        for (size_t k = 0; k + 1 < run.size(); k += 2) set_range(&cols_[size_t(x + c) * cw_], y + run[k], y + run[k + 1], on);
+        for (size_t k = 0; k + 1 < run.size(); k += 2)
+            set_range(&cols_[size_t(x + c) * cw_], y + run[k], y + run[k + 1], on);
     }
 }
 
@@ -140,7 +159,8 @@ int Occupancy::free_left(const RasterPart& p, int x, int y) const {
     int d = x;
     for (int r = 0; r < p.h && d > 0; ++r) {
         auto run = p.runs[r];
-        for (size_t k = 0; k + 1 < run.size(); k += 2) d = std::min(d, x + run[k] - prev_in_row(y + r, x + run[k]) - 1);
+        for (size_t k = 0; k + 1 < run.size(); k += 2)
+            d = std::min(d, x + run[k] - prev_in_row(y + r, x + run[k]) - 1);
     }
     return std::max(d, 0);
 }
@@ -149,7 +169,8 @@ int Occupancy::free_down(const RasterPart& p, int x, int y) const {
     int d = y;
     for (int c = 0; c < p.w && d > 0; ++c) {
         auto run = p.col_runs[c];
-        for (size_t k = 0; k + 1 < run.size(); k += 2) d = std::min(d, y + run[k] - prev_in_col(x + c, y + run[k]) - 1);
+        for (size_t k = 0; k + 1 < run.size(); k += 2)
+            d = std::min(d, y + run[k] - prev_in_col(x + c, y + run[k]) - 1);
     }
     return std::max(d, 0);
 }

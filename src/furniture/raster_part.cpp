@@ -44,7 +44,8 @@ RunLines scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines, b
             edges.push_back({a, b, dir});
         }
     std::sort(vertex_y.begin(), vertex_y.end());
-    std::sort(edges.begin(), edges.end(), [](const Edge& p, const Edge& q) { return p.a.y < q.a.y; });
+    std::sort(edges.begin(), edges.end(),
+              [](const Edge& p, const Edge& q) { return p.a.y < q.a.y; });
     std::vector<const Edge*> active;
     std::vector<std::pair<double, double>> spans;
     std::vector<std::pair<double, int>> xs;
@@ -53,15 +54,18 @@ RunLines scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines, b
         xs.clear();
         for (const Edge* e : active)
             if (y >= e->a.y && y < e->b.y)
-                xs.push_back({e->a.x + (y - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y), e->dir});
+                xs.push_back(
+                    {e->a.x + (y - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y), e->dir});
         std::sort(xs.begin(), xs.end());
         int winding = 0;
         double start = 0;
         for (auto [x, d] : xs) {
             int before = winding;
             winding += d;
-            if (before == 0 && winding != 0) start = x;
-            else if (before != 0 && winding == 0 && x > start) spans.push_back({start, x});
+            if (before == 0 && winding != 0)
+                start = x;
+            else if (before != 0 && winding == 0 && x > start)
+                spans.push_back({start, x});
         }
     };
     RunLines runs;
@@ -78,7 +82,8 @@ RunLines scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines, b
         spans.clear();
         section(y0 + kEps);
         section(y1 - kEps);
-        for (auto it = std::upper_bound(vertex_y.begin(), vertex_y.end(), y0); it != vertex_y.end() && *it < y1; ++it) {
+        for (auto it = std::upper_bound(vertex_y.begin(), vertex_y.end(), y0);
+             it != vertex_y.end() && *it < y1; ++it) {
             if (*it - kEps > y0) section(*it - kEps);
             if (*it + kEps < y1) section(*it + kEps);
         }
@@ -97,8 +102,10 @@ RunLines scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines, b
         std::sort(px.begin(), px.end());
         const int line_start = runs.start.back();
         for (auto [i0, i1] : px) {
-            if (int(runs.v.size()) > line_start && i0 <= runs.v.back()) runs.v.back() = std::max(runs.v.back(), i1);
-            else runs.v.push_back(i0), runs.v.push_back(i1);
+            if (int(runs.v.size()) > line_start && i0 <= runs.v.back())
+                runs.v.back() = std::max(runs.v.back(), i1);
+            else
+                runs.v.push_back(i0), runs.v.push_back(i1);
         }
         runs.end_line();
     }
@@ -148,9 +155,11 @@ void fill_profiles(RasterPart& part) {
     part.left_far = part.left, part.right_far = part.right;
     part.bottom_far = part.bottom, part.top_far = part.top;
     for (int j = 0; j < part.h; ++j)
-        if (part.runs[j].empty()) part.left_far[j] = RasterPart::kFar, part.right_far[j] = -RasterPart::kFar;
+        if (part.runs[j].empty())
+            part.left_far[j] = RasterPart::kFar, part.right_far[j] = -RasterPart::kFar;
     for (int i = 0; i < part.w; ++i)
-        if (part.col_runs[i].empty()) part.bottom_far[i] = RasterPart::kFar, part.top_far[i] = -RasterPart::kFar;
+        if (part.col_runs[i].empty())
+            part.bottom_far[i] = RasterPart::kFar, part.top_far[i] = -RasterPart::kFar;
 }
 
 }  // namespace
@@ -164,7 +173,8 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
             for (Vec2& p : ring) p = {std::round(p.x * 1e9) / 1e9, std::round(p.y * 1e9) / 1e9};
     Bounds2 b = bounds(rotated);
     if (b.empty()) return part;
-    Vec2 origin{std::floor(b.min.x / pixel) * pixel - pixel, std::floor(b.min.y / pixel) * pixel - pixel};
+    Vec2 origin{std::floor(b.min.x / pixel) * pixel - pixel,
+                std::floor(b.min.y / pixel) * pixel - pixel};
     Bounds2 box;
     if (axis_rectangle(rotated, box)) {
         const Vec2 lo = (box.min - origin) / pixel, hi = (box.max - origin) / pixel;
@@ -174,9 +184,11 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
             part.w = x1 - x0, part.h = y1 - y0;
             part.offset = {origin.x + x0 * pixel, origin.y + y0 * pixel};
             part.runs.v.reserve(2 * part.h);
-            for (int j = 0; j < part.h; ++j) part.runs.v.push_back(0), part.runs.v.push_back(part.w), part.runs.end_line();
+            for (int j = 0; j < part.h; ++j)
+                part.runs.v.push_back(0), part.runs.v.push_back(part.w), part.runs.end_line();
             for (int i = 0; i < part.w; ++i)
-                part.col_runs.v.push_back(0), part.col_runs.v.push_back(part.h), part.col_runs.end_line();
+                part.col_runs.v.push_back(0), part.col_runs.v.push_back(part.h),
+                    part.col_runs.end_line();
             fill_profiles(part);
             return part;
         }

@@ -34,10 +34,10 @@ struct RasterPart {
     // loops need no test and vectorise.
     std::vector<int> left_far, right_far, bottom_far, top_far;
     static constexpr int kFar = 1 << 29;
-    double rotation_deg = 0;       // rotation applied to the outline (CCW about origin)
-    bool full = false;             // every pixel of the w x h box is set (a rectangle)
-    Vec2 offset;                   // outline coords (after rotation) of pixel (0,0)'s corner
-    int same_as = -1;              // an earlier orientation with the very same bitmap (docking skips it)
+    double rotation_deg = 0;  // rotation applied to the outline (CCW about origin)
+    bool full = false;        // every pixel of the w x h box is set (a rectangle)
+    Vec2 offset;              // outline coords (after rotation) of pixel (0,0)'s corner
+    int same_as = -1;         // an earlier orientation with the very same bitmap (docking skips it)
     bool at(int x, int y) const;
 };
 

@@ -1,7 +1,8 @@
 // Docking (Algorithm 8), height-fields and ExploreOrderings on rectangle sets.
+#include "furniture/docking.h"
+
 #include <gtest/gtest.h>
 
-#include "furniture/docking.h"
 #include "furniture/heightfield.h"
 #include "furniture/occupancy.h"
 #include "furniture/orderings.h"
@@ -18,7 +19,8 @@ PartRasters rect_part(double w, double h, double pixel = 1.0) {
 bool overlap(const Layout& l, const std::vector<PartRasters>& parts, size_t a, size_t b) {
     const Placement &pa = l.parts[a], &pb = l.parts[b];
     if (pa.board != pb.board) return false;
-    const RasterPart &ra = parts[a].orientations[pa.orientation], &rb = parts[b].orientations[pb.orientation];
+    const RasterPart &ra = parts[a].orientations[pa.orientation],
+                     &rb = parts[b].orientations[pb.orientation];
     for (int y = 0; y < ra.h; ++y)
         for (int x = 0; x < ra.w; ++x)
             if (ra.at(x, y) && rb.at(pa.x + x - pb.x, pa.y + y - pb.y)) return true;
@@ -68,7 +70,8 @@ TEST(Docking, PlacesRectanglesWithoutOverlapInsideTheBoard) {
         EXPECT_GE(l.parts[a].y, 0);
         EXPECT_LE(l.parts[a].x + r.w, l.used[0].w);
         EXPECT_LE(l.parts[a].y + r.h, l.used[0].h);
-        for (size_t b = a + 1; b < parts.size(); ++b) EXPECT_FALSE(overlap(l, parts, a, b)) << a << " " << b;
+        for (size_t b = a + 1; b < parts.size(); ++b)
+            EXPECT_FALSE(overlap(l, parts, a, b)) << a << " " << b;
     }
 }
 
@@ -76,7 +79,8 @@ TEST(Docking, HeightFieldDropMatchesMovingTheBitmap) {
     // Dropping from the right stops where moving the part left pixel by pixel first collides.
     Rng rng(11);
     std::vector<PartRasters> parts;
-    for (int i = 0; i < 10; ++i) parts.push_back(rasterize_orientations({circle({0, 0}, 4 + rng.below(8), 20)}, 1.0, {0}));
+    for (int i = 0; i < 10; ++i)
+        parts.push_back(rasterize_orientations({circle({0, 0}, 4 + rng.below(8), 20)}, 1.0, {0}));
     Layout l = dock(parts, identity_order(10), {{120, 60}});
     ASSERT_TRUE(l.ok);
     HeightFields hf(120, 60);
@@ -91,7 +95,8 @@ TEST(Docking, HeightFieldDropMatchesMovingTheBitmap) {
         int x = 120 - probe.w;
         while (x > 0 && !occ.collides(probe, x - 1, y)) --x;
         bool blocked_from_right = false;
-        for (int xx = x; xx <= 120 - probe.w; ++xx) blocked_from_right = blocked_from_right || occ.collides(probe, xx, y);
+        for (int xx = x; xx <= 120 - probe.w; ++xx)
+            blocked_from_right = blocked_from_right || occ.collides(probe, xx, y);
         if (!blocked_from_right) {
             EXPECT_EQ(dock_from_right(hf, probe, y), x) << "row " << y;
         }
@@ -100,9 +105,9 @@ TEST(Docking, HeightFieldDropMatchesMovingTheBitmap) {
 
 TEST(Docking, PerfectTilingRectanglesReachHighUsage) {
     // A 60 x 40 rectangle cut into 10 pieces (guillotine cuts): a perfect packing exists.
-    std::vector<std::array<int, 4>> cuts{{0, 0, 20, 15},  {20, 0, 25, 15}, {45, 0, 15, 15}, {0, 15, 30, 10},
-                                         {30, 15, 30, 10}, {0, 25, 12, 15}, {12, 25, 18, 15}, {30, 25, 10, 15},
-                                         {40, 25, 10, 15}, {50, 25, 10, 15}};
+    std::vector<std::array<int, 4>> cuts{
+        {0, 0, 20, 15},  {20, 0, 25, 15},  {45, 0, 15, 15},  {0, 15, 30, 10},  {30, 15, 30, 10},
+        {0, 25, 12, 15}, {12, 25, 18, 15}, {30, 25, 10, 15}, {40, 25, 10, 15}, {50, 25, 10, 15}};
     std::vector<PartRasters> parts;
     for (auto c : cuts) parts.push_back(rect_part(c[2], c[3]));
     std::vector<Board> boards{{60, 40}};

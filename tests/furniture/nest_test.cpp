@@ -1,18 +1,21 @@
 // `nest` on the shared strip-packing instances (ESICUP set via jagua-rs/sparrow; Hopper's
 // rectangle instances via OR-Datasets): exact validation, rotation semantics, metamorphic check.
+#include "furniture/nest.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "furniture/compaction.h"
-#include "furniture/nest.h"
 #include "furniture/occupancy.h"
 
 using namespace fab;
 using namespace fab::furniture;
 
 namespace {
-std::string instance(const std::string& name) { return std::string(FABSYNTH_SHARED_DATA) + "/nesting/" + name + ".json"; }
+std::string instance(const std::string& name) {
+    return std::string(FABSYNTH_SHARED_DATA) + "/nesting/" + name + ".json";
+}
 
 NestParams quick(long dockings) {
     NestParams p;
@@ -83,9 +86,14 @@ TEST(Nest, JsonRoundTripsAndRejectsGarbage) {
     NestResult r = nest(inst, quick(3));
     NestResult back = nest_from_json(nest_to_json(r), inst, "r.json");
     EXPECT_TRUE(validate_nest(inst, back).ok());
-    EXPECT_THROW(parse_nest_instance(Json::parse(R"({"strip_height": -1, "items": []})"), "x.json"), std::exception);
-    EXPECT_THROW(parse_nest_instance(Json::parse(R"({"strip_height": 5, "items": [{"id": 0, "shape": {"data": [[0,0],[1,1]]}}]})"), "x.json"),
+    EXPECT_THROW(parse_nest_instance(Json::parse(R"({"strip_height": -1, "items": []})"), "x.json"),
                  std::exception);
+    EXPECT_THROW(
+        parse_nest_instance(
+            Json::parse(
+                R"({"strip_height": 5, "items": [{"id": 0, "shape": {"data": [[0,0],[1,1]]}}]})"),
+            "x.json"),
+        std::exception);
 }
 
 TEST(Compaction, FillsAHoleBehindThePartsAndKeepsThemApart) {
