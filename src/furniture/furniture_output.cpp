@@ -1,5 +1,7 @@
 #include "furniture/furniture_output.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,15 +9,16 @@
 #include "core/error.h"
 #include "core/mesh_io.h"
 #include "furniture/docking.h"
-#include "furniture/orderings.h"
 #include "furniture/model_export.h"
+#include "furniture/orderings.h"
 #include "furniture/slide.h"
 
 namespace fab::furniture {
 
 std::vector<Board> to_pixels(const std::vector<BoardMm>& boards, double pixel) {
     std::vector<Board> b;
-    for (const BoardMm& m : boards) b.push_back({int(std::floor(m.w / pixel + 1e-9)), int(std::floor(m.h / pixel + 1e-9))});
+    for (const BoardMm& m : boards)
+        b.push_back({int(std::floor(m.w / pixel + 1e-9)), int(std::floor(m.h / pixel + 1e-9))});
     return b;
 }
 
@@ -26,10 +29,12 @@ void check_parts_fit(const Design& d, const std::vector<BoardMm>& boards, double
     for (size_t i = 0; i < g.size(); ++i) {
         RasterPart r = rasterize_part(g[i].outline, pixel, 0);
         bool fits = false;
-        for (const Board& b : px) fits = fits || (r.w <= b.w && r.h <= b.h) || (r.h <= b.w && r.w <= b.h);
+        for (const Board& b : px)
+            fits = fits || (r.w <= b.w && r.h <= b.h) || (r.h <= b.w && r.w <= b.h);
         if (!fits) {
             char buf[160];
-            std::snprintf(buf, sizeof buf, "part '%s' (%.1f x %.1f mm) fits on no board in any orientation",
+            std::snprintf(buf, sizeof buf,
+                          "part '%s' (%.1f x %.1f mm) fits on no board in any orientation",
                           d.parts[i].name.c_str(), g[i].box.size().x, g[i].box.size().y);
             throw InputError(d.file, buf);
         }
@@ -53,7 +58,8 @@ double exact_usage(const std::vector<PlacedPart>& placed, int boards) {
 
 }  // namespace
 
-FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const Suggestion& s, const OutputOptions& o) {
+FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const Suggestion& s,
+                     const OutputOptions& o) {
     FinalPlan fp;
     DesignModel model(d);
     fp.geometry = model.evaluate(s.x);
@@ -81,21 +87,25 @@ FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const 
         fp.layout = explore_orderings(rasters, s.order, px, ep.docking, {}, rng).layout;
     }
     if (!fp.layout.ok)
-        throw InputError(d.file, "the parts with their joints no longer fit on the boards (try --joints none or another --board)");
+        throw InputError(d.file,
+                         "the parts with their joints no longer fit on the boards (try --joints "
+                         "none or another --board)");
     fp.placed = place_parts(names, outlines, rasters, fp.layout, o.pixel);
     for (size_t i = 0; i < fp.placed.size(); ++i) {
         const Placement& p = fp.layout.parts[i];
         const RasterPart& r = rasters[i].orientations[p.orientation];
         Paths marks = fp.joints.marks[i];
         if (!marks.empty())
-            fp.placed[i].marks = translate(rotate(marks, deg2rad(r.rotation_deg)), placement_translation(r, o.pixel, p.x, p.y));
+            fp.placed[i].marks = translate(rotate(marks, deg2rad(r.rotation_deg)),
+                                           placement_translation(r, o.pixel, p.x, p.y));
     }
     fp.usage = exact_usage(fp.placed, int(boards.size()));
     return fp;
 }
 
-Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, const MinWastageResult& r,
-                       const std::string& outdir, const OutputOptions& o) {
+Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
+                       const MinWastageResult& r, const std::string& outdir,
+                       const OutputOptions& o) {
     Json rep;
     rep["design"] = d.name;
     rep["parts"] = d.parts.size();
@@ -103,16 +113,20 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
     for (const BoardMm& b : boards) rep["boards"].push_back({b.w, b.h});
     rep["thickness"] = d.thickness;
     rep["resolution"] = o.pixel;
-    // Before: the starting design docked in identity order (Algorithm 2, line 1); the same design
-    // with the best docking order found is reported apart, to separate order and design gains.
-    rep["usage_before"] = r.usage_identity > 0 ? r.usage_identity : r.initial.usage();
-    rep["usage_before_best_order"] = r.initial.usage();
+    // Before: the starting design packed with the same docking + ordering effort as the
+    // suggestions (G x T ExploreOrderings), so the gain is the design's; the identity order
+    // (Algorithm 2, line 1) is reported apart.
+    rep["usage_before"] = r.initial.usage();
+    rep["usage_before_identity_order"] = r.usage_identity;
     rep["usage_after"] = r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
     rep["dockings"] = r.dockings;
     rep["slides"] = r.slides;
     rep["designs"] = Json::array();
-    DesignModel model(d);
-    for (size_t k = 0; k < r.suggestions.size(); ++k) {
+    // Suggestions are written in parallel (each with its own design model: muparser is not
+    // thread-safe); the report lists them in rank order.
+    std::vector<Json> entries(r.suggestions.size());
+    tbb::parallel_for(size_t(0), r.suggestions.size(), [&](size_t k) {
+        DesignModel model(d);
         const Suggestion& s = r.suggestions[k];
         std::string tag = std::to_string(k + 1);
         Json params = Json::object();
@@ -122,7 +136,9 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
         bool all = true;
         std::vector<ConstraintValue> cv = model.constraints(s.x);
         for (size_t c = 0; c < cv.size(); ++c) {
-            cons.push_back({{"constraint", d.constraints[c].text}, {"lhs_minus_rhs", cv[c].g}, {"satisfied", cv[c].satisfied()}});
+            cons.push_back({{"constraint", d.constraints[c].text},
+                            {"lhs_minus_rhs", cv[c].g},
+                            {"satisfied", cv[c].satisfied()}});
             all = all && cv[c].satisfied();
         }
         dj["constraints"] = cons;
@@ -134,19 +150,22 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, cons
         write_file_atomic(outdir + "/cut_" + tag + ".svg", cutting_svg(fp.placed, boards, po));
         write_file_atomic(outdir + "/cut_" + tag + ".dxf", cutting_dxf(fp.placed, boards, po));
         write_obj(outdir + "/model_" + tag + ".obj", assembled_mesh(fp.geometry, d.thickness));
-        write_png(outdir + "/preview_" + tag + ".png", preview_image(fp.geometry, d.thickness, fp.placed, boards));
+        write_png(outdir + "/preview_" + tag + ".png",
+                  preview_image(fp.geometry, d.thickness, fp.placed, boards));
         Json parts = Json::array();
-        for (const PlacedPart& p : fp.placed) parts.push_back({{"name", p.name}, {"board", p.board}, {"area_mm2", area(p.outline)}});
-        rep["designs"].push_back({{"suggestion", k + 1},
-                                  {"parameters", params},
-                                  {"usage", s.usage()},
-                                  {"usage_with_joints", fp.usage},
-                                  {"feasible", dj["feasible"]},
-                                  {"finger_joints", fp.joints.finger_joints},
-                                  {"cross_halvings", fp.joints.cross_halvings},
-                                  {"dowel_joints", fp.joints.dowel_joints},
-                                  {"parts", parts}});
-    }
+        for (const PlacedPart& p : fp.placed)
+            parts.push_back({{"name", p.name}, {"board", p.board}, {"area_mm2", area(p.outline)}});
+        entries[k] = {{"suggestion", k + 1},
+                      {"parameters", params},
+                      {"usage", s.usage()},
+                      {"usage_with_joints", fp.usage},
+                      {"feasible", dj["feasible"]},
+                      {"finger_joints", fp.joints.finger_joints},
+                      {"cross_halvings", fp.joints.cross_halvings},
+                      {"dowel_joints", fp.joints.dowel_joints},
+                      {"parts", parts}};
+    });
+    for (Json& e : entries) rep["designs"].push_back(std::move(e));
     return rep;
 }
 

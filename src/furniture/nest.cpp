@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "furniture/compaction.h"
 #include "furniture/docking.h"
 #include "furniture/orderings.h"
 
@@ -22,7 +23,8 @@ double NestInstance::item_area() const {
 
 NestInstance parse_nest_instance(const Json& j, const std::string& file) {
     NestInstance inst;
-    if (!j.is_object()) throw InputError(file, "expected a JSON object with 'strip_height' and 'items'");
+    if (!j.is_object())
+        throw InputError(file, "expected a JSON object with 'strip_height' and 'items'");
     inst.name = get_string_or(j, "name", "", "", file);
     inst.strip_height = get_number(j, "strip_height", "", file);
     if (!(inst.strip_height > 0)) throw InputError(file, "'strip_height' must be positive");
@@ -37,17 +39,21 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
         if (it.demand < 0 || it.demand > 100000) throw InputError(file, where + ": bad 'demand'");
         if (ji.contains("allowed_orientations")) {
             if (!ji["allowed_orientations"].is_array())
-                throw InputError(file, where + ".allowed_orientations: expected an array of degrees");
+                throw InputError(file,
+                                 where + ".allowed_orientations: expected an array of degrees");
             for (const Json& o : ji["allowed_orientations"]) {
-                if (!o.is_number()) throw InputError(file, where + ".allowed_orientations: expected numbers");
+                if (!o.is_number())
+                    throw InputError(file, where + ".allowed_orientations: expected numbers");
                 it.orientations.push_back(o.get<double>());
             }
         }
         if (it.orientations.empty()) it.orientations = {0.0};
-        const Json* data = ji.contains("shape") && ji["shape"].is_object() && ji["shape"].contains("data")
-                               ? &ji["shape"]["data"]
-                               : nullptr;
-        if (!data || !data->is_array()) throw InputError(file, where + ".shape.data: expected a polygon");
+        const Json* data =
+            ji.contains("shape") && ji["shape"].is_object() && ji["shape"].contains("data")
+                ? &ji["shape"]["data"]
+                : nullptr;
+        if (!data || !data->is_array())
+            throw InputError(file, where + ".shape.data: expected a polygon");
         for (const Json& p : *data) {
             if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
                 throw InputError(file, where + ".shape.data: expected [x, y] pairs");
@@ -62,7 +68,9 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
     return inst;
 }
 
-NestInstance read_nest_instance(const std::string& path) { return parse_nest_instance(read_json_file(path), path); }
+NestInstance read_nest_instance(const std::string& path) {
+    return parse_nest_instance(read_json_file(path), path);
+}
 
 Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
     for (const NestItem& it : inst.items)
@@ -74,7 +82,8 @@ Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
                 c = q == 0 ? 1 : q == 2 ? -1 : 0;
                 s = q == 1 ? 1 : q == 3 ? -1 : 0;
             }
-            for (Vec2 v : it.shape) r.push_back(Vec2{c * v.x - s * v.y, s * v.x + c * v.y} + p.translation);
+            for (Vec2 v : it.shape)
+                r.push_back(Vec2{c * v.x - s * v.y, s * v.x + c * v.y} + p.translation);
             return r;
         }
     return {};
@@ -82,20 +91,38 @@ Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
 
 namespace {
 
-int auto_rows(const NestInstance& inst) {
-    // Enough rows that the smallest item spans a dozen pixels, within [120, 240].
+// Raster scale: enough rows that the smallest item spans a dozen pixels, within [120, 240]. When
+// every coordinate is an integer, the pixel is snapped to a unit fraction 1/k (or a whole number
+// of units) so that vertices and axis-parallel edges fall on pixel borders: conservative
+// rasterisation then loses nothing along them.
+double auto_pixel(const NestInstance& inst, int rows) {
+    const double H = inst.strip_height;
+    if (rows > 0) return H / rows;
     double smallest = 1e300;
+    bool integral = true;
     for (const NestItem& it : inst.items) {
         Bounds2 b = bounds(it.shape);
         smallest = std::min(smallest, std::min(b.size().x, b.size().y));
+        for (Vec2 v : it.shape)
+            integral = integral && v.x == std::round(v.x) && v.y == std::round(v.y);
     }
-    int rows = int(std::ceil(12.0 * inst.strip_height / smallest));
-    return std::clamp(rows, 120, 240);
+    const int target = std::clamp(int(std::ceil(12.0 * H / smallest)), 120, 240);
+    if (!integral) return H / target;
+    double best = H / target, best_gap = 1e300;
+    auto offer = [&](double pixel) {
+        const double r = std::floor(H / pixel + 1e-9);
+        if (r < 100 || r > 260) return;
+        if (std::abs(r - target) < best_gap) best = pixel, best_gap = std::abs(r - target);
+    };
+    for (int k = 1; k <= 64; ++k) offer(1.0 / k);
+    for (int m = 2; m <= 100000 && H / m >= 100; ++m) offer(m);
+    return best;
 }
 
 struct Chain {
     std::vector<int> order;
     Layout layout;
+    Layout compacted;  // the shortest compaction of the layouts found best along the way
     long dockings = 0;
 };
 
@@ -104,11 +131,12 @@ struct Chain {
 NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
     Stopwatch sw;
     NestResult result;
-    const int rows = params.rows > 0 ? params.rows : auto_rows(inst);
-    const double pixel = inst.strip_height / rows;
+    const double pixel = params.pixel > 0 ? params.pixel : auto_pixel(inst, params.rows);
+    const int rows = int(std::floor(inst.strip_height / pixel + 1e-9));
     result.pixel = pixel;
     std::vector<PartRasters> kinds;
-    for (const NestItem& it : inst.items) kinds.push_back(rasterize_orientations({it.shape}, pixel, it.orientations));
+    for (const NestItem& it : inst.items)
+        kinds.push_back(rasterize_orientations({it.shape}, pixel, it.orientations));
     std::vector<PartRasters> parts;
     std::vector<int> kind_of;
     long width = 0;
@@ -121,22 +149,29 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             width += m;
         }
     if (parts.empty()) throw InputError("", "the instance has no item to place");
+    if (rows < 8 || rows > 4000)
+        throw InputError("", "the raster scale gives " + std::to_string(rows) +
+                                 " rows across the strip (8..4000)");
     for (size_t k = 0; k < kinds.size(); ++k) {
         bool fits = false;
         for (const RasterPart& r : kinds[k].orientations) fits = fits || r.h <= rows;
         if (!fits)
-            throw InputError("", "item " + std::to_string(inst.items[k].id) + " is taller than the strip in every allowed orientation");
+            throw InputError("", "item " + std::to_string(inst.items[k].id) +
+                                     " is taller than the strip in every allowed orientation");
     }
     std::vector<Board> boards{{int(width) + 1, rows}};
     DockingParams dp;
     dp.fixed_height = true;
     dp.prefer_left = true;
     dp.stride = 1;
-
+    dp.settle = params.settle;
+    dp.left_before_e = params.criterion == 1;
+    if (params.criterion == 2) dp.e_sides = 1;
 
     // Start from decreasing area (a classic first-fit order), then explore swaps.
     std::vector<int> start = identity_order(int(parts.size()));
-    std::stable_sort(start.begin(), start.end(), [&](int a, int b) { return parts[a].area > parts[b].area; });
+    std::stable_sort(start.begin(), start.end(),
+                     [&](int a, int b) { return parts[a].area > parts[b].area; });
 
     const int chains = std::max(1, params.chains);
     std::vector<Chain> results(chains);
@@ -145,15 +180,22 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const double area = inst.item_area();
     tbb::parallel_for(0, chains, [&](int c) {
         Rng rng(derive_seed(params.seed, c));
-        Chain ch;
+        Chain ch;  // the best found
         ch.order = start;
         if (c > 0) shuffle(ch.order, rng);
         ch.layout = dock(parts, ch.order, boards, dp);
         ch.dockings = 1;
+        Chain cur = ch;  // the annealing walk
         const int n = int(parts.size());
+        // Shorter, or as short and more compact (parts further left): a gentler landscape than
+        // the length alone, whose plateaus are wide.
+        auto no_worse = [](const Layout& a, const Layout& b) {
+            double w = a.wastage(), wb = b.wastage();
+            return w < wb - 1e-12 || (w <= wb + 1e-12 && a.profile_area <= b.profile_area);
+        };
         while ((params.max_dockings < 0 || ch.dockings < params.max_dockings) &&
                (params.max_dockings >= 0 || sw.seconds() < params.seconds) && n > 1) {
-            std::vector<int> order = ch.order;
+            std::vector<int> order = cur.order;
             int a = rng.below(n), b = rng.below(n - 1);
             if (b >= a) ++b;
             if (rng.below(2) == 0) {
@@ -165,16 +207,33 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             }
             Layout l = dock(parts, order, boards, dp);
             ++ch.dockings;
-            // Shorter, or as short and more compact (parts further left): a gentler landscape
-            // than the length alone, whose plateaus are wide.
-            double w = l.wastage(), wc = ch.layout.wastage();
-            if (l.ok && (w < wc - 1e-12 || (w <= wc + 1e-12 && l.profile_area <= ch.layout.profile_area))) {
-                ch.order = std::move(order);
-                ch.layout = std::move(l);
+            if (!l.ok) continue;
+            bool take = no_worse(l, cur.layout);
+            if (!take && params.temperature > 0) {
+                const double progress_done = params.max_dockings >= 0
+                                                 ? double(ch.dockings) / params.max_dockings
+                                                 : sw.seconds() / params.seconds;
+                const double t = params.temperature * std::max(0.0, 1.0 - progress_done);
+                const double d = double(l.used[0].w - cur.layout.used[0].w) / cur.layout.used[0].w;
+                take = t > 0 && rng.uniform() < std::exp(-std::max(d, 1e-4) / t);
+            }
+            if (!take) continue;
+            cur.order = std::move(order);
+            cur.layout = std::move(l);
+            if (no_worse(cur.layout, ch.layout)) {
+                const bool shorter = cur.layout.used[0].w < ch.layout.used[0].w;
+                ch.order = cur.order;
+                ch.layout = cur.layout;
+                if (params.compact && shorter) {
+                    Layout c = ch.layout;
+                    compact_strip(c, parts, boards[0]);
+                    if (!ch.compacted.ok || c.used[0].w < ch.compacted.used[0].w)
+                        ch.compacted = std::move(c);
+                }
                 if (progress) {
                     std::lock_guard<std::mutex> lock(mutex);
-                    double d = area / (ch.layout.used[0].w * pixel * inst.strip_height);
-                    if (d > best_density) best_density = d;
+                    double dens = area / (ch.layout.used[0].w * pixel * inst.strip_height);
+                    if (dens > best_density) best_density = dens;
                     progress(sw.seconds(), best_density);
                 }
             }
@@ -184,7 +243,12 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     int best = 0;
     for (int c = 1; c < chains; ++c)
         if (results[c].layout.wastage() < results[best].layout.wastage() - 1e-12) best = c;
-    const Layout& l = results[best].layout;
+    Layout l = results[best].layout;
+    if (params.compact) {
+        compact_strip(l, parts, boards[0]);
+        for (const Chain& ch : results)
+            if (ch.compacted.ok && ch.compacted.used[0].w < l.used[0].w) l = ch.compacted;
+    }
     double length = 0;
     for (size_t k = 0; k < parts.size(); ++k) {
         const Placement& p = l.parts[k];
@@ -224,7 +288,8 @@ NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double to
         shapes.push_back(placed_shape(inst, p));
         Bounds2 b = bounds(shapes.back());
         boxes.push_back(b);
-        if (b.min.x < -eps || b.min.y < -eps || b.max.x > r.length + eps || b.max.y > inst.strip_height + eps)
+        if (b.min.x < -eps || b.min.y < -eps || b.max.x > r.length + eps ||
+            b.max.y > inst.strip_height + eps)
             ++check.outside;
     }
     for (const NestItem& it : inst.items) {
@@ -240,7 +305,8 @@ NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double to
                 continue;
             double overlap = std::abs(area(intersection({shapes[a]}, {shapes[b]})));
             check.max_overlap_area = std::max(check.max_overlap_area, overlap);
-            if (overlap > tol * std::min(std::abs(signed_area(shapes[a])), std::abs(signed_area(shapes[b]))))
+            if (overlap >
+                tol * std::min(std::abs(signed_area(shapes[a])), std::abs(signed_area(shapes[b]))))
                 ++check.overlapping_pairs;
         }
     return check;
@@ -252,7 +318,9 @@ Json nest_to_json(const NestResult& r) {
     j["density"] = r.density;
     Json arr = Json::array();
     for (const NestPlacement& p : r.placements)
-        arr.push_back({{"item", p.item}, {"rotation", p.rotation}, {"translation", {p.translation.x, p.translation.y}}});
+        arr.push_back({{"item", p.item},
+                       {"rotation", p.rotation},
+                       {"translation", {p.translation.x, p.translation.y}}});
     j["placements"] = arr;
     return j;
 }
@@ -261,14 +329,16 @@ NestResult nest_from_json(const Json& j, const NestInstance& inst, const std::st
     NestResult r;
     r.length = get_number(j, "length", "", file);
     r.density = get_number_or(j, "density", 0, "", file);
-    if (!j.contains("placements") || !j["placements"].is_array()) throw InputError(file, "'placements' must be an array");
+    if (!j.contains("placements") || !j["placements"].is_array())
+        throw InputError(file, "'placements' must be an array");
     int k = 0;
     for (const Json& p : j["placements"]) {
         std::string where = "placements[" + std::to_string(k++) + "]";
         NestPlacement np;
         np.item = int(get_number(p, "item", where, file));
         np.rotation = get_number(p, "rotation", where, file);
-        if (!p.contains("translation") || !p["translation"].is_array() || p["translation"].size() != 2)
+        if (!p.contains("translation") || !p["translation"].is_array() ||
+            p["translation"].size() != 2)
             throw InputError(file, where + ".translation: expected [x, y]");
         np.translation = {p["translation"][0].get<double>(), p["translation"][1].get<double>()};
         r.placements.push_back(np);
@@ -283,13 +353,15 @@ std::string nest_svg(const NestInstance& inst, const NestResult& r) {
     char buf[256];
     std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     std::snprintf(buf, sizeof buf,
-                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.1f\" height=\"%.1f\" viewBox=\"0 0 %.6g %.6g\">\n",
+                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.1f\" height=\"%.1f\" "
+                  "viewBox=\"0 0 %.6g %.6g\">\n",
                   L * scale, H * scale, L, H);
     s += buf;
     std::snprintf(buf, sizeof buf, "<g transform=\"translate(0 %.6g) scale(1 -1)\">\n", H);
     s += buf;
     std::snprintf(buf, sizeof buf,
-                  "<rect x=\"0\" y=\"0\" width=\"%.6g\" height=\"%.6g\" fill=\"#f4f4f4\" stroke=\"#000\" stroke-width=\"%.4g\"/>\n",
+                  "<rect x=\"0\" y=\"0\" width=\"%.6g\" height=\"%.6g\" fill=\"#f4f4f4\" "
+                  "stroke=\"#000\" stroke-width=\"%.4g\"/>\n",
                   L, H, H / 400);
     s += buf;
     for (const NestPlacement& p : r.placements) {
@@ -300,8 +372,10 @@ std::string nest_svg(const NestInstance& inst, const NestResult& r) {
             d += buf;
         }
         int hue = (p.item * 67) % 360;
-        std::snprintf(buf, sizeof buf, "<path d=\"%sZ\" fill=\"hsl(%d,60%%,70%%)\" stroke=\"#333\" stroke-width=\"%.4g\"/>\n",
-                      d.c_str(), hue, H / 800);
+        std::snprintf(
+            buf, sizeof buf,
+            "<path d=\"%sZ\" fill=\"hsl(%d,60%%,70%%)\" stroke=\"#333\" stroke-width=\"%.4g\"/>\n",
+            d.c_str(), hue, H / 800);
         s += buf;
     }
     s += "</g>\n</svg>\n";
