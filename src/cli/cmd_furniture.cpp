@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "cli/commands.h"
-#include "cli/furniture_args.h"
+#include "cli/parse_args.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "furniture/furniture_output.h"
@@ -53,7 +53,7 @@ int run_furniture(const Args& args) {
     app.add_option("--joints", joints, "finger | cross | dowel | none")->capture_default_str();
     app.add_option("-D", defines, "override a parameter: -D name=value");
     app.add_option("--report", report, "figures (default OUTDIR/report.json)");
-    if (!parse_subcommand(app, args, "furniture")) return 0;
+    if (!parse_args(app, args, "furniture")) return 0;
     if (!(params.exploration.pixel >= 0.05 && params.exploration.pixel <= 50))
         throw InputError("", "--resolution must be in [0.05, 50] mm per pixel");
     if (params.keep < 1 || params.keep > 64) throw InputError("", "--suggestions must be in 1..64");

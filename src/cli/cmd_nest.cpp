@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
-#include "cli/furniture_args.h"
+#include "cli/parse_args.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
@@ -32,7 +32,7 @@ int run_nest(const Args& args) {
     app.add_option("--temperature", params.temperature, "annealing temperature (relative length; 0: descent only)")
         ->capture_default_str();
     app.add_option("--report", report, "figures: length, density, dockings, seconds");
-    if (!parse_subcommand(app, args, "nest")) return 0;
+    if (!parse_args(app, args, "nest")) return 0;
     if (!(params.seconds > 0) && params.max_dockings < 0) throw InputError("", "--seconds must be positive");
     if (params.chains < 1 || params.chains > 64) throw InputError("", "--chains must be in 1..64");
     if (params.rows < 0 || params.rows > 4000) throw InputError("", "--rows must be in 0..4000");
