@@ -251,8 +251,35 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         std::fill(sc.pen_stamp.begin(), sc.pen_stamp.end(), 0);
         sc.generation = 1;
     }
+    // Without visibility the penalty only depends on how many nozzles are over a mismatching
+    // colour: counted for the whole grid in one row-major pass (a byte per cell), the edge
+    // costing then reads a small grid instead of filling a lazy float cache at random.
+    const bool dense = !in.ao && ne <= 4;
+    float pen_of_count[5] = {0, 0, 0, 0, 0};
+    for (int k = 1; k < 5; ++k) pen_of_count[k] = pen_of_count[k - 1] + float(p.mismatch);
+    if (dense) {
+        sc.mismatches.assign(size_t(w) * h, 0);
+        for (int e = 0; e < ne && e < 4; ++e) {
+            std::uint8_t bad[256];
+            const unsigned own = 1u << e;
+            for (unsigned c = 0; c < 256; ++c) {
+                const unsigned here = c & 15u, below = c >> 4;
+                bad[c] = (here & ~own) || ((below & ~own) && !(here & own));
+            }
+            const int si = shift_i[e], cw = colour.frame.width, ch = colour.frame.height;
+            const int i0 = std::max(0, -si), i1 = std::min(w, cw - si);
+            for (int j = 0; j < h; ++j) {
+                const int cj = j + shift_j[e];
+                if (cj < 0 || cj >= ch || i0 >= i1) continue;
+                const std::uint8_t* src = colour.data.data() + size_t(cj) * cw + si;
+                std::uint8_t* dst = sc.mismatches.data() + size_t(j) * w;
+                for (int i = i0; i < i1; ++i) dst[i] += bad[src[i]];
+            }
+        }
+    }
     auto pen_at_ij = [&](int i, int j) {
         const size_t cell = size_t(j) * w + i;
+        if (dense) return pen_of_count[sc.mismatches[cell]];
         if (sc.pen_stamp[cell] == sc.generation) return sc.pen[cell];
         float sum = 0;
         for (int e = 0; e < ne; ++e) {

@@ -75,6 +75,7 @@ struct NavigationScratch {
     std::vector<SiteXY> near;  // per cell: nearest print/ghost node cell
     std::vector<float> pen;    // per cell: penalty, valid where pen_stamp == generation
     std::vector<std::uint32_t> pen_stamp;
+    std::vector<std::uint8_t> mismatches;  // per cell: nozzles over a mismatching colour (no ao)
     std::uint32_t generation = 0;
 };
 
