@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
 namespace fab::cleancolor {
 
@@ -55,6 +54,49 @@ struct Phase {
     int entry = -1, exit = -1;             // open paths
 };
 
+// Min-heap of (cost, node) with four children per node: fewer levels than std::priority_queue's
+// binary heap for the same pop order (the minimum pair, ties by node), so the same plans.
+class QuadHeap {
+public:
+    using Item = std::pair<float, int>;
+    bool empty() const { return v_.empty(); }
+    void clear() { v_.clear(); }
+    const Item& top() const { return v_.front(); }
+    void push(Item x) {
+        size_t k = v_.size();
+        v_.push_back(x);
+        while (k > 0) {
+            const size_t up = (k - 1) / 4;
+            if (!(x < v_[up])) break;
+            v_[k] = v_[up];
+            k = up;
+        }
+        v_[k] = x;
+    }
+    void pop() {
+        const Item x = v_.back();
+        v_.pop_back();
+        const size_t n = v_.size();
+        if (n == 0) return;
+        size_t k = 0;
+        for (;;) {
+            const size_t c0 = 4 * k + 1;
+            if (c0 >= n) break;
+            size_t best = c0;
+            const size_t c1 = std::min(c0 + 4, n);
+            for (size_t c = c0 + 1; c < c1; ++c)
+                if (v_[c] < v_[best]) best = c;
+            if (!(v_[best] < x)) break;
+            v_[k] = v_[best];
+            k = best;
+        }
+        v_[k] = x;
+    }
+
+private:
+    std::vector<Item> v_;
+};
+
 Path simplify_open(const Path& p, double tol) {
     if (p.size() <= 2) return p;
     return douglas_peucker(p, tol, false);
@@ -90,7 +132,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     if (n > 0) sources.push_back({nearest_node(start), 0.f});
     const std::vector<int> finish_targets =
         finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
-    using QE = std::pair<float, int>;
+    QuadHeap heap;
     for (int k = 0; k < phase_count && n > 0; ++k) {
         const bool is_finish = k == paths;
         const std::vector<int>& targets = is_finish ? finish_targets : g.stroke_nodes[k];
@@ -99,7 +141,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         auto is_target = [&](int x) { return is_finish ? x == targets[0] : g.stroke[x] == k; };
         for (int t : touched) dist[t] = kInf, pred[t] = -1;
         touched.clear();
-        std::priority_queue<QE, std::vector<QE>, std::greater<QE>> heap;
+        heap.clear();
         for (auto [s, c] : sources) {
             if (c < dist[s]) {
                 if (dist[s] == kInf) touched.push_back(s);
