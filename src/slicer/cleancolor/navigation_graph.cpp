@@ -196,14 +196,25 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     const double r2 = radius_px * radius_px, min_medial2 = min_medial * min_medial;
     // Go-around pathways: cells at go_around distance. Medial pathways: both sides of cell
     // edges where the closest sites are far apart.
-    for (int j = 0; j < h; ++j)
+    // The squared distances of rows j - 1, j, j + 1, each computed once.
+    std::vector<long> row_d[3];
+    for (auto& r : row_d) r.assign(size_t(w), kFar);
+    auto fill_row = [&](int j, std::vector<long>& r) {
+        if (j < 0 || j >= h) return;
+        for (int i = 0; i < w; ++i) r[i] = dist2(i, j);
+    };
+    fill_row(0, row_d[1]);
+    fill_row(1, row_d[2]);
+    for (int j = 0; j < h; ++j) {
+        const long* dp = row_d[0].data();  // row j - 1 (valid when j > 0)
+        const long* dc = row_d[1].data();
+        const long* dn = row_d[2].data();  // row j + 1 (valid when j + 1 < h)
         for (int i = 0; i < w; ++i) {
             const int c = cell_of(i, j);
-            const long d = dist2(i, j);
+            const long d = dc[i];
             if (d >= r2 && d < kFar) {
-                bool edge = (i > 0 && dist2(i - 1, j) < r2) ||
-                            (i + 1 < w && dist2(i + 1, j) < r2) ||
-                            (j > 0 && dist2(i, j - 1) < r2) || (j + 1 < h && dist2(i, j + 1) < r2);
+                bool edge = (i > 0 && dc[i - 1] < r2) || (i + 1 < w && dc[i + 1] < r2) ||
+                            (j > 0 && dp[i] < r2) || (j + 1 < h && dn[i] < r2);
                 if (edge) bl.add(c, -1, NodeKind::GoAround);
             }
             if (d < min_medial2 || d >= kFar) continue;
@@ -214,7 +225,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 if (s2.x < 0 || (s1.x == s2.x && s1.y == s2.y)) continue;
                 // Gaps narrower than two nozzle widths get no pathway (nothing travels between
                 // neighbouring perimeters); sites must see the cell at more than ~60° apart.
-                const long d2 = dist2(a, bj), dm = std::min(d, d2);
+                const long d2 = dir == 0 ? dc[a] : dn[i], dm = std::min(d, d2);
                 if (dm < min_medial2) continue;
                 const long sx = s1.x - s2.x, sy = s1.y - s2.y, sep = sx * sx + sy * sy;
                 if (sep > std::max(16L, dm) && !open_end(s1.y * w + s1.x) &&
@@ -224,6 +235,10 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 }
             }
         }
+        std::swap(row_d[0], row_d[1]);
+        std::swap(row_d[1], row_d[2]);
+        fill_row(j + 2, row_d[2]);
+    }
     // Rampart circulation pathways in every extruder's frame.
     for (const Path& ring : in.channel)
         for (int i = 0; i < ne; ++i)
@@ -402,10 +417,16 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             Vec2 v(g.cell[n] % w - si, g.cell[n] / w - sj);
             return v / std::max(1e-9, norm(v));
         };
-        std::sort(grp.begin(), grp.end(), [&](int a, int c) {
-            Vec2 u = dir(a), v = dir(c);
-            return std::atan2(u.y, u.x) < std::atan2(v.y, v.x);
-        });
+        // Sorted by angle around the site, each angle computed once (same comparisons).
+        std::vector<std::pair<double, int>> by_angle;
+        by_angle.reserve(grp.size());
+        for (int n : grp) {
+            const Vec2 u = dir(n);
+            by_angle.push_back({std::atan2(u.y, u.x), n});
+        }
+        std::sort(by_angle.begin(), by_angle.end(),
+                  [](const auto& a, const auto& c) { return a.first < c.first; });
+        for (size_t x = 0; x < grp.size(); ++x) grp[x] = by_angle[x].second;
         const int k = int(grp.size()), reach = std::min(k - 1, 6);
         for (int x = 0; x < k; ++x)
             for (int y = 1; y <= reach; ++y) {
