@@ -24,23 +24,28 @@ std::vector<int> nearest_site_transform(int width, int height, const std::vector
 template <class IsSite>
 void nearest_sites(int w, int h, IsSite&& is_site, std::vector<SiteXY>& near) {
     if (near.size() < std::size_t(w) * h) near.resize(std::size_t(w) * h);
+    // Squared distances fit an int: coordinates are below 32768.
     auto d2 = [](int i, int j, SiteXY s) {
-        const long di = i - s.x, dj = j - s.y;
+        const int di = i - s.x, dj = j - s.y;
         return di * di + dj * dj;
     };
     // Relaxes cell (i, j) from its neighbour (a, c); the caller keeps (a, c) inside the grid.
-    auto relax = [&](SiteXY& here, long& best, int i, int j, const SiteXY& from) {
+    auto relax = [&](SiteXY& here, int& best, int i, int j, const SiteXY& from) {
         if (from.x < 0) return;
-        const long d = d2(i, j, from);
+        const int d = d2(i, j, from);
         if (d < best) best = d, here = from;
     };
-    constexpr long kNone = 1L << 62;
+    constexpr int kNone = 0x7fffffff;
+    // best[i]: the squared distance of the current row's cell i to its site (kNone: none), kept
+    // from one in-row sweep to the next instead of recomputed.
+    std::vector<int> best_row(std::size_t(w), kNone);
+    int* bst = best_row.data();
     for (int j = 0; j < h; ++j) {  // forward: from below and the left
         SiteXY* row = near.data() + std::size_t(j) * w;
         const SiteXY* down = j > 0 ? row - w : nullptr;
         for (int i = 0; i < w; ++i) {
             SiteXY& s = row[i];
-            long best = kNone;
+            int best = kNone;
             if (is_site(std::size_t(j) * w + i)) {
                 s = {std::int16_t(i), std::int16_t(j)};
                 best = 0;
@@ -53,31 +58,25 @@ void nearest_sites(int w, int h, IsSite&& is_site, std::vector<SiteXY>& near) {
                     if (i + 1 < w) relax(s, best, i, j, down[i + 1]);
                 }
             }
+            bst[i] = best;
         }
-        for (int i = w - 2; i >= 0; --i) {
-            SiteXY& s = row[i];
-            long best = s.x >= 0 ? d2(i, j, s) : kNone;
-            relax(s, best, i, j, row[i + 1]);
-        }
+        for (int i = w - 2; i >= 0; --i) relax(row[i], bst[i], i, j, row[i + 1]);
     }
     for (int j = h - 1; j >= 0; --j) {  // backward: from above and the right
         SiteXY* row = near.data() + std::size_t(j) * w;
         const SiteXY* up = j + 1 < h ? row + w : nullptr;
         for (int i = w - 1; i >= 0; --i) {
             SiteXY& s = row[i];
-            long best = s.x >= 0 ? d2(i, j, s) : kNone;
+            int best = s.x >= 0 ? d2(i, j, s) : kNone;
             if (i + 1 < w) relax(s, best, i, j, row[i + 1]);
             if (up) {
                 if (i + 1 < w) relax(s, best, i, j, up[i + 1]);
                 relax(s, best, i, j, up[i]);
                 if (i > 0) relax(s, best, i, j, up[i - 1]);
             }
+            bst[i] = best;
         }
-        for (int i = 1; i < w; ++i) {
-            SiteXY& s = row[i];
-            long best = s.x >= 0 ? d2(i, j, s) : kNone;
-            relax(s, best, i, j, row[i - 1]);
-        }
+        for (int i = 1; i < w; ++i) relax(row[i], bst[i], i, j, row[i - 1]);
     }
 }
 

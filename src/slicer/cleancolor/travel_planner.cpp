@@ -119,10 +119,17 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     std::vector<float> dist(n, kInf);
     std::vector<int> pred(n, -1), settled_at(n, -1);
     std::vector<int> touched;
-    auto nearest_node = [&](Vec2 q) {
+    auto nearest_node = [&](Vec2 q) {  // the first node at the least distance()
         int best = 0;
-        for (int k = 1; k < n; ++k)
-            if (distance(g.position(k), q) < distance(g.position(best), q)) best = k;
+        double best_d = distance(g.position(0), q);
+        for (int k = 1; k < n; ++k) {
+            const Vec2 v = g.position(k) - q;
+            // distance() only where it can win: hypot is within an ulp of the root of this.
+            const double lim = best_d * (1 + 1e-9);
+            if (v.x * v.x + v.y * v.y > lim * lim) continue;
+            const double d = distance(g.position(k), q);
+            if (d < best_d) best_d = d, best = k;
+        }
         return best;
     };
     // One phase per path, and a last one to `finish` when given.
