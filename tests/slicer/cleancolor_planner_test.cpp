@@ -1,10 +1,13 @@
 // Navigation (thesis 1.4.4) and ooze metrics (Case 1 / Case 2) on constructed layers and G-code.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
+#include "slicer/cleancolor/feature_transform.h"
 #include "slicer/cleancolor/ooze_analysis.h"
+#include "slicer/cleancolor/raster_util.h"
 #include "slicer/cleancolor/travel_planner.h"
 
 using namespace fab;
@@ -176,4 +179,58 @@ TEST(CleanColorOoze, MalformedGcodeNamesTheLine) {
     EXPECT_NEAR(parse_duration("1h 2m 3s"), 3723, 1e-9);
     EXPECT_NEAR(parse_duration("1d 0h 0m 5s"), 86405, 1e-9);
     EXPECT_LT(parse_duration("soon"), 0);
+}
+
+// stamp_segment tests only a band of columns around the segment's line: it must set exactly the
+// pixels whose centre is within width/2 of the segment, as a test of every pixel does.
+TEST(CleanColorRaster, StampSegmentSetsExactlyThePixelsWithinHalfTheWidth) {
+    GridFrame f;
+    f.origin = {-1.0, -2.0};
+    f.pixel = 0.05;
+    f.width = 400;
+    f.height = 300;
+    const std::vector<std::pair<Vec2, Vec2>> segs = {
+        {{0.1, 0.2}, {17.3, 9.7}},   {{15.0, 1.0}, {0.5, 12.0}},  {{3.0, 3.0}, {3.0, 11.0}},
+        {{1.0, 6.0}, {16.0, 6.0}},   {{2.0, 2.0}, {2.0004, 9.0}}, {{8.0, 8.0}, {8.0, 8.0}},
+        {{-3.0, -3.0}, {30.0, 20.0}}, {{5.0, 0.0}, {5.03, 0.02}}};
+    int set_pixels = 0;
+    for (auto [a, b] : segs)
+        for (double width : {0.4, 0.45, 1.3}) {
+            Bitmap fast(f, 0);
+            stamp_segment(fast, a, b, width);
+            const Vec2 ab = b - a;
+            const double len2 = dot(ab, ab), r2 = width * width / 4;
+            for (int j = 0; j < f.height; ++j)
+                for (int i = 0; i < f.width; ++i) {
+                    const Vec2 c = f.center(i, j);
+                    const double t = len2 > 0 ? std::clamp(dot(c - a, ab) / len2, 0.0, 1.0) : 0;
+                    const Vec2 d = c - (a + ab * t);
+                    ASSERT_EQ(fast.at(i, j), dot(d, d) <= r2 ? 1 : 0) << i << "," << j;
+                    set_pixels += fast.at(i, j);
+                }
+        }
+    EXPECT_GT(set_pixels, 50000);
+}
+
+// The nearest-site transform puts every cell within a pixel of its exact nearest site (8SSEDT is
+// approximate) and sites on themselves.
+TEST(CleanColorRaster, NearestSitesAreWithinAPixelOfTheExactOnes) {
+    const int w = 97, h = 61;
+    std::vector<int> sites;
+    unsigned x = 12345;
+    for (int k = 0; k < 40; ++k) {
+        x = x * 1103515245u + 12345u;
+        sites.push_back(int((x >> 8) % unsigned(w * h)));
+    }
+    const std::vector<int> near = nearest_site_transform(w, h, sites);
+    for (int c = 0; c < w * h; ++c) {
+        const int i = c % w, j = c / w;
+        double exact = 1e300;
+        for (int s : sites) exact = std::min(exact, std::hypot(s % w - i, s / w - j));
+        ASSERT_GE(near[c], 0);
+        EXPECT_LE(std::hypot(near[c] % w - i, near[c] / w - j), exact + 1.0) << c;
+        if (exact == 0) {
+            EXPECT_EQ(near[c], c);
+        }
+    }
 }
