@@ -311,10 +311,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     };
 
     // Edges.
-    struct E {
-        int a, b;
-    };
-    std::vector<E> edges;
+    std::vector<std::pair<int, int>>& edges = sc.edges;  // (from, to), capacity kept per thread
+    edges.clear();
     const int n_nodes = g.size();
     for (int n = 0; n < n_nodes; ++n) {
         const int ci = g.cell[n] % w, cj = g.cell[n] / w;
@@ -464,12 +462,12 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         return float(cost);
     };
     g.first.assign(n_nodes + 1, 0);
-    for (const E& e : edges) ++g.first[e.a + 1];
+    for (const auto& e : edges) ++g.first[e.first + 1];
     for (int n = 0; n < n_nodes; ++n) g.first[n + 1] += g.first[n];
     g.target.resize(edges.size());
     g.cost.resize(edges.size());
     std::vector<int> fill(g.first.begin(), g.first.end() - 1);
-    for (const E& e : edges) g.target[fill[e.a]++] = e.b;
+    for (const auto& e : edges) g.target[fill[e.first]++] = e.second;
     // Edges were gathered with repeats (the same pair from several rules): one of each, in
     // increasing target order, costed once.
     int kept = 0;
