@@ -76,7 +76,7 @@ struct NavigationScratch {
     std::vector<SiteXY> near;  // per cell: nearest print/ghost node cell
     std::vector<float> pen;    // per cell: penalty, valid where pen_stamp == generation
     std::vector<std::uint32_t> pen_stamp;
-    std::vector<std::uint8_t> mismatches;  // per cell: nozzles over a mismatching colour (no ao)
+    std::vector<std::uint8_t> mismatches;    // per cell: nozzles over a mismatching colour (no ao)
     std::vector<std::pair<int, int>> edges;  // the layer's edges as gathered, before the CSR
     std::uint32_t generation = 0;
 };

@@ -57,7 +57,7 @@ struct Phase {
 // Min-heap of (cost, node) with four children per node: fewer levels than std::priority_queue's
 // binary heap for the same pop order (the minimum pair, ties by node), so the same plans.
 class QuadHeap {
-public:
+  public:
     using Item = std::pair<float, int>;
     bool empty() const { return v_.empty(); }
     void clear() { v_.clear(); }
@@ -93,7 +93,7 @@ public:
         v_[k] = x;
     }
 
-private:
+  private:
     std::vector<Item> v_;
 };
 
