@@ -279,6 +279,7 @@ Scene parse_phn(const std::string& text, const std::string& file) {
         Paths w = g.local;
         for (Path& ring : w)
             for (Vec2& v : ring) v = (g.pos + rotate(v, g.angle)) * kMm;
+        check_coordinates(w, file, "geometry " + std::to_string(g.id));
         int idx;
         if (!g.glued && part_of_body.count(g.body)) {
             idx = part_of_body[g.body];

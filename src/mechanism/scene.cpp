@@ -166,6 +166,8 @@ Part read_part(const Reader& r, const Json& j, const std::string& where) {
     Paths solid = j.contains("shapes") ? read_shapes(r, j["shapes"], where + ".shapes")
                                        : read_shape(r, j, where);
     Paths holes = j.contains("holes") ? read_shapes(r, j["holes"], where + ".holes") : Paths{};
+    check_coordinates(solid, r.file, where);
+    check_coordinates(holes, r.file, where + ".holes");
     Paths shape = difference(unite(solid), holes);
     auto pieces = to_polygons(shape);
     if (pieces.empty()) r.fail(where, "part '" + part.name + "' has no area");
@@ -245,6 +247,13 @@ Scene parse_scene_json(const std::string& text, const std::string& file) {
     }
     validate_scene(scene, file);
     return scene;
+}
+
+void check_coordinates(const Paths& shape, const std::string& file, const std::string& where) {
+    for (const Path& ring : shape)
+        for (Vec2 v : ring)
+            if (!(std::abs(v.x) <= 1e6 && std::abs(v.y) <= 1e6))
+                throw InputError(file, where + ": coordinate out of range (more than 1 km from the origin, or not a number)");
 }
 
 void validate_scene(const Scene& scene, const std::string& file) {

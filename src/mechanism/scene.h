@@ -65,6 +65,9 @@ Scene parse_scene_json(const std::string& text, const std::string& file);
 // Checks what the pipeline relies on: non-empty, finite numbers, simple polygons (no
 // self-intersection), one connected piece per part, joints on existing distinct parts.
 void validate_scene(const Scene& scene, const std::string& file);
+// Throws InputError unless every coordinate is finite and within 1 km (polygon booleans work on
+// integers and refuse larger values; no mechanism is that big).
+void check_coordinates(const Paths& shape, const std::string& file, const std::string& where);
 
 int find_part(const Scene& scene, const std::string& name);  // -1 when absent
 Bounds2 scene_bounds(const Scene& scene, bool include_hidden = false);

@@ -45,7 +45,7 @@ Verification verify(const std::vector<PartSolid>& solids, const Simulation& sim,
     // pose back to the frame it follows, for the report.
     std::vector<long> checked(pairs.size(), 0);
     tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
-        auto [i, j] = pairs[k];
+        const int i = pairs[k].first, j = pairs[k].second;  // not a binding: clang < 16 cannot capture one
         const auto& A = solids[i].slabs;
         const auto& B = solids[j].slabs;
         const int pi = solids[i].part < 0 ? kBackground : solids[i].part;

@@ -42,9 +42,9 @@ TEST(Corpus, EveryFileLoadsOrIsAnInputError) {
     EXPECT_GE(files, 1);
 }
 
-// commands/<command>/*.json: inputs of one subcommand that once escaped as an internal error (a
-// JSON field of the wrong type). Each must give exit code 2, one error line naming the file, and no
-// output.
+// commands/<command>/*: inputs of one subcommand that once escaped as an internal error (a
+// JSON field of the wrong type, a coordinate Clipper refuses). Each must give exit code 2, one
+// error line naming the file, and no output.
 TEST(Corpus, CommandInputsWithWrongTypesExitTwoNamingTheFile) {
     namespace fs = std::filesystem;
     const fs::path dir = fs::path(FABSYNTH_SOURCE_DIR) / "tests/core/corpus/commands";
@@ -71,6 +71,6 @@ TEST(Corpus, CommandInputsWithWrongTypesExitTwoNamingTheFile) {
             EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
             EXPECT_FALSE(fs::exists(out)) << path;
         }
-    EXPECT_GE(files, 8);
+    EXPECT_GE(files, 10);
     fs::remove_all(tmp);
 }

@@ -93,8 +93,11 @@ TEST(Algodoo, TokenizerSkipsCodeBlocksAndRejectsNaN) {
     Scene s = parse_phn(ok, "t.phn");
     ASSERT_EQ(s.parts.size(), 1u);
     EXPECT_NEAR(area(s.parts[0].shape), 1000.0 * 500.0, 1e-3);
-    Scene n = parse_phn("Scene.addBox { geomID := 7; body := 7; pos := [NaN, 0]; size := [1, 1] };", "n.phn");
-    EXPECT_THROW(validate_scene(n, "n.phn"), InputError);
+    // NaN (and coordinates beyond 1 km) are refused while reading, before any polygon boolean.
+    EXPECT_THROW(parse_phn("Scene.addBox { geomID := 7; body := 7; pos := [NaN, 0]; size := [1, 1] };", "n.phn"),
+                 InputError);
+    EXPECT_THROW(parse_phn("Scene.addBox { geomID := 7; body := 7; pos := [1e300, 0]; size := [1, 1] };", "f.phn"),
+                 InputError);
     EXPECT_THROW(parse_phn("Scene.addBox { geomID := 7; pos := [0, 0; };", "b.phn"), InputError);
     EXPECT_THROW(parse_phn("Scene.addHinge { geom0 := 3; geom1 := 0; };", "h.phn"), InputError);
 }
