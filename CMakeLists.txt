@@ -44,6 +44,7 @@ function(fabsynth_tests name)
   if(srcs)
     add_executable(test_${name} ${srcs})
     target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+    target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     target_compile_definitions(test_${name} PRIVATE
       FABSYNTH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       FABSYNTH_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"

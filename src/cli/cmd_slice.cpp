@@ -59,7 +59,8 @@ Json report_json(const slicer::SliceResult& r) {
 // `fabsynth slice --compare-gcode OURS.gcode THEIRS.gcode`: the figures of the PrusaSlicer
 // comparison (bench/compare_prusaslicer.sh) as one JSON line.
 int compare_gcode(const std::string& a, const std::string& b) {
-    slicer::GcodeInfo ga = slicer::read_gcode(read_file(a)), gb = slicer::read_gcode(read_file(b));
+    slicer::GcodeInfo ga = slicer::summarize_gcode(slicer::read_gcode_file(a)),
+                      gb = slicer::summarize_gcode(slicer::read_gcode_file(b));
     auto ious = slicer::compare_external_regions(ga, gb, 0.1);
     // The rule of the comparison: every layer has IoU >= 0.90, except that a layer whose regions
     // cover less than 1 mm^2 (100 pixels at 0.1 mm) may instead have boundaries that are on

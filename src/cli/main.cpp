@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 
 #include "cli/commands.h"
@@ -36,6 +37,20 @@ void print_help() {
     std::printf("\ncommon options: --quiet (no progress bar), --progress (always show it), --threads N\n");
 }
 
+// The input a GeometryRangeError came from: core cannot say, so name the first argument that
+// is an existing file (every command takes its input file before its outputs).
+std::string first_input_file(const fab::cli::Args& args) {
+    for (const std::string& a : args) {
+        if (a.empty() || a[0] == '-') continue;
+        std::error_code ec;
+        std::string path = a;
+        if (!std::filesystem::is_regular_file(path, ec) && a.rfind(':') != std::string::npos)
+            path = a.substr(0, a.rfind(':'));  // slice's FILE:EXTRUDER
+        if (std::filesystem::is_regular_file(path, ec)) return path;
+    }
+    return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,7 +67,11 @@ int main(int argc, char** argv) {
         if (std::strcmp(argv[1], c.name) != 0) continue;
         try {
             fab::cli::Args args(argv + 2, argv + argc);
-            return c.run(fab::cli::apply_common_options(args));
+            try {
+                return c.run(fab::cli::apply_common_options(args));
+            } catch (const fab::GeometryRangeError& e) {
+                throw fab::InputError(first_input_file(args), e.what());
+            }
         } catch (const fab::InputError& e) {
             std::fprintf(stderr, "fabsynth: error: %s\n", e.line().c_str());
             return 2;

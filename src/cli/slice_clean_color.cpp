@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "slicer/cleancolor/clean_color_settings.h"
+#include "slicer/gcode_program.h"
 
 namespace fab::cli {
 
@@ -164,7 +165,7 @@ int run_slice_analyze(const Args& args) {
     if (file.empty()) throw InputError("", "slice --analyze needs a G-code file");
     if (!(p.resolution >= 0.01 && p.resolution <= 5))
         throw InputError("", "analysis_resolution: expected 0.01..5 mm");
-    cleancolor::OozeReport r = cleancolor::analyze_ooze(cleancolor::read_gcode(file), p);
+    cleancolor::OozeReport r = cleancolor::analyze_ooze(slicer::read_gcode_file(file), p);
     Json j = ooze_json(r);
     if (!report.empty()) write_json_file(report, j);
     std::printf("%s\n", j.dump().c_str());

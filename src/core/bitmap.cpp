@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <unordered_map>
+
+#include "core/error.h"
 
 namespace fab {
 
@@ -18,8 +21,19 @@ GridFrame GridFrame::covering(const Bounds2& b, double pixel, int margin) {
         return f;
     }
     f.origin = {b.min.x - margin * pixel, b.min.y - margin * pixel};
-    f.width = int(std::ceil((b.max.x - b.min.x) / pixel)) + 2 * margin;
-    f.height = int(std::ceil((b.max.y - b.min.y) / pixel)) + 2 * margin;
+    const double w = std::ceil((b.max.x - b.min.x) / pixel) + 2.0 * margin;
+    const double h = std::ceil((b.max.y - b.min.y) / pixel) + 2.0 * margin;
+    // Beyond this a grid is a symptom of absurd input (a 1e300 mm part), not a real job: 2^31
+    // cells is 2 GiB per byte layer.
+    if (!(w >= 0 && h >= 0 && w < 1 << 30 && h < 1 << 30 && w * h <= double(1u << 31))) {
+        char what[160];
+        std::snprintf(what, sizeof what,
+                      "a raster of %.3g x %.3g mm at %g mm per pixel is too large (%.3g pixels)",
+                      b.max.x - b.min.x, b.max.y - b.min.y, pixel, w * h);
+        throw GeometryRangeError(what);
+    }
+    f.width = int(w);
+    f.height = int(h);
     return f;
 }
 

@@ -19,6 +19,14 @@ private:
     std::string file_;
 };
 
+// A coordinate or raster size beyond what the geometry kernel holds (Clipper's integers, a
+// grid's int dimensions). Core cannot know which input produced it, so the CLI names the
+// input file it was given (exit 2): huge numbers come from input (a 1e300 in a design).
+class GeometryRangeError : public InputError {
+public:
+    explicit GeometryRangeError(const std::string& what) : InputError("", what) {}
+};
+
 // Thrown when the user asked for something this build does not do (exit 1).
 class NotAvailable : public std::runtime_error {
 public:

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
 
 namespace fab {
 
@@ -11,7 +14,16 @@ namespace cl = ClipperLib;
 
 namespace {
 
-cl::cInt to_int(double v) { return static_cast<cl::cInt>(std::llround(v * kClipperScale)); }
+cl::cInt to_int(double v) {
+    if (!(std::abs(v) <= kMaxCoordinateMm)) {
+        char what[128];
+        std::snprintf(what, sizeof what,
+                      "a coordinate of %g mm is out of range (geometry is limited to +/-%g mm)", v,
+                      kMaxCoordinateMm);
+        throw GeometryRangeError(what);
+    }
+    return static_cast<cl::cInt>(std::llround(v * kClipperScale));
+}
 
 cl::Path to_clipper(const Path& p) {
     cl::Path out;

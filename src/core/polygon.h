@@ -12,6 +12,9 @@ using Path = std::vector<Vec2>;
 using Paths = std::vector<Path>;
 
 constexpr double kClipperScale = 1e6;  // integer units per mm
+// Largest |coordinate| the booleans accept (GeometryRangeError beyond): 1000 km, far inside
+// Clipper's 4.6e12 mm range so that offsets and products of coordinates cannot overflow.
+constexpr double kMaxCoordinateMm = 1e9;
 
 enum class FillRule { EvenOdd, NonZero, Positive };
 enum class JoinType { Miter, Round, Square };

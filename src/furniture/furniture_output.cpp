@@ -27,14 +27,22 @@ void check_parts_fit(const Design& d, const std::vector<BoardMm>& boards, double
     std::vector<PartGeometry> g = model.evaluate(model.initial());
     std::vector<Board> px = to_pixels(boards, pixel);
     for (size_t i = 0; i < g.size(); ++i) {
-        RasterPart r = rasterize_part(g[i].outline, pixel, 0);
+        // The box first: a part far larger than every board is not rasterised at all.
+        const Vec2 size = g[i].box.size();
         bool fits = false;
-        for (const Board& b : px)
-            fits = fits || (r.w <= b.w && r.h <= b.h) || (r.h <= b.w && r.w <= b.h);
+        for (const BoardMm& b : boards)
+            fits = fits || (size.x <= b.w + pixel && size.y <= b.h + pixel) ||
+                   (size.y <= b.w + pixel && size.x <= b.h + pixel);
+        if (fits) {
+            RasterPart r = rasterize_part(g[i].outline, pixel, 0);
+            fits = false;
+            for (const Board& b : px)
+                fits = fits || (r.w <= b.w && r.h <= b.h) || (r.h <= b.w && r.w <= b.h);
+        }
         if (!fits) {
             char buf[160];
             std::snprintf(buf, sizeof buf,
-                          "part '%s' (%.1f x %.1f mm) fits on no board in any orientation",
+                          "part '%s' (%.6g x %.6g mm) fits on no board in any orientation",
                           d.parts[i].name.c_str(), g[i].box.size().x, g[i].box.size().y);
             throw InputError(d.file, buf);
         }

@@ -57,7 +57,10 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
         for (const Json& p : *data) {
             if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
                 throw InputError(file, where + ".shape.data: expected [x, y] pairs");
-            it.shape.push_back({p[0].get<double>(), p[1].get<double>()});
+            const Vec2 v{p[0].get<double>(), p[1].get<double>()};
+            if (!(std::abs(v.x) <= kMaxCoordinateMm && std::abs(v.y) <= kMaxCoordinateMm))
+                throw InputError(file, where + ".shape.data: coordinate out of range (|v| <= 1e9)");
+            it.shape.push_back(v);
         }
         if (it.shape.size() > 1 && it.shape.front() == it.shape.back()) it.shape.pop_back();
         if (it.shape.size() < 3 || std::abs(signed_area(it.shape)) <= 0)

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
 
 namespace fab::furniture {
 
@@ -173,6 +176,15 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
             for (Vec2& p : ring) p = {std::round(p.x * 1e9) / 1e9, std::round(p.y * 1e9) / 1e9};
     Bounds2 b = bounds(rotated);
     if (b.empty()) return part;
+    // A part of 1e300 mm (a typo in an expression) must not reach int pixel counts.
+    const Vec2 extent = (b.max - b.min) / pixel;
+    if (!(extent.x < 1 << 28 && extent.y < 1 << 28 && extent.x * extent.y < double(1u << 31))) {
+        char what[160];
+        std::snprintf(what, sizeof what,
+                      "a part of %g x %g at %g per pixel is too large to rasterise",
+                      b.max.x - b.min.x, b.max.y - b.min.y, pixel);
+        throw GeometryRangeError(what);
+    }
     Vec2 origin{std::floor(b.min.x / pixel) * pixel - pixel,
                 std::floor(b.min.y / pixel) * pixel - pixel};
     Bounds2 box;

@@ -3,35 +3,13 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <map>
 
 namespace fab::slicer {
 
 namespace {
-
-bool field(std::string_view line, char letter, double& out) {
-    for (size_t k = 0; k < line.size(); ++k) {
-        if (line[k] == ';') return false;
-        if ((line[k] == letter) && (k == 0 || line[k - 1] == ' ')) {
-            const char* b = line.data() + k + 1;
-            const char* e = line.data() + line.size();
-            const char* semi = static_cast<const char*>(std::memchr(b, ';', size_t(e - b)));
-            if (semi) e = semi;
-            // from_chars does not accept a leading '+' nor ".5"-style values on all libs: patch
-            std::string tmp(b, size_t(std::find(b, e, ' ') - b));
-            if (tmp.empty()) return false;
-            if (tmp[0] == '.') tmp = "0" + tmp;
-            if (tmp.rfind("-.", 0) == 0) tmp = "-0" + tmp.substr(1);
-            auto r = std::from_chars(tmp.data(), tmp.data() + tmp.size(), out);
-            return r.ec == std::errc();
-        }
-    }
-    return false;
-}
 
 double distance_to(const Path& p, Vec2 q) {
     double best = std::numeric_limits<double>::max();
@@ -74,13 +52,12 @@ void drop_inner_overhang_loops(GcodeLayer& L) {
 
 }  // namespace
 
-GcodeInfo read_gcode(const std::string& text) {
+GcodeInfo summarize_gcode(const GcodeProgram& program) {
     GcodeInfo g;
-    Vec2 pos;
-    double z = 0, e = 0, last_layer_z = -1e9;
-    bool relative_e = false, pos_known = false;
-    int tool = 0;
-    std::string type;
+    g.filament_mm = program.filament_mm;
+    g.xy = program.visited;
+    g.moves = program.moves;
+    double last_layer_z = -1e9;
     std::map<long, size_t> by_z;  // z in 1/100 mm -> layer
     auto layer_at = [&](double zz) -> GcodeLayer& {
         long key = std::lround(zz * 100);
@@ -105,85 +82,31 @@ GcodeInfo read_gcode(const std::string& text) {
         }
         chain = Chain{};
     };
-    size_t start = 0;
-    while (start < text.size()) {
-        size_t end = text.find('\n', start);
-        if (end == std::string::npos) end = text.size();
-        std::string_view line(text.data() + start, end - start);
-        start = end + 1;
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        if (line.empty()) continue;
-        if (line[0] == ';') {
-            if (line.rfind(";TYPE:", 0) == 0) {
-                type = std::string(line.substr(6));
-            }
+    for (const GcodeSegment& s : program.segments) {
+        if (!s.extrude) {
+            finish_chain();
             continue;
         }
-        if (line[0] == 'T' && line.size() > 1 && std::isdigit((unsigned char)line[1])) {
-            tool = std::atoi(std::string(line.substr(1)).c_str());
-            if (size_t(tool) >= g.filament_mm.size()) g.filament_mm.resize(size_t(tool) + 1, 0);
-            continue;
-        }
-        if (line.rfind("M83", 0) == 0) relative_e = true;
-        if (line.rfind("M82", 0) == 0) relative_e = false;
-        if (line.rfind("G92", 0) == 0) {
-            double v;
-            if (field(line, 'E', v)) e = v;
-            continue;
-        }
-        if (line.rfind("G28", 0) == 0) {
-            pos_known = false;
-            continue;
-        }
-        bool g1 = line.rfind("G1 ", 0) == 0 || line.rfind("G0 ", 0) == 0 || line == "G1";
-        if (!g1) continue;
-        ++g.moves;
-        double x = pos.x, y = pos.y, nz = z, ne = e, v;
-        bool has_xy = false;
-        if (field(line, 'X', v)) x = v, has_xy = true;
-        if (field(line, 'Y', v)) y = v, has_xy = true;
-        if (field(line, 'Z', v)) nz = v;
-        double de = 0;
-        if (field(line, 'E', v)) {
-            de = relative_e ? v : v - e;
-            ne = relative_e ? e + v : v;
-        }
-        if (size_t(tool) >= g.filament_mm.size()) g.filament_mm.resize(size_t(tool) + 1, 0);
-        g.filament_mm[size_t(tool)] += de;
-        Vec2 np{x, y};
-        if (has_xy) {
-            bool had = pos_known;
-            double tmp;
-            if (field(line, 'X', tmp) && field(line, 'Y', tmp)) pos_known = true;
-            if (pos_known) g.xy.add(np);
-            if (de > 1e-9 && had && distance(np, pos) > 0) {
-                if (nz < last_layer_z - 1e-6) g.z_increasing = false;
-                last_layer_z = std::max(last_layer_z, nz);
-                GcodeLayer& L = layer_at(nz);
-                L.extrusions.push_back({pos, np, de, tool, type});
-                // A chain of contiguous perimeter moves is an external loop when it has External
-                // perimeter moves, or only "Overhang perimeter" ones (PrusaSlicer's type for the
-                // overhanging parts of any loop)
-                bool ext = type == "External perimeter", over = type == "Overhang perimeter";
-                if (ext || over || type == "Perimeter") {
-                    if (!chain.points.empty() &&
-                        (distance(chain.points.back(), pos) > 1e-6 || chain.z != nz))
-                        finish_chain();
-                    if (chain.points.empty()) chain.points.push_back(pos), chain.z = nz;
-                    chain.points.push_back(np);
-                    chain.ext = chain.ext || ext;
-                    chain.over = chain.over || over;
-                    chain.peri = chain.peri || type == "Perimeter";
-                } else {
-                    finish_chain();
-                }
-            } else if (de <= 1e-9) {
+        if (s.z < last_layer_z - 1e-6) g.z_increasing = false;
+        last_layer_z = std::max(last_layer_z, s.z);
+        layer_at(s.z).extrusions.push_back(s);
+        // A chain of contiguous perimeter moves is an external loop when it has External
+        // perimeter moves, or only "Overhang perimeter" ones (PrusaSlicer's type for the
+        // overhanging parts of any loop)
+        const std::string& type = s.type;
+        bool ext = type == "External perimeter", over = type == "Overhang perimeter";
+        if (ext || over || type == "Perimeter") {
+            if (!chain.points.empty() &&
+                (distance(chain.points.back(), s.from) > 1e-6 || chain.z != s.z))
                 finish_chain();
-            }
+            if (chain.points.empty()) chain.points.push_back(s.from), chain.z = s.z;
+            chain.points.push_back(s.to);
+            chain.ext = chain.ext || ext;
+            chain.over = chain.over || over;
+            chain.peri = chain.peri || type == "Perimeter";
+        } else {
+            finish_chain();
         }
-        pos = np;
-        z = nz;
-        e = ne;
     }
     finish_chain();
     for (GcodeLayer& L : g.layers) drop_inner_overhang_loops(L);

@@ -1,28 +1,22 @@
-// Reading G-code back (ours or PrusaSlicer's): extrusion segments per layer with their ;TYPE:,
-// tool and filament, plus the checks the tests and the PrusaSlicer comparison need (Z never
-// decreasing between layers, moves inside the bed, tools used) and the region enclosed by the
-// external perimeters of a layer, rasterised for intersection-over-union comparisons.
+// G-code read back (ours or PrusaSlicer's) grouped into layers: extrusion segments per layer
+// with their ;TYPE:, tool and filament, plus the checks the tests and the PrusaSlicer comparison
+// need (Z never decreasing between layers, moves inside the bed, tools used) and the region
+// enclosed by the external perimeters of a layer, rasterised for intersection-over-union.
 #pragma once
 #include <string>
 #include <vector>
 
 #include "core/bitmap.h"
 #include "core/polygon.h"
+#include "slicer/gcode_program.h"
 
 namespace fab::slicer {
 
-struct GcodeSegment {
-    Vec2 a, b;
-    double e = 0;  // filament pushed (mm)
-    int tool = 0;
-    std::string type;  // the last ;TYPE: seen
-};
-
 struct GcodeLayer {
     double z = 0;
-    std::vector<GcodeSegment> extrusions;
-    std::vector<Path> external_loops;  // consecutive External perimeter moves, one per loop
-    std::vector<char> overhang_only;   // per loop: typed "Overhang perimeter" only (PrusaSlicer)
+    std::vector<GcodeSegment> extrusions;  // the extruding moves at this Z
+    std::vector<Path> external_loops;      // consecutive External perimeter moves, one per loop
+    std::vector<char> overhang_only;  // per loop: typed "Overhang perimeter" only (PrusaSlicer)
 };
 
 struct GcodeInfo {
@@ -33,7 +27,7 @@ struct GcodeInfo {
     long moves = 0;
 };
 
-GcodeInfo read_gcode(const std::string& text);
+GcodeInfo summarize_gcode(const GcodeProgram& program);
 
 // Region enclosed by the external perimeter loops of a layer (even-odd), at `pixel` mm.
 Bitmap external_region(const GcodeLayer& layer, const GridFrame& frame);

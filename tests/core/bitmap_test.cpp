@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "core/error.h"
+
 using namespace fab;
 
 TEST(Bitmap, RasterisedSquareHasExactPixelCount) {
@@ -59,4 +61,16 @@ TEST(Bitmap, ContourOfMaskTouchingTheBorderStaysInsideTheGrid) {
     EXPECT_DOUBLE_EQ(bb.min.x, 0.5);
     EXPECT_DOUBLE_EQ(bb.max.x, 9.5);
     EXPECT_NEAR(area(c), 81.0, 1e-9);
+}
+
+TEST(Bitmap, FrameTooLargeToAllocateIsAGeometryRangeError) {
+    Bounds2 b;
+    b.add({0, 0});
+    b.add({1000, 1000});
+    const GridFrame f = GridFrame::covering(b, 0.05, 2);  // 20004 x 20004: allowed
+    EXPECT_EQ(f.width, 20004);
+    b.add({1e7, 1e7});
+    EXPECT_THROW(GridFrame::covering(b, 0.05), GeometryRangeError);
+    b.add({1e300, 0});
+    EXPECT_THROW(GridFrame::covering(b, 1.0), GeometryRangeError);
 }

@@ -2,19 +2,15 @@
 // hand-made hostile files) must either load or throw InputError naming the file, nothing else.
 // Each file's name says what it guards.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/mesh_io.h"
+#include "support/cli.h"
 
 using namespace fab;
 
@@ -43,32 +39,24 @@ TEST(Corpus, EveryFileLoadsOrIsAnInputError) {
 }
 
 // commands/<command>/*: inputs of one subcommand that once escaped as an internal error (a
-// JSON field of the wrong type, a coordinate Clipper refuses). Each must give exit code 2, one
-// error line naming the file, and no output.
+// JSON field of the wrong type, a coordinate Clipper refuses, a raster too large to allocate). Each
+// must give exit code 2, one error line naming the file, and no output.
 TEST(Corpus, CommandInputsWithWrongTypesExitTwoNamingTheFile) {
     namespace fs = std::filesystem;
     const fs::path dir = fs::path(FABSYNTH_SOURCE_DIR) / "tests/core/corpus/commands";
-    const fs::path tmp =
-        fs::temp_directory_path() / ("fabsynth_corpus_" + std::to_string(::getpid()));
-    fs::create_directories(tmp);
+    const fs::path tmp = fab::test::fresh_temp_dir("corpus");
     int files = 0;
     for (const auto& command : fs::directory_iterator(dir))
         for (const auto& entry : fs::directory_iterator(command.path())) {
             ++files;
             const std::string cmd = command.path().filename().string(),
                               path = entry.path().string();
-            const fs::path out = tmp / "out", err = tmp / "err.txt";
-            std::string line = std::string(FABSYNTH_BINARY) + " " + cmd + " " + path + " -o " +
-                               out.string() + " --quiet 2>" + err.string();
-            int status = std::system(line.c_str());
-            ASSERT_TRUE(WIFEXITED(status)) << path;
-            EXPECT_EQ(WEXITSTATUS(status), 2) << path;
-            std::ifstream in(err);
-            std::stringstream buffer;
-            buffer << in.rdbuf();
-            const std::string text = buffer.str();
-            EXPECT_EQ(text.rfind("fabsynth: error: " + path + ": ", 0), 0u) << text;
-            EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+            const fs::path out = tmp / "out";
+            auto run =
+                fab::test::run_fabsynth(cmd + " " + path + " -o " + out.string(), tmp / "err.txt");
+            EXPECT_EQ(run.code, 2) << path;
+            EXPECT_EQ(run.err.rfind("fabsynth: error: " + path + ": ", 0), 0u) << run.err;
+            EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
             EXPECT_FALSE(fs::exists(out)) << path;
         }
     EXPECT_GE(files, 10);

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "core/error.h"
+
 using namespace fab;
 
 TEST(Polygon, AreaOfSquareAndHole) {
@@ -57,4 +61,17 @@ TEST(Polygon, ClipPolylineKeepsInsidePart) {
     Paths in = clip_polylines(lines, {rectangle({0, 0}, {10, 10})});
     ASSERT_EQ(in.size(), 1u);
     EXPECT_NEAR(distance(in[0].front(), in[0].back()), 10.0, 1e-6);
+}
+
+// Clipper's integers hold +/-4.6e12 mm; beyond kMaxCoordinateMm the booleans refuse the input
+// (an InputError the CLI turns into exit 2) instead of Clipper's "Coordinate outside allowed
+// range".
+TEST(Polygon, CoordinatesBeyondTheKernelRangeAreAGeometryRangeError) {
+    const Paths ok{rectangle({0, 0}, {kMaxCoordinateMm, 1})};
+    EXPECT_NEAR(area(unite(ok, {})), kMaxCoordinateMm, 1e-3);
+    for (double bad : {1e300, -2 * kMaxCoordinateMm, double(NAN), double(INFINITY)}) {
+        const Paths p{{{0, 0}, {bad, 0}, {0, 1}}};
+        EXPECT_THROW(unite(p, {}), GeometryRangeError) << bad;
+        EXPECT_THROW(offset(p, 1.0), GeometryRangeError) << bad;
+    }
 }

@@ -7,7 +7,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
     try {
-        fab::slicer::read_gcode(std::string(reinterpret_cast<const char*>(data), size));
+        fab::slicer::summarize_gcode(
+            fab::slicer::parse_gcode(std::string(reinterpret_cast<const char*>(data), size)));
     } catch (const fab::InputError&) {
     }
     return 0;

@@ -1,11 +1,11 @@
 // End to end through the `fabsynth` binary: outputs parsed back, bad specs exit 2 without
 // leaving files, same seed gives the same bytes.
+#include "support/cli.h"
+
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "core/json_io.h"
@@ -17,25 +17,14 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-    fs::path d = fs::temp_directory_path() /
-                 ("fabsynth_shelf_test_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
+    return fab::test::fresh_temp_dir("shelf_" + name);
 }
 
 int run(const std::string& args) {
-    std::string cmd = std::string(FABSYNTH_BINARY) + " " + args + " > /dev/null 2>&1";
-    int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    return fab::test::run_fabsynth(args).code;
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+using fab::test::slurp;
 
 std::string example(const std::string& name) {
     return std::string(FABSYNTH_SOURCE_DIR) + "/examples/shelf/" + name + ".json";
@@ -96,23 +85,19 @@ TEST(ShelfCli, BadSpecsExitTwoAndLeaveNothing) {
         fs::path f = d / ("spec" + std::to_string(k++) + ".json");
         std::ofstream(f) << spec;
         fs::path out = d / ("out" + std::to_string(k));
-        std::string cmd = std::string(FABSYNTH_BINARY) + " shelf " + f.string() + " -o " +
-                          out.string() + " 2>" + (d / "err.txt").string();
-        int rc = std::system(cmd.c_str());
-        EXPECT_EQ(WEXITSTATUS(rc), 2) << spec;
+        auto run =
+            fab::test::run_fabsynth("shelf " + f.string() + " -o " + out.string(), d / "err.txt");
+        EXPECT_EQ(run.code, 2) << spec;
         EXPECT_FALSE(fs::exists(out)) << spec;
-        std::string err = slurp(d / "err.txt");
-        EXPECT_EQ(err.rfind("fabsynth: error: ", 0), 0u) << err;
+        EXPECT_EQ(run.err.rfind("fabsynth: error: ", 0), 0u) << run.err;
     }
     std::ofstream(d / "spec_named.json") << specs[2];
-    std::system((std::string(FABSYNTH_BINARY) + " shelf " + (d / "spec_named.json").string() +
-                 " -o " + (d / "o").string() + " 2>" + (d / "err.txt").string())
-                    .c_str());
+    fab::test::run_fabsynth(
+        "shelf " + (d / "spec_named.json").string() + " -o " + (d / "o").string(), d / "err.txt");
     EXPECT_NE(slurp(d / "err.txt").find("'vase'"), std::string::npos);
     std::ofstream(d / "spec_wide.json") << specs[3];
-    std::system((std::string(FABSYNTH_BINARY) + " shelf " + (d / "spec_wide.json").string() +
-                 " -o " + (d / "o").string() + " 2>" + (d / "err.txt").string())
-                    .c_str());
+    fab::test::run_fabsynth(
+        "shelf " + (d / "spec_wide.json").string() + " -o " + (d / "o").string(), d / "err.txt");
     EXPECT_NE(slurp(d / "err.txt").find("'table top' cannot be supported"), std::string::npos);
     EXPECT_EQ(run("shelf-edit " + (d / "spec0.json").string() + " --move 0.x=1 -o " +
                   (d / "e.json").string()),

@@ -97,7 +97,7 @@ TEST(Slice, CubeGcodeReadsBack) {
     o.date_time = "2024-01-01 at 00:00:00 UTC";
     Model m = read_model(kData + "/meshes/prusa_20mm_cube.obj");
     SliceResult r = slice(m, s, o);
-    GcodeInfo g = read_gcode(r.gcode);
+    GcodeInfo g = summarize_gcode(parse_gcode(r.gcode));
     EXPECT_EQ(r.figures.layers, 66);
     EXPECT_EQ(g.layers.size(), 66u);
     EXPECT_TRUE(g.z_increasing);
@@ -129,7 +129,7 @@ TEST(Slice, TwoVolumeModelEqualsTwoStlsAndUsesBothExtruders) {
     two.volumes.push_back({"a", 1, 0, read_stl(kData + "/meshes/dual/dual_cyl_a.stl")});
     two.volumes.push_back({"b", 2, 0, read_stl(kData + "/meshes/dual/dual_cyl_b.stl")});
     SliceResult r = slice(two, s, o);
-    GcodeInfo g = read_gcode(r.gcode);
+    GcodeInfo g = summarize_gcode(parse_gcode(r.gcode));
     ASSERT_EQ(g.filament_mm.size(), 2u);
     EXPECT_GT(g.filament_mm[0], 100);
     EXPECT_GT(g.filament_mm[1], 100);
@@ -166,12 +166,12 @@ TEST(Slice, ExtruderOffsetsInSoftwareShiftTheSecondTool) {
     SliceResult soft = slice(two, s, o);
     s.tool_offset_mode = ToolOffsetMode::Firmware;
     SliceResult firm = slice(two, s, o);
-    GcodeInfo gs = read_gcode(soft.gcode), gf = read_gcode(firm.gcode);
+    GcodeInfo gs = summarize_gcode(parse_gcode(soft.gcode)), gf = summarize_gcode(parse_gcode(firm.gcode));
     auto tool_bounds = [](const GcodeInfo& g, int tool) {
         Bounds2 b;
         for (const GcodeLayer& l : g.layers)
             for (const GcodeSegment& e : l.extrusions)
-                if (e.tool == tool && e.type != "Skirt/Brim") b.add(e.a), b.add(e.b);
+                if (e.tool == tool && e.type != "Skirt/Brim") b.add(e.from), b.add(e.to);
         return b;
     };
     Bounds2 s1 = tool_bounds(gs, 1), f1 = tool_bounds(gf, 1), s0 = tool_bounds(gs, 0),

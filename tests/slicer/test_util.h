@@ -1,13 +1,16 @@
 // Helpers shared by the slicer tests: box meshes, temporary directories, running the CLI.
 #pragma once
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "core/mesh.h"
+#include "support/cli.h"
 
 namespace fab::slicer::test {
+
+using fab::test::fresh_temp_dir;
+using fab::test::run_fabsynth;
+using fab::test::slurp;
 
 inline Mesh box_mesh(Vec3 a, Vec3 b) {
     Mesh m;
@@ -25,22 +28,12 @@ inline Model model_of(Mesh m, int extruder = 1) {
 }
 
 inline std::filesystem::path temp_dir(const std::string& name) {
-    auto d = std::filesystem::temp_directory_path() / ("fabsynth_slicer_test_" + name);
-    std::filesystem::remove_all(d);
-    std::filesystem::create_directories(d);
-    return d;
+    return fresh_temp_dir("slicer_" + name);
 }
 
 // Runs `fabsynth ARGS` quietly; returns the exit code.
 inline int run_cli(const std::string& args) {
-    std::string cmd = std::string(FABSYNTH_BINARY) + " " + args + " --quiet >/dev/null 2>&1";
-    int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-inline std::string slurp(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
+    return run_fabsynth(args).code;
 }
 
 }  // namespace fab::slicer::test

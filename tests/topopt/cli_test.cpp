@@ -1,31 +1,20 @@
 // End to end: `fabsynth topopt` on the MBB preset and on JSON problems, reading back what it
 // writes (report, DXF, SVG, result JSON), and the exit code 2 for bad problems.
+#include "support/cli.h"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-    int code = -1;
-    std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using fab::test::slurp;
 
 class TopoptCli : public ::testing::Test {
   protected:
@@ -37,11 +26,8 @@ class TopoptCli : public ::testing::Test {
         fs::create_directories(dir);
     }
     void TearDown() override { fs::remove_all(dir); }
-    Outcome run(const std::string& args) {
-        std::string cmd = std::string(FABSYNTH_BINARY) + " topopt --quiet " + args + " >" +
-                          (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
-        int status = std::system(cmd.c_str());
-        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stderr")};
+    fab::test::CliOutcome run(const std::string& args) {
+        return fab::test::run_fabsynth("topopt " + args, dir / "stderr");
     }
     fs::path write(const std::string& name, const std::string& text) {
         std::ofstream(dir / name) << text;
@@ -61,7 +47,7 @@ const char* kCantilever = R"({
 
 TEST_F(TopoptCli, MbbPresetReproducesTop88AndWritesEverything) {
     fs::path out = dir / "out", report = dir / "r.json";
-    Outcome r =
+    fab::test::CliOutcome r =
         run("--preset mbb --nelx 60 --nely 20 --volfrac 0.5 --penal 3 --rmin 1.5 --filter "
             "sensitivity --report " +
             report.string() + " -o " + out.string());
@@ -87,8 +73,8 @@ TEST_F(TopoptCli, MbbPresetReproducesTop88AndWritesEverything) {
 
 TEST_F(TopoptCli, LiveFileHoldsTheDensitiesOfTheLatestSnapshot) {
     fs::path out = dir / "out", live = dir / "live.json";
-    Outcome r = run(write("p.json", kCantilever).string() + " --live " + live.string() +
-                    " --live-every 7 -o " + out.string());
+    fab::test::CliOutcome r = run(write("p.json", kCantilever).string() + " --live " +
+                                  live.string() + " --live-every 7 -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
     auto j = nlohmann::json::parse(slurp(live));
     EXPECT_EQ(j["iteration"].get<int>(), 28);  // 30 iterations: the last multiple of 7
@@ -103,8 +89,8 @@ TEST_F(TopoptCli, LiveFileHoldsTheDensitiesOfTheLatestSnapshot) {
 
 TEST_F(TopoptCli, JsonProblemRuns) {
     fs::path out = dir / "out", report = dir / "r.json";
-    Outcome r = run(write("p.json", kCantilever).string() + " --report " + report.string() +
-                    " -o " + out.string());
+    fab::test::CliOutcome r = run(write("p.json", kCantilever).string() + " --report " +
+                                  report.string() + " -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
     auto rep = nlohmann::json::parse(slurp(report));
     EXPECT_EQ(rep["iterations"].get<int>(), 30);
@@ -116,8 +102,8 @@ TEST_F(TopoptCli, JsonProblemRuns) {
 TEST_F(TopoptCli, BundledExamplesParse) {
     for (const char* name : {"bracket", "bridge"}) {
         fs::path out = dir / name;
-        Outcome r = run(std::string(FABSYNTH_SOURCE_DIR) + "/examples/topopt/" + name +
-                        ".json --max-iter 3 -o " + out.string());
+        fab::test::CliOutcome r = run(std::string(FABSYNTH_SOURCE_DIR) + "/examples/topopt/" +
+                                      name + ".json --max-iter 3 -o " + out.string());
         EXPECT_EQ(r.code, 0) << name << ": " << r.err;
         EXPECT_TRUE(fs::exists(out / "density.png")) << name;
     }
@@ -144,14 +130,15 @@ TEST_F(TopoptCli, BadProblemsExitTwoWithOneLineAndNoOutput) {
     };
     for (size_t k = 0; k < cases.size(); ++k) {
         fs::path out = dir / ("out" + std::to_string(k));
-        Outcome r = run(write("bad" + std::to_string(k) + ".json", cases[k].json).string() +
-                        " -o " + out.string());
+        fab::test::CliOutcome r =
+            run(write("bad" + std::to_string(k) + ".json", cases[k].json).string() + " -o " +
+                out.string());
         EXPECT_EQ(r.code, 2) << cases[k].needle << ": " << r.err;
         EXPECT_EQ(r.err.rfind("fabsynth: error: ", 0), 0u) << r.err;
         EXPECT_NE(r.err.find(cases[k].needle), std::string::npos) << r.err;
         EXPECT_FALSE(fs::exists(out)) << cases[k].needle;
     }
-    Outcome r = run("--preset mbb --volfrac 1.5 -o " + (dir / "o").string());
+    fab::test::CliOutcome r = run("--preset mbb --volfrac 1.5 -o " + (dir / "o").string());
     EXPECT_EQ(r.code, 2) << r.err;
     r = run("--preset bridge -o " + (dir / "o").string());
     EXPECT_EQ(r.code, 2) << r.err;
@@ -214,13 +201,14 @@ TEST_F(TopoptCli, HostileJsonGetsExitTwoNeverACrash) {
     for (size_t k = 0; k < bad.size(); ++k) {
         const std::string id = std::to_string(k);  // (not "o" + to_string: GCC 12 -Wrestrict noise)
         fs::path out = dir / ("o" + id);
-        Outcome r = run(write("h" + id + ".json", bad[k]).string() + " -o " + out.string());
+        fab::test::CliOutcome r =
+            run(write("h" + id + ".json", bad[k]).string() + " -o " + out.string());
         EXPECT_EQ(r.code, 2) << bad[k] << "\n" << r.err;
         EXPECT_EQ(r.err.rfind("fabsynth: error: ", 0), 0u) << bad[k] << "\n" << r.err;
         EXPECT_FALSE(fs::exists(out)) << bad[k];
     }
     // The good core of those files does run.
-    Outcome r = run(write("good.json", obj({d, ok, R"("max_iter": 2)"})).string() + " -o " +
-                    (dir / "good").string());
+    fab::test::CliOutcome r = run(write("good.json", obj({d, ok, R"("max_iter": 2)"})).string() +
+                                  " -o " + (dir / "good").string());
     EXPECT_EQ(r.code, 0) << r.err;
 }

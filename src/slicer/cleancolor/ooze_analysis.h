@@ -9,10 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "slicer/cleancolor/gcode_reader.h"
 #include "slicer/cleancolor/types.h"
+#include "slicer/gcode_program.h"
 
 namespace fab::cleancolor {
+
+using slicer::GcodeProgram;
+using slicer::GcodeSegment;
+using slicer::parse_duration;
+using slicer::parse_gcode;
 
 struct OozeParams {
     std::vector<Vec2> offsets{{0, 0}};  // per tool: nozzle = carriage + offset

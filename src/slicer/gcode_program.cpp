@@ -1,13 +1,15 @@
-#include "slicer/cleancolor/gcode_reader.h"
+#include "slicer/gcode_program.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <string_view>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 
-namespace fab::cleancolor {
+namespace fab::slicer {
 
 double parse_duration(const std::string& s) {
     double total = 0;
@@ -33,11 +35,16 @@ double parse_duration(const std::string& s) {
 
 namespace {
 
-bool word_value(const std::string& line, size_t k, double& v) {
-    const char* begin = line.c_str() + k;
+// strtod needs a terminated string: the word is copied (a number is short).
+bool word_value(std::string_view line, size_t k, double& v) {
+    if (k >= line.size()) return false;
+    char buf[64];
+    const size_t n = std::min(line.size() - k, sizeof buf - 1);
+    line.copy(buf, n, k);
+    buf[n] = 0;
     char* end = nullptr;
-    v = std::strtod(begin, &end);
-    return end != begin && std::isfinite(v);
+    v = std::strtod(buf, &end);
+    return end != buf && std::isfinite(v);
 }
 
 }  // namespace
@@ -46,6 +53,7 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
     GcodeProgram prog;
     double x = 0, y = 0, z = 0, e = 0, f = 3000;  // f in mm/min
     bool abs_xyz = true, abs_e = true;
+    bool x_known = false, y_known = false;  // reset by G28 homing
     int tool = 0, layer = -1;
     double layer_z = -1e9, width = 0;
     std::string type;
@@ -55,26 +63,28 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
     while (pos < text.size()) {
         size_t eol = text.find('\n', pos);
         if (eol == std::string::npos) eol = text.size();
-        std::string line = text.substr(pos, eol - pos);
+        std::string_view line(text.data() + pos, eol - pos);
         pos = eol + 1;
         ++line_no;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        std::string comment;
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        std::string_view comment;
         size_t sc = line.find(';');
-        if (sc != std::string::npos) {
+        if (sc != std::string_view::npos) {
             comment = line.substr(sc + 1);
-            line.resize(sc);
+            line = line.substr(0, sc);
         }
         if (!comment.empty()) {
+            double v = 0;
             if (comment.rfind("TYPE:", 0) == 0)
-                type = comment.substr(5);
+                type = std::string(comment.substr(5));
             else if (comment.rfind("WIDTH:", 0) == 0)
-                width = std::atof(comment.c_str() + 6);
-            const std::string key = " estimated printing time (normal mode) = ";
+                width = word_value(comment, 6, v) ? v : 0;
+            const std::string_view key = " estimated printing time (normal mode) = ";
             if (comment.rfind(key, 0) == 0)
-                prog.footer_time_s = parse_duration(comment.substr(key.size()));
-            if (comment.rfind("TIME:", 0) == 0 && prog.footer_time_s < 0)  // CuraEngine header
-                prog.footer_time_s = std::atof(comment.c_str() + 5);
+                prog.footer_time_s = parse_duration(std::string(comment.substr(key.size())));
+            if (comment.rfind("TIME:", 0) == 0 && prog.footer_time_s < 0 &&
+                word_value(comment, 5, v))  // CuraEngine header
+                prog.footer_time_s = v;
         }
         size_t k = 0;
         while (k < line.size() && std::isspace((unsigned char)line[k])) ++k;
@@ -129,7 +139,9 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
             if (hz) z = vz;
         } else if (g == 28) {
             x = y = 0;
+            x_known = y_known = false;
         } else if (g == 0 || g == 1 || g == 2 || g == 3) {
+            ++prog.moves;
             if (hf && vf > 0) f = vf;
             double nx = hx ? (abs_xyz ? vx : x + vx) : x;
             double ny = hy ? (abs_xyz ? vy : y + vy) : y;
@@ -138,6 +150,9 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
             if (he) e = abs_e ? ve : e + ve;
             prog.filament_mm[tool] += de;
             const bool moves = nx != x || ny != y;
+            x_known = x_known || hx;
+            y_known = y_known || hy;
+            if (x_known && y_known && (hx || hy)) prog.visited.add({nx, ny});
             const bool extrudes = de > 1e-9 && moves;
             if (extrudes && std::fabs(nz - layer_z) > 1e-4) {
                 ++layer;
@@ -164,8 +179,8 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
     return prog;
 }
 
-GcodeProgram read_gcode(const std::string& path) {
+GcodeProgram read_gcode_file(const std::string& path) {
     return parse_gcode(read_file(path), path);
 }
 
-}  // namespace fab::cleancolor
+}  // namespace fab::slicer
