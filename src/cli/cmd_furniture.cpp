@@ -50,7 +50,10 @@ int run_furniture(const Args& args) {
     app.add_option("--iterations", params.exploration.improve_iterations, "N of ImproveDesign")->capture_default_str();
     app.add_option("--seed", params.seed, "random seed")->capture_default_str();
     app.add_option("--kerf", kerf, "cut width in mm (cut paths offset by half of it)")->capture_default_str();
-    app.add_option("--joints", joints, "finger | cross | dowel | none")->capture_default_str();
+    app.add_option("--joints", joints,
+                   "finger | dowel | auto (dowels from 20 mm) | none; interleaved planks get "
+                   "cross-halvings unless none; parts are packed with their joints")
+        ->capture_default_str();
     app.add_option("-D", defines, "override a parameter: -D name=value");
     app.add_option("--report", report, "figures (default OUTDIR/report.json)");
     if (!parse_args(app, args, "furniture")) return 0;
@@ -61,6 +64,8 @@ int run_furniture(const Args& args) {
     if (params.explorations < 1 || params.explorations > 64) throw InputError("", "--explorations must be in 1..64");
     if (kerf < 0 || kerf > 10) throw InputError("", "--kerf must be in [0, 10] mm");
     furniture::JointKind jk = furniture::parse_joint_kind(joints);
+    params.exploration.joints.kind = jk;  // packed as cut: the layout optimised is the one written
+    params.exploration.kerf = kerf;
     furniture::Design design = furniture::read_design(input);
     if (thickness > 0) design.thickness = thickness;
     if (!(design.thickness > 0 && design.thickness < 500)) throw InputError(input, "thickness must be in (0, 500) mm");

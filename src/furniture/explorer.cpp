@@ -2,20 +2,53 @@
 
 #include <cmath>
 
+#include "furniture/cutting_plan.h"
+
 namespace fab::furniture {
+
+namespace {
+
+bool same_geometry(const std::vector<PartGeometry>& a, const std::vector<PartGeometry>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (a[i].outline != b[i].outline || !(a[i].origin == b[i].origin) || !(a[i].u == b[i].u) ||
+            !(a[i].v == b[i].v))
+            return false;
+    return true;
+}
+
+}  // namespace
 
 Explorer::Explorer(const DesignModel& m, const std::vector<Board>& b, const ExplorationParams& p,
                    std::vector<int> o, Rng r)
     : model(m), free(m.free_parameters()), boards(b), params(p), order(std::move(o)), rng(r) {}
 
+const PartRasters& Explorer::rasterized(const Paths& outline) {
+    for (size_t k = cache_.size(); k-- > 0;)
+        if (cache_[k].outline == outline) return cache_[k].rasters;
+    // Bounded: a few outlines per part (grow steps try a size, then come back to the last good
+    // one).
+    const size_t cap = 6 * model.design().parts.size() + 8;
+    if (cache_.size() >= cap)
+        cache_.erase(cache_.begin(), cache_.begin() + long(cache_.size() - cap + 1));
+    cache_.push_back({outline, rasterize_orientations(outline, params.pixel, params.orientations)});
+    return cache_.back().rasters;
+}
+
 const std::vector<PartRasters>& Explorer::rasters(const std::vector<double>& x) {
     std::vector<PartGeometry> g = model.evaluate(x);
-    outlines_.resize(g.size());
-    rasters_.resize(g.size());
-    for (size_t i = 0; i < g.size(); ++i) {
-        if (!rasters_[i].orientations.empty() && outlines_[i] == g[i].outline) continue;
-        outlines_[i] = g[i].outline;
-        rasters_[i] = rasterize_orientations(g[i].outline, params.pixel, params.orientations);
+    if (!rasters_.empty() && same_geometry(g, geometry_)) return rasters_;
+    // Joints follow the design: the tabs and slots of X's shared edges (thesis 2.2.4).
+    joints_ = add_joints(g, model.design().thickness, params.joints);
+    geometry_ = std::move(g);
+    rasters_.resize(geometry_.size());
+    packed_.resize(geometry_.size());
+    for (size_t i = 0; i < geometry_.size(); ++i) {
+        Paths packed =
+            params.kerf > 0 ? cut_paths(joints_.outlines[i], params.kerf) : joints_.outlines[i];
+        if (!rasters_[i].orientations.empty() && packed == packed_[i]) continue;
+        rasters_[i] = rasterized(packed);
+        packed_[i] = std::move(packed);
     }
     return rasters_;
 }

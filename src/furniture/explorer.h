@@ -6,6 +6,7 @@
 
 #include "furniture/design.h"
 #include "furniture/docking.h"
+#include "furniture/joints.h"
 #include "furniture/random.h"
 #include "furniture/slide.h"
 
@@ -20,6 +21,10 @@ struct ExplorationParams {
     int max_grow_steps = 400;     // safety bound on one part's growth loop
     int grow_passes = 3;          // bound on the "while improvement" loop of Algorithm 5
     bool accelerate = true;       // grow steps double while wastage keeps dropping (1, 2, 4 px ...)
+    // The parts are packed as they are cut: with their joints (tabs grow outlines) and, when
+    // kerf > 0, offset by half the kerf, so the optimised layout is the cutting plan.
+    JointParams joints{JointKind::None};
+    double kerf = 0;  // mm
 };
 
 struct DesignState {
@@ -41,8 +46,11 @@ public:
     Rng rng;
     long dockings = 0, slides = 0;
 
-    // D(X) rasterised (parts whose outline did not change keep their bitmaps).
+    // D(X) as cut (joints added for the current X), rasterised; bitmaps are cached by outline,
+    // so parts whose cut outline did not change (or comes back) are not rasterised again.
     const std::vector<PartRasters>& rasters(const std::vector<double>& x);
+    // The joints of the design last passed to rasters() (outlines without kerf, drill marks).
+    const JointedParts& joints() const { return joints_; }
     Layout dock(const std::vector<double>& x);
     Layout slide(const Layout& l, const std::vector<double>& x);
     // Material-space size index (2 part + axis, axis 0 along the board's x) to the index of the
@@ -50,8 +58,16 @@ public:
     int plane_size(const Layout& l, int material_size) const;
 
 private:
-    std::vector<Paths> outlines_;
-    std::vector<PartRasters> rasters_;
+  std::vector<PartGeometry> geometry_;  // D(X) of the last call
+  JointedParts joints_;
+  std::vector<PartRasters> rasters_;
+  std::vector<Paths> packed_;  // the outline each of rasters_ was made from
+  struct CacheEntry {
+      Paths outline;
+      PartRasters rasters;
+  };
+  std::vector<CacheEntry> cache_;  // most recent last, bounded
+  const PartRasters& rasterized(const Paths& outline);
 };
 
 }  // namespace fab::furniture

@@ -10,6 +10,7 @@
 #include "core/mesh_io.h"
 #include "furniture/docking.h"
 #include "furniture/model_export.h"
+#include "furniture/occupancy.h"
 #include "furniture/orderings.h"
 #include "furniture/slide.h"
 
@@ -56,18 +57,40 @@ double exact_usage(const std::vector<PlacedPart>& placed, int boards) {
     return total > 0 ? a / total : 0;
 }
 
+// Whether `l` places every part inside its board with no two parts' pixels overlapping.
+bool layout_fits(const Layout& l, const std::vector<PartRasters>& rasters,
+                 const std::vector<Board>& boards) {
+    if (!l.ok || l.parts.size() != rasters.size()) return false;
+    std::vector<Occupancy> occ;
+    for (const Board& b : boards) occ.emplace_back(b.w, b.h);
+    for (size_t i = 0; i < rasters.size(); ++i) {
+        const Placement& p = l.parts[i];
+        if (p.board < 0 || p.board >= int(boards.size()) || p.orientation < 0 ||
+            p.orientation >= int(rasters[i].orientations.size()))
+            return false;
+        const RasterPart& r = rasters[i].orientations[p.orientation];
+        if (!occ[p.board].inside(r, p.x, p.y) || occ[p.board].collides(r, p.x, p.y)) return false;
+        occ[p.board].add(r, p.x, p.y);
+    }
+    return true;
+}
+
 }  // namespace
 
 FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const Suggestion& s,
                      const OutputOptions& o) {
     FinalPlan fp;
     DesignModel model(d);
-    fp.geometry = model.evaluate(s.x);
-    JointParams jp;
-    jp.kind = o.joints;
-    fp.joints = add_joints(fp.geometry, d.thickness, jp);
-    std::vector<PartRasters> rasters;
     ExplorationParams ep;
+    ep.pixel = o.pixel;
+    ep.joints.kind = o.joints;
+    ep.kerf = o.kerf;
+    std::vector<Board> px = to_pixels(boards, o.pixel);
+    Explorer ex(model, px, ep, s.order, Rng(7));
+    // The same parts as cut, rasterised the same way, as MinWastage packed them.
+    const std::vector<PartRasters>& rasters = ex.rasters(s.x);
+    fp.joints = ex.joints();
+    fp.geometry = model.evaluate(s.x);
     std::vector<std::string> names;
     std::vector<Paths> outlines;
     for (size_t i = 0; i < fp.geometry.size(); ++i) {
@@ -75,21 +98,24 @@ FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const 
         fp.geometry[i].area = area(fp.joints.outlines[i]);
         names.push_back(d.parts[i].name);
         outlines.push_back(fp.joints.outlines[i]);
-        rasters.push_back(rasterize_orientations(outlines.back(), o.pixel, ep.orientations));
     }
-    std::vector<Board> px = to_pixels(boards, o.pixel);
-    // Joints add tabs: slide the optimised layout so the grown parts do not overlap.
-    fp.layout = slide(s.layout, s.order, rasters, px);
-    Layout docked = dock(rasters, s.order, px, ep.docking);
-    if (!fp.layout.ok || (docked.ok && docked.wastage() < fp.layout.wastage())) fp.layout = docked;
-    for (int attempt = 0; !fp.layout.ok && attempt < 8; ++attempt) {  // tabs may need another order
-        Rng rng(derive_seed(7, std::uint64_t(attempt)));
-        fp.layout = explore_orderings(rasters, s.order, px, ep.docking, {}, rng).layout;
+    fp.layout = s.layout;
+    if (!layout_fits(fp.layout, rasters, px)) {
+        // Only when the suggestion was optimised for other joints or kerf: re-lay the parts.
+        fp.layout = slide(s.layout, s.order, rasters, px);
+        Layout docked = dock(rasters, s.order, px, ep.docking);
+        if (!fp.layout.ok || (docked.ok && docked.wastage() < fp.layout.wastage()))
+            fp.layout = docked;
+        for (int attempt = 0; !fp.layout.ok && attempt < 8; ++attempt) {
+            Rng rng(derive_seed(7, std::uint64_t(attempt)));
+            fp.layout = explore_orderings(rasters, s.order, px, ep.docking, {}, rng).layout;
+        }
+        if (!fp.layout.ok)
+            throw InputError(
+                d.file,
+                "the parts with their joints no longer fit on the boards (try --joints "
+                "none or another --board)");
     }
-    if (!fp.layout.ok)
-        throw InputError(d.file,
-                         "the parts with their joints no longer fit on the boards (try --joints "
-                         "none or another --board)");
     fp.placed = place_parts(names, outlines, rasters, fp.layout, o.pixel);
     for (size_t i = 0; i < fp.placed.size(); ++i) {
         const Placement& p = fp.layout.parts[i];

@@ -25,6 +25,28 @@ struct Frame {
 
 Frame frame_of(const PartGeometry& g) { return {g.origin, g.u, g.v, normalized(cross(g.u, g.v))}; }
 
+// The 3D box around a part's slab (outline box swept along the normal by the thickness).
+struct Box3 {
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    void add(Vec3 p) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    bool near(const Box3& o, double tol) const {
+        return lo.x <= o.hi.x + tol && o.lo.x <= hi.x + tol && lo.y <= o.hi.y + tol &&
+               o.lo.y <= hi.y + tol && lo.z <= o.hi.z + tol && o.lo.z <= hi.z + tol;
+    }
+};
+
+Box3 slab_box(const PartGeometry& g, const Frame& f, double t) {
+    Box3 b;
+    Bounds2 r = bounds(g.outline);
+    for (double x : {r.min.x, r.max.x})
+        for (double y : {r.min.y, r.max.y})
+            for (double z : {0.0, t}) b.add(f.to3d({x, y}) + f.n * z);
+    return b;
+}
+
 Path quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
     Path p{a, b, c, d};
     if (signed_area(p) < 0) p = reversed(p);
@@ -54,12 +76,15 @@ JointedParts add_joints(const std::vector<PartGeometry>& parts, double t, const 
     JointKind kind = params.kind == JointKind::Auto ? (t >= 20 ? JointKind::Dowel : JointKind::Finger) : params.kind;
     if (kind == JointKind::None) return out;
     std::vector<Frame> f;
-    for (const PartGeometry& g : parts) f.push_back(frame_of(g));
+    std::vector<Box3> box;
+    for (const PartGeometry& g : parts)
+        f.push_back(frame_of(g)), box.push_back(slab_box(g, f.back(), t));
     std::vector<Paths> add(n), cut(n);
     const double tol = 1e-3;
     for (size_t a = 0; a < n; ++a)
         for (size_t b = 0; b < n; ++b) {
-            if (a == b || std::abs(dot(f[a].n, f[b].n)) > 0.05) continue;
+            if (a == b || std::abs(dot(f[a].n, f[b].n)) > 0.05 || !box[a].near(box[b], tol))
+                continue;
             // Edges of a lying on a face of b, with a on the outside of b's slab.
             const Path& ring = parts[a].outline.front();
             for (size_t k = 0, m = ring.size(); k < m; ++k) {
@@ -115,7 +140,7 @@ JointedParts add_joints(const std::vector<PartGeometry>& parts, double t, const 
     for (size_t a = 0; a < n; ++a)
         for (size_t b = a + 1; b < n; ++b) {
             Vec3 d = cross(f[a].n, f[b].n);
-            if (norm(d) < 0.05) continue;
+            if (norm(d) < 0.05 || !box[a].near(box[b], tol)) continue;
             d = normalized(d);
             // A point on both mid-planes.
             Vec3 ma = f[a].o + f[a].n * (t / 2), mb = f[b].o + f[b].n * (t / 2);

@@ -79,3 +79,44 @@ TEST(MinWastage, SameSeedSameBytesWithOneAndTwoThreads) {
         EXPECT_EQ(outputs[0][k], outputs[1][k]) << files[k];
     }
 }
+
+// The layout MinWastage optimises is the one cut: parts are packed with their finger joints, so
+// the cutting plan keeps the optimised usage and its outlines (tabs included) never overlap.
+TEST(MinWastage, CuttingPlanWithFingerJointsIsTheOptimisedLayout) {
+    Design d = read_design(example("bookshelf"));
+    MinWastageParams p = small();
+    p.exploration.pixel = 2;
+    p.exploration.joints.kind = JointKind::Finger;
+    std::vector<BoardMm> boards;
+    for (auto [w, h] : d.boards) boards.push_back({w, h});
+    if (boards.empty()) boards.push_back({1220, 2440});
+    MinWastageResult r = min_wastage(d, to_pixels(boards, p.exploration.pixel), p);
+    ASSERT_FALSE(r.suggestions.empty());
+    OutputOptions o;
+    o.joints = JointKind::Finger;
+    o.pixel = p.exploration.pixel;
+    for (const Suggestion& s : r.suggestions) {
+        FinalPlan fp = final_plan(d, boards, s, o);
+        EXPECT_GT(fp.joints.finger_joints, 0);
+        EXPECT_EQ(fp.layout.parts.size(), s.layout.parts.size());
+        for (size_t i = 0; i < s.layout.parts.size(); ++i) {  // not re-laid out
+            EXPECT_EQ(fp.layout.parts[i].x, s.layout.parts[i].x);
+            EXPECT_EQ(fp.layout.parts[i].y, s.layout.parts[i].y);
+            EXPECT_EQ(fp.layout.parts[i].orientation, s.layout.parts[i].orientation);
+        }
+        EXPECT_NEAR(fp.usage, s.usage(), 0.005);
+        for (size_t a = 0; a < fp.placed.size(); ++a) {
+            const PlacedPart& pa = fp.placed[a];
+            Bounds2 ba = bounds(pa.outline);
+            EXPECT_GE(ba.min.x, -1e-9);
+            EXPECT_GE(ba.min.y, -1e-9);
+            EXPECT_LE(ba.max.x, boards[pa.board].w + 1e-9);
+            EXPECT_LE(ba.max.y, boards[pa.board].h + 1e-9);
+            for (size_t b = a + 1; b < fp.placed.size(); ++b) {
+                if (pa.board != fp.placed[b].board) continue;
+                EXPECT_LT(std::abs(area(intersection(pa.outline, fp.placed[b].outline))), 1e-6)
+                    << d.parts[a].name << " overlaps " << d.parts[b].name;
+            }
+        }
+    }
+}
