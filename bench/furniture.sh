@@ -8,20 +8,33 @@ what=${2:-all}
 out=${BENCH_OUT:-bench-out/furniture}
 mkdir -p "$out"
 if [ "$what" = examples ] || [ "$what" = all ]; then
-    printf '| example | parts | identity order | usage before (same packing effort) | after | gain | after, with joints | constraints | wall s | cpu s |\n|---|---|---|---|---|---|---|---|---|---|\n'
+    # before: the thesis's baseline (initial design docked in the identity order, Algorithm 2
+    # line 1); before, same effort: the initial design given the packing effort of one
+    # suggestion's lineage. All usages are of the parts as cut (with --joints, default finger).
+    printf '| example | parts | before (identity order) | before (same effort) | after | gain | gain over same effort | cut plan usage | constraints | wall s | cpu s |\n|---|---|---|---|---|---|---|---|---|---|---|\n'
+    rm -f "$out/gains.txt"
     for f in examples/furniture/*.json; do
         name=$(basename "$f" .json)
         /usr/bin/time -f "%e %U %S" -o "$out/$name.time" "$bin" furniture "$f" -o "$out/$name" ${FURNITURE_FLAGS:-} --quiet >/dev/null
-        python3 - "$out/$name/report.json" "$name" "$out/$name.time" <<'PY'
+        python3 - "$out/$name/report.json" "$name" "$out/$name.time" "$out/gains.txt" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
 ok = all(d['feasible'] for d in r['designs'])
-print(f"| {sys.argv[2]} | {r['parts']} | {r['usage_before_identity_order']:.3f} | {r['usage_before']:.3f} | {r['usage_after']:.3f} | {r['usage_after']-r['usage_before']:+.3f} | {r['designs'][0]['usage_with_joints']:.3f} | {'all satisfied' if ok else 'VIOLATED'} ({len(r['designs'])} designs) | {wall:.0f} | {user+sys_:.0f} |")
+print(f"| {sys.argv[2]} | {r['parts']} | {r['usage_before']:.3f} | {r['usage_before_same_effort']:.3f} | {r['usage_after']:.3f} | {r['gain']:+.3f} | {r['gain_over_same_effort']:+.3f} | {r['designs'][0]['usage_with_joints']:.3f} | {'all satisfied' if ok else 'VIOLATED'} ({len(r['designs'])} designs) | {wall:.0f} | {user+sys_:.0f} |")
+open(sys.argv[4], 'a').write(f"{r['gain']} {r['gain_over_same_effort']} {1 - r['usage_before_same_effort']}\n")
 PY
     done
+    python3 - "$out/gains.txt" <<'PY'
+import sys
+rows = [list(map(float, l.split())) for l in open(sys.argv[1])]
+n = len(rows)
+print(f"\naverage gain {sum(r[0] for r in rows) / n:+.3f} (over the identity-order baseline), "
+      f"{sum(r[1] for r in rows) / n:+.3f} (over the same-effort baseline); "
+      f"head-room 1 - same-effort before averages {sum(r[2] for r in rows) / n:.3f}")
+PY
 fi
 if [ "$what" = scaling ] || [ "$what" = all ]; then
-    printf '\n| parts | K | usage before | after | wall s | cpu s |\n|---|---|---|---|---|---|\n'
+    printf '\n| parts | K | before (identity order) | before (same effort) | after | wall s | cpu s |\n|---|---|---|---|---|---|---|\n'
     for n in 4 8 16 32; do
         python3 - "$n" "$out/scaling_$n.json" <<'PY'
 import json, sys
@@ -39,7 +52,7 @@ PY
         python3 - "$out/scaling_$n/report.json" "$n" "$out/scaling_$n.time" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
-print(f"| {sys.argv[2]} | 4 | {r['usage_before']:.3f} | {r['usage_after']:.3f} | {wall:.1f} | {user+sys_:.1f} |")
+print(f"| {sys.argv[2]} | 4 | {r['usage_before']:.3f} | {r['usage_before_same_effort']:.3f} | {r['usage_after']:.3f} | {wall:.1f} | {user+sys_:.1f} |")
 PY
     done
 fi

@@ -111,8 +111,11 @@ int run_furniture(const Args& args) {
     rep["seconds"] = {{"min_wastage", seconds}, {"total", sw.seconds()}};
     rep["seed"] = params.seed;
     write_json_file(report.empty() ? outdir + "/report.json" : report, rep);
-    std::printf("%s: usage %.3f -> %.3f (%zu suggestions, %.1f s)\n", design.name.c_str(), rep["usage_before"].get<double>(),
-                rep["usage_after"].get<double>(), result.suggestions.size(), seconds);
+    std::printf(
+        "%s: usage %.3f (identity order) / %.3f (same effort) -> %.3f (%zu suggestions, %.1f s)\n",
+        design.name.c_str(), rep["usage_before"].get<double>(),
+        rep["usage_before_same_effort"].get<double>(), rep["usage_after"].get<double>(),
+        result.suggestions.size(), seconds);
     return 0;
 }
 

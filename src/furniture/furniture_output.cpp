@@ -139,12 +139,17 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
     for (const BoardMm& b : boards) rep["boards"].push_back({b.w, b.h});
     rep["thickness"] = d.thickness;
     rep["resolution"] = o.pixel;
-    // Before: the starting design packed with the same docking + ordering effort as the
-    // suggestions (G x T ExploreOrderings), so the gain is the design's; the identity order
-    // (Algorithm 2, line 1) is reported apart.
-    rep["usage_before"] = r.initial.usage();
-    rep["usage_before_identity_order"] = r.usage_identity;
-    rep["usage_after"] = r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
+    // Two baselines for the starting design, both packed as cut (with the same joints):
+    // usage_before — the thesis's (Algorithm 2, line 1; Table 2.1's "before"): docked in the
+    //   identity order;
+    // usage_before_same_effort — stricter: given the same docking + ordering effort as one
+    //   suggestion's lineage (G x T ExploreOrderings), so its gain is due to design changes only.
+    const double after = r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
+    rep["usage_before"] = r.usage_identity;
+    rep["usage_before_same_effort"] = r.initial.usage();
+    rep["usage_after"] = after;
+    rep["gain"] = after - r.usage_identity;
+    rep["gain_over_same_effort"] = after - r.initial.usage();
     rep["dockings"] = r.dockings;
     rep["slides"] = r.slides;
     rep["designs"] = Json::array();
