@@ -39,7 +39,9 @@ const std::vector<PartRasters>& Explorer::rasters(const std::vector<double>& x) 
     std::vector<PartGeometry> g = model.evaluate(x);
     if (!rasters_.empty() && same_geometry(g, geometry_)) return rasters_;
     // Joints follow the design: the tabs and slots of X's shared edges (thesis 2.2.4).
-    joints_ = add_joints(g, model.design().thickness, params.joints);
+    JointParams jp = params.joints;
+    jp.grid = params.pixel;
+    joints_ = add_joints(g, model.design().thickness, jp);
     geometry_ = std::move(g);
     rasters_.resize(geometry_.size());
     packed_.resize(geometry_.size());

@@ -67,6 +67,20 @@ std::vector<std::pair<double, double>> inside_intervals(Vec2 a, Vec2 b, const Pa
     return out;
 }
 
+// The distance u along the edge p0 + e u moved so the point falls on a multiple of `grid` (the
+// layout raster) when the edge is axis-parallel: finger boundaries then lie on pixel borders and
+// complementary fingers of two parts fit into each other on the raster too.
+double snapped(Vec2 p0, Vec2 e, double u, double grid) {
+    if (grid <= 0) return u;
+    for (int axis = 0; axis < 2; ++axis) {
+        double ea = axis == 0 ? e.x : e.y, pa = axis == 0 ? p0.x : p0.y;
+        if (std::abs(std::abs(ea) - 1) > 1e-9) continue;
+        double c = pa + ea * u;
+        return (std::round(c / grid) * grid - pa) * ea;
+    }
+    return u;
+}
+
 }  // namespace
 
 JointedParts add_joints(const std::vector<PartGeometry>& parts, double t, const JointParams& params) {
@@ -111,11 +125,20 @@ JointedParts add_joints(const std::vector<PartGeometry>& parts, double t, const 
                         if (span < 2 * t) continue;
                         Vec2 outward = -inward;
                         if (kind == JointKind::Finger) {
+                            // An even number of cells, gap first and tab last: opposite edges of
+                            // a plank (traversed in opposite directions) get complementary tabs,
+                            // so two planks' tabbed ends can interleave in the layout.
                             double fw = params.finger_width > 0 ? params.finger_width : 3 * t;
-                            int cells = std::max(3, int(std::round(span / fw)) | 1);  // odd: tab, gap, tab...
-                            double cw = span / cells;
+                            int cells = 2 * std::max(1, int(std::round(span / (2 * fw))));
+                            std::vector<double> cuts{lo * len};
+                            for (int c = 1; c < cells; ++c)
+                                cuts.push_back(std::clamp(
+                                    snapped(p0, e, lo * len + c * span / cells, params.grid),
+                                    cuts.back(), hi * len));
+                            cuts.push_back(hi * len);
                             for (int c = 1; c < cells; c += 2) {
-                                double u0 = lo * len + c * cw, u1 = u0 + cw;
+                                double u0 = cuts[c], u1 = cuts[c + 1];
+                                if (u1 - u0 < 1e-6) continue;
                                 Vec2 e0 = p0 + e * u0, e1 = p0 + e * u1;
                                 add[a].push_back(quad(e0, e1, e1 + outward * t, e0 + outward * t));
                                 Vec3 w0 = f[a].to3d(e0), w1 = f[a].to3d(e1);

@@ -17,6 +17,7 @@ struct JointParams {
     JointKind kind = JointKind::Auto;  // Auto: dowels from 20 mm thickness, fingers below
     double finger_width = 0;           // 0: about 3 thicknesses
     double dowel_diameter = 0;         // 0: thickness / 2.5
+    double grid = 0;                   // mm: finger boundaries snapped to it (the layout raster)
 };
 
 struct JointedParts {
