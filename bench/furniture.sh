@@ -20,15 +20,17 @@ if [ "$what" = examples ] || [ "$what" = all ]; then
 import json, sys
 r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
 ok = all(d['feasible'] for d in r['designs'])
-print(f"| {sys.argv[2]} | {r['parts']} | {r['usage_before']:.3f} | {r['usage_before_same_effort']:.3f} | {r['usage_after']:.3f} | {r['gain']:+.3f} | {r['gain_over_same_effort']:+.3f} | {r['designs'][0]['usage_with_joints']:.3f} | {'all satisfied' if ok else 'VIOLATED'} ({len(r['designs'])} designs) | {wall:.0f} | {user+sys_:.0f} |")
-open(sys.argv[4], 'a').write(f"{r['gain']} {r['gain_over_same_effort']} {1 - r['usage_before_same_effort']}\n")
+fmt = lambda v, f: 'no fit' if v is None else format(v, f)
+print(f"| {sys.argv[2]} | {r['parts']} | {fmt(r['usage_before'], '.3f')} | {r['usage_before_same_effort']:.3f} | {r['usage_after']:.3f} | {fmt(r['gain'], '+.3f')} | {r['gain_over_same_effort']:+.3f} | {r['designs'][0]['usage_with_joints']:.3f} | {'all satisfied' if ok else 'VIOLATED'} ({len(r['designs'])} designs) | {wall:.0f} | {user+sys_:.0f} |")
+open(sys.argv[4], 'a').write(f"{r['gain'] if r['gain'] is not None else 'nan'} {r['gain_over_same_effort']} {1 - r['usage_before_same_effort']}\n")
 PY
     done
     python3 - "$out/gains.txt" <<'PY'
 import sys
 rows = [list(map(float, l.split())) for l in open(sys.argv[1])]
 n = len(rows)
-print(f"\naverage gain {sum(r[0] for r in rows) / n:+.3f} (over the identity-order baseline), "
+fit = [r[0] for r in rows if r[0] == r[0]]  # examples whose identity order fits the boards
+print(f"\naverage gain {sum(fit) / len(fit):+.3f} (over the identity-order baseline; {len(fit)} of {n} examples fit in identity order), "
       f"{sum(r[1] for r in rows) / n:+.3f} (over the same-effort baseline); "
       f"head-room 1 - same-effort before averages {sum(r[2] for r in rows) / n:.3f}")
 PY
@@ -52,7 +54,7 @@ PY
         python3 - "$out/scaling_$n/report.json" "$n" "$out/scaling_$n.time" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
-print(f"| {sys.argv[2]} | 4 | {r['usage_before']:.3f} | {r['usage_before_same_effort']:.3f} | {r['usage_after']:.3f} | {wall:.1f} | {user+sys_:.1f} |")
+print(f"| {sys.argv[2]} | 4 | {r['usage_before'] or 0:.3f} | {r['usage_before_same_effort']:.3f} | {r['usage_after']:.3f} | {wall:.1f} | {user+sys_:.1f} |")
 PY
     done
 fi

@@ -111,11 +111,13 @@ int run_furniture(const Args& args) {
     rep["seconds"] = {{"min_wastage", seconds}, {"total", sw.seconds()}};
     rep["seed"] = params.seed;
     write_json_file(report.empty() ? outdir + "/report.json" : report, rep);
+    const Json& before = rep["usage_before"];
+    char identity[16] = "no fit";
+    if (!before.is_null()) std::snprintf(identity, sizeof identity, "%.3f", before.get<double>());
     std::printf(
-        "%s: usage %.3f (identity order) / %.3f (same effort) -> %.3f (%zu suggestions, %.1f s)\n",
-        design.name.c_str(), rep["usage_before"].get<double>(),
-        rep["usage_before_same_effort"].get<double>(), rep["usage_after"].get<double>(),
-        result.suggestions.size(), seconds);
+        "%s: usage %s (identity order) / %.3f (same effort) -> %.3f (%zu suggestions, %.1f s)\n",
+        design.name.c_str(), identity, rep["usage_before_same_effort"].get<double>(),
+        rep["usage_after"].get<double>(), result.suggestions.size(), seconds);
     return 0;
 }
 

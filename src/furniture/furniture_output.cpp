@@ -145,10 +145,13 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
     // usage_before_same_effort — stricter: given the same docking + ordering effort as one
     //   suggestion's lineage (G x T ExploreOrderings), so its gain is due to design changes only.
     const double after = r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
-    rep["usage_before"] = r.usage_identity;
+    // When the identity order leaves parts off the boards there is no such layout: null.
+    const bool identity_fits = r.usage_identity > 0;
+    rep["identity_order_fits"] = identity_fits;
+    rep["usage_before"] = identity_fits ? Json(r.usage_identity) : Json(nullptr);
     rep["usage_before_same_effort"] = r.initial.usage();
     rep["usage_after"] = after;
-    rep["gain"] = after - r.usage_identity;
+    rep["gain"] = identity_fits ? Json(after - r.usage_identity) : Json(nullptr);
     rep["gain_over_same_effort"] = after - r.initial.usage();
     rep["dockings"] = r.dockings;
     rep["slides"] = r.slides;
