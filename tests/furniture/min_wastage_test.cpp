@@ -120,3 +120,32 @@ TEST(MinWastage, CuttingPlanWithFingerJointsIsTheOptimisedLayout) {
         }
     }
 }
+
+// With a kerf the parts are packed offset by half of it, so the kerf-offset cut paths (what the
+// laser follows) of neighbouring parts never cross.
+TEST(MinWastage, KerfOffsetCutPathsNeverOverlap) {
+    Design d = read_design(example("bookshelf"));
+    MinWastageParams p = small();
+    p.exploration.pixel = 2;
+    p.exploration.joints.kind = JointKind::Finger;
+    p.exploration.kerf = 0.4;
+    std::vector<BoardMm> boards{{1220, 2440}};
+    MinWastageResult r = min_wastage(d, to_pixels(boards, p.exploration.pixel), p);
+    ASSERT_FALSE(r.suggestions.empty());
+    OutputOptions o;
+    o.joints = JointKind::Finger;
+    o.pixel = p.exploration.pixel;
+    o.kerf = p.exploration.kerf;
+    FinalPlan fp = final_plan(d, boards, r.suggestions.front(), o);
+    int touching = 0;
+    for (size_t a = 0; a < fp.placed.size(); ++a)
+        for (size_t b = a + 1; b < fp.placed.size(); ++b) {
+            Paths ca = cut_paths(fp.placed[a].outline, o.kerf),
+                  cb = cut_paths(fp.placed[b].outline, o.kerf);
+            EXPECT_LT(std::abs(area(intersection(ca, cb))), 1e-6)
+                << d.parts[a].name << " / " << d.parts[b].name;
+            // Parts do pack tightly: some pairs are within two pixels of each other.
+            if (!intersection(offset(ca, 2 * o.pixel), cb).empty()) ++touching;
+        }
+    EXPECT_GT(touching, 0);
+}
