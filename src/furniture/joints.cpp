@@ -25,6 +25,28 @@ struct Frame {
 
 Frame frame_of(const PartGeometry& g) { return {g.origin, g.u, g.v, normalized(cross(g.u, g.v))}; }
 
+// The 3D box around a part's slab (outline box swept along the normal by the thickness).
+struct Box3 {
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    void add(Vec3 p) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    bool near(const Box3& o, double tol) const {
+        return lo.x <= o.hi.x + tol && o.lo.x <= hi.x + tol && lo.y <= o.hi.y + tol &&
+               o.lo.y <= hi.y + tol && lo.z <= o.hi.z + tol && o.lo.z <= hi.z + tol;
+    }
+};
+
+Box3 slab_box(const PartGeometry& g, const Frame& f, double t) {
+    Box3 b;
+    Bounds2 r = bounds(g.outline);
+    for (double x : {r.min.x, r.max.x})
+        for (double y : {r.min.y, r.max.y})
+            for (double z : {0.0, t}) b.add(f.to3d({x, y}) + f.n * z);
+    return b;
+}
+
 Path quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
     Path p{a, b, c, d};
     if (signed_area(p) < 0) p = reversed(p);
@@ -45,6 +67,20 @@ std::vector<std::pair<double, double>> inside_intervals(Vec2 a, Vec2 b, const Pa
     return out;
 }
 
+// The distance u along the edge p0 + e u moved so the point falls on a multiple of `grid` (the
+// layout raster) when the edge is axis-parallel: finger boundaries then lie on pixel borders and
+// complementary fingers of two parts fit into each other on the raster too.
+double snapped(Vec2 p0, Vec2 e, double u, double grid) {
+    if (grid <= 0) return u;
+    for (int axis = 0; axis < 2; ++axis) {
+        double ea = axis == 0 ? e.x : e.y, pa = axis == 0 ? p0.x : p0.y;
+        if (std::abs(std::abs(ea) - 1) > 1e-9) continue;
+        double c = pa + ea * u;
+        return (std::round(c / grid) * grid - pa) * ea;
+    }
+    return u;
+}
+
 }  // namespace
 
 JointedParts add_joints(const std::vector<PartGeometry>& parts, double t, const JointParams& params) {
@@ -54,12 +90,15 @@ JointedParts add_joints(const std::vector<PartGeometry>& parts, double t, const 
     JointKind kind = params.kind == JointKind::Auto ? (t >= 20 ? JointKind::Dowel : JointKind::Finger) : params.kind;
     if (kind == JointKind::None) return out;
     std::vector<Frame> f;
-    for (const PartGeometry& g : parts) f.push_back(frame_of(g));
+    std::vector<Box3> box;
+    for (const PartGeometry& g : parts)
+        f.push_back(frame_of(g)), box.push_back(slab_box(g, f.back(), t));
     std::vector<Paths> add(n), cut(n);
     const double tol = 1e-3;
     for (size_t a = 0; a < n; ++a)
         for (size_t b = 0; b < n; ++b) {
-            if (a == b || std::abs(dot(f[a].n, f[b].n)) > 0.05) continue;
+            if (a == b || std::abs(dot(f[a].n, f[b].n)) > 0.05 || !box[a].near(box[b], tol))
+                continue;
             // Edges of a lying on a face of b, with a on the outside of b's slab.
             const Path& ring = parts[a].outline.front();
             for (size_t k = 0, m = ring.size(); k < m; ++k) {
@@ -86,11 +125,20 @@ JointedParts add_joints(const std::vector<PartGeometry>& parts, double t, const 
                         if (span < 2 * t) continue;
                         Vec2 outward = -inward;
                         if (kind == JointKind::Finger) {
+                            // An even number of cells, gap first and tab last: opposite edges of
+                            // a plank (traversed in opposite directions) get complementary tabs,
+                            // so two planks' tabbed ends can interleave in the layout.
                             double fw = params.finger_width > 0 ? params.finger_width : 3 * t;
-                            int cells = std::max(3, int(std::round(span / fw)) | 1);  // odd: tab, gap, tab...
-                            double cw = span / cells;
+                            int cells = 2 * std::max(1, int(std::round(span / (2 * fw))));
+                            std::vector<double> cuts{lo * len};
+                            for (int c = 1; c < cells; ++c)
+                                cuts.push_back(std::clamp(
+                                    snapped(p0, e, lo * len + c * span / cells, params.grid),
+                                    cuts.back(), hi * len));
+                            cuts.push_back(hi * len);
                             for (int c = 1; c < cells; c += 2) {
-                                double u0 = lo * len + c * cw, u1 = u0 + cw;
+                                double u0 = cuts[c], u1 = cuts[c + 1];
+                                if (u1 - u0 < 1e-6) continue;
                                 Vec2 e0 = p0 + e * u0, e1 = p0 + e * u1;
                                 add[a].push_back(quad(e0, e1, e1 + outward * t, e0 + outward * t));
                                 Vec3 w0 = f[a].to3d(e0), w1 = f[a].to3d(e1);
@@ -115,7 +163,7 @@ JointedParts add_joints(const std::vector<PartGeometry>& parts, double t, const 
     for (size_t a = 0; a < n; ++a)
         for (size_t b = a + 1; b < n; ++b) {
             Vec3 d = cross(f[a].n, f[b].n);
-            if (norm(d) < 0.05) continue;
+            if (norm(d) < 0.05 || !box[a].near(box[b], tol)) continue;
             d = normalized(d);
             // A point on both mid-planes.
             Vec3 ma = f[a].o + f[a].n * (t / 2), mb = f[b].o + f[b].n * (t / 2);
