@@ -127,8 +127,13 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     }
     std::vector<int> order(rest.size());
     for (size_t k = 0; k < order.size(); ++k) order[k] = int(k);
-    if (p.ordering) order = inclusion_tree(rest, p.inclusion).order;
-    if (p.group_extruders && !order.empty()) {
+    InclusionTree tree;
+    if (p.ordering) {
+        tree = inclusion_tree(rest, p.inclusion);
+        order = tree.order;
+    }
+    const bool free_order = p.ordering && p.nearest_order && p.planner;
+    if (p.group_extruders && !order.empty() && !free_order) {
         // One colour after the other (each in inclusion order), starting with the extruder
         // that printed last (the outer rampart wall, or alternating without a rampart).
         const int ne = int(off.size());
@@ -149,6 +154,21 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     for (size_t k = 0; k < fixed.size(); ++k)
         in.strokes.push_back(fixed[k]), stroke_src.push_back(fixed_src[k]);
     for (int k : order) in.strokes.push_back(rest[k]), stroke_src.push_back(rest_src[k]);
+    FreeOrder fo;
+    if (free_order) {
+        // Each path must precede its nearest enclosing path (zone -> path above it).
+        fo.fixed = int(fixed.size());
+        fo.group = p.group_extruders;
+        std::vector<int> at(rest.size(), -1);  // rest index -> in.strokes index
+        for (size_t q = 0; q < order.size(); ++q) at[order[q]] = fo.fixed + int(q);
+        fo.parent.assign(in.strokes.size(), -1);
+        for (const InclusionNode& nd : tree.nodes) {
+            if (nd.zone || nd.stroke < 0 || nd.parent < 0) continue;
+            const int up = tree.nodes[nd.parent].parent;
+            if (up >= 0 && !tree.nodes[up].zone)
+                fo.parent[at[nd.stroke]] = at[tree.nodes[up].stroke];
+        }
+    }
     std::vector<slicer::ExtrusionPath> out;
     if (!p.planner) {
         for (int k : stroke_src) out.push_back(src[k]);
@@ -176,9 +196,11 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
         const Stroke& w0 = rampart_walls.front();
         const int e0 = std::clamp(w0.extruder, 0, int(off.size()) - 1);
         Vec2 finish = w0.points.front() - off[e0];
-        moves = plan_travel(in, finish, pp, mask, &stats, &finish, e0, &scratch);
+        moves = plan_travel(in, finish, pp, mask, &stats, &finish, e0, &scratch,
+                            free_order ? &fo : nullptr);
     } else {
-        moves = plan_travel(in, start, pp, mask, &stats, nullptr, 0, &scratch);
+        moves = plan_travel(in, start, pp, mask, &stats, nullptr, 0, &scratch,
+                            free_order ? &fo : nullptr);
     }
     for (const Move& m : moves) {
         slicer::ExtrusionPath e;

@@ -24,6 +24,9 @@ struct CleanColorParams {
     RampartParams rampart_params;
     bool ordering = false;        // inclusion tree; off: the slicer's own ordering
     bool group_extruders = true;  // one colour after the other on a layer (one tool change)
+    // cc_ordering: tree = the thesis's fixed post-order (1.4.3); nearest = the same inclusion
+    // constraint, each next path the one the navigation search reaches first (FreeOrder).
+    bool nearest_order = true;
     InclusionParams inclusion;
     bool planner = false;        // navigation graph travels; off: straight travels
     NavigationParams nav;        // nav.seam: hidden (curvature) / occlusion (AO) / nearest

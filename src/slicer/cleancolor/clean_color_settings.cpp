@@ -18,6 +18,9 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"inclusion_ordering", "0", "inclusion-tree order of paths, inner first (1.4.3)"},
         {"group_extruders", "1",
          "print one colour after the other on each layer (each in inclusion order)"},
+        {"cc_ordering", "nearest",
+         "tree: the thesis's fixed post-order (1.4.3) | nearest: each next path the one the "
+         "navigation reaches first, children still before their parent"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
         {"planner_resolution", "0.05", "mm per cell of the navigation grid"},
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
@@ -79,7 +82,11 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.rampart_params.speed = number(k, v, 1, 1000);
     else if (k == "inclusion_ordering")
         p.ordering = flag(k, v);
-    else if (k == "travel_planner")
+    else if (k == "cc_ordering") {
+        if (v != "tree" && v != "nearest")
+            throw InputError("", "setting 'cc_ordering': expected tree or nearest, got '" + v + "'");
+        p.nearest_order = v == "nearest";
+    } else if (k == "travel_planner")
         p.planner = flag(k, v);
     else if (k == "group_extruders")
         p.group_extruders = flag(k, v);

@@ -408,6 +408,40 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             if (k % rung_every == 0 || g.visibility[nodes[k]] < 0.5f)
                 link_around(nodes[k], g.visibility[nodes[k]] < 0.5f);
     }
+    // Open-path ends link straight to the ends of other open paths close by (the four nearest
+    // within open_link_radius): nested perimeters and their ghosts leave no pathway between
+    // two infills a few millimetres apart (e.g. a core and the part around it), and the way
+    // round them costs far more than the straight crossing.
+    if (p.open_link_radius > 0) {
+        std::vector<int> ends;
+        for (int s = 0; s < int(in.strokes.size()); ++s)
+            if (!in.strokes[s].closed && in.strokes[s].role != Role::Rampart)
+                ends.insert(ends.end(), g.stroke_nodes[s].begin(), g.stroke_nodes[s].end());
+        std::sort(ends.begin(), ends.end(), [&](int a, int c) { return g.cell[a] < g.cell[c]; });
+        const long r_px = long(std::ceil(p.open_link_radius / res)), rr = r_px * r_px;
+        for (int n : ends) {
+            const long ni = g.cell[n] % w, nj = g.cell[n] / w;
+            std::pair<long, int> best[4];
+            for (auto& b4 : best) b4 = {rr + 1, -1};
+            // ends are sorted by row: scan the rows within the radius only
+            auto lo = std::lower_bound(ends.begin(), ends.end(), int(std::max(0L, nj - r_px) * w),
+                                       [&](int a, int cell) { return g.cell[a] < cell; });
+            for (auto it = lo; it != ends.end() && g.cell[*it] / w <= nj + r_px; ++it) {
+                const int m = *it;
+                if (g.stroke[m] == g.stroke[n]) continue;
+                const long di = g.cell[m] % w - ni, dj = g.cell[m] / w - nj;
+                std::pair<long, int> cand{di * di + dj * dj, m};
+                if (cand.first > rr) continue;
+                for (auto& b4 : best)  // insertion into the sorted four
+                    if (cand < b4) std::swap(b4, cand);
+            }
+            for (const auto& b4 : best)
+                if (b4.second >= 0) {
+                    edges.push_back({n, b4.second});
+                    edges.push_back({b4.second, n});
+                }
+        }
+    }
     for (auto& [s, grp] : groups) {
         if (grp.size() < 2) continue;
         const int si = s % w, sj = s / w;

@@ -106,7 +106,8 @@ Path simplify_open(const Path& p, double tol) {
 
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
                               const Bitmap* channel_mask, PlannerStats* stats, const Vec2* finish,
-                              int finish_extruder, NavigationScratch* scratch) {
+                              int finish_extruder, NavigationScratch* scratch,
+                              const FreeOrder* fo) {
     std::vector<Move> out;
     std::vector<Vec2> off = in.offsets;
     if (off.empty()) off.push_back({0, 0});
@@ -132,20 +133,62 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         }
         return best;
     };
-    // One phase per path, and a last one to `finish` when given.
+    // One phase per path, and a last one to `finish` when given. `order[p]` is the stroke that
+    // phase p prints: p itself in the given order; with a free order, chosen by the search.
     const int phase_count = paths + (finish && n > 0 ? 1 : 0);
     std::vector<Phase> phases(phase_count);
+    std::vector<int> order(paths);
+    for (int k = 0; k < paths; ++k) order[k] = k;
+    std::vector<int> children_left(paths, 0);
+    std::vector<char> done(paths, 0), candidate(paths, 0);
+    auto parent_of = [&](int k) {
+        const int p = fo && k < int(fo->parent.size()) ? fo->parent[k] : -1;
+        return p >= 0 && p < paths ? p : -1;
+    };
+    for (int k = 0; k < paths; ++k)
+        if (parent_of(k) >= 0) ++children_left[parent_of(k)];
+    auto extruder_of = [&](int k) { return std::clamp(in.strokes[k].extruder, 0, ne - 1); };
+    int active = -1;  // extruder of the last stroke printed
+    // Free order: marks the strokes allowed next; returns the one to print without a search
+    // (no graph node, or the only one allowed), else -1.
+    auto choose_candidates = [&]() {
+        std::fill(candidate.begin(), candidate.end(), 0);
+        int count = 0, single = -1, empty = -1;
+        for (int pass = 0; pass < 2 && count == 0; ++pass)
+            for (int k = fo->fixed; k < paths; ++k)
+                if (!done[k] && children_left[k] == 0 &&
+                    (pass == 1 || !fo->group || active < 0 || extruder_of(k) == active)) {
+                    candidate[k] = 1, ++count, single = k;
+                    if (empty < 0 && g.stroke_nodes[k].empty()) empty = k;
+                }
+        if (count == 0)  // unreachable with a tree; any stroke left then
+            for (int k = fo->fixed; k < paths && single < 0; ++k)
+                if (!done[k]) single = k;
+        return empty >= 0 ? empty : count <= 1 ? single : -1;
+    };
     std::vector<std::pair<int, float>> sources;
     if (n > 0) sources.push_back({nearest_node(start), 0.f});
     const std::vector<int> finish_targets =
         finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
+    const std::vector<int> no_targets;
     QuadHeap heap;
-    for (int k = 0; k < phase_count && n > 0; ++k) {
-        const bool is_finish = k == paths;
-        const std::vector<int>& targets = is_finish ? finish_targets : g.stroke_nodes[k];
-        const bool cyclic = !is_finish && in.strokes[k].closed &&
-                            in.strokes[k].role != Role::Rampart && targets.size() > 1;
-        auto is_target = [&](int x) { return is_finish ? x == targets[0] : g.stroke[x] == k; };
+    for (int p = 0; p < phase_count && n > 0; ++p) {
+        const bool is_finish = p == paths;
+        int k = is_finish ? -1 : !fo || p < fo->fixed ? p : choose_candidates();
+        const bool searching = !is_finish && k < 0;  // the first candidate settled decides
+        const std::vector<int>* targets = &no_targets;
+        bool cyclic = false;
+        auto decide = [&](int stroke) {
+            k = stroke;
+            targets = &g.stroke_nodes[k];
+            cyclic = in.strokes[k].closed && in.strokes[k].role != Role::Rampart &&
+                     targets->size() > 1;
+        };
+        if (is_finish)
+            targets = &finish_targets;
+        else if (k >= 0)
+            decide(k);
+        auto is_target = [&](int x) { return is_finish ? x == (*targets)[0] : g.stroke[x] == k; };
         for (int t : touched) dist[t] = kInf, pred[t] = -1;
         touched.clear();
         heap.clear();
@@ -157,18 +200,22 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                 heap.push({c, s});
             }
         }
-        size_t remaining = targets.size();
-        Phase& ph = phases[k];
+        size_t remaining = searching ? 1 : targets->size();
+        Phase& ph = phases[p];
         float bound = kInf;  // cyclic: entries costlier than the best + slack are not candidates
         while (!heap.empty() && remaining > 0) {
             auto [d, x] = heap.top();
             heap.pop();
-            if (settled_at[x] == k || d > dist[x]) continue;
+            if (settled_at[x] == p || d > dist[x]) continue;
             if (d > bound) break;
-            settled_at[x] = k;
+            settled_at[x] = p;
             ph.log.push_back({x, pred[x]});
-            if (is_target(x)) {
-                if (remaining == targets.size())
+            if (k < 0 && g.stroke[x] >= 0 && candidate[g.stroke[x]]) {
+                decide(g.stroke[x]);
+                remaining = targets->size();
+            }
+            if (k >= 0 && is_target(x)) {
+                if (remaining == targets->size())
                     bound = d + float(params.entry_slack_mm * params.nav.wd);
                 --remaining;
                 if (!cyclic) {
@@ -188,16 +235,21 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                 }
             }
         }
+        if (searching && k < 0) {  // no candidate reachable: the first one with nodes
+            for (int s = 0; s < paths && k < 0; ++s)
+                if (candidate[s] && !g.stroke_nodes[s].empty()) decide(s);
+            if (k < 0) decide(choose_candidates());
+        }
         if (stats) stats->settled += long(ph.log.size());
         std::vector<std::pair<int, float>> next;
-        for (int t : targets)
-            if (settled_at[t] == k) next.push_back({t, dist[t]});
-        if (next.empty() && !targets.empty()) {
+        for (int t : *targets)
+            if (settled_at[t] == p) next.push_back({t, dist[t]});
+        if (next.empty() && !targets->empty()) {
             // Disconnected: jump straight from the cheapest source to the first target node.
             if (stats) ++stats->fallbacks;
             auto src = *std::min_element(sources.begin(), sources.end(),
                                          [](auto& a, auto& b) { return a.second < b.second; });
-            int t = targets.front();
+            int t = targets->front();
             ph.log.push_back({src.first, -1});
             ph.log.push_back({t, src.first});
             ph.entry = t;
@@ -205,10 +257,17 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         }
         if (!cyclic && ph.entry >= 0) {
             ph.exit = ph.entry;
-            if (targets.size() == 2) ph.exit = targets[0] == ph.entry ? targets[1] : targets[0];
+            if (targets->size() == 2)
+                ph.exit = (*targets)[0] == ph.entry ? (*targets)[1] : (*targets)[0];
             next = {{ph.exit, dist[ph.entry] == kInf ? next.front().second : dist[ph.entry]}};
         }
         if (!next.empty()) sources = next;
+        if (!is_finish) {
+            order[p] = k;
+            done[k] = 1;
+            if (parent_of(k) >= 0) --children_left[parent_of(k)];
+            active = extruder_of(k);
+        }
     }
 
     // Backtrack from the cheapest end.
@@ -243,7 +302,8 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     // Moves.
     Vec2 carriage = start;
     const double tol = params.nav.resolution * 0.5;
-    for (int k = 0; k < paths; ++k) {
+    for (int p = 0; p < paths; ++p) {
+        const int k = order[p];
         const Stroke& st = in.strokes[k];
         if (st.points.empty()) continue;
         const int e = std::clamp(st.extruder, 0, ne - 1);
@@ -255,8 +315,8 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         pr.closed = st.closed;
         pr.source = k;
         pr.points = st.points;
-        if (entry[k] >= 0) {
-            Vec2 at = g.position(entry[k]) + off[e];
+        if (entry[p] >= 0) {
+            Vec2 at = g.position(entry[p]) + off[e];
             if (st.closed && st.role != Role::Rampart) {
                 pr.points = start_closed_at(st.points, at);
                 if (params.nav.seam == SeamMode::Hidden)
@@ -266,7 +326,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                 std::reverse(pr.points.begin(), pr.points.end());
         }
         Path travel{carriage};
-        const std::vector<int>& c = chain[k];
+        const std::vector<int>& c = chain[p];
         for (size_t v = 1; v + 1 < c.size(); ++v) travel.push_back(g.position(c[v]));
         travel.push_back(pr.points.front() - off[e]);
         std::vector<Move> pieces;

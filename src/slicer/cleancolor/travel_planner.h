@@ -26,6 +26,18 @@ struct PlannerParams {
     double entry_slack_mm = 20;
 };
 
+// A free print order (cc_ordering=nearest, thesis 1.5.2 "the ordering could be improved"):
+// strokes [0, fixed) are printed first in the given order; after them, each step prints the
+// stroke reached first by the search (the cheapest penalised travel from where the nozzle is)
+// among those allowed: every stroke whose `parent` is k (inclusion tree: the nearest enclosing
+// path) must be printed before k. With `group`, the active extruder keeps printing while it has
+// an allowed stroke (one colour after the other wherever the tree permits).
+struct FreeOrder {
+    int fixed = 0;
+    std::vector<int> parent;  // per stroke: index of the stroke it must precede, -1 none
+    bool group = true;
+};
+
 struct PlannerStats {
     int nodes = 0;
     long edges = 0;
@@ -33,14 +45,16 @@ struct PlannerStats {
     int fallbacks = 0;  // paths reached by a straight travel (graph disconnected)
 };
 
-// `in.strokes` must already be in print order. `start` is the carriage position before the layer.
+// `in.strokes` must already be in print order (with `free_order`: the first `fixed` ones; the
+// others in any order, the index breaks ties). `start` is the carriage position before the layer.
 // Returns print moves (cyclic ones starting at the chosen point) with travel/refill moves
 // between them; with `finish`, a last travel to that carriage position (the next layer's start,
 // so that layers can be planned in parallel), for `finish_extruder`.
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
                               const Bitmap* channel_mask = nullptr, PlannerStats* stats = nullptr,
                               const Vec2* finish = nullptr, int finish_extruder = 0,
-                              NavigationScratch* scratch = nullptr);
+                              NavigationScratch* scratch = nullptr,
+                              const FreeOrder* free_order = nullptr);
 
 // Rotates a closed path so it starts at the projection of `near` onto it.
 Path start_closed_at(const Path& ring, Vec2 near);
