@@ -94,7 +94,8 @@ Json clean_color_report(const cleancolor::CleanColorFigures& f) {
     j["planner"] = {{"nodes", f.planner_nodes},
                     {"edges", f.planner_edges},
                     {"settled", f.planner_settled},
-                    {"fallbacks", f.planner_fallbacks}};
+                    {"fallbacks", f.planner_fallbacks},
+                    {"free_order_layers", f.free_order_layers}};
     return j;
 }
 

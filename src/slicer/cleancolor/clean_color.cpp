@@ -132,8 +132,8 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
         tree = inclusion_tree(rest, p.inclusion);
         order = tree.order;
     }
-    const bool free_order = p.ordering && p.nearest_order && p.planner;
-    if (p.group_extruders && !order.empty() && !free_order) {
+    const bool free_order = p.ordering && p.order_mode != OrderMode::Tree && p.planner;
+    if (p.group_extruders && !order.empty()) {
         // One colour after the other (each in inclusion order), starting with the extruder
         // that printed last (the outer rampart wall, or alternating without a rampart).
         const int ne = int(off.size());
@@ -159,6 +159,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
         // Each path must precede its nearest enclosing path (zone -> path above it).
         fo.fixed = int(fixed.size());
         fo.group = p.group_extruders;
+        fo.both = p.order_mode == OrderMode::Best;
         std::vector<int> at(rest.size(), -1);  // rest index -> in.strokes index
         for (size_t q = 0; q < order.size(); ++q) at[order[q]] = fo.fixed + int(q);
         fo.parent.assign(in.strokes.size(), -1);
@@ -302,6 +303,7 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
             fig.planner_edges += st.edges;
             fig.planner_settled += st.settled;
             fig.planner_fallbacks += st.fallbacks;
+            fig.free_order_layers += st.free_order_kept;
         }
         fig.seconds["planner"] = sw.seconds();
         sw.reset();

@@ -17,6 +17,8 @@
 
 namespace fab::cleancolor {
 
+enum class OrderMode { Tree, Nearest, Best };
+
 struct CleanColorParams {
     bool azimuth = false;
     AzimuthParams azimuth_params;
@@ -25,8 +27,9 @@ struct CleanColorParams {
     bool ordering = false;        // inclusion tree; off: the slicer's own ordering
     bool group_extruders = true;  // one colour after the other on a layer (one tool change)
     // cc_ordering: tree = the thesis's fixed post-order (1.4.3); nearest = the same inclusion
-    // constraint, each next path the one the navigation search reaches first (FreeOrder).
-    bool nearest_order = true;
+    // constraint, each next path the one the navigation search reaches first (FreeOrder);
+    // best = both searched on each layer's graph, the cheaper kept.
+    OrderMode order_mode = OrderMode::Best;
     InclusionParams inclusion;
     bool planner = false;        // navigation graph travels; off: straight travels
     NavigationParams nav;        // nav.seam: hidden (curvature) / occlusion (AO) / nearest
@@ -45,6 +48,7 @@ struct CleanColorFigures {
     std::vector<double> rampart_filament_mm, refill_filament_mm;  // per extruder
     long planner_nodes = 0, planner_edges = 0, planner_settled = 0;
     int planner_fallbacks = 0;
+    int free_order_layers = 0;  // cc_ordering=best: layers where the nearest order was kept
     std::map<std::string, double> seconds;
 };
 

@@ -18,9 +18,13 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"inclusion_ordering", "0", "inclusion-tree order of paths, inner first (1.4.3)"},
         {"group_extruders", "1",
          "print one colour after the other on each layer (each in inclusion order)"},
-        {"cc_ordering", "nearest",
+        {"cc_ordering", "best",
          "tree: the thesis's fixed post-order (1.4.3) | nearest: each next path the one the "
-         "navigation reaches first, children still before their parent"},
+         "navigation reaches first, children still before their parent | best: both, the "
+         "cheaper per layer"},
+        {"rampart_discount_penalty", "1",
+         "the rampart edges' 10x discount applies to the ooze penalty too (thesis), 0: length only"},
+        {"open_link_radius", "5", "mm: infill ends link straight to other infills' ends this close"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
         {"planner_resolution", "0.05", "mm per cell of the navigation grid"},
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
@@ -83,9 +87,12 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
     else if (k == "inclusion_ordering")
         p.ordering = flag(k, v);
     else if (k == "cc_ordering") {
-        if (v != "tree" && v != "nearest")
-            throw InputError("", "setting 'cc_ordering': expected tree or nearest, got '" + v + "'");
-        p.nearest_order = v == "nearest";
+        if (v != "tree" && v != "nearest" && v != "best")
+            throw InputError("", "setting 'cc_ordering': expected tree, nearest or best, got '" +
+                                     v + "'");
+        p.order_mode = v == "tree" ? OrderMode::Tree
+                       : v == "nearest" ? OrderMode::Nearest
+                                        : OrderMode::Best;
     } else if (k == "travel_planner")
         p.planner = flag(k, v);
     else if (k == "group_extruders")
@@ -94,6 +101,10 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.nav.seam_weight = number(k, v, 0, 1e6);
     else if (k == "planner_resolution")
         p.nav.resolution = p.inclusion.resolution = number(k, v, 0.01, 1);
+    else if (k == "rampart_discount_penalty")
+        p.nav.discount_penalty = flag(k, v);
+    else if (k == "open_link_radius")
+        p.nav.open_link_radius = number(k, v, 0, 50);
     else if (k == "go_around")
         p.nav.go_around = number(k, v, 0.5, 50);
     else if (k == "refill_max_width")

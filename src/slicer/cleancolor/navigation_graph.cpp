@@ -491,8 +491,10 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         double z = 0;
         if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];
         if (g.stroke[c] >= 0 && g.stroke[a] < 0) z = g.visibility[c];
-        double cost = p.wd * len + m * res + p.seam_weight * z;
-        if (bl.rampart[a] && bl.rampart[c]) cost /= p.rampart_discount;
+        const bool ring = bl.rampart[a] && bl.rampart[c];
+        const double travel = p.wd * len / (ring ? p.rampart_discount : 1.0);
+        double cost = travel + (m * res + p.seam_weight * z) /
+                                   (ring && p.discount_penalty ? p.rampart_discount : 1.0);
         return float(cost);
     };
     g.first.assign(n_nodes + 1, 0);

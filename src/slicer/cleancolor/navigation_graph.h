@@ -36,6 +36,7 @@ struct NavigationParams {
     double mismatch = 20;            // per mm of a nozzle over a mismatching colour (× visibility)
     double seam_weight = 100;        // Z factor: a fully visible seam costs 100 mm of travel
     double rampart_discount = 10;    // rampart edges this many times cheaper (thesis: 10)
+    bool discount_penalty = true;    // the discount applies to the ooze penalty too (thesis)
     double fixed_link_radius = 3.0;  // mm: rampart wall starts link to pathways this close
     double open_link_radius = 5.0;   // mm: open-path ends link straight to others this close
     SeamMode seam = SeamMode::Hidden;

@@ -107,7 +107,7 @@ Path simplify_open(const Path& p, double tol) {
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
                               const Bitmap* channel_mask, PlannerStats* stats, const Vec2* finish,
                               int finish_extruder, NavigationScratch* scratch,
-                              const FreeOrder* fo) {
+                              const FreeOrder* fo_in) {
     std::vector<Move> out;
     std::vector<Vec2> off = in.offsets;
     if (off.empty()) off.push_back({0, 0});
@@ -141,12 +141,11 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     for (int k = 0; k < paths; ++k) order[k] = k;
     std::vector<int> children_left(paths, 0);
     std::vector<char> done(paths, 0), candidate(paths, 0);
+    const FreeOrder* fo = nullptr;  // the order being searched (null: the given one)
     auto parent_of = [&](int k) {
         const int p = fo && k < int(fo->parent.size()) ? fo->parent[k] : -1;
         return p >= 0 && p < paths ? p : -1;
     };
-    for (int k = 0; k < paths; ++k)
-        if (parent_of(k) >= 0) ++children_left[parent_of(k)];
     auto extruder_of = [&](int k) { return std::clamp(in.strokes[k].extruder, 0, ne - 1); };
     int active = -1;  // extruder of the last stroke printed
     // Free order: marks the strokes allowed next; returns the one to print without a search
@@ -167,108 +166,140 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         return empty >= 0 ? empty : count <= 1 ? single : -1;
     };
     std::vector<std::pair<int, float>> sources;
-    if (n > 0) sources.push_back({nearest_node(start), 0.f});
+    const int start_node = n > 0 ? nearest_node(start) : -1;
     const std::vector<int> finish_targets =
         finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
     const std::vector<int> no_targets;
     QuadHeap heap;
-    for (int p = 0; p < phase_count && n > 0; ++p) {
-        const bool is_finish = p == paths;
-        int k = is_finish ? -1 : !fo || p < fo->fixed ? p : choose_candidates();
-        const bool searching = !is_finish && k < 0;  // the first candidate settled decides
-        const std::vector<int>* targets = &no_targets;
-        bool cyclic = false;
-        auto decide = [&](int stroke) {
-            k = stroke;
-            targets = &g.stroke_nodes[k];
-            cyclic = in.strokes[k].closed && in.strokes[k].role != Role::Rampart &&
-                     targets->size() > 1;
-        };
-        if (is_finish)
-            targets = &finish_targets;
-        else if (k >= 0)
-            decide(k);
-        auto is_target = [&](int x) { return is_finish ? x == (*targets)[0] : g.stroke[x] == k; };
-        for (int t : touched) dist[t] = kInf, pred[t] = -1;
-        touched.clear();
-        heap.clear();
-        for (auto [s, c] : sources) {
-            if (c < dist[s]) {
-                if (dist[s] == kInf) touched.push_back(s);
-                dist[s] = c;
-                pred[s] = -1;
-                heap.push({c, s});
-            }
-        }
-        size_t remaining = searching ? 1 : targets->size();
-        Phase& ph = phases[p];
-        float bound = kInf;  // cyclic: entries costlier than the best + slack are not candidates
-        while (!heap.empty() && remaining > 0) {
-            auto [d, x] = heap.top();
-            heap.pop();
-            if (settled_at[x] == p || d > dist[x]) continue;
-            if (d > bound) break;
-            settled_at[x] = p;
-            ph.log.push_back({x, pred[x]});
-            if (k < 0 && g.stroke[x] >= 0 && candidate[g.stroke[x]]) {
-                decide(g.stroke[x]);
-                remaining = targets->size();
-            }
-            if (k >= 0 && is_target(x)) {
-                if (remaining == targets->size())
-                    bound = d + float(params.entry_slack_mm * params.nav.wd);
-                --remaining;
-                if (!cyclic) {
-                    ph.entry = x;
-                    break;
+    // One search through all phases in the order `use` allows; returns its total cost.
+    auto search = [&](const FreeOrder* use) {
+        fo = use;
+        phases.assign(phase_count, Phase{});
+        for (int k = 0; k < paths; ++k) order[k] = k;
+        std::fill(children_left.begin(), children_left.end(), 0);
+        for (int k = 0; k < paths; ++k)
+            if (parent_of(k) >= 0) ++children_left[parent_of(k)];
+        std::fill(done.begin(), done.end(), 0);
+        std::fill(settled_at.begin(), settled_at.end(), -1);
+        active = -1;
+        sources.clear();
+        if (n > 0) sources.push_back({start_node, 0.f});
+        for (int p = 0; p < phase_count && n > 0; ++p) {
+            const bool is_finish = p == paths;
+            int k = is_finish ? -1 : !fo || p < fo->fixed ? p : choose_candidates();
+            const bool searching = !is_finish && k < 0;  // the first candidate settled decides
+            const std::vector<int>* targets = &no_targets;
+            bool cyclic = false;
+            auto decide = [&](int stroke) {
+                k = stroke;
+                targets = &g.stroke_nodes[k];
+                cyclic = in.strokes[k].closed && in.strokes[k].role != Role::Rampart &&
+                         targets->size() > 1;
+            };
+            if (is_finish)
+                targets = &finish_targets;
+            else if (k >= 0)
+                decide(k);
+            auto is_target = [&](int x) { return is_finish ? x == (*targets)[0] : g.stroke[x] == k; };
+            for (int t : touched) dist[t] = kInf, pred[t] = -1;
+            touched.clear();
+            heap.clear();
+            for (auto [s, c] : sources) {
+                if (c < dist[s]) {
+                    if (dist[s] == kInf) touched.push_back(s);
+                    dist[s] = c;
+                    pred[s] = -1;
+                    heap.push({c, s});
                 }
             }
-            for (int e = g.first[x]; e < g.first[x + 1]; ++e) {
-                const int y = g.target[e];
-                if (cyclic && g.stroke[x] == k && g.stroke[y] == k) continue;
-                const float c = d + g.cost[e];
-                if (c < dist[y]) {
-                    if (dist[y] == kInf) touched.push_back(y);
-                    dist[y] = c;
-                    pred[y] = x;
-                    heap.push({c, y});
+            size_t remaining = searching ? 1 : targets->size();
+            Phase& ph = phases[p];
+            float bound = kInf;  // cyclic: entries costlier than the best + slack are not candidates
+            while (!heap.empty() && remaining > 0) {
+                auto [d, x] = heap.top();
+                heap.pop();
+                if (settled_at[x] == p || d > dist[x]) continue;
+                if (d > bound) break;
+                settled_at[x] = p;
+                ph.log.push_back({x, pred[x]});
+                if (searching && k < 0 && g.stroke[x] >= 0 && candidate[g.stroke[x]]) {
+                    decide(g.stroke[x]);
+                    remaining = targets->size();
+                }
+                if (k >= 0 && is_target(x)) {
+                    if (remaining == targets->size())
+                        bound = d + float(params.entry_slack_mm * params.nav.wd);
+                    --remaining;
+                    if (!cyclic) {
+                        ph.entry = x;
+                        break;
+                    }
+                }
+                for (int e = g.first[x]; e < g.first[x + 1]; ++e) {
+                    const int y = g.target[e];
+                    if (cyclic && g.stroke[x] == k && g.stroke[y] == k) continue;
+                    const float c = d + g.cost[e];
+                    if (c < dist[y]) {
+                        if (dist[y] == kInf) touched.push_back(y);
+                        dist[y] = c;
+                        pred[y] = x;
+                        heap.push({c, y});
+                    }
                 }
             }
+            if (searching && k < 0) {  // no candidate reachable: the first one with nodes
+                for (int s = 0; s < paths && k < 0; ++s)
+                    if (candidate[s] && !g.stroke_nodes[s].empty()) decide(s);
+                if (k < 0) decide(choose_candidates());
+            }
+            if (stats) stats->settled += long(ph.log.size());
+            std::vector<std::pair<int, float>> next;
+            for (int t : *targets)
+                if (settled_at[t] == p) next.push_back({t, dist[t]});
+            if (next.empty() && !targets->empty()) {
+                // Disconnected: jump straight from the cheapest source to the first target node.
+                if (stats) ++stats->fallbacks;
+                auto src = *std::min_element(sources.begin(), sources.end(),
+                                             [](auto& a, auto& b) { return a.second < b.second; });
+                int t = targets->front();
+                ph.log.push_back({src.first, -1});
+                ph.log.push_back({t, src.first});
+                ph.entry = t;
+                next.push_back({t, src.second + 1e6f});
+            }
+            if (!cyclic && ph.entry >= 0) {
+                ph.exit = ph.entry;
+                if (targets->size() == 2)
+                    ph.exit = (*targets)[0] == ph.entry ? (*targets)[1] : (*targets)[0];
+                next = {{ph.exit, dist[ph.entry] == kInf ? next.front().second : dist[ph.entry]}};
+            }
+            if (!next.empty()) sources = next;
+            if (!is_finish) {
+                order[p] = k;
+                done[k] = 1;
+                if (parent_of(k) >= 0) --children_left[parent_of(k)];
+                active = extruder_of(k);
+            }
         }
-        if (searching && k < 0) {  // no candidate reachable: the first one with nodes
-            for (int s = 0; s < paths && k < 0; ++s)
-                if (candidate[s] && !g.stroke_nodes[s].empty()) decide(s);
-            if (k < 0) decide(choose_candidates());
-        }
-        if (stats) stats->settled += long(ph.log.size());
-        std::vector<std::pair<int, float>> next;
-        for (int t : *targets)
-            if (settled_at[t] == p) next.push_back({t, dist[t]});
-        if (next.empty() && !targets->empty()) {
-            // Disconnected: jump straight from the cheapest source to the first target node.
-            if (stats) ++stats->fallbacks;
-            auto src = *std::min_element(sources.begin(), sources.end(),
-                                         [](auto& a, auto& b) { return a.second < b.second; });
-            int t = targets->front();
-            ph.log.push_back({src.first, -1});
-            ph.log.push_back({t, src.first});
-            ph.entry = t;
-            next.push_back({t, src.second + 1e6f});
-        }
-        if (!cyclic && ph.entry >= 0) {
-            ph.exit = ph.entry;
-            if (targets->size() == 2)
-                ph.exit = (*targets)[0] == ph.entry ? (*targets)[1] : (*targets)[0];
-            next = {{ph.exit, dist[ph.entry] == kInf ? next.front().second : dist[ph.entry]}};
-        }
-        if (!next.empty()) sources = next;
-        if (!is_finish) {
-            order[p] = k;
-            done[k] = 1;
-            if (parent_of(k) >= 0) --children_left[parent_of(k)];
-            active = extruder_of(k);
-        }
-    }
+
+        float total = kInf;
+        for (const auto& sc : sources) total = std::min(total, sc.second);
+        return total;
+    };
+    if (fo_in && fo_in->both) {
+        // Both orders on the same graph; the cheaper one is kept (the tree order on ties).
+        const float tree_cost = search(nullptr);
+        std::vector<Phase> tree_phases = std::move(phases);
+        std::vector<int> tree_order = order;
+        auto tree_sources = sources;
+        if (search(fo_in) >= tree_cost) {
+            phases = std::move(tree_phases);
+            order = std::move(tree_order);
+            sources = std::move(tree_sources);
+        } else if (stats)
+            ++stats->free_order_kept;
+    } else
+        search(fo_in);
 
     // Backtrack from the cheapest end.
     std::vector<int> entry(phase_count, -1);

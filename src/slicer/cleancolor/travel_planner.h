@@ -36,6 +36,7 @@ struct FreeOrder {
     int fixed = 0;
     std::vector<int> parent;  // per stroke: index of the stroke it must precede, -1 none
     bool group = true;
+    bool both = false;  // search the given order too and keep the cheaper (cc_ordering=best)
 };
 
 struct PlannerStats {
@@ -43,6 +44,7 @@ struct PlannerStats {
     long edges = 0;
     long settled = 0;
     int fallbacks = 0;  // paths reached by a straight travel (graph disconnected)
+    int free_order_kept = 0;  // FreeOrder::both: layers where the free order was cheaper
 };
 
 // `in.strokes` must already be in print order (with `free_order`: the first `fixed` ones; the
