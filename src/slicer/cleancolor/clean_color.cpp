@@ -133,7 +133,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
         order = tree.order;
     }
     const bool free_order = p.ordering && p.order_mode != OrderMode::Tree && p.planner;
-    if (p.group_extruders && !order.empty()) {
+    if (p.grouped() && !order.empty()) {
         // One colour after the other (each in inclusion order), starting with the extruder
         // that printed last (the outer rampart wall, or alternating without a rampart).
         const int ne = int(off.size());
@@ -158,7 +158,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     if (free_order) {
         // Each path must precede its nearest enclosing path (zone -> path above it).
         fo.fixed = int(fixed.size());
-        fo.group = p.group_extruders;
+        fo.group = p.grouped();
         fo.both = p.order_mode == OrderMode::Best;
         std::vector<int> at(rest.size(), -1);  // rest index -> in.strokes index
         for (size_t q = 0; q < order.size(); ++q) at[order[q]] = fo.fixed + int(q);

@@ -25,11 +25,14 @@ struct CleanColorParams {
     bool rampart = false;
     RampartParams rampart_params;
     bool ordering = false;        // inclusion tree; off: the slicer's own ordering
-    bool group_extruders = true;  // one colour after the other on a layer (one tool change)
+    // One colour after the other on a layer: 1 always, 0 never, -1 (auto) with the tree order
+    // only (the free order weighs the travel of each switch itself).
+    int group_extruders = -1;
     // cc_ordering: tree = the thesis's fixed post-order (1.4.3); nearest = the same inclusion
     // constraint, each next path the one the navigation search reaches first (FreeOrder);
     // best = both searched on each layer's graph, the cheaper kept.
-    OrderMode order_mode = OrderMode::Best;
+    OrderMode order_mode = OrderMode::Nearest;
+    bool grouped() const { return group_extruders > 0 || (group_extruders < 0 && order_mode != OrderMode::Nearest); }
     InclusionParams inclusion;
     bool planner = false;        // navigation graph travels; off: straight travels
     NavigationParams nav;        // nav.seam: hidden (curvature) / occlusion (AO) / nearest

@@ -16,9 +16,10 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"rampart_spacing", "4", "mm between the two walls"},
         {"rampart_speed", "120", "mm/s"},
         {"inclusion_ordering", "0", "inclusion-tree order of paths, inner first (1.4.3)"},
-        {"group_extruders", "1",
-         "print one colour after the other on each layer (each in inclusion order)"},
-        {"cc_ordering", "best",
+        {"group_extruders", "auto",
+         "1: one colour after the other on each layer (as far as the inclusion tree allows); "
+         "0: colours mixed; auto: 1 with cc_ordering=tree or best, 0 with nearest"},
+        {"cc_ordering", "nearest",
          "tree: the thesis's fixed post-order (1.4.3) | nearest: each next path the one the "
          "navigation reaches first, children still before their parent | best: both, the "
          "cheaper per layer"},
@@ -96,7 +97,7 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
     } else if (k == "travel_planner")
         p.planner = flag(k, v);
     else if (k == "group_extruders")
-        p.group_extruders = flag(k, v);
+        p.group_extruders = v == "auto" ? -1 : flag(k, v) ? 1 : 0;
     else if (k == "seam_weight")
         p.nav.seam_weight = number(k, v, 0, 1e6);
     else if (k == "planner_resolution")

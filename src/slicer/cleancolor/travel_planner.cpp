@@ -372,7 +372,8 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             pieces.push_back(t);
         }
         for (Move& m : pieces) {
-            m.points = simplify_open(m.points, tol);
+            // (refills keep every vertex: their volume was sized on this length)
+            if (m.travel) m.points = simplify_open(m.points, tol);
             out.push_back(std::move(m));
         }
         carriage = (pr.closed ? pr.points.front() : pr.points.back()) - off[e];
