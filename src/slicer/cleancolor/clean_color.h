@@ -24,7 +24,7 @@ struct CleanColorParams {
     AzimuthParams azimuth_params;
     bool rampart = false;
     RampartParams rampart_params;
-    bool ordering = false;        // inclusion tree; off: the slicer's own ordering
+    bool ordering = false;  // inclusion tree; off: the slicer's own ordering
     // One colour after the other on a layer: 1 always, 0 never, -1 (auto) with the tree order
     // only (the free order weighs the travel of each switch itself).
     int group_extruders = -1;
@@ -32,7 +32,9 @@ struct CleanColorParams {
     // constraint, each next path the one the navigation search reaches first (FreeOrder);
     // best = both searched on each layer's graph, the cheaper kept.
     OrderMode order_mode = OrderMode::Nearest;
-    bool grouped() const { return group_extruders > 0 || (group_extruders < 0 && order_mode != OrderMode::Nearest); }
+    bool grouped() const {
+        return group_extruders > 0 || (group_extruders < 0 && order_mode != OrderMode::Nearest);
+    }
     InclusionParams inclusion;
     bool planner = false;        // navigation graph travels; off: straight travels
     NavigationParams nav;        // nav.seam: hidden (curvature) / occlusion (AO) / nearest

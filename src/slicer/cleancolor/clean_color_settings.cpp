@@ -24,8 +24,10 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
          "navigation reaches first, children still before their parent | best: both, the "
          "cheaper per layer"},
         {"rampart_discount_penalty", "1",
-         "the rampart edges' 10x discount applies to the ooze penalty too (thesis), 0: length only"},
-        {"open_link_radius", "5", "mm: infill ends link straight to other infills' ends this close"},
+         "the rampart edges' 10x discount applies to the ooze penalty too (thesis), 0: length "
+         "only"},
+        {"open_link_radius", "5",
+         "mm: infill ends link straight to other infills' ends this close"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
         {"planner_resolution", "0.05", "mm per cell of the navigation grid"},
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
@@ -89,9 +91,9 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.ordering = flag(k, v);
     else if (k == "cc_ordering") {
         if (v != "tree" && v != "nearest" && v != "best")
-            throw InputError("", "setting 'cc_ordering': expected tree, nearest or best, got '" +
-                                     v + "'");
-        p.order_mode = v == "tree" ? OrderMode::Tree
+            throw InputError(
+                "", "setting 'cc_ordering': expected tree, nearest or best, got '" + v + "'");
+        p.order_mode = v == "tree"      ? OrderMode::Tree
                        : v == "nearest" ? OrderMode::Nearest
                                         : OrderMode::Best;
     } else if (k == "travel_planner")

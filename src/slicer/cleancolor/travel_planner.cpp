@@ -200,7 +200,9 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                 targets = &finish_targets;
             else if (k >= 0)
                 decide(k);
-            auto is_target = [&](int x) { return is_finish ? x == (*targets)[0] : g.stroke[x] == k; };
+            auto is_target = [&](int x) {
+                return is_finish ? x == (*targets)[0] : g.stroke[x] == k;
+            };
             for (int t : touched) dist[t] = kInf, pred[t] = -1;
             touched.clear();
             heap.clear();
@@ -214,7 +216,8 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             }
             size_t remaining = searching ? 1 : targets->size();
             Phase& ph = phases[p];
-            float bound = kInf;  // cyclic: entries costlier than the best + slack are not candidates
+            float bound =
+                kInf;  // cyclic: entries costlier than the best + slack are not candidates
             while (!heap.empty() && remaining > 0) {
                 auto [d, x] = heap.top();
                 heap.pop();

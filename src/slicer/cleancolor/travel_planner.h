@@ -43,7 +43,7 @@ struct PlannerStats {
     int nodes = 0;
     long edges = 0;
     long settled = 0;
-    int fallbacks = 0;  // paths reached by a straight travel (graph disconnected)
+    int fallbacks = 0;        // paths reached by a straight travel (graph disconnected)
     int free_order_kept = 0;  // FreeOrder::both: layers where the free order was cheaper
 };
 
