@@ -363,6 +363,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         const std::vector<int>& c = chain[p];
         for (size_t v = 1; v + 1 < c.size(); ++v) travel.push_back(g.position(c[v]));
         travel.push_back(pr.points.front() - off[e]);
+        travel = simplify_open(travel, tol);  // before the split: refills are sized on it
         std::vector<Move> pieces;
         if (params.refill && channel_mask &&
             params.layer_index >= params.refill_params.skip_layers) {
