@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <regex>
 
+#include "core/error.h"
 #include "core/mesh_io.h"
 #include "slicer/cleancolor/clean_color.h"
+#include "slicer/cleancolor/clean_color_settings.h"
 
 using namespace fab;
 using namespace fab::cleancolor;
@@ -122,4 +124,20 @@ TEST(CleanColorPipeline, AzimuthTurnsBarsLongerThanTheSpacing) {
     OozeReport at_zero = analyze_ooze(parse_gcode(plain.gcode), op);
     EXPECT_GT(at_zero.ooze_print_mm, 1000);  // Case 2 at 0°: metres of idle nozzle over a bar
     EXPECT_LT(f.ooze.ooze_print_mm, 0.01 * at_zero.ooze_print_mm);
+}
+
+TEST(CleanColorSettings, OrderingModeAndColourGrouping) {
+    CleanColorParams p;
+    EXPECT_EQ(p.order_mode, OrderMode::Nearest);
+    EXPECT_FALSE(p.grouped());  // auto: the free order mixes colours
+    EXPECT_TRUE(apply_clean_color_setting(p, "cc_ordering", "tree"));
+    EXPECT_EQ(p.order_mode, OrderMode::Tree);
+    EXPECT_TRUE(p.grouped());  // auto: the tree order prints one colour after the other
+    EXPECT_TRUE(apply_clean_color_setting(p, "group_extruders", "0"));
+    EXPECT_FALSE(p.grouped());
+    EXPECT_TRUE(apply_clean_color_setting(p, "cc_ordering", "best"));
+    EXPECT_EQ(p.order_mode, OrderMode::Best);
+    EXPECT_THROW(apply_clean_color_setting(p, "cc_ordering", "random"), InputError);
+    EXPECT_TRUE(apply_clean_color_setting(p, "open_link_radius", "0"));
+    EXPECT_EQ(p.nav.open_link_radius, 0);
 }
