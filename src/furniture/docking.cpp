@@ -69,11 +69,13 @@ struct Drop {
     const RasterPart* best_part = nullptr;
     long best_right = -1, best_top = -1;  // known gains of the best candidate (or -1)
 
+    // `from_right`: the part touches the layout on its left (or the border), so it cannot move
+    // left before it moves down.
     void consider(const RasterPart& p, int o, int x, int y, long right_gain = -1,
-                  long top_gain = -1) {
+                  long top_gain = -1, bool from_right = false) {
         if (x < 0 || y < 0 || x + p.w > s.board.w || y + p.h > s.board.h) return;
         for (int k = 0; k < prm.settle; ++k) {
-            int dx = s.occ.free_left(p, x, y);
+            int dx = k == 0 && from_right ? 0 : s.occ.free_left(p, x, y);
             x -= dx;
             int dy = s.occ.free_down(p, x, y);
             y -= dy;
@@ -163,9 +165,10 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
             if (p.full) {
                 const int x = wmax_r[y];
                 drop.consider(p, o, x, y,
-                              sums ? long(p.h) * (x + p.w) - (sum_r[y + p.h] - sum_r[y]) : -1);
+                              sums ? long(p.h) * (x + p.w) - (sum_r[y + p.h] - sum_r[y]) : -1, -1,
+                              true);
             } else {
-                drop.consider(p, o, dock_from_right(s.hf, p, y), y);
+                drop.consider(p, o, dock_from_right(s.hf, p, y), y, -1, -1, true);
             }
         }
         // Drops from the top, at each column.
@@ -186,6 +189,23 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
     return best;
 }
 
+BoardState open_board(const Board& board, const DockingParams& params) {
+    BoardState s;
+    s.board = board;
+    s.hf = HeightFields(board.w, board.h);
+    if (params.settle > 0) s.occ = Occupancy(board.w, board.h);
+    return s;
+}
+
+void add_to_board(BoardState& s, const RasterPart& p, const Candidate& c,
+                  const DockingParams& params) {
+    add_part(s.hf, p, c.x, c.y);
+    if (params.settle > 0) s.occ.add(p, c.x, c.y);
+    s.used.w = std::max(s.used.w, c.x + p.w);
+    s.used.h = std::max(s.used.h, c.y + p.h);
+    s.pixels += p.pixels;
+}
+
 }  // namespace
 
 Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order,
@@ -195,33 +215,21 @@ Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order
     l.ok = !boards.empty();
     size_t current = 0;
     std::vector<BoardState> states;
-    auto open = [&](size_t k) {
-        BoardState s;
-        s.board = boards[k];
-        s.hf = HeightFields(boards[k].w, boards[k].h);
-        if (params.settle > 0) s.occ = Occupancy(boards[k].w, boards[k].h);
-        states.push_back(std::move(s));
-    };
-    if (l.ok) open(0);
+    if (l.ok) states.push_back(open_board(boards[0], params));
     for (int idx : order) {
         if (!l.ok) break;
         const PartRasters& part = parts[idx];
         Candidate c = best_drop(states[current], part, params);
         while (c.orientation < 0 && current + 1 < boards.size()) {
-            open(++current);
+            states.push_back(open_board(boards[++current], params));
             c = best_drop(states[current], part, params);
         }
         if (c.orientation < 0) {
             l.ok = false;
             break;
         }
-        BoardState& s = states[current];
         const RasterPart& p = part.orientations[c.orientation];
-        add_part(s.hf, p, c.x, c.y);
-        if (params.settle > 0) s.occ.add(p, c.x, c.y);
-        s.used.w = std::max(s.used.w, c.x + p.w);
-        s.used.h = std::max(s.used.h, c.y + p.h);
-        s.pixels += p.pixels;
+        add_to_board(states[current], p, c, params);
         l.part_pixels += p.pixels;
         l.parts[idx] = {int(current), c.orientation, c.x, c.y};
     }
@@ -229,6 +237,69 @@ Layout dock(const std::vector<PartRasters>& parts, const std::vector<int>& order
     for (const BoardState& s : states)
         l.used.push_back(params.fixed_height ? Extent{s.used.w, s.board.h} : s.used);
     return l;
+}
+
+struct IncrementalDocking::Impl {
+    const std::vector<PartRasters>& parts;
+    DockingParams params;
+    // Reference: states[i] is the board after its first i parts (i <= docked), and its layout.
+    std::vector<BoardState> states, next_states;
+    std::vector<int> order, next_order;
+    Layout layout, next_layout;
+    int docked = 0, next_docked = 0, next_same = 0;
+};
+
+IncrementalDocking::IncrementalDocking(const std::vector<PartRasters>& parts, const Board& board,
+                                       const DockingParams& params)
+    : impl_(new Impl{parts, params, {}, {}, {}, {}, {}, {}}) {
+    impl_->states.assign(1, open_board(board, params));
+    impl_->next_states = impl_->states;
+}
+
+IncrementalDocking::~IncrementalDocking() = default;
+
+Layout IncrementalDocking::dock(const std::vector<int>& order, int same) {
+    Impl& m = *impl_;
+    const int n = int(order.size());
+    same = std::clamp(same, 0, std::min(m.docked, int(m.order.size())));
+    if (int(m.next_states.size()) < n + 1) m.next_states.resize(n + 1);
+    Layout l;
+    l.parts.assign(m.parts.size(), {});
+    l.ok = true;
+    for (int i = 0; i < same; ++i) l.parts[order[i]] = m.layout.parts[m.order[i]];
+    BoardState& s = m.next_states[same];
+    s = m.states[same];
+    int i = same;
+    for (; i < n; ++i) {
+        const PartRasters& part = m.parts[order[i]];
+        Candidate c = best_drop(m.next_states[i], part, m.params);
+        if (c.orientation < 0) {
+            l.ok = false;
+            break;
+        }
+        const RasterPart& p = part.orientations[c.orientation];
+        m.next_states[i + 1] = m.next_states[i];
+        add_to_board(m.next_states[i + 1], p, c, m.params);
+        l.parts[order[i]] = {0, c.orientation, c.x, c.y};
+    }
+    const BoardState& last = m.next_states[i];
+    l.part_pixels = last.pixels;
+    l.profile_area = last.hf.right_area;
+    l.used.push_back(m.params.fixed_height ? Extent{last.used.w, last.board.h} : last.used);
+    m.next_order = order;
+    m.next_layout = l;
+    m.next_docked = i;
+    m.next_same = same;
+    return l;
+}
+
+void IncrementalDocking::accept() {
+    Impl& m = *impl_;
+    if (int(m.states.size()) < m.next_docked + 1) m.states.resize(m.next_docked + 1);
+    for (int i = m.next_same + 1; i <= m.next_docked; ++i) std::swap(m.states[i], m.next_states[i]);
+    m.order = m.next_order;
+    m.layout = m.next_layout;
+    m.docked = m.next_docked;
 }
 
 }  // namespace fab::furniture

@@ -11,6 +11,7 @@
 #include "core/progress.h"
 #include "furniture/compaction.h"
 #include "furniture/docking.h"
+#include "furniture/exact_slide.h"
 #include "furniture/orderings.h"
 
 namespace fab::furniture {
@@ -172,7 +173,18 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     std::vector<int> start = identity_order(int(parts.size()));
     std::stable_sort(start.begin(), start.end(),
                      [&](int a, int b) { return parts[a].area > parts[b].area; });
+    // The board only needs to hold layouts a few times longer than the first one (smaller
+    // height-fields and occupancy to copy along the incremental docking).
+    {
+        const Layout first = dock(parts, start, boards, dp);
+        int longest = 0;
+        for (const PartRasters& p : parts)
+            for (const RasterPart& r : p.orientations) longest = std::max(longest, r.w);
+        if (first.ok) boards[0].w = std::min(boards[0].w, 3 * first.used[0].w + longest + 1);
+    }
 
+    // The exact slide at the end gets the last 5 % of the time.
+    const double search_seconds = params.exact ? 0.95 * params.seconds : params.seconds;
     const int chains = std::max(1, params.chains);
     std::vector<Chain> results(chains);
     std::mutex mutex;
@@ -180,10 +192,15 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const double area = inst.item_area();
     tbb::parallel_for(0, chains, [&](int c) {
         Rng rng(derive_seed(params.seed, c));
+        IncrementalDocking docking(parts, boards[0], dp);
         Chain ch;  // the best found
+        // Chains start from the decreasing-area order (a random order starts far worse on many
+        // copies) or, every other one with `shuffle_odd_chains`, from a random order (diversity
+        // on few parts); chains differ by their random moves.
         ch.order = start;
-        if (c > 0) shuffle(ch.order, rng);
-        ch.layout = dock(parts, ch.order, boards, dp);
+        if (params.shuffle_odd_chains && c % 2 == 1) shuffle(ch.order, rng);
+        ch.layout = docking.dock(ch.order, 0);
+        docking.accept();
         ch.dockings = 1;
         Chain cur = ch;  // the annealing walk
         const int n = int(parts.size());
@@ -193,11 +210,17 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             double w = a.wastage(), wb = b.wastage();
             return w < wb - 1e-12 || (w <= wb + 1e-12 && a.profile_area <= b.profile_area);
         };
+        std::vector<int> order;
+        int idle = 0;
         while ((params.max_dockings < 0 || ch.dockings < params.max_dockings) &&
-               (params.max_dockings >= 0 || sw.seconds() < params.seconds) && n > 1) {
-            std::vector<int> order = cur.order;
+               (params.max_dockings >= 0 || sw.seconds() < search_seconds) && n > 1) {
+            order = cur.order;
             int a = rng.below(n), b = rng.below(n - 1);
             if (b >= a) ++b;
+            if (params.reach > 0 && std::abs(b - a) > params.reach) {  // a nearby position
+                b = std::clamp(a + rng.below(2 * params.reach + 1) - params.reach, 0, n - 1);
+                if (b == a) b = a + 1 < n ? a + 1 : a - 1;
+            }
             if (rng.below(2) == 0) {
                 std::swap(order[a], order[b]);
             } else {  // move one part elsewhere in the order
@@ -205,20 +228,31 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
                 order.erase(order.begin() + a);
                 order.insert(order.begin() + b, v);
             }
-            Layout l = dock(parts, order, boards, dp);
+            // Copies of one item are interchangeable: the layout changes from the first position
+            // whose item differs (none: the move changes nothing and is not docked).
+            int same = std::min(a, b);
+            const int last = std::max(a, b);
+            while (same <= last && kind_of[order[same]] == kind_of[cur.order[same]]) ++same;
+            if (same > last) {
+                if (++idle > 10000) break;  // every copy alike: no move changes the layout
+                continue;
+            }
+            idle = 0;
+            Layout l = docking.dock(order, same);
             ++ch.dockings;
             if (!l.ok) continue;
             bool take = no_worse(l, cur.layout);
             if (!take && params.temperature > 0) {
                 const double progress_done = params.max_dockings >= 0
                                                  ? double(ch.dockings) / params.max_dockings
-                                                 : sw.seconds() / params.seconds;
+                                                 : sw.seconds() / search_seconds;
                 const double t = params.temperature * std::max(0.0, 1.0 - progress_done);
                 const double d = double(l.used[0].w - cur.layout.used[0].w) / cur.layout.used[0].w;
                 take = t > 0 && rng.uniform() < std::exp(-std::max(d, 1e-4) / t);
             }
             if (!take) continue;
-            cur.order = std::move(order);
+            docking.accept();
+            cur.order = order;
             cur.layout = std::move(l);
             if (no_worse(cur.layout, ch.layout)) {
                 const bool shorter = cur.layout.used[0].w < ch.layout.used[0].w;
@@ -263,6 +297,11 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     for (const Chain& ch : results) result.dockings += ch.dockings;
     result.length = length;
     result.density = area / (length * inst.strip_height);
+    if (params.exact) {
+        ExactSlideParams sp;
+        if (params.max_dockings < 0) sp.seconds = std::max(0.0, params.seconds - sw.seconds());
+        slide_exact(inst, result, sp);
+    }
     result.seconds = sw.seconds();
     return result;
 }

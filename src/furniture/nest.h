@@ -55,6 +55,9 @@ struct NestParams {
     int settle = 0;           // alternating left/down moves after each drop (fills concavities)
     double temperature = 0.01;  // annealing: a move lengthening the strip by a fraction d is taken
                                 // with probability exp(-d / T), T falling linearly to 0; 0: descent only
+    bool exact = true;  // finally slide the polygons themselves left/down (closes raster gaps)
+    bool shuffle_odd_chains = true;  // odd chains start from a random order
+    int reach = 0;  // > 0: moves take a part at most this many positions away in the order
 };
 
 // Called with (seconds elapsed, best density so far).

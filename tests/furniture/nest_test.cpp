@@ -7,7 +7,9 @@
 #include <cmath>
 
 #include "furniture/compaction.h"
+#include "furniture/docking.h"
 #include "furniture/occupancy.h"
+#include "furniture/random.h"
 
 using namespace fab;
 using namespace fab::furniture;
@@ -126,4 +128,41 @@ TEST(Nest, IntegerInstancesSnapThePixelToAUnitFraction) {
     const double k = 1.0 / r.pixel;
     EXPECT_NEAR(k, std::round(k), 1e-9);  // 40.004 high: 1/6 unit per pixel, not 40.004 / 240
     EXPECT_TRUE(validate_nest(inst, r).ok());
+}
+
+TEST(Nest, IncrementalDockingGivesTheLayoutsOfFullDocking) {
+    // Random moves on the shirts pieces, with and without settling: re-docking from the first
+    // changed position must give exactly the layout docking the whole order gives.
+    NestInstance inst = read_nest_instance(instance("shirts"));
+    std::vector<PartRasters> parts;
+    for (const NestItem& it : inst.items)
+        for (int d = 0; d < 3; ++d)
+            parts.push_back(rasterize_orientations({it.shape}, 0.25, it.orientations));
+    const std::vector<Board> boards{{400, 160}};
+    for (int settle : {0, 1}) {
+        DockingParams dp;
+        dp.fixed_height = true, dp.prefer_left = true, dp.stride = 1, dp.settle = settle;
+        IncrementalDocking inc(parts, boards[0], dp);
+        std::vector<int> ref(parts.size());
+        for (size_t i = 0; i < ref.size(); ++i) ref[i] = int(i);
+        inc.dock(ref, 0);
+        inc.accept();
+        Rng rng(7);
+        for (int it = 0; it < 40; ++it) {
+            std::vector<int> order = ref;
+            int a = rng.below(int(order.size())), b = rng.below(int(order.size()));
+            std::swap(order[a], order[b]);
+            Layout got = inc.dock(order, std::min(a, b)), want = dock(parts, order, boards, dp);
+            ASSERT_EQ(got.ok, want.ok);
+            EXPECT_EQ(got.used[0].w, want.used[0].w);
+            EXPECT_EQ(got.profile_area, want.profile_area);
+            EXPECT_EQ(got.part_pixels, want.part_pixels);
+            for (size_t k = 0; k < parts.size(); ++k) {
+                EXPECT_EQ(got.parts[k].x, want.parts[k].x) << settle << " " << it << " " << k;
+                EXPECT_EQ(got.parts[k].y, want.parts[k].y);
+                EXPECT_EQ(got.parts[k].orientation, want.parts[k].orientation);
+            }
+            if (it % 3 == 0) inc.accept(), ref = order;  // sometimes the move becomes the reference
+        }
+    }
 }
