@@ -35,6 +35,7 @@ int run_nest(const Args& args) {
         ->capture_default_str();
     app.add_option("--reach", params.reach, "moves shift a part at most this many places in the order (0: anywhere)")
         ->capture_default_str();
+    app.add_option("--settle-chosen", params.settle_chosen, "left/down moves of the chosen drop only")->capture_default_str();
     app.add_option("--exact", params.exact, "finally slide the exact polygons left/down (1) or not (0)")
         ->capture_default_str();
     app.add_option("--report", report, "figures: length, density, dockings, seconds");

@@ -193,14 +193,20 @@ BoardState open_board(const Board& board, const DockingParams& params) {
     BoardState s;
     s.board = board;
     s.hf = HeightFields(board.w, board.h);
-    if (params.settle > 0) s.occ = Occupancy(board.w, board.h);
+    if (params.settle > 0 || params.settle_chosen > 0) s.occ = Occupancy(board.w, board.h);
     return s;
 }
 
-void add_to_board(BoardState& s, const RasterPart& p, const Candidate& c,
-                  const DockingParams& params) {
+void add_to_board(BoardState& s, const RasterPart& p, Candidate& c, const DockingParams& params) {
+    for (int k = 0; k < params.settle_chosen; ++k) {
+        const int dx = s.occ.free_left(p, c.x, c.y);
+        c.x -= dx;
+        const int dy = s.occ.free_down(p, c.x, c.y);
+        c.y -= dy;
+        if (dx == 0 && dy == 0) break;
+    }
     add_part(s.hf, p, c.x, c.y);
-    if (params.settle > 0) s.occ.add(p, c.x, c.y);
+    if (params.settle > 0 || params.settle_chosen > 0) s.occ.add(p, c.x, c.y);
     s.used.w = std::max(s.used.w, c.x + p.w);
     s.used.h = std::max(s.used.h, c.y + p.h);
     s.pixels += p.pixels;

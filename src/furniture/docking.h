@@ -14,8 +14,9 @@ namespace fab::furniture {
 struct DockingParams {
     bool enclosed_area = true;  // the E tie-breaker of 2.2.3.2 (off: baseline of Figure 2.24a)
     bool fixed_height = false;  // strip packing: the bounding box always spans the board height
-    int stride = 0;  // every stride-th drop position (plus height-field steps); 0: board/256
-    int settle = 0;  // extra alternating left/down moves after docking (fills concavities)
+    int stride = 0;         // every stride-th drop position (plus height-field steps); 0: board/256
+    int settle = 0;         // extra alternating left/down moves after docking (fills concavities)
+    int settle_chosen = 0;  // the same moves for the chosen drop only (after the criterion)
     bool prefer_left = false;    // last tie-breaker: the smallest right edge x + w, then y + h
     bool left_before_e = false;  // with prefer_left: the right edge breaks ties before E
     int e_sides = 3;             // height-fields counted in E: 1 right, 2 top, 3 both

@@ -166,6 +166,7 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     dp.prefer_left = true;
     dp.stride = 1;
     dp.settle = params.settle;
+    dp.settle_chosen = params.settle_chosen;
     dp.left_before_e = params.criterion == 1;
     if (params.criterion == 2) dp.e_sides = 1;
 

@@ -52,7 +52,8 @@ struct NestParams {
     int chains = 2;           // independent searches run in parallel
     int criterion = 0;        // docking ties: 0 E then right edge, 1 right edge then E, 2 right-field E only
     bool compact = true;      // final compaction: parts re-placed in holes further left
-    int settle = 0;           // alternating left/down moves after each drop (fills concavities)
+    int settle = 0;           // alternating left/down moves after each drop
+    int settle_chosen = 0;    // the same moves for the chosen drop only (cheap) (fills concavities)
     double temperature = 0.01;  // annealing: a move lengthening the strip by a fraction d is taken
                                 // with probability exp(-d / T), T falling linearly to 0; 0: descent only
     bool exact = true;  // finally slide the polygons themselves left/down (closes raster gaps)

@@ -8,6 +8,7 @@
 
 #include "furniture/compaction.h"
 #include "furniture/docking.h"
+#include "furniture/exact_slide.h"
 #include "furniture/occupancy.h"
 #include "furniture/random.h"
 
@@ -131,7 +132,8 @@ TEST(Nest, IntegerInstancesSnapThePixelToAUnitFraction) {
 }
 
 TEST(Nest, IncrementalDockingGivesTheLayoutsOfFullDocking) {
-    // Random moves on the shirts pieces, with and without settling: re-docking from the first
+    // Random moves on the shirts pieces, without settling, settling every drop or the chosen
+    // one: re-docking from the first
     // changed position must give exactly the layout docking the whole order gives.
     NestInstance inst = read_nest_instance(instance("shirts"));
     std::vector<PartRasters> parts;
@@ -139,9 +141,10 @@ TEST(Nest, IncrementalDockingGivesTheLayoutsOfFullDocking) {
         for (int d = 0; d < 3; ++d)
             parts.push_back(rasterize_orientations({it.shape}, 0.25, it.orientations));
     const std::vector<Board> boards{{400, 160}};
-    for (int settle : {0, 1}) {
+    for (int settle : {0, 1, 2}) {
         DockingParams dp;
-        dp.fixed_height = true, dp.prefer_left = true, dp.stride = 1, dp.settle = settle;
+        dp.fixed_height = true, dp.prefer_left = true, dp.stride = 1;
+        dp.settle = settle == 1, dp.settle_chosen = settle == 2 ? 2 : 0;
         IncrementalDocking inc(parts, boards[0], dp);
         std::vector<int> ref(parts.size());
         for (size_t i = 0; i < ref.size(); ++i) ref[i] = int(i);
@@ -165,4 +168,25 @@ TEST(Nest, IncrementalDockingGivesTheLayoutsOfFullDocking) {
             if (it % 3 == 0) inc.accept(), ref = order;  // sometimes the move becomes the reference
         }
     }
+}
+
+TEST(Nest, ExactSlideClosesTheGapAlongASlantedEdge) {
+    // Two trapezoids meeting along a slanted edge, 0.5 apart (as a conservative raster leaves
+    // them): the right one slides left until the polygons touch, and the strip gets 0.5 shorter.
+    NestInstance inst;
+    inst.strip_height = 10;
+    inst.items.push_back({1, 1, {0}, {{0, 0}, {4, 0}, {6, 10}, {0, 10}}});
+    inst.items.push_back({2, 1, {0}, {{4, 0}, {10, 0}, {10, 10}, {6, 10}}});
+    NestResult r;
+    r.pixel = 1;
+    r.placements = {{1, 0, {0, 0}}, {2, 0, {0.5, 0}}};
+    r.length = 10.5;
+    ASSERT_TRUE(validate_nest(inst, r).ok());
+    EXPECT_NEAR(slide_exact(inst, r), 0.5, 1e-5);
+    EXPECT_NEAR(r.length, 10, 1e-5);
+    EXPECT_NEAR(r.density, 1.0, 1e-5);
+    EXPECT_DOUBLE_EQ(r.placements[0].translation.x, 0);
+    NestCheck c = validate_nest(inst, r, 1e-12);
+    EXPECT_TRUE(c.ok());
+    EXPECT_LT(c.max_overlap_area, 1e-9);
 }
