@@ -92,7 +92,8 @@ Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
 
 namespace {
 
-// Raster scale: enough rows that the smallest item spans a dozen pixels, within [120, 240]. When
+// Raster scale: enough rows that the smallest item spans a dozen pixels, within [80, 240] (a
+// coarser raster docks faster: more of the order search in the time budget). When
 // every coordinate is an integer, the pixel is snapped to a unit fraction 1/k (or a whole number
 // of units) so that vertices and axis-parallel edges fall on pixel borders: conservative
 // rasterisation then loses nothing along them.
@@ -107,12 +108,12 @@ double auto_pixel(const NestInstance& inst, int rows) {
         for (Vec2 v : it.shape)
             integral = integral && v.x == std::round(v.x) && v.y == std::round(v.y);
     }
-    const int target = std::clamp(int(std::ceil(12.0 * H / smallest)), 120, 240);
+    const int target = std::clamp(int(std::ceil(12.0 * H / smallest)), 80, 240);
     if (!integral) return H / target;
     double best = H / target, best_gap = 1e300;
     auto offer = [&](double pixel) {
         const double r = std::floor(H / pixel + 1e-9);
-        if (r < 100 || r > 260) return;
+        if (r < 64 || r > 260) return;
         if (std::abs(r - target) < best_gap) best = pixel, best_gap = std::abs(r - target);
     };
     for (int k = 1; k <= 64; ++k) offer(1.0 / k);

@@ -52,13 +52,13 @@ struct NestParams {
     int chains = 2;           // independent searches run in parallel
     int criterion = 0;        // docking ties: 0 E then right edge, 1 right edge then E, 2 right-field E only
     bool compact = true;      // final compaction: parts re-placed in holes further left
-    int settle = 0;           // alternating left/down moves after each drop
-    int settle_chosen = 0;    // the same moves for the chosen drop only (cheap) (fills concavities)
-    double temperature = 0.01;  // annealing: a move lengthening the strip by a fraction d is taken
+    int settle = 0;           // alternating left/down moves after each drop (fills concavities)
+    int settle_chosen = 2;    // the same moves for the chosen drop only (cheap)
+    double temperature = 0.003;  // annealing: a move lengthening the strip by a fraction d is taken
                                 // with probability exp(-d / T), T falling linearly to 0; 0: descent only
     bool exact = true;  // finally slide the polygons themselves left/down (closes raster gaps)
     bool shuffle_odd_chains = true;  // odd chains start from a random order
-    int reach = 0;  // > 0: moves take a part at most this many positions away in the order
+    int reach = 8;  // > 0: moves take a part at most this many positions away in the order
 };
 
 // Called with (seconds elapsed, best density so far).
