@@ -31,12 +31,17 @@ int run_nest(const Args& args) {
     app.add_option("--settle", params.settle, "left/down moves after each drop")->capture_default_str();
     app.add_option("--temperature", params.temperature, "annealing temperature (relative length; 0: descent only)")
         ->capture_default_str();
-    app.add_option("--shuffle-odd-chains", params.shuffle_odd_chains, "odd chains start from a random order (1) or all from decreasing area (0)")
+    app.add_option("--shuffle-odd-chains", params.shuffle_odd_chains,
+                   "odd chains start from a random order (1) or all from decreasing area (0)")
         ->capture_default_str();
-    app.add_option("--reach", params.reach, "moves shift a part at most this many places in the order (0: anywhere)")
+    app.add_option("--reach", params.reach,
+                   "moves shift a part at most this many places in the order (0: anywhere)")
         ->capture_default_str();
-    app.add_option("--settle-chosen", params.settle_chosen, "left/down moves of the chosen drop only")->capture_default_str();
-    app.add_option("--exact", params.exact, "finally slide the exact polygons left/down (1) or not (0)")
+    app.add_option("--settle-chosen", params.settle_chosen,
+                   "left/down moves of the chosen drop only")
+        ->capture_default_str();
+    app.add_option("--exact", params.exact,
+                   "finally slide the exact polygons left/down (1) or not (0)")
         ->capture_default_str();
     app.add_option("--report", report, "figures: length, density, dockings, seconds");
     if (!parse_args(app, args, "nest")) return 0;

@@ -54,8 +54,9 @@ struct NestParams {
     bool compact = true;      // final compaction: parts re-placed in holes further left
     int settle = 0;           // alternating left/down moves after each drop (fills concavities)
     int settle_chosen = 2;    // the same moves for the chosen drop only (cheap)
-    double temperature = 0.003;  // annealing: a move lengthening the strip by a fraction d is taken
-                                // with probability exp(-d / T), T falling linearly to 0; 0: descent only
+    // Annealing: a move lengthening the strip by a fraction d is taken with probability
+    // exp(-d / T), T falling linearly to 0; 0: descent only.
+    double temperature = 0.003;
     bool exact = true;  // finally slide the polygons themselves left/down (closes raster gaps)
     bool shuffle_odd_chains = true;  // odd chains start from a random order
     int reach = 8;  // > 0: moves take a part at most this many positions away in the order
