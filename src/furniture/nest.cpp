@@ -11,6 +11,7 @@
 #include "core/progress.h"
 #include "furniture/compaction.h"
 #include "furniture/docking.h"
+#include "furniture/exact_slide.h"
 #include "furniture/orderings.h"
 
 namespace fab::furniture {
@@ -94,7 +95,8 @@ Path placed_shape(const NestInstance& inst, const NestPlacement& p) {
 
 namespace {
 
-// Raster scale: enough rows that the smallest item spans a dozen pixels, within [120, 240]. When
+// Raster scale: enough rows that the smallest item spans a dozen pixels, within [80, 240] (a
+// coarser raster docks faster: more of the order search in the time budget). When
 // every coordinate is an integer, the pixel is snapped to a unit fraction 1/k (or a whole number
 // of units) so that vertices and axis-parallel edges fall on pixel borders: conservative
 // rasterisation then loses nothing along them.
@@ -109,12 +111,12 @@ double auto_pixel(const NestInstance& inst, int rows) {
         for (Vec2 v : it.shape)
             integral = integral && v.x == std::round(v.x) && v.y == std::round(v.y);
     }
-    const int target = std::clamp(int(std::ceil(12.0 * H / smallest)), 120, 240);
+    const int target = std::clamp(int(std::ceil(12.0 * H / smallest)), 80, 240);
     if (!integral) return H / target;
     double best = H / target, best_gap = 1e300;
     auto offer = [&](double pixel) {
         const double r = std::floor(H / pixel + 1e-9);
-        if (r < 100 || r > 260) return;
+        if (r < 64 || r > 260) return;
         if (std::abs(r - target) < best_gap) best = pixel, best_gap = std::abs(r - target);
     };
     for (int k = 1; k <= 64; ++k) offer(1.0 / k);
@@ -168,6 +170,7 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     dp.prefer_left = true;
     dp.stride = 1;
     dp.settle = params.settle;
+    dp.settle_chosen = params.settle_chosen;
     dp.left_before_e = params.criterion == 1;
     if (params.criterion == 2) dp.e_sides = 1;
 
@@ -175,7 +178,18 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     std::vector<int> start = identity_order(int(parts.size()));
     std::stable_sort(start.begin(), start.end(),
                      [&](int a, int b) { return parts[a].area > parts[b].area; });
+    // The board only needs to hold layouts a few times longer than the first one (smaller
+    // height-fields and occupancy to copy along the incremental docking).
+    {
+        const Layout first = dock(parts, start, boards, dp);
+        int longest = 0;
+        for (const PartRasters& p : parts)
+            for (const RasterPart& r : p.orientations) longest = std::max(longest, r.w);
+        if (first.ok) boards[0].w = std::min(boards[0].w, 3 * first.used[0].w + longest + 1);
+    }
 
+    // The exact slide at the end gets the last 5 % of the time.
+    const double search_seconds = params.exact ? 0.95 * params.seconds : params.seconds;
     const int chains = std::max(1, params.chains);
     std::vector<Chain> results(chains);
     std::mutex mutex;
@@ -183,10 +197,15 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const double area = inst.item_area();
     tbb::parallel_for(0, chains, [&](int c) {
         Rng rng(derive_seed(params.seed, c));
+        IncrementalDocking docking(parts, boards[0], dp);
         Chain ch;  // the best found
+        // Chains start from the decreasing-area order (a random order starts far worse on many
+        // copies) or, every other one with `shuffle_odd_chains`, from a random order (diversity
+        // on few parts); chains differ by their random moves.
         ch.order = start;
-        if (c > 0) shuffle(ch.order, rng);
-        ch.layout = dock(parts, ch.order, boards, dp);
+        if (params.shuffle_odd_chains && c % 2 == 1) shuffle(ch.order, rng);
+        ch.layout = docking.dock(ch.order, 0);
+        docking.accept();
         ch.dockings = 1;
         Chain cur = ch;  // the annealing walk
         const int n = int(parts.size());
@@ -196,11 +215,17 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
             double w = a.wastage(), wb = b.wastage();
             return w < wb - 1e-12 || (w <= wb + 1e-12 && a.profile_area <= b.profile_area);
         };
+        std::vector<int> order;
+        int idle = 0;
         while ((params.max_dockings < 0 || ch.dockings < params.max_dockings) &&
-               (params.max_dockings >= 0 || sw.seconds() < params.seconds) && n > 1) {
-            std::vector<int> order = cur.order;
+               (params.max_dockings >= 0 || sw.seconds() < search_seconds) && n > 1) {
+            order = cur.order;
             int a = rng.below(n), b = rng.below(n - 1);
             if (b >= a) ++b;
+            if (params.reach > 0 && std::abs(b - a) > params.reach) {  // a nearby position
+                b = std::clamp(a + rng.below(2 * params.reach + 1) - params.reach, 0, n - 1);
+                if (b == a) b = a + 1 < n ? a + 1 : a - 1;
+            }
             if (rng.below(2) == 0) {
                 std::swap(order[a], order[b]);
             } else {  // move one part elsewhere in the order
@@ -208,20 +233,31 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
                 order.erase(order.begin() + a);
                 order.insert(order.begin() + b, v);
             }
-            Layout l = dock(parts, order, boards, dp);
+            // Copies of one item are interchangeable: the layout changes from the first position
+            // whose item differs (none: the move changes nothing and is not docked).
+            int same = std::min(a, b);
+            const int last = std::max(a, b);
+            while (same <= last && kind_of[order[same]] == kind_of[cur.order[same]]) ++same;
+            if (same > last) {
+                if (++idle > 10000) break;  // every copy alike: no move changes the layout
+                continue;
+            }
+            idle = 0;
+            Layout l = docking.dock(order, same);
             ++ch.dockings;
             if (!l.ok) continue;
             bool take = no_worse(l, cur.layout);
             if (!take && params.temperature > 0) {
                 const double progress_done = params.max_dockings >= 0
                                                  ? double(ch.dockings) / params.max_dockings
-                                                 : sw.seconds() / params.seconds;
+                                                 : sw.seconds() / search_seconds;
                 const double t = params.temperature * std::max(0.0, 1.0 - progress_done);
                 const double d = double(l.used[0].w - cur.layout.used[0].w) / cur.layout.used[0].w;
                 take = t > 0 && rng.uniform() < std::exp(-std::max(d, 1e-4) / t);
             }
             if (!take) continue;
-            cur.order = std::move(order);
+            docking.accept();
+            cur.order = order;
             cur.layout = std::move(l);
             if (no_worse(cur.layout, ch.layout)) {
                 const bool shorter = cur.layout.used[0].w < ch.layout.used[0].w;
@@ -266,6 +302,11 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     for (const Chain& ch : results) result.dockings += ch.dockings;
     result.length = length;
     result.density = area / (length * inst.strip_height);
+    if (params.exact) {
+        ExactSlideParams sp;
+        if (params.max_dockings < 0) sp.seconds = std::max(0.0, params.seconds - sw.seconds());
+        slide_exact(inst, result, sp);
+    }
     result.seconds = sw.seconds();
     return result;
 }
