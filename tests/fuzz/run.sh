@@ -4,6 +4,8 @@
 # and a working corpus in build-fuzz/corpus/. Crashing inputs land
 # in build-fuzz/artifacts/; keep them as tests/core/corpus/<what-it-guards>.<ext>.
 # usage: tests/fuzz/run.sh [SECONDS] [TARGET...]   (after `make fuzz`)
+# FUZZ_TIMEOUT (default 60 s) is per input: on a shared machine a niced run is starved for
+# seconds at a time, and 10 s gave false "timeouts" that replay in 0.3 s.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 seconds=${1:-120}
@@ -38,7 +40,7 @@ for t in "${targets[@]}"; do
     seeds=$root/tests/fuzz/seeds/$t
     if [ ! -d "$seeds" ]; then make_seeds "$t" && seeds=$root/build-fuzz/seeds/$t; fi
     echo "== fuzz_$t for ${seconds}s"
-    "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 "${dict[@]}" \
+    "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout="${FUZZ_TIMEOUT:-60}" -print_final_stats=1 "${dict[@]}" \
         -artifact_prefix="$root/build-fuzz/artifacts/${t}_" "$corpus" "$seeds" 2>&1 |
         grep -E '^(==|#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss|SUMMARY|.*ERROR|artifact)' || true
 done
