@@ -239,9 +239,12 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
     const int ne = extruders_used(model);
     const std::vector<Vec2> off = extruder_offsets(s, ne);
     Model placed = slicer::place_on_bed(model, s, o.center, o.source_name);
+    // Unturned, the azimuth probe's layers are the print's layers: sliced once.
+    std::vector<slicer::Layer> probe;
+    std::vector<std::string> warnings;
+    bool sliced = false;
     if (p.azimuth) {
-        std::vector<std::string> warnings;
-        std::vector<slicer::Layer> probe = slicer::make_layers(placed, s, warnings);
+        probe = slicer::make_layers(placed, s, warnings);
         AzimuthResult a = optimize_azimuth(color_layers(probe, ne), off, p.azimuth_params);
         fig.azimuth_deg = a.best_deg;
         fig.interference_at_zero_mm3 = a.volume_at_zero;
@@ -251,12 +254,17 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
             Vec2 c = layers_center(color_layers(probe, ne));
             for (Volume& v : placed.volumes) v.mesh.rotate_z(deg2rad(a.best_deg), {c.x, c.y, 0});
             placed = slicer::place_on_bed(placed, s, o.center, o.source_name);
-        }
+        } else
+            sliced = true;
         fig.seconds["azimuth"] = sw.seconds();
         sw.reset();
     }
     r.placed_bounds = placed.bounds();
-    r.layers = slicer::make_layers(placed, s, r.warnings);
+    if (sliced) {
+        r.layers = std::move(probe);
+        r.warnings = std::move(warnings);
+    } else
+        r.layers = slicer::make_layers(placed, s, r.warnings);
     r.figures.seconds["slice"] = sw.seconds();
     sw.reset();
     slicer::make_toolpaths(r.layers, s);

@@ -1,5 +1,8 @@
 #include "slicer/cleancolor/ooze_analysis.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -52,82 +55,125 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     // Per layer: `fin` is what the layer prints in the end, `cur` what is printed so far, `prev`
     // the layer below. A nozzle is over another colour where this layer already has it, or
     // where the layer below has it and this layer will not cover it with the nozzle's own one.
-    std::vector<Bitmap> cur(tools, Bitmap(f, 0)), prev(tools, Bitmap(f, 0)),
-        fin(tools, Bitmap(f, 0));
-    auto over_other = [&](Vec2 a, Vec2 c, int i) {
-        const double len = distance(a, c);
-        const int steps = std::max(1, int(std::ceil(len / res)));
-        const double step = len / steps;
-        double sum = 0;
-        for (int t = 0; t < steps; ++t) {
-            Vec2 q = a + (c - a) * ((t + 0.5) / steps);
-            int x = f.col(q.x), y = f.row(q.y);
-            if (!f.inside(x, y)) continue;
-            const bool own_here = fin[i].at(x, y) != 0;
-            for (int o = 0; o < tools; ++o)
-                if (o != i && (cur[o].at(x, y) || (prev[o].at(x, y) && !own_here))) {
-                    sum += step;
-                    break;
-                }
-        }
-        return sum;
+    const size_t n = prog.segments.size();
+    // Which extrusions count (the ;TYPE: test once per segment, not per use).
+    std::vector<char> counts(n, 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& rg) {
+        for (size_t k = rg.begin(); k != rg.end(); ++k)
+            counts[k] = prog.segments[k].extrude && !is_auxiliary_type(prog.segments[k].type);
+    });
+    // Runs of segments of one layer; layers only depend on the run below (its final image),
+    // so blocks of runs are measured in parallel, each redrawing the run below its first one.
+    std::vector<size_t> run_begin;
+    for (size_t k = 0; k < n; ++k)
+        if (k == 0 || prog.segments[k].layer != prog.segments[k - 1].layer) run_begin.push_back(k);
+    const size_t runs = run_begin.size();
+    run_begin.push_back(n);
+    // What a run adds to the totals, replayed in order afterwards (the same sums, bit for bit).
+    struct Add {
+        int nozzle;
+        bool print;
+        double mm;
     };
+    struct RunOut {
+        std::vector<Add> adds;
+        std::vector<OozeTravel> travels;
+    };
+    std::vector<RunOut> outs(runs);
     auto width_of = [&](const GcodeSegment& s) {
         return s.width > 0 ? s.width : params.default_width;
     };
-    const size_t n = prog.segments.size();
-    std::vector<OozeTravel> run(tools);  // the travel in progress, per nozzle
-    bool in_travel = false;
-    auto close_travel = [&](const std::string& next_type) {
-        if (!in_travel) return;
-        for (OozeTravel& t : run)
-            if (t.mm > 0) {
-                t.next_type = next_type;
-                r.travels.push_back(t);
-            }
-        in_travel = false;
+    auto draw_final = [&](size_t run, std::vector<Bitmap>& img) {
+        for (int t = 0; t < tools; ++t) std::fill(img[t].data.begin(), img[t].data.end(), 0);
+        for (size_t k = run_begin[run]; k < run_begin[run + 1]; ++k) {
+            const GcodeSegment& s = prog.segments[k];
+            if (counts[k])
+                stamp_segment(img[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
+        }
     };
-    for (size_t begin = 0; begin < n;) {
-        size_t end = begin;
-        const int layer = prog.segments[begin].layer;
-        while (end < n && prog.segments[end].layer == layer) ++end;
-        for (int t = 0; t < tools; ++t) {
-            std::fill(cur[t].data.begin(), cur[t].data.end(), 0);
-            std::fill(fin[t].data.begin(), fin[t].data.end(), 0);
-        }
-        for (size_t k = begin; k < end; ++k) {
-            const GcodeSegment& s = prog.segments[k];
-            if (s.extrude && !is_auxiliary_type(s.type))
-                stamp_segment(fin[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
-        }
-        const int L = std::min(layer, int(r.travel_by_layer.size()) - 1);
-        for (size_t k = begin; k < end; ++k) {
-            const GcodeSegment& s = prog.segments[k];
-            if (s.extrude)
-                close_travel(s.type);
-            else if (!in_travel) {
-                in_travel = true;
-                for (int i = 0; i < tools; ++i)
-                    run[i] = {L, k, i, s.tool, s.from + off[i], s.to + off[i], 0, ""};
+    constexpr size_t kBlock = 8;
+    tbb::parallel_for(size_t(0), (runs + kBlock - 1) / kBlock, [&](size_t blk) {
+        // Per layer: `fin` is what the layer prints in the end, `cur` what is printed so far,
+        // `prev` the layer below. A nozzle is over another colour where this layer already has
+        // it, or where the layer below has it and this layer will not cover it with the
+        // nozzle's own one.
+        std::vector<Bitmap> cur(tools, Bitmap(f, 0)), prev(tools, Bitmap(f, 0)),
+            fin(tools, Bitmap(f, 0));
+        auto over_other = [&](Vec2 a, Vec2 c, int i) {
+            const double len = distance(a, c);
+            const int steps = std::max(1, int(std::ceil(len / res)));
+            const double step = len / steps;
+            double sum = 0;
+            for (int t = 0; t < steps; ++t) {
+                Vec2 q = a + (c - a) * ((t + 0.5) / steps);
+                int x = f.col(q.x), y = f.row(q.y);
+                if (!f.inside(x, y)) continue;
+                const bool own_here = fin[i].at(x, y) != 0;
+                for (int o = 0; o < tools; ++o)
+                    if (o != i && (cur[o].at(x, y) || (prev[o].at(x, y) && !own_here))) {
+                        sum += step;
+                        break;
+                    }
             }
-            if (!s.extrude)
-                for (int i = 0; i < tools; ++i) run[i].to = s.to + off[i];
-            for (int i = 0; i < tools; ++i) {
-                if (s.extrude && i == s.tool) continue;
-                double d = over_other(s.from + off[i], s.to + off[i], i);
-                if (!s.extrude) run[i].mm += d;
-                if (d == 0) continue;
+            return sum;
+        };
+        std::vector<OozeTravel> run(tools);  // the travel in progress, per nozzle
+        const size_t first = blk * kBlock, last = std::min(runs, first + kBlock);
+        if (first > 0) draw_final(first - 1, prev);
+        for (size_t ri = first; ri < last; ++ri) {
+            RunOut& o = outs[ri];
+            bool in_travel = false;
+            auto close_travel = [&](const std::string& next_type) {
+                if (!in_travel) return;
+                for (OozeTravel& t : run)
+                    if (t.mm > 0) {
+                        t.next_type = next_type;
+                        o.travels.push_back(t);
+                    }
+                in_travel = false;
+            };
+            const size_t begin = run_begin[ri], end = run_begin[ri + 1];
+            const int layer = prog.segments[begin].layer;
+            for (int t = 0; t < tools; ++t) std::fill(cur[t].data.begin(), cur[t].data.end(), 0);
+            draw_final(ri, fin);
+            const int L = std::min(layer, int(r.travel_by_layer.size()) - 1);
+            for (size_t k = begin; k < end; ++k) {
+                const GcodeSegment& s = prog.segments[k];
                 if (s.extrude)
-                    r.print_by_tool[i] += d, r.print_by_layer[L] += d, r.ooze_print_mm += d;
-                else
-                    r.travel_by_tool[i] += d, r.travel_by_layer[L] += d, r.ooze_travel_mm += d;
+                    close_travel(s.type);
+                else if (!in_travel) {
+                    in_travel = true;
+                    for (int i = 0; i < tools; ++i)
+                        run[i] = {L, k, i, s.tool, s.from + off[i], s.to + off[i], 0, ""};
+                }
+                if (!s.extrude)
+                    for (int i = 0; i < tools; ++i) run[i].to = s.to + off[i];
+                for (int i = 0; i < tools; ++i) {
+                    if (s.extrude && i == s.tool) continue;
+                    double d = over_other(s.from + off[i], s.to + off[i], i);
+                    if (!s.extrude) run[i].mm += d;
+                    if (d != 0) o.adds.push_back({i, s.extrude, d});
+                }
+                if (counts[k])
+                    stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool],
+                                  width_of(s));
             }
-            if (s.extrude && !is_auxiliary_type(s.type))
-                stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
+            close_travel("");
+            std::swap(prev, fin);
         }
-        close_travel("");
-        std::swap(prev, fin);
-        begin = end;
+    });
+    for (size_t ri = 0; ri < runs; ++ri) {
+        const int L =
+            std::min(prog.segments[run_begin[ri]].layer, int(r.travel_by_layer.size()) - 1);
+        for (const Add& a : outs[ri].adds) {
+            if (a.print)
+                r.print_by_tool[a.nozzle] += a.mm, r.print_by_layer[L] += a.mm,
+                    r.ooze_print_mm += a.mm;
+            else
+                r.travel_by_tool[a.nozzle] += a.mm, r.travel_by_layer[L] += a.mm,
+                    r.ooze_travel_mm += a.mm;
+        }
+        r.travels.insert(r.travels.end(), outs[ri].travels.begin(), outs[ri].travels.end());
     }
     std::stable_sort(r.travels.begin(), r.travels.end(),
                      [](const OozeTravel& a, const OozeTravel& b) { return a.mm > b.mm; });
