@@ -2,7 +2,9 @@
 #include "slicer/cleancolor/travel_planner.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace fab::cleancolor {
@@ -55,14 +57,21 @@ struct Phase {
 };
 
 // Min-heap of (cost, node) with four children per node: fewer levels than std::priority_queue's
-// binary heap for the same pop order (the minimum pair, ties by node), so the same plans.
+// binary heap for the same pop order (the minimum pair, ties by node), so the same plans. A pair
+// is kept as one 64-bit key, the cost's bits above the node's: costs are never negative, and the
+// bits of non-negative floats order as the floats do, so comparing keys compares the pairs.
 class QuadHeap {
   public:
     using Item = std::pair<float, int>;
     bool empty() const { return v_.empty(); }
     void clear() { v_.clear(); }
-    const Item& top() const { return v_.front(); }
-    void push(Item x) {
+    Item top() const {
+        return {std::bit_cast<float>(std::uint32_t(v_.front() >> 32)),
+                int(std::uint32_t(v_.front()))};
+    }
+    void push(Item it) {
+        const std::uint64_t x =
+            std::uint64_t(std::bit_cast<std::uint32_t>(it.first)) << 32 | std::uint32_t(it.second);
         size_t k = v_.size();
         v_.push_back(x);
         while (k > 0) {
@@ -74,7 +83,7 @@ class QuadHeap {
         v_[k] = x;
     }
     void pop() {
-        const Item x = v_.back();
+        const std::uint64_t x = v_.back();
         v_.pop_back();
         const size_t n = v_.size();
         if (n == 0) return;
@@ -94,7 +103,7 @@ class QuadHeap {
     }
 
   private:
-    std::vector<Item> v_;
+    std::vector<std::uint64_t> v_;
 };
 
 Path simplify_open(const Path& p, double tol) {
