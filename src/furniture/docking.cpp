@@ -140,7 +140,19 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
     Drop drop{s, prm, best};
     const int stride =
         prm.stride > 0 ? prm.stride : std::max(1, std::max(s.board.w, s.board.h) / 256);
+    thread_local RangeMax range_r, range_t;
     bool sums = false;
+    // Shaped parts (tabs): docking positions from range maxima over each profile run.
+    int need_r = 0, need_t = 0, len_r = 0, len_t = 0;
+    for (const RasterPart& p : part.orientations) {
+        if (p.w == 0 || p.w > s.board.w || p.h > s.board.h || p.same_as >= 0 || p.full) continue;
+        need_r = std::max(need_r, std::min(s.board.h - p.h, s.used.h) + p.h);
+        need_t = std::max(need_t, std::min(s.board.w - p.w, s.used.w) + p.w);
+        for (const RasterPart::Run& r : p.left_runs) len_r = std::max(len_r, r.len);
+        for (const RasterPart::Run& r : p.bottom_runs) len_t = std::max(len_t, r.len);
+    }
+    if (need_r > 0) range_r.build(s.hf.right, need_r, len_r);
+    if (need_t > 0) range_t.build(s.hf.top, need_t, len_t);
     for (int o = 0; o < int(part.orientations.size()); ++o) {
         const RasterPart& p = part.orientations[o];
         if (p.w == 0 || p.w > s.board.w || p.h > s.board.h) continue;
@@ -168,7 +180,7 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
                               sums ? long(p.h) * (x + p.w) - (sum_r[y + p.h] - sum_r[y]) : -1, -1,
                               true);
             } else {
-                drop.consider(p, o, dock_from_right(s.hf, p, y), y, -1, -1, true);
+                drop.consider(p, o, dock_from_right(range_r, p, y), y, -1, -1, true);
             }
         }
         // Drops from the top, at each column.
@@ -182,7 +194,7 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
                 drop.consider(p, o, x, y, -1,
                               sums ? long(p.w) * (y + p.h) - (sum_t[x + p.w] - sum_t[x]) : -1);
             } else {
-                drop.consider(p, o, x, dock_from_top(s.hf, p, x));
+                drop.consider(p, o, x, dock_from_top(range_t, p, x));
             }
         }
     }

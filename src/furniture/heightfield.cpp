@@ -30,6 +30,38 @@ int dock_from_top(const HeightFields& hf, const RasterPart& p, int x) {
     return max_gap(hf.top.data() + x, p.bottom_far.data(), p.w);
 }
 
+void RangeMax::build(const std::vector<int>& f, int n, int max_len) {
+    n_ = std::max(0, std::min(n, int(f.size())));
+    int levels = 1;
+    while ((2 << (levels - 1)) <= max_len) ++levels;
+    level_.resize(size_t(levels) * n_);
+    std::copy(f.begin(), f.begin() + n_, level_.begin());
+    for (int j = 1; j < levels; ++j) {
+        const int* prev = level_.data() + size_t(j - 1) * n_;
+        int* cur = level_.data() + size_t(j) * n_;
+        const int half = 1 << (j - 1), end = std::max(0, n_ - 2 * half + 1);
+        for (int i = 0; i < end; ++i) cur[i] = std::max(prev[i], prev[i + half]);
+    }
+}
+
+namespace {
+
+int runs_gap(const RangeMax& rm, const std::vector<RasterPart::Run>& runs, int at) {
+    int m = 0;
+    for (const RasterPart::Run& r : runs) m = std::max(m, rm.max(at + r.k0, r.len) - r.value);
+    return m;
+}
+
+}  // namespace
+
+int dock_from_right(const RangeMax& rm, const RasterPart& p, int y) {
+    return runs_gap(rm, p.left_runs, y);
+}
+
+int dock_from_top(const RangeMax& rm, const RasterPart& p, int x) {
+    return runs_gap(rm, p.bottom_runs, x);
+}
+
 long right_area_gain(const HeightFields& hf, const RasterPart& p, int x, int y) {
     return area_growth(hf.right.data() + y, p.right_far.data(), x, p.h);
 }

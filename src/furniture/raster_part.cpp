@@ -128,6 +128,18 @@ bool axis_rectangle(const Paths& shape, Bounds2& box) {
     return box.size().x > 0 && box.size().y > 0;
 }
 
+// The constant stretches of `far`, leaving out empty lines (kFar).
+std::vector<RasterPart::Run> profile_runs(const std::vector<int>& far) {
+    std::vector<RasterPart::Run> runs;
+    for (int k = 0, n = int(far.size()); k < n;) {
+        int e = k + 1;
+        while (e < n && far[e] == far[k]) ++e;
+        if (far[k] != RasterPart::kFar) runs.push_back({k, e - k, far[k]});
+        k = e;
+    }
+    return runs;
+}
+
 RunLines crop(const RunLines& in, int first, int last, int shift) {
     RunLines out;
     out.start.reserve(last - first + 2);
@@ -163,6 +175,8 @@ void fill_profiles(RasterPart& part) {
     for (int i = 0; i < part.w; ++i)
         if (part.col_runs[i].empty())
             part.bottom_far[i] = RasterPart::kFar, part.top_far[i] = -RasterPart::kFar;
+    part.left_runs = profile_runs(part.left_far);
+    part.bottom_runs = profile_runs(part.bottom_far);
 }
 
 }  // namespace

@@ -34,6 +34,12 @@ struct RasterPart {
     // loops need no test and vectorise.
     std::vector<int> left_far, right_far, bottom_far, top_far;
     static constexpr int kFar = 1 << 29;
+    // The non-empty constant stretches of left_far (per row) and bottom_far (per column): a
+    // rectangle with a few finger-joint tabs has few, so docking costs O(#runs) per drop.
+    struct Run {
+        int k0, len, value;
+    };
+    std::vector<Run> left_runs, bottom_runs;
     double rotation_deg = 0;  // rotation applied to the outline (CCW about origin)
     bool full = false;        // every pixel of the w x h box is set (a rectangle)
     Vec2 offset;              // outline coords (after rotation) of pixel (0,0)'s corner

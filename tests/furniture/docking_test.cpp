@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "furniture/heightfield.h"
 #include "furniture/occupancy.h"
 #include "furniture/orderings.h"
@@ -100,6 +102,37 @@ TEST(Docking, HeightFieldDropMatchesMovingTheBitmap) {
         if (!blocked_from_right) {
             EXPECT_EQ(dock_from_right(hf, probe, y), x) << "row " << y;
         }
+    }
+}
+
+TEST(Docking, ProfileRunsDropMatchesTheGeneralDrop) {
+    // A plank with finger-joint tabs on two sides and a hole: few profile runs. The range-maximum
+    // drop over the runs equals the per-row/per-column drop at every position and orientation.
+    Path plank{{0, 0},   {40, 0},  {40, 4},  {43, 4},  {43, 9},  {40, 9}, {40, 14}, {43, 14},
+               {43, 19}, {40, 19}, {40, 25}, {10, 25}, {10, 28}, {4, 28}, {4, 25},  {0, 25}};
+    Path hole = rectangle({15, 10}, {20, 15});
+    std::reverse(hole.begin(), hole.end());
+    PartRasters part = rasterize_orientations({plank, hole}, 0.5, {0, 90, 180, 270});
+    Rng rng(5);
+    for (const RasterPart& p : part.orientations) {
+        ASSERT_FALSE(p.full);
+        EXPECT_LT(p.left_runs.size(), 12u);
+        EXPECT_LT(p.bottom_runs.size(), 12u);
+        HeightFields hf(200, 150);
+        for (int& v : hf.right) v = rng.below(4) == 0 ? 0 : rng.below(200);
+        for (int i = 1; i < 150; ++i)  // stretches, as a layout's height-field has
+            if (rng.below(3) != 0) hf.right[i] = hf.right[i - 1];
+        for (int& v : hf.top) v = rng.below(150);
+        int len_r = 0, len_t = 0;
+        for (const RasterPart::Run& r : p.left_runs) len_r = std::max(len_r, r.len);
+        for (const RasterPart::Run& r : p.bottom_runs) len_t = std::max(len_t, r.len);
+        RangeMax rr, rt;
+        rr.build(hf.right, 150, len_r);
+        rt.build(hf.top, 200, len_t);
+        for (int y = 0; y + p.h <= 150; ++y)
+            ASSERT_EQ(dock_from_right(rr, p, y), dock_from_right(hf, p, y)) << p.rotation_deg;
+        for (int x = 0; x + p.w <= 200; ++x)
+            ASSERT_EQ(dock_from_top(rt, p, x), dock_from_top(hf, p, x)) << p.rotation_deg;
     }
 }
 
