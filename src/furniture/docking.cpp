@@ -160,7 +160,7 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
         // Rectangles: docking positions at every drop location from sliding-window maxima of the
         // height-fields, and the area below the height-field in the drop direction from prefix
         // sums.
-        if (p.full && !sums && prm.enclosed_area && prm.settle == 0) {
+        if (!sums && prm.enclosed_area && prm.settle == 0) {
             prefix_sums(s.hf.right, sum_r), prefix_sums(s.hf.top, sum_t);
             sums = true;
         }
@@ -180,7 +180,9 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
                               sums ? long(p.h) * (x + p.w) - (sum_r[y + p.h] - sum_r[y]) : -1, -1,
                               true);
             } else {
-                drop.consider(p, o, dock_from_right(range_r, p, y), y, -1, -1, true);
+                const int x = dock_from_right(range_r, p, y);
+                drop.consider(p, o, x, y, sums ? docked_right_area_gain(sum_r, p, x, y) : -1, -1,
+                              true);
             }
         }
         // Drops from the top, at each column.
@@ -194,7 +196,8 @@ Candidate best_drop(const BoardState& s, const PartRasters& part, const DockingP
                 drop.consider(p, o, x, y, -1,
                               sums ? long(p.w) * (y + p.h) - (sum_t[x + p.w] - sum_t[x]) : -1);
             } else {
-                drop.consider(p, o, x, dock_from_top(range_t, p, x));
+                const int y = dock_from_top(range_t, p, x);
+                drop.consider(p, o, x, y, -1, sums ? docked_top_area_gain(sum_t, p, x, y) : -1);
             }
         }
     }

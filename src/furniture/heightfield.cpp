@@ -70,6 +70,21 @@ long top_area_gain(const HeightFields& hf, const RasterPart& p, int x, int y) {
     return area_growth(hf.top.data() + x, p.top_far.data(), y, p.w);
 }
 
+long docked_right_area_gain(const std::vector<long>& right_sums, const RasterPart& p, int x,
+                            int y) {
+    long g = p.right_sum;
+    for (const RasterPart::Run& r : p.row_spans)
+        g += long(x) * r.len - (right_sums[y + r.k0 + r.len] - right_sums[y + r.k0]);
+    return g;
+}
+
+long docked_top_area_gain(const std::vector<long>& top_sums, const RasterPart& p, int x, int y) {
+    long g = p.top_sum;
+    for (const RasterPart::Run& r : p.col_spans)
+        g += long(y) * r.len - (top_sums[x + r.k0 + r.len] - top_sums[x + r.k0]);
+    return g;
+}
+
 void add_part(HeightFields& hf, const RasterPart& p, int x, int y) {
     hf.right_area += right_area_gain(hf, p, x, y);
     hf.top_area += top_area_gain(hf, p, x, y);

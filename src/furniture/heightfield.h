@@ -50,6 +50,12 @@ int dock_from_top(const RangeMax& rm, const RasterPart& p, int x);
 long right_area_gain(const HeightFields& hf, const RasterPart& p, int x, int y);
 long top_area_gain(const HeightFields& hf, const RasterPart& p, int x, int y);
 
+// The same gains for a part docked in that direction (x from dock_from_right at row y, resp. y
+// from dock_from_top at column x), in O(#spans of non-empty lines) from the prefix sums of
+// hf.right (resp. hf.top): docked, every non-empty line lies beyond the height-field.
+long docked_right_area_gain(const std::vector<long>& right_sums, const RasterPart& p, int x, int y);
+long docked_top_area_gain(const std::vector<long>& top_sums, const RasterPart& p, int x, int y);
+
 void add_part(HeightFields& hf, const RasterPart& p, int x, int y);
 
 }  // namespace fab::furniture

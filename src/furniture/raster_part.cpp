@@ -140,6 +140,17 @@ std::vector<RasterPart::Run> profile_runs(const std::vector<int>& far) {
     return runs;
 }
 
+// Adjacent runs merged: the stretches of non-empty lines.
+std::vector<RasterPart::Run> nonempty_spans(const std::vector<RasterPart::Run>& runs) {
+    std::vector<RasterPart::Run> spans;
+    for (const RasterPart::Run& r : runs)
+        if (!spans.empty() && spans.back().k0 + spans.back().len == r.k0)
+            spans.back().len += r.len;
+        else
+            spans.push_back({r.k0, r.len, 0});
+    return spans;
+}
+
 RunLines crop(const RunLines& in, int first, int last, int shift) {
     RunLines out;
     out.start.reserve(last - first + 2);
@@ -177,6 +188,13 @@ void fill_profiles(RasterPart& part) {
             part.bottom_far[i] = RasterPart::kFar, part.top_far[i] = -RasterPart::kFar;
     part.left_runs = profile_runs(part.left_far);
     part.bottom_runs = profile_runs(part.bottom_far);
+    part.row_spans = nonempty_spans(part.left_runs);
+    part.col_spans = nonempty_spans(part.bottom_runs);
+    part.right_sum = part.top_sum = 0;
+    for (int j = 0; j < part.h; ++j)
+        if (!part.runs[j].empty()) part.right_sum += part.right[j];
+    for (int i = 0; i < part.w; ++i)
+        if (!part.col_runs[i].empty()) part.top_sum += part.top[i];
 }
 
 }  // namespace

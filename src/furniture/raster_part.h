@@ -40,6 +40,10 @@ struct RasterPart {
         int k0, len, value;
     };
     std::vector<Run> left_runs, bottom_runs;
+    // Stretches of non-empty rows (columns), and the sums of right (top) over them: the area
+    // gain of a part docked in the drop direction from height-field prefix sums.
+    std::vector<Run> row_spans, col_spans;
+    long right_sum = 0, top_sum = 0;
     double rotation_deg = 0;  // rotation applied to the outline (CCW about origin)
     bool full = false;        // every pixel of the w x h box is set (a rectangle)
     Vec2 offset;              // outline coords (after rotation) of pixel (0,0)'s corner

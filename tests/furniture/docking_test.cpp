@@ -129,10 +129,19 @@ TEST(Docking, ProfileRunsDropMatchesTheGeneralDrop) {
         RangeMax rr, rt;
         rr.build(hf.right, 150, len_r);
         rt.build(hf.top, 200, len_t);
-        for (int y = 0; y + p.h <= 150; ++y)
-            ASSERT_EQ(dock_from_right(rr, p, y), dock_from_right(hf, p, y)) << p.rotation_deg;
-        for (int x = 0; x + p.w <= 200; ++x)
-            ASSERT_EQ(dock_from_top(rt, p, x), dock_from_top(hf, p, x)) << p.rotation_deg;
+        std::vector<long> sum_r{0}, sum_t{0};
+        for (int v : hf.right) sum_r.push_back(sum_r.back() + v);
+        for (int v : hf.top) sum_t.push_back(sum_t.back() + v);
+        for (int y = 0; y + p.h <= 150; ++y) {
+            const int x = dock_from_right(hf, p, y);
+            ASSERT_EQ(dock_from_right(rr, p, y), x) << p.rotation_deg;
+            ASSERT_EQ(docked_right_area_gain(sum_r, p, x, y), right_area_gain(hf, p, x, y));
+        }
+        for (int x = 0; x + p.w <= 200; ++x) {
+            const int y = dock_from_top(hf, p, x);
+            ASSERT_EQ(dock_from_top(rt, p, x), y) << p.rotation_deg;
+            ASSERT_EQ(docked_top_area_gain(sum_t, p, x, y), top_area_gain(hf, p, x, y));
+        }
     }
 }
 
