@@ -56,7 +56,7 @@ struct NestParams {
     int settle_chosen = 2;    // the same moves for the chosen drop only (cheap)
     // Annealing: a move lengthening the strip by a fraction d is taken with probability
     // exp(-d / T), T falling linearly to 0; 0: descent only.
-    double temperature = 0.003;
+    double temperature = 0.01;
     bool exact = true;  // finally slide the polygons themselves left/down (closes raster gaps)
     bool shuffle_odd_chains = true;  // odd chains start from a random order
     int reach = 8;  // > 0: moves take a part at most this many positions away in the order
