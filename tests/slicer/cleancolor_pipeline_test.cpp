@@ -37,6 +37,13 @@ slicer::PrintSettings settings() {
     return l.settings;
 }
 
+// The ooze of the same model sliced without Clean Color, nozzles 33 mm apart as in settings().
+OozeReport plain_ooze(const Model& m, const slicer::PrintSettings& s) {
+    OozeParams op;
+    op.offsets = {{0, 0}, {33, 0}};
+    return analyze_ooze(parse_gcode(slicer::slice(m, s).gcode), op);
+}
+
 int count(const std::string& text, const std::string& what) {
     int n = 0;
     for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -81,10 +88,7 @@ TEST(CleanColorPipeline, RoseWithEveryStage) {
 
     // The same model without Clean Color oozes more while travelling (the rose fits inside the
     // spacing: all its defects are Case 1).
-    slicer::SliceResult plain = slicer::slice(m, s);
-    OozeParams op;
-    op.offsets = {{0, 0}, {33, 0}};
-    OozeReport base = analyze_ooze(parse_gcode(plain.gcode), op);
+    const OozeReport base = plain_ooze(m, s);
     EXPECT_GT(base.ooze_travel_mm, 5);
     EXPECT_LT(f.ooze.ooze_travel_mm, 0.6 * base.ooze_travel_mm);
 }
@@ -97,10 +101,7 @@ TEST(CleanColorPipeline, AzimuthNeverIncreasesCase2Ooze) {
     CleanColorFigures f;
     slicer::SliceResult turned = slice_clean_color(m, s, {}, p, f);
     EXPECT_LE(f.interference_best_mm3, f.interference_at_zero_mm3);
-    slicer::SliceResult plain = slicer::slice(m, s);
-    OozeParams op;
-    op.offsets = {{0, 0}, {33, 0}};
-    OozeReport at_zero = analyze_ooze(parse_gcode(plain.gcode), op);
+    const OozeReport at_zero = plain_ooze(m, s);
     EXPECT_LE(f.ooze.ooze_print_mm, at_zero.ooze_print_mm);
 }
 
@@ -118,10 +119,7 @@ TEST(CleanColorPipeline, AzimuthTurnsBarsLongerThanTheSpacing) {
     // (A + 33x) ∩ A plus (B - 33x) ∩ B: 2 × 27 × 8 mm² over the 5 mm height.
     EXPECT_NEAR(f.interference_at_zero_mm3, 2 * 27 * 8 * 5, 0.05 * 2160);
     EXPECT_EQ(f.interference_best_mm3, 0);
-    slicer::SliceResult plain = slicer::slice(m, s);
-    OozeParams op;
-    op.offsets = {{0, 0}, {33, 0}};
-    OozeReport at_zero = analyze_ooze(parse_gcode(plain.gcode), op);
+    const OozeReport at_zero = plain_ooze(m, s);
     EXPECT_GT(at_zero.ooze_print_mm, 1000);  // Case 2 at 0°: metres of idle nozzle over a bar
     EXPECT_LT(f.ooze.ooze_print_mm, 0.01 * at_zero.ooze_print_mm);
 }

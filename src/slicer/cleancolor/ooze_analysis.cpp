@@ -52,9 +52,6 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     if (b.empty()) return r;
     const double res = params.resolution;
     const GridFrame f = GridFrame::covering(b, res, 8);
-    // Per layer: `fin` is what the layer prints in the end, `cur` what is printed so far, `prev`
-    // the layer below. A nozzle is over another colour where this layer already has it, or
-    // where the layer below has it and this layer will not cover it with the nozzle's own one.
     const size_t n = prog.segments.size();
     // Which extrusions count (the ;TYPE: test once per segment, not per use).
     std::vector<char> counts(n, 0);
