@@ -158,10 +158,70 @@ TEST(CleanColorPlanner, FreeOrderTravelsLessOverPrintedPlasticThanTheTreeOrder) 
         if (m.travel)
             for (size_t k = 1; k < m.points.size(); ++k)
                 free_travel += distance(m.points[k - 1], m.points[k]);
-    EXPECT_GT(tree_ooze.ooze_travel_mm, 10.0);
+    EXPECT_GT(tree_ooze.ooze_travel_mm, 2.0);
     EXPECT_LE(free_ooze.ooze_travel_mm, 0.35 * tree_ooze.ooze_travel_mm);
     EXPECT_LT(free_travel, 0.8 * tree_travel);
-    // (measured: tree 17.3 mm of ooze over 285 mm of travel, free 4.2 mm over 204 mm)
+    // (measured: tree 2.45 mm of ooze over 280 mm of travel, free 0.25 mm over 179 mm; priced on
+    // the regions, printed_only = false: tree 17.3 mm over 285 mm, free 4.2 mm over 204 mm)
+}
+
+namespace {
+
+// A colour 0 square inside a colour 1 frame (x, y in -14..14 around the hole -5..5), a second
+// colour 0 square to the right of the frame; T1 sits 30 mm up, clear of it all. Of the frame, only
+// a solid block in its right side (x 7..12, |y| <= 3) is printed before T0 goes from the inner
+// square to the outer one; the frame's perimeters come last. Every way out crosses 9 mm of the
+// frame. Priced on the region (thesis) the crossings only differ by their length and the straight
+// one, over the printed block, wins; priced on the plastic printed so far, the travel goes round
+// the block and lands on nothing: the frame printed later buries its strings.
+NavigationInput block_in_frame() {
+    NavigationInput in;
+    in.offsets = {{0, 0}, {0, 30}};
+    Path hole = rectangle({-5, -5}, {5, 5});
+    std::reverse(hole.begin(), hole.end());
+    in.regions = {{rectangle({-4, -4}, {4, 4}), rectangle({24, -2}, {28, 2})},
+                  {rectangle({-14, -14}, {14, 14}), hole}};
+    in.strokes = fill({7, -3}, {12, 3}, 1);
+    in.strokes.push_back(ring({7, -3}, {12, 3}, 1));
+    in.strokes.push_back(ring({-3.8, -3.8}, {3.8, 3.8}, 0));
+    in.strokes.push_back(ring({24.2, -1.8}, {27.8, 1.8}, 0));
+    in.strokes.push_back(ring({-13.8, -13.8}, {13.8, 13.8}, 1));
+    in.strokes.push_back(ring({-5.2, -5.2}, {5.2, 5.2}, 1));
+    return in;
+}
+
+double travel_to(const std::vector<Move>& moves, size_t stroke) {  // one travel per stroke
+    double mm = 0;
+    const Path& t = moves.at(2 * stroke).points;
+    for (size_t k = 1; k < t.size(); ++k) mm += distance(t[k - 1], t[k]);
+    return mm;
+}
+
+}  // namespace
+
+TEST(CleanColorPlanner, OnlyPlasticPrintedSoFarCountsAsOoze) {
+    const NavigationInput in = block_in_frame();
+    PlannerParams params;
+    params.refill = false;
+    PlannerStats stats;
+    const std::vector<Move> moves = plan_travel(in, {-20, 0}, params, nullptr, &stats);
+    EXPECT_EQ(stats.fallbacks, 0);
+    ASSERT_EQ(moves.size(), 2 * in.strokes.size());
+    EXPECT_EQ(measure(moves, in.offsets).ooze_travel_mm, 0.0);
+    // Round the block, not round the frame: 20.2 mm between the squares' corners in a line,
+    // measured 21.4.
+    const double across = travel_to(moves, in.strokes.size() - 3);
+    EXPECT_GT(across, 20.2);
+    EXPECT_LT(across, 23.0);
+}
+
+TEST(CleanColorPlanner, PricedOnTheWholeRegionTheTravelCrossesThePrintedBlock) {
+    const NavigationInput in = block_in_frame();
+    PlannerParams params;
+    params.refill = false;
+    params.nav.printed_only = false;
+    const std::vector<Move> moves = plan_travel(in, {-20, 0}, params);
+    EXPECT_GT(measure(moves, in.offsets).ooze_travel_mm, 4.0);  // measured 6.1 (the block: 5)
 }
 
 TEST(CleanColorPlanner, CyclicPathsStartAtTheirConcaveCorner) {

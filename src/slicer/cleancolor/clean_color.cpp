@@ -70,6 +70,16 @@ Role planner_role(const slicer::ExtrusionPath& e) {
     }
 }
 
+Stroke to_stroke(const slicer::ExtrusionPath& e) {
+    Stroke st;
+    st.points = e.polyline;
+    st.closed = e.closed;
+    st.extruder = e.extruder;
+    st.role = planner_role(e);
+    st.width = e.width;
+    return st;
+}
+
 int extruders_used(const Model& m) {
     int n = 1;
     for (const Volume& v : m.volumes) n = std::max(n, v.extruder);
@@ -94,8 +104,9 @@ double refill_width(double filament, double length, double h, const slicer::Prin
 void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& rampart_walls,
                 const Rampart* ramp, const Bitmap* mask, const std::vector<Vec2>& off,
                 const std::vector<Paths>& regions, const std::vector<Paths>* below,
-                const CleanColorParams& p, const slicer::PrintSettings& s, const VisibilityGrid* ao,
-                PlannerStats& stats, NavigationScratch& scratch) {
+                const std::vector<Stroke>* strokes_below, const CleanColorParams& p,
+                const slicer::PrintSettings& s, const VisibilityGrid* ao, PlannerStats& stats,
+                NavigationScratch& scratch) {
     // Strokes: wiping structures first (rampart, skirt), then the part in inclusion order.
     std::vector<slicer::ExtrusionPath> src;
     std::vector<Stroke> fixed, rest;
@@ -115,12 +126,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     }
     for (const slicer::ExtrusionPath& e : layer.paths) {
         if (e.polyline.empty() || e.travel) continue;
-        Stroke st;
-        st.points = e.polyline;
-        st.closed = e.closed;
-        st.extruder = e.extruder;
-        st.role = planner_role(e);
-        st.width = e.width;
+        const Stroke st = to_stroke(e);
         (st.role == Role::Rampart ? fixed_src : rest_src).push_back(int(src.size()));
         (st.role == Role::Rampart ? fixed : rest).push_back(st);
         src.push_back(e);
@@ -150,6 +156,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     in.offsets = off;
     in.regions = regions;
     if (below) in.regions_below = *below;
+    if (strokes_below) in.strokes_below = *strokes_below;
     std::vector<int> stroke_src;
     for (size_t k = 0; k < fixed.size(); ++k)
         in.strokes.push_back(fixed[k]), stroke_src.push_back(fixed_src[k]);
@@ -299,11 +306,18 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
         std::vector<PlannerStats> stats(r.layers.size());
         Progress progress("clean color", long(r.layers.size()));
         tbb::enumerable_thread_specific<NavigationScratch> scratch;  // grid buffers per thread
+        // The print paths as sliced, before planning rewrites them: the layer below's beads.
+        std::vector<std::vector<Stroke>> beads(p.nav.printed_only ? r.layers.size() : 0);
+        tbb::parallel_for(size_t(0), beads.size(), [&](size_t l) {
+            for (const slicer::ExtrusionPath& e : r.layers[l].paths)
+                if (!e.polyline.empty() && !e.travel) beads[l].push_back(to_stroke(e));
+        });
         tbb::parallel_for(size_t(0), r.layers.size(), [&](size_t l) {
             plan_layer(r.layers[l], int(l), walls, p.rampart ? &ramp : nullptr,
                        p.rampart ? &mask : nullptr, off, cl[l].regions,
-                       l > 0 ? &cl[l - 1].regions : nullptr, p, s, use_ao ? &ao : nullptr, stats[l],
-                       scratch.local());
+                       l > 0 ? &cl[l - 1].regions : nullptr,
+                       l > 0 && !beads.empty() ? &beads[l - 1] : nullptr, p, s,
+                       use_ao ? &ao : nullptr, stats[l], scratch.local());
             progress.advance();
         });
         for (const PlannerStats& st : stats) {

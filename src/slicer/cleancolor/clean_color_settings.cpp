@@ -26,6 +26,9 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"rampart_discount_penalty", "1",
          "the rampart edges' 10x discount applies to the ooze penalty too (thesis), 0: length "
          "only"},
+        {"printed_penalty", "1",
+         "over another colour of this slice only its beads printed so far in the layer are "
+         "penalised (time-aware); 0: its whole region (thesis)"},
         {"open_link_radius", "5",
          "mm: infill ends link straight to other infills' ends this close"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
@@ -106,6 +109,8 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.nav.resolution = p.inclusion.resolution = number(k, v, 0.01, 1);
     else if (k == "rampart_discount_penalty")
         p.nav.discount_penalty = flag(k, v);
+    else if (k == "printed_penalty")
+        p.nav.printed_only = flag(k, v);
     else if (k == "open_link_radius")
         p.nav.open_link_radius = number(k, v, 0, 50);
     else if (k == "go_around")

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "slicer/cleancolor/feature_transform.h"
+#include "slicer/cleancolor/printed_penalty.h"
 #include "slicer/cleancolor/raster_util.h"
 
 namespace fab::cleancolor {
@@ -40,16 +41,8 @@ Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>&
     Bounds2 b;
     for (const Paths& r : regions) b.add(bounds(r));
     for (const Paths& r : below) b.add(bounds(r));
-    if (b.empty()) b.add(lattice.center(0, 0));
     // Covering b, its pixels on the lattice's (whole-pixel shifts from the carriage grid).
-    const double res = lattice.pixel;
-    GridFrame f;
-    f.pixel = res;
-    const int i0 = int(std::floor((b.min.x - lattice.origin.x) / res)) - 2;
-    const int j0 = int(std::floor((b.min.y - lattice.origin.y) / res)) - 2;
-    f.origin = {lattice.origin.x + i0 * res, lattice.origin.y + j0 * res};
-    f.width = int(std::ceil((b.max.x - f.origin.x) / res)) + 2;
-    f.height = int(std::ceil((b.max.y - f.origin.y) / res)) + 2;
+    const GridFrame f = frame_on_lattice(b, lattice);
     Bitmap img(f, 0);
     auto add = [&](const std::vector<Paths>& set, int shift) {
         for (int e = 0; e < int(set.size()) && e < 4; ++e) {
@@ -252,7 +245,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     // Penalty of a carriage cell: Σ_i Mi · ao at nozzle i's position, looked up in the colour
     // image (its pixels on the same lattice as the carriage grid, nozzle i shifted by whole
     // pixels: offsets are rounded to the resolution).
-    const Bitmap colour = colour_image(in.regions, in.regions_below, f);
+    const Bitmap colour = p.printed_only ? bead_colour_image(in.strokes, in.strokes_below, f)
+                                         : colour_image(in.regions, in.regions_below, f);
     std::vector<int> shift_i(ne), shift_j(ne);
     for (int e = 0; e < ne; ++e) {
         shift_i[e] = int(std::lround((f.origin.x + off[e].x - colour.frame.origin.x) / res));
@@ -279,7 +273,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             const unsigned own = 1u << e;
             for (unsigned c = 0; c < 256; ++c) {
                 const unsigned here = c & 15u, below = c >> 4;
-                bad[c] = (here & ~own) || ((below & ~own) && !(here & own));
+                bad[c] = ((here & ~own) && !p.printed_only) || ((below & ~own) && !(here & own));
             }
             const int si = shift_i[e], cw = colour.frame.width, ch = colour.frame.height;
             const int i0 = std::max(0, -si), i1 = std::min(w, cw - si);
@@ -302,13 +296,14 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             // not bury the string under the nozzle's own colour.
             const unsigned c = colour.get(i + shift_i[e], j + shift_j[e], 0);
             const unsigned here = c & 15u, below = c >> 4, own = 1u << e;
-            if ((here & ~own) || ((below & ~own) && !(here & own)))
+            if (((here & ~own) && !p.printed_only) || ((below & ~own) && !(here & own)))
                 sum += float(p.mismatch * (in.ao ? in.ao(f.center(i, j) + off[e]) : 1.0));
         }
         sc.pen_stamp[cell] = sc.generation;
         sc.pen[cell] = sum;
         return sum;
     };
+    if (p.printed_only) g.later = later_mismatch_bits(colour, shift_i, shift_j, w, h);
 
     // Edges.
     std::vector<std::pair<int, int>>& edges = sc.edges;  // (from, to), capacity kept per thread
@@ -471,27 +466,21 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             }
     }
     // Costs and CSR.
+    std::uint8_t later_kind = 0;  // edge_cost's verdict on the edge's later bits
     auto edge_cost = [&](int a, int c) {
         const int ai = g.cell[a] % w, aj = g.cell[a] / w, bi = g.cell[c] % w, bj = g.cell[c] / w;
-        const int steps = std::max(std::abs(bi - ai), std::abs(bj - aj));
         float m = 0;
-        if (steps <= 1)
-            m = pen_at_ij(bi, bj);
-        else {  // sampled every `stride` cells, weighted by the stride
-            const int stride = steps > 16 ? 2 : 1;
-            // a + round(d · t / steps), halves away from zero (as std::lround), in integers
-            auto at = [steps](int a0, int d, int t) {
-                const int q = (2 * std::abs(d) * t + steps) / (2 * steps);
-                return a0 + (d < 0 ? -q : q);
-            };
-            for (int t = stride; t <= steps; t += stride)
-                m += stride * pen_at_ij(at(ai, bi - ai, t), at(aj, bj - aj, t));
-        }
+        unsigned later = 0;
+        for_each_edge_cell(ai, aj, bi, bj, [&](int i, int j, int weight) {
+            m += float(weight) * pen_at_ij(i, j);
+            if (!g.later.empty()) later |= g.later[size_t(j) * w + i];
+        });
         double len = std::sqrt(double((bi - ai) * (bi - ai) + (bj - aj) * (bj - aj))) * res;
         double z = 0;
         if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];
         if (g.stroke[c] >= 0 && g.stroke[a] < 0) z = g.visibility[c];
         const bool ring = bl.rampart[a] && bl.rampart[c];
+        if (!g.later.empty()) later_kind = !later ? 0 : ring ? 2 : 1;
         const double travel = p.wd * len / (ring ? p.rampart_discount : 1.0);
         double cost = travel + (m * res + p.seam_weight * z) /
                                    (ring && p.discount_penalty ? p.rampart_discount : 1.0);
@@ -502,6 +491,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     for (int n = 0; n < n_nodes; ++n) g.first[n + 1] += g.first[n];
     g.target.resize(edges.size());
     g.cost.resize(edges.size());
+    if (!g.later.empty()) g.edge_later.resize(edges.size());
     std::vector<int> fill(g.first.begin(), g.first.end() - 1);
     for (const auto& e : edges) g.target[fill[e.first]++] = e.second;
     // Edges were gathered with repeats (the same pair from several rules): one of each, in
@@ -515,12 +505,14 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             if (k == b0 || g.target[k] != g.target[k - 1]) {
                 g.target[kept] = g.target[k];
                 g.cost[kept] = edge_cost(n, g.target[k]);
+                if (!g.later.empty()) g.edge_later[kept] = later_kind;
                 ++kept;
             }
     }
     g.first[n_nodes] = kept;
     g.target.resize(kept);
     g.cost.resize(kept);
+    if (!g.later.empty()) g.edge_later.resize(kept);
     for (int c : g.cell) sc.head[c] = -1;  // the buffer stays all -1 for the next layer
     return g;
 }

@@ -39,17 +39,23 @@ struct NavigationParams {
     bool discount_penalty = true;    // the discount applies to the ooze penalty too (thesis)
     double fixed_link_radius = 3.0;  // mm: rampart wall starts link to pathways this close
     double open_link_radius = 5.0;   // mm: open-path ends link straight to others this close
+    // The ooze penalty counts plastic, not regions: another colour's beads of this layer printed
+    // so far (PrintedPenalty, added during the search) and of the layer below where this layer
+    // has no bead of the nozzle's own colour; false: the colours' regions (the thesis).
+    bool printed_only = true;
     SeamMode seam = SeamMode::Hidden;
     SeamParams seam_params;
 };
 
 struct NavigationInput {
-    std::vector<Stroke> strokes;       // the layer's print paths (rampart walls included)
-    std::vector<Paths> regions;        // per extruder: colour regions of the slice (world)
-    std::vector<Paths> regions_below;  // per extruder, the layer below: ooze lands there too
-    std::vector<Vec2> offsets;         // per extruder, offsets[0] = 0
-    Paths channel;                     // rampart circulation rings (world), may be empty
-    std::function<double(Vec2)> ao;    // visibility in [0, 1] at a world point; empty: 1
+    std::vector<Stroke> strokes;        // the layer's print paths (rampart walls included)
+    std::vector<Paths> regions;         // per extruder: colour regions of the slice (world)
+    std::vector<Paths> regions_below;   // per extruder, the layer below: ooze lands there too
+    std::vector<Stroke> strokes_below;  // the layer below's print paths (NavigationParams::
+                                        // printed_only prices its beads, not regions_below)
+    std::vector<Vec2> offsets;          // per extruder, offsets[0] = 0
+    Paths channel;                      // rampart circulation rings (world), may be empty
+    std::function<double(Vec2)> ao;     // visibility in [0, 1] at a world point; empty: 1
 };
 
 enum class NodeKind : unsigned char { Print, Ghost, GoAround, Medial, Rampart };
@@ -64,6 +70,10 @@ struct NavigationGraph {
     std::vector<float> cost;
     std::vector<std::vector<int>> stroke_nodes;  // per stroke: its print nodes
     std::vector<float> visibility;               // per node: Z weight of print nodes (0..1)
+    // printed_only: per cell, bit i: nozzle i over another colour of this slice, left out of
+    // `cost` (later_mismatch_bits); per edge: 0 none of its cells has such a bit, 1 some,
+    // 2 some and a rampart edge (discounted).
+    std::vector<std::uint8_t> later, edge_later;
 
     int size() const { return int(cell.size()); }
     Vec2 position(int node) const {

@@ -1,6 +1,8 @@
 // Small raster helpers shared by the Clean Color stages: 8-connected segment pixels (a curve
 // drawn with them blocks a 4-connected flood fill) and thick strokes into bitmaps.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "core/bitmap.h"
@@ -37,6 +39,63 @@ void for_each_path_pixel(const GridFrame& frame, const Path& p, bool closed, F&&
     for (size_t k = 0; k < segs; ++k) {
         Vec2 a = p[k], b = p[(k + 1) % n];
         for_each_line_pixel(frame.col(a.x), frame.row(a.y), frame.col(b.x), frame.row(b.y), f);
+    }
+}
+
+// Calls f(i, j, weight) for the cells an edge of the navigation grid from (ai, aj) to (bi, bj) is
+// priced on: the end cell for a neighbour step, else the cells of the rounded line after the start,
+// every second one with weight 2 past 16 cells.
+template <class F>
+void for_each_edge_cell(int ai, int aj, int bi, int bj, F&& fn) {
+    const int steps = std::max(std::abs(bi - ai), std::abs(bj - aj));
+    if (steps <= 1) {
+        fn(bi, bj, 1);
+        return;
+    }
+    const int stride = steps > 16 ? 2 : 1;
+    // a + round(d · t / steps), halves away from zero (as std::lround), in integers
+    auto at = [steps](int a0, int d, int t) {
+        const int q = (2 * std::abs(d) * t + steps) / (2 * steps);
+        return a0 + (d < 0 ? -q : q);
+    };
+    for (int t = stride; t <= steps; t += stride)
+        fn(at(ai, bi - ai, t), at(aj, bj - aj, t), stride);
+}
+
+// Calls f(i, j) for every pixel of `f` whose centre lies within width/2 of segment ab.
+template <class F>
+void for_each_pixel_near_segment(const GridFrame& f, Vec2 a, Vec2 b, double width, F&& fn) {
+    const double r = width / 2, r2 = r * r;
+    int i0 = std::max(0, f.col(std::min(a.x, b.x) - r)),
+        i1 = std::min(f.width - 1, f.col(std::max(a.x, b.x) + r));
+    int j0 = std::max(0, f.row(std::min(a.y, b.y) - r)),
+        j1 = std::min(f.height - 1, f.row(std::max(a.y, b.y) + r));
+    Vec2 ab = b - a;
+    double len2 = dot(ab, ab);
+    // Per row, only the columns near the segment's line are tested (a pixel farther than
+    // r + one pixel from the line is farther than r from the segment): a long diagonal infill
+    // line tests a band, not its bounding box. The test itself is unchanged.
+    const double ablen = std::sqrt(len2), reach = (r + f.pixel) * ablen;
+    const bool band = std::abs(ab.y) > 1e-9 * (ablen + 1);
+    for (int j = j0; j <= j1; ++j) {
+        int lo = i0, hi = i1;
+        if (band) {
+            // |(x - a.x)·ab.y − (y − a.y)·ab.x| ≤ reach, solved for x at this row's centre.
+            const double y = f.center(0, j).y, k = (y - a.y) * ab.x;
+            double x1 = a.x + (k - reach) / ab.y, x2 = a.x + (k + reach) / ab.y;
+            if (x1 > x2) std::swap(x1, x2);
+            x1 = std::max(x1, std::min(a.x, b.x) - r - f.pixel);  // keeps col() in range
+            x2 = std::min(x2, std::max(a.x, b.x) + r + f.pixel);
+            if (x1 > x2) continue;
+            lo = std::max(lo, f.col(x1) - 1);
+            hi = std::min(hi, f.col(x2) + 1);
+        }
+        for (int i = lo; i <= hi; ++i) {
+            Vec2 c = f.center(i, j);
+            double t = len2 > 0 ? std::clamp(dot(c - a, ab) / len2, 0.0, 1.0) : 0.0;
+            Vec2 d = c - (a + ab * t);
+            if (dot(d, d) <= r2) fn(i, j);
+        }
     }
 }
 

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "slicer/cleancolor/printed_penalty.h"
+
 namespace fab::cleancolor {
 
 Path start_closed_at(const Path& ring, Vec2 near) {
@@ -125,6 +127,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     const int n = g.size();
     const int paths = int(in.strokes.size());
     if (stats) stats->nodes = n, stats->edges = long(g.target.size());
+    PrintedPenalty printed(g, in, params.nav);  // this layer's beads so far, per phase
 
     std::vector<float> dist(n, kInf);
     std::vector<int> pred(n, -1), settled_at(n, -1);
@@ -191,6 +194,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         std::fill(done.begin(), done.end(), 0);
         std::fill(settled_at.begin(), settled_at.end(), -1);
         active = -1;
+        printed.clear();
         sources.clear();
         if (n > 0) sources.push_back({start_node, 0.f});
         for (int p = 0; p < phase_count && n > 0; ++p) {
@@ -250,7 +254,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                 for (int e = g.first[x]; e < g.first[x + 1]; ++e) {
                     const int y = g.target[e];
                     if (cyclic && g.stroke[x] == k && g.stroke[y] == k) continue;
-                    const float c = d + g.cost[e];
+                    const float c = d + g.cost[e] + (printed.active() ? printed.extra(x, e) : 0.f);
                     if (c < dist[y]) {
                         if (dist[y] == kInf) touched.push_back(y);
                         dist[y] = c;
@@ -291,6 +295,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                 done[k] = 1;
                 if (parent_of(k) >= 0) --children_left[parent_of(k)];
                 active = extruder_of(k);
+                printed.add(in.strokes[k]);
             }
         }
 

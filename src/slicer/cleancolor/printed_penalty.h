@@ -1,0 +1,76 @@
+// The ooze term M_i of the navigation cost (thesis 1.4.4) priced as the defect is: a string left
+// by nozzle i only matters where it lands on another colour's plastic that is already there.
+// Over another colour's region of this slice that is printed later it is buried by that bead,
+// so the penalty for this slice's colours grows during the layer: after each printed stroke its
+// bead is stamped into the carriage grid, shifted by every other nozzle's offset, and a carriage
+// cell costs M_i more for each nozzle i over a bead of another colour printed so far (counted
+// once per cell and nozzle). The layer below stays in the static edge cost (where this layer
+// will not cover it with the nozzle's own colour), which also keeps travel and seams.
+// The search adds extra() to the static cost of an edge; both are >= 0, so every Dijkstra phase
+// stays valid, and the printed set only changes between phases.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/bitmap.h"
+#include "slicer/cleancolor/navigation_graph.h"
+#include "slicer/cleancolor/raster_util.h"
+
+namespace fab::cleancolor {
+
+// Calls f(i, j) for the pixels of `frame` under the stroke's bead (centres within width/2).
+template <class F>
+void for_each_bead_pixel(const GridFrame& frame, const Stroke& s, F&& f) {
+    const size_t n = s.points.size();
+    if (n == 0) return;
+    const size_t segs = s.closed && n > 2 ? n : (n > 1 ? n - 1 : 1);
+    for (size_t k = 0; k < segs; ++k)
+        for_each_pixel_near_segment(frame, s.points[k], s.points[(k + 1) % n], s.width, f);
+}
+
+// The pixels of `lattice` covering b (and two more each side).
+GridFrame frame_on_lattice(const Bounds2& b, const GridFrame& lattice);
+
+// The slice image (bit c: colour c here, bit 4 + c: colour c in the layer below) drawn from the
+// plastic instead of the regions: the beads of this layer's and the layer below's print paths,
+// stamped with their width, rampart walls left out (the metric's rule, ooze_analysis.h).
+Bitmap bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stroke>& below,
+                         const GridFrame& lattice);
+
+// Per carriage cell of a w × h grid, bit e: nozzle e (at colour pixel (i + si[e], j + sj[e]) of
+// the slice's colour image, bit c: colour c here, bit 4 + c: below) over another colour of this
+// slice where the layer below does not count already. Bits of nozzles past 7 are not kept.
+std::vector<std::uint8_t> later_mismatch_bits(const Bitmap& colour, const std::vector<int>& si,
+                                              const std::vector<int>& sj, int w, int h);
+
+class PrintedPenalty {
+  public:
+    // Inactive (extra() is 0) unless params.printed_only and the graph has later bits.
+    PrintedPenalty(const NavigationGraph& g, const NavigationInput& in,
+                   const NavigationParams& params);
+    bool active() const { return any_; }
+    void clear();                    // nothing of the layer printed (start of a search)
+    void add(const Stroke& stroke);  // the stroke's bead is there from now on (not the rampart)
+    // Extra cost of edge e out of node `from`: M_i × cell over the cells it is priced on.
+    float extra(int from, int e) const {
+        const std::uint8_t kind = g_.edge_later[e];
+        if (kind == 0) return 0;
+        return edge_sum(from, g_.target[e]) * scale_[kind];
+    }
+
+  private:
+    float edge_sum(int from, int to) const;
+
+    const NavigationGraph& g_;
+    const NavigationInput& in_;
+    std::vector<Vec2> off_;
+    double mismatch_ = 0;
+    float scale_[3] = {0, 0, 0};      // per edge kind: resolution, divided by the discount
+    float count_pen_[9] = {};         // penalty per mm of a cell with k nozzles over beads
+    std::vector<std::uint8_t> over_;  // per cell: nozzles over a printed other-colour bead
+    std::vector<float> ao_pen_;       // with visibility: per cell, Σ M_i × ao (per mm)
+    std::vector<int> touched_;        // cells of over_ set
+    bool enabled_ = false, any_ = false;
+};
+
+}  // namespace fab::cleancolor
