@@ -27,8 +27,9 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
          "the rampart edges' 10x discount applies to the ooze penalty too (thesis), 0: length "
          "only"},
         {"printed_penalty", "1",
-         "over another colour of this slice only its beads printed so far in the layer are "
-         "penalised (time-aware); 0: its whole region (thesis)"},
+         "the ooze penalty counts plastic: other colours' beads of this layer printed so far "
+         "and of the layer below where this layer has none of the nozzle's colour; 0: the "
+         "colours' regions (thesis)"},
         {"open_link_radius", "5",
          "mm: infill ends link straight to other infills' ends this close"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},

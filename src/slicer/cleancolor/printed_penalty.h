@@ -1,13 +1,14 @@
 // The ooze term M_i of the navigation cost (thesis 1.4.4) priced as the defect is: a string left
-// by nozzle i only matters where it lands on another colour's plastic that is already there.
-// Over another colour's region of this slice that is printed later it is buried by that bead,
-// so the penalty for this slice's colours grows during the layer: after each printed stroke its
-// bead is stamped into the carriage grid, shifted by every other nozzle's offset, and a carriage
-// cell costs M_i more for each nozzle i over a bead of another colour printed so far (counted
-// once per cell and nozzle). The layer below stays in the static edge cost (where this layer
-// will not cover it with the nozzle's own colour), which also keeps travel and seams.
-// The search adds extra() to the static cost of an edge; both are >= 0, so every Dijkstra phase
-// stays valid, and the printed set only changes between phases.
+// by nozzle i only matters where it lands on another colour's plastic that is already there
+// (the rule of ooze_analysis.h). The slice image is drawn from the beads (bead_colour_image):
+// the layer below's beads of another colour where this layer has no bead of the nozzle's own
+// colour stay in the static edge cost, with travel and seams. Over another colour's bead of
+// this layer a string is buried if the bead comes later, so that part grows during the layer:
+// after each printed stroke its bead is stamped into the carriage grid, shifted by every other
+// nozzle's offset, and a carriage cell costs M_i more for each nozzle i over a bead of another
+// colour printed so far (counted once per cell and nozzle). The search adds extra() to the
+// static cost of an edge; both are >= 0, so every Dijkstra phase stays valid, and the printed
+// set only changes between phases.
 #pragma once
 #include <cstdint>
 #include <vector>
