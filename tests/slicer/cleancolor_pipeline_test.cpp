@@ -138,4 +138,10 @@ TEST(CleanColorSettings, OrderingModeAndColourGrouping) {
     EXPECT_THROW(apply_clean_color_setting(p, "cc_ordering", "random"), InputError);
     EXPECT_TRUE(apply_clean_color_setting(p, "open_link_radius", "0"));
     EXPECT_EQ(p.nav.open_link_radius, 0);
+    EXPECT_TRUE(p.nav.printed_only);
+    EXPECT_TRUE(apply_clean_color_setting(p, "printed_penalty", "0"));
+    EXPECT_FALSE(p.nav.printed_only);
+    EXPECT_TRUE(apply_clean_color_setting(p, "future_penalty", "0.5"));
+    EXPECT_EQ(p.nav.future_weight, 0.5);
+    EXPECT_THROW(apply_clean_color_setting(p, "future_penalty", "2"), InputError);
 }

@@ -8,6 +8,7 @@
 #include "slicer/cleancolor/feature_transform.h"
 #include "slicer/cleancolor/inclusion_tree.h"
 #include "slicer/cleancolor/ooze_analysis.h"
+#include "slicer/cleancolor/printed_penalty.h"
 #include "slicer/cleancolor/raster_util.h"
 #include "slicer/cleancolor/travel_planner.h"
 
@@ -222,6 +223,43 @@ TEST(CleanColorPlanner, PricedOnTheWholeRegionTheTravelCrossesThePrintedBlock) {
     params.nav.printed_only = false;
     const std::vector<Move> moves = plan_travel(in, {-20, 0}, params);
     EXPECT_GT(measure(moves, in.offsets).ooze_travel_mm, 4.0);  // measured 6.1 (the block: 5)
+}
+
+// A printed bead adds M_i × cell to the edges priced on its cells, once per cell and nozzle
+// (printing it again adds nothing), the part of M_i left after future_weight; clear() forgets it.
+TEST(CleanColorPlanner, PrintedPenaltyPricesEachBeadCellOncePerNozzle) {
+    const NavigationInput in = block_in_frame();
+    for (double future : {0.0, 0.25}) {
+        NavigationParams np;
+        np.future_weight = future;
+        const NavigationGraph g = navigation_graph(in, np);
+        PrintedPenalty pen(g, in, np);
+        auto total = [&](int* neighbour_edges) {
+            double sum = 0;
+            for (int n = 0; n < g.size(); ++n)
+                for (int e = g.first[n]; e < g.first[n + 1]; ++e) {
+                    const float x = pen.extra(n, e);
+                    sum += x;
+                    const int a = g.cell[n], b = g.cell[g.target[e]], w = g.frame.width;
+                    if (x > 0 && std::abs(a % w - b % w) <= 1 && std::abs(a / w - b / w) <= 1) {
+                        EXPECT_FLOAT_EQ(x, float(20 * (1 - future)) * 0.05f);
+                        if (neighbour_edges) ++*neighbour_edges;
+                    }
+                }
+            return sum;
+        };
+        EXPECT_FALSE(pen.active());
+        pen.add(in.strokes[0]);  // the block's first line (colour 1): nozzle 0 over it
+        ASSERT_TRUE(pen.active());
+        int neighbours = 0;
+        const double once = total(&neighbours);
+        EXPECT_GT(neighbours, 50);  // measured 86
+        pen.add(in.strokes[0]);
+        EXPECT_EQ(total(nullptr), once);
+        pen.clear();
+        EXPECT_FALSE(pen.active());
+        EXPECT_EQ(total(nullptr), 0.0);
+    }
 }
 
 TEST(CleanColorPlanner, CyclicPathsStartAtTheirConcaveCorner) {

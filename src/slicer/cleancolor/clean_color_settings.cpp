@@ -30,6 +30,9 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
          "the ooze penalty counts plastic: other colours' beads of this layer printed so far "
          "and of the layer below where this layer has none of the nozzle's colour; 0: the "
          "colours' regions (thesis)"},
+        {"future_penalty", "0",
+         "with printed_penalty: fraction of the penalty charged over another colour's bead of "
+         "this layer before it is printed (look-ahead), the rest once printed"},
         {"open_link_radius", "5",
          "mm: infill ends link straight to other infills' ends this close"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
@@ -112,6 +115,8 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.nav.discount_penalty = flag(k, v);
     else if (k == "printed_penalty")
         p.nav.printed_only = flag(k, v);
+    else if (k == "future_penalty")
+        p.nav.future_weight = number(k, v, 0, 1);
     else if (k == "open_link_radius")
         p.nav.open_link_radius = number(k, v, 0, 50);
     else if (k == "go_around")

@@ -264,16 +264,28 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     // colour: counted for the whole grid in one row-major pass (a byte per cell), the edge
     // costing then reads a small grid instead of filling a lazy float cache at random.
     const bool dense = !in.ao && ne <= 4;
-    float pen_of_count[5] = {0, 0, 0, 0, 0};
-    for (int k = 1; k < 5; ++k) pen_of_count[k] = pen_of_count[k - 1] + float(p.mismatch);
+    // A count byte: nozzles over a mismatch counted in full (low nibble) and, printed_only, over
+    // another colour's bead of this layer (high nibble, future_weight of it here).
+    float pen_of_count[256], full[16] = {0};
+    for (int k = 1; k < 16; ++k) full[k] = full[k - 1] + float(p.mismatch);
+    const float future = float(p.mismatch * p.future_weight);
+    for (int k = 0; k < 256; ++k) pen_of_count[k] = full[k & 15] + float(k >> 4) * future;
+    // Weight of a nozzle over colour image pixel c: 1, future_weight (printed_only, another
+    // colour's bead of this layer, the rest added once printed), or 0.
+    auto weight_over = [&](unsigned c, unsigned own) {
+        const unsigned here = c & 15u, below = c >> 4;
+        if ((below & ~own) && !(here & own)) return 1.0;  // the layer below, not covered
+        if (here & ~own) return p.printed_only ? p.future_weight : 1.0;
+        return 0.0;
+    };
     if (dense) {
         sc.mismatches.assign(size_t(w) * h, 0);
         for (int e = 0; e < ne && e < 4; ++e) {
             std::uint8_t bad[256];
             const unsigned own = 1u << e;
             for (unsigned c = 0; c < 256; ++c) {
-                const unsigned here = c & 15u, below = c >> 4;
-                bad[c] = ((here & ~own) && !p.printed_only) || ((below & ~own) && !(here & own));
+                const double wt = weight_over(c, own);
+                bad[c] = wt == 1.0 ? 1 : wt > 0 ? 16 : 0;
             }
             const int si = shift_i[e], cw = colour.frame.width, ch = colour.frame.height;
             const int i0 = std::max(0, -si), i1 = std::min(w, cw - si);
@@ -294,10 +306,9 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         for (int e = 0; e < ne; ++e) {
             // Over another colour of this slice, or of the one below where this slice will
             // not bury the string under the nozzle's own colour.
-            const unsigned c = colour.get(i + shift_i[e], j + shift_j[e], 0);
-            const unsigned here = c & 15u, below = c >> 4, own = 1u << e;
-            if (((here & ~own) && !p.printed_only) || ((below & ~own) && !(here & own)))
-                sum += float(p.mismatch * (in.ao ? in.ao(f.center(i, j) + off[e]) : 1.0));
+            const double wt = weight_over(colour.get(i + shift_i[e], j + shift_j[e], 0), 1u << e);
+            if (wt > 0)
+                sum += float(wt * p.mismatch * (in.ao ? in.ao(f.center(i, j) + off[e]) : 1.0));
         }
         sc.pen_stamp[cell] = sc.generation;
         sc.pen[cell] = sum;

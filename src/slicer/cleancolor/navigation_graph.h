@@ -43,6 +43,9 @@ struct NavigationParams {
     // so far (PrintedPenalty, added during the search) and of the layer below where this layer
     // has no bead of the nozzle's own colour; false: the colours' regions (the thesis).
     bool printed_only = true;
+    // printed_only: over another colour's bead of this layer not printed yet, this fraction of
+    // `mismatch` (a look-ahead: travels after it will cross it), the rest once it is printed.
+    double future_weight = 0;
     SeamMode seam = SeamMode::Hidden;
     SeamParams seam_params;
 };

@@ -78,7 +78,8 @@ PrintedPenalty::PrintedPenalty(const NavigationGraph& g, const NavigationInput& 
     if (!enabled_) return;
     scale_[1] = float(p.resolution);
     scale_[2] = float(p.resolution / (p.discount_penalty ? p.rampart_discount : 1.0));
-    for (int k = 1; k < 9; ++k) count_pen_[k] = count_pen_[k - 1] + float(p.mismatch);
+    mismatch_ = p.mismatch * (1 - std::clamp(p.future_weight, 0.0, 1.0));  // the rest of M_i
+    for (int k = 1; k < 9; ++k) count_pen_[k] = count_pen_[k - 1] + float(mismatch_);
     over_.assign(g.later.size(), 0);
     if (in.ao) ao_pen_.assign(g.later.size(), 0.f);
 }
