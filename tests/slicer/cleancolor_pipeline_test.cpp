@@ -144,4 +144,7 @@ TEST(CleanColorSettings, OrderingModeAndColourGrouping) {
     EXPECT_TRUE(apply_clean_color_setting(p, "future_penalty", "0.5"));
     EXPECT_EQ(p.nav.future_weight, 0.5);
     EXPECT_THROW(apply_clean_color_setting(p, "future_penalty", "2"), InputError);
+    EXPECT_TRUE(p.nav.seam_relative);
+    EXPECT_TRUE(apply_clean_color_setting(p, "seam_relative", "0"));
+    EXPECT_FALSE(p.nav.seam_relative);
 }

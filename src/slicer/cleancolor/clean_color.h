@@ -36,9 +36,9 @@ struct CleanColorParams {
         return group_extruders > 0 || (group_extruders < 0 && order_mode != OrderMode::Nearest);
     }
     InclusionParams inclusion;
-    bool planner = false;        // navigation graph travels; off: straight travels
-    NavigationParams nav;        // nav.seam: hidden (curvature) / occlusion (AO) / nearest
-    double entry_slack_mm = 20;  // PlannerParams::entry_slack_mm
+    bool planner = false;       // navigation graph travels; off: straight travels
+    NavigationParams nav;       // nav.seam: hidden (curvature) / occlusion (AO) / nearest
+    double entry_slack_mm = 5;  // PlannerParams::entry_slack_mm
     bool refill = false;
     RefillParams refill_params;
     VisibilityParams visibility;

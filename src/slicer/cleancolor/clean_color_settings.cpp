@@ -33,12 +33,15 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"future_penalty", "0",
          "with printed_penalty: fraction of the penalty charged over another colour's bead of "
          "this layer before it is printed (look-ahead), the rest once printed"},
+        {"seam_relative", "1",
+         "a seam costs what it adds over the loop's least visible point (any point of a round "
+         "loop is free); 0: its visibility"},
         {"open_link_radius", "5",
          "mm: infill ends link straight to other infills' ends this close"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
         {"planner_resolution", "0.05", "mm per cell of the navigation grid"},
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
-        {"entry_slack", "20",
+        {"entry_slack", "5",
          "mm: a cyclic path's other entries are tried up to this much travel beyond the cheapest"},
         {"travel_weight", "1", "Wd: cost of 1 mm of travel"},
         {"mismatch_penalty", "20",
@@ -117,6 +120,8 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.nav.printed_only = flag(k, v);
     else if (k == "future_penalty")
         p.nav.future_weight = number(k, v, 0, 1);
+    else if (k == "seam_relative")
+        p.nav.seam_relative = flag(k, v);
     else if (k == "open_link_radius")
         p.nav.open_link_radius = number(k, v, 0, 50);
     else if (k == "go_around")

@@ -476,6 +476,16 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 }
             }
     }
+    if (p.seam_relative)  // a loop must have a seam: only one worse than its best one costs
+        // (after the rungs: those go to the absolutely good corners)
+        for (int s = 0; s < int(in.strokes.size()); ++s) {
+            const std::vector<int>& nodes = g.stroke_nodes[s];
+            if (nodes.empty() || !in.strokes[s].closed || in.strokes[s].role == Role::Rampart)
+                continue;
+            float lo = 1;
+            for (int n : nodes) lo = std::min(lo, g.visibility[n]);
+            for (int n : nodes) g.visibility[n] -= lo;
+        }
     // Costs and CSR.
     std::uint8_t later_kind = 0;  // edge_cost's verdict on the edge's later bits
     auto edge_cost = [&](int a, int c) {

@@ -35,6 +35,7 @@ struct NavigationParams {
     double wd = 1.0;                 // travel cost per mm
     double mismatch = 20;            // per mm of a nozzle over a mismatching colour (× visibility)
     double seam_weight = 100;        // Z factor: a fully visible seam costs 100 mm of travel
+    bool seam_relative = true;       // Z less the loop's least (a round loop's seams are free)
     double rampart_discount = 10;    // rampart edges this many times cheaper (thesis: 10)
     bool discount_penalty = true;    // the discount applies to the ooze penalty too (thesis)
     double fixed_link_radius = 3.0;  // mm: rampart wall starts link to pathways this close

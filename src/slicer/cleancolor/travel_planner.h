@@ -22,8 +22,9 @@ struct PlannerParams {
     // A cyclic path's search stops once the heap passes the cost of its first settled node (the
     // cheapest entry) plus this many mm of travel: the thesis settles all its nodes so that a
     // costlier entry nearer the next path can win; farther than this it never does in practice,
-    // and the search stays local.
-    double entry_slack_mm = 20;
+    // and the search stays local. (5: with seam_relative a round loop's entries all cost the
+    // same, and 20 settled 1.9x the nodes for 1 % less ooze on heart@33.)
+    double entry_slack_mm = 5;
 };
 
 // A free print order (cc_ordering=nearest, thesis 1.5.2 "the ordering could be improved"):
