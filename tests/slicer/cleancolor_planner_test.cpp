@@ -262,6 +262,37 @@ TEST(CleanColorPlanner, PrintedPenaltyPricesEachBeadCellOncePerNozzle) {
     }
 }
 
+// A round loop has no corner: with seam_relative every entry costs the same nothing (not the
+// full seam weight, which an infill end touching the loop used to dodge); an L keeps its
+// concave corner as the only free entry.
+TEST(CleanColorPlanner, SeamCostIsRelativeToTheLoopsBest) {
+    NavigationInput in;
+    in.offsets = {{0, 0}};
+    Stroke round;
+    round.points = circle({0, 0}, 10, 128);
+    round.role = Role::ExternalPerimeter;
+    Stroke l;
+    l.points = {{30, 0}, {50, 0}, {50, 10}, {40, 10}, {40, 20}, {30, 20}};
+    l.role = Role::ExternalPerimeter;
+    in.regions = {{round.points, l.points}};
+    in.strokes = {round, l};
+    for (bool relative : {false, true}) {
+        NavigationParams np;
+        np.seam_relative = relative;
+        const NavigationGraph g = navigation_graph(in, np);
+        float lo[2] = {2, 2}, hi[2] = {-1, -1};
+        for (int s = 0; s < 2; ++s)
+            for (int n : g.stroke_nodes[s]) {
+                lo[s] = std::min(lo[s], g.visibility[n]);
+                hi[s] = std::max(hi[s], g.visibility[n]);
+            }
+        EXPECT_EQ(lo[0], relative ? 0.0f : 1.0f);  // the circle: 1 everywhere, less its least
+        EXPECT_EQ(hi[0], relative ? 0.0f : 1.0f);
+        EXPECT_EQ(lo[1], 0.0f);  // the L's concave corner
+        EXPECT_EQ(hi[1], 1.0f);  // its straight sides
+    }
+}
+
 TEST(CleanColorPlanner, CyclicPathsStartAtTheirConcaveCorner) {
     NavigationInput in;
     in.offsets = {{0, 0}};
