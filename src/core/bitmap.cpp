@@ -13,6 +13,12 @@ namespace fab {
 int GridFrame::col(double x) const { return int(std::floor((x - origin.x) / pixel)); }
 int GridFrame::row(double y) const { return int(std::floor((y - origin.y) / pixel)); }
 
+bool raster_size_ok(double cols, double rows) {
+    constexpr double kMaxSide = 1 << 30;
+    return cols >= 0 && rows >= 0 && cols < kMaxSide && rows < kMaxSide &&
+           cols * rows <= double(1u << 31);
+}
+
 GridFrame GridFrame::covering(const Bounds2& b, double pixel, int margin) {
     GridFrame f;
     f.pixel = pixel;
@@ -23,9 +29,7 @@ GridFrame GridFrame::covering(const Bounds2& b, double pixel, int margin) {
     f.origin = {b.min.x - margin * pixel, b.min.y - margin * pixel};
     const double w = std::ceil((b.max.x - b.min.x) / pixel) + 2.0 * margin;
     const double h = std::ceil((b.max.y - b.min.y) / pixel) + 2.0 * margin;
-    // Beyond this a grid is a symptom of absurd input (a 1e300 mm part), not a real job: 2^31
-    // cells is 2 GiB per byte layer.
-    if (!(w >= 0 && h >= 0 && w < 1 << 30 && h < 1 << 30 && w * h <= double(1u << 31))) {
+    if (!raster_size_ok(w, h)) {
         char what[160];
         std::snprintf(what, sizeof what,
                       "a raster of %.3g x %.3g mm at %g mm per pixel is too large (%.3g pixels)",

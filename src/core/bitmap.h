@@ -24,6 +24,11 @@ struct GridFrame {
     static GridFrame covering(const Bounds2& b, double pixel, int margin = 1);
 };
 
+// False when a `cols` x `rows` raster is beyond any real job, a symptom of absurd input (a 1e300
+// mm part): 2^30 pixels or more on a side, over 2^31 in all (2 GiB per byte layer), or NaN.
+// Callers throw GeometryRangeError saying what was to be rasterised.
+bool raster_size_ok(double cols, double rows);
+
 template <class T>
 struct Grid {
     GridFrame frame;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/bitmap.h"
 #include "core/error.h"
 
 namespace fab::furniture {
@@ -210,7 +211,7 @@ RasterPart rasterize_part(const Paths& outline, double pixel, double rotation_de
     if (b.empty()) return part;
     // A part of 1e300 mm (a typo in an expression) must not reach int pixel counts.
     const Vec2 extent = (b.max - b.min) / pixel;
-    if (!(extent.x < 1 << 28 && extent.y < 1 << 28 && extent.x * extent.y < double(1u << 31))) {
+    if (!raster_size_ok(extent.x, extent.y)) {
         char what[160];
         std::snprintf(what, sizeof what,
                       "a part of %g x %g at %g per pixel is too large to rasterise",

@@ -74,3 +74,12 @@ TEST(Bitmap, FrameTooLargeToAllocateIsAGeometryRangeError) {
     b.add({1e300, 0});
     EXPECT_THROW(GridFrame::covering(b, 1.0), GeometryRangeError);
 }
+
+TEST(Bitmap, RasterSizeBoundIsPerSideAndInTotal) {
+    EXPECT_TRUE(raster_size_ok(46340, 46340));   // 2^31 - 9e4 cells
+    EXPECT_FALSE(raster_size_ok(46341, 46341));  // just over 2^31
+    EXPECT_TRUE(raster_size_ok(double(1 << 30) - 1, 1));
+    EXPECT_FALSE(raster_size_ok(double(1 << 30), 1));  // a side of 2^30, however thin
+    EXPECT_FALSE(raster_size_ok(std::nan(""), 1));
+    EXPECT_FALSE(raster_size_ok(-1, 1));
+}
