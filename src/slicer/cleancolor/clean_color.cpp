@@ -91,11 +91,17 @@ double refill_width(double filament, double length, double h, const slicer::Prin
     return std::max(0.05, (mm3_per_mm - kPi / 4 * h * h) / h + h);
 }
 
+// A thread's buffers, reused from one layer to the next.
+struct LayerScratch {
+    NavigationScratch nav;
+    InclusionScratch inclusion;
+};
+
 void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& rampart_walls,
                 const Rampart* ramp, const Bitmap* mask, const std::vector<Vec2>& off,
                 const std::vector<Paths>& regions, const std::vector<Paths>* below,
                 const CleanColorParams& p, const slicer::PrintSettings& s, const VisibilityGrid* ao,
-                PlannerStats& stats, NavigationScratch& scratch) {
+                PlannerStats& stats, LayerScratch& scratch) {
     // Strokes: wiping structures first (rampart, skirt), then the part in inclusion order.
     std::vector<slicer::ExtrusionPath> src;
     std::vector<Stroke> fixed, rest;
@@ -129,7 +135,7 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     for (size_t k = 0; k < order.size(); ++k) order[k] = int(k);
     InclusionTree tree;
     if (p.ordering) {
-        tree = inclusion_tree(rest, p.inclusion);
+        tree = inclusion_tree(rest, p.inclusion, &scratch.inclusion);
         order = tree.order;
     }
     const bool free_order = p.ordering && p.order_mode != OrderMode::Tree && p.planner;
@@ -197,10 +203,10 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
         const Stroke& w0 = rampart_walls.front();
         const int e0 = std::clamp(w0.extruder, 0, int(off.size()) - 1);
         Vec2 finish = w0.points.front() - off[e0];
-        moves = plan_travel(in, finish, pp, mask, &stats, &finish, e0, &scratch,
+        moves = plan_travel(in, finish, pp, mask, &stats, &finish, e0, &scratch.nav,
                             free_order ? &fo : nullptr);
     } else {
-        moves = plan_travel(in, start, pp, mask, &stats, nullptr, 0, &scratch,
+        moves = plan_travel(in, start, pp, mask, &stats, nullptr, 0, &scratch.nav,
                             free_order ? &fo : nullptr);
     }
     for (const Move& m : moves) {
@@ -298,7 +304,7 @@ slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSet
     if (p.any()) {
         std::vector<PlannerStats> stats(r.layers.size());
         Progress progress("clean color", long(r.layers.size()));
-        tbb::enumerable_thread_specific<NavigationScratch> scratch;  // grid buffers per thread
+        tbb::enumerable_thread_specific<LayerScratch> scratch;  // grid buffers per thread
         tbb::parallel_for(size_t(0), r.layers.size(), [&](size_t l) {
             plan_layer(r.layers[l], int(l), walls, p.rampart ? &ramp : nullptr,
                        p.rampart ? &mask : nullptr, off, cl[l].regions,

@@ -17,7 +17,8 @@ double stroke_length(const Stroke& s) {
     return len;
 }
 
-InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const InclusionParams& params) {
+InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const InclusionParams& params,
+                             InclusionScratch* scratch) {
     InclusionTree tree;
     Bounds2 b;
     for (const Stroke& s : strokes) b.add(bounds(s.points));
@@ -27,36 +28,43 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
     }
     const GridFrame frame = GridFrame::covering(b, params.resolution, 3);
     const int w = frame.width, h = frame.height;
-    // Path pixels carry their stroke index; the rest are labelled by zone (flood fill).
-    LabelGrid path(frame, -1), zone(frame, -1);
+    // One label per pixel: a path pixel carries its stroke index (>= 0), the rest is free (-1)
+    // until labelled by zone z as -2 - z (flood fill).
+    InclusionScratch own;
+    std::vector<int>& label = (scratch ? *scratch : own).label;
+    label.assign(size_t(w) * h, -1);
+    auto at = [&](int i, int j) -> int& { return label[size_t(j) * w + i]; };
+    auto path = [&](int i, int j) { return at(i, j) >= 0 ? at(i, j) : -1; };
+    auto zone = [&](int i, int j) { return at(i, j) <= -2 ? -2 - at(i, j) : -1; };
+    auto is_free = [&](int i, int j) { return at(i, j) == -1; };
     for (int s = 0; s < int(strokes.size()); ++s)
         if (strokes[s].closed)
             for_each_path_pixel(frame, strokes[s].points, true, [&](int i, int j) {
-                if (frame.inside(i, j)) path.at(i, j) = s;
+                if (frame.inside(i, j)) at(i, j) = s;
             });
     int zones = 0;
     std::vector<std::pair<int, int>> stack;
     for (int j0 = 0; j0 < h; ++j0)
         for (int i0 = 0; i0 < w; ++i0) {
-            if (path.at(i0, j0) >= 0 || zone.at(i0, j0) >= 0) continue;
+            if (!is_free(i0, j0)) continue;
             const int z = zones++;
             // Scanline span fill of the 4-connected zone.
             stack.push_back({i0, j0});
             while (!stack.empty()) {
                 auto [i, j] = stack.back();
                 stack.pop_back();
-                if (path.at(i, j) >= 0 || zone.at(i, j) >= 0) continue;
+                if (!is_free(i, j)) continue;
                 int l = i, r = i;
-                while (l > 0 && path.at(l - 1, j) < 0 && zone.at(l - 1, j) < 0) --l;
-                while (r + 1 < w && path.at(r + 1, j) < 0 && zone.at(r + 1, j) < 0) ++r;
-                for (int k = l; k <= r; ++k) zone.at(k, j) = z;
+                while (l > 0 && is_free(l - 1, j)) --l;
+                while (r + 1 < w && is_free(r + 1, j)) ++r;
+                for (int k = l; k <= r; ++k) at(k, j) = -2 - z;
                 for (int c : {j - 1, j + 1}) {
                     if (c < 0 || c >= h) continue;
                     bool open = false;  // one seed per run of free pixels
                     for (int k = l; k <= r; ++k) {
-                        const bool free = path.at(k, c) < 0 && zone.at(k, c) < 0;
-                        if (free && !open) stack.push_back({k, c});
-                        open = free;
+                        const bool f = is_free(k, c);
+                        if (f && !open) stack.push_back({k, c});
+                        open = f;
                     }
                 }
             }
@@ -73,16 +81,16 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
     };
     for (int j = 0; j < h; ++j)
         for (int i = 0; i < w; ++i) {
-            int p = path.at(i, j);
+            int p = path(i, j);
             if (p < 0) continue;
             for (int dj = -1; dj <= 1; ++dj)
                 for (int di = -1; di <= 1; ++di) {
                     int a = i + di, c = j + dj;
                     if (!frame.inside(a, c)) continue;
-                    if (path.at(a, c) >= 0)
-                        link(zones + p, zones + path.at(a, c));
+                    if (path(a, c) >= 0)
+                        link(zones + p, zones + path(a, c));
                     else if (di == 0 || dj == 0)
-                        link(zones + p, zone.at(a, c));
+                        link(zones + p, zone(a, c));
                 }
         }
     std::vector<std::vector<int>> adj(n);
@@ -98,8 +106,8 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
         int z = 0;
         for (Vec2 p : strokes[s].points) {
             int i = frame.col(p.x), j = frame.row(p.y);
-            if (frame.inside(i, j) && zone.at(i, j) >= 0) {
-                z = zone.at(i, j);
+            if (frame.inside(i, j) && zone(i, j) >= 0) {
+                z = zone(i, j);
                 break;
             }
         }
@@ -110,8 +118,8 @@ InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const Inclusion
     std::vector<double> len(strokes.size());
     for (size_t s = 0; s < strokes.size(); ++s) len[s] = stroke_length(strokes[s]);
     tree.nodes.push_back({true, -1, -1, {}});
-    node_of[zone.at(0, 0)] = 0;
-    std::vector<int> queue{zone.at(0, 0)};
+    node_of[zone(0, 0)] = 0;
+    std::vector<int> queue{zone(0, 0)};
     for (size_t q = 0; q < queue.size(); ++q) {
         const int g = queue[q], t = node_of[g];
         auto add_child = [&](int graph_node, bool is_zone, int stroke) {

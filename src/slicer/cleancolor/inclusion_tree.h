@@ -26,8 +26,13 @@ struct InclusionTree {
     std::vector<int> order;            // stroke indices in print order (post-order)
 };
 
-InclusionTree inclusion_tree(const std::vector<Stroke>& strokes,
-                             const InclusionParams& params = {});
+// The slice image's buffer, reused from one layer to the next (one per thread).
+struct InclusionScratch {
+    std::vector<int> label;
+};
+
+InclusionTree inclusion_tree(const std::vector<Stroke>& strokes, const InclusionParams& params = {},
+                             InclusionScratch* scratch = nullptr);
 
 // Polyline length (closed adds the closing segment).
 double stroke_length(const Stroke& s);

@@ -35,8 +35,9 @@ struct Builder {
 
 // Colours present per world pixel (bit e: colour e in this slice, bit 4 + e: in the one below),
 // the slice image of 1.4.1.
-Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below,
-                    const GridFrame& lattice) {
+// Written into `img`, `tmp` holding one colour at a time (both reused between layers).
+void colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below,
+                  const GridFrame& lattice, Bitmap& img, Bitmap& tmp) {
     Bounds2 b;
     for (const Paths& r : regions) b.add(bounds(r));
     for (const Paths& r : below) b.add(bounds(r));
@@ -50,18 +51,20 @@ Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>&
     f.origin = {lattice.origin.x + i0 * res, lattice.origin.y + j0 * res};
     f.width = int(std::ceil((b.max.x - f.origin.x) / res)) + 2;
     f.height = int(std::ceil((b.max.y - f.origin.y) / res)) + 2;
-    Bitmap img(f, 0);
+    img.frame = tmp.frame = f;
+    img.data.assign(size_t(f.width) * f.height, 0);
     auto add = [&](const std::vector<Paths>& set, int shift) {
         for (int e = 0; e < int(set.size()) && e < 4; ++e) {
             if (set[e].empty()) continue;
-            Bitmap m = rasterize(set[e], img.frame);
-            for (size_t k = 0; k < m.data.size(); ++k)
-                if (m.data[k]) img.data[k] |= std::uint8_t(1u << (e + shift));
+            tmp.data.assign(img.data.size(), 0);
+            rasterize_into(tmp, set[e]);
+            const std::uint8_t bit = std::uint8_t(1u << (e + shift));
+            for (size_t k = 0; k < tmp.data.size(); ++k)
+                if (tmp.data[k]) img.data[k] |= bit;
         }
     };
     add(regions, 0);
     add(below, 4);
-    return img;
 }
 
 }  // namespace
@@ -252,7 +255,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     // Penalty of a carriage cell: Σ_i Mi · ao at nozzle i's position, looked up in the colour
     // image (its pixels on the same lattice as the carriage grid, nozzle i shifted by whole
     // pixels: offsets are rounded to the resolution).
-    const Bitmap colour = colour_image(in.regions, in.regions_below, f);
+    colour_image(in.regions, in.regions_below, f, sc.colour, sc.colour_tmp);
+    const Bitmap& colour = sc.colour;
     std::vector<int> shift_i(ne), shift_j(ne);
     for (int e = 0; e < ne; ++e) {
         shift_i[e] = int(std::lround((f.origin.x + off[e].x - colour.frame.origin.x) / res));
@@ -348,22 +352,32 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     // rungs every millimetre to their neighbours, one per quadrant: no pathway runs in gaps
     // narrower than two nozzle widths (nested perimeters) nor reaches small infill cells.
     const int window = int(std::ceil(2 * p.nozzle / res)) + 2;
+    // The disc of the window as one span of columns per row (the largest |di| in it).
+    std::vector<int> span(size_t(2 * window + 1));
+    for (int dj = -window; dj <= window; ++dj) {
+        int r = 0;
+        while (long(r + 1) * (r + 1) + long(dj) * dj <= long(window) * window) ++r;
+        span[dj + window] = r;
+    }
     auto link_around = [&](int n, bool any_kind) {
         const int ci = g.cell[n] % w, cj = g.cell[n] / w;
         int best[4] = {-1, -1, -1, -1};
         long best_d[4] = {1L << 40, 1L << 40, 1L << 40, 1L << 40};
-        for (int dj = -window; dj <= window; ++dj)
-            for (int di = -window; di <= window; ++di) {
-                const int a = ci + di, c = cj + dj;
-                if (!f.inside(a, c) || std::abs(di) + std::abs(dj) <= 2) continue;
+        for (int dj = -window; dj <= window; ++dj) {  // rows, then columns: the scan order
+            const int c = cj + dj;
+            if (c < 0 || c >= h) continue;
+            const int r = span[dj + window], lo = std::max(-r, -ci), hi = std::min(r, w - 1 - ci);
+            const int* cells = bl.head.data() + size_t(c) * w + ci;
+            for (int di = lo; di <= hi; ++di) {
+                if (cells[di] < 0 || std::abs(di) + std::abs(dj) <= 2) continue;
                 const long d2 = long(di) * di + long(dj) * dj;
-                if (d2 > long(window) * window) continue;
                 const int q = (di >= 0 ? 0 : 1) + (dj >= 0 ? 0 : 2);
-                for (int m = bl.head[cell_of(a, c)]; m >= 0; m = bl.next[m])
+                for (int m = cells[di]; m >= 0; m = bl.next[m])
                     if (g.stroke[m] != g.stroke[n] && (any_kind || g.kind[m] == NodeKind::Print) &&
                         g.kind[m] != NodeKind::Ghost && d2 < best_d[q])
                         best_d[q] = d2, best[q] = m;
             }
+        }
         for (int m : best)
             if (m >= 0) {
                 edges.push_back({n, m});
@@ -479,13 +493,27 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             m = pen_at_ij(bi, bj);
         else {  // sampled every `stride` cells, weighted by the stride
             const int stride = steps > 16 ? 2 : 1;
-            // a + round(d · t / steps), halves away from zero (as std::lround), in integers
-            auto at = [steps](int a0, int d, int t) {
-                const int q = (2 * std::abs(d) * t + steps) / (2 * steps);
-                return a0 + (d < 0 ? -q : q);
+            // a + round(d · t / steps), halves away from zero (as std::lround), in integers:
+            // q = (2|d|t + steps) / (2 steps) kept as quotient and remainder from one t to the
+            // next (the step adds 2|d|·stride < 2 · 2 steps: at most two carries).
+            struct Walk {
+                int q, r, add, sign;
             };
-            for (int t = stride; t <= steps; t += stride)
-                m += stride * pen_at_ij(at(ai, bi - ai, t), at(aj, bj - aj, t));
+            const int den = 2 * steps;
+            auto walk = [&](int d) {
+                const int num = 2 * std::abs(d) * stride + steps;
+                return Walk{num / den, num % den, 2 * std::abs(d) * stride, d < 0 ? -1 : 1};
+            };
+            auto advance = [den](Walk& wk) {
+                wk.r += wk.add;
+                while (wk.r >= den) wk.r -= den, ++wk.q;
+            };
+            Walk wi = walk(bi - ai), wj = walk(bj - aj);
+            for (int t = stride; t <= steps; t += stride) {
+                m += stride * pen_at_ij(ai + wi.sign * wi.q, aj + wj.sign * wj.q);
+                advance(wi);
+                advance(wj);
+            }
         }
         double len = std::sqrt(double((bi - ai) * (bi - ai) + (bj - aj) * (bj - aj))) * res;
         double z = 0;

@@ -81,6 +81,21 @@ struct NavigationScratch {
     std::vector<std::uint8_t> mismatches;    // per cell: nozzles over a mismatching colour (no ao)
     std::vector<std::pair<int, int>> edges;  // the layer's edges as gathered, before the CSR
     std::uint32_t generation = 0;
+    Bitmap colour, colour_tmp;  // the slice's colour image, one colour rasterised
+    // The planner's per-node state (one cache line holds a node's), its arcs (target and cost
+    // side by side) and its settle log (travel_planner.cpp).
+    struct PlannerNode {
+        float dist;
+        int pred, settled_at, stroke;
+    };
+    struct Arc {
+        int target;
+        float cost;
+    };
+    std::vector<PlannerNode> node;
+    std::vector<Arc> arcs;
+    std::vector<int> pred_of, touched;
+    std::vector<std::pair<int, int>> log, log_alt;
 };
 
 NavigationGraph navigation_graph(const NavigationInput& in, const NavigationParams& params = {},

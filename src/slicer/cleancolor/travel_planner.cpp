@@ -52,8 +52,8 @@ Path snap_seam(const Stroke& st, const Paths& solid, Vec2 at, const PlannerParam
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 struct Phase {
-    std::vector<std::pair<int, int>> log;  // (node, pred) in settle order; pred -1 = source
-    int entry = -1, exit = -1;             // open paths
+    int log_begin = 0, log_end = 0;  // its (node, pred) in the log, settle order; pred -1 = source
+    int entry = -1, exit = -1;       // open paths
 };
 
 // Min-heap of (cost, node) with four children per node: fewer levels than std::priority_queue's
@@ -121,14 +121,23 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     std::vector<Vec2> off = in.offsets;
     if (off.empty()) off.push_back({0, 0});
     const int ne = int(off.size());
-    const NavigationGraph g = navigation_graph(in, params.nav, scratch);
+    NavigationScratch own;
+    NavigationScratch& sc = scratch ? *scratch : own;
+    const NavigationGraph g = navigation_graph(in, params.nav, &sc);
     const int n = g.size();
     const int paths = int(in.strokes.size());
     if (stats) stats->nodes = n, stats->edges = long(g.target.size());
 
-    std::vector<float> dist(n, kInf);
-    std::vector<int> pred(n, -1), settled_at(n, -1);
-    std::vector<int> touched;
+    // Per-node state in the thread's buffers (no per-layer allocation).
+    std::vector<NavigationScratch::PlannerNode>& node = sc.node;
+    std::vector<NavigationScratch::Arc>& arcs = sc.arcs;
+    std::vector<int>& touched = sc.touched;
+    std::vector<std::pair<int, int>>& log = sc.log;  // every phase's settles, one after the other
+    node.resize(n);
+    for (int x = 0; x < n; ++x) node[x] = {kInf, -1, -1, g.stroke[x]};
+    arcs.resize(g.target.size());
+    for (size_t e = 0; e < arcs.size(); ++e) arcs[e] = {g.target[e], g.cost[e]};
+    touched.clear();
     auto nearest_node = [&](Vec2 q) {  // the first node at the least distance()
         int best = 0;
         double best_d = distance(g.position(0), q);
@@ -184,12 +193,13 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     auto search = [&](const FreeOrder* use) {
         fo = use;
         phases.assign(phase_count, Phase{});
+        log.clear();
         for (int k = 0; k < paths; ++k) order[k] = k;
         std::fill(children_left.begin(), children_left.end(), 0);
         for (int k = 0; k < paths; ++k)
             if (parent_of(k) >= 0) ++children_left[parent_of(k)];
         std::fill(done.begin(), done.end(), 0);
-        std::fill(settled_at.begin(), settled_at.end(), -1);
+        for (auto& nd : node) nd.settled_at = -1;
         active = -1;
         sources.clear();
         if (n > 0) sources.push_back({start_node, 0.f});
@@ -210,32 +220,34 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             else if (k >= 0)
                 decide(k);
             auto is_target = [&](int x) {
-                return is_finish ? x == (*targets)[0] : g.stroke[x] == k;
+                return is_finish ? x == (*targets)[0] : node[x].stroke == k;
             };
-            for (int t : touched) dist[t] = kInf, pred[t] = -1;
+            for (int t : touched) node[t].dist = kInf, node[t].pred = -1;
             touched.clear();
             heap.clear();
             for (auto [s, c] : sources) {
-                if (c < dist[s]) {
-                    if (dist[s] == kInf) touched.push_back(s);
-                    dist[s] = c;
-                    pred[s] = -1;
+                if (c < node[s].dist) {
+                    if (node[s].dist == kInf) touched.push_back(s);
+                    node[s].dist = c;
+                    node[s].pred = -1;
                     heap.push({c, s});
                 }
             }
             size_t remaining = searching ? 1 : targets->size();
             Phase& ph = phases[p];
+            ph.log_begin = int(log.size());
             float bound =
                 kInf;  // cyclic: entries costlier than the best + slack are not candidates
             while (!heap.empty() && remaining > 0) {
                 auto [d, x] = heap.top();
                 heap.pop();
-                if (settled_at[x] == p || d > dist[x]) continue;
+                NavigationScratch::PlannerNode& nx = node[x];
+                if (nx.settled_at == p || d > nx.dist) continue;
                 if (d > bound) break;
-                settled_at[x] = p;
-                ph.log.push_back({x, pred[x]});
-                if (searching && k < 0 && g.stroke[x] >= 0 && candidate[g.stroke[x]]) {
-                    decide(g.stroke[x]);
+                nx.settled_at = p;
+                log.push_back({x, nx.pred});
+                if (searching && k < 0 && nx.stroke >= 0 && candidate[nx.stroke]) {
+                    decide(nx.stroke);
                     remaining = targets->size();
                 }
                 if (k >= 0 && is_target(x)) {
@@ -247,14 +259,16 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                         break;
                     }
                 }
+                const bool inside = cyclic && nx.stroke == k;  // no arc along the cycle
                 for (int e = g.first[x]; e < g.first[x + 1]; ++e) {
-                    const int y = g.target[e];
-                    if (cyclic && g.stroke[x] == k && g.stroke[y] == k) continue;
-                    const float c = d + g.cost[e];
-                    if (c < dist[y]) {
-                        if (dist[y] == kInf) touched.push_back(y);
-                        dist[y] = c;
-                        pred[y] = x;
+                    const int y = arcs[e].target;
+                    NavigationScratch::PlannerNode& ny = node[y];
+                    if (inside && ny.stroke == k) continue;
+                    const float c = d + arcs[e].cost;
+                    if (c < ny.dist) {
+                        if (ny.dist == kInf) touched.push_back(y);
+                        ny.dist = c;
+                        ny.pred = x;
                         heap.push({c, y});
                     }
                 }
@@ -264,18 +278,18 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                     if (candidate[s] && !g.stroke_nodes[s].empty()) decide(s);
                 if (k < 0) decide(choose_candidates());
             }
-            if (stats) stats->settled += long(ph.log.size());
+            if (stats) stats->settled += long(log.size()) - ph.log_begin;
             std::vector<std::pair<int, float>> next;
             for (int t : *targets)
-                if (settled_at[t] == p) next.push_back({t, dist[t]});
+                if (node[t].settled_at == p) next.push_back({t, node[t].dist});
             if (next.empty() && !targets->empty()) {
                 // Disconnected: jump straight from the cheapest source to the first target node.
                 if (stats) ++stats->fallbacks;
                 auto src = *std::min_element(sources.begin(), sources.end(),
                                              [](auto& a, auto& b) { return a.second < b.second; });
                 int t = targets->front();
-                ph.log.push_back({src.first, -1});
-                ph.log.push_back({t, src.first});
+                log.push_back({src.first, -1});
+                log.push_back({t, src.first});
                 ph.entry = t;
                 next.push_back({t, src.second + 1e6f});
             }
@@ -283,8 +297,10 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                 ph.exit = ph.entry;
                 if (targets->size() == 2)
                     ph.exit = (*targets)[0] == ph.entry ? (*targets)[1] : (*targets)[0];
-                next = {{ph.exit, dist[ph.entry] == kInf ? next.front().second : dist[ph.entry]}};
+                const float at = node[ph.entry].dist;
+                next = {{ph.exit, at == kInf ? next.front().second : at}};
             }
+            ph.log_end = int(log.size());
             if (!next.empty()) sources = next;
             if (!is_finish) {
                 order[p] = k;
@@ -302,9 +318,11 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         // Both orders on the same graph; the cheaper one is kept (the tree order on ties).
         const float tree_cost = search(nullptr);
         std::vector<Phase> tree_phases = std::move(phases);
+        std::swap(log, sc.log_alt);
         std::vector<int> tree_order = order;
         auto tree_sources = sources;
         if (search(fo_in) >= tree_cost) {
+            std::swap(log, sc.log_alt);
             phases = std::move(tree_phases);
             order = std::move(tree_order);
             sources = std::move(tree_sources);
@@ -321,13 +339,14 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         cur = std::min_element(sources.begin(), sources.end(), [](auto& a, auto& b) {
                   return a.second < b.second;
               })->first;
-    std::vector<int> pred_of(n, -2);  // one phase's predecessors at a time
+    std::vector<int>& pred_of = sc.pred_of;  // one phase's predecessors at a time
+    pred_of.assign(n, -2);
     for (int k = phase_count - 1; k >= 0 && cur >= 0; --k) {
         const Phase& ph = phases[k];
         const bool open_like = ph.exit >= 0;
         int x = open_like ? ph.entry : cur;
         if (x < 0) continue;
-        for (auto [y, p] : ph.log) pred_of[y] = p;
+        for (int q = ph.log_begin; q < ph.log_end; ++q) pred_of[log[q].first] = log[q].second;
         entry[k] = x;
         std::vector<int>& c = chain[k];
         c.push_back(x);
@@ -337,7 +356,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             c.push_back(p);
             x = p;
         }
-        for (auto [y, p] : ph.log) pred_of[y] = -2;
+        for (int q = ph.log_begin; q < ph.log_end; ++q) pred_of[log[q].first] = -2;
         std::reverse(c.begin(), c.end());
         cur = c.front();
     }
