@@ -272,12 +272,18 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     }
     // Without visibility the penalty only depends on how many nozzles are over a mismatching
     // colour: counted for the whole grid in one row-major pass (a byte per cell), the edge
-    // costing then reads a small grid instead of filling a lazy float cache at random.
+    // costing then reads a small grid instead of filling a lazy float cache at random. The
+    // grid is stored in 8 x 8 tiles of one cache line each: a long edge's samples, one per
+    // row or column, then share lines.
     const bool dense = !in.ao && ne <= 4;
+    const size_t tiles_w = size_t(w + 7) / 8;
+    auto tiled = [tiles_w](int i, int j) {
+        return ((size_t(j) >> 3) * tiles_w + (size_t(i) >> 3)) * 64 + size_t(j & 7) * 8 + (i & 7);
+    };
     float pen_of_count[5] = {0, 0, 0, 0, 0};
     for (int k = 1; k < 5; ++k) pen_of_count[k] = pen_of_count[k - 1] + float(p.mismatch);
     if (dense) {
-        sc.mismatches.assign(size_t(w) * h, 0);
+        sc.mismatches.assign(tiles_w * ((size_t(h) + 7) / 8) * 64, 0);
         for (int e = 0; e < ne && e < 4; ++e) {
             std::uint8_t bad[256];
             const unsigned own = 1u << e;
@@ -291,14 +297,14 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 const int cj = j + shift_j[e];
                 if (cj < 0 || cj >= ch || i0 >= i1) continue;
                 const std::uint8_t* src = colour.data.data() + size_t(cj) * cw + si;
-                std::uint8_t* dst = sc.mismatches.data() + size_t(j) * w;
-                for (int i = i0; i < i1; ++i) dst[i] += bad[src[i]];
+                std::uint8_t* dst = sc.mismatches.data() + tiled(0, j);
+                for (int i = i0; i < i1; ++i) dst[(size_t(i) >> 3) * 64 + (i & 7)] += bad[src[i]];
             }
         }
     }
     auto pen_at_ij = [&](int i, int j) {
+        if (dense) return pen_of_count[sc.mismatches[tiled(i, j)]];
         const size_t cell = size_t(j) * w + i;
-        if (dense) return pen_of_count[sc.mismatches[cell]];
         if (sc.pen_stamp[cell] == sc.generation) return sc.pen[cell];
         float sum = 0;
         for (int e = 0; e < ne; ++e) {

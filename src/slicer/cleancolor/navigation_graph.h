@@ -78,7 +78,8 @@ struct NavigationScratch {
     std::vector<SiteXY> near;  // per cell: nearest print/ghost node cell
     std::vector<float> pen;    // per cell: penalty, valid where pen_stamp == generation
     std::vector<std::uint32_t> pen_stamp;
-    std::vector<std::uint8_t> mismatches;    // per cell: nozzles over a mismatching colour (no ao)
+    std::vector<std::uint8_t>
+        mismatches;  // per cell, 8 x 8 tiles: nozzles over a mismatching colour
     std::vector<std::pair<int, int>> edges;  // the layer's edges as gathered, before the CSR
     std::uint32_t generation = 0;
     Bitmap colour, colour_tmp;  // the slice's colour image, one colour rasterised
@@ -94,7 +95,7 @@ struct NavigationScratch {
     };
     std::vector<PlannerNode> node;
     std::vector<Arc> arcs;
-    std::vector<int> pred_of, touched;
+    std::vector<int> pred_of, touched, heap_pos;
     std::vector<std::pair<int, int>> log, log_alt;
 };
 
