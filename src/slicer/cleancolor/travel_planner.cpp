@@ -60,29 +60,37 @@ struct Phase {
 // binary heap for the same pop order (the minimum pair, ties by node), so the same plans. A pair
 // is kept as one 64-bit key, the cost's bits above the node's: costs are never negative, and the
 // bits of non-negative floats order as the floats do, so comparing keys compares the pairs.
+// A node is in it at most once: pushing a node already in lowers its key (pushes only ever
+// lower a node's cost) instead of adding a stale pair that would be popped and skipped later;
+// the valid pairs come out in the same order.
 class QuadHeap {
   public:
     using Item = std::pair<float, int>;
+    // pos: per node, its place in the heap, -1 (all -1 to start with, and left so by clear()).
+    explicit QuadHeap(std::vector<int>& pos) : pos_(pos) {}
     bool empty() const { return v_.empty(); }
-    void clear() { v_.clear(); }
+    void clear() {
+        for (std::uint64_t x : v_) pos_[node(x)] = -1;
+        v_.clear();
+    }
     Item top() const {
-        return {std::bit_cast<float>(std::uint32_t(v_.front() >> 32)),
-                int(std::uint32_t(v_.front()))};
+        return {std::bit_cast<float>(std::uint32_t(v_.front() >> 32)), node(v_[0])};
     }
     void push(Item it) {
         const std::uint64_t x =
             std::uint64_t(std::bit_cast<std::uint32_t>(it.first)) << 32 | std::uint32_t(it.second);
-        size_t k = v_.size();
-        v_.push_back(x);
+        size_t k = pos_[it.second] >= 0 ? size_t(pos_[it.second]) : v_.size();
+        if (k == v_.size()) v_.push_back(x);
         while (k > 0) {
             const size_t up = (k - 1) / 4;
             if (!(x < v_[up])) break;
-            v_[k] = v_[up];
+            place(k, v_[up]);
             k = up;
         }
-        v_[k] = x;
+        place(k, x);
     }
     void pop() {
+        pos_[node(v_.front())] = -1;
         const std::uint64_t x = v_.back();
         v_.pop_back();
         const size_t n = v_.size();
@@ -96,14 +104,20 @@ class QuadHeap {
             for (size_t c = c0 + 1; c < c1; ++c)
                 if (v_[c] < v_[best]) best = c;
             if (!(v_[best] < x)) break;
-            v_[k] = v_[best];
+            place(k, v_[best]);
             k = best;
         }
-        v_[k] = x;
+        place(k, x);
     }
 
   private:
+    static int node(std::uint64_t x) { return int(std::uint32_t(x)); }
+    void place(size_t k, std::uint64_t x) {
+        v_[k] = x;
+        pos_[node(x)] = int(k);
+    }
     std::vector<std::uint64_t> v_;
+    std::vector<int>& pos_;
 };
 
 Path simplify_open(const Path& p, double tol) {
@@ -188,7 +202,8 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     const std::vector<int> finish_targets =
         finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
     const std::vector<int> no_targets;
-    QuadHeap heap;
+    sc.heap_pos.assign(n, -1);
+    QuadHeap heap(sc.heap_pos);
     // One search through all phases in the order `use` allows; returns its total cost.
     auto search = [&](const FreeOrder* use) {
         fo = use;
