@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "slicer/cleancolor/feature_transform.h"
 #include "slicer/cleancolor/raster_util.h"
@@ -343,7 +342,10 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         return dist2(g.cell[n] % w, g.cell[n] / w) <= link_radius * link_radius ||
                (unsigned(g.cell[n]) * 2654435761u) >> 28 == 0;
     };
-    std::unordered_map<int, std::vector<int>> groups;
+    // (site cell, node) of the pathway nodes linked to a site, grouped by sorting below (the
+    // nodes of a group in increasing order, as they were found).
+    std::vector<std::pair<int, int>>& groups = sc.groups;
+    groups.clear();
     for (int n = 0; n < n_nodes; ++n) {
         if (!in_N(n)) continue;
         int s = site_cell(g.cell[n]);
@@ -352,7 +354,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             edges.push_back({n, m});
             edges.push_back({m, n});
         }
-        groups[s].push_back(n);
+        groups.push_back({s, n});
     }
     // Open-path ends (infill) link to the closest nodes around them, and cyclic paths have
     // rungs every millimetre to their neighbours, one per quadrant: no pathway runs in gaps
@@ -462,7 +464,14 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 }
         }
     }
-    for (auto& [s, grp] : groups) {
+    std::sort(groups.begin(), groups.end());
+    std::vector<int> grp;
+    std::vector<std::pair<double, int>> by_angle;
+    for (size_t g0 = 0, g1 = 0; g0 < groups.size(); g0 = g1) {
+        const int s = groups[g0].first;
+        grp.clear();
+        for (g1 = g0; g1 < groups.size() && groups[g1].first == s; ++g1)
+            grp.push_back(groups[g1].second);
         if (grp.size() < 2) continue;
         const int si = s % w, sj = s / w;
         auto dir = [&](int n) {
@@ -470,8 +479,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             return v / std::max(1e-9, norm(v));
         };
         // Sorted by angle around the site, each angle computed once (same comparisons).
-        std::vector<std::pair<double, int>> by_angle;
-        by_angle.reserve(grp.size());
+        by_angle.clear();
         for (int n : grp) {
             const Vec2 u = dir(n);
             by_angle.push_back({std::atan2(u.y, u.x), n});

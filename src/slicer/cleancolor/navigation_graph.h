@@ -80,7 +80,8 @@ struct NavigationScratch {
     std::vector<std::uint32_t> pen_stamp;
     std::vector<std::uint8_t>
         mismatches;  // per cell, 8 x 8 tiles: nozzles over a mismatching colour
-    std::vector<std::pair<int, int>> edges;  // the layer's edges as gathered, before the CSR
+    std::vector<std::pair<int, int>> edges;   // the layer's edges as gathered, before the CSR
+    std::vector<std::pair<int, int>> groups;  // (site cell, node) of the site-linked nodes
     std::uint32_t generation = 0;
     Bitmap colour, colour_tmp;  // the slice's colour image, one colour rasterised
     // The planner's per-node state (one cache line holds a node's), its arcs (target and cost
