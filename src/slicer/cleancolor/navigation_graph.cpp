@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "slicer/cleancolor/feature_transform.h"
 #include "slicer/cleancolor/printed_penalty.h"
@@ -36,25 +35,28 @@ struct Builder {
 
 // Colours present per world pixel (bit e: colour e in this slice, bit 4 + e: in the one below),
 // the slice image of 1.4.1.
-Bitmap colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below,
-                    const GridFrame& lattice) {
+// Written into `img`, `tmp` holding one colour at a time (both reused between layers).
+void colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& below,
+                  const GridFrame& lattice, Bitmap& img, Bitmap& tmp) {
     Bounds2 b;
     for (const Paths& r : regions) b.add(bounds(r));
     for (const Paths& r : below) b.add(bounds(r));
     // Covering b, its pixels on the lattice's (whole-pixel shifts from the carriage grid).
     const GridFrame f = frame_on_lattice(b, lattice);
-    Bitmap img(f, 0);
+    img.frame = tmp.frame = f;
+    img.data.assign(size_t(f.width) * f.height, 0);
     auto add = [&](const std::vector<Paths>& set, int shift) {
         for (int e = 0; e < int(set.size()) && e < 4; ++e) {
             if (set[e].empty()) continue;
-            Bitmap m = rasterize(set[e], img.frame);
-            for (size_t k = 0; k < m.data.size(); ++k)
-                if (m.data[k]) img.data[k] |= std::uint8_t(1u << (e + shift));
+            tmp.data.assign(img.data.size(), 0);
+            rasterize_into(tmp, set[e]);
+            const std::uint8_t bit = std::uint8_t(1u << (e + shift));
+            for (size_t k = 0; k < tmp.data.size(); ++k)
+                if (tmp.data[k]) img.data[k] |= bit;
         }
     };
     add(regions, 0);
     add(below, 4);
-    return img;
 }
 
 }  // namespace
@@ -245,8 +247,11 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     // Penalty of a carriage cell: Σ_i Mi · ao at nozzle i's position, looked up in the colour
     // image (its pixels on the same lattice as the carriage grid, nozzle i shifted by whole
     // pixels: offsets are rounded to the resolution).
-    const Bitmap colour = p.printed_only ? bead_colour_image(in.strokes, in.strokes_below, f)
-                                         : colour_image(in.regions, in.regions_below, f);
+    if (p.printed_only)
+        sc.colour = bead_colour_image(in.strokes, in.strokes_below, f);
+    else
+        colour_image(in.regions, in.regions_below, f, sc.colour, sc.colour_tmp);
+    const Bitmap& colour = sc.colour;
     std::vector<int> shift_i(ne), shift_j(ne);
     for (int e = 0; e < ne; ++e) {
         shift_i[e] = int(std::lround((f.origin.x + off[e].x - colour.frame.origin.x) / res));
@@ -262,8 +267,14 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     }
     // Without visibility the penalty only depends on how many nozzles are over a mismatching
     // colour: counted for the whole grid in one row-major pass (a byte per cell), the edge
-    // costing then reads a small grid instead of filling a lazy float cache at random.
+    // costing then reads a small grid instead of filling a lazy float cache at random. The
+    // grid is stored in 8 x 8 tiles of one cache line each: a long edge's samples, one per
+    // row or column, then share lines.
     const bool dense = !in.ao && ne <= 4;
+    const size_t tiles_w = size_t(w + 7) / 8;
+    auto tiled = [tiles_w](int i, int j) {
+        return ((size_t(j) >> 3) * tiles_w + (size_t(i) >> 3)) * 64 + size_t(j & 7) * 8 + (i & 7);
+    };
     // A count byte: nozzles over a mismatch counted in full (low nibble) and, printed_only, over
     // another colour's bead of this layer (high nibble, future_weight of it here).
     float pen_of_count[256], full[16] = {0};
@@ -279,7 +290,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         return 0.0;
     };
     if (dense) {
-        sc.mismatches.assign(size_t(w) * h, 0);
+        sc.mismatches.assign(tiles_w * ((size_t(h) + 7) / 8) * 64, 0);
         for (int e = 0; e < ne && e < 4; ++e) {
             std::uint8_t bad[256];
             const unsigned own = 1u << e;
@@ -293,14 +304,14 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 const int cj = j + shift_j[e];
                 if (cj < 0 || cj >= ch || i0 >= i1) continue;
                 const std::uint8_t* src = colour.data.data() + size_t(cj) * cw + si;
-                std::uint8_t* dst = sc.mismatches.data() + size_t(j) * w;
-                for (int i = i0; i < i1; ++i) dst[i] += bad[src[i]];
+                std::uint8_t* dst = sc.mismatches.data() + tiled(0, j);
+                for (int i = i0; i < i1; ++i) dst[(size_t(i) >> 3) * 64 + (i & 7)] += bad[src[i]];
             }
         }
     }
     auto pen_at_ij = [&](int i, int j) {
+        if (dense) return pen_of_count[sc.mismatches[tiled(i, j)]];
         const size_t cell = size_t(j) * w + i;
-        if (dense) return pen_of_count[sc.mismatches[cell]];
         if (sc.pen_stamp[cell] == sc.generation) return sc.pen[cell];
         float sum = 0;
         for (int e = 0; e < ne; ++e) {
@@ -339,7 +350,10 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         return dist2(g.cell[n] % w, g.cell[n] / w) <= link_radius * link_radius ||
                (unsigned(g.cell[n]) * 2654435761u) >> 28 == 0;
     };
-    std::unordered_map<int, std::vector<int>> groups;
+    // (site cell, node) of the pathway nodes linked to a site, grouped by sorting below (the
+    // nodes of a group in increasing order, as they were found).
+    std::vector<std::pair<int, int>>& groups = sc.groups;
+    groups.clear();
     for (int n = 0; n < n_nodes; ++n) {
         if (!in_N(n)) continue;
         int s = site_cell(g.cell[n]);
@@ -348,28 +362,38 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             edges.push_back({n, m});
             edges.push_back({m, n});
         }
-        groups[s].push_back(n);
+        groups.push_back({s, n});
     }
     // Open-path ends (infill) link to the closest nodes around them, and cyclic paths have
     // rungs every millimetre to their neighbours, one per quadrant: no pathway runs in gaps
     // narrower than two nozzle widths (nested perimeters) nor reaches small infill cells.
     const int window = int(std::ceil(2 * p.nozzle / res)) + 2;
+    // The disc of the window as one span of columns per row (the largest |di| in it).
+    std::vector<int> span(size_t(2 * window + 1));
+    for (int dj = -window; dj <= window; ++dj) {
+        int r = 0;
+        while (long(r + 1) * (r + 1) + long(dj) * dj <= long(window) * window) ++r;
+        span[dj + window] = r;
+    }
     auto link_around = [&](int n, bool any_kind) {
         const int ci = g.cell[n] % w, cj = g.cell[n] / w;
         int best[4] = {-1, -1, -1, -1};
         long best_d[4] = {1L << 40, 1L << 40, 1L << 40, 1L << 40};
-        for (int dj = -window; dj <= window; ++dj)
-            for (int di = -window; di <= window; ++di) {
-                const int a = ci + di, c = cj + dj;
-                if (!f.inside(a, c) || std::abs(di) + std::abs(dj) <= 2) continue;
+        for (int dj = -window; dj <= window; ++dj) {  // rows, then columns: the scan order
+            const int c = cj + dj;
+            if (c < 0 || c >= h) continue;
+            const int r = span[dj + window], lo = std::max(-r, -ci), hi = std::min(r, w - 1 - ci);
+            const int* cells = bl.head.data() + size_t(c) * w + ci;
+            for (int di = lo; di <= hi; ++di) {
+                if (cells[di] < 0 || std::abs(di) + std::abs(dj) <= 2) continue;
                 const long d2 = long(di) * di + long(dj) * dj;
-                if (d2 > long(window) * window) continue;
                 const int q = (di >= 0 ? 0 : 1) + (dj >= 0 ? 0 : 2);
-                for (int m = bl.head[cell_of(a, c)]; m >= 0; m = bl.next[m])
+                for (int m = cells[di]; m >= 0; m = bl.next[m])
                     if (g.stroke[m] != g.stroke[n] && (any_kind || g.kind[m] == NodeKind::Print) &&
                         g.kind[m] != NodeKind::Ghost && d2 < best_d[q])
                         best_d[q] = d2, best[q] = m;
             }
+        }
         for (int m : best)
             if (m >= 0) {
                 edges.push_back({n, m});
@@ -448,7 +472,14 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 }
         }
     }
-    for (auto& [s, grp] : groups) {
+    std::sort(groups.begin(), groups.end());
+    std::vector<int> grp;
+    std::vector<std::pair<double, int>> by_angle;
+    for (size_t g0 = 0, g1 = 0; g0 < groups.size(); g0 = g1) {
+        const int s = groups[g0].first;
+        grp.clear();
+        for (g1 = g0; g1 < groups.size() && groups[g1].first == s; ++g1)
+            grp.push_back(groups[g1].second);
         if (grp.size() < 2) continue;
         const int si = s % w, sj = s / w;
         auto dir = [&](int n) {
@@ -456,8 +487,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             return v / std::max(1e-9, norm(v));
         };
         // Sorted by angle around the site, each angle computed once (same comparisons).
-        std::vector<std::pair<double, int>> by_angle;
-        by_angle.reserve(grp.size());
+        by_angle.clear();
         for (int n : grp) {
             const Vec2 u = dir(n);
             by_angle.push_back({std::atan2(u.y, u.x), n});

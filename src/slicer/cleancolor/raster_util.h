@@ -53,13 +53,27 @@ void for_each_edge_cell(int ai, int aj, int bi, int bj, F&& fn) {
         return;
     }
     const int stride = steps > 16 ? 2 : 1;
-    // a + round(d · t / steps), halves away from zero (as std::lround), in integers
-    auto at = [steps](int a0, int d, int t) {
-        const int q = (2 * std::abs(d) * t + steps) / (2 * steps);
-        return a0 + (d < 0 ? -q : q);
+    // a + round(d · t / steps), halves away from zero (as std::lround), in integers:
+    // q = (2|d|t + steps) / (2 steps) kept as quotient and remainder from one t to the
+    // next (the step adds 2|d|·stride < 2 · 2 steps: at most two carries).
+    struct Walk {
+        int q, r, add, sign;
     };
-    for (int t = stride; t <= steps; t += stride)
-        fn(at(ai, bi - ai, t), at(aj, bj - aj, t), stride);
+    const int den = 2 * steps;
+    auto walk = [&](int d) {
+        const int num = 2 * std::abs(d) * stride + steps;
+        return Walk{num / den, num % den, 2 * std::abs(d) * stride, d < 0 ? -1 : 1};
+    };
+    auto advance = [den](Walk& wk) {
+        wk.r += wk.add;
+        while (wk.r >= den) wk.r -= den, ++wk.q;
+    };
+    Walk wi = walk(bi - ai), wj = walk(bj - aj);
+    for (int t = stride; t <= steps; t += stride) {
+        fn(ai + wi.sign * wi.q, aj + wj.sign * wj.q, stride);
+        advance(wi);
+        advance(wj);
+    }
 }
 
 // Calls f(i, j) for every pixel of `f` whose centre lies within width/2 of segment ab.

@@ -54,37 +54,45 @@ Path snap_seam(const Stroke& st, const Paths& solid, Vec2 at, const PlannerParam
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 struct Phase {
-    std::vector<std::pair<int, int>> log;  // (node, pred) in settle order; pred -1 = source
-    int entry = -1, exit = -1;             // open paths
+    int log_begin = 0, log_end = 0;  // its (node, pred) in the log, settle order; pred -1 = source
+    int entry = -1, exit = -1;       // open paths
 };
 
 // Min-heap of (cost, node) with four children per node: fewer levels than std::priority_queue's
 // binary heap for the same pop order (the minimum pair, ties by node), so the same plans. A pair
 // is kept as one 64-bit key, the cost's bits above the node's: costs are never negative, and the
 // bits of non-negative floats order as the floats do, so comparing keys compares the pairs.
+// A node is in it at most once: pushing a node already in lowers its key (pushes only ever
+// lower a node's cost) instead of adding a stale pair that would be popped and skipped later;
+// the valid pairs come out in the same order.
 class QuadHeap {
   public:
     using Item = std::pair<float, int>;
+    // pos: per node, its place in the heap, -1 (all -1 to start with, and left so by clear()).
+    explicit QuadHeap(std::vector<int>& pos) : pos_(pos) {}
     bool empty() const { return v_.empty(); }
-    void clear() { v_.clear(); }
+    void clear() {
+        for (std::uint64_t x : v_) pos_[node(x)] = -1;
+        v_.clear();
+    }
     Item top() const {
-        return {std::bit_cast<float>(std::uint32_t(v_.front() >> 32)),
-                int(std::uint32_t(v_.front()))};
+        return {std::bit_cast<float>(std::uint32_t(v_.front() >> 32)), node(v_[0])};
     }
     void push(Item it) {
         const std::uint64_t x =
             std::uint64_t(std::bit_cast<std::uint32_t>(it.first)) << 32 | std::uint32_t(it.second);
-        size_t k = v_.size();
-        v_.push_back(x);
+        size_t k = pos_[it.second] >= 0 ? size_t(pos_[it.second]) : v_.size();
+        if (k == v_.size()) v_.push_back(x);
         while (k > 0) {
             const size_t up = (k - 1) / 4;
             if (!(x < v_[up])) break;
-            v_[k] = v_[up];
+            place(k, v_[up]);
             k = up;
         }
-        v_[k] = x;
+        place(k, x);
     }
     void pop() {
+        pos_[node(v_.front())] = -1;
         const std::uint64_t x = v_.back();
         v_.pop_back();
         const size_t n = v_.size();
@@ -98,14 +106,20 @@ class QuadHeap {
             for (size_t c = c0 + 1; c < c1; ++c)
                 if (v_[c] < v_[best]) best = c;
             if (!(v_[best] < x)) break;
-            v_[k] = v_[best];
+            place(k, v_[best]);
             k = best;
         }
-        v_[k] = x;
+        place(k, x);
     }
 
   private:
+    static int node(std::uint64_t x) { return int(std::uint32_t(x)); }
+    void place(size_t k, std::uint64_t x) {
+        v_[k] = x;
+        pos_[node(x)] = int(k);
+    }
     std::vector<std::uint64_t> v_;
+    std::vector<int>& pos_;
 };
 
 Path simplify_open(const Path& p, double tol) {
@@ -123,15 +137,24 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     std::vector<Vec2> off = in.offsets;
     if (off.empty()) off.push_back({0, 0});
     const int ne = int(off.size());
-    const NavigationGraph g = navigation_graph(in, params.nav, scratch);
+    NavigationScratch own;
+    NavigationScratch& sc = scratch ? *scratch : own;
+    const NavigationGraph g = navigation_graph(in, params.nav, &sc);
     const int n = g.size();
     const int paths = int(in.strokes.size());
     if (stats) stats->nodes = n, stats->edges = long(g.target.size());
     PrintedPenalty printed(g, in, params.nav);  // this layer's beads so far, per phase
 
-    std::vector<float> dist(n, kInf);
-    std::vector<int> pred(n, -1), settled_at(n, -1);
-    std::vector<int> touched;
+    // Per-node state in the thread's buffers (no per-layer allocation).
+    std::vector<NavigationScratch::PlannerNode>& node = sc.node;
+    std::vector<NavigationScratch::Arc>& arcs = sc.arcs;
+    std::vector<int>& touched = sc.touched;
+    std::vector<std::pair<int, int>>& log = sc.log;  // every phase's settles, one after the other
+    node.resize(n);
+    for (int x = 0; x < n; ++x) node[x] = {kInf, -1, -1, g.stroke[x]};
+    arcs.resize(g.target.size());
+    for (size_t e = 0; e < arcs.size(); ++e) arcs[e] = {g.target[e], g.cost[e]};
+    touched.clear();
     auto nearest_node = [&](Vec2 q) {  // the first node at the least distance()
         int best = 0;
         double best_d = distance(g.position(0), q);
@@ -182,17 +205,19 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     const std::vector<int> finish_targets =
         finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
     const std::vector<int> no_targets;
-    QuadHeap heap;
+    sc.heap_pos.assign(n, -1);
+    QuadHeap heap(sc.heap_pos);
     // One search through all phases in the order `use` allows; returns its total cost.
     auto search = [&](const FreeOrder* use) {
         fo = use;
         phases.assign(phase_count, Phase{});
+        log.clear();
         for (int k = 0; k < paths; ++k) order[k] = k;
         std::fill(children_left.begin(), children_left.end(), 0);
         for (int k = 0; k < paths; ++k)
             if (parent_of(k) >= 0) ++children_left[parent_of(k)];
         std::fill(done.begin(), done.end(), 0);
-        std::fill(settled_at.begin(), settled_at.end(), -1);
+        for (auto& nd : node) nd.settled_at = -1;
         active = -1;
         printed.clear();
         sources.clear();
@@ -214,32 +239,34 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             else if (k >= 0)
                 decide(k);
             auto is_target = [&](int x) {
-                return is_finish ? x == (*targets)[0] : g.stroke[x] == k;
+                return is_finish ? x == (*targets)[0] : node[x].stroke == k;
             };
-            for (int t : touched) dist[t] = kInf, pred[t] = -1;
+            for (int t : touched) node[t].dist = kInf, node[t].pred = -1;
             touched.clear();
             heap.clear();
             for (auto [s, c] : sources) {
-                if (c < dist[s]) {
-                    if (dist[s] == kInf) touched.push_back(s);
-                    dist[s] = c;
-                    pred[s] = -1;
+                if (c < node[s].dist) {
+                    if (node[s].dist == kInf) touched.push_back(s);
+                    node[s].dist = c;
+                    node[s].pred = -1;
                     heap.push({c, s});
                 }
             }
             size_t remaining = searching ? 1 : targets->size();
             Phase& ph = phases[p];
+            ph.log_begin = int(log.size());
             float bound =
                 kInf;  // cyclic: entries costlier than the best + slack are not candidates
             while (!heap.empty() && remaining > 0) {
                 auto [d, x] = heap.top();
                 heap.pop();
-                if (settled_at[x] == p || d > dist[x]) continue;
+                NavigationScratch::PlannerNode& nx = node[x];
+                if (nx.settled_at == p || d > nx.dist) continue;
                 if (d > bound) break;
-                settled_at[x] = p;
-                ph.log.push_back({x, pred[x]});
-                if (searching && k < 0 && g.stroke[x] >= 0 && candidate[g.stroke[x]]) {
-                    decide(g.stroke[x]);
+                nx.settled_at = p;
+                log.push_back({x, nx.pred});
+                if (searching && k < 0 && nx.stroke >= 0 && candidate[nx.stroke]) {
+                    decide(nx.stroke);
                     remaining = targets->size();
                 }
                 if (k >= 0 && is_target(x)) {
@@ -251,14 +278,17 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                         break;
                     }
                 }
+                const bool inside = cyclic && nx.stroke == k;  // no arc along the cycle
                 for (int e = g.first[x]; e < g.first[x + 1]; ++e) {
-                    const int y = g.target[e];
-                    if (cyclic && g.stroke[x] == k && g.stroke[y] == k) continue;
-                    const float c = d + g.cost[e] + (printed.active() ? printed.extra(x, e) : 0.f);
-                    if (c < dist[y]) {
-                        if (dist[y] == kInf) touched.push_back(y);
-                        dist[y] = c;
-                        pred[y] = x;
+                    const int y = arcs[e].target;
+                    NavigationScratch::PlannerNode& ny = node[y];
+                    if (inside && ny.stroke == k) continue;
+                    const float c =
+                        d + arcs[e].cost + (printed.active() ? printed.extra(x, e) : 0.f);
+                    if (c < ny.dist) {
+                        if (ny.dist == kInf) touched.push_back(y);
+                        ny.dist = c;
+                        ny.pred = x;
                         heap.push({c, y});
                     }
                 }
@@ -268,18 +298,18 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                     if (candidate[s] && !g.stroke_nodes[s].empty()) decide(s);
                 if (k < 0) decide(choose_candidates());
             }
-            if (stats) stats->settled += long(ph.log.size());
+            if (stats) stats->settled += long(log.size()) - ph.log_begin;
             std::vector<std::pair<int, float>> next;
             for (int t : *targets)
-                if (settled_at[t] == p) next.push_back({t, dist[t]});
+                if (node[t].settled_at == p) next.push_back({t, node[t].dist});
             if (next.empty() && !targets->empty()) {
                 // Disconnected: jump straight from the cheapest source to the first target node.
                 if (stats) ++stats->fallbacks;
                 auto src = *std::min_element(sources.begin(), sources.end(),
                                              [](auto& a, auto& b) { return a.second < b.second; });
                 int t = targets->front();
-                ph.log.push_back({src.first, -1});
-                ph.log.push_back({t, src.first});
+                log.push_back({src.first, -1});
+                log.push_back({t, src.first});
                 ph.entry = t;
                 next.push_back({t, src.second + 1e6f});
             }
@@ -287,8 +317,10 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                 ph.exit = ph.entry;
                 if (targets->size() == 2)
                     ph.exit = (*targets)[0] == ph.entry ? (*targets)[1] : (*targets)[0];
-                next = {{ph.exit, dist[ph.entry] == kInf ? next.front().second : dist[ph.entry]}};
+                const float at = node[ph.entry].dist;
+                next = {{ph.exit, at == kInf ? next.front().second : at}};
             }
+            ph.log_end = int(log.size());
             if (!next.empty()) sources = next;
             if (!is_finish) {
                 order[p] = k;
@@ -307,9 +339,11 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         // Both orders on the same graph; the cheaper one is kept (the tree order on ties).
         const float tree_cost = search(nullptr);
         std::vector<Phase> tree_phases = std::move(phases);
+        std::swap(log, sc.log_alt);
         std::vector<int> tree_order = order;
         auto tree_sources = sources;
         if (search(fo_in) >= tree_cost) {
+            std::swap(log, sc.log_alt);
             phases = std::move(tree_phases);
             order = std::move(tree_order);
             sources = std::move(tree_sources);
@@ -326,13 +360,14 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         cur = std::min_element(sources.begin(), sources.end(), [](auto& a, auto& b) {
                   return a.second < b.second;
               })->first;
-    std::vector<int> pred_of(n, -2);  // one phase's predecessors at a time
+    std::vector<int>& pred_of = sc.pred_of;  // one phase's predecessors at a time
+    pred_of.assign(n, -2);
     for (int k = phase_count - 1; k >= 0 && cur >= 0; --k) {
         const Phase& ph = phases[k];
         const bool open_like = ph.exit >= 0;
         int x = open_like ? ph.entry : cur;
         if (x < 0) continue;
-        for (auto [y, p] : ph.log) pred_of[y] = p;
+        for (int q = ph.log_begin; q < ph.log_end; ++q) pred_of[log[q].first] = log[q].second;
         entry[k] = x;
         std::vector<int>& c = chain[k];
         c.push_back(x);
@@ -342,7 +377,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
             c.push_back(p);
             x = p;
         }
-        for (auto [y, p] : ph.log) pred_of[y] = -2;
+        for (int q = ph.log_begin; q < ph.log_end; ++q) pred_of[log[q].first] = -2;
         std::reverse(c.begin(), c.end());
         cur = c.front();
     }
