@@ -10,8 +10,6 @@
 
 namespace fab {
 
-int GridFrame::col(double x) const { return int(std::floor((x - origin.x) / pixel)); }
-int GridFrame::row(double y) const { return int(std::floor((y - origin.y) / pixel)); }
 
 bool raster_size_ok(double cols, double rows) {
     constexpr double kMaxSide = 1 << 30;

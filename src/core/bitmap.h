@@ -1,6 +1,7 @@
 // Raster images over a millimetre frame: rasterisation of polygons (pixel-centre rule), flood
 // fill, connected components, exact Euclidean distance transform, marching-squares contours.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,9 +17,10 @@ struct GridFrame {
     int width = 0, height = 0;
 
     Vec2 center(int i, int j) const { return {origin.x + (i + 0.5) * pixel, origin.y + (j + 0.5) * pixel}; }
-    // Pixel containing a point (may be outside the grid).
-    int col(double x) const;
-    int row(double y) const;
+    // Pixel containing a point (may be outside the grid). Inline: raster loops call them per
+    // sample.
+    int col(double x) const { return int(std::floor((x - origin.x) / pixel)); }
+    int row(double y) const { return int(std::floor((y - origin.y) / pixel)); }
     bool inside(int i, int j) const { return i >= 0 && j >= 0 && i < width && j < height; }
     // A frame covering `b` with `margin` pixels of border on each side.
     static GridFrame covering(const Bounds2& b, double pixel, int margin = 1);

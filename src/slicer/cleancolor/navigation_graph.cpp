@@ -248,7 +248,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     // image (its pixels on the same lattice as the carriage grid, nozzle i shifted by whole
     // pixels: offsets are rounded to the resolution).
     if (p.printed_only)
-        sc.colour = bead_colour_image(in.strokes, in.strokes_below, f);
+        bead_colour_image(in.strokes, in.strokes_below, f, sc.colour);
     else
         colour_image(in.regions, in.regions_below, f, sc.colour, sc.colour_tmp);
     const Bitmap& colour = sc.colour;

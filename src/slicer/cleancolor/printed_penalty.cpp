@@ -23,8 +23,8 @@ GridFrame frame_on_lattice(const Bounds2& box, const GridFrame& lattice) {
     return f;
 }
 
-Bitmap bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stroke>& below,
-                         const GridFrame& lattice) {
+void bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stroke>& below,
+                       const GridFrame& lattice, Bitmap& img) {
     Bounds2 b;
     for (const auto* set : {&here, &below})
         for (const Stroke& s : *set)
@@ -33,7 +33,8 @@ Bitmap bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stro
                     b.add(q - Vec2{s.width, s.width});
                     b.add(q + Vec2{s.width, s.width});
                 }
-    Bitmap img(frame_on_lattice(b, lattice), 0);
+    img.frame = frame_on_lattice(b, lattice);
+    img.data.assign(size_t(img.frame.width) * img.frame.height, 0);
     auto add = [&](const std::vector<Stroke>& set, int shift) {
         for (const Stroke& s : set) {
             if (s.role == Role::Rampart || s.extruder < 0 || s.extruder >= 4) continue;
@@ -43,7 +44,6 @@ Bitmap bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stro
     };
     add(here, 0);
     add(below, 4);
-    return img;
 }
 
 std::vector<std::uint8_t> later_mismatch_bits(const Bitmap& colour, const std::vector<int>& si,

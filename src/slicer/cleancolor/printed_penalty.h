@@ -34,9 +34,10 @@ GridFrame frame_on_lattice(const Bounds2& b, const GridFrame& lattice);
 
 // The slice image (bit c: colour c here, bit 4 + c: colour c in the layer below) drawn from the
 // plastic instead of the regions: the beads of this layer's and the layer below's print paths,
-// stamped with their width, rampart walls left out (the metric's rule, ooze_analysis.h).
-Bitmap bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stroke>& below,
-                         const GridFrame& lattice);
+// stamped with their width, rampart walls left out (the metric's rule, ooze_analysis.h). Drawn
+// into `img`, whose storage is reused.
+void bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stroke>& below,
+                       const GridFrame& lattice, Bitmap& img);
 
 // Per carriage cell of a w × h grid, bit e: nozzle e (at colour pixel (i + si[e], j + sj[e]) of
 // the slice's colour image, bit c: colour c here, bit 4 + c: below) over another colour of this
