@@ -269,7 +269,8 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
                     decide(nx.stroke);
                     remaining = targets->size();
                 }
-                if (k >= 0 && is_target(x)) {
+                // (the finish phase too: it used to settle the whole graph)
+                if ((k >= 0 || is_finish) && is_target(x)) {
                     if (remaining == targets->size())
                         bound = d + float(params.entry_slack_mm * params.nav.wd);
                     --remaining;
