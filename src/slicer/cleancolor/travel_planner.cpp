@@ -127,6 +127,297 @@ Path simplify_open(const Path& p, double tol) {
     return douglas_peucker(p, tol, false);
 }
 
+// The constrained Dijkstra of one layer through all its phases (thesis 1.4.4): one phase per
+// stroke, and a last one to the finish node when there is one. A phase searches from the
+// previous phase's exits (`sources`) until it has settled its stroke's entry (open paths: the
+// first end reached; cyclic: every node within the entry slack, see PlannerParams); with a free
+// order the stroke is the first allowed one the search reaches.
+class LayerSearch {
+  public:
+    LayerSearch(const NavigationGraph& g, const NavigationInput& in, const PlannerParams& params,
+                NavigationScratch& sc, PrintedPenalty& printed, PlannerStats* stats, int start_node,
+                int finish_node)
+        : g_(g),
+          in_(in),
+          params_(params),
+          node_(sc.node),
+          arcs_(sc.arcs),
+          touched_(sc.touched),
+          log_(sc.log),
+          printed_(printed),
+          stats_(stats),
+          heap_(sc.heap_pos),
+          paths_(int(in.strokes.size())),
+          ne_(std::max<int>(1, int(in.offsets.size()))),
+          start_node_(start_node) {
+        if (finish_node >= 0) finish_targets_.push_back(finish_node);
+        phase_count_ = paths_ + (finish_node >= 0 ? 1 : 0);
+        children_left_.assign(paths_, 0);
+        done_.assign(paths_, 0);
+        candidate_.assign(paths_, 0);
+    }
+
+    // One search through all phases in the order `use` allows (null: the given one); returns
+    // its total cost. Fills phases, order (order[p]: the stroke phase p prints) and sources
+    // (the last phase's exits with their costs); the settle log is the scratch's `log`.
+    float run(const FreeOrder* use) {
+        fo_ = use;
+        phases.assign(phase_count_, Phase{});
+        log_.clear();
+        order.resize(paths_);
+        for (int k = 0; k < paths_; ++k) order[k] = k;
+        std::fill(children_left_.begin(), children_left_.end(), 0);
+        for (int k = 0; k < paths_; ++k)
+            if (parent_of(k) >= 0) ++children_left_[parent_of(k)];
+        std::fill(done_.begin(), done_.end(), 0);
+        for (auto& nd : node_) nd.settled_at = -1;
+        active_ = -1;
+        printed_.clear();
+        sources.clear();
+        if (g_.size() > 0) {
+            sources.push_back({start_node_, 0.f});
+            for (int p = 0; p < phase_count_; ++p) run_phase(p);
+        }
+        float total = kInf;
+        for (const auto& src : sources) total = std::min(total, src.second);
+        return total;
+    }
+
+    std::vector<Phase> phases;
+    std::vector<int> order;
+    std::vector<std::pair<int, float>> sources;
+
+  private:
+    // What a phase goes to: a stroke's print nodes, or the finish node (stroke -1).
+    struct Goal {
+        int stroke = -1;
+        const std::vector<int>* targets = nullptr;
+        bool cyclic = false;
+        bool finish = false;
+    };
+
+    Goal goal_of(int k) const {
+        Goal goal;
+        goal.stroke = k;
+        goal.targets = &g_.stroke_nodes[k];
+        goal.cyclic = in_.strokes[k].closed && in_.strokes[k].role != Role::Rampart &&
+                      goal.targets->size() > 1;
+        return goal;
+    }
+    bool is_target(const Goal& goal, int x) const {
+        return goal.finish ? x == (*goal.targets)[0] : node_[x].stroke == goal.stroke;
+    }
+    int parent_of(int k) const {
+        const int p = fo_ && k < int(fo_->parent.size()) ? fo_->parent[k] : -1;
+        return p >= 0 && p < paths_ ? p : -1;
+    }
+    int extruder_of(int k) const { return std::clamp(in_.strokes[k].extruder, 0, ne_ - 1); }
+
+    // Free order: marks the strokes allowed next; returns the one to print without a search
+    // (no graph node, or the only one allowed), else -1.
+    int choose_candidates() {
+        std::fill(candidate_.begin(), candidate_.end(), 0);
+        int count = 0, single = -1, empty = -1;
+        for (int pass = 0; pass < 2 && count == 0; ++pass)
+            for (int k = fo_->fixed; k < paths_; ++k)
+                if (!done_[k] && children_left_[k] == 0 &&
+                    (pass == 1 || !fo_->group || active_ < 0 || extruder_of(k) == active_)) {
+                    candidate_[k] = 1, ++count, single = k;
+                    if (empty < 0 && g_.stroke_nodes[k].empty()) empty = k;
+                }
+        if (count == 0)  // unreachable with a tree; any stroke left then
+            for (int k = fo_->fixed; k < paths_ && single < 0; ++k)
+                if (!done_[k]) single = k;
+        return empty >= 0 ? empty : count <= 1 ? single : -1;
+    }
+
+    // The heap holds the sources with their costs, every other node is unreached.
+    void seed() {
+        for (int t : touched_) node_[t].dist = kInf, node_[t].pred = -1;
+        touched_.clear();
+        heap_.clear();
+        for (auto [s, c] : sources) {
+            if (c < node_[s].dist) {
+                if (node_[s].dist == kInf) touched_.push_back(s);
+                node_[s].dist = c;
+                node_[s].pred = -1;
+                heap_.push({c, s});
+            }
+        }
+    }
+
+    // Settles nodes until the goal's entry is decided (`searching`: the goal is the first
+    // candidate stroke settled). Returns the goal.
+    Goal settle(int p, Goal goal, bool searching, Phase& ph) {
+        size_t remaining = searching ? 1 : goal.targets->size();
+        float bound = kInf;  // cyclic: entries costlier than the best + slack are not candidates
+        while (!heap_.empty() && remaining > 0) {
+            auto [d, x] = heap_.top();
+            heap_.pop();
+            NavigationScratch::PlannerNode& nx = node_[x];
+            if (nx.settled_at == p || d > nx.dist) continue;
+            if (d > bound) break;
+            nx.settled_at = p;
+            log_.push_back({x, nx.pred});
+            if (searching && goal.stroke < 0 && nx.stroke >= 0 && candidate_[nx.stroke]) {
+                goal = goal_of(nx.stroke);
+                remaining = goal.targets->size();
+            }
+            // (the finish phase too: it used to settle the whole graph)
+            if ((goal.stroke >= 0 || goal.finish) && is_target(goal, x)) {
+                if (remaining == goal.targets->size())
+                    bound = d + float(params_.entry_slack_mm * params_.nav.wd);
+                --remaining;
+                if (!goal.cyclic) {
+                    ph.entry = x;
+                    break;
+                }
+            }
+            const bool inside = goal.cyclic && nx.stroke == goal.stroke;  // no arc along it
+            for (int e = g_.first[x]; e < g_.first[x + 1]; ++e) {
+                const int y = arcs_[e].target;
+                NavigationScratch::PlannerNode& ny = node_[y];
+                if (inside && ny.stroke == goal.stroke) continue;
+                const float c =
+                    d + arcs_[e].cost + (printed_.active() ? printed_.extra(x, e) : 0.f);
+                if (c < ny.dist) {
+                    if (ny.dist == kInf) touched_.push_back(y);
+                    ny.dist = c;
+                    ny.pred = x;
+                    heap_.push({c, y});
+                }
+            }
+        }
+        return goal;
+    }
+
+    void run_phase(int p) {
+        Goal goal;
+        if (p == paths_) {
+            goal.finish = true;
+            goal.targets = &finish_targets_;
+        } else {
+            const int k = !fo_ || p < fo_->fixed ? p : choose_candidates();
+            if (k >= 0) goal = goal_of(k);
+        }
+        const bool searching = !goal.finish && goal.stroke < 0;
+        seed();
+        Phase& ph = phases[p];
+        ph.log_begin = int(log_.size());
+        goal = settle(p, goal, searching, ph);
+        if (searching && goal.stroke < 0) {  // no candidate reachable: the first one with nodes
+            for (int s = 0; s < paths_ && goal.stroke < 0; ++s)
+                if (candidate_[s] && !g_.stroke_nodes[s].empty()) goal = goal_of(s);
+            if (goal.stroke < 0) goal = goal_of(choose_candidates());
+        }
+        if (stats_) stats_->settled += long(log_.size()) - ph.log_begin;
+        const std::vector<int>& targets = *goal.targets;
+        std::vector<std::pair<int, float>> next;
+        for (int t : targets)
+            if (node_[t].settled_at == p) next.push_back({t, node_[t].dist});
+        if (next.empty() && !targets.empty()) {
+            // Disconnected: jump straight from the cheapest source to the first target node.
+            if (stats_) ++stats_->fallbacks;
+            auto src = *std::min_element(sources.begin(), sources.end(),
+                                         [](auto& a, auto& b) { return a.second < b.second; });
+            int t = targets.front();
+            log_.push_back({src.first, -1});
+            log_.push_back({t, src.first});
+            ph.entry = t;
+            next.push_back({t, src.second + 1e6f});
+        }
+        if (!goal.cyclic && ph.entry >= 0) {  // open paths leave from their other end
+            ph.exit = ph.entry;
+            if (targets.size() == 2) ph.exit = targets[0] == ph.entry ? targets[1] : targets[0];
+            const float at = node_[ph.entry].dist;
+            next = {{ph.exit, at == kInf ? next.front().second : at}};
+        }
+        ph.log_end = int(log_.size());
+        if (!next.empty()) sources = next;
+        if (!goal.finish) {
+            const int k = goal.stroke;
+            order[p] = k;
+            done_[k] = 1;
+            if (parent_of(k) >= 0) --children_left_[parent_of(k)];
+            active_ = extruder_of(k);
+            printed_.add(in_.strokes[k]);
+        }
+    }
+
+    const NavigationGraph& g_;
+    const NavigationInput& in_;
+    const PlannerParams& params_;
+    std::vector<NavigationScratch::PlannerNode>& node_;
+    std::vector<NavigationScratch::Arc>& arcs_;
+    std::vector<int>& touched_;
+    std::vector<std::pair<int, int>>& log_;  // every phase's settles, one after the other
+    PrintedPenalty& printed_;
+    PlannerStats* stats_;
+    QuadHeap heap_;
+    const int paths_, ne_, start_node_;
+    int phase_count_ = 0;
+    std::vector<int> finish_targets_;
+    const FreeOrder* fo_ = nullptr;  // the order being searched (null: the given one)
+    std::vector<int> children_left_;
+    std::vector<char> done_, candidate_;
+    int active_ = -1;  // extruder of the last stroke printed
+};
+
+// The first node at the least distance() from q.
+int nearest_node(const NavigationGraph& g, Vec2 q) {
+    int best = 0;
+    double best_d = distance(g.position(0), q);
+    for (int k = 1; k < g.size(); ++k) {
+        const Vec2 v = g.position(k) - q;
+        // distance() only where it can win: hypot is within an ulp of the root of this.
+        const double lim = best_d * (1 + 1e-9);
+        if (v.x * v.x + v.y * v.y > lim * lim) continue;
+        const double d = distance(g.position(k), q);
+        if (d < best_d) best_d = d, best = k;
+    }
+    return best;
+}
+
+// Per phase, its node chain from the previous phase's exit to its entry, backtracked from the
+// cheapest end through the settle log. entry[p]: the chain's last node, -1 when none.
+struct Chains {
+    std::vector<int> entry;
+    std::vector<std::vector<int>> chain;
+};
+
+Chains backtrack(const std::vector<Phase>& phases, const std::vector<std::pair<int, int>>& log,
+                 const std::vector<std::pair<int, float>>& sources, int n,
+                 std::vector<int>& pred_of) {
+    const int phase_count = int(phases.size());
+    Chains out{std::vector<int>(phase_count, -1), std::vector<std::vector<int>>(phase_count)};
+    int cur = -1;
+    if (!sources.empty())
+        cur = std::min_element(sources.begin(), sources.end(), [](auto& a, auto& b) {
+                  return a.second < b.second;
+              })->first;
+    pred_of.assign(n, -2);  // one phase's predecessors at a time
+    for (int k = phase_count - 1; k >= 0 && cur >= 0; --k) {
+        const Phase& ph = phases[k];
+        const bool open_like = ph.exit >= 0;
+        int x = open_like ? ph.entry : cur;
+        if (x < 0) continue;
+        for (int q = ph.log_begin; q < ph.log_end; ++q) pred_of[log[q].first] = log[q].second;
+        out.entry[k] = x;
+        std::vector<int>& c = out.chain[k];
+        c.push_back(x);
+        for (int guard = 0; guard < n + 1; ++guard) {
+            int p = pred_of[x];
+            if (p < 0) break;
+            c.push_back(p);
+            x = p;
+        }
+        for (int q = ph.log_begin; q < ph.log_end; ++q) pred_of[log[q].first] = -2;
+        std::reverse(c.begin(), c.end());
+        cur = c.front();
+    }
+    return out;
+}
+
 }  // namespace
 
 std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const PlannerParams& params,
@@ -146,242 +437,35 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
     PrintedPenalty printed(g, in, params.nav);  // this layer's beads so far, per phase
 
     // Per-node state in the thread's buffers (no per-layer allocation).
-    std::vector<NavigationScratch::PlannerNode>& node = sc.node;
-    std::vector<NavigationScratch::Arc>& arcs = sc.arcs;
-    std::vector<int>& touched = sc.touched;
-    std::vector<std::pair<int, int>>& log = sc.log;  // every phase's settles, one after the other
-    node.resize(n);
-    for (int x = 0; x < n; ++x) node[x] = {kInf, -1, -1, g.stroke[x]};
-    arcs.resize(g.target.size());
-    for (size_t e = 0; e < arcs.size(); ++e) arcs[e] = {g.target[e], g.cost[e]};
-    touched.clear();
-    auto nearest_node = [&](Vec2 q) {  // the first node at the least distance()
-        int best = 0;
-        double best_d = distance(g.position(0), q);
-        for (int k = 1; k < n; ++k) {
-            const Vec2 v = g.position(k) - q;
-            // distance() only where it can win: hypot is within an ulp of the root of this.
-            const double lim = best_d * (1 + 1e-9);
-            if (v.x * v.x + v.y * v.y > lim * lim) continue;
-            const double d = distance(g.position(k), q);
-            if (d < best_d) best_d = d, best = k;
-        }
-        return best;
-    };
-    // One phase per path, and a last one to `finish` when given. `order[p]` is the stroke that
-    // phase p prints: p itself in the given order; with a free order, chosen by the search.
-    const int phase_count = paths + (finish && n > 0 ? 1 : 0);
-    std::vector<Phase> phases(phase_count);
-    std::vector<int> order(paths);
-    for (int k = 0; k < paths; ++k) order[k] = k;
-    std::vector<int> children_left(paths, 0);
-    std::vector<char> done(paths, 0), candidate(paths, 0);
-    const FreeOrder* fo = nullptr;  // the order being searched (null: the given one)
-    auto parent_of = [&](int k) {
-        const int p = fo && k < int(fo->parent.size()) ? fo->parent[k] : -1;
-        return p >= 0 && p < paths ? p : -1;
-    };
-    auto extruder_of = [&](int k) { return std::clamp(in.strokes[k].extruder, 0, ne - 1); };
-    int active = -1;  // extruder of the last stroke printed
-    // Free order: marks the strokes allowed next; returns the one to print without a search
-    // (no graph node, or the only one allowed), else -1.
-    auto choose_candidates = [&]() {
-        std::fill(candidate.begin(), candidate.end(), 0);
-        int count = 0, single = -1, empty = -1;
-        for (int pass = 0; pass < 2 && count == 0; ++pass)
-            for (int k = fo->fixed; k < paths; ++k)
-                if (!done[k] && children_left[k] == 0 &&
-                    (pass == 1 || !fo->group || active < 0 || extruder_of(k) == active)) {
-                    candidate[k] = 1, ++count, single = k;
-                    if (empty < 0 && g.stroke_nodes[k].empty()) empty = k;
-                }
-        if (count == 0)  // unreachable with a tree; any stroke left then
-            for (int k = fo->fixed; k < paths && single < 0; ++k)
-                if (!done[k]) single = k;
-        return empty >= 0 ? empty : count <= 1 ? single : -1;
-    };
-    std::vector<std::pair<int, float>> sources;
-    const int start_node = n > 0 ? nearest_node(start) : -1;
-    const std::vector<int> finish_targets =
-        finish && n > 0 ? std::vector<int>{nearest_node(*finish)} : std::vector<int>{};
-    const std::vector<int> no_targets;
+    sc.node.resize(n);
+    for (int x = 0; x < n; ++x) sc.node[x] = {kInf, -1, -1, g.stroke[x]};
+    sc.arcs.resize(g.target.size());
+    for (size_t e = 0; e < sc.arcs.size(); ++e) sc.arcs[e] = {g.target[e], g.cost[e]};
+    sc.touched.clear();
     sc.heap_pos.assign(n, -1);
-    QuadHeap heap(sc.heap_pos);
-    // One search through all phases in the order `use` allows; returns its total cost.
-    auto search = [&](const FreeOrder* use) {
-        fo = use;
-        phases.assign(phase_count, Phase{});
-        log.clear();
-        for (int k = 0; k < paths; ++k) order[k] = k;
-        std::fill(children_left.begin(), children_left.end(), 0);
-        for (int k = 0; k < paths; ++k)
-            if (parent_of(k) >= 0) ++children_left[parent_of(k)];
-        std::fill(done.begin(), done.end(), 0);
-        for (auto& nd : node) nd.settled_at = -1;
-        active = -1;
-        printed.clear();
-        sources.clear();
-        if (n > 0) sources.push_back({start_node, 0.f});
-        for (int p = 0; p < phase_count && n > 0; ++p) {
-            const bool is_finish = p == paths;
-            int k = is_finish ? -1 : !fo || p < fo->fixed ? p : choose_candidates();
-            const bool searching = !is_finish && k < 0;  // the first candidate settled decides
-            const std::vector<int>* targets = &no_targets;
-            bool cyclic = false;
-            auto decide = [&](int stroke) {
-                k = stroke;
-                targets = &g.stroke_nodes[k];
-                cyclic = in.strokes[k].closed && in.strokes[k].role != Role::Rampart &&
-                         targets->size() > 1;
-            };
-            if (is_finish)
-                targets = &finish_targets;
-            else if (k >= 0)
-                decide(k);
-            auto is_target = [&](int x) {
-                return is_finish ? x == (*targets)[0] : node[x].stroke == k;
-            };
-            for (int t : touched) node[t].dist = kInf, node[t].pred = -1;
-            touched.clear();
-            heap.clear();
-            for (auto [s, c] : sources) {
-                if (c < node[s].dist) {
-                    if (node[s].dist == kInf) touched.push_back(s);
-                    node[s].dist = c;
-                    node[s].pred = -1;
-                    heap.push({c, s});
-                }
-            }
-            size_t remaining = searching ? 1 : targets->size();
-            Phase& ph = phases[p];
-            ph.log_begin = int(log.size());
-            float bound =
-                kInf;  // cyclic: entries costlier than the best + slack are not candidates
-            while (!heap.empty() && remaining > 0) {
-                auto [d, x] = heap.top();
-                heap.pop();
-                NavigationScratch::PlannerNode& nx = node[x];
-                if (nx.settled_at == p || d > nx.dist) continue;
-                if (d > bound) break;
-                nx.settled_at = p;
-                log.push_back({x, nx.pred});
-                if (searching && k < 0 && nx.stroke >= 0 && candidate[nx.stroke]) {
-                    decide(nx.stroke);
-                    remaining = targets->size();
-                }
-                // (the finish phase too: it used to settle the whole graph)
-                if ((k >= 0 || is_finish) && is_target(x)) {
-                    if (remaining == targets->size())
-                        bound = d + float(params.entry_slack_mm * params.nav.wd);
-                    --remaining;
-                    if (!cyclic) {
-                        ph.entry = x;
-                        break;
-                    }
-                }
-                const bool inside = cyclic && nx.stroke == k;  // no arc along the cycle
-                for (int e = g.first[x]; e < g.first[x + 1]; ++e) {
-                    const int y = arcs[e].target;
-                    NavigationScratch::PlannerNode& ny = node[y];
-                    if (inside && ny.stroke == k) continue;
-                    const float c =
-                        d + arcs[e].cost + (printed.active() ? printed.extra(x, e) : 0.f);
-                    if (c < ny.dist) {
-                        if (ny.dist == kInf) touched.push_back(y);
-                        ny.dist = c;
-                        ny.pred = x;
-                        heap.push({c, y});
-                    }
-                }
-            }
-            if (searching && k < 0) {  // no candidate reachable: the first one with nodes
-                for (int s = 0; s < paths && k < 0; ++s)
-                    if (candidate[s] && !g.stroke_nodes[s].empty()) decide(s);
-                if (k < 0) decide(choose_candidates());
-            }
-            if (stats) stats->settled += long(log.size()) - ph.log_begin;
-            std::vector<std::pair<int, float>> next;
-            for (int t : *targets)
-                if (node[t].settled_at == p) next.push_back({t, node[t].dist});
-            if (next.empty() && !targets->empty()) {
-                // Disconnected: jump straight from the cheapest source to the first target node.
-                if (stats) ++stats->fallbacks;
-                auto src = *std::min_element(sources.begin(), sources.end(),
-                                             [](auto& a, auto& b) { return a.second < b.second; });
-                int t = targets->front();
-                log.push_back({src.first, -1});
-                log.push_back({t, src.first});
-                ph.entry = t;
-                next.push_back({t, src.second + 1e6f});
-            }
-            if (!cyclic && ph.entry >= 0) {
-                ph.exit = ph.entry;
-                if (targets->size() == 2)
-                    ph.exit = (*targets)[0] == ph.entry ? (*targets)[1] : (*targets)[0];
-                const float at = node[ph.entry].dist;
-                next = {{ph.exit, at == kInf ? next.front().second : at}};
-            }
-            ph.log_end = int(log.size());
-            if (!next.empty()) sources = next;
-            if (!is_finish) {
-                order[p] = k;
-                done[k] = 1;
-                if (parent_of(k) >= 0) --children_left[parent_of(k)];
-                active = extruder_of(k);
-                printed.add(in.strokes[k]);
-            }
-        }
-
-        float total = kInf;
-        for (const auto& sc : sources) total = std::min(total, sc.second);
-        return total;
-    };
+    const int start_node = n > 0 ? nearest_node(g, start) : -1;
+    const int finish_node = finish && n > 0 ? nearest_node(g, *finish) : -1;
+    LayerSearch search(g, in, params, sc, printed, stats, start_node, finish_node);
     if (fo_in && fo_in->both) {
         // Both orders on the same graph; the cheaper one is kept (the tree order on ties).
-        const float tree_cost = search(nullptr);
-        std::vector<Phase> tree_phases = std::move(phases);
-        std::swap(log, sc.log_alt);
-        std::vector<int> tree_order = order;
-        auto tree_sources = sources;
-        if (search(fo_in) >= tree_cost) {
-            std::swap(log, sc.log_alt);
-            phases = std::move(tree_phases);
-            order = std::move(tree_order);
-            sources = std::move(tree_sources);
+        const float tree_cost = search.run(nullptr);
+        std::vector<Phase> tree_phases = std::move(search.phases);
+        std::swap(sc.log, sc.log_alt);
+        std::vector<int> tree_order = search.order;
+        auto tree_sources = search.sources;
+        if (search.run(fo_in) >= tree_cost) {
+            std::swap(sc.log, sc.log_alt);
+            search.phases = std::move(tree_phases);
+            search.order = std::move(tree_order);
+            search.sources = std::move(tree_sources);
         } else if (stats)
             ++stats->free_order_kept;
     } else
-        search(fo_in);
-
-    // Backtrack from the cheapest end.
-    std::vector<int> entry(phase_count, -1);
-    std::vector<std::vector<int>> chain(phase_count);
-    int cur = -1;
-    if (!sources.empty())
-        cur = std::min_element(sources.begin(), sources.end(), [](auto& a, auto& b) {
-                  return a.second < b.second;
-              })->first;
-    std::vector<int>& pred_of = sc.pred_of;  // one phase's predecessors at a time
-    pred_of.assign(n, -2);
-    for (int k = phase_count - 1; k >= 0 && cur >= 0; --k) {
-        const Phase& ph = phases[k];
-        const bool open_like = ph.exit >= 0;
-        int x = open_like ? ph.entry : cur;
-        if (x < 0) continue;
-        for (int q = ph.log_begin; q < ph.log_end; ++q) pred_of[log[q].first] = log[q].second;
-        entry[k] = x;
-        std::vector<int>& c = chain[k];
-        c.push_back(x);
-        for (int guard = 0; guard < n + 1; ++guard) {
-            int p = pred_of[x];
-            if (p < 0) break;
-            c.push_back(p);
-            x = p;
-        }
-        for (int q = ph.log_begin; q < ph.log_end; ++q) pred_of[log[q].first] = -2;
-        std::reverse(c.begin(), c.end());
-        cur = c.front();
-    }
+        search.run(fo_in);
+    const std::vector<int>& order = search.order;
+    const Chains chains = backtrack(search.phases, sc.log, search.sources, n, sc.pred_of);
+    const std::vector<int>& entry = chains.entry;
+    const std::vector<std::vector<int>>& chain = chains.chain;
 
     // Moves.
     Vec2 carriage = start;
@@ -433,7 +517,7 @@ std::vector<Move> plan_travel(const NavigationInput& in, Vec2 start, const Plann
         carriage = (pr.closed ? pr.points.front() : pr.points.back()) - off[e];
         out.push_back(std::move(pr));
     }
-    if (phase_count > paths) {
+    if (finish_node >= 0) {
         Path travel{carriage};
         const std::vector<int>& c = chain[paths];
         for (size_t v = 1; v + 1 < c.size(); ++v) travel.push_back(g.position(c[v]));
