@@ -143,7 +143,14 @@ TEST(CleanColorSettings, OrderingModeAndColourGrouping) {
     EXPECT_FALSE(p.nav.printed_only);
     EXPECT_TRUE(apply_clean_color_setting(p, "future_penalty", "0.5"));
     EXPECT_EQ(p.nav.future_weight, 0.5);
-    EXPECT_THROW(apply_clean_color_setting(p, "future_penalty", "2"), InputError);
+    try {
+        apply_clean_color_setting(p, "future_penalty", "2");
+        ADD_FAILURE() << "future_penalty=2 accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("expected a number in [0, 1], got '2'"),
+                  std::string::npos)
+            << e.what();
+    }
     EXPECT_TRUE(p.nav.seam_relative);
     EXPECT_TRUE(apply_clean_color_setting(p, "seam_relative", "0"));
     EXPECT_FALSE(p.nav.seam_relative);

@@ -1,5 +1,6 @@
 #include "slicer/cleancolor/clean_color_settings.h"
 
+#include <cstdio>
 #include <cstdlib>
 
 #include "core/error.h"
@@ -67,9 +68,12 @@ namespace {
 double number(const std::string& key, const std::string& v, double lo, double hi) {
     char* end = nullptr;
     double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
-        throw InputError("", "setting '" + key + "': expected a number in [" + std::to_string(lo) +
-                                 ", " + std::to_string(hi) + "], got '" + v + "'");
+    if (v.empty() || *end != '\0' || !(x >= lo && x <= hi)) {
+        char range[64];
+        std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+        throw InputError("", "setting '" + key + "': expected a number in " + range + ", got '" +
+                                 v + "'");
+    }
     return x;
 }
 
