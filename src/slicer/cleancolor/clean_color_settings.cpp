@@ -71,8 +71,8 @@ double number(const std::string& key, const std::string& v, double lo, double hi
     if (v.empty() || *end != '\0' || !(x >= lo && x <= hi)) {
         char range[64];
         std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
-        throw InputError("", "setting '" + key + "': expected a number in " + range + ", got '" +
-                                 v + "'");
+        throw InputError(
+            "", "setting '" + key + "': expected a number in " + range + ", got '" + v + "'");
     }
     return x;
 }
