@@ -39,10 +39,30 @@ struct Candidate {
 struct BoardState {
     Board board;
     HeightFields hf;
-    Occupancy occ;  // only with settle > 0
+    Occupancy occ;  // only with settle or settle_chosen > 0
     Extent used;
     long pixels = 0;
 };
+
+bool needs_occupancy(const DockingParams& params) {
+    return params.settle > 0 || params.settle_chosen > 0;
+}
+
+// Alternating left/down moves of the part at (x, y) into free space, at most `rounds` of them,
+// the first left move skipped with `down_first`; true when the part moved.
+bool settle(const Occupancy& occ, const RasterPart& p, int& x, int& y, int rounds,
+            bool down_first) {
+    bool moved = false;
+    for (int k = 0; k < rounds; ++k) {
+        const int dx = k == 0 && down_first ? 0 : occ.free_left(p, x, y);
+        x -= dx;
+        const int dy = occ.free_down(p, x, y);
+        y -= dy;
+        if (dx == 0 && dy == 0) break;
+        moved = true;
+    }
+    return moved;
+}
 
 // The enclosed area E of 2.2.3.2 for the part at (x, y); `right_gain` / `top_gain` >= 0 when
 // already known (rectangles docked against a window maximum: from prefix sums).
@@ -74,14 +94,7 @@ struct Drop {
     void consider(const RasterPart& p, int o, int x, int y, long right_gain = -1,
                   long top_gain = -1, bool from_right = false) {
         if (x < 0 || y < 0 || x + p.w > s.board.w || y + p.h > s.board.h) return;
-        for (int k = 0; k < prm.settle; ++k) {
-            int dx = k == 0 && from_right ? 0 : s.occ.free_left(p, x, y);
-            x -= dx;
-            int dy = s.occ.free_down(p, x, y);
-            y -= dy;
-            if (dx == 0 && dy == 0) break;
-            right_gain = top_gain = -1;
-        }
+        if (settle(s.occ, p, x, y, prm.settle, from_right)) right_gain = top_gain = -1;
         Candidate c;
         c.orientation = o, c.x = x, c.y = y;
         double bw = std::max(s.used.w, x + p.w);
@@ -208,20 +221,14 @@ BoardState open_board(const Board& board, const DockingParams& params) {
     BoardState s;
     s.board = board;
     s.hf = HeightFields(board.w, board.h);
-    if (params.settle > 0 || params.settle_chosen > 0) s.occ = Occupancy(board.w, board.h);
+    if (needs_occupancy(params)) s.occ = Occupancy(board.w, board.h);
     return s;
 }
 
 void add_to_board(BoardState& s, const RasterPart& p, Candidate& c, const DockingParams& params) {
-    for (int k = 0; k < params.settle_chosen; ++k) {
-        const int dx = s.occ.free_left(p, c.x, c.y);
-        c.x -= dx;
-        const int dy = s.occ.free_down(p, c.x, c.y);
-        c.y -= dy;
-        if (dx == 0 && dy == 0) break;
-    }
+    settle(s.occ, p, c.x, c.y, params.settle_chosen, false);
     add_part(s.hf, p, c.x, c.y);
-    if (params.settle > 0 || params.settle_chosen > 0) s.occ.add(p, c.x, c.y);
+    if (needs_occupancy(params)) s.occ.add(p, c.x, c.y);
     s.used.w = std::max(s.used.w, c.x + p.w);
     s.used.h = std::max(s.used.h, c.y + p.h);
     s.pixels += p.pixels;

@@ -70,19 +70,28 @@ long top_area_gain(const HeightFields& hf, const RasterPart& p, int x, int y) {
     return area_growth(hf.top.data() + x, p.top_far.data(), y, p.w);
 }
 
-long docked_right_area_gain(const std::vector<long>& right_sums, const RasterPart& p, int x,
-                            int y) {
-    long g = p.right_sum;
-    for (const RasterPart::Run& r : p.row_spans)
-        g += long(x) * r.len - (right_sums[y + r.k0 + r.len] - right_sums[y + r.k0]);
+namespace {
+
+// Area gain of a part whose non-empty lines `spans` (starting at line `at`) lie beyond a
+// height-field with prefix sums `sums`, at depth `depth`; `far_sum`: the sum of the part's far
+// profile over those lines.
+long docked_area_gain(const std::vector<long>& sums, const std::vector<RasterPart::Run>& spans,
+                      long far_sum, int depth, int at) {
+    long g = far_sum;
+    for (const RasterPart::Run& r : spans)
+        g += long(depth) * r.len - (sums[at + r.k0 + r.len] - sums[at + r.k0]);
     return g;
 }
 
+}  // namespace
+
+long docked_right_area_gain(const std::vector<long>& right_sums, const RasterPart& p, int x,
+                            int y) {
+    return docked_area_gain(right_sums, p.row_spans, p.right_sum, x, y);
+}
+
 long docked_top_area_gain(const std::vector<long>& top_sums, const RasterPart& p, int x, int y) {
-    long g = p.top_sum;
-    for (const RasterPart::Run& r : p.col_spans)
-        g += long(y) * r.len - (top_sums[x + r.k0 + r.len] - top_sums[x + r.k0]);
-    return g;
+    return docked_area_gain(top_sums, p.col_spans, p.top_sum, y, x);
 }
 
 void add_part(HeightFields& hf, const RasterPart& p, int x, int y) {
