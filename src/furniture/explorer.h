@@ -49,7 +49,9 @@ public:
     // D(X) as cut (joints added for the current X), rasterised; bitmaps are cached by outline,
     // so parts whose cut outline did not change (or comes back) are not rasterised again.
     const std::vector<PartRasters>& rasters(const std::vector<double>& x);
-    // The joints of the design last passed to rasters() (outlines without kerf, drill marks).
+    // The design last passed to rasters(): D(X) and its joints (outlines without kerf, drill
+    // marks).
+    const std::vector<PartGeometry>& geometry() const { return geometry_; }
     const JointedParts& joints() const { return joints_; }
     Layout dock(const std::vector<double>& x);
     Layout slide(const Layout& l, const std::vector<double>& x);

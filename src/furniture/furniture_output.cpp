@@ -98,7 +98,7 @@ FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const 
     // The same parts as cut, rasterised the same way, as MinWastage packed them.
     const std::vector<PartRasters>& rasters = ex.rasters(s.x);
     fp.joints = ex.joints();
-    fp.geometry = model.evaluate(s.x);
+    fp.geometry = ex.geometry();
     std::vector<std::string> names;
     std::vector<Paths> outlines;
     for (size_t i = 0; i < fp.geometry.size(); ++i) {
