@@ -267,14 +267,8 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     }
     // Without visibility the penalty only depends on how many nozzles are over a mismatching
     // colour: counted for the whole grid in one row-major pass (a byte per cell), the edge
-    // costing then reads a small grid instead of filling a lazy float cache at random. The
-    // grid is stored in 8 x 8 tiles of one cache line each: a long edge's samples, one per
-    // row or column, then share lines.
+    // costing then reads a small grid instead of filling a lazy float cache at random.
     const bool dense = !in.ao && ne <= 4;
-    const size_t tiles_w = size_t(w + 7) / 8;
-    auto tiled = [tiles_w](int i, int j) {
-        return ((size_t(j) >> 3) * tiles_w + (size_t(i) >> 3)) * 64 + size_t(j & 7) * 8 + (i & 7);
-    };
     // A count byte: nozzles over a mismatch counted in full (low nibble) and, printed_only, over
     // another colour's bead of this layer (high nibble, future_weight of it here).
     float pen_of_count[256], full[16] = {0};
@@ -284,13 +278,17 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     // Weight of a nozzle over colour image pixel c: 1, future_weight (printed_only, another
     // colour's bead of this layer, the rest added once printed), or 0.
     auto weight_over = [&](unsigned c, unsigned own) {
-        const unsigned here = c & 15u, below = c >> 4;
-        if ((below & ~own) && !(here & own)) return 1.0;  // the layer below, not covered
-        if (here & ~own) return p.printed_only ? p.future_weight : 1.0;
-        return 0.0;
+        switch (over_other(c, own)) {
+            case Over::Below:
+                return 1.0;
+            case Over::Here:
+                return p.printed_only ? p.future_weight : 1.0;
+            default:
+                return 0.0;
+        }
     };
     if (dense) {
-        sc.mismatches.assign(tiles_w * ((size_t(h) + 7) / 8) * 64, 0);
+        sc.mismatches.assign(size_t(w) * h, 0);
         for (int e = 0; e < ne && e < 4; ++e) {
             std::uint8_t bad[256];
             const unsigned own = 1u << e;
@@ -298,20 +296,16 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 const double wt = weight_over(c, own);
                 bad[c] = wt == 1.0 ? 1 : wt > 0 ? 16 : 0;
             }
-            const int si = shift_i[e], cw = colour.frame.width, ch = colour.frame.height;
-            const int i0 = std::max(0, -si), i1 = std::min(w, cw - si);
-            for (int j = 0; j < h; ++j) {
-                const int cj = j + shift_j[e];
-                if (cj < 0 || cj >= ch || i0 >= i1) continue;
-                const std::uint8_t* src = colour.data.data() + size_t(cj) * cw + si;
-                std::uint8_t* dst = sc.mismatches.data() + tiled(0, j);
-                for (int i = i0; i < i1; ++i) dst[(size_t(i) >> 3) * 64 + (i & 7)] += bad[src[i]];
-            }
+            for_each_shifted_row(colour, shift_i[e], shift_j[e], w, h,
+                                 [&](int j, const std::uint8_t* src, int i0, int i1) {
+                                     std::uint8_t* dst = sc.mismatches.data() + size_t(j) * w;
+                                     for (int i = i0; i < i1; ++i) dst[i] += bad[src[i]];
+                                 });
         }
     }
     auto pen_at_ij = [&](int i, int j) {
-        if (dense) return pen_of_count[sc.mismatches[tiled(i, j)]];
         const size_t cell = size_t(j) * w + i;
+        if (dense) return pen_of_count[sc.mismatches[cell]];
         if (sc.pen_stamp[cell] == sc.generation) return sc.pen[cell];
         float sum = 0;
         for (int e = 0; e < ne; ++e) {

@@ -92,8 +92,7 @@ struct NavigationScratch {
     std::vector<SiteXY> near;  // per cell: nearest print/ghost node cell
     std::vector<float> pen;    // per cell: penalty, valid where pen_stamp == generation
     std::vector<std::uint32_t> pen_stamp;
-    std::vector<std::uint8_t>
-        mismatches;  // per cell, 8 x 8 tiles: nozzles over a mismatching colour
+    std::vector<std::uint8_t> mismatches;     // per cell: nozzles over a mismatching colour
     std::vector<std::pair<int, int>> edges;   // the layer's edges as gathered, before the CSR
     std::vector<std::pair<int, int>> groups;  // (site cell, node) of the site-linked nodes
     std::uint32_t generation = 0;

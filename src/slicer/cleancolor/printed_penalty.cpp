@@ -9,20 +9,6 @@
 
 namespace fab::cleancolor {
 
-GridFrame frame_on_lattice(const Bounds2& box, const GridFrame& lattice) {
-    Bounds2 b = box;
-    if (b.empty()) b.add(lattice.center(0, 0));
-    const double res = lattice.pixel;
-    GridFrame f;
-    f.pixel = res;
-    const int i0 = int(std::floor((b.min.x - lattice.origin.x) / res)) - 2;
-    const int j0 = int(std::floor((b.min.y - lattice.origin.y) / res)) - 2;
-    f.origin = {lattice.origin.x + i0 * res, lattice.origin.y + j0 * res};
-    f.width = int(std::ceil((b.max.x - f.origin.x) / res)) + 2;
-    f.height = int(std::ceil((b.max.y - f.origin.y) / res)) + 2;
-    return f;
-}
-
 void bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stroke>& below,
                        const GridFrame& lattice, Bitmap& img) {
     Bounds2 b;
@@ -49,23 +35,15 @@ void bead_colour_image(const std::vector<Stroke>& here, const std::vector<Stroke
 std::vector<std::uint8_t> later_mismatch_bits(const Bitmap& colour, const std::vector<int>& si,
                                               const std::vector<int>& sj, int w, int h) {
     std::vector<std::uint8_t> bits(size_t(w) * h, 0);
-    const int cw = colour.frame.width, ch = colour.frame.height;
     for (int e = 0; e < int(si.size()) && e < 8; ++e) {
         std::uint8_t later[256];
-        const unsigned own = 1u << e;
-        for (unsigned c = 0; c < 256; ++c) {
-            const unsigned here = c & 15u, below = c >> 4;
-            const bool fixed = (below & ~own) && !(here & own);
-            later[c] = (here & ~own) && !fixed ? std::uint8_t(1u << e) : 0;
-        }
-        const int i0 = std::max(0, -si[e]), i1 = std::min(w, cw - si[e]);
-        for (int j = 0; j < h; ++j) {
-            const int cj = j + sj[e];
-            if (cj < 0 || cj >= ch || i0 >= i1) continue;
-            const std::uint8_t* src = colour.data.data() + size_t(cj) * cw + si[e];
-            std::uint8_t* dst = bits.data() + size_t(j) * w;
-            for (int i = i0; i < i1; ++i) dst[i] |= later[src[i]];
-        }
+        for (unsigned c = 0; c < 256; ++c)
+            later[c] = over_other(c, 1u << e) == Over::Here ? std::uint8_t(1u << e) : 0;
+        for_each_shifted_row(colour, si[e], sj[e], w, h,
+                             [&](int j, const std::uint8_t* src, int i0, int i1) {
+                                 std::uint8_t* dst = bits.data() + size_t(j) * w;
+                                 for (int i = i0; i < i1; ++i) dst[i] |= later[src[i]];
+                             });
     }
     return bits;
 }

@@ -29,8 +29,16 @@ void for_each_bead_pixel(const GridFrame& frame, const Stroke& s, F&& f) {
         for_each_pixel_near_segment(frame, s.points[k], s.points[(k + 1) % n], s.width, f);
 }
 
-// The pixels of `lattice` covering b (and two more each side).
-GridFrame frame_on_lattice(const Bounds2& b, const GridFrame& lattice);
+// What a nozzle of colour bit `own` is over at colour image pixel c (bit k: colour k in this
+// slice, bit 4 + k: in the layer below): Below, another colour of the layer below that this
+// slice does not cover with the nozzle's own (a string there stays on top); else Here, another
+// colour of this slice; else None.
+enum class Over : unsigned char { None, Below, Here };
+inline Over over_other(unsigned c, unsigned own) {
+    const unsigned here = c & 15u, below = c >> 4;
+    if ((below & ~own) && !(here & own)) return Over::Below;
+    return here & ~own ? Over::Here : Over::None;
+}
 
 // The slice image (bit c: colour c here, bit 4 + c: colour c in the layer below) drawn from the
 // plastic instead of the regions: the beads of this layer's and the layer below's print paths,

@@ -116,4 +116,22 @@ void for_each_pixel_near_segment(const GridFrame& f, Vec2 a, Vec2 b, double widt
 // Sets to `value` every pixel whose centre lies within width/2 of segment ab.
 void stamp_segment(Bitmap& image, Vec2 a, Vec2 b, double width, std::uint8_t value = 1);
 
+// The pixels of `lattice` covering b (and two more each side).
+GridFrame frame_on_lattice(const Bounds2& b, const GridFrame& lattice);
+
+// An image on the lattice of a w x h grid, seen through a shift of (si, sj) whole pixels (grid
+// cell (i, j) over image pixel (i + si, j + sj)): calls row(j, src, i0, i1) for every row j that
+// overlaps the image, src[i] being the pixel under cell (i, j) for i in [i0, i1).
+template <class F>
+void for_each_shifted_row(const Bitmap& image, int si, int sj, int w, int h, F&& row) {
+    const int cw = image.frame.width, ch = image.frame.height;
+    const int i0 = std::max(0, -si), i1 = std::min(w, cw - si);
+    if (i0 >= i1) return;
+    for (int j = 0; j < h; ++j) {
+        const int cj = j + sj;
+        if (cj < 0 || cj >= ch) continue;
+        row(j, image.data.data() + size_t(cj) * cw + si, i0, i1);
+    }
+}
+
 }  // namespace fab::cleancolor
