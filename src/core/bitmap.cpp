@@ -10,7 +10,6 @@
 
 namespace fab {
 
-
 bool raster_size_ok(double cols, double rows) {
     constexpr double kMaxSide = 1 << 30;
     return cols >= 0 && rows >= 0 && cols < kMaxSide && rows < kMaxSide &&
