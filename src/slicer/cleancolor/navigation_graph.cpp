@@ -108,12 +108,10 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             if (!f.inside(i, j)) return;
             const int before = g.size();
             int n = bl.add(cell_of(i, j), s, NodeKind::Print);
+            // A node of stroke s was made here (bl.add returns its own stroke's node), so a node
+            // not fresh is in stroke_nodes[s] already.
             const bool fresh = n >= before;
-            if (g.stroke_nodes[s].empty() || g.stroke_nodes[s].back() != n) {
-                if (std::find(g.stroke_nodes[s].begin(), g.stroke_nodes[s].end(), n) ==
-                    g.stroke_nodes[s].end())
-                    g.stroke_nodes[s].push_back(n);
-            }
+            if (fresh) g.stroke_nodes[s].push_back(n);
             if (p.seam == SeamMode::Occlusion && in.ao && st.closed && st.role != Role::Rampart)
                 v = in.ao(q);
             g.visibility[n] = fresh ? float(v) : std::min(g.visibility[n], float(v));
@@ -188,7 +186,10 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         return di * di + dj * dj;
     };
     const double min_medial = std::max(2.0, p.nozzle / res);
-    const double r2 = radius_px * radius_px, min_medial2 = min_medial * min_medial;
+    // The squared pixel distances are integers: compared with the thresholds' ceilings (d >= x
+    // exactly when d >= ceil(x)), no conversion per cell.
+    const long r2 = long(std::ceil(radius_px * radius_px)),
+               min_medial2 = long(std::ceil(min_medial * min_medial));
     // Go-around pathways: cells at go_around distance. Medial pathways: both sides of cell
     // edges where the closest sites are far apart.
     // The squared distances of rows j - 1, j, j + 1, each computed once.
@@ -287,25 +288,43 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 return 0.0;
         }
     };
+    // dense: the count byte of a cell also has bit 7 set where some nozzle is over another
+    // colour's bead of this slice (printed_only: a later bit, see below), so that the edge
+    // costing reads one byte per cell; the counts stay below 8 (at most 4 nozzles).
+    constexpr std::uint8_t kLaterBit = 0x80;
     if (dense) {
         sc.mismatches.assign(size_t(w) * h, 0);
+        // The later bits in the same pass (later_mismatch_bits, nozzles up to 4 here).
+        if (p.printed_only) g.later.assign(size_t(w) * h, 0);
         for (int e = 0; e < ne && e < 4; ++e) {
-            std::uint8_t bad[256];
+            std::uint8_t bad[256], later[256];
             const unsigned own = 1u << e;
             for (unsigned c = 0; c < 256; ++c) {
                 const double wt = weight_over(c, own);
                 bad[c] = wt == 1.0 ? 1 : wt > 0 ? 16 : 0;
+                later[c] = over_other(c, own) == Over::Here ? std::uint8_t(own) : 0;
             }
+            const bool with_later = p.printed_only;
             for_each_shifted_row(colour, shift_i[e], shift_j[e], w, h,
                                  [&](int j, const std::uint8_t* src, int i0, int i1) {
                                      std::uint8_t* dst = sc.mismatches.data() + size_t(j) * w;
-                                     for (int i = i0; i < i1; ++i) dst[i] += bad[src[i]];
+                                     if (!with_later) {
+                                         for (int i = i0; i < i1; ++i) dst[i] += bad[src[i]];
+                                         return;
+                                     }
+                                     std::uint8_t* lat = g.later.data() + size_t(j) * w;
+                                     for (int i = i0; i < i1; ++i) {
+                                         const std::uint8_t l = later[src[i]];
+                                         dst[i] = std::uint8_t(dst[i] + bad[src[i]]) |
+                                                  (l ? kLaterBit : 0);
+                                         lat[i] |= l;
+                                     }
                                  });
         }
     }
     auto pen_at_ij = [&](int i, int j) {
         const size_t cell = size_t(j) * w + i;
-        if (dense) return pen_of_count[sc.mismatches[cell]];
+        if (dense) return pen_of_count[sc.mismatches[cell] & ~kLaterBit];
         if (sc.pen_stamp[cell] == sc.generation) return sc.pen[cell];
         float sum = 0;
         for (int e = 0; e < ne; ++e) {
@@ -319,7 +338,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         sc.pen[cell] = sum;
         return sum;
     };
-    if (p.printed_only) g.later = later_mismatch_bits(colour, shift_i, shift_j, w, h);
+    if (p.printed_only && !dense) g.later = later_mismatch_bits(colour, shift_i, shift_j, w, h);
 
     // Edges.
     std::vector<std::pair<int, int>>& edges = sc.edges;  // (from, to), capacity kept per thread
@@ -516,10 +535,19 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         const int ai = g.cell[a] % w, aj = g.cell[a] / w, bi = g.cell[c] % w, bj = g.cell[c] / w;
         float m = 0;
         unsigned later = 0;
-        for_each_edge_cell(ai, aj, bi, bj, [&](int i, int j, int weight) {
-            m += float(weight) * pen_at_ij(i, j);
-            if (!g.later.empty()) later |= g.later[size_t(j) * w + i];
-        });
+        if (dense) {  // one byte per cell; a cell without mismatch adds 0 to m and is skipped
+            const std::uint8_t* code = sc.mismatches.data();
+            for_each_edge_cell(ai, aj, bi, bj, [&](int i, int j, int weight) {
+                const unsigned c = code[size_t(j) * w + i];
+                if (c == 0) return;
+                m += float(weight) * pen_of_count[c & ~unsigned(kLaterBit)];
+                later |= c & kLaterBit;
+            });
+        } else
+            for_each_edge_cell(ai, aj, bi, bj, [&](int i, int j, int weight) {
+                m += float(weight) * pen_at_ij(i, j);
+                if (!g.later.empty()) later |= g.later[size_t(j) * w + i];
+            });
         double len = std::sqrt(double((bi - ai) * (bi - ai) + (bj - aj) * (bj - aj))) * res;
         double z = 0;
         if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];
