@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "slicer/cleancolor/feature_transform.h"
+#include "slicer/cleancolor/pathway_scan.h"
 #include "slicer/cleancolor/printed_penalty.h"
 #include "slicer/cleancolor/raster_util.h"
 
@@ -192,45 +193,53 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                min_medial2 = long(std::ceil(min_medial * min_medial));
     // Go-around pathways: cells at go_around distance. Medial pathways: both sides of cell
     // edges where the closest sites are far apart.
-    // The squared distances of rows j - 1, j, j + 1, each computed once.
-    std::vector<long> row_d[3];
-    for (auto& r : row_d) r.assign(size_t(w), kFar);
-    auto fill_row = [&](int j, std::vector<long>& r) {
-        if (j < 0 || j >= h) return;
-        for (int i = 0; i < w; ++i) r[i] = dist2(i, j);
+    // The squared distances of rows j - 1, j, j + 1, each computed once (a column of
+    // kNoSiteDistance each side; rows outside the grid all kNoSiteDistance).
+    std::vector<std::int32_t> row_d[3];
+    for (auto& r : row_d) r.assign(size_t(w) + 2, kNoSiteDistance);
+    auto fill_row = [&](int j, std::vector<std::int32_t>& r) {
+        if (j < 0 || j >= h)
+            std::fill(r.begin(), r.end(), kNoSiteDistance);
+        else
+            site_distances_row(near.data() + size_t(j) * w, j, w, r.data() + 1);
     };
     fill_row(0, row_d[1]);
     fill_row(1, row_d[2]);
+    const std::int32_t r2_32 = std::int32_t(std::min<long>(r2, kNoSiteDistance)),
+                       m2_32 = std::int32_t(std::min<long>(min_medial2, kNoSiteDistance));
     for (int j = 0; j < h; ++j) {
-        const long* dp = row_d[0].data();  // row j - 1 (valid when j > 0)
-        const long* dc = row_d[1].data();
-        const long* dn = row_d[2].data();  // row j + 1 (valid when j + 1 < h)
-        for (int i = 0; i < w; ++i) {
-            const int c = cell_of(i, j);
-            const long d = dc[i];
-            if (d >= r2 && d < kFar) {
-                bool edge = (i > 0 && dc[i - 1] < r2) || (i + 1 < w && dc[i + 1] < r2) ||
-                            (j > 0 && dp[i] < r2) || (j + 1 < h && dn[i] < r2);
-                if (edge) bl.add(c, -1, NodeKind::GoAround);
-            }
-            if (d < min_medial2 || d >= kFar) continue;
-            for (int dir = 0; dir < 2; ++dir) {
-                int a = i + (dir == 0), bj = j + (dir == 1);
-                if (a >= w || bj >= h) continue;
-                const SiteXY s1 = near[c], s2 = near[cell_of(a, bj)];
-                if (s2.x < 0 || (s1.x == s2.x && s1.y == s2.y)) continue;
-                // Gaps narrower than two nozzle widths get no pathway (nothing travels between
-                // neighbouring perimeters); sites must see the cell at more than ~60° apart.
-                const long d2 = dir == 0 ? dc[a] : dn[i], dm = std::min(d, d2);
-                if (dm < min_medial2) continue;
-                const long sx = s1.x - s2.x, sy = s1.y - s2.y, sep = sx * sx + sy * sy;
-                if (sep > std::max(16L, dm) && !open_end(s1.y * w + s1.x) &&
-                    !open_end(s2.y * w + s2.x)) {
-                    bl.add(c, -1, NodeKind::Medial);
-                    bl.add(cell_of(a, bj), -1, NodeKind::Medial);
+        const std::int32_t* dp = row_d[0].data() + 1;  // row j - 1
+        const std::int32_t* dc = row_d[1].data() + 1;
+        const std::int32_t* dn = row_d[2].data() + 1;  // row j + 1
+        const SiteXY* nrow = near.data() + size_t(j) * w;
+        // (only the cells that can get a node; the same tests, in the same order)
+        for_each_pathway_cell(
+            dp, dc, dn, nrow, j + 1 < h ? nrow + w : nullptr, w, r2_32, m2_32, [&](int i) {
+                const int c = cell_of(i, j);
+                const long d = dc[i] == kNoSiteDistance ? kFar : dc[i];
+                if (d >= r2 && d < kFar) {
+                    bool edge = (i > 0 && dc[i - 1] < r2) || (i + 1 < w && dc[i + 1] < r2) ||
+                                (j > 0 && dp[i] < r2) || (j + 1 < h && dn[i] < r2);
+                    if (edge) bl.add(c, -1, NodeKind::GoAround);
                 }
-            }
-        }
+                if (d < min_medial2 || d >= kFar) return;
+                for (int dir = 0; dir < 2; ++dir) {
+                    int a = i + (dir == 0), bj = j + (dir == 1);
+                    if (a >= w || bj >= h) continue;
+                    const SiteXY s1 = near[c], s2 = near[cell_of(a, bj)];
+                    if (s2.x < 0 || (s1.x == s2.x && s1.y == s2.y)) continue;
+                    // Gaps narrower than two nozzle widths get no pathway (nothing travels between
+                    // neighbouring perimeters); sites must see the cell at more than ~60° apart.
+                    const long d2 = dir == 0 ? dc[a] : dn[i], dm = std::min(d, d2);
+                    if (dm < min_medial2) continue;
+                    const long sx = s1.x - s2.x, sy = s1.y - s2.y, sep = sx * sx + sy * sy;
+                    if (sep > std::max(16L, dm) && !open_end(s1.y * w + s1.x) &&
+                        !open_end(s2.y * w + s2.x)) {
+                        bl.add(c, -1, NodeKind::Medial);
+                        bl.add(cell_of(a, bj), -1, NodeKind::Medial);
+                    }
+                }
+            });
         std::swap(row_d[0], row_d[1]);
         std::swap(row_d[1], row_d[2]);
         fill_row(j + 2, row_d[2]);
