@@ -76,6 +76,40 @@ void for_each_edge_cell(int ai, int aj, int bi, int bj, F&& fn) {
     }
 }
 
+// The x extent [xl, xh] of the points of row y within r of segment ab (false: none). Exact up to
+// rounding (of the order of 1e-15 of the coordinates).
+inline bool capsule_row(Vec2 a, Vec2 b, double r, double y, double& xl, double& xh) {
+    xl = 1e300, xh = -1e300;
+    for (Vec2 p : {a, b}) {  // the discs at the ends
+        const double dy = y - p.y, q = r * r - dy * dy;
+        if (q < 0) continue;
+        const double half = std::sqrt(q);
+        xl = std::min(xl, p.x - half), xh = std::max(xh, p.x + half);
+    }
+    // The band: |ab.x k - ab.y u| <= r |ab| and 0 <= ab.x u + ab.y k <= |ab|^2 (u = x - a.x,
+    // k = y - a.y).
+    const Vec2 ab = b - a;
+    const double len2 = dot(ab, ab), k = y - a.y;
+    if (len2 > 0) {
+        double lo = -1e300, hi = 1e300;
+        const double reach = r * std::sqrt(len2);
+        if (ab.y != 0) {
+            double u1 = (ab.x * k - reach) / ab.y, u2 = (ab.x * k + reach) / ab.y;
+            if (u1 > u2) std::swap(u1, u2);
+            lo = std::max(lo, u1), hi = std::min(hi, u2);
+        } else if (std::abs(ab.x * k) > reach)
+            lo = 1, hi = 0;
+        if (ab.x != 0) {
+            double u1 = -ab.y * k / ab.x, u2 = (len2 - ab.y * k) / ab.x;
+            if (u1 > u2) std::swap(u1, u2);
+            lo = std::max(lo, u1), hi = std::min(hi, u2);
+        } else if (ab.y * k < 0 || ab.y * k > len2)
+            lo = 1, hi = 0;
+        if (lo <= hi) xl = std::min(xl, a.x + lo), xh = std::max(xh, a.x + hi);
+    }
+    return xl <= xh;
+}
+
 // Calls f(i, j) for every pixel of `f` whose centre lies within width/2 of segment ab.
 template <class F>
 void for_each_pixel_near_segment(const GridFrame& f, Vec2 a, Vec2 b, double width, F&& fn) {
@@ -104,7 +138,21 @@ void for_each_pixel_near_segment(const GridFrame& f, Vec2 a, Vec2 b, double widt
             lo = std::max(lo, f.col(x1) - 1);
             hi = std::min(hi, f.col(x2) + 1);
         }
+        // The pixels surely within r (inside the cross-section of the capsule of radius
+        // r (1 - 1e-6), one pixel in from its ends: the test's rounding is far smaller than the
+        // margin) are passed without the test; the same pixels, in the same order.
+        int in_lo = hi + 1, in_hi = hi;
+        double xl, xh;
+        if (capsule_row(a, b, r * (1 - 1e-6), f.center(0, j).y, xl, xh)) {
+            const double ul = std::ceil((xl - f.origin.x) / f.pixel - 0.5),
+                         uh = std::floor((xh - f.origin.x) / f.pixel - 0.5);
+            if (ul > -1e9 && uh < 1e9) in_lo = int(ul) + 1, in_hi = int(uh) - 1;
+        }
         for (int i = lo; i <= hi; ++i) {
+            if (i >= in_lo && i <= in_hi) {
+                fn(i, j);
+                continue;
+            }
             Vec2 c = f.center(i, j);
             double t = len2 > 0 ? std::clamp(dot(c - a, ab) / len2, 0.0, 1.0) : 0.0;
             Vec2 d = c - (a + ab * t);

@@ -1,14 +1,18 @@
-// The nearest-site transform (feature_transform.h) computes a row's candidates four cells at a
-// time and carries sites along the row: it must give exactly the sites of the cell-by-cell
-// 8SSEDT passes, ties included (the navigation graph is built on them).
+// The raster shortcuts of the navigation graph give exactly what the plain cell-by-cell code
+// gives: the nearest-site transform (feature_transform.h: a row's candidates four cells at a
+// time, sites carried along the row) the sites of the 8SSEDT passes, ties included; the pathway
+// scan (pathway_scan.h) every cell that can get a node; the bead pixels (raster_util.h, inner
+// pixels without a test) the pixels within half the width.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "slicer/cleancolor/feature_transform.h"
 #include "slicer/cleancolor/pathway_scan.h"
+#include "slicer/cleancolor/raster_util.h"
 
 using namespace fab::cleancolor;
 
@@ -149,4 +153,51 @@ TEST(CleanColorRaster, PathwayScanVisitsEveryCellThatCanGetANode) {
     }
     EXPECT_GT(wanted, 300);        // both kinds of pathway occur on this grid
     EXPECT_LT(passed, w * h / 4);  // and the quick test leaves most cells out
+}
+
+// Random segments, many with ends on pixel centres and edges (where rounding decides), through
+// for_each_pixel_near_segment against the test of every pixel of the grid.
+TEST(CleanColorRaster, BeadPixelsAreExactlyThoseWithinHalfTheWidth) {
+    fab::GridFrame f;
+    f.origin = {-0.5, -0.75};
+    f.pixel = 0.05;
+    f.width = 160;
+    f.height = 120;
+    unsigned x = 99;
+    auto uniform = [&] { return (x = x * 1103515245u + 12345u, (x >> 8) % 100000) / 100000.0; };
+    auto coordinate = [&](double lo, double span) {
+        const double v = lo + span * uniform();
+        const int kind = int(uniform() * 3);  // free, on a pixel centre, on a pixel edge
+        if (kind == 0) return v;
+        const double k = std::round((v - lo) / f.pixel);
+        return lo + k * f.pixel + (kind == 1 ? f.pixel / 2 : 0);
+    };
+    long set_pixels = 0;
+    for (int n = 0; n < 300; ++n) {
+        const fab::Vec2 a{coordinate(f.origin.x, 8), coordinate(f.origin.y, 6)};
+        fab::Vec2 b{coordinate(f.origin.x, 8), coordinate(f.origin.y, 6)};
+        if (n % 10 == 0) b = a;      // a dot
+        if (n % 10 == 1) b.y = a.y;  // horizontal
+        if (n % 10 == 2) b.x = a.x;  // vertical
+        const double width = n % 3 == 0 ? 0.45 : n % 3 == 1 ? 0.4 : 0.1 + 2 * uniform();
+        std::vector<char> hit(std::size_t(f.width) * f.height, 0);
+        int last = -1;
+        fab::cleancolor::for_each_pixel_near_segment(f, a, b, width, [&](int i, int j) {
+            EXPECT_GT(j * f.width + i, last);  // row by row, left to right, once each
+            last = j * f.width + i;
+            hit[std::size_t(j) * f.width + i] = 1;
+        });
+        const fab::Vec2 ab = b - a;
+        const double len2 = dot(ab, ab), r2 = width * width / 4;
+        for (int j = 0; j < f.height; ++j)
+            for (int i = 0; i < f.width; ++i) {
+                const fab::Vec2 c = f.center(i, j);
+                const double t = len2 > 0 ? std::clamp(dot(c - a, ab) / len2, 0.0, 1.0) : 0;
+                const fab::Vec2 d = c - (a + ab * t);
+                ASSERT_EQ(hit[std::size_t(j) * f.width + i], dot(d, d) <= r2 ? 1 : 0)
+                    << "segment " << n << " pixel " << i << "," << j;
+                set_pixels += hit[std::size_t(j) * f.width + i];
+            }
+    }
+    EXPECT_GT(set_pixels, 100000);
 }
