@@ -496,7 +496,12 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     }
     std::sort(groups.begin(), groups.end());
     std::vector<int> grp;
-    std::vector<std::pair<double, int>> by_angle;
+    struct Around {
+        double angle;
+        int node;
+        Vec2 dir;  // unit vector from the site
+    };
+    std::vector<Around> by_angle;
     for (size_t g0 = 0, g1 = 0; g0 < groups.size(); g0 = g1) {
         const int s = groups[g0].first;
         grp.clear();
@@ -508,23 +513,23 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             Vec2 v(g.cell[n] % w - si, g.cell[n] / w - sj);
             return v / std::max(1e-9, norm(v));
         };
-        // Sorted by angle around the site, each angle computed once (same comparisons).
+        // Sorted by angle around the site, each angle and direction computed once (the same
+        // comparisons, so the same order).
         by_angle.clear();
         for (int n : grp) {
             const Vec2 u = dir(n);
-            by_angle.push_back({std::atan2(u.y, u.x), n});
+            by_angle.push_back({std::atan2(u.y, u.x), n, u});
         }
         std::sort(by_angle.begin(), by_angle.end(),
-                  [](const auto& a, const auto& c) { return a.first < c.first; });
-        for (size_t x = 0; x < grp.size(); ++x) grp[x] = by_angle[x].second;
+                  [](const Around& a, const Around& c) { return a.angle < c.angle; });
         const int k = int(grp.size()), reach = std::min(k - 1, 6);
         for (int x = 0; x < k; ++x)
             for (int y = 1; y <= reach; ++y) {
-                int a = grp[x], c = grp[(x + y) % k];
-                if (a == c || (k <= reach + 1 && (x + y) >= k)) continue;
-                if (dot(dir(a), dir(c)) > 0.5) {
-                    edges.push_back({a, c});
-                    edges.push_back({c, a});
+                const Around &a = by_angle[x], &c = by_angle[(x + y) % k];
+                if (a.node == c.node || (k <= reach + 1 && (x + y) >= k)) continue;
+                if (dot(a.dir, c.dir) > 0.5) {
+                    edges.push_back({a.node, c.node});
+                    edges.push_back({c.node, a.node});
                 }
             }
     }
