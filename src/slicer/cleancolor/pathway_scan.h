@@ -4,6 +4,7 @@
 // get a pathway node at all (most cells of the grid cannot: far from the print's ring distance
 // and with the same nearest site as their right and upper neighbours).
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -28,7 +29,7 @@ inline void site_distances_row(const SiteXY* row, int j, int w, std::int32_t* ou
 // Calls f(i), in increasing i, for every cell i of row j that may get a pathway node: a cell
 // at distance d with d >= r2 and a 4-neighbour nearer than r2 (go-around), or a right or upper
 // neighbour q at distance dq with d and dq >= m2 and a nearest site farther than
-// max(16, min(d, dq)) squared pixels from the cell's (medial); with a few others, f decides.
+// max(16, min(d, dq)) squared pixels from the cell's (medial); f decides the rest.
 // dp, dc, dn: squared distances of rows j - 1, j, j + 1 (kNoSiteDistance where there is no
 // row), each readable at -1 and w (kNoSiteDistance there); row, up: nearest sites of rows j and
 // j + 1 (up null on the last row).
@@ -73,10 +74,22 @@ void for_each_pathway_cell(const std::int32_t* dp, const std::int32_t* dc, const
         for (int k = 0; k < 4; ++k)
             if (mask >> k & 1) f(i + k);
     }
-#else
-    (void)dp, (void)dc, (void)dn, (void)row, (void)up, (void)r2, (void)m2;
 #endif
-    for (; i < w; ++i) f(i);
+    // The same tests one cell at a time (the row's last cells; every cell without SSE2).
+    auto medial_to = [&](std::int32_t d, SiteXY s, SiteXY q, std::int32_t dq) {
+        if (dq == kNoSiteDistance) return false;
+        const std::int32_t dm = std::min(d, dq), sx = s.x - q.x, sy = s.y - q.y;
+        return dm >= m2 && sx * sx + sy * sy > std::max<std::int32_t>(16, dm);
+    };
+    for (; i < w; ++i) {
+        const std::int32_t d = dc[i];
+        if (d == kNoSiteDistance) continue;
+        const bool go = d >= r2 && (dc[i - 1] < r2 || dc[i + 1] < r2 || dp[i] < r2 || dn[i] < r2);
+        const bool medial =
+            d >= m2 && ((i + 1 < w && medial_to(d, row[i], row[i + 1], dc[i + 1])) ||
+                        (up && medial_to(d, row[i], up[i], dn[i])));
+        if (go || medial) f(i);
+    }
 }
 
 }  // namespace fab::cleancolor
