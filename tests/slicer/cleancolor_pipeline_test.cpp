@@ -138,6 +138,10 @@ TEST(CleanColorSettings, OrderingModeAndColourGrouping) {
     EXPECT_THROW(apply_clean_color_setting(p, "cc_ordering", "random"), InputError);
     EXPECT_TRUE(apply_clean_color_setting(p, "open_link_radius", "0"));
     EXPECT_EQ(p.nav.open_link_radius, 0);
+    EXPECT_EQ(p.nav.loop_link_radius, 30);
+    EXPECT_TRUE(apply_clean_color_setting(p, "loop_link_radius", "0"));
+    EXPECT_EQ(p.nav.loop_link_radius, 0);
+    EXPECT_THROW(apply_clean_color_setting(p, "loop_link_radius", "-1"), InputError);
     EXPECT_TRUE(p.nav.printed_only);
     EXPECT_TRUE(apply_clean_color_setting(p, "printed_penalty", "0"));
     EXPECT_FALSE(p.nav.printed_only);

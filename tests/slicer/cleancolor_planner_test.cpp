@@ -100,6 +100,36 @@ TEST(CleanColorPlanner, TravelGoesAroundADifferentColour) {
     EXPECT_GT(s.ooze_travel_mm, 9.0);  // the whole 10 mm of the middle square, minus its border
 }
 
+// An infill line in the middle of a 20 mm square loop, printed before the loop: no pathway
+// reaches it (pathways ring the loops and the line's ends, medial ones never join open ends),
+// so without the straight links from its ends to the loop the planner falls back to straight
+// jumps, and with them the whole layer is routed through the graph.
+TEST(CleanColorPlanner, InfillEndsFarFromEveryPathwayLinkStraightToTheLoop) {
+    NavigationInput in;
+    in.offsets = {{0, 0}};
+    in.regions = {{rectangle({0, 0}, {20, 20})}};
+    Stroke line;
+    line.closed = false;
+    line.extruder = 0;
+    line.role = Role::Infill;
+    line.points = {{8, 10}, {12, 10}};
+    in.strokes = {line, ring({0, 0}, {20, 20}, 0)};
+    PlannerParams params;
+    params.refill = false;
+    params.nav.loop_link_radius = 0;
+    PlannerStats unlinked;
+    plan_travel(in, {-5, 10}, params, nullptr, &unlinked);
+    EXPECT_EQ(unlinked.fallbacks, 2);
+    params.nav.loop_link_radius = 30;
+    PlannerStats linked;
+    const std::vector<Move> moves = plan_travel(in, {-5, 10}, params, nullptr, &linked);
+    EXPECT_EQ(linked.fallbacks, 0);
+    // The loop is entered on the side nearest to the line's last end (12, 10): x = 20.
+    const Move& loop = moves.back();
+    ASSERT_TRUE(loop.closed);
+    EXPECT_NEAR(loop.points.front().x, 20, 0.1);
+}
+
 // Six colour-0 squares in a row, 12 mm apart, sizes decreasing in the order 0, 36, 12, 48, 24,
 // 60 mm (x of their left side), each with a smaller square inside; nozzle 1 sits 18 mm to the
 // right. The tree order (1.4.3, children by decreasing length) zigzags along the row, so the

@@ -37,6 +37,7 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"seam_relative", "1",
          "a seam costs what it adds over the loop's least visible point (any point of a round "
          "loop is free); 0: its visibility"},
+        {"loop_link_radius", "30", "mm: infill ends link straight to loops this close"},
         {"open_link_radius", "5",
          "mm: infill ends link straight to other infills' ends this close"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
@@ -126,6 +127,8 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.nav.future_weight = number(k, v, 0, 1);
     else if (k == "seam_relative")
         p.nav.seam_relative = flag(k, v);
+    else if (k == "loop_link_radius")
+        p.nav.loop_link_radius = number(k, v, 0, 1000);
     else if (k == "open_link_radius")
         p.nav.open_link_radius = number(k, v, 0, 50);
     else if (k == "go_around")

@@ -466,6 +466,33 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 }
         }
     }
+    // Open-path ends link straight to the closest node (one in every millimetre) of each loop
+    // within loop_link_radius: the pathways only ring the loops, so from an infill end the way
+    // to a loop across the infill went round them, and the straight crossing is often cheaper.
+    if (p.loop_link_radius > 0) {
+        const double rr = p.loop_link_radius * p.loop_link_radius;
+        for (int s = 0; s < int(in.strokes.size()); ++s) {
+            if (in.strokes[s].closed || in.strokes[s].role == Role::Rampart) continue;
+            for (int n : g.stroke_nodes[s]) {
+                const Vec2 q = g.position(n);
+                for (int t = 0; t < int(in.strokes.size()); ++t) {
+                    const std::vector<int>& loop = g.stroke_nodes[t];
+                    if (!in.strokes[t].closed || in.strokes[t].role == Role::Rampart) continue;
+                    int best = -1;
+                    double best_d = rr;
+                    for (size_t k = 0; k < loop.size(); k += size_t(rung_every)) {
+                        const Vec2 v = g.position(loop[k]) - q;
+                        const double d = v.x * v.x + v.y * v.y;
+                        if (d < best_d) best_d = d, best = loop[k];
+                    }
+                    if (best >= 0) {
+                        edges.push_back({n, best});
+                        edges.push_back({best, n});
+                    }
+                }
+            }
+        }
+    }
     std::sort(groups.begin(), groups.end());
     std::vector<int> grp;
     std::vector<std::pair<double, int>> by_angle;

@@ -40,6 +40,7 @@ struct NavigationParams {
     bool discount_penalty = true;    // the discount applies to the ooze penalty too (thesis)
     double fixed_link_radius = 3.0;  // mm: rampart wall starts link to pathways this close
     double open_link_radius = 5.0;   // mm: open-path ends link straight to others this close
+    double loop_link_radius = 30;    // mm: open-path ends link straight to loops this close
     // The ooze penalty counts plastic, not regions: another colour's beads of this layer printed
     // so far (PrintedPenalty, added during the search) and of the layer below where this layer
     // has no bead of the nozzle's own colour; false: the colours' regions (the thesis).
