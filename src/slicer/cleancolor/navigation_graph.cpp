@@ -466,9 +466,11 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 }
         }
     }
-    // Open-path ends link straight to the closest node (one in every millimetre) of each loop
-    // within loop_link_radius: the pathways only ring the loops, so from an infill end the way
-    // to a loop across the infill went round them, and the straight crossing is often cheaper.
+    // Open-path ends link straight to each loop within loop_link_radius: to its closest node
+    // (one in every millimetre) in each 45° sector around the end, up to twice as far as the
+    // closest. The pathways only ring the loops, so from an infill end the way to a loop across
+    // the infill went round them; a straight crossing is often cheaper, and the sectors give the
+    // search a choice of where to cross (heart@18: the crossing out of the part 3.7 -> 2.3 mm).
     if (p.loop_link_radius > 0) {
         const double rr = p.loop_link_radius * p.loop_link_radius;
         for (int s = 0; s < int(in.strokes.size()); ++s) {
@@ -478,17 +480,22 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 for (int t = 0; t < int(in.strokes.size()); ++t) {
                     const std::vector<int>& loop = g.stroke_nodes[t];
                     if (!in.strokes[t].closed || in.strokes[t].role == Role::Rampart) continue;
-                    int best = -1;
-                    double best_d = rr;
+                    int best[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+                    double best_d[8] = {rr, rr, rr, rr, rr, rr, rr, rr};
+                    double dmin = rr;
                     for (size_t k = 0; k < loop.size(); k += size_t(rung_every)) {
                         const Vec2 v = g.position(loop[k]) - q;
                         const double d = v.x * v.x + v.y * v.y;
-                        if (d < best_d) best_d = d, best = loop[k];
+                        const int sec =
+                            int(std::floor((std::atan2(v.y, v.x) + kPi) / (kPi / 4))) & 7;
+                        dmin = std::min(dmin, d);
+                        if (d < best_d[sec]) best_d[sec] = d, best[sec] = loop[k];
                     }
-                    if (best >= 0) {
-                        edges.push_back({n, best});
-                        edges.push_back({best, n});
-                    }
+                    for (int sec = 0; sec < 8; ++sec)
+                        if (best[sec] >= 0 && best_d[sec] <= 4 * dmin) {
+                            edges.push_back({n, best[sec]});
+                            edges.push_back({best[sec], n});
+                        }
                 }
             }
         }
