@@ -36,8 +36,8 @@ struct CleanColorParams {
         return group_extruders > 0 || (group_extruders < 0 && order_mode != OrderMode::Nearest);
     }
     InclusionParams inclusion;
-    bool planner = false;             // navigation graph travels; off: straight travels
-    NavigationParams nav;             // nav.seam: hidden (curvature) / occlusion (AO) / nearest
+    bool planner = false;       // navigation graph travels; off: straight travels
+    NavigationParams nav;       // nav.seam: hidden (curvature) / occlusion (AO) / nearest
     double entry_slack_mm = 5;        // PlannerParams::entry_slack_mm
     double last_entry_slack_mm = 10;  // PlannerParams::last_entry_slack_mm
     bool refill = false;
