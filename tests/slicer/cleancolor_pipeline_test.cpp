@@ -142,9 +142,6 @@ TEST(CleanColorSettings, OrderingModeAndColourGrouping) {
     EXPECT_TRUE(apply_clean_color_setting(p, "loop_link_radius", "0"));
     EXPECT_EQ(p.nav.loop_link_radius, 0);
     EXPECT_THROW(apply_clean_color_setting(p, "loop_link_radius", "-1"), InputError);
-    EXPECT_EQ(p.last_entry_slack_mm, 10);
-    EXPECT_TRUE(apply_clean_color_setting(p, "last_entry_slack", "5"));
-    EXPECT_EQ(p.last_entry_slack_mm, 5);
     EXPECT_TRUE(p.nav.printed_only);
     EXPECT_TRUE(apply_clean_color_setting(p, "printed_penalty", "0"));
     EXPECT_FALSE(p.nav.printed_only);

@@ -195,7 +195,6 @@ void plan_layer(slicer::Layer& layer, int index, const std::vector<Stroke>& ramp
     PlannerParams pp;
     pp.nav = p.nav;
     pp.entry_slack_mm = p.entry_slack_mm;
-    pp.last_entry_slack_mm = p.last_entry_slack_mm;
     pp.refill = p.refill && ramp;
     pp.refill_params = p.refill_params;
     pp.refill_params.layer_height = layer.height;

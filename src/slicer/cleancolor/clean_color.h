@@ -38,8 +38,7 @@ struct CleanColorParams {
     InclusionParams inclusion;
     bool planner = false;       // navigation graph travels; off: straight travels
     NavigationParams nav;       // nav.seam: hidden (curvature) / occlusion (AO) / nearest
-    double entry_slack_mm = 5;        // PlannerParams::entry_slack_mm
-    double last_entry_slack_mm = 10;  // PlannerParams::last_entry_slack_mm
+    double entry_slack_mm = 5;  // PlannerParams::entry_slack_mm
     bool refill = false;
     RefillParams refill_params;
     VisibilityParams visibility;

@@ -45,7 +45,6 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
         {"entry_slack", "5",
          "mm: a cyclic path's other entries are tried up to this much travel beyond the cheapest"},
-        {"last_entry_slack", "10", "mm: entry_slack of the loops printed after every open path"},
         {"travel_weight", "1", "Wd: cost of 1 mm of travel"},
         {"mismatch_penalty", "20",
          "Mi: cost of 1 mm of a nozzle over another colour (x visibility)"},
@@ -138,8 +137,6 @@ bool apply_clean_color_setting(CleanColorParams& p, const std::string& k, const 
         p.refill_params.max_width = number(k, v, 0.1, 20);
     else if (k == "entry_slack")
         p.entry_slack_mm = number(k, v, 0, 1000);
-    else if (k == "last_entry_slack")
-        p.last_entry_slack_mm = number(k, v, 0, 1000);
     else if (k == "travel_weight")
         p.nav.wd = number(k, v, 0, 1000);
     else if (k == "mismatch_penalty")

@@ -170,8 +170,6 @@ class LayerSearch {
         for (int k = 0; k < paths_; ++k)
             if (parent_of(k) >= 0) ++children_left_[parent_of(k)];
         std::fill(done_.begin(), done_.end(), 0);
-        open_left_ = 0;
-        for (int k = 0; k < paths_; ++k) open_left_ += !goal_of(k).cyclic;
         for (auto& nd : node_) nd.settled_at = -1;
         active_ = -1;
         printed_.clear();
@@ -268,9 +266,7 @@ class LayerSearch {
             // (the finish phase too: it used to settle the whole graph)
             if ((goal.stroke >= 0 || goal.finish) && is_target(goal, x)) {
                 if (remaining == goal.targets->size())
-                    bound = d + float((open_left_ > 0 ? params_.entry_slack_mm
-                                                      : params_.last_entry_slack_mm) *
-                                      params_.nav.wd);
+                    bound = d + float(params_.entry_slack_mm * params_.nav.wd);
                 --remaining;
                 if (!goal.cyclic) {
                     ph.entry = x;
@@ -342,7 +338,6 @@ class LayerSearch {
             const int k = goal.stroke;
             order[p] = k;
             done_[k] = 1;
-            open_left_ -= !goal.cyclic;
             if (parent_of(k) >= 0) --children_left_[parent_of(k)];
             active_ = extruder_of(k);
             printed_.add(in_.strokes[k]);
@@ -365,8 +360,7 @@ class LayerSearch {
     const FreeOrder* fo_ = nullptr;  // the order being searched (null: the given one)
     std::vector<int> children_left_;
     std::vector<char> done_, candidate_;
-    int active_ = -1;    // extruder of the last stroke printed
-    int open_left_ = 0;  // strokes not printed yet that are not cyclic
+    int active_ = -1;  // extruder of the last stroke printed
 };
 
 // The first node at the least distance() from q.

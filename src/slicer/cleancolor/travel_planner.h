@@ -25,10 +25,6 @@ struct PlannerParams {
     // and the search stays local. (5: with seam_relative a round loop's entries all cost the
     // same, and 20 settled 1.9x the nodes for 1 % less ooze on heart@33.)
     double entry_slack_mm = 5;
-    // The same for the loops printed once no open path is left (the layer's outer perimeters,
-    // whose entry also decides the travel out to the next layer): there a costlier entry pays
-    // off more often (heart@18: 10 mm instead of 5 leaves 14.5 -> 12.0 mm of ooze per layer).
-    double last_entry_slack_mm = 10;
 };
 
 // A free print order (cc_ordering=nearest, thesis 1.5.2 "the ordering could be improved"):
