@@ -8,6 +8,7 @@
 #include "slicer/cleancolor/pathway_scan.h"
 #include "slicer/cleancolor/printed_penalty.h"
 #include "slicer/cleancolor/raster_util.h"
+#include "slicer/cleancolor/straight_links.h"
 
 namespace fab::cleancolor {
 
@@ -460,74 +461,10 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             if (k % rung_every == 0 || g.visibility[nodes[k]] < 0.5f)
                 link_around(nodes[k], g.visibility[nodes[k]] < 0.5f);
     }
-    // Open-path ends link straight to the ends of other open paths close by (the four nearest
-    // within open_link_radius): nested perimeters and their ghosts leave no pathway between
-    // two infills a few millimetres apart (e.g. a core and the part around it), and the way
-    // round them costs far more than the straight crossing.
-    if (p.open_link_radius > 0) {
-        std::vector<int> ends;
-        for (int s = 0; s < int(in.strokes.size()); ++s)
-            if (!in.strokes[s].closed && in.strokes[s].role != Role::Rampart)
-                ends.insert(ends.end(), g.stroke_nodes[s].begin(), g.stroke_nodes[s].end());
-        std::sort(ends.begin(), ends.end(), [&](int a, int c) { return g.cell[a] < g.cell[c]; });
-        const long r_px = long(std::ceil(p.open_link_radius / res)), rr = r_px * r_px;
-        for (int n : ends) {
-            const long ni = g.cell[n] % w, nj = g.cell[n] / w;
-            std::pair<long, int> best[4];
-            for (auto& b4 : best) b4 = {rr + 1, -1};
-            // ends are sorted by row: scan the rows within the radius only
-            auto lo = std::lower_bound(ends.begin(), ends.end(), int(std::max(0L, nj - r_px) * w),
-                                       [&](int a, int cell) { return g.cell[a] < cell; });
-            for (auto it = lo; it != ends.end() && g.cell[*it] / w <= nj + r_px; ++it) {
-                const int m = *it;
-                if (g.stroke[m] == g.stroke[n]) continue;
-                const long di = g.cell[m] % w - ni, dj = g.cell[m] / w - nj;
-                std::pair<long, int> cand{di * di + dj * dj, m};
-                if (cand.first > rr) continue;
-                for (auto& b4 : best)  // insertion into the sorted four
-                    if (cand < b4) std::swap(b4, cand);
-            }
-            for (const auto& b4 : best)
-                if (b4.second >= 0) {
-                    edges.push_back({n, b4.second});
-                    edges.push_back({b4.second, n});
-                }
-        }
-    }
-    // Open-path ends link straight to each loop within loop_link_radius: to its closest node
-    // (one in every millimetre) in each 45° sector around the end, up to twice as far as the
-    // closest. The pathways only ring the loops, so from an infill end the way to a loop across
-    // the infill went round them; a straight crossing is often cheaper, and the sectors give the
-    // search a choice of where to cross (heart@18: the crossing out of the part 3.7 -> 2.3 mm).
-    if (p.loop_link_radius > 0) {
-        const double rr = p.loop_link_radius * p.loop_link_radius;
-        for (int s = 0; s < int(in.strokes.size()); ++s) {
-            if (in.strokes[s].closed || in.strokes[s].role == Role::Rampart) continue;
-            for (int n : g.stroke_nodes[s]) {
-                const Vec2 q = g.position(n);
-                for (int t = 0; t < int(in.strokes.size()); ++t) {
-                    const std::vector<int>& loop = g.stroke_nodes[t];
-                    if (!in.strokes[t].closed || in.strokes[t].role == Role::Rampart) continue;
-                    int best[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
-                    double best_d[8] = {rr, rr, rr, rr, rr, rr, rr, rr};
-                    double dmin = rr;
-                    for (size_t k = 0; k < loop.size(); k += size_t(rung_every)) {
-                        const Vec2 v = g.position(loop[k]) - q;
-                        const double d = v.x * v.x + v.y * v.y;
-                        const int sec =
-                            int(std::floor((std::atan2(v.y, v.x) + kPi) / (kPi / 4))) & 7;
-                        dmin = std::min(dmin, d);
-                        if (d < best_d[sec]) best_d[sec] = d, best[sec] = loop[k];
-                    }
-                    for (int sec = 0; sec < 8; ++sec)
-                        if (best[sec] >= 0 && best_d[sec] <= 4 * dmin) {
-                            edges.push_back({n, best[sec]});
-                            edges.push_back({best[sec], n});
-                        }
-                }
-            }
-        }
-    }
+    // Straight edges the pathways miss (straight_links.h).
+    if (p.open_link_radius > 0) link_open_ends(g, in, p.open_link_radius, edges);
+    if (p.loop_link_radius > 0)
+        link_open_ends_to_loops(g, in, p.loop_link_radius, rung_every, edges);
     std::sort(groups.begin(), groups.end());
     std::vector<int> grp;
     struct Around {
