@@ -56,12 +56,19 @@ void link_open_ends_to_loops(const NavigationGraph& g, const NavigationInput& in
                              int sample_every, std::vector<std::pair<int, int>>& edges) {
     const double rr = radius * radius;
     const size_t step = size_t(std::max(1, sample_every));
+    std::vector<Bounds2> box(in.strokes.size());  // per loop, of its nodes: far loops are skipped
+    for (int t = 0; t < int(in.strokes.size()); ++t)
+        if (is_loop(in.strokes[t]))
+            for (int m : g.stroke_nodes[t]) box[t].add(g.position(m));
     for (int s = 0; s < int(in.strokes.size()); ++s) {
         if (!is_open(in.strokes[s])) continue;
         for (int n : g.stroke_nodes[s]) {
             const Vec2 q = g.position(n);
             for (int t = 0; t < int(in.strokes.size()); ++t) {
-                if (!is_loop(in.strokes[t])) continue;
+                if (!is_loop(in.strokes[t]) || box[t].empty()) continue;
+                const double bx = std::max({box[t].min.x - q.x, 0.0, q.x - box[t].max.x}),
+                             by = std::max({box[t].min.y - q.y, 0.0, q.y - box[t].max.y});
+                if (bx * bx + by * by >= rr) continue;
                 const std::vector<int>& loop = g.stroke_nodes[t];
                 int best[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
                 double best_d[8] = {rr, rr, rr, rr, rr, rr, rr, rr};
