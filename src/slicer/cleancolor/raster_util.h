@@ -118,34 +118,27 @@ void for_each_pixel_near_segment(const GridFrame& f, Vec2 a, Vec2 b, double widt
         i1 = std::min(f.width - 1, f.col(std::max(a.x, b.x) + r));
     int j0 = std::max(0, f.row(std::min(a.y, b.y) - r)),
         j1 = std::min(f.height - 1, f.row(std::max(a.y, b.y) + r));
-    Vec2 ab = b - a;
-    double len2 = dot(ab, ab);
-    // Per row, only the columns near the segment's line are tested (a pixel farther than
-    // r + one pixel from the line is farther than r from the segment): a long diagonal infill
-    // line tests a band, not its bounding box. The test itself is unchanged.
-    const double ablen = std::sqrt(len2), reach = (r + f.pixel) * ablen;
-    const bool band = std::abs(ab.y) > 1e-9 * (ablen + 1);
-    for (int j = j0; j <= j1; ++j) {
-        int lo = i0, hi = i1;
-        if (band) {
-            // |(x - a.x)·ab.y − (y − a.y)·ab.x| ≤ reach, solved for x at this row's centre.
-            const double y = f.center(0, j).y, k = (y - a.y) * ab.x;
-            double x1 = a.x + (k - reach) / ab.y, x2 = a.x + (k + reach) / ab.y;
-            if (x1 > x2) std::swap(x1, x2);
-            x1 = std::max(x1, std::min(a.x, b.x) - r - f.pixel);  // keeps col() in range
-            x2 = std::min(x2, std::max(a.x, b.x) + r + f.pixel);
-            if (x1 > x2) continue;
-            lo = std::max(lo, f.col(x1) - 1);
-            hi = std::min(hi, f.col(x2) + 1);
-        }
-        // The pixels surely within r (inside the cross-section of the capsule of radius
-        // r (1 - 1e-6), one pixel in from its ends: the test's rounding is far smaller than the
-        // margin) are passed without the test; the same pixels, in the same order.
-        int in_lo = hi + 1, in_hi = hi;
+    const Vec2 ab = b - a;
+    const double len2 = dot(ab, ab);
+    // Per row, only the columns within r + one pixel of the segment are tested (a long diagonal
+    // infill line tests a band, not its bounding box), and those surely within r (inside the
+    // capsule of radius r (1 - 1e-6), one pixel in from its ends: the test's rounding is far
+    // smaller than the margin) are passed without the test; the same pixels, in the same order.
+    auto cols = [&](double radius, double y, double& cl, double& ch) {
         double xl, xh;
-        if (capsule_row(a, b, r * (1 - 1e-6), f.center(0, j).y, xl, xh)) {
-            const double ul = std::ceil((xl - f.origin.x) / f.pixel - 0.5),
-                         uh = std::floor((xh - f.origin.x) / f.pixel - 0.5);
+        if (!capsule_row(a, b, radius, y, xl, xh)) return false;
+        cl = (xl - f.origin.x) / f.pixel - 0.5, ch = (xh - f.origin.x) / f.pixel - 0.5;
+        return true;
+    };
+    for (int j = j0; j <= j1; ++j) {
+        const double y = f.center(0, j).y;
+        double cl, ch;
+        if (!cols(r + f.pixel, y, cl, ch)) continue;
+        const int lo = std::max(i0, int(std::max(cl, -1e9)) - 1),
+                  hi = std::min(i1, int(std::min(ch, 1e9)) + 1);
+        int in_lo = hi + 1, in_hi = hi;
+        if (cols(r * (1 - 1e-6), y, cl, ch)) {
+            const double ul = std::ceil(cl), uh = std::floor(ch);
             if (ul > -1e9 && uh < 1e9) in_lo = int(ul) + 1, in_hi = int(uh) - 1;
         }
         for (int i = lo; i <= hi; ++i) {
