@@ -26,17 +26,21 @@ Stroke ring(Vec2 a, Vec2 b, int extruder, Role role = Role::ExternalPerimeter) {
     return s;
 }
 
+// An open path from a to b.
+Stroke line(Vec2 a, Vec2 b, int extruder, Role role) {
+    Stroke s;
+    s.points = {a, b};
+    s.closed = false;
+    s.extruder = extruder;
+    s.role = role;
+    return s;
+}
+
 // Solid fill of a rectangle by open lines 0.45 mm apart, in colour `extruder`.
 std::vector<Stroke> fill(Vec2 a, Vec2 b, int extruder) {
     std::vector<Stroke> out;
-    for (double y = a.y + 0.45; y < b.y - 0.3; y += 0.45) {
-        Stroke s;
-        s.closed = false;
-        s.extruder = extruder;
-        s.role = Role::SolidInfill;
-        s.points = {{a.x + 0.45, y}, {b.x - 0.45, y}};
-        out.push_back(s);
-    }
+    for (double y = a.y + 0.45; y < b.y - 0.3; y += 0.45)
+        out.push_back(line({a.x + 0.45, y}, {b.x - 0.45, y}, extruder, Role::SolidInfill));
     return out;
 }
 
@@ -108,12 +112,7 @@ TEST(CleanColorPlanner, InfillEndsFarFromEveryPathwayLinkStraightToTheLoop) {
     NavigationInput in;
     in.offsets = {{0, 0}};
     in.regions = {{rectangle({0, 0}, {20, 20})}};
-    Stroke line;
-    line.closed = false;
-    line.extruder = 0;
-    line.role = Role::Infill;
-    line.points = {{8, 10}, {12, 10}};
-    in.strokes = {line, ring({0, 0}, {20, 20}, 0)};
+    in.strokes = {line({8, 10}, {12, 10}, 0, Role::Infill), ring({0, 0}, {20, 20}, 0)};
     PlannerParams params;
     params.refill = false;
     params.nav.loop_link_radius = 0;
@@ -350,11 +349,7 @@ TEST(CleanColorPlanner, OpenPathsArePrintedFromTheNearerEnd) {
     NavigationInput in;
     in.offsets = {{0, 0}};
     in.regions = {{rectangle({0, 0}, {10, 10})}};
-    Stroke a;
-    a.closed = false;
-    a.role = Role::Infill;
-    a.points = {{1, 5}, {9, 5}};
-    in.strokes = {a};
+    in.strokes = {line({1, 5}, {9, 5}, 0, Role::Infill)};
     std::vector<Move> moves = plan_travel(in, {12, 5}, PlannerParams{});
     ASSERT_EQ(moves.size(), 2u);
     EXPECT_NEAR(moves[1].points.front().x, 9, 1e-9);
