@@ -12,15 +12,28 @@
 
 namespace fab::cleancolor {
 
-bool is_auxiliary_type(const std::string& type) {
+namespace {
+
+std::string lower(const std::string& s) {
     std::string t;
-    for (char c : type) t += char(std::tolower((unsigned char)c));
+    for (char c : s) t += char(std::tolower((unsigned char)c));
+    return t;
+}
+
+}  // namespace
+
+bool is_auxiliary_type(const std::string& type) {
+    const std::string t = lower(type);
     if (t.empty()) return true;  // start code before any feature
     static const char* aux[] = {"skirt",   "brim",   "wipe tower", "prime-tower", "prime tower",
                                 "rampart", "refill", "custom",     "wipe"};
     for (const char* a : aux)
         if (t.find(a) != std::string::npos) return true;
     return false;
+}
+
+bool is_refill_type(const std::string& type) {
+    return lower(type).find("refill") != std::string::npos;
 }
 
 OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
@@ -136,20 +149,23 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
             const int L = std::min(layer, int(r.travel_by_layer.size()) - 1);
             for (size_t k = begin; k < end; ++k) {
                 const GcodeSegment& s = prog.segments[k];
-                if (s.extrude)
+                // A refill is a travel along the rampart with the nozzle in it pushing plastic
+                // (thesis 1.4.5): for the other nozzles it is the travel it was planned as.
+                const bool travel = !s.extrude || is_refill_type(s.type);
+                if (!travel)
                     close_travel(s.type);
                 else if (!in_travel) {
                     in_travel = true;
                     for (int i = 0; i < tools; ++i)
                         run[i] = {L, k, i, s.tool, s.from + off[i], s.to + off[i], 0, ""};
                 }
-                if (!s.extrude)
+                if (travel)
                     for (int i = 0; i < tools; ++i) run[i].to = s.to + off[i];
                 for (int i = 0; i < tools; ++i) {
                     if (s.extrude && i == s.tool) continue;
                     double d = over_other(s.from + off[i], s.to + off[i], i);
-                    if (!s.extrude) run[i].mm += d;
-                    if (d != 0) o.adds.push_back({i, s.extrude, d});
+                    if (travel) run[i].mm += d;
+                    if (d != 0) o.adds.push_back({i, !travel, d});
                 }
                 if (counts[k])
                     stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool],

@@ -1,6 +1,8 @@
 // Ooze metrics of a multi-extruder G-code (thesis 1.1, Case 1 and Case 2), on layer images:
 //  - ooze_travel_mm (Case 1): during travel every nozzle oozes; length of nozzle paths over a
-//    region already printed in a different colour (this layer so far, or the layer below);
+//    region already printed in a different colour (this layer so far, or the layer below). A
+//    refill (;TYPE:Refill, thesis 1.4.5) is a travel too: the planner's travel along the
+//    rampart with the nozzle in it pushing plastic; the other nozzles travel with it;
 //  - ooze_print_mm (Case 2): while one tool extrudes, length of the idle nozzles' paths over such
 //    a region.
 // Auxiliary structures (rampart, refill, wipe tower, skirt/brim, custom start code) are not part
@@ -50,6 +52,7 @@ struct OozeReport {
 };
 
 bool is_auxiliary_type(const std::string& type);
+bool is_refill_type(const std::string& type);
 
 OozeReport analyze_ooze(const GcodeProgram& program, const OozeParams& params = {});
 
