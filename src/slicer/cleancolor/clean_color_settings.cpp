@@ -24,9 +24,9 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
          "tree: the thesis's fixed post-order (1.4.3) | nearest: each next path the one the "
          "navigation reaches first, children still before their parent | best: both, the "
          "cheaper per layer"},
-        {"rampart_discount_penalty", "1",
-         "the rampart edges' 10x discount applies to the ooze penalty too (thesis), 0: length "
-         "only"},
+        {"rampart_discount_penalty", "0",
+         "1: the rampart edges' 10x discount applies to the ooze penalty too (thesis); 0: to "
+         "their length only (the penalty there is the other nozzles', over the part)"},
         {"printed_penalty", "1",
          "the ooze penalty counts plastic: other colours' beads of this layer printed so far "
          "and of the layer below where this layer has none of the nozzle's colour; 0: the "

@@ -37,7 +37,10 @@ struct NavigationParams {
     double seam_weight = 100;        // Z factor: a fully visible seam costs 100 mm of travel
     bool seam_relative = true;       // Z less the loop's least (a round loop's seams are free)
     double rampart_discount = 10;    // rampart edges this many times cheaper (thesis: 10)
-    bool discount_penalty = true;    // the discount applies to the ooze penalty too (thesis)
+    // The discount applies to the ooze penalty too (the thesis: the whole edge is cheaper). Off:
+    // the nozzle in the rampart is wiped, but the penalty on a rampart edge is the other
+    // nozzles', over the part at their offsets, and their ooze is not wiped.
+    bool discount_penalty = false;
     double fixed_link_radius = 3.0;  // mm: rampart wall starts link to pathways this close
     double open_link_radius = 5.0;   // mm: open-path ends link straight to others this close
     double loop_link_radius = 30;    // mm: open-path ends link straight to loops this close
