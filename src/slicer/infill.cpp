@@ -96,8 +96,13 @@ std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p) {
             pieces.insert(pieces.end(), clipped.begin(), clipped.end());
         }
     }
-    if (p.role == Role::InternalInfill && pieces.size() > 1)
-        pieces = connect_along_boundary(pieces, area, 3 * s);
+    // Lines joined along the boundary (PrusaSlicer's infill anchors; solid areas as zig-zags):
+    // fewer travels, and in solid areas no hop between neighbouring lines over fresh plastic.
+    // A solid line's neighbour ends ~spacing / sin(angle to the boundary) away along it.
+    const bool solid = p.role == Role::SolidInfill || p.role == Role::TopSolidInfill ||
+                       p.role == Role::BridgeInfill;
+    if ((p.role == Role::InternalInfill || solid) && pieces.size() > 1)
+        pieces = connect_along_boundary(pieces, area, (solid ? 6 : 3) * s);
     const double min_len = p.flow.width * 0.5;
     for (Path& piece : pieces) {
         if (piece.size() < 2 || total_length({piece}) < min_len) continue;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <random>
 
 namespace fab::slicer {
 
@@ -56,6 +57,174 @@ Path arc(const Path& ring, const std::vector<double>& cum, double from, double t
     return out;
 }
 
+// Which lines the links taken so far join into one chain (union-find over lines).
+class JoinedLines {
+  public:
+    explicit JoinedLines(int lines) : parent_(static_cast<size_t>(lines)) {
+        std::iota(parent_.begin(), parent_.end(), 0);
+    }
+    // Joins the chains of lines a and b; false (and nothing done) if they are one chain already.
+    bool join(int a, int b) {
+        const int ra = find(a), rb = find(b);
+        if (ra == rb) return false;
+        parent_[size_t(ra)] = rb;
+        return true;
+    }
+
+  private:
+    int find(int x) {
+        while (parent_[size_t(x)] != x)
+            x = parent_[size_t(x)] = parent_[size_t(parent_[size_t(x)])];
+        return x;
+    }
+    std::vector<int> parent_;
+};
+
+// True if the links (per end, -1 none) leave every chain of lines a path: no link joins two
+// lines already joined.
+bool chains_acyclic(const std::vector<End>& ends, const std::vector<Link>& links,
+                    const std::vector<int>& link_of, int lines) {
+    JoinedLines joined(lines);
+    for (size_t e = 0; e < ends.size(); ++e) {
+        const int k = link_of[e];
+        if (k < 0 || size_t(links[size_t(k)].a) != e) continue;  // each link once
+        if (!joined.join(ends[size_t(links[size_t(k)].a)].line,
+                         ends[size_t(links[size_t(k)].b)].line))
+            return false;
+    }
+    return true;
+}
+
+// The shortest-first links leave chains whose free ends sit between linked ones: a piece of
+// infill cut off by a hole ends with both its ends side by side on the hole (their link would
+// close it into a loop), and every end around is taken. Along one ring, two free ends u and w
+// with the ends between them linked in pairs, u | a1 a2 | ... | an-1 an | w, can take the other
+// pairing, u a1 | a2 a3 | ... | an w: one link more, so one chain less (an augmenting path of the
+// matching), when each new pair is a candidate link and the chains stay paths. One such flip
+// alone may close a loop where two together do not (the two runs on either side of a cut-off
+// piece), so pairs of runs on a ring are tried after single runs. Repeated until none is left.
+struct Flip {
+    std::vector<int> add, drop;  // links
+};
+
+// The runs of `on` (one ring, in order) from each free end to the next one that can flip.
+std::vector<Flip> flippable_runs(const std::vector<int>& on, const std::vector<Link>& links,
+                                 const std::vector<int>& forward, const std::vector<int>& link_of) {
+    std::vector<Flip> runs;
+    const size_t n = on.size();
+    for (size_t i = 0; i < n && n >= 2; ++i) {
+        if (link_of[size_t(on[i])] >= 0) continue;
+        Flip f;
+        bool found = false;
+        for (size_t k = i; k < i + n; k += 2) {
+            const int a = on[k % n], b = on[(k + 1) % n];
+            const int lk = forward[size_t(a)];
+            if (lk < 0 || links[size_t(lk)].b != b) break;
+            f.add.push_back(lk);
+            const int old = link_of[size_t(b)];
+            if (old < 0) {
+                found = b != on[i];
+                break;
+            }
+            if (links[size_t(old)].a != b) break;  // b is linked backwards: not a pair
+            f.drop.push_back(old);
+        }
+        if (found) runs.push_back(std::move(f));
+    }
+    return runs;
+}
+
+void augment_along_rings(const std::vector<End>& ends, const std::vector<Link>& links,
+                         const std::vector<std::vector<int>>& on_ring, int lines,
+                         std::vector<int>& link_of) {
+    std::vector<int> forward(ends.size(), -1);  // candidate link to the next end along the ring
+    for (size_t k = 0; k < links.size(); ++k) forward[size_t(links[k].a)] = int(k);
+    auto apply = [&](std::vector<int>& to, const Flip& f) {
+        for (int k : f.drop) to[size_t(links[size_t(k)].a)] = to[size_t(links[size_t(k)].b)] = -1;
+        for (int k : f.add) to[size_t(links[size_t(k)].a)] = to[size_t(links[size_t(k)].b)] = k;
+    };
+    constexpr size_t kMaxPairs = 64;  // runs on a ring whose pairs are tried (a few in practice)
+    for (bool improved = true; improved;) {
+        improved = false;
+        for (const std::vector<int>& on : on_ring) {
+            const std::vector<Flip> runs = flippable_runs(on, links, forward, link_of);
+            for (size_t i = 0; i < runs.size() && !improved; ++i) {
+                std::vector<int> trial = link_of;
+                apply(trial, runs[i]);
+                if (chains_acyclic(ends, links, trial, lines))
+                    link_of = std::move(trial), improved = true;
+            }
+            for (size_t i = 0; i < runs.size() && i < kMaxPairs && !improved; ++i)
+                for (size_t j = i + 1; j < runs.size() && j < kMaxPairs && !improved; ++j) {
+                    std::vector<int> trial = link_of;
+                    apply(trial, runs[i]);
+                    apply(trial, runs[j]);
+                    // two runs from neighbouring free ends share one: not both
+                    bool clash = false;
+                    for (int k : runs[i].add)
+                        for (int m : runs[j].add)
+                            clash |= links[size_t(k)].a == links[size_t(m)].a ||
+                                     links[size_t(k)].b == links[size_t(m)].b ||
+                                     links[size_t(k)].a == links[size_t(m)].b ||
+                                     links[size_t(k)].b == links[size_t(m)].a;
+                    if (!clash && chains_acyclic(ends, links, trial, lines))
+                        link_of = std::move(trial), improved = true;
+                }
+            if (improved) break;  // the runs of every ring changed: list them again
+        }
+    }
+}
+
+// Links taken shortest first in `order` (indices into links), each end once, no loop closed.
+std::vector<int> greedy_links(const std::vector<End>& ends, const std::vector<Link>& links,
+                              const std::vector<int>& order, int lines) {
+    JoinedLines joined(lines);
+    std::vector<int> link_of(ends.size(), -1);  // accepted link per end
+    for (int k : order) {
+        const Link& L = links[size_t(k)];
+        if (link_of[size_t(L.a)] >= 0 || link_of[size_t(L.b)] >= 0) continue;
+        if (!joined.join(ends[size_t(L.a)].line, ends[size_t(L.b)].line)) continue;
+        link_of[size_t(L.a)] = link_of[size_t(L.b)] = k;
+    }
+    return link_of;
+}
+
+// The links that leave the fewest chains (then the least linking length): shortest first, then
+// augmented; and again from orders where each length is stretched by up to half at random (the
+// shortest-first choice is only a heuristic of the longest linear forest, which is hard), with a
+// fixed seed so that slicing stays repeatable.
+std::vector<int> best_links(const std::vector<End>& ends, const std::vector<Link>& links,
+                            const std::vector<std::vector<int>>& on_ring, int lines) {
+    constexpr int kTries = 24;
+    std::vector<int> order(links.size());
+    std::iota(order.begin(), order.end(), 0);  // links are sorted by length
+    std::vector<int> best;
+    size_t best_count = 0;
+    double best_len = 0;
+    std::mt19937 rng(12345);
+    std::vector<double> key(links.size());
+    for (int t = 0; t < kTries; ++t) {
+        if (t > 0) {
+            for (size_t k = 0; k < links.size(); ++k)
+                key[k] = links[k].length * (1 + 0.5 * double(rng() >> 8) / double(1 << 24));
+            std::iota(order.begin(), order.end(), 0);
+            std::stable_sort(order.begin(), order.end(),
+                             [&](int x, int y) { return key[size_t(x)] < key[size_t(y)]; });
+        }
+        std::vector<int> link_of = greedy_links(ends, links, order, lines);
+        augment_along_rings(ends, links, on_ring, lines, link_of);
+        size_t count = 0;
+        double len = 0;
+        for (size_t e = 0; e < ends.size(); ++e)
+            if (link_of[e] >= 0 && size_t(links[size_t(link_of[e])].a) == e)
+                ++count, len += links[size_t(link_of[e])].length;
+        if (t == 0 || count > best_count || (count == best_count && len < best_len - 1e-9))
+            best = std::move(link_of), best_count = count, best_len = len;
+        if (2 * best_count + 2 >= ends.size()) break;  // one chain: nothing better
+    }
+    return best;
+}
+
 }  // namespace
 
 Paths connect_along_boundary(const Paths& lines, const Paths& area, double max_link,
@@ -78,8 +247,9 @@ Paths connect_along_boundary(const Paths& lines, const Paths& area, double max_l
         }
     // neighbours along each ring
     std::vector<Link> links;
+    std::vector<std::vector<int>> on_ring(area.size());  // ends on each ring, in ring order
     for (size_t r = 0; r < area.size(); ++r) {
-        std::vector<int> on;
+        std::vector<int>& on = on_ring[r];
         for (size_t k = 0; k < ends.size(); ++k)
             if (ends[k].ring == int(r)) on.push_back(int(k));
         std::sort(on.begin(), on.end(),
@@ -95,21 +265,7 @@ Paths connect_along_boundary(const Paths& lines, const Paths& area, double max_l
     }
     std::stable_sort(links.begin(), links.end(),
                      [](const Link& x, const Link& y) { return x.length < y.length; });
-    std::vector<int> parent(lines.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int x) {
-        while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-        return x;
-    };
-    std::vector<int> link_of(ends.size(), -1);  // accepted link per end
-    for (size_t k = 0; k < links.size(); ++k) {
-        const Link& L = links[k];
-        if (link_of[size_t(L.a)] >= 0 || link_of[size_t(L.b)] >= 0) continue;
-        int ra = find(ends[size_t(L.a)].line), rb = find(ends[size_t(L.b)].line);
-        if (ra == rb) continue;
-        parent[size_t(ra)] = rb;
-        link_of[size_t(L.a)] = link_of[size_t(L.b)] = int(k);
-    }
+    std::vector<int> link_of = best_links(ends, links, on_ring, int(lines.size()));
     // walk the chains from lines with a free end
     Paths out;
     std::vector<char> used(lines.size(), 0);

@@ -96,28 +96,70 @@ TEST(Perimeters, LoopsAtPrusaSlicerOffsets) {
     EXPECT_TRUE(thin.loops.empty());
 }
 
-TEST(Infill, DensityGivesLineLength) {
+double path_length(const std::vector<ExtrusionPath>& v) {
+    double l = 0;
+    for (const ExtrusionPath& e : v)
+        for (size_t k = 1; k < e.polyline.size(); ++k)
+            l += distance(e.polyline[k - 1], e.polyline[k]);
+    return l;
+}
+
+// 0.45 mm lines at 0.2 mm; SupportMaterial's lines are not joined along the boundary.
+InfillParams infill(FillPattern pattern, double density, Role role = Role::SupportMaterial) {
     InfillParams p;
     p.flow = {0.45, 0.2};
-    p.pattern = FillPattern::Rectilinear;
-    p.density = 0.2;
+    p.pattern = pattern;
+    p.density = density;
+    p.angle_deg = 45;
+    p.role = role;
+    return p;
+}
+
+TEST(Infill, DensityGivesLineLength) {
+    InfillParams p = infill(FillPattern::Rectilinear, 0.2);  // the lines' length alone
     Paths sq{rectangle({0, 0}, {40, 40})};
-    auto length = [](const std::vector<ExtrusionPath>& v) {
-        double l = 0;
-        for (const ExtrusionPath& e : v)
-            for (size_t k = 1; k < e.polyline.size(); ++k)
-                l += distance(e.polyline[k - 1], e.polyline[k]);
-        return l;
-    };
     double expected = 1600 / (p.flow.spacing() / 0.2);  // area / line pitch
     for (FillPattern f : {FillPattern::Rectilinear, FillPattern::Grid, FillPattern::Triangles,
                           FillPattern::Stars, FillPattern::Honeycomb}) {
         p.pattern = f;
         auto lines = fill_area(sq, p);
-        EXPECT_NEAR(length(lines) / expected, 1.0, 0.06) << int(f);
+        EXPECT_NEAR(path_length(lines) / expected, 1.0, 0.06) << int(f);
         for (const ExtrusionPath& e : lines)
             for (const Vec2& q : e.polyline) EXPECT_NE(point_in_polygon(q, offset(sq, 1e-4)[0]), 0);
     }
+}
+
+TEST(Infill, SolidLinesJoinIntoOneZigZag) {
+    Paths sq{rectangle({0, 0}, {40, 40})};
+    const std::vector<ExtrusionPath> lines = fill_area(sq, infill(FillPattern::Rectilinear, 1));
+    const std::vector<ExtrusionPath> zigzag =
+        fill_area(sq, infill(FillPattern::Rectilinear, 1, Role::SolidInfill));
+    EXPECT_GT(lines.size(), 100u);
+    // Every line joined to its neighbour along the square (shortest link first left 26 pieces:
+    // links that close no loop yet cut others off, undone by the other pairing along a side).
+    EXPECT_EQ(zigzag.size(), 1u);
+    // The links run along the boundary, each piece of it at most once, and nowhere else.
+    const double links = path_length(zigzag) - path_length(lines);
+    EXPECT_GT(links, 0);
+    EXPECT_LT(links, 160);
+    for (const Vec2& q : zigzag.front().polyline)
+        EXPECT_NE(point_in_polygon(q, offset(sq, 1e-4)[0]), 0);
+}
+
+TEST(Infill, SparseLinesAroundAHoleLeaveFewPieces) {
+    // The tube of the heart example at the height of its band (a core of 10.5 mm, the band from
+    // 21 mm): stars at 20 %. Joined shortest link first, the lines cut off by the hole ended as
+    // pieces whose two ends sit side by side on the hole (4 pieces); the other pairing of the
+    // ends around the hole joins them (2).
+    Path hole = circle({0, 0}, 10.5, 128);
+    std::reverse(hole.begin(), hole.end());
+    const Paths tube{circle({0, 0}, 20, 128), hole};
+    const std::vector<ExtrusionPath> fill =
+        fill_area(tube, infill(FillPattern::Stars, 0.2, Role::InternalInfill));
+    EXPECT_LE(fill.size(), 2u);
+    const double lines = path_length(fill_area(tube, infill(FillPattern::Stars, 0.2)));
+    EXPECT_GT(path_length(fill), lines);
+    EXPECT_LT(path_length(fill), lines + 2 * kPi * (20 + 10.5));
 }
 
 TEST(Infill, ClassifiesTopBottomAndSparse) {
