@@ -389,6 +389,27 @@ TEST(CleanColorOoze, HandWrittenGcodeWithKnownAnswer) {
     // Counted as a colour the skirt would have added T0 crossing y = -1 during the travel.
 }
 
+// A refill is a travel along the rampart (thesis 1.4.5): the other nozzle's path over another
+// colour meanwhile is travel ooze, as during the travel it replaced.
+TEST(CleanColorOoze, RefillIsTravelForTheOtherNozzle) {
+    const std::string g =
+        "M82\nG92 E0\nG1 Z0.2 F600\nT1\n"
+        ";TYPE:Perimeter\n;WIDTH:0.4\n"
+        "G1 X-10 Y5 F1200\nG1 X-20 Y5 E1\n"  // T1 line y = 5, x 0..-10
+        "G1 X-20 Y2\nG1 X-5 Y2\n"            // travels clear of it
+        ";TYPE:Refill\n"
+        "G1 X-5 Y8 E1.2\n";  // T1 refills at x = 5; idle T0 at x = -5 crosses y = 5
+    OozeParams op;
+    op.offsets = {{0, 0}, {10, 0}};
+    op.resolution = 0.05;
+    OozeReport r = analyze_ooze(parse_gcode(g), op);
+    EXPECT_NEAR(r.ooze_travel_mm, 0.4, 0.03);
+    EXPECT_NEAR(r.travel_by_tool[0], 0.4, 0.03);
+    EXPECT_EQ(r.ooze_print_mm, 0);
+    ASSERT_EQ(r.travels.size(), 1u);
+    EXPECT_EQ(r.travels[0].nozzle, 0);
+}
+
 TEST(CleanColorOoze, MalformedGcodeNamesTheLine) {
     EXPECT_THROW(parse_gcode("G1 X0\nG1 Xabc\n", "bad.gcode"), InputError);
     try {
