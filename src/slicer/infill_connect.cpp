@@ -57,40 +57,23 @@ Path arc(const Path& ring, const std::vector<double>& cum, double from, double t
     return out;
 }
 
-// Which lines the links taken so far join into one chain (union-find over lines).
-class JoinedLines {
-  public:
-    explicit JoinedLines(int lines) : parent_(static_cast<size_t>(lines)) {
-        std::iota(parent_.begin(), parent_.end(), 0);
-    }
-    // Joins the chains of lines a and b; false (and nothing done) if they are one chain already.
-    bool join(int a, int b) {
-        const int ra = find(a), rb = find(b);
-        if (ra == rb) return false;
-        parent_[size_t(ra)] = rb;
-        return true;
-    }
-
-  private:
-    int find(int x) {
-        while (parent_[size_t(x)] != x)
-            x = parent_[size_t(x)] = parent_[size_t(parent_[size_t(x)])];
-        return x;
-    }
-    std::vector<int> parent_;
-};
-
 // True if the links (per end, -1 none) leave every chain of lines a path: no link joins two
 // lines already joined.
 bool chains_acyclic(const std::vector<End>& ends, const std::vector<Link>& links,
                     const std::vector<int>& link_of, int lines) {
-    JoinedLines joined(lines);
+    std::vector<int> parent(static_cast<size_t>(lines));
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int x) {
+        while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+        return x;
+    };
     for (size_t e = 0; e < ends.size(); ++e) {
         const int k = link_of[e];
         if (k < 0 || size_t(links[size_t(k)].a) != e) continue;  // each link once
-        if (!joined.join(ends[size_t(links[size_t(k)].a)].line,
-                         ends[size_t(links[size_t(k)].b)].line))
-            return false;
+        const int ra = find(ends[size_t(links[size_t(k)].a)].line);
+        const int rb = find(ends[size_t(links[size_t(k)].b)].line);
+        if (ra == rb) return false;
+        parent[size_t(ra)] = rb;
     }
     return true;
 }
@@ -139,37 +122,42 @@ void augment_along_rings(const std::vector<End>& ends, const std::vector<Link>& 
                          std::vector<int>& link_of) {
     std::vector<int> forward(ends.size(), -1);  // candidate link to the next end along the ring
     for (size_t k = 0; k < links.size(); ++k) forward[size_t(links[k].a)] = int(k);
-    auto apply = [&](std::vector<int>& to, const Flip& f) {
-        for (int k : f.drop) to[size_t(links[size_t(k)].a)] = to[size_t(links[size_t(k)].b)] = -1;
-        for (int k : f.add) to[size_t(links[size_t(k)].a)] = to[size_t(links[size_t(k)].b)] = k;
+    // Each trial costs a pass over the ends: a budget of passes keeps a large solid area (a
+    // thousand ends, tens of free ones) from taking a quadratic number of them.
+    long budget = 4 * long(ends.size()) + 64;
+    auto try_flips = [&](const Flip& f, const Flip* g) {
+        --budget;
+        std::vector<int> trial = link_of;
+        for (const Flip* x : {&f, g})
+            if (x) {
+                for (int k : x->drop)
+                    trial[size_t(links[size_t(k)].a)] = trial[size_t(links[size_t(k)].b)] = -1;
+                for (int k : x->add)
+                    trial[size_t(links[size_t(k)].a)] = trial[size_t(links[size_t(k)].b)] = k;
+            }
+        if (!chains_acyclic(ends, links, trial, lines)) return false;
+        link_of = std::move(trial);
+        return true;
     };
-    constexpr size_t kMaxPairs = 64;  // runs on a ring whose pairs are tried (a few in practice)
-    for (bool improved = true; improved;) {
+    auto share_an_end = [&](const Flip& f, const Flip& g) {  // runs from neighbouring free ends
+        for (int k : f.add)
+            for (int m : g.add)
+                if (links[size_t(k)].a == links[size_t(m)].a ||
+                    links[size_t(k)].b == links[size_t(m)].b ||
+                    links[size_t(k)].a == links[size_t(m)].b ||
+                    links[size_t(k)].b == links[size_t(m)].a)
+                    return true;
+        return false;
+    };
+    for (bool improved = true; improved && budget > 0;) {
         improved = false;
         for (const std::vector<int>& on : on_ring) {
             const std::vector<Flip> runs = flippable_runs(on, links, forward, link_of);
-            for (size_t i = 0; i < runs.size() && !improved; ++i) {
-                std::vector<int> trial = link_of;
-                apply(trial, runs[i]);
-                if (chains_acyclic(ends, links, trial, lines))
-                    link_of = std::move(trial), improved = true;
-            }
-            for (size_t i = 0; i < runs.size() && i < kMaxPairs && !improved; ++i)
-                for (size_t j = i + 1; j < runs.size() && j < kMaxPairs && !improved; ++j) {
-                    std::vector<int> trial = link_of;
-                    apply(trial, runs[i]);
-                    apply(trial, runs[j]);
-                    // two runs from neighbouring free ends share one: not both
-                    bool clash = false;
-                    for (int k : runs[i].add)
-                        for (int m : runs[j].add)
-                            clash |= links[size_t(k)].a == links[size_t(m)].a ||
-                                     links[size_t(k)].b == links[size_t(m)].b ||
-                                     links[size_t(k)].a == links[size_t(m)].b ||
-                                     links[size_t(k)].b == links[size_t(m)].a;
-                    if (!clash && chains_acyclic(ends, links, trial, lines))
-                        link_of = std::move(trial), improved = true;
-                }
+            for (size_t i = 0; i < runs.size() && !improved && budget > 0; ++i)
+                improved = try_flips(runs[i], nullptr);
+            for (size_t i = 0; i < runs.size() && !improved && budget > 0; ++i)
+                for (size_t j = i + 1; j < runs.size() && !improved && budget > 0; ++j)
+                    improved = !share_an_end(runs[i], runs[j]) && try_flips(runs[i], &runs[j]);
             if (improved) break;  // the runs of every ring changed: list them again
         }
     }
@@ -178,12 +166,19 @@ void augment_along_rings(const std::vector<End>& ends, const std::vector<Link>& 
 // Links taken shortest first in `order` (indices into links), each end once, no loop closed.
 std::vector<int> greedy_links(const std::vector<End>& ends, const std::vector<Link>& links,
                               const std::vector<int>& order, int lines) {
-    JoinedLines joined(lines);
+    std::vector<int> parent(static_cast<size_t>(lines));
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int x) {
+        while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+        return x;
+    };
     std::vector<int> link_of(ends.size(), -1);  // accepted link per end
     for (int k : order) {
         const Link& L = links[size_t(k)];
         if (link_of[size_t(L.a)] >= 0 || link_of[size_t(L.b)] >= 0) continue;
-        if (!joined.join(ends[size_t(L.a)].line, ends[size_t(L.b)].line)) continue;
+        int ra = find(ends[size_t(L.a)].line), rb = find(ends[size_t(L.b)].line);
+        if (ra == rb) continue;
+        parent[size_t(ra)] = rb;
         link_of[size_t(L.a)] = link_of[size_t(L.b)] = k;
     }
     return link_of;
@@ -203,7 +198,7 @@ std::vector<int> best_links(const std::vector<End>& ends, const std::vector<Link
     double best_len = 0;
     std::mt19937 rng(12345);
     std::vector<double> key(links.size());
-    for (int t = 0; t < kTries; ++t) {
+    for (int t = 0, stale = 0; t < kTries && stale < 6; ++t, ++stale) {
         if (t > 0) {
             for (size_t k = 0; k < links.size(); ++k)
                 key[k] = links[k].length * (1 + 0.5 * double(rng() >> 8) / double(1 << 24));
@@ -219,7 +214,7 @@ std::vector<int> best_links(const std::vector<End>& ends, const std::vector<Link
             if (link_of[e] >= 0 && size_t(links[size_t(link_of[e])].a) == e)
                 ++count, len += links[size_t(link_of[e])].length;
         if (t == 0 || count > best_count || (count == best_count && len < best_len - 1e-9))
-            best = std::move(link_of), best_count = count, best_len = len;
+            best = std::move(link_of), best_count = count, best_len = len, stale = 0;
         if (2 * best_count + 2 >= ends.size()) break;  // one chain: nothing better
     }
     return best;
