@@ -231,6 +231,11 @@ class LayerSearch {
         return empty >= 0 ? empty : count <= 1 ? single : -1;
     }
 
+    void prefetch(int x) const {
+        __builtin_prefetch(&node_[x]);
+        __builtin_prefetch(arcs_.data() + g_.first[x]);
+    }
+
     // The heap holds the sources with their costs, every other node is unreached.
     void seed() {
         for (int t : touched_) node_[t].dist = kInf, node_[t].pred = -1;
@@ -254,6 +259,9 @@ class LayerSearch {
         while (!heap_.empty() && remaining > 0) {
             auto [d, x] = heap_.top();
             heap_.pop();
+            // The next node's arcs and state are fetched while this one's arcs are relaxed (the
+            // search waits on memory, not on arithmetic).
+            if (!heap_.empty()) prefetch(heap_.top().second);
             NavigationScratch::PlannerNode& nx = node_[x];
             if (nx.settled_at == p || d > nx.dist) continue;
             if (d > bound) break;
