@@ -354,7 +354,15 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
     std::vector<std::pair<int, int>>& edges = sc.edges;  // (from, to), capacity kept per thread
     edges.clear();
     const int n_nodes = g.size();
+    // The cell lists are loaded at random (print nodes go along strokes): the three rows of the
+    // node kAhead further are fetched meanwhile.
+    constexpr int kAhead = 8;
+    const long cells = long(w) * h;
     for (int n = 0; n < n_nodes; ++n) {
+        if (n + kAhead < n_nodes)
+            for (long k : {long(g.cell[n + kAhead]) - w, long(g.cell[n + kAhead]),
+                           long(g.cell[n + kAhead]) + w})
+                if (k >= 0 && k < cells) __builtin_prefetch(bl.head.data() + k);
         const int ci = g.cell[n] % w, cj = g.cell[n] / w;
         for (int dj = -1; dj <= 1; ++dj)
             for (int di = -1; di <= 1; ++di) {
