@@ -2,10 +2,11 @@
 // gives: the nearest-site transform (feature_transform.h: a row's candidates four cells at a
 // time, sites carried along the row) the sites of the 8SSEDT passes, ties included; the pathway
 // scan (pathway_scan.h) every cell that can get a node; the bead pixels (raster_util.h, inner
-// pixels without a test) the pixels within half the width.
+// pixels without a test) the pixels within half the width; an edge's priced cells the rounded line.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -200,4 +201,33 @@ TEST(CleanColorRaster, BeadPixelsAreExactlyThoseWithinHalfTheWidth) {
             }
     }
     EXPECT_GT(set_pixels, 100000);
+}
+
+// An edge's priced cells are a + round(d · t / steps) (halves away from zero, std::lround) for t =
+// stride, 2 stride, ..., steps, stride 2 past 16 steps; a neighbour step prices its end cell.
+TEST(CleanColorRaster, EdgeCellsAreTheRoundedLine) {
+    std::uint32_t seed = 7;
+    auto next = [&](int n) {
+        seed = seed * 1664525u + 1013904223u;
+        return int((seed >> 8) % std::uint32_t(n));
+    };
+    for (int k = 0; k < 3000; ++k) {
+        const int reach = k % 3 == 0 ? 3 : k % 3 == 1 ? 20 : 700;
+        const int ai = next(2000), aj = next(2000);
+        const int bi = ai + next(2 * reach + 1) - reach, bj = aj + next(2 * reach + 1) - reach;
+        std::vector<std::array<int, 3>> want, got;
+        const int steps = std::max(std::abs(bi - ai), std::abs(bj - aj));
+        if (steps <= 1)
+            want.push_back({bi, bj, 1});
+        else {
+            const int stride = steps > 16 ? 2 : 1;
+            for (int t = stride; t <= steps; t += stride)
+                want.push_back({ai + int(std::lround(double(bi - ai) * t / steps)),
+                                aj + int(std::lround(double(bj - aj) * t / steps)), stride});
+        }
+        for_each_edge_cell(ai, aj, bi, bj, [&](int i, int j, int weight) {
+            got.push_back({i, j, weight});
+        });
+        ASSERT_EQ(got, want) << "edge (" << ai << ", " << aj << ") -> (" << bi << ", " << bj << ")";
+    }
 }

@@ -53,27 +53,26 @@ void for_each_edge_cell(int ai, int aj, int bi, int bj, F&& fn) {
         return;
     }
     const int stride = steps > 16 ? 2 : 1;
-    // a + round(d · t / steps), halves away from zero (as std::lround), in integers:
-    // q = (2|d|t + steps) / (2 steps) kept as quotient and remainder from one t to the
-    // next (the step adds 2|d|·stride < 2 · 2 steps: at most two carries).
-    struct Walk {
-        int q, r, add, sign;
+    // a + round(d · t / steps), halves away from zero (as std::lround), in integers: on the major
+    // axis (|d| = steps) that is a + t exactly; on the other, q = (2|d|t + steps) / (2 steps) kept
+    // as quotient and remainder from one t to the next (the step adds 2|d|·stride < 2 · 2 steps:
+    // at most two carries).
+    const bool along_i = std::abs(bi - ai) >= std::abs(bj - aj);
+    const int dmin = along_i ? bj - aj : bi - ai, dmaj = along_i ? bi - ai : bj - aj;
+    const int den = 2 * steps, add = 2 * std::abs(dmin) * stride;
+    const int smin = dmin < 0 ? -1 : 1, smaj = dmaj < 0 ? -1 : 1;
+    int q = (add + steps) / den, r = (add + steps) % den;
+    auto walk = [&](auto&& cell) {
+        for (int t = stride; t <= steps; t += stride) {
+            cell(smaj * t, smin * q);
+            r += add;
+            while (r >= den) r -= den, ++q;
+        }
     };
-    const int den = 2 * steps;
-    auto walk = [&](int d) {
-        const int num = 2 * std::abs(d) * stride + steps;
-        return Walk{num / den, num % den, 2 * std::abs(d) * stride, d < 0 ? -1 : 1};
-    };
-    auto advance = [den](Walk& wk) {
-        wk.r += wk.add;
-        while (wk.r >= den) wk.r -= den, ++wk.q;
-    };
-    Walk wi = walk(bi - ai), wj = walk(bj - aj);
-    for (int t = stride; t <= steps; t += stride) {
-        fn(ai + wi.sign * wi.q, aj + wj.sign * wj.q, stride);
-        advance(wi);
-        advance(wj);
-    }
+    if (along_i)
+        walk([&](int u, int v) { fn(ai + u, aj + v, stride); });
+    else
+        walk([&](int u, int v) { fn(ai + v, aj + u, stride); });
 }
 
 // The x extent [xl, xh] of the points of row y within r of segment ab (false: none). Exact up to
