@@ -56,9 +56,11 @@ TEST(AvoidCrossing, RoutesAroundAHole) {
 }
 
 TEST(AvoidCrossing, SlicedUHasNoTravelOutsideItsIslands) {
+    // The bottom bar only has room for perimeters: the infill of the two arms is two pieces (an
+    // infill along the whole U is one zig-zag, with no travel).
     Mesh m = test::box_mesh({0, 0, 0}, {4, 20, 2});
     Mesh right = test::box_mesh({16, 0, 0}, {20, 20, 2});
-    Mesh bottom = test::box_mesh({3.9, 0, 0}, {16.1, 4, 2});  // overlapping the arms a little
+    Mesh bottom = test::box_mesh({3.9, 0, 0}, {16.1, 2.6, 2});  // overlapping the arms a little
     Model model;
     model.volumes.push_back({"left", 1, 0, m});
     model.volumes.push_back({"right", 1, 0, right});
