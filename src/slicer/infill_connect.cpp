@@ -57,23 +57,40 @@ Path arc(const Path& ring, const std::vector<double>& cum, double from, double t
     return out;
 }
 
+// Which lines the links taken so far join into one chain (union-find over lines).
+class JoinedLines {
+  public:
+    explicit JoinedLines(int lines) : parent_(static_cast<size_t>(lines)) {
+        std::iota(parent_.begin(), parent_.end(), 0);
+    }
+    // Joins the chains of lines a and b; false (and nothing done) if they are one chain already.
+    bool join(int a, int b) {
+        const int ra = find(a), rb = find(b);
+        if (ra == rb) return false;
+        parent_[size_t(ra)] = rb;
+        return true;
+    }
+
+  private:
+    int find(int x) {
+        while (parent_[size_t(x)] != x)
+            x = parent_[size_t(x)] = parent_[size_t(parent_[size_t(x)])];
+        return x;
+    }
+    std::vector<int> parent_;
+};
+
 // True if the links (per end, -1 none) leave every chain of lines a path: no link joins two
 // lines already joined.
 bool chains_acyclic(const std::vector<End>& ends, const std::vector<Link>& links,
                     const std::vector<int>& link_of, int lines) {
-    std::vector<int> parent(static_cast<size_t>(lines));
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int x) {
-        while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-        return x;
-    };
+    JoinedLines joined(lines);
     for (size_t e = 0; e < ends.size(); ++e) {
         const int k = link_of[e];
         if (k < 0 || size_t(links[size_t(k)].a) != e) continue;  // each link once
-        const int ra = find(ends[size_t(links[size_t(k)].a)].line);
-        const int rb = find(ends[size_t(links[size_t(k)].b)].line);
-        if (ra == rb) return false;
-        parent[size_t(ra)] = rb;
+        if (!joined.join(ends[size_t(links[size_t(k)].a)].line,
+                         ends[size_t(links[size_t(k)].b)].line))
+            return false;
     }
     return true;
 }
@@ -166,19 +183,12 @@ void augment_along_rings(const std::vector<End>& ends, const std::vector<Link>& 
 // Links taken shortest first in `order` (indices into links), each end once, no loop closed.
 std::vector<int> greedy_links(const std::vector<End>& ends, const std::vector<Link>& links,
                               const std::vector<int>& order, int lines) {
-    std::vector<int> parent(static_cast<size_t>(lines));
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int x) {
-        while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-        return x;
-    };
+    JoinedLines joined(lines);
     std::vector<int> link_of(ends.size(), -1);  // accepted link per end
     for (int k : order) {
         const Link& L = links[size_t(k)];
         if (link_of[size_t(L.a)] >= 0 || link_of[size_t(L.b)] >= 0) continue;
-        int ra = find(ends[size_t(L.a)].line), rb = find(ends[size_t(L.b)].line);
-        if (ra == rb) continue;
-        parent[size_t(ra)] = rb;
+        if (!joined.join(ends[size_t(L.a)].line, ends[size_t(L.b)].line)) continue;
         link_of[size_t(L.a)] = link_of[size_t(L.b)] = k;
     }
     return link_of;
