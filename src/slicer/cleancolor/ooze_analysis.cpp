@@ -66,11 +66,16 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     const double res = params.resolution;
     const GridFrame f = GridFrame::covering(b, res, 8);
     const size_t n = prog.segments.size();
-    // Which extrusions count (the ;TYPE: test once per segment, not per use).
-    std::vector<char> counts(n, 0);
+    // Which extrusions count, and which segments are travel (the ;TYPE: tests once per segment,
+    // not per use). A refill is a travel along the rampart with the nozzle in it pushing plastic
+    // (thesis 1.4.5): for the other nozzles it is the travel it was planned as.
+    std::vector<char> counts(n, 0), travel(n, 0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& rg) {
-        for (size_t k = rg.begin(); k != rg.end(); ++k)
-            counts[k] = prog.segments[k].extrude && !is_auxiliary_type(prog.segments[k].type);
+        for (size_t k = rg.begin(); k != rg.end(); ++k) {
+            const GcodeSegment& s = prog.segments[k];
+            counts[k] = s.extrude && !is_auxiliary_type(s.type);
+            travel[k] = !s.extrude || is_refill_type(s.type);
+        }
     });
     // Runs of segments of one layer; layers only depend on the run below (its final image),
     // so blocks of runs are measured in parallel, each redrawing the run below its first one.
@@ -149,23 +154,21 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
             const int L = std::min(layer, int(r.travel_by_layer.size()) - 1);
             for (size_t k = begin; k < end; ++k) {
                 const GcodeSegment& s = prog.segments[k];
-                // A refill is a travel along the rampart with the nozzle in it pushing plastic
-                // (thesis 1.4.5): for the other nozzles it is the travel it was planned as.
-                const bool travel = !s.extrude || is_refill_type(s.type);
-                if (!travel)
+                const bool moving = travel[k];
+                if (!moving)
                     close_travel(s.type);
                 else if (!in_travel) {
                     in_travel = true;
                     for (int i = 0; i < tools; ++i)
                         run[i] = {L, k, i, s.tool, s.from + off[i], s.to + off[i], 0, ""};
                 }
-                if (travel)
+                if (moving)
                     for (int i = 0; i < tools; ++i) run[i].to = s.to + off[i];
                 for (int i = 0; i < tools; ++i) {
                     if (s.extrude && i == s.tool) continue;
                     double d = over_other(s.from + off[i], s.to + off[i], i);
-                    if (travel) run[i].mm += d;
-                    if (d != 0) o.adds.push_back({i, !travel, d});
+                    if (moving) run[i].mm += d;
+                    if (d != 0) o.adds.push_back({i, !moving, d});
                 }
                 if (counts[k])
                     stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool],
