@@ -156,15 +156,11 @@ void augment_along_rings(const std::vector<End>& ends, const std::vector<Link>& 
         link_of = std::move(trial);
         return true;
     };
-    auto share_an_end = [&](const Flip& f, const Flip& g) {  // runs from neighbouring free ends
-        for (int k : f.add)
-            for (int m : g.add)
-                if (links[size_t(k)].a == links[size_t(m)].a ||
-                    links[size_t(k)].b == links[size_t(m)].b ||
-                    links[size_t(k)].a == links[size_t(m)].b ||
-                    links[size_t(k)].b == links[size_t(m)].a)
-                    return true;
-        return false;
+    // Runs lie between consecutive free ends, so two share an end only where one ends at the
+    // free end the other starts from.
+    auto share_an_end = [&](const Flip& f, const Flip& g) {
+        return links[size_t(f.add.back())].b == links[size_t(g.add.front())].a ||
+               links[size_t(g.add.back())].b == links[size_t(f.add.front())].a;
     };
     for (bool improved = true; improved && budget > 0;) {
         improved = false;
@@ -208,7 +204,8 @@ std::vector<int> best_links(const std::vector<End>& ends, const std::vector<Link
     double best_len = 0;
     std::mt19937 rng(12345);
     std::vector<double> key(links.size());
-    for (int t = 0, stale = 0; t < kTries && stale < 6; ++t, ++stale) {
+    // Up to 5 orders in a row without a better result after the last better one.
+    for (int t = 0, last_better = 0; t < kTries && t - last_better <= 5; ++t) {
         if (t > 0) {
             for (size_t k = 0; k < links.size(); ++k)
                 key[k] = links[k].length * (1 + 0.5 * double(rng() >> 8) / double(1 << 24));
@@ -224,7 +221,7 @@ std::vector<int> best_links(const std::vector<End>& ends, const std::vector<Link
             if (link_of[e] >= 0 && size_t(links[size_t(link_of[e])].a) == e)
                 ++count, len += links[size_t(link_of[e])].length;
         if (t == 0 || count > best_count || (count == best_count && len < best_len - 1e-9))
-            best = std::move(link_of), best_count = count, best_len = len, stale = 0;
+            best = std::move(link_of), best_count = count, best_len = len, last_better = t;
         if (2 * best_count + 2 >= ends.size()) break;  // one chain: nothing better
     }
     return best;
