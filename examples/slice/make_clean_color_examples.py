@@ -4,6 +4,8 @@
                       60 mm with a core and an outer band in the second colour;
   cc_slabs_{a,b}.stl  thin interleaved colour slabs (thesis: crystal), 1.6 mm thick;
   cc_rose_{a,b}.stl   a small model inside the spacing (thesis: rose): a 14 mm star on a disc;
+  cc_dome_{a,b}.stl   a layer-by-layer changing body larger than the spacing (the heart is a prism):
+                      a 56 mm half-ellipsoid dome in colour a around a 24 mm core in colour b;
   cc_bars_{a,b}.stl   two 60 x 8 mm bars side by side, one per colour (thesis Fig. 1.4/1.5: a
                       part longer than the spacing): at 0° each bar lies under the idle nozzle's
                       ghost of itself, turned about Z it does not, so the azimuth matters.
@@ -54,7 +56,8 @@ def tube(r_out, r_in, n, z0, z1):
 
 
 def revolve(profile, n):
-    """A closed solid of revolution about Z from a closed (r, z) profile with r > 0."""
+    """A closed solid of revolution about Z from a closed counter-clockwise (r, z) profile, r >= 0
+    (the triangles an edge on the axis would make have no area and are left out)."""
     t = []
     m = len(profile)
     for k in range(n):
@@ -65,9 +68,18 @@ def revolve(profile, n):
             p01 = (r0 * math.cos(a1), r0 * math.sin(a1), z0)
             p10 = (r1 * math.cos(a0), r1 * math.sin(a0), z1)
             p11 = (r1 * math.cos(a1), r1 * math.sin(a1), z1)
-            t.append((p00, p11, p10))
-            t.append((p00, p01, p11))
+            t.extend(tri for tri in ((p00, p11, p10), (p00, p01, p11))
+                     if len({tri[0], tri[1], tri[2]}) == 3)
     return t
+
+
+def ellipse_arc(a, b, z_from, z_to, steps):
+    """(r, z) points of r = a * sqrt(1 - (z / b)^2) from z_from to z_to, both included."""
+    pts = []
+    for k in range(steps + 1):
+        z = z_from + (z_to - z_from) * k / steps
+        pts.append((a * math.sqrt(max(0.0, 1 - (z / b) ** 2)), z))
+    return pts
 
 
 def box(x0, y0, z0, x1, y1, z1):
@@ -117,6 +129,13 @@ def main():
     b = prism(star(7, 3.5, 6), 3, 10)
     write_stl(os.path.join(out, "cc_rose_a.stl"), a, "cc_rose_a")
     write_stl(os.path.join(out, "cc_rose_b.stl"), b, "cc_rose_b")
+    # Dome: colour a the shell between a 28 x 30 mm half-ellipsoid and a 12 x 20 mm one, colour b
+    # the inner one; every layer's radii differ.
+    core = ellipse_arc(12, 20, 0, 20, 16)
+    a = revolve([(12, 0), (28, 0)] + ellipse_arc(28, 30, 0, 30, 24)[1:] + core[::-1][:-1], 72)
+    b = revolve([(0, 0)] + core, 72)
+    write_stl(os.path.join(out, "cc_dome_a.stl"), a, "cc_dome_a")
+    write_stl(os.path.join(out, "cc_dome_b.stl"), b, "cc_dome_b")
     # Bars: 60 mm along X, 8 mm wide, 5 mm tall, touching along y = 0.
     write_stl(os.path.join(out, "cc_bars_a.stl"), box(-30, -8, 0, 30, 0, 5), "cc_bars_a")
     write_stl(os.path.join(out, "cc_bars_b.stl"), box(-30, 0, 0, 30, 8, 5), "cc_bars_b")
