@@ -229,27 +229,35 @@ double travel_to(const std::vector<Move>& moves, size_t stroke) {  // one travel
 
 }  // namespace
 
+// On the thesis's 0.05 mm grid and on the default one (0.2 mm: the pathways bend at coarser
+// cells, the travel is longer).
 TEST(CleanColorPlanner, OnlyPlasticPrintedSoFarCountsAsOoze) {
     const NavigationInput in = block_in_frame();
-    PlannerParams params;
-    params.refill = false;
-    PlannerStats stats;
-    const std::vector<Move> moves = plan_travel(in, {-20, 0}, params, nullptr, &stats);
-    EXPECT_EQ(stats.fallbacks, 0);
-    ASSERT_EQ(moves.size(), 2 * in.strokes.size());
-    EXPECT_EQ(measure(moves, in.offsets).ooze_travel_mm, 0.0);
-    // Round the block, not round the frame: 20.2 mm between the squares' corners in a line,
-    // measured 21.4.
-    const double across = travel_to(moves, in.strokes.size() - 3);
-    EXPECT_GT(across, 20.2);
-    EXPECT_LT(across, 23.0);
+    for (auto [resolution, longest] : {std::pair{0.05, 23.0}, std::pair{0.2, 28.0}}) {
+        PlannerParams params;
+        params.refill = false;
+        params.nav.resolution = resolution;
+        PlannerStats stats;
+        const std::vector<Move> moves = plan_travel(in, {-20, 0}, params, nullptr, &stats);
+        EXPECT_EQ(stats.fallbacks, 0);
+        ASSERT_EQ(moves.size(), 2 * in.strokes.size());
+        EXPECT_EQ(measure(moves, in.offsets).ooze_travel_mm, 0.0);
+        // Round the block: 20.2 mm between the squares' corners in a line, measured 21.4 at
+        // 0.05 mm and 26.8 at 0.2 mm.
+        const double across = travel_to(moves, in.strokes.size() - 3);
+        EXPECT_GT(across, 20.2);
+        EXPECT_LT(across, longest) << resolution;
+    }
 }
 
+// The region pricing (the thesis's) on its grid: every crossing of the frame costs the same per
+// mm, and the straight one over the block is the shortest.
 TEST(CleanColorPlanner, PricedOnTheWholeRegionTheTravelCrossesThePrintedBlock) {
     const NavigationInput in = block_in_frame();
     PlannerParams params;
     params.refill = false;
     params.nav.printed_only = false;
+    params.nav.resolution = 0.05;
     const std::vector<Move> moves = plan_travel(in, {-20, 0}, params);
     EXPECT_GT(measure(moves, in.offsets).ooze_travel_mm, 4.0);  // measured 6.1 (the block: 5)
 }
@@ -271,7 +279,7 @@ TEST(CleanColorPlanner, PrintedPenaltyPricesEachBeadCellOncePerNozzle) {
                     sum += x;
                     const int a = g.cell[n], b = g.cell[g.target[e]], w = g.frame.width;
                     if (x > 0 && std::abs(a % w - b % w) <= 1 && std::abs(a / w - b / w) <= 1) {
-                        EXPECT_FLOAT_EQ(x, float(20 * (1 - future)) * 0.05f);
+                        EXPECT_FLOAT_EQ(x, float(20 * (1 - future) * np.resolution));
                         if (neighbour_edges) ++*neighbour_edges;
                     }
                 }
@@ -282,7 +290,7 @@ TEST(CleanColorPlanner, PrintedPenaltyPricesEachBeadCellOncePerNozzle) {
         ASSERT_TRUE(pen.active());
         int neighbours = 0;
         const double once = total(&neighbours);
-        EXPECT_GT(neighbours, 50);  // measured 86
+        EXPECT_GT(neighbours, 10);  // measured 14 (86 on a 0.05 mm grid)
         pen.add(in.strokes[0]);
         EXPECT_EQ(total(nullptr), once);
         pen.clear();

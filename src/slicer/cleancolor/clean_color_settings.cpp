@@ -41,7 +41,7 @@ const std::vector<CleanColorSetting>& clean_color_settings() {
         {"open_link_radius", "5",
          "mm: infill ends link straight to other infills' ends this close"},
         {"travel_planner", "0", "navigation-graph travels avoiding other colours (1.4.4)"},
-        {"planner_resolution", "0.05", "mm per cell of the navigation grid"},
+        {"planner_resolution", "0.2", "mm per cell of the navigation grid"},
         {"go_around", "4", "go-around pathways at this many nozzle widths"},
         {"entry_slack", "5",
          "mm: a cyclic path's other entries are tried up to this much travel beyond the cheapest"},

@@ -11,7 +11,7 @@
 namespace fab::cleancolor {
 
 struct InclusionParams {
-    double resolution = 0.05;  // mm per pixel of the slice image (thesis: 0.05)
+    double resolution = 0.2;  // mm per pixel of the slice image (thesis: 0.05)
 };
 
 struct InclusionNode {

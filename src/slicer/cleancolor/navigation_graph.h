@@ -25,18 +25,21 @@
 namespace fab::cleancolor {
 
 struct NavigationParams {
-    double resolution = 0.05;  // planner_resolution, mm (thesis: 0.05)
-    double nozzle = 0.4;       // nozzle width, mm
-    double go_around = 4;      // go-around distance in nozzle widths (thesis: 4)
+    // planner_resolution, mm. The thesis: 0.05. On our examples 0.2 gives the same ooze within the
+    // spread of the planner's choices (bench/clean_color_results.md, session 7) in a third to a
+    // fifth of the time: the grid, not the paths, is what a finer cell costs.
+    double resolution = 0.2;
+    double nozzle = 0.4;   // nozzle width, mm
+    double go_around = 4;  // go-around distance in nozzle widths (thesis: 4)
     // Weights in physical units. The thesis uses Wd = 0.1 over the slice extent, Mi = 10 per
     // 0.05 mm node and Z in [0, 1] with ambient occlusion making the part's interior free; with
     // a penalty everywhere those weights make 400 mm detours to save 0.1 mm of ooze, so the
     // defaults here price travel per mm and ooze per mm: 1 mm of ooze ~ 20 mm of detour.
-    double wd = 1.0;                 // travel cost per mm
-    double mismatch = 20;            // per mm of a nozzle over a mismatching colour (× visibility)
-    double seam_weight = 100;        // Z factor: a fully visible seam costs 100 mm of travel
-    bool seam_relative = true;       // Z less the loop's least (a round loop's seams are free)
-    double rampart_discount = 10;    // rampart edges this many times cheaper (thesis: 10)
+    double wd = 1.0;               // travel cost per mm
+    double mismatch = 20;          // per mm of a nozzle over a mismatching colour (× visibility)
+    double seam_weight = 100;      // Z factor: a fully visible seam costs 100 mm of travel
+    bool seam_relative = true;     // Z less the loop's least (a round loop's seams are free)
+    double rampart_discount = 10;  // rampart edges this many times cheaper (thesis: 10)
     // The discount applies to the ooze penalty too (the thesis: the whole edge is cheaper). Off:
     // the nozzle in the rampart is wiped, but the penalty on a rampart edge is the other
     // nozzles', over the part at their offsets, and their ooze is not wiped.
