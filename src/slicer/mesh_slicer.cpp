@@ -187,9 +187,10 @@ SlicedMesh slice_mesh(const Mesh& input, const std::vector<double>& zs,
                               m.vertices[size_t(tri[2])].z});
         double hi = std::max({m.vertices[size_t(tri[0])].z, m.vertices[size_t(tri[1])].z,
                               m.vertices[size_t(tri[2])].z});
-        // planes z with lo <= z < hi cross (a vertex on the plane counts as above)
-        auto b = std::lower_bound(sorted_z.begin(), sorted_z.end(), lo);
-        auto e = std::lower_bound(sorted_z.begin(), sorted_z.end(), hi);
+        // A vertex on the plane counts as above, so the planes with lo < z <= hi cross: a
+        // plane through a ring of vertices is cut by the triangles below it.
+        auto b = std::upper_bound(sorted_z.begin(), sorted_z.end(), lo);
+        auto e = std::upper_bound(sorted_z.begin(), sorted_z.end(), hi);
         for (auto it = b; it != e; ++it) buckets[size_t(it - sorted_z.begin())].push_back(int(t));
     }
     SlicedMesh out;

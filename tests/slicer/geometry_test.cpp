@@ -52,6 +52,25 @@ TEST(MeshSlicer, TranslatedMeshGivesTheSameRegions) {  // metamorphic
     }
 }
 
+// A plane through vertices: the octahedron's equator (|x| + |y| <= 1 at z = 1, area 2) is cut by
+// the lower faces (its vertices count as above the plane); the upper ones lie wholly above it.
+// Planes through the apexes cut nothing of area.
+TEST(MeshSlicer, APlaneThroughARingOfVerticesCutsTheFacesBelowIt) {
+    Mesh m;
+    m.vertices = {{1, 0, 1}, {0, 1, 1}, {-1, 0, 1}, {0, -1, 1}, {0, 0, 0}, {0, 0, 2}};
+    for (int k = 0; k < 4; ++k) {
+        m.triangles.push_back({k, (k + 1) % 4, 5});
+        m.triangles.push_back({(k + 1) % 4, k, 4});
+    }
+    const SlicedMesh sm = slice_mesh(m, {0.0, 0.5, 1.0, 1.5, 2.0});
+    EXPECT_NEAR(area(sm.layers[1]), 0.5, 1e-9);
+    EXPECT_NEAR(area(sm.layers[2]), 2.0, 1e-9);
+    EXPECT_NEAR(area(sm.layers[3]), 0.5, 1e-9);
+    EXPECT_NEAR(area(sm.layers[0]), 0.0, 1e-9);
+    EXPECT_NEAR(area(sm.layers[4]), 0.0, 1e-9);
+    EXPECT_EQ(sm.dropped_chains, 0);
+}
+
 TEST(MeshSlicer, OpenDuplicateAndDegenerateTrianglesAreHandled) {
     Mesh m = box_mesh({0, 0, 0}, {10, 10, 10});
     Mesh open = m;
