@@ -145,18 +145,26 @@ int run_slice(const Args& args) {
     slicer::SliceOptions oo = o;
     oo.source_name = file_for_errors.empty() ? o.source_name : file_for_errors;
     cleancolor::CleanColorFigures ccf;
-    slicer::SliceResult r = cc.any() ? cleancolor::slice_clean_color(model, a.settings.settings, oo, cc, ccf)
-                                     : slicer::slice(model, a.settings.settings, oo);
+    const bool clean = cc.any() && cleancolor::colours_used(model) >= 2;
+    slicer::SliceResult r =
+        clean ? cleancolor::slice_clean_color(model, a.settings.settings, oo, cc, ccf)
+              : slicer::slice(model, a.settings.settings, oo);
+    if (cc.any() && !clean)
+        r.warnings.insert(r.warnings.begin(),
+                          "Clean Color needs two colours and the model has one: sliced without it");
     for (const std::string& w : r.warnings)
         std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
     write_file_atomic(a.output, r.gcode);
     if (!a.preview_dir.empty()) {
-        if (cc.any()) cleancolor::write_clean_color_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
-        else slicer::write_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
+        if (clean)
+            cleancolor::write_clean_color_previews(r.layers, a.preview_dir,
+                                                   parse_layer_list(a.preview_layers));
+        else
+            slicer::write_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
     }
     if (!a.report.empty()) {
         Json j = report_json(r);
-        if (cc.any()) j.update(clean_color_report(ccf));
+        if (clean) j.update(clean_color_report(ccf));
         write_json_file(a.report, j);
     }
     return 0;

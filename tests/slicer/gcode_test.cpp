@@ -230,6 +230,21 @@ TEST(Cli, SameBytesWithOneAndTwoThreads) {
     EXPECT_TRUE(a == b);
 }
 
+// Clean Color keeps colours apart: a one-colour model is sliced as without it, with a warning
+// (not a rampart and a planner run for nothing).
+TEST(Cli, CleanColorOnOneColourWarnsAndSlicesPlainly) {
+    auto dir = test::temp_dir("one_colour");
+    const std::string mesh = kData + "/meshes/prusa_20mm_cube.obj",
+                      common = " --date '2024-01-01 at 00:00:00 UTC'";
+    ASSERT_EQ(test::run_cli("slice " + mesh + " -o " + (dir / "plain.gcode").string() + common), 0);
+    const auto cc = test::run_fabsynth(
+        "slice " + mesh + " -o " + (dir / "cc.gcode").string() + " --clean-color" + common,
+        dir / "err.txt");
+    ASSERT_EQ(cc.code, 0);
+    EXPECT_NE(cc.err.find("warning: Clean Color needs two colours"), std::string::npos) << cc.err;
+    EXPECT_TRUE(test::slurp(dir / "plain.gcode") == test::slurp(dir / "cc.gcode"));
+}
+
 TEST(Cli, SupportsWritesPointsAndPreviewWritesPngs) {
     auto dir = test::temp_dir("supports");
     std::string pts = (dir / "p.json").string();

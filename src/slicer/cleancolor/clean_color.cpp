@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "core/progress.h"
 #include "slicer/cleancolor/travel_planner.h"
@@ -79,6 +80,16 @@ Stroke to_stroke(const slicer::ExtrusionPath& e) {
     st.width = e.width;
     return st;
 }
+
+}  // namespace
+
+int colours_used(const Model& model) {
+    std::set<int> used;
+    for (const Volume& v : model.volumes) used.insert(v.extruder);
+    return int(used.size());
+}
+
+namespace {
 
 int extruders_used(const Model& m) {
     int n = 1;

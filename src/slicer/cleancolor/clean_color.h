@@ -57,6 +57,9 @@ struct CleanColorFigures {
     std::map<std::string, double> seconds;
 };
 
+// How many different extruders the model's volumes use (Clean Color needs two).
+int colours_used(const Model& model);
+
 // Slices `model` like slicer::slice, with the enabled Clean Color stages in between.
 slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSettings& s,
                                       const slicer::SliceOptions& o, const CleanColorParams& p,
