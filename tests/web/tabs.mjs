@@ -56,9 +56,8 @@ export const tabTests = {
       '--set', 'layer_height=0.2', '--set', 'fill_density=20%', '--set', 'perimeters=2', '--quiet']);
     const a = normaliseGcode(await download(env, panel, 'out.gcode')), b = normaliseGcode(fs.readFileSync(out));
     check('slice: download out.gcode equals the CLI output (but for the date line)', a === b, `${a.length} vs ${b.length} chars`);
-    if (!process.env.FABSYNTH_WEB_SLOW) return;  // Clean Color takes ~1 min on the example
-    await page.check(`${panel} [name=clean_color]`);
-    const cc = await runAndWait(env, panel, '.run', 'canvas.layers', 600000);
+    await page.check(`${panel} [name=clean_color]`);  // ~1 s on the example
+    const cc = await runAndWait(env, panel, '.run', 'canvas.layers', 120000);
     check('slice: Clean Color job done', cc === 'done', await page.textContent(`${panel} .job-status`));
     const types = await page.getAttribute(`${panel} canvas.layers`, 'data-types');
     check('slice: rampart and refill drawn', /Rampart/.test(types) && /Refill/.test(types), types);
