@@ -52,10 +52,12 @@ for off in $offsets; do
     tag="${ex}@${off}"
     s=$(timed "$bin" slice "$a:1" "$b:2" -o "$out/$tag.plain.gcode" --set "extruder_offset=0x0,$off" \
         --layer-height $lh --first-layer-height $lh --date "2024-01-01 at 00:00:00 UTC")
+    echo "$s" > "$out/$tag.plain.seconds"
     row "$tag fabsynth" "$out/$tag.plain.gcode" "$s" "$off"
     s=$(timed "$bin" slice "$a:1" "$b:2" -o "$out/$tag.cc.gcode" --set "extruder_offset=0x0,$off" \
         --layer-height $lh --first-layer-height $lh --clean-color --report "$out/$tag.cc.json" \
         ${CC_SET:+--set "$CC_SET"} --date "2024-01-01 at 00:00:00 UTC")
+    echo "$s" > "$out/$tag.cc.seconds"
     row "$tag fabsynth --clean-color" "$out/$tag.cc.gcode" "$s" "$off"
     if [ $have_prusa = 1 ]; then
       python3 "$here/bench/stl2amf.py" "$out/$ex.amf" "$a" "$b"
@@ -70,21 +72,23 @@ for off in $offsets; do
 done
 
 echo
-echo "| example | azimuth ° | interference mm³ at 0° / chosen | filament m plain → cc (×) | rampart m | refill m | print time plain → cc (×) |"
-echo "|---|---|---|---|---|---|---|"
+echo "| example | azimuth ° | interference mm³ at 0° / chosen | filament m plain → cc (×) | rampart m | refill m | print time plain → cc (×) | slicing s plain → cc (×) |"
+echo "|---|---|---|---|---|---|---|---|"
 for off in $offsets; do
   for ex in $examples; do
     tag="${ex}@${off}"
-    python3 - "$tag" "$out/$tag.plain.gcode.ooze.json" "$out/$tag.cc.gcode.ooze.json" "$out/$tag.cc.json" <<'PY'
+    python3 - "$tag" "$out/$tag.plain.gcode.ooze.json" "$out/$tag.cc.gcode.ooze.json" "$out/$tag.cc.json" \
+      "$out/$tag.plain.seconds" "$out/$tag.cc.seconds" <<'PY'
 import json, sys
-tag, plain, cc, rep = sys.argv[1], *(json.load(open(f)) for f in sys.argv[2:])
+tag, plain, cc, rep = sys.argv[1], *(json.load(open(f)) for f in sys.argv[2:5])
+sp, sc = (float(open(f).read()) for f in sys.argv[5:7])
 fp, fc = sum(plain["filament_mm"]) / 1000, sum(cc["filament_mm"]) / 1000
 tp, tc = plain["print_time_s"], cc["print_time_s"]
 hm = lambda t: f"{int(t // 3600)}h{int(t % 3600 // 60):02d}m"
 print(f"| {tag} | {rep['azimuth_deg']:.0f} | {rep['interference_mm3_at_0']:.0f} / "
       f"{rep['interference_mm3_at_azimuth']:.0f} | {fp:.2f} → {fc:.2f} (×{fc / fp:.2f}) | "
       f"{sum(rep['rampart_filament_mm']) / 1000:.2f} | {sum(rep['refill_filament_mm']) / 1000:.2f} | "
-      f"{hm(tp)} → {hm(tc)} (×{tc / tp:.2f}) |")
+      f"{hm(tp)} → {hm(tc)} (×{tc / tp:.2f}) | {sp:.2f} → {sc:.2f} (×{sc / sp:.1f}) |")
 PY
   done
 done
