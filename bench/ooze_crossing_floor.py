@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """Least length over one tool's beads of any path across a ring of a layer (bench notes).
 
-usage: bench/ooze_crossing_floor.py GCODE LAYER TOOL TOOL_OFFSET_X CX CY R_IN R_OUT
+usage: bench/ooze_crossing_floor.py GCODE LAYER TOOL TOOL_OFFSET_X CX CY R_IN R_OUT [from-disc]
 
 Stamps the layer's extrusions of TOOL (0-based; nozzle = carriage + TOOL_OFFSET_X in x;
 rampart and refill left out) at 0.1 mm and runs an 8-neighbour Dijkstra whose cost is the
 length over those beads, from the cells inside radius R_IN of (CX, CY) that have no bead to the
 first cell beyond R_OUT. That is what another nozzle's travel across the ring must pass over
-(ooze_travel_mm, Case 1), at least, if it crosses in travel.
+(ooze_travel_mm, Case 1), at least, if it crosses in travel. With `from-disc` every cell inside
+R_IN is a start, beads or not: the least length from the edge of a disc the nozzle must reach
+(e.g. the rose's cap, printed on the star's top: LAYER is then the layer below the cap's first).
 """
 import heapq
 import math
@@ -61,7 +63,9 @@ def main():
         return (x0 + (i + 0.5) * res - cx) ** 2 + (y0 + (j + 0.5) * res - cy) ** 2
 
     dist = [math.inf] * (n * n)
-    heap = [(0.0, c) for c in range(n * n) if radius2(c) < r_in * r_in and not img[c]]
+    from_disc = len(sys.argv) > 9 and sys.argv[9] == "from-disc"
+    heap = [(0.0, c) for c in range(n * n)
+            if radius2(c) < r_in * r_in and (from_disc or not img[c])]
     for _, c in heap:
         dist[c] = 0.0
     heapq.heapify(heap)
