@@ -159,6 +159,24 @@ TEST(CleanColorAzimuth, InterferenceIsInvariantUnderTranslation) {
     }
 }
 
+TEST(CleanColorAzimuth, ThreeColoursCountAGhostOnceOverEveryOtherColour) {
+    // Strips y in [0, 1]: colour 0 on x in [0, 2], 1 on [2, 3], 2 on [3, 5]; nozzle 2 one mm to
+    // the right of nozzle 0, nozzle 1 three mm away in Y (its ghosts miss every strip).
+    ColorLayer l;
+    l.z = l.height = 0.2;
+    l.regions = {
+        {rectangle({0, 0}, {2, 1})}, {rectangle({2, 0}, {3, 1})}, {rectangle({3, 0}, {5, 1})}};
+    const std::vector<Vec2> off = {{0, 0}, {0, 3}, {1, 0}};
+    // While 0 prints, idle nozzle 2 is over [1, 3]: colours 0 and 1 there, neither its own,
+    // 2 mm² counted once; while 2 prints, idle nozzle 0 is over [2, 4]: colours 1 and 2, 2 mm².
+    // Pixel centres (0.2 mm, 0.1 off the integers) fall clear of every edge: exact counts.
+    EXPECT_NEAR(interference_volume({l}, off, 0), (2 + 2) * 0.2, 1e-9);
+    // Nozzle 1 beside nozzle 2 instead: while 1 prints, nozzle 2 over [3, 4] is over its own
+    // colour only (nothing), and while 2 prints, nozzle 1 over [2, 4] is over colour 2 on [3, 4].
+    const std::vector<Vec2> near = {{0, 3}, {0, 0}, {1, 0}};
+    EXPECT_NEAR(interference_volume({l}, near, 0), 1 * 0.2, 1e-9);
+}
+
 TEST(CleanColorRefill, SpeedFormulaOfTheThesis) {
     RefillParams p;  // v = 2 mm³, e = 2 mm/s, f = 1.75 mm
     // s = L e π f² / (4 v)

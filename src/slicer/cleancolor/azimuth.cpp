@@ -4,8 +4,10 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "core/bitmap.h"
+#include "slicer/cleancolor/raster_util.h"
 
 namespace fab::cleancolor {
 
@@ -51,23 +53,42 @@ double layer_interference(const ColorLayer& layer, const std::vector<Vec2>& offs
     GridFrame f = GridFrame::covering(b, res, 2);
     std::vector<Bitmap> img(ne);
     for (int e = 0; e < ne; ++e) img[e] = rasterize(rot[e], f);
+    // Per idle nozzle i, the material of every colour but i's (rasterize writes 0 or 1): with
+    // two colours the other one's image itself.
+    const int idle = std::min(int(offsets.size()), ne);
+    std::vector<Bitmap> unions(ne > 2 ? idle : 0);
+    std::vector<const Bitmap*> others(idle);
+    for (int i = 0; i < idle; ++i) {
+        if (ne == 2) {
+            others[i] = &img[1 - i];
+            continue;
+        }
+        unions[i] = Bitmap(f, 0);
+        std::uint8_t* u = unions[i].data.data();
+        const size_t n = unions[i].data.size();
+        for (int o = 0; o < ne; ++o) {
+            if (o == i) continue;
+            const std::uint8_t* src = img[o].data.data();
+            for (size_t p = 0; p < n; ++p) u[p] |= src[p];
+        }
+        others[i] = &unions[i];
+    }
+    // A pixel of e's region counts when idle nozzle i, shifted by its offset, lies over another
+    // colour inside the frame: whole rows at a time (the same count as pixel by pixel).
     long count = 0;
     for (int e = 0; e < ne; ++e)
-        for (int i = 0; i < int(offsets.size()) && i < ne; ++i) {
+        for (int i = 0; i < idle; ++i) {
             if (i == e) continue;
             Vec2 d = offsets[i] - offsets[e];
             int si = int(std::lround(d.x / res)), sj = int(std::lround(d.y / res));
-            for (int j = 0; j < f.height; ++j)
-                for (int k = 0; k < f.width; ++k) {
-                    if (!img[e].at(k, j)) continue;
-                    int a = k + si, c = j + sj;  // idle nozzle i's pixel
-                    if (!f.inside(a, c)) continue;
-                    for (int o = 0; o < ne; ++o)
-                        if (o != i && img[o].at(a, c)) {
-                            ++count;
-                            break;
-                        }
-                }
+            const std::uint8_t* own = img[e].data.data();
+            for_each_shifted_row(*others[i], si, sj, f.width, f.height,
+                                 [&](int j, const std::uint8_t* src, int i0, int i1) {
+                                     const std::uint8_t* row = own + size_t(j) * f.width;
+                                     unsigned c = 0;  // a row has far fewer than 2^32 pixels
+                                     for (int k = i0; k < i1; ++k) c += row[k] & src[k];
+                                     count += c;
+                                 });
         }
     return count * res * res;
 }
