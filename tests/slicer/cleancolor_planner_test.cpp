@@ -410,6 +410,35 @@ TEST(CleanColorOoze, RefillIsTravelForTheOtherNozzle) {
     EXPECT_EQ(r.travels[0].nozzle, 0);
 }
 
+// Each layer image stamps a bead once with the index of the segment that printed it: a nozzle
+// crossing another colour's bead before it is printed on this layer is over it only through the
+// layer below, after it is printed always; on 10 layers (past the blocks of 8 measured in
+// parallel, whose first layer redraws the one below).
+TEST(CleanColorOoze, ABeadCountsFromItsSegmentOnAndOnTheLayerAbove) {
+    std::string g = "M83\nG92 E0\nG1 X-5 Y52 F1200\n;WIDTH:0.4\n";
+    for (int k = 0; k < 10; ++k) {
+        g += "G1 Z" + std::to_string(0.2 * (k + 1)) + " F600\nT0\n;TYPE:Perimeter\n";
+        g += "G1 X0 Y20 F1200\nG1 X20 Y20 E1\n";     // T0 line y = 20 (T1's nozzle at y = 70)
+        g += "G1 X25 Y20\nG1 X25 Y52\nG1 X5 Y52\n";  // travels clear of everything
+        g += "G1 X5 Y58\n";                          // T0 crosses y = 55 before T1 prints it
+        g += "G1 X-5 Y58\nG1 X-5 Y5\nT1\nG1 X0 Y5\n";
+        g += "G1 X20 Y5 E1\n";  // T1 (50 mm up in Y) prints y = 55, x 0..20
+        g += "G1 X25 Y5\nG1 X25 Y58\nG1 X15 Y58\n";
+        g += "G1 X15 Y52\n";  // T0 crosses y = 55 after it is printed
+        g += "G1 X-5 Y52\n";
+    }
+    OozeParams op;
+    op.offsets = {{0, 0}, {0, 50}};
+    op.resolution = 0.05;
+    OozeReport r = analyze_ooze(parse_gcode(g), op);
+    ASSERT_EQ(r.layers, 10);
+    EXPECT_NEAR(r.travel_by_layer[0], 0.4, 0.05);  // the crossing after T1's line only
+    for (int k = 1; k < 10; ++k) EXPECT_NEAR(r.travel_by_layer[k], 0.8, 0.1) << k;
+    EXPECT_NEAR(r.travel_by_tool[0], 0.4 + 9 * 0.8, 0.5);
+    EXPECT_EQ(r.travel_by_tool[1], 0);
+    EXPECT_EQ(r.ooze_print_mm, 0);
+}
+
 TEST(CleanColorOoze, MalformedGcodeNamesTheLine) {
     EXPECT_THROW(parse_gcode("G1 X0\nG1 Xabc\n", "bad.gcode"), InputError);
     try {

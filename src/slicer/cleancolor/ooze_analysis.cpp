@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 
 #include "core/bitmap.h"
 #include "slicer/cleancolor/raster_util.h"
@@ -98,23 +99,44 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     auto width_of = [&](const GcodeSegment& s) {
         return s.width > 0 ? s.width : params.default_width;
     };
-    auto draw_final = [&](size_t run, std::vector<Bitmap>& img) {
-        for (int t = 0; t < tools; ++t) std::fill(img[t].data.begin(), img[t].data.end(), 0);
-        for (size_t k = run_begin[run]; k < run_begin[run + 1]; ++k) {
+    // A layer's image per tool holds, per pixel, 1 + the run-local index of the first segment
+    // that covers it (0: none): what the layer prints in the end is every non-zero pixel, what
+    // is printed before segment k the pixels at most k - begin. Each segment is stamped once.
+    using StampImage = Grid<std::uint32_t>;
+    struct Rows {  // the rows an image has non-zero pixels in (cleared before reuse)
+        int lo = 1 << 30, hi = -1;
+    };
+    auto stamp_run = [&](size_t run, std::vector<StampImage>& img, std::vector<Rows>& rows) {
+        for (int t = 0; t < tools; ++t) {
+            for (int j = rows[t].lo; j <= rows[t].hi; ++j)
+                std::fill_n(img[t].data.begin() + size_t(j) * f.width, f.width, 0u);
+            rows[t] = Rows{};
+        }
+        const size_t begin = run_begin[run];
+        for (size_t k = begin; k < run_begin[run + 1]; ++k) {
+            if (!counts[k]) continue;
             const GcodeSegment& s = prog.segments[k];
-            if (counts[k])
-                stamp_segment(img[s.tool], s.from + off[s.tool], s.to + off[s.tool], width_of(s));
+            const Vec2 a = s.from + off[s.tool], c = s.to + off[s.tool];
+            const double w = width_of(s);
+            Rows& rw = rows[s.tool];
+            rw.lo = std::min(rw.lo, std::max(0, f.row(std::min(a.y, c.y) - w / 2)));
+            rw.hi = std::max(rw.hi, std::min(f.height - 1, f.row(std::max(a.y, c.y) + w / 2)));
+            StampImage& im = img[s.tool];
+            const std::uint32_t v = std::uint32_t(k - begin + 1);
+            for_each_pixel_near_segment(f, a, c, w, [&](int i, int j) {
+                std::uint32_t& px = im.at(i, j);
+                if (!px) px = v;
+            });
         }
     };
     constexpr size_t kBlock = 8;
     tbb::parallel_for(size_t(0), (runs + kBlock - 1) / kBlock, [&](size_t blk) {
-        // Per layer: `fin` is what the layer prints in the end, `cur` what is printed so far,
-        // `prev` the layer below. A nozzle is over another colour where this layer already has
-        // it, or where the layer below has it and this layer will not cover it with the
-        // nozzle's own one.
-        std::vector<Bitmap> cur(tools, Bitmap(f, 0)), prev(tools, Bitmap(f, 0)),
-            fin(tools, Bitmap(f, 0));
-        auto over_other = [&](Vec2 a, Vec2 c, int i) {
+        // Per layer: `img` this layer's stamps, `below` the layer below's. A nozzle is over
+        // another colour where this layer already has it, or where the layer below has it and
+        // this layer will not cover it with the nozzle's own one.
+        std::vector<StampImage> img(tools, StampImage(f, 0)), below(tools, StampImage(f, 0));
+        std::vector<Rows> img_rows(tools), below_rows(tools);
+        auto over_other = [&](Vec2 a, Vec2 c, int i, std::uint32_t done) {
             const double len = distance(a, c);
             const int steps = std::max(1, int(std::ceil(len / res)));
             const double step = len / steps;
@@ -123,18 +145,21 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
                 Vec2 q = a + (c - a) * ((t + 0.5) / steps);
                 int x = f.col(q.x), y = f.row(q.y);
                 if (!f.inside(x, y)) continue;
-                const bool own_here = fin[i].at(x, y) != 0;
-                for (int o = 0; o < tools; ++o)
-                    if (o != i && (cur[o].at(x, y) || (prev[o].at(x, y) && !own_here))) {
+                const bool own_here = img[i].at(x, y) != 0;
+                for (int o = 0; o < tools; ++o) {
+                    if (o == i) continue;
+                    const std::uint32_t st = img[o].at(x, y);
+                    if ((st != 0 && st <= done) || (below[o].at(x, y) && !own_here)) {
                         sum += step;
                         break;
                     }
+                }
             }
             return sum;
         };
         std::vector<OozeTravel> run(tools);  // the travel in progress, per nozzle
         const size_t first = blk * kBlock, last = std::min(runs, first + kBlock);
-        if (first > 0) draw_final(first - 1, prev);
+        if (first > 0) stamp_run(first - 1, below, below_rows);
         for (size_t ri = first; ri < last; ++ri) {
             RunOut& o = outs[ri];
             bool in_travel = false;
@@ -149,8 +174,7 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
             };
             const size_t begin = run_begin[ri], end = run_begin[ri + 1];
             const int layer = prog.segments[begin].layer;
-            for (int t = 0; t < tools; ++t) std::fill(cur[t].data.begin(), cur[t].data.end(), 0);
-            draw_final(ri, fin);
+            stamp_run(ri, img, img_rows);
             const int L = std::min(layer, int(r.travel_by_layer.size()) - 1);
             for (size_t k = begin; k < end; ++k) {
                 const GcodeSegment& s = prog.segments[k];
@@ -164,18 +188,18 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
                 }
                 if (moving)
                     for (int i = 0; i < tools; ++i) run[i].to = s.to + off[i];
+                // Printed so far: the segments before k.
+                const std::uint32_t done = std::uint32_t(k - begin);
                 for (int i = 0; i < tools; ++i) {
                     if (s.extrude && i == s.tool) continue;
-                    double d = over_other(s.from + off[i], s.to + off[i], i);
+                    double d = over_other(s.from + off[i], s.to + off[i], i, done);
                     if (moving) run[i].mm += d;
                     if (d != 0) o.adds.push_back({i, !moving, d});
                 }
-                if (counts[k])
-                    stamp_segment(cur[s.tool], s.from + off[s.tool], s.to + off[s.tool],
-                                  width_of(s));
             }
             close_travel("");
-            std::swap(prev, fin);
+            std::swap(below, img);
+            std::swap(below_rows, img_rows);
         }
     });
     for (size_t ri = 0; ri < runs; ++ri) {
