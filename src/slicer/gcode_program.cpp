@@ -1,6 +1,7 @@
 #include "slicer/gcode_program.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -35,10 +36,22 @@ double parse_duration(const std::string& s) {
 
 namespace {
 
-// strtod needs a terminated string: the word is copied (a number is short).
+// ASCII upper case (std::toupper in the "C" locale, inline).
+char upper(char c) { return c >= 'a' && c <= 'z' ? char(c - 'a' + 'A') : c; }
+
+// The number at line[k]: std::from_chars where it reads what strtod would (a plain decimal,
+// correctly rounded by both), strtod on a terminated copy otherwise (leading blanks or '+', hex,
+// out of range).
 bool word_value(std::string_view line, size_t k, double& v) {
     if (k >= line.size()) return false;
-    char buf[64];
+    const char c0 = line[k];
+    if ((c0 >= '0' && c0 <= '9') || c0 == '-' || c0 == '.') {
+        const char* end = line.data() + line.size();
+        const auto [p, ec] = std::from_chars(line.data() + k, end, v);
+        if (ec == std::errc() && (p == end || (*p != 'x' && *p != 'X'))) return std::isfinite(v);
+        if (ec == std::errc::invalid_argument) return false;
+    }
+    char buf[64];  // strtod needs a terminated string: the word is copied (a number is short)
     const size_t n = std::min(line.size() - k, sizeof buf - 1);
     line.copy(buf, n, k);
     buf[n] = 0;
@@ -58,6 +71,7 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
     double layer_z = -1e9, width = 0;
     std::string type;
     prog.filament_mm.assign(1, 0.0);
+    prog.segments.reserve(size_t(std::count(text.begin(), text.end(), '\n')) + 1);
     size_t pos = 0;
     long line_no = 0;
     while (pos < text.size()) {
@@ -89,7 +103,7 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
         size_t k = 0;
         while (k < line.size() && std::isspace((unsigned char)line[k])) ++k;
         if (k >= line.size()) continue;
-        const char cmd = char(std::toupper((unsigned char)line[k]));
+        const char cmd = upper(line[k]);
         double code = 0;
         if (!word_value(line, k + 1, code)) {
             if (cmd == 'T' || cmd == 'G' || cmd == 'M')
@@ -116,7 +130,7 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
         bool hx = false, hy = false, hz = false, he = false, hf = false;
         double vx = 0, vy = 0, vz = 0, ve = 0, vf = 0;
         for (size_t q = k + 1; q < line.size(); ++q) {
-            char c = char(std::toupper((unsigned char)line[q]));
+            char c = upper(line[q]);
             if (c != 'X' && c != 'Y' && c != 'Z' && c != 'E' && c != 'F') continue;
             double v;
             if (!word_value(line, q + 1, v))
