@@ -180,7 +180,9 @@ TEST(CleanColorRaster, BeadPixelsAreExactlyThoseWithinHalfTheWidth) {
         if (n % 10 == 0) b = a;      // a dot
         if (n % 10 == 1) b.y = a.y;  // horizontal
         if (n % 10 == 2) b.x = a.x;  // vertical
-        const double width = n % 3 == 0 ? 0.45 : n % 3 == 1 ? 0.4 : 0.1 + 2 * uniform();
+        double width = n % 3 == 0 ? 0.45 : n % 3 == 1 ? 0.4 : 0.1 + 2 * uniform();
+        if (n % 20 == 5) width = 0;  // only centres on the segment itself, if any
+        if (n % 20 == 15) width = 0.003;
         std::vector<char> hit(std::size_t(f.width) * f.height, 0);
         int last = -1;
         fab::cleancolor::for_each_pixel_near_segment(f, a, b, width, [&](int i, int j) {

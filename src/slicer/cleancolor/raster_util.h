@@ -75,39 +75,50 @@ void for_each_edge_cell(int ai, int aj, int bi, int bj, F&& fn) {
         walk([&](int u, int v) { fn(ai + v, aj + u, stride); });
 }
 
-// The x extent [xl, xh] of the points of row y within r of segment ab (false: none). Exact up to
-// rounding (of the order of 1e-15 of the coordinates).
-inline bool capsule_row(Vec2 a, Vec2 b, double r, double y, double& xl, double& xh) {
-    xl = 1e300, xh = -1e300;
-    for (Vec2 p : {a, b}) {  // the discs at the ends
-        const double dy = y - p.y, q = r * r - dy * dy;
-        if (q < 0) continue;
-        const double half = std::sqrt(q);
-        xl = std::min(xl, p.x - half), xh = std::max(xh, p.x + half);
+// The x extent [xl, xh] of the points of a row y within r of segment ab (false: none), with
+// what does not depend on the row computed once. Exact up to rounding (of the order of 1e-15 of
+// the coordinates).
+class CapsuleRows {
+  public:
+    CapsuleRows(Vec2 a, Vec2 b, double r) : a_(a), b_(b), ab_(b - a), r2_(r * r) {
+        // The band: |ab.x k - ab.y u| <= r |ab| and 0 <= ab.x u + ab.y k <= |ab|^2 (u = x - a.x,
+        // k = y - a.y), both linear in k.
+        len2_ = dot(ab_, ab_);
+        const double reach = r * std::sqrt(len2_);
+        if (ab_.y != 0) slope_ = ab_.x / ab_.y, half_ = reach / std::abs(ab_.y);
+        if (ab_.x != 0) along_ = -ab_.y / ab_.x, span_ = len2_ / ab_.x;
+        reach_ = reach;
     }
-    // The band: |ab.x k - ab.y u| <= r |ab| and 0 <= ab.x u + ab.y k <= |ab|^2 (u = x - a.x,
-    // k = y - a.y).
-    const Vec2 ab = b - a;
-    const double len2 = dot(ab, ab), k = y - a.y;
-    if (len2 > 0) {
+    bool row(double y, double& xl, double& xh) const {
+        xl = 1e300, xh = -1e300;
+        for (Vec2 p : {a_, b_}) {  // the discs at the ends
+            const double dy = y - p.y, q = r2_ - dy * dy;
+            if (q < 0) continue;
+            const double half = std::sqrt(q);
+            xl = std::min(xl, p.x - half), xh = std::max(xh, p.x + half);
+        }
+        if (!(len2_ > 0)) return xl <= xh;
+        const double k = y - a_.y;
         double lo = -1e300, hi = 1e300;
-        const double reach = r * std::sqrt(len2);
-        if (ab.y != 0) {
-            double u1 = (ab.x * k - reach) / ab.y, u2 = (ab.x * k + reach) / ab.y;
+        if (ab_.y != 0) {
+            const double m = k * slope_;
+            lo = m - half_, hi = m + half_;
+        } else if (std::abs(ab_.x * k) > reach_)
+            lo = 1, hi = 0;
+        if (ab_.x != 0) {
+            double u1 = k * along_, u2 = u1 + span_;
             if (u1 > u2) std::swap(u1, u2);
             lo = std::max(lo, u1), hi = std::min(hi, u2);
-        } else if (std::abs(ab.x * k) > reach)
+        } else if (ab_.y * k < 0 || ab_.y * k > len2_)
             lo = 1, hi = 0;
-        if (ab.x != 0) {
-            double u1 = -ab.y * k / ab.x, u2 = (len2 - ab.y * k) / ab.x;
-            if (u1 > u2) std::swap(u1, u2);
-            lo = std::max(lo, u1), hi = std::min(hi, u2);
-        } else if (ab.y * k < 0 || ab.y * k > len2)
-            lo = 1, hi = 0;
-        if (lo <= hi) xl = std::min(xl, a.x + lo), xh = std::max(xh, a.x + hi);
+        if (lo <= hi) xl = std::min(xl, a_.x + lo), xh = std::max(xh, a_.x + hi);
+        return xl <= xh;
     }
-    return xl <= xh;
-}
+
+  private:
+    Vec2 a_, b_, ab_;
+    double r2_, len2_ = 0, reach_ = 0, slope_ = 0, half_ = 0, along_ = 0, span_ = 0;
+};
 
 // Calls f(i, j) for every pixel of `f` whose centre lies within width/2 of segment ab.
 template <class F>
@@ -119,26 +130,29 @@ void for_each_pixel_near_segment(const GridFrame& f, Vec2 a, Vec2 b, double widt
         j1 = std::min(f.height - 1, f.row(std::max(a.y, b.y) + r));
     const Vec2 ab = b - a;
     const double len2 = dot(ab, ab);
-    // Per row, only the columns within r + one pixel of the segment are tested (a long diagonal
-    // infill line tests a band, not its bounding box), and those surely within r (inside the
-    // capsule of radius r (1 - 1e-6), one pixel in from its ends: the test's rounding is far
-    // smaller than the margin) are passed without the test; the same pixels, in the same order.
-    auto cols = [&](double radius, double y, double& cl, double& ch) {
+    // Per row, only the columns whose centre lies within the capsule of radius r (1 + 1e-6) +
+    // 1e-9 are tested (a long diagonal infill line tests a band, not its bounding box), and
+    // those within the capsule of radius r (1 - 1e-6) - 1e-9 are passed without the test: the
+    // rounding of the capsule's extent is far smaller than the margins. The same pixels, in
+    // the same order, as the test of every pixel.
+    const double r_in = r * (1 - 1e-6) - 1e-9;
+    const CapsuleRows outer(a, b, r * (1 + 1e-6) + 1e-9), inner(a, b, std::max(r_in, 0.0));
+    auto cols = [&](const CapsuleRows& capsule, double y, double& cl, double& ch) {
         double xl, xh;
-        if (!capsule_row(a, b, radius, y, xl, xh)) return false;
+        if (!capsule.row(y, xl, xh)) return false;
         cl = (xl - f.origin.x) / f.pixel - 0.5, ch = (xh - f.origin.x) / f.pixel - 0.5;
         return true;
     };
     for (int j = j0; j <= j1; ++j) {
         const double y = f.center(0, j).y;
         double cl, ch;
-        if (!cols(r + f.pixel, y, cl, ch)) continue;
-        const int lo = std::max(i0, int(std::max(cl, -1e9)) - 1),
-                  hi = std::min(i1, int(std::min(ch, 1e9)) + 1);
+        if (!cols(outer, y, cl, ch)) continue;
+        const int lo = std::max(i0, int(std::floor(std::max(cl, -1e9)))),
+                  hi = std::min(i1, int(std::ceil(std::min(ch, 1e9))));
         int in_lo = hi + 1, in_hi = hi;
-        if (cols(r * (1 - 1e-6), y, cl, ch)) {
+        if (r_in > 0 && cols(inner, y, cl, ch)) {
             const double ul = std::ceil(cl), uh = std::floor(ch);
-            if (ul > -1e9 && uh < 1e9) in_lo = int(ul) + 1, in_hi = int(uh) - 1;
+            if (ul > -1e9 && uh < 1e9) in_lo = int(ul), in_hi = int(uh);
         }
         for (int i = lo; i <= hi; ++i) {
             if (i >= in_lo && i <= in_hi) {
