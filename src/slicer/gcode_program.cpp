@@ -1,8 +1,8 @@
 #include "slicer/gcode_program.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
@@ -37,7 +37,9 @@ double parse_duration(const std::string& s) {
 namespace {
 
 // ASCII upper case (std::toupper in the "C" locale, inline).
-char upper(char c) { return c >= 'a' && c <= 'z' ? char(c - 'a' + 'A') : c; }
+char upper(char c) {
+    return c >= 'a' && c <= 'z' ? char(c - 'a' + 'A') : c;
+}
 
 // The number at line[k]: std::from_chars where it reads what strtod would (a plain decimal,
 // correctly rounded by both), strtod on a terminated copy otherwise (leading blanks or '+', hex,
