@@ -72,10 +72,14 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     // (thesis 1.4.5): for the other nozzles it is the travel it was planned as.
     std::vector<char> counts(n, 0), travel(n, 0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& rg) {
+        const std::string* last = nullptr;  // runs of segments share a type: tested once a run
+        bool aux = false, refill = false;
         for (size_t k = rg.begin(); k != rg.end(); ++k) {
             const GcodeSegment& s = prog.segments[k];
-            counts[k] = s.extrude && !is_auxiliary_type(s.type);
-            travel[k] = !s.extrude || is_refill_type(s.type);
+            if (!last || s.type != *last)
+                last = &s.type, aux = is_auxiliary_type(s.type), refill = is_refill_type(s.type);
+            counts[k] = s.extrude && !aux;
+            travel[k] = !s.extrude || refill;
         }
     });
     // Runs of segments of one layer; layers only depend on the run below (its final image),
