@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/huge_pages.h"
 
 namespace fab::slicer {
 
@@ -74,6 +75,7 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
     std::string type;
     prog.filament_mm.assign(1, 0.0);
     prog.segments.reserve(size_t(std::count(text.begin(), text.end(), '\n')) + 1);
+    advise_huge_pages(prog.segments.data(), prog.segments.capacity() * sizeof(GcodeSegment));
     size_t pos = 0;
     long line_no = 0;
     while (pos < text.size()) {
