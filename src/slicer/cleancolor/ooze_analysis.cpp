@@ -52,12 +52,31 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     r.travel_by_layer.assign(std::max(prog.layers, 1), 0);
     r.print_by_layer.assign(std::max(prog.layers, 1), 0);
 
+    const size_t n = prog.segments.size();
+    // Which extrusions count, and which segments are travel (the ;TYPE: tests once per run of
+    // segments sharing it). A refill is a travel along the rampart with the nozzle in it pushing
+    // plastic (thesis 1.4.5): for the other nozzles it is the travel it was planned as. The
+    // lengths too, summed in order below.
+    std::vector<char> counts(n, 0), travel(n, 0);
+    std::vector<double> length(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& rg) {
+        const std::string* last = nullptr;
+        bool aux = false, refill = false;
+        for (size_t k = rg.begin(); k != rg.end(); ++k) {
+            const GcodeSegment& s = prog.segments[k];
+            if (!last || s.type != *last)
+                last = &s.type, aux = is_auxiliary_type(s.type), refill = is_refill_type(s.type);
+            counts[k] = s.extrude && !aux;
+            travel[k] = !s.extrude || refill;
+            length[k] = distance(s.from, s.to);
+        }
+    });
     Bounds2 b;
-    for (const GcodeSegment& s : prog.segments) {
-        const double len = distance(s.from, s.to);
-        if (s.feedrate > 0) r.move_time_s += len / s.feedrate;
-        if (!s.extrude) r.travel_mm += len;
-        if (s.extrude && !is_auxiliary_type(s.type)) {
+    for (size_t k = 0; k < n; ++k) {
+        const GcodeSegment& s = prog.segments[k];
+        if (s.feedrate > 0) r.move_time_s += length[k] / s.feedrate;
+        if (!s.extrude) r.travel_mm += length[k];
+        if (counts[k]) {
             b.add(s.from + off[s.tool]);
             b.add(s.to + off[s.tool]);
         }
@@ -66,22 +85,6 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     if (b.empty()) return r;
     const double res = params.resolution;
     const GridFrame f = GridFrame::covering(b, res, 8);
-    const size_t n = prog.segments.size();
-    // Which extrusions count, and which segments are travel (the ;TYPE: tests once per segment,
-    // not per use). A refill is a travel along the rampart with the nozzle in it pushing plastic
-    // (thesis 1.4.5): for the other nozzles it is the travel it was planned as.
-    std::vector<char> counts(n, 0), travel(n, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& rg) {
-        const std::string* last = nullptr;  // runs of segments share a type: tested once a run
-        bool aux = false, refill = false;
-        for (size_t k = rg.begin(); k != rg.end(); ++k) {
-            const GcodeSegment& s = prog.segments[k];
-            if (!last || s.type != *last)
-                last = &s.type, aux = is_auxiliary_type(s.type), refill = is_refill_type(s.type);
-            counts[k] = s.extrude && !aux;
-            travel[k] = !s.extrude || refill;
-        }
-    });
     // Runs of segments of one layer; layers only depend on the run below (its final image),
     // so blocks of runs are measured in parallel, each redrawing the run below its first one.
     std::vector<size_t> run_begin;
