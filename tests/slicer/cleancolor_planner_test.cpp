@@ -439,6 +439,24 @@ TEST(CleanColorOoze, ABeadCountsFromItsSegmentOnAndOnTheLayerAbove) {
     EXPECT_EQ(r.ooze_print_mm, 0);
 }
 
+// parse_gcode reads plain decimals with std::from_chars and anything else with strtod: every
+// spelling reads as strtod reads it (correctly rounded both), malformed ones still throw.
+TEST(CleanColorOoze, NumbersReadAsStrtodReadsThem) {
+    // (An E in a number is also read as the E word after it, as before: "1e3" pushes 3 mm.)
+    const std::string long_ones[] = {"123456.789012345678901", "0.30000000000000004"};
+    std::vector<std::string> words = {"1.5",  "-.5",   "5.",   "0.1",    "1e3",    "1E-3",
+                                      "2e+2", "+1.25", " 7.5", "1e-400", "4.0E5Z1"};
+    words.insert(words.end(), std::begin(long_ones), std::end(long_ones));
+    for (const std::string& w : words) {
+        const GcodeProgram p = parse_gcode("G1 X0 Y1\nG1 X" + w + "\n");
+        const double want = std::strtod(w.c_str(), nullptr);
+        ASSERT_EQ(p.segments.size(), want != 0 ? 2u : 1u) << w;
+        EXPECT_EQ(p.segments.back().to.x, want) << w;  // bit for bit
+    }
+    for (std::string w : {"1e400", "-1e999", "inf", "nan", "-", ".", "x"})
+        EXPECT_THROW(parse_gcode("G1 X" + w + "\n"), InputError) << w;
+}
+
 TEST(CleanColorOoze, MalformedGcodeNamesTheLine) {
     EXPECT_THROW(parse_gcode("G1 X0\nG1 Xabc\n", "bad.gcode"), InputError);
     try {
