@@ -7,7 +7,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "core/error.h"
 
@@ -50,9 +49,15 @@ std::string read_file(const std::string& path) {
     if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "cannot open for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    // Read in blocks into one string (a stringstream copies the whole file once more: 0.1-0.3 s
+    // on a 17 MB G-code); the size is only a hint, so files that grow or are pipes still work.
+    std::string text;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec) text.reserve(size_t(size));
+    char block[1 << 16];
+    while (in.read(block, sizeof block) || in.gcount() > 0) text.append(block, size_t(in.gcount()));
+    if (in.bad()) throw InputError(path, "read error");
+    return text;
 }
 
 }  // namespace fab
