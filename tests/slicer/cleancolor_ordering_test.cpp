@@ -81,12 +81,37 @@ TEST(CleanColorRampart, WallsOfASquarePart) {
     ASSERT_EQ(r.outer_wall.size(), 1u);
     // Offset of a 20 mm square by d with round corners: 400 + 80 d + π d².
     auto expected = [](double d) { return 400 + 80 * d + kPi * d * d; };
-    // (Round joins are polygons within 0.005 mm of the arc: a little less area than the disc.)
-    EXPECT_NEAR(area(r.inner_wall), expected(2), 0.06);
-    EXPECT_NEAR(area(r.outer_wall), expected(6), 0.15);
-    EXPECT_NEAR(perimeter(r.inner_wall[0]), 80 + 4 * kPi, 0.02);
-    EXPECT_NEAR(perimeter(r.outer_wall[0]), 80 + 12 * kPi, 0.02);
-    EXPECT_NEAR(area(r.channel), expected(4), 0.1);
+    // Round joins are polygons inside the arcs, the walls within the resolution of them: less
+    // area than the exact offset by at most the resolution times the rounded length (2π d, and
+    // what a chord takes of the straight sides: the resolution times the perimeter, safely).
+    const double res = RampartParams{}.resolution;
+    for (auto [rings, d] :
+         {std::pair{&r.inner_wall, 2.0}, {&r.outer_wall, 6.0}, {&r.channel, 4.0}}) {
+        EXPECT_LE(area(*rings), expected(d) + 1e-6) << d;
+        EXPECT_GE(area(*rings), expected(d) - res * (80 + 2 * kPi * d)) << d;
+        EXPECT_LE(perimeter((*rings)[0]), 80 + 2 * kPi * d + 1e-6) << d;
+        EXPECT_GT(perimeter((*rings)[0]), 80 + 2 * kPi * d - 0.05) << d;  // measured 0.03-0.04
+    }
+}
+
+// A silhouette of 3600 vertices (the union of a mesh's layer outlines has thousands) gives walls
+// of a few dozen, every point within the resolution of the exact offset circle: each vertex is a
+// G-code move at 120 mm/s.
+TEST(CleanColorRampart, WallsAreNoFinerThanTheResolution) {
+    Path fine;
+    for (int k = 0; k < 3600; ++k)
+        fine.push_back({10 * std::cos(k * kPi / 1800), 10 * std::sin(k * kPi / 1800)});
+    const Rampart r = rampart_from_silhouette({fine});
+    const double res = RampartParams{}.resolution;
+    ASSERT_EQ(r.inner_wall.size(), 1u);
+    const Path& ring = r.inner_wall[0];
+    EXPECT_LT(ring.size(), 100u);  // the fewest within 0.02 mm of a 12 mm circle: 55
+    EXPECT_GT(ring.size(), 40u);
+    for (size_t k = 0; k < ring.size(); ++k) {
+        const Vec2 a = ring[k], b = ring[(k + 1) % ring.size()];
+        EXPECT_NEAR(norm(a), 12, 0.006);  // vertices on the (tessellated) arc
+        EXPECT_GT(norm((a + b) * 0.5), 12 - res - 0.006);
+    }
 }
 
 TEST(CleanColorRampart, HolesOfTheSilhouetteAreRemoved) {

@@ -42,10 +42,15 @@ Rampart rampart_from_silhouette(const Paths& sil, const RampartParams& params) {
     Rampart r;
     r.silhouette = sil;
     const double arc = 0.005;
-    r.inner_wall = outers_only(offset(sil, params.gap, JoinType::Round, 3.0, arc));
-    r.outer_wall = outers_only(offset(sil, params.gap + params.spacing, JoinType::Round, 3.0, arc));
-    r.channel =
-        outers_only(offset(sil, params.gap + params.spacing / 2, JoinType::Round, 3.0, arc));
+    auto ring_at = [&](double distance) {
+        Paths rings = outers_only(offset(sil, distance, JoinType::Round, 3.0, arc));
+        if (params.resolution > 0)
+            for (Path& ring : rings) ring = douglas_peucker(ring, params.resolution, true);
+        return rings;
+    };
+    r.inner_wall = ring_at(params.gap);
+    r.outer_wall = ring_at(params.gap + params.spacing);
+    r.channel = ring_at(params.gap + params.spacing / 2);
     return r;
 }
 

@@ -16,6 +16,10 @@ struct RampartParams {
     double spacing = 4.0;  // first wall to second wall, mm (thesis: 4)
     double speed = 120;    // mm/s (thesis: 120)
     double width = 0.45;   // extrusion width, mm
+    // mm: the walls' and the channel's rings deviate this much at most from the exact offsets
+    // (PrusaSlicer's gcode_resolution is 0.0125): the silhouette is the union of every layer's
+    // outline, thousands of vertices on a mesh like the bunny, each a G-code move at 120 mm/s.
+    double resolution = 0.02;
 };
 
 struct Rampart {
