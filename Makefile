@@ -7,29 +7,35 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 all: build
 
+STEP = @bash scripts/step.sh
+
 deps:
-	@bash scripts/install-deps.sh
+	$(STEP) deps bash scripts/install-deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null
+	$(STEP) configure cmake -S . -B $(BUILD) $(CMAKE_FLAGS) -DCMAKE_MESSAGE_LOG_LEVEL=WARNING
 
 build: configure
-	@cmake --build $(BUILD) -j $(JOBS)
+	$(STEP) build cmake --build $(BUILD) -j $(JOBS)
 
 # The whole suite: CTest (GoogleTest) then the browser tests of the web app.
 test: build web
-	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
-	@$(MAKE) --no-print-directory test-web
+	$(STEP) ctest ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 600
+	$(browser_tests)
 
 # The web app's npm dependencies (three.js → web/vendor/) and its browser tests (playwright-core
 # driving Debian's chromium; node, npm and chromium come from FABSYNTH_WEB_DEPS=1 install-deps).
 web:
-	@FABSYNTH_WEB_DEPS=1 bash scripts/install-deps.sh
-	@bash scripts/web-deps.sh
+	$(STEP) web-deps env FABSYNTH_WEB_DEPS=1 bash scripts/install-deps.sh
+	$(STEP) web bash scripts/web-deps.sh
+
+define browser_tests
+$(STEP) web-test-deps bash scripts/web-deps.sh --tests
+$(STEP) browser-tests node tests/web/run.mjs $(BUILD)/fabsynth out/web
+endef
 
 test-web: build web
-	@bash scripts/web-deps.sh --tests
-	@node tests/web/run.mjs $(BUILD)/fabsynth out/web
+	$(browser_tests)
 
 demo: build web
 	@bash scripts/demo.sh $(BUILD)/fabsynth out

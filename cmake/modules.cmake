@@ -30,3 +30,10 @@ add_subdirectory(tests/fuzz)
 if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# The set-up scripts on machines simulated by stubs (a fresh one, a complete one, no root, ...).
+add_test(NAME setup.install_deps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/setup/install_deps_test.sh
+  ${CMAKE_CURRENT_SOURCE_DIR} install)
+add_test(NAME setup.web_deps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/setup/install_deps_test.sh
+  ${CMAKE_CURRENT_SOURCE_DIR} web)
+set_tests_properties(setup.install_deps setup.web_deps PROPERTIES TIMEOUT 60)

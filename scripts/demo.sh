@@ -6,7 +6,6 @@ out=${2:-out}
 mkdir -p "$out"
 shopt -s nullglob
 for d in scripts/demo.d/*.sh; do
-  echo "== demo: $(basename "$d" .sh)"
-  bash "$d" "$bin" "$out"
+  bash scripts/step.sh "demo $(basename "$d" .sh)" bash "$d" "$bin" "$out"
 done
 echo "demo outputs in $out/"
