@@ -13,10 +13,10 @@ deps:
 	$(STEP) deps bash scripts/install-deps.sh
 
 configure: deps
-	$(STEP) configure cmake -S . -B $(BUILD) $(CMAKE_FLAGS) -DCMAKE_MESSAGE_LOG_LEVEL=WARNING
+	$(STEP) configure cmake -S . -B $(BUILD) $(CMAKE_FLAGS) --log-level=WARNING
 
 build: configure
-	$(STEP) build cmake --build $(BUILD) -j $(JOBS)
+	$(STEP) build env -u MAKEFLAGS -u MAKELEVEL -u MFLAGS cmake --build $(BUILD) -j $(JOBS)
 
 # The whole suite: CTest (GoogleTest) then the browser tests of the web app.
 test: build web
