@@ -47,6 +47,7 @@ int run_serve(const Args& args) {
     std::string workdir, web, examples;
     double job_seconds = 600;
     size_t job_memory = 4096;
+    size_t keep_mb = o.jobs.keep_bytes >> 20;
     app.add_option("--host", o.host, "address to listen on (loopback by default)")
         ->capture_default_str();
     app.add_option("--port", o.port, "TCP port (0: any free port)")->capture_default_str();
@@ -60,6 +61,11 @@ int run_serve(const Args& args) {
         ->capture_default_str();
     app.add_option("--job-memory", job_memory, "address-space limit of one job in MB (0: none)")
         ->capture_default_str();
+    app.add_option("--keep-jobs", o.jobs.keep_jobs,
+                   "job folders kept in the work dir (the oldest finished ones are removed)")
+        ->capture_default_str();
+    app.add_option("--keep-mb", keep_mb, "MB of job folders kept in the work dir")
+        ->capture_default_str();
     app.add_option("--web", web, "folder of the web app (default: the source tree's web/)");
     app.add_option("--examples", examples, "folder of the bundled examples");
     app.add_flag("--log", o.log_requests, "print one line per request on stderr");
@@ -70,6 +76,7 @@ int run_serve(const Args& args) {
         examples.empty() ? fab::server::default_examples_dir() : std::filesystem::path(examples);
     o.jobs.limits.seconds = job_seconds;
     o.jobs.limits.memory_mb = job_memory;
+    o.jobs.keep_bytes = uintmax_t(keep_mb) << 20;
     o.jobs.run_command = run_command;
     fab::server::validate(o);
     if (!std::filesystem::is_directory(o.web_dir)) {

@@ -40,15 +40,31 @@ struct JobManager::Job {
     Json preview, figures = Json::object();
     Clock::time_point created = Clock::now(), started, finished;
     long version = 0;
+    uintmax_t bytes = 0;  // on disk: the inputs, then the whole folder once finished
     bool cancel = false;
     bool finished_state() const {
         return status != JobStatus::Queued && status != JobStatus::Running;
     }
 };
 
+// Bytes of the regular files under dir, symlinks not followed.
+static uintmax_t folder_bytes(const fs::path& dir) {
+    uintmax_t total = 0;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(dir, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        std::error_code e2;
+        if (it->symlink_status(e2).type() != fs::file_type::regular) continue;
+        uintmax_t size = it->file_size(e2);
+        if (!e2) total += size;
+    }
+    return total;
+}
+
 JobManager::JobManager(const Registry& registry, JobManagerOptions options)
     : registry_(registry), options_(std::move(options)) {
     fs::create_directories(options_.workdir / "jobs");
+    adopt_leftovers();
     int n = std::max(1, options_.workers);
     for (int i = 0; i < n; ++i) workers_.emplace_back([this] { worker_loop(); });
 }
@@ -66,6 +82,25 @@ JobManager::~JobManager() {
 static bool valid_id(const std::string& id) {
     static const std::regex re("[0-9a-f]{16}");
     return std::regex_match(id, re);
+}
+
+// Job folders of an earlier run are not served again (their state is gone), but they count
+// against the limits and are the first to go, so a restarted server does not grow without bound.
+void JobManager::adopt_leftovers() {
+    std::vector<std::pair<fs::file_time_type, fs::path>> found;
+    std::error_code ec;
+    for (auto it = fs::directory_iterator(options_.workdir / "jobs", ec);
+         !ec && it != fs::directory_iterator(); it.increment(ec)) {
+        std::error_code e2;
+        if (it->symlink_status(e2).type() != fs::file_type::directory ||
+            !valid_id(it->path().filename().string()))
+            continue;
+        found.emplace_back(fs::last_write_time(it->path(), e2), it->path());
+    }
+    std::sort(found.begin(), found.end());
+    for (const auto& [time, dir] : found) leftovers_.push_back({dir, folder_bytes(dir)});
+    std::lock_guard<std::mutex> lock(mutex_);
+    prune_locked();
 }
 
 std::string JobManager::submit(const std::string& pipeline, const Json& params,
@@ -111,7 +146,9 @@ std::string JobManager::submit(const std::string& pipeline, const Json& params,
                 add_input(fs::path(rel).filename().string(),
                           read_file((options_.examples_dir / rel).string()));
         for (const Upload& u : uploads) add_input(u.name, u.content);
-        write_file_atomic((job->dir / "params.json").string(), params.dump(2) + "\n");
+        // Compact: indented output grows with the square of the nesting depth.
+        write_file_atomic((job->dir / "params.json").string(), params.dump() + "\n");
+        job->bytes = folder_bytes(job->dir);
     } catch (...) {
         std::error_code ec;
         fs::remove_all(job->dir, ec);
@@ -128,12 +165,27 @@ std::string JobManager::submit(const std::string& pipeline, const Json& params,
     return job->id;
 }
 
+// Removes the oldest folders until both limits hold: leftovers first, then finished jobs, never
+// a queued or running job nor the newest one (its result has just been shown).
 void JobManager::prune_locked() {
-    while (order_.size() > options_.keep_jobs) {
-        auto it = std::find_if(order_.begin(), order_.end(),
+    auto over = [&] {
+        uintmax_t bytes = 0;
+        for (const Leftover& l : leftovers_) bytes += l.bytes;
+        for (const std::string& id : order_) bytes += jobs_[id]->bytes;
+        return leftovers_.size() + order_.size() > options_.keep_jobs ||
+               bytes > options_.keep_bytes;
+    };
+    std::error_code ec;
+    while (over()) {
+        if (!leftovers_.empty()) {
+            fs::remove_all(leftovers_.front().dir, ec);
+            leftovers_.pop_front();
+            continue;
+        }
+        auto last = order_.empty() ? order_.end() : std::prev(order_.end());
+        auto it = std::find_if(order_.begin(), last,
                                [&](const std::string& id) { return jobs_[id]->finished_state(); });
-        if (it == order_.end()) return;
-        std::error_code ec;
+        if (it == last) return;
         fs::remove_all(jobs_[*it]->dir, ec);
         jobs_.erase(*it);
         order_.erase(it);
@@ -210,8 +262,10 @@ void JobManager::run_job(const std::shared_ptr<Job>& job) {
     } catch (const std::exception&) {
         // the log stays available through the API; a full disk must not stop the worker
     }
+    uintmax_t bytes = folder_bytes(job->dir);
     update([&](Job& j) {
         j.finished = Clock::now();
+        j.bytes = bytes;
         j.log = out.log;
         if (out.ok) {
             j.status = JobStatus::Done;
@@ -223,6 +277,8 @@ void JobManager::run_job(const std::shared_ptr<Job>& job) {
             j.error_kind = out.error_kind;
         }
     });
+    std::lock_guard<std::mutex> lock(mutex_);
+    prune_locked();
 }
 
 static Json list_files(const fs::path& root, const std::string& id) {
@@ -231,7 +287,8 @@ static Json list_files(const fs::path& root, const std::string& id) {
     std::vector<fs::path> paths;
     for (auto it = fs::recursive_directory_iterator(root, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-        if (it->is_regular_file()) paths.push_back(it->path());
+        if (std::error_code e2; it->symlink_status(e2).type() == fs::file_type::regular)
+            paths.push_back(it->path());
     std::sort(paths.begin(), paths.end());
     for (const fs::path& p : paths) {
         std::string rel = fs::relative(p, root).generic_string();

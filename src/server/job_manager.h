@@ -1,7 +1,8 @@
 // The job queue behind the API: a job gets its own directory (in/ for uploads, out/ for results),
 // waits in a FIFO queue, runs on one of a fixed pool of worker threads (each driving an isolated
 // child process, see job_runner.h) and keeps its status, progress, preview and figures for the
-// page to poll. Old finished jobs beyond `keep_jobs` are removed with their directories.
+// page to poll. Finished jobs beyond `keep_jobs` folders or `keep_bytes` on disk are removed with
+// their directories, oldest first; folders a previous server left in the same workdir count too.
 #pragma once
 #include <condition_variable>
 #include <deque>
@@ -35,8 +36,9 @@ struct JobManagerOptions {
     std::filesystem::path examples_dir;  // Pipeline::example_files are relative to it
     int workers = 2;
     JobLimits limits;
-    size_t max_queued = 32;  // more waiting jobs → 503
-    size_t keep_jobs = 200;
+    size_t max_queued = 32;             // more waiting jobs → 503
+    size_t keep_jobs = 50;              // job folders kept (finished ones are pruned)
+    uintmax_t keep_bytes = 2ull << 30;  // bytes of job folders kept
     std::function<int(const std::vector<std::string>&)> run_command;
 };
 
@@ -69,6 +71,13 @@ class JobManager {
     void run_job(const std::shared_ptr<Job>& job);
     Json describe_locked(const Job& job) const;
     void prune_locked();
+    void adopt_leftovers();
+
+    // A job folder of an earlier server on the same workdir: never listed, pruned first.
+    struct Leftover {
+        std::filesystem::path dir;
+        uintmax_t bytes;
+    };
 
     const Registry& registry_;
     JobManagerOptions options_;
@@ -78,6 +87,7 @@ class JobManager {
     std::map<std::string, std::shared_ptr<Job>> jobs_;
     std::deque<std::shared_ptr<Job>> queue_;
     std::vector<std::string> order_;  // ids by submission time
+    std::deque<Leftover> leftovers_;  // oldest first
     bool stopping_ = false;
     std::vector<std::thread> workers_;
 };

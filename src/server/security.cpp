@@ -52,6 +52,34 @@ std::optional<fs::path> resolve_inside(const fs::path& root, std::string_view re
     return full;
 }
 
+std::optional<std::string> json_shape_problem(std::string_view text, size_t max_depth,
+                                              size_t max_bytes) {
+    if (text.size() > max_bytes)
+        return "is " + std::to_string(text.size() >> 10) + " KB of JSON, more than the " +
+               std::to_string(max_bytes >> 10) + " KB accepted";
+    size_t depth = 0;
+    bool in_string = false, escaped = false;
+    for (char c : text) {
+        if (in_string) {
+            if (escaped) {
+                escaped = false;
+            } else if (c == '\\') {
+                escaped = true;
+            } else if (c == '"') {
+                in_string = false;
+            }
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > max_depth)
+                return "is nested deeper than " + std::to_string(max_depth) + " levels";
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return std::nullopt;
+}
+
 bool constant_time_equal(std::string_view a, std::string_view b) {
     // Walk the longer length so the time does not reveal a prefix match; fold the length
     // difference into the result.

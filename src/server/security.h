@@ -19,6 +19,13 @@ std::optional<std::string> sanitize_upload_name(std::string_view name);
 std::optional<std::filesystem::path> resolve_inside(const std::filesystem::path& root,
                                                     std::string_view relative);
 
+// Why a client's JSON text must not be parsed: larger than max_bytes, or arrays/objects nested
+// deeper than max_depth (a recursive parse or dump of 100 000 levels overflows the stack, and
+// indented output grows with the square of the depth). std::nullopt when it may be parsed.
+// Scans the text once without parsing (strings and escapes skipped).
+std::optional<std::string> json_shape_problem(std::string_view text, size_t max_depth,
+                                              size_t max_bytes);
+
 // Compares two secrets in time that depends only on their lengths, not on where they differ.
 bool constant_time_equal(std::string_view a, std::string_view b);
 

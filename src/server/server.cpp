@@ -1,9 +1,15 @@
 #include "server/server.h"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <map>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -36,6 +42,7 @@ void validate(const ServerOptions& o) {
         throw InputError("", "--token must have at least 8 characters");
     if (o.max_body_mb < 1) throw InputError("", "--max-body must be at least 1 (MB)");
     if (o.jobs.limits.seconds <= 0) throw InputError("", "--job-seconds must be positive");
+    if (o.jobs.keep_jobs < 1) throw InputError("", "--keep-jobs must be at least 1");
 }
 
 namespace {
@@ -77,6 +84,118 @@ std::string not_in_build(const std::string& pipeline) {
     return "'" + pipeline + "' is not in this build";
 }
 
+// httplib's ThreadPool has a fixed number of threads, each held by one connection until that
+// connection times out, so a few idle or slow clients stall everyone else. This pool starts a
+// thread whenever no thread is free, up to `max` (then connections wait their turn).
+class ElasticPool : public httplib::TaskQueue {
+  public:
+    explicit ElasticPool(size_t max) : max_(std::max<size_t>(2, max)) {}
+    ~ElasticPool() override { shutdown(); }
+
+    void enqueue(std::function<void()> fn) override {
+        std::lock_guard<std::mutex> lock(mutex_);
+        tasks_.push_back(std::move(fn));
+        if (tasks_.size() > idle_ && threads_.size() < max_)
+            threads_.emplace_back([this] { loop(); });
+        else
+            cv_.notify_one();
+    }
+    void shutdown() override {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            stopping_ = true;
+        }
+        cv_.notify_all();
+        for (std::thread& t : threads_)
+            if (t.joinable()) t.join();
+    }
+
+  private:
+    void loop() {
+        std::unique_lock<std::mutex> lock(mutex_);
+        for (;;) {
+            ++idle_;
+            cv_.wait(lock, [&] { return stopping_ || !tasks_.empty(); });
+            --idle_;
+            if (tasks_.empty()) return;  // stopping and nothing left to do
+            std::function<void()> fn = std::move(tasks_.front());
+            tasks_.pop_front();
+            lock.unlock();
+            fn();
+            lock.lock();
+        }
+    }
+    size_t max_, idle_ = 0;
+    bool stopping_ = false;
+    std::mutex mutex_;
+    std::condition_variable cv_;
+    std::deque<std::function<void()>> tasks_;
+    std::vector<std::thread> threads_;
+};
+
+// httplib sets SO_REUSEPORT on the listening socket, so a second server on a port in use starts
+// without error and the kernel splits the connections between the two. SO_REUSEADDR alone still
+// allows a restart while old connections linger in TIME_WAIT, but refuses a port in use.
+void listening_socket_options(socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+}
+
+// A request body read through httplib's ContentReader, so that the limit holds whatever the
+// framing: httplib itself caps only bodies with a Content-Length.
+struct Body {
+    std::string text;
+    httplib::MultipartFormDataItems parts;
+};
+
+Body read_body(const httplib::Request& req, const httplib::ContentReader& reader, size_t max) {
+    const size_t max_parts = 64;
+    Body body;
+    size_t total = 0;
+    bool too_large = false, too_many = false;
+    auto count = [&](size_t n) {
+        total += n;
+        too_large = too_large || total > max;
+        return !too_large;
+    };
+    bool ok = false;
+    if (req.is_multipart_form_data()) {
+        ok = reader(
+            [&](const httplib::MultipartFormData& part) {
+                too_many = body.parts.size() >= max_parts;
+                if (!too_many) body.parts.push_back(part);
+                return !too_many;
+            },
+            [&](const char* data, size_t n) {
+                if (!count(n)) return false;
+                body.parts.back().content.append(data, n);
+                return true;
+            });
+    } else {
+        ok = reader([&](const char* data, size_t n) {
+            if (!count(n)) return false;
+            body.text.append(data, n);
+            return true;
+        });
+    }
+    too_large = too_large ||
+                std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > max;
+    if (too_large)
+        throw RequestError(413, "request body too large (more than " + std::to_string(max >> 20) +
+                                    " MB, see --max-body)");
+    if (too_many)
+        throw RequestError(413, "more than " + std::to_string(max_parts) + " form fields");
+    if (!ok) throw RequestError(400, "the request body could not be read (cut short?)");
+    return body;
+}
+
+// "[json.exception.out_of_range.406] number overflow parsing '1e999'" → the part after "] ".
+std::string json_message(const Json::exception& e) {
+    std::string what = e.what();
+    size_t at = what.find("] ");
+    return at == std::string::npos ? what : what.substr(at + 2);
+}
+
 }  // namespace
 
 struct Server::Impl {
@@ -94,23 +213,56 @@ struct Server::Impl {
     std::string csrf = random_hex(16);
     int bound_port = -1;
     std::atomic<bool> in_run{false}, stop_requested{false};
+    std::mutex listeners_mutex;
+    std::map<std::string, size_t> listeners;  // event streams open per job
+    size_t listeners_total = 0;
 
-    bool token_ok(const httplib::Request& req) const {
-        if (options.token.empty()) return true;
+    // The token in a header a page cannot set cross-site (Authorization: Bearer, X-Fabsynth-Token).
+    bool header_token_ok(const httplib::Request& req) const {
+        if (options.token.empty()) return false;
         std::string auth = req.get_header_value("Authorization");
         const std::string bearer = "Bearer ";
         if (auth.rfind(bearer, 0) == 0 &&
             constant_time_equal(auth.substr(bearer.size()), options.token))
             return true;
-        if (req.has_header("X-Fabsynth-Token") &&
-            constant_time_equal(req.get_header_value("X-Fabsynth-Token"), options.token))
-            return true;
+        return req.has_header("X-Fabsynth-Token") &&
+               constant_time_equal(req.get_header_value("X-Fabsynth-Token"), options.token);
+    }
+
+    bool token_ok(const httplib::Request& req) const {
+        if (options.token.empty() || header_token_ok(req)) return true;
         std::string cookie = cookie_value(req, "fabsynth_token");
         return !cookie.empty() && constant_time_equal(cookie, options.token);
     }
 
+    // Refuses, before httplib reads any body, what it would read without limit or wait for:
+    // methods we do not serve (PUT/PATCH/DELETE bodies would be read whole), a POST without
+    // Content-Length nor chunked framing (read until the client hangs up). A Content-Length
+    // over --max-body is httplib's: it discards that many bytes and answers 413.
+    bool framing_refused(const httplib::Request& req, httplib::Response& res) const {
+        bool known = req.method == "GET" || req.method == "HEAD" || req.method == "OPTIONS" ||
+                     req.method == "POST";
+        if (!known) {
+            send_error(res, 405, "method " + req.method + " is not served");
+        } else if (req.method != "POST") {
+            return false;
+        } else if (req.has_header("Transfer-Encoding")) {
+            if (req.get_header_value("Transfer-Encoding") == "chunked") return false;
+            send_error(res, 501,
+                       "Transfer-Encoding '" + req.get_header_value("Transfer-Encoding") +
+                           "' is not supported (send chunked or a Content-Length)");
+        } else if (!req.has_header("Content-Length")) {
+            send_error(res, 411, "a POST needs a Content-Length header (or chunked encoding)");
+        } else {
+            return false;
+        }
+        res.set_header("Connection", "close");
+        return true;
+    }
+
     httplib::Server::HandlerResponse guard(const httplib::Request& req, httplib::Response& res) {
         using HR = httplib::Server::HandlerResponse;
+        if (framing_refused(req, res)) return HR::Handled;
         if (!policy.host_allowed(req.get_header_value("Host"))) {
             send_error(res, 403,
                        "Host header '" + req.get_header_value("Host") +
@@ -138,8 +290,10 @@ struct Server::Impl {
         }
         bool safe = req.method == "GET" || req.method == "HEAD" || req.method == "OPTIONS";
         if (!safe) {
-            bool bearer = !options.token.empty() && req.has_header("Authorization");
-            if (!bearer && !constant_time_equal(req.get_header_value("X-CSRF-Token"), csrf)) {
+            // A browser sends the cookie by itself; only a valid token in a header proves that
+            // the request does not come from another site's page.
+            if (!header_token_ok(req) &&
+                !constant_time_equal(req.get_header_value("X-CSRF-Token"), csrf)) {
                 send_error(res, 403,
                            "missing or wrong X-CSRF-Token header (GET /api/session gives it)");
                 return HR::Handled;
@@ -175,7 +329,8 @@ struct Server::Impl {
         return {{"available", available}, {"known", known_pipelines()}, {"missing", missing}};
     }
 
-    void submit(const httplib::Request& req, httplib::Response& res, const std::string& pipeline) {
+    void submit(const httplib::Request& req, httplib::Response& res,
+                const httplib::ContentReader& reader, const std::string& pipeline) {
         if (!registry.find(pipeline)) {
             bool known = std::find(known_pipelines().begin(), known_pipelines().end(), pipeline) !=
                          known_pipelines().end();
@@ -186,8 +341,10 @@ struct Server::Impl {
         Json params = Json::object();
         bool example = false;
         std::vector<Upload> uploads;
+        Body body_in = read_body(req, reader, options.max_body_mb << 20);
         if (req.is_multipart_form_data()) {
-            for (const auto& [field, part] : req.files) {
+            for (const auto& part : body_in.parts) {
+                const std::string& field = part.name;
                 if (!part.filename.empty()) {
                     uploads.push_back({part.filename, part.content});
                 } else if (field == "params") {
@@ -201,7 +358,7 @@ struct Server::Impl {
             if (type.rfind("application/json", 0) != 0)
                 throw RequestError(
                     415, "send application/json or multipart/form-data, not '" + type + "'");
-            Json body = parse_body_json(req.body, "the request body");
+            Json body = parse_body_json(body_in.text, "the request body");
             if (!body.is_object())
                 throw RequestError(400, "the request body must be a JSON object");
             if (body.contains("params")) params = body["params"];
@@ -217,13 +374,19 @@ struct Server::Impl {
         send_json(res, 202, {{"id", id}, {"status", "queued"}, {"url", "/api/jobs/" + id}});
     }
 
-    static Json parse_body_json(const std::string& text, const std::string& what) {
+    Json parse_body_json(const std::string& text, const std::string& what) const {
         if (text.empty()) throw RequestError(400, what + " is empty");
+        if (auto problem =
+                json_shape_problem(text, options.max_json_depth, options.max_json_kb << 10))
+            throw RequestError(400, what + " " + *problem);
         try {
             return Json::parse(text);
         } catch (const Json::parse_error& e) {
             throw RequestError(
                 400, what + " is not valid JSON (error at byte " + std::to_string(e.byte) + ")");
+        } catch (const Json::out_of_range& e) {  // 1e999: no double holds it
+            throw RequestError(
+                400, what + " has a number too large for a double (" + json_message(e) + ")");
         }
     }
 
@@ -248,14 +411,41 @@ struct Server::Impl {
         res.set_content(bytes, mime_for(*path));
     }
 
+    // One more event-stream listener on job `id`, or a 429 when the job or the server has its
+    // share (each listener holds a connection and a thread until the job ends).
+    void take_listener_slot(const std::string& id) {
+        std::lock_guard<std::mutex> lock(listeners_mutex);
+        size_t& mine = listeners[id];
+        if (mine >= options.max_listeners_per_job || listeners_total >= options.max_listeners) {
+            if (mine == 0) listeners.erase(id);
+            throw RequestError(429, "too many event-stream listeners (" +
+                                        std::to_string(options.max_listeners_per_job) +
+                                        " per job); poll /api/jobs/" + id + " instead");
+        }
+        ++mine;
+        ++listeners_total;
+    }
+    void release_listener_slot(const std::string& id) {
+        std::lock_guard<std::mutex> lock(listeners_mutex);
+        if (--listeners[id] == 0) listeners.erase(id);
+        --listeners_total;
+    }
+
     void events(httplib::Response& res, const std::string& id) {
         if (!manager.describe(id)) throw RequestError(404, "no job " + id);
+        take_listener_slot(id);
         auto version = std::make_shared<long>(-2);
         res.set_header("Cache-Control", "no-store");
         res.set_chunked_content_provider(
-            "text/event-stream", [this, id, version](size_t, httplib::DataSink& sink) {
-                if (*version != -2)
-                    *version = manager.wait_change(id, *version, std::chrono::seconds(10));
+            "text/event-stream",
+            [this, id, version](size_t, httplib::DataSink& sink) {
+                if (*version != -2) {
+                    long now = manager.wait_change(id, *version, std::chrono::seconds(2));
+                    if (now == *version) {  // a comment line: finds a client that has gone
+                        static const std::string beat = ": still running\n\n";
+                        return sink.write(beat.data(), beat.size());
+                    }
+                }
                 auto d = manager.describe(id);
                 if (!d) {
                     sink.done();
@@ -268,22 +458,36 @@ struct Server::Impl {
                 std::string status = (*d)["status"];
                 if (status != "queued" && status != "running") sink.done();
                 return true;
-            });
+            },
+            [this, id](bool) { release_listener_slot(id); });
     }
 
     // Runs a handler, turning RequestError into its status and anything else into 500.
     template <class F>
+    static void answer(httplib::Response& res, F&& f) {
+        try {
+            f();
+        } catch (const RequestError& e) {
+            send_error(res, e.status, e.what());
+            if (e.status == 413) res.set_header("Connection", "close");  // the rest is unread
+        } catch (const InputError& e) {
+            send_error(res, 400, e.line());
+        } catch (const std::exception& e) {
+            send_error(res, 500, std::string("internal error: ") + e.what());
+        }
+    }
+    template <class F>
     httplib::Server::Handler wrap(F f) {
         return [f](const httplib::Request& req, httplib::Response& res) {
-            try {
-                f(req, res);
-            } catch (const RequestError& e) {
-                send_error(res, e.status, e.what());
-            } catch (const InputError& e) {
-                send_error(res, 400, e.line());
-            } catch (const std::exception& e) {
-                send_error(res, 500, std::string("internal error: ") + e.what());
-            }
+            answer(res, [&] { f(req, res); });
+        };
+    }
+    // POST handlers read the body themselves (read_body), so that its limit holds when chunked.
+    template <class F>
+    httplib::Server::HandlerWithContentReader wrap_post(F f) {
+        return [f](const httplib::Request& req, httplib::Response& res,
+                   const httplib::ContentReader& reader) {
+            answer(res, [&] { f(req, res, reader); });
         };
     }
 
@@ -326,15 +530,23 @@ struct Server::Impl {
                  wrap([this](const httplib::Request& req, httplib::Response& res) {
                      send_file(req, res, req.matches[1], req.matches[2]);
                  }));
+        using Reader = httplib::ContentReader;
         http.Post(R"(/api/jobs/([^/]+)/cancel)",
-                  wrap([this](const httplib::Request& req, httplib::Response& res) {
+                  wrap_post([this](const httplib::Request& req, httplib::Response& res,
+                                   const Reader& reader) {
+                      read_body(req, reader, options.max_body_mb << 20);
                       if (!manager.cancel(req.matches[1]))
                           throw RequestError(404, "no job " + std::string(req.matches[1]));
                       send_json(res, 200, *manager.describe(req.matches[1]));
                   }));
-        http.Post(R"(/api/([a-z0-9-]+))",
-                  wrap([this](const httplib::Request& req, httplib::Response& res) {
-                      submit(req, res, req.matches[1]);
+        http.Post(
+            R"(/api/([a-z0-9-]+))",
+            wrap_post([this](const httplib::Request& req, httplib::Response& res,
+                             const Reader& reader) { submit(req, res, reader, req.matches[1]); }));
+        http.Post(R"(.*)", wrap_post([this](const httplib::Request& req, httplib::Response& res,
+                                            const Reader& reader) {
+                      read_body(req, reader, options.max_body_mb << 20);
+                      send_error(res, 404, "not found: " + req.path);
                   }));
         http.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
             if (!res.body.empty()) return;
@@ -361,11 +573,12 @@ Server::Server(const Registry& registry, ServerOptions options) {
     validate(options);
     impl_ = std::make_unique<Impl>(registry, std::move(options));
     Impl& s = *impl_;
-    s.http.new_task_queue = [n = s.options.http_threads] {
-        return new httplib::ThreadPool(std::max(2, n));
-    };
+    s.http.new_task_queue = [n = s.options.http_threads] { return new ElasticPool(size_t(n)); };
+    s.http.set_socket_options(listening_socket_options);
     s.http.set_payload_max_length(s.options.max_body_mb << 20);
-    s.http.set_read_timeout(30);
+    s.http.set_read_timeout(s.options.idle_seconds);
+    s.http.set_write_timeout(s.options.idle_seconds);
+    s.http.set_keep_alive_timeout(s.options.idle_seconds);
     s.http.set_default_headers({{"X-Content-Type-Options", "nosniff"},
                                 {"X-Frame-Options", "DENY"},
                                 {"Referrer-Policy", "no-referrer"},

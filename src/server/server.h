@@ -13,7 +13,10 @@
 // Safety (DESIGN.md "The local server"): loopback bind by default; a non-loopback bind needs a
 // token on every request (Bearer header, X-Fabsynth-Token, the cookie set by /?token=T),
 // compared in constant time; Host and Origin must name the bound address; POSTs need the
-// X-CSRF-Token from /api/session; bodies capped; jobs isolated in child processes.
+// X-CSRF-Token from /api/session (only a valid bearer token stands in for it); bodies capped,
+// chunked ones too, and JSON checked for size and depth before it is parsed; idle connections
+// time out, every connection gets a thread of its own (up to http_threads) so slow clients do
+// not stall others; event streams are capped per job; jobs isolated in child processes.
 #pragma once
 #include <filesystem>
 #include <memory>
@@ -28,9 +31,14 @@ struct ServerOptions {
     std::string host = "127.0.0.1";
     int port = 8080;  // 0: an ephemeral port (tests)
     std::string token;
-    size_t max_body_mb = 64;
-    std::filesystem::path web_dir;  // static files; empty: API only
-    int http_threads = 16;
+    size_t max_body_mb = 64;           // every request body, chunked ones too
+    size_t max_json_kb = 8 << 10;      // a JSON body or "params" field, checked before parsing
+    size_t max_json_depth = 64;        // arrays and objects inside one another
+    std::filesystem::path web_dir;     // static files; empty: API only
+    int http_threads = 128;            // at most; started when every thread is busy
+    int idle_seconds = 5;              // a connection silent this long (headers, body, keep-alive)
+    size_t max_listeners_per_job = 4;  // GET /api/jobs/ID/events at once, beyond: 429
+    size_t max_listeners = 32;
     bool log_requests = false;
     JobManagerOptions jobs;
 };

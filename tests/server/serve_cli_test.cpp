@@ -141,3 +141,30 @@ TEST(ServeCommand, RefusesAnExposedBindWithoutToken) {
     EXPECT_EQ(WEXITSTATUS(status), 2);
     EXPECT_NE(out.find("--token"), std::string::npos) << out;
 }
+
+TEST(ServeCommand, ASecondServeOnAPortInUseExitsWithAClearError) {
+    ServeProcess first({});
+    ASSERT_GT(first.port, 0) << first.banner;
+    fs::path workdir = fs::temp_directory_path() / ("fab_serve_cli_" + fab::server::random_hex(4));
+    std::string cmd =
+        std::string(FABSYNTH_BINARY) + " serve --quiet --port " + std::to_string(first.port) +
+        " --workdir " + workdir.string() +
+        " 2>&1 </dev/null & pid=$!; sleep 3; kill $pid 2>/dev/null && echo STILL-RUNNING; "
+        "wait $pid; echo exit=$?";
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_TRUE(p);
+    std::string out;
+    char buf[512];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    pclose(p);
+    fs::remove_all(workdir);
+    EXPECT_EQ(out.find("STILL-RUNNING"), std::string::npos) << out;
+    EXPECT_NE(out.find("exit=2"), std::string::npos) << out;
+    EXPECT_NE(out.find("fabsynth: error: cannot listen on 127.0.0.1:" + std::to_string(first.port)),
+              std::string::npos)
+        << out;
+    httplib::Client c("127.0.0.1", first.port);
+    auto s = c.Get("/api/session");
+    ASSERT_TRUE(s);
+    EXPECT_EQ(s->status, 200);
+}
