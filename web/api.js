@@ -24,9 +24,11 @@ export async function api(path, { method = 'GET', json, form } = {}) {
   return data;
 }
 
-// Starts a job and polls it until it ends; onUpdate(job) after every change. Resolves with the
-// final job (status done, failed or cancelled). `files` (File objects) go up as multipart.
-export async function runJob(pipeline, params, { files = [], example = false, onUpdate = () => {} } = {}) {
+// Starts a job and follows it until it ends: the server's event stream, or polling once a second
+// when the stream is refused (too many listeners) or breaks. `view` (a JobView) learns the job's
+// id (for Cancel) and every update; onUpdate(job) too. Resolves with the final job (status done,
+// failed or cancelled). `files` (File objects) go up as multipart.
+export async function runJob(pipeline, params, { files = [], example = false, onUpdate = () => {}, view = null } = {}) {
   let started;
   if (files.length) {
     const form = new FormData();
@@ -37,16 +39,54 @@ export async function runJob(pipeline, params, { files = [], example = false, on
   } else {
     started = await api('/api/' + pipeline, { method: 'POST', json: { params, example } });
   }
-  let last = -1;
-  for (;;) {
-    const job = await api('/api/jobs/' + started.id);
-    if (job.version !== last) {
-      last = job.version;
-      onUpdate(job);
-    }
-    if (job.status !== 'queued' && job.status !== 'running') return job;
-    await new Promise((r) => setTimeout(r, 200));
-  }
+  if (view) view.started(started.id);
+  return follow(started.id, (job) => {
+    if (view) view.update(job);
+    onUpdate(job);
+  });
+}
+
+const active = (job) => job.status === 'queued' || job.status === 'running';
+
+function follow(id, onUpdate) {
+  return new Promise((resolve, reject) => {
+    let last = -1, ended = false;
+    const seen = (job) => {
+      if (ended) return true;
+      if (job.version !== last) {
+        last = job.version;
+        onUpdate(job);
+      }
+      if (active(job)) return false;
+      ended = true;
+      resolve(job);
+      return true;
+    };
+    const poll = async () => {
+      while (!ended) {
+        let job;
+        try {
+          job = await api('/api/jobs/' + id);
+        } catch (e) {
+          ended = true;
+          return reject(e);
+        }
+        if (seen(job)) return;
+        await new Promise((r) => setTimeout(r, 1000));
+      }
+    };
+    if (typeof EventSource === 'undefined') return poll();
+    const stream = new EventSource('/api/jobs/' + id + '/events');
+    stream.onmessage = (ev) => {
+      let job;
+      try { job = JSON.parse(ev.data); } catch { return; }
+      if (seen(job)) stream.close();
+    };
+    stream.onerror = () => {
+      stream.close();
+      poll();
+    };
+  });
 }
 
 export function fileUrl(job, name) {

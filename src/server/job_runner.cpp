@@ -47,6 +47,18 @@ std::string without_job_dirs(std::string text, const JobContext& ctx) {
     return text;
 }
 
+// The same in every string of the figures (a report's "output": ".../jobs/<id>/out/x.svg").
+void strip_job_dirs(Json& j, const JobContext& ctx) {
+    if (j.is_string()) {
+        std::string text = j.get<std::string>();
+        for (const auto& dir : {ctx.input_dir, ctx.output_dir})
+            if (!dir.empty() && text == dir.string()) text = ".";
+        j = without_job_dirs(text, ctx);
+    } else if (j.is_structured()) {
+        for (Json& v : j) strip_job_dirs(v, ctx);
+    }
+}
+
 [[noreturn]] void child_main(const PipelineFn& fn, JobContext ctx, const JobLimits& limits,
                              int event_fd, int log_fd) {
     ::setpgid(0, 0);
@@ -75,6 +87,7 @@ std::string without_job_dirs(std::string text, const JobContext& ctx) {
     int code = 3;
     try {
         Json figures = fn(ctx);
+        strip_job_dirs(figures, ctx);
         send_event({{"result", figures.is_null() ? Json::object() : figures}});
         code = 0;
     } catch (const InputError& e) {

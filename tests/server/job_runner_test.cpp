@@ -167,3 +167,22 @@ TEST(ParseProgressLine, ReadsTheCoreProgressFormat) {
     EXPECT_FALSE(parse_progress_line("warning: [x] 5% of faces flipped", f, note));
     EXPECT_FALSE(parse_progress_line("plain text", f, note));
 }
+
+// A report's paths name files in the server's job folder, which the user never sees.
+TEST(JobRunner, FiguresNameOutputFilesWithoutTheJobFolder) {
+    JobContext ctx = make_context();
+    ctx.input_dir = ctx.output_dir / "in";
+    RunOutcome out = run_isolated(
+        [](JobContext& c) {
+            return fab::Json{{"output", c.output_dir.string()},
+                             {"files", {c.output("parts/a.stl").string(), "plain"}},
+                             {"nested", {{"input", c.input("scene.json").string()}}}};
+        },
+        ctx, {}, {});
+    ASSERT_TRUE(out.ok) << out.error;
+    EXPECT_EQ(out.figures["output"], ".");
+    EXPECT_EQ(out.figures["files"], (fab::Json{"parts/a.stl", "plain"}));
+    EXPECT_EQ(out.figures["nested"]["input"], "scene.json");
+    EXPECT_EQ(out.figures.dump().find(ctx.output_dir.string()), std::string::npos);
+    fs::remove_all(ctx.output_dir);
+}

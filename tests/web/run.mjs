@@ -19,7 +19,8 @@ fs.mkdirSync(outDir, { recursive: true });
 
 function startServer() {
   const workdir = fs.mkdtempSync(path.join(os.tmpdir(), 'fabsynth-webtest-'));
-  const proc = spawn(bin, ['serve', '--port', '0', '--workdir', workdir, '--quiet'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const web = process.env.FABSYNTH_WEB ? ['--web', process.env.FABSYNTH_WEB] : [];  // another copy of web/
+  const proc = spawn(bin, ['serve', '--port', '0', '--workdir', workdir, '--quiet', ...web], { stdio: ['ignore', 'pipe', 'inherit'] });
   return new Promise((resolve, reject) => {
     let text = '';
     const timer = setTimeout(() => reject(new Error('server did not start: ' + text)), 15000);

@@ -29,6 +29,29 @@ async function checkPictures(env, panel, tab, expected) {
   }
 }
 
+// What the tab's job view shows: status text, elapsed seconds, progress bar width, how many
+// figures, pictures and download links, and the id of the job whose results they are.
+async function shown(env, panel) {
+  return env.page.evaluate((sel) => {
+    const v = document.querySelector(`${sel} .jobview`);
+    return {
+      status: v.querySelector('.job-status').textContent,
+      elapsed: Number(v.querySelector('.job-status').dataset.elapsed),
+      bar: v.querySelector('.progress > div').style.width,
+      figures: v.querySelectorAll('.figures tr').length,
+      pictures: v.querySelectorAll('.pictures img').length,
+      files: v.querySelectorAll('.files a').length,
+      job: v.dataset.job,
+      cancel: v.querySelector('.cancel')?.disabled === false,
+    };
+  }, panel);
+}
+
+async function setProblem(env, panel, problem) {
+  await env.page.fill(`${panel} textarea[name=problem]`, typeof problem === 'string' ? problem : JSON.stringify(problem));
+  await env.page.dispatchEvent(`${panel} textarea[name=problem]`, 'change');
+}
+
 function sameBytes(env, tab, name, a, b) {
   env.check(`${tab}: download ${name} equals the CLI output`, Buffer.compare(a, b) === 0, `${a.length} vs ${b.length} bytes`);
 }
@@ -95,6 +118,14 @@ export const tabTests = {
     for (const f of stls)
       sameBytes(env, 'mechanism', 'parts/' + f, await download(env, panel, 'parts/' + f), fs.readFileSync(path.join(out, 'parts', f)));
     check('mechanism: every part STL offered', stls.every((f) => links.includes('parts/' + f)), `${stls.length} parts`);
+    check('mechanism: the figures never show the server\'s job folder', !/\/jobs\/[0-9a-f]{16}/.test(await page.textContent(`${panel} .figures`)));
+    // A scene the server refuses after a good run: no JS error, no stale 3D parts or downloads.
+    await page.setInputFiles(`${panel} input[type=file]`, { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"parts":5}') });
+    const bad = await runAndWait(env, panel, '.run', 'canvas.scene', 60000);
+    const v = await shown(env, panel);
+    const parts = await page.getAttribute(`${panel} canvas.scene`, 'data-parts');
+    check('mechanism: a refused scene after a good run shows no stale result', bad === 'failed' && parts === null && v.files === 0 && v.figures === 0,
+      `${bad}: ${v.status}`);
   },
 
   async furniture(env, panel) {
@@ -145,6 +176,7 @@ export const tabTests = {
     cli(env, ['topopt', file, '-o', out, '--quiet']);
     for (const name of ['outline.svg', 'outline.dxf', 'density.png'])
       sameBytes(env, 'topopt', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
+    await topoptHonestState(env, panel, JSON.parse(problem));
   },
 
   async shelf(env, panel) {
@@ -184,5 +216,104 @@ export const tabTests = {
     check('shelf: shelf still feasible after the drag', ds.feasible === 'true');
     const after = await page.evaluate((sel) => JSON.stringify(document.querySelector(sel).shelfState().planks), `${panel} canvas.scene`);
     check('shelf: the drag changed the shelf', before !== after);
+    // What is downloaded after the drag is the dragged shelf, and the page says how far it moved.
+    const dragged = JSON.parse((await download(env, panel, 'shelf.json')).toString());
+    check('shelf: after a drag, the shelf.json download is the dragged shelf', JSON.stringify(dragged.planks) === after && after !== before);
+    const job = await page.getAttribute(`${panel} .jobview`, 'data-job');
+    const views = await page.getAttribute(`${panel} .pictures img[alt="views.png"]`, 'src');
+    check('shelf: after a drag, views.png is the edit job\'s', !!job && !!views && views.includes(job), `${views} of ${job}`);
+    check('shelf: the edit says how far the plank moved', new RegExp(`moved ${ds.moved} of -?\\d+ mm`).test(status), status);
   },
 };
+
+// Job state that tells the truth (issue 24), on the topopt tab whose jobs take a second.
+async function topoptHonestState(env, panel, good) {
+  const { page, check } = env;
+  // The compliance curve falls from the top left (the first iteration has the highest).
+  const firstY = await page.evaluate((sel) => {
+    const c = document.querySelector(sel), d = c.getContext('2d').getImageData(8, 0, 3, c.height).data;
+    for (let y = 0; y < c.height; ++y) { const i = 4 * 3 * y; if (d[i + 2] > 150 && d[i] < 120) return y; }
+    return -1;
+  }, `${panel} canvas.history`);
+  check('topopt: compliance curve starts at the top (not upside down)', firstY >= 0 && firstY < 40, `first point at y ${firstY}`);
+
+  // A failed run after a good one: nothing of the good one stays on screen.
+  const good0 = await shown(env, panel);
+  await setProblem(env, panel, { ...good, volfrac: 1.5 });
+  const state = await runAndWait(env, panel, '.run', 'canvas.domain');
+  const after = await shown(env, panel);
+  check('topopt: volfrac 1.5 is refused, not run as 0.9', state === 'failed', after.status);
+  check('topopt: the error is in the user\'s words', /volume fraction must be in \(0, 1\], got 1\.5/.test(after.status) && !/problem\.json|--/.test(after.status), after.status);
+  check('topopt: a failed run shows no figures, pictures or downloads of the last one',
+    good0.figures > 0 && good0.files > 0 && after.figures === 0 && after.pictures === 0 && after.files === 0 && after.job === '',
+    `before ${good0.figures}/${good0.pictures}/${good0.files}, after ${after.figures}/${after.pictures}/${after.files}`);
+  const cov = await coverage(env, `${panel} canvas.domain`);
+  check('topopt: a failed run leaves no density drawn', cov < 0.05, `coverage ${cov.toFixed(3)}`);
+  check('topopt: progress bar reset after the failure', after.bar === '0px' || after.bar === '0%' || after.bar === '0', after.bar);
+
+  // A broken JSON edit is refused, not replaced by the last valid problem.
+  const jobsBefore = (await (await fetch(env.base + '/api/jobs')).json()).jobs.length;
+  await setProblem(env, panel, '{"domain": {"width": 60,');
+  await page.click(`${panel} .run`);
+  await page.waitForTimeout(300);
+  const jobsAfter = (await (await fetch(env.base + '/api/jobs')).json()).jobs.length;
+  const broken = await shown(env, panel);
+  check('topopt: Run with broken problem JSON starts no job and says why', jobsAfter === jobsBefore && /problem JSON/.test(broken.status), broken.status);
+
+  // Resizing keeps supports and loads where they were relative to the domain.
+  await setProblem(env, panel, good);
+  const rel = (p) => [...(p.loads || []), ...(p.supports || [])].filter((x) => x.point).map((x) => [x.point[0] / p.domain.width, x.point[1] / p.domain.height]);
+  const before = rel(good);
+  await page.fill(`${panel} [name=width]`, String(good.domain.width * 2));
+  await page.dispatchEvent(`${panel} [name=width]`, 'change');
+  await page.fill(`${panel} [name=height]`, String(good.domain.height * 2));
+  await page.dispatchEvent(`${panel} [name=height]`, 'change');
+  const resized = JSON.parse(await page.inputValue(`${panel} textarea[name=problem]`));
+  const now = rel(resized);
+  const same = before.length > 0 && before.length === now.length && before.every((b, k) => Math.abs(b[0] - now[k][0]) < 0.02 && Math.abs(b[1] - now[k][1]) < 0.05);
+  check('topopt: resizing the domain keeps loads and supports where the user put them', same && resized.domain.width === good.domain.width * 2,
+    `${JSON.stringify(before)} → ${JSON.stringify(now)}`);
+
+  // Cancel stops a long job (1000 iterations on 240x80 elements) and the tab says so.
+  await setProblem(env, panel, { ...good, domain: { width: 240, height: 80 }, max_iter: 1000, tol: 1e-9 });
+  await page.click(`${panel} .run`);
+  await page.waitForFunction((sel) => /\bit \d+/.test(document.querySelector(`${sel} .job-status`).textContent), panel, { timeout: 30000 });
+  const running = await shown(env, panel);
+  const t0 = Date.now();
+  if (running.cancel) await page.click(`${panel} .jobview .cancel`);
+  // (without a Cancel button the long job runs on: the checks below fail, the scenarios go on)
+  await page.waitForFunction((sel) => document.querySelector(sel).dataset.state !== 'running', `${panel} canvas.domain`, { timeout: 10000 })
+    .catch(() => fetch(env.base + `/api/jobs/${running.job || ''}`).catch(() => null));
+  const cancelled = await shown(env, panel);
+  const jobs = (await (await fetch(env.base + '/api/jobs')).json()).jobs;
+  check('topopt: Cancel stops a long job within 2 s', running.cancel && Date.now() - t0 < 2000 && jobs[jobs.length - 1].status === 'cancelled',
+    `${Date.now() - t0} ms, server says ${jobs[jobs.length - 1].status}`);
+  if (jobs[jobs.length - 1].status === 'running') {  // stop it for the next scenario
+    const session = await (await fetch(env.base + '/api/session')).json();
+    await fetch(env.base + `/api/jobs/${jobs[jobs.length - 1].id}/cancel`, { method: 'POST', headers: { 'X-CSRF-Token': session.csrf } });
+    await page.waitForFunction((sel) => document.querySelector(sel).dataset.state !== 'running', `${panel} canvas.domain`, { timeout: 10000 });
+  }
+  check('topopt: the tab says the job was cancelled', /^cancelled after \d+:\d\d$/.test(cancelled.status) && cancelled.figures === 0 && !cancelled.cancel, cancelled.status);
+
+  // The elapsed time ticks while the job reports nothing for 10 s (its updates held back).
+  await setProblem(env, panel, good);
+  let holdUntil = 0;
+  const hold = async (route) => {
+    const wait = holdUntil - Date.now();
+    if (wait > 0) await new Promise((r) => setTimeout(r, wait));
+    route.continue().catch(() => {});
+  };
+  await page.route('**/api/jobs/**', hold);
+  holdUntil = Date.now() + 10000;
+  await page.click(`${panel} .run`);
+  await page.waitForTimeout(1500);
+  const early = await shown(env, panel);
+  await page.waitForTimeout(7000);
+  const late = await shown(env, panel);
+  check('topopt: elapsed time moves while the job reports no progress for 10 s', late.elapsed - early.elapsed >= 6 && late.status !== early.status,
+    `${early.status} → ${late.status}`);
+  const done = await page.waitForFunction((sel) => document.querySelector(sel).dataset.state !== 'running', `${panel} canvas.domain`, { timeout: 30000 })
+    .then(() => page.getAttribute(`${panel} canvas.domain`, 'data-state'));
+  await page.unroute('**/api/jobs/**', hold);
+  check('topopt: the held job still ends done', done === 'done', done);
+}

@@ -24,7 +24,7 @@ export async function init(panel, pipeline) {
       <div class="choice"></div>
     </div>`;
   const q = (s) => panel.querySelector(s);
-  const view = new JobView(q('.view'));
+  const view = new JobView(q('.view'), { words: [[/^design\.json: /, 'design: ']] });
   let design = null;
 
   function showParams() {
@@ -58,13 +58,17 @@ export async function init(panel, pipeline) {
     q('.choice').dataset.picked = k;
   }
 
-  q('.run').onclick = async () => {
+  const clear = () => {
     q('.thumbs').innerHTML = q('.choice').innerHTML = '';
+    delete q('.thumbs').dataset.count;
+    delete q('.choice').dataset.picked;
+  };
+  q('.run').onclick = async () => {
     await view.run(q('.run'), q('.thumbs'), async () => {
       const params = { design, board: q('[name=board]').value, suggestions: Number(q('[name=suggestions]').value), rounds: Number(q('[name=rounds]').value),
         explorations: Number(q('[name=explorations]').value), iterations: Number(q('[name=iterations]').value),
         resolution: Number(q('[name=resolution]').value) };
-      const job = await runJob('furniture', params, { onUpdate: (j) => view.update(j) });
+      const job = await runJob('furniture', params, { view });
       view.finish(job, { pictures: false, skipFigures: ['designs'] });
       if (job.status === 'done') {
         const designs = job.figures.designs || [];
@@ -82,7 +86,7 @@ export async function init(panel, pipeline) {
         if (previews.length) q('.thumbs').firstElementChild.click();
       }
       return job;
-    });
+    }, { clear });
   };
   await loadExample();
 }

@@ -24,7 +24,7 @@ export async function init(panel, pipeline) {
     </div>`;
   const q = (s) => panel.querySelector(s);
   const canvas = q('canvas.scene');
-  const view = new JobView(q('.view'));
+  const view = new JobView(q('.view'), { words: [[/^scene\.json: /, 'scene: ']] });
   let scene = null, upload = null;
 
   async function loadExample() {
@@ -46,7 +46,7 @@ export async function init(panel, pipeline) {
     const c = q('canvas.scene2d'), g = c.getContext('2d');
     g.fillStyle = '#fafafa';
     g.fillRect(0, 0, c.width, c.height);
-    const parts = scene?.parts || [];
+    const parts = Array.isArray(scene?.parts) ? scene.parts.filter((p) => p && typeof p === 'object') : [];
     const pts = [];
     for (const p of parts) {
       if (p.bar) pts.push(...p.bar);
@@ -111,13 +111,24 @@ export async function init(panel, pipeline) {
   };
   q('[name=play]').onchange = play;
 
-  q('.run').onclick = async () => {
+  // Nothing of the last result stays once a new run starts.
+  function clear() {
     clearInterval(timer);
+    frames = null;
+    meshes = [];
+    slider.max = 0;
+    slider.value = 0;
+    slider.nextElementSibling.textContent = '–';
+    if (v3) { v3.clear(); v3.render(); }
+    for (const k of ['parts', 'frames', 'frame']) delete canvas.dataset[k];
+  }
+
+  q('.run').onclick = async () => {
     await view.run(q('.run'), canvas, async () => {
       const params = { fit: Number(q('[name=fit]').value) };
       let job;
-      if (upload) job = await runJob('mechanism', params, { files: [upload], onUpdate: (j) => view.update(j) });
-      else job = await runJob('mechanism', { ...params, scene }, { onUpdate: (j) => view.update(j) });
+      if (upload) job = await runJob('mechanism', params, { files: [upload], view });
+      else job = await runJob('mechanism', { ...params, scene }, { view });
       view.finish(job);
       if (job.status === 'done' && v3) {
         frames = await fetchJson(job, 'frames.json');
@@ -152,7 +163,7 @@ export async function init(panel, pipeline) {
         play();
       }
       return job;
-    });
+    }, { clear });
   };
   await loadExample();
 }

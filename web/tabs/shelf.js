@@ -27,7 +27,7 @@ export async function init(panel, pipeline) {
     </div>`;
   const q = (s) => panel.querySelector(s);
   const canvas = q('canvas.scene');
-  const view = new JobView(q('.view'));
+  const view = new JobView(q('.view'), { words: [[/^spec\.json: /, 'spec: ']] });
   const THREE = await loadThree();
   if (!THREE) {
     canvas.replaceWith(Object.assign(document.createElement('div'), { className: 'notice', textContent: 'The 3D view needs three.js: run scripts/web-deps.sh (make web).' }));
@@ -102,19 +102,30 @@ export async function init(panel, pipeline) {
     };
   };
 
+  // A plank drag is a shelf-edit job; once it is done, everything shown and offered for download
+  // is of the edited shelf (its shelf.json, views.png, figures), and the cut list of the
+  // synthesis is withdrawn (shelf-edit does not cut the stock again).
   async function editPlank(id, axis, amount) {
     const status = q('.edit-status');
     status.classList.remove('failed');
     status.textContent = `moving plank ${id} by ${amount} mm along ${axis}…`;
     canvas.dataset.editState = 'running';
+    const before = shelf.planks.find((p) => p.id === id);
+    const k = { x: 0, y: 1, z: 2 }[axis];
     try {
       const job = await runJob('shelf-edit', { shelf, moves: [`${id}.${axis}=${amount}`] });
-      if (job.status !== 'done') throw new Error(job.error || job.status);
+      if (job.status !== 'done') throw new Error(view.inUserWords(job.error || job.status));
       shelf = await fetchJson(job, 'shelf.json');
       edits += 1;
+      view.finish(job);
+      const after = shelf.planks.find((p) => p.id === id);
+      const moved = before && after ? Math.round(after.center[k] - before.center[k]) : 0;
       const f = job.figures;
-      status.textContent = `plank ${id}: ${f.reached ? 'moved in full' : 'stopped where the shelf would break'}, ` +
+      status.textContent = `plank ${id}: moved ${moved} of ${amount} mm along ${axis}` +
+        `${f.reached ? '' : moved === 0 ? ' (it cannot move that way without breaking the shelf)' : ' (stopped where the shelf would break)'}, ` +
         `${f.feasible ? 'feasible' : 'NOT feasible'} (${f.dynamic_constraints} dynamic constraints)`;
+      q('.cutlist').innerHTML = '<p class="hint">The cut list is of the synthesised shelf: synthesise again for the edited one.</p>';
+      canvas.dataset.moved = moved;
       canvas.dataset.feasible = f.feasible;
       canvas.dataset.edits = edits;
       canvas.dataset.editState = 'done';
@@ -132,8 +143,7 @@ export async function init(panel, pipeline) {
     specToText();
     drawScene();
     frameAll();
-    view.start();
-    view.status.textContent = 'example loaded: ' + EXAMPLE;
+    view.reset('example loaded: ' + EXAMPLE);
   }
   q('.load-example').onclick = loadExample;
   q('[name=spec]').onchange = () => {
@@ -149,7 +159,7 @@ export async function init(panel, pipeline) {
   q('.run').onclick = async () => {
     try { specFromText(); } catch (e) { return view.fail('spec JSON: ' + e.message); }
     await view.run(q('.run'), canvas, async () => {
-      const job = await runJob('shelf', { spec }, { onUpdate: (j) => view.update(j) });
+      const job = await runJob('shelf', { spec }, { view });
       view.finish(job);
       if (job.status === 'done') {
         shelf = await fetchJson(job, 'shelf.json');
@@ -160,8 +170,17 @@ export async function init(panel, pipeline) {
         showCutlist(await fetchText(job, 'cutlist.csv').catch(() => ''));
       }
       return job;
-    });
+    }, { clear });
   };
+  // Nothing of the last result stays once a new run starts: the spec's boxes only.
+  function clear() {
+    shelf = null;
+    edits = 0;
+    q('.cutlist').innerHTML = '';
+    q('.edit-status').textContent = '';
+    for (const k of ['feasible', 'edits', 'editState']) delete canvas.dataset[k];
+    drawScene();
+  }
 
   function showCutlist(csv) {
     const rows = csv.trim().split('\n').filter(Boolean).map((l) => l.split(','));

@@ -87,7 +87,7 @@ export async function init(panel, pipeline) {
     const params = { settings, clean_color: q('[name=clean_color]').checked, extruders: meshes.map((m) => m.extruder) };
     await view.run(q('.run'), canvas, async () => {
       const files = meshes.filter((m) => m.file).map((m) => m.file);
-      const job = await runJob('slice', params, { files, example: !files.length, onUpdate: (j) => view.update(j) });
+      const job = await runJob('slice', params, { files, example: !files.length, view });
       view.finish(job);
       if (job.status === 'done') {
         layers = parseGcode(await fetchText(job, 'out.gcode'));
@@ -99,7 +99,16 @@ export async function init(panel, pipeline) {
         canvas.dataset.tools = [...new Set(layers.flatMap((l) => l.segments.map((s) => s.tool)))].join(',');
       }
       return job;
-    });
+    }, { clear });
   };
+  // Nothing of the last result stays once a new run starts.
+  function clear() {
+    layers = [];
+    slider.max = 0;
+    slider.value = 0;
+    slider.nextElementSibling.textContent = '–';
+    draw(0);
+    for (const k of ['layers', 'types', 'tools']) delete canvas.dataset[k];
+  }
   q('.load-example').onclick();
 }

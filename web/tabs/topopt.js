@@ -9,7 +9,7 @@ export async function init(panel, pipeline) {
       <div class="row"><button class="load-example">Load example (MBB beam)</button></div>
       <label>width (mm) <input type="number" name="width" value="60" min="4" max="400"></label>
       <label>height (mm) <input type="number" name="height" value="20" min="4" max="400"></label>
-      <label>volume fraction <input type="range" name="volfrac" min="0.1" max="0.9" step="0.05" value="0.5"><output>0.5</output></label>
+      <label>volume fraction <input type="range" name="volfrac" min="0.05" max="1" step="0.05" value="0.5"><output>0.5</output></label>
       <label>penalty <input type="number" name="penal" value="3" step="0.5" min="1" max="6"></label>
       <label>filter radius (el.) <input type="number" name="rmin" value="1.5" step="0.1" min="1" max="6"></label>
       <label>max iterations <input type="number" name="max_iter" value="200" min="1" max="1000"></label>
@@ -30,7 +30,7 @@ export async function init(panel, pipeline) {
   const q = (s) => panel.querySelector(s);
   const canvas = q('canvas.domain');
   const history = q('canvas.history');
-  const view = new JobView(q('.view'));
+  const view = new JobView(q('.view'), { words: [[/^problem\.json: /, '']] });
   const vol = q('[name=volfrac]');
   vol.oninput = () => { vol.nextElementSibling.textContent = vol.value; sync(); };
   let problem = structuredClone(pipeline.example_params.problem);
@@ -39,19 +39,49 @@ export async function init(panel, pipeline) {
 
   const fromInputs = () => {
     for (const k of ['volfrac', 'penal', 'rmin', 'max_iter']) problem[k] = Number(q(`[name=${k}]`).value);
+    const old = problem.domain || {};
     problem.domain = { width: Number(q('[name=width]').value), height: Number(q('[name=height]').value) };
+    if (old.width > 0 && old.height > 0) rescale(old.width, old.height);
+  };
+  // A new width or height keeps supports and loads where the user put them relative to the
+  // domain (a load at the right end stays at the right end), on the element grid.
+  const rescale = (w0, h0) => {
+    const { width: w1, height: h1 } = problem.domain;
+    if (w1 === w0 && h1 === h0) return;
+    const e = problem.element_size || 1;
+    const snap = (v, max) => Math.min(max, Math.max(0, Math.round(v / e) * e));
+    const move = (p) => [snap(p[0] * w1 / w0, w1), snap(p[1] * h1 / h0, h1)];
+    for (const sp of problem.supports || []) {
+      if (sp.point) sp.point = move(sp.point);
+      if (sp.segment) sp.segment = sp.segment.map(move);
+    }
+    for (const l of problem.loads || []) {
+      if (l.point) l.point = move(l.point);
+      if (l.segment) l.segment = l.segment.map(move);
+    }
   };
   const toInputs = () => {
     q('[name=width]').value = problem.domain.width;
     q('[name=height]').value = problem.domain.height;
     for (const k of ['volfrac', 'penal', 'rmin', 'max_iter']) if (k in problem) q(`[name=${k}]`).value = problem[k];
-    vol.nextElementSibling.textContent = vol.value;
+    vol.nextElementSibling.textContent = problem.volfrac ?? vol.value;  // as typed, even off the slider
   };
   const sync = () => { fromInputs(); q('[name=problem]').value = JSON.stringify(problem, null, 1); draw(); };
   for (const k of ['width', 'height', 'penal', 'rmin', 'max_iter']) q(`[name=${k}]`).onchange = () => { densities = null; sync(); };
+  // The text is the problem: Run sends exactly what it says (or refuses a broken edit).
+  const fromText = () => {
+    try {
+      const p = JSON.parse(q('[name=problem]').value);
+      if (!p || typeof p !== 'object' || !p.domain) throw new Error('it needs a "domain" with width and height');
+      problem = p;
+      return true;
+    } catch (e) {
+      view.fail('problem JSON: ' + e.message);
+      return false;
+    }
+  };
   q('[name=problem]').onchange = () => {
-    try { problem = JSON.parse(q('[name=problem]').value); toInputs(); densities = null; draw(); }
-    catch (e) { view.fail('problem JSON: ' + e.message); }
+    if (fromText()) { toInputs(); densities = null; draw(); }
   };
   q('.load-example').onclick = () => { problem = structuredClone(pipeline.example_params.problem); densities = null; toInputs(); sync(); };
   q('.clear').onclick = () => { problem.supports = []; problem.loads = []; densities = null; sync(); };
@@ -127,8 +157,9 @@ export async function init(panel, pipeline) {
     g.beginPath();
     compliance.forEach((c, k) => {
       const x = 8 + (history.width - 16) * k / (compliance.length - 1);
+      // the highest compliance at the top, falling as the design converges
       const y = 20 + (history.height - 28) * (max === min ? 0.5 : (max - c) / (max - min));
-      k ? g.lineTo(x, history.height - y + 12) : g.moveTo(x, history.height - y + 12);
+      k ? g.lineTo(x, y) : g.moveTo(x, y);
     });
     g.stroke();
   }
@@ -155,17 +186,23 @@ export async function init(panel, pipeline) {
     }
   }
 
-  q('.run').onclick = async () => {
+  // Nothing of the last result stays once a new run starts.
+  function clear() {
     liveIteration = 0;
-    fromInputs();
     compliance = [];
     densities = null;
+    delete canvas.dataset.live;
     draw();
     drawHistory();
+  }
+
+  q('.run').onclick = async () => {
+    if (!fromText()) return;
+    toInputs();
     await view.run(q('.run'), canvas, async () => {
       const job = await runJob('topopt', { problem }, {
+        view,
         onUpdate: (j) => {
-          view.update(j);
           const m = /\bc ([0-9.eE+-]+)/.exec(j.note || '');  // the CLI's bar: "it 12  c 203.1 ..."
           if (m) { compliance.push(Number(m[1])); drawHistory(); }
           showLive(j);
@@ -180,7 +217,7 @@ export async function init(panel, pipeline) {
         draw();
       }
       return job;
-    });
+    }, { clear });
   };
   toInputs();
   sync();
