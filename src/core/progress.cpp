@@ -8,13 +8,15 @@ namespace fab {
 
 namespace {
 std::atomic<ProgressMode> g_mode{ProgressMode::Auto};
+ProgressSink g_sink;
 }
 
 void set_progress_mode(ProgressMode mode) { g_mode = mode; }
+void set_progress_sink(ProgressSink sink) { g_sink = std::move(sink); }
 
 Progress::Progress(std::string label, long total) : label_(std::move(label)), total_(total) {
     ProgressMode m = g_mode;
-    enabled_ = m == ProgressMode::Always || (m == ProgressMode::Auto && ::isatty(2));
+    enabled_ = g_sink || m == ProgressMode::Always || (m == ProgressMode::Auto && ::isatty(2));
     start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
@@ -42,7 +44,7 @@ void Progress::finish() {
     if (finished_) return;
     done_ = total_;
     draw(true);
-    if (enabled_) std::fputc('\n', stderr);
+    if (enabled_ && !g_sink) std::fputc('\n', stderr);
     finished_ = true;
 }
 
@@ -55,6 +57,10 @@ void Progress::draw(bool force) {
     long done = done_;
     double frac = total_ > 0 ? double(done) / double(total_) : 1.0;
     if (frac > 1) frac = 1;
+    if (g_sink) {
+        g_sink(label_, frac, note_);
+        return;
+    }
     const int width = 30;
     int filled = int(frac * width);
     std::string bar(filled, '#');

@@ -3,6 +3,7 @@
 #pragma once
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <mutex>
 #include <string>
 
@@ -10,6 +11,13 @@ namespace fab {
 
 enum class ProgressMode { Auto, Always, Never };
 void set_progress_mode(ProgressMode mode);  // the CLI sets it once from --progress/--quiet
+
+// Where every bar reports instead of stderr, whatever the mode (the server's job processes pass
+// progress on as events): label, fraction done, note; at most every 100 ms per bar and once when
+// it finishes. Set once before any Progress exists; an empty sink restores the bars.
+using ProgressSink =
+    std::function<void(const std::string& label, double fraction, const std::string& note)>;
+void set_progress_sink(ProgressSink sink);
 
 class Progress {
 public:

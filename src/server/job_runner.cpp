@@ -78,7 +78,10 @@ void strip_job_dirs(Json& j, const JobContext& ctx) {
     rlim_t cpu = static_cast<rlim_t>(limits.seconds * double(cores)) + 2;
     rlimit cpu_limit{cpu, cpu + 2};
     ::setrlimit(RLIMIT_CPU, &cpu_limit);
-    set_progress_mode(ProgressMode::Always);
+    // Every fab::Progress of the pipeline (the CLI's bars) reports here, not on stderr.
+    set_progress_sink([](const std::string& label, double f, const std::string& note) {
+        send_event({{"progress", f}, {"note", note.empty() ? label : label + ": " + note}});
+    });
 
     ctx.progress = [](double f, const std::string& note) {
         send_event({{"progress", f}, {"note", note}});
@@ -107,42 +110,17 @@ void strip_job_dirs(Json& j, const JobContext& ctx) {
     ::_exit(code);
 }
 
-// Collects the child's stderr: progress redraws go to on_progress, the rest to the log.
+// The child's stdout/stderr, kept up to a cap.
 class LogSink {
   public:
-    LogSink(const RunEvents& ev, size_t cap) : events_(ev), cap_(cap) {}
+    explicit LogSink(size_t cap) : cap_(cap) {}
     void feed(const char* data, size_t n) {
-        for (size_t i = 0; i < n; ++i) {
-            char c = data[i];
-            if (c == '\r' || c == '\n') {
-                flush_segment(c == '\n');
-            } else {
-                segment_ += c;
-            }
-        }
+        if (log.size() < cap_) log.append(data, std::min(n, cap_ - log.size()));
     }
-    void finish() { flush_segment(true); }
     std::string log;
 
   private:
-    void flush_segment(bool newline) {
-        double f = 0;
-        std::string note;
-        if (parse_progress_line(segment_, f, note)) {
-            if (events_.on_progress) events_.on_progress(f, note);
-            last_bar_ = segment_;
-            if (newline) append(last_bar_ + "\n");  // a finished bar stays in the log
-        } else if (!segment_.empty() || newline) {
-            append(segment_ + (newline ? "\n" : ""));
-        }
-        segment_.clear();
-    }
-    void append(const std::string& s) {
-        if (log.size() < cap_) log += s.substr(0, cap_ - log.size());
-    }
-    const RunEvents& events_;
     size_t cap_;
-    std::string segment_, last_bar_;
 };
 
 void handle_event_line(const std::string& line, const RunEvents& events, RunOutcome& out,
@@ -167,30 +145,6 @@ void handle_event_line(const std::string& line, const RunEvents& events, RunOutc
 
 }  // namespace
 
-bool parse_progress_line(const std::string& s, double& fraction, std::string& note) {
-    size_t open = s.find(" [");
-    if (open == std::string::npos) return false;
-    size_t close = s.find("] ", open);
-    if (close == std::string::npos) return false;
-    for (size_t i = open + 2; i < close; ++i)
-        if (s[i] != '#' && s[i] != '.') return false;
-    size_t pct = s.find('%', close);
-    if (pct == std::string::npos) return false;
-    int percent = 0;
-    if (std::sscanf(s.c_str() + close + 2, "%d", &percent) != 1) return false;
-    fraction = percent / 100.0;
-    // After "NN%" comes "  1.3s note\x1b[K".
-    size_t secs_end = s.find('s', pct);
-    std::string rest = secs_end == std::string::npos ? "" : s.substr(secs_end + 1);
-    size_t esc = rest.find("\x1b[K");
-    if (esc != std::string::npos) rest.erase(esc);
-    rest.erase(0, rest.find_first_not_of(' '));
-    std::string label = s.substr(0, open);
-    label.erase(label.find_last_not_of(' ') + 1);
-    note = rest.empty() ? label : label + ": " + rest;
-    return true;
-}
-
 RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLimits& limits,
                         const RunEvents& events) {
     RunOutcome out;
@@ -214,7 +168,7 @@ RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLi
 
     using Clock = std::chrono::steady_clock;
     auto deadline = Clock::now() + std::chrono::duration<double>(limits.seconds);
-    LogSink sink(events, limits.log_bytes);
+    LogSink sink(limits.log_bytes);
     std::string ev_buf;
     bool got_result = false, timed_out = false, cancelled = false;
     pollfd fds[2] = {{ev[0], POLLIN, 0}, {er[0], POLLIN, 0}};
@@ -259,7 +213,6 @@ RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLi
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
-    sink.finish();
     out.log = std::move(sink.log);
 
     auto fail = [&](std::string kind, std::string msg) {

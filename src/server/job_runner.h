@@ -1,8 +1,8 @@
 // Runs one job function in a forked child process, so that whatever it does — throw, abort on an
 // assert, exhaust memory, loop forever — the server survives. The child gets an address-space
 // and CPU limit (setrlimit), the parent kills it at the wall-clock limit or on cancel, and reads
-// its events (progress, previews, the result) from a pipe and its stderr (fab::Progress bars are
-// parsed into progress; other text becomes the job log).
+// its events (progress, previews, the result) from a pipe, and its stderr as the job log. Every
+// fab::Progress in the child reports through the event pipe (set_progress_sink), not as a bar.
 #pragma once
 #include <filesystem>
 #include <functional>
@@ -35,8 +35,5 @@ struct RunOutcome {
 // ctx carries params, dirs and run_command; progress/preview are set up inside the child.
 RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLimits& limits,
                         const RunEvents& events);
-
-// One fab::Progress redraw ("\rlabel   [###...] 42%   1.3s note") → fraction and note.
-bool parse_progress_line(const std::string& segment, double& fraction, std::string& note);
 
 }  // namespace fab::server

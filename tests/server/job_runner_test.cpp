@@ -153,19 +153,10 @@ TEST(JobRunner, ProgressBarsOnStderrBecomeProgressAndOtherTextTheLog) {
     EXPECT_EQ(seen.back().second, "optimising: compliance 12.5");
     EXPECT_NE(out.log.find("loading mesh\n"), std::string::npos);
     EXPECT_NE(out.log.find("wrote out.png\n"), std::string::npos);
+    // The bar came as events through the progress sink, not as a terminal bar in the log.
+    EXPECT_EQ(out.log.find("optimising"), std::string::npos) << out.log;
+    EXPECT_EQ(out.log.find('\r'), std::string::npos);
     fs::remove_all(ctx.output_dir);
-}
-
-TEST(ParseProgressLine, ReadsTheCoreProgressFormat) {
-    double f = -1;
-    std::string note;
-    ASSERT_TRUE(parse_progress_line(
-        "slicing            [#########.....................]  30%    1.2s layer 12\x1b[K", f,
-        note));
-    EXPECT_DOUBLE_EQ(f, 0.30);
-    EXPECT_EQ(note, "slicing: layer 12");
-    EXPECT_FALSE(parse_progress_line("warning: [x] 5% of faces flipped", f, note));
-    EXPECT_FALSE(parse_progress_line("plain text", f, note));
 }
 
 // A report's paths name files in the server's job folder, which the user never sees.
