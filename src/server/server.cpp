@@ -530,6 +530,13 @@ struct Server::Impl {
                  wrap([this](const httplib::Request& req, httplib::Response& res) {
                      send_file(req, res, req.matches[1], req.matches[2]);
                  }));
+        post_routes();
+        error_handlers();
+    }
+
+    // Every POST reads its body through read_body (the cap holds for chunked bodies), the
+    // catch-all too: httplib would otherwise read an unrouted POST's body whole.
+    void post_routes() {
         using Reader = httplib::ContentReader;
         http.Post(R"(/api/jobs/([^/]+)/cancel)",
                   wrap_post([this](const httplib::Request& req, httplib::Response& res,
@@ -548,6 +555,9 @@ struct Server::Impl {
                       read_body(req, reader, options.max_body_mb << 20);
                       send_error(res, 404, "not found: " + req.path);
                   }));
+    }
+
+    void error_handlers() {
         http.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
             if (!res.body.empty()) return;
             std::string msg = res.status == 413   ? "request body too large"

@@ -423,3 +423,30 @@ TEST_F(HostileTest, AJobsFileListNeverFollowsSymlinks) {
         EXPECT_EQ(r->body.find("not for the client"), std::string::npos);
     }
 }
+
+TEST_F(HostileTest, OtherMethodsAndUnroutedPostsAreCappedToo) {
+    auto put = client->Put("/api/echo", csrf(), std::string(1000, 'x'), "application/json");
+    ASSERT_TRUE(put);
+    EXPECT_EQ(put->status, 405);
+    // An unrouted POST's chunked body is read through the same cap as a job's.
+    const std::string block(64 << 10, 'x');
+    size_t sent = 0;
+    auto r = client->Post(
+        "/nowhere", csrf(),
+        [&](size_t, httplib::DataSink& sink) {
+            if (sent >= (4u << 20)) {
+                sink.done();
+                return true;
+            }
+            sent += block.size();
+            return sink.write(block.data(), block.size());
+        },
+        "text/plain");
+    if (r) {
+        EXPECT_EQ(r->status, 413) << r->body;
+    }
+    auto small = client->Post("/nowhere", csrf(), "x", "text/plain");
+    ASSERT_TRUE(small);
+    EXPECT_EQ(small->status, 404);
+    EXPECT_TRUE(session_answers_within(2));
+}
