@@ -29,7 +29,7 @@ struct RunOutcome {
     Json figures = Json::object();
     std::string error;       // one line for the user when !ok
     std::string error_kind;  // input, unavailable, memory, internal, timeout, crash, cancelled
-    std::string log;         // the child's stderr/stdout without progress bars (capped)
+    std::string log;         // the child's stderr/stdout (capped)
 };
 
 // ctx carries params, dirs and run_command; progress/preview are set up inside the child.

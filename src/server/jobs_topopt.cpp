@@ -1,7 +1,8 @@
 // fabsynth-jobs: topopt
 // The Topopt tab: a problem (JSON object as in docs/readme/topopt.md, an uploaded .json, or the
 // MBB preset) through `fabsynth topopt`, so the downloads are the command line's own files.
-// Progress (and the compliance the page plots) comes from the command's progress bar.
+// Progress (and the compliance the page plots) comes from the command's fab::Progress, passed on
+// by the job process's progress sink (job_runner.cpp).
 #include "core/error.h"
 #include "server/pipeline.h"
 

@@ -452,6 +452,8 @@ struct Server::Impl {
                     return true;
                 }
                 *version = (*d)["version"].get<long>();
+                d->erase(
+                    "params");  // up to --max-json per event otherwise; GET /api/jobs/ID has it
                 std::string msg =
                     "data: " + d->dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
                 if (!sink.write(msg.data(), msg.size())) return false;

@@ -269,6 +269,7 @@ TEST_F(ServerTest, EventsStreamEndsWithTheFinalState) {
     ASSERT_NE(last, std::string::npos);
     Json j = Json::parse(r->body.substr(last + 6));
     EXPECT_EQ(j["status"], "done");
+    EXPECT_FALSE(j.contains("params"));  // every event would carry them again
 }
 
 TEST_F(ServerTest, StateChangingRequestsNeedTheCsrfToken) {
