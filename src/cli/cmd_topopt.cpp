@@ -146,14 +146,18 @@ int run_topopt(const Args& args) {
         r = topopt::optimize(p, options, [&](const topopt::Iteration& it) {
             std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
                           it.compliance, it.volume, it.change);
-            // live.json first: the page fetches it only once the bar shows an iteration.
-            if (!a.live.empty() && it.densities &&
-                (it.iteration == 1 || it.iteration % a.live_every == 0))
-                write_json_file(a.live, {{"iteration", it.iteration},
-                                         {"compliance", it.compliance},
-                                         {"nelx", p.nelx},
-                                         {"nely", p.nely},
-                                         {"densities", *it.densities}});
+            // The current densities for a live view: --live FILE, or the server's preview.
+            const bool due =
+                it.densities && (it.iteration == 1 || it.iteration % a.live_every == 0);
+            if (due && (!a.live.empty() || preview_wanted())) {
+                Json live = {{"iteration", it.iteration},
+                             {"compliance", it.compliance},
+                             {"nelx", p.nelx},
+                             {"nely", p.nely},
+                             {"densities", *it.densities}};
+                if (!a.live.empty()) write_json_file(a.live, live);
+                send_preview(live.dump());
+            }
             bar.set(it.iteration);
             bar.set_note(note);
             return true;

@@ -14,6 +14,15 @@ ProgressSink g_sink;
 void set_progress_mode(ProgressMode mode) { g_mode = mode; }
 void set_progress_sink(ProgressSink sink) { g_sink = std::move(sink); }
 
+namespace {
+PreviewSink g_preview;
+}
+void set_preview_sink(PreviewSink sink) { g_preview = std::move(sink); }
+bool preview_wanted() { return bool(g_preview); }
+void send_preview(const std::string& json) {
+    if (g_preview) g_preview(json);
+}
+
 Progress::Progress(std::string label, long total) : label_(std::move(label)), total_(total) {
     ProgressMode m = g_mode;
     enabled_ = g_sink || m == ProgressMode::Always || (m == ProgressMode::Auto && ::isatty(2));

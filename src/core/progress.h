@@ -19,6 +19,14 @@ using ProgressSink =
     std::function<void(const std::string& label, double fraction, const std::string& note)>;
 void set_progress_sink(ProgressSink sink);
 
+// Partial results for a live view, as JSON text (e.g. topopt's densities every few iterations):
+// the server's job processes pass them on to the page. Without a sink commands skip building
+// them (preview_wanted() is false) and send_preview does nothing.
+using PreviewSink = std::function<void(const std::string& json)>;
+void set_preview_sink(PreviewSink sink);
+bool preview_wanted();
+void send_preview(const std::string& json);
+
 class Progress {
 public:
     Progress(std::string label, long total);

@@ -39,7 +39,7 @@ struct JobManager::Job {
     std::string note, error, error_kind, log;
     Json preview, figures = Json::object();
     Clock::time_point created = Clock::now(), started, finished;
-    long version = 0;
+    long version = 0, preview_version = 0;
     uintmax_t bytes = 0;  // on disk: the inputs, then the whole folder once finished
     bool cancel = false;
     bool finished_state() const {
@@ -244,7 +244,12 @@ void JobManager::run_job(const std::shared_ptr<Job>& job) {
             j.note = note;
         });
     };
-    events.on_preview = [&](const Json& preview) { update([&](Job& j) { j.preview = preview; }); };
+    events.on_preview = [&](const Json& preview) {
+        update([&](Job& j) {
+            j.preview = preview;
+            ++j.preview_version;
+        });
+    };
     events.cancelled = [&] {
         std::lock_guard<std::mutex> lock(mutex_);
         return job->cancel;
@@ -313,7 +318,10 @@ Json JobManager::describe_locked(const Job& j) const {
               {"inputs", j.inputs},
               {"params", j.params},
               {"version", j.version}};
-    if (!j.preview.is_null()) d["preview"] = j.preview;
+    if (!j.preview.is_null()) {
+        d["preview"] = j.preview;
+        d["preview_version"] = j.preview_version;
+    }
     if (j.finished_state()) {
         d["figures"] = j.figures;
         d["files"] = list_files(j.dir / "out", j.id);

@@ -78,6 +78,9 @@ void strip_job_dirs(Json& j, const JobContext& ctx) {
     rlim_t cpu = static_cast<rlim_t>(limits.seconds * double(cores)) + 2;
     rlimit cpu_limit{cpu, cpu + 2};
     ::setrlimit(RLIMIT_CPU, &cpu_limit);
+    // A command's live partial results (fab::send_preview) become the job's preview.
+    set_preview_sink(
+        [](const std::string& json) { write_all(kEventFd, "{\"preview\":" + json + "}\n"); });
     // Every fab::Progress of the pipeline (the CLI's bars) reports here, not on stderr.
     set_progress_sink([](const std::string& label, double f, const std::string& note) {
         send_event({{"progress", f}, {"note", note.empty() ? label : label + ": " + note}});

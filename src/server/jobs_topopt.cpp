@@ -34,8 +34,8 @@ Json run_topopt_job(JobContext& ctx) {
         problem = ctx.write_input_json("problem.json", ctx.params["problem"]);
     }
     std::string out = ctx.output_dir.string();
-    ctx.run({"topopt", problem, "-o", out, "--report", out + "/report.json", "--live",
-             out + "/live.json"});
+    // The densities every 5 iterations reach the page as the job's preview (fab::send_preview).
+    ctx.run({"topopt", problem, "-o", out, "--report", out + "/report.json"});
     return ctx.read_output_json("report.json");
 }
 

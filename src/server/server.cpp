@@ -434,11 +434,11 @@ struct Server::Impl {
     void events(httplib::Response& res, const std::string& id) {
         if (!manager.describe(id)) throw RequestError(404, "no job " + id);
         take_listener_slot(id);
-        auto version = std::make_shared<long>(-2);
+        auto version = std::make_shared<long>(-2), preview_sent = std::make_shared<long>(-1);
         res.set_header("Cache-Control", "no-store");
         res.set_chunked_content_provider(
             "text/event-stream",
-            [this, id, version](size_t, httplib::DataSink& sink) {
+            [this, id, version, preview_sent](size_t, httplib::DataSink& sink) {
                 if (*version != -2) {
                     long now = manager.wait_change(id, *version, std::chrono::seconds(2));
                     if (now == *version) {  // a comment line: finds a client that has gone
@@ -452,8 +452,12 @@ struct Server::Impl {
                     return true;
                 }
                 *version = (*d)["version"].get<long>();
-                d->erase(
-                    "params");  // up to --max-json per event otherwise; GET /api/jobs/ID has it
+                // Only what a listener has not had yet: params never (GET /api/jobs/ID has them),
+                // the preview (densities, frames) when it is new, not with every progress step.
+                d->erase("params");
+                long preview = d->value("preview_version", -1L);
+                if (preview == *preview_sent) d->erase("preview");
+                *preview_sent = preview;
                 std::string msg =
                     "data: " + d->dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
                 if (!sink.write(msg.data(), msg.size())) return false;

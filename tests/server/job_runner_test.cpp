@@ -177,3 +177,25 @@ TEST(JobRunner, FiguresNameOutputFilesWithoutTheJobFolder) {
     EXPECT_EQ(out.figures.dump().find(ctx.output_dir.string()), std::string::npos);
     fs::remove_all(ctx.output_dir);
 }
+
+// A command's live partial result (fab::send_preview) reaches on_preview as JSON.
+TEST(JobRunner, CommandPreviewsBecomeTheJobsPreview) {
+    JobContext ctx = make_context();
+    std::vector<fab::Json> seen;
+    RunEvents ev;
+    ev.on_preview = [&](const fab::Json& p) { seen.push_back(p); };
+    RunOutcome out = run_isolated(
+        [](JobContext&) {
+            if (!fab::preview_wanted()) throw std::runtime_error("no preview sink in the job");
+            for (int i = 1; i <= 3; ++i)
+                fab::send_preview(fab::Json{{"iteration", i}, {"densities", {0.5, 1}}}.dump());
+            return fab::Json::object();
+        },
+        ctx, {}, ev);
+    ASSERT_TRUE(out.ok) << out.error;
+    ASSERT_EQ(seen.size(), 3u);
+    EXPECT_EQ(seen.back()["iteration"], 3);
+    EXPECT_EQ(seen.back()["densities"], (fab::Json{0.5, 1}));
+    EXPECT_FALSE(fab::preview_wanted());  // only inside the job's process
+    fs::remove_all(ctx.output_dir);
+}

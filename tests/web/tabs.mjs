@@ -278,6 +278,10 @@ async function topoptHonestState(env, panel, good) {
   await setProblem(env, panel, { ...good, domain: { width: 240, height: 80 }, max_iter: 1000, tol: 1e-9 });
   await page.click(`${panel} .run`);
   await page.waitForFunction((sel) => /\bit \d+/.test(document.querySelector(`${sel} .job-status`).textContent), panel, { timeout: 30000 });
+  const live = await page.waitForFunction((sel) => Number(document.querySelector(sel).dataset.live) >= 5, `${panel} canvas.domain`, { timeout: 20000 })
+    .then(() => page.getAttribute(`${panel} canvas.domain`, 'data-live'), () => null);
+  const liveCov = await coverage(env, `${panel} canvas.domain`);
+  check('topopt: the densities are drawn live from the job\'s preview while it runs', Number(live) >= 5 && liveCov > 0.2, `iteration ${live}, coverage ${liveCov.toFixed(3)}`);
   const running = await shown(env, panel);
   const t0 = Date.now();
   if (running.cancel) await page.click(`${panel} .jobview .cancel`);

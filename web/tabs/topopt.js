@@ -164,26 +164,16 @@ export async function init(panel, pipeline) {
     g.stroke();
   }
 
-  // While the job runs, the command keeps live.json (current densities) up to date: draw it, one
-  // fetch at a time, so the user watches the design converge.
-  let liveBusy = false, liveIteration = 0;
-  async function showLive(job) {
-    // The command writes live.json before its bar shows 'it N', so no fetch can miss (404).
-    if (liveBusy || job.status !== 'running' || !/\bit \d+/.test(job.note || '')) return;
-    liveBusy = true;
-    try {
-      const r = await fetchJson(job, 'live.json');
-      if (r.iteration > liveIteration && canvas.dataset.state === 'running') {
-        liveIteration = r.iteration;
-        densities = { nelx: r.nelx, nely: r.nely, values: r.densities };
-        canvas.dataset.live = String(r.iteration);
-        draw();
-      }
-    } catch (e) {
-      // not written yet
-    } finally {
-      liveBusy = false;
-    }
+  // While the job runs, the command sends its densities every few iterations as the job's
+  // preview (on the event stream only when new): draw them, so the user watches it converge.
+  let liveIteration = 0;
+  function showLive(job) {
+    const r = job.preview;
+    if (!r || job.status !== 'running' || !(r.iteration > liveIteration) || canvas.dataset.state !== 'running') return;
+    liveIteration = r.iteration;
+    densities = { nelx: r.nelx, nely: r.nely, values: r.densities };
+    canvas.dataset.live = String(r.iteration);
+    draw();
   }
 
   // Nothing of the last result stays once a new run starts.
