@@ -3,6 +3,7 @@
 #pragma once
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <mutex>
 #include <string>
 
@@ -10,6 +11,21 @@ namespace fab {
 
 enum class ProgressMode { Auto, Always, Never };
 void set_progress_mode(ProgressMode mode);  // the CLI sets it once from --progress/--quiet
+
+// Where every bar reports instead of stderr, whatever the mode (the server's job processes pass
+// progress on as events): label, fraction done, note; at most every 100 ms per bar and once when
+// it finishes. Set once before any Progress exists; an empty sink restores the bars.
+using ProgressSink =
+    std::function<void(const std::string& label, double fraction, const std::string& note)>;
+void set_progress_sink(ProgressSink sink);
+
+// Partial results for a live view, as JSON text (e.g. topopt's densities every few iterations):
+// the server's job processes pass them on to the page. Without a sink commands skip building
+// them (preview_wanted() is false) and send_preview does nothing.
+using PreviewSink = std::function<void(const std::string& json)>;
+void set_preview_sink(PreviewSink sink);
+bool preview_wanted();
+void send_preview(const std::string& json);
 
 class Progress {
 public:

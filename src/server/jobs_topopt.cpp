@@ -1,7 +1,8 @@
 // fabsynth-jobs: topopt
 // The Topopt tab: a problem (JSON object as in docs/readme/topopt.md, an uploaded .json, or the
 // MBB preset) through `fabsynth topopt`, so the downloads are the command line's own files.
-// Progress (and the compliance the page plots) comes from the command's progress bar.
+// Progress (and the compliance the page plots) comes from the command's fab::Progress, passed on
+// by the job process's progress sink (job_runner.cpp).
 #include "core/error.h"
 #include "server/pipeline.h"
 
@@ -33,8 +34,8 @@ Json run_topopt_job(JobContext& ctx) {
         problem = ctx.write_input_json("problem.json", ctx.params["problem"]);
     }
     std::string out = ctx.output_dir.string();
-    ctx.run({"topopt", problem, "-o", out, "--report", out + "/report.json", "--live",
-             out + "/live.json"});
+    // The densities every 5 iterations reach the page as the job's preview (fab::send_preview).
+    ctx.run({"topopt", problem, "-o", out, "--report", out + "/report.json"});
     return ctx.read_output_json("report.json");
 }
 

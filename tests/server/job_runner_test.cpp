@@ -153,17 +153,49 @@ TEST(JobRunner, ProgressBarsOnStderrBecomeProgressAndOtherTextTheLog) {
     EXPECT_EQ(seen.back().second, "optimising: compliance 12.5");
     EXPECT_NE(out.log.find("loading mesh\n"), std::string::npos);
     EXPECT_NE(out.log.find("wrote out.png\n"), std::string::npos);
+    // The bar came as events through the progress sink, not as a terminal bar in the log.
+    EXPECT_EQ(out.log.find("optimising"), std::string::npos) << out.log;
+    EXPECT_EQ(out.log.find('\r'), std::string::npos);
     fs::remove_all(ctx.output_dir);
 }
 
-TEST(ParseProgressLine, ReadsTheCoreProgressFormat) {
-    double f = -1;
-    std::string note;
-    ASSERT_TRUE(parse_progress_line(
-        "slicing            [#########.....................]  30%    1.2s layer 12\x1b[K", f,
-        note));
-    EXPECT_DOUBLE_EQ(f, 0.30);
-    EXPECT_EQ(note, "slicing: layer 12");
-    EXPECT_FALSE(parse_progress_line("warning: [x] 5% of faces flipped", f, note));
-    EXPECT_FALSE(parse_progress_line("plain text", f, note));
+// A report's paths name files in the server's job folder, which the user never sees.
+TEST(JobRunner, FiguresNameOutputFilesWithoutTheJobFolder) {
+    JobContext ctx = make_context();
+    ctx.input_dir = ctx.output_dir / "in";
+    RunOutcome out = run_isolated(
+        [](JobContext& c) {
+            return fab::Json{{"output", c.output_dir.string()},
+                             {"files", {c.output("parts/a.stl").string(), "plain"}},
+                             {"nested", {{"input", c.input("scene.json").string()}}}};
+        },
+        ctx, {}, {});
+    ASSERT_TRUE(out.ok) << out.error;
+    EXPECT_EQ(out.figures["output"], ".");
+    EXPECT_EQ(out.figures["files"], (fab::Json{"parts/a.stl", "plain"}));
+    EXPECT_EQ(out.figures["nested"]["input"], "scene.json");
+    EXPECT_EQ(out.figures.dump().find(ctx.output_dir.string()), std::string::npos);
+    fs::remove_all(ctx.output_dir);
+}
+
+// A command's live partial result (fab::send_preview) reaches on_preview as JSON.
+TEST(JobRunner, CommandPreviewsBecomeTheJobsPreview) {
+    JobContext ctx = make_context();
+    std::vector<fab::Json> seen;
+    RunEvents ev;
+    ev.on_preview = [&](const fab::Json& p) { seen.push_back(p); };
+    RunOutcome out = run_isolated(
+        [](JobContext&) {
+            if (!fab::preview_wanted()) throw std::runtime_error("no preview sink in the job");
+            for (int i = 1; i <= 3; ++i)
+                fab::send_preview(fab::Json{{"iteration", i}, {"densities", {0.5, 1}}}.dump());
+            return fab::Json::object();
+        },
+        ctx, {}, ev);
+    ASSERT_TRUE(out.ok) << out.error;
+    ASSERT_EQ(seen.size(), 3u);
+    EXPECT_EQ(seen.back()["iteration"], 3);
+    EXPECT_EQ(seen.back()["densities"], (fab::Json{0.5, 1}));
+    EXPECT_FALSE(fab::preview_wanted());  // only inside the job's process
+    fs::remove_all(ctx.output_dir);
 }
