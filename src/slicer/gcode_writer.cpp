@@ -1,8 +1,8 @@
 #include "slicer/gcode_writer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -82,6 +82,7 @@ double role_speed(const PrintSettings& s, const ExtrusionPath& e, bool first_lay
                 v = s.top_solid_infill_speed.of(s.solid_infill_speed.of(s.infill_speed));
                 break;
             case Role::BridgeInfill:
+            case Role::OverhangPerimeter:  // PrusaSlicer 2.5 GCode::_extrude: bridge_speed
                 v = s.bridge_speed;
                 break;
             case Role::GapFill:
@@ -225,7 +226,8 @@ class Writer {
             if (has_pos_) len += distance(at, m);
             at = m;
         }
-        if (len > per_extruder(s_.retract_before_travel, tool_)) retract(per_extruder(s_.retract_length, tool_));
+        if (len > per_extruder(s_.retract_before_travel, tool_))
+            retract(per_extruder(s_.retract_length, tool_));
         for (const Vec2& p : e.polyline) {
             Vec2 m = machine(p);
             if (has_pos_ && distance(m, pos_) < 1e-4) continue;
@@ -485,8 +487,10 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
     std::string object_name;
     for (char c : label) object_name += std::isalnum((unsigned char)c) ? c : '_';
     if (s.gcode_label_objects) {
-        if (klipper) w.out += "EXCLUDE_OBJECT_DEFINE NAME=" + object_name + "\n";
-        else w.out += "M486 T1\n";
+        if (klipper)
+            w.out += "EXCLUDE_OBJECT_DEFINE NAME=" + object_name + "\n";
+        else
+            w.out += "M486 T1\n";
     }
     bool fan_on = false;
     for (const Layer& layer : layers) {
@@ -513,8 +517,10 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
             fan_on = true;
         }
         if (s.gcode_label_objects) {
-            if (klipper) w.out += "EXCLUDE_OBJECT_START NAME=" + object_name + "\n";
-            else w.out += "M486 S0\n";
+            if (klipper)
+                w.out += "EXCLUDE_OBJECT_START NAME=" + object_name + "\n";
+            else
+                w.out += "M486 S0\n";
         }
         for (const ExtrusionPath& e : layer.paths) {
             if (e.polyline.size() < 2) continue;
@@ -538,13 +544,16 @@ GcodeOutput write_gcode(const std::vector<Layer>& layers, const PrintSettings& s
             Flow f;
             f.width = e.width;
             f.height = e.height;
-            f.bridge = e.role == Role::BridgeInfill && layer.index > 0;
+            f.bridge = (e.role == Role::BridgeInfill || e.role == Role::OverhangPerimeter) &&
+                       layer.index > 0;
             double e_per_mm = f.mm3_per_mm() * filament_per_mm3(s, e.extruder);
             w.extrude(e, role_speed(s, e, layer.index == 0), e_per_mm);
         }
         if (s.gcode_label_objects) {
-            if (klipper) w.out += "EXCLUDE_OBJECT_END NAME=" + object_name + "\n";
-            else w.out += "M486 S-1\n";
+            if (klipper)
+                w.out += "EXCLUDE_OBJECT_END NAME=" + object_name + "\n";
+            else
+                w.out += "M486 S-1\n";
         }
     }
     w.retract(per_extruder(s.retract_length, w.tool()));

@@ -48,11 +48,55 @@ double total_length(const Paths& lines) {
     return l;
 }
 
+// One solid piece (a polygon with holes) as PrusaSlicer's FillRectilinear fills it: the line
+// spacing stretched (by at most 20 %) so that a whole number of intervals spans the piece across
+// the lines, the bead widened to that spacing (Fill::_adjust_solid_spacing, Flow::with_spacing;
+// a bridge thread grows in diameter), lines from half a spacing inside the piece's extent,
+// clipped to the piece shrunk by half a spacing and joined along that inner contour as
+// zig-zags (ExPolygonWithOffset's inner polygons), so the beads fill the piece edge to edge.
+void solid_piece(const Paths& piece, const InfillParams& p, double angle_deg,
+                 std::vector<ExtrusionPath>& out) {
+    const double s = p.flow.spacing();
+    const double rad = deg2rad(angle_deg - 90);
+    const Paths local = rotate(piece, -rad);
+    const Bounds2 b = bounds(local);
+    const double width = b.size().x;
+    const long intervals = long((width - 1e-6) / s);
+    const double spacing = intervals == 0 ? s : std::min(width / double(intervals), 1.2 * s);
+    const Paths inner = offset(local, -0.5 * spacing);
+    if (inner.empty()) return;
+    Paths lines;
+    for (double x = b.min.x + 0.5 * spacing; x <= b.max.x; x += spacing)
+        lines.push_back({{x, b.min.y - 1}, {x, b.max.y + 1}});
+    Paths pieces = clip_polylines(lines, inner);
+    // a line's neighbour ends ~spacing / sin(angle to the boundary) away along it
+    if (pieces.size() > 1) pieces = connect_along_boundary(pieces, inner, 6 * spacing);
+    Flow f = p.flow;
+    f.width = f.bridge ? spacing - (s - f.width) : spacing + f.height * (1 - kPi / 4);
+    for (Path& line : rotate(pieces, rad)) {
+        if (line.size() < 2 || total_length({line}) < 0.5 * f.width) continue;
+        ExtrusionPath e;
+        e.polyline = std::move(line);
+        e.role = p.role;
+        e.extruder = p.extruder;
+        e.width = f.width;
+        e.height = f.height;
+        out.push_back(std::move(e));
+    }
+}
+
 }  // namespace
 
 std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p) {
     std::vector<ExtrusionPath> out;
     if (area.empty() || p.density <= 0) return out;
+    if (p.role == Role::SolidInfill || p.role == Role::TopSolidInfill ||
+        p.role == Role::BridgeInfill) {
+        const bool alternate = p.pattern != FillPattern::Line && p.layer_index % 2;
+        for (const PolygonWithHoles& piece : to_polygons(area))
+            solid_piece(to_paths({piece}), p, p.angle_deg + (alternate ? 90.0 : 0.0), out);
+        return out;
+    }
     const double s = p.flow.spacing() / std::min(1.0, p.density);
     struct Set {
         double angle;  // degrees
@@ -79,30 +123,27 @@ std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p) {
                 {base + (p.pattern != FillPattern::Line && p.layer_index % 2 ? 90.0 : 0.0), s, 0}};
             break;
     }
+    const Paths& inner = area;
     Paths pieces;
     if (honeycomb) {
         // wall density: 2 s / (sqrt 3 a) of the area is covered by walls of spacing s
         double a = 2 * p.flow.spacing() / (std::sqrt(3.0) * std::min(1.0, p.density));
         double rad = deg2rad(base - 90);
-        Paths local = rotate(area, -rad);
+        Paths local = rotate(inner, -rad);
         Paths lines = honeycomb_lines(bounds(local), a);
         pieces = rotate(clip_polylines(lines, local), rad);
     } else {
         for (const Set& set : sets) {
             double rad = deg2rad(set.angle - 90);
-            Paths local = rotate(area, -rad);
+            Paths local = rotate(inner, -rad);
             Paths lines = parallel_lines(bounds(local), set.spacing, set.shift);
             Paths clipped = rotate(clip_polylines(lines, local), rad);
             pieces.insert(pieces.end(), clipped.begin(), clipped.end());
         }
     }
-    // Lines joined along the boundary (PrusaSlicer's infill anchors; solid areas as zig-zags):
-    // fewer travels, and in solid areas no hop between neighbouring lines over fresh plastic.
-    // A solid line's neighbour ends ~spacing / sin(angle to the boundary) away along it.
-    const bool solid = p.role == Role::SolidInfill || p.role == Role::TopSolidInfill ||
-                       p.role == Role::BridgeInfill;
-    if ((p.role == Role::InternalInfill || solid) && pieces.size() > 1)
-        pieces = connect_along_boundary(pieces, area, (solid ? 6 : 3) * s);
+    // Lines joined along the boundary (PrusaSlicer's infill anchors): fewer travels.
+    if (p.role == Role::InternalInfill && pieces.size() > 1)
+        pieces = connect_along_boundary(pieces, inner, 3 * s);
     const double min_len = p.flow.width * 0.5;
     for (Path& piece : pieces) {
         if (piece.size() < 2 || total_length({piece}) < min_len) continue;
@@ -142,36 +183,6 @@ double bridge_angle(const Paths& area, const Paths& below) {
         if (score > best_score + 1e-9) best_score = score, best_angle = deg;
     }
     return best_angle + 90;  // lines run along y in the rotated frame
-}
-
-SurfaceClasses classify_fill(const Paths& fill, const Paths& top_surface,
-                             const Paths& bottom_surface, const Paths& shell, double density,
-                             double solid_below_area, bool first_layer, double area_inset) {
-    SurfaceClasses c;
-    if (fill.empty()) return c;
-    c.top = intersection(fill, top_surface);
-    Paths rest = difference(fill, c.top);
-    if (!first_layer) {
-        c.bridge = intersection(rest, bottom_surface);
-        rest = difference(rest, c.bridge);
-    }
-    if (first_layer || density >= 0.9999) {
-        c.solid = rest;
-        return c;
-    }
-    c.solid = intersection(rest, shell);
-    Paths sparse = difference(rest, c.solid);
-    Paths small;
-    for (const PolygonWithHoles& part : to_polygons(sparse)) {
-        Paths one = to_paths({part});
-        double a = area_inset > 0 ? area(offset(one, -area_inset)) : area(one);
-        if (a <= solid_below_area && density > 0)
-            small.insert(small.end(), one.begin(), one.end());
-        else
-            c.sparse.insert(c.sparse.end(), one.begin(), one.end());
-    }
-    if (!small.empty()) c.solid = unite(c.solid, small);
-    return c;
 }
 
 }  // namespace fab::slicer

@@ -1,8 +1,6 @@
-// Infill (thesis §2: "infills ... inside the shell ... dense or sparse"): surface classes found
-// by comparing layers (top = not covered by the layer above, bottom/bridge = not resting on the
-// layer below, solid shells = within top_solid_layers / bottom_solid_layers of such a surface),
-// and line patterns clipped to each class: rectilinear, grid, triangles, stars, honeycomb
-// (sparse) and rectilinear (solid, top, bridges over air along the best anchored direction).
+// Infill (thesis §2: "infills ... inside the shell ... dense or sparse"): line patterns clipped
+// to each surface class (surfaces.h): rectilinear, grid, triangles, stars, honeycomb (sparse)
+// and rectilinear (solid, top, bridges over air along the best anchored direction).
 #pragma once
 #include <vector>
 
@@ -27,16 +25,5 @@ std::vector<ExtrusionPath> fill_area(const Paths& area, const InfillParams& p);
 
 // The direction (degrees) in which bridge lines over `area` are best anchored on `below`.
 double bridge_angle(const Paths& area, const Paths& below);
-
-struct SurfaceClasses {
-    Paths top, bridge, solid, sparse;
-};
-// Splits a fill area: `top_surface` = slice not covered above, `bottom_surface` = not resting
-// on the layer below (empty on the first layer, where everything under the shells is solid),
-// `shell` = the union of top/bottom surfaces within the solid layer counts.
-SurfaceClasses classify_fill(const Paths& fill, const Paths& top_surface,
-                             const Paths& bottom_surface, const Paths& shell, double density,
-                             double solid_below_area, bool first_layer, double area_inset = 0);
-// (`area_inset`: sparse parts are measured without the infill/perimeter overlap, as PrusaSlicer)
 
 }  // namespace fab::slicer

@@ -47,6 +47,9 @@ Rgb role_color(Role r, int extruder) {
         case Role::SupportMaterialInterface:
             c = {0, 128, 0};
             break;
+        case Role::OverhangPerimeter:
+            c = {0, 0, 255};
+            break;
     }
     if (extruder > 0) {  // tint towards blue (T1), green (T2), ...
         static const Rgb tints[] = {{40, 80, 255}, {20, 180, 60}, {200, 40, 200}};

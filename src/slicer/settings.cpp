@@ -70,6 +70,9 @@ const std::vector<Row>& rows() {
          &PS::solid_infill_below_area},
         {{"thin_walls", T::Bool, "1", 0, 1, nullptr, "Detect walls thinner than two perimeters"},
          &PS::thin_walls},
+        {{"overhangs", T::Bool, "1", 0, 1, nullptr,
+          "Print perimeters over air with bridge flow and bridge_speed"},
+         &PS::overhangs},
         {{"gap_fill_enabled", T::Bool, "1", 0, 1, nullptr, "Fill gaps between perimeters"},
          &PS::gap_fill_enabled},
         {{"external_perimeters_first", T::Bool, "0", 0, 1, nullptr,
@@ -498,7 +501,8 @@ void SettingsLoader::load_json(const std::string& path) {
     Json j = read_json_file(path);
     if (!j.is_object()) throw InputError(path, "expected a JSON object of settings");
     for (auto& item : j.items()) {
-        const std::string key = item.key();  // not a structured binding: clang < 16 cannot capture those
+        const std::string key =
+            item.key();  // not a structured binding: clang < 16 cannot capture those
         const Json& v = item.value();
         std::string text;
         auto scalar = [&](const Json& x) -> std::string {

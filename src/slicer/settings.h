@@ -58,6 +58,7 @@ struct PrintSettings {
     FloatOrPercent infill_overlap{25, true};  // % of the perimeter extrusion width
     double solid_infill_below_area = 70;      // mm^2: smaller sparse areas are made solid
     bool thin_walls = true;
+    bool overhangs = true;  // perimeters over air as ;TYPE:Overhang perimeter (bridge flow/speed)
     bool gap_fill_enabled = true;
     bool external_perimeters_first = false;
     bool infill_first = false;
@@ -146,12 +147,12 @@ struct PrintSettings {
     double support_material_spacing = 2.5;
     double support_material_contact_distance = 0.2;
     double support_material_angle = 0;
-    FloatOrPercent support_material_xy_spacing{50, true};  // % of external perimeter width
-    int support_material_extruder = 1;                     // 1-based, 0 = current
-    int support_material_interface_layers = 3;             // dense layers under the contact
-    int support_material_bottom_interface_layers = -1;     // on the object; -1 = as the top
-    double support_material_interface_spacing = 0;         // 0 = solid
-    int support_material_interface_extruder = 1;           // 1-based, 0 = current
+    FloatOrPercent support_material_xy_spacing{50, true};        // % of external perimeter width
+    int support_material_extruder = 1;                           // 1-based, 0 = current
+    int support_material_interface_layers = 3;                   // dense layers under the contact
+    int support_material_bottom_interface_layers = -1;           // on the object; -1 = as the top
+    double support_material_interface_spacing = 0;               // 0 = solid
+    int support_material_interface_extruder = 1;                 // 1-based, 0 = current
     FloatOrPercent support_material_interface_speed{100, true};  // % of support_material_speed
 
     // cooling (fan commands)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -15,10 +16,12 @@
 #include "slicer/layer_regions.h"
 #include "slicer/mesh_slicer.h"
 #include "slicer/ordering.h"
+#include "slicer/overhangs.h"
 #include "slicer/perimeters.h"
 #include "slicer/skirt_brim.h"
 #include "slicer/support_material.h"
 #include "slicer/support_points.h"
+#include "slicer/surfaces.h"
 
 namespace fab::slicer {
 
@@ -147,6 +150,99 @@ struct IslandWork {
     Paths fill;
 };
 
+// The surface classes of every island: PrusaSlicer's prepare_infill on each extruder's region,
+// then split by island.
+std::vector<std::vector<FillSurfaces>> island_surfaces(
+    const std::vector<Layer>& layers, const std::vector<Paths>& all,
+    const std::vector<std::vector<IslandWork>>& work, const PrintSettings& s) {
+    const size_t n = layers.size();
+    std::set<int> extruders;
+    std::vector<std::vector<FillSurfaces>> out(n);
+    for (size_t l = 0; l < n; ++l) {
+        out[l].resize(work[l].size());
+        for (const IslandWork& w : work[l]) extruders.insert(w.extruder);
+    }
+    Layer normal;
+    normal.index = 1;
+    normal.height = s.layer_height;
+    SurfaceParams p;
+    p.top_solid_layers = s.top_solid_layers;
+    p.bottom_solid_layers = s.bottom_solid_layers;
+    p.fill_density = s.fill_density;
+    p.solid_infill_below_area = s.solid_infill_below_area;
+    for (const Layer& l : layers) p.print_z.push_back(l.z);
+    for (int e : extruders) {
+        std::vector<Paths> region(n), fill(n);
+        for (size_t l = 0; l < n; ++l) {
+            for (const LayerRegion& r : layers[l].regions)
+                if (r.extruder == e) region[l] = r.slices;
+            int count = 0;
+            for (const IslandWork& w : work[l])
+                if (w.extruder == e)
+                    fill[l].insert(fill[l].end(), w.fill.begin(), w.fill.end()), ++count;
+            if (count > 1) fill[l] = normalize(fill[l]);
+        }
+        p.external_width = role_flow(s, Role::ExternalPerimeter, e, normal).width;
+        p.solid_width = role_flow(s, Role::SolidInfill, e, normal).width;
+        p.bridge_width = role_flow(s, Role::BridgeInfill, e, normal).width;
+        std::vector<FillSurfaces> fs = prepare_infill(region, all, fill, p);
+        tbb::parallel_for(size_t(0), n, [&](size_t l) {
+            int count = 0;
+            for (const IslandWork& w : work[l]) count += w.extruder == e;
+            for (size_t k = 0; k < work[l].size(); ++k) {
+                if (work[l][k].extruder != e) continue;
+                if (count == 1) {
+                    out[l][k] = std::move(fs[l]);
+                    continue;
+                }
+                const Paths& island = work[l][k].fill;
+                FillSurfaces& c = out[l][k];
+                c.top = intersection(fs[l].top, island);
+                c.bottom = intersection(fs[l].bottom, island);
+                c.internal = intersection(fs[l].internal, island);
+                c.internal_solid = intersection(fs[l].internal_solid, island);
+                c.internal_bridge = intersection(fs[l].internal_bridge, island);
+            }
+        });
+    }
+    return out;
+}
+
+// The infill paths of one island, by surface class (PrusaSlicer's Fill.cpp roles: bottom of the
+// first layer solid, bottoms over air and internal bridges as bridges).
+void fill_island(Layer& layer, const IslandWork& w, const FillSurfaces& c, const Paths& below,
+                 const PrintSettings& s) {
+    auto add = [&](const Paths& area, Role role, FillPattern pattern, double density,
+                   double angle) {
+        if (area.empty()) return;
+        InfillParams ip;
+        ip.pattern = pattern;
+        ip.density = density;
+        ip.angle_deg = angle;
+        ip.flow = role_flow(s, role, w.extruder, layer);
+        ip.role = role;
+        ip.extruder = w.extruder;
+        ip.layer_index = layer.index;
+        for (ExtrusionPath& e : fill_area(area, ip)) {
+            e.island = w.island;
+            layer.paths.push_back(std::move(e));
+        }
+    };
+    add(c.top, Role::TopSolidInfill, s.top_fill_pattern, 1.0, s.fill_angle);
+    if (layer.index == 0) {
+        add(c.bottom, Role::SolidInfill, s.bottom_fill_pattern, 1.0, s.fill_angle);
+    } else if (!c.bottom.empty()) {
+        double angle = s.bridge_angle != 0 ? s.bridge_angle : bridge_angle(c.bottom, below);
+        add(c.bottom, Role::BridgeInfill, FillPattern::Line, 1.0, angle);
+    }
+    add(c.internal_bridge, Role::BridgeInfill, FillPattern::Rectilinear, 1.0, s.fill_angle);
+    add(c.internal_solid, Role::SolidInfill, FillPattern::Rectilinear, 1.0, s.fill_angle);
+    if (s.fill_density >= 0.9999)
+        add(c.internal, Role::SolidInfill, FillPattern::Rectilinear, 1.0, s.fill_angle);
+    else
+        add(c.internal, Role::InternalInfill, s.fill_pattern, s.fill_density, s.fill_angle);
+}
+
 }  // namespace
 
 void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
@@ -186,90 +282,10 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
             }
         }
     });
-    // top and bottom surfaces grow into the infill by PrusaSlicer's EXTERNAL_INFILL_MARGIN
-    // (3 mm) so that they are anchored; solid shells project the grown surfaces
-    constexpr double kExternalMargin = 3.0;
-    // (the surfaces are those of the fill areas: slivers under the perimeters do not count)
-    std::vector<Paths> top_grown(n), bottom_grown(n);
+    const std::vector<std::vector<FillSurfaces>> classes = island_surfaces(layers, all, work, s);
     tbb::parallel_for(size_t(0), n, [&](size_t l) {
-        Paths fill;
-        for (const IslandWork& w : work[l]) fill.insert(fill.end(), w.fill.begin(), w.fill.end());
-        if (work[l].size() > 1) fill = normalize(fill);
-        auto grow = [&](const Paths& surface) {
-            Paths here = intersection(fill, surface);
-            here = offset(offset(here, -0.05), 0.05);
-            return here.empty() ? here : intersection(offset(here, kExternalMargin), fill);
-        };
-        top_grown[l] = grow(top[l]);
-        bottom_grown[l] = l == 0 ? fill : grow(bottom[l]);
-    });
-    std::vector<std::vector<SurfaceClasses>> classes(n);
-    tbb::parallel_for(size_t(0), n, [&](size_t l) {
-        Paths shell;
-        for (int j = 0; j < s.top_solid_layers && l + size_t(j) < n; ++j)
-            shell.insert(shell.end(), top_grown[l + size_t(j)].begin(),
-                         top_grown[l + size_t(j)].end());
-        for (int j = 0; j < s.bottom_solid_layers && size_t(j) <= l; ++j)
-            shell.insert(shell.end(), bottom_grown[l - size_t(j)].begin(),
-                         bottom_grown[l - size_t(j)].end());
-        shell = normalize(shell);
-        double sp = role_flow(s, Role::Perimeter, 0, layers[l]).spacing();
-        double overlap = s.perimeters > 0 ? s.infill_overlap.of(sp) : 0;
-        for (const IslandWork& w : work[l])
-            classes[l].push_back(classify_fill(w.fill, top_grown[l], bottom_grown[l], shell,
-                                               s.fill_density, s.solid_infill_below_area, l == 0,
-                                               overlap));
-    });
-    // solid infill resting on sparse infill is printed as a bridge (PrusaSlicer's bridge over
-    // infill)
-    if (s.fill_density < 0.9999) {
-        std::vector<Paths> sparse(n);
-        for (size_t l = 0; l < n; ++l)
-            for (const SurfaceClasses& c : classes[l])
-                sparse[l].insert(sparse[l].end(), c.sparse.begin(), c.sparse.end());
-        tbb::parallel_for(size_t(1), std::max<size_t>(n, 1), [&](size_t l) {
-            if (sparse[l - 1].empty()) return;
-            for (SurfaceClasses& c : classes[l]) {
-                if (c.solid.empty()) continue;
-                Paths over = intersection(c.solid, sparse[l - 1]);
-                over = offset(offset(over, -0.2), 0.2);
-                if (area(over) < 1.0) continue;
-                c.solid = difference(c.solid, over);
-                c.bridge = unite(c.bridge, over);
-            }
-        });
-    }
-    tbb::parallel_for(size_t(0), n, [&](size_t l) {
-        Layer& layer = layers[l];
-        for (size_t k = 0; k < work[l].size(); ++k) {
-            const IslandWork& w = work[l][k];
-            const SurfaceClasses& c = classes[l][k];
-            auto add = [&](const Paths& area, Role role, FillPattern pattern, double density,
-                           double angle) {
-                if (area.empty()) return;
-                InfillParams ip;
-                ip.pattern = pattern;
-                ip.density = density;
-                ip.angle_deg = angle;
-                ip.flow = role_flow(s, role, w.extruder, layer);
-                ip.role = role;
-                ip.extruder = w.extruder;
-                ip.layer_index = int(l);
-                for (ExtrusionPath& e : fill_area(area, ip)) {
-                    e.island = w.island;
-                    layer.paths.push_back(std::move(e));
-                }
-            };
-            add(c.top, Role::TopSolidInfill, s.top_fill_pattern, 1.0, s.fill_angle);
-            if (!c.bridge.empty()) {
-                double angle =
-                    s.bridge_angle != 0 ? s.bridge_angle : bridge_angle(c.bridge, all[l - 1]);
-                add(c.bridge, Role::BridgeInfill, FillPattern::Line, 1.0, angle);
-            }
-            add(c.solid, Role::SolidInfill,
-                l == 0 ? s.bottom_fill_pattern : FillPattern::Rectilinear, 1.0, s.fill_angle);
-            add(c.sparse, Role::InternalInfill, s.fill_pattern, s.fill_density, s.fill_angle);
-        }
+        for (size_t k = 0; k < work[l].size(); ++k)
+            fill_island(layers[l], work[l][k], classes[l][k], l > 0 ? all[l - 1] : Paths{}, s);
     });
     // skirt and brim, by the first extruder used on the first layer
     if (n > 0 && !layers[0].regions.empty()) {
@@ -335,6 +351,7 @@ SliceResult slice(const Model& model, const PrintSettings& s, const SliceOptions
     }
     if (o.after_toolpaths) o.after_toolpaths(r.layers, s);
     order_layers(r.layers, s);
+    split_overhangs(r.layers, s);
     if (s.avoid_crossing_perimeters && !r.layers.empty()) {
         // inside the centre line of the external perimeter, where its loops start and end
         Layer normal;

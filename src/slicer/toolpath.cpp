@@ -28,6 +28,8 @@ std::string_view role_name(Role r) {
             return "Refill";
         case Role::SupportMaterialInterface:
             return "Support material interface";
+        case Role::OverhangPerimeter:
+            return "Overhang perimeter";
     }
     return "Perimeter";
 }

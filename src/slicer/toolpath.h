@@ -25,13 +25,14 @@ enum class Role {
     Rampart,  // reserved for Clean Color
     Refill,   // reserved for Clean Color
     SupportMaterialInterface,
+    OverhangPerimeter,  // a perimeter over air, printed with bridge flow and speed
 };
-constexpr int kRoleCount = 12;
+constexpr int kRoleCount = 13;
 
 // PrusaSlicer's name for the role, as written after ";TYPE:".
 std::string_view role_name(Role r);
 inline bool is_perimeter(Role r) {
-    return r == Role::ExternalPerimeter || r == Role::Perimeter;
+    return r == Role::ExternalPerimeter || r == Role::Perimeter || r == Role::OverhangPerimeter;
 }
 inline bool is_infill(Role r) {
     return r == Role::InternalInfill || r == Role::SolidInfill || r == Role::TopSolidInfill ||

@@ -1,0 +1,147 @@
+#include "slicer/surfaces.h"
+
+#include <tbb/parallel_for.h>
+
+namespace fab::slicer {
+
+namespace {
+
+constexpr double kExternalInfillMargin = 3.0;  // PrusaSlicer's EXTERNAL_INFILL_MARGIN (mm)
+
+Paths opening(const Paths& p, double d, JoinType join = JoinType::Miter, double miter = 3.0) {
+    return p.empty() ? p : offset(offset(p, -d, join, miter), d, join, miter);
+}
+
+void append(Paths& to, const Paths& more) {
+    to.insert(to.end(), more.begin(), more.end());
+}
+
+// Step 2: internal parts up to solid_infill_below_area are solid (LayerRegion::
+// prepare_fill_surfaces measures the fill surface as it is, overlap with the perimeters included).
+void small_internal_to_solid(FillSurfaces& f, const SurfaceParams& p) {
+    if (p.fill_density <= 0 || f.internal.empty()) return;
+    Paths keep;
+    for (const PolygonWithHoles& part : to_polygons(f.internal)) {
+        Paths one = to_paths({part});
+        append(area(one) <= p.solid_infill_below_area ? f.internal_solid : keep, one);
+    }
+    f.internal = std::move(keep);
+}
+
+// Step 3 for bridges: each grown by the margin within the fill island it lies in.
+Paths grow_bridges(const Paths& bottom, const Paths& fill) {
+    Paths out;
+    for (const PolygonWithHoles& island : to_polygons(fill)) {
+        Paths c = to_paths({island});
+        Paths b = intersection(bottom, c);
+        if (!b.empty())
+            append(out, intersection(offset(b, kExternalInfillMargin, JoinType::Square), c));
+    }
+    return normalize(out);
+}
+
+// Step 4 for one target layer: the solid shells its neighbours' surfaces project onto it.
+Paths shells_onto(size_t n, const std::vector<FillSurfaces>& s,
+                  const std::vector<SliceSurfaces>& types, const SurfaceParams& p) {
+    const Paths internal = unite(s[n].internal, s[n].internal_solid);
+    if (internal.empty()) return {};
+    const double margin = 3 * p.solid_width;
+    Paths add;
+    auto project = [&](const Paths& a, const Paths& b) {
+        Paths solid = intersection(unite(a, b), internal);
+        if (solid.empty()) return;
+        Paths narrow = difference(solid, opening(solid, margin, JoinType::Miter, 5.0));
+        if (!narrow.empty()) solid = unite(solid, intersection(offset(narrow, margin), internal));
+        append(add, solid);
+    };
+    for (size_t i = n + 1; i < s.size() && int(i - n) < p.top_solid_layers; ++i)
+        project(types[i].top, s[i].top);
+    for (size_t i = n; i-- > 0 && int(n - i) < p.bottom_solid_layers;)
+        project(types[i].bottom, s[i].bottom);
+    return add;
+}
+
+// Step 5 for one layer: internal solid resting on sparse infill on every layer the bridge
+// thread reaches down to.
+Paths bridge_over_infill(size_t l, const std::vector<FillSurfaces>& s, const SurfaceParams& p) {
+    if (l == 0 || s[l].internal_solid.empty()) return {};
+    Paths over = s[l].internal_solid;
+    const double bottom_z = p.print_z[l] - p.bridge_width - 1e-9;
+    for (size_t i = l; i-- > 0 && p.print_z[i] >= bottom_z && !over.empty();)
+        over = intersection(over, s[i].internal);
+    over = opening(over, 3 * p.bridge_width);
+    return over.empty() ? over : intersection(over, s[l].internal_solid);
+}
+
+}  // namespace
+
+std::vector<SliceSurfaces> slice_surface_types(const std::vector<Paths>& region,
+                                               const std::vector<Paths>& all,
+                                               const SurfaceParams& p) {
+    const size_t n = region.size();
+    std::vector<SliceSurfaces> out(n);
+    const double sliver = p.external_width / 10;
+    tbb::parallel_for(size_t(0), n, [&](size_t l) {
+        if (region[l].empty()) return;
+        SliceSurfaces& t = out[l];
+        t.top = l + 1 < n ? opening(difference(region[l], all[l + 1]), sliver) : region[l];
+        t.bottom = l > 0 ? opening(difference(region[l], all[l - 1]), sliver) : region[l];
+        if (!t.top.empty() && !t.bottom.empty()) t.top = difference(t.top, t.bottom);
+    });
+    return out;
+}
+
+FillSurfaces external_surfaces(const Paths& fill, const SliceSurfaces& types, bool first_layer,
+                               const SurfaceParams& p) {
+    FillSurfaces f;
+    if (fill.empty()) return f;
+    Paths top = intersection(fill, types.top), bottom = intersection(fill, types.bottom);
+    f.internal = difference(fill, unite(types.top, types.bottom));
+    if (p.top_solid_layers == 0) append(f.internal, top), top.clear();
+    if (p.bottom_solid_layers == 0) append(f.internal, bottom), bottom.clear();
+    if (p.top_solid_layers == 0 || p.bottom_solid_layers == 0) f.internal = normalize(f.internal);
+    small_internal_to_solid(f, p);
+    if (!bottom.empty())
+        f.bottom = first_layer
+                       ? intersection(offset(bottom, kExternalInfillMargin, JoinType::Square), fill)
+                       : grow_bridges(bottom, fill);
+    if (!top.empty())
+        f.top = intersection(
+            difference(offset(top, kExternalInfillMargin, JoinType::Square), f.bottom), fill);
+    const Paths taken = unite(f.top, f.bottom);
+    if (!taken.empty()) {
+        f.internal = difference(f.internal, taken);
+        f.internal_solid = difference(f.internal_solid, taken);
+    }
+    return f;
+}
+
+std::vector<FillSurfaces> prepare_infill(const std::vector<Paths>& region,
+                                         const std::vector<Paths>& all,
+                                         const std::vector<Paths>& fill, const SurfaceParams& p) {
+    const size_t n = region.size();
+    const std::vector<SliceSurfaces> types = slice_surface_types(region, all, p);
+    std::vector<FillSurfaces> s(n);
+    tbb::parallel_for(size_t(0), n,
+                      [&](size_t l) { s[l] = external_surfaces(fill[l], types[l], l == 0, p); });
+    std::vector<Paths> shells(n);
+    tbb::parallel_for(size_t(0), n, [&](size_t l) { shells[l] = shells_onto(l, s, types, p); });
+    tbb::parallel_for(size_t(0), n, [&](size_t l) {
+        if (shells[l].empty()) return;
+        s[l].internal_solid = unite(s[l].internal_solid, shells[l]);
+        s[l].internal = difference(s[l].internal, s[l].internal_solid);
+    });
+    if (p.fill_density < 0.9999) {
+        std::vector<Paths> bridges(n);
+        tbb::parallel_for(size_t(0), n,
+                          [&](size_t l) { bridges[l] = bridge_over_infill(l, s, p); });
+        for (size_t l = 0; l < n; ++l) {
+            if (bridges[l].empty()) continue;
+            s[l].internal_solid = difference(s[l].internal_solid, bridges[l]);
+            s[l].internal_bridge = std::move(bridges[l]);
+        }
+    }
+    return s;
+}
+
+}  // namespace fab::slicer
