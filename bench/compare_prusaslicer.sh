@@ -8,11 +8,17 @@
 # PrusaSlicer's: there a 0.015 mm shift costs 0.1 of IoU; max_dev = the largest such deviation),
 # the filament ratio, the ratio of the printing-time estimates, the wall-time ratio and both peak memories (/usr/bin/time), plus whether
 # every move of our G-code is inside the bed and Z increases.
+# Per ;TYPE: group (bench/gcode_roles.py) it prints the filament ratio of perimeters (external,
+# inner and overhang), solid, top solid and bridge infill (issue 22; "-" = neither has it,
+# "+N" = only we have N mm).
+# Meshes: ../shared/data/meshes plus PrusaSlicer's test meshes in tests/slicer/data (MESHES=dir
+# for another set). RECORD=file.json writes PrusaSlicer's figures there (the reference of
+# tests/slicer/prusaslicer_reference_test.cpp; the "explained" member of an existing file is kept).
 # usage: bench/compare_prusaslicer.sh [build/fabsynth] [extra settings, e.g. "perimeters=3"]
 set -euo pipefail
 bin=${1:-build/fabsynth}
 here=$(cd "$(dirname "$0")/.." && pwd)
-meshes=${MESHES:-$here/../shared/data/meshes}
+mesh_dirs=(${MESHES:-$here/../shared/data/meshes $here/tests/slicer/data})
 if ! command -v prusa-slicer >/dev/null; then
   apt-get -o DPkg::Lock::Timeout=600 install -y --no-install-recommends prusa-slicer >/dev/null
 fi
@@ -29,8 +35,9 @@ for kv in "${settings[@]}"; do
   ps_args+=("--${k//_/-}" "$v")
   fs_args+=(--set "$k=$v")
 done
-printf '%-28s %6s %6s %8s %7s %7s %9s %8s %8s %8s %7s %7s %7s %9s %9s %4s %4s\n' mesh layers ps_lay iou_mean iou_min min_1mm2 rule max_dev filament est_time time_fs time_ps t_ratio mem_fs_MB mem_ps_MB bed z_up
-for m in "$meshes"/*.stl "$meshes"/*.obj "$meshes"/*.3mf; do
+printf '%-28s %6s %6s %8s %7s %7s %9s %8s %8s %8s %7s %7s %7s %9s %9s %4s %4s %6s %6s %6s %6s\n' mesh layers ps_lay iou_mean iou_min min_1mm2 rule max_dev filament est_time time_fs time_ps t_ratio mem_fs_MB mem_ps_MB bed z_up perim solid top bridge
+records=()
+for m in $(for d in "${mesh_dirs[@]}"; do ls "$d"/*.stl "$d"/*.obj "$d"/*.3mf 2>/dev/null; done); do
   [ -f "$m" ] || continue
   name=$(basename "$m")
   # single meshes are centred on the bed by both; a 3MF's objects keep their places in both
@@ -41,8 +48,12 @@ for m in "$meshes"/*.stl "$meshes"/*.obj "$meshes"/*.3mf; do
   "$bin" slice --compare-gcode "$tmp/fs.gcode" "$tmp/ps.gcode" > "$tmp/cmp.json"
   read -r tfs mfs < <(tail -1 "$tmp/t_fs")
   read -r tps mps < <(tail -1 "$tmp/t_ps")
-  python3 - "$tmp/cmp.json" "$name" "$tfs" "$mfs" "$tps" "$mps" "$tmp/fs.gcode" "$tmp/ps.gcode" <<'PY'
-import json, re, sys
+  if [ -n "${RECORD:-}" ]; then
+    python3 "$here/bench/gcode_roles.py" --record "$tmp/ps.gcode" "$name" "${m#$here/}" >"$tmp/rec_$name.json"
+    records+=("$tmp/rec_$name.json")
+  fi
+  python3 - "$tmp/cmp.json" "$name" "$tfs" "$mfs" "$tps" "$mps" "$tmp/fs.gcode" "$tmp/ps.gcode" "$here/bench/gcode_roles.py" <<'PY'
+import importlib.util, json, re, sys
 j = json.load(open(sys.argv[1]))
 def est(path):  # "; estimated printing time (normal mode) = 1h 2m 3s" in seconds
     with open(path, errors="replace") as f:
@@ -56,10 +67,32 @@ name, tfs, mfs, tps, mps = sys.argv[2], float(sys.argv[3]), float(sys.argv[4]), 
 fa, fb = j["filament_mm"]
 bed = j["xy_min"][0] >= 0 and j["xy_min"][1] >= 0 and j["xy_max"][0] <= 200 and j["xy_max"][1] <= 200
 rule = "%d/%s" % (j["layers_below_0.90"], "ok" if j["rule_pass"] else "FAIL")
-print("%-28s %6d %6d %8.4f %7.4f %7.4f %9s %8.3f %8.3f %8.3f %7.2f %7.2f %7.2f %9.1f %9.1f %4s %4s" % (
+spec = importlib.util.spec_from_file_location("gcode_roles", sys.argv[9])
+gr = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(gr)
+ra, rb = gr.grouped(gr.roles(sys.argv[7])), gr.grouped(gr.roles(sys.argv[8]))
+def ratio(g):
+    return ("%.3f" % (ra[g] / rb[g])) if rb[g] > 0 else ("-" if ra[g] == 0 else "+%.0f" % ra[g])
+print("%-28s %6d %6d %8.4f %7.4f %7.4f %9s %8.3f %8.3f %8.3f %7.2f %7.2f %7.2f %9.1f %9.1f %4s %4s %6s %6s %6s %6s" % (
     name, j["layers"][0], j["layers"][1], j["iou_mean"], j["iou_min"], j["iou_min_1mm2"], rule,
     j["small_layers_max_deviation_mm"], fa / fb if fb else 0, ea / eb if eb else 0,
     tfs, tps, tfs / tps if tps else 0, mfs / 1024, mps / 1024, "ok" if bed else "NO",
-    "ok" if j["z_increasing"][0] else "NO"))
+    "ok" if j["z_increasing"][0] else "NO", ratio("perimeter"), ratio("solid"), ratio("top"),
+    ratio("bridge")))
 PY
 done
+if [ -n "${RECORD:-}" ]; then
+  python3 - "$RECORD" "$(prusa-slicer --help 2>/dev/null | head -1)" "${settings[*]}" "${records[@]}" <<'PY'
+import json, os, sys
+out, version, settings, parts = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+old = json.load(open(out)) if os.path.exists(out) else {}
+meshes = {}
+for p in parts:
+    meshes.update(json.load(open(p)))
+doc = {"prusaslicer": version.strip(), "settings": settings.split(), "meshes": meshes,
+       "explained": old.get("explained", {})}
+with open(out, "w") as f:
+    json.dump(doc, f, indent=1, sort_keys=True)
+    f.write("\n")
+PY
+fi

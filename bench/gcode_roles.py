@@ -3,6 +3,7 @@
 
 usage: gcode_roles.py FILE.gcode            -> JSON {role: mm}
        gcode_roles.py OURS.gcode THEIRS.gcode -> one line of ratios per role group
+       gcode_roles.py --record FILE.gcode NAME PATH -> {NAME: {path, filament_mm, time_s, roles}}
 Only moves with XY motion and positive E count (retractions and primes do not)."""
 import json
 import re
@@ -55,8 +56,27 @@ def grouped(r):
     return {g: sum(r.get(n, 0.0) for n in names) for g, names in GROUPS.items()}
 
 
+def footer(path):
+    """(filament used [mm], estimated printing time (normal mode) [s]) of the footer."""
+    fil, t = 0.0, 0
+    units = {"d": 86400, "h": 3600, "m": 60, "s": 1}
+    with open(path, errors="replace") as f:
+        for line in f:
+            if line.startswith("; filament used [mm] ="):
+                fil = sum(float(v) for v in line.split("=")[1].split(","))
+            elif line.startswith("; estimated printing time (normal mode)"):
+                t = sum(int(n) * units[u] for n, u in re.findall(r"(\d+)([dhms])", line.split("=")[1]))
+    return fil, t
+
+
 if __name__ == "__main__":
-    if len(sys.argv) == 2:
+    if sys.argv[1] == "--record":
+        fil, t = footer(sys.argv[2])
+        g = grouped(roles(sys.argv[2]))
+        print(json.dumps({sys.argv[3]: {"path": sys.argv[4], "filament_mm": round(fil, 2),
+                                        "time_s": t,
+                                        "roles": {k: round(v, 2) for k, v in g.items()}}}))
+    elif len(sys.argv) == 2:
         print(json.dumps(roles(sys.argv[1]), indent=1, sort_keys=True))
     else:
         a, b = grouped(roles(sys.argv[1])), grouped(roles(sys.argv[2]))

@@ -10,6 +10,7 @@
 #include "slicer/perimeters.h"
 #include "slicer/slice_pipeline.h"
 #include "slicer/support_points.h"
+#include "slicer/surfaces.h"
 #include "test_util.h"
 
 namespace fab::slicer {
@@ -181,18 +182,65 @@ TEST(Infill, SparseLinesAroundAHoleLeaveFewPieces) {
     EXPECT_LT(path_length(fill), lines + 2 * kPi * (20 + 10.5));
 }
 
-TEST(Infill, ClassifiesTopBottomAndSparse) {
-    Paths fill{rectangle({0, 0}, {10, 10})};
-    Paths top{rectangle({0, 0}, {5, 10})};
-    SurfaceClasses c = classify_fill(fill, top, {}, {rectangle({5, 0}, {7, 10})}, 0.2, 0, false);
-    EXPECT_NEAR(area(c.top), 50, 1e-6);
-    EXPECT_NEAR(area(c.solid), 20, 1e-6);
-    EXPECT_NEAR(area(c.sparse), 30, 1e-6);
-    SurfaceClasses big = classify_fill(fill, {}, {}, {}, 0.2, 70, false);
-    EXPECT_NEAR(area(big.sparse), 100, 1e-6);
-    SurfaceClasses small = classify_fill({rectangle({0, 0}, {8, 8})}, {}, {}, {}, 0.2, 70, false);
-    EXPECT_NEAR(area(small.solid), 64, 1e-6);  // below solid_infill_below_area: solid
-    EXPECT_TRUE(small.sparse.empty());
+// PrusaSlicer 2.5's prepare_infill on a 20 mm block (fill 18 x 18 mm, 12 layers of 0.2 mm):
+// the first layer is bottom, the two above it solid (bottom_solid_layers = 3), the top layer top,
+// the two below it solid, the first of those an internal bridge (it rests on sparse infill on
+// both layers its 0.4 mm thread spans), sparse in between.
+TEST(Surfaces, BlockShellsAsPrusaSlicer) {
+    const size_t n = 12;
+    std::vector<Paths> region(n, {rectangle({0, 0}, {20, 20})});
+    std::vector<Paths> fill(n, {rectangle({1, 1}, {19, 19})});
+    SurfaceParams p;
+    for (size_t l = 0; l < n; ++l) p.print_z.push_back(0.2 * double(l + 1));
+    std::vector<FillSurfaces> s = prepare_infill(region, region, fill, p);
+    ASSERT_EQ(s.size(), n);
+    EXPECT_NEAR(area(s[0].bottom), 324, 1e-6);
+    for (size_t l : {size_t(1), size_t(2), n - 2})
+        EXPECT_NEAR(area(s[l].internal_solid), 324, 1e-6);
+    EXPECT_NEAR(area(s[n - 3].internal_bridge), 324, 1e-6);
+    EXPECT_TRUE(s[n - 3].internal_solid.empty());
+    EXPECT_NEAR(area(s[n - 1].top), 324, 1e-6);
+    for (size_t l = 3; l + 3 < n; ++l) {
+        EXPECT_NEAR(area(s[l].internal), 324, 1e-6) << l;
+        EXPECT_TRUE(s[l].internal_solid.empty() && s[l].top.empty()) << l;
+    }
+}
+
+// A step (a 10 x 20 block on a 20 x 20 one): the uncovered half of the lower block's last layer is
+// top, grown 3 mm under the upper block (EXTERNAL_INFILL_MARGIN), and shells below it; sparse
+// pieces are made solid when their fill surface, overlap included, is at most 70 mm^2.
+TEST(Surfaces, TopGrowsThreeMillimetresAndSmallPiecesAreSolid) {
+    const size_t n = 10;
+    std::vector<Paths> region(n), fill(n);
+    for (size_t l = 0; l < n; ++l) {
+        region[l] = {l < 5 ? rectangle({0, 0}, {20, 20}) : rectangle({0, 0}, {10, 20})};
+        fill[l] = offset(region[l], -1);
+    }
+    SurfaceParams p;
+    for (size_t l = 0; l < n; ++l) p.print_z.push_back(0.2 * double(l + 1));
+    std::vector<FillSurfaces> s = prepare_infill(region, region, fill, p);
+    // layer 4: the slice-level top is x 10..20; in the fill (x 1..19) grown 3 mm to x 7
+    EXPECT_NEAR(area(s[4].top), 12 * 18, 1e-6);
+    EXPECT_NEAR(area(s[3].internal_solid) + area(s[3].internal_bridge), 12 * 18, 0.5);
+    // a fill of 8 x 8 = 64 mm^2 is solid, 9 x 9 = 81 mm^2 sparse
+    SliceSurfaces none;
+    EXPECT_NEAR(area(external_surfaces({rectangle({0, 0}, {8, 8})}, none, false, p).internal_solid),
+                64, 1e-6);
+    EXPECT_NEAR(area(external_surfaces({rectangle({0, 0}, {9, 9})}, none, false, p).internal), 81,
+                1e-6);
+}
+
+// A bottom surface over air on a layer that is also top (a 1-layer membrane) is a bottom.
+TEST(Surfaces, MembraneIsBottom) {
+    std::vector<Paths> region = {{rectangle({0, 0}, {20, 20})},
+                                 {rectangle({0, 0}, {40, 20})},
+                                 {rectangle({0, 0}, {20, 20})}};
+    std::vector<Paths> fill = {offset(region[0], -1), offset(region[1], -1), offset(region[2], -1)};
+    SurfaceParams p;
+    p.print_z = {0.2, 0.4, 0.6};
+    std::vector<SliceSurfaces> t = slice_surface_types(region, region, p);
+    EXPECT_NEAR(area(t[1].bottom), 400, 1e-6);
+    EXPECT_NEAR(area(t[1].top), 0, 1e-6);
 }
 
 TEST(SupportPoints, NoneOnTheCubeSomeOnTheCuraSupportModel) {
