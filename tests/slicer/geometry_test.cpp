@@ -151,19 +151,24 @@ TEST(Infill, DensityGivesLineLength) {
 
 TEST(Infill, SolidLinesJoinIntoOneZigZag) {
     Paths sq{rectangle({0, 0}, {40, 40})};
-    const std::vector<ExtrusionPath> lines = fill_area(sq, infill(FillPattern::Rectilinear, 1));
     const std::vector<ExtrusionPath> zigzag =
         fill_area(sq, infill(FillPattern::Rectilinear, 1, Role::SolidInfill));
-    EXPECT_GT(lines.size(), 100u);
     // Every line joined to its neighbour along the square (shortest link first left 26 pieces:
     // links that close no loop yet cut others off, undone by the other pairing along a side).
-    EXPECT_EQ(zigzag.size(), 1u);
-    // The links run along the boundary, each piece of it at most once, and nowhere else.
-    const double links = path_length(zigzag) - path_length(lines);
-    EXPECT_GT(links, 0);
-    EXPECT_LT(links, 160);
-    for (const Vec2& q : zigzag.front().polyline)
-        EXPECT_NE(point_in_polygon(q, offset(sq, 1e-4)[0]), 0);
+    ASSERT_EQ(zigzag.size(), 1u);
+    // PrusaSlicer's FillRectilinear: lines and links on the square shrunk by half the (stretched)
+    // spacing, so the beads cover the square edge to edge: length x spacing = area.
+    const double w = zigzag.front().width, h = zigzag.front().height;
+    const double spacing = w - h * (1 - kPi / 4);
+    EXPECT_NEAR(path_length(zigzag) * spacing / 1600, 1.0, 0.01);
+    const Path inner = offset(sq, -0.5 * spacing + 1e-4)[0];
+    for (const Vec2& q : zigzag.front().polyline) EXPECT_NE(point_in_polygon(q, inner), 0);
+    // the spacing is stretched (at most 20 %) to a whole number of intervals across the square
+    const double pitch = infill(FillPattern::Rectilinear, 1, Role::SolidInfill).flow.spacing();
+    EXPECT_GE(spacing, pitch - 1e-9);
+    EXPECT_LE(spacing, 1.2 * pitch);
+    const double intervals = 40 * std::sqrt(2.0) / spacing;  // lines at 45 degrees
+    EXPECT_NEAR(intervals, std::round(intervals), 1e-6);
 }
 
 TEST(Infill, SparseLinesAroundAHoleLeaveFewPieces) {
