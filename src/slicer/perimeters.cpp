@@ -14,9 +14,13 @@ void append(Paths& to, const Paths& more) {
     to.insert(to.end(), more.begin(), more.end());
 }
 
-// Offset inwards by `distance` removing parts narrower than `min_spacing`.
+// Offset inwards by `distance` removing parts narrower than `min_spacing`. Inward offsets are
+// round at reflex corners (the notches of an outline): Arachne's beads lie at a distance from
+// the outline, so its loops and its inner contour (the fill boundary) round them instead of
+// mitring deeper into the part; convex corners stay sharp.
 Paths inset(const Paths& p, double distance, double min_spacing) {
-    return offset(offset(p, -(distance + min_spacing / 2 - kTiny)), min_spacing / 2 - kTiny);
+    return offset(offset(p, -(distance + min_spacing / 2 - kTiny), JoinType::Round),
+                  min_spacing / 2 - kTiny);
 }
 
 // Mean thickness of a strip-like region: twice its area over its boundary length.
@@ -173,7 +177,7 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
         Paths loops;
         if (i == 0) {
             double min_spacing = se * (1 - kInsetOverlapTolerance);
-            loops = offset(last, -we / 2);
+            loops = offset(last, -we / 2, JoinType::Round);
             if (p.thin_walls) {
                 const double min_bead = 0.85 * p.nozzle;  // PrusaSlicer's min_bead_width 85 %
                 // Two beads need a thickness of 2 min_bead (bead_count's split threshold):
@@ -246,7 +250,7 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
     if (ins > 0) ins -= p.infill_overlap.of(ins + p.solid_spacing / 2);
     double min_fill = p.solid_spacing * (1 - kInsetOverlapTolerance);
     Paths base = done == 0 ? slices : last;
-    out.infill_area = offset(offset(base, -ins - min_fill / 2), min_fill / 2);
+    out.infill_area = offset(offset(base, -ins - min_fill / 2, JoinType::Round), min_fill / 2);
     if (p.gap_fill && done > 0) {
         // and inside the innermost bead where infill does not fit
         append(gaps, difference(offset(last, -(done == 1 ? se : sp) / 2), out.infill_area));
