@@ -63,7 +63,8 @@ void solid_piece(const Paths& piece, const InfillParams& p, double angle_deg,
     const double width = b.size().x;
     const long intervals = long((width - 1e-6) / s);
     const double spacing = intervals == 0 ? s : std::min(width / double(intervals), 1.2 * s);
-    const Paths inner = offset(local, -0.5 * spacing);
+    // (a hair less, so the first and last lines, on its edges along straight sides, stay)
+    const Paths inner = offset(local, -0.5 * spacing + 1e-4);
     if (inner.empty()) return;
     Paths lines;
     for (double x = b.min.x + 0.5 * spacing; x <= b.max.x; x += spacing)

@@ -84,55 +84,70 @@ std::vector<PolylinePiece> split_along(const Path& line, const Paths& region) {
     return out;
 }
 
+namespace {
+
+bool overlaps(const Bounds2& a, const Bounds2& b) {
+    return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y;
+}
+
+// `e` (along `line`, its loop closed) as consecutive supported and overhang pieces.
+void append_pieces(const ExtrusionPath& e, const Path& line, const Paths& gap, const Layer& layer,
+                   const PrintSettings& s, std::vector<ExtrusionPath>& out) {
+    // a small loop keeps its small-perimeter speed over the whole loop (GCode::extrude_loop)
+    double speed = e.speed;
+    if (speed <= 0 && e.closed && perimeter(e.polyline) <= 2 * kPi * 6.5)
+        speed = s.small_perimeter_speed.of(s.perimeter_speed);
+    Layer here;
+    here.index = layer.index;
+    here.height = layer.height;
+    const Flow bridge = role_flow(s, Role::BridgeInfill, e.extruder, here);
+    for (PolylinePiece& piece : split_along(line, gap)) {
+        if (path_length(piece.points) < 1e-6) continue;
+        ExtrusionPath p = e;
+        p.polyline = std::move(piece.points);
+        p.closed = false;
+        p.speed = speed;
+        if (!piece.outside) {  // inside the gap: over air
+            p.role = Role::OverhangPerimeter;
+            p.width = bridge.width;
+            p.height = bridge.width;
+        }
+        out.push_back(std::move(p));
+    }
+}
+
+}  // namespace
+
 void split_overhangs(std::vector<Layer>& layers, const PrintSettings& s) {
     if (!s.overhangs) return;
     tbb::parallel_for(size_t(1), std::max<size_t>(layers.size(), 1), [&](size_t l) {
-        std::map<int, Paths> grown;  // per extruder: the layer below + half its nozzle
-        auto lower = [&](int extruder) -> const Paths& {
-            auto it = grown.find(extruder);
-            if (it != grown.end()) return it->second;
-            Paths below;
+        // per extruder: where this layer is farther than half a nozzle outside the layer below
+        std::map<int, Paths> air;
+        auto over_air = [&](int extruder) -> const Paths& {
+            auto it = air.find(extruder);
+            if (it != air.end()) return it->second;
+            Paths below, here;
             for (const LayerRegion& r : layers[l - 1].regions)
                 below.insert(below.end(), r.slices.begin(), r.slices.end());
+            for (const LayerRegion& r : layers[l].regions)
+                here.insert(here.end(), r.slices.begin(), r.slices.end());
             double d = per_extruder(s.nozzle_diameter, extruder);
-            return grown[extruder] = offset(below, 0.5 * d);
+            return air[extruder] = difference(here, offset(below, 0.5 * d));
         };
         std::vector<ExtrusionPath> out;
         out.reserve(layers[l].paths.size());
         for (ExtrusionPath& e : layers[l].paths) {
-            if (e.travel || !is_perimeter(e.role) || e.role == Role::OverhangPerimeter) {
-                out.push_back(std::move(e));
-                continue;
-            }
+            const bool candidate =
+                !e.travel && is_perimeter(e.role) && e.role != Role::OverhangPerimeter;
+            const Paths& gap = candidate ? over_air(e.extruder) : Paths{};
             Path line = e.polyline;
             if (e.closed && !line.empty()) line.push_back(line.front());
-            const Paths& support = lower(e.extruder);
-            if (path_length(clip_polylines({line}, support, false)) < 1e-3) {
+            if (gap.empty() || !overlaps(bounds(line), bounds(gap)) ||
+                path_length(clip_polylines({line}, gap)) < 1e-3) {
                 out.push_back(std::move(e));
                 continue;
             }
-            // a small loop keeps its small-perimeter speed over the whole loop
-            // (GCode::extrude_loop)
-            double speed = e.speed;
-            if (speed <= 0 && e.closed && perimeter(e.polyline) <= 2 * kPi * 6.5)
-                speed = s.small_perimeter_speed.of(s.perimeter_speed);
-            Layer here;
-            here.index = layers[l].index;
-            here.height = layers[l].height;
-            Flow bridge = role_flow(s, Role::BridgeInfill, e.extruder, here);
-            for (PolylinePiece& piece : split_along(line, support)) {
-                if (path_length(piece.points) < 1e-6) continue;
-                ExtrusionPath p = e;
-                p.polyline = std::move(piece.points);
-                p.closed = false;
-                p.speed = speed;
-                if (piece.outside) {
-                    p.role = Role::OverhangPerimeter;
-                    p.width = bridge.width;
-                    p.height = bridge.width;
-                }
-                out.push_back(std::move(p));
-            }
+            append_pieces(e, line, gap, layers[l], s, out);
         }
         layers[l].paths = std::move(out);
     });

@@ -9,6 +9,7 @@ namespace fab::slicer {
 namespace {
 constexpr double kInsetOverlapTolerance = 0.4;  // PrusaSlicer INSET_OVERLAP_TOLERANCE
 constexpr double kTiny = 1e-6;
+constexpr double kArc = 0.02;  // arc tolerance of the rounded reflex corners (mm)
 
 void append(Paths& to, const Paths& more) {
     to.insert(to.end(), more.begin(), more.end());
@@ -19,7 +20,7 @@ void append(Paths& to, const Paths& more) {
 // the outline, so its loops and its inner contour (the fill boundary) round them instead of
 // mitring deeper into the part; convex corners stay sharp.
 Paths inset(const Paths& p, double distance, double min_spacing) {
-    return offset(offset(p, -(distance + min_spacing / 2 - kTiny), JoinType::Round),
+    return offset(offset(p, -(distance + min_spacing / 2 - kTiny), JoinType::Round, 3.0, kArc),
                   min_spacing / 2 - kTiny);
 }
 
@@ -177,7 +178,7 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
         Paths loops;
         if (i == 0) {
             double min_spacing = se * (1 - kInsetOverlapTolerance);
-            loops = offset(last, -we / 2, JoinType::Round);
+            loops = offset(last, -we / 2, JoinType::Round, 3.0, kArc);
             if (p.thin_walls) {
                 const double min_bead = 0.85 * p.nozzle;  // PrusaSlicer's min_bead_width 85 %
                 // Two beads need a thickness of 2 min_bead (bead_count's split threshold):
@@ -250,7 +251,8 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
     if (ins > 0) ins -= p.infill_overlap.of(ins + p.solid_spacing / 2);
     double min_fill = p.solid_spacing * (1 - kInsetOverlapTolerance);
     Paths base = done == 0 ? slices : last;
-    out.infill_area = offset(offset(base, -ins - min_fill / 2, JoinType::Round), min_fill / 2);
+    out.infill_area =
+        offset(offset(base, -ins - min_fill / 2, JoinType::Round, 3.0, kArc), min_fill / 2);
     if (p.gap_fill && done > 0) {
         // and inside the innermost bead where infill does not fit
         append(gaps, difference(offset(last, -(done == 1 ? se : sp) / 2), out.infill_area));

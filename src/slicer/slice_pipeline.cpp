@@ -196,12 +196,13 @@ std::vector<std::vector<FillSurfaces>> island_surfaces(
                     continue;
                 }
                 const Paths& island = work[l][k].fill;
+                auto clip = [&](const Paths& a) { return a.empty() ? a : intersection(a, island); };
                 FillSurfaces& c = out[l][k];
-                c.top = intersection(fs[l].top, island);
-                c.bottom = intersection(fs[l].bottom, island);
-                c.internal = intersection(fs[l].internal, island);
-                c.internal_solid = intersection(fs[l].internal_solid, island);
-                c.internal_bridge = intersection(fs[l].internal_bridge, island);
+                c.top = clip(fs[l].top);
+                c.bottom = clip(fs[l].bottom);
+                c.internal = clip(fs[l].internal);
+                c.internal_solid = clip(fs[l].internal_solid);
+                c.internal_bridge = clip(fs[l].internal_bridge);
             }
         });
     }

@@ -43,12 +43,20 @@ Paths grow_bridges(const Paths& bottom, const Paths& fill) {
 // Step 4 for one target layer: the solid shells its neighbours' surfaces project onto it.
 Paths shells_onto(size_t n, const std::vector<FillSurfaces>& s,
                   const std::vector<SliceSurfaces>& types, const SurfaceParams& p) {
-    const Paths internal = unite(s[n].internal, s[n].internal_solid);
+    bool sources = false;
+    for (size_t i = n + 1; i < s.size() && int(i - n) < p.top_solid_layers; ++i)
+        sources = sources || !types[i].top.empty() || !s[i].top.empty();
+    for (size_t i = n; i-- > 0 && int(n - i) < p.bottom_solid_layers;)
+        sources = sources || !types[i].bottom.empty() || !s[i].bottom.empty();
+    if (!sources) return {};
+    const Paths internal =
+        s[n].internal_solid.empty() ? s[n].internal : unite(s[n].internal, s[n].internal_solid);
     if (internal.empty()) return {};
     const double margin = 3 * p.solid_width;
     Paths add;
     auto project = [&](const Paths& a, const Paths& b) {
-        Paths solid = intersection(unite(a, b), internal);
+        if (a.empty() && b.empty()) return;
+        Paths solid = intersection(b.empty() ? a : unite(a, b), internal);
         if (solid.empty()) return;
         Paths narrow = difference(solid, opening(solid, margin, JoinType::Miter, 5.0));
         if (!narrow.empty()) solid = unite(solid, intersection(offset(narrow, margin), internal));
@@ -84,8 +92,12 @@ std::vector<SliceSurfaces> slice_surface_types(const std::vector<Paths>& region,
     tbb::parallel_for(size_t(0), n, [&](size_t l) {
         if (region[l].empty()) return;
         SliceSurfaces& t = out[l];
-        t.top = l + 1 < n ? opening(difference(region[l], all[l + 1]), sliver) : region[l];
-        t.bottom = l > 0 ? opening(difference(region[l], all[l - 1]), sliver) : region[l];
+        auto uncovered = [&](const Paths& other) {
+            Paths d = difference(region[l], other);
+            return d.empty() ? d : opening(d, sliver);
+        };
+        t.top = l + 1 < n ? uncovered(all[l + 1]) : region[l];
+        t.bottom = l > 0 ? uncovered(all[l - 1]) : region[l];
         if (!t.top.empty() && !t.bottom.empty()) t.top = difference(t.top, t.bottom);
     });
     return out;
@@ -95,8 +107,12 @@ FillSurfaces external_surfaces(const Paths& fill, const SliceSurfaces& types, bo
                                const SurfaceParams& p) {
     FillSurfaces f;
     if (fill.empty()) return f;
-    Paths top = intersection(fill, types.top), bottom = intersection(fill, types.bottom);
-    f.internal = difference(fill, unite(types.top, types.bottom));
+    auto clip = [&](const Paths& a) { return a.empty() ? a : intersection(fill, a); };
+    Paths top = clip(types.top), bottom = clip(types.bottom);
+    if (types.top.empty() && types.bottom.empty())
+        f.internal = fill;
+    else
+        f.internal = difference(fill, unite(types.top, types.bottom));
     if (p.top_solid_layers == 0) append(f.internal, top), top.clear();
     if (p.bottom_solid_layers == 0) append(f.internal, bottom), bottom.clear();
     if (p.top_solid_layers == 0 || p.bottom_solid_layers == 0) f.internal = normalize(f.internal);
