@@ -48,6 +48,30 @@ double total_length(const Paths& lines) {
     return l;
 }
 
+// The free ends of zig-zags (vertical in the local frame) run on to `outer`, the piece shrunk by
+// a twentieth of the spacing: PrusaSlicer's lines end on the outer polygons of
+// ExPolygonWithOffset (INFILL_OVERLAP_OVER_SPACING 0.45) where no link takes them to the inner.
+void extend_free_ends(Paths& chains, const Paths& outer) {
+    auto extend = [&](Vec2& end, Vec2 next) {
+        if (std::abs(end.x - next.x) > 1e-9) return;  // not the end of a line
+        const double dir = end.y > next.y ? 1 : -1;
+        const Bounds2 b = bounds(outer);
+        for (const Path& seg :
+             clip_polylines({{{end.x, b.min.y - 1}, {end.x, b.max.y + 1}}}, outer)) {
+            double lo = std::min(seg.front().y, seg.back().y);
+            double hi = std::max(seg.front().y, seg.back().y);
+            if (end.y < lo - 1e-6 || end.y > hi + 1e-6) continue;
+            end.y = dir > 0 ? hi : lo;
+            return;
+        }
+    };
+    for (Path& c : chains) {
+        if (c.size() < 2) continue;
+        extend(c.front(), c[1]);
+        extend(c.back(), c[c.size() - 2]);
+    }
+}
+
 // One solid piece (a polygon with holes) as PrusaSlicer's FillRectilinear fills it: the line
 // spacing stretched (by at most 20 %) so that a whole number of intervals spans the piece across
 // the lines, the bead widened to that spacing (Fill::_adjust_solid_spacing, Flow::with_spacing;
@@ -72,6 +96,7 @@ void solid_piece(const Paths& piece, const InfillParams& p, double angle_deg,
     Paths pieces = clip_polylines(lines, inner);
     // a line's neighbour ends ~spacing / sin(angle to the boundary) away along it
     if (pieces.size() > 1) pieces = connect_along_boundary(pieces, inner, 6 * spacing);
+    extend_free_ends(pieces, offset(local, -0.05 * spacing));
     Flow f = p.flow;
     f.width = f.bridge ? spacing - (s - f.width) : spacing + f.height * (1 - kPi / 4);
     for (Path& line : rotate(pieces, rad)) {

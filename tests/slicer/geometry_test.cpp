@@ -157,12 +157,19 @@ TEST(Infill, SolidLinesJoinIntoOneZigZag) {
     // links that close no loop yet cut others off, undone by the other pairing along a side).
     ASSERT_EQ(zigzag.size(), 1u);
     // PrusaSlicer's FillRectilinear: lines and links on the square shrunk by half the (stretched)
-    // spacing, so the beads cover the square edge to edge: length x spacing = area.
+    // spacing, so the beads cover the square edge to edge: length x spacing = area; the two free
+    // ends run on to the square shrunk by a twentieth of the spacing.
     const double w = zigzag.front().width, h = zigzag.front().height;
     const double spacing = w - h * (1 - kPi / 4);
     EXPECT_NEAR(path_length(zigzag) * spacing / 1600, 1.0, 0.01);
+    const Path& z = zigzag.front().polyline;
     const Path inner = offset(sq, -0.5 * spacing + 1e-4)[0];
-    for (const Vec2& q : zigzag.front().polyline) EXPECT_NE(point_in_polygon(q, inner), 0);
+    const Path outer = offset(sq, -0.05 * spacing + 1e-4)[0];
+    for (size_t k = 1; k + 1 < z.size(); ++k) EXPECT_NE(point_in_polygon(z[k], inner), 0);
+    for (const Vec2& q : {z.front(), z.back()}) {
+        EXPECT_NE(point_in_polygon(q, outer), 0);
+        EXPECT_EQ(point_in_polygon(q, offset(sq, -0.05 * spacing - 1e-4)[0]), 0);  // on it
+    }
     // the spacing is stretched (at most 20 %) to a whole number of intervals across the square
     const double pitch = infill(FillPattern::Rectilinear, 1, Role::SolidInfill).flow.spacing();
     EXPECT_GE(spacing, pitch - 1e-9);
