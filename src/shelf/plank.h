@@ -93,6 +93,14 @@ struct LinearConstraint {
     std::string kind;
 };
 
+// The wood of the planks (defaults and their sources in shelf/sag.h).
+struct Material {
+    std::string name = "pine";
+    double modulus_mpa = 9000;  // E along the grain (N/mm^2)
+    double density = 0.5;       // g/cm^3
+    double limit_ratio = 360;   // allowed deflection = span / limit_ratio
+};
+
 struct Shelf {
     PlankStock plank;
     Stock stock;
@@ -105,6 +113,7 @@ struct Shelf {
     std::vector<int> item_plank;  // per item, the plank it rests on (-1 = none yet)
     std::vector<LinearConstraint> constraints;
     double wood_density = 0.5;  // g/cm^3
+    Material material;
 };
 
 inline int var_index(int plank, int k) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "shelf/sag.h"
 #include "shelf/snapping.h"
 #include "shelf/spec.h"
 
@@ -75,6 +76,7 @@ Json shelf_to_json(const Shelf& s) {
     j["plank"] = {{"thickness", s.plank.thickness}, {"width", s.plank.width}};
     j["stock"] = {{"length", s.stock.length}, {"kerf", s.stock.kerf}};
     j["wood_density"] = s.wood_density;
+    j["material"] = material_json(s.material);
     if (s.has_room) j["room"] = {{"min", vec(s.room.min)}, {"max", vec(s.room.max)}};
     Json planks = Json::array();
     for (const Plank& p : s.planks) {
@@ -125,6 +127,7 @@ Shelf shelf_from_json(const Json& j, const std::string& file) {
         s.stock.kerf < 0)
         throw InputError(file, "plank and stock sizes must be positive");
     s.wood_density = get_number_or(j, "wood_density", s.wood_density, "", file);
+    if (j.contains("material")) s.material = read_material(j["material"], file);
     if (j.contains("room")) {
         s.has_room = true;
         s.room = {read_vec(j["room"], "min", "room", file),

@@ -120,8 +120,12 @@ std::pair<double, double> centre_range(const Shelf& s, int i) {
 bool align(const Shelf& s, int ia, int ib, Plank& na, Plank& nb, double tol) {
     int b = na.width_axis;
     if (std::abs(na.center[b] - nb.center[b]) <= tol) {
-        nb.center[b] = na.center[b];
-        return true;
+        // Snapped into line only where that keeps every item of the target covered.
+        auto [l, h] = centre_range(s, ib);
+        if (na.center[b] >= l - kTol && na.center[b] <= h + kTol) {
+            nb.center[b] = na.center[b];
+            return true;
+        }
     }
     auto try_move = [&](int i, Plank& moving, double goal) {
         if (has_joints(s, i)) return false;

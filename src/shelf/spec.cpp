@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "shelf/sag.h"
 
 namespace fab::shelf {
 namespace {
@@ -97,7 +98,8 @@ Spec parse_spec(const Json& j, const std::string& file) {
     if (!j.is_object()) throw InputError(file, "expected a JSON object with 'items'");
     Spec s;
     read_plank_and_stock(j, file, s.plank, s.stock);
-    s.wood_density = get_number_or(j, "wood_density", s.wood_density, "", file);
+    if (j.contains("material")) s.material = read_material(j["material"], file);
+    s.wood_density = get_number_or(j, "wood_density", s.material.density, "", file);
     s.item_density = get_number_or(j, "item_density", s.item_density, "", file);
     check_positive(s.plank.thickness, "plank.thickness", file);
     check_positive(s.plank.width, "plank.width", file);

@@ -16,7 +16,8 @@ struct Spec {
     bool has_room = false;
     Box room;
     double wood_density = 0.5;  // g/cm^3
-    double item_density = 0.5;  // g/cm^3, for items without mass_kg
+    double item_density = 0.5;  // g/cm^3 (kg per litre), for items without mass_kg
+    Material material;          // its density is the wood_density unless that is given
 };
 
 // Parses and validates; every problem throws InputError(file, ...) naming the item or field:

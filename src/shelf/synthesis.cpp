@@ -18,6 +18,7 @@ Shelf empty_shelf(const Spec& spec) {
     s.has_room = spec.has_room;
     s.room = spec.room;
     s.wood_density = spec.wood_density;
+    s.material = spec.material;
     s.item_plank.assign(spec.items.size(), -1);
     return s;
 }
@@ -81,6 +82,8 @@ std::string blocker(const Shelf& s, const Box& b, int self) {
     return "";
 }
 
+}  // namespace
+
 std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
     std::vector<SnapOp> ops;
     for (Edge e : free_edges(s)) {
@@ -95,6 +98,8 @@ std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
                      [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
     return ops;
 }
+
+namespace {
 
 // The first free edge that no operation can hold any more, or plank -1.
 Edge dead_edge(const Shelf& s, const SnapParams& p) {
@@ -137,7 +142,8 @@ void count(SynthesisStats* st, SnapKind k) {
     if (k == SnapKind::Pillar) ++st->pillars;
 }
 
-// Pillars under ends held only by butt joints, for groups that do not stand (or not stably).
+}  // namespace
+
 void make_stable(Shelf& s, const SynthesisParams& p, SynthesisStats* stats) {
     for (int round = 0; round < p.max_stability_pillars; ++round) {
         StabilityReport st = check_stability(s, p.stability);
@@ -177,6 +183,8 @@ void make_stable(Shelf& s, const SynthesisParams& p, SynthesisStats* stats) {
     }
 }
 
+namespace {
+
 // Orientation from the footprint: the length along the item's longer side, except that an item
 // fitting the plank width either way follows the orientation most other items impose.
 int length_axis_for(const Spec& spec, size_t k) {
@@ -189,6 +197,42 @@ int length_axis_for(const Spec& spec, size_t k) {
     Vec3 d = spec.items[k].box.size();
     if (std::max(d.x, d.y) <= spec.plank.width) return along_y > along_x ? 1 : 0;
     return d.x >= d.y ? 0 : 1;
+}
+
+// Every plank that could hold item k alone: both orientations where the footprint fits the
+// width, no end margin, and each position across the width that keeps the footprint covered and
+// stands just clear of an obstacle. Sets `pl` to the first clear one; otherwise `why` names what
+// the plank under the footprint would cut into (then no plank can hold the item at all).
+bool clear_plank_under(const Shelf& s, const Spec& spec, int k, const SynthesisParams& p, Plank& pl,
+                       std::string& why) {
+    const Box& it = spec.items[k].box;
+    const double W = s.plank.width;
+    for (int la : {length_axis_for(spec, size_t(k)), 1 - length_axis_for(spec, size_t(k))}) {
+        int wa = 1 - la;
+        if (it.max[wa] - it.min[wa] > W + 1e-9) continue;
+        Plank base = plank_under(s, {k}, la, p.min_horizontal, 0);
+        std::vector<double> lows = {it.max[wa] - W, it.min[wa], base.center[wa] - W / 2};
+        if (s.has_room) lows.insert(lows.end(), {s.room.min[wa], s.room.max[wa] - W});
+        auto add = [&](const Box& o) {
+            if (o.max[la] <= it.min[la] || o.min[la] >= it.max[la]) return;
+            lows.push_back(o.max[wa]);
+            lows.push_back(o.min[wa] - W);
+        };
+        for (const Item& o : s.items) add(o.box);
+        for (const Zone& z : s.avoid) add(z.box);
+        for (const Plank& q : s.planks) add(plank_box(q, s.plank));
+        for (double low : lows) {
+            if (low < it.max[wa] - W - 1e-9 || low > it.min[wa] + 1e-9) continue;
+            Plank c = base;
+            c.center[wa] = low + W / 2;
+            if (blocker(s, plank_box(c, s.plank), -1).empty()) {
+                pl = c;
+                return true;
+            }
+        }
+        if (why.empty()) why = blocker(s, plank_box(base, s.plank), -1);
+    }
+    return false;
 }
 
 }  // namespace
@@ -225,6 +269,13 @@ Shelf initial_shelf(const Spec& spec, const SynthesisParams& p) {
                 break;
             }
             if (hit.empty()) continue;
+        }
+        if (!hit.empty()) {
+            std::string why;
+            if (clear_plank_under(s, spec, k, p, pl, why))
+                hit.clear();
+            else if (!why.empty())
+                hit = why;
         }
         if (!hit.empty())
             throw InputError("", "item '" + spec.items[k].name +

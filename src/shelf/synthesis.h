@@ -50,7 +50,13 @@ Shelf synthesize_robust(const Spec& spec, const SynthesisParams& p = {}, int att
 // The baseline: one plank per item on two pillars of its own.
 Shelf naive_shelf(const Spec& spec, const SynthesisParams& p = {});
 
-double wood_length(const Shelf& s);  // mm of plank, the sum of all plank lengths
+double wood_length(const Shelf& s);
+
+// Every valid snapping operation on the free ends of `s`, cheapest first (one per end and target).
+std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p = {});
+// Pillars under ends held only by butt joints, for groups that do not stand (or not stably).
+void make_stable(Shelf& s, const SynthesisParams& p = {},
+                 SynthesisStats* stats = nullptr);  // mm of plank, the sum of all plank lengths
 
 // A uniform double in [0, 1) from the generator's raw output (same bytes on every platform).
 inline double uniform01(std::mt19937_64& g) {

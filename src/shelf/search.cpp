@@ -1,0 +1,250 @@
+#include "shelf/search.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <unordered_set>
+
+#include "core/error.h"
+#include "shelf/sag.h"
+
+namespace fab::shelf {
+namespace {
+
+// FNV-1a over the geometry and topology, rounded to 1e-6 mm: two paths that reach the same
+// shelf meet in the memo of failed states.
+std::uint64_t state_hash(const Shelf& s) {
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&](std::int64_t v) {
+        for (int k = 0; k < 8; ++k)
+            h = (h ^ ((std::uint64_t(v) >> (8 * k)) & 0xff)) * 1099511628211ull;
+    };
+    auto mixd = [&](double v) { mix(std::llround(v * 1e6)); };
+    for (const Plank& p : s.planks) {
+        mix(int(p.orientation) * 2 + p.width_axis);
+        for (int k = 0; k < 3; ++k) mixd(p.center[k]);
+        mixd(p.length);
+    }
+    for (const Joint& j : s.joints)
+        mix((j.upper * 4096LL + j.lower) * 8 + int(j.kind) * 2 + (j.side > 0));
+    for (int q : s.item_plank) mix(q);
+    return h;
+}
+
+std::string names_on(const Shelf& s, int plank) {
+    std::string out;
+    for (size_t k = 0; k < s.items.size(); ++k)
+        if (s.item_plank[k] == plank) out += (out.empty() ? "'" : ", '") + s.items[k].name + "'";
+    return out;
+}
+
+std::vector<SnapOp> operations_of(const Shelf& s, Edge e, const SnapParams& p) {
+    std::vector<SnapOp> ops;
+    for (size_t t = 0; t < s.planks.size(); ++t) {
+        SnapOp op = snap_to_plank(s, e, int(t), p);
+        if (op.valid()) ops.push_back(op);
+    }
+    SnapOp g = snap_to_ground(s, e, p);
+    if (g.valid()) ops.push_back(g);
+    std::stable_sort(ops.begin(), ops.end(),
+                     [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
+    return ops;
+}
+
+// Depth-first search over snapping operations with a memo of states whose subtree failed.
+struct Backtracker {
+    explicit Backtracker(const SearchParams& params) : p(params) {}
+    const SearchParams& p;
+    long nodes = 0;
+    bool budget_out = false;
+    std::unordered_set<std::uint64_t> failed;
+    std::string stuck;  // the items of the dead end met nearest the root
+    int stuck_depth = INT_MAX;
+    Shelf result;
+
+    bool finish(Shelf s) {
+        make_stable(s, p.synthesis);
+        if (!check_stability(s, p.synthesis.stability).stable) return false;
+        for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
+        s.constraints = shelf_constraints(s);
+        result = std::move(s);
+        return true;
+    }
+
+    // The operations to branch on; empty with `stuck` noted when some end cannot be held.
+    std::vector<SnapOp> branches(const Shelf& s, const std::vector<Edge>& edges, int depth) {
+        std::vector<std::vector<SnapOp>> per;
+        size_t best = 0;
+        for (Edge e : edges) {
+            per.push_back(operations_of(s, e, p.synthesis.snap));
+            if (per.back().empty()) {
+                if (depth < stuck_depth) stuck_depth = depth, stuck = names_on(s, e.plank);
+                return {};
+            }
+            if (per.back().size() < per[best].size()) best = per.size() - 1;
+        }
+        if (!p.all_branches) return per[best];
+        std::vector<SnapOp> all;
+        for (auto& v : per) all.insert(all.end(), v.begin(), v.end());
+        std::stable_sort(all.begin(), all.end(),
+                         [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
+        return all;
+    }
+
+    bool run(const Shelf& s, int depth) {
+        std::vector<Edge> edges = free_edges(s);
+        if (edges.empty()) return finish(s);
+        for (const SnapOp& op : branches(s, edges, depth)) {
+            if (nodes >= p.node_limit) {
+                budget_out = true;
+                return false;
+            }
+            ++nodes;
+            Shelf c = s;
+            apply_snap(c, op);
+            std::uint64_t h = state_hash(c);
+            if (failed.count(h)) continue;
+            if (run(c, depth + 1)) return true;
+            if (budget_out) return false;
+            failed.insert(h);
+        }
+        return false;
+    }
+};
+
+std::string constraint_of(const std::string& blocker_message) {
+    if (blocker_message.find("avoid zone") != std::string::npos) return "avoid zones";
+    if (blocker_message.find("room's walls") != std::string::npos) return "room walls";
+    return "items";
+}
+
+const char* phrase(const std::string& constraint) {
+    if (constraint == "avoid zones") return "the avoid zones";
+    if (constraint == "room walls") return "the room's walls";
+    if (constraint == "stock length") return "the stock length";
+    return "the reach of a snapping (planks grown at most max_extension, ends overhanging at "
+           "most max_overhang)";
+}
+
+// Which class of constraints, lifted alone, lets a shelf exist ("items" when none does).
+std::string responsible(const Spec& spec, const SearchParams& p) {
+    for (const char* c : {"avoid zones", "room walls", "stock length", "reach"}) {
+        if (std::strcmp(c, "avoid zones") == 0 && spec.avoid.empty()) continue;
+        if (std::strcmp(c, "room walls") == 0 && !spec.has_room) continue;
+        SearchParams q = p;
+        q.explain = false;
+        q.props = false;
+        Spec r = relaxed(spec, c, q.synthesis);
+        if (synthesize_complete(r, q).found()) return c;
+    }
+    return "items";
+}
+
+void explain(const Spec& spec, const SearchParams& p, const std::string& stuck, SearchResult& r) {
+    r.stuck_items = {stuck};
+    r.constraint = p.explain ? responsible(spec, p) : "";
+    r.reason = "no shelf exists with these planks and stock: every way to hold the plank of " +
+               stuck + " (and of the planks it could lean on) runs into ";
+    if (r.constraint == "items")
+        r.reason +=
+            "an item, even without the avoid zones, the room's walls, the stock length and "
+            "the reach limits";
+    else if (r.constraint.empty())
+        r.reason += "an item, an avoid zone, the walls or the stock length";
+    else
+        r.reason += std::string(phrase(r.constraint)) + "; without them a shelf would exist";
+}
+
+}  // namespace
+
+const char* outcome_name(Outcome o) {
+    switch (o) {
+        case Outcome::Greedy:
+            return "greedy";
+        case Outcome::Backtracked:
+            return "backtracked";
+        case Outcome::Impossible:
+            return "impossible";
+        case Outcome::Undecided:
+            return "undecided";
+    }
+    return "?";
+}
+
+Spec relaxed(const Spec& spec, const std::string& constraint, SynthesisParams& synthesis) {
+    Spec r = spec;
+    if (constraint == "avoid zones") r.avoid.clear();
+    if (constraint == "room walls") r.has_room = false;
+    if (constraint == "stock length") r.stock.length = 1e5;
+    if (constraint == "reach") {
+        synthesis.snap.max_extension = std::max(synthesis.snap.max_extension, r.stock.length);
+        synthesis.snap.max_overhang = std::max(synthesis.snap.max_overhang, r.stock.length / 2);
+    }
+    return r;
+}
+
+namespace {
+
+SearchResult search(const Spec& spec, const SearchParams& p) {
+    SearchResult r;
+    Shelf start;
+    try {
+        start = initial_shelf(spec, p.synthesis);
+    } catch (const InputError& e) {
+        r.outcome = Outcome::Impossible;
+        r.reason = std::string("no shelf exists: ") + e.what();
+        r.constraint = constraint_of(e.what());
+        return r;
+    }
+    if (!p.all_branches) try {
+            Shelf g = synthesize(spec, p.synthesis);
+            if (check_stability(g, p.synthesis.stability).stable) {
+                r.outcome = Outcome::Greedy;
+                r.shelf = std::move(g);
+                return r;
+            }
+        } catch (const InputError&) {
+        }
+    Backtracker bt(p);
+    bool ok = bt.run(start, 0);
+    r.nodes = bt.nodes;
+    if (ok) {
+        r.outcome = Outcome::Backtracked;
+        r.shelf = std::move(bt.result);
+    } else if (bt.budget_out) {
+        r.outcome = Outcome::Undecided;
+        r.reason = "the search stopped after " + std::to_string(bt.nodes) +
+                   " snapping operations without a shelf or a proof that none exists";
+    } else {
+        r.outcome = Outcome::Impossible;
+        if (bt.stuck.empty()) {
+            r.constraint = "stability";
+            r.reason =
+                "no shelf exists with these planks and stock: every way to hold all plank "
+                "ends leaves a group of planks that cannot be made to stand";
+        } else {
+            explain(spec, p, bt.stuck, r);
+        }
+    }
+    return r;
+}
+
+// Props the spans that sag past the material's limit; the extra verticals only widen the floor
+// contacts or join groups that stood alone, so the shelf stays stable.
+void reinforce(SearchResult& r) {
+    r.sag_pillars = add_sag_pillars(r.shelf, r.shelf.material, 20, &r.sag_failing);
+    for (size_t i = 0; i < r.shelf.planks.size(); ++i) r.shelf.planks[i].id = int(i);
+    r.shelf.constraints = shelf_constraints(r.shelf);
+}
+
+}  // namespace
+
+SearchResult synthesize_complete(const Spec& spec, const SearchParams& p) {
+    SearchResult r = search(spec, p);
+    if (r.found() && p.props) reinforce(r);
+    return r;
+}
+
+}  // namespace fab::shelf

@@ -1,0 +1,56 @@
+// The complete search around Algorithm 10 (thesis 3.3.1): when the greedy choice of the cheapest
+// snapping paints itself into a corner, backtrack over the operations. The search space is the
+// snapping model of 3.3.2: every end of every horizontal plank held by a vertical plank (onto a
+// plank below or the floor), a merge or a butt joint, at the positions the snapping considers, with
+// planks grown at most SnapParams::max_extension and ends overhanging at most max_overhang, all
+// within the stock length, clear of items, avoid zones, other planks and the room's walls.
+// An exhausted search proves that no shelf of that model exists; the constraint that makes it
+// impossible is found by relaxing one class of constraints at a time.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "shelf/spec.h"
+#include "shelf/synthesis.h"
+
+namespace fab::shelf {
+
+enum class Outcome {
+    Greedy,       // Algorithm 10 alone
+    Backtracked,  // found by the backtracking
+    Impossible,   // the search was exhausted: no shelf of the model exists
+    Undecided,    // the node budget ran out first
+};
+const char* outcome_name(Outcome o);
+
+struct SearchParams {
+    SynthesisParams synthesis;
+    long node_limit = 4000;  // snapping operations the backtracking may apply
+    // Branch on every (end, operation) pair at each step instead of the operations of the most
+    // constrained end only: slower, used to check claimed impossibilities.
+    bool all_branches = false;
+    bool explain = true;  // on impossibility, find the constraint class responsible
+    bool props = true;    // verticals under spans that sag past the material's limit (sag.h)
+};
+
+struct SearchResult {
+    Outcome outcome = Outcome::Undecided;
+    Shelf shelf;             // when found
+    long nodes = 0;          // operations applied by the backtracking
+    std::string reason;      // impossible / undecided: one sentence naming items and constraint
+    std::string constraint;  // "items", "avoid zones", "room walls", "stock length", "reach"
+    std::vector<std::string> stuck_items;  // the items whose plank could not be held
+    int sag_pillars = 0;                   // verticals added under sagging spans
+    int sag_failing = 0;                   // spans still past the limit (no clear column)
+    bool found() const { return outcome == Outcome::Greedy || outcome == Outcome::Backtracked; }
+};
+
+// Greedy first, then backtracking; the shelf found is stable (make_stable) with every end held,
+// and then propped where a span sags past the limit (add_sag_pillars).
+SearchResult synthesize_complete(const Spec& spec, const SearchParams& p = {});
+
+// The same spec without one class of constraints ("avoid zones", "room walls", "stock length",
+// "reach"): what the explanation relaxes.
+Spec relaxed(const Spec& spec, const std::string& constraint, SynthesisParams& synthesis);
+
+}  // namespace fab::shelf
