@@ -2,7 +2,8 @@
 // the complete search; counts each outcome, checks every shelf found with the independent checker
 // of tests/shelf/shelf_check.h and every impossibility claimed with the exact model (the
 // backtracking over every (end, operation) pair, a larger budget) and, when a constraint class is
-// named, a shelf without it. Usage: shelf_sweep_bench [N=2000] [first seed=1] [exact budget=20000]
+// named, a shelf without it.
+// Usage: shelf_sweep_bench [N=2000] [first seed=1] [exact budget=20000] [search budget=4000]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -25,10 +26,44 @@ double now() {
 struct Tally {
     std::map<std::string, int> outcomes, constraints;
     int bad_shelves = 0, exact_confirmed = 0, exact_refuted = 0, exact_undecided = 0;
-    int relaxation_checked = 0, relaxation_failed = 0;
+    int relaxation_checked = 0, relaxation_failed = 0, every_order = 0;
     double worst_seconds = 0, total_seconds = 0;
     long worst_seed = 0;
 };
+
+// The stuck region: the items whose planks lie within reach of the stuck item's (transitively),
+// the other items kept as boxes to avoid.
+Spec stuck_region(const Spec& spec, const std::string& stuck_names) {
+    Shelf s = initial_shelf(spec);
+    const double reach = SnapParams{}.max_extension + spec.plank.width;
+    std::vector<int> in(spec.items.size(), 0);
+    for (size_t k = 0; k < spec.items.size(); ++k)
+        in[k] = stuck_names.find("'" + spec.items[k].name + "'") != std::string::npos;
+    for (bool grew = true; grew;) {
+        grew = false;
+        for (size_t k = 0; k < spec.items.size(); ++k) {
+            if (in[k]) continue;
+            Box a = plank_box(s.planks[s.item_plank[k]], s.plank);
+            for (size_t q = 0; q < spec.items.size() && !in[k]; ++q) {
+                if (!in[q]) continue;
+                Box b = plank_box(s.planks[s.item_plank[q]], s.plank);
+                bool near = true;
+                for (int ax = 0; ax < 2; ++ax)
+                    near = near && b.min[ax] <= a.max[ax] + reach && a.min[ax] <= b.max[ax] + reach;
+                if (near) in[k] = 1, grew = true;
+            }
+        }
+    }
+    Spec r = spec;
+    r.items.clear();
+    for (size_t k = 0; k < spec.items.size(); ++k) {
+        if (in[k])
+            r.items.push_back(spec.items[k]);
+        else
+            r.avoid.push_back({spec.items[k].name, spec.items[k].box});
+    }
+    return r;
+}
 
 // The exact model on a claimed impossibility, and the named constraint lifted.
 void check_impossibility(const Spec& spec, const SearchResult& r, long budget, long seed,
@@ -37,7 +72,9 @@ void check_impossibility(const Spec& spec, const SearchResult& r, long budget, l
     exact.all_branches = true;
     exact.node_limit = budget;
     exact.explain = false;
-    SearchResult e = synthesize_complete(spec, exact);
+    exact.prune_dead_ends = false;
+    Spec region = r.stuck_items.empty() ? spec : stuck_region(spec, r.stuck_items[0]);
+    SearchResult e = synthesize_complete(region, exact);
     if (e.outcome == Outcome::Impossible) ++t.exact_confirmed;
     if (e.outcome == Outcome::Undecided) ++t.exact_undecided;
     if (e.found()) {
@@ -61,11 +98,13 @@ void check_impossibility(const Spec& spec, const SearchResult& r, long budget, l
 int main(int argc, char** argv) {
     long n = argc > 1 ? std::atol(argv[1]) : 2000, first = argc > 2 ? std::atol(argv[2]) : 1;
     long budget = argc > 3 ? std::atol(argv[3]) : 20000;
+    SearchParams main_params;
+    if (argc > 4) main_params.node_limit = std::atol(argv[4]);
     Tally t;
     for (long seed = first; seed < first + n; ++seed) {
         Spec spec = random_wall(std::uint64_t(seed));
         double t0 = now();
-        SearchResult r = synthesize_complete(spec);
+        SearchResult r = synthesize_complete(spec, main_params);
         double dt = now() - t0;
         t.total_seconds += dt;
         if (dt > t.worst_seconds) t.worst_seconds = dt, t.worst_seed = seed;
@@ -78,14 +117,17 @@ int main(int argc, char** argv) {
             }
         } else {
             ++t.constraints[r.constraint];
+            t.every_order += r.every_order;
             std::printf("seed %ld: %s: %s\n", seed, outcome_name(r.outcome), r.reason.c_str());
-            if (r.outcome == Outcome::Impossible) check_impossibility(spec, r, budget, seed, t);
+            if (r.outcome == Outcome::Impossible && budget > 0)
+                check_impossibility(spec, r, budget, seed, t);
         }
     }
     std::printf("\n%ld walls (seeds %ld..%ld)\n", n, first, first + n - 1);
     for (auto& [k, v] : t.outcomes) std::printf("  %-12s %d\n", k.c_str(), v);
     for (auto& [k, v] : t.constraints)
         std::printf("  impossible or undecided by %s: %d\n", k.c_str(), v);
+    std::printf("  impossibilities exhausted over every order: %d\n", t.every_order);
     std::printf("  shelves failing the independent check: %d\n", t.bad_shelves);
     std::printf("  impossibilities: exact model confirms %d, refutes %d, undecided %d\n",
                 t.exact_confirmed, t.exact_refuted, t.exact_undecided);

@@ -12,6 +12,8 @@
 #include "core/json_io.h"
 #include "core/progress.h"
 #include "shelf/export.h"
+#include "shelf/sag.h"
+#include "shelf/search.h"
 #include "shelf/spec.h"
 #include "shelf/synthesis.h"
 
@@ -24,14 +26,16 @@ const char* kAbout =
     "[x,y,z], "
     "\"max\": [x,y,z], \"mass_kg\"?}], \"avoid\": [...], \"plank\": {\"thickness\": 18, "
     "\"width\": 250}, \"stock\": {\"length\": 2400, \"kerf\": 3}, \"room\"?: {\"min\", "
-    "\"max\"}} in mm, z up, floor at z = 0. Writes OUTDIR/shelf.json (editable with `fabsynth "
+    "\"max\"}, \"material\"?: \"pine\" | \"birch_plywood\" | \"mdf\" | {\"modulus_mpa\", "
+    "\"density\", \"limit_ratio\"}} in mm, z up, floor at z = 0. Writes OUTDIR/shelf.json "
+    "(editable with `fabsynth "
     "shelf-edit`), shelf.obj, shelf.3mf, views.png, cutlist.csv, cutlist.svg and report.json.";
 
 }  // namespace
 
 int run_shelf(const Args& args) {
     CLI::App app{kAbout, "fabsynth shelf"};
-    std::string spec_path, out, report_path;
+    std::string spec_path, out, report_path, material;
     long variations = 0;
     unsigned long long seed = 1;
     app.add_option("spec", spec_path, "the boxes to hold and the zones to avoid (JSON)")
@@ -43,22 +47,32 @@ int run_shelf(const Args& args) {
     app.add_option("--seed", seed, "seed of the variations (same seed, same bytes)")
         ->capture_default_str();
     app.add_option("--report", report_path, "also write the figures to FILE");
+    app.add_option("--material", material,
+                   "wood of the planks: pine, birch_plywood or mdf (overrides the spec's "
+                   "\"material\")");
     if (!parse_args(app, args, "shelf")) return 0;
     Stopwatch total;
     shelf::Spec spec = shelf::read_spec(spec_path);
     Stopwatch sw;
+    if (!material.empty() && !shelf::default_material(material, spec.material))
+        throw InputError(spec_path,
+                         "unknown --material '" + material + "' (pine, birch_plywood, mdf)");
+    if (!material.empty()) spec.wood_density = spec.material.density;
     shelf::Shelf result, naive;
-    try {
-        bool fallback = false;
-        result = shelf::synthesize_robust(spec, {}, 30, &fallback);
-        if (fallback)
-            std::fprintf(stderr,
-                         "fabsynth: note: the greedy synthesis got stuck; kept the best of 30 "
-                         "random variations\n");
-        naive = shelf::naive_shelf(spec);
-    } catch (const InputError& e) {
-        throw InputError(e.file().empty() ? spec_path : e.file(), e.what());
-    }
+    shelf::SearchResult found = shelf::synthesize_complete(spec);
+    if (!found.found()) throw InputError(spec_path, found.reason);
+    result = std::move(found.shelf);
+    if (found.outcome == shelf::Outcome::Backtracked)
+        std::fprintf(stderr,
+                     "fabsynth: note: the greedy synthesis got stuck; the backtracking found a "
+                     "shelf after %ld snapping operations\n",
+                     found.nodes);
+    if (found.sag_failing > 0)
+        std::fprintf(stderr,
+                     "fabsynth: warning: %d span(s) sag past span/%.0f and no clear column "
+                     "could prop them (see report.json \"sag\")\n",
+                     found.sag_failing, spec.material.limit_ratio);
+    naive = shelf::naive_shelf(spec);
     double t_synth = sw.seconds();
     sw.reset();
     std::vector<std::string> warnings;
@@ -66,6 +80,9 @@ int run_shelf(const Args& args) {
     report["naive"] = {{"planks", naive.planks.size()},
                        {"wood_length_mm", std::round(shelf::wood_length(naive) * 10) / 10}};
     report["seconds"]["synthesis"] = t_synth;
+    report["search"] = {{"outcome", shelf::outcome_name(found.outcome)},
+                        {"operations", found.nodes},
+                        {"sag_pillars", found.sag_pillars}};
     report["seconds"]["export"] = sw.seconds();
     if (variations > 0) {
         std::mt19937_64 rng(seed);

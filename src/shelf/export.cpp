@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/mesh_io.h"
 #include "shelf/feasibility.h"
+#include "shelf/sag.h"
 #include "shelf/shelf_json.h"
 #include "shelf/synthesis.h"
 #include "shelf/views.h"
@@ -70,6 +71,8 @@ Json shelf_figures(const Shelf& s, const CutList& cuts) {
     f["stock_planks"] = cuts.bars.size();
     f["cutlist_optimal"] = cuts.optimal;
     f["waste_percent"] = std::round(cuts.waste_percent() * 10) / 10;
+    f["material"] = material_json(s.material);
+    f["sag"] = sag_json(check_sag(s, s.material));
     return f;
 }
 

@@ -117,11 +117,12 @@ Json random_wall_json(std::uint64_t seed, const RandomWallParams& p) {
         auto vec = [](Vec3 v) { return Json::array({v.x, v.y, v.z}); };
         for (size_t k = 0; k < boxes.size(); ++k) {
             double litres = boxes[k].volume() * 1e-6;
-            items.push_back(
-                {{"name", numbered("i", k + 1)},
-                 {"min", vec(boxes[k].min)},
-                 {"max", vec(boxes[k].max)},
-                 {"mass_kg", std::round(litres * p.item_density_kg_per_litre * 10) / 10}});
+            Json it = {{"name", numbered("i", k + 1)},
+                       {"min", vec(boxes[k].min)},
+                       {"max", vec(boxes[k].max)}};
+            if (k % 2 == 0)
+                it["mass_kg"] = std::round(litres * p.item_density_kg_per_litre * 10) / 10;
+            items.push_back(it);
         }
         for (const Zone& z : zones)
             avoid.push_back({{"name", z.name}, {"min", vec(z.box.min)}, {"max", vec(z.box.max)}});
@@ -132,6 +133,7 @@ Json random_wall_json(std::uint64_t seed, const RandomWallParams& p) {
                 {"room",
                  {{"min", Json::array({0, 0, 0})},
                   {"max", Json::array({p.wall_width, p.room_depth, p.wall_height})}}},
+                {"item_density", p.item_density_kg_per_litre},
                 {"seed", seed}};
     }
     throw InputError(numbered("random wall ", seed), "could not place the items");

@@ -38,7 +38,7 @@ double point_deflection(double L, double a, double F, double x, double EI) {
 }
 
 // Spans and cantilevers of one beam with their loads, deflections and support reactions.
-std::vector<SpanSag> solve_beam(const Beam& bm, int plank, double EI, double ratio,
+std::vector<SpanSag> solve_beam(const Beam& bm, int plank, double EI, double ratio, double T,
                                 std::vector<double>& reactions) {
     const std::vector<double>& s = bm.supports;
     const size_t k = s.size();
@@ -72,9 +72,13 @@ std::vector<SpanSag> solve_beam(const Beam& bm, int plank, double EI, double rat
         }
         SpanSag sp{plank, std::min(support, tip), std::max(support, tip), true, total(v),
                    d,     2 * c / ratio};
-        if (c > 1e-9) out.push_back(sp);
+        if (c > 0.5 * T + 1e-9) {
+            out.push_back(sp);
+            return 0.0;
+        }
+        return sp.load_kg;  // half a vertical past a flush support: counted with the span
     };
-    cantilever(s[0], bm.lo, in_span[0]);
+    double stub = cantilever(s[0], bm.lo, in_span[0]);
     for (size_t i = 1; i < k; ++i) {
         double L = s[i] - s[i - 1], worst = 0;
         if (L <= 1e-9) continue;
@@ -84,9 +88,11 @@ std::vector<SpanSag> solve_beam(const Beam& bm, int plank, double EI, double rat
                 d += point_deflection(L, l.x - s[i - 1], l.newtons, x, EI);
             worst = std::max(worst, d);
         }
-        out.push_back({plank, s[i - 1], s[i], false, total(in_span[i]), worst, L / ratio});
+        out.push_back({plank, s[i - 1], s[i], false, total(in_span[i]) + stub, worst, L / ratio});
+        stub = 0;
     }
-    cantilever(s[k - 1], bm.hi, in_span[k]);
+    stub += cantilever(s[k - 1], bm.hi, in_span[k]);
+    if (stub > 0 && !out.empty()) out.back().load_kg += stub;
     return out;
 }
 
@@ -153,7 +159,8 @@ struct LoadFlow {
                     {s.planks[j.upper].center[a], carried[j.upper] + wood_newtons(s, j.upper)});
         b.loads.insert(b.loads.end(), extra[i].begin(), extra[i].end());
         std::vector<double> reactions;
-        for (SpanSag& sp : solve_beam(b, i, EI, ratio, reactions)) spans.push_back(sp);
+        for (SpanSag& sp : solve_beam(b, i, EI, ratio, s.plank.thickness, reactions))
+            spans.push_back(sp);
         pass_down(i, b, reactions);
         state[i] = 2;
     }

@@ -50,6 +50,8 @@ std::vector<SnapOp> operations_of(const Shelf& s, Edge e, const SnapParams& p) {
     if (g.valid()) ops.push_back(g);
     std::stable_sort(ops.begin(), ops.end(),
                      [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
+    SnapOp br = snap_bridge(s, e, p);  // the last resort: it adds a plank with two ends to hold
+    if (br.valid()) ops.push_back(br);
     return ops;
 }
 
@@ -77,15 +79,18 @@ struct Backtracker {
     std::vector<SnapOp> branches(const Shelf& s, const std::vector<Edge>& edges, int depth) {
         std::vector<std::vector<SnapOp>> per;
         size_t best = 0;
+        auto done = [&] { return per.empty() ? std::vector<SnapOp>{} : per[best]; };
         for (Edge e : edges) {
             per.push_back(operations_of(s, e, p.synthesis.snap));
             if (per.back().empty()) {
                 if (depth < stuck_depth) stuck_depth = depth, stuck = names_on(s, e.plank);
-                return {};
+                if (p.prune_dead_ends) return {};
+                per.pop_back();
+                continue;
             }
             if (per.back().size() < per[best].size()) best = per.size() - 1;
         }
-        if (!p.all_branches) return per[best];
+        if (!p.all_branches) return done();
         std::vector<SnapOp> all;
         for (auto& v : per) all.insert(all.end(), v.begin(), v.end());
         std::stable_sort(all.begin(), all.end(),
@@ -136,6 +141,7 @@ std::string responsible(const Spec& spec, const SearchParams& p) {
         SearchParams q = p;
         q.explain = false;
         q.props = false;
+        q.node_limit = std::min(p.node_limit, 500L);
         Spec r = relaxed(spec, c, q.synthesis);
         if (synthesize_complete(r, q).found()) return c;
     }
@@ -146,7 +152,8 @@ void explain(const Spec& spec, const SearchParams& p, const std::string& stuck, 
     r.stuck_items = {stuck};
     r.constraint = p.explain ? responsible(spec, p) : "";
     r.reason = "no shelf exists with these planks and stock: every way to hold the plank of " +
-               stuck + " (and of the planks it could lean on) runs into ";
+               stuck + " (and of the planks it could lean on" +
+               (r.every_order ? "" : ", tried one end at a time") + ") runs into ";
     if (r.constraint == "items")
         r.reason +=
             "an item, even without the avoid zones, the room's walls, the stock length and "
@@ -210,12 +217,28 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
     Backtracker bt(p);
     bool ok = bt.run(start, 0);
     r.nodes = bt.nodes;
+    if (!ok && !p.all_branches) {
+        // Branching on one end misses orders where an end becomes holdable only after another
+        // end's operation (a plank grown under it): every order before claiming anything.
+        SearchParams q = p;
+        q.all_branches = true;
+        Backtracker all(q);
+        ok = all.run(start, 0);
+        r.nodes += all.nodes;
+        if (ok) bt.result = std::move(all.result);
+        r.every_order = !ok && !all.budget_out;
+        // One end at a time exhausted, every order out of budget: still a claim, a weaker one.
+        bt.budget_out = bt.budget_out && all.budget_out;
+        if (bt.stuck.empty()) bt.stuck = all.stuck;
+    } else if (!ok) {
+        r.every_order = !bt.budget_out;
+    }
     if (ok) {
         r.outcome = Outcome::Backtracked;
         r.shelf = std::move(bt.result);
     } else if (bt.budget_out) {
         r.outcome = Outcome::Undecided;
-        r.reason = "the search stopped after " + std::to_string(bt.nodes) +
+        r.reason = "the search stopped after " + std::to_string(r.nodes) +
                    " snapping operations without a shelf or a proof that none exists";
     } else {
         r.outcome = Outcome::Impossible;

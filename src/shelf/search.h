@@ -18,17 +18,21 @@ namespace fab::shelf {
 enum class Outcome {
     Greedy,       // Algorithm 10 alone
     Backtracked,  // found by the backtracking
-    Impossible,   // the search was exhausted: no shelf of the model exists
+    Impossible,   // the search was exhausted (see every_order): no shelf of the model exists
     Undecided,    // the node budget ran out first
 };
 const char* outcome_name(Outcome o);
 
 struct SearchParams {
     SynthesisParams synthesis;
-    long node_limit = 4000;  // snapping operations the backtracking may apply
+    long node_limit = 2000;  // snapping operations each phase of the backtracking may apply
     // Branch on every (end, operation) pair at each step instead of the operations of the most
     // constrained end only: slower, used to check claimed impossibilities.
     bool all_branches = false;
+    // Fail a state as soon as one end has no operation left. Sound only if no later operation
+    // could make that end holdable (a plank grown or bridged under it), which is not guaranteed:
+    // the exact check of bench/shelf_sweep_bench.cpp turns it off.
+    bool prune_dead_ends = true;
     bool explain = true;  // on impossibility, find the constraint class responsible
     bool props = true;    // verticals under spans that sag past the material's limit (sag.h)
 };
@@ -39,6 +43,9 @@ struct SearchResult {
     long nodes = 0;          // operations applied by the backtracking
     std::string reason;      // impossible / undecided: one sentence naming items and constraint
     std::string constraint;  // "items", "avoid zones", "room walls", "stock length", "reach"
+    // Impossible: exhausted over every order of the operations, not only one end at a time (the
+    // most constrained end first, which can miss an end made holdable by a later operation).
+    bool every_order = false;
     std::vector<std::string> stuck_items;  // the items whose plank could not be held
     int sag_pillars = 0;                   // verticals added under sagging spans
     int sag_failing = 0;                   // spans still past the limit (no clear column)

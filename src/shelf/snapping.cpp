@@ -384,8 +384,79 @@ SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& prm) {
     return best;
 }
 
+namespace {
+
+// The highest top of an item, zone or plank (other than `self`) under the box `col`, below
+// `z1`; lowest = -1 when the column reaches the floor.
+double obstacle_below(const Shelf& s, const Box& col, double z1, int self, Box& hit) {
+    double best = -1;
+    auto consider = [&](const Box& o) {
+        if (o.max.z > z1 + kTol || o.max.z <= best) return;
+        for (int k = 0; k < 2; ++k)
+            if (std::min(o.max[k], col.max[k]) - std::max(o.min[k], col.min[k]) <= 0.01) return;
+        best = o.max.z;
+        hit = o;
+    };
+    for (const Item& it : s.items) consider(it.box);
+    for (const Zone& z : s.avoid) consider(z.box);
+    for (size_t i = 0; i < s.planks.size(); ++i)
+        if (int(i) != self) consider(plank_box(s.planks[i], s.plank));
+    return best;
+}
+
+}  // namespace
+
+SnapOp snap_bridge(const Shelf& s, Edge e, const SnapParams& prm) {
+    const Plank& A = s.planks[e.plank];
+    const double T = s.plank.thickness, gap = 10;  // mm of air above the obstacle
+    int a = A.length_axis();
+    double e0 = end_coord(A, e.side), lo_a = e.side > 0 ? e0 - T : e0, z1 = A.center.z - T / 2;
+    Plank v = make_vertical(A, s.plank, lo_a, 0, z1);
+    Box hit;
+    double top = obstacle_below(s, plank_box(v, s.plank), z1, e.plank, hit);
+    if (top < 0) return {};
+    Plank br = A;
+    br.center.z = top + gap + T / 2;
+    double lo_b = std::min(lo_a, hit.min[a] - T), hi_b = std::max(lo_a + T, hit.max[a] + T);
+    // Grow over whatever else the new plank would cut into, a few times.
+    for (int round = 0; round < 4; ++round) {
+        set_extent(br, lo_b, hi_b);
+        Box bb = plank_box(br, s.plank);
+        bool grown = false;
+        auto cover = [&](const Box& o) {
+            if (grown || !overlaps(bb, o)) return;
+            lo_b = std::min(lo_b, o.min[a] - T), hi_b = std::max(hi_b, o.max[a] + T);
+            grown = true;
+        };
+        for (const Item& it : s.items) cover(it.box);
+        for (const Zone& z : s.avoid) cover(z.box);
+        for (const Plank& p : s.planks) cover(plank_box(p, s.plank));
+        if (!grown) break;
+    }
+    set_extent(br, lo_b, hi_b);
+    double z0 = top + gap + T;
+    if (z1 - z0 < prm.min_vertical || !length_ok(s, br)) return {};
+    v = make_vertical(A, s.plank, lo_a, z0, z1);
+    if (!clear(s, plank_box(br, s.plank), -1, -1) || !clear(s, plank_box(v, s.plank), e.plank, -1))
+        return {};
+    SnapOp op;
+    op.kind = SnapKind::Bridge;
+    op.edge = e;
+    op.cost = br.length + (z1 - z0);
+    op.new_a = A;
+    op.vertical = v;
+    op.bridge = br;
+    op.new_b = br;
+    return op;
+}
+
 void apply_snap(Shelf& s, const SnapOp& op) {
     int A = op.edge.plank, B = op.target;
+    if (op.kind == SnapKind::Bridge) {
+        B = int(s.planks.size());
+        s.planks.push_back(op.bridge);
+        s.planks.back().id = B;
+    }
     int id_a = s.planks[A].id;
     s.planks[A] = op.new_a;
     s.planks[A].id = id_a;

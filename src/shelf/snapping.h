@@ -27,7 +27,7 @@ struct SnapParams {
     double overhang_penalty = 1;   // cost per mm of overhang (so flush ends win at equal wood)
 };
 
-enum class SnapKind { None, Vertical, Merge, Butt, Pillar };
+enum class SnapKind { None, Vertical, Merge, Butt, Pillar, Bridge };
 
 struct Edge {
     int plank = -1;
@@ -47,6 +47,7 @@ struct SnapOp {
     Plank carried_to;
     bool flush = false;  // the vertical is flush with a face of the target
     int flush_axis = 0, flush_side = 0;
+    Plank bridge;  // Bridge: the new horizontal plank the vertical stands on
     bool valid() const { return kind != SnapKind::None; }
 };
 
@@ -57,6 +58,12 @@ bool edge_supported(const Shelf& s, Edge e);
 // The cheapest way to snap `e` onto plank `target` / onto the ground (invalid when impossible).
 SnapOp snap_to_plank(const Shelf& s, Edge e, int target, const SnapParams& p = {});
 SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& p = {});
+
+// Beyond the thesis, for the complete search only (the greedy never bridges): when the column
+// under the end runs into an item (or a zone, or a plank it cannot stand on), a new horizontal plank
+// with nothing on it is laid just above that obstacle, past it by a plank thickness at each end,
+// and the vertical stands on it; the new plank's two ends are then held like any other.
+SnapOp snap_bridge(const Shelf& s, Edge e, const SnapParams& p = {});
 
 // Applies the operation: resizes planks, adds the vertical plank and joints (a merge removes the
 // absorbed plank and renumbers).

@@ -1,0 +1,129 @@
+// The complete search on seeded random walls (shelf/random_wall.h): every wall gives a shelf that
+// passes the independent check of shelf_check.h, or a stated impossibility naming the stuck item
+// and the constraint; never a crash. Plus the pieces: the generator repeats, bridges, impossibility
+// reasons on walls built to be impossible.
+#include "shelf/search.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "shelf/feasibility.h"
+#include "shelf/random_wall.h"
+#include "shelf/shelf_check.h"
+#include "shelf/snapping.h"
+
+using namespace fab::shelf;
+
+namespace {
+
+Spec inline_spec(const char* text) {
+    return parse_spec(fab::Json::parse(text), "inline");
+}
+
+}  // namespace
+
+class RandomWalls : public ::testing::TestWithParam<int> {};
+
+// 200 walls in 8 shards of 25 (seeds 1-200), so that ctest can run them side by side.
+TEST_P(RandomWalls, ShelfOrStatedImpossibility) {
+    for (int seed = GetParam() * 25 + 1; seed <= GetParam() * 25 + 25; ++seed) {
+        Spec spec = random_wall(std::uint64_t(seed));
+        ASSERT_EQ(spec.items.size(), 20u);
+        SearchResult r = synthesize_complete(spec);
+        ASSERT_NE(r.outcome, Outcome::Undecided) << "seed " << seed << ": " << r.reason;
+        if (r.found()) {
+            EXPECT_EQ(shelf_check::check(r.shelf), "") << "seed " << seed;
+            EXPECT_TRUE(assess(r.shelf).feasible) << "seed " << seed;
+        } else {
+            EXPECT_FALSE(r.constraint.empty()) << "seed " << seed;
+            EXPECT_NE(r.reason.find("no shelf exists"), std::string::npos) << "seed " << seed;
+            EXPECT_NE(r.reason.find("'i"), std::string::npos)
+                << "seed " << seed << ": " << r.reason;
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomWalls, ::testing::Range(0, 8));
+
+TEST(RandomWall, SameSeedSameBytesAndItemsApart) {
+    EXPECT_EQ(random_wall_json(7).dump(), random_wall_json(7).dump());
+    EXPECT_NE(random_wall_json(7).dump(), random_wall_json(8).dump());
+    int windows = 0, masses = 0;
+    for (int seed = 1; seed <= 20; ++seed) {
+        fab::Json j = random_wall_json(std::uint64_t(seed));
+        Spec s = random_wall(std::uint64_t(seed));  // validated: no overlap, none in a zone
+        for (const Zone& z : s.avoid) windows += z.name == "window";
+        for (const auto& it : j["items"]) masses += it.contains("mass_kg");
+        for (const Item& it : s.items) {
+            fab::Vec3 d = it.box.size();
+            EXPECT_GE(d.x, 150);
+            EXPECT_LE(d.x, 450);
+            EXPECT_GE(d.z, 150);
+            EXPECT_LE(d.z, 450);
+            EXPECT_GT(it.mass_kg, 0);
+        }
+    }
+    EXPECT_GT(windows, 3);
+    EXPECT_EQ(masses, 20 * 10);  // every other item falls back to the density per litre
+}
+
+// A box over another with 5 mm between them: no plank fits under the upper one.
+TEST(Search, NoRoomForAPlankIsStated) {
+    SearchResult r = synthesize_complete(inline_spec(R"({"items": [
+        {"name": "low", "min": [0, 0, 300], "max": [400, 200, 600]},
+        {"name": "high", "min": [0, 0, 605], "max": [400, 200, 900]}]})"));
+    EXPECT_EQ(r.outcome, Outcome::Impossible);
+    EXPECT_EQ(r.constraint, "items");
+    EXPECT_NE(r.reason.find("'high'"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find("'low'"), std::string::npos) << r.reason;
+}
+
+// A box on a wall whose floor is a zone to keep clear across the whole room, too close to the
+// box for a bridge: every pillar runs into the zone; without the zone a shelf exists.
+TEST(Search, AvoidZoneNamedAsTheCause) {
+    SearchResult r = synthesize_complete(inline_spec(R"({"items": [
+        {"name": "box", "min": [800, 0, 500], "max": [1100, 200, 700]}],
+        "avoid": [{"name": "floor heating", "min": [0, 0, 0], "max": [2000, 600, 470]}],
+        "room": {"min": [0, 0, 0], "max": [2000, 600, 2400]}})"));
+    EXPECT_EQ(r.outcome, Outcome::Impossible);
+    EXPECT_EQ(r.constraint, "avoid zones");
+    EXPECT_NE(r.reason.find("'box'"), std::string::npos) << r.reason;
+}
+
+// The upper box's plank cannot reach the floor nor stand on the lower box's plank beside the
+// lower box (both 700 mm away, past the 600 mm a plank may grow): a bridge over the lower box
+// holds it.
+TEST(Search, BridgeOverABoxWhenNothingElseHolds) {
+    Spec spec = inline_spec(R"({"items": [
+        {"name": "low", "min": [0, 0, 100], "max": [2000, 200, 400]},
+        {"name": "high", "min": [700, 0, 700], "max": [1300, 200, 900]}]})");
+    EXPECT_THROW(synthesize(spec), fab::InputError);
+    SearchResult r = synthesize_complete(spec);
+    ASSERT_EQ(r.outcome, Outcome::Backtracked) << r.reason;
+    EXPECT_EQ(shelf_check::check(r.shelf), "");
+    int empty_horizontals = 0;
+    for (size_t i = 0; i < r.shelf.planks.size(); ++i) {
+        bool holds = false;
+        for (int q : r.shelf.item_plank) holds = holds || q == int(i);
+        empty_horizontals += r.shelf.planks[i].horizontal() && !holds;
+    }
+    EXPECT_GE(empty_horizontals, 1);
+}
+
+// The exhaustive search (every order) agrees with the default on small built cases.
+TEST(Search, EveryOrderAgreesOnSmallWalls) {
+    RandomWallParams p;
+    p.items = 6;
+    for (int seed = 1; seed <= 12; ++seed) {
+        Spec spec = random_wall(std::uint64_t(seed), p);
+        SearchResult a = synthesize_complete(spec);
+        SearchParams q;
+        q.all_branches = true;
+        q.explain = false;
+        SearchResult b = synthesize_complete(spec, q);
+        ASSERT_NE(a.outcome, Outcome::Undecided);
+        if (b.outcome != Outcome::Undecided) {
+            EXPECT_EQ(a.found(), b.found()) << "seed " << seed;
+        }
+    }
+}
