@@ -141,7 +141,7 @@ std::string responsible(const Spec& spec, const SearchParams& p) {
         SearchParams q = p;
         q.explain = false;
         q.props = false;
-        q.node_limit = std::min(p.node_limit, 500L);
+        q.node_limit = std::min(p.node_limit, 300L);
         Spec r = relaxed(spec, c, q.synthesis);
         if (synthesize_complete(r, q).found()) return c;
     }
@@ -200,6 +200,11 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
     try {
         start = initial_shelf(spec, p.synthesis);
     } catch (const InputError& e) {
+        if (p.synthesis.end_margin > 0) {  // planks flush with their items fit closer together
+            SearchParams q = p;
+            q.synthesis.end_margin = 0;
+            return search(spec, q);
+        }
         r.outcome = Outcome::Impossible;
         r.reason = std::string("no shelf exists: ") + e.what();
         r.constraint = constraint_of(e.what());

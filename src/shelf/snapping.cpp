@@ -119,13 +119,12 @@ std::pair<double, double> centre_range(const Shelf& s, int i) {
 // across its width (within what keeps its items covered) to line up with the other.
 bool align(const Shelf& s, int ia, int ib, Plank& na, Plank& nb, double tol) {
     int b = na.width_axis;
-    if (std::abs(na.center[b] - nb.center[b]) <= tol) {
-        // Snapped into line only where that keeps every item of the target covered.
-        auto [l, h] = centre_range(s, ib);
-        if (na.center[b] >= l - kTol && na.center[b] <= h + kTol) {
-            nb.center[b] = na.center[b];
-            return true;
-        }
+    // Already aligned up to rounding; a plank a fraction of a millimetre off moves like any
+    // other (only when nothing is attached to it and its items stay covered): sliding one with
+    // verticals under it would leave them off its centre line.
+    if (std::abs(na.center[b] - nb.center[b]) <= std::min(tol, kTol)) {
+        nb.center[b] = na.center[b];
+        return true;
     }
     auto try_move = [&](int i, Plank& moving, double goal) {
         if (has_joints(s, i)) return false;
