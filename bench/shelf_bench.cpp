@@ -1,5 +1,6 @@
 // Shelf benchmarks: one edit solve (Algorithm 9 with its least-norm solves; goal < 5 ms, fast
-// enough to follow a mouse drag) and the synthesis of 20 items (Algorithm 10; goal < 200 ms).
+// enough to follow a mouse drag) and the synthesis of 20 items (Algorithm 10 alone, and the
+// complete search of shelf/search.h with its sag props; goal < 1 s).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -7,6 +8,8 @@
 
 #include "shelf/edit.h"
 #include "shelf/linear_constraints.h"
+#include "shelf/random_wall.h"
+#include "shelf/search.h"
 #include "shelf/spec.h"
 #include "shelf/synthesis.h"
 
@@ -20,6 +23,13 @@ std::string source_dir() {
 }
 Spec example(const std::string& name) {
     return read_spec(source_dir() + "/examples/shelf/" + name + ".json");
+}
+// The first seeded random wall (shelf/random_wall.h) from `from` up with the given outcome.
+Spec wall_with(Outcome want, std::uint64_t from) {
+    for (std::uint64_t seed = from;; ++seed) {
+        Spec spec = random_wall(seed);
+        if (synthesize_complete(spec).outcome == want) return spec;
+    }
 }
 }  // namespace
 
@@ -55,5 +65,37 @@ static void BM_EditDrag(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(BM_EditDrag, books, "books_three_levels")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EditDrag, window, "window_wall")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EditDrag, random20, "random20")->Unit(benchmark::kMillisecond);
+
+// The complete search on 20-box random walls: one the greedy holds, one it cannot (backtracking,
+// maybe bridges), one proven impossible (with its explanation).
+static void BM_CompleteSearch(benchmark::State& state, Outcome want) {
+    Spec spec = wall_with(want, std::uint64_t(state.range(0)));
+    for (auto _ : state) benchmark::DoNotOptimize(synthesize_complete(spec));
+}
+BENCHMARK_CAPTURE(BM_CompleteSearch, greedy, Outcome::Greedy)
+    ->Arg(1)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CompleteSearch, backtracked, Outcome::Backtracked)
+    ->Arg(1)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CompleteSearch, impossible, Outcome::Impossible)
+    ->Arg(1)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+
+// Drags on a shelf the backtracking found (more planks, bridges, sag props).
+static void BM_EditDragSearched(benchmark::State& state) {
+    Shelf s =
+        synthesize_complete(wall_with(Outcome::Backtracked, std::uint64_t(state.range(0)))).shelf;
+    std::mt19937_64 rng(5);
+    for (auto _ : state) {
+        Move m{int(rng() % s.planks.size()), int(rng() % 4), (uniform01(rng) - 0.5) * 200};
+        benchmark::DoNotOptimize(edit_shelf(s, {m}));
+    }
+    state.counters["planks"] = double(s.planks.size());
+}
+BENCHMARK(BM_EditDragSearched)->Arg(1)->Arg(100)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -111,6 +111,9 @@ bool pair_conflict_proven(const Spec& spec, const Item& i, const Item& j) {
     return true;
 }
 
+void exact_check(const Spec& spec, const SearchResult& r, long budget, long seed, Tally& t);
+void lift_check(const Spec& spec, const SearchResult& r, long seed, Tally& t);
+
 // The exact model on a claimed impossibility, and the named constraint lifted.
 void check_impossibility(const Spec& spec, const SearchResult& r, long budget, long seed,
                          Tally& t) {
@@ -126,6 +129,12 @@ void check_impossibility(const Spec& spec, const SearchResult& r, long budget, l
         if (!proven) std::printf("seed %ld: not proven by the positions of the planks\n", seed);
         return;
     }
+    if (budget > 0) exact_check(spec, r, budget, seed, t);
+    lift_check(spec, r, seed, t);
+}
+
+// The exact model: every order of the operations, no end given up early, on the stuck region.
+void exact_check(const Spec& spec, const SearchResult& r, long budget, long seed, Tally& t) {
     SearchParams exact;
     exact.all_branches = true;
     exact.node_limit = budget;
@@ -139,6 +148,10 @@ void check_impossibility(const Spec& spec, const SearchResult& r, long budget, l
         ++t.exact_refuted;
         std::printf("seed %ld: impossibility refuted by the exact model\n", seed);
     }
+}
+
+// The named constraint lifted: a shelf that passes the independent check.
+void lift_check(const Spec& spec, const SearchResult& r, long seed, Tally& t) {
     if (r.constraint.empty() || r.constraint == "items" || r.constraint == "stability") return;
     SearchParams q;
     q.explain = false;
@@ -201,8 +214,7 @@ int main(int argc, char** argv) {
             ++t.constraints[r.constraint];
             t.every_order += r.every_order;
             std::printf("seed %ld: %s: %s\n", seed, outcome_name(r.outcome), r.reason.c_str());
-            if (r.outcome == Outcome::Impossible && budget > 0)
-                check_impossibility(spec, r, budget, seed, t);
+            if (r.outcome == Outcome::Impossible) check_impossibility(spec, r, budget, seed, t);
         }
         if ((seed - first + 1) % 100 == 0 && seed - first + 1 < n)
             summary(t, seed - first + 1, first);
