@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <random>
 #include <unordered_set>
 
 #include "core/error.h"
@@ -57,9 +58,11 @@ std::vector<SnapOp> operations_of(const Shelf& s, Edge e, const SnapParams& p) {
 
 // Depth-first search over snapping operations with a memo of states whose subtree failed.
 struct Backtracker {
-    explicit Backtracker(const SearchParams& params) : p(params) {}
+    explicit Backtracker(const SearchParams& params, std::mt19937_64* shuffle = nullptr)
+        : p(params), rng(shuffle) {}
     const SearchParams& p;
-    long nodes = 0;
+    std::mt19937_64* rng;          // restarts: operations in random order
+    long nodes = 0, unstable = 0;  // operations applied, complete shelves that would not stand
     bool budget_out = false;
     std::unordered_set<std::uint64_t> failed;
     std::string stuck;  // the items of the dead end met nearest the root
@@ -68,7 +71,10 @@ struct Backtracker {
 
     bool finish(Shelf s) {
         make_stable(s, p.synthesis);
-        if (!check_stability(s, p.synthesis.stability).stable) return false;
+        if (!check_stability(s, p.synthesis.stability).stable) {
+            ++unstable;
+            return false;
+        }
         for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
         s.constraints = shelf_constraints(s);
         result = std::move(s);
@@ -90,7 +96,13 @@ struct Backtracker {
             }
             if (per.back().size() < per[best].size()) best = per.size() - 1;
         }
-        if (!p.all_branches) return done();
+        if (!p.all_branches) {
+            std::vector<SnapOp> ops = done();
+            if (rng)  // Fisher-Yates on the generator's raw output (same on every platform)
+                for (size_t i = ops.size(); i > 1; --i)
+                    std::swap(ops[i - 1], ops[size_t(uniform01(*rng) * double(i))]);
+            return ops;
+        }
         std::vector<SnapOp> all;
         for (auto& v : per) all.insert(all.end(), v.begin(), v.end());
         std::stable_sort(all.begin(), all.end(),
@@ -222,6 +234,7 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
     Backtracker bt(p);
     bool ok = bt.run(start, 0);
     r.nodes = bt.nodes;
+    r.unstable = bt.unstable;
     if (!ok && !p.all_branches) {
         // Branching on one end misses orders where an end becomes holdable only after another
         // end's operation (a plank grown under it): every order before claiming anything.
@@ -230,6 +243,7 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
         Backtracker all(q);
         ok = all.run(start, 0);
         r.nodes += all.nodes;
+        r.unstable += all.unstable;
         if (ok) bt.result = std::move(all.result);
         r.every_order = !ok && !all.budget_out;
         // One end at a time exhausted, every order out of budget: still a claim, a weaker one.
@@ -237,6 +251,17 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
         if (bt.stuck.empty()) bt.stuck = all.stuck;
     } else if (!ok) {
         r.every_order = !bt.budget_out;
+    }
+    // Both out of budget: a few restarts in random order (heavy-tailed searches often end
+    // quickly from another first choice).
+    for (int k = 0; !ok && bt.budget_out && k < p.restarts; ++k) {
+        SearchParams q = p;
+        q.node_limit = p.node_limit / 4;
+        std::mt19937_64 g(std::uint64_t(k) + 1);
+        Backtracker rb(q, &g);
+        ok = rb.run(start, 0);
+        r.nodes += rb.nodes;
+        if (ok) bt.result = std::move(rb.result);
     }
     if (ok) {
         r.outcome = Outcome::Backtracked;

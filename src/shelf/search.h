@@ -35,12 +35,14 @@ struct SearchParams {
     bool prune_dead_ends = true;
     bool explain = true;  // on impossibility, find the constraint class responsible
     bool props = true;    // verticals under spans that sag past the material's limit (sag.h)
+    int restarts = 4;     // when both phases run out: restarts in random order, node_limit / 4 each
 };
 
 struct SearchResult {
     Outcome outcome = Outcome::Undecided;
     Shelf shelf;             // when found
     long nodes = 0;          // operations applied by the backtracking
+    long unstable = 0;       // shelves it completed that make_stable could not make stand
     std::string reason;      // impossible / undecided: one sentence naming items and constraint
     std::string constraint;  // "items", "avoid zones", "room walls", "stock length", "reach"
     // Impossible: exhausted over every order of the operations, not only one end at a time (the
