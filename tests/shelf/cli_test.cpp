@@ -119,3 +119,42 @@ TEST(ShelfCli, SameSeedSameBytes) {
     }
     fs::remove_all(d);
 }
+
+// report.json carries the search outcome and every span's sag; --material changes the modulus
+// (E 3 GPa for MDF, 9 for pine: 3x the deflection per kg on the same span, MDF being heavier);
+// an unknown material or an impossible wall exits 2 naming what is wrong.
+TEST(ShelfCli, ReportsSagAndMaterialAndStatesImpossibility) {
+    fs::path d = temp_dir("sag");
+    std::ofstream(d / "one.json") << R"({"items": [
+        {"name": "books", "min": [0, 0, 600], "max": [700, 200, 900], "mass_kg": 8}]})";
+    ASSERT_EQ(run("shelf " + (d / "one.json").string() + " -o " + (d / "pine").string()), 0);
+    ASSERT_EQ(
+        run("shelf " + (d / "one.json").string() + " --material mdf -o " + (d / "mdf").string()),
+        0);
+    fab::Json pine = fab::read_json_file((d / "pine" / "report.json").string());
+    fab::Json mdf = fab::read_json_file((d / "mdf" / "report.json").string());
+    EXPECT_EQ(pine["search"]["outcome"], "greedy");
+    EXPECT_EQ(mdf["material"]["name"], "mdf");
+    ASSERT_FALSE(pine["sag"]["spans"].empty());
+    const fab::Json& sp = pine["sag"]["spans"][0];
+    EXPECT_GT(sp["deflection_mm"].get<double>(), 0);
+    EXPECT_NEAR(sp["allowed_mm"].get<double>(), sp["span_mm"].get<double>() / 360, 1e-3);
+    const fab::Json& sm = mdf["sag"]["spans"][0];
+    ASSERT_EQ(sm["span_mm"], sp["span_mm"]);  // no prop: 1.1 mm < 1.9 mm allowed
+    double expected = 9000.0 / 3000.0 * sm["load_kg"].get<double>() / sp["load_kg"].get<double>();
+    EXPECT_NEAR(sm["deflection_mm"].get<double>() / sp["deflection_mm"].get<double>(), expected,
+                0.01 * expected);
+    EXPECT_EQ(
+        run("shelf " + (d / "one.json").string() + " --material balsa -o " + (d / "x").string()),
+        2);
+    std::ofstream(d / "stack.json") << R"({"items": [
+        {"name": "low", "min": [0, 0, 300], "max": [400, 200, 600]},
+        {"name": "high", "min": [0, 0, 605], "max": [400, 200, 900]}]})";
+    auto r = fab::test::run_fabsynth(
+        "shelf " + (d / "stack.json").string() + " -o " + (d / "s").string(), d / "err.txt");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("no shelf exists"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("'high'"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / "s"));
+    fs::remove_all(d);
+}
