@@ -1,11 +1,16 @@
 // The complete search around Algorithm 10 (thesis 3.3.1): when the greedy choice of the cheapest
 // snapping paints itself into a corner, backtrack over the operations. The search space is the
-// snapping model of 3.3.2: every end of every horizontal plank held by a vertical plank (onto a
-// plank below or the floor), a merge or a butt joint, at the positions the snapping considers, with
-// planks grown at most SnapParams::max_extension and ends overhanging at most max_overhang, all
-// within the stock length, clear of items, avoid zones, other planks and the room's walls.
-// An exhausted search proves that no shelf of that model exists; the constraint that makes it
-// impossible is found by relaxing one class of constraints at a time.
+// snapping model of 3.3.2 plus bridges (snap_bridge): every end of every horizontal plank held by
+// a vertical plank (onto a plank below, a bridge or the floor), a merge or a butt joint, at the
+// positions the snapping considers, with planks grown at most SnapParams::max_extension and ends
+// overhanging at most max_overhang, all within the stock length, clear of items, avoid zones,
+// other planks and the room's walls.
+// Phase 1 branches on the end with the fewest operations left; phase 2 on every (end, operation)
+// pair (an end can become holdable only after another end's operation); both give a state up as
+// soon as one end has no operation left, and never revisit a state that failed. An exhausted
+// search is a proof within that model (every_order: phase 2 exhausted too); the constraint class
+// that makes it impossible is found by lifting one class at a time. When both phases run out of
+// budget, a few restarts in seeded random order; then Undecided.
 #pragma once
 #include <string>
 #include <vector>

@@ -60,9 +60,9 @@ SnapOp snap_to_plank(const Shelf& s, Edge e, int target, const SnapParams& p = {
 SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& p = {});
 
 // Beyond the thesis, for the complete search only (the greedy never bridges): when the column
-// under the end runs into an item (or a zone, or a plank it cannot stand on), a new horizontal plank
-// with nothing on it is laid just above that obstacle, past it by a plank thickness at each end,
-// and the vertical stands on it; the new plank's two ends are then held like any other.
+// under the end runs into an item (or a zone, or a plank it cannot stand on), a new horizontal
+// plank with nothing on it is laid just above that obstacle, past it by a plank thickness at each
+// end, and the vertical stands on it; the new plank's two ends are then held like any other.
 SnapOp snap_bridge(const Shelf& s, Edge e, const SnapParams& p = {});
 
 // Applies the operation: resizes planks, adds the vertical plank and joints (a merge removes the

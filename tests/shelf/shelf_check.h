@@ -96,8 +96,7 @@ inline std::string check(const fab::shelf::Shelf& s) {
             if (cuts(b[i], z.box)) return "plank " + std::to_string(i) + " through " + z.name;
         for (size_t j = i + 1; j < n; ++j)
             if (cuts(b[i], b[j])) return "planks " + std::to_string(i) + ", " + std::to_string(j);
-        if (s.planks[i].length > s.stock.length + 1e-6)
-            return "plank longer than stock";
+        if (s.planks[i].length > s.stock.length + 1e-6) return "plank longer than stock";
     }
     std::vector<int> g(n);
     std::iota(g.begin(), g.end(), 0);
