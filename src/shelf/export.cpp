@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/mesh_io.h"
+#include "shelf/assembly.h"
 #include "shelf/feasibility.h"
 #include "shelf/sag.h"
 #include "shelf/shelf_json.h"
@@ -73,6 +74,7 @@ Json shelf_figures(const Shelf& s, const CutList& cuts) {
     f["waste_percent"] = std::round(cuts.waste_percent() * 10) / 10;
     f["material"] = material_json(s.material);
     f["sag"] = sag_json(check_sag(s, s.material));
+    f["assembly"] = assembly_json(s);
     return f;
 }
 

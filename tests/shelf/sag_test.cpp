@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "shelf/assembly.h"
 #include "shelf/feasibility.h"
 #include "shelf/search.h"
 #include "shelf/shelf_check.h"
@@ -149,4 +150,32 @@ TEST(Sag, NoColumnNoPillarAndTheSpanIsReported) {
     SagReport sag = check_sag(r.shelf, r.shelf.material);
     EXPECT_EQ(r.sag_failing > 0, !sag.ok);
     EXPECT_EQ(shelf_check::check(r.shelf), "");
+}
+
+// Hardware: 2 screws and 2 dowels per rest or stand joint, 2 screws per butt, 2 felt pads per
+// pillar foot; assembly: every plank after what it stands or rests on, each plank once.
+TEST(Assembly, HardwarePerJointAndPlanksAfterTheirSupports) {
+    Shelf s = synthesize(parse_spec(fab::Json::parse(R"({"items": [
+        {"name": "low", "min": [0, 0, 400], "max": [800, 200, 700]},
+        {"name": "high", "min": [0, 0, 900], "max": [600, 200, 1000]}]})"),
+                                    "inline"));
+    int rest = 0, stand_plank = 0, stand_floor = 0, butt = 0;
+    for (const Joint& j : s.joints) {
+        rest += j.kind == JointKind::Rest;
+        butt += j.kind == JointKind::Butt;
+        if (j.kind == JointKind::Stand) (j.lower < 0 ? stand_floor : stand_plank)++;
+    }
+    Hardware h = shelf_hardware(s);
+    EXPECT_EQ(h.screws_4x50, 2 * (rest + stand_plank + butt));
+    EXPECT_EQ(h.dowels_8x40, 2 * (rest + stand_plank));
+    EXPECT_EQ(h.felt_pads, 2 * stand_floor);
+    std::vector<AssemblyStep> order = assembly_order(s);
+    ASSERT_EQ(order.size(), s.planks.size());
+    std::vector<int> at(s.planks.size(), -1);
+    for (size_t k = 0; k < order.size(); ++k) at[order[k].plank] = int(k);
+    for (int a : at) EXPECT_GE(a, 0);
+    for (const Joint& j : s.joints)
+        if ((j.kind == JointKind::Stand || j.kind == JointKind::Rest) && j.lower >= 0) {
+            EXPECT_LT(at[j.lower], at[j.upper]);
+        }
 }
