@@ -1,0 +1,70 @@
+// The complete search around Algorithm 10 (thesis 3.3.1): when the greedy choice of the cheapest
+// snapping paints itself into a corner, backtrack over the operations. The search space is the
+// snapping model of 3.3.2 plus bridges (snap_bridge): every end of every horizontal plank held by
+// a vertical plank (onto a plank below, a bridge or the floor), a merge or a butt joint, at the
+// positions the snapping considers, with planks grown at most SnapParams::max_extension and ends
+// overhanging at most max_overhang, all within the stock length, clear of items, avoid zones,
+// other planks and the room's walls.
+// Phase 1 branches on the end with the fewest operations left; phase 2 on every (end, operation)
+// pair (an end can become holdable only after another end's operation); both give a state up as
+// soon as one end has no operation left, and never revisit a state that failed. An exhausted
+// search is a proof within that model (every_order: phase 2 exhausted too); the constraint class
+// that makes it impossible is found by lifting one class at a time. When both phases run out of
+// budget, a few restarts in seeded random order; then Undecided.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "shelf/spec.h"
+#include "shelf/synthesis.h"
+
+namespace fab::shelf {
+
+enum class Outcome {
+    Greedy,       // Algorithm 10 alone
+    Backtracked,  // found by the backtracking
+    Impossible,   // the search was exhausted (see every_order): no shelf of the model exists
+    Undecided,    // the node budget ran out first
+};
+const char* outcome_name(Outcome o);
+
+struct SearchParams {
+    SynthesisParams synthesis;
+    long node_limit = 2000;  // snapping operations each phase of the backtracking may apply
+    // Branch on every (end, operation) pair at each step instead of the operations of the most
+    // constrained end only: slower, used to check claimed impossibilities.
+    bool all_branches = false;
+    // Fail a state as soon as one end has no operation left. Sound only if no later operation
+    // could make that end holdable (a plank grown or bridged under it), which is not guaranteed:
+    // the exact check of bench/shelf_sweep_bench.cpp turns it off.
+    bool prune_dead_ends = true;
+    bool explain = true;  // on impossibility, find the constraint class responsible
+    bool props = true;    // verticals under spans that sag past the material's limit (sag.h)
+    int restarts = 4;     // when both phases run out: restarts in random order, node_limit / 4 each
+};
+
+struct SearchResult {
+    Outcome outcome = Outcome::Undecided;
+    Shelf shelf;             // when found
+    long nodes = 0;          // operations applied by the backtracking
+    long unstable = 0;       // shelves it completed that make_stable could not make stand
+    std::string reason;      // impossible / undecided: one sentence naming items and constraint
+    std::string constraint;  // "items", "avoid zones", "room walls", "stock length", "reach"
+    // Impossible: exhausted over every order of the operations, not only one end at a time (the
+    // most constrained end first, which can miss an end made holdable by a later operation).
+    bool every_order = false;
+    std::vector<std::string> stuck_items;  // the items whose plank could not be held
+    int sag_pillars = 0;                   // verticals added under sagging spans
+    int sag_failing = 0;                   // spans still past the limit (no clear column)
+    bool found() const { return outcome == Outcome::Greedy || outcome == Outcome::Backtracked; }
+};
+
+// Greedy first, then backtracking; the shelf found is stable (make_stable) with every end held,
+// and then propped where a span sags past the limit (add_sag_pillars).
+SearchResult synthesize_complete(const Spec& spec, const SearchParams& p = {});
+
+// The same spec without one class of constraints ("avoid zones", "room walls", "stock length",
+// "reach"): what the explanation relaxes.
+Spec relaxed(const Spec& spec, const std::string& constraint, SynthesisParams& synthesis);
+
+}  // namespace fab::shelf
