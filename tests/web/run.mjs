@@ -9,7 +9,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
-import { tabTests } from './tabs.mjs';
+import { layoutChecks, tabTests } from './tabs.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../..');
@@ -88,6 +88,7 @@ async function main() {
       }
       await page.screenshot({ path: path.join(outDir, `${name}.png`), fullPage: true });
     }
+    await layoutChecks(env, session.known.filter((n) => available.has(n)));
     check('no JavaScript errors', errors.length === 0, errors.slice(0, 3).join(' | '));
     check('no requests outside the local server', foreign.length === 0, foreign.slice(0, 3).join(' '));
   } finally {

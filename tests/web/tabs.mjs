@@ -74,11 +74,14 @@ export const tabTests = {
     const cov = await coverage(env, `${panel} canvas.layers`);
     check('slice: layer canvas drawn', cov > 0.01, `coverage ${cov.toFixed(3)}`);
     check('slice: layers figure shown', Number(await figure(env, panel, 'layers')) === Number(ds.layers), await figure(env, panel, 'layers'));
-    const out = path.join(env.tmp, 'out.gcode');
-    cli(env, ['slice', 'examples/slice/dual_checker_a.stl:1', 'examples/slice/dual_checker_b.stl:2', '-o', out,
-      '--set', 'layer_height=0.2', '--set', 'fill_density=20%', '--set', 'perimeters=2', '--quiet']);
+    const out = path.join(env.tmp, 'out.gcode'), report = path.join(env.tmp, 'report.json');
+    cli(env, ['slice', 'examples/slice/dual_checker_a.stl:1', 'examples/slice/dual_checker_b.stl:2', '-o', out, '--report', report,
+      '--set', 'layer_height=0.2', '--set', 'fill_density=20%', '--set', 'perimeters=2',
+      '--set', 'filament_diameter=1.75', '--set', 'filament_density=1.24', '--quiet']);
     const a = normaliseGcode(await download(env, panel, 'out.gcode')), b = normaliseGcode(fs.readFileSync(out));
     check('slice: download out.gcode equals the CLI output (but for the date line)', a === b, `${a.length} vs ${b.length} chars`);
+    await sliceReadable(env, panel, JSON.parse(fs.readFileSync(report)));
+    await slicePreview(env, panel);
     await page.check(`${panel} [name=clean_color]`);  // ~1 s on the example
     const cc = await runAndWait(env, panel, '.run', 'canvas.layers', 120000);
     check('slice: Clean Color job done', cc === 'done', await page.textContent(`${panel} .job-status`));
@@ -320,4 +323,99 @@ async function topoptHonestState(env, panel, good) {
     .then(() => page.getAttribute(`${panel} canvas.domain`, 'data-state'));
   await page.unroute('**/api/jobs/**', hold);
   check('topopt: the held job still ends done', done === 'done', done);
+}
+
+// Time as h:mm and filament per extruder in m and g (1.75 mm, 1.24 g/cm³), from the CLI's report.
+async function sliceReadable(env, panel, fig) {
+  const { page, check } = env;
+  const time = (await page.textContent(`${panel} .slice-summary .print-time`)).trim();
+  const m = Math.round(fig.print_time_s / 60);
+  const want = `${Math.floor(m / 60)}:${String(m % 60).padStart(2, '0')}`;
+  check('slice: print time shown as h:mm', time === want, `${time} for ${fig.print_time_s} s`);
+  check('slice: raw print_time_s not shown', !/print_time_s/.test(await page.textContent(panel)));
+  const rows = await page.$$eval(`${panel} .slice-summary tr[data-extruder]`, (trs) => trs.map((tr) => ({
+    t: Number(tr.dataset.extruder), m: parseFloat(tr.querySelector('.metres').textContent), g: parseFloat(tr.querySelector('.grams').textContent) })));
+  const used = fig.filament_mm.map((mm, t) => [t + 1, mm]).filter(([, mm]) => mm > 0);
+  const ok = used.length === 2 && rows.length === used.length && used.every(([t, mm], k) => rows[k].t === t &&
+    Math.abs(rows[k].m - mm / 1000) < 0.006 && Math.abs(rows[k].g - (mm * Math.PI * 0.875 ** 2 * 1.24) / 1000) < 0.06);
+  check('slice: filament per extruder in m and g', ok, JSON.stringify(rows) + ' vs mm ' + JSON.stringify(fig.filament_mm));
+}
+
+// Pixels of a canvas within a small distance of each colour (hex), counted in the page.
+async function colourCounts(env, selector, colours) {
+  return env.page.evaluate(([sel, cols]) => {
+    const src = document.querySelector(sel);
+    const c = document.createElement('canvas');
+    c.width = src.width; c.height = src.height;
+    const g = c.getContext('2d');
+    g.drawImage(src, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const rgb = cols.map((h) => [1, 3, 5].map((i) => parseInt(h.slice(i, i + 2), 16)));
+    const n = rgb.map(() => 0);
+    for (let i = 0; i < d.length; i += 4)
+      rgb.forEach((c, k) => { if (Math.abs(d[i] - c[0]) + Math.abs(d[i + 1] - c[1]) + Math.abs(d[i + 2] - c[2]) < 30) ++n[k]; });
+    return n;
+  }, [selector, colours]);
+}
+
+// The 3D G-code preview: both extruders in their own colours, a layer range, colour by role.
+async function slicePreview(env, panel) {
+  const { page, check } = env;
+  const { TOOL_COLORS } = await page.evaluate(() => import('/tabs/slice.js').then((m) => ({ TOOL_COLORS: m.TOOL_COLORS })));
+  const two = TOOL_COLORS.slice(0, 2);
+  const segs = Number(await page.getAttribute(`${panel} canvas.preview`, 'data-segments'));
+  check('slice: 3D preview built from the G-code', segs > 1000, `${segs} segments`);
+  const [a, b] = await colourCounts(env, `${panel} canvas.preview`, two);
+  check('slice: 3D preview shows both extruders\' colours', a > 300 && b > 300, `extruder 1: ${a} px, extruder 2: ${b} px of ${two}`);
+  const [a2, b2] = await colourCounts(env, `${panel} canvas.layers`, two);
+  check('slice: 2D layer shows the second extruder in its own colour', a2 > 300 && b2 > 300, `${a2} px, ${b2} px`);
+  const all = await coverage(env, `${panel} canvas.preview`);
+  await page.fill(`${panel} [name=layer]`, '0');
+  await page.dispatchEvent(`${panel} [name=layer]`, 'input');
+  const one = await coverage(env, `${panel} canvas.preview`);
+  const range = await page.getAttribute(`${panel} canvas.preview`, 'data-range');
+  check('slice: layer range 1..1 draws less than all layers', range === '0-0' && one > 0.001 && one < all * 0.8, `${range}: coverage ${one.toFixed(3)} vs ${all.toFixed(3)}`);
+  const last = await page.getAttribute(`${panel} [name=layer]`, 'max');
+  await page.fill(`${panel} [name=layer]`, last);
+  await page.dispatchEvent(`${panel} [name=layer]`, 'input');
+  await page.selectOption(`${panel} [name=color_by]`, 'role');
+  const [ext] = await colourCounts(env, `${panel} canvas.preview`, ['#e8731c']);
+  const [a3, b3] = await colourCounts(env, `${panel} canvas.preview`, two);
+  check('slice: colour by feature type shows the external perimeter colour', ext > 300 && a3 + b3 < (a + b) / 4, `${ext} px; extruder colours ${a3 + b3} px`);
+  await page.selectOption(`${panel} [name=color_by]`, 'extruder');
+}
+
+// Every tab at a phone's width and a wide screen: each visible control inside the window and
+// the topmost element at its centre (usable), no sideways scrolling, results wide enough.
+export async function layoutChecks(env, tabs) {
+  const { page, check, outDir } = env;
+  for (const [width, minView] of [[390, 300], [1440, 700]]) {
+    await page.setViewportSize({ width, height: width < 500 ? 844 : 900 });
+    for (const name of tabs) {
+      await page.click(`nav button[data-tab="${name}"]`);
+      const panel = `section.panel[data-tab="${name}"]`;
+      const r = await page.evaluate(async (sel) => {
+        const W = document.documentElement.clientWidth, bad = [];
+        const controls = [...document.querySelectorAll(`nav button, ${sel} .controls :is(input, select, button, textarea), ${sel} .jobview button`)]
+          .filter((e) => e.offsetParent !== null);
+        for (const e of controls) {
+          e.scrollIntoView({ block: 'center', inline: 'nearest' });
+          const b = e.getBoundingClientRect();
+          const top = document.elementFromPoint(b.left + b.width / 2, b.top + b.height / 2);
+          const what = e.name || e.className || e.textContent.trim().slice(0, 20) || e.tagName;
+          if (b.left < -0.5 || b.right > W + 0.5 || b.width < 8) bad.push(`${what} at ${Math.round(b.left)}..${Math.round(b.right)}`);
+          else if (!(top === e || e.contains(top) || top?.control === e || top?.contains?.(e) && top.tagName === 'LABEL')) bad.push(`${what} covered by ${top?.tagName}`);
+        }
+        window.scrollTo(0, 0);
+        const view = document.querySelector(`${sel} .view`);
+        return { W, n: controls.length, bad, scroll: document.documentElement.scrollWidth, view: view ? view.getBoundingClientRect().width : 0 };
+      }, panel);
+      check(`layout ${width}px: ${name}: every control inside the window and usable`, r.n > 3 && r.bad.length === 0,
+        `${r.n} controls${r.bad.length ? '; ' + r.bad.slice(0, 4).join(', ') : ''}`);
+      check(`layout ${width}px: ${name}: no sideways scrolling, results ${Math.round(r.view)} px wide`, r.scroll <= r.W + 1 && r.view >= minView,
+        `page ${r.scroll} px in ${r.W} px`);
+      await page.screenshot({ path: path.join(outDir, `layout-${width}-${name}.png`), fullPage: true });
+    }
+  }
+  await page.setViewportSize({ width: 1280, height: 860 });
 }

@@ -1,16 +1,21 @@
 // Slice tab: meshes (example pair or dropped files) with an extruder each, the main settings,
-// then the layers drawn from the G-code: colour by feature type (rampart and refill included),
-// dashes by extruder, travels thin; figures include the ooze travel/print.
+// then the G-code in 3D (layers stacked, a layer range) and one layer in 2D, coloured by extruder
+// or by feature type (rampart and refill included), travels thin. Above them: print time as h:mm
+// and filament per extruder in metres and grams (diameter and density from the settings).
 import { escapeHtml, fetchText, runJob } from '../api.js';
 import { JobView } from '../jobview.js';
 import { parseGcode } from '../gcode.js';
+import { loadThree, View3D } from '../view3d.js';
+import { GcodeView3D } from '../gcodeview3d.js';
 
-const COLORS = {
+const ROLE_COLORS = {
   'External perimeter': '#e8731c', Perimeter: '#f5b041', 'Internal infill': '#b03a2e', 'Solid infill': '#8e44ad',
   'Top solid infill': '#e74c3c', 'Bridge infill': '#5dade2', 'Skirt/Brim': '#16a085', 'Support material': '#27ae60',
-  Rampart: '#2e86c1', Refill: '#17202a', Travel: 'rgba(60,60,60,0.25)', Unknown: '#999',
+  Rampart: '#2e86c1', Refill: '#17202a', Unknown: '#999',
 };
-const TOOL_DASH = [[], [6, 3], [2, 2], [8, 2, 2, 2]];
+export const TOOL_COLORS = ['#1f5fbf', '#e03a1e', '#2ca02c', '#9b59b6', '#d4a000', '#17becf', '#8c564b', '#e377c2'];
+const TRAVEL = 'rgba(60,60,60,0.25)';
+const SKIP_FIGURES = ['print_time_s', 'filament_mm'];
 
 export async function init(panel, pipeline) {
   panel.innerHTML = `
@@ -21,18 +26,33 @@ export async function init(panel, pipeline) {
       <label>layer height (mm) <input type="number" name="layer_height" value="0.2" step="0.05" min="0.05" max="0.6"></label>
       <label>infill density <input name="fill_density" value="20%" size="5"></label>
       <label>perimeters <input type="number" name="perimeters" value="2" min="0" max="10"></label>
+      <label>filament diameter (mm) <input type="number" name="filament_diameter" value="1.75" step="0.05" min="0.5" max="5"></label>
+      <label>filament density (g/cm³) <input type="number" name="filament_density" value="1.24" step="0.01" min="0.1" max="20"></label>
       <label>Clean Color (rampart + refill) <input type="checkbox" name="clean_color"></label>
       <button class="primary run">Slice</button>
-      <label>layer <input type="range" name="layer" min="0" max="0" value="0"><output>–</output></label>
+      <label>colour by <select name="color_by"><option value="extruder">extruder</option><option value="role">feature type</option></select></label>
+      <label>from layer <input type="range" name="layer_from" min="0" max="0" value="0"><output>–</output></label>
+      <label>to layer <input type="range" name="layer" min="0" max="0" value="0"><output>–</output></label>
       <div class="legend hint"></div>
     </div>
-    <div class="view"><canvas class="layers" width="900" height="640"></canvas></div>`;
+    <div class="view">
+      <div class="slice-summary"></div>
+      <canvas class="preview" width="900" height="560"></canvas>
+      <p class="hint">3D preview: drag to turn, wheel to zoom. Below: the top layer of the range.</p>
+      <canvas class="layers" width="900" height="640"></canvas>
+    </div>`;
   const q = (s) => panel.querySelector(s);
   const canvas = q('canvas.layers');
+  const preview = q('canvas.preview');
   const view = new JobView(q('.view'));
+  const THREE = await loadThree();
+  const view3d = THREE ? new View3D(THREE, preview) : null;
+  if (!view3d) preview.replaceWith(Object.assign(document.createElement('p'), { className: 'notice', textContent: 'three.js is missing (run scripts/web-deps.sh): no 3D preview' }));
+  let gcode3d = null;
   let meshes = [];  // {name, file?: File, example?: true, extruder}
   let layers = [];
-  q('.legend').innerHTML = Object.entries(COLORS).map(([k, c]) => `<span style="color:${c}">■</span> ${escapeHtml(k)}`).join(' &nbsp;');
+  const colorBy = q('[name=color_by]');
+  const colorOf = (s) => (colorBy.value === 'role' ? ROLE_COLORS[s.type] || ROLE_COLORS.Unknown : TOOL_COLORS[s.tool % TOOL_COLORS.length]);
 
   const showMeshes = () => {
     q('.meshes').innerHTML = meshes.map((m, k) =>
@@ -52,8 +72,27 @@ export async function init(panel, pipeline) {
     showMeshes();
   };
 
-  const slider = q('[name=layer]');
-  slider.oninput = () => draw(Number(slider.value));
+  const from = q('[name=layer_from]'), to = q('[name=layer]');
+  const layerText = (k) => (layers[k] ? `${k + 1}/${layers.length}  z ${layers[k].z.toFixed(2)} mm` : '–');
+  const showRange = (moved) => {
+    if (Number(from.value) > Number(to.value)) (moved === from ? to : from).value = moved.value;
+    from.nextElementSibling.textContent = layerText(Number(from.value));
+    to.nextElementSibling.textContent = layerText(Number(to.value));
+    preview.dataset.range = `${from.value}-${to.value}`;
+    gcode3d?.range(Number(from.value), Number(to.value));
+    draw(Number(to.value));
+  };
+  from.oninput = () => showRange(from);
+  to.oninput = () => showRange(to);
+  colorBy.onchange = () => { showLegend(); gcode3d?.colour(colorOf); preview.dataset.colorBy = colorBy.value; draw(Number(to.value)); };
+
+  function showLegend() {
+    const used = new Set(layers.flatMap((l) => l.segments.map((s) => (colorBy.value === 'role' ? s.type : s.tool))));
+    const entries = colorBy.value === 'role'
+      ? Object.entries(ROLE_COLORS).filter(([k]) => !layers.length || used.has(k))
+      : (layers.length ? [...used].filter((t) => typeof t === 'number').sort() : [0, 1]).map((t) => [`extruder ${t + 1}`, TOOL_COLORS[t % TOOL_COLORS.length]]);
+    q('.legend').innerHTML = entries.map(([k, c]) => `<span style="color:${c}">■</span> ${escapeHtml(k)}`).join(' &nbsp;');
+  }
 
   function draw(k) {
     const g = canvas.getContext('2d');
@@ -61,7 +100,6 @@ export async function init(panel, pipeline) {
     g.fillRect(0, 0, canvas.width, canvas.height);
     const l = layers[k];
     if (!l) return;
-    slider.nextElementSibling.textContent = `${k + 1}/${layers.length}  z ${l.z.toFixed(2)} mm`;
     let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
     for (const L of layers) for (const s of L.segments) if (s.type !== 'Travel') {
       x0 = Math.min(x0, s.x0, s.x1); x1 = Math.max(x1, s.x0, s.x1); y0 = Math.min(y0, s.y0, s.y1); y1 = Math.max(y1, s.y0, s.y1);
@@ -69,12 +107,40 @@ export async function init(panel, pipeline) {
     const pad = 20, sc = Math.min((canvas.width - 2 * pad) / (x1 - x0 || 1), (canvas.height - 2 * pad) / (y1 - y0 || 1));
     const X = (x) => pad + (x - x0) * sc, Y = (y) => canvas.height - pad - (y - y0) * sc;
     for (const s of l.segments) {
-      g.strokeStyle = COLORS[s.type] || COLORS.Unknown;
+      g.strokeStyle = s.type === 'Travel' ? TRAVEL : colorOf(s);
       g.lineWidth = s.type === 'Travel' ? 0.7 : Math.max(1, 0.4 * sc);
-      g.setLineDash(s.type === 'Travel' ? [] : TOOL_DASH[s.tool % TOOL_DASH.length]);
       g.beginPath(); g.moveTo(X(s.x0), Y(s.y0)); g.lineTo(X(s.x1), Y(s.y1)); g.stroke();
     }
-    g.setLineDash([]);
+  }
+
+  function showResult(job) {
+    const f = job.figures || {};
+    const d = Number(q('[name=filament_diameter]').value), rho = Number(q('[name=filament_density]').value);
+    const rows = (f.filament_mm || []).map((mm, t) => [t, mm]).filter(([, mm]) => mm > 0).map(([t, mm]) => {
+      const grams = (mm * Math.PI * (d / 2) ** 2 * rho) / 1000;  // mm³ → cm³
+      return `<tr data-extruder="${t + 1}"><td><span style="color:${TOOL_COLORS[t % TOOL_COLORS.length]}">■</span> extruder ${t + 1}</td>
+        <td class="metres">${(mm / 1000).toFixed(2)} m</td><td class="grams">${grams.toFixed(1)} g</td></tr>`;
+    });
+    q('.slice-summary').innerHTML = `<p>Print time <strong class="print-time">${hoursMinutes(f.print_time_s || 0)}</strong> (h:mm)
+      · ${layers.length} layers</p><table class="figures filament"><tr><th></th><th>filament</th><th>${rho} g/cm³, ⌀ ${d} mm</th></tr>${rows.join('')}</table>`;
+  }
+
+  async function showGcode(text) {
+    layers = parseGcode(text);
+    for (const r of [from, to]) r.max = Math.max(0, layers.length - 1);
+    from.value = 0;
+    to.value = Math.max(0, layers.length - 1);
+    if (view3d) {
+      gcode3d = new GcodeView3D(view3d, layers);
+      gcode3d.colour(colorOf);
+      preview.dataset.segments = gcode3d.segments.length;
+      preview.dataset.colorBy = colorBy.value;
+    }
+    showRange(to);
+    showLegend();
+    canvas.dataset.layers = layers.length;
+    canvas.dataset.types = [...new Set(layers.flatMap((l) => l.segments.map((s) => s.type)))].join(',');
+    canvas.dataset.tools = [...new Set(layers.flatMap((l) => l.segments.map((s) => s.tool)))].join(',');
   }
 
   q('.run').onclick = async () => {
@@ -83,20 +149,17 @@ export async function init(panel, pipeline) {
       layer_height: Number(q('[name=layer_height]').value),
       fill_density: q('[name=fill_density]').value,
       perimeters: Number(q('[name=perimeters]').value),
+      filament_diameter: Number(q('[name=filament_diameter]').value),
+      filament_density: Number(q('[name=filament_density]').value),
     };
     const params = { settings, clean_color: q('[name=clean_color]').checked, extruders: meshes.map((m) => m.extruder) };
     await view.run(q('.run'), canvas, async () => {
       const files = meshes.filter((m) => m.file).map((m) => m.file);
       const job = await runJob('slice', params, { files, example: !files.length, view });
-      view.finish(job);
+      view.finish(job, { skipFigures: SKIP_FIGURES });
       if (job.status === 'done') {
-        layers = parseGcode(await fetchText(job, 'out.gcode'));
-        slider.max = Math.max(0, layers.length - 1);
-        slider.value = Math.min(layers.length - 1, Math.floor(layers.length / 2));
-        draw(Number(slider.value));
-        canvas.dataset.layers = layers.length;
-        canvas.dataset.types = [...new Set(layers.flatMap((l) => l.segments.map((s) => s.type)))].join(',');
-        canvas.dataset.tools = [...new Set(layers.flatMap((l) => l.segments.map((s) => s.tool)))].join(',');
+        await showGcode(await fetchText(job, 'out.gcode'));
+        showResult(job);
       }
       return job;
     }, { clear });
@@ -104,11 +167,21 @@ export async function init(panel, pipeline) {
   // Nothing of the last result stays once a new run starts.
   function clear() {
     layers = [];
-    slider.max = 0;
-    slider.value = 0;
-    slider.nextElementSibling.textContent = '–';
+    for (const r of [from, to]) { r.max = 0; r.value = 0; r.nextElementSibling.textContent = '–'; }
+    q('.slice-summary').innerHTML = '';
+    view3d?.clear();
+    view3d?.render();
+    gcode3d = null;
     draw(0);
     for (const k of ['layers', 'types', 'tools']) delete canvas.dataset[k];
+    for (const k of ['segments', 'range']) delete preview.dataset[k];
   }
+  showLegend();
   q('.load-example').onclick();
+}
+
+// 16939 s → "4:42" (rounded to the minute).
+export function hoursMinutes(seconds) {
+  const m = Math.round(seconds / 60);
+  return `${Math.floor(m / 60)}:${String(m % 60).padStart(2, '0')}`;
 }
