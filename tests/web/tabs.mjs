@@ -179,6 +179,8 @@ export const tabTests = {
     cli(env, ['topopt', file, '-o', out, '--quiet']);
     for (const name of ['outline.svg', 'outline.dxf', 'density.png'])
       sameBytes(env, 'topopt', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
+    await topoptLoadTurned(env, panel);
+    await page.click(`${panel} .load-example`);
     await topoptHonestState(env, panel, JSON.parse(problem));
   },
 
@@ -418,4 +420,45 @@ export async function layoutChecks(env, tabs) {
     }
   }
   await page.setViewportSize({ width: 1280, height: 860 });
+}
+
+// Single supports and loads edited in the list: the left roller deleted, a pin clicked in at
+// (0, 0), then the load turned 90° (down → +x): the problem sent and the densities change.
+async function topoptLoadTurned(env, panel) {
+  const { page, check } = env;
+  await page.click(`${panel} .load-example`);
+  const problem = async () => JSON.parse(await page.inputValue(`${panel} textarea[name=problem]`));
+  const p0 = await problem();
+  await page.click(`${panel} .items .support[data-k="0"] .delete`);
+  const p1 = await problem();
+  check('topopt: one support deleted on its own', p1.supports.length === p0.supports.length - 1 && JSON.stringify(p1.supports[0]) === JSON.stringify(p0.supports[1]),
+    JSON.stringify(p1.supports));
+  await page.selectOption(`${panel} [name=tool]`, 'xy');
+  const at = await page.evaluate((sel) => {  // domain (0, 0): 24 px padding, 60 x 20 mm on 900 x 340 px
+    const c = document.querySelector(sel), r = c.getBoundingClientRect(), s = Math.min(852 / 60, 292 / 20);
+    return { x: r.left + (24 * r.width) / c.width, y: r.top + ((24 + 20 * s) * r.height) / c.height };
+  }, `${panel} canvas.domain`);
+  await page.mouse.click(at.x, at.y);
+  const p2 = await problem();
+  check('topopt: a pin added where clicked', p2.supports.length === 2 && p2.supports[1].fix === 'xy' && p2.supports[1].point.join() === '0,0', JSON.stringify(p2.supports));
+  const run = async () => {
+    const state = await runAndWait(env, panel, '.run', 'canvas.domain');
+    const id = await page.getAttribute(`${panel} .jobview`, 'data-job');
+    const job = await (await fetch(`${env.base}/api/jobs/${id}`)).json();
+    const result = await (await fetch(`${env.base}/api/jobs/${id}/files/result.json`)).json();
+    return { state, job, result };
+  };
+  const a = await run();
+  const angle = `${panel} .items .load[data-k="0"] [name=angle]`;
+  const before = await page.inputValue(angle);
+  await page.fill(angle, String(Number(before) + 90));
+  await page.dispatchEvent(angle, 'change');
+  const b = await run();
+  const fa = a.job.params?.problem?.loads?.[0]?.force, fb = b.job.params?.problem?.loads?.[0]?.force;
+  check('topopt: a load turned 90° changes the problem sent', before === '-90' && JSON.stringify(fa) === '[0,-1]' && JSON.stringify(fb) === '[1,0]',
+    `${before}°: ${JSON.stringify(fa)} → ${JSON.stringify(fb)}`);
+  const da = a.result.densities || [], db = b.result.densities || [];
+  const diff = da.length === db.length && da.length ? da.reduce((s, v, k) => s + Math.abs(v - db[k]), 0) / da.length : 0;
+  check('topopt: the turned load changes the result', a.state === 'done' && b.state === 'done' && diff > 0.05,
+    `${a.state}/${b.state}, mean density change ${diff.toFixed(3)}, compliance ${a.job.figures?.compliance} → ${b.job.figures?.compliance}`);
 }

@@ -19,6 +19,7 @@ export async function init(panel, pipeline) {
           <option value="xy">pin (fix x and y)</option><option value="load">load (down)</option>
         </select>
         <button class="clear">clear</button></div>
+      <div class="items"></div>
       <button class="primary run">Run</button>
       <p class="hint">Supports are green, loads red arrows. Problem JSON as the CLI reads it:</p>
       <textarea name="problem" spellcheck="false"></textarea>
@@ -66,7 +67,43 @@ export async function init(panel, pipeline) {
     for (const k of ['volfrac', 'penal', 'rmin', 'max_iter']) if (k in problem) q(`[name=${k}]`).value = problem[k];
     vol.nextElementSibling.textContent = problem.volfrac ?? vol.value;  // as typed, even off the slider
   };
-  const sync = () => { fromInputs(); q('[name=problem]').value = JSON.stringify(problem, null, 1); draw(); };
+  const sync = () => { fromInputs(); q('[name=problem]').value = JSON.stringify(problem, null, 1); showItems(); draw(); };
+  // One row per support (where, what it fixes) and per load (where, direction in degrees from +x
+  // counter-clockwise, magnitude in N), each with its own delete button.
+  const where = (x) => {
+    if (x.point) return `(${x.point.join(', ')})`;
+    for (const k of ['segment', 'rect']) if (x[k]) return `${k} (${x[k].map((p) => p.join(', ')).join(') – (')})`;
+    if (x.circle) return `circle (${x.circle.center.join(', ')}) r ${x.circle.radius}`;
+    return '?';
+  };
+  const FIX = { x: 'roller x', y: 'roller y', xy: 'pin' };
+  function showItems() {
+    const sp = (problem.supports || []).map((x, k) => `<div class="item support" data-k="${k}"><span>support ${where(x)}</span>
+      <select name="fix">${Object.entries(FIX).map(([v, t]) => `<option value="${v}" ${x.fix === v ? 'selected' : ''}>${t}</option>`).join('')}</select>
+      <button class="delete" title="delete this support">×</button></div>`);
+    const ld = (problem.loads || []).map((l, k) => {
+      const [fx, fy] = l.force || [0, 0];
+      const deg = Math.round((Math.atan2(fy, fx) * 180) / Math.PI * 10) / 10, mag = Math.round(Math.hypot(fx, fy) * 1000) / 1000;
+      return `<div class="item load" data-k="${k}"><span>load ${where(l)}</span>
+        <label>° <input type="number" name="angle" value="${deg}" step="15" title="direction (degrees from +x, −90 = down)"></label>
+        <label>N <input type="number" name="magnitude" value="${mag}" min="0" step="any" title="magnitude"></label>
+        <button class="delete" title="delete this load">×</button></div>`;
+    });
+    q('.items').innerHTML = sp.concat(ld).join('');
+    for (const row of q('.items').children) {
+      // looked up when used: Run and text edits replace `problem`
+      const k = Number(row.dataset.k), list = () => (row.classList.contains('load') ? problem.loads : problem.supports);
+      row.querySelector('.delete').onclick = () => { list().splice(k, 1); densities = null; sync(); };
+      if (row.classList.contains('support')) row.querySelector('[name=fix]').onchange = (ev) => { list()[k].fix = ev.target.value; densities = null; sync(); };
+      else for (const input of row.querySelectorAll('input')) input.onchange = () => {
+        const a = (Number(row.querySelector('[name=angle]').value) * Math.PI) / 180, m = Number(row.querySelector('[name=magnitude]').value);
+        const r = (v) => Math.round(v * 1e6) / 1e6;  // cos 90° is 6e-17, not 0
+        list()[k].force = [r(m * Math.cos(a)), r(m * Math.sin(a))];
+        densities = null;
+        sync();
+      };
+    }
+  }
   for (const k of ['width', 'height', 'penal', 'rmin', 'max_iter']) q(`[name=${k}]`).onchange = () => { densities = null; sync(); };
   // The text is the problem: Run sends exactly what it says (or refuses a broken edit).
   const fromText = () => {
@@ -81,7 +118,7 @@ export async function init(panel, pipeline) {
     }
   };
   q('[name=problem]').onchange = () => {
-    if (fromText()) { toInputs(); densities = null; draw(); }
+    if (fromText()) { toInputs(); densities = null; showItems(); draw(); }
   };
   q('.load-example').onclick = () => { problem = structuredClone(pipeline.example_params.problem); densities = null; toInputs(); sync(); };
   q('.clear').onclick = () => { problem.supports = []; problem.loads = []; densities = null; sync(); };
@@ -138,7 +175,7 @@ export async function init(panel, pipeline) {
     for (const l of problem.loads || []) {
       if (!l.point) continue;
       const x = f.x(l.point[0]), y = f.y(l.point[1]);
-      const n = Math.hypot(...l.force) || 1, dx = 30 * l.force[0] / n, dy = -30 * l.force[1] / n;
+      const n = Math.hypot(...(l.force || [0, 0])) || 1, dx = 30 * (l.force?.[0] || 0) / n, dy = -30 * (l.force?.[1] || 0) / n;
       g.beginPath(); g.moveTo(x - dx, y - dy); g.lineTo(x, y); g.stroke();
       g.beginPath(); g.arc(x, y, 4, 0, 7); g.stroke();
     }
