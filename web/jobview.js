@@ -99,7 +99,8 @@ export class JobView {
     }
   }
 
-  finish(job, { pictures = true, skipFigures = [] } = {}) {
+  // formats: figure name → function(value) → text, for figures better read otherwise (a percentage).
+  finish(job, { pictures = true, skipFigures = [], formats = {} } = {}) {
     this.update(job);
     const s = this.elapsed();
     this.stopClock();
@@ -121,7 +122,7 @@ export class JobView {
     const rows = [];
     for (const [k, v] of Object.entries(job.figures || {})) {
       if (skipFigures.includes(k) || (typeof v === 'object' && v !== null && !Array.isArray(v))) continue;
-      const shown = Array.isArray(v) ? (v.length > 8 ? `[${v.length} values]` : v.map(fmt).join(', ')) : fmt(v);
+      const shown = formats[k] ? formats[k](v) : Array.isArray(v) ? (v.length > 8 ? `[${v.length} values]` : v.map(fmt).join(', ')) : fmt(v);
       rows.push(`<tr><td>${escapeHtml(k)}</td><td>${escapeHtml(shown)}</td></tr>`);
     }
     this.figures.innerHTML = rows.join('');

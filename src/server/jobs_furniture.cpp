@@ -1,6 +1,9 @@
 // fabsynth-jobs: furniture
 // The Furniture tab: a parametric design (object or uploaded .json) and master boards through
-// `fabsynth furniture`: suggestions cut_k.svg/.dxf, model_k.obj, preview_k.png, report.json.
+// `fabsynth furniture` (kerf and thickness passed on): suggestions cut_k.svg/.dxf, model_k.obj,
+// preview_k.png, report.json.
+#include <tuple>
+
 #include "core/error.h"
 #include "server/pipeline.h"
 
@@ -48,6 +51,14 @@ Json run_furniture_job(JobContext& ctx) {
             throw InputError("params",
                              "'resolution' must be a number of mm per pixel in [0.1, 50]");
         args.insert(args.end(), {"--resolution", v.dump()});
+    }
+    for (const auto& [key, lo, hi] : {std::tuple{"kerf", 0.0, 20.0}, {"thickness", 1.0, 200.0}}) {
+        if (!ctx.params.contains(key)) continue;
+        const Json& v = ctx.params[key];
+        if (!v.is_number() || v.get<double>() < lo || v.get<double>() > hi)
+            throw InputError("params", std::string("'") + key + "' must be a number of mm in [" +
+                                           Json(lo).dump() + ", " + Json(hi).dump() + "]");
+        args.insert(args.end(), {std::string("--") + key, v.dump()});
     }
     if (ctx.params.contains("seed"))
         args.insert(args.end(), {"--seed", integer_arg(ctx.params, "seed", 0, 1 << 30)});

@@ -148,8 +148,9 @@ export const tabTests = {
     check('furniture: picking a suggestion shows it', picked !== null, `picked ${picked}`);
     const still = (await page.$$(`${panel} .thumbs .thumb`)).length;
     check('furniture: thumbnails stay after picking', still === n, `${still} thumbnails`);
-    const before = Number(await figure(env, panel, 'usage_before')), after = Number(await figure(env, panel, 'usage_after'));
-    check('furniture: usage figures shown', before > 0 && after >= before, `${before} → ${after}`);
+    const pct = (t) => (/^\d+\.\d %$/.test(t || '') ? parseFloat(t) / 100 : NaN);
+    const before = pct(await figure(env, panel, 'usage_before')), after = pct(await figure(env, panel, 'usage_after'));
+    check('furniture: usage figures shown as percentages', before > 0 && after >= before, `${before} → ${after}`);
     const out = path.join(env.tmp, 'furniture');
     cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2',
       '--explorations', '2', '--iterations', '2', '--resolution', '5', '--quiet']);
@@ -158,6 +159,7 @@ export const tabTests = {
     if (href && fs.existsSync(path.join(out, name)))
       sameBytes(env, 'furniture', name, await fetchBytes(env, href.replace('?download=1', '')), fs.readFileSync(path.join(out, name)));
     else check(`furniture: ${name} offered for download`, false, href || 'no link');
+    await furnitureKerfThickness(env, panel);
   },
 
   async topopt(env, panel) {
@@ -461,4 +463,50 @@ async function topoptLoadTurned(env, panel) {
   const diff = da.length === db.length && da.length ? da.reduce((s, v, k) => s + Math.abs(v - db[k]), 0) / da.length : 0;
   check('topopt: the turned load changes the result', a.state === 'done' && b.state === 'done' && diff > 0.05,
     `${a.state}/${b.state}, mean density change ${diff.toFixed(3)}, compliance ${a.job.figures?.compliance} → ${b.job.figures?.compliance}`);
+}
+
+// Kerf and thickness reach the command (the cut plan equals the CLI's with --kerf 3 --thickness 12);
+// boards needed, usage and waste of the picked suggestion agree with the CLI's report; the cut
+// plan is drawn with lines in screen pixels, the board outline and every part's name.
+async function furnitureKerfThickness(env, panel) {
+  const { page, check } = env;
+  await page.fill(`${panel} [name=kerf]`, '3');
+  await page.fill(`${panel} [name=thickness]`, '12');
+  const state = await runAndWait(env, panel, '.run', '.thumbs', 240000);
+  check('furniture: job with kerf 3 mm, thickness 12 mm done', state === 'done', await page.textContent(`${panel} .job-status`));
+  await page.click(`${panel} .thumbs .thumb[data-k="2"]`);
+  await page.waitForSelector(`${panel} .choice .cutplan svg`);
+  const out = path.join(env.tmp, 'furniture-kerf');
+  cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2',
+    '--explorations', '2', '--iterations', '2', '--resolution', '5', '--kerf', '3', '--thickness', '12', '--quiet']);
+  const href = await page.getAttribute(`${panel} .choice .files a[download="cut_2.svg"]`, 'href');
+  const a = href ? await fetchBytes(env, href.replace('?download=1', '')) : Buffer.alloc(0), b = fs.readFileSync(path.join(out, 'cut_2.svg'));
+  const plain = fs.readFileSync(path.join(env.tmp, 'furniture', 'cut_2.svg'));
+  check('furniture: kerf and thickness reach the command (cut_2.svg equals the CLI\'s, differs from the plain run)', Buffer.compare(a, b) === 0 && Buffer.compare(b, plain) !== 0,
+    `${a.length} vs ${b.length} bytes, plain ${plain.length}`);
+  const report = JSON.parse(fs.readFileSync(path.join(out, 'report.json')));
+  const d = report.designs.find((x) => x.suggestion === 2);
+  const shownFig = await page.evaluate((sel) => ({
+    boards: document.querySelector(`${sel} .choice .boards-needed`)?.textContent,
+    usage: document.querySelector(`${sel} .choice .usage`)?.textContent,
+    waste: document.querySelector(`${sel} .choice .waste`)?.textContent,
+  }), panel);
+  const boards = new Set(d.parts.map((p) => p.board)).size;
+  check('furniture: boards needed, usage and waste of suggestion 2 agree with the CLI',
+    shownFig.boards === String(boards) && shownFig.usage === `${(100 * d.usage).toFixed(1)} %` && shownFig.waste === `${(100 * (1 - d.usage)).toFixed(1)} %`,
+    `${JSON.stringify(shownFig)} vs ${boards} boards, usage ${d.usage}`);
+  const plan = await page.evaluate((sel) => {
+    const svg = document.querySelector(`${sel} .choice .cutplan svg`);
+    const path = svg.querySelector('path[id]'), rect = svg.querySelector('rect');
+    const scale = svg.getBoundingClientRect().width / svg.viewBox.baseVal.width;  // px per mm
+    const px = (e) => parseFloat(getComputedStyle(e).strokeWidth) * (getComputedStyle(e).vectorEffect === 'non-scaling-stroke' ? 1 : scale);
+    return { width: svg.getBoundingClientRect().width, path: px(path), rect: rect ? px(rect) : 0,
+      names: [...svg.querySelectorAll('text')].filter((t) => t.getBoundingClientRect().height >= 7).map((t) => t.textContent) };
+  }, panel);
+  const names = d.parts.map((p) => p.name);
+  check('furniture: cut plan readable (cut lines >= 1 screen px, board outline, every part named)',
+    plan.width > 300 && plan.path >= 1 && plan.rect >= 1 && names.every((n) => plan.names.includes(n)),
+    `${Math.round(plan.width)} px wide, lines ${plan.path} px, outline ${plan.rect} px, names ${plan.names.join(',')}`);
+  await page.fill(`${panel} [name=kerf]`, '0');
+  await page.fill(`${panel} [name=thickness]`, '');
 }
