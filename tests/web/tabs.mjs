@@ -160,6 +160,7 @@ export const tabTests = {
       sameBytes(env, 'furniture', name, await fetchBytes(env, href.replace('?download=1', '')), fs.readFileSync(path.join(out, name)));
     else check(`furniture: ${name} offered for download`, false, href || 'no link');
     await furnitureKerfThickness(env, panel);
+    await furnitureRestart(env, panel);
   },
 
   async topopt(env, panel) {
@@ -407,7 +408,8 @@ export async function layoutChecks(env, tabs) {
           const b = e.getBoundingClientRect();
           const top = document.elementFromPoint(b.left + b.width / 2, b.top + b.height / 2);
           const what = e.name || e.className || e.textContent.trim().slice(0, 20) || e.tagName;
-          if (b.left < -0.5 || b.right > W + 0.5 || b.width < 8) bad.push(`${what} at ${Math.round(b.left)}..${Math.round(b.right)}`);
+          const x0 = b.left + window.scrollX, x1 = b.right + window.scrollX;  // in the page, not the scrolled window
+          if (x0 < -0.5 || x1 > W + 0.5 || b.width < 8) bad.push(`${what} at ${Math.round(x0)}..${Math.round(x1)}`);
           else if (!(top === e || e.contains(top) || top?.control === e || top?.contains?.(e) && top.tagName === 'LABEL')) bad.push(`${what} covered by ${top?.tagName}`);
         }
         window.scrollTo(0, 0);
@@ -509,4 +511,37 @@ async function furnitureKerfThickness(env, panel) {
     `${Math.round(plan.width)} px wide, lines ${plan.path} px, outline ${plan.rect} px, names ${plan.names.join(',')}`);
   await page.fill(`${panel} [name=kerf]`, '0');
   await page.fill(`${panel} [name=thickness]`, '');
+}
+
+// The design edited in the page (width's upper bound 1000 → 1100 in the JSON), optimised, then
+// restarted from suggestion 2: the restarted job gets the edited design with suggestion 2's values.
+async function furnitureRestart(env, panel) {
+  const { page, check } = env;
+  await page.click(`${panel} .design-json summary`);
+  const design = JSON.parse(await page.inputValue(`${panel} textarea[name=design]`));
+  design.parameters.find((p) => p.name === 'width').max = 1100;
+  await page.fill(`${panel} textarea[name=design]`, JSON.stringify(design));
+  await page.dispatchEvent(`${panel} textarea[name=design]`, 'change');
+  const slider = await page.getAttribute(`${panel} .params fieldset[data-k="0"] [name=value]`, 'max');
+  check('furniture: a bound edited in the design JSON shows on its slider', slider === '1100', `max ${slider}`);
+  const state = await runAndWait(env, panel, '.run', '.thumbs', 240000);
+  const id1 = await page.getAttribute(`${panel} .jobview`, 'data-job');
+  const job1 = await (await fetch(`${env.base}/api/jobs/${id1}`)).json();
+  const d2 = (job1.figures.designs || []).find((d) => d.suggestion === 2);
+  check('furniture: edited design optimised', state === 'done' && job1.params?.design?.parameters?.[0]?.max === 1100 && !!d2, state);
+  if (!d2) return;
+  await page.click(`${panel} .thumbs .thumb[data-k="2"]`);
+  await page.click(`${panel} .choice .restart`);
+  await page.waitForFunction(([sel, old]) => {
+    const v = document.querySelector(`${sel} .jobview`), t = document.querySelector(`${sel} .thumbs`);
+    return v.dataset.job && v.dataset.job !== old && t.dataset.state !== 'running';
+  }, [panel, id1], { timeout: 240000 });
+  const id2 = await page.getAttribute(`${panel} .jobview`, 'data-job');
+  const job2 = await (await fetch(`${env.base}/api/jobs/${id2}`)).json();
+  const sent = Object.fromEntries((job2.params?.design?.parameters || []).map((p) => [p.name, p]));
+  const same = Object.entries(d2.parameters).every(([n, v]) => sent[n] && Math.abs(sent[n].value - Math.min(sent[n].max, Math.max(sent[n].min, v))) < 1e-6);
+  check('furniture: restarted from suggestion 2 (its values, the edited bounds)', job2.status === 'done' && same && sent.width?.max === 1100,
+    `${job2.status}: sent ${JSON.stringify(Object.fromEntries(Object.entries(sent).map(([n, p]) => [n, p.value])))} vs ${JSON.stringify(d2.parameters)}`);
+  const start = Number(await page.inputValue(`${panel} .params fieldset[data-k="0"] [name=value]`));
+  check('furniture: the sliders show the suggestion restarted from', Math.abs(start - sent.width.value) < 1, `width ${start}`);
 }

@@ -9,7 +9,10 @@ export async function init(panel, pipeline) {
     <div class="controls">
       <div class="row"><select name="example">${(pipeline.examples || pipeline.example_files).filter((f) => f.endsWith('.json')).map((f) => `<option ${f === pipeline.example_files[0] ? 'selected' : ''}>${f}</option>`).join('')}</select>
         <button class="load-example">Load example</button></div>
+      <label>design file <input type="file" name="design_file" accept=".json"></label>
       <div class="params"></div>
+      <details class="design-json"><summary>design JSON (parameters with bounds, constraints, parts)</summary>
+        <textarea name="design" spellcheck="false"></textarea></details>
       <label>board W×H (mm) <input name="board" value="${escapeHtml(pipeline.example_params.board || '2500x1250')}"></label>
       <label>kerf (mm) <input type="number" name="kerf" value="0" step="0.1" min="0" max="20"></label>
       <label>board thickness (mm) <input type="number" name="thickness" placeholder="design's" step="0.5" min="1" max="200"></label>
@@ -41,8 +44,37 @@ export async function init(panel, pipeline) {
         p[input.name] = Number(input.value);
         if (input.name !== 'value') { fs.querySelector('[name=value]').min = p.min; fs.querySelector('[name=value]').max = p.max; }
         fs.querySelector('output').textContent = Math.round(p.value);
+        showText();
       };
     }
+    showText();
+  }
+  const showText = () => { q('[name=design]').value = JSON.stringify(design, null, 1); };
+  // The text is the design: Optimise sends what it says, or refuses a broken edit.
+  const fromText = () => {
+    try {
+      const d = JSON.parse(q('[name=design]').value);
+      if (!d || typeof d !== 'object' || !Array.isArray(d.parameters) || !Array.isArray(d.parts)) throw new Error('it needs "parameters" and "parts" lists');
+      design = d;
+      return true;
+    } catch (e) {
+      view.fail('design JSON: ' + e.message);
+      return false;
+    }
+  };
+  q('[name=design]').onchange = () => { if (fromText()) showParams(); };
+  q('[name=design_file]').onchange = async (ev) => {
+    const f = ev.target.files[0];
+    if (!f) return;
+    q('[name=design]').value = await f.text();
+    if (fromText()) { showParams(); view.reset(`design ${f.name} loaded`); }
+  };
+  // Thesis 2.2.5: the designer restarts the optimisation from a suggestion (its parameter values,
+  // the bounds and everything else as edited).
+  function restartFrom(d) {
+    for (const p of design.parameters) if (d.parameters && p.name in d.parameters) p.value = Math.min(p.max, Math.max(p.min, d.parameters[p.name]));
+    showParams();
+    q('.run').click();
   }
   async function loadExample() {
     design = await api('/api/examples/' + q('[name=example]').value);
@@ -55,11 +87,13 @@ export async function init(panel, pipeline) {
     const names = job.files.map((f) => f.name).filter((n) => new RegExp(`_${k}\\.`).test(n));
     const params = d && d.parameters ? Object.entries(d.parameters).map(([n, v]) => `${escapeHtml(n)} = ${Number(v).toFixed(1)}`).join(', ') : '';
     q('.choice').innerHTML = `<h3>Suggestion ${k}${d && d.usage ? ` — usage ${percent(d.usage)}` : ''}</h3><p class="hint">${params}</p>
+      ${d ? '<button class="restart">Restart from this suggestion</button>' : ''}
       ${d ? sheetFigures(job.figures, d) : ''}
       <div class="cutplan"></div>
       <div class="pictures">${names.filter((n) => /\.png$/.test(n)).map((n) => `<figure><img src="${fileUrl(job, n)}" alt="${n}"><figcaption>${n}</figcaption></figure>`).join('')}</div>
       <div class="files">Download: ${names.map((n) => `<a href="${fileUrl(job, n)}?download=1" download="${n}">${n}</a>`).join('')}</div>`;
     q('.choice').dataset.picked = k;
+    if (d) q('.choice .restart').onclick = () => restartFrom(d);
     if (names.includes(`cut_${k}.svg`)) showCutPlan(q('.choice .cutplan'), await fetchText(job, `cut_${k}.svg`));
   }
 
@@ -69,6 +103,7 @@ export async function init(panel, pipeline) {
     delete q('.choice').dataset.picked;
   };
   q('.run').onclick = async () => {
+    if (!fromText()) return;
     await view.run(q('.run'), q('.thumbs'), async () => {
       const params = { design, board: q('[name=board]').value, suggestions: Number(q('[name=suggestions]').value), rounds: Number(q('[name=rounds]').value),
         explorations: Number(q('[name=explorations]').value), iterations: Number(q('[name=iterations]').value),
