@@ -185,6 +185,7 @@ export const tabTests = {
     await topoptLoadTurned(env, panel);
     await page.click(`${panel} .load-example`);
     await topoptHonestState(env, panel, JSON.parse(problem));
+    await topoptVoidRegion(env, panel);
   },
 
   async shelf(env, panel) {
@@ -544,4 +545,36 @@ async function furnitureRestart(env, panel) {
     `${job2.status}: sent ${JSON.stringify(Object.fromEntries(Object.entries(sent).map(([n, p]) => [n, p.value])))} vs ${JSON.stringify(d2.parameters)}`);
   const start = Number(await page.inputValue(`${panel} .params fieldset[data-k="0"] [name=value]`));
   check('furniture: the sliders show the suggestion restarted from', Math.abs(start - sent.width.value) < 1, `width ${start}`);
+}
+
+// A void region dragged across the MBB beam's middle: sent as "passive", and the result has no
+// material there (where the plain example had some).
+async function topoptVoidRegion(env, panel) {
+  const { page, check } = env;
+  const plainId = await page.getAttribute(`${panel} .jobview`, 'data-job');
+  const plain = await (await fetch(`${env.base}/api/jobs/${plainId}/files/result.json`)).json();
+  await page.click(`${panel} .load-example`);
+  await page.selectOption(`${panel} [name=tool]`, 'void');
+  const at = (X, Y) => page.evaluate(([sel, X, Y]) => {  // domain mm → client px, 60 x 20 mm on 900 x 340 px, 24 px padding
+    const c = document.querySelector(sel), r = c.getBoundingClientRect(), s = Math.min(852 / 60, 292 / 20);
+    return { x: r.left + ((24 + X * s) * r.width) / c.width, y: r.top + ((24 + (20 - Y) * s) * r.height) / c.height };
+  }, [`${panel} canvas.domain`, X, Y]);
+  const a = await at(24, 14), b = await at(36, 6);
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 4; ++k) await page.mouse.move(a.x + ((b.x - a.x) * k) / 4, a.y + ((b.y - a.y) * k) / 4);
+  await page.mouse.up();
+  const sent = JSON.parse(await page.inputValue(`${panel} textarea[name=problem]`)).passive;
+  check('topopt: a dragged void region goes into the problem', JSON.stringify(sent) === '[{"type":"void","rect":[[24,6],[36,14]]}]', JSON.stringify(sent));
+  const state = await runAndWait(env, panel, '.run', 'canvas.domain');
+  const id = await page.getAttribute(`${panel} .jobview`, 'data-job');
+  const r = await (await fetch(`${env.base}/api/jobs/${id}/files/result.json`)).json();
+  const inside = (res) => {
+    let max = 0;
+    for (let j = 6; j < 14; ++j) for (let i = 24; i < 36; ++i) max = Math.max(max, res.densities[j * res.nelx + i]);
+    return max;
+  };
+  check('topopt: no material in the void region (the plain beam had some)', state === 'done' && inside(r) < 0.05 && inside(plain) > 0.5,
+    `${state}: max density inside ${inside(r).toFixed(3)}, plain ${inside(plain).toFixed(3)}`);
+  await page.selectOption(`${panel} [name=tool]`, 'x');
 }

@@ -17,11 +17,12 @@ export async function init(panel, pipeline) {
         <select name="tool">
           <option value="x">roller (fix x)</option><option value="y">roller (fix y)</option>
           <option value="xy">pin (fix x and y)</option><option value="load">load (down)</option>
+          <option value="solid">solid region (drag)</option><option value="void">void region (drag)</option>
         </select>
         <button class="clear">clear</button></div>
       <div class="items"></div>
       <button class="primary run">Run</button>
-      <p class="hint">Supports are green, loads red arrows. Problem JSON as the CLI reads it:</p>
+      <p class="hint">Supports are green, loads red arrows, solid regions blue, void orange. Problem JSON as the CLI reads it:</p>
       <textarea name="problem" spellcheck="false"></textarea>
     </div>
     <div class="view">
@@ -56,6 +57,7 @@ export async function init(panel, pipeline) {
       if (sp.point) sp.point = move(sp.point);
       if (sp.segment) sp.segment = sp.segment.map(move);
     }
+    for (const r of problem.passive || []) if (r.rect) r.rect = r.rect.map(move);
     for (const l of problem.loads || []) {
       if (l.point) l.point = move(l.point);
       if (l.segment) l.segment = l.segment.map(move);
@@ -89,10 +91,12 @@ export async function init(panel, pipeline) {
         <label>N <input type="number" name="magnitude" value="${mag}" min="0" step="any" title="magnitude"></label>
         <button class="delete" title="delete this load">×</button></div>`;
     });
-    q('.items').innerHTML = sp.concat(ld).join('');
+    const pv = (problem.passive || []).map((r, k) => `<div class="item passive" data-k="${k}"><span>${r.type === 'solid' ? 'solid' : 'void'} ${where(r)}</span>
+      <button class="delete" title="delete this region">×</button></div>`);
+    q('.items').innerHTML = sp.concat(ld, pv).join('');
     for (const row of q('.items').children) {
       // looked up when used: Run and text edits replace `problem`
-      const k = Number(row.dataset.k), list = () => (row.classList.contains('load') ? problem.loads : problem.supports);
+      const k = Number(row.dataset.k), list = () => problem[row.classList.contains('load') ? 'loads' : row.classList.contains('passive') ? 'passive' : 'supports'];
       row.querySelector('.delete').onclick = () => { list().splice(k, 1); densities = null; sync(); };
       if (row.classList.contains('support')) row.querySelector('[name=fix]').onchange = (ev) => { list()[k].fix = ev.target.value; densities = null; sync(); };
       else for (const input of row.querySelectorAll('input')) input.onchange = () => {
@@ -121,7 +125,7 @@ export async function init(panel, pipeline) {
     if (fromText()) { toInputs(); densities = null; showItems(); draw(); }
   };
   q('.load-example').onclick = () => { problem = structuredClone(pipeline.example_params.problem); densities = null; toInputs(); sync(); };
-  q('.clear').onclick = () => { problem.supports = []; problem.loads = []; densities = null; sync(); };
+  q('.clear').onclick = () => { problem.supports = []; problem.loads = []; problem.passive = []; densities = null; sync(); };
 
   // mm → canvas pixels, y up.
   const frame = () => {
@@ -129,19 +133,60 @@ export async function init(panel, pipeline) {
     const s = Math.min((canvas.width - 2 * pad) / w, (canvas.height - 2 * pad) / h);
     return { s, x: (x) => pad + x * s, y: (y) => pad + (h - y) * s, w, h, pad };
   };
-  canvas.onclick = (ev) => {
+  // Pointer → domain mm on the element grid, inside the domain.
+  const toDomain = (ev) => {
     const f = frame();
     const r = canvas.getBoundingClientRect();
     const px = (ev.clientX - r.left) * canvas.width / r.width, py = (ev.clientY - r.top) * canvas.height / r.height;
     const e = problem.element_size || 1;
-    const x = Math.round(Math.min(f.w, Math.max(0, (px - f.pad) / f.s)) / e) * e;
-    const y = Math.round(Math.min(f.h, Math.max(0, f.h - (py - f.pad) / f.s)) / e) * e;
+    return [Math.round(Math.min(f.w, Math.max(0, (px - f.pad) / f.s)) / e) * e,
+      Math.round(Math.min(f.h, Math.max(0, f.h - (py - f.pad) / f.s)) / e) * e];
+  };
+  const regionTool = () => ['solid', 'void'].includes(q('[name=tool]').value);
+  canvas.onclick = (ev) => {
+    if (regionTool()) return;
+    const [x, y] = toDomain(ev);
     const tool = q('[name=tool]').value;
     if (tool === 'load') (problem.loads ||= []).push({ case: 0, point: [x, y], force: [0, -1] });
     else (problem.supports ||= []).push({ point: [x, y], fix: tool });
     densities = null;
     sync();
   };
+  // Solid and void regions (the problem's "passive" rectangles): drag one corner to the other.
+  let corner = null;
+  canvas.onpointerdown = (ev) => { if (regionTool()) { corner = toDomain(ev); canvas.setPointerCapture(ev.pointerId); } };
+  canvas.onpointermove = (ev) => { if (corner) { draw(); outline(corner, toDomain(ev)); } };
+  canvas.onpointerup = (ev) => {
+    if (!corner) return;
+    const a = corner, b = toDomain(ev);
+    corner = null;
+    if (a[0] !== b[0] && a[1] !== b[1])
+      (problem.passive ||= []).push({ type: q('[name=tool]').value, rect: [[Math.min(a[0], b[0]), Math.min(a[1], b[1])], [Math.max(a[0], b[0]), Math.max(a[1], b[1])]] });
+    densities = null;
+    sync();
+  };
+  function outline(a, b) {
+    const g = canvas.getContext('2d'), f = frame();
+    g.setLineDash([4, 3]);
+    g.strokeStyle = '#333';
+    g.strokeRect(f.x(Math.min(a[0], b[0])), f.y(Math.max(a[1], b[1])), Math.abs(b[0] - a[0]) * f.s, Math.abs(b[1] - a[1]) * f.s);
+    g.setLineDash([]);
+  }
+  function drawPassive(g, f) {
+    for (const r of problem.passive || []) {
+      g.fillStyle = r.type === 'solid' ? 'rgba(40,80,200,0.35)' : 'rgba(230,120,40,0.3)';
+      g.strokeStyle = r.type === 'solid' ? '#2850c8' : '#e67828';
+      g.lineWidth = 2;
+      if (r.rect) {
+        const [[x0, y0], [x1, y1]] = r.rect;
+        g.fillRect(f.x(x0), f.y(y1), (x1 - x0) * f.s, (y1 - y0) * f.s);
+        g.strokeRect(f.x(x0), f.y(y1), (x1 - x0) * f.s, (y1 - y0) * f.s);
+      } else if (r.circle) {
+        g.beginPath(); g.arc(f.x(r.circle.center[0]), f.y(r.circle.center[1]), r.circle.radius * f.s, 0, 7); g.fill(); g.stroke();
+      }
+    }
+    g.lineWidth = 1;
+  }
 
   function draw() {
     const g = canvas.getContext('2d');
@@ -160,6 +205,7 @@ export async function init(panel, pipeline) {
     }
     g.strokeStyle = '#888';
     g.strokeRect(f.x(0), f.y(f.h), f.w * f.s, f.h * f.s);
+    drawPassive(g, f);
     g.lineWidth = 4;
     g.strokeStyle = '#2a2';
     g.fillStyle = '#2a2';
