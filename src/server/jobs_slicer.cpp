@@ -1,6 +1,7 @@
 // fabsynth-jobs: slicer
-// The Slice tab: uploaded meshes (or the bundled two-colour example), one extruder each, settings
-// as `--set KEY=VALUE`, through `fabsynth slice`; the page draws the layers from out.gcode.
+// The Slice tab: uploaded meshes (or the bundled two-colour example), one extruder each, an
+// uploaded PrusaSlicer .ini as `--config`, settings as `--set KEY=VALUE`, through `fabsynth slice`;
+// the page draws the layers from out.gcode.
 #include <algorithm>
 
 #include "core/error.h"
@@ -11,11 +12,15 @@ namespace fab::server {
 
 namespace {
 
-bool is_mesh(const std::string& name) {
+bool has_suffix(const std::string& name, const std::string& ext) {
     std::string n = name;
     std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });
+    return n.size() > ext.size() && n.compare(n.size() - ext.size(), ext.size(), ext) == 0;
+}
+
+bool is_mesh(const std::string& name) {
     for (const char* ext : {".stl", ".obj", ".3mf", ".amf"})
-        if (n.size() > 4 && n.compare(n.size() - 4, 4, ext) == 0) return true;
+        if (has_suffix(name, ext)) return true;
     return false;
 }
 
@@ -43,17 +48,22 @@ Json run_slice_job(JobContext& ctx) {
             if (!extruders[k].is_number_integer() || extruders[k].get<int>() < 1 ||
                 extruders[k].get<int>() > 16)
                 throw InputError("params", "'extruders' entries must be integers in [1, 16]");
-            arg += ':';  // appended in two steps: GCC 12 warns (-Wrestrict, a false positive) on ":" + string
+            arg += ':';  // appended in two steps: GCC 12 warns (-Wrestrict, a false positive) on
+                         // ":" + string
             arg += std::to_string(extruders[k].get<int>());
         }
         args.push_back(arg);
     }
     args.insert(args.end(), {"-o", out + "/out.gcode", "--report", out + "/report.json"});
+    for (const std::string& name : ctx.inputs)  // a PrusaSlicer profile; --set below overrides it
+        if (has_suffix(name, ".ini"))
+            args.insert(args.end(), {"--config", ctx.input(name).string()});
     const Json settings = ctx.params.value("settings", Json::object());
     if (!settings.is_object()) throw InputError("params", "'settings' must be an object");
     for (const auto& [key, value] : settings.items())
         args.insert(args.end(), {"--set", key + "=" + setting_text(value)});
-    if (get_bool_or(ctx.params, "clean_color", false, "", "params")) args.push_back("--clean-color");
+    if (get_bool_or(ctx.params, "clean_color", false, "", "params"))
+        args.push_back("--clean-color");
     if (ctx.params.contains("date"))
         args.insert(args.end(), {"--date", ctx.params["date"].get<std::string>()});
     ctx.run(args);

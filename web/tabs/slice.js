@@ -23,6 +23,8 @@ export async function init(panel, pipeline) {
       <div class="row"><button class="load-example">Load example (two-colour checker)</button></div>
       <label>meshes <input type="file" multiple accept=".stl,.obj,.3mf,.amf"></label>
       <div class="meshes"></div>
+      <label>printer profile (.ini) <input type="file" name="profile" accept=".ini"></label>
+      <div class="profile-name hint"></div>
       <label>layer height (mm) <input type="number" name="layer_height" value="0.2" step="0.05" min="0.05" max="0.6"></label>
       <label>infill density <input name="fill_density" value="20%" size="5"></label>
       <label>perimeters <input type="number" name="perimeters" value="2" min="0" max="10"></label>
@@ -70,6 +72,27 @@ export async function init(panel, pipeline) {
   q('input[type=file]').onchange = (ev) => {
     meshes = [...ev.target.files].map((f, k) => ({ name: f.name, file: f, extruder: k + 1 }));
     showMeshes();
+  };
+
+  // A PrusaSlicer .ini goes up with the meshes (--config); the fields it sets show its values,
+  // and what the user then types in them overrides it (--set).
+  let profile = null;
+  q('[name=profile]').onchange = async (ev) => {
+    profile = ev.target.files[0] || null;
+    if (!profile) { q('.profile-name').textContent = ''; return; }
+    const keys = new Map();
+    for (const line of (await profile.text()).split(/\r?\n/)) {
+      const m = /^\s*([a-z_0-9]+)\s*=\s*(.*?)\s*$/.exec(line);
+      if (m) keys.set(m[1], m[2]);
+    }
+    const shown = [];
+    for (const k of ['layer_height', 'fill_density', 'perimeters', 'filament_diameter', 'filament_density']) {
+      if (!keys.has(k)) continue;
+      const v = keys.get(k).split(/[;,]/)[0];  // per-extruder lists: the first extruder's
+      q(`[name=${k}]`).value = v;
+      shown.push(`${k} ${v}`);
+    }
+    q('.profile-name').textContent = `${profile.name}: ${keys.size} settings${shown.length ? ' (' + shown.join(', ') + ')' : ''}`;
   };
 
   const from = q('[name=layer_from]'), to = q('[name=layer]');
@@ -155,7 +178,7 @@ export async function init(panel, pipeline) {
     const params = { settings, clean_color: q('[name=clean_color]').checked, extruders: meshes.map((m) => m.extruder) };
     await view.run(q('.run'), canvas, async () => {
       const files = meshes.filter((m) => m.file).map((m) => m.file);
-      const job = await runJob('slice', params, { files, example: !files.length, view });
+      const job = await runJob('slice', params, { files: profile ? [...files, profile] : files, example: !files.length, view });
       view.finish(job, { skipFigures: SKIP_FIGURES });
       if (job.status === 'done') {
         await showGcode(await fetchText(job, 'out.gcode'));
