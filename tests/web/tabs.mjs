@@ -106,6 +106,10 @@ export const tabTests = {
     const f1 = await page.getAttribute(`${panel} canvas.scene`, 'data-frame');
     check('mechanism: parts animate over the frames', f0 !== f1, `frame ${f0} → ${f1}`);
     check('mechanism: 2D design drawn', (await coverage(env, `${panel} canvas.scene2d`)) > 0.01);
+    const c2 = new Map(JSON.parse(await page.getAttribute(`${panel} canvas.scene2d`, 'data-colors') || '[]'));
+    const c3 = JSON.parse(await page.getAttribute(`${panel} canvas.scene`, 'data-colors') || '[]');
+    check('mechanism: every part has the same colour in 2D and 3D', c3.length >= 2 && c3.every(([n, hex]) => c2.get(n) === hex) && new Set(c3.map((x) => x[1])).size === c3.length,
+      c3.map(([n, hex]) => `${n} ${hex.toString(16)}/${(c2.get(n) ?? -1).toString(16)}`).join(', '));
     check('mechanism: collisions figure is 0', (await figure(env, panel, 'collisions')) === '0', await figure(env, panel, 'collisions'));
     await checkPictures(env, panel, 'mechanism', ['layout.svg']);
     const out = path.join(env.tmp, 'mechanism');

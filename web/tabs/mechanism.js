@@ -58,6 +58,8 @@ export async function init(panel, pipeline) {
     const x0 = Math.min(...xs) - 10, x1 = Math.max(...xs) + 10, y0 = Math.min(...ys) - 10, y1 = Math.max(...ys) + 10;
     const s = Math.min(c.width / (x1 - x0), c.height / (y1 - y0));
     const X = (x) => (x - x0) * s, Y = (y) => c.height - (y - y0) * s;
+    // Part k has colour k in 2D and in 3D (where the simulated frames list the parts in scene order).
+    c.dataset.colors = JSON.stringify(parts.map((p, k) => [p.name ?? String(k), PALETTE[k % PALETTE.length]]));
     parts.forEach((p, k) => {
       g.strokeStyle = g.fillStyle = '#' + PALETTE[k % PALETTE.length].toString(16).padStart(6, '0');
       if (p.bar) {
@@ -120,7 +122,7 @@ export async function init(panel, pipeline) {
     slider.value = 0;
     slider.nextElementSibling.textContent = '–';
     if (v3) { v3.clear(); v3.render(); }
-    for (const k of ['parts', 'frames', 'frame']) delete canvas.dataset[k];
+    for (const k of ['parts', 'frames', 'frame', 'colors']) delete canvas.dataset[k];
   }
 
   q('.run').onclick = async () => {
@@ -136,7 +138,7 @@ export async function init(panel, pipeline) {
         meshes = [];
         const stls = job.files.filter((f) => f.name.startsWith('parts/') && f.name.endsWith('.stl'));
         const safe = (n) => n.replace(/[^A-Za-z0-9._-]/g, '_');
-        for (const [k, f] of stls.entries()) {
+        for (const f of stls) {
           const buf = await (await fetch(fileUrl(job, f.name))).arrayBuffer();
           const geo = new THREE.BufferGeometry();
           geo.setAttribute('position', new THREE.BufferAttribute(parseStl(buf), 3));
@@ -144,7 +146,7 @@ export async function init(panel, pipeline) {
           const stem = f.name.slice(6, -4);
           const index = frames.parts.findIndex((p) => safe(p) === stem || p === stem);
           const mesh = new THREE.Mesh(geo, new THREE.MeshStandardMaterial({
-            color: index < 0 ? 0xcccccc : PALETTE[k % PALETTE.length], transparent: index < 0, opacity: index < 0 ? 0.45 : 1 }));
+            color: index < 0 ? 0xcccccc : PALETTE[index % PALETTE.length], transparent: index < 0, opacity: index < 0 ? 0.45 : 1 }));
           mesh.matrixAutoUpdate = false;
           mesh.userData.index = index;
           v3.content.add(mesh);
@@ -159,6 +161,7 @@ export async function init(panel, pipeline) {
         slider.value = 0;
         showFrame(0);
         canvas.dataset.parts = meshes.length;
+        canvas.dataset.colors = JSON.stringify(meshes.filter((m) => m.userData.index >= 0).map((m) => [frames.parts[m.userData.index], m.material.color.getHex()]));
         canvas.dataset.frames = frames.frames.length;
         play();
       }
