@@ -110,6 +110,9 @@ export const tabTests = {
     const c3 = JSON.parse(await page.getAttribute(`${panel} canvas.scene`, 'data-colors') || '[]');
     check('mechanism: every part has the same colour in 2D and 3D', c3.length >= 2 && c3.every(([n, hex]) => c2.get(n) === hex) && new Set(c3.map((x) => x[1])).size === c3.length,
       c3.map(([n, hex]) => `${n} ${hex.toString(16)}/${(c2.get(n) ?? -1).toString(16)}`).join(', '));
+    const words = await page.textContent(`${panel} .mechanism-summary`);
+    const folded = await page.evaluate((sel) => !!document.querySelector(`${sel} details:not([open]) .figures tr`), panel);
+    check('mechanism: figures in words, the rest behind a fold', /^4 parts in \d+ layers.*no collisions over \d+ frames; chassis: .*connected.*watertight\.$/.test(words) && folded, words);
     check('mechanism: collisions figure is 0', (await figure(env, panel, 'collisions')) === '0', await figure(env, panel, 'collisions'));
     await checkPictures(env, panel, 'mechanism', ['layout.svg']);
     const out = path.join(env.tmp, 'mechanism');

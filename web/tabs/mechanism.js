@@ -25,6 +25,13 @@ export async function init(panel, pipeline) {
   const q = (s) => panel.querySelector(s);
   const canvas = q('canvas.scene');
   const view = new JobView(q('.view'), { words: [[/^scene\.json: /, 'scene: ']] });
+  // The figures in words above, every raw figure behind a fold.
+  const summary = Object.assign(document.createElement('p'), { className: 'mechanism-summary' });
+  const fold = document.createElement('details');
+  fold.innerHTML = '<summary>details (every figure)</summary>';
+  view.figures.replaceWith(summary);
+  summary.after(fold);
+  fold.appendChild(view.figures);
   let scene = null, upload = null;
 
   async function loadExample() {
@@ -115,6 +122,7 @@ export async function init(panel, pipeline) {
 
   // Nothing of the last result stays once a new run starts.
   function clear() {
+    summary.textContent = '';
     clearInterval(timer);
     frames = null;
     meshes = [];
@@ -132,6 +140,7 @@ export async function init(panel, pipeline) {
       if (upload) job = await runJob('mechanism', params, { files: [upload], view });
       else job = await runJob('mechanism', { ...params, scene }, { view });
       view.finish(job);
+      summary.textContent = job.status === 'done' ? inWords(job.figures || {}) : '';
       if (job.status === 'done' && v3) {
         frames = await fetchJson(job, 'frames.json');
         v3.clear();
@@ -169,4 +178,20 @@ export async function init(panel, pipeline) {
     }, { clear });
   };
   await loadExample();
+}
+
+// "4 parts in 17 layers (optimal), 16.4 mm tall; no collisions over 120 frames; chassis: one
+// plate piece, connected; watertight."
+export function inWords(f) {
+  const n = (v, one, many = one + 's') => `${v} ${v === 1 ? one : many}`;
+  const out = [];
+  if (f.parts !== undefined)
+    out.push(`${n(f.parts, 'part')}${f.layers_total !== undefined ? ` in ${n(f.layers_total, 'layer')}${f.csp_optimal ? ' (optimal)' : ''}` : ''}` +
+      `${f.height_mm !== undefined ? `, ${Number(f.height_mm).toFixed(1)} mm tall` : ''}`);
+  if (f.collisions !== undefined)
+    out.push(`${f.collisions ? n(f.collisions, 'collision') : 'no collisions'}${f.frames ? ` over ${n(f.frames, 'frame')}` : ''}`);
+  if (f.chassis !== undefined)
+    out.push(f.chassis ? `chassis: ${n(f.chassis_pieces ?? 1, 'piece')} (${f.chassis_kind || 'plates'}), ${f.chassis_connected ? 'connected' : 'NOT connected'}` : 'no chassis');
+  if (f.watertight !== undefined) out.push(f.watertight ? 'watertight' : 'not watertight');
+  return out.join('; ') + '.';
 }
