@@ -240,6 +240,15 @@ export const tabTests = {
     const views = await page.getAttribute(`${panel} .pictures img[alt="views.png"]`, 'src');
     check('shelf: after a drag, views.png is the edit job\'s', !!job && !!views && views.includes(job), `${views} of ${job}`);
     check('shelf: the edit says how far the plank moved', new RegExp(`moved ${ds.moved} of -?\\d+ mm`).test(status), status);
+    // Undo puts the synthesised shelf back, with its job's downloads and its cut list.
+    await page.click(`${panel} .undo`);
+    const undone = await page.evaluate((sel) => JSON.stringify(document.querySelector(sel).shelfState().planks), `${panel} canvas.scene`);
+    const back = await download(env, panel, 'shelf.json');
+    const rows = (await page.$$(`${panel} table.cutlist tr`)).length;
+    const undoDisabled = await page.evaluate((sel) => document.querySelector(`${sel} .undo`).disabled, panel);
+    check('shelf: Undo restores the synthesised shelf, its shelf.json download and cut list',
+      undone === before && Buffer.compare(back, fs.readFileSync(path.join(out, 'shelf.json'))) === 0 && rows > 1 && undoDisabled,
+      `planks ${undone === before ? 'restored' : 'differ'}, ${back.length} bytes, ${rows} cut list rows, undo ${undoDisabled ? 'disabled' : 'enabled'}`);
   },
 };
 

@@ -19,6 +19,7 @@ export async function init(panel, pipeline) {
       <p class="hint">Before synthesis drag items/zones to place them. After it, drag a plank
         sideways or up/down: the shelf follows through <code>shelf-edit</code>. Drag empty space to turn the view.</p>
       <div class="edit-status job-status"></div>
+      <button class="undo" disabled>Undo edit</button>
       <textarea name="spec" spellcheck="false"></textarea>
     </div>
     <div class="view">
@@ -35,6 +36,26 @@ export async function init(panel, pipeline) {
   }
   const v3 = new View3D(THREE, canvas);
   let spec = null, shelf = null, edits = 0;
+  // Undo: what was on screen before each plank edit (shelf, the job whose figures and downloads
+  // were shown, cut list, status), restored whole so that downloads stay those of the shelf shown.
+  let shownJob = null;
+  const undoStack = [];
+  const undoButton = q('.undo');
+  const snapshot = () => ({ shelf, job: shownJob, cutlist: q('.cutlist').innerHTML, status: q('.edit-status').textContent, edits });
+  undoButton.onclick = () => {
+    const s = undoStack.pop();
+    if (!s) return;
+    ({ shelf, edits } = s);
+    shownJob = s.job;
+    if (shownJob) view.finish(shownJob);
+    q('.cutlist').innerHTML = s.cutlist;
+    q('.edit-status').classList.remove('failed');
+    q('.edit-status').textContent = s.status || 'edit undone';
+    canvas.dataset.edits = edits;
+    canvas.dataset.undos = Number(canvas.dataset.undos || 0) + 1;
+    undoButton.disabled = !undoStack.length;
+    drawScene();
+  };
 
   const specFromText = () => { spec = JSON.parse(q('[name=spec]').value); };
   const specToText = () => { q('[name=spec]').value = JSON.stringify(spec, null, 1); };
@@ -115,7 +136,11 @@ export async function init(panel, pipeline) {
     try {
       const job = await runJob('shelf-edit', { shelf, moves: [`${id}.${axis}=${amount}`] });
       if (job.status !== 'done') throw new Error(view.inUserWords(job.error || job.status));
+      const undo = snapshot();
       shelf = await fetchJson(job, 'shelf.json');
+      undoStack.push(undo);
+      undoButton.disabled = false;
+      shownJob = job;
       edits += 1;
       view.finish(job);
       const after = shelf.planks.find((p) => p.id === id);
@@ -163,6 +188,7 @@ export async function init(panel, pipeline) {
       view.finish(job);
       if (job.status === 'done') {
         shelf = await fetchJson(job, 'shelf.json');
+        shownJob = job;
         edits = 0;
         canvas.dataset.feasible = job.figures.stable;
         drawScene();
@@ -175,6 +201,9 @@ export async function init(panel, pipeline) {
   // Nothing of the last result stays once a new run starts: the spec's boxes only.
   function clear() {
     shelf = null;
+    shownJob = null;
+    undoStack.length = 0;
+    undoButton.disabled = true;
     edits = 0;
     q('.cutlist').innerHTML = '';
     q('.edit-status').textContent = '';
