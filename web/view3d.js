@@ -33,7 +33,7 @@ export class View3D {
   clear() {
     for (const c of [...this.content.children]) {
       this.content.remove(c);
-      c.traverse?.((o) => { o.geometry?.dispose(); });
+      c.traverse?.((o) => { o.geometry?.dispose(); o.material?.map?.dispose(); });
     }
   }
 

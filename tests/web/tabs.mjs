@@ -206,6 +206,11 @@ export const tabTests = {
     const cov = await coverage(env, `${panel} canvas.scene`);
     check('shelf: 3D canvas drawn', cov > 0.05, `coverage ${cov.toFixed(3)}`);
     check('shelf: stable', (await figure(env, panel, 'stable')) === 'true');
+    const spec = JSON.parse(fs.readFileSync(path.join(env.root, 'examples/shelf/books_three_levels.json')));
+    const labels = await page.getAttribute(`${panel} canvas.scene`, 'data-labels');
+    const kinds = await page.evaluate((sel) => document.querySelector(sel).sceneKinds(), `${panel} canvas.scene`);
+    check('shelf: items labelled by name, floor and wall drawn', labels === spec.items.map((i) => i.name).join('|') &&
+      kinds.label === spec.items.length && kinds.floor === 1 && kinds.wall === 1, `${labels}; ${JSON.stringify(kinds)}`);
     check('shelf: cut list shown', (await page.$$(`${panel} table.cutlist tr`)).length > 1);
     await checkPictures(env, panel, 'shelf', ['views.png']);
     const out = path.join(env.tmp, 'shelf');
@@ -246,6 +251,8 @@ export const tabTests = {
     const back = await download(env, panel, 'shelf.json');
     const rows = (await page.$$(`${panel} table.cutlist tr`)).length;
     const undoDisabled = await page.evaluate((sel) => document.querySelector(`${sel} .undo`).disabled, panel);
+    const undoneStatus = await page.textContent(`${panel} .edit-status`);
+    check('shelf: after Undo the status no longer tells of the undone move', !/moving|moved/.test(undoneStatus), undoneStatus);
     check('shelf: Undo restores the synthesised shelf, its shelf.json download and cut list',
       undone === before && Buffer.compare(back, fs.readFileSync(path.join(out, 'shelf.json'))) === 0 && rows > 1 && undoDisabled,
       `planks ${undone === before ? 'restored' : 'differ'}, ${back.length} bytes, ${rows} cut list rows, undo ${undoDisabled ? 'disabled' : 'enabled'}`);

@@ -50,7 +50,7 @@ export async function init(panel, pipeline) {
     if (shownJob) view.finish(shownJob);
     q('.cutlist').innerHTML = s.cutlist;
     q('.edit-status').classList.remove('failed');
-    q('.edit-status').textContent = s.status || 'edit undone';
+    q('.edit-status').textContent = s.status || 'edit undone: the synthesised shelf';
     canvas.dataset.edits = edits;
     canvas.dataset.undos = Number(canvas.dataset.undos || 0) + 1;
     undoButton.disabled = !undoStack.length;
@@ -72,11 +72,41 @@ export async function init(panel, pipeline) {
         const min = p.center.map((c, i) => c - half[i]), max = p.center.map((c, i) => c + half[i]);
         v3.box(toScene(min), toScene(max), { color: 0xc8a070, userData: { draggable: true, kind: 'plank', plank: p } });
       }
+    drawRoom((shelf || spec)?.room);
+    canvas.dataset.labels = items.map((it, k) => label(it, k)).join('|');
     canvas.dataset.planks = shelf ? shelf.planks.length : 0;
     canvas.dataset.meshes = v3.content.children.length;
     v3.render();
   }
 
+  // Floor and back wall of the room (mm z = 0 and y = room min), faint, never picked.
+  function drawRoom(room) {
+    if (!room) return;
+    const [x0, y0, z0] = room.min, [x1, y1] = room.max, t = 4;
+    v3.box(toScene([x0, y0, z0 - t]), toScene([x1, y1, z0]), { color: 0xd8d2c4, opacity: 0.6, edges: false, userData: { kind: 'floor' } });
+    v3.box(toScene([x0, y0 - t, z0]), toScene([x1, y0, room.max[2]]), { color: 0xe6e2da, opacity: 0.35, edges: false, userData: { kind: 'wall' } });
+  }
+  // Each item's name on a sprite above its box.
+  function label(it, k) {
+    const text = it.name || `item ${k + 1}`;
+    const c = document.createElement('canvas');
+    c.width = 256; c.height = 64;
+    const g = c.getContext('2d');
+    g.fillStyle = 'rgba(255,255,255,0.85)';
+    g.fillRect(0, 0, c.width, c.height);
+    g.fillStyle = '#1d3f7a';
+    g.font = 'bold 34px sans-serif';
+    g.textAlign = 'center';
+    g.textBaseline = 'middle';
+    g.fillText(text, c.width / 2, c.height / 2, c.width - 8);
+    const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(c), depthTest: false }));
+    const w = Math.max(120, Math.min(400, it.max[0] - it.min[0]));
+    sprite.scale.set(w, w / 4, 1);
+    sprite.position.set(...toScene([(it.min[0] + it.max[0]) / 2, (it.min[1] + it.max[1]) / 2, (it.min[2] + it.max[2]) / 2]));
+    sprite.userData = { kind: 'label' };
+    v3.content.add(sprite);
+    return text;
+  }
   function frameAll() {
     const room = (shelf || spec)?.room;
     const boxes = [...(shelf?.planks || []).map((p) => [p.center.map((c, i) => c - p.size[i] / 2), p.center.map((c, i) => c + p.size[i] / 2)]),
@@ -127,6 +157,7 @@ export async function init(panel, pipeline) {
   // is of the edited shelf (its shelf.json, views.png, figures), and the cut list of the
   // synthesis is withdrawn (shelf-edit does not cut the stock again).
   async function editPlank(id, axis, amount) {
+    const undo = snapshot();  // before this edit's status shows
     const status = q('.edit-status');
     status.classList.remove('failed');
     status.textContent = `moving plank ${id} by ${amount} mm along ${axis}…`;
@@ -136,7 +167,6 @@ export async function init(panel, pipeline) {
     try {
       const job = await runJob('shelf-edit', { shelf, moves: [`${id}.${axis}=${amount}`] });
       if (job.status !== 'done') throw new Error(view.inUserWords(job.error || job.status));
-      const undo = snapshot();
       shelf = await fetchJson(job, 'shelf.json');
       undoStack.push(undo);
       undoButton.disabled = false;
@@ -220,6 +250,7 @@ export async function init(panel, pipeline) {
 
   // Hooks for tests/web: the current shelf, and where a plank's centre is on screen.
   canvas.shelfState = () => shelf;
+  canvas.sceneKinds = () => v3.content.children.reduce((n, c) => ({ ...n, [c.userData.kind]: (n[c.userData.kind] || 0) + 1 }), {});
   canvas.plankOnScreen = (orientation) => {
     const meshes = v3.content.children.filter((m) => m.userData.kind === 'plank' && m.userData.plank.orientation === orientation);
     if (!meshes.length) return null;
