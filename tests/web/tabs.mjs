@@ -74,11 +74,14 @@ export const tabTests = {
     const cov = await coverage(env, `${panel} canvas.layers`);
     check('slice: layer canvas drawn', cov > 0.01, `coverage ${cov.toFixed(3)}`);
     check('slice: layers figure shown', Number(await figure(env, panel, 'layers')) === Number(ds.layers), await figure(env, panel, 'layers'));
-    const out = path.join(env.tmp, 'out.gcode');
-    cli(env, ['slice', 'examples/slice/dual_checker_a.stl:1', 'examples/slice/dual_checker_b.stl:2', '-o', out,
-      '--set', 'layer_height=0.2', '--set', 'fill_density=20%', '--set', 'perimeters=2', '--quiet']);
+    const out = path.join(env.tmp, 'out.gcode'), report = path.join(env.tmp, 'report.json');
+    cli(env, ['slice', 'examples/slice/dual_checker_a.stl:1', 'examples/slice/dual_checker_b.stl:2', '-o', out, '--report', report,
+      '--set', 'layer_height=0.2', '--set', 'fill_density=20%', '--set', 'perimeters=2',
+      '--set', 'filament_diameter=1.75', '--set', 'filament_density=1.24', '--quiet']);
     const a = normaliseGcode(await download(env, panel, 'out.gcode')), b = normaliseGcode(fs.readFileSync(out));
     check('slice: download out.gcode equals the CLI output (but for the date line)', a === b, `${a.length} vs ${b.length} chars`);
+    await sliceReadable(env, panel, JSON.parse(fs.readFileSync(report)));
+    await slicePreview(env, panel);
     await page.check(`${panel} [name=clean_color]`);  // ~1 s on the example
     const cc = await runAndWait(env, panel, '.run', 'canvas.layers', 120000);
     check('slice: Clean Color job done', cc === 'done', await page.textContent(`${panel} .job-status`));
@@ -86,6 +89,7 @@ export const tabTests = {
     check('slice: rampart and refill drawn', /Rampart/.test(types) && /Refill/.test(types), types);
     check('slice: ooze figures shown', (await figure(env, panel, 'ooze_travel_mm')) !== null);
     await page.uncheck(`${panel} [name=clean_color]`);
+    await sliceProfile(env, panel);
   },
 
   async mechanism(env, panel) {
@@ -102,6 +106,13 @@ export const tabTests = {
     const f1 = await page.getAttribute(`${panel} canvas.scene`, 'data-frame');
     check('mechanism: parts animate over the frames', f0 !== f1, `frame ${f0} → ${f1}`);
     check('mechanism: 2D design drawn', (await coverage(env, `${panel} canvas.scene2d`)) > 0.01);
+    const c2 = new Map(JSON.parse(await page.getAttribute(`${panel} canvas.scene2d`, 'data-colors') || '[]'));
+    const c3 = JSON.parse(await page.getAttribute(`${panel} canvas.scene`, 'data-colors') || '[]');
+    check('mechanism: every part has the same colour in 2D and 3D', c3.length >= 2 && c3.every(([n, hex]) => c2.get(n) === hex) && new Set(c3.map((x) => x[1])).size === c3.length,
+      c3.map(([n, hex]) => `${n} ${hex.toString(16)}/${(c2.get(n) ?? -1).toString(16)}`).join(', '));
+    const words = await page.textContent(`${panel} .mechanism-summary`);
+    const folded = await page.evaluate((sel) => !!document.querySelector(`${sel} details:not([open]) .figures tr`), panel);
+    check('mechanism: figures in words, the rest behind a fold', /^4 parts in \d+ layers.*no collisions over \d+ frames; chassis: .*connected.*watertight\.$/.test(words) && folded, words);
     check('mechanism: collisions figure is 0', (await figure(env, panel, 'collisions')) === '0', await figure(env, panel, 'collisions'));
     await checkPictures(env, panel, 'mechanism', ['layout.svg']);
     const out = path.join(env.tmp, 'mechanism');
@@ -145,8 +156,9 @@ export const tabTests = {
     check('furniture: picking a suggestion shows it', picked !== null, `picked ${picked}`);
     const still = (await page.$$(`${panel} .thumbs .thumb`)).length;
     check('furniture: thumbnails stay after picking', still === n, `${still} thumbnails`);
-    const before = Number(await figure(env, panel, 'usage_before')), after = Number(await figure(env, panel, 'usage_after'));
-    check('furniture: usage figures shown', before > 0 && after >= before, `${before} → ${after}`);
+    const pct = (t) => (/^\d+\.\d %$/.test(t || '') ? parseFloat(t) / 100 : NaN);
+    const before = pct(await figure(env, panel, 'usage_before')), after = pct(await figure(env, panel, 'usage_after'));
+    check('furniture: usage figures shown as percentages', before > 0 && after >= before, `${before} → ${after}`);
     const out = path.join(env.tmp, 'furniture');
     cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2',
       '--explorations', '2', '--iterations', '2', '--resolution', '5', '--quiet']);
@@ -155,6 +167,8 @@ export const tabTests = {
     if (href && fs.existsSync(path.join(out, name)))
       sameBytes(env, 'furniture', name, await fetchBytes(env, href.replace('?download=1', '')), fs.readFileSync(path.join(out, name)));
     else check(`furniture: ${name} offered for download`, false, href || 'no link');
+    await furnitureKerfThickness(env, panel);
+    await furnitureRestart(env, panel);
   },
 
   async topopt(env, panel) {
@@ -176,7 +190,10 @@ export const tabTests = {
     cli(env, ['topopt', file, '-o', out, '--quiet']);
     for (const name of ['outline.svg', 'outline.dxf', 'density.png'])
       sameBytes(env, 'topopt', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
+    await topoptLoadTurned(env, panel);
+    await page.click(`${panel} .load-example`);
     await topoptHonestState(env, panel, JSON.parse(problem));
+    await topoptVoidRegion(env, panel);
   },
 
   async shelf(env, panel) {
@@ -189,6 +206,11 @@ export const tabTests = {
     const cov = await coverage(env, `${panel} canvas.scene`);
     check('shelf: 3D canvas drawn', cov > 0.05, `coverage ${cov.toFixed(3)}`);
     check('shelf: stable', (await figure(env, panel, 'stable')) === 'true');
+    const spec = JSON.parse(fs.readFileSync(path.join(env.root, 'examples/shelf/books_three_levels.json')));
+    const labels = await page.getAttribute(`${panel} canvas.scene`, 'data-labels');
+    const kinds = await page.evaluate((sel) => document.querySelector(sel).sceneKinds(), `${panel} canvas.scene`);
+    check('shelf: items labelled by name, floor and wall drawn', labels === spec.items.map((i) => i.name).join('|') &&
+      kinds.label === spec.items.length && kinds.floor === 1 && kinds.wall === 1, `${labels}; ${JSON.stringify(kinds)}`);
     check('shelf: cut list shown', (await page.$$(`${panel} table.cutlist tr`)).length > 1);
     await checkPictures(env, panel, 'shelf', ['views.png']);
     const out = path.join(env.tmp, 'shelf');
@@ -223,6 +245,17 @@ export const tabTests = {
     const views = await page.getAttribute(`${panel} .pictures img[alt="views.png"]`, 'src');
     check('shelf: after a drag, views.png is the edit job\'s', !!job && !!views && views.includes(job), `${views} of ${job}`);
     check('shelf: the edit says how far the plank moved', new RegExp(`moved ${ds.moved} of -?\\d+ mm`).test(status), status);
+    // Undo puts the synthesised shelf back, with its job's downloads and its cut list.
+    await page.click(`${panel} .undo`);
+    const undone = await page.evaluate((sel) => JSON.stringify(document.querySelector(sel).shelfState().planks), `${panel} canvas.scene`);
+    const back = await download(env, panel, 'shelf.json');
+    const rows = (await page.$$(`${panel} table.cutlist tr`)).length;
+    const undoDisabled = await page.evaluate((sel) => document.querySelector(`${sel} .undo`).disabled, panel);
+    const undoneStatus = await page.textContent(`${panel} .edit-status`);
+    check('shelf: after Undo the status no longer tells of the undone move', !/moving|moved/.test(undoneStatus), undoneStatus);
+    check('shelf: Undo restores the synthesised shelf, its shelf.json download and cut list',
+      undone === before && Buffer.compare(back, fs.readFileSync(path.join(out, 'shelf.json'))) === 0 && rows > 1 && undoDisabled,
+      `planks ${undone === before ? 'restored' : 'differ'}, ${back.length} bytes, ${rows} cut list rows, undo ${undoDisabled ? 'disabled' : 'enabled'}`);
   },
 };
 
@@ -320,4 +353,276 @@ async function topoptHonestState(env, panel, good) {
     .then(() => page.getAttribute(`${panel} canvas.domain`, 'data-state'));
   await page.unroute('**/api/jobs/**', hold);
   check('topopt: the held job still ends done', done === 'done', done);
+}
+
+// Time as h:mm and filament per extruder in m and g (1.75 mm, 1.24 g/cm³), from the CLI's report.
+async function sliceReadable(env, panel, fig) {
+  const { page, check } = env;
+  const time = (await page.textContent(`${panel} .slice-summary .print-time`)).trim();
+  const m = Math.round(fig.print_time_s / 60);
+  const want = `${Math.floor(m / 60)}:${String(m % 60).padStart(2, '0')}`;
+  check('slice: print time shown as h:mm', time === want, `${time} for ${fig.print_time_s} s`);
+  check('slice: raw print_time_s not shown', !/print_time_s/.test(await page.textContent(panel)));
+  const rows = await page.$$eval(`${panel} .slice-summary tr[data-extruder]`, (trs) => trs.map((tr) => ({
+    t: Number(tr.dataset.extruder), m: parseFloat(tr.querySelector('.metres').textContent), g: parseFloat(tr.querySelector('.grams').textContent) })));
+  const used = fig.filament_mm.map((mm, t) => [t + 1, mm]).filter(([, mm]) => mm > 0);
+  const ok = used.length === 2 && rows.length === used.length && used.every(([t, mm], k) => rows[k].t === t &&
+    Math.abs(rows[k].m - mm / 1000) < 0.006 && Math.abs(rows[k].g - (mm * Math.PI * 0.875 ** 2 * 1.24) / 1000) < 0.06);
+  check('slice: filament per extruder in m and g', ok, JSON.stringify(rows) + ' vs mm ' + JSON.stringify(fig.filament_mm));
+}
+
+// Pixels of a canvas within a small distance of each colour (hex), counted in the page.
+async function colourCounts(env, selector, colours) {
+  return env.page.evaluate(([sel, cols]) => {
+    const src = document.querySelector(sel);
+    const c = document.createElement('canvas');
+    c.width = src.width; c.height = src.height;
+    const g = c.getContext('2d');
+    g.drawImage(src, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const rgb = cols.map((h) => [1, 3, 5].map((i) => parseInt(h.slice(i, i + 2), 16)));
+    const n = rgb.map(() => 0);
+    for (let i = 0; i < d.length; i += 4)
+      rgb.forEach((c, k) => { if (Math.abs(d[i] - c[0]) + Math.abs(d[i + 1] - c[1]) + Math.abs(d[i + 2] - c[2]) < 30) ++n[k]; });
+    return n;
+  }, [selector, colours]);
+}
+
+// The 3D G-code preview: both extruders in their own colours, a layer range, colour by role.
+async function slicePreview(env, panel) {
+  const { page, check } = env;
+  const { TOOL_COLORS } = await page.evaluate(() => import('/tabs/slice.js').then((m) => ({ TOOL_COLORS: m.TOOL_COLORS })));
+  const two = TOOL_COLORS.slice(0, 2);
+  const segs = Number(await page.getAttribute(`${panel} canvas.preview`, 'data-segments'));
+  check('slice: 3D preview built from the G-code', segs > 1000, `${segs} segments`);
+  const [a, b] = await colourCounts(env, `${panel} canvas.preview`, two);
+  check('slice: 3D preview shows both extruders\' colours', a > 300 && b > 300, `extruder 1: ${a} px, extruder 2: ${b} px of ${two}`);
+  const [a2, b2] = await colourCounts(env, `${panel} canvas.layers`, two);
+  check('slice: 2D layer shows the second extruder in its own colour', a2 > 300 && b2 > 300, `${a2} px, ${b2} px`);
+  const all = await coverage(env, `${panel} canvas.preview`);
+  await page.fill(`${panel} [name=layer]`, '0');
+  await page.dispatchEvent(`${panel} [name=layer]`, 'input');
+  const one = await coverage(env, `${panel} canvas.preview`);
+  const range = await page.getAttribute(`${panel} canvas.preview`, 'data-range');
+  check('slice: layer range 1..1 draws less than all layers', range === '0-0' && one > 0.001 && one < all * 0.8, `${range}: coverage ${one.toFixed(3)} vs ${all.toFixed(3)}`);
+  const last = await page.getAttribute(`${panel} [name=layer]`, 'max');
+  await page.fill(`${panel} [name=layer]`, last);
+  await page.dispatchEvent(`${panel} [name=layer]`, 'input');
+  await page.selectOption(`${panel} [name=color_by]`, 'role');
+  const [ext] = await colourCounts(env, `${panel} canvas.preview`, ['#e8731c']);
+  const [a3, b3] = await colourCounts(env, `${panel} canvas.preview`, two);
+  check('slice: colour by feature type shows the external perimeter colour', ext > 300 && a3 + b3 < (a + b) / 4, `${ext} px; extruder colours ${a3 + b3} px`);
+  await page.selectOption(`${panel} [name=color_by]`, 'extruder');
+}
+
+// Every tab at a phone's width and a wide screen: each visible control inside the window and
+// the topmost element at its centre (usable), no sideways scrolling, results wide enough.
+export async function layoutChecks(env, tabs) {
+  const { page, check, outDir } = env;
+  for (const [width, minView] of [[390, 300], [1440, 700]]) {
+    await page.setViewportSize({ width, height: width < 500 ? 844 : 900 });
+    for (const name of tabs) {
+      await page.click(`nav button[data-tab="${name}"]`);
+      const panel = `section.panel[data-tab="${name}"]`;
+      const r = await page.evaluate(async (sel) => {
+        const W = document.documentElement.clientWidth, bad = [];
+        const controls = [...document.querySelectorAll(`nav button, ${sel} .controls :is(input, select, button, textarea), ${sel} .jobview button`)]
+          .filter((e) => e.offsetParent !== null);
+        for (const e of controls) {
+          e.scrollIntoView({ block: 'center', inline: 'nearest' });
+          const b = e.getBoundingClientRect();
+          const top = document.elementFromPoint(b.left + b.width / 2, b.top + b.height / 2);
+          const what = e.name || e.className || e.textContent.trim().slice(0, 20) || e.tagName;
+          const x0 = b.left + window.scrollX, x1 = b.right + window.scrollX;  // in the page, not the scrolled window
+          if (x0 < -0.5 || x1 > W + 0.5 || b.width < 8) bad.push(`${what} at ${Math.round(x0)}..${Math.round(x1)}`);
+          else if (!(top === e || e.contains(top) || top?.control === e || top?.contains?.(e) && top.tagName === 'LABEL')) bad.push(`${what} covered by ${top?.tagName}`);
+        }
+        window.scrollTo(0, 0);
+        const view = document.querySelector(`${sel} .view`);
+        return { W, n: controls.length, bad, scroll: document.documentElement.scrollWidth, view: view ? view.getBoundingClientRect().width : 0 };
+      }, panel);
+      check(`layout ${width}px: ${name}: every control inside the window and usable`, r.n > 3 && r.bad.length === 0,
+        `${r.n} controls${r.bad.length ? '; ' + r.bad.slice(0, 4).join(', ') : ''}`);
+      check(`layout ${width}px: ${name}: no sideways scrolling, results ${Math.round(r.view)} px wide`, r.scroll <= r.W + 1 && r.view >= minView,
+        `page ${r.scroll} px in ${r.W} px`);
+      await page.screenshot({ path: path.join(outDir, `layout-${width}-${name}.png`), fullPage: true });
+    }
+  }
+  await page.setViewportSize({ width: 1280, height: 860 });
+}
+
+// Single supports and loads edited in the list: the left roller deleted, a pin clicked in at
+// (0, 0), then the load turned 90° (down → +x): the problem sent and the densities change.
+async function topoptLoadTurned(env, panel) {
+  const { page, check } = env;
+  await page.click(`${panel} .load-example`);
+  const problem = async () => JSON.parse(await page.inputValue(`${panel} textarea[name=problem]`));
+  const p0 = await problem();
+  await page.click(`${panel} .items .support[data-k="0"] .delete`);
+  const p1 = await problem();
+  check('topopt: one support deleted on its own', p1.supports.length === p0.supports.length - 1 && JSON.stringify(p1.supports[0]) === JSON.stringify(p0.supports[1]),
+    JSON.stringify(p1.supports));
+  await page.selectOption(`${panel} [name=tool]`, 'xy');
+  const at = await page.evaluate((sel) => {  // domain (0, 0): 24 px padding, 60 x 20 mm on 900 x 340 px
+    const c = document.querySelector(sel), r = c.getBoundingClientRect(), s = Math.min(852 / 60, 292 / 20);
+    return { x: r.left + (24 * r.width) / c.width, y: r.top + ((24 + 20 * s) * r.height) / c.height };
+  }, `${panel} canvas.domain`);
+  await page.mouse.click(at.x, at.y);
+  const p2 = await problem();
+  check('topopt: a pin added where clicked', p2.supports.length === 2 && p2.supports[1].fix === 'xy' && p2.supports[1].point.join() === '0,0', JSON.stringify(p2.supports));
+  const run = async () => {
+    const state = await runAndWait(env, panel, '.run', 'canvas.domain');
+    const id = await page.getAttribute(`${panel} .jobview`, 'data-job');
+    const job = await (await fetch(`${env.base}/api/jobs/${id}`)).json();
+    const result = await (await fetch(`${env.base}/api/jobs/${id}/files/result.json`)).json();
+    return { state, job, result };
+  };
+  const a = await run();
+  const angle = `${panel} .items .load[data-k="0"] [name=angle]`;
+  const before = await page.inputValue(angle);
+  await page.fill(angle, String(Number(before) + 90));
+  await page.dispatchEvent(angle, 'change');
+  const b = await run();
+  const fa = a.job.params?.problem?.loads?.[0]?.force, fb = b.job.params?.problem?.loads?.[0]?.force;
+  check('topopt: a load turned 90° changes the problem sent', before === '-90' && JSON.stringify(fa) === '[0,-1]' && JSON.stringify(fb) === '[1,0]',
+    `${before}°: ${JSON.stringify(fa)} → ${JSON.stringify(fb)}`);
+  const da = a.result.densities || [], db = b.result.densities || [];
+  const diff = da.length === db.length && da.length ? da.reduce((s, v, k) => s + Math.abs(v - db[k]), 0) / da.length : 0;
+  check('topopt: the turned load changes the result', a.state === 'done' && b.state === 'done' && diff > 0.05,
+    `${a.state}/${b.state}, mean density change ${diff.toFixed(3)}, compliance ${a.job.figures?.compliance} → ${b.job.figures?.compliance}`);
+}
+
+// Kerf and thickness reach the command (the cut plan equals the CLI's with --kerf 3 --thickness 12);
+// boards needed, usage and waste of the picked suggestion agree with the CLI's report; the cut
+// plan is drawn with lines in screen pixels, the board outline and every part's name.
+async function furnitureKerfThickness(env, panel) {
+  const { page, check } = env;
+  await page.fill(`${panel} [name=kerf]`, '3');
+  await page.fill(`${panel} [name=thickness]`, '12');
+  const state = await runAndWait(env, panel, '.run', '.thumbs', 240000);
+  check('furniture: job with kerf 3 mm, thickness 12 mm done', state === 'done', await page.textContent(`${panel} .job-status`));
+  await page.click(`${panel} .thumbs .thumb[data-k="2"]`);
+  await page.waitForSelector(`${panel} .choice .cutplan svg`);
+  const out = path.join(env.tmp, 'furniture-kerf');
+  cli(env, ['furniture', 'examples/furniture/bookshelf.json', '-o', out, '--board', '2500x1250', '--suggestions', '4', '--rounds', '2',
+    '--explorations', '2', '--iterations', '2', '--resolution', '5', '--kerf', '3', '--thickness', '12', '--quiet']);
+  const href = await page.getAttribute(`${panel} .choice .files a[download="cut_2.svg"]`, 'href');
+  const a = href ? await fetchBytes(env, href.replace('?download=1', '')) : Buffer.alloc(0), b = fs.readFileSync(path.join(out, 'cut_2.svg'));
+  const plain = fs.readFileSync(path.join(env.tmp, 'furniture', 'cut_2.svg'));
+  check('furniture: kerf and thickness reach the command (cut_2.svg equals the CLI\'s, differs from the plain run)', Buffer.compare(a, b) === 0 && Buffer.compare(b, plain) !== 0,
+    `${a.length} vs ${b.length} bytes, plain ${plain.length}`);
+  const report = JSON.parse(fs.readFileSync(path.join(out, 'report.json')));
+  const d = report.designs.find((x) => x.suggestion === 2);
+  const shownFig = await page.evaluate((sel) => ({
+    boards: document.querySelector(`${sel} .choice .boards-needed`)?.textContent,
+    usage: document.querySelector(`${sel} .choice .usage`)?.textContent,
+    waste: document.querySelector(`${sel} .choice .waste`)?.textContent,
+  }), panel);
+  const boards = new Set(d.parts.map((p) => p.board)).size;
+  check('furniture: boards needed, usage and waste of suggestion 2 agree with the CLI',
+    shownFig.boards === String(boards) && shownFig.usage === `${(100 * d.usage).toFixed(1)} %` && shownFig.waste === `${(100 * (1 - d.usage)).toFixed(1)} %`,
+    `${JSON.stringify(shownFig)} vs ${boards} boards, usage ${d.usage}`);
+  const plan = await page.evaluate((sel) => {
+    const svg = document.querySelector(`${sel} .choice .cutplan svg`);
+    const path = svg.querySelector('path[id]'), rect = svg.querySelector('rect');
+    const scale = svg.getBoundingClientRect().width / svg.viewBox.baseVal.width;  // px per mm
+    const px = (e) => parseFloat(getComputedStyle(e).strokeWidth) * (getComputedStyle(e).vectorEffect === 'non-scaling-stroke' ? 1 : scale);
+    return { width: svg.getBoundingClientRect().width, path: px(path), rect: rect ? px(rect) : 0,
+      names: [...svg.querySelectorAll('text')].filter((t) => t.getBoundingClientRect().height >= 7).map((t) => t.textContent) };
+  }, panel);
+  const names = d.parts.map((p) => p.name);
+  check('furniture: cut plan readable (cut lines >= 1 screen px, board outline, every part named)',
+    plan.width > 300 && plan.path >= 1 && plan.rect >= 1 && names.every((n) => plan.names.includes(n)),
+    `${Math.round(plan.width)} px wide, lines ${plan.path} px, outline ${plan.rect} px, names ${plan.names.join(',')}`);
+  await page.fill(`${panel} [name=kerf]`, '0');
+  await page.fill(`${panel} [name=thickness]`, '');
+}
+
+// The design edited in the page (width's upper bound 1000 → 1100 in the JSON), optimised, then
+// restarted from suggestion 2: the restarted job gets the edited design with suggestion 2's values.
+async function furnitureRestart(env, panel) {
+  const { page, check } = env;
+  await page.click(`${panel} .design-json summary`);
+  const design = JSON.parse(await page.inputValue(`${panel} textarea[name=design]`));
+  design.parameters.find((p) => p.name === 'width').max = 1100;
+  await page.fill(`${panel} textarea[name=design]`, JSON.stringify(design));
+  await page.dispatchEvent(`${panel} textarea[name=design]`, 'change');
+  const slider = await page.getAttribute(`${panel} .params fieldset[data-k="0"] [name=value]`, 'max');
+  check('furniture: a bound edited in the design JSON shows on its slider', slider === '1100', `max ${slider}`);
+  const state = await runAndWait(env, panel, '.run', '.thumbs', 240000);
+  const id1 = await page.getAttribute(`${panel} .jobview`, 'data-job');
+  const job1 = await (await fetch(`${env.base}/api/jobs/${id1}`)).json();
+  const d2 = (job1.figures.designs || []).find((d) => d.suggestion === 2);
+  check('furniture: edited design optimised', state === 'done' && job1.params?.design?.parameters?.[0]?.max === 1100 && !!d2, state);
+  if (!d2) return;
+  await page.click(`${panel} .thumbs .thumb[data-k="2"]`);
+  await page.click(`${panel} .choice .restart`);
+  await page.waitForFunction(([sel, old]) => {
+    const v = document.querySelector(`${sel} .jobview`), t = document.querySelector(`${sel} .thumbs`);
+    return v.dataset.job && v.dataset.job !== old && t.dataset.state !== 'running';
+  }, [panel, id1], { timeout: 240000 });
+  const id2 = await page.getAttribute(`${panel} .jobview`, 'data-job');
+  const job2 = await (await fetch(`${env.base}/api/jobs/${id2}`)).json();
+  const sent = Object.fromEntries((job2.params?.design?.parameters || []).map((p) => [p.name, p]));
+  const same = Object.entries(d2.parameters).every(([n, v]) => sent[n] && Math.abs(sent[n].value - Math.min(sent[n].max, Math.max(sent[n].min, v))) < 1e-6);
+  check('furniture: restarted from suggestion 2 (its values, the edited bounds)', job2.status === 'done' && same && sent.width?.max === 1100,
+    `${job2.status}: sent ${JSON.stringify(Object.fromEntries(Object.entries(sent).map(([n, p]) => [n, p.value])))} vs ${JSON.stringify(d2.parameters)}`);
+  const start = Number(await page.inputValue(`${panel} .params fieldset[data-k="0"] [name=value]`));
+  check('furniture: the sliders show the suggestion restarted from', Math.abs(start - sent.width.value) < 1, `width ${start}`);
+}
+
+// A void region dragged across the MBB beam's middle: sent as "passive", and the result has no
+// material there (where the plain example had some).
+async function topoptVoidRegion(env, panel) {
+  const { page, check } = env;
+  const plainId = await page.getAttribute(`${panel} .jobview`, 'data-job');
+  const plain = await (await fetch(`${env.base}/api/jobs/${plainId}/files/result.json`)).json();
+  await page.click(`${panel} .load-example`);
+  await page.selectOption(`${panel} [name=tool]`, 'void');
+  const at = (X, Y) => page.evaluate(([sel, X, Y]) => {  // domain mm → client px, 60 x 20 mm on 900 x 340 px, 24 px padding
+    const c = document.querySelector(sel), r = c.getBoundingClientRect(), s = Math.min(852 / 60, 292 / 20);
+    return { x: r.left + ((24 + X * s) * r.width) / c.width, y: r.top + ((24 + (20 - Y) * s) * r.height) / c.height };
+  }, [`${panel} canvas.domain`, X, Y]);
+  const a = await at(24, 14), b = await at(36, 6);
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 4; ++k) await page.mouse.move(a.x + ((b.x - a.x) * k) / 4, a.y + ((b.y - a.y) * k) / 4);
+  await page.mouse.up();
+  const sent = JSON.parse(await page.inputValue(`${panel} textarea[name=problem]`)).passive;
+  check('topopt: a dragged void region goes into the problem', JSON.stringify(sent) === '[{"type":"void","rect":[[24,6],[36,14]]}]', JSON.stringify(sent));
+  const state = await runAndWait(env, panel, '.run', 'canvas.domain');
+  const id = await page.getAttribute(`${panel} .jobview`, 'data-job');
+  const r = await (await fetch(`${env.base}/api/jobs/${id}/files/result.json`)).json();
+  const inside = (res) => {
+    let max = 0;
+    for (let j = 6; j < 14; ++j) for (let i = 24; i < 36; ++i) max = Math.max(max, res.densities[j * res.nelx + i]);
+    return max;
+  };
+  check('topopt: no material in the void region (the plain beam had some)', state === 'done' && inside(r) < 0.05 && inside(plain) > 0.5,
+    `${state}: max density inside ${inside(r).toFixed(3)}, plain ${inside(plain).toFixed(3)}`);
+  await page.selectOption(`${panel} [name=tool]`, 'x');
+}
+
+// A PrusaSlicer .ini uploaded: its values show in the fields, and the G-code equals the CLI's
+// with --config and the same --set overrides.
+async function sliceProfile(env, panel) {
+  const { page, check } = env;
+  const ini = path.join(env.tmp, 'profile.ini');
+  fs.writeFileSync(ini, '# generated by PrusaSlicer 2.5.0\nlayer_height = 0.3\nperimeters = 3\nfill_density = 15%\nfill_pattern = rectilinear\nfilament_density = 1.27,1.27\n');
+  await page.setInputFiles(`${panel} [name=profile]`, ini);
+  await page.waitForFunction((sel) => document.querySelector(sel).textContent.includes('profile.ini'), `${panel} .profile-name`);
+  const fields = await page.evaluate((sel) => ['layer_height', 'perimeters', 'fill_density', 'filament_density'].map((k) => document.querySelector(`${sel} [name=${k}]`).value), panel);
+  check('slice: an uploaded .ini profile fills the fields', fields.join() === '0.3,3,15%,1.27', fields.join());
+  const state = await runAndWait(env, panel, '.run', 'canvas.layers', 120000);
+  const out = path.join(env.tmp, 'profile.gcode');
+  cli(env, ['slice', 'examples/slice/dual_checker_a.stl:1', 'examples/slice/dual_checker_b.stl:2', '-o', out, '--config', ini,
+    '--set', 'layer_height=0.3', '--set', 'fill_density=15%', '--set', 'perimeters=3',
+    '--set', 'filament_diameter=1.75', '--set', 'filament_density=1.27', '--quiet']);
+  const a = normaliseGcode(await download(env, panel, 'out.gcode')), b = normaliseGcode(fs.readFileSync(out));
+  const rect = /fill_pattern = rectilinear/.test(b);
+  check('slice: the profile reaches the slicer (G-code equals the CLI\'s with --config)', state === 'done' && a === b && rect,
+    `${state}, ${a.length} vs ${b.length} chars, fill_pattern rectilinear in the G-code: ${rect}`);
+  await page.setInputFiles(`${panel} [name=profile]`, []);
+  await page.click(`${panel} .load-example`);
+  for (const [k, v] of [['filament_density', '1.24']]) await page.fill(`${panel} [name=${k}]`, v);
 }

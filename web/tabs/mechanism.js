@@ -25,6 +25,13 @@ export async function init(panel, pipeline) {
   const q = (s) => panel.querySelector(s);
   const canvas = q('canvas.scene');
   const view = new JobView(q('.view'), { words: [[/^scene\.json: /, 'scene: ']] });
+  // The figures in words above, every raw figure behind a fold.
+  const summary = Object.assign(document.createElement('p'), { className: 'mechanism-summary' });
+  const fold = document.createElement('details');
+  fold.innerHTML = '<summary>details (every figure)</summary>';
+  view.figures.replaceWith(summary);
+  summary.after(fold);
+  fold.appendChild(view.figures);
   let scene = null, upload = null;
 
   async function loadExample() {
@@ -58,6 +65,8 @@ export async function init(panel, pipeline) {
     const x0 = Math.min(...xs) - 10, x1 = Math.max(...xs) + 10, y0 = Math.min(...ys) - 10, y1 = Math.max(...ys) + 10;
     const s = Math.min(c.width / (x1 - x0), c.height / (y1 - y0));
     const X = (x) => (x - x0) * s, Y = (y) => c.height - (y - y0) * s;
+    // Part k has colour k in 2D and in 3D (where the simulated frames list the parts in scene order).
+    c.dataset.colors = JSON.stringify(parts.map((p, k) => [p.name ?? String(k), PALETTE[k % PALETTE.length]]));
     parts.forEach((p, k) => {
       g.strokeStyle = g.fillStyle = '#' + PALETTE[k % PALETTE.length].toString(16).padStart(6, '0');
       if (p.bar) {
@@ -113,6 +122,7 @@ export async function init(panel, pipeline) {
 
   // Nothing of the last result stays once a new run starts.
   function clear() {
+    summary.textContent = '';
     clearInterval(timer);
     frames = null;
     meshes = [];
@@ -120,7 +130,7 @@ export async function init(panel, pipeline) {
     slider.value = 0;
     slider.nextElementSibling.textContent = '–';
     if (v3) { v3.clear(); v3.render(); }
-    for (const k of ['parts', 'frames', 'frame']) delete canvas.dataset[k];
+    for (const k of ['parts', 'frames', 'frame', 'colors']) delete canvas.dataset[k];
   }
 
   q('.run').onclick = async () => {
@@ -130,13 +140,14 @@ export async function init(panel, pipeline) {
       if (upload) job = await runJob('mechanism', params, { files: [upload], view });
       else job = await runJob('mechanism', { ...params, scene }, { view });
       view.finish(job);
+      summary.textContent = job.status === 'done' ? inWords(job.figures || {}) : '';
       if (job.status === 'done' && v3) {
         frames = await fetchJson(job, 'frames.json');
         v3.clear();
         meshes = [];
         const stls = job.files.filter((f) => f.name.startsWith('parts/') && f.name.endsWith('.stl'));
         const safe = (n) => n.replace(/[^A-Za-z0-9._-]/g, '_');
-        for (const [k, f] of stls.entries()) {
+        for (const f of stls) {
           const buf = await (await fetch(fileUrl(job, f.name))).arrayBuffer();
           const geo = new THREE.BufferGeometry();
           geo.setAttribute('position', new THREE.BufferAttribute(parseStl(buf), 3));
@@ -144,7 +155,7 @@ export async function init(panel, pipeline) {
           const stem = f.name.slice(6, -4);
           const index = frames.parts.findIndex((p) => safe(p) === stem || p === stem);
           const mesh = new THREE.Mesh(geo, new THREE.MeshStandardMaterial({
-            color: index < 0 ? 0xcccccc : PALETTE[k % PALETTE.length], transparent: index < 0, opacity: index < 0 ? 0.45 : 1 }));
+            color: index < 0 ? 0xcccccc : PALETTE[index % PALETTE.length], transparent: index < 0, opacity: index < 0 ? 0.45 : 1 }));
           mesh.matrixAutoUpdate = false;
           mesh.userData.index = index;
           v3.content.add(mesh);
@@ -159,6 +170,7 @@ export async function init(panel, pipeline) {
         slider.value = 0;
         showFrame(0);
         canvas.dataset.parts = meshes.length;
+        canvas.dataset.colors = JSON.stringify(meshes.filter((m) => m.userData.index >= 0).map((m) => [frames.parts[m.userData.index], m.material.color.getHex()]));
         canvas.dataset.frames = frames.frames.length;
         play();
       }
@@ -166,4 +178,20 @@ export async function init(panel, pipeline) {
     }, { clear });
   };
   await loadExample();
+}
+
+// "4 parts in 17 layers (optimal), 16.4 mm tall; no collisions over 120 frames; chassis: one
+// plate piece, connected; watertight."
+export function inWords(f) {
+  const n = (v, one, many = one + 's') => `${v} ${v === 1 ? one : many}`;
+  const out = [];
+  if (f.parts !== undefined)
+    out.push(`${n(f.parts, 'part')}${f.layers_total !== undefined ? ` in ${n(f.layers_total, 'layer')}${f.csp_optimal ? ' (optimal)' : ''}` : ''}` +
+      `${f.height_mm !== undefined ? `, ${Number(f.height_mm).toFixed(1)} mm tall` : ''}`);
+  if (f.collisions !== undefined)
+    out.push(`${f.collisions ? n(f.collisions, 'collision') : 'no collisions'}${f.frames ? ` over ${n(f.frames, 'frame')}` : ''}`);
+  if (f.chassis !== undefined)
+    out.push(f.chassis ? `chassis: ${n(f.chassis_pieces ?? 1, 'piece')} (${f.chassis_kind || 'plates'}), ${f.chassis_connected ? 'connected' : 'NOT connected'}` : 'no chassis');
+  if (f.watertight !== undefined) out.push(f.watertight ? 'watertight' : 'not watertight');
+  return out.join('; ') + '.';
 }
