@@ -61,8 +61,8 @@ int run_nest(const Args& args) {
     }
     furniture::NestCheck c = furniture::validate_nest(inst, r);
     if (!c.ok()) {
-        std::fprintf(stderr, "fabsynth: internal error: packing failed validation (%d overlaps, %d outside)\n",
-                     c.overlapping_pairs, c.outside);
+        std::fprintf(stderr, "fabsynth: internal error: packing failed validation (%d overlaps, largest %g; %d outside)\n",
+                     c.overlapping_pairs, c.max_overlap_area, c.outside);
         return 1;
     }
     write_json_file(output, furniture::nest_to_json(r));

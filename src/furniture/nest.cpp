@@ -13,6 +13,7 @@
 #include "furniture/docking.h"
 #include "furniture/exact_slide.h"
 #include "furniture/orderings.h"
+#include "furniture/strip_search.h"
 
 namespace fab::furniture {
 
@@ -133,7 +134,10 @@ struct Chain {
 
 }  // namespace
 
-NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
+namespace {
+
+NestResult nest_raster(const NestInstance& inst, const NestParams& params,
+                       const NestProgress& progress) {
     Stopwatch sw;
     NestResult result;
     const double pixel = params.pixel > 0 ? params.pixel : auto_pixel(inst, params.rows);
@@ -309,6 +313,58 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     }
     result.seconds = sw.seconds();
     return result;
+}
+
+}  // namespace
+
+NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
+    Stopwatch sw;
+    if (!params.overlap_search) return nest_raster(inst, params, progress);
+    const bool repeatable = params.max_dockings >= 0;
+    NestParams rp = params;
+    rp.seconds = params.seconds * params.raster_share;
+    rp.exact = false;
+    NestResult raster = nest_raster(inst, rp, progress);
+    const long max_moves = repeatable ? std::max(0L, params.max_moves) : params.max_moves;
+    if (max_moves == 0) {
+        raster.seconds = sw.seconds();
+        return raster;
+    }
+    const StripModel model = build_strip_model(inst, params.spacing);
+    StripState start;
+    if (!state_from_result(model, inst, raster, start)) return raster;
+    const int chains = std::max(1, params.chains);
+    std::vector<StripState> found(chains);
+    std::vector<char> ok(chains, 0);
+    std::mutex mutex;
+    double best_density = raster.density;
+    const double total_area = inst.item_area();
+    tbb::parallel_for(0, chains, [&](int c) {
+        Rng rng(derive_seed(params.seed, 1000 + c));
+        SearchBudget budget{&sw, 0.985 * params.seconds - 0.05, max_moves, 0};
+        StripState s = start;
+        StripSearchParams sp;
+        Separator first(model, sp.separator);
+        if (!first.separate(s, used_length(model, s), rng, budget)) return;
+        found[c] = shrink_strip(model, std::move(s), sp, rng, budget, [&](std::int64_t length) {
+            if (!progress) return;
+            std::lock_guard<std::mutex> lock(mutex);
+            const double d = total_area * model.scale / (double(length) * inst.strip_height);
+            best_density = std::max(best_density, d);
+            progress(sw.seconds(), best_density);
+        });
+        ok[c] = 1;
+    });
+    NestResult best = raster;
+    for (int c = 0; c < chains; ++c) {
+        if (!ok[c]) continue;
+        NestResult r = result_from_state(model, inst, found[c]);
+        if (r.length < best.length) best = std::move(r);
+    }
+    best.pixel = raster.pixel;
+    best.dockings = raster.dockings;
+    best.seconds = sw.seconds();
+    return best;
 }
 
 NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double tol) {

@@ -60,6 +60,14 @@ struct NestParams {
     bool exact = true;  // finally slide the polygons themselves left/down (closes raster gaps)
     bool shuffle_odd_chains = true;  // odd chains start from a random order
     int reach = 8;  // > 0: moves take a part at most this many positions away in the order
+    // Overlap minimisation on exact no-fit polygons after the raster docking (separator.h,
+    // strip_search.h): the docking gets `raster_share` of the time, then `chains` searches
+    // shrink the strip from its layout.
+    bool overlap_search = true;
+    double raster_share = 0.1;
+    long max_moves = -1;  // budget in moved copies per search (repeatable runs; with
+                          // max_dockings >= 0 and this < 0, no overlap search)
+    double spacing = 0;   // least distance between parts (overlap search only)
 };
 
 // Called with (seconds elapsed, best density so far).

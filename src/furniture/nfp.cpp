@@ -1,0 +1,149 @@
+#include "furniture/nfp.h"
+
+#include <polyclipping/clipper.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fab::furniture {
+
+namespace {
+
+ClipperLib::Path to_clipper(const IRing& r, IPoint shift = {}, bool negate = false) {
+    ClipperLib::Path p;
+    p.reserve(r.size());
+    for (IPoint v : r)
+        p.push_back(negate ? ClipperLib::IntPoint(-v.x + shift.x, -v.y + shift.y)
+                           : ClipperLib::IntPoint(v.x + shift.x, v.y + shift.y));
+    return p;
+}
+
+// Squared distance from q to segment ab, in doubles (coordinates stay far below 2^53).
+double segment_distance2(IPoint q, IPoint a, IPoint b) {
+    const double dx = double(b.x - a.x), dy = double(b.y - a.y);
+    const double px = double(q.x - a.x), py = double(q.y - a.y);
+    const double len2 = dx * dx + dy * dy;
+    double t = len2 > 0 ? (px * dx + py * dy) / len2 : 0;
+    t = std::clamp(t, 0.0, 1.0);
+    const double ex = px - t * dx, ey = py - t * dy;
+    return ex * ex + ey * ey;
+}
+
+}  // namespace
+
+IBox ring_box(const IRing& r) {
+    IBox b{INT64_MAX, INT64_MAX, INT64_MIN, INT64_MIN};
+    for (IPoint v : r) {
+        b.x0 = std::min(b.x0, v.x), b.y0 = std::min(b.y0, v.y);
+        b.x1 = std::max(b.x1, v.x), b.y1 = std::max(b.y1, v.y);
+    }
+    return b;
+}
+
+// Clipper's closed Minkowski sum unites the sums of every pair of edges, i.e. ∂A ⊕ ∂(−B). For
+// simple polygons A ⊕ (−B) is that set together with A + b and (−B) + a for any vertices b of −B
+// and a of A (when the boundaries of A and a copy of B do not cross, one contains the other).
+Nfp no_fit_polygon(const IRing& fixed, const IRing& moving) {
+    const ClipperLib::Path a = to_clipper(fixed);
+    const ClipperLib::Path neg_b = to_clipper(moving, {}, true);
+    ClipperLib::Paths sum;
+    ClipperLib::MinkowskiSum(neg_b, a, sum, true);
+    sum.push_back(to_clipper(fixed, {-moving[0].x, -moving[0].y}));
+    sum.push_back(to_clipper(moving, fixed[0], true));
+    ClipperLib::Clipper c;
+    c.AddPaths(sum, ClipperLib::ptSubject, true);
+    ClipperLib::Paths united;
+    c.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    // Vertices where edges of the sum cross are rounded to the grid, so the boundary may pass up
+    // to 0.71 unit inside the true one (and leave slits that look like holes): then the polygon
+    // is grown by 2 units, which keeps it conservative. A vertex that is a difference of two
+    // vertices is exact; when all are, the no-fit polygon is kept as it is (exact contacts).
+    bool exact = true;
+    for (const ClipperLib::Path& p : united)
+        for (const ClipperLib::IntPoint& v : p) {
+            bool found = false;
+            for (size_t i = 0; i < fixed.size() && !found; ++i)
+                for (size_t j = 0; j < moving.size() && !found; ++j)
+                    found = v.X == fixed[i].x - moving[j].x && v.Y == fixed[i].y - moving[j].y;
+            exact = exact && found;
+        }
+    if (!exact) {
+        ClipperLib::ClipperOffset grow(2.0);
+        grow.AddPaths(united, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+        ClipperLib::Paths grown;
+        grow.Execute(grown, 2.0);
+        united = std::move(grown);
+    }
+    Nfp nfp;
+    for (const ClipperLib::Path& p : united) {
+        if (p.size() < 3) continue;
+        IRing r;
+        for (const ClipperLib::IntPoint& v : p) r.push_back({v.X, v.Y});
+        nfp.rings.push_back(std::move(r));
+    }
+    nfp.box = {INT64_MAX, INT64_MAX, INT64_MIN, INT64_MIN};
+    for (const IRing& r : nfp.rings) {
+        const IBox b = ring_box(r);
+        nfp.box = {std::min(nfp.box.x0, b.x0), std::min(nfp.box.y0, b.y0),
+                   std::max(nfp.box.x1, b.x1), std::max(nfp.box.y1, b.y1)};
+    }
+    return nfp;
+}
+
+// Winding number with exact integer orientation tests; a point on any edge touches only.
+double penetration(const Nfp& nfp, IPoint q) {
+    if (q.x <= nfp.box.x0 || q.x >= nfp.box.x1 || q.y <= nfp.box.y0 || q.y >= nfp.box.y1)
+        return 0;
+    int winding = 0;
+    double d2 = 1e300;
+    for (const IRing& r : nfp.rings) {
+        const size_t n = r.size();
+        for (size_t k = 0; k < n; ++k) {
+            const IPoint a = r[k], b = r[k + 1 == n ? 0 : k + 1];
+            // q is inside the box: the differences stay below the grid's few million units.
+            const std::int64_t cross = (b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y);
+            if (cross == 0 && std::min(a.x, b.x) <= q.x && q.x <= std::max(a.x, b.x) &&
+                std::min(a.y, b.y) <= q.y && q.y <= std::max(a.y, b.y))
+                return 0;
+            if (a.y <= q.y) {
+                if (b.y > q.y && cross > 0) ++winding;
+            } else if (b.y <= q.y && cross < 0) {
+                --winding;
+            }
+            d2 = std::min(d2, segment_distance2(q, a, b));
+        }
+    }
+    return winding != 0 ? std::sqrt(d2) : 0;
+}
+
+void boundary_crossings(const Nfp& nfp, int axis, std::int64_t at, std::vector<double>& out) {
+    for (const IRing& r : nfp.rings) {
+        const size_t n = r.size();
+        for (size_t k = 0; k < n; ++k) {
+            const IPoint a = r[k], b = r[k + 1 == n ? 0 : k + 1];
+            // Along x at height `at`: edges spanning that height (half-open, so a vertex counts
+            // once); along y the same with the coordinates swapped.
+            const std::int64_t ua = axis == 0 ? a.y : a.x, ub = axis == 0 ? b.y : b.x;
+            const std::int64_t va = axis == 0 ? a.x : a.y, vb = axis == 0 ? b.x : b.y;
+            if (ua == ub) {
+                if (ua == at) out.push_back(double(va)), out.push_back(double(vb));
+                continue;
+            }
+            if ((ua <= at) == (ub <= at)) continue;
+            out.push_back(double(va) + double(vb - va) * double(at - ua) / double(ub - ua));
+        }
+    }
+}
+
+NfpTable::NfpTable(const std::vector<IRing>& shapes)
+    : shapes_(shapes),
+      once_(new std::once_flag[shapes.size() * shapes.size()]),
+      nfps_(shapes.size() * shapes.size()) {}
+
+const Nfp& NfpTable::get(int fixed, int moving) const {
+    const size_t k = size_t(fixed) * shapes_.size() + size_t(moving);
+    std::call_once(once_[k], [&] { nfps_[k] = no_fit_polygon(shapes_[fixed], shapes_[moving]); });
+    return nfps_[k];
+}
+
+}  // namespace fab::furniture

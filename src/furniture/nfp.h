@@ -1,0 +1,53 @@
+// No-fit polygons on integer coordinates and the penetration depth they give: the exact
+// collision engine under the overlap-minimisation search of `fabsynth nest`. The no-fit polygon
+// of a fixed shape A and a moving shape B is A ⊕ (−B): B's reference point lies strictly inside it
+// exactly when the two shapes overlap with positive area, and on its boundary when they touch.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace fab::furniture {
+
+struct IPoint {
+    std::int64_t x = 0, y = 0;
+    bool operator==(const IPoint&) const = default;
+};
+using IRing = std::vector<IPoint>;
+
+struct IBox {
+    std::int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+IBox ring_box(const IRing& r);
+
+struct Nfp {
+    std::vector<IRing> rings;  // outers counter-clockwise, holes (perfect-fit cavities) clockwise
+    IBox box;
+};
+
+// `fixed` and `moving` are simple counter-clockwise rings without holes.
+Nfp no_fit_polygon(const IRing& fixed, const IRing& moving);
+
+// Distance from q to the boundary of the no-fit polygon when q is strictly inside, else 0: how
+// far the moving shape must travel to stop overlapping the fixed one.
+double penetration(const Nfp& nfp, IPoint q);
+
+// The abscissas (axis 0: along x at height `at`) or ordinates (axis 1: along y at abscissa `at`)
+// where the no-fit polygon's boundary crosses that line, appended to `out`.
+void boundary_crossings(const Nfp& nfp, int axis, std::int64_t at, std::vector<double>& out);
+
+// The no-fit polygons of every ordered pair of shapes, each computed on first use (thread-safe).
+class NfpTable {
+public:
+    explicit NfpTable(const std::vector<IRing>& shapes);
+    const Nfp& get(int fixed, int moving) const;
+    int size() const { return int(shapes_.size()); }
+
+private:
+    std::vector<IRing> shapes_;
+    std::unique_ptr<std::once_flag[]> once_;
+    mutable std::vector<Nfp> nfps_;
+};
+
+}  // namespace fab::furniture

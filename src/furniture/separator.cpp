@@ -1,0 +1,235 @@
+#include "furniture/separator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace fab::furniture {
+
+double SearchBudget::fraction_used(double from) const {
+    if (max_moves >= 0) return max_moves > from ? std::clamp((moves - from) / (max_moves - from), 0.0, 1.0) : 1.0;
+    return until > from ? std::clamp((clock->seconds() - from) / (until - from), 0.0, 1.0) : 1.0;
+}
+
+namespace {
+
+bool boxes_cross(const IBox& a, IPoint pa, const IBox& b, IPoint pb) {
+    return a.x0 + pa.x < b.x1 + pb.x && b.x0 + pb.x < a.x1 + pa.x && a.y0 + pa.y < b.y1 + pb.y &&
+           b.y0 + pb.y < a.y1 + pa.y;
+}
+
+std::int64_t draw(Rng& rng, std::int64_t lo, std::int64_t hi) {
+    if (hi <= lo) return lo;
+    return lo + std::int64_t(rng.uniform() * double(hi - lo + 1));
+}
+
+}  // namespace
+
+Separator::Separator(const StripModel& model, const SeparatorParams& params)
+    : m_(model), p_(params), n_(model.copies()) {}
+
+IPoint Separator::clamp_into(int shape, IPoint q) const {
+    const IBox& f = m_.shapes[shape].fit;
+    return {std::clamp(q.x, f.x0, std::max(f.x0, length_ - f.x1)),
+            std::clamp(q.y, f.y0, std::max(f.y0, m_.height - f.y1))};
+}
+
+// The weighted penetration of copy i placed as `shape` at q, stopping once above `cutoff`.
+double Separator::evaluate(int i, int shape, IPoint q, double cutoff) const {
+    const StripShape& si = m_.shapes[shape];
+    double total = 0;
+    for (int j = 0; j < n_; ++j) {
+        if (j == i) continue;
+        const int sj = s_->shape[j];
+        const IPoint pj = s_->pos[j];
+        if (!boxes_cross(si.box, q, m_.shapes[sj].box, pj)) continue;
+        const double d = penetration(m_.nfps->get(sj, shape), {q.x - pj.x, q.y - pj.y});
+        if (d > 0) {
+            total += weight_[size_t(i) * n_ + j] * d;
+            if (total >= cutoff) return total;
+        }
+    }
+    return total;
+}
+
+void Separator::refresh(int i) {
+    const int si = s_->shape[i];
+    const IPoint q = s_->pos[i];
+    for (int j = 0; j < n_; ++j) {
+        double d = 0;
+        if (j != i) {
+            const int sj = s_->shape[j];
+            const IPoint pj = s_->pos[j];
+            if (boxes_cross(m_.shapes[si].box, q, m_.shapes[sj].box, pj))
+                d = penetration(m_.nfps->get(sj, si), {q.x - pj.x, q.y - pj.y});
+        }
+        overlap_[size_t(i) * n_ + j] = overlap_[size_t(j) * n_ + i] = d;
+    }
+}
+
+void Separator::refresh_all() {
+    for (int i = 0; i < n_; ++i) refresh(i);
+}
+
+double Separator::total_overlap() const {
+    double t = 0;
+    for (int i = 0; i < n_; ++i)
+        for (int j = i + 1; j < n_; ++j) t += overlap_[size_t(i) * n_ + j];
+    return t;
+}
+
+// Candidates along one axis through best.pos: where the line crosses the boundary of a
+// neighbour's no-fit polygon (rounded either way to the grid) and the strip's walls, within a
+// window around the current position; the least weighted overlap wins, ties going to the lower
+// coordinate (denser towards the origin).
+void Separator::line_search(int i, int axis, Candidate& best) const {
+    const StripShape& si = m_.shapes[best.shape];
+    const IBox& f = si.fit;
+    const std::int64_t lo = axis == 0 ? f.x0 : f.y0;
+    const std::int64_t hi = std::max(lo, axis == 0 ? length_ - f.x1 : m_.height - f.y1);
+    const std::int64_t here = axis == 0 ? best.pos.x : best.pos.y;
+    const std::int64_t reach = 2 * std::max(si.box.x1 - si.box.x0, si.box.y1 - si.box.y0);
+    const std::int64_t w0 = std::max(lo, here - reach), w1 = std::min(hi, here + reach);
+    crossings_.clear();
+    crossings_.push_back(double(lo));
+    crossings_.push_back(double(hi));
+    for (int j = 0; j < n_; ++j) {
+        if (j == i) continue;
+        const int sj = s_->shape[j];
+        const IPoint pj = s_->pos[j];
+        const Nfp& nfp = m_.nfps->get(sj, best.shape);
+        const std::int64_t at = axis == 0 ? best.pos.y - pj.y : best.pos.x - pj.x;
+        const std::int64_t b0 = axis == 0 ? nfp.box.y0 : nfp.box.x0;
+        const std::int64_t b1 = axis == 0 ? nfp.box.y1 : nfp.box.x1;
+        if (at <= b0 || at >= b1) continue;
+        const std::int64_t shift = axis == 0 ? pj.x : pj.y;
+        const std::int64_t c0 = axis == 0 ? nfp.box.x0 : nfp.box.y0;
+        const std::int64_t c1 = axis == 0 ? nfp.box.x1 : nfp.box.y1;
+        if (c1 + shift < w0 || c0 + shift > w1) continue;
+        const size_t before = crossings_.size();
+        boundary_crossings(nfp, axis, at, crossings_);
+        for (size_t k = before; k < crossings_.size(); ++k) crossings_[k] += double(shift);
+    }
+    std::vector<std::int64_t> values;
+    values.reserve(2 * crossings_.size());
+    for (double c : crossings_) {
+        const std::int64_t a = std::int64_t(std::floor(c)), b = std::int64_t(std::ceil(c));
+        if (a >= w0 && a <= w1) values.push_back(a);
+        if (b != a && b >= w0 && b <= w1) values.push_back(b);
+    }
+    std::sort(values.begin(), values.end());
+    values.erase(std::unique(values.begin(), values.end()), values.end());
+    for (std::int64_t v : values) {
+        if (v == here) continue;
+        const IPoint q = axis == 0 ? IPoint{v, best.pos.y} : IPoint{best.pos.x, v};
+        const double e = evaluate(i, best.shape, q, best.value);
+        if (e < best.value) best.pos = q, best.value = e;
+        if (best.value == 0) return;
+    }
+}
+
+void Separator::move(int i, Rng& rng) {
+    Candidate best{s_->shape[i], s_->pos[i], 0};
+    best.value = evaluate(i, best.shape, best.pos, 1e300);
+    if (best.value == 0) return;
+    const std::vector<int>& options = m_.shapes_of_kind[m_.kind_of_copy[i]];
+    Candidate sample = best;
+    auto offer = [&](int shape, IPoint q) {
+        q = clamp_into(shape, q);
+        const double e = evaluate(i, shape, q, sample.value);
+        if (e < sample.value) sample = {shape, q, e};
+    };
+    for (int k = 0; k < p_.global_samples && sample.value > 0; ++k) {
+        const int shape = options[rng.below(int(options.size()))];
+        const IBox& f = m_.shapes[shape].fit;
+        offer(shape, {draw(rng, f.x0, length_ - f.x1), draw(rng, f.y0, m_.height - f.y1)});
+    }
+    const IBox& b = m_.shapes[best.shape].box;
+    const std::int64_t r = std::max<std::int64_t>(1, std::max(b.x1 - b.x0, b.y1 - b.y0) / 4);
+    for (int k = 0; k < p_.local_samples && sample.value > 0; ++k) {
+        const int shape = rng.below(4) == 0 ? options[rng.below(int(options.size()))] : best.shape;
+        offer(shape, {best.pos.x + draw(rng, -r, r), best.pos.y + draw(rng, -r, r)});
+    }
+    // Coordinate descent with exact line searches, from the best sample and from where it was.
+    for (Candidate* c : {&sample, &best}) {
+        for (int round = 0; round < 8 && c->value > 0; ++round) {
+            const double before = c->value;
+            line_search(i, 0, *c);
+            if (c->value > 0) line_search(i, 1, *c);
+            if (!(c->value < before)) break;
+        }
+        if (c == &sample && sample.value == 0) break;
+    }
+    const Candidate& chosen = sample.value <= best.value ? sample : best;
+    s_->shape[i] = chosen.shape;
+    s_->pos[i] = chosen.pos;
+    refresh(i);
+}
+
+void Separator::update_weights() {
+    double most = 0;
+    for (double d : overlap_) most = std::max(most, d);
+    if (most <= 0) return;
+    for (size_t k = 0; k < overlap_.size(); ++k) {
+        if (overlap_[k] > 0)
+            weight_[k] *= p_.weight_low + (p_.weight_high - p_.weight_low) * overlap_[k] / most;
+        else
+            weight_[k] = std::max(1.0, weight_[k] * p_.weight_decay);
+    }
+}
+
+// One pass over the colliding copies in random order; returns how many were moved.
+int Separator::sweep(Rng& rng, SearchBudget& budget) {
+    std::vector<int> colliding;
+    for (int i = 0; i < n_; ++i)
+        for (int j = 0; j < n_; ++j)
+            if (overlap_[size_t(i) * n_ + j] > 0) {
+                colliding.push_back(i);
+                break;
+            }
+    for (size_t k = colliding.size(); k > 1; --k)
+        std::swap(colliding[k - 1], colliding[rng.below(int(k))]);
+    int moved = 0;
+    for (int i : colliding) {
+        if (budget.over()) break;
+        move(i, rng);
+        ++budget.moves;
+        ++moved;
+    }
+    return moved;
+}
+
+bool Separator::separate(StripState& s, std::int64_t length, Rng& rng, SearchBudget& budget) {
+    s_ = &s;
+    length_ = length;
+    for (int i = 0; i < n_; ++i) s.pos[i] = clamp_into(s.shape[i], s.pos[i]);
+    overlap_.assign(size_t(n_) * n_, 0);
+    weight_.assign(size_t(n_) * n_, 1);
+    refresh_all();
+    double least = total_overlap();
+    if (least == 0) return true;
+    StripState best = s;
+    for (int strike = 0; strike < p_.strikes; ++strike) {
+        int stale = 0;
+        while (stale < p_.patience) {
+            if (budget.over()) {
+                s = best;
+                return false;
+            }
+            sweep(rng, budget);
+            const double t = total_overlap();
+            if (t == 0) return true;
+            if (t < least) {
+                least = t, best = s, stale = 0;
+            } else {
+                ++stale;
+            }
+            update_weights();
+        }
+        s = best;
+        refresh_all();
+    }
+    return false;
+}
+
+}  // namespace fab::furniture

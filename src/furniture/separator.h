@@ -1,0 +1,71 @@
+// Overlap minimisation at a fixed strip length: the copies of a layout that may overlap are moved,
+// one at a time, to the position and orientation of least weighted penetration among random
+// samples refined by exact line searches along x and y, and the weights of pairs that stay in
+// collision grow (guided local search), until no pair overlaps. The approach of Egeblad et al.
+// and Umetani/Imamichi, as refined by sparrow (Gardeyn & Wauters 2025); here on exact integer
+// no-fit polygons, the penetration depth as the collision measure.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/progress.h"
+#include "furniture/random.h"
+#include "furniture/strip_model.h"
+
+namespace fab::furniture {
+
+struct SeparatorParams {
+    int global_samples = 40;  // positions drawn anywhere in the strip for a colliding copy
+    int local_samples = 20;   // drawn near its current position
+    int strikes = 5;          // restarts from the least overlapping state before giving up
+    int patience = 200;       // sweeps without a new least overlap that make a strike
+    double weight_low = 1.2, weight_high = 2.0;  // growth of a colliding pair's weight
+    double weight_decay = 0.95;                  // shrink of a separated pair's weight (>= 1)
+};
+
+// Work or time: `max_moves` >= 0 counts moved copies (repeatable runs), otherwise the clock.
+struct SearchBudget {
+    const Stopwatch* clock = nullptr;
+    double until = 0;
+    long max_moves = -1;
+    long moves = 0;
+    bool over() const {
+        return max_moves >= 0 ? moves >= max_moves : clock->seconds() >= until;
+    }
+    double fraction_used(double from) const;  // in [0, 1], from the time or move `from`
+};
+
+class Separator {
+public:
+    Separator(const StripModel& model, const SeparatorParams& params);
+    // Moves the copies of `s` inside [0, length] x [0, H] (grid units) until none overlaps:
+    // true then; false when the strikes or the budget ran out (`s` is then the least
+    // overlapping state found).
+    bool separate(StripState& s, std::int64_t length, Rng& rng, SearchBudget& budget);
+
+private:
+    struct Candidate {
+        int shape = 0;
+        IPoint pos;
+        double value = 0;
+    };
+    double evaluate(int i, int shape, IPoint q, double cutoff) const;
+    void move(int i, Rng& rng);
+    void line_search(int i, int axis, Candidate& best) const;
+    IPoint clamp_into(int shape, IPoint q) const;
+    void refresh(int i);
+    void refresh_all();
+    double total_overlap() const;
+    void update_weights();
+    int sweep(Rng& rng, SearchBudget& budget);
+
+    const StripModel& m_;
+    SeparatorParams p_;
+    int n_ = 0;
+    std::int64_t length_ = 0;
+    StripState* s_ = nullptr;
+    std::vector<double> overlap_, weight_;  // n x n, symmetric
+    mutable std::vector<double> crossings_;
+};
+
+}  // namespace fab::furniture
