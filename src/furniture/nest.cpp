@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 
 #include "core/error.h"
@@ -344,6 +345,17 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
         SearchBudget budget{&sw, 0.985 * params.seconds - 0.05, max_moves, 0};
         StripState s = start;
         StripSearchParams sp;
+        auto env = [](const char* k, double d) { const char* v = std::getenv(k); return v ? std::atof(v) : d; };
+        sp.separator.patience = int(env("NEST_PATIENCE", sp.separator.patience));
+        sp.separator.strikes = int(env("NEST_STRIKES", sp.separator.strikes));
+        sp.separator.global_samples = int(env("NEST_G", sp.separator.global_samples));
+        sp.separator.local_samples = int(env("NEST_L", sp.separator.local_samples));
+        sp.separator.rounds = int(env("NEST_ROUNDS", sp.separator.rounds));
+        sp.separator.reach = env("NEST_REACH", sp.separator.reach);
+        sp.separator.epsilon = env("NEST_EPS", sp.separator.epsilon);
+        sp.separator.line_candidates = int(env("NEST_LC", sp.separator.line_candidates));
+        sp.shrink_max = env("NEST_SMAX", sp.shrink_max);
+        sp.shrink_min = env("NEST_SMIN", sp.shrink_min);
         Separator first(model, sp.separator);
         if (!first.separate(s, used_length(model, s), rng, budget)) return;
         found[c] = shrink_strip(model, std::move(s), sp, rng, budget, [&](std::int64_t length) {

@@ -90,30 +90,39 @@ Nfp no_fit_polygon(const IRing& fixed, const IRing& moving) {
     return nfp;
 }
 
-// Winding number with exact integer orientation tests; a point on any edge touches only.
+// Winding number with exact integer orientation tests; a point on any edge touches only. The
+// distance to the boundary is computed only for points inside.
 double penetration(const Nfp& nfp, IPoint q) {
     if (q.x <= nfp.box.x0 || q.x >= nfp.box.x1 || q.y <= nfp.box.y0 || q.y >= nfp.box.y1)
         return 0;
     int winding = 0;
-    double d2 = 1e300;
     for (const IRing& r : nfp.rings) {
         const size_t n = r.size();
         for (size_t k = 0; k < n; ++k) {
             const IPoint a = r[k], b = r[k + 1 == n ? 0 : k + 1];
+            if ((a.y > q.y) == (b.y > q.y) && (a.y != q.y || b.y != q.y)) {
+                // Neither crossing the horizontal through q nor lying on it; only a vertex at
+                // q's height can still touch q.
+                if (a.y == q.y && a.x == q.x) return 0;
+                continue;
+            }
             // q is inside the box: the differences stay below the grid's few million units.
             const std::int64_t cross = (b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y);
-            if (cross == 0 && std::min(a.x, b.x) <= q.x && q.x <= std::max(a.x, b.x) &&
-                std::min(a.y, b.y) <= q.y && q.y <= std::max(a.y, b.y))
-                return 0;
+            if (cross == 0 && std::min(a.x, b.x) <= q.x && q.x <= std::max(a.x, b.x)) return 0;
             if (a.y <= q.y) {
                 if (b.y > q.y && cross > 0) ++winding;
             } else if (b.y <= q.y && cross < 0) {
                 --winding;
             }
-            d2 = std::min(d2, segment_distance2(q, a, b));
         }
     }
-    return winding != 0 ? std::sqrt(d2) : 0;
+    if (winding == 0) return 0;
+    double d2 = 1e300;
+    for (const IRing& r : nfp.rings) {
+        const size_t n = r.size();
+        for (size_t k = 0; k < n; ++k) d2 = std::min(d2, segment_distance2(q, r[k], r[k + 1 == n ? 0 : k + 1]));
+    }
+    return std::sqrt(d2);
 }
 
 void boundary_crossings(const Nfp& nfp, int axis, std::int64_t at, std::vector<double>& out) {

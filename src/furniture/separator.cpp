@@ -26,7 +26,27 @@ std::int64_t draw(Rng& rng, std::int64_t lo, std::int64_t hi) {
 }  // namespace
 
 Separator::Separator(const StripModel& model, const SeparatorParams& params)
-    : m_(model), p_(params), n_(model.copies()) {}
+    : m_(model), p_(params), n_(model.copies()) {
+    for (const StripShape& s : m_.shapes) {
+        double a = 0;
+        const size_t k = s.ring.size();
+        for (size_t v = 0; v < k; ++v) {
+            const IPoint p = s.ring[v], q = s.ring[v + 1 == k ? 0 : v + 1];
+            a += double(p.x) * double(q.y) - double(q.x) * double(p.y);
+        }
+        root_area_.push_back(std::sqrt(std::abs(0.5 * a)));
+        diameter_.push_back(std::hypot(double(s.box.x1 - s.box.x0), double(s.box.y1 - s.box.y0)));
+    }
+}
+
+// A collision of penetration d between shapes a and b, after sparrow's quantification: a floor
+// of a hundredth of the larger diameter (a sliver still counts, so that the search removes
+// slivers rather than collecting them) and a factor growing with both parts' size (a large part
+// in collision costs more than a small one).
+double Separator::collision_value(double d, int a, int b) const {
+    const double floor = p_.epsilon * std::max(diameter_[a], diameter_[b]);
+    return (d + floor) * std::sqrt(root_area_[a] * root_area_[b]);
+}
 
 IPoint Separator::clamp_into(int shape, IPoint q) const {
     const IBox& f = m_.shapes[shape].fit;
@@ -45,7 +65,7 @@ double Separator::evaluate(int i, int shape, IPoint q, double cutoff) const {
         if (!boxes_cross(si.box, q, m_.shapes[sj].box, pj)) continue;
         const double d = penetration(m_.nfps->get(sj, shape), {q.x - pj.x, q.y - pj.y});
         if (d > 0) {
-            total += weight_[size_t(i) * n_ + j] * d;
+            total += weight_[size_t(i) * n_ + j] * collision_value(d, shape, sj);
             if (total >= cutoff) return total;
         }
     }
@@ -62,6 +82,7 @@ void Separator::refresh(int i) {
             const IPoint pj = s_->pos[j];
             if (boxes_cross(m_.shapes[si].box, q, m_.shapes[sj].box, pj))
                 d = penetration(m_.nfps->get(sj, si), {q.x - pj.x, q.y - pj.y});
+            if (d > 0) d = collision_value(d, si, sj);
         }
         overlap_[size_t(i) * n_ + j] = overlap_[size_t(j) * n_ + i] = d;
     }
@@ -88,7 +109,7 @@ void Separator::line_search(int i, int axis, Candidate& best) const {
     const std::int64_t lo = axis == 0 ? f.x0 : f.y0;
     const std::int64_t hi = std::max(lo, axis == 0 ? length_ - f.x1 : m_.height - f.y1);
     const std::int64_t here = axis == 0 ? best.pos.x : best.pos.y;
-    const std::int64_t reach = 2 * std::max(si.box.x1 - si.box.x0, si.box.y1 - si.box.y0);
+    const std::int64_t reach = std::int64_t(p_.reach * double(std::max(si.box.x1 - si.box.x0, si.box.y1 - si.box.y0)));
     const std::int64_t w0 = std::max(lo, here - reach), w1 = std::min(hi, here + reach);
     crossings_.clear();
     crossings_.push_back(double(lo));
@@ -117,10 +138,16 @@ void Separator::line_search(int i, int axis, Candidate& best) const {
         if (a >= w0 && a <= w1) values.push_back(a);
         if (b != a && b >= w0 && b <= w1) values.push_back(b);
     }
-    std::sort(values.begin(), values.end());
+    // Nearest first: the least displacement that resolves the collision, and a bounded cost.
+    std::sort(values.begin(), values.end(), [&](std::int64_t a, std::int64_t b) {
+        const std::int64_t da = a > here ? a - here : here - a, db = b > here ? b - here : here - b;
+        return da != db ? da < db : a < b;
+    });
     values.erase(std::unique(values.begin(), values.end()), values.end());
+    int tried = 0;
     for (std::int64_t v : values) {
         if (v == here) continue;
+        if (++tried > p_.line_candidates) break;
         const IPoint q = axis == 0 ? IPoint{v, best.pos.y} : IPoint{best.pos.x, v};
         const double e = evaluate(i, best.shape, q, best.value);
         if (e < best.value) best.pos = q, best.value = e;
@@ -152,7 +179,7 @@ void Separator::move(int i, Rng& rng) {
     }
     // Coordinate descent with exact line searches, from the best sample and from where it was.
     for (Candidate* c : {&sample, &best}) {
-        for (int round = 0; round < 8 && c->value > 0; ++round) {
+        for (int round = 0; round < p_.rounds && c->value > 0; ++round) {
             const double before = c->value;
             line_search(i, 0, *c);
             if (c->value > 0) line_search(i, 1, *c);

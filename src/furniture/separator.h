@@ -17,10 +17,14 @@ namespace fab::furniture {
 struct SeparatorParams {
     int global_samples = 40;  // positions drawn anywhere in the strip for a colliding copy
     int local_samples = 20;   // drawn near its current position
-    int strikes = 5;          // restarts from the least overlapping state before giving up
-    int patience = 200;       // sweeps without a new least overlap that make a strike
+    int strikes = 3;          // restarts from the least overlapping state before giving up
+    int patience = 100;       // sweeps without a new least overlap that make a strike
     double weight_low = 1.2, weight_high = 2.0;  // growth of a colliding pair's weight
     double weight_decay = 0.95;                  // shrink of a separated pair's weight (>= 1)
+    int rounds = 4;      // alternating x/y line searches refining a move
+    double reach = 2;    // line searches look this many shape sizes either way
+    double epsilon = 0.01;     // least value of a collision, in diameters
+    int line_candidates = 8;   // nearest crossings evaluated by one line search
 };
 
 // Work or time: `max_moves` >= 0 counts moved copies (repeatable runs), otherwise the clock.
@@ -49,6 +53,7 @@ private:
         IPoint pos;
         double value = 0;
     };
+    double collision_value(double depth, int a, int b) const;
     double evaluate(int i, int shape, IPoint q, double cutoff) const;
     void move(int i, Rng& rng);
     void line_search(int i, int axis, Candidate& best) const;
@@ -65,6 +70,7 @@ private:
     std::int64_t length_ = 0;
     StripState* s_ = nullptr;
     std::vector<double> overlap_, weight_;  // n x n, symmetric
+    std::vector<double> root_area_, diameter_;  // per shape
     mutable std::vector<double> crossings_;
 };
 
