@@ -14,6 +14,7 @@
 #include "furniture/docking.h"
 #include "furniture/exact_slide.h"
 #include "furniture/orderings.h"
+#include "furniture/rect_pack.h"
 #include "furniture/strip_search.h"
 
 namespace fab::furniture {
@@ -322,10 +323,24 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     Stopwatch sw;
     if (!params.overlap_search) return nest_raster(inst, params, progress);
     const bool repeatable = params.max_dockings >= 0;
+    // Rectangles: first a search for a packing without waste at the area bound (a proven
+    // optimum ends the run), then lengths up from it while its share of the time lasts.
+    std::optional<NestResult> rects;
+    if (all_rectangles(inst)) {
+        RectPackParams rect;
+        rect.seconds = params.seconds * params.raster_share;
+        if (repeatable) rect.longest = 1e-300;  // the area bound only: a budget in nodes
+        rects = pack_rectangles(inst, rect);
+        if (rects && rects->density >= 1 - 1e-12) {
+            rects->seconds = sw.seconds();
+            return *rects;
+        }
+    }
     NestParams rp = params;
     rp.seconds = params.seconds * params.raster_share;
     rp.exact = false;
     NestResult raster = nest_raster(inst, rp, progress);
+    if (rects && rects->length < raster.length) raster = *rects;
     const long max_moves = repeatable ? std::max(0L, params.max_moves) : params.max_moves;
     if (max_moves == 0) {
         raster.seconds = sw.seconds();
