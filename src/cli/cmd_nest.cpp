@@ -43,11 +43,24 @@ int run_nest(const Args& args) {
     app.add_option("--exact", params.exact,
                    "finally slide the exact polygons left/down (1) or not (0)")
         ->capture_default_str();
+    app.add_option("--spacing", params.spacing, "least distance between parts (instance units)")
+        ->capture_default_str();
+    app.add_option("--moves", params.max_moves,
+                   "budget of the overlap search in moved parts per search (repeatable with --dockings)");
+    app.add_option("--raster-share", params.raster_share,
+                   "share of the time for the raster docking that starts the overlap search")
+        ->capture_default_str();
+    app.add_option("--overlap-search", params.overlap_search,
+                   "overlap minimisation on exact polygons after the docking (1) or docking only (0)")
+        ->capture_default_str();
     app.add_option("--report", report, "figures: length, density, dockings, seconds");
     if (!parse_args(app, args, "nest")) return 0;
     if (!(params.seconds > 0) && params.max_dockings < 0) throw InputError("", "--seconds must be positive");
     if (params.chains < 1 || params.chains > 64) throw InputError("", "--chains must be in 1..64");
     if (params.rows < 0 || params.rows > 4000) throw InputError("", "--rows must be in 0..4000");
+    if (!(params.spacing >= 0 && params.spacing < 1e9)) throw InputError("", "--spacing must be >= 0");
+    if (!(params.raster_share > 0 && params.raster_share <= 1))
+        throw InputError("", "--raster-share must be in (0, 1]");
     furniture::NestInstance inst = furniture::read_nest_instance(input);
     furniture::NestResult r;
     {
@@ -59,7 +72,7 @@ int run_nest(const Args& args) {
             bar.set(params.max_dockings < 0 ? long(1000 * std::min(1.0, t / params.seconds)) : 0);
         });
     }
-    furniture::NestCheck c = furniture::validate_nest(inst, r);
+    furniture::NestCheck c = furniture::validate_nest(inst, r, 1e-6, params.spacing);
     if (!c.ok()) {
         std::fprintf(stderr, "fabsynth: internal error: packing failed validation (%d overlaps, largest %g; %d outside)\n",
                      c.overlapping_pairs, c.max_overlap_area, c.outside);

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <mutex>
 
 #include "core/error.h"
@@ -317,16 +316,40 @@ NestResult nest_raster(const NestInstance& inst, const NestParams& params,
     return result;
 }
 
+// The docking with a spacing: on the parts grown by half of it (mitred corners reach beyond
+// the round offset, so the real parts end up at least the spacing apart); the length and
+// density are those of the real parts.
+NestResult nest_raster_spaced(const NestInstance& inst, const NestParams& params,
+                              const NestProgress& progress) {
+    if (!(params.spacing > 0)) return nest_raster(inst, params, progress);
+    NestInstance grown = inst;
+    for (NestItem& it : grown.items) {
+        // Two grid steps of the booleans more: their rounding never brings parts closer.
+        Paths g =
+            offset({it.shape}, 0.5 * params.spacing + 2 / kClipperScale, JoinType::Miter, 2.0);
+        size_t k = 0;
+        for (size_t i = 1; i < g.size(); ++i)
+            if (std::abs(signed_area(g[i])) > std::abs(signed_area(g[k]))) k = i;
+        if (!g.empty()) it.shape = is_ccw(g[k]) ? g[k] : reversed(g[k]);
+    }
+    NestResult r = nest_raster(grown, params, progress);
+    r.length = 0;
+    for (const NestPlacement& p : r.placements)
+        r.length = std::max(r.length, bounds(placed_shape(inst, p)).max.x);
+    r.density = inst.item_area() / (r.length * inst.strip_height);
+    return r;
+}
+
 }  // namespace
 
 NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
     Stopwatch sw;
-    if (!params.overlap_search) return nest_raster(inst, params, progress);
+    if (!params.overlap_search) return nest_raster_spaced(inst, params, progress);
     const bool repeatable = params.max_dockings >= 0;
     // Rectangles: first a search for a packing without waste at the area bound (a proven
     // optimum ends the run), then lengths up from it while its share of the time lasts.
     std::optional<NestResult> rects;
-    if (all_rectangles(inst)) {
+    if (!(params.spacing > 0) && all_rectangles(inst)) {
         RectPackParams rect;
         rect.seconds = params.seconds * params.raster_share;
         if (repeatable) rect.longest = 1e-300;  // the area bound only: a budget in nodes
@@ -339,7 +362,7 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     NestParams rp = params;
     rp.seconds = params.seconds * params.raster_share;
     rp.exact = false;
-    NestResult raster = nest_raster(inst, rp, progress);
+    NestResult raster = nest_raster_spaced(inst, rp, progress);
     if (rects && rects->length < raster.length) raster = *rects;
     const long max_moves = repeatable ? std::max(0L, params.max_moves) : params.max_moves;
     if (max_moves == 0) {
@@ -360,19 +383,14 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
         SearchBudget budget{&sw, 0.985 * params.seconds - 0.05, max_moves, 0};
         StripState s = start;
         StripSearchParams sp;
-        auto env = [](const char* k, double d) { const char* v = std::getenv(k); return v ? std::atof(v) : d; };
-        sp.separator.patience = int(env("NEST_PATIENCE", sp.separator.patience));
-        sp.separator.strikes = int(env("NEST_STRIKES", sp.separator.strikes));
-        sp.separator.global_samples = int(env("NEST_G", sp.separator.global_samples));
-        sp.separator.local_samples = int(env("NEST_L", sp.separator.local_samples));
-        sp.separator.rounds = int(env("NEST_ROUNDS", sp.separator.rounds));
-        sp.separator.reach = env("NEST_REACH", sp.separator.reach);
-        sp.separator.epsilon = env("NEST_EPS", sp.separator.epsilon);
-        sp.separator.line_candidates = int(env("NEST_LC", sp.separator.line_candidates));
-        sp.shrink_max = env("NEST_SMAX", sp.shrink_max);
-        sp.shrink_min = env("NEST_SMIN", sp.shrink_min);
+        // The raster layout, rounded to the grid and with the spacing the raster ignores,
+        // may overlap: separated at its length, or a few percent longer.
         Separator first(model, sp.separator);
-        if (!first.separate(s, used_length(model, s), rng, budget)) return;
+        std::int64_t length = used_length(model, s);
+        bool separated = false;
+        for (int k = 0; k < 6 && !separated && !budget.over(); ++k, length += length / 25)
+            separated = first.separate(s, length, rng, budget);
+        if (!separated) return;
         found[c] = shrink_strip(model, std::move(s), sp, rng, budget, [&](std::int64_t length) {
             if (!progress) return;
             std::lock_guard<std::mutex> lock(mutex);
@@ -394,7 +412,7 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     return best;
 }
 
-NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double tol) {
+NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double tol, double spacing) {
     NestCheck check;
     std::vector<Path> shapes;
     std::vector<Bounds2> boxes;
@@ -427,10 +445,20 @@ NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double to
     for (size_t a = 0; a < shapes.size(); ++a)
         for (size_t b = a + 1; b < shapes.size(); ++b) {
             if (boxes[a].empty() || boxes[b].empty()) continue;
-            if (boxes[a].max.x <= boxes[b].min.x || boxes[b].max.x <= boxes[a].min.x ||
-                boxes[a].max.y <= boxes[b].min.y || boxes[b].max.y <= boxes[a].min.y)
+            if (boxes[a].max.x + spacing <= boxes[b].min.x ||
+                boxes[b].max.x + spacing <= boxes[a].min.x ||
+                boxes[a].max.y + spacing <= boxes[b].min.y ||
+                boxes[b].max.y + spacing <= boxes[a].min.y)
                 continue;
-            double overlap = std::abs(area(intersection({shapes[a]}, {shapes[b]})));
+            // With a spacing, the parts grown by half of it (round joins, whose chords stay
+            // inside the true offset) must not overlap.
+            const Paths pa = spacing > 0 ? offset({shapes[a]}, 0.5 * spacing, JoinType::Round, 3.0,
+                                                  1e-3 * spacing)
+                                         : Paths{shapes[a]};
+            const Paths pb = spacing > 0 ? offset({shapes[b]}, 0.5 * spacing, JoinType::Round, 3.0,
+                                                  1e-3 * spacing)
+                                         : Paths{shapes[b]};
+            double overlap = std::abs(area(intersection(pa, pb)));
             check.max_overlap_area = std::max(check.max_overlap_area, overlap);
             if (overlap >
                 tol * std::min(std::abs(signed_area(shapes[a])), std::abs(signed_area(shapes[b]))))

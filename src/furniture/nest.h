@@ -44,16 +44,17 @@ struct NestResult {
 };
 
 struct NestParams {
-    double seconds = 60;      // time budget
-    long max_dockings = -1;   // budget in dockings per chain (repeatable runs); -1: time only
-    int rows = 0;             // raster rows across the strip; 0: chosen per instance
-    double pixel = 0;         // raster scale in instance units (overrides rows); 0: chosen per instance
+    double seconds = 60;     // time budget
+    long max_dockings = -1;  // budget in dockings per chain (repeatable runs); -1: time only
+    int rows = 0;            // raster rows across the strip; 0: chosen per instance
+    double pixel = 0;  // raster scale in instance units (overrides rows); 0: chosen per instance
     std::uint64_t seed = 1;
-    int chains = 2;           // independent searches run in parallel
-    int criterion = 0;        // docking ties: 0 E then right edge, 1 right edge then E, 2 right-field E only
-    bool compact = true;      // final compaction: parts re-placed in holes further left
-    int settle = 0;           // alternating left/down moves after each drop (fills concavities)
-    int settle_chosen = 2;    // the same moves for the chosen drop only (cheap)
+    int chains = 2;  // independent searches run in parallel
+    int criterion =
+        0;  // docking ties: 0 E then right edge, 1 right edge then E, 2 right-field E only
+    bool compact = true;    // final compaction: parts re-placed in holes further left
+    int settle = 0;         // alternating left/down moves after each drop (fills concavities)
+    int settle_chosen = 2;  // the same moves for the chosen drop only (cheap)
     // Annealing: a move lengthening the strip by a fraction d is taken with probability
     // exp(-d / T), T falling linearly to 0; 0: descent only.
     double temperature = 0.01;
@@ -73,7 +74,8 @@ struct NestParams {
 // Called with (seconds elapsed, best density so far).
 using NestProgress = std::function<void(double, double)>;
 
-NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress = {});
+NestResult nest(const NestInstance& inst, const NestParams& params,
+                const NestProgress& progress = {});
 
 // The placed polygon of one placement.
 Path placed_shape(const NestInstance& inst, const NestPlacement& p);
@@ -82,11 +84,13 @@ struct NestCheck {
     int overlapping_pairs = 0;  // pairs whose intersection area exceeds the tolerance
     int outside = 0;            // copies not inside [0, L] x [0, H]
     int bad_orientation = 0;
-    int wrong_count = 0;        // items whose number of copies differs from the demand
+    int wrong_count = 0;  // items whose number of copies differs from the demand
     double max_overlap_area = 0;
     bool ok() const { return !overlapping_pairs && !outside && !bad_orientation && !wrong_count; }
 };
-NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double area_tolerance = 1e-6);
+// `spacing` > 0: parts closer than it count as overlapping.
+NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double area_tolerance = 1e-6,
+                        double spacing = 0);
 
 Json nest_to_json(const NestResult& r);
 NestResult nest_from_json(const Json& j, const NestInstance& inst, const std::string& file);

@@ -1,9 +1,8 @@
 #include "furniture/nfp.h"
 
-#include <polyclipping/clipper.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <polyclipping/clipper.hpp>
 
 namespace fab::furniture {
 
@@ -93,8 +92,7 @@ Nfp no_fit_polygon(const IRing& fixed, const IRing& moving) {
 // Winding number with exact integer orientation tests; a point on any edge touches only. The
 // distance to the boundary is computed only for points inside.
 double penetration(const Nfp& nfp, IPoint q) {
-    if (q.x <= nfp.box.x0 || q.x >= nfp.box.x1 || q.y <= nfp.box.y0 || q.y >= nfp.box.y1)
-        return 0;
+    if (q.x <= nfp.box.x0 || q.x >= nfp.box.x1 || q.y <= nfp.box.y0 || q.y >= nfp.box.y1) return 0;
     int winding = 0;
     for (const IRing& r : nfp.rings) {
         const size_t n = r.size();
@@ -120,7 +118,8 @@ double penetration(const Nfp& nfp, IPoint q) {
     double d2 = 1e300;
     for (const IRing& r : nfp.rings) {
         const size_t n = r.size();
-        for (size_t k = 0; k < n; ++k) d2 = std::min(d2, segment_distance2(q, r[k], r[k + 1 == n ? 0 : k + 1]));
+        for (size_t k = 0; k < n; ++k)
+            d2 = std::min(d2, segment_distance2(q, r[k], r[k + 1 == n ? 0 : k + 1]));
     }
     return std::sqrt(d2);
 }

@@ -39,12 +39,12 @@ void boundary_crossings(const Nfp& nfp, int axis, std::int64_t at, std::vector<d
 
 // The no-fit polygons of every ordered pair of shapes, each computed on first use (thread-safe).
 class NfpTable {
-public:
+  public:
     explicit NfpTable(const std::vector<IRing>& shapes);
     const Nfp& get(int fixed, int moving) const;
     int size() const { return int(shapes_.size()); }
 
-private:
+  private:
     std::vector<IRing> shapes_;
     std::unique_ptr<std::once_flag[]> once_;
     mutable std::vector<Nfp> nfps_;

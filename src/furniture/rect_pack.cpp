@@ -58,7 +58,7 @@ double rect_scale(const NestInstance& inst) {
 }
 
 class Search {
-public:
+  public:
     Search(std::vector<Kind> kinds, I height, long budget)
         : kinds_(std::move(kinds)), height_(height), budget_(budget) {
         for (const Kind& k : kinds_) {
@@ -81,7 +81,7 @@ public:
         return true;
     }
 
-private:
+  private:
     static void merge(std::vector<Segment>& sky) {
         std::vector<Segment> m;
         for (const Segment& s : sky) {
@@ -132,7 +132,8 @@ private:
                 waste += (length_ - sky[i].x) * sky[i].len;
                 continue;
             }
-            const I below = i > 0 ? sky[i - 1].x : length_, above = i + 1 < sky.size() ? sky[i + 1].x : length_;
+            const I below = i > 0 ? sky[i - 1].x : length_,
+                    above = i + 1 < sky.size() ? sky[i + 1].x : length_;
             if (below <= sky[i].x || above <= sky[i].x) continue;
             if (sky[i].len < least_h) {
                 waste += (std::min(below, above) - sky[i].x) * sky[i].len;
@@ -170,7 +171,8 @@ private:
             if (!left[kind]) continue;
             for (size_t f = 0; f < kinds_[kind].footprints.size(); ++f) {
                 const Footprint& fp = kinds_[kind].footprints[f];
-                if (fp.h <= seg.len && seg.x + fp.w <= length_) options.push_back({int(kind), int(f)});
+                if (fp.h <= seg.len && seg.x + fp.w <= length_)
+                    options.push_back({int(kind), int(f)});
             }
         }
         auto fp_of = [&](std::pair<int, int> o) -> const Footprint& {
@@ -225,8 +227,8 @@ std::vector<Kind> rect_kinds(const NestInstance& inst, double scale) {
         Kind kind{int(k), {}, it.demand};
         for (double r : it.orientations) {
             const Bounds2 b = bounds(placed_shape(inst, {it.id, r, {0, 0}}));
-            const Footprint fp{I(std::llround(b.size().x * scale)), I(std::llround(b.size().y * scale)),
-                               r, b.min};
+            const Footprint fp{I(std::llround(b.size().x * scale)),
+                               I(std::llround(b.size().y * scale)), r, b.min};
             bool seen = false;
             for (const Footprint& g : kind.footprints) seen = seen || (g.w == fp.w && g.h == fp.h);
             if (!seen) kind.footprints.push_back(fp);
@@ -260,7 +262,7 @@ std::optional<NestResult> pack_rectangles(const NestInstance& inst, const RectPa
     Search search(kinds, height, params.nodes_per_length);
     const I bound = (search.area() + height - 1) / height;
     const I longest = params.longest > 0 ? std::max(bound, I(std::floor(params.longest * scale)))
-                                        : bound + bound / 10;
+                                         : bound + bound / 10;
     std::vector<Placed> placed;
     for (I length = bound; length <= longest && sw.seconds() < params.seconds;
          length = std::max(length + 1, I(std::floor(double(length) * 1.002)))) {
@@ -270,18 +272,21 @@ std::optional<NestResult> pack_rectangles(const NestInstance& inst, const RectPa
         for (const Placed& p : placed) {
             const Kind& k = kinds[p.kind];
             const Footprint& fp = k.footprints[p.footprint];
-            r.placements.push_back({inst.items[k.item].id, fp.rotation,
-                                    {double(p.x) / scale - fp.corner.x, double(p.y) / scale - fp.corner.y}});
+            r.placements.push_back(
+                {inst.items[k.item].id,
+                 fp.rotation,
+                 {double(p.x) / scale - fp.corner.x, double(p.y) / scale - fp.corner.y}});
         }
         // Placements in the instance's copy order (items in order), as the other engines give.
-        std::stable_sort(r.placements.begin(), r.placements.end(), [&](const NestPlacement& a, const NestPlacement& b) {
-            auto index = [&](int id) {
-                for (size_t k = 0; k < inst.items.size(); ++k)
-                    if (inst.items[k].id == id) return k;
-                return inst.items.size();
-            };
-            return index(a.item) < index(b.item);
-        });
+        std::stable_sort(r.placements.begin(), r.placements.end(),
+                         [&](const NestPlacement& a, const NestPlacement& b) {
+                             auto index = [&](int id) {
+                                 for (size_t k = 0; k < inst.items.size(); ++k)
+                                     if (inst.items[k].id == id) return k;
+                                 return inst.items.size();
+                             };
+                             return index(a.item) < index(b.item);
+                         });
         for (const NestPlacement& p : r.placements)
             r.length = std::max(r.length, bounds(placed_shape(inst, p)).max.x);
         r.density = inst.item_area() / (r.length * inst.strip_height);

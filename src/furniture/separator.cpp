@@ -7,7 +7,8 @@
 namespace fab::furniture {
 
 double SearchBudget::fraction_used(double from) const {
-    if (max_moves >= 0) return max_moves > from ? std::clamp((moves - from) / (max_moves - from), 0.0, 1.0) : 1.0;
+    if (max_moves >= 0)
+        return max_moves > from ? std::clamp((moves - from) / (max_moves - from), 0.0, 1.0) : 1.0;
     return until > from ? std::clamp((clock->seconds() - from) / (until - from), 0.0, 1.0) : 1.0;
 }
 
@@ -109,7 +110,8 @@ void Separator::line_search(int i, int axis, Candidate& best) const {
     const std::int64_t lo = axis == 0 ? f.x0 : f.y0;
     const std::int64_t hi = std::max(lo, axis == 0 ? length_ - f.x1 : m_.height - f.y1);
     const std::int64_t here = axis == 0 ? best.pos.x : best.pos.y;
-    const std::int64_t reach = std::int64_t(p_.reach * double(std::max(si.box.x1 - si.box.x0, si.box.y1 - si.box.y0)));
+    const std::int64_t reach =
+        std::int64_t(p_.reach * double(std::max(si.box.x1 - si.box.x0, si.box.y1 - si.box.y0)));
     const std::int64_t w0 = std::max(lo, here - reach), w1 = std::min(hi, here + reach);
     crossings_.clear();
     crossings_.push_back(double(lo));

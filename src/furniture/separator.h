@@ -21,10 +21,10 @@ struct SeparatorParams {
     int patience = 100;       // sweeps without a new least overlap that make a strike
     double weight_low = 1.2, weight_high = 2.0;  // growth of a colliding pair's weight
     double weight_decay = 0.95;                  // shrink of a separated pair's weight (>= 1)
-    int rounds = 4;      // alternating x/y line searches refining a move
-    double reach = 2;    // line searches look this many shape sizes either way
-    double epsilon = 0.01;     // least value of a collision, in diameters
-    int line_candidates = 8;   // nearest crossings evaluated by one line search
+    int rounds = 4;                              // alternating x/y line searches refining a move
+    double reach = 2;         // line searches look this many shape sizes either way
+    double epsilon = 0.01;    // least value of a collision, in diameters
+    int line_candidates = 8;  // nearest crossings evaluated by one line search
 };
 
 // Work or time: `max_moves` >= 0 counts moved copies (repeatable runs), otherwise the clock.
@@ -33,21 +33,19 @@ struct SearchBudget {
     double until = 0;
     long max_moves = -1;
     long moves = 0;
-    bool over() const {
-        return max_moves >= 0 ? moves >= max_moves : clock->seconds() >= until;
-    }
+    bool over() const { return max_moves >= 0 ? moves >= max_moves : clock->seconds() >= until; }
     double fraction_used(double from) const;  // in [0, 1], from the time or move `from`
 };
 
 class Separator {
-public:
+  public:
     Separator(const StripModel& model, const SeparatorParams& params);
     // Moves the copies of `s` inside [0, length] x [0, H] (grid units) until none overlaps:
     // true then; false when the strikes or the budget ran out (`s` is then the least
     // overlapping state found).
     bool separate(StripState& s, std::int64_t length, Rng& rng, SearchBudget& budget);
 
-private:
+  private:
     struct Candidate {
         int shape = 0;
         IPoint pos;
@@ -69,7 +67,7 @@ private:
     int n_ = 0;
     std::int64_t length_ = 0;
     StripState* s_ = nullptr;
-    std::vector<double> overlap_, weight_;  // n x n, symmetric
+    std::vector<double> overlap_, weight_;      // n x n, symmetric
     std::vector<double> root_area_, diameter_;  // per shape
     mutable std::vector<double> crossings_;
 };

@@ -1,9 +1,8 @@
 #include "furniture/strip_model.h"
 
-#include <polyclipping/clipper.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <polyclipping/clipper.hpp>
 
 namespace fab::furniture {
 
@@ -95,7 +94,8 @@ StripModel build_strip_model(const NestInstance& inst, double spacing) {
 
 std::int64_t used_length(const StripModel& m, const StripState& s) {
     std::int64_t l = 0;
-    for (size_t i = 0; i < s.pos.size(); ++i) l = std::max(l, s.pos[i].x + m.shapes[s.shape[i]].fit.x1);
+    for (size_t i = 0; i < s.pos.size(); ++i)
+        l = std::max(l, s.pos[i].x + m.shapes[s.shape[i]].fit.x1);
     return l;
 }
 
@@ -129,7 +129,8 @@ NestResult result_from_state(const StripModel& m, const NestInstance& inst, cons
     double length = 0, area = 0;
     for (int i = 0; i < m.copies(); ++i) {
         const StripShape& sh = m.shapes[s.shape[i]];
-        NestPlacement p{inst.items[sh.kind].id, sh.rotation,
+        NestPlacement p{inst.items[sh.kind].id,
+                        sh.rotation,
                         {double(s.pos[i].x) / m.scale, double(s.pos[i].y) / m.scale}};
         length = std::max(length, bounds(placed_shape(inst, p)).max.x);
         area += m.copy_area[i];

@@ -11,17 +11,17 @@
 namespace fab::furniture {
 
 struct StripShape {
-    int kind = 0;       // index in NestInstance::items
+    int kind = 0;  // index in NestInstance::items
     double rotation = 0;
-    IRing ring;         // the grown polygon at the reference position, counter-clockwise
-    IBox box;           // of `ring`
-    IBox fit;           // reference positions keeping the exact polygon in [0, L] x [0, H] are
-                        // [fit.x0, L - fit.x1] x [fit.y0, H - fit.y1]
+    IRing ring;  // the grown polygon at the reference position, counter-clockwise
+    IBox box;    // of `ring`
+    IBox fit;    // reference positions keeping the exact polygon in [0, L] x [0, H] are
+                 // [fit.x0, L - fit.x1] x [fit.y0, H - fit.y1]
 };
 
 struct StripModel {
-    double scale = 1;          // grid units per instance unit
-    std::int64_t height = 0;   // strip height in grid units (floor)
+    double scale = 1;         // grid units per instance unit
+    std::int64_t height = 0;  // strip height in grid units (floor)
     std::vector<StripShape> shapes;
     std::vector<std::vector<int>> shapes_of_kind;
     std::vector<int> kind_of_copy;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace fab::furniture {
 
@@ -18,13 +16,7 @@ StripState shrink_strip(const StripModel& m, StripState feasible, const StripSea
         const std::int64_t target =
             std::min(best_length - 1, std::int64_t(std::floor(double(best_length) * (1 - ratio))));
         StripState s = best;
-        const long m0 = budget.moves;
-        const bool okk = separator.separate(s, target, rng, budget);
-        if (std::getenv("NEST_DEBUG"))
-            std::fprintf(stderr, "t=%.2f ratio=%.5f target=%ld ok=%d moves=%ld best=%ld\n",
-                         budget.clock->seconds(), ratio, long(target), int(okk), budget.moves - m0,
-                         long(best_length));
-        if (okk) {
+        if (separator.separate(s, target, rng, budget)) {
             best = std::move(s);
             best_length = used_length(m, best);
             if (progress) progress(best_length);
@@ -34,7 +26,8 @@ StripState shrink_strip(const StripModel& m, StripState feasible, const StripSea
             ratio = std::max(params.shrink_min, ratio * 0.5);
         } else {
             const double left = 1 - budget.fraction_used(start);
-            ratio = params.shrink_min + (params.shrink_max - params.shrink_min) * left * rng.uniform();
+            ratio =
+                params.shrink_min + (params.shrink_max - params.shrink_min) * left * rng.uniform();
         }
     }
     return best;

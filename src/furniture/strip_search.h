@@ -11,8 +11,8 @@ namespace fab::furniture {
 
 struct StripSearchParams {
     SeparatorParams separator;
-    double shrink_max = 0.01;     // first and largest shortening (fraction of the length)
-    double shrink_min = 0.0005;   // least shortening tried
+    double shrink_max = 0.01;    // first and largest shortening (fraction of the length)
+    double shrink_min = 0.0005;  // least shortening tried
 };
 
 // Called with each shorter feasible length found (grid units).

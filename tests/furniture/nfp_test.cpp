@@ -49,14 +49,16 @@ TEST(Nfp, PenetrationIsPositiveExactlyWhenThePolygonsOverlap) {
                 ++touching;
             }
             const double d = penetration(nfp, q);
-            const double ov = std::abs(area(intersection({placed(m, a, {0, 0})}, {placed(m, b, q)})));
+            const double ov =
+                std::abs(area(intersection({placed(m, a, {0, 0})}, {placed(m, b, q)})));
             const double small = std::min(std::abs(signed_area(placed(m, a, {0, 0}))),
                                           std::abs(signed_area(placed(m, b, {0, 0}))));
             if (d > 0) {
                 ++overlapping;
                 EXPECT_GT(ov, 1e-9 * small) << name << " shapes " << a << ", " << b;
             } else {
-                EXPECT_LT(ov, 1e-9 * small) << name << " shapes " << a << ", " << b << " at " << q.x << " " << q.y << " pen " << d;
+                EXPECT_LT(ov, 1e-9 * small) << name << " shapes " << a << ", " << b << " at " << q.x
+                                            << " " << q.y << " pen " << d;
             }
         }
         EXPECT_GT(overlapping, 50) << name;
