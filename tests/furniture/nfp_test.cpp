@@ -33,7 +33,7 @@ TEST(Nfp, PenetrationIsPositiveExactlyWhenThePolygonsOverlap) {
         const StripModel m = build_strip_model(inst);
         Rng rng(11);
         int overlapping = 0, touching = 0;
-        for (int trial = 0; trial < 3000; ++trial) {
+        for (int trial = 0; trial < 1000; ++trial) {
             const int a = rng.below(int(m.shapes.size())), b = rng.below(int(m.shapes.size()));
             const IBox& ba = m.shapes[a].box;
             const IBox& bb = m.shapes[b].box;

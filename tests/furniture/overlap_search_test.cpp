@@ -1,0 +1,135 @@
+// The overlap-minimisation search of `nest` (separator, strip shrinking) and the rectangle
+// search, on the shared instances (ESICUP set via jagua-rs/sparrow; Hopper's rectangles via
+// OR-Datasets) and on seeded guillotine cuts whose optimum is known by construction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "furniture/nest.h"
+#include "furniture/random.h"
+#include "furniture/rect_pack.h"
+#include "furniture/separator.h"
+#include "furniture/strip_model.h"
+
+using namespace fab;
+using namespace fab::furniture;
+
+namespace {
+std::string instance(const std::string& name) {
+    return std::string(FABSYNTH_SHARED_DATA) + "/nesting/" + name + ".json";
+}
+
+NestParams repeatable(long dockings, long moves) {
+    NestParams p;
+    p.max_dockings = dockings;
+    p.max_moves = moves;
+    p.chains = 2;
+    p.seed = 3;
+    return p;
+}
+
+// A w x h rectangle cut `cuts` times at random whole positions, each time a random piece
+// across its longer side: rectangles that tile it exactly.
+NestInstance guillotine(Rng& rng, int w, int h, int cuts) {
+    std::vector<std::pair<int, int>> pieces{{w, h}};
+    for (int c = 0; c < cuts; ++c) {
+        const int k = rng.below(int(pieces.size()));
+        auto [a, b] = pieces[k];
+        const bool along_x = a >= b;
+        const int side = along_x ? a : b;
+        if (side < 2) continue;
+        const int cut = 1 + rng.below(side - 1);
+        pieces[k] = along_x ? std::pair{cut, b} : std::pair{a, cut};
+        pieces.push_back(along_x ? std::pair{a - cut, b} : std::pair{a, b - cut});
+    }
+    NestInstance inst;
+    inst.strip_height = h;
+    int id = 0;
+    for (auto [a, b] : pieces)
+        inst.items.push_back({id++, 1, {0, 90}, rectangle({0, 0}, {double(a), double(b)})});
+    return inst;
+}
+}  // namespace
+
+TEST(OverlapSearch, ShortensTheDockingAndRepeatsItself) {
+    const NestInstance inst = read_nest_instance(instance("jakobs1"));
+    NestParams docking_only = repeatable(40, -1);
+    const NestResult docked = nest(inst, docking_only);
+    const NestResult r = nest(inst, repeatable(40, 4000));
+    EXPECT_TRUE(validate_nest(inst, r).ok());
+    EXPECT_LT(r.length, docked.length);
+    EXPECT_EQ(nest_to_json(nest(inst, repeatable(40, 4000))).dump(), nest_to_json(r).dump());
+}
+
+TEST(OverlapSearch, KeepsTheSpacing) {
+    const NestInstance inst = read_nest_instance(instance("shapes0"));
+    NestParams p = repeatable(5, 3000);
+    p.spacing = 0.4;
+    const NestResult r = nest(inst, p);
+    EXPECT_TRUE(validate_nest(inst, r, 1e-6, 0.4).ok());
+    // The same layout is too tight for a larger spacing somewhere (parts do touch the margin).
+    EXPECT_FALSE(validate_nest(inst, r, 1e-6, 0.8).ok());
+}
+
+TEST(OverlapSearch, SeparatorRemovesOverlapsOfAPileAtALooseLength) {
+    // Every copy of shirts at the origin, strip 1.3 times the area bound: separated exactly.
+    const NestInstance inst = read_nest_instance(instance("shirts"));
+    const StripModel m = build_strip_model(inst);
+    StripState s;
+    for (int i = 0; i < m.copies(); ++i) {
+        s.shape.push_back(m.shapes_of_kind[m.kind_of_copy[i]][0]);
+        s.pos.push_back({0, 0});
+    }
+    const double bound = inst.item_area() / inst.strip_height;
+    Stopwatch clock;
+    SearchBudget budget{&clock, 0, 200000, 0};
+    Rng rng(1);
+    Separator sep(m, {});
+    ASSERT_TRUE(sep.separate(s, std::int64_t(1.3 * bound * m.scale), rng, budget));
+    const NestResult r = result_from_state(m, inst, s);
+    EXPECT_TRUE(validate_nest(inst, r).ok());
+    EXPECT_LE(r.length, 1.3 * bound + 1e-9);
+}
+
+TEST(RectanglePacking, FindsThePerfectPackingOfHopperN1a) {
+    const NestInstance inst = read_nest_instance(instance("hopper_n1a"));
+    ASSERT_TRUE(all_rectangles(inst));
+    RectPackParams p;
+    p.longest = 1e-300;  // the area bound only
+    const auto r = pack_rectangles(inst, p);
+    ASSERT_TRUE(r);
+    EXPECT_DOUBLE_EQ(r->length, 200);
+    EXPECT_TRUE(validate_nest(inst, *r, 1e-12).ok());
+}
+
+TEST(RectanglePacking, RebuildsSeededGuillotineCuts) {
+    // 60 random cuts of a 40 x 30 rectangle into up to 9 pieces: the search finds a packing of
+    // length 40 (no waste) within its node budget, and it validates exactly.
+    Rng rng(2024);
+    int perfect = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        const NestInstance inst = guillotine(rng, 40, 30, 2 + rng.below(7));
+        RectPackParams p;
+        p.longest = 1e-300;
+        p.nodes_per_length = 20000;
+        const auto r = pack_rectangles(inst, p);
+        if (!r) continue;
+        ++perfect;
+        EXPECT_NEAR(r->length, 40, 1e-12) << trial;
+        EXPECT_TRUE(validate_nest(inst, *r, 1e-12).ok()) << trial;
+    }
+    EXPECT_EQ(perfect, 60);
+    const NestInstance l_shape{"", 10, {{0, 1, {0}, {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}}}};
+    EXPECT_FALSE(all_rectangles(l_shape));
+}
+
+TEST(StripModel, PlacementsSurviveTheGridRoundTrip) {
+    const NestInstance inst = read_nest_instance(instance("albano"));
+    const NestResult r = nest(inst, repeatable(3, -1));
+    const StripModel m = build_strip_model(inst);
+    StripState s;
+    ASSERT_TRUE(state_from_result(m, inst, r, s));
+    const NestResult back = result_from_state(m, inst, s);
+    ASSERT_EQ(back.placements.size(), r.placements.size());
+    EXPECT_NEAR(back.length, r.length, 2 / m.scale);
+}
