@@ -124,6 +124,27 @@ double penetration(const Nfp& nfp, IPoint q) {
     return std::sqrt(d2);
 }
 
+IPoint nearest_exit(const Nfp& nfp, IPoint q) {
+    if (penetration(nfp, q) <= 0) return q;
+    double best = 1e300, cx = 0, cy = 0;
+    for (const IRing& r : nfp.rings) {
+        const size_t n = r.size();
+        for (size_t k = 0; k < n; ++k) {
+            const IPoint a = r[k], b = r[k + 1 == n ? 0 : k + 1];
+            const double dx = double(b.x - a.x), dy = double(b.y - a.y);
+            const double len2 = dx * dx + dy * dy;
+            double t = len2 > 0 ? (double(q.x - a.x) * dx + double(q.y - a.y) * dy) / len2 : 0;
+            t = std::clamp(t, 0.0, 1.0);
+            const double px = double(a.x) + t * dx, py = double(a.y) + t * dy;
+            const double d2 = (px - double(q.x)) * (px - double(q.x)) + (py - double(q.y)) * (py - double(q.y));
+            if (d2 < best) best = d2, cx = px, cy = py;
+        }
+    }
+    // A unit and a half further along the way out, then to the grid.
+    const double d = std::sqrt(best), ux = (cx - double(q.x)) / d, uy = (cy - double(q.y)) / d;
+    return {std::int64_t(std::llround(cx + 1.5 * ux)), std::int64_t(std::llround(cy + 1.5 * uy))};
+}
+
 void boundary_crossings(const Nfp& nfp, int axis, std::int64_t at, std::vector<double>& out) {
     for (const IRing& r : nfp.rings) {
         const size_t n = r.size();

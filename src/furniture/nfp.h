@@ -33,6 +33,10 @@ Nfp no_fit_polygon(const IRing& fixed, const IRing& moving);
 // far the moving shape must travel to stop overlapping the fixed one.
 double penetration(const Nfp& nfp, IPoint q);
 
+// For q strictly inside: the grid point just beyond the nearest point of the boundary (where
+// the moving shape stops overlapping the fixed one by the shortest move); else q.
+IPoint nearest_exit(const Nfp& nfp, IPoint q);
+
 // The abscissas (axis 0: along x at height `at`) or ordinates (axis 1: along y at abscissa `at`)
 // where the no-fit polygon's boundary crosses that line, appended to `out`.
 void boundary_crossings(const Nfp& nfp, int axis, std::int64_t at, std::vector<double>& out);

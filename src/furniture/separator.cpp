@@ -157,6 +157,24 @@ void Separator::line_search(int i, int axis, Candidate& best) const {
     }
 }
 
+// Slight collisions left by the samples and line searches: the shortest way out of each
+// collision in turn (just beyond the nearest boundary point of the no-fit polygon), kept when
+// it lowers the weighted overlap.
+void Separator::escape(int i, Candidate& c) const {
+    for (int j = 0; j < n_ && c.value > 0; ++j) {
+        if (j == i) continue;
+        const int sj = s_->shape[j];
+        const IPoint pj = s_->pos[j];
+        if (!boxes_cross(m_.shapes[c.shape].box, c.pos, m_.shapes[sj].box, pj)) continue;
+        const IPoint rel{c.pos.x - pj.x, c.pos.y - pj.y};
+        const IPoint out = nearest_exit(m_.nfps->get(sj, c.shape), rel);
+        if (out == rel) continue;
+        const IPoint q = clamp_into(c.shape, {out.x + pj.x, out.y + pj.y});
+        const double e = evaluate(i, c.shape, q, c.value);
+        if (e < c.value) c.pos = q, c.value = e;
+    }
+}
+
 void Separator::move(int i, Rng& rng) {
     Candidate best{s_->shape[i], s_->pos[i], 0};
     best.value = evaluate(i, best.shape, best.pos, 1e300);
@@ -189,7 +207,8 @@ void Separator::move(int i, Rng& rng) {
         }
         if (c == &sample && sample.value == 0) break;
     }
-    const Candidate& chosen = sample.value <= best.value ? sample : best;
+    Candidate& chosen = sample.value <= best.value ? sample : best;
+    if (chosen.value > 0) escape(i, chosen);
     s_->shape[i] = chosen.shape;
     s_->pos[i] = chosen.pos;
     refresh(i);

@@ -55,6 +55,7 @@ class Separator {
     double evaluate(int i, int shape, IPoint q, double cutoff) const;
     void move(int i, Rng& rng);
     void line_search(int i, int axis, Candidate& best) const;
+    void escape(int i, Candidate& c) const;
     IPoint clamp_into(int shape, IPoint q) const;
     void refresh(int i);
     void refresh_all();
