@@ -136,7 +136,8 @@ IPoint nearest_exit(const Nfp& nfp, IPoint q) {
             double t = len2 > 0 ? (double(q.x - a.x) * dx + double(q.y - a.y) * dy) / len2 : 0;
             t = std::clamp(t, 0.0, 1.0);
             const double px = double(a.x) + t * dx, py = double(a.y) + t * dy;
-            const double d2 = (px - double(q.x)) * (px - double(q.x)) + (py - double(q.y)) * (py - double(q.y));
+            const double d2 =
+                (px - double(q.x)) * (px - double(q.x)) + (py - double(q.y)) * (py - double(q.y));
             if (d2 < best) best = d2, cx = px, cy = py;
         }
     }

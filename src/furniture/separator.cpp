@@ -19,6 +19,14 @@ bool boxes_cross(const IBox& a, IPoint pa, const IBox& b, IPoint pb) {
            b.y0 + pb.y < a.y1 + pa.y;
 }
 
+bool boxes_cross(const IBox& a, const IBox& b) {
+    return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
+IBox moved(const IBox& b, IPoint p) {
+    return {b.x0 + p.x, b.y0 + p.y, b.x1 + p.x, b.y1 + p.y};
+}
+
 std::int64_t draw(Rng& rng, std::int64_t lo, std::int64_t hi) {
     if (hi <= lo) return lo;
     return lo + std::int64_t(rng.uniform() * double(hi - lo + 1));
@@ -57,16 +65,16 @@ IPoint Separator::clamp_into(int shape, IPoint q) const {
 
 // The weighted penetration of copy i placed as `shape` at q, stopping once above `cutoff`.
 double Separator::evaluate(int i, int shape, IPoint q, double cutoff) const {
-    const StripShape& si = m_.shapes[shape];
+    const IBox box = moved(m_.shapes[shape].box, q);
+    const double* w = &weight_[size_t(i) * n_];
     double total = 0;
     for (int j = 0; j < n_; ++j) {
-        if (j == i) continue;
+        if (j == i || !boxes_cross(box, placed_box_[j])) continue;
         const int sj = s_->shape[j];
         const IPoint pj = s_->pos[j];
-        if (!boxes_cross(si.box, q, m_.shapes[sj].box, pj)) continue;
         const double d = penetration(m_.nfps->get(sj, shape), {q.x - pj.x, q.y - pj.y});
         if (d > 0) {
-            total += weight_[size_t(i) * n_ + j] * collision_value(d, shape, sj);
+            total += w[j] * collision_value(d, shape, sj);
             if (total >= cutoff) return total;
         }
     }
@@ -76,12 +84,13 @@ double Separator::evaluate(int i, int shape, IPoint q, double cutoff) const {
 void Separator::refresh(int i) {
     const int si = s_->shape[i];
     const IPoint q = s_->pos[i];
+    placed_box_[i] = moved(m_.shapes[si].box, q);
     for (int j = 0; j < n_; ++j) {
         double d = 0;
         if (j != i) {
             const int sj = s_->shape[j];
             const IPoint pj = s_->pos[j];
-            if (boxes_cross(m_.shapes[si].box, q, m_.shapes[sj].box, pj))
+            if (boxes_cross(placed_box_[i], placed_box_[j]))
                 d = penetration(m_.nfps->get(sj, si), {q.x - pj.x, q.y - pj.y});
             if (d > 0) d = collision_value(d, si, sj);
         }
@@ -90,6 +99,8 @@ void Separator::refresh(int i) {
 }
 
 void Separator::refresh_all() {
+    placed_box_.resize(n_);
+    for (int i = 0; i < n_; ++i) placed_box_[i] = moved(m_.shapes[s_->shape[i]].box, s_->pos[i]);
     for (int i = 0; i < n_; ++i) refresh(i);
 }
 

@@ -70,6 +70,7 @@ class Separator {
     StripState* s_ = nullptr;
     std::vector<double> overlap_, weight_;      // n x n, symmetric
     std::vector<double> root_area_, diameter_;  // per shape
+    std::vector<IBox> placed_box_;              // per copy, where it is
     mutable std::vector<double> crossings_;
 };
 

@@ -13,6 +13,7 @@ struct StripSearchParams {
     SeparatorParams separator;
     double shrink_max = 0.01;    // first and largest shortening (fraction of the length)
     double shrink_min = 0.0005;  // least shortening tried
+    int retries = 3;             // separations of one length, each from the last one's end
 };
 
 // Called with each shorter feasible length found (grid units).
