@@ -119,7 +119,8 @@ TEST(RectanglePacking, RebuildsSeededGuillotineCuts) {
         EXPECT_TRUE(validate_nest(inst, *r, 1e-12).ok()) << trial;
     }
     EXPECT_EQ(perfect, 60);
-    const NestInstance l_shape{"", 10, {{0, 1, {0}, {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}}}};
+    const NestInstance l_shape{
+        "", 10, {{0, 1, {0}, {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}}}};
     EXPECT_FALSE(all_rectangles(l_shape));
 }
 
