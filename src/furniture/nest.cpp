@@ -369,6 +369,14 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
         raster.seconds = sw.seconds();
         return raster;
     }
+    // The search keeps n x n pair tables and a no-fit polygon slot per pair of shapes: beyond
+    // these sizes (far beyond the benchmarks) the docking's layout is the answer.
+    size_t copies = 0, shapes = 0;
+    for (const NestItem& it : inst.items) copies += it.demand, shapes += it.orientations.size();
+    if (copies > 2000 || shapes > 800) {
+        raster.seconds = sw.seconds();
+        return raster;
+    }
     const StripModel model = build_strip_model(inst, params.spacing);
     StripState start;
     if (!state_from_result(model, inst, raster, start)) return raster;
@@ -380,7 +388,8 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const double total_area = inst.item_area();
     tbb::parallel_for(0, chains, [&](int c) {
         Rng rng(derive_seed(params.seed, 1000 + c));
-        SearchBudget budget{&sw, 0.985 * params.seconds - 0.05, max_moves, 0};
+        const double until = repeatable ? 1e300 : 0.985 * params.seconds - 0.05;
+        SearchBudget budget{&sw, until, max_moves, 0};
         StripState s = start;
         StripSearchParams sp;
         // The raster layout, rounded to the grid and with the spacing the raster ignores,

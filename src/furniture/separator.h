@@ -27,13 +27,17 @@ struct SeparatorParams {
     int line_candidates = 8;  // nearest crossings evaluated by one line search
 };
 
-// Work or time: `max_moves` >= 0 counts moved copies (repeatable runs), otherwise the clock.
+// Work and time: `max_moves` >= 0 counts moved copies, `until` is on the clock.
 struct SearchBudget {
     const Stopwatch* clock = nullptr;
     double until = 0;
     long max_moves = -1;
     long moves = 0;
-    bool over() const { return max_moves >= 0 ? moves >= max_moves : clock->seconds() >= until; }
+    // The moves, when counted, and the clock both end the search (`until` = infinity for runs
+    // that must repeat).
+    bool over() const {
+        return (max_moves >= 0 && moves >= max_moves) || clock->seconds() >= until;
+    }
     double fraction_used(double from) const;  // in [0, 1], from the time or move `from`
 };
 

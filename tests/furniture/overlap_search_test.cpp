@@ -82,7 +82,7 @@ TEST(OverlapSearch, SeparatorRemovesOverlapsOfAPileAtALooseLength) {
     }
     const double bound = inst.item_area() / inst.strip_height;
     Stopwatch clock;
-    SearchBudget budget{&clock, 0, 200000, 0};
+    SearchBudget budget{&clock, 1e300, 200000, 0};
     Rng rng(1);
     Separator sep(m, {});
     ASSERT_TRUE(sep.separate(s, std::int64_t(1.3 * bound * m.scale), rng, budget));
