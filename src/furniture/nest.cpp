@@ -347,11 +347,11 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     if (!params.overlap_search) return nest_raster_spaced(inst, params, progress);
     const bool repeatable = params.max_dockings >= 0;
     // Rectangles: first a search for a packing without waste at the area bound (a proven
-    // optimum ends the run), then lengths up from it while its share of the time lasts.
+    // optimum ends the run), then lengths up from it for a tenth of the time.
     std::optional<NestResult> rects;
     if (!(params.spacing > 0) && all_rectangles(inst)) {
         RectPackParams rect;
-        rect.seconds = params.seconds * params.raster_share;
+        rect.seconds = 0.1 * params.seconds;
         if (repeatable) rect.longest = 1e-300;  // the area bound only: a budget in nodes
         rects = pack_rectangles(inst, rect);
         if (rects && rects->density >= 1 - 1e-12) {

@@ -65,7 +65,7 @@ struct NestParams {
     // strip_search.h): the docking gets `raster_share` of the time, then `chains` searches
     // shrink the strip from its layout.
     bool overlap_search = true;
-    double raster_share = 0.1;
+    double raster_share = 0.03;
     long max_moves = -1;  // budget in moved copies per search (repeatable runs; with
                           // max_dockings >= 0 and this < 0, no overlap search)
     double spacing = 0;   // least distance between parts (overlap search only)
