@@ -13,6 +13,8 @@
 #include "furniture/docking.h"
 #include "furniture/exact_slide.h"
 #include "furniture/orderings.h"
+#include "furniture/rect_pack.h"
+#include "furniture/strip_search.h"
 
 namespace fab::furniture {
 
@@ -133,7 +135,10 @@ struct Chain {
 
 }  // namespace
 
-NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
+namespace {
+
+NestResult nest_raster(const NestInstance& inst, const NestParams& params,
+                       const NestProgress& progress) {
     Stopwatch sw;
     NestResult result;
     const double pixel = params.pixel > 0 ? params.pixel : auto_pixel(inst, params.rows);
@@ -311,7 +316,112 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     return result;
 }
 
-NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double tol) {
+// The docking with a spacing: on the parts grown by half of it (mitred corners reach beyond
+// the round offset, so the real parts end up at least the spacing apart); the length and
+// density are those of the real parts.
+NestResult nest_raster_spaced(const NestInstance& inst, const NestParams& params,
+                              const NestProgress& progress) {
+    if (!(params.spacing > 0)) return nest_raster(inst, params, progress);
+    NestInstance grown = inst;
+    for (NestItem& it : grown.items) {
+        // Two grid steps of the booleans more: their rounding never brings parts closer.
+        Paths g =
+            offset({it.shape}, 0.5 * params.spacing + 2 / kClipperScale, JoinType::Miter, 2.0);
+        size_t k = 0;
+        for (size_t i = 1; i < g.size(); ++i)
+            if (std::abs(signed_area(g[i])) > std::abs(signed_area(g[k]))) k = i;
+        if (!g.empty()) it.shape = is_ccw(g[k]) ? g[k] : reversed(g[k]);
+    }
+    NestResult r = nest_raster(grown, params, progress);
+    r.length = 0;
+    for (const NestPlacement& p : r.placements)
+        r.length = std::max(r.length, bounds(placed_shape(inst, p)).max.x);
+    r.density = inst.item_area() / (r.length * inst.strip_height);
+    return r;
+}
+
+}  // namespace
+
+NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
+    Stopwatch sw;
+    if (!params.overlap_search) return nest_raster_spaced(inst, params, progress);
+    const bool repeatable = params.max_dockings >= 0;
+    // Rectangles: first a search for a packing without waste at the area bound (a proven
+    // optimum ends the run), then lengths up from it for a tenth of the time.
+    std::optional<NestResult> rects;
+    if (!(params.spacing > 0) && all_rectangles(inst)) {
+        RectPackParams rect;
+        rect.seconds = 0.1 * params.seconds;
+        if (repeatable) rect.longest = 1e-300;  // the area bound only: a budget in nodes
+        rects = pack_rectangles(inst, rect);
+        if (rects && rects->density >= 1 - 1e-12) {
+            rects->seconds = sw.seconds();
+            return *rects;
+        }
+    }
+    NestParams rp = params;
+    rp.seconds = params.seconds * params.raster_share;
+    rp.exact = false;
+    NestResult raster = nest_raster_spaced(inst, rp, progress);
+    if (rects && rects->length < raster.length) raster = *rects;
+    const long max_moves = repeatable ? std::max(0L, params.max_moves) : params.max_moves;
+    if (max_moves == 0) {
+        raster.seconds = sw.seconds();
+        return raster;
+    }
+    // The search keeps n x n pair tables and a no-fit polygon slot per pair of shapes: beyond
+    // these sizes (far beyond the benchmarks) the docking's layout is the answer.
+    size_t copies = 0, shapes = 0;
+    for (const NestItem& it : inst.items) copies += it.demand, shapes += it.orientations.size();
+    if (copies > 2000 || shapes > 800) {
+        raster.seconds = sw.seconds();
+        return raster;
+    }
+    const StripModel model = build_strip_model(inst, params.spacing);
+    StripState start;
+    if (!state_from_result(model, inst, raster, start)) return raster;
+    const int chains = std::max(1, params.chains);
+    std::vector<StripState> found(chains);
+    std::vector<char> ok(chains, 0);
+    std::mutex mutex;
+    double best_density = raster.density;
+    const double total_area = inst.item_area();
+    tbb::parallel_for(0, chains, [&](int c) {
+        Rng rng(derive_seed(params.seed, 1000 + c));
+        const double until = repeatable ? 1e300 : 0.985 * params.seconds - 0.05;
+        SearchBudget budget{&sw, until, max_moves, 0};
+        StripState s = start;
+        StripSearchParams sp;
+        // The raster layout, rounded to the grid and with the spacing the raster ignores,
+        // may overlap: separated at its length, or a few percent longer.
+        Separator first(model, sp.separator);
+        std::int64_t length = used_length(model, s);
+        bool separated = false;
+        for (int k = 0; k < 6 && !separated && !budget.over(); ++k, length += length / 25)
+            separated = first.separate(s, length, rng, budget);
+        if (!separated) return;
+        found[c] = shrink_strip(model, std::move(s), sp, rng, budget, [&](std::int64_t length) {
+            if (!progress) return;
+            std::lock_guard<std::mutex> lock(mutex);
+            const double d = total_area * model.scale / (double(length) * inst.strip_height);
+            best_density = std::max(best_density, d);
+            progress(sw.seconds(), best_density);
+        });
+        ok[c] = 1;
+    });
+    NestResult best = raster;
+    for (int c = 0; c < chains; ++c) {
+        if (!ok[c]) continue;
+        NestResult r = result_from_state(model, inst, found[c]);
+        if (r.length < best.length) best = std::move(r);
+    }
+    best.pixel = raster.pixel;
+    best.dockings = raster.dockings;
+    best.seconds = sw.seconds();
+    return best;
+}
+
+NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double tol, double spacing) {
     NestCheck check;
     std::vector<Path> shapes;
     std::vector<Bounds2> boxes;
@@ -344,10 +454,20 @@ NestCheck validate_nest(const NestInstance& inst, const NestResult& r, double to
     for (size_t a = 0; a < shapes.size(); ++a)
         for (size_t b = a + 1; b < shapes.size(); ++b) {
             if (boxes[a].empty() || boxes[b].empty()) continue;
-            if (boxes[a].max.x <= boxes[b].min.x || boxes[b].max.x <= boxes[a].min.x ||
-                boxes[a].max.y <= boxes[b].min.y || boxes[b].max.y <= boxes[a].min.y)
+            if (boxes[a].max.x + spacing <= boxes[b].min.x ||
+                boxes[b].max.x + spacing <= boxes[a].min.x ||
+                boxes[a].max.y + spacing <= boxes[b].min.y ||
+                boxes[b].max.y + spacing <= boxes[a].min.y)
                 continue;
-            double overlap = std::abs(area(intersection({shapes[a]}, {shapes[b]})));
+            // With a spacing, the parts grown by half of it (round joins, whose chords stay
+            // inside the true offset) must not overlap.
+            const Paths pa = spacing > 0 ? offset({shapes[a]}, 0.5 * spacing, JoinType::Round, 3.0,
+                                                  1e-3 * spacing)
+                                         : Paths{shapes[a]};
+            const Paths pb = spacing > 0 ? offset({shapes[b]}, 0.5 * spacing, JoinType::Round, 3.0,
+                                                  1e-3 * spacing)
+                                         : Paths{shapes[b]};
+            double overlap = std::abs(area(intersection(pa, pb)));
             check.max_overlap_area = std::max(check.max_overlap_area, overlap);
             if (overlap >
                 tol * std::min(std::abs(signed_area(shapes[a])), std::abs(signed_area(shapes[b]))))
