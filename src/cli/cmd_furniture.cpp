@@ -8,7 +8,10 @@
 
 #include "cli/commands.h"
 #include "cli/parse_args.h"
+#include "core/checked.h"
 #include "core/error.h"
+#include "core/memory_budget.h"
+#include "core/outputs.h"
 #include "core/progress.h"
 #include "furniture/furniture_output.h"
 #include "furniture/min_wastage.h"
@@ -19,16 +22,22 @@ namespace {
 
 furniture::BoardMm parse_board(const std::string& s) {
     auto x = s.find_first_of("xX");
-    try {
-        if (x != std::string::npos) {
-            size_t used = 0;
-            double w = std::stod(s.substr(0, x), &used);
-            double h = std::stod(s.substr(x + 1));
-            if (w > 0 && h > 0 && w < 1e5 && h < 1e5) return {w, h};
-        }
-    } catch (...) {
-    }
-    throw InputError("", "--board '" + s + "': expected WIDTHxHEIGHT in mm, e.g. 1220x2440");
+    if (x == std::string::npos)
+        throw InputError("--board", "expected WIDTHxHEIGHT in mm, e.g. 1220x2440, got " + quote(s));
+    const Range side{0, furniture::kMaxBoardMm, true};
+    return {parse_checked(s.substr(0, x), side, "--board width (mm)"),
+            parse_checked(s.substr(x + 1), side, "--board height (mm)")};
+}
+
+// Every exploration keeps rasters of all boards (occupancy and height fields, ~8 bytes a pixel);
+// measured 0.5 GB peak for two 1220 mm boards at 0.5 mm with the default 2 x 4 explorations.
+void check_furniture_memory(const std::vector<furniture::BoardMm>& boards,
+                            const furniture::MinWastageParams& p, const std::string& file) {
+    double cells = 0;
+    for (const furniture::BoardMm& b : boards)
+        cells += (b.w / p.exploration.pixel + 1) * (b.h / p.exploration.pixel + 1);
+    check_memory(cells * 8 * (double(p.explorations) * p.keep + 2), "the board rasters", file,
+                 "use smaller --board sizes or a coarser --resolution");
 }
 
 }  // namespace
@@ -57,27 +66,26 @@ int run_furniture(const Args& args) {
     app.add_option("-D", defines, "override a parameter: -D name=value");
     app.add_option("--report", report, "figures (default OUTDIR/report.json)");
     if (!parse_args(app, args, "furniture")) return 0;
-    if (!(params.exploration.pixel >= 0.05 && params.exploration.pixel <= 50))
-        throw InputError("", "--resolution must be in [0.05, 50] mm per pixel");
-    if (params.keep < 1 || params.keep > 64) throw InputError("", "--suggestions must be in 1..64");
-    if (params.rounds < 0 || params.rounds > 20) throw InputError("", "--rounds must be in 0..20");
-    if (params.explorations < 1 || params.explorations > 64) throw InputError("", "--explorations must be in 1..64");
-    if (kerf < 0 || kerf > 10) throw InputError("", "--kerf must be in [0, 10] mm");
+    checked(params.exploration.pixel, {0.05, 50}, "--resolution (mm per pixel)");
+    checked_int(params.keep, 1, 64, "--suggestions");
+    checked_int(params.rounds, 0, 20, "--rounds");
+    checked_int(params.explorations, 1, 64, "--explorations");
+    checked_int(params.exploration.improve_iterations, 0, 1000, "--iterations");
+    checked(kerf, {0, 10}, "--kerf (mm)");
+    if (app.count("--thickness")) checked(thickness, {0, 500, true}, "--thickness (mm)");
+    Outputs outputs({input});
+    const std::string dir = outputs.dir(outdir);
+    const std::string report_path = report.empty() ? "" : outputs.file(report);
     furniture::JointKind jk = furniture::parse_joint_kind(joints);
     params.exploration.joints.kind = jk;  // packed as cut: the layout optimised is the one written
     params.exploration.kerf = kerf;
     furniture::Design design = furniture::read_design(input);
-    if (thickness > 0) design.thickness = thickness;
+    if (app.count("--thickness")) design.thickness = thickness;
     if (!(design.thickness > 0 && design.thickness < 500)) throw InputError(input, "thickness must be in (0, 500) mm");
     for (const std::string& d : defines) {
         auto eq = d.find('=');
-        double v = 0;
-        try {
-            if (eq == std::string::npos) throw 0;
-            v = std::stod(d.substr(eq + 1));
-        } catch (...) {
-            throw InputError("", "-D '" + d + "': expected name=value");
-        }
+        if (eq == std::string::npos) throw InputError("-D", "expected name=value, got " + quote(d));
+        const double v = parse_checked(d.substr(eq + 1), {-1e6, 1e6}, "-D " + d.substr(0, eq));
         furniture::set_parameter(design, d.substr(0, eq), v);
     }
     std::vector<furniture::BoardMm> boards_mm;
@@ -85,32 +93,35 @@ int run_furniture(const Args& args) {
     if (boards_mm.empty())
         for (auto [w, h] : design.boards) boards_mm.push_back({w, h});
     if (boards_mm.empty()) boards_mm.push_back({1220, 2440});
-    furniture::check_parts_fit(design, boards_mm, params.exploration.pixel);
+    check_furniture_memory(boards_mm, params, input);
+    naming_input(input, [&] { furniture::check_parts_fit(design, boards_mm, params.exploration.pixel); });
 
     Stopwatch sw;
     furniture::MinWastageResult result;
     {
         Progress bar("furniture " + design.name, 1000);
-        result = furniture::min_wastage(design, furniture::to_pixels(boards_mm, params.exploration.pixel), params,
-                                        [&](long done, long planned, double usage) {
-                                            char note[64];
-                                            std::snprintf(note, sizeof note, "best usage %.3f", usage);
-                                            bar.set_note(note);
-                                            bar.set(long(1000.0 * done / std::max(1L, planned)));
-                                        });
+        result = naming_input(input, [&] {
+            return furniture::min_wastage(design, furniture::to_pixels(boards_mm, params.exploration.pixel),
+                                          params, [&](long done, long planned, double usage) {
+                                              char note[64];
+                                              std::snprintf(note, sizeof note, "best usage %.3f", usage);
+                                              bar.set_note(note);
+                                              bar.set(long(1000.0 * done / std::max(1L, planned)));
+                                          });
+        });
     }
     double seconds = sw.seconds();
     if (result.suggestions.empty() || !result.suggestions.front().layout.ok)
         throw InputError(input, "docking finds no layout of the parts on the given boards; add a --board or enlarge it");
-    std::filesystem::create_directories(outdir);
     furniture::OutputOptions oo;
     oo.kerf = kerf;
     oo.joints = jk;
     oo.pixel = params.exploration.pixel;
-    Json rep = furniture::write_suggestions(design, boards_mm, result, outdir, oo);
+    Json rep = furniture::write_suggestions(design, boards_mm, result, dir, oo);
     rep["seconds"] = {{"min_wastage", seconds}, {"total", sw.seconds()}};
     rep["seed"] = params.seed;
-    write_json_file(report.empty() ? outdir + "/report.json" : report, rep);
+    write_json_file(report.empty() ? dir + "/report.json" : report_path, rep);
+    outputs.commit();
     const Json& before = rep["usage_before"];
     char identity[16] = "no fit";
     if (!before.is_null()) std::snprintf(identity, sizeof identity, "%.3f", before.get<double>());

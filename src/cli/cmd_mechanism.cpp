@@ -5,7 +5,9 @@
 
 #include "cli/commands.h"
 #include "cli/parse_args.h"
+#include "core/checked.h"
 #include "core/error.h"
+#include "core/outputs.h"
 #include "core/json_io.h"
 #include "mechanism/export.h"
 #include "mechanism/pipeline.h"
@@ -33,9 +35,13 @@ int run_mechanism(const Args& args) {
         ->default_val(2.0);
     app.add_option("--seed", seed, "accepted for uniformity; the pipeline is deterministic");
     if (!parse_args(app, args, "mechanism")) return 0;
-    if (!(fit > 0) || fit > 10000) throw InputError("", "--fit must be in (0, 10000] mm");
-    if (!(csp_seconds > 0)) throw InputError("", "--csp-seconds must be positive");
-    if (max_time != -1 && !(max_time > 0 && max_time <= 600)) throw InputError("", "--max-time must be in (0, 600] s");
+    checked(fit, {0, 10000, true}, "--fit (mm)");
+    checked(csp_seconds, {0, 1e6, true}, "--csp-seconds");
+    if (app.count("--max-time")) checked(max_time, {0, 600, true}, "--max-time (s)");
+    checked(verify_step, {0, 1e4}, "--verify-step (mm)");
+    Outputs outputs({scene_path});
+    const std::string dir = outputs.dir(outdir);
+    const std::string report_file = report_path.empty() ? "" : outputs.file(report_path);
 
     mechanism::Scene scene = mechanism::read_scene(scene_path);
     mechanism::PipelineParams params;
@@ -44,17 +50,18 @@ int run_mechanism(const Args& args) {
     params.simulation.max_time = max_time;
     params.csp.seconds = csp_seconds;
     params.verify = !no_verify;
-    if (!(verify_step >= 0)) throw InputError("", "--verify-step must be ≥ 0");
     params.verification.max_step = verify_step;
-    mechanism::PipelineResult r = mechanism::run_pipeline(scene, params, scene_path);
+    mechanism::PipelineResult r =
+        naming_input(scene_path, [&] { return mechanism::run_pipeline(scene, params, scene_path); });
     Json report = mechanism::report_json(r);
     report["scene"] = scene_path;
-    auto ex = mechanism::write_outputs(r, outdir, report);
+    auto ex = mechanism::write_outputs(r, dir, report);
     if (!ex.wrote_3mf) {
         report["note"] = "mechanism.3mf not written: " + ex.note_3mf + " (parts/*.stl are)";
-        write_json_file(outdir + "/report.json", report);
+        write_json_file(dir + "/report.json", report);
     }
-    if (!report_path.empty()) write_json_file(report_path, report);
+    if (!report_file.empty()) write_json_file(report_file, report);
+    outputs.commit();
     std::printf("%s: %d parts, layers_total %d%s, %zu inclusions, %zu layerings, collisions %d, %s, %.2f s\n",
                 scene_path.c_str(), report["parts"].get<int>(), r.depth.total,
                 r.depth.optimal ? " (optimal)" : " (not proven optimal)", r.graph.inclusions.size(),

@@ -1,17 +1,55 @@
 // `fabsynth nest INSTANCE.json -o OUT.json [--svg OUT.svg] [--seconds S]`: strip packing with the
 // furniture docking engine; the result is validated exactly before it is written.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 
 #include "cli/commands.h"
 #include "cli/parse_args.h"
 #include "core/atomic_file.h"
+#include "core/checked.h"
 #include "core/error.h"
+#include "core/memory_budget.h"
+#include "core/outputs.h"
 #include "core/json_io.h"
 #include "core/progress.h"
 #include "furniture/nest.h"
 
 namespace fab::cli {
+
+namespace {
+
+void check_nest_options(const furniture::NestParams& p) {
+    if (p.max_dockings < 0) checked(p.seconds, {0, 1e6, true}, "--seconds");
+    checked_int(p.chains, 1, 64, "--chains");
+    checked_int(p.rows, 0, 4000, "--rows");
+    checked(p.pixel, {0, 1e9}, "--pixel");
+    checked_int(p.criterion, 0, 2, "--criterion");
+    checked_int(p.settle, 0, 1000, "--settle");
+    checked_int(p.settle_chosen, 0, 1000, "--settle-chosen");
+    checked(p.temperature, {0, 100}, "--temperature");
+    checked_int(p.reach, 0, 1000000, "--reach");
+}
+
+// An upper bound of the rasters before they are made: each copy keeps its orientations' rasters
+// (at most its diagonal squared in pixels), the strip is as long as all copies side by side.
+void check_nest_memory(const furniture::NestInstance& inst, const furniture::NestParams& p,
+                       const std::string& file) {
+    const double rows = p.pixel > 0 ? inst.strip_height / p.pixel : p.rows > 0 ? p.rows : 260;
+    const double pixel = inst.strip_height / rows;
+    double bytes = 0, strip = 0;
+    for (const furniture::NestItem& it : inst.items) {
+        const Vec2 s = bounds(it.shape).size();
+        const double d = std::hypot(s.x, s.y) / pixel + 2;
+        bytes += double(it.demand) * double(it.orientations.size()) * d * d * 8;
+        strip += double(it.demand) * d;
+    }
+    bytes += strip * rows * 8 * p.chains;
+    check_memory(bytes, "the rasters of " + std::to_string(inst.items.size()) + " items", file,
+                 "use fewer copies or a coarser --rows/--pixel");
+}
+
+}  // namespace
 
 int run_nest(const Args& args) {
     CLI::App app{"Strip packing of polygons (the furniture docking engine, thesis 2.2.3.2)", "fabsynth nest"};
@@ -45,12 +83,15 @@ int run_nest(const Args& args) {
         ->capture_default_str();
     app.add_option("--report", report, "figures: length, density, dockings, seconds");
     if (!parse_args(app, args, "nest")) return 0;
-    if (!(params.seconds > 0) && params.max_dockings < 0) throw InputError("", "--seconds must be positive");
-    if (params.chains < 1 || params.chains > 64) throw InputError("", "--chains must be in 1..64");
-    if (params.rows < 0 || params.rows > 4000) throw InputError("", "--rows must be in 0..4000");
+    check_nest_options(params);
+    Outputs outputs({input});
+    const std::string out_path = outputs.file(output);
+    const std::string svg_path = svg.empty() ? "" : outputs.file(svg);
+    const std::string report_path = report.empty() ? "" : outputs.file(report);
     furniture::NestInstance inst = furniture::read_nest_instance(input);
+    check_nest_memory(inst, params, input);
     furniture::NestResult r;
-    {
+    naming_input(input, [&] {
         Progress bar("nest " + (inst.name.empty() ? input : inst.name), 1000);
         r = furniture::nest(inst, params, [&](double t, double d) {
             char note[64];
@@ -58,21 +99,22 @@ int run_nest(const Args& args) {
             bar.set_note(note);
             bar.set(params.max_dockings < 0 ? long(1000 * std::min(1.0, t / params.seconds)) : 0);
         });
-    }
+    });
     furniture::NestCheck c = furniture::validate_nest(inst, r);
     if (!c.ok()) {
         std::fprintf(stderr, "fabsynth: internal error: packing failed validation (%d overlaps, %d outside)\n",
                      c.overlapping_pairs, c.outside);
         return 1;
     }
-    write_json_file(output, furniture::nest_to_json(r));
-    if (!svg.empty()) write_file_atomic(svg, furniture::nest_svg(inst, r));
-    if (!report.empty()) {
+    write_json_file(out_path, furniture::nest_to_json(r));
+    if (!svg_path.empty()) write_file_atomic(svg_path, furniture::nest_svg(inst, r));
+    if (!report_path.empty()) {
         Json j{{"instance", inst.name},       {"length", r.length},   {"density", r.density},
                {"pixel", r.pixel},            {"dockings", r.dockings}, {"seconds", r.seconds},
                {"placements", r.placements.size()}, {"validated", true}};
-        write_json_file(report, j);
+        write_json_file(report_path, j);
     }
+    outputs.commit();
     std::printf("%s: length %.6g, density %.2f %% (%zu copies, %ld dockings, %.1f s)\n",
                 inst.name.c_str(), r.length, 100 * r.density, r.placements.size(), r.dockings, r.seconds);
     return 0;

@@ -10,6 +10,7 @@
 #include "cli/parse_args.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/outputs.h"
 #include "core/progress.h"
 #include "shelf/export.h"
 #include "shelf/spec.h"
@@ -45,6 +46,9 @@ int run_shelf(const Args& args) {
     app.add_option("--report", report_path, "also write the figures to FILE");
     if (!parse_args(app, args, "shelf")) return 0;
     Stopwatch total;
+    Outputs outputs({spec_path});
+    const std::string dir = outputs.dir(out);
+    const std::string report_file = report_path.empty() ? "" : outputs.file(report_path);
     shelf::Spec spec = shelf::read_spec(spec_path);
     Stopwatch sw;
     shelf::Shelf result, naive;
@@ -62,7 +66,7 @@ int run_shelf(const Args& args) {
     double t_synth = sw.seconds();
     sw.reset();
     std::vector<std::string> warnings;
-    Json report = shelf::write_shelf_outputs(out, result, warnings);
+    Json report = naming_input(spec_path, [&] { return shelf::write_shelf_outputs(dir, result, warnings); });
     report["naive"] = {{"planks", naive.planks.size()},
                        {"wood_length_mm", std::round(shelf::wood_length(naive) * 10) / 10}};
     report["seconds"]["synthesis"] = t_synth;
@@ -82,7 +86,7 @@ int run_shelf(const Args& args) {
                 continue;
             }
             std::vector<std::string> w;
-            Json f = shelf::write_shelf_outputs(out + name, v, w);
+            Json f = shelf::write_shelf_outputs(dir + name, v, w);
             f["name"] = std::string(name + 1);
             vars.push_back(f);
             bar.advance();
@@ -96,8 +100,9 @@ int run_shelf(const Args& args) {
     if (!report["stable"].get<bool>())
         std::fprintf(stderr, "fabsynth: warning: the shelf is not stable (margin %.1f mm)\n",
                      report["margin_mm"].get<double>());
-    write_json_file(out + "/report.json", report);
-    if (!report_path.empty()) write_json_file(report_path, report);
+    write_json_file(dir + "/report.json", report);
+    if (!report_file.empty()) write_json_file(report_file, report);
+    outputs.commit();
     std::printf(
         "shelf: %d planks, %.0f mm of wood (naive %d planks, %.0f mm), %d stock planks, %s, margin "
         "%.0f mm -> %s\n",

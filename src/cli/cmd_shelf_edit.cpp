@@ -10,6 +10,7 @@
 #include "core/bitmap.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/outputs.h"
 #include "shelf/edit.h"
 #include "shelf/shelf_json.h"
 #include "shelf/views.h"
@@ -41,6 +42,10 @@ int run_shelf_edit(const Args& args) {
     if (!parse_args(app, args, "shelf-edit")) return 0;
     std::vector<shelf::Move> moves;
     for (const std::string& m : move_specs) moves.push_back(shelf::parse_move(m));
+    Outputs outputs({in});
+    const std::string out_file = outputs.file(out);
+    const std::string png_file = png.empty() ? "" : outputs.file(png);
+    const std::string report_file = report_path.empty() ? "" : outputs.file(report_path);
     shelf::Shelf s = shelf::read_shelf(in);
     shelf::EditResult r;
     try {
@@ -48,14 +53,15 @@ int run_shelf_edit(const Args& args) {
     } catch (const InputError& e) {
         throw InputError(in, e.what());
     }
-    write_file_atomic(out, shelf::shelf_to_json(r.shelf).dump(1) + "\n");
-    if (!png.empty()) write_png(png, shelf::render_views(r.shelf));
+    write_file_atomic(out_file, shelf::shelf_to_json(r.shelf).dump(1) + "\n");
+    if (!png_file.empty()) write_png(png_file, shelf::render_views(r.shelf));
     Json report = {{"reached", r.reached},
                    {"feasible", r.feasible},
                    {"dynamic_constraints", r.dynamic_constraints},
                    {"solves", r.solves},
                    {"seconds", {{"edit", r.seconds}}}};
-    if (!report_path.empty()) write_json_file(report_path, report);
+    if (!report_file.empty()) write_json_file(report_file, report);
+    outputs.commit();
     std::printf("shelf-edit: %s, %s, %d dynamic constraints, %.2f ms -> %s\n",
                 r.reached ? "moved in full" : "stopped where the shelf would break",
                 r.feasible ? "feasible" : "NOT feasible", r.dynamic_constraints, r.seconds * 1e3,

@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/outputs.h"
 #include "slicer/gcode_reader.h"
 #include "slicer/cleancolor/cc_preview.h"
 #include "slicer/preview.h"
@@ -34,8 +35,8 @@ std::vector<int> parse_layer_list(const std::string& text) {
                 for (int k = a; k <= b && out.size() < 1000000; ++k) out.push_back(k);
             }
         } catch (...) {
-            throw InputError(
-                "", "--preview-layers: expected a list like 0,5,10-20, got '" + text + "'");
+            throw InputError("--preview-layers",
+                             "expected a list like 0,5,10-20, got " + quote(text));
         }
     }
     return out;
@@ -52,6 +53,16 @@ Json report_json(const slicer::SliceResult& r) {
     j["seconds"] = r.figures.seconds;
     j["warnings"] = r.warnings;
     return j;
+}
+
+// A model that slices to no extrusion at all (open, thinner than a bead, shrunk away by
+// xy_size_compensation) is the user's to fix, not a G-code to print (issue 19, row 14).
+void check_something_printed(const slicer::SliceResult& r, const std::string& file) {
+    double total = 0;
+    for (double mm : r.figures.filament_mm) total += mm;
+    if (!(total > 0))
+        throw InputError(file, "nothing to print: no layer has any extrusion (is the mesh closed, "
+                               "thicker than a bead, not shrunk away by xy_size_compensation?)");
 }
 
 }  // namespace
@@ -134,6 +145,13 @@ int run_slice(const Args& args) {
     }
     if (a.meshes.empty()) throw InputError("", "slice: no mesh given (see fabsynth slice --help)");
     if (a.output.empty()) throw InputError("", "slice: -o OUT.gcode is required");
+    // Every output checked (and every option parsed) before the slicing starts.
+    Outputs outputs(slice_inputs(a));
+    const std::string gcode_path = outputs.file(a.output);
+    const std::string report_path = a.report.empty() ? "" : outputs.file(a.report);
+    const std::string preview_dir = a.preview_dir.empty() ? "" : outputs.dir(a.preview_dir);
+    const std::vector<int> preview_layers = parse_layer_list(a.preview_layers);
+    check_print_settings(a.settings.settings);
     warn_settings(a.settings);
     slicer::SliceOptions o;
     o.center = a.center;
@@ -146,27 +164,29 @@ int run_slice(const Args& args) {
     oo.source_name = file_for_errors.empty() ? o.source_name : file_for_errors;
     cleancolor::CleanColorFigures ccf;
     const bool clean = cc.any() && cleancolor::colours_used(model) >= 2;
-    slicer::SliceResult r =
-        clean ? cleancolor::slice_clean_color(model, a.settings.settings, oo, cc, ccf)
-              : slicer::slice(model, a.settings.settings, oo);
+    slicer::SliceResult r = naming_input(a.meshes[0].first, [&] {
+        return clean ? cleancolor::slice_clean_color(model, a.settings.settings, oo, cc, ccf)
+                     : slicer::slice(model, a.settings.settings, oo);
+    });
+    check_something_printed(r, a.meshes[0].first);
     if (cc.any() && !clean)
         r.warnings.insert(r.warnings.begin(),
                           "Clean Color needs two colours and the model has one: sliced without it");
     for (const std::string& w : r.warnings)
         std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
-    write_file_atomic(a.output, r.gcode);
-    if (!a.preview_dir.empty()) {
+    write_file_atomic(gcode_path, r.gcode);
+    if (!preview_dir.empty()) {
         if (clean)
-            cleancolor::write_clean_color_previews(r.layers, a.preview_dir,
-                                                   parse_layer_list(a.preview_layers));
+            cleancolor::write_clean_color_previews(r.layers, preview_dir, preview_layers);
         else
-            slicer::write_previews(r.layers, a.preview_dir, parse_layer_list(a.preview_layers));
+            slicer::write_previews(r.layers, preview_dir, preview_layers);
     }
-    if (!a.report.empty()) {
+    if (!report_path.empty()) {
         Json j = report_json(r);
         if (clean) j.update(clean_color_report(ccf));
-        write_json_file(a.report, j);
+        write_json_file(report_path, j);
     }
+    outputs.commit();
     return 0;
 }
 

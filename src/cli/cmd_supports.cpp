@@ -6,6 +6,7 @@
 #include "cli/slice_args.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/outputs.h"
 #include "slicer/slice_pipeline.h"
 
 namespace fab::cli {
@@ -27,6 +28,10 @@ int run_supports(const Args& args) {
     if (a.meshes.empty())
         throw InputError("", "supports: no mesh given (see fabsynth supports --help)");
     if (a.output.empty()) throw InputError("", "supports: -o POINTS.json is required");
+    Outputs outputs(slice_inputs(a));
+    const std::string points_path = outputs.file(a.output);
+    const std::string report_path = a.report.empty() ? "" : outputs.file(a.report);
+    check_print_settings(a.settings.settings);
     warn_settings(a.settings);
     slicer::SliceOptions o;
     o.center = a.center;
@@ -36,7 +41,8 @@ int run_supports(const Args& args) {
     if (a.meshes.size() == 1) o.source_name = a.meshes[0].first;
     slicer::PrintSettings s = a.settings.settings;
     s.support_material = false;
-    slicer::SliceResult r = slicer::slice(model, s, o);
+    slicer::SliceResult r =
+        naming_input(a.meshes[0].first, [&] { return slicer::slice(model, s, o); });
     for (const std::string& w : r.warnings)
         std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
     Json j;
@@ -44,14 +50,15 @@ int run_supports(const Args& args) {
     for (const Vec3& p : r.support_points) j["points"].push_back({p.x, p.y, p.z});
     j["per_layer"] = r.support_points_per_layer;
     j["layers"] = r.figures.layers;
-    write_json_file(a.output, j);
-    if (!a.report.empty()) {
+    write_json_file(points_path, j);
+    if (!report_path.empty()) {
         Json rep;
         rep["layers"] = r.figures.layers;
         rep["support_points"] = r.figures.support_points;
         rep["seconds"] = r.figures.seconds;
-        write_json_file(a.report, rep);
+        write_json_file(report_path, rep);
     }
+    outputs.commit();
     std::printf("%ld support points on %d layers\n", r.figures.support_points, r.figures.layers);
     return 0;
 }

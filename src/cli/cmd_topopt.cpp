@@ -9,8 +9,11 @@
 #include "cli/commands.h"
 #include "cli/parse_args.h"
 #include "core/atomic_file.h"
+#include "core/checked.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/memory_budget.h"
+#include "core/outputs.h"
 #include "core/progress.h"
 #include "topopt/problem_json.h"
 #include "topopt/topopt.h"
@@ -22,8 +25,13 @@ namespace {
 struct TopoptArgs {
     std::string problem, preset, out, report, filter, solver = "auto", live;
     int nelx = 60, nely = 20, max_iter = 0, png_scale = 0, live_every = 5;
-    double volfrac = 0, penal = 0, rmin = 0, tol = 0;
+    double volfrac = 0, penal = 0, rmin = 0, tol = 0, seconds = 0;
 };
+
+// Bytes per element of a run (measured: 250 000 elements of the MBB preset peak at ~0.5 GB with
+// CHOLMOD, the densest solver), so a grid too large is refused before it is allocated.
+constexpr double kBytesPerElement = 2500;
+constexpr int kMaxPngSide = 20000;  // pixels of density.png along its longer side
 
 topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app,
                              std::vector<std::vector<Vec2>>& anchors) {
@@ -33,6 +41,9 @@ topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app,
             throw InputError("", "unknown preset '" + a.preset + "' (known: mbb)");
         if (!a.problem.empty())
             throw InputError("", "give either PROBLEM.json or --preset, not both");
+        check_memory(kBytesPerElement * a.nelx * a.nely,
+                     "--nelx " + std::to_string(a.nelx) + " --nely " + std::to_string(a.nely),
+                     "--preset", "use a coarser grid");
         p = topopt::mbb_problem(a.nelx, a.nely, 0.5, 3.0, 1.5, topopt::Filter::Sensitivity);
         std::vector<Vec2> symmetry_edge;  // the x-fixed left edge is one support
         for (int j = 0; j <= p.nely; ++j) symmetry_edge.push_back(p.node_position(0, j));
@@ -51,7 +62,7 @@ topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app,
     if (app.count("--tol")) p.tol = a.tol;
     if (app.count("--filter")) p.filter = topopt::parse_filter(a.filter, "");
     if (app.count("--max-iter")) p.max_iter = a.max_iter;
-    topopt::validate(p);
+    naming_input(a.preset.empty() ? a.problem : "--preset", [&] { topopt::validate(p); });
     return p;
 }
 
@@ -114,6 +125,9 @@ int run_topopt(const Args& args) {
                    "auto (default: mgcg on large grids that halve, else cholmod) | cholmod | "
                    "mgcg (multigrid CG) | eigen");
     app.add_option("--png-scale", a.png_scale, "pixels per element in density.png (default: auto)");
+    app.add_option("--seconds", a.seconds,
+                   "time budget of the optimisation: stop after the iteration that passes it "
+                   "(default: none, --max-iter bounds the run)");
     app.add_option("--report", a.report,
                    "write figures (compliance, volume_fraction, iterations, seconds)");
     app.add_option("--live", a.live,
@@ -123,9 +137,23 @@ int run_topopt(const Args& args) {
         ->check(CLI::Range(1, 100000));
     app.add_option("-o,--output", a.out, "output directory")->required();
     if (!parse_args(app, args, "topopt")) return 0;
+    if (app.count("--seconds")) checked(a.seconds, {0, 1e7, true}, "--seconds");
+    checked_int(a.png_scale, 0, kMaxPngSide, "--png-scale");
     Stopwatch total;
+    // Every output checked before the work starts; OUTDIR is built aside and moved in at the end.
+    Outputs outputs(a.problem.empty() ? std::vector<std::string>{} : std::vector{a.problem});
+    const std::string dir = outputs.dir(a.out) + "/";
+    const std::string report_path = a.report.empty() ? "" : outputs.file(a.report);
+    if (!a.live.empty()) check_output_file(a.live, {a.problem});
     std::vector<std::vector<Vec2>> anchors;  // supports and loads, one group each
     topopt::Problem p = make_problem(a, app, anchors);
+    const int scale =
+        a.png_scale > 0 ? a.png_scale : std::max(1, std::min(8, 1200 / std::max(p.nelx, p.nely)));
+    if (double(scale) * std::max(p.nelx, p.nely) > kMaxPngSide)
+        throw InputError("--png-scale", std::to_string(scale) + " pixels per element make a " +
+                                            std::to_string(long(scale) * std::max(p.nelx, p.nely)) +
+                                            " pixel wide density.png (at most " +
+                                            std::to_string(kMaxPngSide) + ")");
     topopt::Options options;
     if (a.solver == "eigen")
         options.solver = topopt::Solver::EigenLDLT;
@@ -143,7 +171,9 @@ int run_topopt(const Args& args) {
         long budget = long(p.max_iter) * long(std::max<size_t>(1, p.volfrac_schedule.size()));
         Progress bar("topopt", budget);
         char note[128];
-        r = topopt::optimize(p, options, [&](const topopt::Iteration& it) {
+        Stopwatch clock;
+        r = naming_input(a.preset.empty() ? a.problem : "--preset", [&] {
+          return topopt::optimize(p, options, [&](const topopt::Iteration& it) {
             std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
                           it.compliance, it.volume, it.change);
             // live.json first: the page fetches it only once the bar shows an iteration.
@@ -156,17 +186,14 @@ int run_topopt(const Args& args) {
                                          {"densities", *it.densities}});
             bar.set(it.iteration);
             bar.set_note(note);
-            return true;
+            return !(a.seconds > 0 && clock.seconds() > a.seconds);
+          });
         });
     }
     const double cpu_seconds = process_cpu_seconds() - cpu_start;
     Stopwatch post;
     Paths shape = topopt::outline(p, r.densities);
     topopt::Connectivity conn = topopt::check_group_connectivity(p, r.densities, anchors);
-    std::filesystem::create_directories(a.out);
-    const std::string dir = a.out + "/";
-    int scale =
-        a.png_scale > 0 ? a.png_scale : std::max(1, std::min(8, 1200 / std::max(p.nelx, p.nely)));
     write_png(dir + "density.png", topopt::density_image(p, r.densities, scale));
     write_file_atomic(dir + "outline.svg", topopt::outline_svg(p, shape));
     write_file_atomic(dir + "outline.dxf", topopt::outline_dxf(p, shape));
@@ -193,13 +220,14 @@ int run_topopt(const Args& args) {
                           {"cpu_optimize", cpu_seconds},
                           {"postprocess", post_seconds},
                           {"total", total.seconds()}};
-        write_json_file(a.report, rep);
+        write_json_file(report_path, rep);
     }
+    outputs.commit();
     std::printf(
         "compliance %.4f after %d iterations%s, volume %.4f, %s; wrote %s{density.png,outline.svg,"
         "outline.dxf,result.json}\n",
         r.compliance, r.iterations, r.converged ? " (converged)" : "", r.volume_fraction,
-        conn.connected ? "supports and loads connected" : "NOT connected", dir.c_str());
+        conn.connected ? "supports and loads connected" : "NOT connected", (a.out + "/").c_str());
     return 0;
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
+
 namespace fab::cli {
 
 using Args = std::vector<std::string>;  // arguments after the subcommand name
@@ -22,6 +24,18 @@ int run_info(const Args& args);
 
 // Shared option handling: strips --quiet/--progress/--threads N (applied globally) from args.
 Args apply_common_options(const Args& args);
+
+// Runs f(); an InputError it throws without a file (a library stage cannot know it: "the
+// stiffness matrix is singular") is rethrown naming `file`, the command's input.
+template <class F>
+auto naming_input(const std::string& file, F&& f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const InputError& e) {
+        if (!e.file().empty()) throw;
+        throw InputError(file, e.what());
+    }
+}
 
 // For commands whose pipeline is not in this build: message and exit code 1.
 int not_built(const std::string& command, const std::string& issue_title);

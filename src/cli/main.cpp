@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/outputs.h"
 
 namespace {
 
@@ -65,8 +66,10 @@ int main(int argc, char** argv) {
     }
     for (const Command& c : kCommands) {
         if (std::strcmp(argv[1], c.name) != 0) continue;
+        // Before any thread starts (TBB's workers inherit the blocked signals); serve has its own.
+        if (std::strcmp(c.name, "serve") != 0) fab::install_signal_cleanup();
+        fab::cli::Args args(argv + 2, argv + argc);
         try {
-            fab::cli::Args args(argv + 2, argv + argc);
             try {
                 return c.run(fab::cli::apply_common_options(args));
             } catch (const fab::GeometryRangeError& e) {
@@ -79,8 +82,12 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "fabsynth: %s\n", e.what());
             return 1;
         } catch (const std::bad_alloc&) {
-            std::fprintf(stderr, "fabsynth: error: out of memory\n");
-            return 1;
+            // The size checks run before allocating; what still runs out is an input too large
+            // for this machine, named like any other input error.
+            const std::string file = first_input_file(args);
+            std::fprintf(stderr, "fabsynth: error: %s%sout of memory: the input needs more memory than this machine has\n",
+                         file.c_str(), file.empty() ? "" : ": ");
+            return 2;
         } catch (const std::exception& e) {
             std::fprintf(stderr, "fabsynth: internal error: %s\n", e.what());
             return 1;

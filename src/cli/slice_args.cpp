@@ -1,5 +1,6 @@
 #include "cli/slice_args.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -7,6 +8,10 @@
 #include "core/mesh_io.h"
 
 namespace fab::cli {
+
+namespace {
+constexpr int kMaxExtruders = 64;  // a tool-changer's worth; "T98" is a typo
+}  // namespace
 
 SliceArgs parse_slice_args(const Args& args, const char* command) {
     SliceArgs a;
@@ -32,13 +37,15 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
             a.help = true;
         else if (x == "-o" || x == "--output")
             a.output = value(x);
-        else if (x == "--config" || x == "--load")
-            a.settings.load(value(x));
+        else if (x == "--config" || x == "--load") {
+            a.configs.push_back(value(x));
+            a.settings.load(a.configs.back());
+        }
         else if (x == "--set") {
             std::string kv = need(k, x);
             size_t eq = kv.find('=');
             if (eq == std::string::npos)
-                throw InputError("", "--set expects KEY=VALUE, got '" + kv + "'");
+                throw InputError("--set", "expected KEY=VALUE, got " + quote(kv));
             a.settings.set(kv.substr(0, eq), kv.substr(eq + 1));
         } else if (x == "--report")
             a.report = value(x);
@@ -60,7 +67,7 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
             for (const auto& i : table) known = known || key == i.name;
             if (!known)
                 throw InputError(
-                    "", std::string(command) + ": unknown option '" + x + "' (see --help)");
+                    x, std::string("unknown option of ") + command + " (see fabsynth " + command + " --help)");
             a.settings.set(key, value(x));
         } else {
             int extruder = 0;
@@ -68,7 +75,7 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
             if (colon != std::string::npos && colon + 1 < x.size() &&
                 x.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
                 extruder = std::stoi(x.substr(colon + 1));
-                if (extruder < 1 || extruder > 64)
+                if (extruder < 1 || extruder > kMaxExtruders)
                     throw InputError(x, "extruder numbers start at 1 (PrusaSlicer's numbering)");
                 x = x.substr(0, colon);
             }
@@ -76,6 +83,12 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
         }
     }
     return a;
+}
+
+std::vector<std::string> slice_inputs(const SliceArgs& a) {
+    std::vector<std::string> in = a.configs;
+    for (const auto& m : a.meshes) in.push_back(m.first);
+    return in;
 }
 
 Model load_slice_model(const SliceArgs& a, std::string& source_name) {
@@ -87,12 +100,31 @@ Model load_slice_model(const SliceArgs& a, std::string& source_name) {
         for (Volume& v : m.volumes) {
             if (v.mesh.triangles.empty())
                 throw InputError(path, "mesh '" + v.name + "' has no triangles");
+            if (v.extruder > kMaxExtruders)
+                throw InputError(path, "mesh '" + v.name + "' uses extruder " +
+                                           std::to_string(v.extruder) + ", at most " +
+                                           std::to_string(kMaxExtruders));
             if (extruder > 0) v.extruder = extruder;
             all.volumes.push_back(std::move(v));
         }
         if (source_name.empty()) source_name = std::filesystem::path(path).stem().string();
     }
     return all;
+}
+
+void check_print_settings(const slicer::PrintSettings& s) {
+    double nozzle = 1e9;
+    for (double d : s.nozzle_diameter) nozzle = std::min(nozzle, d);
+    // PrusaSlicer refuses the same: a layer thicker than the nozzle is not squashed into a bead.
+    if (s.layer_height > nozzle)
+        throw InputError("layer_height", std::to_string(s.layer_height).substr(0, 8) +
+                                             " mm is more than the nozzle diameter (" +
+                                             std::to_string(nozzle).substr(0, 8) + " mm)");
+    if (!s.first_layer_height.percent && s.first_layer_height.value > nozzle)
+        throw InputError("first_layer_height",
+                         std::to_string(s.first_layer_height.value).substr(0, 8) +
+                             " mm is more than the nozzle diameter (" +
+                             std::to_string(nozzle).substr(0, 8) + " mm)");
 }
 
 void print_settings_help() {

@@ -4,6 +4,8 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "core/json_io.h"
+#include "core/outputs.h"
 #include "slicer/cleancolor/clean_color_settings.h"
 #include "slicer/gcode_program.h"
 
@@ -166,7 +168,9 @@ int run_slice_analyze(const Args& args) {
     if (file.empty()) throw InputError("", "slice --analyze needs a G-code file");
     if (!(p.resolution >= 0.01 && p.resolution <= 5))
         throw InputError("", "analysis_resolution: expected 0.01..5 mm");
-    cleancolor::OozeReport r = cleancolor::analyze_ooze(slicer::read_gcode_file(file), p);
+    if (!report.empty()) check_output_file(report, {file});
+    cleancolor::OozeReport r = naming_input(
+        file, [&] { return cleancolor::analyze_ooze(slicer::read_gcode_file(file), p); });
     Json j = ooze_json(r);
     if (!report.empty()) write_json_file(report, j);
     std::printf("%s\n", j.dump().c_str());

@@ -1,5 +1,6 @@
 #include "core/atomic_file.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,18 +10,36 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/outputs.h"
 
 namespace fab {
 
+namespace {
+
+// rename() replaces whatever has the target's name: a FIFO, a device node such as /dev/full,
+// a symbolic link. Only a regular file or nothing may be replaced.
+void check_replaceable(const std::string& path) {
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) != 0) return;
+    if (S_ISLNK(st.st_mode))
+        throw InputError(path, "is a symbolic link; give the path of a regular file");
+    if (!S_ISREG(st.st_mode)) throw InputError(path, "is not a regular file; cannot write it");
+}
+
+}  // namespace
+
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+    check_replaceable(path_);
     temp_ = path_ + ".tmp." + std::to_string(::getpid());
     file_ = std::fopen(temp_.c_str(), "wb");
     if (!file_) throw InputError(path_, std::string("cannot write: ") + std::strerror(errno));
+    register_temp(temp_);
 }
 
 AtomicFile::~AtomicFile() {
     if (file_) std::fclose(static_cast<FILE*>(file_));
     if (!committed_) std::remove(temp_.c_str());
+    unregister_temp(temp_);
 }
 
 void AtomicFile::write(std::string_view bytes) {
@@ -32,6 +51,7 @@ void AtomicFile::commit() {
     FILE* f = static_cast<FILE*>(file_);
     file_ = nullptr;
     if (std::fclose(f) != 0) throw InputError(path_, "write failed on close");
+    check_replaceable(path_);
     if (std::rename(temp_.c_str(), path_.c_str()) != 0)
         throw InputError(path_, std::string("cannot rename into place: ") + std::strerror(errno));
     committed_ = true;

@@ -167,6 +167,51 @@ double perimeter(const Path& p) {
     return l;
 }
 
+namespace {
+
+bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+    auto orient = [](Vec2 p, Vec2 q, Vec2 r) { return cross(q - p, r - p); };
+    const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a),
+                 o4 = orient(c, d, b);
+    if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+        return true;
+    auto on = [](Vec2 p, Vec2 q, Vec2 r) {  // r on segment pq, collinear
+        return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) &&
+               std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
+    };
+    return (o1 == 0 && on(a, b, c)) || (o2 == 0 && on(a, b, d)) || (o3 == 0 && on(c, d, a)) ||
+           (o4 == 0 && on(c, d, b));
+}
+
+}  // namespace
+
+long self_crossing_edge(const Path& p) {
+    const size_t n = p.size();
+    if (n < 3) return n == 0 ? -1 : 0;
+    std::vector<size_t> order(n);
+    for (size_t k = 0; k < n; ++k) order[k] = k;
+    auto lo = [&](size_t k) { return std::min(p[k].x, p[(k + 1) % n].x); };
+    auto hi = [&](size_t k) { return std::max(p[k].x, p[(k + 1) % n].x); };
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return lo(a) < lo(b); });
+    long first = -1;
+    std::vector<size_t> active;
+    for (size_t e : order) {
+        if (p[e] == p[(e + 1) % n]) return long(e);
+        const double x = lo(e);
+        active.erase(std::remove_if(active.begin(), active.end(), [&](size_t a) { return hi(a) < x; }),
+                     active.end());
+        for (size_t a : active) {
+            const bool adjacent = (a + 1) % n == e || (e + 1) % n == a;
+            if (adjacent || !segments_touch(p[a], p[(a + 1) % n], p[e], p[(e + 1) % n])) continue;
+            const long k = long(std::min(a, e));
+            if (first < 0 || k < first) first = k;
+        }
+        if (first >= 0) return first;
+        active.push_back(e);
+    }
+    return -1;
+}
+
 int point_in_polygon(Vec2 pt, const Path& p) {
     return cl::PointInPolygon({to_int(pt.x), to_int(pt.y)}, to_clipper(p));
 }

@@ -54,6 +54,10 @@ double area(const Paths& p);        // sum of signed areas: outers minus holes
 bool is_ccw(const Path& p);
 double perimeter(const Path& p);
 
+// The first edge k (from p[k] to p[k+1]) that is degenerate or touches a non-adjacent edge of
+// the ring, or -1 when the ring is simple. A sweep over x: near-linear on real outlines.
+long self_crossing_edge(const Path& p);
+
 // 1 inside, 0 outside, -1 on the boundary.
 int point_in_polygon(Vec2 pt, const Path& p);
 bool point_in_paths(Vec2 pt, const Paths& p, FillRule fill = FillRule::NonZero);

@@ -19,9 +19,17 @@ Mesh parse_binary_stl(const std::string& b, const std::string& name, const MeshR
     std::memcpy(&count, b.data() + 80, 4);
     if (count > std::uint64_t(lim.max_triangles))
         throw InputError(name, "STL declares " + std::to_string(count) + " triangles, over the limit");
-    if (b.size() < 84 + std::uint64_t(count) * 50)
+    const std::uint64_t held = (b.size() - 84) / 50;
+    if (held < count)
         throw InputError(name, "truncated binary STL: header declares " + std::to_string(count) +
-                                   " triangles but the file holds " + std::to_string((b.size() - 84) / 50));
+                                   " triangles but the file holds " + std::to_string(held));
+    // More whole triangles than declared: the count or the file is broken, and which triangles
+    // belong is unknown. PrusaSlicer reads by size and only logs it; we refuse, as for a short
+    // body, rather than slice 3 of 12 triangles into G-code that prints nothing (issue 19, row 13).
+    if (held > count)
+        throw InputError(name, "binary STL header declares " + std::to_string(count) +
+                                   " triangles but the file holds " + std::to_string(held) +
+                                   " (a broken header: re-export or repair the mesh)");
     Mesh m;
     m.vertices.reserve(size_t(count) * 3);
     m.triangles.reserve(count);

@@ -7,6 +7,7 @@
 #include <regex>
 #include <set>
 
+#include "core/checked.h"
 #include "core/error.h"
 
 namespace fab::furniture {
@@ -80,19 +81,43 @@ bool is_identifier(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+// The initial outline: a simple outer ring and holes inside it (a hole outside its part made
+// the packer say "fits on no board", issue 19, row 19).
+void check_outline(const Paths& outline, const std::string& where, const std::string& file) {
+    for (size_t r = 0; r < outline.size(); ++r)
+        if (long e = self_crossing_edge(outline[r]); e >= 0)
+            throw InputError(file, where + (r ? ": hole " + std::to_string(r - 1) : ": outline") +
+                                       " is self-intersecting at the initial parameters (edge " +
+                                       std::to_string(e) + ")");
+    for (size_t r = 1; r < outline.size(); ++r)
+        for (const Vec2& v : outline[r])
+            if (point_in_polygon(v, outline[0]) == 0)
+                throw InputError(file, where + ": hole " + std::to_string(r - 1) +
+                                           " is not inside the part's outline at the initial parameters");
+}
+
+// Documented limit: MinWastage docks every part many times per exploration; 300 parts took
+// minutes (issue 19, row 22), and flat-pack furniture has tens of parts.
+constexpr size_t kMaxParts = 100;
+
+}  // namespace
+
 Design parse_design(const Json& j, const std::string& file) {
     Design d;
     d.file = file;
     if (!j.is_object()) throw InputError(file, "a design is a JSON object with 'parameters' and 'parts'");
     d.name = get_string_or(j, "name", "design", "", file);
-    if (j.contains("thickness")) d.thickness = get_number(j, "thickness", "", file);
+    if (j.contains("thickness")) d.thickness = checked(get_number(j, "thickness", "", file), {0, 500, true}, "thickness (mm)", file);
     if (j.contains("boards")) {
         if (!j["boards"].is_array()) throw InputError(file, "'boards' must be an array of [width, height] in mm");
         for (const Json& b : j["boards"]) {
             if (!b.is_array() || b.size() != 2 || !b[0].is_number() || !b[1].is_number() || !(b[0].get<double>() > 0) ||
                 !(b[1].get<double>() > 0))
                 throw InputError(file, "'boards': expected [width, height] pairs of positive mm");
-            d.boards.push_back({b[0].get<double>(), b[1].get<double>()});
+            d.boards.push_back({checked(b[0].get<double>(), {0, kMaxBoardMm, true}, "boards: width (mm)", file),
+                                checked(b[1].get<double>(), {0, kMaxBoardMm, true}, "boards: height (mm)", file)});
         }
     }
     std::set<std::string> names{"t", "thickness", "pi", "_pi", "_e"};
@@ -107,9 +132,10 @@ Design parse_design(const Json& j, const std::string& file) {
         q.name = get_string_or(p, "name", "", "parameters", file);
         std::string where = "parameter '" + q.name + "'";
         claim(q.name, where);
-        q.value = get_number(p, "value", where, file);
-        q.min = get_number_or(p, "min", q.value, where, file);
-        q.max = get_number_or(p, "max", q.value, where, file);
+        const Range any{-kMaxCoordinateMm, kMaxCoordinateMm};
+        q.value = checked(get_number(p, "value", where, file), any, where + ".value", file);
+        q.min = checked(get_number_or(p, "min", q.value, where, file), any, where + ".min", file);
+        q.max = checked(get_number_or(p, "max", q.value, where, file), any, where + ".max", file);
         q.fixed = get_bool_or(p, "fixed", false, where, file);
         if (!(q.min <= q.max)) throw InputError(file, where + ": empty range [" + std::to_string(q.min) + ", " + std::to_string(q.max) + "]");
         if (q.value < q.min || q.value > q.max) throw InputError(file, where + ": value outside [min, max]");
@@ -127,6 +153,8 @@ Design parse_design(const Json& j, const std::string& file) {
     }
     if (!j.contains("parts") || !j["parts"].is_array() || j["parts"].empty())
         throw InputError(file, "'parts' must be a non-empty array");
+    if (j["parts"].size() > kMaxParts)
+        throw InputError(file, std::to_string(j["parts"].size()) + " parts, at most " + std::to_string(kMaxParts));
     std::set<std::string> part_names;
     for (const Json& p : j["parts"]) {
         PartDef part;
@@ -239,6 +267,7 @@ struct DesignModel::Impl {
 
     void compile(mu::Parser& p, const std::string& expr, size_t n_vars, const std::string& where,
                  const std::string& file) {
+        refuse_assignment(expr, where, file);
         try {
             for (size_t i = 0; i < n_vars; ++i)
                 if (!var_names[i].empty()) p.DefineVar(var_names[i], &vars[i]);
@@ -246,8 +275,23 @@ struct DesignModel::Impl {
             (void)p.Eval();
         } catch (mu::Parser::exception_type& e) {
             std::string tok = e.GetToken();
-            throw InputError(file, where + ": '" + expr + "': " + e.GetMsg() +
-                                       (tok.empty() ? "" : " (unknown name or token '" + tok + "')"));
+            throw InputError(file, where + ": " + quote(expr) + ": " + e.GetMsg() +
+                                       (tok.empty() ? "" : " (unknown name or token " + quote(tok) + ")"));
+        }
+    }
+    // muparser's "=" (and "+=" ...) assigns to a variable while evaluating: "(width = 1100)*0"
+    // would change a parameter behind the optimiser's back (issue 19, row 7). Comparisons stay.
+    static void refuse_assignment(const std::string& expr, const std::string& where, const std::string& file) {
+        for (size_t k = 0; k < expr.size(); ++k) {
+            if (expr[k] != '=') continue;
+            const char before = k > 0 ? expr[k - 1] : ' ', after = k + 1 < expr.size() ? expr[k + 1] : ' ';
+            if (after == '=') {  // "==": skip its second sign
+                ++k;
+                continue;
+            }
+            if (before == '<' || before == '>' || before == '!') continue;
+            throw InputError(file, where + ": " + quote(expr) +
+                                       ": assignment '=' is not allowed in an expression (use '==' to compare)");
         }
     }
     void set(const std::vector<double>& x) const {
@@ -320,6 +364,7 @@ DesignModel::DesignModel(const Design& d, double arc_tolerance) : design_(d), im
         Vec3 n = cross(g[i].u, g[i].v);
         if (!(g[i].area > 0)) throw InputError(f, "part '" + d.parts[i].name + "': outline has no area at the initial parameters");
         if (norm(n) < 1e-9) throw InputError(f, "part '" + d.parts[i].name + "': placement axes u and v are parallel");
+        check_outline(g[i].outline, "part '" + d.parts[i].name + "'", f);
     }
     std::vector<ConstraintValue> c = constraints(initial());
     for (size_t k = 0; k < c.size(); ++k)

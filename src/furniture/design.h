@@ -61,6 +61,8 @@ struct Design {
     std::vector<std::pair<double, double>> boards;  // suggested master boards (mm); --board overrides
 };
 
+constexpr double kMaxBoardMm = 1e5;  // a board side beyond 100 m is a typo, not stock
+
 Design parse_design(const Json& j, const std::string& file);
 Design read_design(const std::string& path);
 // Applies `-D name=value` style overrides (value also becomes the start; range widened if needed).

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <set>
 
+#include "core/checked.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "furniture/compaction.h"
@@ -22,6 +24,31 @@ double NestInstance::item_area() const {
     return a;
 }
 
+namespace {
+
+// Documented limits of an instance (issue 19, row 4): every copy gets its own rasters and the
+// strip is as long as all copies side by side, so 100 000 copies or 5 000 shapes spend the whole
+// time budget (and gigabytes) before the first docking. The benchmarks hold at most 99 copies.
+constexpr long kMaxCopies = 10000;
+constexpr long kMaxShapeOrientations = 2000;  // distinct (item, orientation) rasters
+constexpr size_t kMaxVertices = 100000;       // per polygon
+
+void check_instance_size(const NestInstance& inst, const std::string& file) {
+    long copies = 0, kinds = 0;
+    for (const NestItem& it : inst.items) {
+        copies += it.demand;
+        kinds += long(it.orientations.size());
+    }
+    if (copies > kMaxCopies)
+        throw InputError(file, std::to_string(copies) + " copies to place, at most " +
+                                   std::to_string(kMaxCopies));
+    if (kinds > kMaxShapeOrientations)
+        throw InputError(file, std::to_string(kinds) + " item orientations to rasterise, at most " +
+                                   std::to_string(kMaxShapeOrientations));
+}
+
+}  // namespace
+
 NestInstance parse_nest_instance(const Json& j, const std::string& file) {
     NestInstance inst;
     if (!j.is_object())
@@ -32,10 +59,14 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
     if (!j.contains("items") || !j["items"].is_array() || j["items"].empty())
         throw InputError(file, "'items' must be a non-empty array");
     int index = 0;
+    std::set<int> ids;
     for (const Json& ji : j["items"]) {
         std::string where = "items[" + std::to_string(index++) + "]";
         NestItem it;
-        it.id = int(get_number(ji, "id", where, file));
+        it.id = int(checked(get_number(ji, "id", where, file), {-1e9, 1e9}, where + ".id", file));
+        if (!ids.insert(it.id).second)
+            throw InputError(file, where + ".id: " + std::to_string(it.id) +
+                                       " is the id of an earlier item too (ids must be distinct)");
         it.demand = int(get_number_or(ji, "demand", 1, where, file));
         if (it.demand < 0 || it.demand > 100000) throw InputError(file, where + ": bad 'demand'");
         if (ji.contains("allowed_orientations")) {
@@ -45,7 +76,8 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
             for (const Json& o : ji["allowed_orientations"]) {
                 if (!o.is_number())
                     throw InputError(file, where + ".allowed_orientations: expected numbers");
-                it.orientations.push_back(o.get<double>());
+                it.orientations.push_back(checked(o.get<double>(), {-360, 360},
+                                                  where + ".allowed_orientations (degrees)", file));
             }
         }
         if (it.orientations.empty()) it.orientations = {0.0};
@@ -55,6 +87,9 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
                 : nullptr;
         if (!data || !data->is_array())
             throw InputError(file, where + ".shape.data: expected a polygon");
+        if (data->size() > kMaxVertices)
+            throw InputError(file, where + ".shape.data: " + std::to_string(data->size()) +
+                                       " vertices, at most " + std::to_string(kMaxVertices));
         for (const Json& p : *data) {
             if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
                 throw InputError(file, where + ".shape.data: expected [x, y] pairs");
@@ -66,9 +101,13 @@ NestInstance parse_nest_instance(const Json& j, const std::string& file) {
         if (it.shape.size() > 1 && it.shape.front() == it.shape.back()) it.shape.pop_back();
         if (it.shape.size() < 3 || std::abs(signed_area(it.shape)) <= 0)
             throw InputError(file, where + ".shape.data: degenerate polygon");
+        if (long e = self_crossing_edge(it.shape); e >= 0)
+            throw InputError(file, where + ".shape.data: self-intersecting polygon (edge " +
+                                       std::to_string(e) + ")");
         if (signed_area(it.shape) < 0) it.shape = reversed(it.shape);
         inst.items.push_back(std::move(it));
     }
+    check_instance_size(inst, file);
     return inst;
 }
 

@@ -257,6 +257,7 @@ Scene parse_phn(const std::string& text, const std::string& file) {
         g.density = num(f, "density", 2.0);
         if (name == "Scene.addBox") {
             Vec2 s = vec(f, "size", file, what);
+            if (!(s.x > 0 && s.y > 0)) throw InputError(file, what + ": box needs a positive size");
             g.local = {rectangle(s * -0.5, s * 0.5)};
         } else if (name == "Scene.addCircle") {
             double r = num(f, "radius", 0);

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/atomic_file.h"
+#include "core/checked.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "mechanism/algodoo_import.h"
@@ -290,6 +291,10 @@ void validate_scene(const Scene& scene, const std::string& file) {
     }
     if (!std::isfinite(scene.max_time) || scene.max_time <= 0 || scene.max_time > 600)
         fail("simulation.max_time must be in (0, 600] seconds");
+    // Box2D steps in floats: 1e300 mm/s² diverges at the first step (issue 19, row 9). 1e6 mm/s²
+    // is a hundred times the Earth's.
+    for (double g : {scene.gravity.x, scene.gravity.y})
+        checked(g, {-1e6, 1e6}, "simulation.gravity (mm/s²)", file);
 }
 
 Scene read_scene(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/error.h"
 #include "mechanism/convex_decomposition.h"
 
 namespace fab::mechanism {
@@ -69,7 +70,9 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
             bodies[i]->CreateFixture(&fd);
             ++pieces;
         }
-        if (pieces == 0) throw std::runtime_error("part '" + part.name + "' has no simulable piece");
+        if (pieces == 0)  // the input's doing: a part tiny next to the scene (rescaled by --fit)
+            throw InputError("", "part '" + part.name + "' is too small to simulate (every piece under "
+                                 "Box2D's 0.1 mm weld distance; are parts far apart, or tiny?)");
     }
     std::vector<b2Joint*> joints;
     for (const Joint& j : scene.joints) {

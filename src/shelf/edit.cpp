@@ -12,12 +12,15 @@ namespace fab::shelf {
 Move parse_move(const std::string& text) {
     size_t dot = text.find('.'), eq = text.find('=');
     auto bad = [&]() {
-        return InputError(
-            "", "--move '" + text + "': expected PLANK.AXIS=DELTA with AXIS x, y, z or length");
+        return InputError("--move", "expected PLANK.AXIS=DELTA (e.g. p3.z=40) with AXIS x, y, z or "
+                                    "length, got " + quote(text));
     };
     if (dot == std::string::npos || eq == std::string::npos || eq < dot || dot == 0) throw bad();
     Move m;
-    std::string id = text.substr(0, dot), axis = text.substr(dot + 1, eq - dot - 1),
+    // Planks are labelled p0, p1, ... in the views and cut list; the bare number works too.
+    const size_t skip = text[0] == 'p' || text[0] == 'P' ? 1 : 0;
+    if (dot == skip) throw bad();
+    std::string id = text.substr(skip, dot - skip), axis = text.substr(dot + 1, eq - dot - 1),
                 val = text.substr(eq + 1);
     char* end = nullptr;
     long pid = std::strtol(id.c_str(), &end, 10);

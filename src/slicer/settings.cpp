@@ -360,8 +360,7 @@ struct Parser {
     const std::string& file;
 
     [[noreturn]] void fail(const std::string& value, const std::string& why) const {
-        throw InputError(file,
-                         "setting '" + std::string(info.name) + "' = '" + value + "': " + why);
+        throw InputError(file, "setting '" + std::string(info.name) + "' = " + quote(value) + ": " + why);
     }
     double number(const std::string& v) const {
         double d;
@@ -379,6 +378,11 @@ struct Parser {
         }
         double d;
         if (!parse_double(v, d) || d < 0) fail(v, "expected a non-negative number or percentage");
+        // The table's range holds for millimetres; a percentage of a width or speed past
+        // 1000 % is no print either (infill_overlap=1e308 was taken, issue 19, row 18).
+        const double hi = f.percent ? std::min(1000.0, info.max * 100) : info.max;
+        if (d < info.min || d > hi)
+            fail(v, "out of range [" + fmt_double(info.min) + ", " + fmt_double(hi) + (f.percent ? "%]" : "]"));
         f.value = d;
         return f;
     }
@@ -394,6 +398,8 @@ struct Parser {
             double x, y;
             if (xy.size() != 2 || !parse_double(xy[0], x) || !parse_double(xy[1], y))
                 fail(v, "expected points as XxY,XxY,...");
+            if (x < info.min || x > info.max || y < info.min || y > info.max)
+                fail(v, "out of range [" + fmt_double(info.min) + ", " + fmt_double(info.max) + "]");
             out.push_back({x, y});
         }
         return out;
@@ -476,7 +482,9 @@ void SettingsLoader::set(const std::string& key, const std::string& raw, const s
 }
 
 void SettingsLoader::load_ini(const std::string& path) {
-    std::istringstream in(read_file(path));
+    std::string text = read_file(path);
+    if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 BOM is no part of the first key
+    std::istringstream in(text);
     std::string line;
     while (std::getline(in, line)) {
         if (!line.empty() && line.back() == '\r') line.pop_back();

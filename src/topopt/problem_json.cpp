@@ -2,11 +2,20 @@
 
 #include <cmath>
 
+#include "core/checked.h"
 #include "core/error.h"
+#include "core/memory_budget.h"
 
 namespace fab::topopt {
 
 namespace {
+
+// Load cases are solved one by one every iteration: beyond a hundred the run takes hours and the
+// displacement fields alone fill the memory (issue 19, row 22). A documented limit.
+constexpr int kMaxLoadCases = 100;
+// A force beyond a giganewton is no fablab part; squared in the compliance, 1e154 overflows and
+// the OC bisection never ends (issue 19, row 2).
+constexpr double kMaxForce = 1e9;
 
 struct Reader {
     const std::string& file;
@@ -26,6 +35,8 @@ struct Reader {
         Path path;
         for (size_t k = 0; k < j.size(); ++k)
             path.push_back(point(j[k], where + "[" + std::to_string(k) + "]"));
+        if (long e = self_crossing_edge(path); e >= 0)
+            fail(where, "self-intersecting polygon (edge " + std::to_string(e) + ")");
         return path;
     }
     // A region: "rect": [[x0, y0], [x1, y1]], "circle": {"center", "radius"} or "polygon".
@@ -43,7 +54,7 @@ struct Reader {
             const Json& c = j["circle"];
             Vec2 center = point(member_or(c, "center", Json()), where + ".circle.center");
             double r = get_number(c, "radius", where + ".circle", file);
-            if (r <= 0) fail(where + ".circle.radius", "must be positive");
+            if (!(r > 0)) fail(where + ".circle.radius", "must be positive");
             out = {circle(center, r, 64)};
             return true;
         }
@@ -130,7 +141,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
     p.nely = std::max(1, int(std::lround(hgt / p.h)));
     if (j.contains("material")) {
         const Json& m = j["material"];
-        p.E0 = get_number_or(m, "E", p.E0, "material", file);
+        p.E0 = checked(get_number_or(m, "E", p.E0, "material", file), {1e-6, 1e12},
+                       "field 'material.E'", file);
         p.Emin = p.E0 * get_number_or(m, "Emin_ratio", 1e-9, "material", file);
         p.nu = get_number_or(m, "nu", p.nu, "material", file);
         p.thickness = get_number_or(m, "thickness", p.thickness, "material", file);
@@ -178,9 +190,16 @@ static Problem parse_problem(const Json& j, const std::string& file,
             std::string where = "loads[" + std::to_string(k) + "]";
             std::vector<int> n = rd.nodes(p, l, where);
             Vec2 f = rd.point(member_or(l, "force", Json()), where + ".force");
+            checked(f.x, {-kMaxForce, kMaxForce}, "field '" + where + ".force[0]' (N)", file);
+            checked(f.y, {-kMaxForce, kMaxForce}, "field '" + where + ".force[1]' (N)", file);
             double c = get_number_or(l, "case", 0, where, file);
-            if (c < 0 || c > 10000 || c != std::floor(c))
-                rd.fail(where + ".case", "expected an integer in [0, 10000]");
+            if (c < 0 || c >= kMaxLoadCases || c != std::floor(c))
+                rd.fail(where + ".case", "expected an integer in [0, " +
+                                             std::to_string(kMaxLoadCases - 1) +
+                                             "] (at most " + std::to_string(kMaxLoadCases) +
+                                             " load cases)");
+            check_memory((c + 1) * double(p.dofs()) * 8 * 4, "load case " + std::to_string(int(c)),
+                         file);
             add_force(p, int(c), n, f);
             if (anchors) anchors->push_back(node_points(p, n));
         }
