@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps configure build test test-web web demo bench fuzz clean format
+.PHONY: all deps configure build test test-web web demo bench fuzz fuzz-long clean format
 
 all: build
 
@@ -40,6 +40,10 @@ bench: build
 fuzz: deps
 	@cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DFABSYNTH_FUZZ=ON >/dev/null
 	@cmake --build build-fuzz -j $(JOBS) --target fuzz_targets
+
+# Every fuzz target for 10 minutes, seeded with the hostile corpus (bench/fuzz_long.sh).
+fuzz-long: fuzz
+	@bash bench/fuzz_long.sh 600
 
 format:
 	@find src tests bench -name '*.cpp' -o -name '*.h' | xargs clang-format -i

@@ -3,4 +3,7 @@
 set -euo pipefail
 build=${1:-build}
 for b in "$build"/bench/*_bench; do [ -x "$b" ] && "$b"; done
-for s in bench/*.sh; do [ "$(basename "$s")" = run_all.sh ] || bash "$s" "$build/fabsynth"; done
+for s in bench/*.sh; do
+    case $(basename "$s") in run_all.sh | fuzz_long.sh) continue ;; esac  # fuzz: make fuzz-long
+    bash "$s" "$build/fabsynth"
+done

@@ -46,7 +46,7 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
             size_t eq = kv.find('=');
             if (eq == std::string::npos)
                 throw InputError("--set", "expected KEY=VALUE, got " + quote(kv));
-            a.settings.set(kv.substr(0, eq), kv.substr(eq + 1));
+            a.settings.set(kv.substr(0, eq), kv.substr(eq + 1), "--set");
         } else if (x == "--report")
             a.report = value(x);
         else if (x == "--preview")
@@ -68,7 +68,7 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
             if (!known)
                 throw InputError(
                     x, std::string("unknown option of ") + command + " (see fabsynth " + command + " --help)");
-            a.settings.set(key, value(x));
+            a.settings.set(key, value(x), x);
         } else {
             int extruder = 0;
             size_t colon = x.rfind(':');

@@ -1,14 +1,19 @@
 // atomic_file, json_io, merge_vertices/check_mesh and the progress bar.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/atomic_file.h"
+#include "core/checked.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/mesh_io.h"
+#include "core/outputs.h"
+#include "core/polygon.h"
 #include "core/progress.h"
 #include "test_util.h"
 
@@ -183,4 +188,87 @@ TEST(MeshCheck, SolidsTouchingAlongEdgesStaySeparateParts) {
     const std::string dual = std::string(FABSYNTH_SHARED_DATA) + "/meshes/dual/";
     EXPECT_EQ(check_mesh(read_stl(dual + "dual_cyl_a.stl")).parts, 2);
     EXPECT_EQ(check_mesh(read_stl(dual + "dual_checker_b.stl")).parts, 4);
+}
+
+TEST(Checked, NumbersOutsideTheirRangeOrNotFiniteAreInputErrors) {
+    EXPECT_EQ(checked(2.5, {0, 10}, "x"), 2.5);
+    EXPECT_THROW(checked(std::nan(""), {0, 10}, "x"), InputError);
+    EXPECT_THROW(checked(1e308, {0, 10}, "x"), InputError);
+    EXPECT_THROW(checked(0, {0, 10, true}, "x"), InputError);  // open lower end
+    EXPECT_EQ(checked(0, {0, 10}, "x"), 0);
+    try {
+        checked(-18, {0, 500, true}, "--thickness (mm)");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), "--thickness (mm): -18 is outside (0, 500]");
+    }
+    EXPECT_EQ(parse_checked("12", {0, 100}, "n"), 12);
+    for (const char* bad : {"", "12abc", "nan", "inf", "1e400", "0x"})
+        EXPECT_THROW(parse_checked(bad, {-1e9, 1e9}, "n"), InputError) << bad;
+    EXPECT_THROW(checked_int(9, 0, 2, "--criterion"), InputError);
+}
+
+TEST(Messages, LongValuesAreCutAndControlCharactersEscaped) {
+    const std::string big(50'000'000, 'x');
+    const std::string q = quote(big);
+    EXPECT_LT(q.size(), 100u);
+    EXPECT_NE(q.find("(50000000 bytes)"), std::string::npos);
+    InputError e("f.ini", "setting 'a' = " + big + ": bad\nsecond line");
+    EXPECT_LT(e.line().size(), 500u);
+    EXPECT_EQ(e.line().find('\n'), std::string::npos);
+    EXPECT_EQ(e.line().rfind("f.ini: setting 'a' = xxx", 0), 0u);
+    EXPECT_NE(e.line().find("second line"), std::string::npos);  // the end is kept
+}
+
+TEST(Outputs, RefusesNonRegularTargetsInputsAndMissingDirectories) {
+    ScratchDir dir;
+    const std::string fifo = dir.file("fifo"), link = dir.file("link"), in = dir.file("in.stl");
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    write_file_atomic(in, "mesh");
+    fs::create_symlink("in.stl", link);
+    EXPECT_THROW(check_output_file(fifo), InputError);
+    EXPECT_THROW(write_file_atomic(fifo, "x"), InputError);  // AtomicFile refuses it too
+    EXPECT_TRUE(fs::is_fifo(fifo));
+    EXPECT_THROW(check_output_file(link), InputError);
+    EXPECT_THROW(check_output_file(dir.file("./in.stl"), {in}), InputError);
+    EXPECT_THROW(check_output_file(dir.file("no/such/x.json")), InputError);
+    EXPECT_THROW(check_output_file(dir.path.string()), InputError);  // a directory
+    check_output_file(dir.file("new.json"), {in});                   // fine, and nothing left
+    EXPECT_EQ(read_file(in), "mesh");
+    EXPECT_EQ(files_in(dir.path), 3u);
+}
+
+TEST(Outputs, NothingAppearsUntilCommitAndNothingStaysWithout) {
+    ScratchDir dir;
+    {
+        Outputs out;
+        write_file_atomic(out.file(dir.file("a.json")), "a");
+        write_file_atomic(out.dir(dir.file("sub/outdir")) + "/b.png", "b");
+        EXPECT_FALSE(fs::exists(dir.file("a.json")));
+        EXPECT_FALSE(fs::exists(dir.file("sub")));
+    }  // no commit: an error happened
+    EXPECT_EQ(files_in(dir.path), 0u);
+    fs::create_directories(dir.file("outdir"));
+    write_file_atomic(dir.file("outdir/keep.txt"), "k");
+    write_file_atomic(dir.file("outdir/b.png"), "old");
+    Outputs out;
+    write_file_atomic(out.file(dir.file("a.json")), "a");
+    write_file_atomic(out.dir(dir.file("outdir")) + "/b.png", "new");
+    out.commit();
+    EXPECT_EQ(read_file(dir.file("a.json")), "a");
+    EXPECT_EQ(read_file(dir.file("outdir/b.png")), "new");
+    EXPECT_EQ(read_file(dir.file("outdir/keep.txt")), "k");
+    EXPECT_EQ(files_in(dir.path), 2u);  // a.json and outdir: no staging left
+}
+
+TEST(Polygon, SelfCrossingEdgeFindsBowtiesNotSimpleRings) {
+    EXPECT_EQ(self_crossing_edge({{0, 0}, {4, 0}, {4, 3}, {0, 3}}), -1);
+    EXPECT_EQ(self_crossing_edge({{0, 0}, {4, 3}, {4, 0}, {0, 1}}), 0);
+    EXPECT_GE(self_crossing_edge({{0, 0}, {4, 0}, {4, 0}, {0, 3}}), 0);  // repeated vertex
+    Path star;  // 1000-gon: simple; then one vertex pulled across the ring
+    for (int k = 0; k < 1000; ++k)
+        star.push_back({std::cos(k * 2 * M_PI / 1000), std::sin(k * 2 * M_PI / 1000)});
+    EXPECT_EQ(self_crossing_edge(star), -1);
+    star[500] = {2, 0};
+    EXPECT_GE(self_crossing_edge(star), 0);
 }

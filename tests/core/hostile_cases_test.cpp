@@ -100,7 +100,7 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
         struct stat st {};
         ::lstat(e.path().c_str(), &st);
         std::string what = std::to_string(st.st_mode & S_IFMT);
-        if (S_ISREG(st.st_mode)) what += ":" + fab::test::slurp(e.path());
+        if (S_ISREG(st.st_mode)) what.append(1, ':').append(fab::test::slurp(e.path()));
         out[fs::relative(e.path(), dir).string()] = what;
     }
     return out;
@@ -165,10 +165,13 @@ TEST(HostileCorpus, EveryCaseExitsTwoWithOneLineAndLeavesNothing) {
             EXPECT_EQ(text.rfind("fabsynth: error: " + c.error + ": ", 0), 0u) << name << ": " << text;
             EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << name << ": " << text;
             EXPECT_LE(text.size(), 1000u) << name << ": the error line repeats a long value";
-            if (!c.contains.empty())
+            if (!c.contains.empty()) {
                 EXPECT_NE(text.find(c.contains), std::string::npos) << name << ": " << text;
+            }
         }
-        if (c.exit_code == 2) EXPECT_EQ(snapshot(tmp), before) << name << ": output left or input changed";
+        if (c.exit_code == 2) {
+            EXPECT_EQ(snapshot(tmp), before) << name << ": output left or input changed";
+        }
     }
     EXPECT_GE(cases, 22);
     fs::remove_all(root);

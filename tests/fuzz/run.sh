@@ -39,8 +39,10 @@ for t in "${targets[@]}"; do
     case $t in 3mf | amf) dict=(-dict="$root/tests/fuzz/xml.dict") ;; esac
     seeds=$root/tests/fuzz/seeds/$t
     if [ ! -d "$seeds" ]; then make_seeds "$t" && seeds=$root/build-fuzz/seeds/$t; fi
+    extra=()  # bench/fuzz_long.sh: the hostile corpus (tests/core/corpus) as more seeds
+    if [ -n "${FUZZ_EXTRA_SEEDS:-}" ] && [ -d "$FUZZ_EXTRA_SEEDS/$t" ]; then extra=("$FUZZ_EXTRA_SEEDS/$t"); fi
     echo "== fuzz_$t for ${seconds}s"
     "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout="${FUZZ_TIMEOUT:-60}" -print_final_stats=1 "${dict[@]}" \
-        -artifact_prefix="$root/build-fuzz/artifacts/${t}_" "$corpus" "$seeds" 2>&1 |
+        -artifact_prefix="$root/build-fuzz/artifacts/${t}_" "$corpus" "$seeds" "${extra[@]}" 2>&1 |
         grep -E '^(==|#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss|SUMMARY|.*ERROR|artifact)' || true
 done
