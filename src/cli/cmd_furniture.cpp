@@ -94,25 +94,29 @@ int run_furniture(const Args& args) {
         for (auto [w, h] : design.boards) boards_mm.push_back({w, h});
     if (boards_mm.empty()) boards_mm.push_back({1220, 2440});
     check_furniture_memory(boards_mm, params, input);
-    naming_input(input, [&] { furniture::check_parts_fit(design, boards_mm, params.exploration.pixel); });
+    naming_input(input,
+                 [&] { furniture::check_parts_fit(design, boards_mm, params.exploration.pixel); });
 
     Stopwatch sw;
     furniture::MinWastageResult result;
     {
         Progress bar("furniture " + design.name, 1000);
         result = naming_input(input, [&] {
-            return furniture::min_wastage(design, furniture::to_pixels(boards_mm, params.exploration.pixel),
-                                          params, [&](long done, long planned, double usage) {
-                                              char note[64];
-                                              std::snprintf(note, sizeof note, "best usage %.3f", usage);
-                                              bar.set_note(note);
-                                              bar.set(long(1000.0 * done / std::max(1L, planned)));
-                                          });
+            return furniture::min_wastage(
+                design, furniture::to_pixels(boards_mm, params.exploration.pixel), params,
+                [&](long done, long planned, double usage) {
+                    char note[64];
+                    std::snprintf(note, sizeof note, "best usage %.3f", usage);
+                    bar.set_note(note);
+                    bar.set(long(1000.0 * done / std::max(1L, planned)));
+                });
         });
     }
     double seconds = sw.seconds();
     if (result.suggestions.empty() || !result.suggestions.front().layout.ok)
-        throw InputError(input, "docking finds no layout of the parts on the given boards; add a --board or enlarge it");
+        throw InputError(input,
+                         "docking finds no layout of the parts on the given boards; add a --board "
+                         "or enlarge it");
     furniture::OutputOptions oo;
     oo.kerf = kerf;
     oo.joints = jk;

@@ -1,14 +1,13 @@
 // fabsynth mechanism SCENE -o OUTDIR: a 2D mechanism (JSON or Algodoo) → printable 3D parts.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 
 #include "cli/commands.h"
 #include "cli/parse_args.h"
 #include "core/checked.h"
 #include "core/error.h"
-#include "core/outputs.h"
 #include "core/json_io.h"
+#include "core/outputs.h"
 #include "mechanism/export.h"
 #include "mechanism/pipeline.h"
 
@@ -51,8 +50,8 @@ int run_mechanism(const Args& args) {
     params.csp.seconds = csp_seconds;
     params.verify = !no_verify;
     params.verification.max_step = verify_step;
-    mechanism::PipelineResult r =
-        naming_input(scene_path, [&] { return mechanism::run_pipeline(scene, params, scene_path); });
+    mechanism::PipelineResult r = naming_input(
+        scene_path, [&] { return mechanism::run_pipeline(scene, params, scene_path); });
     Json report = mechanism::report_json(r);
     report["scene"] = scene_path;
     auto ex = mechanism::write_outputs(r, dir, report);

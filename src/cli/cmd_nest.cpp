@@ -9,9 +9,9 @@
 #include "core/atomic_file.h"
 #include "core/checked.h"
 #include "core/error.h"
+#include "core/json_io.h"
 #include "core/memory_budget.h"
 #include "core/outputs.h"
-#include "core/json_io.h"
 #include "core/progress.h"
 #include "furniture/nest.h"
 

@@ -66,7 +66,8 @@ int run_shelf(const Args& args) {
     double t_synth = sw.seconds();
     sw.reset();
     std::vector<std::string> warnings;
-    Json report = naming_input(spec_path, [&] { return shelf::write_shelf_outputs(dir, result, warnings); });
+    Json report =
+        naming_input(spec_path, [&] { return shelf::write_shelf_outputs(dir, result, warnings); });
     report["naive"] = {{"planks", naive.planks.size()},
                        {"wood_length_mm", std::round(shelf::wood_length(naive) * 10) / 10}};
     report["seconds"]["synthesis"] = t_synth;

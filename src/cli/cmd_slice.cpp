@@ -11,8 +11,8 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/outputs.h"
-#include "slicer/gcode_reader.h"
 #include "slicer/cleancolor/cc_preview.h"
+#include "slicer/gcode_reader.h"
 #include "slicer/preview.h"
 #include "slicer/slice_pipeline.h"
 
@@ -61,8 +61,9 @@ void check_something_printed(const slicer::SliceResult& r, const std::string& fi
     double total = 0;
     for (double mm : r.figures.filament_mm) total += mm;
     if (!(total > 0))
-        throw InputError(file, "nothing to print: no layer has any extrusion (is the mesh closed, "
-                               "thicker than a bead, not shrunk away by xy_size_compensation?)");
+        throw InputError(file,
+                         "nothing to print: no layer has any extrusion (is the mesh closed, "
+                         "thicker than a bead, not shrunk away by xy_size_compensation?)");
 }
 
 }  // namespace

@@ -28,9 +28,10 @@ struct TopoptArgs {
     double volfrac = 0, penal = 0, rmin = 0, tol = 0, seconds = 0;
 };
 
-// Bytes per element of a run (measured: 250 000 elements of the MBB preset peak at ~0.5 GB with
-// CHOLMOD, the densest solver), so a grid too large is refused before it is allocated.
-constexpr double kBytesPerElement = 2500;
+// Bytes per element of a run (measured with CHOLMOD, the densest solver: the MBB preset peaks at
+// 0.85 GB on 500 x 500 and 3.6 GB on 1000 x 1000 elements), so a grid too large is refused
+// before it is allocated.
+constexpr double kBytesPerElement = 3600;
 constexpr int kMaxPngSide = 20000;  // pixels of density.png along its longer side
 
 topopt::Problem make_problem(const TopoptArgs& a, CLI::App& app,
@@ -173,21 +174,21 @@ int run_topopt(const Args& args) {
         char note[128];
         Stopwatch clock;
         r = naming_input(a.preset.empty() ? a.problem : "--preset", [&] {
-          return topopt::optimize(p, options, [&](const topopt::Iteration& it) {
-            std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
-                          it.compliance, it.volume, it.change);
-            // live.json first: the page fetches it only once the bar shows an iteration.
-            if (!a.live.empty() && it.densities &&
-                (it.iteration == 1 || it.iteration % a.live_every == 0))
-                write_json_file(a.live, {{"iteration", it.iteration},
-                                         {"compliance", it.compliance},
-                                         {"nelx", p.nelx},
-                                         {"nely", p.nely},
-                                         {"densities", *it.densities}});
-            bar.set(it.iteration);
-            bar.set_note(note);
-            return !(a.seconds > 0 && clock.seconds() > a.seconds);
-          });
+            return topopt::optimize(p, options, [&](const topopt::Iteration& it) {
+                std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
+                              it.compliance, it.volume, it.change);
+                // live.json first: the page fetches it only once the bar shows an iteration.
+                if (!a.live.empty() && it.densities &&
+                    (it.iteration == 1 || it.iteration % a.live_every == 0))
+                    write_json_file(a.live, {{"iteration", it.iteration},
+                                             {"compliance", it.compliance},
+                                             {"nelx", p.nelx},
+                                             {"nely", p.nely},
+                                             {"densities", *it.densities}});
+                bar.set(it.iteration);
+                bar.set_note(note);
+                return !(a.seconds > 0 && clock.seconds() > a.seconds);
+            });
         });
     }
     const double cpu_seconds = process_cpu_seconds() - cpu_start;

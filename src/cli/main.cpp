@@ -85,7 +85,9 @@ int main(int argc, char** argv) {
             // The size checks run before allocating; what still runs out is an input too large
             // for this machine, named like any other input error.
             const std::string file = first_input_file(args);
-            std::fprintf(stderr, "fabsynth: error: %s%sout of memory: the input needs more memory than this machine has\n",
+            std::fprintf(stderr,
+                         "fabsynth: error: %s%sout of memory: the input needs more memory than "
+                         "this machine has\n",
                          file.c_str(), file.empty() ? "" : ": ");
             return 2;
         } catch (const std::exception& e) {

@@ -40,8 +40,7 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
         else if (x == "--config" || x == "--load") {
             a.configs.push_back(value(x));
             a.settings.load(a.configs.back());
-        }
-        else if (x == "--set") {
+        } else if (x == "--set") {
             std::string kv = need(k, x);
             size_t eq = kv.find('=');
             if (eq == std::string::npos)
@@ -66,8 +65,8 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
             bool known = false;
             for (const auto& i : table) known = known || key == i.name;
             if (!known)
-                throw InputError(
-                    x, std::string("unknown option of ") + command + " (see fabsynth " + command + " --help)");
+                throw InputError(x, std::string("unknown option of ") + command +
+                                        " (see fabsynth " + command + " --help)");
             a.settings.set(key, value(x), x);
         } else {
             int extruder = 0;

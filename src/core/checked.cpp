@@ -20,7 +20,8 @@ std::string shown(double v) {
 }  // namespace
 
 double checked(double v, Range r, const std::string& what, const std::string& file) {
-    if (!std::isfinite(v)) throw InputError(file, what + ": " + shown(v) + " is not a finite number");
+    if (!std::isfinite(v))
+        throw InputError(file, what + ": " + shown(v) + " is not a finite number");
     const bool below = r.open_lo ? !(v > r.lo) : v < r.lo;
     if (below || v > r.hi)
         throw InputError(file, what + ": " + shown(v) + " is outside " + (r.open_lo ? "(" : "[") +

@@ -1,11 +1,14 @@
 #include "core/error.h"
 
+#include <algorithm>
+
 namespace fab {
 
 std::string quote(std::string_view value, size_t max) {
-    if (value.size() <= max) return "'" + std::string(value) + "'";
-    return "'" + std::string(value.substr(0, max)) + "...' (" + std::to_string(value.size()) +
-           " bytes)";
+    std::string out(1, '\'');
+    out.append(value.substr(0, max));
+    if (value.size() <= max) return out.append(1, '\'');
+    return out.append("...' (").append(std::to_string(value.size())).append(" bytes)");
 }
 
 std::string one_line(std::string_view text, size_t max) {

@@ -18,11 +18,11 @@ std::string one_line(std::string_view text, size_t max = 400);
 class InputError : public std::runtime_error {
 public:
     // file may be empty when the error is about an option rather than a file.
-    InputError(std::string file, const std::string& what)
-        : std::runtime_error(one_line(what)), file_(std::move(file)) {}
-    const std::string& file() const { return file_; }
-    // The single line the CLI prints (without the "fabsynth: error: " prefix).
-    std::string line() const { return file_.empty() ? what() : one_line(file_) + ": " + what(); }
+  InputError(std::string file, const std::string& what)
+      : std::runtime_error(one_line(what)), file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+  // The single line the CLI prints (without the "fabsynth: error: " prefix).
+  std::string line() const { return file_.empty() ? what() : one_line(file_) + ": " + what(); }
 
 private:
     std::string file_;

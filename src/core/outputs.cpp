@@ -98,16 +98,19 @@ void check_output_file(const std::string& path, const std::vector<std::string>& 
     struct stat st {};
     if (::lstat(path.c_str(), &st) == 0) {
         if (S_ISLNK(st.st_mode))
-            throw InputError(path, "is a symbolic link; give the path of a regular file (renaming "
-                                   "the output into place would replace the link)");
+            throw InputError(path,
+                             "is a symbolic link; give the path of a regular file (renaming "
+                             "the output into place would replace the link)");
         if (S_ISDIR(st.st_mode)) throw InputError(path, "is a directory, expected a file");
         if (!S_ISREG(st.st_mode))
-            throw InputError(path, "is not a regular file (a FIFO, socket or device); outputs "
-                                   "are written to regular files only");
+            throw InputError(path,
+                             "is not a regular file (a FIFO, socket or device); outputs "
+                             "are written to regular files only");
         for (const std::string& in : inputs)
             if (same_file(path, in))
-                throw InputError(path, "is also an input of this command; write the output "
-                                       "to another file");
+                throw InputError(path,
+                                 "is also an input of this command; write the output "
+                                 "to another file");
     }
     const std::string dir = parent_of(path);
     std::error_code ec;
@@ -116,7 +119,8 @@ void check_output_file(const std::string& path, const std::vector<std::string>& 
     // Creating a file there is the only reliable test (/proc, read-only mounts, root's rights).
     const std::string probe = temp_name(path) + ".probe";
     const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
-    if (fd < 0) throw InputError(path, std::string("cannot create a file there: ") + std::strerror(errno));
+    if (fd < 0)
+        throw InputError(path, std::string("cannot create a file there: ") + std::strerror(errno));
     ::close(fd);
     ::unlink(probe.c_str());
 }
@@ -157,7 +161,8 @@ std::string Outputs::dir(const std::string& path) {
         (base / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
     fs::remove_all(temp, ec);
     if (::mkdir(temp.c_str(), 0755) != 0)
-        throw InputError(path, std::string("cannot create a directory there: ") + std::strerror(errno));
+        throw InputError(path,
+                         std::string("cannot create a directory there: ") + std::strerror(errno));
     register_temp(temp);
     staged_.push_back({target.string(), temp, true});
     return temp;
@@ -175,7 +180,8 @@ void merge_into(const fs::path& from, const fs::path& to) {
             continue;
         }
         fs::rename(e.path(), dest, ec);
-        if (ec) throw InputError(dest.string(), "cannot move the output into place: " + ec.message());
+        if (ec)
+            throw InputError(dest.string(), "cannot move the output into place: " + ec.message());
     }
 }
 
@@ -187,15 +193,17 @@ void Outputs::commit() {
         if (!s.is_dir) {
             check_output_file(s.target, inputs_);  // still a regular file or nothing
             if (std::rename(s.temp.c_str(), s.target.c_str()) != 0)
-                throw InputError(s.target, std::string("cannot rename into place: ") + std::strerror(errno));
+                throw InputError(s.target,
+                                 std::string("cannot rename into place: ") + std::strerror(errno));
         } else {
             fs::create_directories(fs::path(s.target).parent_path(), ec);
             if (fs::is_directory(s.target, ec)) {
                 merge_into(s.temp, s.target);
                 fs::remove_all(s.temp, ec);
             } else if (::rename(s.temp.c_str(), s.target.c_str()) != 0) {
-                throw InputError(s.target, std::string("cannot move the output directory into place: ") +
-                                               std::strerror(errno));
+                throw InputError(s.target,
+                                 std::string("cannot move the output directory into place: ") +
+                                     std::strerror(errno));
             }
         }
         unregister_temp(s.temp);

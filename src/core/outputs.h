@@ -25,7 +25,7 @@ void check_output_file(const std::string& path, const std::vector<std::string>& 
 // it meanwhile (beside it: same file system); commit() renames everything into place; whatever
 // was not committed is removed by the destructor (or by the signal thread).
 class Outputs {
-public:
+  public:
     explicit Outputs(std::vector<std::string> inputs = {});
     ~Outputs();
     Outputs(const Outputs&) = delete;
@@ -37,7 +37,7 @@ public:
     std::string dir(const std::string& path);
     void commit();
 
-private:
+  private:
     struct Staged {
         std::string target, temp;
         bool is_dir;

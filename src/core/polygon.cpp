@@ -198,8 +198,9 @@ long self_crossing_edge(const Path& p) {
     for (size_t e : order) {
         if (p[e] == p[(e + 1) % n]) return long(e);
         const double x = lo(e);
-        active.erase(std::remove_if(active.begin(), active.end(), [&](size_t a) { return hi(a) < x; }),
-                     active.end());
+        active.erase(
+            std::remove_if(active.begin(), active.end(), [&](size_t a) { return hi(a) < x; }),
+            active.end());
         for (size_t a : active) {
             const bool adjacent = (a + 1) % n == e || (e + 1) % n == a;
             if (adjacent || !segments_touch(p[a], p[(a + 1) % n], p[e], p[(e + 1) % n])) continue;

@@ -94,8 +94,9 @@ void check_outline(const Paths& outline, const std::string& where, const std::st
     for (size_t r = 1; r < outline.size(); ++r)
         for (const Vec2& v : outline[r])
             if (point_in_polygon(v, outline[0]) == 0)
-                throw InputError(file, where + ": hole " + std::to_string(r - 1) +
-                                           " is not inside the part's outline at the initial parameters");
+                throw InputError(file,
+                                 where + ": hole " + std::to_string(r - 1) +
+                                     " is not inside the part's outline at the initial parameters");
 }
 
 // Documented limit: MinWastage docks every part many times per exploration; 300 parts took
@@ -109,15 +110,18 @@ Design parse_design(const Json& j, const std::string& file) {
     d.file = file;
     if (!j.is_object()) throw InputError(file, "a design is a JSON object with 'parameters' and 'parts'");
     d.name = get_string_or(j, "name", "design", "", file);
-    if (j.contains("thickness")) d.thickness = checked(get_number(j, "thickness", "", file), {0, 500, true}, "thickness (mm)", file);
+    if (j.contains("thickness"))
+        d.thickness =
+            checked(get_number(j, "thickness", "", file), {0, 500, true}, "thickness (mm)", file);
     if (j.contains("boards")) {
         if (!j["boards"].is_array()) throw InputError(file, "'boards' must be an array of [width, height] in mm");
         for (const Json& b : j["boards"]) {
             if (!b.is_array() || b.size() != 2 || !b[0].is_number() || !b[1].is_number() || !(b[0].get<double>() > 0) ||
                 !(b[1].get<double>() > 0))
                 throw InputError(file, "'boards': expected [width, height] pairs of positive mm");
-            d.boards.push_back({checked(b[0].get<double>(), {0, kMaxBoardMm, true}, "boards: width (mm)", file),
-                                checked(b[1].get<double>(), {0, kMaxBoardMm, true}, "boards: height (mm)", file)});
+            d.boards.push_back(
+                {checked(b[0].get<double>(), {0, kMaxBoardMm, true}, "boards: width (mm)", file),
+                 checked(b[1].get<double>(), {0, kMaxBoardMm, true}, "boards: height (mm)", file)});
         }
     }
     std::set<std::string> names{"t", "thickness", "pi", "_pi", "_e"};
@@ -154,7 +158,8 @@ Design parse_design(const Json& j, const std::string& file) {
     if (!j.contains("parts") || !j["parts"].is_array() || j["parts"].empty())
         throw InputError(file, "'parts' must be a non-empty array");
     if (j["parts"].size() > kMaxParts)
-        throw InputError(file, std::to_string(j["parts"].size()) + " parts, at most " + std::to_string(kMaxParts));
+        throw InputError(file, std::to_string(j["parts"].size()) + " parts, at most " +
+                                   std::to_string(kMaxParts));
     std::set<std::string> part_names;
     for (const Json& p : j["parts"]) {
         PartDef part;
@@ -275,23 +280,27 @@ struct DesignModel::Impl {
             (void)p.Eval();
         } catch (mu::Parser::exception_type& e) {
             std::string tok = e.GetToken();
-            throw InputError(file, where + ": " + quote(expr) + ": " + e.GetMsg() +
-                                       (tok.empty() ? "" : " (unknown name or token " + quote(tok) + ")"));
+            throw InputError(
+                file, where + ": " + quote(expr) + ": " + e.GetMsg() +
+                          (tok.empty() ? "" : " (unknown name or token " + quote(tok) + ")"));
         }
     }
     // muparser's "=" (and "+=" ...) assigns to a variable while evaluating: "(width = 1100)*0"
     // would change a parameter behind the optimiser's back (issue 19, row 7). Comparisons stay.
-    static void refuse_assignment(const std::string& expr, const std::string& where, const std::string& file) {
+    static void refuse_assignment(const std::string& expr, const std::string& where,
+                                  const std::string& file) {
         for (size_t k = 0; k < expr.size(); ++k) {
             if (expr[k] != '=') continue;
-            const char before = k > 0 ? expr[k - 1] : ' ', after = k + 1 < expr.size() ? expr[k + 1] : ' ';
+            const char before = k > 0 ? expr[k - 1] : ' ',
+                       after = k + 1 < expr.size() ? expr[k + 1] : ' ';
             if (after == '=') {  // "==": skip its second sign
                 ++k;
                 continue;
             }
             if (before == '<' || before == '>' || before == '!') continue;
-            throw InputError(file, where + ": " + quote(expr) +
-                                       ": assignment '=' is not allowed in an expression (use '==' to compare)");
+            throw InputError(
+                file, where + ": " + quote(expr) +
+                          ": assignment '=' is not allowed in an expression (use '==' to compare)");
         }
     }
     void set(const std::vector<double>& x) const {

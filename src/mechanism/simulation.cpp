@@ -71,7 +71,9 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
             ++pieces;
         }
         if (pieces == 0)  // the input's doing: a part tiny next to the scene (rescaled by --fit)
-            throw InputError("", "part '" + part.name + "' is too small to simulate (every piece under "
+            throw InputError("",
+                             "part '" + part.name +
+                                 "' is too small to simulate (every piece under "
                                  "Box2D's 0.1 mm weld distance; are parts far apart, or tiny?)");
     }
     std::vector<b2Joint*> joints;

@@ -12,8 +12,10 @@ namespace fab::shelf {
 Move parse_move(const std::string& text) {
     size_t dot = text.find('.'), eq = text.find('=');
     auto bad = [&]() {
-        return InputError("--move", "expected PLANK.AXIS=DELTA (e.g. p3.z=40) with AXIS x, y, z or "
-                                    "length, got " + quote(text));
+        return InputError("--move",
+                          "expected PLANK.AXIS=DELTA (e.g. p3.z=40) with AXIS x, y, z or "
+                          "length, got " +
+                              quote(text));
     };
     if (dot == std::string::npos || eq == std::string::npos || eq < dot || dot == 0) throw bad();
     Move m;

@@ -164,10 +164,11 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
             double nx = hx ? (abs_xyz ? vx : x + vx) : x;
             double ny = hy ? (abs_xyz ? vy : y + vy) : y;
             double nz = hz ? (abs_xyz ? vz : z + vz) : z;
-            // Beyond a kilometre no printer moves; 1e308 overflowed the layer keys (issue 19, row 21).
+            // Beyond a kilometre no printer moves; 1e308 overflowed the layer keys (issue 19, row
+            // 21).
             if (!(std::abs(nx) <= 1e6 && std::abs(ny) <= 1e6 && std::abs(nz) <= 1e6))
-                throw InputError(name, "line " + std::to_string(line_no) +
-                                           ": coordinate beyond 1e6 mm");
+                throw InputError(name,
+                                 "line " + std::to_string(line_no) + ": coordinate beyond 1e6 mm");
             double de = he ? (abs_e ? ve - e : ve) : 0;
             if (he) e = abs_e ? ve : e + ve;
             prog.filament_mm[tool] += de;

@@ -360,7 +360,8 @@ struct Parser {
     const std::string& file;
 
     [[noreturn]] void fail(const std::string& value, const std::string& why) const {
-        throw InputError(file, "setting '" + std::string(info.name) + "' = " + quote(value) + ": " + why);
+        throw InputError(file,
+                         "setting '" + std::string(info.name) + "' = " + quote(value) + ": " + why);
     }
     double number(const std::string& v) const {
         double d;
@@ -382,7 +383,8 @@ struct Parser {
         // 1000 % is no print either (infill_overlap=1e308 was taken, issue 19, row 18).
         const double hi = f.percent ? std::min(1000.0, info.max * 100) : info.max;
         if (d < info.min || d > hi)
-            fail(v, "out of range [" + fmt_double(info.min) + ", " + fmt_double(hi) + (f.percent ? "%]" : "]"));
+            fail(v, "out of range [" + fmt_double(info.min) + ", " + fmt_double(hi) +
+                        (f.percent ? "%]" : "]"));
         f.value = d;
         return f;
     }
@@ -399,7 +401,8 @@ struct Parser {
             if (xy.size() != 2 || !parse_double(xy[0], x) || !parse_double(xy[1], y))
                 fail(v, "expected points as XxY,XxY,...");
             if (x < info.min || x > info.max || y < info.min || y > info.max)
-                fail(v, "out of range [" + fmt_double(info.min) + ", " + fmt_double(info.max) + "]");
+                fail(v,
+                     "out of range [" + fmt_double(info.min) + ", " + fmt_double(info.max) + "]");
             out.push_back({x, y});
         }
         return out;
@@ -483,7 +486,8 @@ void SettingsLoader::set(const std::string& key, const std::string& raw, const s
 
 void SettingsLoader::load_ini(const std::string& path) {
     std::string text = read_file(path);
-    if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 BOM is no part of the first key
+    if (text.starts_with("\xEF\xBB\xBF"))
+        text.erase(0, 3);  // a UTF-8 BOM is no part of the first key
     std::istringstream in(text);
     std::string line;
     while (std::getline(in, line)) {

@@ -195,9 +195,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
             double c = get_number_or(l, "case", 0, where, file);
             if (c < 0 || c >= kMaxLoadCases || c != std::floor(c))
                 rd.fail(where + ".case", "expected an integer in [0, " +
-                                             std::to_string(kMaxLoadCases - 1) +
-                                             "] (at most " + std::to_string(kMaxLoadCases) +
-                                             " load cases)");
+                                             std::to_string(kMaxLoadCases - 1) + "] (at most " +
+                                             std::to_string(kMaxLoadCases) + " load cases)");
             check_memory((c + 1) * double(p.dofs()) * 8 * 4, "load case " + std::to_string(int(c)),
                          file);
             add_force(p, int(c), n, f);

@@ -108,9 +108,9 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 
 // Runs the command line; returns the wait status. Sends `c.signal` after `c.signal_after`.
 int run_case(const Case& c, const fs::path& err, double& seconds) {
-    const std::string cmd =
-        "exec timeout -s KILL " + std::to_string(int(c.seconds * 3 + 5)) + " " +
-        std::string(FABSYNTH_BINARY) + " " + c.run + " --quiet >/dev/null 2>" + err.string();
+    const std::string cmd = "exec timeout -s KILL " + std::to_string(int(c.seconds * 3 + 5)) + " " +
+                            std::string(FABSYNTH_BINARY) + " " + c.run + " --quiet >/dev/null 2>" +
+                            err.string();
     const auto start = std::chrono::steady_clock::now();
     const pid_t pid = ::fork();
     if (pid == 0) {
@@ -155,14 +155,17 @@ TEST(HostileCorpus, EveryCaseExitsTwoWithOneLineAndLeavesNothing) {
         const std::string text = fab::test::slurp(err);
         EXPECT_LE(seconds, c.seconds) << name << " took " << seconds << " s";
         if (c.signal) {
-            EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + c.signal))
+            EXPECT_TRUE(WIFSIGNALED(status) ||
+                        (WIFEXITED(status) && WEXITSTATUS(status) == 128 + c.signal))
                 << name << ": status " << status;
         } else {
-            ASSERT_TRUE(WIFEXITED(status)) << name << " was killed (signal " << WTERMSIG(status) << ")";
+            ASSERT_TRUE(WIFEXITED(status))
+                << name << " was killed (signal " << WTERMSIG(status) << ")";
             EXPECT_EQ(WEXITSTATUS(status), c.exit_code) << name << ": " << text;
         }
         if (c.exit_code == 2 && !c.signal) {
-            EXPECT_EQ(text.rfind("fabsynth: error: " + c.error + ": ", 0), 0u) << name << ": " << text;
+            EXPECT_EQ(text.rfind("fabsynth: error: " + c.error + ": ", 0), 0u)
+                << name << ": " << text;
             EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << name << ": " << text;
             EXPECT_LE(text.size(), 1000u) << name << ": the error line repeats a long value";
             if (!c.contains.empty()) {

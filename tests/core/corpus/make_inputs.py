@@ -63,13 +63,17 @@ def model_3mf(items, s=1.0):
             f'{items}</build></model>')
 
 
+def entry(name):  # a fixed date: reruns give the same bytes
+    return zipfile.ZipInfo(name, date_time=(2024, 1, 1, 0, 0, 0))
+
+
 def write_3mf(rel, model, config=None):
     path = os.path.join(root, rel)
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
-        z.writestr("_rels/.rels", rels)
-        z.writestr("3D/3dmodel.model", model)
+        z.writestr(entry("_rels/.rels"), rels, zipfile.ZIP_DEFLATED)
+        z.writestr(entry("3D/3dmodel.model"), model, zipfile.ZIP_DEFLATED)
         if config:
-            z.writestr("Metadata/Slic3r_PE_model.config", config)
+            z.writestr(entry("Metadata/Slic3r_PE_model.config"), config, zipfile.ZIP_DEFLATED)
 
 
 # 10 000 build items 3 mm apart: 300 x 300 mm, over the default 200 mm bed.
@@ -90,7 +94,7 @@ amf = (f'<?xml version="1.0"?><amf unit="millimeter"><object id="0"><mesh><verti
        "</constellation></amf>")
 with zipfile.ZipFile(os.path.join(root, "inputs/amf_100000_instances.amf"), "w",
                      zipfile.ZIP_DEFLATED) as z:
-    z.writestr("instances.amf", amf)
+    z.writestr(entry("instances.amf"), amf, zipfile.ZIP_DEFLATED)
 
 out("inputs/long_value.ini", "perimeters = 2\nlayer_height = " + "9" * 100000 + "x\n")
 out("inputs/good.ini", "layer_height = 0.2\n")
