@@ -1,6 +1,9 @@
 // Optimality-criteria update of top88 (lines 54-62): x_new = clamp(x sqrt(-dc / dv / lambda))
 // within a move limit, the volume multiplier lambda found by bisection on [l1, l2] until
-// (l2 - l1) / (l1 + l2) <= 1e-3.
+// (l2 - l1) / (l1 + l2) <= 1e-3. The bisection is bounded: when [l1, l2] does not bracket the
+// multiplier or max_bisections halvings do not reach the tolerance (sensitivities at scales such
+// as 1e-185 or 1e+200, non-finite ones, unreachable targets), the multiplier is solved exactly
+// from the piecewise-linear volume (one sort), so every call ends after O(n log n) work.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -11,6 +14,7 @@ struct OcParams {
     double move = 0.2;
     double l1 = 0.0, l2 = 1e9;
     double bisection_tol = 1e-3;
+    int max_bisections = 100;  // from l2 = 1e9 down to a multiplier of ~1e-21
 };
 
 // The physical volume is linear in the design variables: sum(xPhys) = weights . x_new + offset
