@@ -3,6 +3,7 @@
 // density change is at most tol or max_iter iterations.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -78,10 +79,54 @@ VolumeMap volume_map(const Problem& p, const FilterMatrix& H, const std::vector<
     return v;
 }
 
+// The optimal design does not depend on the scale of the loads, but the sensitivities do (as
+// |f|^2): loads of 1e-200 or 1e+200 under- or overflow them. The loads are divided by their
+// largest entry (unit loads, as top88's, are left as they are) and the compliances scaled back.
+double load_scale(const Problem& p) {
+    double fmax = 0;
+    for (const auto& f : p.loads)
+        for (double v : f) fmax = std::max(fmax, std::abs(v));
+    return fmax > 0 && std::isfinite(fmax) ? fmax : 1.0;
+}
+
+Problem with_scaled_loads(const Problem& p, double scale) {
+    Problem q = p;
+    for (auto& f : q.loads)
+        for (double& v : f) v /= scale;
+    return q;
+}
+
+void rescale_compliances(Result& r, double scale) {
+    const double s2 = scale * scale;
+    for (double& c : r.compliance_history) c *= s2;
+    for (double& c : r.case_compliance) c *= s2;
+    for (Stage& st : r.stages) st.compliance *= s2;
+    r.compliance *= s2;
+    if (!std::isfinite(r.compliance)) {
+        char what[120];
+        std::snprintf(
+            what, sizeof what,
+            "the loads are too large: the compliance overflows (largest nodal force ~%.3g)", scale);
+        throw InputError("", what);
+    }
+}
+
+Result optimize_unit(const Problem& p, const Options& options, const ProgressCallback& progress,
+                     double scale);
+
 }  // namespace
 
 Result optimize(const Problem& p, const Options& options, const ProgressCallback& progress) {
     validate(p);
+    const double scale = load_scale(p);
+    if (scale == 1.0) return optimize_unit(p, options, progress, 1.0);
+    return optimize_unit(with_scaled_loads(p, scale), options, progress, scale);
+}
+
+namespace {
+
+Result optimize_unit(const Problem& p, const Options& options, const ProgressCallback& progress,
+                     double scale) {
     Stopwatch total;
     Result result;
     const int ne = p.elements();
@@ -136,7 +181,8 @@ Result optimize(const Problem& p, const Options& options, const ProgressCallback
             ++result.iterations;
             stage.iterations = it + 1;
             stage.compliance = c;
-            if (progress && !progress({result.iterations, c, mean, change, int(s), &xphys})) {
+            if (progress &&
+                !progress({result.iterations, c * scale * scale, mean, change, int(s), &xphys})) {
                 stopped = true;
                 break;
             }
@@ -155,8 +201,11 @@ Result optimize(const Problem& p, const Options& options, const ProgressCallback
     for (double v : xphys) mean += v;
     result.volume_fraction = mean / ne;
     result.seconds = total.seconds();
+    rescale_compliances(result, scale);
     return result;
 }
+
+}  // namespace
 
 std::vector<double> evaluate_compliance(const Problem& p, const std::vector<double>& densities,
                                         const Options& options) {
@@ -164,13 +213,16 @@ std::vector<double> evaluate_compliance(const Problem& p, const std::vector<doub
     if (int(densities.size()) != p.elements())
         throw InputError("", "density field has " + std::to_string(densities.size()) +
                                  " entries, the grid has " + std::to_string(p.elements()));
-    FemSolver fem(p, options.solver);
+    const double scale = load_scale(p);
+    const Problem unit = with_scaled_loads(p, scale);  // FemSolver keeps a reference
+    FemSolver fem(unit, options.solver);
     std::vector<double> modulus(p.elements()), ce, cases;
     for (int e = 0; e < p.elements(); ++e)
         modulus[e] = p.Emin + std::pow(densities[e], p.penal) * (p.E0 - p.Emin);
     std::vector<std::vector<double>> u;
     fem.solve(modulus, u);
     element_energies(p, fem.ke(), u, modulus, ce, cases);
+    for (double& c : cases) c *= scale * scale;
     return cases;
 }
 
