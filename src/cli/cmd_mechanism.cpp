@@ -1,41 +1,48 @@
 // fabsynth mechanism SCENE -o OUTDIR: a 2D mechanism (JSON or Algodoo) → printable 3D parts.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 
 #include "cli/commands.h"
 #include "cli/parse_args.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/progress.h"
 #include "mechanism/export.h"
 #include "mechanism/pipeline.h"
 
 namespace fab::cli {
 
 int run_mechanism(const Args& args) {
-    CLI::App app{"fabsynth mechanism: a 2D mechanism (our JSON, Algodoo .phn/.phz) → printable pre-assembled "
-                 "3D parts and chassis (thesis 2.1)"};
+    CLI::App app{
+        "fabsynth mechanism: a 2D mechanism (our JSON, Algodoo .phn/.phz) → printable "
+        "pre-assembled "
+        "3D parts and chassis (thesis 2.1)"};
     std::string scene_path, outdir, report_path;
     double fit = 150, max_time = -1, csp_seconds = 30;
     bool no_fit = false, no_verify = false;
     long seed = 0;
     app.add_option("scene", scene_path, "scene file (.json, .phn, .phz)")->required();
     app.add_option("-o,--output", outdir, "output directory")->required();
-    app.add_option("--fit", fit, "rescale so the bounding box fits a square of this side (mm)")->default_val(150);
+    app.add_option("--fit", fit, "rescale so the bounding box fits a square of this side (mm)")
+        ->default_val(150);
     app.add_flag("--no-fit", no_fit, "keep the scene's own scale");
-    app.add_option("--max-time", max_time, "simulation length limit in seconds (default: the scene's, 10 s)");
-    app.add_option("--csp-seconds", csp_seconds, "time limit of the depth CSP (best found is kept)")->default_val(30);
+    app.add_option("--max-time", max_time,
+                   "simulation length limit in seconds (default: the scene's, 10 s)");
+    app.add_option("--csp-seconds", csp_seconds, "time limit of the depth CSP (best found is kept)")
+        ->default_val(30);
     app.add_option("--report", report_path, "write the run's figures as JSON");
     app.add_flag("--no-verify", no_verify, "skip the 3D collision check over all frames");
     double verify_step = 2.0;
-    app.add_option("--verify-step", verify_step,
-                   "also check poses between frames so no point moves more than this (mm; 0: frames only)")
+    app.add_option(
+           "--verify-step", verify_step,
+           "also check poses between frames so no point moves more than this (mm; 0: frames only)")
         ->default_val(2.0);
     app.add_option("--seed", seed, "accepted for uniformity; the pipeline is deterministic");
     if (!parse_args(app, args, "mechanism")) return 0;
     if (!(fit > 0) || fit > 10000) throw InputError("", "--fit must be in (0, 10000] mm");
     if (!(csp_seconds > 0)) throw InputError("", "--csp-seconds must be positive");
-    if (max_time != -1 && !(max_time > 0 && max_time <= 600)) throw InputError("", "--max-time must be in (0, 600] s");
+    if (max_time != -1 && !(max_time > 0 && max_time <= 600))
+        throw InputError("", "--max-time must be in (0, 600] s");
 
     mechanism::Scene scene = mechanism::read_scene(scene_path);
     mechanism::PipelineParams params;
@@ -46,7 +53,13 @@ int run_mechanism(const Args& args) {
     params.verify = !no_verify;
     if (!(verify_step >= 0)) throw InputError("", "--verify-step must be ≥ 0");
     params.verification.max_step = verify_step;
+    Progress bar("mechanism", 7);
+    params.progress = [&](const mechanism::StageEvent& e) {
+        bar.set(e.index);
+        bar.set_note(e.stage + (e.detail.empty() ? "" : " (after: " + e.detail + ")"));
+    };
     mechanism::PipelineResult r = mechanism::run_pipeline(scene, params, scene_path);
+    bar.finish();
     Json report = mechanism::report_json(r);
     report["scene"] = scene_path;
     auto ex = mechanism::write_outputs(r, outdir, report);
@@ -55,11 +68,13 @@ int run_mechanism(const Args& args) {
         write_json_file(outdir + "/report.json", report);
     }
     if (!report_path.empty()) write_json_file(report_path, report);
-    std::printf("%s: %d parts, layers_total %d%s, %zu inclusions, %zu layerings, collisions %d, %s, %.2f s\n",
-                scene_path.c_str(), report["parts"].get<int>(), r.depth.total,
-                r.depth.optimal ? " (optimal)" : " (not proven optimal)", r.graph.inclusions.size(),
-                r.graph.layerings.size(), r.verification.collisions,
-                r.watertight() ? "watertight" : "NOT watertight", r.seconds["total"].get<double>());
+    std::printf(
+        "%s: %d parts, layers_total %d%s, %zu inclusions, %zu layerings, collisions %d, %s, %.2f "
+        "s\n",
+        scene_path.c_str(), report["parts"].get<int>(), r.depth.total,
+        r.depth.optimal ? " (optimal)" : " (not proven optimal)", r.graph.inclusions.size(),
+        r.graph.layerings.size(), r.verification.collisions,
+        r.watertight() ? "watertight" : "NOT watertight", r.seconds["total"].get<double>());
     return 0;
 }
 

@@ -21,32 +21,42 @@ bool PipelineResult::watertight() const {
 PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std::string& file) {
     PipelineResult r;
     Stopwatch total, sw;
-    Progress progress("mechanism", 7);
+    int stage_index = 0;
+    auto progress = [&](const char* next, const std::string& detail = "") {
+        if (params.progress) params.progress({next, stage_index++, 7, detail});
+    };
+    progress("simulation");
     if (params.fit) r.fit_scale = fit_scene(scene, params.fit_params);
     anchor_static_parts(scene);
     r.scene = scene;
     r.simulation = simulate(r.scene, params.simulation);
     r.seconds["simulation"] = sw.seconds();
-    progress.advance();
+    progress("analysis", std::to_string(r.simulation.frames.size()) + " frames" +
+                             (r.simulation.periodic ? ", periodic" : ""));
     sw.reset();
     r.analysis = analyse(r.scene, r.simulation, params.analysis);
     r.seconds["analysis"] = sw.seconds();
-    progress.advance();
+    progress("orientation", std::to_string(r.analysis.nodes()) + " nodes, " +
+                                std::to_string(r.analysis.edges.size()) + " edges");
     sw.reset();
     r.graph = orient_graph(r.analysis);
     r.seconds["orientation"] = sw.seconds();
-    progress.advance();
+    progress("csp", std::to_string(r.graph.inclusions.size()) + " inclusions, " +
+                        std::to_string(r.graph.layerings.size()) + " layerings");
     sw.reset();
     r.depth = solve_depths(r.graph, r.analysis.names, params.csp);
     r.seconds["csp"] = sw.seconds();
-    progress.advance();
     if (!r.depth.feasible) {
         std::string parts, rules;
         for (int v : r.depth.conflict) parts += (parts.empty() ? "" : ", ") + r.analysis.names[v];
-        for (const std::string& s : r.depth.conflict_rules) rules += (rules.empty() ? "" : "; ") + s;
+        for (const std::string& s : r.depth.conflict_rules)
+            rules += (rules.empty() ? "" : "; ") + s;
         if (r.depth.timed_out)
-            throw InputError(file, "no depth layout found within the CSP time limit (raise --csp-seconds); "
-                                   "the rules most likely in conflict involve parts " + parts + " (" + rules + ")");
+            throw InputError(
+                file,
+                "no depth layout found within the CSP time limit (raise --csp-seconds); "
+                "the rules most likely in conflict involve parts " +
+                    parts + " (" + rules + ")");
         throw InputError(file, "no depth layout exists (thesis Fig. 2.6): parts " + parts +
                                    " cannot be layered or included (" + rules + ")");
     }
@@ -65,11 +75,14 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         }
     }
     r.seconds["chassis_plan"] = sw.seconds();
+    progress("chassis",
+             std::to_string(r.depth.total) + " layers" + (r.depth.optimal ? " (optimal)" : ""));
     sw.reset();
-    r.chassis = synthesize_chassis(r.scene, r.simulation, r.analysis, params.chassis, params.geometry);
+    r.chassis =
+        synthesize_chassis(r.scene, r.simulation, r.analysis, params.chassis, params.geometry);
     r.chassis.shape.crankshaft = r.chassis_plan.crankshaft;
     r.seconds["chassis"] = sw.seconds();
-    progress.advance();
+    progress("geometry", r.chassis.method);
     sw.reset();
     auto mesh_of = [](const PartSolid& s) {
         Mesh m = layered_mesh(s.slabs);
@@ -78,7 +91,8 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         return m;
     };
     auto build = [&] {
-        r.solids = build_parts(r.scene, r.simulation, r.analysis, r.graph, r.depth, r.chassis.shape, params.geometry);
+        r.solids = build_parts(r.scene, r.simulation, r.analysis, r.graph, r.depth, r.chassis.shape,
+                               params.geometry);
         r.meshes.clear();
         r.checks.clear();
         for (const PartSolid& s : r.solids) {
@@ -99,7 +113,8 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         const GeometryParams& g = params.geometry;
         StackPieces pieces = stack_pieces(r.solids[c].slabs);
         if (!r.chassis.shape.crankshaft &&
-            !pieces.joins(z_bottom(lc, g), z_top(lc, g), z_bottom(hc, g), z_top(hc, g), r.solids[c].slabs)) {
+            !pieces.joins(z_bottom(lc, g), z_top(lc, g), z_bottom(hc, g), z_top(hc, g),
+                          r.solids[c].slabs)) {
             r.chassis_plan.plates_apart = true;
             r.chassis_plan.crankshaft = r.chassis.shape.crankshaft = true;
             build();
@@ -111,18 +126,19 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         if (pieces.volume.size() > 1) {
             const int keep = pieces.largest();
             for (size_t p = 0; p < pieces.volume.size(); ++p)
-                if (static_cast<int>(p) != keep) ++r.chassis_plan.fragments, r.chassis_plan.fragment_mm3 += pieces.volume[p];
+                if (static_cast<int>(p) != keep)
+                    ++r.chassis_plan.fragments, r.chassis_plan.fragment_mm3 += pieces.volume[p];
             r.solids[c].slabs = keep_piece(r.solids[c].slabs, pieces, keep);
             r.meshes[c] = mesh_of(r.solids[c]);
             r.checks[c] = check_mesh(r.meshes[c]);
         }
     }
     r.seconds["geometry"] = sw.seconds();
-    progress.advance();
+    progress("verification", std::to_string(r.solids.size()) + " solids");
     sw.reset();
     if (params.verify) r.verification = verify(r.solids, r.simulation, params.verification);
     r.seconds["verification"] = sw.seconds();
-    progress.advance();
+    progress("done", "collisions " + std::to_string(r.verification.collisions));
     r.seconds["total"] = total.seconds();
     return r;
 }

@@ -1,6 +1,7 @@
 // The whole of thesis 2.1 as one call: fit → simulate → analyse → orient → depth CSP → chassis →
 // part geometry → meshes → verification. Each stage is its own header; this only chains them.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,16 @@
 
 namespace fab::mechanism {
 
+// What the pipeline is doing, for a progress display: stage `index` of `total` (simulation,
+// analysis, orientation, csp, chassis, geometry, verification) starts, with a detail line
+// (e.g. "601 frames, periodic").
+struct StageEvent {
+    std::string stage;
+    int index = 0, total = 7;
+    std::string detail;  // about the stage just finished
+};
+using StageCallback = std::function<void(const StageEvent&)>;
+
 struct PipelineParams {
     bool fit = true;
     FitParams fit_params;
@@ -28,6 +39,7 @@ struct PipelineParams {
     GeometryParams geometry;
     VerificationParams verification;
     bool verify = true;
+    StageCallback progress;  // optional
 };
 
 struct PipelineResult {
@@ -49,7 +61,8 @@ struct PipelineResult {
 };
 
 // Throws InputError(file, ...) when no depth layout exists (thesis Fig. 2.6), naming the parts.
-PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std::string& file = "");
+PipelineResult run_pipeline(Scene scene, const PipelineParams& params,
+                            const std::string& file = "");
 
 Json report_json(const PipelineResult& r);
 
