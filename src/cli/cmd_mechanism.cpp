@@ -37,6 +37,14 @@ int run_mechanism(const Args& args) {
            "--verify-step", verify_step,
            "also check poses between frames so no point moves more than this (mm; 0: frames only)")
         ->default_val(2.0);
+    std::string drive;
+    app.add_option("--drive", drive,
+                   "hinge to rock back and forth when the scene has no motor: #N (N-th joint), "
+                   "PART (its hinge to "
+                   "the background) or PART:PART (default: the first hinge to the background)");
+    double sweep = 30;
+    app.add_option("--drive-sweep", sweep, "degrees each way the driven hinge rocks")
+        ->default_val(30);
     app.add_option("--seed", seed, "accepted for uniformity; the pipeline is deterministic");
     if (!parse_args(app, args, "mechanism")) return 0;
     if (!(fit > 0) || fit > 10000) throw InputError("", "--fit must be in (0, 10000] mm");
@@ -51,6 +59,10 @@ int run_mechanism(const Args& args) {
     params.simulation.max_time = max_time;
     params.csp.seconds = csp_seconds;
     params.verify = !no_verify;
+    params.drive.hinge = drive;
+    if (!(sweep > 0 && sweep <= 180))
+        throw InputError("", "--drive-sweep must be in (0, 180] degrees");
+    params.drive.sweep_deg = sweep;
     if (!(verify_step >= 0)) throw InputError("", "--verify-step must be ≥ 0");
     params.verification.max_step = verify_step;
     Progress bar("mechanism", 7);
@@ -60,6 +72,8 @@ int run_mechanism(const Args& args) {
     };
     mechanism::PipelineResult r = mechanism::run_pipeline(scene, params, scene_path);
     bar.finish();
+    for (const std::string& w : r.warnings)
+        std::fprintf(stderr, "fabsynth: warning: %s: %s\n", scene_path.c_str(), w.c_str());
     Json report = mechanism::report_json(r);
     report["scene"] = scene_path;
     auto ex = mechanism::write_outputs(r, outdir, report);

@@ -26,6 +26,8 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         if (params.progress) params.progress({next, stage_index++, 7, detail});
     };
     progress("simulation");
+    r.warnings = scene.warnings;
+    if (std::string d = drive_scene(scene, params.drive, file); !d.empty()) r.warnings.push_back(d);
     if (params.fit) r.fit_scale = fit_scene(scene, params.fit_params);
     anchor_static_parts(scene);
     r.scene = scene;
@@ -186,6 +188,7 @@ Json report_json(const PipelineResult& r) {
         if (!s.slabs.empty()) height = std::max(height, s.slabs.back().z1);
     j["height_mm"] = height;
     j["seconds"] = r.seconds;
+    j["warnings"] = r.warnings;
     return j;
 }
 

@@ -11,6 +11,7 @@
 #include "mechanism/chassis.h"
 #include "mechanism/crankshaft.h"
 #include "mechanism/depth_csp.h"
+#include "mechanism/drive.h"
 #include "mechanism/fit.h"
 #include "mechanism/layout_graph.h"
 #include "mechanism/part_geometry.h"
@@ -39,6 +40,7 @@ struct PipelineParams {
     GeometryParams geometry;
     VerificationParams verification;
     bool verify = true;
+    DriveParams drive;
     StageCallback progress;  // optional
 };
 
@@ -56,6 +58,7 @@ struct PipelineResult {
     std::vector<MeshCheck> checks;
     Verification verification;
     Json seconds = Json::object();
+    std::vector<std::string> warnings;  // the reader's (things not printed) and the drive's
     bool watertight() const;
     std::string chassis_kind() const;  // "none", "plates" or "crankshaft"
 };

@@ -14,8 +14,12 @@ struct Pose {
     double angle = 0.0;  // radians, counter-clockwise
 };
 
-inline Vec2 apply(const Pose& p, Vec2 local) { return p.position + rotate(local, p.angle); }
-inline Vec2 apply_inverse(const Pose& p, Vec2 world) { return rotate(world - p.position, -p.angle); }
+inline Vec2 apply(const Pose& p, Vec2 local) {
+    return p.position + rotate(local, p.angle);
+}
+inline Vec2 apply_inverse(const Pose& p, Vec2 world) {
+    return rotate(world - p.position, -p.angle);
+}
 // The pose of b expressed in a's frame: apply(relative(a,b), x) = apply_inverse(a, apply(b, x)).
 inline Pose relative(const Pose& a, const Pose& b) {
     return {apply_inverse(a, b.position), b.angle - a.angle};
@@ -40,13 +44,18 @@ struct Motor {
     bool on = false;
     double speed_deg_s = 0.0;  // counter-clockwise positive, of part a relative to part b
     double max_torque = 1e6;   // simulation units (N·mm at the scene scale)
+    // > 0: instead of turning at speed_deg_s, the motor rocks the joint back and forth by this
+    // many degrees around its rest angle, once per period (a scene without a motor, driven so
+    // its range of motion is sampled).
+    double sweep_deg = 0.0;
+    double period_s = 4.0;
 };
 
 struct Joint {
     JointKind kind = JointKind::Hinge;
-    int a = 0;              // part index
-    int b = kBackground;    // part index or kBackground
-    Vec2 anchor;            // world position at time 0, mm
+    int a = 0;            // part index
+    int b = kBackground;  // part index or kBackground
+    Vec2 anchor;          // world position at time 0, mm
     Motor motor;
     double axle_diameter = 5.0;  // mm (thesis: 5 mm in practice)
 };
@@ -55,8 +64,9 @@ struct Scene {
     std::string name;
     std::vector<Part> parts;
     std::vector<Joint> joints;
-    double max_time = 10.0;  // s, simulation limit when no configuration recurs
-    Vec2 gravity{0, 0};      // mm/s²
+    double max_time = 10.0;             // s, simulation limit when no configuration recurs
+    Vec2 gravity{0, 0};                 // mm/s²
+    std::vector<std::string> warnings;  // what the reader could not convert (e.g. springs)
 };
 
 // Reads .json, .phn or .phz by extension; validates. Throws InputError naming the file.

@@ -15,8 +15,12 @@ namespace {
 
 constexpr double kUnit = 10.0;  // mm per Box2D unit
 
-b2Vec2 to_b2(Vec2 p) { return {static_cast<float>(p.x / kUnit), static_cast<float>(p.y / kUnit)}; }
-Vec2 from_b2(b2Vec2 p) { return {p.x * kUnit, p.y * kUnit}; }
+b2Vec2 to_b2(Vec2 p) {
+    return {static_cast<float>(p.x / kUnit), static_cast<float>(p.y / kUnit)};
+}
+Vec2 from_b2(b2Vec2 p) {
+    return {p.x * kUnit, p.y * kUnit};
+}
 
 double angle_diff(double a, double b) {
     double d = std::fmod(a - b, 2 * kPi);
@@ -35,10 +39,21 @@ bool acceptable(const Path& p) {
     return signed_area(p) / (kUnit * kUnit) > 100 * b2_epsilon;
 }
 
+// A rocking motor follows phi(t) = A sin(2 pi t / P) on Box2D's joint angle (b − a, 0 at rest):
+// each substep it asks for the speed that reaches the next target.
+void rock(const Joint& j, b2Joint* joint, double t_next, float sub_dt) {
+    if (!j.motor.on || j.motor.sweep_deg <= 0 || j.kind != JointKind::Hinge) return;
+    auto* revolute = static_cast<b2RevoluteJoint*>(joint);
+    const double target =
+        deg2rad(j.motor.sweep_deg) * std::sin(2 * kPi * t_next / j.motor.period_s);
+    revolute->SetMotorSpeed(static_cast<float>((target - revolute->GetJointAngle()) / sub_dt));
+}
+
 }  // namespace
 
 Simulation simulate(const Scene& scene, const SimulationParams& params) {
-    b2World world(b2Vec2(static_cast<float>(scene.gravity.x / kUnit), static_cast<float>(scene.gravity.y / kUnit)));
+    b2World world(b2Vec2(static_cast<float>(scene.gravity.x / kUnit),
+                         static_cast<float>(scene.gravity.y / kUnit)));
     world.SetAllowSleeping(false);
     b2BodyDef ground_def;
     b2Body* ground = world.CreateBody(&ground_def);
@@ -58,7 +73,8 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
             std::vector<b2Vec2> v;
             for (Vec2 p : piece) v.push_back(to_b2(p));
             b2PolygonShape shape;
-            shape.Set(v.data(), static_cast<int32>(v.size()));  // convex, welded: its hull is itself
+            shape.Set(v.data(),
+                      static_cast<int32>(v.size()));  // convex, welded: its hull is itself
             b2FixtureDef fd;
             fd.shape = &shape;
             fd.density = static_cast<float>(part.density);
@@ -69,7 +85,8 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
             bodies[i]->CreateFixture(&fd);
             ++pieces;
         }
-        if (pieces == 0) throw std::runtime_error("part '" + part.name + "' has no simulable piece");
+        if (pieces == 0)
+            throw std::runtime_error("part '" + part.name + "' has no simulable piece");
     }
     std::vector<b2Joint*> joints;
     for (const Joint& j : scene.joints) {
@@ -81,7 +98,8 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
             def.collideConnected = false;
             if (j.motor.on) {
                 def.enableMotor = true;
-                def.motorSpeed = static_cast<float>(-deg2rad(j.motor.speed_deg_s));  // Box2D drives ωb − ωa
+                def.motorSpeed =
+                    static_cast<float>(-deg2rad(j.motor.speed_deg_s));  // Box2D drives ωb − ωa
                 def.maxMotorTorque = static_cast<float>(j.motor.max_torque);
             }
             joints.push_back(world.CreateJoint(&def));
@@ -96,10 +114,12 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
     Simulation sim;
     for (int i = 0; i < n; ++i)
         for (int k = i + 1; k < n; ++k)
-            if (scene.parts[i].collide & scene.parts[k].collide & 0xFFFF) sim.colliding.insert({i, k});
+            if (scene.parts[i].collide & scene.parts[k].collide & 0xFFFF)
+                sim.colliding.insert({i, k});
     const double dt = 1.0 / params.frequency;
     const double max_time = params.max_time > 0 ? params.max_time : scene.max_time;
-    const int max_frames = std::max(2, static_cast<int>(std::floor(max_time * params.frequency)) + 1);
+    const int max_frames =
+        std::max(2, static_cast<int>(std::floor(max_time * params.frequency)) + 1);
     const int min_gap = std::max(1, static_cast<int>(params.min_recurrence_s * params.frequency));
     const float sub_dt = static_cast<float>(dt / params.substeps);
     auto snapshot = [&](double time, const std::vector<Vec2>& reactions) {
@@ -114,14 +134,19 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
     auto same = [&](const Frame& a, const Frame& b) {
         for (int i = 0; i < n; ++i) {
             if (scene.parts[i].is_static) continue;
-            if (distance(a.poses[i].position, b.poses[i].position) > params.recurrence_mm) return false;
-            if (rad2deg(angle_diff(a.poses[i].angle, b.poses[i].angle)) > params.recurrence_deg) return false;
+            if (distance(a.poses[i].position, b.poses[i].position) > params.recurrence_mm)
+                return false;
+            if (rad2deg(angle_diff(a.poses[i].angle, b.poses[i].angle)) > params.recurrence_deg)
+                return false;
         }
         return true;
     };
     for (int frame = 1; frame < max_frames; ++frame) {
         std::fill(reactions.begin(), reactions.end(), Vec2{});
         for (int s = 0; s < params.substeps; ++s) {
+            const double t_next = (frame - 1) * dt + (s + 1) * static_cast<double>(sub_dt);
+            for (size_t k = 0; k < joints.size(); ++k)
+                rock(scene.joints[k], joints[k], t_next, sub_dt);
             world.Step(sub_dt, params.velocity_iterations, params.position_iterations);
             for (size_t k = 0; k < joints.size(); ++k)
                 if (scene.joints[k].b == kBackground)
@@ -138,7 +163,9 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
         }
         Frame f = snapshot(frame * dt, reactions);
         bool finite = true;
-        for (const Pose& p : f.poses) finite &= std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.angle);
+        for (const Pose& p : f.poses)
+            finite &= std::isfinite(p.position.x) && std::isfinite(p.position.y) &&
+                      std::isfinite(p.angle);
         if (!finite) throw std::runtime_error("the simulation diverged (non-finite poses)");
         for (int k = 0; k + min_gap <= frame; ++k)
             if (same(sim.frames[k], f)) {

@@ -1,0 +1,62 @@
+// Property test over seeded random mechanisms (mechanism/scene_generator.h): every scene of every
+// family goes through the whole pipeline and must come out printable: no error, no collision in
+// any checked pose, watertight parts, a chassis in one piece. bench/mechanism_sweep.cpp runs the
+// same check on 2000 scenes.
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+
+#include "core/error.h"
+#include "mechanism/pipeline.h"
+#include "mechanism/scene_generator.h"
+#include "mechanism_properties.h"
+
+using namespace fab;
+using namespace fab::mechanism;
+
+TEST(GeneratedScenes, EveryFamilyComesOutPrintable) {
+    // Scenes per family; heavy families (50+ parts) fewer. FABSYNTH_SCENES scales the counts.
+    const char* env = std::getenv("FABSYNTH_SCENES");
+    const double scale = env ? std::atof(env) : 1.0;
+    struct Job {
+        std::string family;
+        std::uint64_t seed;
+    };
+    std::vector<Job> jobs;
+    for (const std::string& f : generator_families()) {
+        const int n = static_cast<int>(scale * (f == "scissor_lift" || f == "mix" ? 6 : 20));
+        for (int s = 0; s < n; ++s) jobs.push_back({f, static_cast<std::uint64_t>(s)});
+    }
+    if (scale >= 1.0) {
+        EXPECT_GE(jobs.size(), 200u);
+    }
+    std::mutex mutex;
+    std::vector<std::string> failures;
+    int parts_max = 0;
+    tbb::parallel_for(size_t(0), jobs.size(), [&](size_t k) {
+        const Job& job = jobs[k];
+        const std::string what = job.family + " seed " + std::to_string(job.seed);
+        std::string problem;
+        int parts = 0;
+        try {
+            Scene scene = parse_scene_json(generate_scene(job.family, job.seed).dump(), what);
+            PipelineResult r = run_pipeline(scene, fast_pipeline_params(), what);
+            problem = printable_problem(r);
+            parts = static_cast<int>(r.solids.size());
+        } catch (const std::exception& e) {
+            problem = std::string("error: ") + e.what();
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        parts_max = std::max(parts_max, parts);
+        if (!problem.empty()) failures.push_back(what + ": " + problem);
+    });
+    std::printf("%zu generated scenes, %zu failed, largest %d solids\n", jobs.size(),
+                failures.size(), parts_max);
+    for (const std::string& f : failures) ADD_FAILURE() << f;
+    if (scale >= 1.0) {
+        EXPECT_GE(parts_max, 50);
+    }
+}

@@ -1,0 +1,39 @@
+// What "printable" means for a pipeline result, shared by the property tests (and mirrored in
+// bench/mechanism_sweep_bench.cpp): 0 collisions, every part watertight, the chassis one piece,
+// every background axle held.
+#pragma once
+#include <string>
+
+#include "mechanism/pipeline.h"
+
+namespace fab::mechanism {
+
+// Settings for many scenes in little time: a coarser chassis grid and fewer optimiser
+// iterations (the chassis is still optimised and verified like any other).
+inline PipelineParams fast_pipeline_params() {
+    PipelineParams p;
+    p.csp.seconds = 5;
+    p.chassis.grid_mm = 4.0;
+    p.chassis.max_iterations = 12;
+    p.simulation.max_time = 4;
+    return p;
+}
+
+// "" when printable, else what is wrong.
+inline std::string printable_problem(const PipelineResult& r) {
+    if (r.verification.collisions > 0) {
+        const Collision& c = r.verification.examples.front();
+        return "collisions " + std::to_string(r.verification.collisions) + " (" + c.a + " / " +
+               c.b + " at frame " + std::to_string(c.frame) + ", " + std::to_string(c.area) +
+               " mm2)";
+    }
+    for (size_t k = 0; k < r.checks.size(); ++k) {
+        if (!r.checks[k].watertight()) return r.solids[k].name + " not watertight";
+        if (r.solids[k].part < 0 && r.checks[k].parts != 1)
+            return "chassis in " + std::to_string(r.checks[k].parts) + " pieces";
+    }
+    if (r.chassis_plan.unheld > 0) return std::to_string(r.chassis_plan.unheld) + " axles unheld";
+    return "";
+}
+
+}  // namespace fab::mechanism
