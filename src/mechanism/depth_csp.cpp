@@ -187,14 +187,16 @@ DepthLayout solve_depths(const LayoutGraph& graph, const std::vector<std::string
             out.h.push_back(best->h[i].val());
         }
         out.total = best->total.val();
+        out.lower_bound = out.optimal ? out.total : interval_lower_bound(graph);
     } else {
-        // Deletion filter: drop every rule whose removal keeps the problem infeasible. After a
-        // time-out the checks are short and capped, so the set may be larger than minimal.
+        // Deletion filter (within explain_seconds): drop every rule whose removal keeps the
+        // problem infeasible. After a time-out the checks are short, so the set may be larger
+        // than minimal.
         const double per_check = out.timed_out ? 0.3 : 1.0;
         Stopwatch budget;
         std::vector<Rule> core = rules;
         for (size_t k = 0; k < core.size();) {
-            if (out.timed_out && budget.seconds() > 5.0) break;
+            if (budget.seconds() > params.explain_seconds) break;
             std::vector<Rule> trial = core;
             trial.erase(trial.begin() + static_cast<long>(k));
             if (feasible(n, trial, per_check) == Feasibility::No) core.swap(trial);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "mechanism/layered_mesh.h"
 #include "mechanism/sweep.h"
@@ -63,6 +64,7 @@ private:
     std::vector<std::vector<Paths>> variants_;  // per node: distinct uncarved carving sections
     std::vector<std::vector<Paths>> dilated_;   // the same, dilated by the clearance
     std::map<std::pair<int, int>, std::vector<Pose>> poses_;
+    std::map<std::tuple<int, int, int>, Paths> swept_;
     std::map<std::vector<long>, Paths> carved_;      // per part: own-section variant + cuts → result
     std::vector<Paths> own_variants_;
 
@@ -264,10 +266,18 @@ private:
     struct Cut {
         int j, var;
     };
+    // The region j's section variant sweeps relative to i: one union per (i, j, variant), reused
+    // by every slab of i it carves (subtracting pose by pose redid it for each slab).
+    const Paths& swept(int i, const Cut& c) {
+        auto key = std::make_tuple(i, c.j, c.var);
+        auto it = swept_.find(key);
+        if (it != swept_.end()) return it->second;
+        return swept_.emplace(key, sweep_union(dilated_[c.j][c.var], poses(i, c.j))).first->second;
+    }
     Paths carve(int i, const Paths& target, const std::vector<Cut>& cuts, int skip) {
         Paths out = target;
         for (const Cut& c : cuts)
-            if (c.j != skip) out = subtract_sweep(out, dilated_[c.j][c.var], poses(i, c.j));
+            if (c.j != skip && !out.empty()) out = difference(out, swept(i, c));
         return out;
     }
 

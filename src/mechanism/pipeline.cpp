@@ -47,21 +47,25 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
                         std::to_string(r.graph.layerings.size()) + " layerings");
     sw.reset();
     r.depth = solve_depths(r.graph, r.analysis.names, params.csp);
-    r.seconds["csp"] = sw.seconds();
     if (!r.depth.feasible) {
-        std::string parts, rules;
-        for (int v : r.depth.conflict) parts += (parts.empty() ? "" : ", ") + r.analysis.names[v];
+        // No layout keeps these inclusions (thesis Fig. 2.6), or none was found in time: every
+        // part on a layer of its own instead, and the user is told what that costs.
+        std::string rules;
         for (const std::string& s : r.depth.conflict_rules)
             rules += (rules.empty() ? "" : "; ") + s;
-        if (r.depth.timed_out)
-            throw InputError(
-                file,
-                "no depth layout found within the CSP time limit (raise --csp-seconds); "
-                "the rules most likely in conflict involve parts " +
-                    parts + " (" + rules + ")");
-        throw InputError(file, "no depth layout exists (thesis Fig. 2.6): parts " + parts +
-                                   " cannot be layered or included (" + rules + ")");
+        const bool timed_out = r.depth.timed_out;
+        std::vector<std::string> dropped;
+        r.depth = greedy_layering(r.graph, r.analysis.names, dropped);
+        r.depth.timed_out = timed_out;
+        r.warnings.push_back(
+            std::string(timed_out ? "no depth layout found within --csp-seconds"
+                                  : "no depth layout keeps the inclusions") +
+            (rules.empty() ? "" : " (" + rules.substr(0, 400) + ")") +
+            "; every part on a layer of its own: " + std::to_string(r.depth.total) +
+            " layers, at least " + std::to_string(r.depth.lower_bound) + " needed");
+        for (const std::string& d : dropped) r.warnings.push_back(d);
     }
+    r.seconds["csp"] = sw.seconds();
     // Plates or crankshaft (crankshaft.h); an axle that no chassis layer can reach asks the CSP
     // again for a layout with a free layer next to its part.
     sw.reset();
@@ -154,8 +158,17 @@ Json report_json(const PipelineResult& r) {
     j["inclusions"] = r.graph.inclusions.size();
     j["layerings"] = r.graph.layerings.size();
     j["csp_optimal"] = r.depth.optimal;
+    j["csp_status"] = r.depth.optimal  ? "optimal"
+                      : r.depth.greedy ? "greedy layering"
+                                       : "best found";
+    j["csp_lower_bound"] = r.depth.lower_bound;
+    j["csp_gap"] = r.depth.total - r.depth.lower_bound;
     j["collisions"] = r.verification.collisions;
     j["intersection_tests"] = r.verification.poses_checked;
+    j["collision_examples"] = Json::array();
+    for (const Collision& c : r.verification.examples)
+        j["collision_examples"].push_back(
+            {{"a", c.a}, {"b", c.b}, {"frame", c.frame}, {"z_mm", c.z}, {"area_mm2", c.area}});
     j["chassis_area_mm2"] = r.chassis.area_mm2;
     j["chassis_method"] = r.chassis.method;
     if (!r.chassis.note.empty()) j["chassis_note"] = r.chassis.note;

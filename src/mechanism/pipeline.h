@@ -63,7 +63,8 @@ struct PipelineResult {
     std::string chassis_kind() const;  // "none", "plates" or "crankshaft"
 };
 
-// Throws InputError(file, ...) when no depth layout exists (thesis Fig. 2.6), naming the parts.
+// When no depth layout keeps the inclusions (thesis Fig. 2.6) or none is found in time, every part
+// goes on a layer of its own (greedy_layering) and a warning says so; bad scenes throw InputError.
 PipelineResult run_pipeline(Scene scene, const PipelineParams& params,
                             const std::string& file = "");
 

@@ -12,8 +12,8 @@ namespace fab::mechanism {
 struct SimulationParams {
     double frequency = 60.0;       // Hz, frames recorded (Algodoo's rate)
     int substeps = 4;              // Box2D steps per frame (stiffer joints)
-    int velocity_iterations = 10;
-    int position_iterations = 10;
+    int velocity_iterations = 30;  // 10 let overconstrained loops (scissors) drift 2 mm at the hinges
+    int position_iterations = 30;
     double max_time = -1;          // s; < 0: the scene's
     double min_recurrence_s = 0.5; // a configuration must be this old to count as a recurrence
     double recurrence_mm = 0.5;    // position tolerance of a recurrence
