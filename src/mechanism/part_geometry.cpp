@@ -10,8 +10,12 @@
 
 namespace fab::mechanism {
 
-double z_bottom(int l, const GeometryParams& g) { return (g.t + g.s) * l; }
-double z_top(int h, const GeometryParams& g) { return (g.t + g.s) * (h + 1) - g.s; }
+double z_bottom(int l, const GeometryParams& g) {
+    return (g.t + g.s) * l;
+}
+double z_top(int h, const GeometryParams& g) {
+    return (g.t + g.s) * (h + 1) - g.s;
+}
 
 namespace {
 
@@ -19,10 +23,10 @@ enum class FeatureType { Bulge, Hole, Pin, Fin };
 
 struct Feature {
     FeatureType type;
-    Paths shape;             // owner's frame
-    double z0, z1;           // where it is material (or removed, for holes)
-    double cz0, cz1;         // where it carves others (fins: wider than z0..z1)
-    int partner = -1;        // pins: the node whose sweep does not cut it
+    Paths shape;       // owner's frame
+    double z0, z1;     // where it is material (or removed, for holes)
+    double cz0, cz1;   // where it carves others (fins: wider than z0..z1)
+    int partner = -1;  // pins: the node whose sweep does not cut it
 };
 
 struct Range {
@@ -30,12 +34,35 @@ struct Range {
     bool contains(double z) const { return z > z0 && z < z1; }
 };
 
+// Material islands below the area a nozzle can lay (carving leaves such slivers between two
+// sweeps) are dropped, as are holes that small inside them: their walls would pass within
+// rounding of others and leave the mesh non-manifold. Less material cannot collide; a filled
+// hole this small is within the contact clearance.
+Paths drop_slivers(const Paths& section, double min_area = 0.5) {
+    Paths out;
+    for (const PolygonWithHoles& piece : to_polygons(section)) {
+        if (std::abs(signed_area(piece.outer)) < min_area) continue;
+        out.push_back(piece.outer);
+        for (const Path& hole : piece.holes)
+            if (std::abs(signed_area(hole)) >= 0.05) out.push_back(hole);
+    }
+    return out;
+}
+
 class Builder {
-public:
+  public:
     Builder(const Scene& scene, const Simulation& sim, const Analysis& an, const LayoutGraph& graph,
             const DepthLayout& depth, const ChassisShape& chassis, const GeometryParams& g)
-        : scene_(scene), sim_(sim), an_(an), graph_(graph), depth_(depth), chassis_(chassis), g_(g),
-          n_(an.nodes()), features_(n_), own_(n_) {}
+        : scene_(scene),
+          sim_(sim),
+          an_(an),
+          graph_(graph),
+          depth_(depth),
+          chassis_(chassis),
+          g_(g),
+          n_(an.nodes()),
+          features_(n_),
+          own_(n_) {}
 
     std::vector<PartSolid> run() {
         ancestors();
@@ -48,7 +75,7 @@ public:
         return out;
     }
 
-private:
+  private:
     const Scene& scene_;
     const Simulation& sim_;
     const Analysis& an_;
@@ -65,7 +92,7 @@ private:
     std::vector<std::vector<Paths>> dilated_;   // the same, dilated by the clearance
     std::map<std::pair<int, int>, std::vector<Pose>> poses_;
     std::map<std::tuple<int, int, int>, Paths> swept_;
-    std::map<std::vector<long>, Paths> carved_;      // per part: own-section variant + cuts → result
+    std::map<std::vector<long>, Paths> carved_;  // per part: own-section variant + cuts → result
     std::vector<Paths> own_variants_;
 
     int variant_of_own(int, const Paths& section) {
@@ -132,28 +159,33 @@ private:
                 return fixed ? square(owner, node, j.anchor, radius) : disk(node, j.anchor, radius);
             };
             int owner = a, holed = b;
-            if (includes(b, a) || (!includes(a, b) && depth_.l[b] < depth_.l[a])) std::swap(owner, holed);
+            if (includes(b, a) || (!includes(a, b) && depth_.l[b] < depth_.l[a]))
+                std::swap(owner, holed);
             if (includes(owner, holed)) {
-                double z0 = z_bottom(depth_.l[holed], g_) - g_.s, z1 = z_top(depth_.h[holed], g_) + g_.s;
+                double z0 = z_bottom(depth_.l[holed], g_) - g_.s,
+                       z1 = z_top(depth_.h[holed], g_) + g_.s;
                 if (owner == an_.chassis && !chassis_.crankshaft) {
                     z0 = z_top(depth_.l[owner], g_);
                     z1 = z_bottom(depth_.h[owner], g_);
                 }
                 add(owner, FeatureType::Pin, shape(owner, owner, r), z0, z1, holed);
                 add(owner, FeatureType::Bulge, shape(owner, owner, r + g_.hinge_wall), -1e9, 1e9);
-                add(holed, FeatureType::Bulge, shape(owner, holed, r + g_.s + g_.hinge_wall), -1e9, 1e9);
+                add(holed, FeatureType::Bulge, shape(owner, holed, r + g_.s + g_.hinge_wall), -1e9,
+                    1e9);
                 add(holed, FeatureType::Hole, shape(owner, holed, r + g_.s), -1e9, 1e9);
             } else {  // layered: a pin from the lower part up through the upper one, with a lip
                 double top = z_top(depth_.h[holed], g_), bottom = z_bottom(depth_.l[holed], g_);
                 double lip0 = std::max(bottom + 0.5 * (top - bottom), top - g_.lip_height);
                 add(owner, FeatureType::Pin, shape(owner, owner, r), z_top(depth_.h[owner], g_),
                     lip0, holed);
-                add(owner, FeatureType::Pin, shape(owner, owner, r + g_.lip_extra), lip0, top, holed);
+                add(owner, FeatureType::Pin, shape(owner, owner, r + g_.lip_extra), lip0, top,
+                    holed);
                 add(owner, FeatureType::Bulge, shape(owner, owner, r + g_.hinge_wall), -1e9, 1e9);
                 add(holed, FeatureType::Bulge,
                     shape(owner, holed, r + g_.lip_extra + g_.s + g_.hinge_wall), -1e9, 1e9);
                 add(holed, FeatureType::Hole, shape(owner, holed, r + g_.s), -1e9, lip0 - g_.s);
-                add(holed, FeatureType::Hole, shape(owner, holed, r + g_.lip_extra + g_.s), lip0 - g_.s, 1e9);
+                add(holed, FeatureType::Hole, shape(owner, holed, r + g_.lip_extra + g_.s),
+                    lip0 - g_.s, 1e9);
             }
         }
     }
@@ -171,7 +203,8 @@ private:
                 if (comp[v] >= 0) continue;
                 comp[v] = s;
                 for (const Edge& e : an_.edges)
-                    if (e.kind == EdgeKind::H && (e.a == v || e.b == v)) stack.push_back(e.a == v ? e.b : e.a);
+                    if (e.kind == EdgeKind::H && (e.a == v || e.b == v))
+                        stack.push_back(e.a == v ? e.b : e.a);
             }
         }
         if (an_.chassis < 0) return;
@@ -190,16 +223,22 @@ private:
             Paths fin = difference(ring, subtract_sweep(ring, near, poses));
             if (area(fin) < 0.5) continue;
             double zc = z_bottom(slot, g_) + 0.5 * g_.t;
-            Feature f{FeatureType::Fin, fin, zc - 0.5 * g_.fin_thickness, zc + 0.5 * g_.fin_thickness,
+            Feature f{FeatureType::Fin,
+                      fin,
+                      zc - 0.5 * g_.fin_thickness,
+                      zc + 0.5 * g_.fin_thickness,
                       zc - 0.5 * g_.fin_thickness - g_.fin_z_clearance,
-                      zc + 0.5 * g_.fin_thickness + g_.fin_z_clearance, -1};
+                      zc + 0.5 * g_.fin_thickness + g_.fin_z_clearance,
+                      -1};
             features_[x].push_back(f);
         }
     }
 
     void breakpoints() {
         std::set<double> z;
-        auto put = [&](double v) { if (v > -1e8 && v < 1e8) z.insert(std::round(v * 1e6) / 1e6); };
+        auto put = [&](double v) {
+            if (v > -1e8 && v < 1e8) z.insert(std::round(v * 1e6) / 1e6);
+        };
         for (int i = 0; i < n_; ++i) {
             for (const Range& r : own_[i]) put(r.z0), put(r.z1);
             for (const Feature& f : features_[i]) put(f.z0), put(f.z1), put(f.cz0), put(f.cz1);
@@ -223,10 +262,12 @@ private:
                 if (f.type == FeatureType::Bulge) base = unite(base, f.shape);
         }
         for (const Feature& f : features_[i])
-            if (f.type == FeatureType::Fin && z > (carving ? f.cz0 : f.z0) && z < (carving ? f.cz1 : f.z1))
+            if (f.type == FeatureType::Fin && z > (carving ? f.cz0 : f.z0) &&
+                z < (carving ? f.cz1 : f.z1))
                 base = unite(base, f.shape);
         for (const Feature& f : features_[i])
-            if (f.type == FeatureType::Hole && z > f.z0 && z < f.z1) base = difference(base, f.shape);
+            if (f.type == FeatureType::Hole && z > f.z0 && z < f.z1)
+                base = difference(base, f.shape);
         if (with_pins)
             for (const Feature& f : features_[i])
                 if (f.type == FeatureType::Pin && z > f.z0 && z < f.z1) base = unite(base, f.shape);
@@ -260,7 +301,8 @@ private:
         if (it != poses_.end()) return it->second;
         int pi = part(i) < 0 ? kBackground : part(i);
         double r = shape_radius(scene_.parts[part(j)].shape) + g_.fin_width + g_.clearance + 1;
-        return poses_.emplace(key, densify(relative_track(sim_, pi, part(j)), r, g_.sweep_step)).first->second;
+        return poses_.emplace(key, densify(relative_track(sim_, pi, part(j)), r, g_.sweep_step))
+            .first->second;
     }
 
     struct Cut {
@@ -319,13 +361,15 @@ private:
                 section = it->second;
             } else {
                 section = carve(i, mine, cuts, -1);
-                for (const Feature* p : pins) section = unite(section, carve(i, p->shape, cuts, p->partner));
+                for (const Feature* p : pins)
+                    section = unite(section, carve(i, p->shape, cuts, p->partner));
                 carved_[key] = section;
             }
             // A tiny erosion separates rings that touch at a point (carving leaves such pinches,
             // e.g. two carved sweeps meeting), which would make the mesh non-manifold along the
             // vertical edge through the pinch: touching holes merge, pinched material parts.
-            section = separate_touching_vertices(clean(offset(section, -0.003), 0.002));
+            section =
+                drop_slivers(separate_touching_vertices(clean(offset(section, -0.003), 0.002)));
             if (!ps.slabs.empty() && ps.slabs.back().section == section && ps.slabs.back().z1 == z0)
                 ps.slabs.back().z1 = z1;
             else

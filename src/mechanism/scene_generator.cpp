@@ -202,19 +202,21 @@ void seesaw(Builder& b, Rng& rng) {
     b.box("base", {60, 10}, {0, -half * 0.6 - 10}, true, 0);
 }
 
-// Watt's six-bar: a crank-rocker whose rocker drives a second rocker through another coupler.
+// Watt's six-bar: a crank-rocker whose rocker, at its middle, drives a second rocker through
+// another coupler (three bars on one pin are not generated: see the report).
 void watt(Builder& b, Rng& rng) {
     fourbar(b, rng, {0, 0});
     const Json& rocker = b.parts[b.parts.size() - 2]["bar"];  // rocker: o2 → c
     const Vec2 o2{rocker[0][0].get<double>(), rocker[0][1].get<double>()};
     const Vec2 c{rocker[1][0].get<double>(), rocker[1][1].get<double>()};
+    const Vec2 m = (o2 + c) * 0.5;
     const Vec2 o3 = o2 + Vec2{rng.uniform(50, 70), 0};
-    const double l2 = distance(c, o3) * rng.uniform(0.7, 0.9),
-                 l3 = distance(c, o3) * rng.uniform(0.5, 0.7);
-    auto d = circle_intersection(c, l2, o3, l3, true);
+    const double l2 = distance(m, o3) * rng.uniform(0.7, 0.9),
+                 l3 = distance(m, o3) * rng.uniform(0.5, 0.7);
+    auto d = circle_intersection(m, l2, o3, l3, true);
     if (!d) return;
-    const std::string cp = b.bar("coupler2", c, *d, 8), r = b.bar("rocker2", o3, *d, 8);
-    b.hinge(cp, b.prefix + "rocker", c);
+    const std::string cp = b.bar("coupler2", m, *d, 8), r = b.bar("rocker2", o3, *d, 8);
+    b.hinge(cp, b.prefix + "rocker", m);
     b.hinge(cp, r, *d);
     b.hinge(r, "background", o3);
 }

@@ -18,7 +18,8 @@ using namespace fab;
 using namespace fab::mechanism;
 
 TEST(GeneratedScenes, EveryFamilyComesOutPrintable) {
-    // Scenes per family; heavy families (50+ parts) fewer. FABSYNTH_SCENES scales the counts.
+    // Scenes per family: the heavy ones (gears: long sweeps of toothed outlines; 50+ parts)
+    // fewer, so that the whole test takes a few minutes on 2 cores. FABSYNTH_SCENES scales it.
     const char* env = std::getenv("FABSYNTH_SCENES");
     const double scale = env ? std::atof(env) : 1.0;
     struct Job {
@@ -27,7 +28,8 @@ TEST(GeneratedScenes, EveryFamilyComesOutPrintable) {
     };
     std::vector<Job> jobs;
     for (const std::string& f : generator_families()) {
-        const int n = static_cast<int>(scale * (f == "scissor_lift" || f == "mix" ? 6 : 20));
+        const bool heavy = f == "scissor_lift" || f == "mix", gears = f.rfind("gear", 0) == 0;
+        const int n = static_cast<int>(scale * (heavy ? 2 : gears ? 5 : 27));
         for (int s = 0; s < n; ++s) jobs.push_back({f, static_cast<std::uint64_t>(s)});
     }
     if (scale >= 1.0) {
