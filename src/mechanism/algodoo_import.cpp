@@ -465,9 +465,13 @@ Scene parse_phn(const std::string& text, const std::string& file) {
             shapes.emplace_back();
         }
         part_of_geom[k] = it->second;
-        shapes[it->second] = shapes[it->second].empty()
-                                 ? grouping.world(static_cast<int>(k))
-                                 : unite(shapes[it->second], grouping.world(static_cast<int>(k)));
+        // Shapes joined where they only touch (a ball resting on a seat) are closed over a
+        // 0.05 mm seam so that the part is one piece.
+        const Paths& w = grouping.world(static_cast<int>(k));
+        shapes[it->second] =
+            shapes[it->second].empty()
+                ? w
+                : offset(unite(offset(shapes[it->second], 0.05), offset(w, 0.05)), -0.05);
     }
     auto part = [&](int g) { return g < 0 ? kBackground : part_of_geom[g]; };
     for (size_t sweep = 0, changed = 1; changed && sweep <= fixed.size(); ++sweep) {

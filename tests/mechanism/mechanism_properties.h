@@ -8,14 +8,17 @@
 
 namespace fab::mechanism {
 
-// Settings for many scenes in little time: a coarser chassis grid and fewer optimiser
-// iterations (the chassis is still optimised and verified like any other).
+// Settings for many scenes in little time: a coarser chassis grid, fewer optimiser iterations,
+// coarser sweeps (the verification still checks every frame and the poses between them at the
+// default 2 mm step, so what is coarser can only show up as a collision, never hide one).
 inline PipelineParams fast_pipeline_params() {
     PipelineParams p;
     p.csp.seconds = 5;
     p.chassis.grid_mm = 4.0;
     p.chassis.max_iterations = 12;
     p.simulation.max_time = 4;
+    p.geometry.sweep_step = 1.0;  // carving sweeps (0.5); still dilated by the clearance
+    p.analysis.max_step = 2.0;    // overlap tests (1.0)
     return p;
 }
 
