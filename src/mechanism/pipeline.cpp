@@ -31,7 +31,15 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
     if (params.fit) r.fit_scale = fit_scene(scene, params.fit_params);
     anchor_static_parts(scene);
     r.scene = scene;
-    r.simulation = simulate(r.scene, params.simulation);
+    // A rocked hinge retraces its path after each turning point, which the recurrence test would
+    // take for periodic motion: only a whole period counts, so both ends of the range are seen.
+    SimulationParams sim = params.simulation;
+    for (const Joint& j : r.scene.joints)
+        if (j.motor.on && j.motor.sweep_deg > 0) {
+            sim.min_recurrence_s = std::max(sim.min_recurrence_s, 0.95 * j.motor.period_s);
+            if (sim.max_time > 0) sim.max_time = std::max(sim.max_time, j.motor.period_s + 0.1);
+        }
+    r.simulation = simulate(r.scene, sim);
     r.seconds["simulation"] = sw.seconds();
     progress("analysis", std::to_string(r.simulation.frames.size()) + " frames" +
                              (r.simulation.periodic ? ", periodic" : ""));
