@@ -80,13 +80,17 @@ VolumeMap volume_map(const Problem& p, const FilterMatrix& H, const std::vector<
 }
 
 // The optimal design does not depend on the scale of the loads, but the sensitivities do (as
-// |f|^2): loads of 1e-200 or 1e+200 under- or overflow them. The loads are divided by their
-// largest entry (unit loads, as top88's, are left as they are) and the compliances scaled back.
+// |f|^2): loads of 1e-200 or 1e+200 under- or overflow them. Loads whose largest entry lies
+// outside [2^-64, 2^64] are scaled by a power of two (exact) to about 1 and the compliances
+// scaled back; others are left as they are (equivalent load sets, such as the reduced cases of
+// load_reduction.h, then see the same sensitivities).
 double load_scale(const Problem& p) {
     double fmax = 0;
     for (const auto& f : p.loads)
         for (double v : f) fmax = std::max(fmax, std::abs(v));
-    return fmax > 0 && std::isfinite(fmax) ? fmax : 1.0;
+    if (!(fmax > 0) || !std::isfinite(fmax)) return 1.0;
+    if (fmax >= 0x1p-64 && fmax <= 0x1p64) return 1.0;
+    return std::ldexp(1.0, std::ilogb(fmax));
 }
 
 Problem with_scaled_loads(const Problem& p, double scale) {
