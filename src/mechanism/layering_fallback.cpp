@@ -112,7 +112,8 @@ DepthLayout greedy_layering(const LayoutGraph& g, const std::vector<std::string>
     for (int v = 0; v < g.nodes; ++v) out.total += out.h[v] - out.l[v] + 1;
     out.feasible = true;
     out.greedy = true;
-    out.lower_bound = interval_lower_bound(g);
+    // Every part takes a layer and the chassis, around them, three: no layering does better.
+    out.lower_bound = g.nodes + (g.chassis >= 0 ? 2 : 0);
     out.seconds = sw.seconds();
     return out;
 }

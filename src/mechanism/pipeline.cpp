@@ -69,8 +69,9 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
             std::string(timed_out ? "no depth layout found within --csp-seconds"
                                   : "no depth layout keeps the inclusions") +
             (rules.empty() ? "" : " (" + rules.substr(0, 400) + ")") +
-            "; every part on a layer of its own: " + std::to_string(r.depth.total) +
-            " layers, at least " + std::to_string(r.depth.lower_bound) + " needed");
+            "; every part on a layer of its own instead: " + std::to_string(r.depth.total) +
+            " layers (a layering needs at least " + std::to_string(r.depth.lower_bound) +
+            ", the inclusions at least " + std::to_string(interval_lower_bound(r.graph)) + ")");
         for (const std::string& d : dropped) r.warnings.push_back(d);
     }
     r.seconds["csp"] = sw.seconds();
