@@ -157,8 +157,11 @@ std::string Outputs::dir(const std::string& path) {
     while (!base.empty() && !fs::exists(base, ec)) base = base.parent_path();
     if (!fs::is_directory(base, ec))
         throw InputError(path, "its parent " + quote(base.string(), 200) + " is not a directory");
-    const std::string temp =
-        (base / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string here.
+    std::string name = ".";
+    name += target.filename().string();
+    name += ".tmp." + std::to_string(::getpid());
+    const std::string temp = (base / name).string();
     fs::remove_all(temp, ec);
     if (::mkdir(temp.c_str(), 0755) != 0)
         throw InputError(path,

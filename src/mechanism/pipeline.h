@@ -1,6 +1,7 @@
 // The whole of thesis 2.1 as one call: fit → simulate → analyse → orient → depth CSP → chassis →
 // part geometry → meshes → verification. Each stage is its own header; this only chains them.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "mechanism/chassis.h"
 #include "mechanism/crankshaft.h"
 #include "mechanism/depth_csp.h"
+#include "mechanism/drive.h"
 #include "mechanism/fit.h"
 #include "mechanism/layout_graph.h"
 #include "mechanism/part_geometry.h"
@@ -17,6 +19,16 @@
 #include "mechanism/verification.h"
 
 namespace fab::mechanism {
+
+// What the pipeline is doing, for a progress display: stage `index` of `total` (simulation,
+// analysis, orientation, csp, chassis, geometry, verification) starts, with a detail line
+// (e.g. "601 frames, periodic").
+struct StageEvent {
+    std::string stage;
+    int index = 0, total = 7;
+    std::string detail;  // about the stage just finished
+};
+using StageCallback = std::function<void(const StageEvent&)>;
 
 struct PipelineParams {
     bool fit = true;
@@ -28,6 +40,8 @@ struct PipelineParams {
     GeometryParams geometry;
     VerificationParams verification;
     bool verify = true;
+    DriveParams drive;
+    StageCallback progress;  // optional
 };
 
 struct PipelineResult {
@@ -44,12 +58,15 @@ struct PipelineResult {
     std::vector<MeshCheck> checks;
     Verification verification;
     Json seconds = Json::object();
+    std::vector<std::string> warnings;  // the reader's (things not printed) and the drive's
     bool watertight() const;
     std::string chassis_kind() const;  // "none", "plates" or "crankshaft"
 };
 
-// Throws InputError(file, ...) when no depth layout exists (thesis Fig. 2.6), naming the parts.
-PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std::string& file = "");
+// When no depth layout keeps the inclusions (thesis Fig. 2.6) or none is found in time, every part
+// goes on a layer of its own (greedy_layering) and a warning says so; bad scenes throw InputError.
+PipelineResult run_pipeline(Scene scene, const PipelineParams& params,
+                            const std::string& file = "");
 
 Json report_json(const PipelineResult& r);
 
