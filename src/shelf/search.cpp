@@ -34,13 +34,6 @@ std::uint64_t state_hash(const Shelf& s) {
     return h;
 }
 
-std::string names_on(const Shelf& s, int plank) {
-    std::string out;
-    for (size_t k = 0; k < s.items.size(); ++k)
-        if (s.item_plank[k] == plank) out += (out.empty() ? "'" : ", '") + s.items[k].name + "'";
-    return out;
-}
-
 std::vector<SnapOp> operations_of(const Shelf& s, Edge e, const SnapParams& p) {
     std::vector<SnapOp> ops;
     for (size_t t = 0; t < s.planks.size(); ++t) {
@@ -89,7 +82,7 @@ struct Backtracker {
         for (Edge e : edges) {
             per.push_back(operations_of(s, e, p.synthesis.snap));
             if (per.back().empty()) {
-                if (depth < stuck_depth) stuck_depth = depth, stuck = names_on(s, e.plank);
+                if (depth < stuck_depth) stuck_depth = depth, stuck = item_names(s, e.plank);
                 if (p.prune_dead_ends) return {};
                 per.pop_back();
                 continue;

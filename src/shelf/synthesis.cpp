@@ -59,13 +59,6 @@ Plank plank_under(const Shelf& s, const std::vector<int>& items, int la, double 
     return p;
 }
 
-std::string item_names(const Shelf& s, int plank) {
-    std::string out;
-    for (size_t k = 0; k < s.items.size(); ++k)
-        if (s.item_plank[k] == plank) out += (out.empty() ? "'" : ", '") + s.items[k].name + "'";
-    return out;
-}
-
 // What a plank box would cut into, or "" when clear.
 std::string blocker(const Shelf& s, const Box& b, int self) {
     if (s.has_room)
@@ -83,6 +76,13 @@ std::string blocker(const Shelf& s, const Box& b, int self) {
 }
 
 }  // namespace
+
+std::string item_names(const Shelf& s, int plank) {
+    std::string out;
+    for (size_t k = 0; k < s.items.size(); ++k)
+        if (s.item_plank[k] == plank) out += (out.empty() ? "'" : ", '") + s.items[k].name + "'";
+    return out;
+}
 
 std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
     std::vector<SnapOp> ops;

@@ -52,6 +52,9 @@ Shelf naive_shelf(const Spec& spec, const SynthesisParams& p = {});
 
 double wood_length(const Shelf& s);
 
+// The names of the items resting on `plank`, quoted and comma-separated ("" when none).
+std::string item_names(const Shelf& s, int plank);
+
 // Every valid snapping operation on the free ends of `s`, cheapest first (one per end and target).
 std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p = {});
 // Pillars under ends held only by butt joints, for groups that do not stand (or not stably).
