@@ -35,13 +35,7 @@ std::uint64_t state_hash(const Shelf& s) {
 }
 
 std::vector<SnapOp> operations_of(const Shelf& s, Edge e, const SnapParams& p) {
-    std::vector<SnapOp> ops;
-    for (size_t t = 0; t < s.planks.size(); ++t) {
-        SnapOp op = snap_to_plank(s, e, int(t), p);
-        if (op.valid()) ops.push_back(op);
-    }
-    SnapOp g = snap_to_ground(s, e, p);
-    if (g.valid()) ops.push_back(g);
+    std::vector<SnapOp> ops = edge_operations(s, e, p);
     std::stable_sort(ops.begin(), ops.end(),
                      [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
     SnapOp br = snap_bridge(s, e, p);  // the last resort: it adds a plank with two ends to hold

@@ -84,15 +84,22 @@ std::string item_names(const Shelf& s, int plank) {
     return out;
 }
 
+std::vector<SnapOp> edge_operations(const Shelf& s, Edge e, const SnapParams& p) {
+    std::vector<SnapOp> ops;
+    for (size_t t = 0; t < s.planks.size(); ++t) {
+        SnapOp op = snap_to_plank(s, e, int(t), p);
+        if (op.valid()) ops.push_back(op);
+    }
+    SnapOp g = snap_to_ground(s, e, p);
+    if (g.valid()) ops.push_back(g);
+    return ops;
+}
+
 std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p) {
     std::vector<SnapOp> ops;
     for (Edge e : free_edges(s)) {
-        for (size_t t = 0; t < s.planks.size(); ++t) {
-            SnapOp op = snap_to_plank(s, e, int(t), p);
-            if (op.valid()) ops.push_back(op);
-        }
-        SnapOp g = snap_to_ground(s, e, p);
-        if (g.valid()) ops.push_back(g);
+        std::vector<SnapOp> of_e = edge_operations(s, e, p);
+        ops.insert(ops.end(), of_e.begin(), of_e.end());
     }
     std::stable_sort(ops.begin(), ops.end(),
                      [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });

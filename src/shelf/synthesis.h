@@ -56,6 +56,8 @@ double wood_length(const Shelf& s);
 std::string item_names(const Shelf& s, int plank);
 
 // Every valid snapping operation on the free ends of `s`, cheapest first (one per end and target).
+// The valid snaps of one free end: onto each plank, then to the ground, in that order.
+std::vector<SnapOp> edge_operations(const Shelf& s, Edge e, const SnapParams& p = {});
 std::vector<SnapOp> all_operations(const Shelf& s, const SnapParams& p = {});
 // Pillars under ends held only by butt joints, for groups that do not stand (or not stably).
 void make_stable(Shelf& s, const SynthesisParams& p = {},
