@@ -172,17 +172,20 @@ int run_topopt(const Args& args) {
         long budget = long(p.max_iter) * long(std::max<size_t>(1, p.volfrac_schedule.size()));
         Progress bar("topopt", budget);
         char note[128];
+        std::vector<double> history;  // the live view's compliance curve, one per iteration
         Stopwatch clock;
         r = naming_input(a.preset.empty() ? a.problem : "--preset", [&] {
             return topopt::optimize(p, options, [&](const topopt::Iteration& it) {
                 std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
                               it.compliance, it.volume, it.change);
+                history.push_back(it.compliance);
                 // The current densities for a live view: --live FILE, or the server's preview.
                 const bool due =
                     it.densities && (it.iteration == 1 || it.iteration % a.live_every == 0);
                 if (due && (!a.live.empty() || preview_wanted())) {
                     Json live = {{"iteration", it.iteration},
                                  {"compliance", it.compliance},
+                                 {"compliance_history", history},
                                  {"nelx", p.nelx},
                                  {"nely", p.nely},
                                  {"densities", *it.densities}};

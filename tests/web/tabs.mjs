@@ -315,6 +315,8 @@ async function topoptHonestState(env, panel, good) {
     .then(() => page.getAttribute(`${panel} canvas.domain`, 'data-live'), () => null);
   const liveCov = await coverage(env, `${panel} canvas.domain`);
   check('topopt: the densities are drawn live from the job\'s preview while it runs', Number(live) >= 5 && liveCov > 0.2, `iteration ${live}, coverage ${liveCov.toFixed(3)}`);
+  const liveHist = await coverage(env, `${panel} canvas.history`);
+  check('topopt: the compliance curve is drawn while the job runs', liveHist > 0.005, `coverage ${liveHist.toFixed(4)}`);
   const running = await shown(env, panel);
   const t0 = Date.now();
   if (running.cancel) await page.click(`${panel} .jobview .cancel`);

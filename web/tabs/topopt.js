@@ -256,6 +256,7 @@ export async function init(panel, pipeline) {
     liveIteration = r.iteration;
     densities = { nelx: r.nelx, nely: r.nely, values: r.densities };
     canvas.dataset.live = String(r.iteration);
+    if (Array.isArray(r.compliance_history)) { compliance = r.compliance_history; drawHistory(); }
     draw();
   }
 
@@ -275,11 +276,7 @@ export async function init(panel, pipeline) {
     await view.run(q('.run'), canvas, async () => {
       const job = await runJob('topopt', { problem }, {
         view,
-        onUpdate: (j) => {
-          const m = /\bc ([0-9.eE+-]+)/.exec(j.note || '');  // the CLI's bar: "it 12  c 203.1 ..."
-          if (m) { compliance.push(Number(m[1])); drawHistory(); }
-          showLive(j);
-        },
+        onUpdate: (j) => showLive(j),
       });
       view.finish(job);
       if (job.status === 'done') {
