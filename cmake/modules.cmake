@@ -37,3 +37,12 @@ add_test(NAME setup.install_deps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/
 add_test(NAME setup.web_deps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/setup/install_deps_test.sh
   ${CMAKE_CURRENT_SOURCE_DIR} web)
 set_tests_properties(setup.install_deps setup.web_deps PROPERTIES TIMEOUT 60)
+
+# The browser tests of the web app (tests/web/run.mjs: real Chromium through every tab, layout
+# screenshots at 390 and 1440 px into build/web/); skipped when node, chromium, playwright-core
+# or three.js (scripts/web-deps.sh --tests) is missing.
+if(TARGET fabsynth_server)
+  add_test(NAME web.browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/web/ctest.sh
+    $<TARGET_FILE:fabsynth> ${CMAKE_CURRENT_BINARY_DIR}/web)
+  set_tests_properties(web.browser PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()

@@ -100,7 +100,9 @@ export class JobView {
   }
 
   // formats: figure name → function(value) → text, for figures better read otherwise (a percentage).
-  finish(job, { pictures = true, skipFigures = [], formats = {} } = {}) {
+  // under: only the files directly in that folder of the job ('' the top folder), offered under
+  // their names there (a shelf variation's shelf.json rather than variations/02/shelf.json).
+  finish(job, { pictures = true, skipFigures = [], formats = {}, under = null } = {}) {
     this.update(job);
     const s = this.elapsed();
     this.stopClock();
@@ -117,6 +119,7 @@ export class JobView {
       }
       return;
     }
+    this.status.classList.remove('failed', 'cancelled');
     this.status.textContent = `done in ${clock(s)}${job.note ? ' — ' + job.note : ''}`;
     this.root.dataset.job = job.id;
     const rows = [];
@@ -126,13 +129,15 @@ export class JobView {
       rows.push(`<tr><td>${escapeHtml(k)}</td><td>${escapeHtml(shown)}</td></tr>`);
     }
     this.figures.innerHTML = rows.join('');
-    const files = job.files || [];
+    const files = (job.files || []).map((f) => ({ ...f, shown: f.name }))
+      .filter((f) => under === null || (f.name.startsWith(under) && !f.name.slice(under.length).includes('/')))
+      .map((f) => (under === null ? f : { ...f, shown: f.name.slice(under.length) }));
     if (pictures)
-      for (const f of files.filter((f) => /\.(png|svg)$/.test(f.name) && !f.name.includes('/')))
+      for (const f of files.filter((f) => /\.(png|svg)$/.test(f.shown) && !f.shown.includes('/')))
         this.pictures.insertAdjacentHTML('beforeend',
-          `<figure><img src="${fileUrl(job, f.name)}" alt="${escapeHtml(f.name)}"><figcaption>${escapeHtml(f.name)}</figcaption></figure>`);
+          `<figure><img src="${fileUrl(job, f.name)}" alt="${escapeHtml(f.shown)}"><figcaption>${escapeHtml(f.shown)}</figcaption></figure>`);
     this.files.innerHTML = files.length ? 'Download: ' + files.map((f) =>
-      `<a href="${fileUrl(job, f.name)}?download=1" download="${escapeHtml(f.name.split('/').pop())}" data-name="${escapeHtml(f.name)}">${escapeHtml(f.name)}</a>`).join('') : '';
+      `<a href="${fileUrl(job, f.name)}?download=1" download="${escapeHtml(f.shown.split('/').pop())}" data-name="${escapeHtml(f.shown)}">${escapeHtml(f.shown)}</a>`).join('') : '';
   }
 
   inUserWords(message) {

@@ -70,7 +70,10 @@ async function main() {
     await page.waitForSelector('nav button');
     const session = await page.evaluate(() => fetch('/api/session').then((r) => r.json()));
     const available = new Set(session.available.map((p) => p.name));
-    for (const name of session.known) {
+    // FABSYNTH_WEB_TABS=shelf,slice: only those tabs (while working on one); all by default.
+    const only = process.env.FABSYNTH_WEB_TABS ? new Set(process.env.FABSYNTH_WEB_TABS.split(',')) : null;
+    const tabs = session.known.filter((n) => !only || only.has(n));
+    for (const name of tabs) {
       await page.click(`nav button[data-tab="${name}"]`);
       const panel = `section.panel[data-tab="${name}"]`;
       await page.waitForSelector(`${panel}[data-ready]`, { timeout: 30000 });
@@ -88,7 +91,7 @@ async function main() {
       }
       await page.screenshot({ path: path.join(outDir, `${name}.png`), fullPage: true });
     }
-    await layoutChecks(env, session.known.filter((n) => available.has(n)));
+    await layoutChecks(env, tabs.filter((n) => available.has(n)));
     check('no JavaScript errors', errors.length === 0, errors.slice(0, 3).join(' | '));
     check('no requests outside the local server', foreign.length === 0, foreign.slice(0, 3).join(' '));
   } finally {

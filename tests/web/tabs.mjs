@@ -90,6 +90,7 @@ export const tabTests = {
     check('slice: ooze figures shown', (await figure(env, panel, 'ooze_travel_mm')) !== null);
     await page.uncheck(`${panel} [name=clean_color]`);
     await sliceProfile(env, panel);
+    await sliceBundledProfile(env, panel);
   },
 
   async mechanism(env, panel) {
@@ -137,6 +138,7 @@ export const tabTests = {
     const parts = await page.getAttribute(`${panel} canvas.scene`, 'data-parts');
     check('mechanism: a refused scene after a good run shows no stale result', bad === 'failed' && parts === null && v.files === 0 && v.figures === 0,
       `${bad}: ${v.status}`);
+    await mechanismPreview(env, panel);
   },
 
   async furniture(env, panel) {
@@ -214,7 +216,7 @@ export const tabTests = {
     check('shelf: cut list shown', (await page.$$(`${panel} table.cutlist tr`)).length > 1);
     await checkPictures(env, panel, 'shelf', ['views.png']);
     const out = path.join(env.tmp, 'shelf');
-    cli(env, ['shelf', 'examples/shelf/books_three_levels.json', '-o', out]);
+    cli(env, ['shelf', 'examples/shelf/books_three_levels.json', '-o', out, '--variations', '3']);
     for (const name of ['shelf.json', 'cutlist.csv', 'shelf.obj'])
       sameBytes(env, 'shelf', name, await download(env, panel, name), fs.readFileSync(path.join(out, name)));
 
@@ -256,8 +258,179 @@ export const tabTests = {
     check('shelf: Undo restores the synthesised shelf, its shelf.json download and cut list',
       undone === before && Buffer.compare(back, fs.readFileSync(path.join(out, 'shelf.json'))) === 0 && rows > 1 && undoDisabled,
       `planks ${undone === before ? 'restored' : 'differ'}, ${back.length} bytes, ${rows} cut list rows, undo ${undoDisabled ? 'disabled' : 'enabled'}`);
+    await shelfVariations(env, panel, out);
+    await shelfItemAndLength(env, panel, out);
   },
 };
+
+// The cut list table as CSV text (what the page shows).
+async function cutlistShown(env, panel) {
+  return env.page.$$eval(`${panel} table.cutlist tr`, (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent).join(',')).join('\n'));
+}
+
+// The variations strip: variation 01 picked shows its shelf, cut list and downloads (those the
+// CLI's `shelf --variations 3` wrote into variations/01/); Undo goes back to the synthesised one.
+async function shelfVariations(env, panel, out) {
+  const { page, check } = env;
+  const n = Number(await page.getAttribute(`${panel} .variations`, 'data-count'));
+  const thumbs = await page.evaluate(async (sel) => {
+    const imgs = [...document.querySelectorAll(`${sel} .variations img`)];
+    await Promise.all(imgs.map((i) => (i.complete ? null : new Promise((r) => { i.onload = i.onerror = r; }))));
+    return imgs.filter((i) => i.naturalWidth > 0).length;
+  }, panel);
+  check('shelf: a strip of 3 variations (and the synthesised shelf) shown', n === 3 && thumbs === 4, `${n} variations, ${thumbs} pictures`);
+  if (n < 1) return;
+  await page.click(`${panel} .variations .variation[data-under="variations/01/"]`);
+  await page.waitForFunction((sel) => document.querySelector(sel).dataset.picked === 'variations/01/', `${panel} .variations`);
+  const dir = path.join(out, 'variations', '01');
+  const planks = await page.evaluate((sel) => JSON.stringify(document.querySelector(sel).shelfState().planks), `${panel} canvas.scene`);
+  const cliShelf = JSON.parse(fs.readFileSync(path.join(dir, 'shelf.json')));
+  const dl = await download(env, panel, 'shelf.json'), csv = await download(env, panel, 'cutlist.csv');
+  const table = await cutlistShown(env, panel);
+  check('shelf: a picked variation is the one on screen: its shelf, cut list and downloads are the CLI\'s variations/01',
+    planks === JSON.stringify(cliShelf.planks) && Buffer.compare(dl, fs.readFileSync(path.join(dir, 'shelf.json'))) === 0 &&
+    Buffer.compare(csv, fs.readFileSync(path.join(dir, 'cutlist.csv'))) === 0 && table === fs.readFileSync(path.join(dir, 'cutlist.csv')).toString().trim(),
+    `${cliShelf.planks.length} planks, cut list ${table.split('\n').length} rows`);
+  const links = await page.$$eval(`${panel} .jobview .files a`, (as) => as.map((a) => a.dataset.name));
+  check('shelf: downloads of a variation are only its files', links.includes('views.png') && links.every((l) => !l.includes('/')), links.join(' '));
+  await page.click(`${panel} .undo`);
+  const back = await download(env, panel, 'shelf.json');
+  check('shelf: Undo after picking a variation shows the synthesised shelf again',
+    Buffer.compare(back, fs.readFileSync(path.join(out, 'shelf.json'))) === 0 && (await cutlistShown(env, panel)) === fs.readFileSync(path.join(out, 'cutlist.csv')).toString().trim());
+}
+
+// Drags on the synthesised shelf: an item moved sideways (its plank carries it), then a plank
+// lengthened (drag mode "size"); the page's cut list and downloads equal `fabsynth shelf-edit`
+// run on the same edits, and Undo brings back the cut list of the shelf after the item move.
+async function shelfItemAndLength(env, panel, out) {
+  const { page, check } = env;
+  const canvas = `${panel} canvas.scene`;
+  const state = () => page.evaluate((sel) => document.querySelector(sel).shelfState(), canvas);
+  const dragBy = async (at, dx) => {
+    await page.evaluate((sel) => { delete document.querySelector(sel).dataset.editState; }, canvas);
+    await page.mouse.move(at.x, at.y);
+    await page.mouse.down();
+    for (let k = 1; k <= 5; ++k) await page.mouse.move(at.x + (dx * k) / 5, at.y);
+    await page.mouse.up();
+    const ended = await page.waitForFunction((sel) => ['done', 'failed'].includes(document.querySelector(sel).dataset.editState), canvas, { timeout: 30000 })
+      .then(() => true, () => false);
+    if (!ended) {
+      await page.screenshot({ path: path.join(env.outDir, 'shelf-drag-stuck.png') });
+      check('shelf: a drag at ' + JSON.stringify(at) + ' starts an edit', false, await page.textContent(`${panel} .edit-status`));
+      return null;
+    }
+    const id = await page.getAttribute(`${panel} .jobview`, 'data-job');
+    return id ? (await (await fetch(`${env.base}/api/jobs/${id}`)).json()) : null;
+  };
+  await page.evaluate((sel) => document.querySelector(sel).scrollIntoView({ block: 'center' }), canvas);
+  const s0 = await state();
+  const item = s0.items.findIndex((it) => it.name === 'vase') >= 0 ? s0.items.findIndex((it) => it.name === 'vase') : 0;
+  await page.selectOption(`${panel} [name=drag]`, 'move');
+  const at = await page.evaluate(([sel, k]) => document.querySelector(sel).itemOnScreen(k), [canvas, item]);
+  const job1 = await dragBy(at, -30);
+  const s1 = await state();
+  const moved = s1.items[item].min[0] - s0.items[item].min[0];
+  const status1 = await page.textContent(`${panel} .edit-status`);
+  check('shelf: an item dragged after synthesis moves with its plank, shelf feasible',
+    job1?.status === 'done' && job1.params.item_moves?.length === 1 && Math.abs(moved) >= 1 && job1.figures.feasible === true &&
+    new RegExp(`${s0.items[item].name}: moved ${Math.round(moved)} of -?\\d+ mm along x`).test(status1), `${status1}; moved ${moved.toFixed(1)} mm`);
+  const csv1 = (await download(env, panel, 'cutlist.csv')).toString();
+  await page.selectOption(`${panel} [name=drag]`, 'size');
+  const plank = await page.evaluate((sel) => {
+    document.querySelector(sel).scrollIntoView({ block: 'center' });
+    return document.querySelector(sel).plankOnScreen('horizontal');
+  }, canvas);
+  const job2 = await dragBy(plank, 30);
+  const s2 = await state();
+  const len = (s) => { const p = s.planks.find((q) => q.id === plank.id); return p.size[p.width_axis === 'y' ? 0 : 1]; };
+  const before = { length: len(s1) }, after = { length: len(s2) };
+  check('shelf: a plank dragged in "size" mode is lengthened, shelf feasible',
+    job2?.status === 'done' && job2.params.moves?.[0]?.startsWith(`${plank.id}.length=`) && after.length > before.length + 1 && job2.figures.feasible === true,
+    `${job2?.params?.moves}: ${before.length.toFixed(1)} → ${after.length.toFixed(1)} mm`);
+  await page.selectOption(`${panel} [name=drag]`, 'move');
+  if (!job1?.params?.item_moves || !job2?.params?.moves) return;
+  // The same two edits by the CLI, one after the other on the synthesised shelf.json.
+  const a = path.join(env.tmp, 'edit-a'), b = path.join(env.tmp, 'edit-b');
+  cli(env, ['shelf-edit', path.join(out, 'shelf.json'), ...job1.params.item_moves.flatMap((m) => ['--move-item', m]), '-o', a + '.json', '--cutlist-csv', a + '.csv']);
+  cli(env, ['shelf-edit', a + '.json', ...job2.params.moves.flatMap((m) => ['--move', m]), '-o', b + '.json', '--cutlist-csv', b + '.csv', '--cutlist-svg', b + '.svg']);
+  const page2 = { json: await download(env, panel, 'shelf.json'), csv: await download(env, panel, 'cutlist.csv'), svg: await download(env, panel, 'cutlist.svg') };
+  const table = await cutlistShown(env, panel);
+  const cliCsv = fs.readFileSync(b + '.csv');
+  check('shelf: after the item move and the lengthening, the cut list shown and downloaded equals the CLI\'s shelf-edit',
+    table === cliCsv.toString().trim() && Buffer.compare(page2.csv, cliCsv) === 0 && Buffer.compare(page2.svg, fs.readFileSync(b + '.svg')) === 0 &&
+    Buffer.compare(page2.json, fs.readFileSync(b + '.json')) === 0, `${table.split('\n').length} rows, csv ${page2.csv.length} vs ${cliCsv.length} bytes`);
+  check('shelf: the cut list follows the edits (differs from the synthesised shelf\'s)', table !== fs.readFileSync(path.join(out, 'cutlist.csv')).toString().trim() &&
+    csv1 === fs.readFileSync(a + '.csv').toString());
+  await page.click(`${panel} .undo`);
+  const undone = await cutlistShown(env, panel);
+  const dl = (await download(env, panel, 'cutlist.csv')).toString();
+  check('shelf: Undo of the lengthening shows the cut list of the shelf after the item move', undone === csv1.trim() && dl === csv1);
+}
+
+// An Algodoo .phn uploaded: before "Make parts" the 2D canvas shows it moving, from a short
+// simulation whose frames are those `fabsynth mechanism` simulates for the same scene.
+async function mechanismPreview(env, panel) {
+  const { page, check } = env;
+  const c2 = `${panel} canvas.scene2d`;
+  await page.setInputFiles(`${panel} input[type=file]`, path.join(env.root, 'examples/mechanism/fourbar.phn'));
+  await page.waitForFunction((sel) => ['done', 'failed'].includes(document.querySelector(sel).dataset.previewState), c2, { timeout: 60000 });
+  const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), c2);
+  const status = await page.textContent(`${panel} .preview-status`);
+  const noParts = await page.getAttribute(`${panel} canvas.scene`, 'data-parts');
+  check('mechanism: an uploaded .phn is previewed before Make parts (a few seconds simulated)',
+    ds.previewState === 'done' && Number(ds.previewParts) >= 3 && Number(ds.previewFrames) >= 60 && Number(ds.previewSeconds) >= 1 && Number(ds.previewSeconds) <= 3.05 && noParts === null,
+    `${status}; ${ds.previewFrames} frames`);
+  const cov = await coverage(env, c2);
+  const hash = () => page.evaluate((sel) => { const c = document.querySelector(sel); return [c.dataset.previewFrame, c.toDataURL().length + ':' + c.toDataURL().slice(-200)]; }, c2);
+  const [f0, h0] = await hash();
+  await page.waitForTimeout(500);
+  const [f1, h1] = await hash();
+  check('mechanism: the preview is drawn and moves', cov > 0.01 && f0 !== f1 && h0 !== h1, `coverage ${cov.toFixed(3)}, frame ${f0} → ${f1}`);
+  // The same motion as the pipeline's: frames.json of `fabsynth mechanism fourbar.phn`.
+  const out = path.join(env.tmp, 'mechanism-phn');
+  cli(env, ['mechanism', 'examples/mechanism/fourbar.phn', '-o', out, '--fit', '150', '--quiet', '--no-verify']);
+  const frames = JSON.parse(fs.readFileSync(path.join(out, 'frames.json')));
+  const id = await page.evaluate(() => fetch('/api/jobs').then((r) => r.json()).then((j) => j.jobs.filter((x) => x.pipeline === 'mechanism-preview').pop()?.id));
+  const prev = id ? await (await fetch(`${env.base}/api/jobs/${id}/files/preview.json`)).json() : { parts: [], frames: [] };
+  const names = prev.parts.map((p) => p.name);
+  let worst = 0, compared = 0;
+  for (let k = 0; k < Math.min(prev.frames.length, frames.frames.length); k += 10)
+    frames.parts.forEach((n, j) => {
+      const i = names.indexOf(n);
+      if (i < 0) { worst = Infinity; return; }
+      const [x, y] = prev.frames[k].pose[i], [x2, y2] = frames.frames[k].pose[j];
+      worst = Math.max(worst, Math.hypot(x - x2, y - y2));
+      ++compared;
+    });
+  check('mechanism: the preview moves as Make parts simulates (poses equal the CLI\'s frames.json)', compared > 20 && worst < 0.01,
+    `${compared} poses compared, largest difference ${worst.toFixed(4)} mm`);
+}
+
+// A bundled printer profile picked from the menu: its values fill the fields, the G-code equals
+// the CLI's with --config of the same .ini, and both extruders show in their colours in 3D.
+async function sliceBundledProfile(env, panel) {
+  const { page, check } = env;
+  const options = await page.$$eval(`${panel} [name=bundled] option`, (os) => os.map((o) => o.value).filter(Boolean));
+  check('slice: bundled printer profiles offered (a generic 0.4 mm and a two-extruder one)',
+    options.includes('slice/generic_0.4mm.ini') && options.includes('slice/dual_extruder_0.4mm.ini'), options.join(' '));
+  await page.selectOption(`${panel} [name=bundled]`, 'slice/dual_extruder_0.4mm.ini');
+  await page.waitForFunction((sel) => document.querySelector(sel).textContent.includes('dual_extruder_0.4mm.ini'), `${panel} .profile-name`);
+  const fields = await page.evaluate((sel) => ['layer_height', 'perimeters', 'fill_density', 'filament_density'].map((k) => document.querySelector(`${sel} [name=${k}]`).value), panel);
+  check('slice: a bundled profile fills the fields', fields.join() === '0.2,2,20%,1.24', fields.join());
+  const state = await runAndWait(env, panel, '.run', 'canvas.layers', 120000);
+  const out = path.join(env.tmp, 'bundled.gcode');
+  cli(env, ['slice', 'examples/slice/dual_checker_a.stl:1', 'examples/slice/dual_checker_b.stl:2', '-o', out, '--config', 'examples/slice/dual_extruder_0.4mm.ini',
+    '--set', 'layer_height=0.2', '--set', 'fill_density=20%', '--set', 'perimeters=2',
+    '--set', 'filament_diameter=1.75', '--set', 'filament_density=1.24', '--quiet']);
+  const a = normaliseGcode(await download(env, panel, 'out.gcode')), b = normaliseGcode(fs.readFileSync(out));
+  check('slice: the bundled profile reaches the slicer (G-code equals the CLI\'s with --config)', state === 'done' && a === b && /extruder_offset = 0x0,35x0/.test(b),
+    `${state}, ${a.length} vs ${b.length} chars`);
+  const { TOOL_COLORS } = await page.evaluate(() => import('/tabs/slice.js').then((m) => ({ TOOL_COLORS: m.TOOL_COLORS })));
+  const [t1, t2] = await colourCounts(env, `${panel} canvas.preview`, TOOL_COLORS.slice(0, 2));
+  check('slice: with the two-extruder profile, the 3D preview shows both extruders\' colours', t1 > 300 && t2 > 300, `${t1} px, ${t2} px`);
+  await page.selectOption(`${panel} [name=bundled]`, '');
+  for (const [k, v] of [['layer_height', '0.2'], ['fill_density', '20%'], ['perimeters', '2'], ['filament_density', '1.24']]) await page.fill(`${panel} [name=${k}]`, v);
+}
 
 // Job state that tells the truth (issue 24), on the topopt tab whose jobs take a second.
 async function topoptHonestState(env, panel, good) {
@@ -426,7 +599,7 @@ export async function layoutChecks(env, tabs) {
       const panel = `section.panel[data-tab="${name}"]`;
       const r = await page.evaluate(async (sel) => {
         const W = document.documentElement.clientWidth, bad = [];
-        const controls = [...document.querySelectorAll(`nav button, ${sel} .controls :is(input, select, button, textarea), ${sel} .jobview button`)]
+        const controls = [...document.querySelectorAll(`nav button, ${sel} .controls :is(input, select, button, textarea), ${sel} .view :is(input, select, button, a)`)]
           .filter((e) => e.offsetParent !== null);
         for (const e of controls) {
           e.scrollIntoView({ block: 'center', inline: 'nearest' });

@@ -1,5 +1,6 @@
-// Mechanism tab: the 2D scene (example or an uploaded .json/.phn/.phz), then the printable parts
-// in 3D animated over the simulated frames (frames.json), with the chassis; downloads 3MF/STL.
+// Mechanism tab: the 2D scene (example or an uploaded .json/.phn/.phz) previewed in motion (a
+// `mechanism-preview` job simulates its first seconds as "Make parts" would), then the printable
+// parts in 3D animated over the simulated frames (frames.json), with the chassis; downloads 3MF/STL.
 import { api, fetchJson, fileUrl, runJob } from '../api.js';
 import { JobView } from '../jobview.js';
 import { parseStl } from '../stl.js';
@@ -14,6 +15,7 @@ export async function init(panel, pipeline) {
         <button class="load-example">Load example</button></div>
       <label>scene <input type="file" accept=".json,.phn,.phz"></label>
       <label>fit to (mm) <input type="number" name="fit" value="150" min="10" max="1000"></label>
+      <div class="row"><button class="preview">Preview motion</button><span class="preview-status job-status"></span></div>
       <button class="primary run">Make parts</button>
       <label>frame <input type="range" name="frame" min="0" max="0" value="0"><output>–</output></label>
       <label>animate <input type="checkbox" name="play" checked></label>
@@ -39,6 +41,7 @@ export async function init(panel, pipeline) {
     const name = q('[name=example]').value;
     scene = await api('/api/examples/' + name);
     draw2d();
+    await preview();
   }
   q('.load-example').onclick = loadExample;
   q('input[type=file]').onchange = async (ev) => {
@@ -46,7 +49,90 @@ export async function init(panel, pipeline) {
     scene = null;
     if (upload && upload.name.endsWith('.json')) { try { scene = JSON.parse(await upload.text()); } catch { scene = null; } }
     draw2d();
+    await preview();
   };
+  q('.preview').onclick = () => preview();
+
+  // The preview of the scene on screen: a short simulation drawn in 2D and animated. A preview
+  // of an earlier scene (still running when the scene changed) is dropped, never drawn.
+  let previewed = null, previewTimer = null, previewToken = 0;
+  async function preview() {
+    const token = ++previewToken;
+    const c2 = q('canvas.scene2d'), status = q('.preview-status');
+    clearInterval(previewTimer);
+    previewed = null;
+    for (const k of ['previewParts', 'previewFrames', 'previewFrame', 'previewSeconds']) delete c2.dataset[k];
+    if (!upload && !scene) { c2.dataset.previewState = ''; status.textContent = ''; return; }
+    c2.dataset.previewState = 'running';
+    status.classList.remove('failed');
+    status.textContent = 'simulating the first seconds…';
+    const params = { fit: Number(q('[name=fit]').value), seconds: 3 };
+    let job;
+    try {
+      job = upload ? await runJob('mechanism-preview', params, { files: [upload] }) : await runJob('mechanism-preview', { ...params, scene });
+      if (job.status !== 'done') throw new Error(view.inUserWords(job.error || job.status));
+      const data = await fetchJson(job, 'preview.json');
+      if (token !== previewToken) return;
+      previewed = data;
+    } catch (e) {
+      if (token !== previewToken) return;
+      draw2d();
+      c2.dataset.previewState = 'failed';
+      status.classList.add('failed');
+      status.textContent = 'no preview: ' + e.message;
+      return;
+    }
+    const f = job.figures;
+    c2.dataset.previewState = 'done';
+    c2.dataset.previewParts = f.parts;
+    c2.dataset.previewFrames = previewed.frames.length;
+    c2.dataset.previewSeconds = f.simulated_s;
+    status.textContent = `${f.parts} parts, ${f.joints} joints; ${Number(f.simulated_s).toFixed(1)} s simulated` +
+      `${f.warnings?.length ? ' — ' + f.warnings.join('; ') : ''}`;
+    let k = 0;
+    drawPreview(0);
+    previewTimer = setInterval(() => {
+      if (!panel.classList.contains('active') || !previewed) return;
+      k = (k + 2) % previewed.frames.length;
+      drawPreview(k);
+    }, 40);
+  }
+
+  // Frame k of the preview: each part's outline moved by pose(k)·pose(0)⁻¹, joints as dots.
+  function drawPreview(k) {
+    const c = q('canvas.scene2d'), g = c.getContext('2d'), P = previewed;
+    g.fillStyle = '#fafafa';
+    g.fillRect(0, 0, c.width, c.height);
+    const pts = P.parts.flatMap((p) => (p.hidden ? [] : p.paths.flat()));
+    if (!pts.length || !P.frames.length) return;
+    const xs = pts.map((p) => p[0]), ys = pts.map((p) => p[1]);
+    const pad = 0.15 * Math.max(Math.max(...xs) - Math.min(...xs), Math.max(...ys) - Math.min(...ys));
+    const x0 = Math.min(...xs) - pad, x1 = Math.max(...xs) + pad, y0 = Math.min(...ys) - pad, y1 = Math.max(...ys) + pad;
+    const s = Math.min(c.width / (x1 - x0), c.height / (y1 - y0));
+    const X = (x) => (x - x0) * s + (c.width - (x1 - x0) * s) / 2, Y = (y) => c.height - (y - y0) * s - (c.height - (y1 - y0) * s) / 2;
+    const f0 = P.frames[0].pose, f = P.frames[k].pose;
+    const move = (i, [x, y]) => {
+      const [ax, ay, a0] = f0[i], [bx, by, a1] = f[i], d = ((a1 - a0) * Math.PI) / 180;
+      const dx = x - ax, dy = y - ay;
+      return [bx + dx * Math.cos(d) - dy * Math.sin(d), by + dx * Math.sin(d) + dy * Math.cos(d)];
+    };
+    P.parts.forEach((p, i) => {
+      if (p.hidden) return;
+      g.fillStyle = '#' + PALETTE[i % PALETTE.length].toString(16).padStart(6, '0');
+      g.globalAlpha = p.static ? 0.35 : 0.7;
+      g.beginPath();
+      for (const path of p.paths) path.forEach((q2, j) => { const [x, y] = move(i, q2); j ? g.lineTo(X(x), Y(y)) : g.moveTo(X(x), Y(y)); });
+      g.fill('evenodd');
+    });
+    g.globalAlpha = 1;
+    g.fillStyle = '#222';
+    for (const j of P.joints) {
+      const [x, y] = j.a >= 0 && f0[j.a] ? move(j.a, j.anchor) : j.anchor;
+      g.beginPath(); g.arc(X(x), Y(y), 3, 0, 7); g.fill();
+    }
+    c.dataset.colors = JSON.stringify(P.parts.map((p, i) => [p.name, PALETTE[i % PALETTE.length]]));
+    c.dataset.previewFrame = k;
+  }
 
   // The 2D design: bars (segment + width), polygons and circles of each part.
   function draw2d() {

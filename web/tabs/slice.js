@@ -2,7 +2,7 @@
 // then the G-code in 3D (layers stacked, a layer range) and one layer in 2D, coloured by extruder
 // or by feature type (rampart and refill included), travels thin. Above them: print time as h:mm
 // and filament per extruder in metres and grams (diameter and density from the settings).
-import { escapeHtml, fetchText, runJob } from '../api.js';
+import { api, escapeHtml, fetchText, runJob } from '../api.js';
 import { JobView } from '../jobview.js';
 import { parseGcode } from '../gcode.js';
 import { loadThree, View3D } from '../view3d.js';
@@ -23,7 +23,8 @@ export async function init(panel, pipeline) {
       <div class="row"><button class="load-example">Load example (two-colour checker)</button></div>
       <label>meshes <input type="file" multiple accept=".stl,.obj,.3mf,.amf"></label>
       <div class="meshes"></div>
-      <label>printer profile (.ini) <input type="file" name="profile" accept=".ini"></label>
+      <label>printer profile <select name="bundled"><option value="">none (the fields below)</option>${(pipeline.examples || []).filter((f) => f.endsWith('.ini')).map((f) => `<option value="${escapeHtml(f)}">${escapeHtml(f.split('/').pop())}</option>`).join('')}</select></label>
+      <label>or upload one (.ini) <input type="file" name="profile" accept=".ini"></label>
       <div class="profile-name hint"></div>
       <label>layer height (mm) <input type="number" name="layer_height" value="0.2" step="0.05" min="0.05" max="0.6"></label>
       <label>infill density <input name="fill_density" value="20%" size="5"></label>
@@ -78,7 +79,19 @@ export async function init(panel, pipeline) {
   // and what the user then types in them overrides it (--set).
   let profile = null;
   q('[name=profile]').onchange = async (ev) => {
-    profile = ev.target.files[0] || null;
+    q('[name=bundled]').value = '';
+    await useProfile(ev.target.files[0] || null);
+  };
+  // A bundled profile goes up as if uploaded (the same --config path), under its own name.
+  q('[name=bundled]').onchange = async () => {
+    const name = q('[name=bundled]').value;
+    q('[name=profile]').value = '';
+    if (!name) return useProfile(null);
+    const text = await api('/api/examples/' + name);
+    await useProfile(new File([text], name.split('/').pop(), { type: 'text/plain' }));
+  };
+  async function useProfile(file) {
+    profile = file;
     if (!profile) { q('.profile-name').textContent = ''; return; }
     const keys = new Map();
     for (const line of (await profile.text()).split(/\r?\n/)) {
@@ -93,7 +106,7 @@ export async function init(panel, pipeline) {
       shown.push(`${k} ${v}`);
     }
     q('.profile-name').textContent = `${profile.name}: ${keys.size} settings${shown.length ? ' (' + shown.join(', ') + ')' : ''}`;
-  };
+  }
 
   const from = q('[name=layer_from]'), to = q('[name=layer]');
   const layerText = (k) => (layers[k] ? `${k + 1}/${layers.length}  z ${layers[k].z.toFixed(2)} mm` : '–');
