@@ -365,6 +365,17 @@ async function shelfItemAndLength(env, panel, out) {
   const undone = await cutlistShown(env, panel);
   const dl = (await download(env, panel, 'cutlist.csv')).toString();
   check('shelf: Undo of the lengthening shows the cut list of the shelf after the item move', undone === csv1.trim() && dl === csv1);
+  // A spec edited after all this: no shelf, cut list, variations or downloads of the old one.
+  const spec = JSON.parse(await page.inputValue(`${panel} textarea[name=spec]`));
+  spec.items[0].max[2] += 20;
+  await page.fill(`${panel} textarea[name=spec]`, JSON.stringify(spec));
+  await page.dispatchEvent(`${panel} textarea[name=spec]`, 'change');
+  const v = await shown(env, panel);
+  const left = await page.evaluate((sel) => ({ rows: document.querySelectorAll(`${sel} table.cutlist tr`).length, strip: document.querySelectorAll(`${sel} .variations img`).length,
+    planks: document.querySelector(`${sel} canvas.scene`).dataset.planks }), panel);
+  check('shelf: an edited spec clears the last shelf, its cut list, variations and downloads',
+    left.rows === 0 && left.strip === 0 && left.planks === '0' && v.files === 0 && v.figures === 0 && v.job === '', `${JSON.stringify(left)}, ${v.files} downloads: ${v.status}`);
+  await page.click(`${panel} .load-example`);
 }
 
 // An Algodoo .phn uploaded: before "Make parts" the 2D canvas shows it moving, from a short
@@ -377,6 +388,8 @@ async function mechanismPreview(env, panel) {
   const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), c2);
   const status = await page.textContent(`${panel} .preview-status`);
   const noParts = await page.getAttribute(`${panel} canvas.scene`, 'data-parts');
+  const v = await shown(env, panel);
+  check('mechanism: a new scene clears the last run\'s status, figures and downloads', v.figures === 0 && v.files === 0 && v.job === '' && !/bad\.json/.test(v.status), v.status);
   check('mechanism: an uploaded .phn is previewed before Make parts (a few seconds simulated)',
     ds.previewState === 'done' && Number(ds.previewParts) >= 3 && Number(ds.previewFrames) >= 60 && Number(ds.previewSeconds) >= 1 && Number(ds.previewSeconds) <= 3.05 && noParts === null,
     `${status}; ${ds.previewFrames} frames`);
@@ -430,6 +443,12 @@ async function sliceBundledProfile(env, panel) {
   check('slice: with the two-extruder profile, the 3D preview shows both extruders\' colours', t1 > 300 && t2 > 300, `${t1} px, ${t2} px`);
   await page.selectOption(`${panel} [name=bundled]`, '');
   for (const [k, v] of [['layer_height', '0.2'], ['fill_density', '20%'], ['perimeters', '2'], ['filament_density', '1.24']]) await page.fill(`${panel} [name=${k}]`, v);
+  // The settings changed after that run: its G-code, summary and downloads are gone.
+  const v = await shown(env, panel);
+  const segs = await page.getAttribute(`${panel} canvas.preview`, 'data-segments');
+  const summary = await page.textContent(`${panel} .slice-summary`);
+  check('slice: a changed setting clears the last G-code, its preview, summary and downloads', v.files === 0 && v.figures === 0 && v.job === '' && segs === null && summary === '',
+    `${v.files} downloads, ${segs} segments: ${v.status}`);
 }
 
 // Job state that tells the truth (issue 24), on the topopt tab whose jobs take a second.

@@ -36,8 +36,14 @@ export async function init(panel, pipeline) {
   fold.appendChild(view.figures);
   let scene = null, upload = null;
 
+  // A new scene: nothing made from the last one stays (3D parts, figures, downloads).
+  const newScene = (what) => {
+    clear();
+    view.reset(what);
+  };
   async function loadExample() {
     upload = null;
+    newScene('scene: ' + q('[name=example]').value);
     const name = q('[name=example]').value;
     scene = await api('/api/examples/' + name);
     draw2d();
@@ -47,6 +53,7 @@ export async function init(panel, pipeline) {
   q('input[type=file]').onchange = async (ev) => {
     upload = ev.target.files[0] || null;
     scene = null;
+    newScene(upload ? 'scene: ' + upload.name : '');
     if (upload && upload.name.endsWith('.json')) { try { scene = JSON.parse(await upload.text()); } catch { scene = null; } }
     draw2d();
     await preview();

@@ -271,15 +271,15 @@ export async function init(panel, pipeline) {
 
   async function loadExample() {
     spec = await api('/api/examples/' + EXAMPLE);
-    shelf = null;
     specToText();
-    drawScene();
+    clear();
     frameAll();
     view.reset('example loaded: ' + EXAMPLE);
   }
   q('.load-example').onclick = loadExample;
+  // A new spec: the shelf, cut list, variations and downloads of the last one go.
   q('[name=spec]').onchange = () => {
-    try { specFromText(); shelf = null; drawScene(); frameAll(); } catch (e) { view.fail('spec JSON: ' + e.message); }
+    try { specFromText(); clear(); frameAll(); view.reset('spec changed: synthesise again'); } catch (e) { view.fail('spec JSON: ' + e.message); }
   };
   q('input[type=file]').onchange = async (ev) => {
     const f = ev.target.files[0];

@@ -212,6 +212,16 @@ export async function init(panel, pipeline) {
     for (const k of ['layers', 'types', 'tools']) delete canvas.dataset[k];
     for (const k of ['segments', 'range']) delete preview.dataset[k];
   }
+  // What the result was sliced from changed: the old G-code, figures and downloads go.
+  const stale = () => {
+    if (!layers.length && !view.root.dataset.job) return;
+    clear();
+    view.reset('the meshes or settings changed: slice again');
+  };
+  for (const el of panel.querySelectorAll('.controls input:not([type=range]), .controls select:not([name=color_by])'))
+    for (const ev of ['input', 'change']) el.addEventListener(ev, stale);
+  q('.meshes').addEventListener('change', stale);
+  q('.load-example').addEventListener('click', stale);
   showLegend();
   q('.load-example').onclick();
 }
