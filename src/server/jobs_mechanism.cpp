@@ -95,7 +95,8 @@ Json run_mechanism_preview_job(JobContext& ctx) {
     mechanism::SimulationParams sp;
     sp.max_time = std::min(seconds, scene.max_time);
     sp.min_recurrence_s = 1e9;  // the preview shows the first seconds whether or not they repeat
-    ctx.progress(0.1, "simulating " + std::to_string(int(std::ceil(sp.max_time))) + " s");
+    if (ctx.progress)
+        ctx.progress(0.1, "simulating " + std::to_string(int(std::ceil(sp.max_time))) + " s");
     mechanism::Simulation sim = mechanism::simulate(scene, sp);
     write_json_file(ctx.output("preview.json").string(), preview_json(scene, sim));
     int shown = int(std::count_if(scene.parts.begin(), scene.parts.end(),
