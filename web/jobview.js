@@ -124,7 +124,8 @@ export class JobView {
     this.root.dataset.job = job.id;
     const rows = [];
     for (const [k, v] of Object.entries(job.figures || {})) {
-      if (skipFigures.includes(k) || (typeof v === 'object' && v !== null && !Array.isArray(v))) continue;
+      const isObject = (x) => typeof x === 'object' && x !== null;
+      if (skipFigures.includes(k) || (isObject(v) && !Array.isArray(v)) || (Array.isArray(v) && v.some(isObject))) continue;
       const shown = formats[k] ? formats[k](v) : Array.isArray(v) ? (v.length > 8 ? `[${v.length} values]` : v.map(fmt).join(', ')) : fmt(v);
       rows.push(`<tr><td>${escapeHtml(k)}</td><td>${escapeHtml(shown)}</td></tr>`);
     }

@@ -375,7 +375,9 @@ async function shelfItemAndLength(env, panel, out) {
     planks: document.querySelector(`${sel} canvas.scene`).dataset.planks }), panel);
   check('shelf: an edited spec clears the last shelf, its cut list, variations and downloads',
     left.rows === 0 && left.strip === 0 && left.planks === '0' && v.files === 0 && v.figures === 0 && v.job === '', `${JSON.stringify(left)}, ${v.files} downloads: ${v.status}`);
+  // Synthesised again, so that the layout checks see the strip, the cut list and the downloads.
   await page.click(`${panel} .load-example`);
+  await runAndWait(env, panel, '.run', 'canvas.scene');
 }
 
 // An Algodoo .phn uploaded: before "Make parts" the 2D canvas shows it moving, from a short
