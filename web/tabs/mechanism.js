@@ -37,7 +37,9 @@ export async function init(panel, pipeline) {
   let scene = null, upload = null;
 
   // A new scene: nothing made from the last one stays (3D parts, figures, downloads).
+  let sceneVersion = 0;  // a run whose scene was replaced meanwhile shows nothing
   const newScene = (what) => {
+    ++sceneVersion;
     clear();
     view.reset(what);
   };
@@ -59,6 +61,11 @@ export async function init(panel, pipeline) {
     await preview();
   };
   q('.preview').onclick = () => preview();
+  // Another size: the parts made at the old one go, the preview is simulated again.
+  q('[name=fit]').onchange = async () => {
+    newScene('size changed: make parts again');
+    await preview();
+  };
 
   // The preview of the scene on screen: a short simulation drawn in 2D and animated. A preview
   // of an earlier scene (still running when the scene changed) is dropped, never drawn.
@@ -229,9 +236,14 @@ export async function init(panel, pipeline) {
   q('.run').onclick = async () => {
     await view.run(q('.run'), canvas, async () => {
       const params = { fit: Number(q('[name=fit]').value) };
+      const version = sceneVersion;
       let job;
       if (upload) job = await runJob('mechanism', params, { files: [upload], view });
       else job = await runJob('mechanism', { ...params, scene }, { view });
+      if (version !== sceneVersion) {
+        view.reset('the scene or its size changed while the parts were made: make parts again');
+        return { ...job, status: 'stale' };
+      }
       view.finish(job);
       summary.textContent = job.status === 'done' ? inWords(job.figures || {}) : '';
       if (job.status === 'done' && v3) {

@@ -53,7 +53,9 @@ export async function init(panel, pipeline) {
   const showJob = (s) => { shown = s; if (s) view.finish(s.job, { under: s.under }); };
   const snapshot = () => ({ shelf, shown, cutlist: q('.cutlist').innerHTML, status: q('.edit-status').textContent, edits,
     picked: q('.variations').dataset.picked });
+  const editing = () => canvas.dataset.editState === 'running';  // Undo and picks wait for it
   undoButton.onclick = () => {
+    if (editing()) return;
     const s = undoStack.pop();
     if (!s) return;
     ({ shelf, edits } = s);
@@ -172,8 +174,14 @@ export async function init(panel, pipeline) {
 
   // An edit is a shelf-edit job on the shelf on screen; once it is done, everything shown and
   // offered for download is of the edited shelf (its shelf.json, views.png, figures, cut list).
+  let generation = 0;  // bumped when the shelf on screen is replaced: a late edit is dropped
   async function runEdit(params, running, describe) {
+    if (editing()) {
+      drawScene();  // one edit at a time: the dragged box goes back
+      return;
+    }
     const undo = snapshot();  // before this edit's status shows
+    const gen = generation;
     const status = q('.edit-status');
     status.classList.remove('failed');
     status.textContent = running;
@@ -183,6 +191,7 @@ export async function init(panel, pipeline) {
       const job = await runJob('shelf-edit', { shelf, ...params });
       if (job.status !== 'done') throw new Error(view.inUserWords(job.error || job.status));
       const [edited, csv] = await Promise.all([fetchJson(job, 'shelf.json'), fetchText(job, 'cutlist.csv')]);
+      if (gen !== generation) return;  // synthesised again or another spec meanwhile
       shelf = edited;
       undoStack.push(undo);
       undoButton.disabled = false;
@@ -246,7 +255,7 @@ export async function init(panel, pipeline) {
     for (const b of strip.querySelectorAll('.variation')) b.classList.toggle('picked', b.dataset.under === under);
   }
   async function pickVariation(job, under, vars) {
-    if (q('.variations').dataset.picked === under && edits === 0) return;
+    if (editing() || (q('.variations').dataset.picked === under && edits === 0)) return;
     const undo = snapshot();
     try {
       const [s, csv] = await Promise.all([fetchJson(job, under + 'shelf.json'), fetchText(job, under + 'cutlist.csv')]);
@@ -309,6 +318,7 @@ export async function init(panel, pipeline) {
   };
   // Nothing of the last result stays once a new run starts: the spec's boxes only.
   function clear() {
+    ++generation;
     shelf = null;
     shown = null;
     undoStack.length = 0;

@@ -191,7 +191,12 @@ export async function init(panel, pipeline) {
     const params = { settings, clean_color: q('[name=clean_color]').checked, extruders: meshes.map((m) => m.extruder) };
     await view.run(q('.run'), canvas, async () => {
       const files = meshes.filter((m) => m.file).map((m) => m.file);
+      const started = version;
       const job = await runJob('slice', params, { files: profile ? [...files, profile] : files, example: !files.length, view });
+      if (started !== version) {
+        view.reset('the meshes or settings changed while slicing: slice again');
+        return { ...job, status: 'stale' };
+      }
       view.finish(job, { skipFigures: SKIP_FIGURES });
       if (job.status === 'done') {
         await showGcode(await fetchText(job, 'out.gcode'));
@@ -213,7 +218,9 @@ export async function init(panel, pipeline) {
     for (const k of ['segments', 'range']) delete preview.dataset[k];
   }
   // What the result was sliced from changed: the old G-code, figures and downloads go.
+  let version = 0;  // a run whose inputs changed meanwhile shows nothing
   const stale = () => {
+    ++version;
     if (!layers.length && !view.root.dataset.job) return;
     clear();
     view.reset('the meshes or settings changed: slice again');
