@@ -385,7 +385,15 @@ async function shelfItemAndLength(env, panel, out) {
 async function mechanismPreview(env, panel) {
   const { page, check } = env;
   const c2 = `${panel} canvas.scene2d`;
+  // Make parts of the example, and a .phn uploaded while it runs: its parts are never shown.
+  await page.click(`${panel} .load-example`);
+  await page.click(`${panel} .run`);
   await page.setInputFiles(`${panel} input[type=file]`, path.join(env.root, 'examples/mechanism/fourbar.phn'));
+  const late = await page.waitForFunction((sel) => document.querySelector(sel).dataset.state !== 'running', `${panel} canvas.scene`, { timeout: 240000 })
+    .then(() => page.getAttribute(`${panel} canvas.scene`, 'data-state'));
+  const lv = await shown(env, panel);
+  check('mechanism: parts of a scene replaced while they were made are not shown', late === 'stale' &&
+    (await page.getAttribute(`${panel} canvas.scene`, 'data-parts')) === null && lv.files === 0 && lv.figures === 0, `${late}: ${lv.status}`);
   await page.waitForFunction((sel) => ['done', 'failed'].includes(document.querySelector(sel).dataset.previewState), c2, { timeout: 60000 });
   const ds = await page.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), c2);
   const status = await page.textContent(`${panel} .preview-status`);
