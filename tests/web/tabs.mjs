@@ -365,6 +365,20 @@ async function shelfItemAndLength(env, panel, out) {
   const undone = await cutlistShown(env, panel);
   const dl = (await download(env, panel, 'cutlist.csv')).toString();
   check('shelf: Undo of the lengthening shows the cut list of the shelf after the item move', undone === csv1.trim() && dl === csv1);
+  // An item resized in "size" mode: the photo albums made wider, their plank under them.
+  await page.selectOption(`${panel} [name=drag]`, 'size');
+  const sa = await state();
+  const albums = sa.items.findIndex((it) => it.name === 'photo albums');
+  const where = await page.evaluate(([sel, k]) => { document.querySelector(sel).scrollIntoView({ block: 'center' }); return document.querySelector(sel).itemOnScreen(k); }, [canvas, albums]);
+  const job3 = await dragBy(where, 30);
+  const sb = await state();
+  const wider = sb.items[albums].max[0] - sa.items[albums].max[0];
+  const holder = sb.planks.find((p) => p.id === sb.items[albums].plank);
+  check('shelf: an item dragged in "size" mode is resized, its plank still under it, shelf feasible',
+    job3?.params?.item_sizes?.[0]?.startsWith(`#${albums}.x=`) && wider >= 1 && sb.items[albums].min[0] === sa.items[albums].min[0] &&
+    holder.center[0] + holder.size[0] / 2 >= sb.items[albums].max[0] - 1e-6 && job3.figures.feasible === true,
+    `${job3?.params?.item_sizes}: ${wider.toFixed(1)} mm wider; ${await page.textContent(`${panel} .edit-status`)}`);
+  await page.selectOption(`${panel} [name=drag]`, 'move');
   // A spec edited after all this: no shelf, cut list, variations or downloads of the old one.
   const spec = JSON.parse(await page.inputValue(`${panel} textarea[name=spec]`));
   spec.items[0].max[2] += 20;
