@@ -5,7 +5,7 @@
 # (fabsynth slice --analyze): ooze_travel_mm, ooze_print_mm, filament per extruder, print time
 # (each slicer's own estimate) and slicing wall time.
 # usage: bench/clean_color.sh [BUILD_DIR] [OUT_DIR]
-#   env: OFFSETS="33x0 18x0" EXAMPLES="heart dome slabs rose bars" CC_SET="planner_resolution=0.05"
+#   env: OFFSETS="33x0 18x0" EXAMPLES="heart dome slabs rose bars tower" CC_SET="planner_resolution=0.05"
 #   (extra --set for the --clean-color runs)
 # A second table gives, per example, the azimuth chosen and the overhead of Clean Color over our
 # plain slicing: filament (total, and what the rampart and the refills take) and print time.
@@ -16,7 +16,7 @@ out="${2:-$here/build/bench_clean_color}"
 bin="$build/fabsynth"
 mkdir -p "$out"
 offsets="${OFFSETS:-33x0 18x0}"
-examples="${EXAMPLES:-heart dome slabs rose bars}"
+examples="${EXAMPLES:-heart dome slabs rose bars tower}"
 lh=0.2
 have_prusa=1
 command -v prusa-slicer >/dev/null || have_prusa=0

@@ -8,7 +8,9 @@
                       a 56 mm half-ellipsoid dome in colour a around a 24 mm core in colour b;
   cc_bars_{a,b}.stl   two 60 x 8 mm bars side by side, one per colour (thesis Fig. 1.4/1.5: a
                       part longer than the spacing): at 0° each bar lies under the idle nozzle's
-                      ghost of itself, turned about Z it does not, so the azimuth matters.
+                      ghost of itself, turned about Z it does not, so the azimuth matters;
+  cc_tower_{a,b}.stl  a tall one (64 mm, 320 layers of 0.2 mm) whose layers all differ: a wavy
+                      4 mm vase wall in colour a around a core in colour b.
 Every volume is a set of closed prisms that touch the other colour only along faces.
 Usage: make_clean_color_examples.py [OUTDIR]"""
 import math
@@ -139,6 +141,15 @@ def main():
     # Bars: 60 mm along X, 8 mm wide, 5 mm tall, touching along y = 0.
     write_stl(os.path.join(out, "cc_bars_a.stl"), box(-30, -8, 0, 30, 0, 5), "cc_bars_a")
     write_stl(os.path.join(out, "cc_bars_b.stl"), box(-30, 0, 0, 30, 8, 5), "cc_bars_b")
+    # Tower: the wall's outer radius 14 + 4 sin(2 pi z / 32), 4 mm thick, 64 mm tall.
+    h, steps = 64.0, 64
+    zs = [h * k / steps for k in range(steps + 1)]
+    r_out = [14 + 4 * math.sin(2 * math.pi * z / 32) for z in zs]
+    inner = [(r - 4, z) for r, z in zip(r_out, zs)]
+    a = revolve([inner[0]] + list(zip(r_out, zs)) + inner[::-1][:-1], 60)
+    b = revolve([(0, 0)] + inner + [(0, h)], 60)
+    write_stl(os.path.join(out, "cc_tower_a.stl"), a, "cc_tower_a")
+    write_stl(os.path.join(out, "cc_tower_b.stl"), b, "cc_tower_b")
 
 
 if __name__ == "__main__":

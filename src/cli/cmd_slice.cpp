@@ -2,15 +2,17 @@
 //                 [--preview DIR] [--preview-layers 0,5,10-20] [--no-center] [--date D]
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/slice_analyze.h"
 #include "cli/slice_args.h"
-#include "cli/slice_clean_color.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/outputs.h"
+#include "core/progress.h"
 #include "slicer/cleancolor/cc_preview.h"
 #include "slicer/gcode_reader.h"
 #include "slicer/preview.h"
@@ -119,10 +121,7 @@ int run_slice(const Args& args) {
     if (args.size() == 3 && args[0] == "--compare-gcode") return compare_gcode(args[1], args[2]);
     for (const std::string& x : args)
         if (x == "--analyze") return run_slice_analyze(args);
-    Args rest = args;
-    cleancolor::CleanColorParams cc;
-    take_clean_color_args(rest, cc);
-    SliceArgs a = parse_slice_args(rest, "slice");
+    SliceArgs a = parse_slice_args(args, "slice");
     if (a.help) {
         std::printf(
             "usage: fabsynth slice MESH[:EXTRUDER]... -o OUT.gcode [options]\n\n"
@@ -139,9 +138,14 @@ int run_slice(const Args& args) {
             "  --preview-layers LIST    only these layers, e.g. 0,5,10-20\n"
             "  --no-center              keep the model's XY position (still dropped to z=0)\n"
             "  --date TEXT              header date (\"2024-01-01 at 00:00:00 UTC\"), for "
-            "repeatable bytes\n");
+            "repeatable bytes\n"
+            "  --clean-color            Clean Color (two colours without ooze, thesis ch. 1):\n"
+            "                           clean_color=1, its stages are the settings from\n"
+            "                           clean_color on below\n"
+            "  --analyze FILE.gcode     ooze metrics of any G-code (ours, PrusaSlicer, "
+            "CuraEngine):\n"
+            "                           --set extruder_offset=0x0,33x0 [--report R.json]\n");
         print_settings_help();
-        print_clean_color_help();
         return 0;
     }
     if (a.meshes.empty()) throw InputError("", "slice: no mesh given (see fabsynth slice --help)");
@@ -163,28 +167,29 @@ int run_slice(const Args& args) {
     std::string file_for_errors = a.meshes.size() == 1 ? a.meshes[0].first : "";
     slicer::SliceOptions oo = o;
     oo.source_name = file_for_errors.empty() ? o.source_name : file_for_errors;
-    cleancolor::CleanColorFigures ccf;
-    const bool clean = cc.any() && cleancolor::colours_used(model) >= 2;
-    slicer::SliceResult r = naming_input(a.meshes[0].first, [&] {
-        return clean ? cleancolor::slice_clean_color(model, a.settings.settings, oo, cc, ccf)
-                     : slicer::slice(model, a.settings.settings, oo);
-    });
+    // One bar per long stage, made on the calling thread when the stage starts.
+    std::unique_ptr<Progress> bar;
+    oo.progress = [&bar](const std::string& stage, double fraction) {
+        if (stage != "planner") return;  // the others take seconds
+        if (fraction == 0) bar = std::make_unique<Progress>("clean color", 1000);
+        if (bar) bar->set(long(fraction * 1000));
+    };
+    slicer::SliceResult r = naming_input(
+        a.meshes[0].first, [&] { return slicer::slice(model, a.settings.settings, oo); });
+    bar.reset();
     check_something_printed(r, a.meshes[0].first);
-    if (cc.any() && !clean)
-        r.warnings.insert(r.warnings.begin(),
-                          "Clean Color needs two colours and the model has one: sliced without it");
     for (const std::string& w : r.warnings)
         std::fprintf(stderr, "fabsynth: warning: %s\n", w.c_str());
     write_file_atomic(gcode_path, r.gcode);
     if (!preview_dir.empty()) {
-        if (clean)
+        if (r.clean_color)
             cleancolor::write_clean_color_previews(r.layers, preview_dir, preview_layers);
         else
             slicer::write_previews(r.layers, preview_dir, preview_layers);
     }
     if (!report_path.empty()) {
         Json j = report_json(r);
-        if (clean) j.update(clean_color_report(ccf));
+        if (r.clean_color) j.update(clean_color_report(r.clean_figures));
         write_json_file(report_path, j);
     }
     outputs.commit();

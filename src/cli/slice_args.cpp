@@ -35,6 +35,8 @@ SliceArgs parse_slice_args(const Args& args, const char* command) {
         };
         if (x == "-h" || x == "--help")
             a.help = true;
+        else if (x == "--clean-color" && !has_inline)
+            a.settings.set("clean_color", "1", x);
         else if (x == "-o" || x == "--output")
             a.output = value(x);
         else if (x == "--config" || x == "--load") {

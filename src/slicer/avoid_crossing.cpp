@@ -114,6 +114,19 @@ Path route_inside(const PolygonWithHoles& region, Vec2 a, Vec2 b) {
     return out;
 }
 
+namespace {
+
+// True when the polyline from a through `path` stays inside `region`.
+bool path_inside(const PolygonWithHoles& region, Vec2 a, const Path& path) {
+    for (const Vec2& b : path) {
+        if (distance(a, b) > 1e-6 && !segment_inside(region, a, b)) return false;
+        a = b;
+    }
+    return true;
+}
+
+}  // namespace
+
 AvoidCrossingFigures avoid_crossing_perimeters(std::vector<Layer>& layers, double inset) {
     std::atomic<long> routed{0}, straight{0};
     tbb::parallel_for(size_t(0), layers.size(), [&](size_t l) {
@@ -137,7 +150,25 @@ AvoidCrossingFigures avoid_crossing_perimeters(std::vector<Layer>& layers, doubl
         bool have_prev = false;  // the previous path: an extrusion, where it ends, its tool
         Vec2 a;
         int prev_extruder = -1;
-        for (ExtrusionPath& e : layer.paths) {
+        for (size_t k = 0; k < layer.paths.size(); ++k) {
+            ExtrusionPath& e = layer.paths[k];
+            if (have_prev && e.travel && e.extruder == prev_extruder &&
+                k + 1 < layer.paths.size()) {
+                // A planned travel (Clean Color) that leaves the island it starts and ends in.
+                const ExtrusionPath& next = layer.paths[k + 1];
+                int ia = island_of(a);
+                if (ia >= 0 && !next.travel && !next.polyline.empty() &&
+                    next.extruder == e.extruder && island_of(next.polyline.front()) == ia &&
+                    !path_inside(islands[size_t(ia)], a, e.polyline)) {
+                    Path route = route_inside(islands[size_t(ia)], a, next.polyline.front());
+                    if (path_inside(islands[size_t(ia)], a, route)) {
+                        e.polyline = std::move(route);
+                        ++routed;
+                    } else {
+                        ++straight;
+                    }
+                }
+            }
             if (have_prev && !e.travel && !e.polyline.empty() && e.extruder == prev_extruder) {
                 Vec2 b = e.polyline.front();
                 int ia = island_of(a);

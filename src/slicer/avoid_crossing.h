@@ -26,8 +26,10 @@ struct AvoidCrossingFigures {
 };
 
 // Inserts travel paths (ExtrusionPath::travel) before the paths of every ordered layer whose
-// straight approach would leave its island. The islands are the layer's slices offset inwards
-// by `inset` (PrusaSlicer keeps travels inside the external perimeter's centre line).
+// straight approach would leave its island; a planned travel (Clean Color's) that leaves the
+// island it starts and ends in is replaced by the route inside. The islands are the layer's slices
+// offset inwards by `inset` (PrusaSlicer keeps travels inside the external perimeter's centre
+// line).
 AvoidCrossingFigures avoid_crossing_perimeters(std::vector<Layer>& layers, double inset);
 
 }  // namespace fab::slicer

@@ -18,10 +18,10 @@ namespace fab::slicer {
 namespace {
 
 using PS = PrintSettings;
-using Field =
-    std::variant<double PS::*, FloatOrPercent PS::*, int PS::*, bool PS::*, std::string PS::*,
-                 std::vector<double> PS::*, std::vector<Vec2> PS::*, FillPattern PS::*,
-                 SeamPosition PS::*, GcodeFlavor PS::*, ToolOffsetMode PS::*>;
+using Field = std::variant<double PS::*, FloatOrPercent PS::*, int PS::*, bool PS::*,
+                           std::string PS::*, std::vector<double> PS::*, std::vector<Vec2> PS::*,
+                           FillPattern PS::*, SeamPosition PS::*, GcodeFlavor PS::*,
+                           ToolOffsetMode PS::*, StageSwitch PS::*, CcOrdering PS::*>;
 
 struct Row {
     SettingInfo info;
@@ -31,6 +31,7 @@ struct Row {
 constexpr double kBig = 1e9;
 constexpr const char* kPatterns =
     "rectilinear|grid|triangles|stars|honeycomb|line|monotonic|concentric";
+constexpr const char* kSwitch = "0|1|auto";
 constexpr const char* kFlavors =
     "reprap|reprapfirmware|marlin|marlin2|klipper|sailfish|makerware|repetier|smoothie|no-"
     "extrusion";
@@ -244,8 +245,9 @@ const std::vector<Row>& rows() {
           "Minimal filament for the skirt (mm)"},
          &PS::min_skirt_length},
         {{"brim_width", T::Float, "0", 0, 1000, nullptr, "Brim width (mm)"}, &PS::brim_width},
-        {{"seam_position", T::Enum, "aligned", 0, 0, "aligned|nearest|rear|random",
-          "Where loops start"},
+        {{"seam_position", T::Enum, "aligned", 0, 0, "aligned|nearest|rear|random|hidden|occlusion",
+          "Where loops start; Clean Color's planner: hidden (concave corners, thesis 1.6, also "
+          "for aligned/rear/random), occlusion (ambient occlusion) or nearest"},
          &PS::seam_position},
         {{"avoid_crossing_perimeters", T::Bool, "0", 0, 1, nullptr,
           "Route travels inside the slices"},
@@ -289,6 +291,91 @@ const std::vector<Row>& rows() {
          &PS::disable_fan_first_layers},
         {{"fan_always_on", T::Bool, "0", 0, 1, nullptr, "Keep the fan on"}, &PS::fan_always_on},
         {{"max_fan_speed", T::Float, "100", 0, 100, nullptr, "Fan speed (%)"}, &PS::max_fan_speed},
+        // Clean Color (thesis chapter 1): 0|1|auto switches follow clean_color when auto
+        {{"clean_color", T::Bool, "0", 0, 1, nullptr,
+          "All Clean Color stages (thesis ch. 1), each below may be set 0; --clean-color"},
+         &PS::clean_color},
+        {{"azimuth_optimization", T::Enum, "auto", 0, 0, kSwitch,
+          "Turn the part about Z to minimise ghost interference (1.2)"},
+         &PS::azimuth_optimization},
+        {{"azimuth_step", T::Float, "10", 0.5, 180, nullptr, "Degrees between tested azimuths"},
+         &PS::azimuth_step},
+        {{"rampart", T::Enum, "auto", 0, 0, kSwitch,
+          "Double wall around the part, printed first on every layer (1.3)"},
+         &PS::rampart},
+        {{"rampart_gap", T::Float, "2", 0.2, 50, nullptr, "Part (or brim) to the first wall (mm)"},
+         &PS::rampart_gap},
+        {{"rampart_spacing", T::Float, "4", 0.5, 50, nullptr, "Between the two walls (mm)"},
+         &PS::rampart_spacing},
+        {{"rampart_speed", T::Float, "120", 1, 1000, nullptr, "Rampart speed (mm/s)"},
+         &PS::rampart_speed},
+        {{"inclusion_ordering", T::Enum, "auto", 0, 0, kSwitch,
+          "Inclusion-tree order of paths, inner first (1.4.3)"},
+         &PS::inclusion_ordering},
+        {{"group_extruders", T::Enum, "auto", 0, 0, kSwitch,
+          "1: one colour after the other on each layer (as the inclusion tree allows); 0: "
+          "mixed; auto: 1 with cc_ordering tree or best"},
+         &PS::group_extruders},
+        {{"cc_ordering", T::Enum, "nearest", 0, 0, "tree|nearest|best",
+          "tree: fixed inclusion post-order (1.4.3) | nearest: the path the navigation reaches "
+          "first, children before parents | best: both, the cheaper per layer"},
+         &PS::cc_ordering},
+        {{"rampart_discount_penalty", T::Bool, "0", 0, 1, nullptr,
+          "The rampart edges' 10x discount applies to the ooze penalty too (thesis)"},
+         &PS::rampart_discount_penalty},
+        {{"printed_penalty", T::Bool, "1", 0, 1, nullptr,
+          "Ooze penalty over printed beads (this layer so far, the layer below); 0: regions"},
+         &PS::printed_penalty},
+        {{"future_penalty", T::Float, "0", 0, 1, nullptr,
+          "Share of the penalty over another colour's bead not printed yet (look-ahead)"},
+         &PS::future_penalty},
+        {{"seam_relative", T::Bool, "1", 0, 1, nullptr,
+          "A seam costs what it adds over the loop's least visible point; 0: its visibility"},
+         &PS::seam_relative},
+        {{"loop_link_radius", T::Float, "30", 0, 1000, nullptr,
+          "Infill ends link straight to loops this close (mm)"},
+         &PS::loop_link_radius},
+        {{"open_link_radius", T::Float, "5", 0, 50, nullptr,
+          "Infill ends link straight to other infills' ends this close (mm)"},
+         &PS::open_link_radius},
+        {{"travel_planner", T::Enum, "auto", 0, 0, kSwitch,
+          "Navigation-graph travels avoiding other colours (1.4.4)"},
+         &PS::travel_planner},
+        {{"planner_resolution", T::Float, "0.2", 0.01, 1, nullptr,
+          "Cell of the navigation grid (mm)"},
+         &PS::planner_resolution},
+        {{"go_around", T::Float, "4", 0.5, 50, nullptr, "Go-around pathways (nozzle widths)"},
+         &PS::go_around},
+        {{"entry_slack", T::Float, "5", 0, 1000, nullptr,
+          "A loop's other entries tried up to this much travel beyond the cheapest (mm)"},
+         &PS::entry_slack},
+        {{"travel_weight", T::Float, "1", 0, 1000, nullptr, "Wd: cost of 1 mm of travel"},
+         &PS::travel_weight},
+        {{"mismatch_penalty", T::Float, "20", 0, 1e6, nullptr,
+          "Mi: cost of 1 mm of a nozzle over another colour (x visibility)"},
+         &PS::mismatch_penalty},
+        {{"seam_weight", T::Float, "100", 0, 1e6, nullptr, "Cost of a fully visible seam"},
+         &PS::seam_weight},
+        {{"refill", T::Enum, "auto", 0, 0, kSwitch,
+          "Re-prime the idle nozzle while it circulates in the rampart (1.4.5)"},
+         &PS::refill},
+        {{"refill_volume", T::Float, "2", 0.01, 100, nullptr, "Pushed per refill (mm^3)"},
+         &PS::refill_volume},
+        {{"refill_extrusion_speed", T::Float, "2", 0.01, 100, nullptr,
+          "Filament speed during refill (mm/s)"},
+         &PS::refill_extrusion_speed},
+        {{"refill_max_speed", T::Float, "120", 1, 1000, nullptr,
+          "Cap of the refill travel speed (mm/s)"},
+         &PS::refill_max_speed},
+        {{"refill_skip_layers", T::Int, "2", 0, 1e6, nullptr, "No refill on the first layers"},
+         &PS::refill_skip_layers},
+        {{"refill_max_width", T::Float, "1", 0.1, 20, nullptr,
+          "Widest refill bead on short channel pieces (mm)"},
+         &PS::refill_max_width},
+        {{"ao_rays", T::Int, "32", 1, 4096, nullptr, "Rays per sample of the ambient occlusion"},
+         &PS::ao_rays},
+        {{"ao_cell", T::Float, "1", 0.05, 100, nullptr, "Cell of the visibility grid (mm)"},
+         &PS::ao_cell},
     };
     return table;
 }
@@ -471,6 +558,8 @@ void SettingsLoader::set(const std::string& key, const std::string& raw, const s
                 s.*member = p.points(value);
             } else {  // enums: the index of the name in enum_values
                 int k = enum_index(it->info.enum_values, value);
+                if (k < 0 && it->info.enum_values == std::string(kSwitch))
+                    k = value == "true" ? 1 : value == "false" ? 0 : -1;
                 if (k < 0 && it->info.enum_values == std::string(kPatterns)) {
                     warnings.push_back("setting '" + key + "': pattern '" + value +
                                        "' is not supported, using rectilinear");

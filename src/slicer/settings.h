@@ -27,7 +27,9 @@ enum class FillPattern {
     Monotonic,
     Concentric
 };
-enum class SeamPosition { Aligned, Nearest, Rear, Random };
+// hidden / occlusion: Clean Color's planner places seams in concave corners (thesis 1.6) / where
+// ambient occlusion hides them; the plain ordering treats both as aligned.
+enum class SeamPosition { Aligned, Nearest, Rear, Random, Hidden, Occlusion };
 enum class GcodeFlavor {
     RepRap,
     RepRapFirmware,
@@ -41,6 +43,10 @@ enum class GcodeFlavor {
     NoExtrusion
 };
 enum class ToolOffsetMode { Software, Firmware };
+// A Clean Color stage switch: auto follows clean_color.
+enum class StageSwitch { Off, On, Auto };
+// cc_ordering (thesis 1.4.3): the fixed inclusion post-order, the nearest allowed path, or both.
+enum class CcOrdering { Tree, Nearest, Best };
 
 struct PrintSettings {
     // layers and shells
@@ -160,7 +166,39 @@ struct PrintSettings {
     int disable_fan_first_layers = 3;
     bool fan_always_on = false;
     double max_fan_speed = 100;
+
+    // Clean Color (thesis chapter 1, fabsynth keys): stages of the same chain, see
+    // cleancolor/clean_color.h. Each stage switch is on with clean_color unless set to 0.
+    bool clean_color = false;
+    StageSwitch azimuth_optimization = StageSwitch::Auto;
+    double azimuth_step = 10;  // degrees
+    StageSwitch rampart = StageSwitch::Auto;
+    double rampart_gap = 2, rampart_spacing = 4, rampart_speed = 120;  // mm, mm, mm/s
+    StageSwitch inclusion_ordering = StageSwitch::Auto;
+    StageSwitch group_extruders = StageSwitch::Auto;  // auto: with cc_ordering tree or best
+    CcOrdering cc_ordering = CcOrdering::Nearest;
+    bool rampart_discount_penalty = false;
+    bool printed_penalty = true;
+    double future_penalty = 0;
+    bool seam_relative = true;
+    double loop_link_radius = 30, open_link_radius = 5;  // mm
+    StageSwitch travel_planner = StageSwitch::Auto;
+    double planner_resolution = 0.2;  // mm
+    double go_around = 4;             // nozzle widths
+    double entry_slack = 5;           // mm
+    double travel_weight = 1, mismatch_penalty = 20, seam_weight = 100;
+    StageSwitch refill = StageSwitch::Auto;
+    double refill_volume = 2, refill_extrusion_speed = 2, refill_max_speed = 120;
+    int refill_skip_layers = 2;
+    double refill_max_width = 1;
+    int ao_rays = 32;
+    double ao_cell = 1;
 };
+
+// A stage switch resolved against clean_color.
+inline bool stage_on(StageSwitch x, bool clean_color) {
+    return x == StageSwitch::On || (x == StageSwitch::Auto && clean_color);
+}
 
 template <class T>
 T per_extruder(const std::vector<T>& v, int extruder) {

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "slicer/avoid_crossing.h"
+#include "slicer/cleancolor/clean_color.h"
 #include "slicer/flow.h"
 #include "slicer/gcode_writer.h"
 #include "slicer/infill.h"
@@ -246,7 +247,7 @@ void fill_island(Layer& layer, const IslandWork& w, const FillSurfaces& c, const
 
 }  // namespace
 
-void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
+void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s, const Paths& skirt_around) {
     const size_t n = layers.size();
     std::vector<Paths> all(n), top(n), bottom(n);
     tbb::parallel_for(size_t(0), n, [&](size_t l) { all[l] = layer_union(layers[l]); });
@@ -297,6 +298,7 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
         for (size_t l = 0; l < n && l < size_t(std::max(1, s.skirt_height)); ++l)
             footprint.insert(footprint.end(), all[l].begin(), all[l].end());
         if (!brim.empty()) footprint = offset(all[0], s.brim_width);
+        footprint.insert(footprint.end(), skirt_around.begin(), skirt_around.end());
         Bounds2 bed;
         for (const Vec2& p : s.bed_shape) bed.add(p);
         for (size_t l = 0; l < n && l < size_t(std::max(0, s.skirt_height)); ++l) {
@@ -324,17 +326,24 @@ void order_layers(std::vector<Layer>& layers, const PrintSettings& s) {
     for (Layer& l : layers) order_layer(l, s, st);
 }
 
-SliceResult slice(const Model& model, const PrintSettings& s, const SliceOptions& o) {
-    SliceResult r;
-    Stopwatch total, sw;
-    Model placed = place_on_bed(model, s, o.center, o.source_name);
-    r.placed_bounds = placed.bounds();
-    r.layers = make_layers(placed, s, r.warnings);
-    r.figures.seconds["slice"] = sw.seconds();
-    sw.reset();
-    make_toolpaths(r.layers, s);
-    r.figures.seconds["toolpaths"] = sw.seconds();
-    sw.reset();
+namespace {
+
+// The stages' clock: the seconds of each named stage, and the progress callback told of it.
+struct StageClock {
+    SliceFigures& figures;
+    const SliceOptions& o;
+    Stopwatch sw;
+    void start(const std::string& stage) const {
+        if (o.progress) o.progress(stage, 0);
+    }
+    void lap(const std::string& stage) {
+        figures.seconds[stage] += sw.seconds();
+        if (o.progress) o.progress(stage, 1);
+        sw.reset();
+    }
+};
+
+void add_support(SliceResult& r, const PrintSettings& s, const SliceOptions& o, StageClock& clock) {
     if (o.support_points || s.support_material) {
         SupportPointParams sp;
         sp.nozzle_diameter = per_extruder(s.nozzle_diameter, 0);
@@ -342,40 +351,97 @@ SliceResult slice(const Model& model, const PrintSettings& s, const SliceOptions
         r.support_points = std::move(pts.points);
         r.support_points_per_layer = std::move(pts.per_layer);
         r.figures.support_points = long(r.support_points.size());
-        r.figures.seconds["support_points"] = sw.seconds();
-        sw.reset();
+        clock.lap("support_points");
     }
     if (s.support_material) {
         add_support_material(r.layers, r.support_points, s);
-        r.figures.seconds["support_material"] = sw.seconds();
-        sw.reset();
+        clock.lap("support_material");
     }
-    if (o.after_toolpaths) o.after_toolpaths(r.layers, s);
-    order_layers(r.layers, s);
+}
+
+void route_travels(SliceResult& r, const PrintSettings& s, StageClock& clock) {
     split_overhangs(r.layers, s);
-    if (s.avoid_crossing_perimeters && !r.layers.empty()) {
-        // inside the centre line of the external perimeter, where its loops start and end
-        Layer normal;
-        normal.index = 1;
-        normal.height = s.layer_height;
-        double w = role_flow(s, Role::ExternalPerimeter, 0, normal).width;
-        AvoidCrossingFigures ac = avoid_crossing_perimeters(r.layers, 0.5 * w - 0.02);
-        r.figures.routed_travels = ac.routed;
+    clock.lap("overhangs");
+    if (!s.avoid_crossing_perimeters || r.layers.empty()) return;
+    // inside the centre line of the external perimeter, where its loops start and end
+    Layer normal;
+    normal.index = 1;
+    normal.height = s.layer_height;
+    double w = role_flow(s, Role::ExternalPerimeter, 0, normal).width;
+    AvoidCrossingFigures ac = avoid_crossing_perimeters(r.layers, 0.5 * w - 0.02);
+    r.figures.routed_travels = ac.routed;
+    clock.lap("avoid_crossing");
+}
+
+void write_output(SliceResult& r, const PrintSettings& s, const SliceOptions& o) {
+    GcodeOptions go;
+    go.date_time = o.date_time;
+    go.source_name = o.source_name;
+    go.generator = o.generator;
+    GcodeOutput g = write_gcode(r.layers, s, go);
+    r.gcode = std::move(g.text);
+    r.figures.filament_mm = g.filament_mm;
+    r.figures.print_time_s = g.print_time_s;
+    r.figures.travel_mm = g.travel_mm;
+}
+
+}  // namespace
+
+SliceResult slice(const Model& model, const PrintSettings& s, const SliceOptions& o) {
+    SliceResult r;
+    Stopwatch total;
+    StageClock clock{r.figures, o, {}};
+    const cleancolor::CleanColorParams cc = cleancolor::clean_color_params(s);
+    r.clean_color = cc.any() && cleancolor::colours_used(model) >= 2;
+    if (cc.any() && !r.clean_color)
+        r.warnings.push_back(
+            "Clean Color needs two colours and the model has one: sliced without it");
+    const int extruders = cleancolor::extruders_used(model);
+    Model placed = place_on_bed(model, s, o.center, o.source_name);
+    clock.lap("place");
+    std::vector<Layer> probe;  // the azimuth's layers when it leaves the model as it is
+    if (r.clean_color && cc.azimuth) {
+        clock.start("azimuth");
+        placed = cleancolor::turn_to_azimuth(std::move(placed), s, cc, o.center, o.source_name,
+                                             r.clean_figures, probe, r.warnings);
+        clock.lap("azimuth");
     }
-    r.figures.seconds["ordering"] = sw.seconds();
-    sw.reset();
+    r.placed_bounds = placed.bounds();
+    clock.start("slice");
+    r.layers = probe.empty() ? make_layers(placed, s, r.warnings) : std::move(probe);
+    clock.lap("slice");
+    cleancolor::Rampart ramp;
+    const bool rampart = r.clean_color && cc.rampart;
+    if (rampart) {
+        ramp = cleancolor::layer_rampart(r.layers, s, cc, extruders);
+        clock.lap("rampart");
+    }
+    clock.start("toolpaths");
+    make_toolpaths(r.layers, s, rampart ? cleancolor::rampart_footprint(ramp, s) : Paths{});
+    clock.lap("toolpaths");
+    add_support(r, s, o, clock);
+    clock.start("ordering");
+    if (!r.clean_color || !cc.ordering) order_layers(r.layers, s);
+    clock.lap("ordering");
+    if (r.clean_color) {
+        clock.start("planner");
+        auto progress = [&](double f) {
+            if (o.progress) o.progress("planner", f);
+        };
+        cleancolor::plan_layers(r.layers, placed, s, cc, rampart ? &ramp : nullptr, extruders,
+                                r.clean_figures, progress);
+        clock.lap("planner");
+    }
+    route_travels(r, s, clock);
     r.figures.layers = int(r.layers.size());
     if (o.write_gcode) {
-        GcodeOptions go;
-        go.date_time = o.date_time;
-        go.source_name = o.source_name;
-        go.generator = o.generator;
-        GcodeOutput g = write_gcode(r.layers, s, go);
-        r.gcode = std::move(g.text);
-        r.figures.filament_mm = g.filament_mm;
-        r.figures.print_time_s = g.print_time_s;
-        r.figures.travel_mm = g.travel_mm;
-        r.figures.seconds["gcode"] = sw.seconds();
+        clock.start("gcode");
+        write_output(r, s, o);
+        clock.lap("gcode");
+        if (r.clean_color) {
+            cleancolor::measure_gcode(r.gcode, s, extruders, r.clean_figures);
+            clock.lap("ooze_analysis");
+        }
     }
     r.figures.seconds["total"] = total.seconds();
     return r;

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <regex>
 
 #include "core/error.h"
 #include "core/mesh_io.h"
 #include "slicer/cleancolor/clean_color.h"
-#include "slicer/cleancolor/clean_color_settings.h"
+#include "slicer/slice_pipeline.h"
+#include "test_util.h"
 
 using namespace fab;
 using namespace fab::cleancolor;
@@ -29,11 +31,13 @@ Model two_colour(const std::string& name) {
     return m;
 }
 
-slicer::PrintSettings settings() {
+slicer::PrintSettings settings(const std::vector<std::pair<std::string, std::string>>& extra = {}) {
     slicer::SettingsLoader l;
     l.set("extruder_offset", "0x0,33x0");
     l.set("layer_height", "0.2");
     l.set("first_layer_height", "0.2");
+    for (const auto& [k, v] : extra) l.set(k, v);
+    EXPECT_TRUE(l.unknown_keys.empty());
     return l.settings;
 }
 
@@ -54,11 +58,12 @@ int count(const std::string& text, const std::string& what) {
 
 TEST(CleanColorPipeline, RoseWithEveryStage) {
     const Model m = two_colour("rose");
-    const slicer::PrintSettings s = settings();
-    CleanColorParams p = CleanColorParams::all_on();
-    p.nav.resolution = 0.1;  // keeps the test fast; the metrics match 0.05 on this model
-    CleanColorFigures f;
-    slicer::SliceResult r = slice_clean_color(m, s, {}, p, f);
+    // planner_resolution 0.1 keeps the test fast; the metrics match 0.05 on this model
+    const slicer::PrintSettings s = settings({{"clean_color", "1"}, {"planner_resolution", "0.1"}});
+    const CleanColorParams p = clean_color_params(s);
+    slicer::SliceResult r = slicer::slice(m, s);
+    ASSERT_TRUE(r.clean_color);
+    const CleanColorFigures& f = r.clean_figures;
     const int layers = r.figures.layers;
     ASSERT_GT(layers, 50);
     // Two rampart walls on every layer, refills only from layer skip_layers on.
@@ -88,20 +93,18 @@ TEST(CleanColorPipeline, RoseWithEveryStage) {
 
     // The same model without Clean Color oozes more while travelling (the rose fits inside the
     // spacing: all its defects are Case 1).
-    const OozeReport base = plain_ooze(m, s);
+    const OozeReport base = plain_ooze(m, settings());
     EXPECT_GT(base.ooze_travel_mm, 5);
     EXPECT_LT(f.ooze.ooze_travel_mm, 0.6 * base.ooze_travel_mm);
 }
 
 TEST(CleanColorPipeline, AzimuthNeverIncreasesCase2Ooze) {
     const Model m = two_colour("slabs");
-    const slicer::PrintSettings s = settings();
-    CleanColorParams p;
-    p.azimuth = true;
-    CleanColorFigures f;
-    slicer::SliceResult turned = slice_clean_color(m, s, {}, p, f);
+    const slicer::PrintSettings s = settings({{"azimuth_optimization", "1"}});
+    const slicer::SliceResult turned = slicer::slice(m, s);
+    const CleanColorFigures& f = turned.clean_figures;
     EXPECT_LE(f.interference_best_mm3, f.interference_at_zero_mm3);
-    const OozeReport at_zero = plain_ooze(m, s);
+    const OozeReport at_zero = plain_ooze(m, settings());
     EXPECT_LE(f.ooze.ooze_print_mm, at_zero.ooze_print_mm);
 }
 
@@ -110,52 +113,208 @@ TEST(CleanColorPipeline, AzimuthTurnsBarsLongerThanTheSpacing) {
     // bar lies over the bar itself (27 mm of overlap, the other colour for that nozzle). Turned
     // by 20° or more the bar's chord along X (8 mm / sin Θ) is shorter than the spacing.
     const Model m = two_colour("bars");
-    const slicer::PrintSettings s = settings();
-    CleanColorParams p;
-    p.azimuth = true;
-    CleanColorFigures f;
-    slicer::SliceResult turned = slice_clean_color(m, s, {}, p, f);
+    const slicer::PrintSettings s = settings({{"azimuth_optimization", "1"}});
+    const slicer::SliceResult turned = slicer::slice(m, s);
+    const CleanColorFigures& f = turned.clean_figures;
     EXPECT_EQ(f.azimuth_deg, 20);  // the first 10° step clear of the ghost (ties keep the smaller)
     // (A + 33x) ∩ A plus (B - 33x) ∩ B: 2 × 27 × 8 mm² over the 5 mm height.
     EXPECT_NEAR(f.interference_at_zero_mm3, 2 * 27 * 8 * 5, 0.05 * 2160);
     EXPECT_EQ(f.interference_best_mm3, 0);
-    const OozeReport at_zero = plain_ooze(m, s);
+    const OozeReport at_zero = plain_ooze(m, settings());
     EXPECT_GT(at_zero.ooze_print_mm, 1000);  // Case 2 at 0°: metres of idle nozzle over a bar
     EXPECT_LT(f.ooze.ooze_print_mm, 0.01 * at_zero.ooze_print_mm);
 }
 
 TEST(CleanColorSettings, OrderingModeAndColourGrouping) {
-    CleanColorParams p;
+    auto params = [](const std::vector<std::pair<std::string, std::string>>& kv) {
+        slicer::SettingsLoader l;
+        for (const auto& [k, v] : kv) l.set(k, v, "test");
+        return clean_color_params(l.settings);
+    };
+    CleanColorParams p = params({});
+    EXPECT_FALSE(p.any());
     EXPECT_EQ(p.order_mode, OrderMode::Nearest);
     EXPECT_FALSE(p.grouped());  // auto: the free order mixes colours
-    EXPECT_TRUE(apply_clean_color_setting(p, "cc_ordering", "tree"));
+    p = params({{"cc_ordering", "tree"}});
     EXPECT_EQ(p.order_mode, OrderMode::Tree);
     EXPECT_TRUE(p.grouped());  // auto: the tree order prints one colour after the other
-    EXPECT_TRUE(apply_clean_color_setting(p, "group_extruders", "0"));
+    p = params({{"cc_ordering", "tree"}, {"group_extruders", "0"}});
     EXPECT_FALSE(p.grouped());
-    EXPECT_TRUE(apply_clean_color_setting(p, "cc_ordering", "best"));
-    EXPECT_EQ(p.order_mode, OrderMode::Best);
-    EXPECT_THROW(apply_clean_color_setting(p, "cc_ordering", "random"), InputError);
-    EXPECT_TRUE(apply_clean_color_setting(p, "open_link_radius", "0"));
+    EXPECT_EQ(params({{"cc_ordering", "best"}}).order_mode, OrderMode::Best);
+    EXPECT_THROW(params({{"cc_ordering", "random"}}), InputError);
+    p = params({{"open_link_radius", "0"}});
     EXPECT_EQ(p.nav.open_link_radius, 0);
     EXPECT_EQ(p.nav.loop_link_radius, 30);
-    EXPECT_TRUE(apply_clean_color_setting(p, "loop_link_radius", "0"));
-    EXPECT_EQ(p.nav.loop_link_radius, 0);
-    EXPECT_THROW(apply_clean_color_setting(p, "loop_link_radius", "-1"), InputError);
+    EXPECT_EQ(params({{"loop_link_radius", "0"}}).nav.loop_link_radius, 0);
+    EXPECT_THROW(params({{"loop_link_radius", "-1"}}), InputError);
     EXPECT_TRUE(p.nav.printed_only);
-    EXPECT_TRUE(apply_clean_color_setting(p, "printed_penalty", "0"));
-    EXPECT_FALSE(p.nav.printed_only);
-    EXPECT_TRUE(apply_clean_color_setting(p, "future_penalty", "0.5"));
-    EXPECT_EQ(p.nav.future_weight, 0.5);
+    EXPECT_FALSE(params({{"printed_penalty", "0"}}).nav.printed_only);
+    EXPECT_EQ(params({{"future_penalty", "0.5"}}).nav.future_weight, 0.5);
     try {
-        apply_clean_color_setting(p, "future_penalty", "2");
+        params({{"future_penalty", "2"}});
         ADD_FAILURE() << "future_penalty=2 accepted";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("expected a number in [0, 1], got '2'"),
-                  std::string::npos)
-            << e.what();
+        EXPECT_NE(std::string(e.what()).find("out of range [0, 1]"), std::string::npos) << e.what();
     }
     EXPECT_TRUE(p.nav.seam_relative);
-    EXPECT_TRUE(apply_clean_color_setting(p, "seam_relative", "0"));
+    EXPECT_FALSE(params({{"seam_relative", "0"}}).nav.seam_relative);
+    // clean_color turns every stage on; each can still be turned off alone
+    p = params({{"clean_color", "1"}, {"refill", "0"}});
+    EXPECT_TRUE(p.azimuth && p.rampart && p.ordering && p.planner);
+    EXPECT_FALSE(p.refill);
+    p = params({{"rampart", "1"}});
+    EXPECT_TRUE(p.rampart);
+    EXPECT_FALSE(p.azimuth || p.ordering || p.planner || p.refill);
+    EXPECT_EQ(params({{"seam_position", "occlusion"}}).nav.seam, SeamMode::Occlusion);
+    EXPECT_EQ(params({{"seam_position", "nearest"}}).nav.seam, SeamMode::Nearest);
+    EXPECT_EQ(params({{"seam_position", "aligned"}}).nav.seam, SeamMode::Hidden);
+}
+
+// Every Clean Color key, each to a value other than its default, from a PrusaSlicer-style .ini:
+// the table takes them all, the G-code footer writes them back, the stages see them.
+TEST(CleanColorSettings, IniSetsEveryCleanColorKey) {
+    const std::vector<std::pair<std::string, std::string>> keys = {
+        {"clean_color", "1"},
+        {"azimuth_optimization", "0"},
+        {"azimuth_step", "15"},
+        {"rampart", "1"},
+        {"rampart_gap", "3"},
+        {"rampart_spacing", "5"},
+        {"rampart_speed", "90"},
+        {"inclusion_ordering", "1"},
+        {"group_extruders", "1"},
+        {"cc_ordering", "best"},
+        {"rampart_discount_penalty", "1"},
+        {"printed_penalty", "0"},
+        {"future_penalty", "0.25"},
+        {"seam_relative", "0"},
+        {"loop_link_radius", "20"},
+        {"open_link_radius", "4"},
+        {"travel_planner", "1"},
+        {"planner_resolution", "0.15"},
+        {"go_around", "3"},
+        {"entry_slack", "7"},
+        {"travel_weight", "2"},
+        {"mismatch_penalty", "30"},
+        {"seam_weight", "50"},
+        {"refill", "0"},
+        {"refill_volume", "1.5"},
+        {"refill_extrusion_speed", "3"},
+        {"refill_max_speed", "100"},
+        {"refill_skip_layers", "4"},
+        {"refill_max_width", "0.8"},
+        {"seam_position", "occlusion"},
+        {"ao_rays", "16"},
+        {"ao_cell", "2"},
+    };
+    const auto dir = slicer::test::temp_dir("cc_ini");
+    const std::string ini = (dir / "cc.ini").string();
+    {
+        std::ofstream out(ini);
+        out << "# generated by PrusaSlicer-style test\n[print:cc]\n";
+        for (const auto& [k, v] : keys) out << k << " = " << v << "\n";
+    }
+    slicer::SettingsLoader l;
+    l.load(ini);
+    EXPECT_TRUE(l.unknown_keys.empty());
+    // every Clean Color row of the table is in the list (a new key must be settable too)
+    bool in_cc = false;
+    int rows = 0;
+    for (const slicer::SettingInfo& i : slicer::setting_table()) {
+        in_cc = in_cc || std::string(i.name) == "clean_color";
+        if (!in_cc) continue;
+        ++rows;
+        auto it = std::find_if(keys.begin(), keys.end(),
+                               [&](const auto& kv) { return kv.first == i.name; });
+        ASSERT_NE(it, keys.end()) << i.name << " is not set by the test";
+        EXPECT_NE(it->second, i.default_text) << i.name;
+        EXPECT_EQ(slicer::format_setting(l.settings, i), it->second) << i.name;
+    }
+    EXPECT_EQ(rows + 1, int(keys.size()));  // seam_position is the slicer's row
+    const CleanColorParams p = clean_color_params(l.settings);
+    EXPECT_FALSE(p.azimuth);
+    EXPECT_EQ(p.azimuth_params.step_deg, 15);
+    EXPECT_TRUE(p.rampart && p.ordering && p.planner);
+    EXPECT_FALSE(p.refill);
+    EXPECT_EQ(p.rampart_params.gap, 3);
+    EXPECT_EQ(p.rampart_params.spacing, 5);
+    EXPECT_EQ(p.rampart_params.speed, 90);
+    EXPECT_TRUE(p.grouped());
+    EXPECT_EQ(p.order_mode, OrderMode::Best);
+    EXPECT_TRUE(p.nav.discount_penalty);
+    EXPECT_FALSE(p.nav.printed_only);
+    EXPECT_EQ(p.nav.future_weight, 0.25);
     EXPECT_FALSE(p.nav.seam_relative);
+    EXPECT_EQ(p.nav.loop_link_radius, 20);
+    EXPECT_EQ(p.nav.open_link_radius, 4);
+    EXPECT_EQ(p.nav.resolution, 0.15);
+    EXPECT_EQ(p.inclusion.resolution, 0.15);
+    EXPECT_EQ(p.nav.go_around, 3);
+    EXPECT_EQ(p.entry_slack_mm, 7);
+    EXPECT_EQ(p.nav.wd, 2);
+    EXPECT_EQ(p.nav.mismatch, 30);
+    EXPECT_EQ(p.nav.seam_weight, 50);
+    EXPECT_EQ(p.refill_params.volume, 1.5);
+    EXPECT_EQ(p.refill_params.extrusion_speed, 3);
+    EXPECT_EQ(p.refill_params.max_speed, 100);
+    EXPECT_EQ(p.refill_params.skip_layers, 4);
+    EXPECT_EQ(p.refill_params.max_width, 0.8);
+    EXPECT_EQ(p.nav.seam, SeamMode::Occlusion);
+    EXPECT_EQ(p.visibility.rays, 16);
+    EXPECT_EQ(p.visibility.cell, 2);
+}
+
+// Clean Color is stages of the one chain: support material, skirt, brim and avoid-crossing
+// work with it as without it, and its settings are written in the G-code footer.
+TEST(CleanColorPipeline, SupportSkirtBrimAndAvoidCrossingWithCleanColor) {
+    using slicer::test::box_mesh;
+    // colour 1: a 10 mm pillar under a 30 mm slab (20 mm of it over air); colour 2: a block
+    Model m;
+    m.volumes.push_back({"pillar", 1, 0, box_mesh({0, 0, 0}, {10, 10, 6})});
+    m.volumes.push_back({"slab", 1, 0, box_mesh({0, 0, 6}, {30, 10, 8})});
+    m.volumes.push_back({"block", 2, 0, box_mesh({0, 14, 0}, {10, 24, 8})});
+    const std::vector<std::pair<std::string, std::string>> with = {
+        {"clean_color", "1"}, {"support_material", "1"}, {"avoid_crossing_perimeters", "1"},
+        {"skirts", "2"},      {"brim_width", "3"},       {"rampart_gap", "2.5"}};
+    const slicer::PrintSettings s = settings(with);
+    const slicer::SliceResult r = slicer::slice(m, s);
+    ASSERT_TRUE(r.clean_color);
+    EXPECT_GT(count(r.gcode, ";TYPE:Support material"), 5);
+    EXPECT_GT(count(r.gcode, ";TYPE:Rampart"), r.figures.layers);
+    EXPECT_GT(r.figures.routed_travels, 0);
+    EXPECT_NE(r.gcode.find("; clean_color = 1"), std::string::npos);
+    EXPECT_NE(r.gcode.find("; rampart_gap = 2.5"), std::string::npos);
+    EXPECT_NE(r.gcode.find("; support_material = 1"), std::string::npos);
+    // Layer 0: brim loops hug the part (within brim_width), 2 skirt loops go around the rampart.
+    Paths part;
+    for (const slicer::LayerRegion& reg : r.layers[0].regions)
+        part.insert(part.end(), reg.slices.begin(), reg.slices.end());
+    part = normalize(part);
+    const Bounds2 pb = bounds(part);
+    Bounds2 ramp_b, skirt_b;
+    int brim = 0, skirt = 0;
+    for (const slicer::ExtrusionPath& e : r.layers[0].paths) {
+        if (e.travel) continue;
+        const Bounds2 b = bounds(e.polyline);
+        if (e.role == slicer::Role::Rampart) ramp_b.add(b.min), ramp_b.add(b.max);
+        if (e.role != slicer::Role::SkirtBrim) continue;
+        if (b.min.x >= pb.min.x - 3.3 && b.max.x <= pb.max.x + 3.3) {
+            ++brim;
+        } else {
+            ++skirt;
+            skirt_b.add(b.min), skirt_b.add(b.max);
+        }
+    }
+    EXPECT_GE(brim, 4);
+    EXPECT_EQ(skirt, 2);
+    ASSERT_FALSE(ramp_b.empty());
+    EXPECT_LT(skirt_b.min.x, ramp_b.min.x);
+    EXPECT_GT(skirt_b.max.x, ramp_b.max.x);
+    // the rampart stands outside the brim: its inner wall 3 + 2.5 mm from the part
+    EXPECT_LT(ramp_b.min.x, pb.min.x - 5.5);
+    // and without Clean Color the same supports, nothing routed differently by the switch
+    const slicer::SliceResult plain = slicer::slice(m, settings({{"support_material", "1"}}));
+    EXPECT_FALSE(plain.clean_color);
+    EXPECT_EQ(count(plain.gcode, ";TYPE:Rampart"), 0);
+    EXPECT_GT(count(plain.gcode, ";TYPE:Support material"), 5);
 }

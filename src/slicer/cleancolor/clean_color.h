@@ -1,23 +1,26 @@
-// Clean Color (thesis chapter 1) on top of the slicer: azimuth optimisation, rampart, inclusion
-// ordering, navigation with go-around/medial/rampart pathways, seams, refill, and the ooze
-// metrics of the resulting G-code. Each stage has its own switch; `--clean-color` turns all on.
+// Clean Color (thesis chapter 1) as stages of the slicing chain (slice_pipeline.cpp): the
+// azimuth turns the placed model (1.2), the rampart is computed from the sliced regions (1.3),
+// the planner orders and links each layer's paths in place of the slicer's ordering (1.4.3,
+// 1.4.4) with refills in the rampart (1.4.5), and the written G-code is measured (1.1). The
+// settings are rows of the one table (settings.cpp); clean_color turns every stage on.
 #pragma once
-#include <map>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "slicer/cleancolor/azimuth.h"
+#include "slicer/cleancolor/figures.h"
 #include "slicer/cleancolor/inclusion_tree.h"
 #include "slicer/cleancolor/navigation_graph.h"
-#include "slicer/cleancolor/ooze_analysis.h"
 #include "slicer/cleancolor/rampart.h"
 #include "slicer/cleancolor/refill.h"
 #include "slicer/cleancolor/visibility.h"
-#include "slicer/slice_pipeline.h"
+#include "slicer/settings.h"
+#include "slicer/toolpath.h"
 
 namespace fab::cleancolor {
 
-enum class OrderMode { Tree, Nearest, Best };
+using OrderMode = slicer::CcOrdering;
 
 struct CleanColorParams {
     bool azimuth = false;
@@ -28,9 +31,9 @@ struct CleanColorParams {
     // One colour after the other on a layer: 1 always, 0 never, -1 (auto) with the tree order
     // only (the free order weighs the travel of each switch itself).
     int group_extruders = -1;
-    // cc_ordering: tree = the thesis's fixed post-order (1.4.3); nearest = the same inclusion
-    // constraint, each next path the one the navigation search reaches first (FreeOrder);
-    // best = both searched on each layer's graph, the cheaper kept.
+    // tree = the thesis's fixed post-order (1.4.3); nearest = the same inclusion constraint,
+    // each next path the one the navigation search reaches first (FreeOrder); best = both
+    // searched on each layer's graph, the cheaper kept.
     OrderMode order_mode = OrderMode::Nearest;
     bool grouped() const {
         return group_extruders > 0 || (group_extruders < 0 && order_mode != OrderMode::Nearest);
@@ -43,27 +46,43 @@ struct CleanColorParams {
     RefillParams refill_params;
     VisibilityParams visibility;
     bool any() const { return azimuth || rampart || ordering || planner || refill; }
-    static CleanColorParams all_on();
 };
 
-struct CleanColorFigures {
-    double azimuth_deg = 0;
-    double interference_at_zero_mm3 = 0, interference_best_mm3 = 0;
-    OozeReport ooze;                                              // of the written G-code
-    std::vector<double> rampart_filament_mm, refill_filament_mm;  // per extruder
-    long planner_nodes = 0, planner_edges = 0, planner_settled = 0;
-    int planner_fallbacks = 0;
-    int free_order_layers = 0;  // cc_ordering=best: layers where the nearest order was kept
-    std::map<std::string, double> seconds;
-};
+// The Clean Color rows of the settings, as the stages' parameters.
+CleanColorParams clean_color_params(const slicer::PrintSettings& s);
 
 // How many different extruders the model's volumes use (Clean Color needs two).
 int colours_used(const Model& model);
+// The highest extruder number of the volumes (1-based), at least 1.
+int extruders_used(const Model& model);
 
-// Slices `model` like slicer::slice, with the enabled Clean Color stages in between.
-slicer::SliceResult slice_clean_color(const Model& model, const slicer::PrintSettings& s,
-                                      const slicer::SliceOptions& o, const CleanColorParams& p,
-                                      CleanColorFigures& figures);
+// Called as the planner goes: fraction of the layers done (from any thread).
+using StageProgress = std::function<void(double fraction)>;
+
+// Stage "azimuth" (1.2): the placed model turned about Z by the azimuth of least interference
+// and placed again. `probe` receives the probe's layers when the model is not turned (they are
+// the print's layers), stays empty otherwise.
+Model turn_to_azimuth(Model placed, const slicer::PrintSettings& s, const CleanColorParams& p,
+                      bool center, const std::string& file, CleanColorFigures& fig,
+                      std::vector<slicer::Layer>& probe, std::vector<std::string>& warnings);
+
+// Stage "rampart" (1.3): the rampart around the layers' regions, outside the brim.
+Rampart layer_rampart(const std::vector<slicer::Layer>& layers, const slicer::PrintSettings& s,
+                      const CleanColorParams& p, int extruders);
+// What the rampart covers on the bed (the skirt goes around it).
+Paths rampart_footprint(const Rampart& r, const slicer::PrintSettings& s);
+
+// Stage "planner" (1.4.3-1.4.5), in place of the slicer's ordering: on every layer the rampart
+// walls first, then the paths in inclusion order linked by planned travels, refills in the
+// rampart. `placed` is the model as printed (ambient occlusion seams), `ramp` null without
+// a rampart.
+void plan_layers(std::vector<slicer::Layer>& layers, const Model& placed,
+                 const slicer::PrintSettings& s, const CleanColorParams& p, const Rampart* ramp,
+                 int extruders, CleanColorFigures& fig, const StageProgress& progress = {});
+
+// Stage "ooze_analysis" (1.1): the ooze metrics and the rampart/refill filament of the G-code.
+void measure_gcode(const std::string& gcode, const slicer::PrintSettings& s, int extruders,
+                   CleanColorFigures& fig);
 
 // Colour regions of the slicer's layers (per extruder, `extruders` entries).
 std::vector<ColorLayer> color_layers(const std::vector<slicer::Layer>& layers, int extruders);

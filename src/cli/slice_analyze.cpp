@@ -1,4 +1,4 @@
-#include "cli/slice_clean_color.h"
+#include "cli/slice_analyze.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -6,51 +6,9 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/outputs.h"
-#include "slicer/cleancolor/clean_color_settings.h"
 #include "slicer/gcode_program.h"
 
 namespace fab::cli {
-
-void take_clean_color_args(Args& args, cleancolor::CleanColorParams& p) {
-    Args rest;
-    for (size_t k = 0; k < args.size(); ++k) {
-        const std::string& x = args[k];
-        if (x == "--clean-color") {
-            cleancolor::apply_clean_color_setting(p, "clean_color", "1");
-            continue;
-        }
-        if (x == "--set" && k + 1 < args.size()) {
-            const std::string& kv = args[k + 1];
-            size_t eq = kv.find('=');
-            if (eq != std::string::npos &&
-                cleancolor::apply_clean_color_setting(p, kv.substr(0, eq), kv.substr(eq + 1))) {
-                ++k;
-                continue;
-            }
-        }
-        if (x.rfind("--", 0) == 0 && x.size() > 2) {
-            std::string key = x.substr(2), value;
-            bool inline_value = false;
-            if (size_t eq = key.find('='); eq != std::string::npos)
-                value = key.substr(eq + 1), key = key.substr(0, eq), inline_value = true;
-            for (char& c : key)
-                if (c == '-') c = '_';
-            bool mine = false;
-            for (const auto& s : cleancolor::clean_color_settings()) mine = mine || key == s.name;
-            if (mine && key != "seam_position") {
-                if (!inline_value) {
-                    if (k + 1 >= args.size())
-                        throw InputError("", "slice: " + x + " needs a value");
-                    value = args[++k];
-                }
-                cleancolor::apply_clean_color_setting(p, key, value);
-                continue;
-            }
-        }
-        rest.push_back(x);
-    }
-    args = rest;
-}
 
 Json ooze_json(const cleancolor::OozeReport& r) {
     Json j;
@@ -175,16 +133,6 @@ int run_slice_analyze(const Args& args) {
     if (!report.empty()) write_json_file(report, j);
     std::printf("%s\n", j.dump().c_str());
     return 0;
-}
-
-void print_clean_color_help() {
-    std::printf(
-        "\nClean Color (multi-extruder prints without ooze, thesis chapter 1):\n"
-        "  --clean-color            all stages below; each also alone as --set KEY=1\n"
-        "  --analyze FILE.gcode     ooze metrics of any G-code (ours, PrusaSlicer, CuraEngine):\n"
-        "                           --set extruder_offset=0x0,33x0 [--report R.json]\n");
-    for (const auto& s : cleancolor::clean_color_settings())
-        std::printf("  %-24s %s (default %s)\n", s.name, s.help, s.default_text);
 }
 
 }  // namespace fab::cli
