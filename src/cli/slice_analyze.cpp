@@ -56,7 +56,8 @@ Json clean_color_report(const cleancolor::CleanColorFigures& f) {
                     {"edges", f.planner_edges},
                     {"settled", f.planner_settled},
                     {"fallbacks", f.planner_fallbacks},
-                    {"free_order_layers", f.free_order_layers}};
+                    {"free_order_layers", f.free_order_layers},
+                    {"planned_layers", f.planned_layers}};
     return j;
 }
 

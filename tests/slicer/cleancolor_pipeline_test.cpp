@@ -318,3 +318,33 @@ TEST(CleanColorPipeline, SupportSkirtBrimAndAvoidCrossingWithCleanColor) {
     EXPECT_EQ(count(plain.gcode, ";TYPE:Rampart"), 0);
     EXPECT_GT(count(plain.gcode, ";TYPE:Support material"), 5);
 }
+
+// A prism's layers repeat (every other one, by the infill's direction): planned once, the plans
+// are the same as planning every layer.
+TEST(CleanColorPipeline, RepeatedLayersPlannedOnceGiveTheSamePaths) {
+    const slicer::PrintSettings s = settings({{"clean_color", "1"}});
+    const Model placed = slicer::place_on_bed(two_colour("slabs"), s, true, "slabs");
+    std::vector<std::string> warnings;
+    std::vector<slicer::Layer> layers = slicer::make_layers(placed, s, warnings);
+    CleanColorParams p = clean_color_params(s);
+    const Rampart ramp = layer_rampart(layers, s, p, 2);
+    slicer::make_toolpaths(layers, s, rampart_footprint(ramp, s));
+    std::vector<slicer::Layer> each = layers;
+    CleanColorFigures once, all;
+    plan_layers(layers, placed, s, p, &ramp, 2, once);
+    p.reuse_plans = false;
+    plan_layers(each, placed, s, p, &ramp, 2, all);
+    ASSERT_GT(layers.size(), 100u);
+    EXPECT_EQ(all.planned_layers, int(layers.size()));
+    EXPECT_LT(once.planned_layers, int(layers.size()) / 10);
+    EXPECT_EQ(once.planner_nodes, all.planner_nodes);
+    for (size_t l = 0; l < layers.size(); ++l) {
+        ASSERT_EQ(layers[l].paths.size(), each[l].paths.size()) << "layer " << l;
+        for (size_t k = 0; k < layers[l].paths.size(); ++k) {
+            const slicer::ExtrusionPath &a = layers[l].paths[k], &b = each[l].paths[k];
+            ASSERT_TRUE(a.polyline == b.polyline && a.role == b.role && a.extruder == b.extruder &&
+                        a.travel == b.travel && a.width == b.width)
+                << "layer " << l << " path " << k;
+        }
+    }
+}

@@ -166,7 +166,8 @@ TEST(Slice, ExtruderOffsetsInSoftwareShiftTheSecondTool) {
     SliceResult soft = slice(two, s, o);
     s.tool_offset_mode = ToolOffsetMode::Firmware;
     SliceResult firm = slice(two, s, o);
-    GcodeInfo gs = summarize_gcode(parse_gcode(soft.gcode)), gf = summarize_gcode(parse_gcode(firm.gcode));
+    GcodeInfo gs = summarize_gcode(parse_gcode(soft.gcode)),
+              gf = summarize_gcode(parse_gcode(firm.gcode));
     auto tool_bounds = [](const GcodeInfo& g, int tool) {
         Bounds2 b;
         for (const GcodeLayer& l : g.layers)
@@ -242,7 +243,12 @@ TEST(Cli, CleanColorOnOneColourWarnsAndSlicesPlainly) {
         dir / "err.txt");
     ASSERT_EQ(cc.code, 0);
     EXPECT_NE(cc.err.find("warning: Clean Color needs two colours"), std::string::npos) << cc.err;
-    EXPECT_TRUE(test::slurp(dir / "plain.gcode") == test::slurp(dir / "cc.gcode"));
+    // the same G-code; the footer records the setting
+    std::string plain = test::slurp(dir / "plain.gcode"), clean = test::slurp(dir / "cc.gcode");
+    const size_t at = plain.find("; clean_color = 0\n");
+    ASSERT_NE(at, std::string::npos);
+    plain.replace(at, 18, "; clean_color = 1\n");
+    EXPECT_TRUE(plain == clean);
 }
 
 TEST(Cli, SupportsWritesPointsAndPreviewWritesPngs) {

@@ -9,7 +9,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <set>
+#include <unordered_map>
 
 #include "slicer/cleancolor/layer_plan.h"
 #include "slicer/flow.h"
@@ -163,6 +166,94 @@ void add_stats(CleanColorFigures& fig, const std::vector<PlannerStats>& stats) {
     }
 }
 
+// Layers whose planner inputs are the same (a prism's layers, every other one by the infill's
+// direction) get the same plan: the planner's input of a layer, hashed and compared whole.
+struct PlanKey {
+    const slicer::Layer* layer;
+    const std::vector<Paths>* regions;
+    const std::vector<Paths>* below;         // null on layer 0
+    const std::vector<Stroke>* beads_below;  // null without printed_only or on layer 0
+    int phase;                               // what plan_layer reads of the index
+};
+
+void mix(std::uint64_t& h, std::uint64_t v) {
+    h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+}
+void mix(std::uint64_t& h, double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    mix(h, bits);
+}
+void mix(std::uint64_t& h, const Path& p) {
+    mix(h, std::uint64_t(p.size()));
+    for (const Vec2& q : p) mix(h, q.x), mix(h, q.y);
+}
+void mix(std::uint64_t& h, const std::vector<Paths>& regions) {
+    for (const Paths& ps : regions) {
+        mix(h, std::uint64_t(ps.size()));
+        for (const Path& p : ps) mix(h, p);
+    }
+}
+
+std::uint64_t plan_hash(const PlanKey& k) {
+    std::uint64_t h = std::uint64_t(k.phase);
+    mix(h, k.layer->height);
+    for (const slicer::ExtrusionPath& e : k.layer->paths) {
+        mix(h, e.polyline);
+        mix(h, std::uint64_t(int(e.role) | e.extruder << 8 | e.closed << 16 | e.travel << 17));
+        mix(h, e.width), mix(h, e.speed);
+        mix(h, std::uint64_t(e.depth) << 32 | std::uint32_t(e.island));
+    }
+    mix(h, *k.regions);
+    if (k.below) mix(h, *k.below);
+    if (k.beads_below)
+        for (const Stroke& s : *k.beads_below) mix(h, s.points), mix(h, s.width);
+    return h;
+}
+
+bool same_path(const slicer::ExtrusionPath& a, const slicer::ExtrusionPath& b) {
+    return a.polyline == b.polyline && a.role == b.role && a.extruder == b.extruder &&
+           a.width == b.width && a.height == b.height && a.closed == b.closed &&
+           a.speed == b.speed && a.depth == b.depth && a.island == b.island && a.travel == b.travel;
+}
+
+bool same_strokes(const std::vector<Stroke>& a, const std::vector<Stroke>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Stroke& x, const Stroke& y) {
+        return x.points == y.points && x.closed == y.closed && x.extruder == y.extruder &&
+               x.role == y.role && x.width == y.width;
+    });
+}
+
+bool same_plan_input(const PlanKey& a, const PlanKey& b) {
+    const auto& pa = a.layer->paths;
+    const auto& pb = b.layer->paths;
+    if (a.phase != b.phase || a.layer->height != b.layer->height || *a.regions != *b.regions ||
+        !std::equal(pa.begin(), pa.end(), pb.begin(), pb.end(), same_path))
+        return false;
+    if (!a.below != !b.below || (a.below && *a.below != *b.below)) return false;
+    if (!a.beads_below != !b.beads_below) return false;
+    return !a.beads_below || same_strokes(*a.beads_below, *b.beads_below);
+}
+
+// For every layer, the first layer with the same planner input (itself when none).
+std::vector<int> plan_representatives(const std::vector<PlanKey>& keys) {
+    std::vector<std::uint64_t> hash(keys.size());
+    tbb::parallel_for(size_t(0), keys.size(), [&](size_t l) { hash[l] = plan_hash(keys[l]); });
+    std::unordered_map<std::uint64_t, std::vector<int>> seen;
+    std::vector<int> rep(keys.size());
+    for (size_t l = 0; l < keys.size(); ++l) {
+        rep[l] = int(l);
+        std::vector<int>& same = seen[hash[l]];
+        for (int r : same)
+            if (same_plan_input(keys[size_t(r)], keys[l])) {
+                rep[l] = r;
+                break;
+            }
+        if (rep[l] == int(l)) same.push_back(int(l));
+    }
+    return rep;
+}
+
 }  // namespace
 
 void plan_layers(std::vector<slicer::Layer>& layers, const Model& placed, const PrintSettings& s,
@@ -192,10 +283,27 @@ void plan_layers(std::vector<slicer::Layer>& layers, const Model& placed, const 
         for (const slicer::ExtrusionPath& e : layers[l].paths)
             if (!e.polyline.empty() && !e.travel) beads[l].push_back(to_stroke(e));
     });
+    std::vector<int> rep(layers.size());
+    for (size_t l = 0; l < rep.size(); ++l) rep[l] = int(l);
+    if (p.reuse_plans && !use_ao) {  // with ambient occlusion the seams depend on z
+        const int ne = int(off.size());
+        std::vector<PlanKey> keys(layers.size());
+        for (size_t l = 0; l < layers.size(); ++l) {
+            const int refill = int(p.refill && int(l) >= p.refill_params.skip_layers);
+            keys[l] = {&layers[l], &cl[l].regions, l > 0 ? &cl[l - 1].regions : nullptr,
+                       l > 0 && !beads.empty() ? &beads[l - 1] : nullptr,
+                       (walls.empty() ? int(l) % ne : 0) * 2 + refill};
+        }
+        rep = plan_representatives(keys);
+    }
+    std::vector<size_t> planned;
+    for (size_t l = 0; l < layers.size(); ++l)
+        if (rep[l] == int(l)) planned.push_back(l);
     std::vector<PlannerStats> stats(layers.size());
     tbb::enumerable_thread_specific<LayerScratch> scratch;  // grid buffers per thread
     std::atomic<long> done{0};
-    tbb::parallel_for(size_t(0), layers.size(), [&](size_t l) {
+    tbb::parallel_for(size_t(0), planned.size(), [&](size_t q) {
+        const size_t l = planned[q];
         LayerPlanInput in;
         in.index = int(l);
         in.params = &p;
@@ -209,8 +317,14 @@ void plan_layers(std::vector<slicer::Layer>& layers, const Model& placed, const 
         in.strokes_below = l > 0 && !beads.empty() ? &beads[l - 1] : nullptr;
         in.ao = use_ao ? &ao : nullptr;
         plan_layer(layers[l], in, stats[l], scratch.local());
-        if (progress) progress(double(++done) / double(layers.size()));
+        if (progress) progress(double(++done) / double(planned.size()));
     });
+    for (size_t l = 0; l < layers.size(); ++l)
+        if (rep[l] != int(l)) {
+            layers[l].paths = layers[size_t(rep[l])].paths;
+            stats[l] = stats[size_t(rep[l])];
+        }
+    fig.planned_layers += int(planned.size());
     add_stats(fig, stats);
 }
 

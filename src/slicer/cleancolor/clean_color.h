@@ -45,6 +45,8 @@ struct CleanColorParams {
     bool refill = false;
     RefillParams refill_params;
     VisibilityParams visibility;
+    // Layers with the same planner input share one plan (off: each planned; the same result).
+    bool reuse_plans = true;
     bool any() const { return azimuth || rampart || ordering || planner || refill; }
 };
 

@@ -32,8 +32,9 @@ Role planner_role(const slicer::ExtrusionPath& e) {
     }
 }
 
-// The layer's paths as strokes: wiping structures (rampart walls, skirt, brim) fixed first,
-// the rest to be ordered; src holds the slicer path of every stroke.
+// The layer's paths as strokes: wiping structures fixed first (the skirt and brim, printed on
+// the way in since the skirt goes around the rampart, then the rampart walls), the rest to be
+// ordered; src holds the slicer path of every stroke.
 struct LayerStrokes {
     std::vector<slicer::ExtrusionPath> src;
     std::vector<Stroke> fixed, rest;
@@ -42,6 +43,8 @@ struct LayerStrokes {
 
 LayerStrokes gather_strokes(const slicer::Layer& layer, const LayerPlanInput& in) {
     LayerStrokes ls;
+    std::vector<slicer::ExtrusionPath> walls;
+    std::vector<Stroke> wall_strokes;
     if (in.rampart_walls)
         for (const Stroke& w : *in.rampart_walls) {
             slicer::ExtrusionPath e;
@@ -52,9 +55,8 @@ LayerStrokes gather_strokes(const slicer::Layer& layer, const LayerPlanInput& in
             e.width = w.width;
             e.height = layer.height;
             e.speed = in.params->rampart_params.speed;
-            ls.fixed_src.push_back(int(ls.src.size()));
-            ls.src.push_back(e);
-            ls.fixed.push_back(w);
+            walls.push_back(e);
+            wall_strokes.push_back(w);
         }
     for (const slicer::ExtrusionPath& e : layer.paths) {
         if (e.polyline.empty() || e.travel) continue;
@@ -63,6 +65,11 @@ LayerStrokes gather_strokes(const slicer::Layer& layer, const LayerPlanInput& in
         (fixed ? ls.fixed_src : ls.rest_src).push_back(int(ls.src.size()));
         (fixed ? ls.fixed : ls.rest).push_back(st);
         ls.src.push_back(e);
+    }
+    for (size_t k = 0; k < walls.size(); ++k) {
+        ls.fixed_src.push_back(int(ls.src.size()));
+        ls.src.push_back(std::move(walls[k]));
+        ls.fixed.push_back(std::move(wall_strokes[k]));
     }
     return ls;
 }
