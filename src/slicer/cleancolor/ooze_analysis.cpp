@@ -21,6 +21,73 @@ std::string lower(const std::string& s) {
     return t;
 }
 
+// Which extrusions count, and which segments are travel (the ;TYPE: tests once per run of
+// segments sharing it). A refill is a travel along the rampart with the nozzle in it pushing
+// plastic (thesis 1.4.5): for the other nozzles it is the travel it was planned as. The
+// lengths too, summed in order by the caller.
+struct SegmentClasses {
+    std::vector<char> counts, travel;
+    std::vector<double> length;
+};
+
+SegmentClasses classify_segments(const GcodeProgram& prog) {
+    const size_t n = prog.segments.size();
+    SegmentClasses c{std::vector<char>(n, 0), std::vector<char>(n, 0), std::vector<double>(n)};
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& rg) {
+        const std::string* last = nullptr;
+        bool aux = false, refill = false;
+        for (size_t k = rg.begin(); k != rg.end(); ++k) {
+            const GcodeSegment& s = prog.segments[k];
+            if (!last || s.type != *last)
+                last = &s.type, aux = is_auxiliary_type(s.type), refill = is_refill_type(s.type);
+            c.counts[k] = s.extrude && !aux;
+            c.travel[k] = !s.extrude || refill;
+            c.length[k] = distance(s.from, s.to);
+        }
+    });
+    return c;
+}
+
+// The first segment of every run of segments of one layer, and the segment count last.
+std::vector<size_t> layer_runs(const GcodeProgram& prog) {
+    const size_t n = prog.segments.size();
+    std::vector<size_t> run_begin;
+    for (size_t k = 0; k < n; ++k)
+        if (k == 0 || prog.segments[k].layer != prog.segments[k - 1].layer) run_begin.push_back(k);
+    run_begin.push_back(n);
+    return run_begin;
+}
+
+// What a run adds to the totals, replayed in order afterwards (the same sums, bit for bit).
+struct Add {
+    int nozzle;
+    bool print;
+    double mm;
+};
+struct RunOut {
+    std::vector<Add> adds;
+    std::vector<OozeTravel> travels;
+};
+
+void replay_runs(const GcodeProgram& prog, const std::vector<size_t>& run_begin,
+                 const std::vector<RunOut>& outs, OozeReport& r) {
+    for (size_t ri = 0; ri < outs.size(); ++ri) {
+        const int L =
+            std::min(prog.segments[run_begin[ri]].layer, int(r.travel_by_layer.size()) - 1);
+        for (const Add& a : outs[ri].adds) {
+            if (a.print)
+                r.print_by_tool[a.nozzle] += a.mm, r.print_by_layer[L] += a.mm,
+                    r.ooze_print_mm += a.mm;
+            else
+                r.travel_by_tool[a.nozzle] += a.mm, r.travel_by_layer[L] += a.mm,
+                    r.ooze_travel_mm += a.mm;
+        }
+        r.travels.insert(r.travels.end(), outs[ri].travels.begin(), outs[ri].travels.end());
+    }
+    std::stable_sort(r.travels.begin(), r.travels.end(),
+                     [](const OozeTravel& a, const OozeTravel& b) { return a.mm > b.mm; });
+}
+
 }  // namespace
 
 bool is_auxiliary_type(const std::string& type) {
@@ -53,24 +120,9 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     r.print_by_layer.assign(std::max(prog.layers, 1), 0);
 
     const size_t n = prog.segments.size();
-    // Which extrusions count, and which segments are travel (the ;TYPE: tests once per run of
-    // segments sharing it). A refill is a travel along the rampart with the nozzle in it pushing
-    // plastic (thesis 1.4.5): for the other nozzles it is the travel it was planned as. The
-    // lengths too, summed in order below.
-    std::vector<char> counts(n, 0), travel(n, 0);
-    std::vector<double> length(n);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& rg) {
-        const std::string* last = nullptr;
-        bool aux = false, refill = false;
-        for (size_t k = rg.begin(); k != rg.end(); ++k) {
-            const GcodeSegment& s = prog.segments[k];
-            if (!last || s.type != *last)
-                last = &s.type, aux = is_auxiliary_type(s.type), refill = is_refill_type(s.type);
-            counts[k] = s.extrude && !aux;
-            travel[k] = !s.extrude || refill;
-            length[k] = distance(s.from, s.to);
-        }
-    });
+    const SegmentClasses sc = classify_segments(prog);
+    const std::vector<char>&counts = sc.counts, &travel = sc.travel;
+    const std::vector<double>& length = sc.length;
     Bounds2 b;
     for (size_t k = 0; k < n; ++k) {
         const GcodeSegment& s = prog.segments[k];
@@ -87,21 +139,8 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
     const GridFrame f = GridFrame::covering(b, res, 8);
     // Runs of segments of one layer; layers only depend on the run below (its final image),
     // so blocks of runs are measured in parallel, each redrawing the run below its first one.
-    std::vector<size_t> run_begin;
-    for (size_t k = 0; k < n; ++k)
-        if (k == 0 || prog.segments[k].layer != prog.segments[k - 1].layer) run_begin.push_back(k);
-    const size_t runs = run_begin.size();
-    run_begin.push_back(n);
-    // What a run adds to the totals, replayed in order afterwards (the same sums, bit for bit).
-    struct Add {
-        int nozzle;
-        bool print;
-        double mm;
-    };
-    struct RunOut {
-        std::vector<Add> adds;
-        std::vector<OozeTravel> travels;
-    };
+    const std::vector<size_t> run_begin = layer_runs(prog);
+    const size_t runs = run_begin.size() - 1;
     std::vector<RunOut> outs(runs);
     auto width_of = [&](const GcodeSegment& s) {
         return s.width > 0 ? s.width : params.default_width;
@@ -209,21 +248,7 @@ OozeReport analyze_ooze(const GcodeProgram& prog, const OozeParams& params) {
             std::swap(below_rows, img_rows);
         }
     });
-    for (size_t ri = 0; ri < runs; ++ri) {
-        const int L =
-            std::min(prog.segments[run_begin[ri]].layer, int(r.travel_by_layer.size()) - 1);
-        for (const Add& a : outs[ri].adds) {
-            if (a.print)
-                r.print_by_tool[a.nozzle] += a.mm, r.print_by_layer[L] += a.mm,
-                    r.ooze_print_mm += a.mm;
-            else
-                r.travel_by_tool[a.nozzle] += a.mm, r.travel_by_layer[L] += a.mm,
-                    r.ooze_travel_mm += a.mm;
-        }
-        r.travels.insert(r.travels.end(), outs[ri].travels.begin(), outs[ri].travels.end());
-    }
-    std::stable_sort(r.travels.begin(), r.travels.end(),
-                     [](const OozeTravel& a, const OozeTravel& b) { return a.mm > b.mm; });
+    replay_runs(prog, run_begin, outs, r);
     return r;
 }
 
