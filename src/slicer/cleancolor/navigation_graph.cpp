@@ -61,6 +61,52 @@ void colour_image(const std::vector<Paths>& regions, const std::vector<Paths>& b
     add(below, 4);
 }
 
+// Rampart circulation pathways in every extruder's frame.
+void add_rampart_pathways(Builder& bl, const GridFrame& f, const Paths& channel,
+                          const std::vector<Vec2>& off) {
+    for (const Path& ring : channel)
+        for (const Vec2& o : off)
+            for_each_path_pixel(f, translate(Paths{ring}, o * -1.0)[0], true, [&](int a, int c) {
+                if (!f.inside(a, c)) return;
+                int n = bl.add(c * f.width + a, -1, NodeKind::Rampart);
+                bl.rampart[n] = 1;
+            });
+}
+
+// The graph's CSR from the gathered edges. They come with repeats (the same pair from several
+// rules): one of each, in increasing target order, costed once by edge_cost(from, to) ->
+// (cost, later kind).
+template <class EdgeCost>
+void build_csr(NavigationGraph& g, const std::vector<std::pair<int, int>>& edges, int n_nodes,
+               EdgeCost&& edge_cost) {
+    g.first.assign(n_nodes + 1, 0);
+    for (const auto& e : edges) ++g.first[e.first + 1];
+    for (int n = 0; n < n_nodes; ++n) g.first[n + 1] += g.first[n];
+    g.target.resize(edges.size());
+    g.cost.resize(edges.size());
+    if (!g.later.empty()) g.edge_later.resize(edges.size());
+    std::vector<int> fill(g.first.begin(), g.first.end() - 1);
+    for (const auto& e : edges) g.target[fill[e.first]++] = e.second;
+    int kept = 0;
+    for (int n = 0; n < n_nodes; ++n) {
+        const int b0 = g.first[n], b1 = g.first[n + 1];
+        std::sort(g.target.begin() + b0, g.target.begin() + b1);
+        g.first[n] = kept;
+        for (int k = b0; k < b1; ++k)
+            if (k == b0 || g.target[k] != g.target[k - 1]) {
+                g.target[kept] = g.target[k];
+                const auto [cost, later_kind] = edge_cost(n, g.target[k]);
+                g.cost[kept] = cost;
+                if (!g.later.empty()) g.edge_later[kept] = later_kind;
+                ++kept;
+            }
+    }
+    g.first[n_nodes] = kept;
+    g.target.resize(kept);
+    g.cost.resize(kept);
+    if (!g.later.empty()) g.edge_later.resize(kept);
+}
+
 }  // namespace
 
 NavigationGraph navigation_graph(const NavigationInput& in, const NavigationParams& p,
@@ -245,15 +291,7 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         std::swap(row_d[1], row_d[2]);
         fill_row(j + 2, row_d[2]);
     }
-    // Rampart circulation pathways in every extruder's frame.
-    for (const Path& ring : in.channel)
-        for (int i = 0; i < ne; ++i)
-            for_each_path_pixel(f, translate(Paths{ring}, off[i] * -1.0)[0], true,
-                                [&](int a, int c) {
-                                    if (!f.inside(a, c)) return;
-                                    int n = bl.add(cell_of(a, c), -1, NodeKind::Rampart);
-                                    bl.rampart[n] = 1;
-                                });
+    add_rampart_pathways(bl, f, in.channel, off);
 
     // Penalty of a carriage cell: Σ_i Mi · ao at nozzle i's position, looked up in the colour
     // image (its pixels on the same lattice as the carriage grid, nozzle i shifted by whole
@@ -523,8 +561,9 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
             for (int n : nodes) g.visibility[n] -= lo;
         }
     // Costs and CSR.
-    std::uint8_t later_kind = 0;  // edge_cost's verdict on the edge's later bits
-    auto edge_cost = [&](int a, int c) {
+    // An edge's cost and its later kind (0 none of its cells has a later bit, 1 some, 2 some
+    // and a rampart edge).
+    auto edge_cost = [&](int a, int c) -> std::pair<float, std::uint8_t> {
         const int ai = g.cell[a] % w, aj = g.cell[a] / w, bi = g.cell[c] % w, bj = g.cell[c] / w;
         float m = 0;
         unsigned later = 0;
@@ -546,39 +585,13 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
         if (g.stroke[a] >= 0 && g.stroke[c] < 0) z = g.visibility[a];
         if (g.stroke[c] >= 0 && g.stroke[a] < 0) z = g.visibility[c];
         const bool ring = bl.rampart[a] && bl.rampart[c];
-        if (!g.later.empty()) later_kind = !later ? 0 : ring ? 2 : 1;
+        const std::uint8_t later_kind = !later ? 0 : ring ? 2 : 1;
         const double travel = p.wd * len / (ring ? p.rampart_discount : 1.0);
         double cost = travel + (m * res + p.seam_weight * z) /
                                    (ring && p.discount_penalty ? p.rampart_discount : 1.0);
-        return float(cost);
+        return {float(cost), later_kind};
     };
-    g.first.assign(n_nodes + 1, 0);
-    for (const auto& e : edges) ++g.first[e.first + 1];
-    for (int n = 0; n < n_nodes; ++n) g.first[n + 1] += g.first[n];
-    g.target.resize(edges.size());
-    g.cost.resize(edges.size());
-    if (!g.later.empty()) g.edge_later.resize(edges.size());
-    std::vector<int> fill(g.first.begin(), g.first.end() - 1);
-    for (const auto& e : edges) g.target[fill[e.first]++] = e.second;
-    // Edges were gathered with repeats (the same pair from several rules): one of each, in
-    // increasing target order, costed once.
-    int kept = 0;
-    for (int n = 0; n < n_nodes; ++n) {
-        const int b0 = g.first[n], b1 = g.first[n + 1];
-        std::sort(g.target.begin() + b0, g.target.begin() + b1);
-        g.first[n] = kept;
-        for (int k = b0; k < b1; ++k)
-            if (k == b0 || g.target[k] != g.target[k - 1]) {
-                g.target[kept] = g.target[k];
-                g.cost[kept] = edge_cost(n, g.target[k]);
-                if (!g.later.empty()) g.edge_later[kept] = later_kind;
-                ++kept;
-            }
-    }
-    g.first[n_nodes] = kept;
-    g.target.resize(kept);
-    g.cost.resize(kept);
-    if (!g.later.empty()) g.edge_later.resize(kept);
+    build_csr(g, edges, n_nodes, edge_cost);
     for (int c : g.cell) sc.head[c] = -1;  // the buffer stays all -1 for the next layer
     return g;
 }
