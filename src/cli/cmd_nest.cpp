@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/nest_sheets.h"
 #include "cli/parse_args.h"
 #include "core/atomic_file.h"
 #include "core/checked.h"
@@ -54,22 +55,68 @@ void check_nest_memory(const furniture::NestInstance& inst, const furniture::Nes
 }  // namespace
 
 int run_nest(const Args& args) {
-    CLI::App app{"Strip packing of polygons (the furniture docking engine, thesis 2.2.3.2)", "fabsynth nest"};
-    std::string input, output, svg, report, check;
+    CLI::App app{
+        "Nesting: parts from DXF/SVG drawings on sheets, or strip packing of a JSON instance",
+        "fabsynth nest"};
+    std::vector<std::string> inputs;
+    std::string output, svg, report, check;
     furniture::NestParams params;
-    app.add_option("instance", input, "strip-packing instance (JSON: strip_height, items)")->required();
-    app.add_option("-o,--output", output, "result JSON {length, density, placements}")->required();
+    SheetOptions sheet;
+    app.add_option(
+           "inputs", inputs,
+           "drawings (.dxf, .svg), a job (.json with 'parts' and 'sheets') or a strip-packing "
+           "instance (.json with 'strip_height')")
+        ->required();
+    app.add_option("-o,--output", output,
+                   "strip packing: result JSON; drawings: output stem (STEM.json, STEM_1.dxf, "
+                   "STEM_1.svg, ...)")
+        ->required();
+    app.add_option(
+        "--sheet", sheet.sheets,
+        "sheet size WxH in mm, optionally :COUNT (repeatable; the last one as often as needed)");
+    app.add_option("--margin", sheet.params.margin,
+                   "least distance from a part to the sheet's edge (mm)")
+        ->capture_default_str();
+    app.add_option("--kerf", sheet.kerf,
+                   "beam width (mm): added to the spacing, cut paths offset by half of it")
+        ->capture_default_str();
+    app.add_option("--copies", sheet.copies, "copies of every part of the drawings")
+        ->capture_default_str();
+    app.add_option("--rotations", sheet.rotations, "allowed rotations in degrees, comma-separated")
+        ->capture_default_str();
+    app.add_option("--part-in-part", sheet.params.part_in_part,
+                   "small parts inside the holes of big ones (1) or not (0)")
+        ->capture_default_str();
+    app.add_option("--strip-engine", sheet.params.strip_engine,
+                   "repack the last sheets with the exact strip engine (1) or not (0)")
+        ->capture_default_str();
+    app.add_option("--orders", sheet.params.max_orders,
+                   "orders tried per search (repeatable; overrides --seconds)");
+    app.add_option("--hull-above", sheet.params.hull_above,
+                   "outlines with more vertices are placed by their convex hull (0: never)")
+        ->capture_default_str();
+    app.add_option("--simplify", sheet.params.simplify,
+                   "placement outlines may be this much larger (mm)")
+        ->capture_default_str();
     app.add_option("--svg", svg, "picture of the packing");
     app.add_option("--seconds", params.seconds, "time budget in seconds")->capture_default_str();
-    app.add_option("--dockings", params.max_dockings, "budget in dockings per search (repeatable; overrides --seconds)");
-    app.add_option("--rows", params.rows, "raster rows across the strip (0: chosen per instance)")->capture_default_str();
-    app.add_option("--pixel", params.pixel, "raster scale in instance units (overrides --rows; 0: chosen per instance)");
-    app.add_option("--chains", params.chains, "independent searches run in parallel")->capture_default_str();
-    app.add_option("--seed", params.seed, "random seed")->capture_default_str();
-    app.add_option("--criterion", params.criterion, "docking ties: 0 E then right edge, 1 right edge first, 2 E of the right height-field")
+    app.add_option("--dockings", params.max_dockings,
+                   "budget in dockings per search (repeatable; overrides --seconds)");
+    app.add_option("--rows", params.rows, "raster rows across the strip (0: chosen per instance)")
         ->capture_default_str();
-    app.add_option("--settle", params.settle, "left/down moves after each drop")->capture_default_str();
-    app.add_option("--temperature", params.temperature, "annealing temperature (relative length; 0: descent only)")
+    app.add_option("--pixel", params.pixel,
+                   "raster scale in instance units (overrides --rows; 0: chosen per instance)");
+    app.add_option("--chains", params.chains, "independent searches run in parallel")
+        ->capture_default_str();
+    app.add_option("--seed", params.seed, "random seed")->capture_default_str();
+    app.add_option(
+           "--criterion", params.criterion,
+           "docking ties: 0 E then right edge, 1 right edge first, 2 E of the right height-field")
+        ->capture_default_str();
+    app.add_option("--settle", params.settle, "left/down moves after each drop")
+        ->capture_default_str();
+    app.add_option("--temperature", params.temperature,
+                   "annealing temperature (relative length; 0: descent only)")
         ->capture_default_str();
     app.add_option("--shuffle-odd-chains", params.shuffle_odd_chains,
                    "odd chains start from a random order (1) or all from decreasing area (0)")
@@ -85,17 +132,21 @@ int run_nest(const Args& args) {
         ->capture_default_str();
     app.add_option("--spacing", params.spacing, "least distance between parts (instance units)")
         ->capture_default_str();
-    app.add_option("--moves", params.max_moves,
-                   "budget of the overlap search in moved parts per search (repeatable with --dockings)");
+    app.add_option(
+        "--moves", params.max_moves,
+        "budget of the overlap search in moved parts per search (repeatable with --dockings)");
     app.add_option("--raster-share", params.raster_share,
                    "share of the time for the raster docking that starts the overlap search")
         ->capture_default_str();
-    app.add_option("--overlap-search", params.overlap_search,
-                   "overlap minimisation on exact polygons after the docking (1) or docking only (0)")
+    app.add_option(
+           "--overlap-search", params.overlap_search,
+           "overlap minimisation on exact polygons after the docking (1) or docking only (0)")
         ->capture_default_str();
     app.add_option("--report", report, "figures: length, density, dockings, seconds");
     if (!parse_args(app, args, "nest")) return 0;
     check_nest_options(params);
+    if (is_sheet_job(inputs)) return run_sheet_nest(inputs, output, params, sheet);
+    const std::string input = inputs[0];
     Outputs outputs({input});
     const std::string out_path = outputs.file(output);
     const std::string svg_path = svg.empty() ? "" : outputs.file(svg);
@@ -114,21 +165,29 @@ int run_nest(const Args& args) {
     });
     furniture::NestCheck c = furniture::validate_nest(inst, r, 1e-6, params.spacing);
     if (!c.ok()) {
-        std::fprintf(stderr, "fabsynth: internal error: packing failed validation (%d overlaps, largest %g; %d outside)\n",
+        std::fprintf(stderr,
+                     "fabsynth: internal error: packing failed validation (%d overlaps, largest "
+                     "%g; %d outside)\n",
                      c.overlapping_pairs, c.max_overlap_area, c.outside);
         return 1;
     }
     write_json_file(out_path, furniture::nest_to_json(r));
     if (!svg_path.empty()) write_file_atomic(svg_path, furniture::nest_svg(inst, r));
     if (!report_path.empty()) {
-        Json j{{"instance", inst.name},       {"length", r.length},   {"density", r.density},
-               {"pixel", r.pixel},            {"dockings", r.dockings}, {"seconds", r.seconds},
-               {"placements", r.placements.size()}, {"validated", true}};
+        Json j{{"instance", inst.name},
+               {"length", r.length},
+               {"density", r.density},
+               {"pixel", r.pixel},
+               {"dockings", r.dockings},
+               {"seconds", r.seconds},
+               {"placements", r.placements.size()},
+               {"validated", true}};
         write_json_file(report_path, j);
     }
     outputs.commit();
     std::printf("%s: length %.6g, density %.2f %% (%zu copies, %ld dockings, %.1f s)\n",
-                inst.name.c_str(), r.length, 100 * r.density, r.placements.size(), r.dockings, r.seconds);
+                inst.name.c_str(), r.length, 100 * r.density, r.placements.size(), r.dockings,
+                r.seconds);
     return 0;
 }
 
