@@ -573,6 +573,9 @@ StripJob strip_job(const std::vector<SheetPart>& parts, const SheetLayout& l,
 bool repack(const std::vector<SheetPart>& parts, const std::vector<SheetKind>& kinds,
             SheetLayout& l, const std::vector<int>& sheets, int target, const SheetParams& p,
             double seconds) {
+    // The engine's move budget (its repeatable mode) did not always end on small instances:
+    // it runs on the clock only, so repeatable runs go without it.
+    if (p.max_orders >= 0) return false;
     const SheetKind& k = kinds[size_t(l.sheets[size_t(target)])];
     StripJob job = strip_job(parts, l, sheets, k.h - 2 * p.margin, p.hull_above);
     if (job.tops.empty()) return false;
@@ -581,7 +584,6 @@ bool repack(const std::vector<SheetPart>& parts, const std::vector<SheetKind>& k
     np.spacing = p.spacing;
     np.seed = p.seed;
     np.chains = p.chains;
-    if (p.max_orders >= 0) np.max_dockings = 200, np.max_moves = 2000 * long(job.tops.size());
     NestResult r;
     try {
         r = nest(job.inst, np);

@@ -36,8 +36,8 @@ struct SheetParams {
     double seconds = 10;
     long max_orders = -1;  // orders tried per search (repeatable runs); -1: the time decides
     std::uint64_t seed = 1;
-    int chains = 2;  // order searches run in parallel
-    bool strip_engine = true;
+    int chains = 2;            // order searches run in parallel
+    bool strip_engine = true;  // on the clock only (not with max_orders)
 };
 
 struct SheetPlacement {
