@@ -43,8 +43,7 @@ void check_furniture_memory(const std::vector<furniture::BoardMm>& boards,
 }  // namespace
 
 int run_furniture(const Args& args) {
-    CLI::App app{"Waste-minimising flat-pack furniture design (thesis 2.2, MinWastage)",
-                 "fabsynth furniture"};
+    CLI::App app{"Waste-minimising flat-pack furniture design (thesis 2.2, MinWastage)", "fabsynth furniture"};
     std::string input, outdir, report, joints = "finger";
     std::vector<std::string> board_specs, defines;
     double thickness = 0, kerf = 0;
@@ -53,18 +52,13 @@ int run_furniture(const Args& args) {
     app.add_option("-o,--output", outdir, "output folder")->required();
     app.add_option("--board", board_specs, "master board WxH in mm (repeat for overflow boards)");
     app.add_option("--thickness", thickness, "board thickness in mm (default: the design's)");
-    app.add_option("--resolution", params.exploration.pixel, "layout raster, mm per pixel")
-        ->capture_default_str();
-    app.add_option("--suggestions", params.keep, "K, designs kept and written")
-        ->capture_default_str();
+    app.add_option("--resolution", params.exploration.pixel, "layout raster, mm per pixel")->capture_default_str();
+    app.add_option("--suggestions", params.keep, "K, designs kept and written")->capture_default_str();
     app.add_option("--rounds", params.rounds, "G, rounds of MinWastage")->capture_default_str();
-    app.add_option("--explorations", params.explorations, "exploration threads per kept design")
-        ->capture_default_str();
-    app.add_option("--iterations", params.exploration.improve_iterations, "N of ImproveDesign")
-        ->capture_default_str();
+    app.add_option("--explorations", params.explorations, "exploration threads per kept design")->capture_default_str();
+    app.add_option("--iterations", params.exploration.improve_iterations, "N of ImproveDesign")->capture_default_str();
     app.add_option("--seed", params.seed, "random seed")->capture_default_str();
-    app.add_option("--kerf", kerf, "cut width in mm (cut paths offset by half of it)")
-        ->capture_default_str();
+    app.add_option("--kerf", kerf, "cut width in mm (cut paths offset by half of it)")->capture_default_str();
     app.add_option("--joints", joints,
                    "finger | dowel | auto (dowels from 20 mm) | none; interleaved planks get "
                    "cross-halvings unless none; parts are packed with their joints")
@@ -87,8 +81,7 @@ int run_furniture(const Args& args) {
     params.exploration.kerf = kerf;
     furniture::Design design = furniture::read_design(input);
     if (app.count("--thickness")) design.thickness = thickness;
-    if (!(design.thickness > 0 && design.thickness < 500))
-        throw InputError(input, "thickness must be in (0, 500) mm");
+    if (!(design.thickness > 0 && design.thickness < 500)) throw InputError(input, "thickness must be in (0, 500) mm");
     for (const std::string& d : defines) {
         auto eq = d.find('=');
         if (eq == std::string::npos) throw InputError("-D", "expected name=value, got " + quote(d));
