@@ -119,9 +119,8 @@ int run_furniture(const Args& args) {
                          "or enlarge it");
     furniture::OutputOptions oo;
     oo.kerf = kerf;
-    oo.joints = jk;
-    oo.pixel = params.exploration.pixel;
     Json rep = furniture::write_suggestions(design, boards_mm, result, dir, oo);
+    rep["resolution"] = params.exploration.pixel;
     rep["seconds"] = {{"min_wastage", seconds}, {"total", sw.seconds()}};
     rep["seed"] = params.seed;
     write_json_file(report.empty() ? dir + "/report.json" : report_path, rep);

@@ -4,15 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/mesh_io.h"
 #include "furniture/docking.h"
 #include "furniture/model_export.h"
-#include "furniture/occupancy.h"
-#include "furniture/orderings.h"
-#include "furniture/slide.h"
 
 namespace fab::furniture {
 
@@ -50,93 +48,6 @@ void check_parts_fit(const Design& d, const std::vector<BoardMm>& boards, double
     }
 }
 
-namespace {
-
-double exact_usage(const std::vector<PlacedPart>& placed, int boards) {
-    std::vector<Bounds2> box(boards);
-    double a = 0;
-    for (const PlacedPart& p : placed) {
-        box[p.board].add(bounds(p.outline));
-        a += area(p.outline);
-    }
-    double total = 0;
-    for (const Bounds2& b : box)
-        if (!b.empty()) total += b.max.x * b.max.y;  // from the board's origin
-    return total > 0 ? a / total : 0;
-}
-
-// Whether `l` places every part inside its board with no two parts' pixels overlapping.
-bool layout_fits(const Layout& l, const std::vector<PartRasters>& rasters,
-                 const std::vector<Board>& boards) {
-    if (!l.ok || l.parts.size() != rasters.size()) return false;
-    std::vector<Occupancy> occ;
-    for (const Board& b : boards) occ.emplace_back(b.w, b.h);
-    for (size_t i = 0; i < rasters.size(); ++i) {
-        const Placement& p = l.parts[i];
-        if (p.board < 0 || p.board >= int(boards.size()) || p.orientation < 0 ||
-            p.orientation >= int(rasters[i].orientations.size()))
-            return false;
-        const RasterPart& r = rasters[i].orientations[p.orientation];
-        if (!occ[p.board].inside(r, p.x, p.y) || occ[p.board].collides(r, p.x, p.y)) return false;
-        occ[p.board].add(r, p.x, p.y);
-    }
-    return true;
-}
-
-}  // namespace
-
-FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const Suggestion& s,
-                     const OutputOptions& o) {
-    FinalPlan fp;
-    DesignModel model(d);
-    ExplorationParams ep;
-    ep.pixel = o.pixel;
-    ep.joints.kind = o.joints;
-    ep.kerf = o.kerf;
-    std::vector<Board> px = to_pixels(boards, o.pixel);
-    Explorer ex(model, px, ep, s.order, Rng(7));
-    // The same parts as cut, rasterised the same way, as MinWastage packed them.
-    const std::vector<PartRasters>& rasters = ex.rasters(s.x);
-    fp.joints = ex.joints();
-    fp.geometry = ex.geometry();
-    std::vector<std::string> names;
-    std::vector<Paths> outlines;
-    for (size_t i = 0; i < fp.geometry.size(); ++i) {
-        fp.geometry[i].outline = fp.joints.outlines[i];
-        fp.geometry[i].area = area(fp.joints.outlines[i]);
-        names.push_back(d.parts[i].name);
-        outlines.push_back(fp.joints.outlines[i]);
-    }
-    fp.layout = s.layout;
-    if (!layout_fits(fp.layout, rasters, px)) {
-        // Only when the suggestion was optimised for other joints or kerf: re-lay the parts.
-        fp.layout = slide(s.layout, s.order, rasters, px);
-        Layout docked = dock(rasters, s.order, px, ep.docking);
-        if (!fp.layout.ok || (docked.ok && docked.wastage() < fp.layout.wastage()))
-            fp.layout = docked;
-        for (int attempt = 0; !fp.layout.ok && attempt < 8; ++attempt) {
-            Rng rng(derive_seed(7, std::uint64_t(attempt)));
-            fp.layout = explore_orderings(rasters, s.order, px, ep.docking, {}, rng).layout;
-        }
-        if (!fp.layout.ok)
-            throw InputError(
-                d.file,
-                "the parts with their joints no longer fit on the boards (try --joints "
-                "none or another --board)");
-    }
-    fp.placed = place_parts(names, outlines, rasters, fp.layout, o.pixel);
-    for (size_t i = 0; i < fp.placed.size(); ++i) {
-        const Placement& p = fp.layout.parts[i];
-        const RasterPart& r = rasters[i].orientations[p.orientation];
-        Paths marks = fp.joints.marks[i];
-        if (!marks.empty())
-            fp.placed[i].marks = translate(rotate(marks, deg2rad(r.rotation_deg)),
-                                           placement_translation(r, o.pixel, p.x, p.y));
-    }
-    fp.usage = exact_usage(fp.placed, int(boards.size()));
-    return fp;
-}
-
 Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
                        const MinWastageResult& r, const std::string& outdir,
                        const OutputOptions& o) {
@@ -146,7 +57,6 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
     rep["boards"] = Json::array();
     for (const BoardMm& b : boards) rep["boards"].push_back({b.w, b.h});
     rep["thickness"] = d.thickness;
-    rep["resolution"] = o.pixel;
     // Two baselines for the starting design, both packed as cut (with the same joints):
     // usage_before — the thesis's (Algorithm 2, line 1; Table 2.1's "before"): docked in the
     //   identity order;
@@ -186,7 +96,8 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
         dj["constraints"] = cons;
         dj["feasible"] = all && model.feasible(s.x);
         write_json_file(outdir + "/design_" + tag + ".json", dj);
-        FinalPlan fp = final_plan(d, boards, s, o);
+        const FinalPlan& fp = s.plan;
+        if (fp.empty()) throw std::logic_error("a suggestion without its finished plan");
         PlanOptions po;
         po.kerf = o.kerf;
         write_file_atomic(outdir + "/cut_" + tag + ".svg", cutting_svg(fp.placed, boards, po));

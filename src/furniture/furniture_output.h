@@ -17,23 +17,12 @@ std::vector<Board> to_pixels(const std::vector<BoardMm>& boards, double pixel);
 void check_parts_fit(const Design& d, const std::vector<BoardMm>& boards, double pixel);
 
 struct OutputOptions {
-    double kerf = 0;
-    JointKind joints = JointKind::Auto;
-    double pixel = 0.5;
+    double kerf = 0;  // the cut paths are offset by half of it
 };
 
-// The final parts of a suggestion: joints added, re-laid out (slid, or re-docked) so the jointed
-// outlines do not overlap.
-struct FinalPlan {
-    std::vector<PartGeometry> geometry;  // with joints
-    std::vector<PlacedPart> placed;
-    Layout layout;
-    double usage = 0;  // exact: part area / bounding areas, with joints
-    JointedParts joints;
-};
-FinalPlan final_plan(const Design& d, const std::vector<BoardMm>& boards, const Suggestion& s, const OutputOptions& o);
-
-Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards, const MinWastageResult& r,
-                       const std::string& outdir, const OutputOptions& o);
+// Writes what each suggestion carries (its design values, its finished plan); decides nothing.
+Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
+                       const MinWastageResult& r, const std::string& outdir,
+                       const OutputOptions& o);
 
 }  // namespace fab::furniture

@@ -45,7 +45,7 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
     {
         DesignModel model(design);
         Explorer ex(model, boards, ep, identity_order(int(design.parts.size())), Rng(params.seed));
-        Suggestion s{model.initial(), ex.order, ex.dock(model.initial())};
+        Suggestion s{model.initial(), ex.order, ex.dock(model.initial()), {}};
         result.usage_identity = s.usage();
         result.initial = s;
         kept.push_back(s);
@@ -72,7 +72,7 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
         });
         for (OrderedLayout& o : base)
             if (o.layout.ok && o.layout.wastage() < result.initial.layout.wastage() - 1e-12)
-                result.initial = {result.initial.x, o.order, o.layout};
+                result.initial = {result.initial.x, o.order, o.layout, {}};
         kept = {result.initial};
     }
     std::mutex mutex;
@@ -89,12 +89,12 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
                 explore_orderings(ex.rasters(from.x), from.order, boards, ep.docking, {}, ex.rng);
             ex.order = o.order;
             TaskResult& r = out[task];
-            r.explored = {from.x, o.order, o.layout};
+            r.explored = {from.x, o.order, o.layout, {}};
             if (o.layout.wastage() > from.layout.wastage() && from.order == o.order)
                 r.explored = from;
             DesignState start{from.x, o.layout};
             DesignState best = improve_design(ex, start);
-            r.improved = {best.x, ex.order, best.layout};
+            r.improved = {best.x, ex.order, best.layout, {}};
             r.dockings = ex.dockings, r.slides = ex.slides;
             std::lock_guard<std::mutex> lock(mutex);
             ++done;
@@ -111,6 +111,11 @@ MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boa
         }
         kept = keep_bests(std::move(all), params.keep);
     }
+    // Each suggestion leaves with its finished plan, so that writing it decides nothing.
+    tbb::parallel_for(size_t(0), kept.size(), [&](size_t k) {
+        Suggestion& s = kept[k];
+        s.plan = make_final_plan(design, boards, ep, s.x, s.order, s.layout);
+    });
     result.suggestions = kept;
     return result;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "furniture/explorer.h"
+#include "furniture/final_plan.h"
 
 namespace fab::furniture {
 
@@ -24,20 +25,22 @@ struct Suggestion {
     std::vector<double> x;
     std::vector<int> order;
     Layout layout;
+    FinalPlan plan;  // the parts as cut at `layout`: filled for the result's suggestions
     double usage() const { return layout.usage(); }
 };
 
 struct MinWastageResult {
-    std::vector<Suggestion> suggestions;  // best first
-    Suggestion initial;                   // the starting design with the best order of G x T explorations
-    double usage_identity = 0;            // starting design docked in identity order
+    std::vector<Suggestion> suggestions;  // best first, each with its finished plan
+    Suggestion initial;         // the starting design with the best order of G x T explorations
+    double usage_identity = 0;  // starting design docked in identity order
     long dockings = 0, slides = 0, tasks = 0;
 };
 
 // Called after each finished exploration task with (tasks done, tasks planned, best usage).
 using MinWastageProgress = std::function<void(long, long, double)>;
 
-MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boards, const MinWastageParams& params,
+MinWastageResult min_wastage(const Design& design, const std::vector<Board>& boards,
+                             const MinWastageParams& params,
                              const MinWastageProgress& progress = {});
 
 }  // namespace fab::furniture

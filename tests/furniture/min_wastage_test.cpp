@@ -92,11 +92,8 @@ TEST(MinWastage, CuttingPlanWithFingerJointsIsTheOptimisedLayout) {
     if (boards.empty()) boards.push_back({1220, 2440});
     MinWastageResult r = min_wastage(d, to_pixels(boards, p.exploration.pixel), p);
     ASSERT_FALSE(r.suggestions.empty());
-    OutputOptions o;
-    o.joints = JointKind::Finger;
-    o.pixel = p.exploration.pixel;
     for (const Suggestion& s : r.suggestions) {
-        FinalPlan fp = final_plan(d, boards, s, o);
+        const FinalPlan& fp = s.plan;  // carried by the suggestion, as written
         EXPECT_GT(fp.joints.finger_joints, 0);
         EXPECT_EQ(fp.layout.parts.size(), s.layout.parts.size());
         for (size_t i = 0; i < s.layout.parts.size(); ++i) {  // not re-laid out
@@ -132,11 +129,10 @@ TEST(MinWastage, KerfOffsetCutPathsNeverOverlap) {
     std::vector<BoardMm> boards{{1220, 2440}};
     MinWastageResult r = min_wastage(d, to_pixels(boards, p.exploration.pixel), p);
     ASSERT_FALSE(r.suggestions.empty());
-    OutputOptions o;
-    o.joints = JointKind::Finger;
-    o.pixel = p.exploration.pixel;
-    o.kerf = p.exploration.kerf;
-    FinalPlan fp = final_plan(d, boards, r.suggestions.front(), o);
+    struct {
+        double kerf, pixel;
+    } o{p.exploration.kerf, p.exploration.pixel};
+    const FinalPlan& fp = r.suggestions.front().plan;
     int touching = 0;
     for (size_t a = 0; a < fp.placed.size(); ++a)
         for (size_t b = a + 1; b < fp.placed.size(); ++b) {
