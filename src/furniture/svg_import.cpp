@@ -365,6 +365,8 @@ std::vector<ImportedPart> parse_svg_parts(const std::string& raw, const std::str
             continue;
         }
         if (t != XmlReader::Token::Start) continue;
+        if (skip_depth == 0 && x.name() == "use")
+            x.fail("<use> (a clone) is not read: unlink the clones first");
         if (skip_depth > 0 || skipped_subtree(x.name())) {
             ++skip_depth;
             continue;
