@@ -17,17 +17,6 @@ ClipperLib::Path to_clipper(const IRing& r, IPoint shift = {}, bool negate = fal
     return p;
 }
 
-// Squared distance from q to segment ab, in doubles (coordinates stay far below 2^53).
-double segment_distance2(IPoint q, IPoint a, IPoint b) {
-    const double dx = double(b.x - a.x), dy = double(b.y - a.y);
-    const double px = double(q.x - a.x), py = double(q.y - a.y);
-    const double len2 = dx * dx + dy * dy;
-    double t = len2 > 0 ? (px * dx + py * dy) / len2 : 0;
-    t = std::clamp(t, 0.0, 1.0);
-    const double ex = px - t * dx, ey = py - t * dy;
-    return ex * ex + ey * ey;
-}
-
 }  // namespace
 
 IBox ring_box(const IRing& r) {
@@ -82,6 +71,12 @@ Nfp no_fit_polygon(const IRing& fixed, const IRing& moving) {
     }
     nfp.box = {INT64_MAX, INT64_MAX, INT64_MIN, INT64_MIN};
     for (const IRing& r : nfp.rings) {
+        for (size_t k = 0; k < r.size(); ++k) {
+            const IPoint a = r[k], b = r[k + 1 == r.size() ? 0 : k + 1];
+            const double dx = double(b.x - a.x), dy = double(b.y - a.y);
+            const double len2 = dx * dx + dy * dy;
+            nfp.edges.push_back({double(a.x), double(a.y), dx, dy, len2 > 0 ? 1 / len2 : 0});
+        }
         const IBox b = ring_box(r);
         nfp.box = {std::min(nfp.box.x0, b.x0), std::min(nfp.box.y0, b.y0),
                    std::max(nfp.box.x1, b.x1), std::max(nfp.box.y1, b.y1)};
@@ -115,11 +110,13 @@ double penetration(const Nfp& nfp, IPoint q) {
         }
     }
     if (winding == 0) return 0;
+    const double qx = double(q.x), qy = double(q.y);
     double d2 = 1e300;
-    for (const IRing& r : nfp.rings) {
-        const size_t n = r.size();
-        for (size_t k = 0; k < n; ++k)
-            d2 = std::min(d2, segment_distance2(q, r[k], r[k + 1 == n ? 0 : k + 1]));
+    for (const Nfp::Edge& e : nfp.edges) {
+        const double px = qx - e.ax, py = qy - e.ay;
+        const double t = std::clamp((px * e.dx + py * e.dy) * e.inv_len2, 0.0, 1.0);
+        const double ex = px - t * e.dx, ey = py - t * e.dy;
+        d2 = std::min(d2, ex * ex + ey * ey);
     }
     return std::sqrt(d2);
 }

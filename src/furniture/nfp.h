@@ -24,6 +24,12 @@ IBox ring_box(const IRing& r);
 struct Nfp {
     std::vector<IRing> rings;  // outers counter-clockwise, holes (perfect-fit cavities) clockwise
     IBox box;
+    // Every edge of `rings` with its direction and the inverse of its squared length: the
+    // distance to the boundary without a division per edge.
+    struct Edge {
+        double ax, ay, dx, dy, inv_len2;
+    };
+    std::vector<Edge> edges;
 };
 
 // `fixed` and `moving` are simple counter-clockwise rings without holes.

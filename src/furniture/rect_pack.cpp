@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "furniture/random.h"
+
 namespace fab::furniture {
 
 namespace {
@@ -67,10 +69,16 @@ class Search {
         }
     }
     I area() const { return area_; }
+    void set_deadline(const Stopwatch* clock, double until) { clock_ = clock, until_ = until; }
     // A packing of every rectangle in [0, length] x [0, H], or false (none within the budget).
-    bool run(I length, std::vector<Placed>& out) {
+    // `seed` 0: the deterministic order (exact fits, then the tallest first); else exact fits
+    // first, the others in a random order biased towards the tallest (a restart).
+    bool run(I length, std::vector<Placed>& out, std::uint64_t seed = 0, long budget = -1) {
         length_ = length;
         nodes_ = 0;
+        limit_ = budget >= 0 ? budget : budget_;
+        rng_ = Rng(seed);
+        randomised_ = seed != 0;
         slack_ = length * height_ - area_;
         if (slack_ < 0) return false;
         std::vector<int> left;
@@ -93,11 +101,12 @@ class Search {
         }
         sky = std::move(m);
     }
-    // Which heights 0..H stacks of the remaining rectangles reach (each turned either way when
-    // allowed), as bits; empty when the strip is too many grid units high for the table.
-    std::vector<std::uint64_t> stack_heights(const std::vector<int>& left) const {
-        if (height_ > 1000000) return {};
-        const size_t words = size_t(height_) / 64 + 1;
+    // Which sums 0..limit of the sides across `axis` (0: widths, 1: heights) the remaining
+    // rectangles reach, each at most once and turned either way when allowed, as bits; empty
+    // when `limit` is too many grid units for the table.
+    std::vector<std::uint64_t> side_sums(const std::vector<int>& left, int axis, I limit) const {
+        if (limit > 1000000) return {};
+        const size_t words = size_t(limit) / 64 + 1;
         std::vector<std::uint64_t> can(words, 0), next(words);
         can[0] = 1;
         auto shifted_or = [&](const std::vector<std::uint64_t>& from, I by) {
@@ -111,15 +120,26 @@ class Search {
         for (size_t kind = 0; kind < kinds_.size(); ++kind)
             for (int c = 0; c < left[kind]; ++c) {
                 next = can;
-                for (const Footprint& fp : kinds_[kind].footprints) shifted_or(can, fp.h);
+                for (const Footprint& fp : kinds_[kind].footprints)
+                    if ((axis == 0 ? fp.w : fp.h) <= limit)
+                        shifted_or(can, axis == 0 ? fp.w : fp.h);
                 can.swap(next);
             }
         return can;
     }
+    // The largest sum in `sums` up to r (r itself when `sums` is empty: no bound).
+    static I reach_below(const std::vector<std::uint64_t>& sums, I r) {
+        if (sums.empty()) return r;
+        while (r > 0 && !((sums[size_t(r) / 64] >> (r % 64)) & 1)) --r;
+        return r;
+    }
     // Waste no placement can avoid: pits (lower than both sides) narrower than every remaining
-    // rectangle, and segments too close to the strip's end for any of them.
+    // rectangle or whose bottom no stack of them fills, and rows whose free length to the strip's
+    // end no row of them fills (each horizontal line crosses distinct rectangles, so the part
+    // of it they cover is a sum of their widths).
     I forced_waste(const std::vector<Segment>& sky, const std::vector<int>& left,
-                   const std::vector<std::uint64_t>& sums) const {
+                   const std::vector<std::uint64_t>& heights,
+                   const std::vector<std::uint64_t>& widths) const {
         I least_h = INT64_MAX, least_w = INT64_MAX;
         for (size_t kind = 0; kind < kinds_.size(); ++kind)
             if (left[kind])
@@ -128,23 +148,21 @@ class Search {
         if (least_h == INT64_MAX) return 0;
         I waste = 0;
         for (size_t i = 0; i < sky.size(); ++i) {
-            if (sky[i].x + least_w > length_) {
-                waste += (length_ - sky[i].x) * sky[i].len;
+            const I gap = length_ - sky[i].x;
+            if (gap < least_w) {
+                waste += gap * sky[i].len;
                 continue;
             }
+            I here = (gap - reach_below(widths, gap)) * sky[i].len;
             const I below = i > 0 ? sky[i - 1].x : length_,
                     above = i + 1 < sky.size() ? sky[i + 1].x : length_;
-            if (below <= sky[i].x || above <= sky[i].x) continue;
-            if (sky[i].len < least_h) {
-                waste += (std::min(below, above) - sky[i].x) * sky[i].len;
-            } else if (!sums.empty()) {
-                // The rectangles along a pit's bottom stack up to at most the largest sum of
-                // their heights within it: the rest of its bottom stays empty (a unit wide at
-                // least).
-                I r = sky[i].len;
-                while (r > 0 && !((sums[size_t(r) / 64] >> (r % 64)) & 1)) --r;
-                waste += sky[i].len - r;
+            if (below > sky[i].x && above > sky[i].x) {
+                if (sky[i].len < least_h)
+                    here = std::max(here, (std::min(below, above) - sky[i].x) * sky[i].len);
+                else  // a unit wide at least
+                    here = std::max(here, sky[i].len - reach_below(heights, sky[i].len));
             }
+            waste += here;
         }
         return waste;
     }
@@ -162,7 +180,11 @@ class Search {
     }
     bool dfs(const std::vector<Segment>& sky, std::vector<int>& left, I waste) {
         if (int(placed_.size()) == total_) return true;
-        if (++nodes_ > budget_) return false;
+        if (++nodes_ > limit_) return false;
+        if (nodes_ % 1024 == 0 && clock_ && clock_->seconds() >= until_) {
+            nodes_ = limit_ + 1;  // the time is up: unwind
+            return false;
+        }
         const size_t k = lowest(sky);
         const Segment seg = sky[k];
         // Rectangles that fill the corner's height exactly first, then the taller ones.
@@ -178,10 +200,27 @@ class Search {
         auto fp_of = [&](std::pair<int, int> o) -> const Footprint& {
             return kinds_[o.first].footprints[o.second];
         };
-        std::stable_sort(options.begin(), options.end(), [&](auto a, auto b) {
-            const bool ea = fp_of(a).h == seg.len, eb = fp_of(b).h == seg.len;
-            return ea != eb ? ea : fp_of(a).h > fp_of(b).h;
+        // Restarts: first the rectangles flush with more of the corner's sides (its height, the
+        // neighbour's edge or the strip's end), then the larger ones, with random weights.
+        const I below = k > 0 ? sky[k - 1].x : -1, above = k + 1 < sky.size() ? sky[k + 1].x : -1;
+        std::vector<double> key(options.size());
+        std::vector<int> flush(options.size(), 0);
+        for (size_t o = 0; o < options.size(); ++o) {
+            const Footprint& fp = fp_of(options[o]);
+            const I end = seg.x + fp.w;
+            flush[o] = 2 * (fp.h == seg.len) + (end == below || end == above || end == length_);
+            key[o] = randomised_ ? double(fp.w * fp.h) * (0.5 + rng_.uniform()) : double(fp.h);
+        }
+        std::vector<size_t> rank(options.size());
+        for (size_t o = 0; o < rank.size(); ++o) rank[o] = o;
+        std::stable_sort(rank.begin(), rank.end(), [&](size_t a, size_t b) {
+            if (randomised_ && flush[a] != flush[b]) return flush[a] > flush[b];
+            const bool ea = fp_of(options[a]).h == seg.len, eb = fp_of(options[b]).h == seg.len;
+            return ea != eb ? ea : key[a] > key[b];
         });
+        std::vector<std::pair<int, int>> sorted;
+        for (size_t o : rank) sorted.push_back(options[o]);
+        options = std::move(sorted);
         std::vector<std::pair<I, I>> tried;
         for (const auto& [kind, f] : options) {
             const Footprint& fp = fp_of({kind, f});
@@ -194,12 +233,14 @@ class Search {
             merge(next);
             --left[kind];
             placed_.push_back({kind, f, seg.x, seg.y0});
-            if (waste + forced_waste(next, left, stack_heights(left)) <= slack_ &&
+            if (waste + forced_waste(next, left, side_sums(left, 1, height_),
+                                     side_sums(left, 0, length_)) <=
+                    slack_ &&
                 dfs(next, left, waste))
                 return true;
             placed_.pop_back();
             ++left[kind];
-            if (nodes_ > budget_) return false;
+            if (nodes_ > limit_) return false;
         }
         // Give the corner up: fill it up to its lower neighbour (waste within the slack).
         I up = length_;
@@ -215,7 +256,11 @@ class Search {
 
     std::vector<Kind> kinds_;
     I height_, length_ = 0, area_ = 0, slack_ = 0;
-    long budget_, nodes_ = 0;
+    long budget_, nodes_ = 0, limit_ = 0;
+    const Stopwatch* clock_ = nullptr;
+    double until_ = 1e300;
+    Rng rng_{0};
+    bool randomised_ = false;
     int total_ = 0;
     std::vector<Placed> placed_;
 };
@@ -260,13 +305,20 @@ std::optional<NestResult> pack_rectangles(const NestInstance& inst, const RectPa
     if (kinds.empty()) return std::nullopt;
     const I height = I(std::llround(inst.strip_height * scale));
     Search search(kinds, height, params.nodes_per_length);
+    search.set_deadline(&sw, params.seconds);
     const I bound = (search.area() + height - 1) / height;
     const I longest = params.longest > 0 ? std::max(bound, I(std::floor(params.longest * scale)))
                                          : bound + bound / 10;
     std::vector<Placed> placed;
     for (I length = bound; length <= longest && sw.seconds() < params.seconds;
          length = std::max(length + 1, I(std::floor(double(length) * 1.002)))) {
-        if (!search.run(length, placed)) continue;
+        // The deterministic order first, then restarts in random orders (a depth-first search
+        // stuck under a bad early choice rarely gets out of it within its budget).
+        bool found = search.run(length, placed);
+        for (int r = 0; r < params.restarts && !found && sw.seconds() < params.seconds; ++r)
+            found = search.run(length, placed, derive_seed(std::uint64_t(length), std::uint64_t(r)),
+                               params.restart_nodes);
+        if (!found) continue;
         NestResult r;
         std::vector<NestPlacement> by_kind;
         for (const Placed& p : placed) {

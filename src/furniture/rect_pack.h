@@ -13,7 +13,9 @@
 namespace fab::furniture {
 
 struct RectPackParams {
-    long nodes_per_length = 200000;  // search nodes before trying the next length
+    long nodes_per_length = 200000;  // search nodes before the restarts of one length
+    int restarts = 0;                // then searches in random orders, each of
+    long restart_nodes = 5000;       // this many nodes
     double seconds = 1e300;          // no length is tried after this long
     double longest = 0;              // lengths tried up to this (instance units; 0: 1.1 x bound)
 };

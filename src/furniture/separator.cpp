@@ -186,42 +186,51 @@ void Separator::escape(int i, Candidate& c) const {
     }
 }
 
+// The candidate to take among `descents` best samples and the current place, each refined by
+// coordinate descent with exact line searches (as sparrow refines its few best samples).
 void Separator::move(int i, Rng& rng) {
     Candidate best{s_->shape[i], s_->pos[i], 0};
     best.value = evaluate(i, best.shape, best.pos, 1e300);
     if (best.value == 0) return;
     const std::vector<int>& options = m_.shapes_of_kind[m_.kind_of_copy[i]];
-    Candidate sample = best;
+    // The best samples so far, least value first; all start as the current place.
+    std::vector<Candidate> top(size_t(std::max(1, p_.descents)), best);
     auto offer = [&](int shape, IPoint q) {
         q = clamp_into(shape, q);
-        const double e = evaluate(i, shape, q, sample.value);
-        if (e < sample.value) sample = {shape, q, e};
+        const double e = evaluate(i, shape, q, top.back().value);
+        if (!(e < top.back().value)) return;
+        size_t k = top.size() - 1;
+        for (; k > 0 && e < top[k - 1].value; --k) top[k] = top[k - 1];
+        top[k] = {shape, q, e};
     };
-    for (int k = 0; k < p_.global_samples && sample.value > 0; ++k) {
+    for (int k = 0; k < p_.global_samples && top[0].value > 0; ++k) {
         const int shape = options[rng.below(int(options.size()))];
         const IBox& f = m_.shapes[shape].fit;
         offer(shape, {draw(rng, f.x0, length_ - f.x1), draw(rng, f.y0, m_.height - f.y1)});
     }
     const IBox& b = m_.shapes[best.shape].box;
     const std::int64_t r = std::max<std::int64_t>(1, std::max(b.x1 - b.x0, b.y1 - b.y0) / 4);
-    for (int k = 0; k < p_.local_samples && sample.value > 0; ++k) {
+    for (int k = 0; k < p_.local_samples && top[0].value > 0; ++k) {
         const int shape = rng.below(4) == 0 ? options[rng.below(int(options.size()))] : best.shape;
         offer(shape, {best.pos.x + draw(rng, -r, r), best.pos.y + draw(rng, -r, r)});
     }
-    // Coordinate descent with exact line searches, from the best sample and from where it was.
-    for (Candidate* c : {&sample, &best}) {
-        for (int round = 0; round < p_.rounds && c->value > 0; ++round) {
-            const double before = c->value;
-            line_search(i, 0, *c);
-            if (c->value > 0) line_search(i, 1, *c);
-            if (!(c->value < before)) break;
+    top.push_back(best);
+    Candidate* chosen = &top[0];
+    for (size_t k = 0; k < top.size(); ++k) {
+        Candidate& c = top[k];
+        if (k > 0 && c.shape == top[k - 1].shape && c.pos == top[k - 1].pos) continue;
+        for (int round = 0; round < p_.rounds && c.value > 0; ++round) {
+            const double before = c.value;
+            line_search(i, 0, c);
+            if (c.value > 0) line_search(i, 1, c);
+            if (!(c.value < before)) break;
         }
-        if (c == &sample && sample.value == 0) break;
+        if (c.value < chosen->value) chosen = &c;
+        if (chosen->value == 0) break;
     }
-    Candidate& chosen = sample.value <= best.value ? sample : best;
-    if (chosen.value > 0) escape(i, chosen);
-    s_->shape[i] = chosen.shape;
-    s_->pos[i] = chosen.pos;
+    if (chosen->value > 0) escape(i, *chosen);
+    s_->shape[i] = chosen->shape;
+    s_->pos[i] = chosen->pos;
     refresh(i);
 }
 
@@ -258,6 +267,9 @@ int Separator::sweep(Rng& rng, SearchBudget& budget) {
     return moved;
 }
 
+// Sparrow's strikes: a strike ends after `patience` sweeps without a gain of 2 % on the least
+// overlap, and counts only when the strike itself gained less than 2 %; the search goes on
+// from the least overlapping state, with the weights it has.
 bool Separator::separate(StripState& s, std::int64_t length, Rng& rng, SearchBudget& budget) {
     s_ = &s;
     length_ = length;
@@ -265,10 +277,11 @@ bool Separator::separate(StripState& s, std::int64_t length, Rng& rng, SearchBud
     overlap_.assign(size_t(n_) * n_, 0);
     weight_.assign(size_t(n_) * n_, 1);
     refresh_all();
-    double least = total_overlap();
-    if (least == 0) return true;
+    least_ = total_overlap();
+    if (least_ == 0) return true;
     StripState best = s;
-    for (int strike = 0; strike < p_.strikes; ++strike) {
+    for (int strike = 0; strike < p_.strikes;) {
+        const double initial = least_;
         int stale = 0;
         while (stale < p_.patience) {
             if (budget.over()) {
@@ -277,14 +290,19 @@ bool Separator::separate(StripState& s, std::int64_t length, Rng& rng, SearchBud
             }
             sweep(rng, budget);
             const double t = total_overlap();
-            if (t == 0) return true;
-            if (t < least) {
-                least = t, best = s, stale = 0;
+            if (t == 0) {
+                least_ = 0;
+                return true;
+            }
+            if (t < least_) {
+                if (t < 0.98 * least_) stale = 0;
+                least_ = t, best = s;
             } else {
                 ++stale;
             }
             update_weights();
         }
+        strike = least_ < 0.98 * initial ? 0 : strike + 1;
         s = best;
         refresh_all();
     }

@@ -17,6 +17,7 @@ namespace fab::furniture {
 struct SeparatorParams {
     int global_samples = 40;  // positions drawn anywhere in the strip for a colliding copy
     int local_samples = 20;   // drawn near its current position
+    int descents = 3;         // best samples refined by line searches (with the current place)
     int strikes = 3;          // restarts from the least overlapping state before giving up
     int patience = 100;       // sweeps without a new least overlap that make a strike
     double weight_low = 1.2, weight_high = 2.0;  // growth of a colliding pair's weight
@@ -48,6 +49,8 @@ class Separator {
     // true then; false when the strikes or the budget ran out (`s` is then the least
     // overlapping state found).
     bool separate(StripState& s, std::int64_t length, Rng& rng, SearchBudget& budget);
+    // The total (unweighted) overlap of the state the last separation ended with.
+    double least_overlap() const { return least_; }
 
   private:
     struct Candidate {
@@ -71,6 +74,7 @@ class Separator {
     SeparatorParams p_;
     int n_ = 0;
     std::int64_t length_ = 0;
+    double least_ = 0;
     StripState* s_ = nullptr;
     std::vector<double> overlap_, weight_;      // n x n, symmetric
     std::vector<double> root_area_, diameter_;  // per shape

@@ -5,46 +5,132 @@
 
 namespace fab::furniture {
 
-StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
-                        Rng& rng, SearchBudget& budget, const StripProgress& progress) {
-    Separator separator(m, params.separator);
-    StripState best = std::move(feasible);
+StripState shortened(const StripModel& m, const StripState& s, std::int64_t length,
+                     std::int64_t split) {
+    StripState out = s;
+    const std::int64_t by = used_length(m, s) - length;
+    for (size_t i = 0; i < s.pos.size(); ++i) {
+        const IBox& b = m.shapes[s.shape[i]].box;
+        if (s.pos[i].x + (b.x0 + b.x1) / 2 > split) out.pos[i].x -= by;
+    }
+    return out;
+}
+
+namespace {
+
+std::int64_t draw_split(Rng& rng, std::int64_t length) {
+    return std::int64_t(rng.uniform() * double(length));
+}
+
+// A standard normal draw (Box-Muller on the repeatable generator).
+double normal(Rng& rng) {
+    const double u = 1 - rng.uniform(), v = rng.uniform();
+    return std::sqrt(-2 * std::log(u)) * std::cos(6.283185307179586 * v);
+}
+
+// Swaps the places of two large copies of different items (each keeps its orientation; the
+// box centres trade places): a jump out of the basin the separator is stuck in.
+void disrupt(const StripModel& m, StripState& s, double large_share, Rng& rng) {
+    const int n = m.copies();
+    if (n < 2) return;
+    std::vector<int> by_area(n);
+    for (int i = 0; i < n; ++i) by_area[i] = i;
+    std::stable_sort(by_area.begin(), by_area.end(),
+                     [&](int a, int b) { return m.copy_area[a] > m.copy_area[b]; });
+    double total = 0, sum = 0;
+    for (int i = 0; i < n; ++i) total += m.copy_area[i];
+    size_t large = 0;
+    while (large < by_area.size() && sum < large_share * total)
+        sum += m.copy_area[by_area[large++]];
+    large = std::max<size_t>(large, 2);
+    const int a = by_area[rng.below(int(large))];
+    std::vector<int> others;
+    for (size_t k = 0; k < large; ++k)
+        if (m.kind_of_copy[by_area[k]] != m.kind_of_copy[a]) others.push_back(by_area[k]);
+    if (others.empty())
+        for (int i = 0; i < n; ++i)
+            if (m.kind_of_copy[i] != m.kind_of_copy[a]) others.push_back(i);
+    if (others.empty()) return;
+    const int b = others[rng.below(int(others.size()))];
+    auto centre = [&](int i) {
+        const IBox& x = m.shapes[s.shape[i]].box;
+        return IPoint{s.pos[i].x + (x.x0 + x.x1) / 2, s.pos[i].y + (x.y0 + x.y1) / 2};
+    };
+    const IPoint ca = centre(a), cb = centre(b);
+    const IBox &ba = m.shapes[s.shape[a]].box, &bb = m.shapes[s.shape[b]].box;
+    s.pos[a] = {cb.x - (ba.x0 + ba.x1) / 2, cb.y - (ba.y0 + ba.y1) / 2};
+    s.pos[b] = {ca.x - (bb.x0 + bb.x1) / 2, ca.y - (bb.y0 + bb.y1) / 2};
+}
+
+struct Pooled {
+    StripState state;
+    double overlap = 0;
+};
+
+// Exploration (sparrow's algorithm 12) until `until` of the budget is spent.
+StripState explore(const StripModel& m, Separator& separator, StripState best,
+                   const StripSearchParams& p, Rng& rng, SearchBudget& budget, double start,
+                   double until, const StripProgress& progress) {
     std::int64_t best_length = used_length(m, best);
-    const double start = budget.max_moves >= 0 ? double(budget.moves) : budget.clock->seconds();
-    double ratio = params.shrink_max;
-    StripState from = best;  // where the next separation starts
-    int failures = 0;
-    std::int64_t target = 0;
-    while (!budget.over()) {
-        if (failures == 0)
+    std::vector<Pooled> pool;
+    std::int64_t target =
+        std::min(best_length - 1, std::int64_t(double(best_length) * (1 - p.explore_shrink)));
+    StripState s = shortened(m, best, target, draw_split(rng, best_length));
+    while (!budget.over() && budget.fraction_used(start) < until && target > 0) {
+        if (separator.separate(s, target, rng, budget)) {
+            best = s;
+            best_length = used_length(m, best);
+            if (progress) progress(best_length);
+            pool.clear();
             target = std::min(best_length - 1,
-                              std::int64_t(std::floor(double(best_length) * (1 - ratio))));
-        StripState s = from;
+                              std::int64_t(double(best_length) * (1 - p.explore_shrink)));
+            s = shortened(m, best, target, draw_split(rng, best_length));
+            continue;
+        }
+        if (budget.over()) break;
+        const double o = separator.least_overlap();
+        auto at = std::lower_bound(pool.begin(), pool.end(), o,
+                                   [](const Pooled& a, double v) { return a.overlap < v; });
+        pool.insert(at, {s, o});
+        const double pick = std::min(0.999, std::abs(normal(rng)) * p.pool_spread);
+        s = pool[size_t(pick * double(pool.size()))].state;
+        disrupt(m, s, p.large_share, rng);
+    }
+    return best;
+}
+
+// Compression: shortenings from the best layout by a ratio falling linearly over the rest of
+// the budget.
+StripState compress(const StripModel& m, Separator& separator, StripState best,
+                    const StripSearchParams& p, Rng& rng, SearchBudget& budget,
+                    const StripProgress& progress) {
+    const double start = budget.max_moves >= 0 ? double(budget.moves) : budget.clock->seconds();
+    std::int64_t best_length = used_length(m, best);
+    while (!budget.over()) {
+        const double f = budget.fraction_used(start);
+        const double ratio = p.compress_max + (p.compress_min - p.compress_max) * f;
+        const std::int64_t target =
+            std::min(best_length - 1, std::int64_t(double(best_length) * (1 - ratio)));
+        if (target <= 0) break;
+        StripState s = shortened(m, best, target, draw_split(rng, best_length));
         if (separator.separate(s, target, rng, budget)) {
             best = std::move(s);
             best_length = used_length(m, best);
-            from = best;
-            failures = 0;
             if (progress) progress(best_length);
-            continue;
-        }
-        // A failed separation goes on from its least overlapping state (a walk among nearly
-        // feasible layouts of the same length) a few times before the length is given up.
-        if (++failures < params.retries) {
-            from = std::move(s);
-            continue;
-        }
-        failures = 0;
-        from = best;
-        if (ratio > params.shrink_min) {
-            ratio = std::max(params.shrink_min, ratio * 0.5);
-        } else {
-            const double left = 1 - budget.fraction_used(start);
-            ratio =
-                params.shrink_min + (params.shrink_max - params.shrink_min) * left * rng.uniform();
         }
     }
     return best;
+}
+
+}  // namespace
+
+StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
+                        Rng& rng, SearchBudget& budget, const StripProgress& progress) {
+    Separator separator(m, params.separator);
+    const double start = budget.max_moves >= 0 ? double(budget.moves) : budget.clock->seconds();
+    StripState best = explore(m, separator, std::move(feasible), params, rng, budget, start,
+                              params.explore_share, progress);
+    return compress(m, separator, std::move(best), params, rng, budget, progress);
 }
 
 }  // namespace fab::furniture

@@ -1,7 +1,9 @@
-// Strip shrinking around the separator (after sparrow's exploration and compression phases): from
-// a feasible layout, the strip is shortened by a ratio, the copies beyond its end pushed inside
-// and the overlaps removed; a success is the new best, a failure halves the ratio; when the ratio
-// is at its least the next try jumps again by a ratio that falls with the budget spent.
+// Strip shrinking around the separator, after sparrow's exploration and compression phases
+// (Gardeyn & Wauters 2025). Exploration: from the best feasible layout the strip is shortened by
+// a fixed ratio, the copies right of a random split shifted left by as much, and the overlaps
+// removed; a failed separation joins a pool of nearly feasible layouts, one of which (the less
+// overlapping the likelier) is disrupted by swapping two large copies and separated again.
+// Compression: shortenings by a ratio falling with the budget spent, each from the best layout.
 #pragma once
 #include <functional>
 
@@ -11,9 +13,12 @@ namespace fab::furniture {
 
 struct StripSearchParams {
     SeparatorParams separator;
-    double shrink_max = 0.01;    // first and largest shortening (fraction of the length)
-    double shrink_min = 0.0005;  // least shortening tried
-    int retries = 3;             // separations of one length, each from the last one's end
+    double explore_share = 0.8;     // of the budget for exploration, the rest compresses
+    double explore_shrink = 0.004;  // shortening of each exploration step (fraction of length)
+    double compress_max = 0.001;    // compression's first shortening
+    double compress_min = 0.0001;   // and its last
+    double pool_spread = 0.25;      // std. deviation of the pool pick (fraction of the pool)
+    double large_share = 0.5;       // disrupted copies: among the largest, this share of area
 };
 
 // Called with each shorter feasible length found (grid units).
@@ -22,5 +27,10 @@ using StripProgress = std::function<void(std::int64_t)>;
 // `feasible` must have no overlap; returns the shortest feasible state found within the budget.
 StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
                         Rng& rng, SearchBudget& budget, const StripProgress& progress = {});
+
+// `s` shortened to `length`: copies whose box centre lies right of `split` move left by the
+// difference (then they may overlap the others), the rest stay.
+StripState shortened(const StripModel& m, const StripState& s, std::int64_t length,
+                     std::int64_t split);
 
 }  // namespace fab::furniture
