@@ -23,9 +23,9 @@ struct SeparatorParams {
     double weight_low = 1.2, weight_high = 2.0;  // growth of a colliding pair's weight
     double weight_decay = 0.95;                  // shrink of a separated pair's weight (>= 1)
     int rounds = 4;                              // alternating x/y line searches refining a move
-    double reach = 2;         // line searches look this many shape sizes either way
-    double epsilon = 0.01;    // least value of a collision, in diameters
-    int line_candidates = 8;  // nearest crossings evaluated by one line search
+    double reach = 4;          // line searches look this many shape sizes either way
+    double epsilon = 0.01;     // least value of a collision, in diameters
+    int line_candidates = 16;  // nearest crossings evaluated by one line search
 };
 
 // Work and time: `max_moves` >= 0 counts moved copies, `until` is on the clock.

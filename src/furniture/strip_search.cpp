@@ -67,14 +67,19 @@ struct Pooled {
     double overlap = 0;
 };
 
-// Exploration (sparrow's algorithm 12) until `until` of the budget is spent.
+// Exploration (after sparrow's algorithm 12) until `until` of the budget is spent. The
+// shortening starts at its largest and halves after each failure down to its least; only there
+// do failed separations feed the pool that disruptions start from.
 StripState explore(const StripModel& m, Separator& separator, StripState best,
                    const StripSearchParams& p, Rng& rng, SearchBudget& budget, double start,
                    double until, const StripProgress& progress) {
     std::int64_t best_length = used_length(m, best);
     std::vector<Pooled> pool;
-    std::int64_t target =
-        std::min(best_length - 1, std::int64_t(double(best_length) * (1 - p.explore_shrink)));
+    double ratio = p.explore_max;
+    auto target_of = [&] {
+        return std::min(best_length - 1, std::int64_t(double(best_length) * (1 - ratio)));
+    };
+    std::int64_t target = target_of();
     StripState s = shortened(m, best, target, draw_split(rng, best_length));
     while (!budget.over() && budget.fraction_used(start) < until && target > 0) {
         if (separator.separate(s, target, rng, budget)) {
@@ -82,12 +87,17 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
             best_length = used_length(m, best);
             if (progress) progress(best_length);
             pool.clear();
-            target = std::min(best_length - 1,
-                              std::int64_t(double(best_length) * (1 - p.explore_shrink)));
+            target = target_of();
             s = shortened(m, best, target, draw_split(rng, best_length));
             continue;
         }
         if (budget.over()) break;
+        if (ratio > p.explore_min) {
+            ratio = std::max(p.explore_min, 0.5 * ratio);
+            target = target_of();
+            s = shortened(m, best, target, draw_split(rng, best_length));
+            continue;
+        }
         const double o = separator.least_overlap();
         auto at = std::lower_bound(pool.begin(), pool.end(), o,
                                    [](const Pooled& a, double v) { return a.overlap < v; });

@@ -1,8 +1,9 @@
 // Strip shrinking around the separator, after sparrow's exploration and compression phases
 // (Gardeyn & Wauters 2025). Exploration: from the best feasible layout the strip is shortened by
-// a fixed ratio, the copies right of a random split shifted left by as much, and the overlaps
-// removed; a failed separation joins a pool of nearly feasible layouts, one of which (the less
-// overlapping the likelier) is disrupted by swapping two large copies and separated again.
+// a ratio (halved after each failure, down to a least one), the copies right of a random split
+// shifted left by as much, and the overlaps removed; at the least ratio a failed separation joins
+// a pool of nearly feasible layouts, one of which (the less overlapping the likelier) is
+// disrupted by swapping two large copies and separated again.
 // Compression: shortenings by a ratio falling with the budget spent, each from the best layout.
 #pragma once
 #include <functional>
@@ -13,12 +14,13 @@ namespace fab::furniture {
 
 struct StripSearchParams {
     SeparatorParams separator;
-    double explore_share = 0.8;     // of the budget for exploration, the rest compresses
-    double explore_shrink = 0.004;  // shortening of each exploration step (fraction of length)
-    double compress_max = 0.001;    // compression's first shortening
-    double compress_min = 0.0001;   // and its last
-    double pool_spread = 0.25;      // std. deviation of the pool pick (fraction of the pool)
-    double large_share = 0.5;       // disrupted copies: among the largest, this share of area
+    double explore_share = 0.8;    // of the budget for exploration, the rest compresses
+    double explore_max = 0.01;     // first shortening of the exploration (fraction of length),
+    double explore_min = 0.002;    // halved after each failure down to this
+    double compress_max = 0.001;   // compression's first shortening
+    double compress_min = 0.0001;  // and its last
+    double pool_spread = 0.25;     // std. deviation of the pool pick (fraction of the pool)
+    double large_share = 0.5;      // disrupted copies: among the largest, this share of area
 };
 
 // Called with each shorter feasible length found (grid units).

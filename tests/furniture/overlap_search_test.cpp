@@ -10,6 +10,7 @@
 #include "furniture/rect_pack.h"
 #include "furniture/separator.h"
 #include "furniture/strip_model.h"
+#include "furniture/strip_search.h"
 
 using namespace fab;
 using namespace fab::furniture;
@@ -55,10 +56,10 @@ TEST(OverlapSearch, ShortensTheDockingAndRepeatsItself) {
     const NestInstance inst = read_nest_instance(instance("jakobs1"));
     NestParams docking_only = repeatable(40, -1);
     const NestResult docked = nest(inst, docking_only);
-    const NestResult r = nest(inst, repeatable(40, 4000));
+    const NestResult r = nest(inst, repeatable(40, 8000));
     EXPECT_TRUE(validate_nest(inst, r).ok());
     EXPECT_LT(r.length, docked.length);
-    EXPECT_EQ(nest_to_json(nest(inst, repeatable(40, 4000))).dump(), nest_to_json(r).dump());
+    EXPECT_EQ(nest_to_json(nest(inst, repeatable(40, 8000))).dump(), nest_to_json(r).dump());
 }
 
 TEST(OverlapSearch, KeepsTheSpacing) {
@@ -133,4 +134,38 @@ TEST(StripModel, PlacementsSurviveTheGridRoundTrip) {
     const NestResult back = result_from_state(m, inst, s);
     ASSERT_EQ(back.placements.size(), r.placements.size());
     EXPECT_NEAR(back.length, r.length, 2 / m.scale);
+}
+
+TEST(StripSearch, ShortenedMovesOnlyTheCopiesRightOfTheSplit) {
+    const NestInstance inst = read_nest_instance(instance("jakobs1"));
+    const StripModel m = build_strip_model(inst);
+    StripState s;
+    ASSERT_TRUE(state_from_result(m, inst, nest(inst, repeatable(3, -1)), s));
+    const std::int64_t length = used_length(m, s), split = length / 3;
+    const StripState t = shortened(m, s, length - 1000, split);
+    int moved = 0;
+    for (int i = 0; i < m.copies(); ++i) {
+        const IBox& b = m.shapes[s.shape[i]].box;
+        const bool right = s.pos[i].x + (b.x0 + b.x1) / 2 > split;
+        EXPECT_EQ(t.pos[i].x, s.pos[i].x - (right ? 1000 : 0)) << i;
+        EXPECT_EQ(t.pos[i].y, s.pos[i].y) << i;
+        moved += right;
+    }
+    EXPECT_GT(moved, 0);
+    EXPECT_LT(moved, m.copies());
+    EXPECT_EQ(used_length(m, t), length - 1000);
+}
+
+TEST(StripSearch, ExplorationRepeatsItselfForASeedAndDiffersForAnother) {
+    // Shirts (99 copies): the separations fail now and then, so the pool of failed layouts
+    // and the disruptions are part of the run; two chains in parallel.
+    const NestInstance inst = read_nest_instance(instance("shirts"));
+    const NestResult docked = nest(inst, repeatable(10, -1));
+    const NestResult a = nest(inst, repeatable(10, 3000));
+    EXPECT_TRUE(validate_nest(inst, a).ok());
+    EXPECT_LT(a.length, docked.length);
+    EXPECT_EQ(nest_to_json(nest(inst, repeatable(10, 3000))).dump(), nest_to_json(a).dump());
+    NestParams other = repeatable(10, 3000);
+    other.seed = 4;
+    EXPECT_NE(nest_to_json(nest(inst, other)).dump(), nest_to_json(a).dump());
 }
