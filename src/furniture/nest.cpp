@@ -427,7 +427,8 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const double total_area = inst.item_area();
     tbb::parallel_for(0, chains, [&](int c) {
         Rng rng(derive_seed(params.seed, 1000 + c));
-        const double until = repeatable ? 1e300 : 0.985 * params.seconds - 0.05;
+        // What follows the searches (the best state back to placements) takes a few hundredths.
+        const double until = repeatable ? 1e300 : 0.995 * params.seconds - 0.05;
         SearchBudget budget{&sw, until, max_moves, 0};
         StripState s = start;
         StripSearchParams sp;
