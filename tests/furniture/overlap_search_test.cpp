@@ -10,6 +10,7 @@
 #include "furniture/rect_pack.h"
 #include "furniture/separator.h"
 #include "furniture/strip_model.h"
+#include "furniture/strip_search.h"
 
 using namespace fab;
 using namespace fab::furniture;
@@ -55,10 +56,10 @@ TEST(OverlapSearch, ShortensTheDockingAndRepeatsItself) {
     const NestInstance inst = read_nest_instance(instance("jakobs1"));
     NestParams docking_only = repeatable(40, -1);
     const NestResult docked = nest(inst, docking_only);
-    const NestResult r = nest(inst, repeatable(40, 4000));
+    const NestResult r = nest(inst, repeatable(40, 8000));
     EXPECT_TRUE(validate_nest(inst, r).ok());
     EXPECT_LT(r.length, docked.length);
-    EXPECT_EQ(nest_to_json(nest(inst, repeatable(40, 4000))).dump(), nest_to_json(r).dump());
+    EXPECT_EQ(nest_to_json(nest(inst, repeatable(40, 8000))).dump(), nest_to_json(r).dump());
 }
 
 TEST(OverlapSearch, KeepsTheSpacing) {
@@ -104,21 +105,26 @@ TEST(RectanglePacking, FindsThePerfectPackingOfHopperN1a) {
 
 TEST(RectanglePacking, RebuildsSeededGuillotineCuts) {
     // 60 random cuts of a 40 x 30 rectangle into up to 9 pieces: the search finds a packing of
-    // length 40 (no waste) within its node budget, and it validates exactly.
-    Rng rng(2024);
-    int perfect = 0;
-    for (int trial = 0; trial < 60; ++trial) {
-        const NestInstance inst = guillotine(rng, 40, 30, 2 + rng.below(7));
-        RectPackParams p;
-        p.longest = 1e-300;
-        p.nodes_per_length = 20000;
-        const auto r = pack_rectangles(inst, p);
-        if (!r) continue;
-        ++perfect;
-        EXPECT_NEAR(r->length, 40, 1e-12) << trial;
-        EXPECT_TRUE(validate_nest(inst, *r, 1e-12).ok()) << trial;
+    // length 40 (no waste) within its node budget, and it validates exactly; so do the
+    // randomised restarts alone (no node for the deterministic order).
+    for (const bool restarts_only : {false, true}) {
+        Rng rng(2024);
+        int perfect = 0;
+        for (int trial = 0; trial < 60; ++trial) {
+            const NestInstance inst = guillotine(rng, 40, 30, 2 + rng.below(7));
+            RectPackParams p;
+            p.longest = 1e-300;
+            p.nodes_per_length = restarts_only ? 0 : 20000;
+            p.restarts = restarts_only ? 10 : 0;
+            p.restart_nodes = 5000;
+            const auto r = pack_rectangles(inst, p);
+            if (!r) continue;
+            ++perfect;
+            EXPECT_NEAR(r->length, 40, 1e-12) << trial;
+            EXPECT_TRUE(validate_nest(inst, *r, 1e-12).ok()) << trial;
+        }
+        EXPECT_EQ(perfect, 60) << restarts_only;
     }
-    EXPECT_EQ(perfect, 60);
     const NestInstance l_shape{
         "", 10, {{0, 1, {0}, {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}}}};
     EXPECT_FALSE(all_rectangles(l_shape));
@@ -133,4 +139,38 @@ TEST(StripModel, PlacementsSurviveTheGridRoundTrip) {
     const NestResult back = result_from_state(m, inst, s);
     ASSERT_EQ(back.placements.size(), r.placements.size());
     EXPECT_NEAR(back.length, r.length, 2 / m.scale);
+}
+
+TEST(StripSearch, ShortenedMovesOnlyTheCopiesRightOfTheSplit) {
+    const NestInstance inst = read_nest_instance(instance("jakobs1"));
+    const StripModel m = build_strip_model(inst);
+    StripState s;
+    ASSERT_TRUE(state_from_result(m, inst, nest(inst, repeatable(3, -1)), s));
+    const std::int64_t length = used_length(m, s), split = length / 3;
+    const StripState t = shortened(m, s, length - 1000, split);
+    int moved = 0;
+    for (int i = 0; i < m.copies(); ++i) {
+        const IBox& b = m.shapes[s.shape[i]].box;
+        const bool right = s.pos[i].x + (b.x0 + b.x1) / 2 > split;
+        EXPECT_EQ(t.pos[i].x, s.pos[i].x - (right ? 1000 : 0)) << i;
+        EXPECT_EQ(t.pos[i].y, s.pos[i].y) << i;
+        moved += right;
+    }
+    EXPECT_GT(moved, 0);
+    EXPECT_LT(moved, m.copies());
+    EXPECT_EQ(used_length(m, t), length - 1000);
+}
+
+TEST(StripSearch, ExplorationRepeatsItselfForASeedAndDiffersForAnother) {
+    // Shirts (99 copies): the separations fail now and then, so the pool of failed layouts
+    // and the disruptions are part of the run; two chains in parallel.
+    const NestInstance inst = read_nest_instance(instance("shirts"));
+    const NestResult docked = nest(inst, repeatable(10, -1));
+    const NestResult a = nest(inst, repeatable(10, 3000));
+    EXPECT_TRUE(validate_nest(inst, a).ok());
+    EXPECT_LT(a.length, docked.length);
+    EXPECT_EQ(nest_to_json(nest(inst, repeatable(10, 3000))).dump(), nest_to_json(a).dump());
+    NestParams other = repeatable(10, 3000);
+    other.seed = 4;
+    EXPECT_NE(nest_to_json(nest(inst, other)).dump(), nest_to_json(a).dump());
 }
