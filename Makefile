@@ -18,10 +18,11 @@ configure: deps
 build: configure
 	$(STEP) build env -u MAKEFLAGS -u MAKELEVEL -u MFLAGS cmake --build $(BUILD) -j $(JOBS)
 
-# The whole suite: CTest (GoogleTest) then the browser tests of the web app.
+# The whole suite in one CTest run: GoogleTest, the scripts, and the browser tests of the web app
+# (web.browser, run alone at the end; their npm dependencies are installed first).
 test: build web
+	$(STEP) web-test-deps bash scripts/web-deps.sh --tests
 	$(STEP) ctest ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 600
-	$(browser_tests)
 
 # The web app's npm dependencies (three.js → web/vendor/) and its browser tests (playwright-core
 # driving Debian's chromium; node, npm and chromium come from FABSYNTH_WEB_DEPS=1 install-deps).
