@@ -284,9 +284,11 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s) {
         }
     });
     const std::vector<std::vector<FillSurfaces>> classes = island_surfaces(layers, all, work, s);
+    const Paths nothing_below;  // a reference, not a copy of the layer below per island
     tbb::parallel_for(size_t(0), n, [&](size_t l) {
         for (size_t k = 0; k < work[l].size(); ++k)
-            fill_island(layers[l], work[l][k], classes[l][k], l > 0 ? all[l - 1] : Paths{}, s);
+            fill_island(layers[l], work[l][k], classes[l][k], l > 0 ? all[l - 1] : nothing_below,
+                        s);
     });
     // skirt and brim, by the first extruder used on the first layer
     if (n > 0 && !layers[0].regions.empty()) {
