@@ -38,8 +38,8 @@ GridFrame GridFrame::covering(const Bounds2& b, double pixel, int margin) {
     return f;
 }
 
-void rasterize_into(Bitmap& image, const Paths& shape, std::uint8_t value, FillRule fill) {
-    const GridFrame& f = image.frame;
+RasterRuns raster_runs(const GridFrame& f, const Paths& shape, FillRule fill) {
+    RasterRuns runs(size_t(std::max(f.height, 0)));
     struct Edge {
         double x0, y0, x1, y1;
         int dir;
@@ -57,7 +57,7 @@ void rasterize_into(Bitmap& image, const Paths& shape, std::uint8_t value, FillR
             ymax = std::max(ymax, b.y);
         }
     }
-    if (edges.empty()) return;
+    if (edges.empty()) return runs;
     std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.y0 < b.y0; });
     int j0 = std::max(0, int(std::floor((ymin - f.origin.y) / f.pixel - 0.5)));
     int j1 = std::min(f.height - 1, int(std::ceil((ymax - f.origin.y) / f.pixel - 0.5)));
@@ -80,17 +80,35 @@ void rasterize_into(Bitmap& image, const Paths& shape, std::uint8_t value, FillR
         int winding = 0;
         for (size_t k = 0; k + 1 < xs.size() || k < xs.size(); ++k) {
             winding += fill == FillRule::EvenOdd ? 1 : xs[k].second;
-            bool in = fill == FillRule::EvenOdd ? (winding & 1) != 0
+            bool in = fill == FillRule::EvenOdd   ? (winding & 1) != 0
                       : fill == FillRule::NonZero ? winding != 0
                                                   : winding > 0;
             if (!in || k + 1 >= xs.size()) continue;
             // Pixel centres with xa <= cx < xb.
             int ia = std::max(0, int(std::ceil((xs[k].first - f.origin.x) / f.pixel - 0.5)));
-            int ib = std::min(f.width - 1, int(std::ceil((xs[k + 1].first - f.origin.x) / f.pixel - 0.5)) - 1);
-            std::uint8_t* row = &image.data[size_t(j) * f.width];
-            for (int i = ia; i <= ib; ++i) row[i] = value;
+            int ib = std::min(f.width - 1,
+                              int(std::ceil((xs[k + 1].first - f.origin.x) / f.pixel - 0.5)) - 1);
+            if (ia <= ib) runs[size_t(j)].push_back({ia, ib});
         }
     }
+    return runs;
+}
+
+void rasterize_into(Bitmap& image, const Paths& shape, std::uint8_t value, FillRule fill) {
+    const RasterRuns runs = raster_runs(image.frame, shape, fill);
+    for (size_t j = 0; j < runs.size(); ++j) {
+        std::uint8_t* row = &image.data[j * size_t(image.frame.width)];
+        for (auto [ia, ib] : runs[j]) std::fill(row + ia, row + ib + 1, value);
+    }
+}
+
+bool in_runs(const RasterRuns& runs, int i, int j) {
+    if (j < 0 || size_t(j) >= runs.size()) return false;
+    const auto& row = runs[size_t(j)];
+    // first and last columns both grow along a row: the last run starting at or before i decides
+    auto it = std::upper_bound(row.begin(), row.end(), i,
+                               [](int c, const std::pair<int, int>& r) { return c < r.first; });
+    return it != row.begin() && std::prev(it)->second >= i;
 }
 
 Bitmap rasterize(const Paths& shape, const GridFrame& frame, FillRule fill) {
@@ -251,12 +269,18 @@ Paths contour(const FloatGrid& g, float iso) {
         long long cell = key / 2;
         int i = int(cell % W) - 1, j = int(cell / W) - 1;
         int i2 = i, j2 = j;
-        if (key % 2 == 0) i2 = i + 1; else j2 = j + 1;
+        if (key % 2 == 0)
+            i2 = i + 1;
+        else
+            j2 = j + 1;
         float a = val(i, j), b = val(i2, j2);
         double t;
-        if (std::isinf(a)) t = 1.0;  // a lies outside the grid: the crossing sits on b
-        else if (std::isinf(b)) t = 0.0;
-        else t = (iso - a) / (b - a);
+        if (std::isinf(a))
+            t = 1.0;  // a lies outside the grid: the crossing sits on b
+        else if (std::isinf(b))
+            t = 0.0;
+        else
+            t = (iso - a) / (b - a);
         t = std::clamp(t, 0.0, 1.0);
         Vec2 pa = g.frame.center(i, j), pb = g.frame.center(i2, j2);
         return pa + (pb - pa) * t;
@@ -275,28 +299,63 @@ Paths contour(const FloatGrid& g, float iso) {
             // Segments oriented with the inside on the left (CCW outers).
             auto seg = [&](long long from, long long to) { next[from] = to; };
             switch (code) {
-                case 1: seg(eb, el); break;
-                case 2: seg(er, eb); break;
-                case 3: seg(er, el); break;
-                case 4: seg(et, er); break;
-                case 6: seg(et, eb); break;
-                case 7: seg(et, el); break;
-                case 8: seg(el, et); break;
-                case 9: seg(eb, et); break;
-                case 11: seg(er, et); break;
-                case 12: seg(el, er); break;
-                case 13: seg(eb, er); break;
-                case 14: seg(el, eb); break;
+                case 1:
+                    seg(eb, el);
+                    break;
+                case 2:
+                    seg(er, eb);
+                    break;
+                case 3:
+                    seg(er, el);
+                    break;
+                case 4:
+                    seg(et, er);
+                    break;
+                case 6:
+                    seg(et, eb);
+                    break;
+                case 7:
+                    seg(et, el);
+                    break;
+                case 8:
+                    seg(el, et);
+                    break;
+                case 9:
+                    seg(eb, et);
+                    break;
+                case 11:
+                    seg(er, et);
+                    break;
+                case 12:
+                    seg(el, er);
+                    break;
+                case 13:
+                    seg(eb, er);
+                    break;
+                case 14:
+                    seg(el, eb);
+                    break;
                 case 5:
                 case 10: {
-                    float centre = (val(i, j) + val(i + 1, j) + val(i + 1, j + 1) + val(i, j + 1)) / 4;
+                    float centre =
+                        (val(i, j) + val(i + 1, j) + val(i + 1, j + 1) + val(i, j + 1)) / 4;
                     bool joined = std::isfinite(centre) && centre >= iso;
                     if (code == 5) {
-                        if (joined) { seg(eb, er); seg(et, el); }
-                        else { seg(eb, el); seg(et, er); }
+                        if (joined) {
+                            seg(eb, er);
+                            seg(et, el);
+                        } else {
+                            seg(eb, el);
+                            seg(et, er);
+                        }
                     } else {
-                        if (joined) { seg(er, et); seg(el, eb); }
-                        else { seg(er, eb); seg(el, et); }
+                        if (joined) {
+                            seg(er, et);
+                            seg(el, eb);
+                        } else {
+                            seg(er, eb);
+                            seg(el, et);
+                        }
                     }
                     break;
                 }

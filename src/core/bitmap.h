@@ -16,7 +16,9 @@ struct GridFrame {
     double pixel = 1.0;  // mm per pixel
     int width = 0, height = 0;
 
-    Vec2 center(int i, int j) const { return {origin.x + (i + 0.5) * pixel, origin.y + (j + 0.5) * pixel}; }
+    Vec2 center(int i, int j) const {
+        return {origin.x + (i + 0.5) * pixel, origin.y + (j + 0.5) * pixel};
+    }
     // Pixel containing a point (may be outside the grid). Inline: raster loops call them per
     // sample.
     int col(double x) const { return int(std::floor((x - origin.x) / pixel)); }
@@ -37,7 +39,8 @@ struct Grid {
     std::vector<T> data;
 
     Grid() = default;
-    explicit Grid(const GridFrame& f, T fill = T{}) : frame(f), data(size_t(f.width) * f.height, fill) {}
+    explicit Grid(const GridFrame& f, T fill = T{})
+        : frame(f), data(size_t(f.width) * f.height, fill) {}
     int width() const { return frame.width; }
     int height() const { return frame.height; }
     T& at(int i, int j) { return data[size_t(j) * frame.width + i]; }
@@ -50,6 +53,13 @@ using FloatGrid = Grid<float>;
 using LabelGrid = Grid<int>;
 
 // Sets every pixel whose centre lies inside `shape` to `value`.
+// The pixels rasterize_into sets, as runs [first, last] of columns per row of the frame (for
+// tests of a few pixels of a large shape without filling an image).
+using RasterRuns = std::vector<std::vector<std::pair<int, int>>>;
+RasterRuns raster_runs(const GridFrame& frame, const Paths& shape,
+                       FillRule fill = FillRule::NonZero);
+bool in_runs(const RasterRuns& runs, int i, int j);
+
 void rasterize_into(Bitmap& image, const Paths& shape, std::uint8_t value = 1,
                     FillRule fill = FillRule::NonZero);
 Bitmap rasterize(const Paths& shape, const GridFrame& frame, FillRule fill = FillRule::NonZero);
@@ -86,7 +96,8 @@ struct Image {
     int width = 0, height = 0;
     std::vector<Rgb> pixels;  // row 0 is the TOP row of the picture
     Image() = default;
-    Image(int w, int h, Rgb fill = {255, 255, 255}) : width(w), height(h), pixels(size_t(w) * h, fill) {}
+    Image(int w, int h, Rgb fill = {255, 255, 255})
+        : width(w), height(h), pixels(size_t(w) * h, fill) {}
     Rgb& at(int x, int y) { return pixels[size_t(y) * width + x]; }
     void set(int x, int y, Rgb c) {
         if (x >= 0 && y >= 0 && x < width && y < height) at(x, y) = c;

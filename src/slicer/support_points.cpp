@@ -69,8 +69,9 @@ std::vector<TestedPath> test_layer(const Layer& layer, const Layer* below,
     const double r = p.nozzle_diameter / 2;
     b.min -= Vec2{r + p.pixel, r + p.pixel};
     b.max += Vec2{r + p.pixel, r + p.pixel};
-    Bitmap img(GridFrame::covering(b, p.pixel, 2));
-    rasterize_into(img, support, 1);
+    // runs of the image instead of its pixels: the samples look at a small share of them
+    const GridFrame frame = GridFrame::covering(b, p.pixel, 2);
+    const RasterRuns img = raster_runs(frame, support);
     // pixel offsets of the disk
     std::vector<std::pair<int, int>> disk;
     int rp = int(std::ceil(r / p.pixel));
@@ -80,9 +81,10 @@ std::vector<TestedPath> test_layer(const Layer& layer, const Layer* below,
     const double limit = p.unsupported_fraction * double(disk.size());
     for (TestedPath& t : out) {
         for (Sample& s : t.samples) {
-            int ci = img.frame.col(s.p.x), cj = img.frame.row(s.p.y);
+            int ci = frame.col(s.p.x), cj = frame.row(s.p.y);
             int outside = 0;
-            for (auto [di, dj] : disk) outside += img.get(ci + di, cj + dj, 0) == 0;
+            for (auto [di, dj] : disk)
+                outside += !(frame.inside(ci + di, cj + dj) && in_runs(img, ci + di, cj + dj));
             s.unsupported = outside > limit;
         }
     }
