@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <limits>
 #include <map>
-#include <optional>
 #include <unordered_map>
 
 #include "slicer/point_grid.h"
@@ -171,77 +170,45 @@ void chain_open(std::vector<ExtrusionPath>& paths, Vec2& pos, std::vector<Extrus
     }
 }
 
-// The order of the islands: each time the one whose external loops (depth 0) come nearest to
-// where the nozzle is, the lower index among equals; islands without such loops last, the
-// highest index first.
-class IslandChooser {
-  public:
-    explicit IslandChooser(const std::vector<std::vector<ExtrusionPath>*>& islands)
-        : islands_(islands), done_(islands.size(), 0) {
-        std::vector<Vec2> points;
-        for (size_t k = 0; k < islands.size(); ++k) {
-            first_point_.push_back(points.size());
-            for (const ExtrusionPath& e : *islands[k])
-                if (e.depth == 0 && e.closed)
-                    for (const Vec2& v : e.polyline) points.push_back(v), owner_.push_back(k);
-        }
-        first_point_.push_back(points.size());
-        if (islands.size() >= kGridFrom) grid_.emplace(points);
-    }
-
-    size_t next(Vec2 pos) {
-        std::vector<size_t> candidates = candidate_islands(pos);
-        size_t best = candidates.empty() ? last_remaining() : candidates.front();
-        double bd = std::numeric_limits<double>::max();
-        for (size_t k : candidates) {
-            double d = island_distance(*islands_[k], pos);
-            if (d < bd || (d == bd && k < best)) bd = d, best = k;
-        }
-        done_[best] = 1;
-        if (grid_)
-            for (size_t p = first_point_[best]; p < first_point_[best + 1]; ++p) grid_->remove(p);
-        return best;
-    }
-
-  private:
-    static double island_distance(const std::vector<ExtrusionPath>& island, Vec2 pos) {
-        double bd = std::numeric_limits<double>::max();
-        for (const ExtrusionPath& e : island)
+// PrusaSlicer 2.5's island order (Layer::make_slices): the same on every layer, whatever the
+// nozzle's place: a nearest-neighbour chain over one point per island (the first point of its
+// contour, where Clipper's sweep from the largest y starts it: the highest vertex, the leftmost
+// of equals), from the island reaching highest. Islands without external loops come last.
+std::vector<size_t> fixed_island_order(const std::vector<std::vector<ExtrusionPath>*>& islands) {
+    std::vector<Vec2> keys;
+    std::vector<size_t> keyed, order, loopless;
+    for (size_t k = 0; k < islands.size(); ++k) {
+        bool found = false;
+        Vec2 top;
+        for (const ExtrusionPath& e : *islands[k])
             if (e.depth == 0 && e.closed)
-                bd = std::min(bd, distance(e.polyline[nearest_vertex(e.polyline, pos)], pos));
-        return bd;
+                for (const Vec2& v : e.polyline)
+                    if (!found || v.y > top.y || (v.y == top.y && v.x < top.x))
+                        top = v, found = true;
+        if (found)
+            keys.push_back(top), keyed.push_back(k);
+        else
+            loopless.push_back(k);
     }
-
-    std::vector<size_t> candidate_islands(Vec2 pos) {
-        std::vector<size_t> out;
-        if (grid_) {
-            std::vector<size_t> points;
-            grid_->nearest_candidates(pos, points);
-            for (size_t p : points) out.push_back(owner_[p]);
-            std::sort(out.begin(), out.end());
-            out.erase(std::unique(out.begin(), out.end()), out.end());
-            return out;
+    if (!keys.empty()) {
+        size_t first = 0;
+        for (size_t k = 1; k < keys.size(); ++k)
+            if (keys[k].y > keys[first].y ||
+                (keys[k].y == keys[first].y && keys[k].x < keys[first].x))
+                first = k;
+        PointGrid grid(keys);
+        std::vector<size_t> candidates;
+        for (size_t at = first;;) {
+            order.push_back(keyed[at]);
+            grid.remove(at);
+            if (grid.empty()) break;
+            grid.nearest_candidates(keys[at], candidates);
+            at = least_of(candidates, keys, keys[at]);
         }
-        for (size_t k = 0; k < islands_.size(); ++k)
-            if (!done_[k] &&
-                island_distance(*islands_[k], pos) < std::numeric_limits<double>::max())
-                out.push_back(k);
-        return out;
     }
-
-    size_t last_remaining() const {
-        size_t k = islands_.size();
-        while (done_[--k]) {
-        }
-        return k;
-    }
-
-    const std::vector<std::vector<ExtrusionPath>*>& islands_;
-    std::vector<char> done_;
-    std::vector<size_t> owner_;        // island of each grid point
-    std::vector<size_t> first_point_;  // grid points of island k: first_point_[k] .. [k + 1]
-    std::optional<PointGrid> grid_;
-};
+    order.insert(order.end(), loopless.begin(), loopless.end());
+    return order;
+}
 
 }  // namespace
 
@@ -278,9 +245,7 @@ void order_layer(Layer& layer, const PrintSettings& s, OrderState& st) {
         chain_open(support, st.position, out);
         std::vector<std::vector<ExtrusionPath>*> isl;
         for (auto& [id, v] : islands) isl.push_back(&v);
-        IslandChooser chooser(isl);
-        for (size_t n = 0; n < isl.size(); ++n) {
-            size_t best = chooser.next(st.position);
+        for (size_t best : fixed_island_order(isl)) {
             std::vector<ExtrusionPath> loops, fills;
             for (ExtrusionPath& e : *isl[best]) (e.closed ? loops : fills).push_back(std::move(e));
             std::stable_sort(

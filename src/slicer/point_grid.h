@@ -1,6 +1,6 @@
 // Nearest-point queries over a set of points that shrinks as they are used, on a uniform grid of
-// about one point per cell. order_layer picks the nearest island and the nearest open path this
-// way; scanning every remaining point made it quadratic in the number of islands and paths.
+// about one point per cell. order_layer chains islands and open paths nearest first this way;
+// scanning every remaining point made it quadratic in the number of islands and paths.
 #pragma once
 #include <cstddef>
 #include <vector>

@@ -130,7 +130,8 @@ struct PrintSettings {
     double max_acceleration_travel = 1500;     // machine_max_acceleration_travel
     double max_acceleration_x = 9000, max_acceleration_y = 9000, max_acceleration_z = 500;
     double max_feedrate_x = 500, max_feedrate_y = 500, max_feedrate_z = 12, max_feedrate_e = 120;
-    double max_jerk_x = 10, max_jerk_y = 10;
+    double max_jerk_x = 10, max_jerk_y = 10, max_jerk_z = 0.2, max_jerk_e = 2.5;
+    double max_acceleration_e = 10000, max_acceleration_retracting = 1500;
 
     // skirt, brim, seams, travel
     int skirts = 1;

@@ -1,6 +1,7 @@
-// Print time of a sequence of moves with a trapezoidal velocity profile: accelerations per move
-// kind (extruding, travel), axis limits, and junction speeds limited by the jerk (the classic
-// Marlin planner: forward and backward passes over the move list).
+// Print time of a sequence of moves with a trapezoidal velocity profile, as PrusaSlicer 2.5's
+// GCodeProcessor estimates it: accelerations per move kind (extruding, travel, retraction), axis
+// limits of X, Y, Z and E, entry speeds from rest and junction speeds limited by the jerk of each
+// axis E included (the classic Marlin planner: backward and forward passes over the moves).
 #pragma once
 #include <vector>
 
@@ -17,10 +18,10 @@ struct Move {
 };
 
 struct MachineLimits {
-    double accel_extruding = 1500, accel_travel = 1500;
-    double accel_x = 9000, accel_y = 9000, accel_z = 500;
+    double accel_extruding = 1500, accel_travel = 1500, accel_retracting = 1500;
+    double accel_x = 9000, accel_y = 9000, accel_z = 500, accel_e = 10000;
     double feed_x = 500, feed_y = 500, feed_z = 12, feed_e = 120;
-    double jerk_xy = 10;
+    double jerk_x = 10, jerk_y = 10, jerk_z = 0.2, jerk_e = 2.5;
 };
 MachineLimits machine_limits(const PrintSettings& s);
 

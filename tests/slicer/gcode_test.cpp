@@ -84,11 +84,26 @@ TEST(GcodeWriter, ObjectLabelsByFlavor) {
 TEST(TimeEstimate, TrapezoidWithJerk) {
     MachineLimits m;
     m.accel_extruding = 1000;
-    m.jerk_xy = 10;
+    m.jerk_x = m.jerk_y = 10;
     // 100 mm at 50 mm/s from and to 10 mm/s: 2 * 40/1000 s ramps, the rest cruising
     double t = estimate_time({{{100, 0, 0}, 1, 50, true}}, m);
     double ramp = (50.0 * 50 - 10 * 10) / (2 * 1000);
     EXPECT_NEAR(t, 2 * 0.04 + (100 - 2 * ramp) / 50, 1e-9);
+}
+
+// PrusaSlicer 2.5's estimator: a retraction (E only) accelerates at the retracting acceleration
+// from and to the E jerk; two collinear moves keep their speed through the junction, a right
+// angle at 50 mm/s slows to what the X and Y jerks allow.
+TEST(TimeEstimate, RetractionAndJunctionsAsPrusaSlicer) {
+    MachineLimits m;  // PrusaSlicer's defaults: 1500 mm/s^2, jerk E 2.5, X/Y 10
+    double t = estimate_time({{{0, 0, 0}, -2, 40, false}}, m);
+    double ramp = (40.0 * 40 - 2.5 * 2.5) / (2 * 1500);
+    EXPECT_NEAR(t, 2 * 37.5 / 1500 + (2 - 2 * ramp) / 40, 1e-9);
+    double straight = estimate_time({{{50, 0, 0}, 0, 50, false}, {{50, 0, 0}, 0, 50, false}}, m);
+    EXPECT_NEAR(straight, estimate_time({{{100, 0, 0}, 0, 50, false}}, m), 1e-9);
+    double corner = estimate_time({{{50, 0, 0}, 0, 50, false}, {{0, 50, 0}, 0, 50, false}}, m);
+    // X stops and Y starts at the corner: each may jump by 10 mm/s, so the corner is taken at 10
+    EXPECT_NEAR(corner, 2 * estimate_time({{{50, 0, 0}, 0, 50, false}}, m), 1e-9);
 }
 
 TEST(Slice, CubeGcodeReadsBack) {

@@ -70,42 +70,49 @@ ExtrusionPath square_loop(Vec2 c, double half, int island, int depth) {
     return e;
 }
 
-double loop_distance(const Path& p, Vec2 q) {
-    double d = std::numeric_limits<double>::max();
-    for (const Vec2& v : p) d = std::min(d, distance(v, q));
-    return d;
+Vec2 highest(const Path& p) {
+    Vec2 t = p.front();
+    for (const Vec2& v : p)
+        if (v.y > t.y || (v.y == t.y && v.x < t.x)) t = v;
+    return t;
 }
 
-// 200 squares scattered at random, two loops each: every island printed is the nearest of
-// those left to where the previous one ended, and its loops go inner first.
-TEST(OrderLayer, ManyIslandsNearestFirst) {
+// 200 squares scattered at random, two loops each, in PrusaSlicer 2.5's island order: the
+// highest island first, then each time the island whose highest point is nearest to the last
+// one's; loops inner first; the same order wherever the nozzle starts.
+TEST(OrderLayer, ManyIslandsChainedFromTheHighest) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(0, 190);
     Layer layer;
-    std::vector<Vec2> centres;
+    std::vector<Vec2> tops;
     for (int k = 0; k < 200; ++k) {
-        centres.push_back({u(rng), u(rng)});
-        layer.paths.push_back(square_loop(centres.back(), 1.0, k, 0));
-        layer.paths.push_back(square_loop(centres.back(), 0.6, k, 1));
+        Vec2 c{u(rng), u(rng)};
+        layer.paths.push_back(square_loop(c, 1.0, k, 0));
+        layer.paths.push_back(square_loop(c, 0.6, k, 1));
+        tops.push_back(highest(layer.paths[layer.paths.size() - 2].polyline));
     }
+    Layer again = layer;
     PrintSettings s;
-    OrderState st;
+    OrderState st, elsewhere;
+    elsewhere.position = {150, 20};
     order_layer(layer, s, st);
+    order_layer(again, s, elsewhere);
     ASSERT_EQ(layer.paths.size(), 400u);
     std::vector<char> done(200, 0);
-    Vec2 pos{0, 0};
     for (size_t k = 0; k < 400; k += 2) {
         EXPECT_EQ(layer.paths[k].depth, 1);
-        const ExtrusionPath& outer = layer.paths[k + 1];
-        ASSERT_EQ(outer.depth, 0);
-        int isl = outer.island;
-        double mine = loop_distance(outer.polyline, pos);
+        ASSERT_EQ(layer.paths[k + 1].depth, 0);
+        int isl = layer.paths[k + 1].island;
+        EXPECT_EQ(again.paths[k + 1].island, isl);
         for (int j = 0; j < 200; ++j) {
             if (done[j] || j == isl) continue;
-            EXPECT_LE(mine, loop_distance(square_loop(centres[j], 1.0, j, 0).polyline, pos));
+            if (k == 0)
+                EXPECT_GE(tops[isl].y, tops[j].y);
+            else
+                EXPECT_LE(distance(tops[isl], tops[layer.paths[k - 1].island]),
+                          distance(tops[j], tops[layer.paths[k - 1].island]));
         }
         done[isl] = 1;
-        pos = outer.polyline.front();
     }
 }
 
