@@ -14,12 +14,15 @@ RegionsResult resolve_regions(const std::vector<VolumeSlices>& volumes, size_t l
     std::vector<double> overlap(layer_count, 0);
     tbb::parallel_for(size_t(0), layer_count, [&](size_t l) {
         std::map<int, Paths> by_extruder;
-        Paths later;  // union of the volumes after the current one (other extruders)
+        // volumes after the current one with a part on this layer, per extruder: with a single
+        // extruder no volume clips another, and the scan of the later ones is skipped
+        std::map<int, size_t> later_count;
+        size_t later_total = 0;
         for (size_t v = volumes.size(); v-- > 0;) {
             const Paths& own = volumes[v].layers[l];
             if (own.empty()) continue;
             Paths kept = own;
-            if (!later.empty()) {
+            if (later_total > later_count[volumes[v].extruder]) {
                 // only volumes of other extruders clip; same-extruder volumes simply unite
                 Paths others;
                 for (size_t w = v + 1; w < volumes.size(); ++w)
@@ -33,7 +36,8 @@ RegionsResult resolve_regions(const std::vector<VolumeSlices>& volumes, size_t l
             }
             Paths& acc = by_extruder[volumes[v].extruder];
             acc.insert(acc.end(), kept.begin(), kept.end());
-            later.insert(later.end(), own.begin(), own.end());
+            ++later_count[volumes[v].extruder];
+            ++later_total;
         }
         for (auto& [e, paths] : by_extruder) {
             Paths region = normalize(paths);
