@@ -181,7 +181,8 @@ TEST(Slice, ExtruderOffsetsInSoftwareShiftTheSecondTool) {
     SliceResult soft = slice(two, s, o);
     s.tool_offset_mode = ToolOffsetMode::Firmware;
     SliceResult firm = slice(two, s, o);
-    GcodeInfo gs = summarize_gcode(parse_gcode(soft.gcode)), gf = summarize_gcode(parse_gcode(firm.gcode));
+    GcodeInfo gs = summarize_gcode(parse_gcode(soft.gcode)),
+              gf = summarize_gcode(parse_gcode(firm.gcode));
     auto tool_bounds = [](const GcodeInfo& g, int tool) {
         Bounds2 b;
         for (const GcodeLayer& l : g.layers)
