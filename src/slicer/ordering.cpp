@@ -1,9 +1,13 @@
 #include "slicer/ordering.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <unordered_map>
+
+#include "slicer/point_grid.h"
 
 namespace fab::slicer {
 
@@ -36,8 +40,64 @@ std::uint64_t mix(std::uint64_t x) {
     return x ^ (x >> 33);
 }
 
+// The previous layer's seams in cells of kSeamReach: a loop looks only at the seams near its
+// vertices (all seams against all loops was quadratic in the loops of a layer).
+constexpr double kSeamReach =
+    2.0;  // mm; farther from every seam below, the loop starts at the rear
+
+struct SeamIndex {
+    std::unordered_map<std::uint64_t, std::vector<size_t>> cells;
+    std::vector<double> nearest_squared;  // per seam, scratch of one loop
+    std::vector<size_t> nearest_vertex;
+    std::vector<size_t> touched;
+};
+
+std::uint64_t seam_cell(Vec2 p, long di = 0, long dj = 0) {
+    auto i = std::int64_t(std::floor(p.x / (1.25 * kSeamReach))) + di;
+    auto j = std::int64_t(std::floor(p.y / (1.25 * kSeamReach))) + dj;
+    return (std::uint64_t(i) << 32) ^ (std::uint64_t(j) & 0xffffffffULL);
+}
+
+SeamIndex index_seams(const std::vector<Vec2>& seams) {
+    SeamIndex ix;
+    for (size_t k = 0; k < seams.size(); ++k) ix.cells[seam_cell(seams[k])].push_back(k);
+    ix.nearest_squared.assign(seams.size(), std::numeric_limits<double>::max());
+    ix.nearest_vertex.assign(seams.size(), 0);
+    return ix;
+}
+
+// The previous seam closest to the loop (the first of equals), then the loop vertex closest to
+// it; the rear vertex when no seam is within kSeamReach.
+size_t aligned_seam_vertex(const Path& p, const std::vector<Vec2>& previous, SeamIndex& ix) {
+    if (previous.empty()) return rear_vertex(p);
+    ix.touched.clear();
+    for (size_t k = 0; k < p.size(); ++k)
+        for (long di = -1; di <= 1; ++di)
+            for (long dj = -1; dj <= 1; ++dj) {
+                auto it = ix.cells.find(seam_cell(p[k], di, dj));
+                if (it == ix.cells.end()) continue;
+                for (size_t q : it->second) {
+                    double d = (p[k].x - previous[q].x) * (p[k].x - previous[q].x) +
+                               (p[k].y - previous[q].y) * (p[k].y - previous[q].y);
+                    if (ix.nearest_squared[q] == std::numeric_limits<double>::max())
+                        ix.touched.push_back(q);
+                    if (d < ix.nearest_squared[q])
+                        ix.nearest_squared[q] = d, ix.nearest_vertex[q] = k;
+                }
+            }
+    std::sort(ix.touched.begin(), ix.touched.end());
+    double bd = std::numeric_limits<double>::max();
+    size_t target = 0;
+    for (size_t q : ix.touched) {
+        double d = distance(p[ix.nearest_vertex[q]], previous[q]);
+        if (d < bd) bd = d, target = q;
+        ix.nearest_squared[q] = std::numeric_limits<double>::max();
+    }
+    return bd < kSeamReach ? nearest_vertex(p, previous[target]) : rear_vertex(p);
+}
+
 size_t seam_vertex(const ExtrusionPath& loop, const PrintSettings& s, const OrderState& st,
-                   int layer_index, size_t loop_index) {
+                   SeamIndex& seams, int layer_index, size_t loop_index) {
     const Path& p = loop.polyline;
     switch (s.seam_position) {
         case SeamPosition::Nearest:
@@ -47,18 +107,8 @@ size_t seam_vertex(const ExtrusionPath& loop, const PrintSettings& s, const Orde
         case SeamPosition::Random:
             return size_t(mix(std::uint64_t(layer_index) * 1000003ULL + loop_index) % p.size());
         case SeamPosition::Aligned:
-        default: {
-            if (st.previous_seams.empty()) return rear_vertex(p);
-            // the previous seam closest to this loop, then the loop vertex closest to it
-            Vec2 r = p[rear_vertex(p)];
-            double bd = std::numeric_limits<double>::max();
-            Vec2 target = r;
-            for (const Vec2& q : st.previous_seams) {
-                double d = distance(p[nearest_vertex(p, q)], q);
-                if (d < bd) bd = d, target = q;
-            }
-            return bd < 2.0 ? nearest_vertex(p, target) : rear_vertex(p);
-        }
+        default:
+            return aligned_seam_vertex(p, st.previous_seams, seams);
     }
 }
 
@@ -70,26 +120,94 @@ Vec2 end_point(const ExtrusionPath& e) {
     return e.closed ? e.polyline.front() : e.polyline.back();
 }
 
-// Nearest-neighbour chaining of open paths (reversed when entered from the end).
+// Below this many candidates a plain scan is faster than building a grid (both choose alike).
+constexpr size_t kGridFrom = 24;
+
+// The candidate of least (distance, index): the scan's choice, from the grid's near-ties.
+size_t least_of(const std::vector<size_t>& candidates, const std::vector<Vec2>& points, Vec2 q) {
+    size_t best = candidates.front();
+    double bd = distance(q, points[best]);
+    for (size_t c : candidates) {
+        double d = distance(q, points[c]);
+        if (d < bd || (d == bd && c < best)) bd = d, best = c;
+    }
+    return best;
+}
+
+// Nearest-neighbour chaining of open paths (reversed when entered from the end): path k has
+// end points 2k (front) and 2k + 1 (back, open paths only); the nearest wins, the lower
+// index among equals.
 void chain_open(std::vector<ExtrusionPath>& paths, Vec2& pos, std::vector<ExtrusionPath>& out) {
-    std::vector<char> used(paths.size(), 0);
+    std::vector<Vec2> ends;
+    for (const ExtrusionPath& e : paths) {
+        ends.push_back(e.polyline.front());
+        ends.push_back(e.closed ? e.polyline.front() : e.polyline.back());
+    }
+    std::vector<char> used(ends.size(), 0);
+    for (size_t k = 0; k < paths.size(); ++k) used[2 * k + 1] = paths[k].closed;
+    bool grid_search = paths.size() >= kGridFrom;
+    PointGrid grid(grid_search ? ends : std::vector<Vec2>{});
+    for (size_t k = 0; k < ends.size(); ++k)
+        if (grid_search && used[k]) grid.remove(k);
+    std::vector<size_t> candidates;
     for (size_t n = 0; n < paths.size(); ++n) {
-        size_t best = 0;
-        bool rev = false;
-        double bd = std::numeric_limits<double>::max();
-        for (size_t k = 0; k < paths.size(); ++k) {
-            if (used[k]) continue;
-            double a = distance(pos, paths[k].polyline.front());
-            double b = paths[k].closed ? a : distance(pos, paths[k].polyline.back());
-            if (a < bd) bd = a, best = k, rev = false;
-            if (b < bd) bd = b, best = k, rev = true;
+        if (grid_search) {
+            grid.nearest_candidates(pos, candidates);
+        } else {
+            candidates.clear();
+            for (size_t k = 0; k < ends.size(); ++k)
+                if (!used[k]) candidates.push_back(k);
         }
-        used[best] = 1;
-        ExtrusionPath e = std::move(paths[best]);
-        if (rev) std::reverse(e.polyline.begin(), e.polyline.end());
+        size_t best = least_of(candidates, ends, pos);
+        for (size_t end : {best & ~size_t(1), best | 1}) {
+            used[end] = 1;
+            if (grid_search) grid.remove(end);
+        }
+        ExtrusionPath e = std::move(paths[best / 2]);
+        if (best & 1) std::reverse(e.polyline.begin(), e.polyline.end());
         pos = end_point(e);
         out.push_back(std::move(e));
     }
+}
+
+// PrusaSlicer 2.5's island order (Layer::make_slices): the same on every layer, whatever the
+// nozzle's place: a nearest-neighbour chain over one point per island (the first point of its
+// contour, where Clipper's sweep from the largest y starts it: the highest vertex, the leftmost
+// of equals), from the island reaching highest. Islands without external loops come last.
+std::vector<size_t> fixed_island_order(const std::vector<std::vector<ExtrusionPath>*>& islands) {
+    std::vector<Vec2> keys;
+    std::vector<size_t> keyed, order, loopless;
+    for (size_t k = 0; k < islands.size(); ++k) {
+        bool found = false;
+        Vec2 top;
+        for (const ExtrusionPath& e : *islands[k])
+            if (e.depth == 0 && e.closed)
+                for (const Vec2& v : e.polyline)
+                    if (!found || v.y > top.y || (v.y == top.y && v.x < top.x))
+                        top = v, found = true;
+        if (found)
+            keys.push_back(top), keyed.push_back(k);
+        else
+            loopless.push_back(k);
+    }
+    if (!keys.empty()) {
+        size_t first = 0;
+        for (size_t k = 1; k < keys.size(); ++k)
+            if (keys[k].y > keys[first].y ||
+                (keys[k].y == keys[first].y && keys[k].x < keys[first].x))
+                first = k;
+        PointGrid grid(keys);
+        std::vector<size_t> candidates;
+        for (size_t at = first;;) {
+            order.push_back(keyed[at]);
+            grid.remove(at);
+            if (grid.empty()) break;
+            grid.nearest_candidates(keys[at], candidates);
+            at = least_of(candidates, keys, keys[at]);
+        }
+    }
+    order.insert(order.end(), loopless.begin(), loopless.end());
+    return order;
 }
 
 }  // namespace
@@ -104,6 +222,7 @@ void order_layer(Layer& layer, const PrintSettings& s, OrderState& st) {
         if (e != st.extruder) extruders.push_back(e);
     std::vector<ExtrusionPath> out;
     std::vector<Vec2> seams;
+    SeamIndex seam_index = index_seams(st.previous_seams);
     size_t loop_counter = 0;
     for (int ex : extruders) {
         std::vector<ExtrusionPath>& paths = by_extruder[ex];
@@ -124,23 +243,9 @@ void order_layer(Layer& layer, const PrintSettings& s, OrderState& st) {
             out.push_back(std::move(e));
         }
         chain_open(support, st.position, out);
-        std::vector<char> done(islands.size(), 0);
         std::vector<std::vector<ExtrusionPath>*> isl;
         for (auto& [id, v] : islands) isl.push_back(&v);
-        for (size_t n = 0; n < isl.size(); ++n) {
-            size_t best = 0;
-            double bd = std::numeric_limits<double>::max();
-            for (size_t k = 0; k < isl.size(); ++k) {
-                if (done[k]) continue;
-                for (const ExtrusionPath& e : *isl[k]) {
-                    if (e.depth != 0 || !e.closed) continue;
-                    double d =
-                        distance(e.polyline[nearest_vertex(e.polyline, st.position)], st.position);
-                    if (d < bd) bd = d, best = k;
-                }
-                if (bd == std::numeric_limits<double>::max()) best = k;
-            }
-            done[best] = 1;
+        for (size_t best : fixed_island_order(isl)) {
             std::vector<ExtrusionPath> loops, fills;
             for (ExtrusionPath& e : *isl[best]) (e.closed ? loops : fills).push_back(std::move(e));
             std::stable_sort(
@@ -151,7 +256,7 @@ void order_layer(Layer& layer, const PrintSettings& s, OrderState& st) {
                 });
             auto emit_loops = [&] {
                 for (ExtrusionPath& e : loops) {
-                    rotate_to(e, seam_vertex(e, s, st, layer.index, loop_counter++));
+                    rotate_to(e, seam_vertex(e, s, st, seam_index, layer.index, loop_counter++));
                     seams.push_back(e.polyline.front());
                     st.position = e.polyline.front();
                     out.push_back(std::move(e));
