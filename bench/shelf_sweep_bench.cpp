@@ -193,6 +193,7 @@ int main(int argc, char** argv) {
     long budget = argc > 3 ? std::atol(argv[3]) : 20000;
     SearchParams main_params;
     if (argc > 4) main_params.node_limit = std::atol(argv[4]);
+    if (argc > 5) main_params.synthesis.end_margin = std::atof(argv[5]);
     Tally t;
     for (long seed = first; seed < first + n; ++seed) {
         Spec spec = random_wall(std::uint64_t(seed));

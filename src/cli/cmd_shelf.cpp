@@ -30,7 +30,9 @@ const char* kAbout =
     "\"max\"}, \"material\"?: \"pine\" | \"birch_plywood\" | \"mdf\" | {\"modulus_mpa\", "
     "\"density\", \"limit_ratio\"}} in mm, z up, floor at z = 0. Writes OUTDIR/shelf.json "
     "(editable with `fabsynth "
-    "shelf-edit`), shelf.obj, shelf.3mf, views.png, cutlist.csv, cutlist.svg and report.json.";
+    "shelf-edit`), shelf.obj, shelf.3mf, views.png, cutlist.csv, cutlist.svg, plans-N.svg and "
+    "plans.pdf (front view with "
+    "dimensions, cut list, hardware, assembly order: pages to print) and report.json.";
 
 }  // namespace
 
@@ -99,6 +101,7 @@ int run_shelf(const Args& args) {
             shelf::Shelf v;
             try {
                 v = shelf::synthesize_variation(spec, rng);
+                shelf::prop_sagging_spans(v);
             } catch (const InputError& e) {
                 warnings.push_back("variation " + std::to_string(k) + " failed: " + e.what());
                 continue;

@@ -43,7 +43,8 @@ Move parse_move(const std::string& text) {
     return m;
 }
 
-EditResult edit_shelf(const Shelf& s, const std::vector<Move>& moves, const DynamicParams& p) {
+EditResult edit_shelf(const Shelf& s, const std::vector<Move>& moves, const DynamicParams& p,
+                      bool prop_sag) {
     Stopwatch sw;
     std::vector<double> u = state_vector(s);
     std::vector<LinearConstraint> rows;
@@ -61,17 +62,19 @@ EditResult edit_shelf(const Shelf& s, const std::vector<Move>& moves, const Dyna
     r.reached = d.reached;
     r.dynamic_constraints = d.dynamic_constraints;
     r.solves = d.solves;
+    if (prop_sag) r.sag_pillars = prop_sagging_spans(r.shelf);
+    r.sag = check_sag(r.shelf, r.shelf.material);
     r.feasible = assess(r.shelf, p.feasibility).feasible;
     r.seconds = sw.seconds();
     return r;
 }
 
 Json edit_shelf_json(const Json& shelf, const std::vector<Move>& moves, const std::string& file,
-                     const DynamicParams& p) {
+                     const DynamicParams& p, bool prop_sag) {
     Shelf s = shelf_from_json(shelf, file);
     EditResult r;
     try {
-        r = edit_shelf(s, moves, p);
+        r = edit_shelf(s, moves, p, prop_sag);
     } catch (const InputError& e) {
         throw InputError(file, e.what());
     }
@@ -79,6 +82,8 @@ Json edit_shelf_json(const Json& shelf, const std::vector<Move>& moves, const st
             {"reached", r.reached},
             {"feasible", r.feasible},
             {"dynamic_constraints", r.dynamic_constraints},
+            {"sag", sag_json(r.sag)},
+            {"sag_pillars", r.sag_pillars},
             {"seconds", r.seconds}};
 }
 

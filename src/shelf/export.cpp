@@ -9,6 +9,7 @@
 #include "core/mesh_io.h"
 #include "shelf/assembly.h"
 #include "shelf/feasibility.h"
+#include "shelf/plans.h"
 #include "shelf/sag.h"
 #include "shelf/shelf_json.h"
 #include "shelf/synthesis.h"
@@ -92,6 +93,10 @@ Json write_shelf_outputs(const std::string& dir, const Shelf& s,
     write_png(dir + "/views.png", render_views(s));
     write_file_atomic(dir + "/cutlist.csv", cutlist_csv(cuts));
     write_file_atomic(dir + "/cutlist.svg", cutlist_svg(cuts));
+    std::vector<PlanPage> plans = shelf_plans(s, cuts);
+    for (size_t k = 0; k < plans.size(); ++k)
+        write_file_atomic(dir + "/plans-" + std::to_string(k + 1) + ".svg", page_svg(plans[k]));
+    write_file_atomic(dir + "/plans.pdf", plans_pdf(plans));
     return shelf_figures(s, cuts);
 }
 

@@ -1,5 +1,6 @@
 // Everything `fabsynth shelf` writes into its output folder: shelf.json, shelf.obj, shelf.3mf,
-// views.png, cutlist.csv, cutlist.svg and report.json (figures named as in DESIGN.md).
+// views.png, cutlist.csv, cutlist.svg, the printable plans (plans-N.svg, one per page, and
+// plans.pdf: plans.h) and report.json (figures named as in DESIGN.md).
 #pragma once
 #include <string>
 #include <vector>

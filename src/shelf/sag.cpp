@@ -356,6 +356,13 @@ SagReport check_sag(const Shelf& s, const Material& m) {
     return r;
 }
 
+int prop_sagging_spans(Shelf& s, int* left) {
+    int added = add_sag_pillars(s, s.material, 20, left);
+    for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
+    s.constraints = shelf_constraints(s);
+    return added;
+}
+
 Json sag_json(const SagReport& r) {
     auto round1 = [](double v) { return std::round(v * 100) / 100; };
     Json spans = Json::array();

@@ -52,6 +52,11 @@ SagReport check_sag(const Shelf& s, const Material& m);
 // passes or no column is clear. Returns how many were added; `left` the spans still failing.
 int add_sag_pillars(Shelf& s, const Material& m, int max_pillars = 20, int* left = nullptr);
 
+// add_sag_pillars with the shelf's own material, then plank ids and the editing constraints
+// (shelf_constraints) renewed: what every shelf handed out gets (the search's, each variation,
+// an edited shelf once its drag is over). Returns the props added; `left` the spans still failing.
+int prop_sagging_spans(Shelf& s, int* left = nullptr);
+
 Json sag_json(const SagReport& r);
 
 }  // namespace fab::shelf

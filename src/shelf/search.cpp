@@ -1,6 +1,7 @@
 #include "shelf/search.h"
 
 #include <algorithm>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -10,9 +11,24 @@
 
 #include "core/error.h"
 #include "shelf/sag.h"
+#include "shelf/support_proof.h"
 
 namespace fab::shelf {
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The end of SearchParams::seconds from `start` (max: no bound).
+Clock::time_point deadline_of(const SearchParams& p, Clock::time_point start) {
+    if (p.seconds <= 0) return Clock::time_point::max();
+    return start +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.seconds));
+}
+
+double seconds_left(Clock::time_point deadline) {
+    if (deadline == Clock::time_point::max()) return 0;  // no bound
+    return std::max(1e-3, std::chrono::duration<double>(deadline - Clock::now()).count());
+}
 
 // FNV-1a over the geometry and topology, rounded to 1e-6 mm: two paths that reach the same
 // shelf meet in the memo of failed states.
@@ -45,12 +61,14 @@ std::vector<SnapOp> operations_of(const Shelf& s, Edge e, const SnapParams& p) {
 
 // Depth-first search over snapping operations with a memo of states whose subtree failed.
 struct Backtracker {
-    explicit Backtracker(const SearchParams& params, std::mt19937_64* shuffle = nullptr)
-        : p(params), rng(shuffle) {}
+    Backtracker(const SearchParams& params, Clock::time_point end,
+                std::mt19937_64* shuffle = nullptr)
+        : p(params), deadline(end), rng(shuffle) {}
     const SearchParams& p;
+    Clock::time_point deadline;
     std::mt19937_64* rng;          // restarts: operations in random order
     long nodes = 0, unstable = 0;  // operations applied, complete shelves that would not stand
-    bool budget_out = false;
+    bool budget_out = false, out_of_time = false;
     std::unordered_set<std::uint64_t> failed;
     std::string stuck;  // the items of the dead end met nearest the root
     int stuck_depth = INT_MAX;
@@ -101,7 +119,8 @@ struct Backtracker {
         std::vector<Edge> edges = free_edges(s);
         if (edges.empty()) return finish(s);
         for (const SnapOp& op : branches(s, edges, depth)) {
-            if (nodes >= p.node_limit) {
+            if (nodes >= p.node_limit || Clock::now() > deadline) {
+                out_of_time = nodes < p.node_limit;
                 budget_out = true;
                 return false;
             }
@@ -132,35 +151,45 @@ const char* phrase(const std::string& constraint) {
            "most max_overhang)";
 }
 
-// Which class of constraints, lifted alone, lets a shelf exist ("items" when none does).
-std::string responsible(const Spec& spec, const SearchParams& p) {
+// Which class of constraints, lifted alone, lets a shelf exist ("items" when none does, "" when
+// the time ran out first).
+std::string responsible(const Spec& spec, const SearchParams& p, Clock::time_point deadline) {
     for (const char* c : {"avoid zones", "room walls", "stock length", "reach"}) {
         if (std::strcmp(c, "avoid zones") == 0 && spec.avoid.empty()) continue;
         if (std::strcmp(c, "room walls") == 0 && !spec.has_room) continue;
+        if (Clock::now() > deadline) return "";
         SearchParams q = p;
         q.explain = false;
         q.props = false;
         q.node_limit = std::min(p.node_limit, 300L);
+        q.seconds = seconds_left(deadline);
         Spec r = relaxed(spec, c, q.synthesis);
-        if (synthesize_complete(r, q).found()) return c;
+        SearchResult lifted = synthesize_complete(r, q);
+        if (lifted.found()) return c;
+        if (lifted.out_of_time) return "";
     }
     return "items";
 }
 
-void explain(const Spec& spec, const SearchParams& p, const std::string& stuck, SearchResult& r) {
+// The pruned search ran out of operations without a shelf: names the plank it got stuck at and
+// which class of constraints, lifted, gives a shelf. Not a claim that none exists (only
+// support_proof.h proves that).
+void explain(const Spec& spec, const SearchParams& p, Clock::time_point deadline,
+             const std::string& stuck, SearchResult& r) {
     r.stuck_items = {stuck};
-    r.constraint = p.explain ? responsible(spec, p) : "";
-    r.reason = "no shelf exists with these planks and stock: every way to hold the plank of " +
-               stuck + " (and of the planks it could lean on" +
-               (r.every_order ? "" : ", tried one end at a time") + ") runs into ";
+    r.constraint = p.explain ? responsible(spec, p, deadline) : "";
+    if (p.explain && r.constraint.empty()) r.out_of_time = true;
+    r.reason = "no shelf found, and none proven impossible: the search (" +
+               std::string(r.every_order ? "every order of the operations" : "one end at a time") +
+               ") got stuck at the plank of " + stuck + "; ";
     if (r.constraint == "items")
         r.reason +=
-            "an item, even without the avoid zones, the room's walls, the stock length and "
-            "the reach limits";
+            "without the avoid zones, the room's walls, the stock length or the reach limits it "
+            "found none either";
     else if (r.constraint.empty())
-        r.reason += "an item, an avoid zone, the walls or the stock length";
+        r.reason += "it ran out of time before trying without the avoid zones, walls or limits";
     else
-        r.reason += std::string(phrase(r.constraint)) + "; without them a shelf would exist";
+        r.reason += std::string("without ") + phrase(r.constraint) + " a shelf exists";
 }
 
 }  // namespace
@@ -193,8 +222,13 @@ Spec relaxed(const Spec& spec, const std::string& constraint, SynthesisParams& s
 
 namespace {
 
-SearchResult search(const Spec& spec, const SearchParams& p) {
+SearchResult search(const Spec& spec, const SearchParams& p, Clock::time_point deadline) {
     SearchResult r;
+    if (Clock::now() > deadline) {
+        r.out_of_time = true;
+        r.reason = "the search ran out of time before it started";
+        return r;
+    }
     Shelf start;
     try {
         start = initial_shelf(spec, p.synthesis);
@@ -202,11 +236,22 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
         if (p.synthesis.end_margin > 0) {  // planks flush with their items fit closer together
             SearchParams q = p;
             q.synthesis.end_margin = 0;
-            return search(spec, q);
+            return search(spec, q, deadline);
         }
         r.outcome = Outcome::Impossible;
+        r.proven = true;  // initial_shelf tries every position across the width, both ways
         r.reason = std::string("no shelf exists: ") + e.what();
         r.constraint = constraint_of(e.what());
+        return r;
+    }
+    SupportProof proof;
+    if (p.prove) proof = prove_unsupportable(start, p.synthesis.snap);
+    if (proof.proven) {
+        r.outcome = Outcome::Impossible;
+        r.proven = r.every_order = true;
+        r.reason = proof.reason;
+        r.constraint = proof.constraint;
+        r.stuck_items = {proof.items};
         return r;
     }
     if (!p.all_branches) try {
@@ -218,7 +263,7 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
             }
         } catch (const InputError&) {
         }
-    Backtracker bt(p);
+    Backtracker bt(p, deadline);
     bool ok = bt.run(start, 0);
     r.nodes = bt.nodes;
     r.unstable = bt.unstable;
@@ -227,10 +272,11 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
         // end's operation (a plank grown under it): every order before claiming anything.
         SearchParams q = p;
         q.all_branches = true;
-        Backtracker all(q);
+        Backtracker all(q, deadline);
         ok = all.run(start, 0);
         r.nodes += all.nodes;
         r.unstable += all.unstable;
+        bt.out_of_time = bt.out_of_time || all.out_of_time;
         if (ok) bt.result = std::move(all.result);
         r.every_order = !ok && !all.budget_out;
         // One end at a time exhausted, every order out of budget: still a claim, a weaker one.
@@ -245,9 +291,10 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
         SearchParams q = p;
         q.node_limit = p.node_limit / 4;
         std::mt19937_64 g(std::uint64_t(k) + 1);
-        Backtracker rb(q, &g);
+        Backtracker rb(q, deadline, &g);
         ok = rb.run(start, 0);
         r.nodes += rb.nodes;
+        bt.out_of_time = bt.out_of_time || rb.out_of_time;
         if (ok) bt.result = std::move(rb.result);
     }
     if (ok) {
@@ -255,17 +302,20 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
         r.shelf = std::move(bt.result);
     } else if (bt.budget_out) {
         r.outcome = Outcome::Undecided;
-        r.reason = "the search stopped after " + std::to_string(r.nodes) +
-                   " snapping operations without a shelf or a proof that none exists";
+        r.out_of_time = bt.out_of_time;
+        r.reason = "the search stopped after " + std::to_string(r.nodes) + " snapping operations" +
+                   (bt.out_of_time ? " (its time bound)" : "") +
+                   " without a shelf or a proof that none exists";
     } else {
-        r.outcome = Outcome::Impossible;
+        r.outcome = Outcome::Undecided;
+        r.exhausted = true;
         if (bt.stuck.empty()) {
             r.constraint = "stability";
             r.reason =
-                "no shelf exists with these planks and stock: every way to hold all plank "
-                "ends leaves a group of planks that cannot be made to stand";
+                "no shelf found, and none proven impossible: every way the search held all plank "
+                "ends left a group of planks that cannot be made to stand";
         } else {
-            explain(spec, p, bt.stuck, r);
+            explain(spec, p, deadline, bt.stuck, r);
         }
     }
     return r;
@@ -274,15 +324,29 @@ SearchResult search(const Spec& spec, const SearchParams& p) {
 // Props the spans that sag past the material's limit; the extra verticals only widen the floor
 // contacts or join groups that stood alone, so the shelf stays stable.
 void reinforce(SearchResult& r) {
-    r.sag_pillars = add_sag_pillars(r.shelf, r.shelf.material, 20, &r.sag_failing);
-    for (size_t i = 0; i < r.shelf.planks.size(); ++i) r.shelf.planks[i].id = int(i);
-    r.shelf.constraints = shelf_constraints(r.shelf);
+    r.sag_pillars = prop_sagging_spans(r.shelf, &r.sag_failing);
+}
+
+// The planks start with end_margin of wood beyond their items; an end that must hold a vertical
+// just short of an obstacle may then overhang too far, so a failed search is tried again with the
+// planks flush with their items before anything is claimed.
+SearchResult search_both_margins(const Spec& spec, const SearchParams& p,
+                                 Clock::time_point deadline) {
+    SearchResult r = search(spec, p, deadline);
+    if (r.found() || r.proven || r.out_of_time || p.synthesis.end_margin <= 0) return r;
+    SearchParams q = p;
+    q.synthesis.end_margin = 0;
+    SearchResult flush = search(spec, q, deadline);
+    if (flush.found() || flush.proven) return flush;
+    flush.nodes += r.nodes;
+    flush.exhausted = flush.exhausted && r.exhausted;
+    return flush;
 }
 
 }  // namespace
 
 SearchResult synthesize_complete(const Spec& spec, const SearchParams& p) {
-    SearchResult r = search(spec, p);
+    SearchResult r = search_both_margins(spec, p, deadline_of(p, Clock::now()));
     if (r.found() && p.props) reinforce(r);
     return r;
 }

@@ -7,10 +7,13 @@
 // other planks and the room's walls.
 // Phase 1 branches on the end with the fewest operations left; phase 2 on every (end, operation)
 // pair (an end can become holdable only after another end's operation); both give a state up as
-// soon as one end has no operation left, and never revisit a state that failed. An exhausted
-// search is a proof within that model (every_order: phase 2 exhausted too); the constraint class
-// that makes it impossible is found by lifting one class at a time. When both phases run out of
-// budget, a few restarts in seeded random order; then Undecided.
+// soon as one end has no operation left, and never revisit a state that failed. That pruning is
+// not sound (an end may become holdable after another end's operation), so an exhausted search
+// proves nothing: impossibility is claimed only when the exact model of support_proof.h proves
+// an end unholdable, checked before anything else. An exhausted search is retried with planks
+// flush with their items, then reported Undecided with the plank it got stuck at and the class
+// of constraints whose lifting gives a shelf. When both phases run out of budget, a few restarts
+// in seeded random order; everything within SearchParams::seconds.
 #pragma once
 #include <string>
 #include <vector>
@@ -23,8 +26,8 @@ namespace fab::shelf {
 enum class Outcome {
     Greedy,       // Algorithm 10 alone
     Backtracked,  // found by the backtracking
-    Impossible,   // the search was exhausted (see every_order): no shelf of the model exists
-    Undecided,    // the node budget ran out first
+    Impossible,   // proven (support_proof.h, or no plank fits under an item): no shelf exists
+    Undecided,    // neither: the budget ran out, or the pruned search ran out (see exhausted)
 };
 const char* outcome_name(Outcome o);
 
@@ -38,21 +41,34 @@ struct SearchParams {
     // could make that end holdable (a plank grown or bridged under it), which is not guaranteed:
     // the exact check of bench/shelf_sweep_bench.cpp turns it off.
     bool prune_dead_ends = true;
-    bool explain = true;  // on impossibility, find the constraint class responsible
-    bool props = true;    // verticals under spans that sag past the material's limit (sag.h)
-    int restarts = 4;     // when both phases run out: restarts in random order, node_limit / 4 each
+    bool explain = true;  // when stuck, find the constraint class whose lifting gives a shelf
+    // Try the exact model (support_proof.h) first; off only to test it against found shelves.
+    bool prove = true;
+    bool props = true;  // verticals under spans that sag past the material's limit (sag.h)
+    int restarts = 4;   // when both phases run out: restarts in random order, node_limit / 4 each
+    // Wall-clock bound of the whole call (greedy, phases, restarts, explanation): past it the
+    // search stops with Undecided, or an explanation left unnamed. 0: none. It only bites on a
+    // loaded machine or a hard wall; the node limits decide everything else (same bytes on reruns).
+    double seconds = 0.9;
 };
 
 struct SearchResult {
     Outcome outcome = Outcome::Undecided;
-    Shelf shelf;             // when found
-    long nodes = 0;          // operations applied by the backtracking
-    long unstable = 0;       // shelves it completed that make_stable could not make stand
-    std::string reason;      // impossible / undecided: one sentence naming items and constraint
-    std::string constraint;  // "items", "avoid zones", "room walls", "stock length", "reach"
-    // Impossible: exhausted over every order of the operations, not only one end at a time (the
-    // most constrained end first, which can miss an end made holdable by a later operation).
+    Shelf shelf;               // when found
+    long nodes = 0;            // operations applied by the backtracking
+    long unstable = 0;         // shelves it completed that make_stable could not make stand
+    std::string reason;        // impossible / undecided: one sentence naming items and constraint
+    std::string constraint;    // "items", "avoid zones", "room walls", "stock length", "reach"
+    bool out_of_time = false;  // SearchParams::seconds ran out (Undecided or an unnamed constraint)
+    // Exhausted over every order of the operations, not only one end at a time (the most
+    // constrained end first, which can miss an end made holdable by a later operation).
     bool every_order = false;
+    // Undecided with the operations run out rather than the budget: the search, which gives a
+    // state up as soon as one end has no operation left, found nothing; no proof either.
+    bool exhausted = false;
+    // Impossible by the exact model of support_proof.h: an end no shelf of the model can hold
+    // (otherwise an impossibility is the exhausted search's claim only).
+    bool proven = false;
     std::vector<std::string> stuck_items;  // the items whose plank could not be held
     int sag_pillars = 0;                   // verticals added under sagging spans
     int sag_failing = 0;                   // spans still past the limit (no clear column)

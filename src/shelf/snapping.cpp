@@ -165,11 +165,22 @@ void add_clearing_candidates(const Shelf& s, const Plank& a, double z0, double z
     for (const Plank& p : s.planks) consider(plank_box(p, s.plank));
 }
 
-// An inward vertical (ext < 0) must lie under the plank.
-bool overhang_out_of(const Plank& a, const Shelf& s, double lo_a, double ext) {
-    if (ext >= 0) return false;
+// A vertical under end `side` that lies past the plank's other end (a short plank whose end
+// overhangs more than the plank is long): the other end grows over it when nothing is attached
+// there. False when the vertical cannot be brought under the plank; `grow` is what it costs.
+bool bring_under(const Shelf& s, int i, int side, double lo_a, Plank& a, double max_grow,
+                 double& grow) {
     int ax = a.length_axis();
-    return lo_a < lo(a, s.plank, ax) - kTol || lo_a + s.plank.thickness > hi(a, s.plank, ax) + kTol;
+    const double T = s.plank.thickness;
+    grow = 0;
+    if (lo_a >= lo(a, s.plank, ax) - kTol && lo_a + T <= hi(a, s.plank, ax) + kTol) return true;
+    bool past_other = side > 0 ? lo_a < lo(a, s.plank, ax) : lo_a + T > hi(a, s.plank, ax);
+    if (!past_other || !can_extend(s, i, -side)) return false;
+    double t = side > 0 ? lo_a : lo_a + T;
+    grow = std::abs(t - end_coord(a, -side));
+    if (grow > max_grow) return false;
+    a = extended_to(a, -side, t);
+    return true;
 }
 
 bool length_ok(const Shelf& s, const Plank& p) {
@@ -203,7 +214,8 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
         if (ext > kTol && !can_extend(s, e.plank, e.side)) continue;
         double overhang = std::max(0.0, -ext);
         Plank a2 = ext > kTol ? extended_to(na, e.side, t) : na;
-        if (lo_a < lo(a2, s.plank, a) - kTol || lo_a + T > hi(a2, s.plank, a) + kTol) continue;
+        double grow_other = 0;
+        if (!bring_under(s, e.plank, e.side, lo_a, a2, prm.max_extension, grow_other)) continue;
         Plank v = make_vertical(a2, s.plank, lo_a, z0, z1);
         Box vb = plank_box(v, s.plank);
         Plank b2 = nb;
@@ -224,7 +236,7 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
             if (!carry_support(s, target, sd, grow, carried, carried_to)) blocked = true;
         }
         if (blocked) continue;
-        double cost = std::max(ext, 0.0) + ext_b + h + prm.overhang_penalty * overhang;
+        double cost = std::max(ext, 0.0) + grow_other + ext_b + h + prm.overhang_penalty * overhang;
         if (!(cost < best.cost - 1e-9)) continue;
         if (!length_ok(s, a2) || !length_ok(s, b2)) continue;
         if (!clear(s, vb, e.plank, target) || !clear(s, plank_box(a2, s.plank), e.plank, target) ||
@@ -364,11 +376,11 @@ SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& prm) {
         double t = e.side > 0 ? lo_a + T : lo_a, ext = e.side * (t - e0);
         if (ext < -prm.max_overhang - kTol || ext > prm.max_extension) continue;
         if (ext > kTol && !can_extend(s, e.plank, e.side)) continue;
-        if (overhang_out_of(A, s, lo_a, ext)) continue;
-        double overhang = std::max(0.0, -ext);
-        double cost = z1 + std::max(ext, 0.0) + prm.overhang_penalty * overhang;
-        if (!(cost < best.cost - 1e-9)) continue;
+        double overhang = std::max(0.0, -ext), grow_other = 0;
         Plank a2 = ext > kTol ? extended_to(A, e.side, t) : A;
+        if (!bring_under(s, e.plank, e.side, lo_a, a2, prm.max_extension, grow_other)) continue;
+        double cost = z1 + std::max(ext, 0.0) + grow_other + prm.overhang_penalty * overhang;
+        if (!(cost < best.cost - 1e-9)) continue;
         Plank v = make_vertical(a2, s.plank, lo_a, 0, z1);
         if (!length_ok(s, a2) || !clear(s, plank_box(v, s.plank), e.plank, -1) ||
             !clear(s, plank_box(a2, s.plank), e.plank, -1))

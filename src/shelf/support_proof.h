@@ -1,0 +1,48 @@
+// The exact model behind a claim that no shelf exists (issue 26): a necessary condition every
+// shelf of the snapping model (snapping.h, bridges included) meets, checked end by end on the
+// planks under the items. When one end fails it, no order of operations can hold that end, so the
+// claim is proven, and the proof names the end, the items and zones that close it in and their
+// constraint class.
+//
+// The condition. Every vertical holding an end of a horizontal plank stands on a lower horizontal
+// plank or on the floor; that plank is an item's plank or a bridge, whose ends are held the same
+// way. So below every end there is a chain of members going only down (verticals, T wide and at
+// least min_vertical tall) or sideways (horizontals, T thick) through space clear of items, avoid
+// zones and the room's walls, ending on the floor or on the top of another item's plank. All
+// members of the chain lie in one band across the wall: bridges are laid in the band of the plank
+// they serve and a vertical stands on a parallel plank only when the two are aligned. Sliding a
+// T x min(T, min_vertical) box along such a chain never meets an obstacle of the band, so it
+// suffices to show that no box, started under the reach of the end, can go down and sideways to
+// the floor or onto another item's plank. The search runs as a sweep from the top down over the
+// free intervals of the band; obstacles count only when they cross every position the plank's
+// band can take (what its items and the room allow), planks not yet laid never count, and the
+// plank may grow to anything clear at its level within the stock length: all relaxations, so a
+// failed end is a proof. An end may also be held by a merge or butt joint with another item's
+// plank at its level in reach; that counts as held.
+//
+// It applies when all planks under the items run the same way (the generator's walls); with
+// planks both ways a chain may turn into another band and the condition is not checked.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "shelf/plank.h"
+#include "shelf/snapping.h"
+
+namespace fab::shelf {
+
+struct SupportProof {
+    bool applies = false;  // every plank under the items runs along one axis
+    bool proven = false;   // some end cannot be held by any shelf of the model
+    int plank = -1, side = 0;
+    std::string items;                  // the items on that plank, quoted
+    std::vector<std::string> blockers;  // the items, zones (and "the room's walls") closing it in
+    std::string constraint;             // "items", "avoid zones", "room walls" (joined by " and ")
+    std::string reason;                 // one sentence
+};
+
+// Checks every end of the planks of `initial` (initial_shelf: one plank under each item or group,
+// nothing else) and returns the first end that fails, or proven = false.
+SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p = {});
+
+}  // namespace fab::shelf
