@@ -49,7 +49,7 @@ struct SearchParams {
     // Wall-clock bound of the whole call (greedy, phases, restarts, explanation): past it the
     // search stops with Undecided, or an explanation left unnamed. 0: none. It only bites on a
     // loaded machine or a hard wall; the node limits decide everything else (same bytes on reruns).
-    double seconds = 0.9;
+    double seconds = 0.8;
 };
 
 struct SearchResult {

@@ -147,8 +147,8 @@ Intervals components_touched(const Intervals& reached, const Intervals& free) {
     return out;
 }
 
-// The obstacles active by `active` that cut into the reached positions, and the room's walls
-// when the reached set ends on them: what stops the chain going down there.
+// The obstacles active by `active` that cut into the reached positions: what stops the chain
+// going down there (the room's walls only bound it sideways; clear_extent names them).
 template <class Active>
 void note_blockers(const Scene& sc, const Intervals& reached, Active active,
                    std::vector<std::string>& why) {
@@ -161,8 +161,6 @@ void note_blockers(const Scene& sc, const Intervals& reached, Active active,
                 break;
             }
     }
-    if (reached.front().first <= sc.d0 + kTol || reached.back().second >= sc.d1 - sc.T - kTol)
-        note(why, "the room's walls");
 }
 
 struct Terminal {
@@ -217,10 +215,11 @@ bool bands_meet(const Group& u, const Group& v) {
 // One end of plank group g: held by a merge or butt with another item's plank at its level, or
 // by a descending chain.
 bool end_holdable(const Shelf& s, const std::vector<Group>& groups, const Group& g, int side,
-                  const SnapParams& p, std::vector<std::string>& why) {
+                  const SnapParams& p, std::vector<std::string>& level,
+                  std::vector<std::string>& why) {
     Scene sc = scene_of(s, g, p);
     const double T = sc.T, zb = g.z - T;
-    auto [L, R] = clear_extent(sc, zb, g.lo_a, g.hi_a, &why);
+    auto [L, R] = clear_extent(sc, zb, g.lo_a, g.hi_a, &level);
     std::vector<Terminal> terms;
     for (const Group& o : groups) {
         if (o.plank == g.plank || !bands_meet(g, o)) continue;
@@ -281,21 +280,24 @@ SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p) {
     out.applies = true;
     for (const Group& g : groups)
         for (int side : {-1, 1}) {
-            std::vector<std::string> why;
-            if (end_holdable(initial, groups, g, side, p, why)) continue;
+            std::vector<std::string> level, why;
+            if (end_holdable(initial, groups, g, side, p, level, why)) continue;
             Scene sc = scene_of(initial, g, p);
             out.proven = true;
             out.plank = g.plank;
             out.side = side;
             out.items = item_names(initial, g.plank);
             out.blockers = why;
-            out.constraint = join_kinds(sc, why);
-            out.reason = std::string("no shelf exists with these planks and stock: the ") +
-                         (side > 0 ? "+" : "-") + axis_name(sc.a) + " end of the plank of " +
-                         out.items +
-                         " cannot be held; every vertical under it within reach, and every plank "
-                         "it could stand on, runs into " +
-                         listed(why) + " before reaching the floor or another item's plank";
+            for (const std::string& n : level) note(out.blockers, n);
+            out.constraint = join_kinds(sc, why.empty() ? level : why);
+            out.reason =
+                std::string("no shelf exists with these planks and stock: the ") +
+                (side > 0 ? "+" : "-") + axis_name(sc.a) + " end of the plank of " + out.items +
+                " cannot be held: the plank can grow only as far as " + listed(level) +
+                ", and every vertical under it within reach, and every plank it could "
+                "stand on, runs into " +
+                (why.empty() ? std::string("the floor (no room for a vertical)") : listed(why)) +
+                " before reaching the floor or another item's plank";
             return out;
         }
     return out;

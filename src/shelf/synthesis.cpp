@@ -352,25 +352,33 @@ Shelf synthesize_variation(const Spec& spec, std::mt19937_64& rng, const Synthes
 Shelf synthesize_robust(const Spec& spec, const SynthesisParams& p, int attempts,
                         bool* used_variation) {
     if (used_variation) *used_variation = false;
+    Shelf greedy;
+    std::string failure;
     try {
-        return synthesize(spec, p);
-    } catch (const InputError& greedy_failure) {
-        SynthesisParams q = p;
-        q.variation_temperature = 50;
-        std::mt19937_64 rng(1);
-        Shelf best;
-        double best_wood = 1e300;
-        for (int k = 0; k < attempts; ++k) {
-            try {
-                Shelf s = synthesize(spec, q, &rng);
-                if (wood_length(s) < best_wood) best_wood = wood_length(s), best = std::move(s);
-            } catch (const InputError&) {
-            }
-        }
-        if (best_wood == 1e300) throw;
-        if (used_variation) *used_variation = true;
-        return best;
+        greedy = synthesize(spec, p);
+        if (check_stability(greedy, p.stability).stable) return greedy;
+    } catch (const InputError& e) {
+        failure = e.what();
     }
+    SynthesisParams q = p;
+    q.variation_temperature = 50;
+    std::mt19937_64 rng(1);
+    Shelf best;
+    double best_wood = 1e300;
+    for (int k = 0; k < attempts; ++k) {
+        try {
+            Shelf s = synthesize(spec, q, &rng);
+            if (!check_stability(s, p.stability).stable) continue;
+            if (wood_length(s) < best_wood) best_wood = wood_length(s), best = std::move(s);
+        } catch (const InputError&) {
+        }
+    }
+    if (best_wood == 1e300) {
+        if (failure.empty()) return greedy;  // it holds every item; make_stable could not do more
+        throw InputError("", failure);
+    }
+    if (used_variation) *used_variation = true;
+    return best;
 }
 
 Shelf naive_shelf(const Spec& spec, const SynthesisParams& p) {

@@ -41,9 +41,10 @@ Shelf synthesize(const Spec& spec, const SynthesisParams& p = {}, std::mt19937_6
 Shelf synthesize_variation(const Spec& spec, std::mt19937_64& rng, const SynthesisParams& p = {},
                            int attempts = 10);
 
-// Algorithm 10, and when the greedy choice paints itself into a corner, the least-wood of up to
-// `attempts` random variations (low temperature, fixed seed: repeatable). Throws the greedy
-// run's InputError when none succeeds.
+// Algorithm 10, and when the greedy choice paints itself into a corner (or ends with a shelf that
+// does not stand), the least-wood stable one of up to `attempts` random variations (low
+// temperature, fixed seed: repeatable). When none succeeds: the greedy's shelf, or its
+// InputError.
 Shelf synthesize_robust(const Spec& spec, const SynthesisParams& p = {}, int attempts = 30,
                         bool* used_variation = nullptr);
 

@@ -35,8 +35,8 @@ std::string example(const std::string& name) {
 TEST(ShelfCli, WritesEveryOutputAndTheShelfReadsBack) {
     fs::path d = temp_dir("outputs");
     ASSERT_EQ(run("shelf " + example("tv_speakers") + " -o " + (d / "out").string()), 0);
-    for (const char* f :
-         {"shelf.json", "shelf.obj", "views.png", "cutlist.csv", "cutlist.svg", "report.json"})
+    for (const char* f : {"shelf.json", "shelf.obj", "views.png", "cutlist.csv", "cutlist.svg",
+                          "report.json", "plans-1.svg", "plans-2.svg", "plans-3.svg", "plans.pdf"})
         EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
     fab::Json report = fab::read_json_file((d / "out" / "report.json").string());
     EXPECT_TRUE(report["stable"].get<bool>());
@@ -112,8 +112,9 @@ TEST(ShelfCli, SameSeedSameBytes) {
                       (d / o).string()),
                   0);
     for (const char* f :
-         {"shelf.json", "views.png", "cutlist.csv", "variations/01/shelf.json",
-          "variations/02/shelf.json", "variations/03/shelf.json", "variations/03/views.png"}) {
+         {"shelf.json", "views.png", "cutlist.csv", "plans.pdf", "plans-1.svg",
+          "variations/01/shelf.json", "variations/01/plans.pdf", "variations/02/shelf.json",
+          "variations/03/shelf.json", "variations/03/views.png"}) {
         ASSERT_TRUE(fs::exists(d / "a" / f)) << f;
         EXPECT_EQ(slurp(d / "a" / f), slurp(d / "b" / f)) << f;
     }

@@ -120,3 +120,24 @@ TEST_P(Drags, ThousandRandomDragsStayFeasibleAndConnected) {
 INSTANTIATE_TEST_SUITE_P(Shelf, Drags,
                          ::testing::Values("books_three_levels", "tv_speakers", "window_wall",
                                            "pillar_room", "random20"));
+
+// An edited shelf's sag is checked (the report of check_sag on the result); with prop_sag the
+// span past its limit gets a prop (a 1.3 m plank under 40 kg of pine sags ~10 mm, 3.6 allowed).
+TEST(Edit, EditsCheckSagAndPropWhenAsked) {
+    Spec spec = parse_spec(fab::Json::parse(R"({"items": [
+        {"name": "records", "min": [0, 0, 600], "max": [1300, 200, 900], "mass_kg": 40}]})"),
+                           "inline");
+    Shelf s = synthesize(spec);
+    EditResult r = edit_shelf(s, {{0, 0, 1.0}});
+    ASSERT_FALSE(r.sag.spans.empty());
+    EXPECT_EQ(r.sag.spans.size(), check_sag(r.shelf, r.shelf.material).spans.size());
+    EXPECT_FALSE(r.sag.ok);
+    EXPECT_EQ(r.sag_pillars, 0);
+    EditResult propped = edit_shelf(s, {{0, 0, 1.0}}, {}, true);
+    EXPECT_GT(propped.sag_pillars, 0);
+    EXPECT_TRUE(propped.sag.ok) << propped.sag.worst_ratio;
+    EXPECT_TRUE(propped.feasible);
+    EXPECT_EQ(propped.shelf.planks.size(), s.planks.size() + size_t(propped.sag_pillars));
+    fab::Json j = edit_shelf_json(shelf_to_json(s), {{0, 0, 1.0}});
+    EXPECT_FALSE(j["sag"]["ok"].get<bool>());
+}

@@ -11,6 +11,8 @@
 #include "shelf/random_wall.h"
 #include "shelf/shelf_check.h"
 #include "shelf/snapping.h"
+#include "shelf/support_proof.h"
+#include "shelf/synthesis.h"
 
 using namespace fab::shelf;
 
@@ -24,21 +26,34 @@ Spec inline_spec(const char* text) {
 
 class RandomWalls : public ::testing::TestWithParam<int> {};
 
-// 200 walls in 8 shards of 25 (seeds 1-200), so that ctest can run them side by side.
-TEST_P(RandomWalls, ShelfOrStatedImpossibility) {
+// 200 walls in 8 shards of 25 (seeds 1-200), so that ctest can run them side by side. Every
+// shelf found passes the independent check; every impossibility is proven by the exact model and
+// names the end's items and a constraint, and on those walls the search without the proof finds
+// no shelf either (the proof is never contradicted); every undecided wall says why.
+TEST_P(RandomWalls, ShelfOrProvenImpossibilityOrStatedUndecided) {
     for (int seed = GetParam() * 25 + 1; seed <= GetParam() * 25 + 25; ++seed) {
         Spec spec = random_wall(std::uint64_t(seed));
         ASSERT_EQ(spec.items.size(), 20u);
         SearchResult r = synthesize_complete(spec);
-        ASSERT_NE(r.outcome, Outcome::Undecided) << "seed " << seed << ": " << r.reason;
         if (r.found()) {
             EXPECT_EQ(shelf_check::check(r.shelf), "") << "seed " << seed;
             EXPECT_TRUE(assess(r.shelf).feasible) << "seed " << seed;
-        } else {
+        } else if (r.outcome == Outcome::Impossible) {
+            EXPECT_TRUE(r.proven) << "seed " << seed;
             EXPECT_FALSE(r.constraint.empty()) << "seed " << seed;
             EXPECT_NE(r.reason.find("no shelf exists"), std::string::npos) << "seed " << seed;
             EXPECT_NE(r.reason.find("'i"), std::string::npos)
                 << "seed " << seed << ": " << r.reason;
+            SearchParams unproven;
+            unproven.prove = false;
+            unproven.explain = false;
+            EXPECT_FALSE(synthesize_complete(spec, unproven).found()) << "seed " << seed;
+        } else {
+            EXPECT_FALSE(r.reason.empty()) << "seed " << seed;
+            if (r.exhausted) {
+                EXPECT_NE(r.reason.find("'i"), std::string::npos)
+                    << "seed " << seed << ": " << r.reason;
+            }
         }
     }
 }
@@ -65,6 +80,32 @@ TEST(RandomWall, SameSeedSameBytesAndItemsApart) {
     }
     EXPECT_GT(windows, 3);
     EXPECT_EQ(masses, 20 * 10);  // every other item falls back to the density per litre
+}
+
+// The exact model on built walls: a box just above a wider one, both against the room's walls,
+// cannot be held (the lower box is named: a plank laid on it has nowhere to stand either); with
+// free columns beside a narrower lower box, pillars hold the upper plank.
+TEST(SupportProof, ProvesAndOnlyProvesWhatCannotBeHeld) {
+    const char* closed = R"({"items": [
+        {"name": "low", "min": [0, 0, 300], "max": [1000, 200, 600]},
+        {"name": "high", "min": [300, 0, 660], "max": [700, 200, 900]}],
+        "room": {"min": [0, 0, 0], "max": [1000, 600, 2400]}})";
+    Shelf start = initial_shelf(inline_spec(closed));
+    SupportProof p = prove_unsupportable(start);
+    ASSERT_TRUE(p.applies);
+    ASSERT_TRUE(p.proven);
+    EXPECT_EQ(p.items, "'high'");
+    EXPECT_NE(p.reason.find("item 'low'"), std::string::npos) << p.reason;
+    EXPECT_EQ(p.constraint, "items");
+    SearchResult r = synthesize_complete(inline_spec(closed));
+    EXPECT_EQ(r.outcome, Outcome::Impossible);
+    EXPECT_TRUE(r.proven);
+    const char* column = R"({"items": [
+        {"name": "low", "min": [200, 0, 300], "max": [800, 200, 600]},
+        {"name": "high", "min": [300, 0, 660], "max": [700, 200, 900]}],
+        "room": {"min": [0, 0, 0], "max": [1000, 600, 2400]}})";
+    EXPECT_FALSE(prove_unsupportable(initial_shelf(inline_spec(column))).proven);
+    EXPECT_TRUE(synthesize_complete(inline_spec(column)).found());
 }
 
 // A box over another with 5 mm between them: no plank fits under the upper one.

@@ -163,7 +163,12 @@ TEST(Export, ObjHasEightVerticesAndTwelveFacesPerPlank) {
 
 TEST(Synthesis, RobustFallbackHoldsALayoutTheGreedyCannot) {
     Spec spec = read_spec(std::string(FABSYNTH_SOURCE_DIR) + "/tests/shelf/data/greedy_stuck.json");
-    EXPECT_THROW(synthesize(spec), fab::InputError);
+    bool greedy_stands = false;
+    try {
+        greedy_stands = check_stability(synthesize(spec)).stable;
+    } catch (const fab::InputError&) {
+    }
+    EXPECT_FALSE(greedy_stands);
     bool fallback = false;
     Shelf s = synthesize_robust(spec, {}, 30, &fallback);
     EXPECT_TRUE(fallback);
