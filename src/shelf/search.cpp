@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <unordered_set>
 
@@ -16,7 +17,20 @@
 namespace fab::shelf {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// The calling thread's CPU time: the bound is on the search's own work, not on what other
+// processes of a shared machine take from it (wall time follows on an idle machine).
+struct Clock {
+    using duration = std::chrono::nanoseconds;
+    using rep = duration::rep;
+    using period = duration::period;
+    using time_point = std::chrono::time_point<Clock>;
+    static constexpr bool is_steady = true;
+    static time_point now() {
+        timespec ts{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return time_point(duration(rep(ts.tv_sec) * 1000000000 + ts.tv_nsec));
+    }
+};
 
 // The end of SearchParams::seconds from `start` (max: no bound).
 Clock::time_point deadline_of(const SearchParams& p, Clock::time_point start) {

@@ -46,9 +46,9 @@ struct SearchParams {
     bool prove = true;
     bool props = true;  // verticals under spans that sag past the material's limit (sag.h)
     int restarts = 4;   // when both phases run out: restarts in random order, node_limit / 4 each
-    // Wall-clock bound of the whole call (greedy, phases, restarts, explanation): past it the
-    // search stops with Undecided, or an explanation left unnamed. 0: none. It only bites on a
-    // loaded machine or a hard wall; the node limits decide everything else (same bytes on reruns).
+    // Bound on the whole call (greedy, phases, restarts, explanation) in CPU seconds of the
+    // calling thread: past it the search stops with Undecided, or an explanation left unnamed.
+    // 0: none. Where it bites, reruns may differ; the node limits decide everything else.
     double seconds = 0.8;
 };
 
