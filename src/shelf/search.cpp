@@ -348,6 +348,10 @@ SearchResult search_both_margins(const Spec& spec, const SearchParams& p,
                                  Clock::time_point deadline) {
     SearchResult r = search(spec, p, deadline);
     if (r.found() || r.proven || r.out_of_time || p.synthesis.end_margin <= 0) return r;
+    if (Clock::now() > deadline) {  // no time left to try flush planks
+        r.out_of_time = true;
+        return r;
+    }
     SearchParams q = p;
     q.synthesis.end_margin = 0;
     SearchResult flush = search(spec, q, deadline);

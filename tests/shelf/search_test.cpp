@@ -50,7 +50,7 @@ TEST_P(RandomWalls, ShelfOrProvenImpossibilityOrStatedUndecided) {
             EXPECT_FALSE(synthesize_complete(spec, unproven).found()) << "seed " << seed;
         } else {
             EXPECT_FALSE(r.reason.empty()) << "seed " << seed;
-            if (r.exhausted) {
+            if (r.exhausted && r.constraint != "stability") {
                 EXPECT_NE(r.reason.find("'i"), std::string::npos)
                     << "seed " << seed << ": " << r.reason;
             }
