@@ -16,6 +16,7 @@
 #include "shelf/edit.h"
 #include "shelf/export.h"
 #include "shelf/item_edit.h"
+#include "shelf/sag.h"
 #include "shelf/shelf_json.h"
 #include "shelf/views.h"
 
@@ -57,6 +58,10 @@ shelf::EditResult apply_edits(const shelf::Shelf& s, const EditOptions& o) {
                                  shelf::parse_item_edit(m, total.shelf, resize,
                                                         resize ? "--resize-item" : "--move-item")));
     }
+    // The edit is over: spans it made too long get props, as every shelf `fabsynth shelf` hands
+    // out.
+    total.sag_pillars = shelf::prop_sagging_spans(total.shelf);
+    total.sag = shelf::check_sag(total.shelf, total.shelf.material);
     total.feasible = shelf::assess(total.shelf).feasible;
     return total;
 }
@@ -105,6 +110,8 @@ int run_shelf_edit(const Args& args) {
                    {"feasible", r.feasible},
                    {"dynamic_constraints", r.dynamic_constraints},
                    {"solves", r.solves},
+                   {"sag", shelf::sag_json(r.sag)},
+                   {"sag_pillars", r.sag_pillars},
                    {"seconds", {{"edit", r.seconds}}}});
     if (!report_file.empty()) write_json_file(report_file, report);
     outputs.commit();
