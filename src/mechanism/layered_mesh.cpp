@@ -19,7 +19,9 @@ struct IP {
 };
 using IRing = std::vector<IP>;
 
-IP to_ip(Vec2 v) { return {std::llround(v.x * kClipperScale), std::llround(v.y * kClipperScale)}; }
+IP to_ip(Vec2 v) {
+    return {std::llround(v.x * kClipperScale), std::llround(v.y * kClipperScale)};
+}
 
 std::vector<IRing> to_rings(const Paths& p) {
     std::vector<IRing> out;
@@ -37,7 +39,7 @@ std::vector<IRing> to_rings(const Paths& p) {
 
 // Points of one level, hashed on a 1 mm grid, for "which points lie on this segment".
 class PointGrid {
-public:
+  public:
     void add(const std::vector<IRing>& rings) {
         for (const IRing& r : rings)
             for (IP p : r) cells_[key(p.x / kCell, p.y / kCell)].push_back(p);
@@ -54,11 +56,13 @@ public:
             int n = static_cast<int>(std::sqrt(len2) / kCell) + 2;
             std::map<std::pair<I64, I64>, bool> seen;
             for (int k = 0; k <= n; ++k) {
-                I64 px = a.x + static_cast<I64>(dx * k / n), py = a.y + static_cast<I64>(dy * k / n);
+                I64 px = a.x + static_cast<I64>(dx * k / n),
+                    py = a.y + static_cast<I64>(dy * k / n);
                 for (I64 ox = -1; ox <= 1; ++ox)
                     for (I64 oy = -1; oy <= 1; ++oy) {
                         auto c = std::make_pair(px / kCell + ox, py / kCell + oy);
-                        if (seen.emplace(c, true).second) scan(c.first, c.second, a, dx, dy, len2, hits);
+                        if (seen.emplace(c, true).second)
+                            scan(c.first, c.second, a, dx, dy, len2, hits);
                     }
             }
         } else {
@@ -67,7 +71,9 @@ public:
         }
         std::sort(hits.begin(), hits.end(), [](auto& p, auto& q) { return p.first < q.first; });
         std::vector<IP> out;
-        auto far = [](IP p, IP q) { return std::abs(p.x - q.x) > kSnap || std::abs(p.y - q.y) > kSnap; };
+        auto far = [](IP p, IP q) {
+            return std::abs(p.x - q.x) > kSnap || std::abs(p.y - q.y) > kSnap;
+        };
         for (auto& [t, p] : hits)
             if ((out.empty() || !(out.back() == p)) && far(p, a) && far(p, b)) out.push_back(p);
         return out;
@@ -85,7 +91,7 @@ public:
     }
     static constexpr I64 kSnap = 4;  // integer units: Clipper rounding of recomputed vertices
 
-private:
+  private:
     static constexpr I64 kCell = 1'000'000;  // 1 mm
     static constexpr double kTol = 2.5;      // integer units (2.5 nm)
     std::unordered_map<I64, std::vector<IP>> cells_;
@@ -106,7 +112,7 @@ private:
 };
 
 class MeshBuilder {
-public:
+  public:
     Mesh mesh;
 
     int vertex(IP p, int level, double z) {
@@ -122,7 +128,7 @@ public:
         if (a != b && b != c && a != c) mesh.triangles.push_back({a, b, c});
     }
 
-private:
+  private:
     std::map<std::tuple<I64, I64, int>, int> ids_;
 };
 
@@ -133,10 +139,29 @@ std::vector<IP> refined(IP a, IP b, const PointGrid& grid) {
     return pts;
 }
 
+// The rings with every point of `grid` that lies on one of their edges inserted there: a vertex
+// of the slab above lying on an edge of the slab below (a T-junction) becomes a vertex of both,
+// so that Clipper's cap differences cancel the shared edge exactly instead of leaving a hair-thin
+// sliver along it (whose triangles made that edge non-manifold).
+Paths split_at(const std::vector<IRing>& rings, const PointGrid& grid) {
+    Paths out;
+    for (const IRing& r : rings) {
+        Path ring;
+        for (size_t e = 0; e < r.size(); ++e) {
+            std::vector<IP> pts = refined(r[e], r[(e + 1) % r.size()], grid);
+            pts.pop_back();
+            for (IP p : pts) ring.push_back({p.x / kClipperScale, p.y / kClipperScale});
+        }
+        out.push_back(ring);
+    }
+    return out;
+}
+
 }  // namespace
 
 Paths separate_touching_vertices(const Paths& section) {
-    const double delta = 50.0 / kClipperScale;  // far more than the snapping and on-segment tolerances
+    const double delta =
+        50.0 / kClipperScale;  // far more than the snapping and on-segment tolerances
     std::map<IP, int> count;
     for (const Path& ring : section)
         for (Vec2 v : ring) ++count[to_ip(v)];
@@ -215,8 +240,17 @@ Mesh layered_mesh(const std::vector<Slab>& slabs) {
     // Caps at every level: below \ above faces up, above \ below faces down.
     std::vector<std::vector<IRing>> up(n + 1), down(n + 1);
     for (size_t k = 0; k <= n; ++k) {
-        Paths below = k > 0 ? sections[k - 1] : Paths{};
-        Paths above = k < n ? sections[k] : Paths{};
+        Paths below, above;
+        if (k > 0 && k < n) {
+            PointGrid below_points, above_points;
+            below_points.add(rings[k - 1]);
+            above_points.add(rings[k]);
+            below = split_at(rings[k - 1], above_points);
+            above = split_at(rings[k], below_points);
+        } else {
+            below = k > 0 ? sections[k - 1] : Paths{};
+            above = k < n ? sections[k] : Paths{};
+        }
         up[k] = to_rings(above.empty() ? below : difference(below, above));
         down[k] = to_rings(below.empty() ? above : difference(above, below));
         if (k > 0) grids[k].add(rings[k - 1]);
@@ -251,8 +285,9 @@ Mesh layered_mesh(const std::vector<Slab>& slabs) {
                 size_t i = 0, j = 0;
                 int lk = static_cast<int>(k), lk1 = static_cast<int>(k + 1);
                 while (i + 1 < bot.size() || j + 1 < top.size()) {
-                    bool advance_bottom = j + 1 >= top.size() ||
-                                          (i + 1 < bot.size() && param(bot[i + 1]) <= param(top[j + 1]));
+                    bool advance_bottom =
+                        j + 1 >= top.size() ||
+                        (i + 1 < bot.size() && param(bot[i + 1]) <= param(top[j + 1]));
                     int bi = mb.vertex(bot[i], lk, zl[k]), tj = mb.vertex(top[j], lk1, zl[k + 1]);
                     if (advance_bottom) {
                         mb.tri(bi, mb.vertex(bot[i + 1], lk, zl[k]), tj);
@@ -289,8 +324,10 @@ Mesh layered_mesh(const std::vector<Slab>& slabs) {
             for (auto tr : t.triangles) {
                 int a = mb.vertex(ips[tr[0]], lk, zl[k]), b = mb.vertex(ips[tr[1]], lk, zl[k]),
                     c = mb.vertex(ips[tr[2]], lk, zl[k]);
-                if (facing > 0) mb.tri(a, b, c);
-                else mb.tri(a, c, b);
+                if (facing > 0)
+                    mb.tri(a, b, c);
+                else
+                    mb.tri(a, c, b);
             }
         }
     return std::move(mb.mesh);

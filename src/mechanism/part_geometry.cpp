@@ -1,6 +1,7 @@
 #include "mechanism/part_geometry.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <tuple>
@@ -49,6 +50,57 @@ Paths drop_slivers(const Paths& section, double min_area = 0.5) {
     return out;
 }
 
+// A box along the principal axis of a section's vertices: tight around a bar at any angle,
+// unlike its axis-aligned bounds, so that parts that never come near each other are told apart
+// with a few dot products per pose (separating axes) instead of a swept union.
+struct Box {
+    Vec2 c, u{1, 0};          // centre, unit axis (the other is perp(u))
+    double hu = -1, hv = -1;  // half extents; negative: empty
+    static Box of(const Paths& p) {
+        Box b;
+        double n = 0, sx = 0, sy = 0;
+        for (const Path& ring : p)
+            for (Vec2 v : ring) n += 1, sx += v.x, sy += v.y;
+        if (n == 0) return b;
+        const Vec2 m{sx / n, sy / n};
+        double xx = 0, yy = 0, xy = 0;
+        for (const Path& ring : p)
+            for (Vec2 v : ring)
+                xx += (v.x - m.x) * (v.x - m.x), yy += (v.y - m.y) * (v.y - m.y),
+                    xy += (v.x - m.x) * (v.y - m.y);
+        const double a = 0.5 * std::atan2(2 * xy, xx - yy);
+        b.u = {std::cos(a), std::sin(a)};
+        const Vec2 w = perp(b.u);
+        double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+        for (const Path& ring : p)
+            for (Vec2 v : ring) {
+                u0 = std::min(u0, dot(v, b.u)), u1 = std::max(u1, dot(v, b.u));
+                v0 = std::min(v0, dot(v, w)), v1 = std::max(v1, dot(v, w));
+            }
+        b.c = b.u * (0.5 * (u0 + u1)) + w * (0.5 * (v0 + v1));
+        b.hu = 0.5 * (u1 - u0), b.hv = 0.5 * (v1 - v0);
+        return b;
+    }
+    Box placed(const Pose& p) const {
+        Box b = *this;
+        b.c = apply(p, c);
+        b.u = rotate(u, p.angle);
+        return b;
+    }
+    bool empty() const { return hu < 0; }
+    double radius_along(Vec2 axis) const {
+        return hu * std::abs(dot(u, axis)) + hv * std::abs(dot(perp(u), axis));
+    }
+    // Closer than `margin` (or overlapping)?
+    bool near(const Box& o, double margin) const {
+        if (empty() || o.empty()) return false;
+        for (Vec2 axis : {u, perp(u), o.u, perp(o.u)})
+            if (std::abs(dot(o.c - c, axis)) > radius_along(axis) + o.radius_along(axis) + margin)
+                return false;
+        return true;
+    }
+};
+
 class Builder {
   public:
     Builder(const Scene& scene, const Simulation& sim, const Analysis& an, const LayoutGraph& graph,
@@ -94,6 +146,7 @@ class Builder {
     std::map<std::tuple<int, int, int>, Paths> swept_;
     std::map<std::vector<long>, Paths> carved_;  // per part: own-section variant + cuts → result
     std::vector<Paths> own_variants_;
+    std::vector<Box> extent_;
 
     int variant_of_own(int, const Paths& section) {
         for (size_t k = 0; k < own_variants_.size(); ++k)
@@ -314,7 +367,35 @@ class Builder {
         auto key = std::make_tuple(i, c.j, c.var);
         auto it = swept_.find(key);
         if (it != swept_.end()) return it->second;
-        return swept_.emplace(key, sweep_union(dilated_[c.j][c.var], poses(i, c.j))).first->second;
+        // Only the poses that bring j's section near i's extent matter for carving i.
+        const Paths& shape = dilated_[c.j][c.var];
+        const Box sb = Box::of(shape), &ib = extent(i);
+        std::vector<Pose> near;
+        for (const Pose& p : poses(i, c.j))
+            if (ib.near(sb.placed(p), 0.1)) near.push_back(p);
+        return swept_.emplace(key, sweep_union(shape, near)).first->second;
+    }
+    // Everything i may ever be made of (its shape, bulges, pins and fins), in its frame.
+    const Box& extent(int i) {
+        if (extent_.empty()) {
+            extent_.resize(n_);
+            for (int v = 0; v < n_; ++v) {
+                Paths all = v == an_.chassis ? chassis_.outline : scene_.parts[part(v)].shape;
+                for (const Feature& f : features_[v])
+                    all.insert(all.end(), f.shape.begin(), f.shape.end());
+                extent_[v] = Box::of(all);
+            }
+        }
+        return extent_[i];
+    }
+    // Whether j's section `sj`, at some pose relative to i, comes within the clearance of i's
+    // bounds: parts that never come near each other (two bars of a 62-bar scissor on one layer)
+    // need no sweep at all, which was most of the carving's time.
+    bool may_reach(int i, const Box& target, int j, const Paths& sj) {
+        const Box bj = Box::of(sj);
+        for (const Pose& p : poses(i, j))
+            if (target.near(bj.placed(p), g_.clearance + 0.1)) return true;
+        return false;
     }
     Paths carve(int i, const Paths& target, const std::vector<Cut>& cuts, int skip) {
         Paths out = target;
@@ -347,11 +428,15 @@ class Builder {
             // Carvers: every other part with material here that does not include this one.
             std::vector<Cut> cuts;
             std::vector<long> key{i, variant_of_own(i, mine)};
+            Paths reach_of = mine;
+            for (const Feature* p : pins)
+                reach_of.insert(reach_of.end(), p->shape.begin(), p->shape.end());
+            const Box reach = Box::of(reach_of);
             for (int j = 0; j < n_; ++j) {
                 if (j == i || ancestor_[i][j] || j == an_.chassis) continue;
                 Paths sj = i == an_.chassis && chassis_.crankshaft ? uncarved_near(j, z0, z1)
                                                                    : uncarved(j, zm, true, true);
-                if (sj.empty()) continue;
+                if (sj.empty() || !may_reach(i, reach, j, sj)) continue;
                 cuts.push_back({j, variant(j, sj)});
                 key.insert(key.end(), {j, cuts.back().var});
             }

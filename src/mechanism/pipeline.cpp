@@ -18,6 +18,33 @@ bool PipelineResult::watertight() const {
     return true;
 }
 
+namespace {
+
+// The orientation (layout_graph.h) turns every edge it can into an inclusion, and a chain of
+// hinged parts (a scissor lift) into a chain of nested intervals: 62 bars spanned 124 layers.
+// A layering of one layer per part, when it keeps every contact on a shared layer, every hinge
+// between neighbouring layers (its pin crosses no other part) and every axle held, is then the
+// smaller layout (Σ|I|, the CSP's own measure) and is taken instead.
+void prefer_flat_layering(PipelineResult& r, const std::vector<AxleHold>& holds) {
+    std::vector<std::string> dropped;
+    DepthLayout flat = greedy_layering(r.graph, r.analysis.names, dropped);
+    if (!dropped.empty() || flat.total >= r.depth.total) return;
+    for (const Joint& j : r.scene.joints) {
+        const int a = r.analysis.node_of_part(j.a), b = r.analysis.node_of_part(j.b);
+        if (a < 0 || b < 0 || a == b || a == r.analysis.chassis || b == r.analysis.chassis)
+            continue;
+        if (std::abs(flat.l[a] - flat.l[b]) != 1) return;
+    }
+    if (plan_chassis(holds, flat, r.analysis.chassis).unheld > 0) return;
+    r.warnings.push_back("one layer per part (" + std::to_string(flat.total) +
+                         " layers in all) instead of the inclusions' best layout (" +
+                         std::to_string(r.depth.total) + ")");
+    flat.seconds = r.depth.seconds;
+    r.depth = flat;
+}
+
+}  // namespace
+
 PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std::string& file) {
     PipelineResult r;
     Stopwatch total, sw;
@@ -79,6 +106,7 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
     // again for a layout with a free layer next to its part.
     sw.reset();
     std::vector<AxleHold> holds = axle_coverers(r.scene, r.simulation, r.analysis, params.geometry);
+    if (!r.depth.greedy) prefer_flat_layering(r, holds);
     r.chassis_plan = plan_chassis(holds, r.depth, r.analysis.chassis);
     if (r.chassis_plan.unheld > 0) {
         CspParams again = params.csp;
@@ -199,6 +227,8 @@ Json report_json(const PipelineResult& r) {
     j["watertight"] = r.watertight();
     j["frames"] = r.simulation.frames.size();
     j["periodic"] = r.simulation.periodic;
+    j["simulation_substeps"] = r.simulation.substeps;
+    j["hinge_drift_mm"] = r.simulation.hinge_drift_mm;
     j["fit_scale"] = r.fit_scale;
     j["restarts"] = r.graph.restarts;
     j["csp_seconds"] = r.depth.seconds;

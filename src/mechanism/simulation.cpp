@@ -40,19 +40,56 @@ bool acceptable(const Path& p) {
     return signed_area(p) / (kUnit * kUnit) > 100 * b2_epsilon;
 }
 
-// A rocking motor follows phi(t) = A sin(2 pi t / P) on Box2D's joint angle (b − a, 0 at rest):
-// each substep it asks for the speed that reaches the next target.
+// A rocking motor follows phi(t) = A sin(theta(t)) on Box2D's joint angle (b − a, 0 at rest):
+// each substep it asks for the speed that reaches the next target. The phase theta(t) =
+// w t − sin(w t) (w = 2 pi / P) still runs once round per period, but starts with no speed and
+// no acceleration: a sudden start (A w at t = 0) jerked a free scissor chain so hard that its
+// hinges drifted 0.9 mm apart (twice the pin clearance) before the solver caught up.
 void rock(const Joint& j, b2Joint* joint, double t_next, float sub_dt) {
     if (!j.motor.on || j.motor.sweep_deg <= 0 || j.kind != JointKind::Hinge) return;
     auto* revolute = static_cast<b2RevoluteJoint*>(joint);
-    const double target =
-        deg2rad(j.motor.sweep_deg) * std::sin(2 * kPi * t_next / j.motor.period_s);
+    const double wt = 2 * kPi * t_next / j.motor.period_s;
+    const double target = deg2rad(j.motor.sweep_deg) * std::sin(wt - std::sin(wt));
     revolute->SetMotorSpeed(static_cast<float>((target - revolute->GetJointAngle()) / sub_dt));
+}
+
+Simulation run_box2d(const Scene& scene, const SimulationParams& params, int substeps);
+
+// How far apart, at worst, the two ends of a hinge come (mm): the solver's error, which the pins
+// of the printed parts (params.s of clearance) must not see.
+double hinge_drift(const Scene& scene, const Simulation& sim) {
+    double worst = 0;
+    for (const Joint& j : scene.joints) {
+        if (j.kind != JointKind::Hinge) continue;
+        auto end = [&](int part, const Frame& f) {
+            if (part == kBackground) return j.anchor;
+            return apply(f.poses[part], apply_inverse(scene.parts[part].pose, j.anchor));
+        };
+        for (const Frame& f : sim.frames)
+            worst = std::max(worst, distance(end(j.a, f), end(j.b, f)));
+    }
+    return worst;
 }
 
 }  // namespace
 
 Simulation simulate(const Scene& scene, const SimulationParams& params) {
+    // Stiff loops (a long scissor chain driven at one end) drift at the hinges with few substeps:
+    // the substeps double until the drift is within bounds, up to max_substeps.
+    int substeps = std::max(1, params.substeps);
+    for (;;) {
+        Simulation sim = run_box2d(scene, params, substeps);
+        sim.substeps = substeps;
+        sim.hinge_drift_mm = hinge_drift(scene, sim);
+        if (sim.hinge_drift_mm <= params.max_hinge_drift_mm || 2 * substeps > params.max_substeps)
+            return sim;
+        substeps *= 2;
+    }
+}
+
+namespace {
+
+Simulation run_box2d(const Scene& scene, const SimulationParams& params, int substeps) {
     b2World world(b2Vec2(static_cast<float>(scene.gravity.x / kUnit),
                          static_cast<float>(scene.gravity.y / kUnit)));
     world.SetAllowSleeping(false);
@@ -125,7 +162,7 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
     const int max_frames =
         std::max(2, static_cast<int>(std::floor(max_time * params.frequency)) + 1);
     const int min_gap = std::max(1, static_cast<int>(params.min_recurrence_s * params.frequency));
-    const float sub_dt = static_cast<float>(dt / params.substeps);
+    const float sub_dt = static_cast<float>(dt / substeps);
     auto snapshot = [&](double time, const std::vector<Vec2>& reactions) {
         Frame f;
         f.time = time;
@@ -147,7 +184,7 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
     };
     for (int frame = 1; frame < max_frames; ++frame) {
         std::fill(reactions.begin(), reactions.end(), Vec2{});
-        for (int s = 0; s < params.substeps; ++s) {
+        for (int s = 0; s < substeps; ++s) {
             const double t_next = (frame - 1) * dt + (s + 1) * static_cast<double>(sub_dt);
             for (size_t k = 0; k < joints.size(); ++k)
                 rock(scene.joints[k], joints[k], t_next, sub_dt);
@@ -156,7 +193,7 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
                 if (scene.joints[k].b == kBackground)
                     reactions[k] += Vec2{joints[k]->GetReactionForce(1.0f / sub_dt).x,
                                          joints[k]->GetReactionForce(1.0f / sub_dt).y} *
-                                    (kUnit / params.substeps);
+                                    (kUnit / substeps);
             for (b2Contact* c = world.GetContactList(); c; c = c->GetNext()) {
                 if (!c->IsTouching() || !c->IsEnabled()) continue;
                 int i = static_cast<int>(c->GetFixtureA()->GetBody()->GetUserData().pointer) - 1;
@@ -181,5 +218,7 @@ Simulation simulate(const Scene& scene, const SimulationParams& params) {
     }
     return sim;
 }
+
+}  // namespace
 
 }  // namespace fab::mechanism
