@@ -24,10 +24,11 @@ enum class FeatureType { Bulge, Hole, Pin, Fin };
 
 struct Feature {
     FeatureType type;
-    Paths shape;       // owner's frame
-    double z0, z1;     // where it is material (or removed, for holes)
-    double cz0, cz1;   // where it carves others (fins: wider than z0..z1)
-    int partner = -1;  // pins: the node whose sweep does not cut it
+    Paths shape;        // owner's frame
+    double z0, z1;      // where it is material (or removed, for holes)
+    double cz0, cz1;    // where it carves others (fins: wider than z0..z1)
+    int partner = -1;   // pins: the node whose sweep does not cut it
+    bool axle = false;  // a pin of an including part through the whole of its partner
 };
 
 struct Range {
@@ -120,6 +121,7 @@ class Builder {
         ancestors();
         own_ranges();
         joint_features();
+        trim_axles();
         fin_features();
         breakpoints();
         std::vector<PartSolid> out;
@@ -222,6 +224,7 @@ class Builder {
                     z1 = z_bottom(depth_.h[owner], g_);
                 }
                 add(owner, FeatureType::Pin, shape(owner, owner, r), z0, z1, holed);
+                features_[owner].back().axle = true;
                 add(owner, FeatureType::Bulge, shape(owner, owner, r + g_.hinge_wall), -1e9, 1e9);
                 add(holed, FeatureType::Bulge, shape(owner, holed, r + g_.s + g_.hinge_wall), -1e9,
                     1e9);
@@ -241,6 +244,30 @@ class Builder {
                     lip0 - g_.s, 1e9);
             }
         }
+    }
+
+    // An axle reaches one layer spacing past its partner so that it joins the including part's
+    // material there; but a pin of the partner's own, rising from that face to a layered part
+    // (a crank pin next to a gear's axle), turns around the axle in the same gap. Where the two
+    // would meet, the axle stops at the partner's face and holds it from the other side only.
+    void trim_axles() {
+        const double r = 0.5 * g_.axle_diameter;
+        for (int owner = 0; owner < n_; ++owner)
+            for (Feature& axle : features_[owner]) {
+                if (!axle.axle) continue;
+                const int holed = axle.partner;
+                const Vec2 at = apply(pose0(owner), bounds(axle.shape).center());
+                const double top = z_top(depth_.h[holed], g_),
+                             bottom = z_bottom(depth_.l[holed], g_);
+                for (const Feature& pin : features_[holed]) {
+                    if (pin.type != FeatureType::Pin) continue;
+                    const Bounds2 b = bounds(pin.shape);
+                    const double d = distance(apply(pose0(holed), b.center()), at);
+                    if (d - 0.5 * b.size().x >= r + g_.clearance) continue;
+                    if (pin.z0 >= top - 1e-9) axle.z1 = std::min(axle.z1, top);
+                    if (pin.z1 <= bottom + 1e-9) axle.z0 = std::max(axle.z0, bottom);
+                }
+            }
     }
 
     // Free assemblies (components of the H graph without the chassis) get fins where they touch

@@ -203,7 +203,7 @@ void seesaw(Builder& b, Rng& rng) {
 }
 
 // Watt's six-bar: a crank-rocker whose rocker, at its middle, drives a second rocker through
-// another coupler (three bars on one pin are not generated: see the report).
+// another coupler.
 void watt(Builder& b, Rng& rng) {
     fourbar(b, rng, {0, 0});
     const Json& rocker = b.parts[b.parts.size() - 2]["bar"];  // rocker: o2 → c
@@ -217,6 +217,23 @@ void watt(Builder& b, Rng& rng) {
     if (!d) return;
     const std::string cp = b.bar("coupler2", m, *d, 8), r = b.bar("rocker2", o3, *d, 8);
     b.hinge(cp, b.prefix + "rocker", m);
+    b.hinge(cp, r, *d);
+    b.hinge(r, "background", o3);
+}
+
+// A crank-rocker whose crank pin also drives a second coupler and rocker on the other side:
+// three bars on one pin, the second coupler hinged to the crank or to the first coupler.
+void shared_pin(Builder& b, Rng& rng) {
+    fourbar(b, rng, {0, 0});
+    const Json& crank = b.parts[b.parts.size() - 4]["bar"];  // crank: o → a
+    const Vec2 a{crank[1][0].get<double>(), crank[1][1].get<double>()};
+    const Vec2 o3{-rng.uniform(60, 90), 0};
+    const double l2 = distance(a, o3) * rng.uniform(0.8, 1.0),
+                 l3 = distance(a, o3) * rng.uniform(0.6, 0.8);
+    auto d = circle_intersection(a, l2, o3, l3, false);
+    if (!d) return;
+    const std::string cp = b.bar("coupler2", a, *d, 8), r = b.bar("rocker2", o3, *d, 8);
+    b.hinge(cp, b.prefix + (rng.coin() ? "crank" : "coupler"), a);
     b.hinge(cp, r, *d);
     b.hinge(r, "background", o3);
 }
@@ -256,6 +273,7 @@ const std::map<std::string, Family>& families() {
         {"crank_slider", [](Builder& b, Rng& r) { crank_slider(b, r); }},
         {"seesaw", [](Builder& b, Rng& r) { seesaw(b, r); }},
         {"watt", [](Builder& b, Rng& r) { watt(b, r); }},
+        {"shared_pin", [](Builder& b, Rng& r) { shared_pin(b, r); }},
         {"cranks",
          [](Builder& b, Rng& r) {
              const int n = r.integer(2, 5);

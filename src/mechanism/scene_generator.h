@@ -11,7 +11,7 @@
 namespace fab::mechanism {
 
 // fourbar, fourbars, scissor, scissor_lift, gear_train, gear_zigzag, crank_slider, seesaw,
-// watt, cranks, gear_linkage, mix.
+// watt, shared_pin, cranks, mix.
 const std::vector<std::string>& generator_families();
 
 // Throws std::invalid_argument for an unknown family.

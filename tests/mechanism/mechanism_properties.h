@@ -17,8 +17,9 @@ inline PipelineParams fast_pipeline_params() {
     p.chassis.grid_mm = 4.0;
     p.chassis.max_iterations = 12;
     p.simulation.max_time = 4;
-    p.geometry.sweep_step = 1.0;  // carving sweeps (0.5); still dilated by the clearance
-    p.analysis.max_step = 2.0;    // overlap tests (1.0)
+    p.geometry.sweep_step = 1.0;      // carving sweeps (0.5); still dilated by the clearance
+    p.analysis.max_step = 2.0;        // overlap tests (1.0)
+    p.geometry.circle_segments = 24;  // pins, holes, bulges (48): 0.03 mm off a true circle
     return p;
 }
 
