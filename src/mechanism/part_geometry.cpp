@@ -431,6 +431,15 @@ class Builder {
         return out;
     }
 
+    // A pin keeps out of its own part's holes: a crank pin drawn closer to the part's axle than
+    // the two radii would otherwise reach into the axle's hole (and meet the axle).
+    Paths own_holes_cut(int i, const Paths& pin, double z) const {
+        Paths out = pin;
+        for (const Feature& f : features_[i])
+            if (f.type == FeatureType::Hole && z > f.z0 && z < f.z1) out = difference(out, f.shape);
+        return out;
+    }
+
     PartSolid solid(int i) {
         PartSolid ps;
         ps.node = i;
@@ -474,7 +483,8 @@ class Builder {
             } else {
                 section = carve(i, mine, cuts, -1);
                 for (const Feature* p : pins)
-                    section = unite(section, carve(i, p->shape, cuts, p->partner));
+                    section =
+                        unite(section, carve(i, own_holes_cut(i, p->shape, zm), cuts, p->partner));
                 carved_[key] = section;
             }
             // A tiny erosion separates rings that touch at a point (carving leaves such pinches,

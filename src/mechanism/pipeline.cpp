@@ -1,5 +1,7 @@
 #include "mechanism/pipeline.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "core/progress.h"
 #include "mechanism/layered_mesh.h"
@@ -23,12 +25,16 @@ namespace {
 // The orientation (layout_graph.h) turns every edge it can into an inclusion, and a chain of
 // hinged parts (a scissor lift) into a chain of nested intervals: 62 bars spanned 124 layers.
 // A layering of one layer per part, when it keeps every contact on a shared layer, every hinge
-// between neighbouring layers (its pin crosses no other part) and every axle held, is then the
-// smaller layout (Σ|I|, the CSP's own measure) and is taken instead.
+// between neighbouring layers (its pin crosses no other part) and every axle held, is taken
+// instead when the CSP's layout would print more than twice as tall (the thesis's optimum is
+// kept where it costs little: the bundled examples keep theirs).
 void prefer_flat_layering(PipelineResult& r, const std::vector<AxleHold>& holds) {
     std::vector<std::string> dropped;
     DepthLayout flat = greedy_layering(r.graph, r.analysis.names, dropped);
-    if (!dropped.empty() || flat.total >= r.depth.total) return;
+    auto height = [](const DepthLayout& d) {
+        return *std::max_element(d.h.begin(), d.h.end()) + 1;
+    };
+    if (!dropped.empty() || flat.h.empty() || 2 * height(flat) >= height(r.depth)) return;
     for (const Joint& j : r.scene.joints) {
         const int a = r.analysis.node_of_part(j.a), b = r.analysis.node_of_part(j.b);
         if (a < 0 || b < 0 || a == b || a == r.analysis.chassis || b == r.analysis.chassis)
