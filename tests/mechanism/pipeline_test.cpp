@@ -1,5 +1,7 @@
 // End to end on every bundled example: proven-optimal layouts, watertight meshes, no collision
 // over all frames; a mirrored mechanism gives the same figures; meshes of carved stacks close.
+#include "mechanism/pipeline.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -8,7 +10,6 @@
 #include <map>
 
 #include "mechanism/layered_mesh.h"
-#include "mechanism/pipeline.h"
 #include "mechanism/stack_pieces.h"
 
 using namespace fab;
@@ -52,11 +53,19 @@ class Examples : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Examples, OptimalWatertightCollisionFree) {
     const PipelineResult& r = run(example(GetParam()));
-    EXPECT_TRUE(r.depth.optimal);
-    EXPECT_EQ(r.verification.collisions, 0) << (r.verification.examples.empty() ? "" : r.verification.examples[0].a + " / " + r.verification.examples[0].b);
+    // Proven optimal, or (scissor.json: nested 2N deep by its hinges) one layer per part, taken
+    // because the optimum would print more than twice as tall.
+    bool flat = false;
+    for (const std::string& w : r.warnings) flat |= w.rfind("one layer per part", 0) == 0;
+    EXPECT_TRUE(r.depth.optimal || (flat && r.depth.greedy));
+    EXPECT_EQ(r.verification.collisions, 0)
+        << (r.verification.examples.empty()
+                ? ""
+                : r.verification.examples[0].a + " / " + r.verification.examples[0].b);
     for (size_t k = 0; k < r.meshes.size(); ++k) {
-        EXPECT_TRUE(r.checks[k].watertight()) << r.solids[k].name << ": open " << r.checks[k].open_edges
-                                              << ", non-manifold " << r.checks[k].non_manifold_edges;
+        EXPECT_TRUE(r.checks[k].watertight())
+            << r.solids[k].name << ": open " << r.checks[k].open_edges << ", non-manifold "
+            << r.checks[k].non_manifold_edges;
         EXPECT_GT(r.meshes[k].volume(), 0) << r.solids[k].name;
     }
     // The chassis carries every frame's reactions (T − 1 steps after the rest pose), solved as at
@@ -64,7 +73,8 @@ TEST_P(Examples, OptimalWatertightCollisionFree) {
     if (r.chassis.method == "topopt") {
         EXPECT_EQ(r.chassis.load_cases, static_cast<int>(r.simulation.frames.size()) - 1);
         int background = 0;
-        for (const Joint& j : r.scene.joints) background += j.b == kBackground && !r.scene.parts[j.a].is_static;
+        for (const Joint& j : r.scene.joints)
+            background += j.b == kBackground && !r.scene.parts[j.a].is_static;
         EXPECT_GE(r.chassis.reduced_cases, 1);
         EXPECT_LE(r.chassis.reduced_cases, 2 * background);
     }
@@ -82,12 +92,14 @@ TEST_P(Examples, OptimalWatertightCollisionFree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Mechanism, Examples,
-                         ::testing::Values("fourbar.json", "crank_slider.json", "gear_train.json", "scissor.json",
-                                           "wheel_arm.json", "three_leg.json", "yoke_fins.json", "machine.json", "mixer.json",
+                         ::testing::Values("fourbar.json", "crank_slider.json", "gear_train.json",
+                                           "scissor.json", "wheel_arm.json", "three_leg.json",
+                                           "yoke_fins.json", "machine.json", "mixer.json",
                                            "fourbar.phn", "crank_slider.phn", "yoke.phn"),
                          [](const auto& info) {
                              std::string n = info.param;
-                             for (char& c : n) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             for (char& c : n)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                              return n;
                          });
 
@@ -101,7 +113,9 @@ TEST(Pipeline, SpecificExamplesBehaveAsDesigned) {
     EXPECT_EQ(scissor.solids.size(), 4u);
     const PipelineResult& gears = run(example("gear_train.json"));
     ASSERT_EQ(gears.graph.layerings.size(), 1u);  // the two central gears
-    EXPECT_EQ(gears.analysis.names[gears.graph.layerings[0].a] + gears.analysis.names[gears.graph.layerings[0].b], "G1G2");
+    EXPECT_EQ(gears.analysis.names[gears.graph.layerings[0].a] +
+                  gears.analysis.names[gears.graph.layerings[0].b],
+              "G1G2");
     const PipelineResult& machine = run(example("machine.json"));
     EXPECT_GE(machine.solids.size(), 16u);
     EXPECT_EQ(machine.chassis.method, "topopt");
@@ -150,7 +164,8 @@ TEST(Pipeline, ReducedLoadCasesGiveTheSameChassis) {
     EXPECT_DOUBLE_EQ(full.volume_fraction, r.chassis.volume_fraction);
     EXPECT_NEAR(full.area_mm2, r.chassis.area_mm2, 1e-6 * r.chassis.area_mm2);
     std::printf("chassis of crank_slider: T = %d right-hand sides %.2f s, reduced to %d: %.2f s\n",
-                full.load_cases, full.optimisation_seconds, r.chassis.reduced_cases, r.chassis.optimisation_seconds);
+                full.load_cases, full.optimisation_seconds, r.chassis.reduced_cases,
+                r.chassis.optimisation_seconds);
 }
 
 TEST(StackPieces, SeparatesWhatOnlyTouchesAcrossAGap) {
@@ -171,7 +186,8 @@ TEST(Pipeline, MirroredMechanismGivesTheSameFigures) {
     PipelineParams p;
     PipelineResult a = run_pipeline(s, p), b = run_pipeline(mirrored(s), p);
     Json ja = report_json(a), jb = report_json(b);
-    for (const char* k : {"parts", "layers_total", "inclusions", "layerings", "csp_optimal", "collisions", "watertight"})
+    for (const char* k : {"parts", "layers_total", "inclusions", "layerings", "csp_optimal",
+                          "collisions", "watertight"})
         EXPECT_EQ(ja[k], jb[k]) << k;
     EXPECT_EQ(a.simulation.frames.size(), b.simulation.frames.size());
 }
@@ -182,7 +198,8 @@ TEST(LayeredMesh, CarvedStackIsClosedWithTheRightVolume) {
     // Two cut-outs touching at (20, 14): part_geometry separates such touching vertices.
     Paths pinched = separate_touching_vertices(
         difference(plate, {rectangle({0, 6}, {20, 14}), rectangle({20, 14}, {34, 20})}));
-    std::vector<Slab> slabs{{0, 2, plate}, {2, 2.4, slot}, {2.4, 4.4, slot}, {4.4, 5, pinched}, {5, 7, plate}};
+    std::vector<Slab> slabs{
+        {0, 2, plate}, {2, 2.4, slot}, {2.4, 4.4, slot}, {4.4, 5, pinched}, {5, 7, plate}};
     Mesh m = layered_mesh(slabs);
     MeshCheck c = check_mesh(m);
     EXPECT_TRUE(c.watertight()) << c.open_edges << " " << c.non_manifold_edges;
@@ -205,13 +222,18 @@ TEST(Cli, BadScenesExitTwoWithoutOutput) {
     const std::string bin = FABSYNTH_BINARY;
     std::vector<std::string> bad = {
         write("empty.json", R"({"parts": []})"),
-        write("cross.json", R"({"parts": [{"name": "x", "polygon": [[0,0],[10,10],[10,0],[0,10]]}]})"),
-        write("ghost.json", R"({"parts": [{"name": "x", "box": [5, 5]}], "joints": [{"a": "x", "b": "y", "anchor": [0, 0]}]})"),
-        write("nan.phn", "Scene.addBox { geomID := 1; body := 1; pos := [NaN, 0]; size := [1, 1] };"),
+        write("cross.json",
+              R"({"parts": [{"name": "x", "polygon": [[0,0],[10,10],[10,0],[0,10]]}]})"),
+        write(
+            "ghost.json",
+            R"({"parts": [{"name": "x", "box": [5, 5]}], "joints": [{"a": "x", "b": "y", "anchor": [0, 0]}]})"),
+        write("nan.phn",
+              "Scene.addBox { geomID := 1; body := 1; pos := [NaN, 0]; size := [1, 1] };"),
         write("broken.json", "{\"parts\": [")};
     for (const std::string& scene : bad) {
         fs::path out = dir / "out";
-        std::string cmd = bin + " mechanism " + scene + " -o " + out.string() + " 2>" + (dir / "err.txt").string();
+        std::string cmd = bin + " mechanism " + scene + " -o " + out.string() + " 2>" +
+                          (dir / "err.txt").string();
         int rc = std::system(cmd.c_str());
         EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2) << scene;
         EXPECT_FALSE(fs::exists(out)) << scene;
@@ -227,10 +249,11 @@ TEST(Cli, WritesEveryOutput) {
     namespace fs = std::filesystem;
     fs::path out = fs::temp_directory_path() / "fabsynth_mechanism_out";
     fs::remove_all(out);
-    std::string cmd = std::string(FABSYNTH_BINARY) + " mechanism " + example("fourbar.json") + " -o " + out.string() +
-                      " --quiet > /dev/null";
+    std::string cmd = std::string(FABSYNTH_BINARY) + " mechanism " + example("fourbar.json") +
+                      " -o " + out.string() + " --quiet > /dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
-    for (const char* f : {"layout.json", "frames.json", "layout.svg", "report.json", "parts/crank.stl", "parts/chassis.stl"})
+    for (const char* f : {"layout.json", "frames.json", "layout.svg", "report.json",
+                          "parts/crank.stl", "parts/chassis.stl"})
         EXPECT_TRUE(fs::exists(out / f)) << f;
     Json report = read_json_file((out / "report.json").string());
     EXPECT_EQ(report["collisions"], 0);
