@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fab::furniture {
 
@@ -20,6 +21,32 @@ namespace {
 
 std::int64_t draw_split(Rng& rng, std::int64_t length) {
     return std::int64_t(rng.uniform() * double(length));
+}
+
+// No layout is shorter than the widest copy (in its narrowest orientation) nor than the copies'
+// area over the strip height: shortening below it can only fail, so the searches stop there.
+std::int64_t least_length(const StripModel& m) {
+    std::int64_t widest = 1;
+    double area = 0;
+    for (int c = 0; c < m.copies(); ++c) {
+        std::int64_t narrowest = std::numeric_limits<std::int64_t>::max();
+        for (int sh : m.shapes_of_kind[m.kind_of_copy[c]])
+            narrowest = std::min(narrowest, m.shapes[sh].box.x1 - m.shapes[sh].box.x0);
+        widest = std::max(widest, narrowest);
+        area += m.copy_area[c] * m.scale * m.scale;
+    }
+    const double by_area = m.height > 0 ? std::floor(area / double(m.height)) : 0;
+    return std::max(widest, std::int64_t(by_area));
+}
+
+// One separation attempt; a failure that did no move (nothing could be placed at all) is still
+// counted, so a search on a move budget always ends.
+bool attempt(Separator& separator, StripState& s, std::int64_t length, Rng& rng,
+             SearchBudget& budget) {
+    const long before = budget.moves;
+    const bool ok = separator.separate(s, length, rng, budget);
+    if (!ok && budget.moves == before) ++budget.moves;
+    return ok;
 }
 
 // A standard normal draw (Box-Muller on the repeatable generator).
@@ -79,10 +106,11 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
     auto target_of = [&] {
         return std::min(best_length - 1, std::int64_t(double(best_length) * (1 - ratio)));
     };
+    const std::int64_t least = least_length(m);
     std::int64_t target = target_of();
     StripState s = shortened(m, best, target, draw_split(rng, best_length));
-    while (!budget.over() && budget.fraction_used(start) < until && target > 0) {
-        if (separator.separate(s, target, rng, budget)) {
+    while (!budget.over() && budget.fraction_used(start) < until && target >= least) {
+        if (attempt(separator, s, target, rng, budget)) {
             best = s;
             best_length = used_length(m, best);
             if (progress) progress(best_length);
@@ -116,14 +144,15 @@ StripState compress(const StripModel& m, Separator& separator, StripState best,
                     const StripProgress& progress) {
     const double start = budget.max_moves >= 0 ? double(budget.moves) : budget.clock->seconds();
     std::int64_t best_length = used_length(m, best);
+    const std::int64_t least = least_length(m);
     while (!budget.over()) {
         const double f = budget.fraction_used(start);
         const double ratio = p.compress_max + (p.compress_min - p.compress_max) * f;
         const std::int64_t target =
             std::min(best_length - 1, std::int64_t(double(best_length) * (1 - ratio)));
-        if (target <= 0) break;
+        if (target < least) break;
         StripState s = shortened(m, best, target, draw_split(rng, best_length));
-        if (separator.separate(s, target, rng, budget)) {
+        if (attempt(separator, s, target, rng, budget)) {
             best = std::move(s);
             best_length = used_length(m, best);
             if (progress) progress(best_length);

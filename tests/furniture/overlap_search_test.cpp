@@ -174,3 +174,17 @@ TEST(StripSearch, ExplorationRepeatsItselfForASeedAndDiffersForAnother) {
     other.seed = 4;
     EXPECT_NE(nest_to_json(nest(inst, other)).dump(), nest_to_json(a).dump());
 }
+
+// A layout already as short as the widest part or the parts' area allows: a search on a move
+// budget ends at once instead of trying lengths that no separation can reach (it used to spin
+// for ever on one part, and on three that stack).
+TEST(OverlapSearch, EndsOnMovesWhenNothingCanBeShortened) {
+    for (int copies : {1, 3}) {
+        NestInstance inst;
+        inst.strip_height = 10;
+        inst.items.push_back({0, copies, {0}, rectangle({0, 0}, {4, 3})});
+        const NestResult r = nest(inst, repeatable(5, 2000));
+        EXPECT_TRUE(validate_nest(inst, r).ok()) << copies;
+        EXPECT_NEAR(r.length, 4, 1e-6) << copies;
+    }
+}

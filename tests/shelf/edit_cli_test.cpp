@@ -106,3 +106,27 @@ TEST_F(ShelfEditCli, BadEditsExitTwoWithOneLineAndLeaveNothing) {
         EXPECT_FALSE(fs::exists(out.string() + ".csv")) << bad;
     }
 }
+
+// A 20 kg box on an MDF plank that passes at 518 mm: widened by 500 mm its span would sag about
+// eight times as much (beam formula, L^3), past span/360; the finished edit props it.
+TEST(ShelfEditSag, AnEditThatMakesASpanSagGetsAProp) {
+    fs::path d = fab::test::fresh_temp_dir("shelf_edit_sag");
+    const std::string spec = (d / "spec.json").string();
+    fab::write_json_file(spec, fab::Json::parse(R"({"material": "mdf", "items": [{"name": "books",
+        "min": [0, 0, 600], "max": [500, 200, 900], "mass_kg": 20}]})"));
+    ASSERT_EQ(run("shelf " + spec + " -o " + (d / "s").string()), 0);
+    fab::Json before = fab::read_json_file((d / "s" / "report.json").string());
+    ASSERT_TRUE(before["sag"]["ok"].get<bool>());
+    const std::string p = (d / "e").string();
+    ASSERT_EQ(run("shelf-edit " + (d / "s" / "shelf.json").string() +
+                  " --resize-item books.x=500 -o " + p + ".json --report " + p + ".report.json"),
+              0);
+    fab::Json r = fab::read_json_file(p + ".report.json");
+    EXPECT_TRUE(r["reached"].get<bool>());
+    EXPECT_GE(r["sag_pillars"].get<int>(), 1);
+    EXPECT_TRUE(r["sag"]["ok"].get<bool>()) << r["sag"].dump();
+    for (const auto& span : r["sag"]["spans"])
+        EXPECT_LE(span["deflection_mm"].get<double>(), span["allowed_mm"].get<double>());
+    EXPECT_TRUE(fab::shelf::assess(fab::shelf::read_shelf(p + ".json")).feasible);
+    fs::remove_all(d);
+}
