@@ -1,9 +1,9 @@
 // The DXF side of part_import.h: ASCII DXF of any release, the ENTITIES section only.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/xml_lite.h"
 #include "furniture/flatten.h"
@@ -282,17 +282,11 @@ std::vector<ImportedPart> parse_dxf_parts(const std::string& text, const std::st
             for (Vec2& v : d.points) v = v * scale;
             pieces.push_back(std::move(d));
         }
-    std::string stem = file.substr(file.find_last_of('/') + 1);
-    stem = stem.substr(0, stem.find_last_of('.'));
-    return parts_from_pieces(std::move(pieces), file, stem, p);
+    return parts_from_pieces(std::move(pieces), file, p);
 }
 
 std::vector<ImportedPart> read_dxf_parts(const std::string& file, const ImportParams& p) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError(file, "cannot open the file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parse_dxf_parts(ss.str(), file, p);
+    return parse_dxf_parts(read_file(file), file, p);
 }
 
 }  // namespace fab::furniture

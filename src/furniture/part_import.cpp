@@ -160,8 +160,9 @@ int containment(const Path& inner, const Path& outer) {
 }  // namespace
 
 std::vector<ImportedPart> parts_from_pieces(std::vector<DrawingPiece> pieces,
-                                            const std::string& file, const std::string& stem,
-                                            const ImportParams& p) {
+                                            const std::string& file, const ImportParams& p) {
+    std::string stem = file.substr(file.find_last_of('/') + 1);
+    stem = stem.substr(0, stem.find_last_of('.'));
     std::vector<DrawingPiece> open, rings;
     for (DrawingPiece& piece : pieces) {
         if (piece.points.size() < 2) continue;

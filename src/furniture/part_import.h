@@ -42,9 +42,8 @@ struct DrawingPiece {
     bool closed = false;
     std::string layer;
 };
-// Chains the open pieces, nests the contours, names the parts `stem`-1, -2, ...
+// Chains the open pieces, nests the contours, names the parts after the file: STEM-1, -2, ...
 std::vector<ImportedPart> parts_from_pieces(std::vector<DrawingPiece> pieces,
-                                            const std::string& file, const std::string& stem,
-                                            const ImportParams& p);
+                                            const std::string& file, const ImportParams& p);
 
 }  // namespace fab::furniture

@@ -5,9 +5,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/xml_lite.h"
 #include "furniture/flatten.h"
@@ -409,17 +408,11 @@ std::vector<ImportedPart> parse_svg_parts(const std::string& raw, const std::str
             pieces.push_back(std::move(d));
         }
     }
-    std::string stem = file.substr(file.find_last_of('/') + 1);
-    stem = stem.substr(0, stem.find_last_of('.'));
-    return parts_from_pieces(std::move(pieces), file, stem, p);
+    return parts_from_pieces(std::move(pieces), file, p);
 }
 
 std::vector<ImportedPart> read_svg_parts(const std::string& file, const ImportParams& p) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError(file, "cannot open the file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parse_svg_parts(ss.str(), file, p);
+    return parse_svg_parts(read_file(file), file, p);
 }
 
 }  // namespace fab::furniture
