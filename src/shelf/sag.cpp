@@ -78,7 +78,7 @@ std::vector<SpanSag> solve_beam(const Beam& bm, int plank, double EI, double rat
         }
         return sp.load_kg;  // half a vertical past a flush support: counted with the span
     };
-    double stub = cantilever(s[0], bm.lo, in_span[0]);
+    double short_end_kg = cantilever(s[0], bm.lo, in_span[0]);
     for (size_t i = 1; i < k; ++i) {
         double L = s[i] - s[i - 1], worst = 0;
         if (L <= 1e-9) continue;
@@ -88,11 +88,12 @@ std::vector<SpanSag> solve_beam(const Beam& bm, int plank, double EI, double rat
                 d += point_deflection(L, l.x - s[i - 1], l.newtons, x, EI);
             worst = std::max(worst, d);
         }
-        out.push_back({plank, s[i - 1], s[i], false, total(in_span[i]) + stub, worst, L / ratio});
-        stub = 0;
+        out.push_back(
+            {plank, s[i - 1], s[i], false, total(in_span[i]) + short_end_kg, worst, L / ratio});
+        short_end_kg = 0;
     }
-    stub += cantilever(s[k - 1], bm.hi, in_span[k]);
-    if (stub > 0 && !out.empty()) out.back().load_kg += stub;
+    short_end_kg += cantilever(s[k - 1], bm.hi, in_span[k]);
+    if (short_end_kg > 0 && !out.empty()) out.back().load_kg += short_end_kg;
     return out;
 }
 
