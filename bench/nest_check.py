@@ -1,13 +1,16 @@
 #!/usr/bin/python3
 """Independent check of a `fabsynth nest` result with Shapely (GEOS), sharing no code with the
 engine: every item placed `demand` times in an allowed orientation, inside [0, length] x [0, H],
-no two parts overlapping (intersection area at most 1e-9 of the smaller part: floating-point
-round-off of touching edges) and, with --spacing, no two closer than the spacing (less 1e-9 of H).
+no two parts overlapping and, with --spacing, none closer than the spacing less 1e-9 of H
+(bench/shapely_overlaps.py).
 usage: nest_check.py INSTANCE.json RESULT.json [--spacing S]   (prints one line; exit 1 on failure)
 """
-import json, math, sys
+import json, math, os, sys
+
 from shapely.geometry import Polygon
-from shapely.strtree import STRtree
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from shapely_overlaps import overlap_problems
 
 inst = json.load(open(sys.argv[1]))
 res = json.load(open(sys.argv[2]))
@@ -42,22 +45,13 @@ for k, poly in enumerate(parts):
     x0, y0, x1, y1 = poly.bounds
     if x0 < -eps or y0 < -eps or x1 > L + eps or y1 > H + eps:
         errors.append(f"part {k} outside the strip: {poly.bounds}")
-import warnings
-warnings.simplefilter("ignore")
-tree = STRtree(parts)
-index = {id(p): k for k, p in enumerate(parts)}
 worst = 0.0
-for a, pa in enumerate(parts):
-    for pb in tree.query(pa.buffer(spacing) if spacing > 0 else pa):
-        b = index[id(pb)]
-        if b <= a:
-            continue
-        ov = pa.intersection(pb).area
-        worst = max(worst, ov)
-        if ov > 1e-9 * min(pa.area, pb.area):
-            errors.append(f"parts {a} and {b} overlap by {ov:.3g}")
-        if spacing > 0 and pa.distance(pb) < spacing - 1e-9 * H:
-            errors.append(f"parts {a} and {b} {pa.distance(pb):.6g} apart (spacing {spacing})")
+for a, b, ov, dist in overlap_problems(parts, spacing, 1e-9 * H):
+    worst = max(worst, ov)
+    if dist is None:
+        errors.append(f"parts {a} and {b} overlap by {ov:.3g}")
+    else:
+        errors.append(f"parts {a} and {b} {dist:.6g} apart (spacing {spacing})")
 area = sum(p.area for p in parts)
 print(f"{'ok' if not errors else 'FAIL'} parts {len(parts)} density {100 * area / (H * L):.3f} % "
       f"largest overlap {worst:.3g}" + ("".join("\n  " + e for e in errors[:10])))

@@ -7,13 +7,14 @@ inside a hole: the outer of a part-in-part); every part inside the sheet's BOARD
 sheets as many as expected and of the same total area as the input drawing's (when given).
 usage: sheet_check.py SUMMARY.json [--parts N] [--area A] [--spacing S]  (one line; exit 1 on failure)
 """
-import json, os, sys, warnings
+import json, os, sys
 
 import ezdxf
 from shapely.geometry import Polygon
-from shapely.strtree import STRtree
 
-warnings.simplefilter("ignore")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from shapely_overlaps import overlap_problems
+
 summary = json.load(open(sys.argv[1]))
 arg = lambda k, d: float(sys.argv[sys.argv.index(k) + 1]) if k in sys.argv else d
 want_parts, want_area = arg("--parts", -1), arg("--area", -1)
@@ -68,18 +69,11 @@ for s in summary["sheets"]:
             errors.append(f"{s['dxf']}: part {k} is not a valid polygon")
         if not inner.contains(p):
             errors.append(f"{s['dxf']}: part {k} leaves the sheet (margin {margin})")
-    tree = STRtree(parts)
-    index = {id(p): k for k, p in enumerate(parts)}
-    for a, pa in enumerate(parts):
-        for pb in tree.query(pa.buffer(spacing) if spacing > 0 else pa):
-            b = index[id(pb)]
-            if b <= a:
-                continue
-            ov = pa.intersection(pb).area
-            if ov > 1e-9 * min(pa.area, pb.area):
-                errors.append(f"{s['dxf']}: parts {a} and {b} overlap by {ov:.3g} mm2")
-            elif spacing > 0 and pa.distance(pb) < spacing - 1e-3:
-                errors.append(f"{s['dxf']}: parts {a} and {b} {pa.distance(pb):.4f} mm apart (spacing {spacing})")
+    for a, b, ov, dist in overlap_problems(parts, spacing, 1e-3):
+        if dist is None:
+            errors.append(f"{s['dxf']}: parts {a} and {b} overlap by {ov:.3g} mm2")
+        else:
+            errors.append(f"{s['dxf']}: parts {a} and {b} {dist:.4f} mm apart (spacing {spacing})")
     total_parts += len(parts)
     total_area += sum(p.area for p in parts)
 if want_parts >= 0 and total_parts != want_parts:

@@ -1,16 +1,10 @@
 #!/usr/bin/env python3
 """Writes the JSON examples of this folder (kept beside them so they can be regenerated/tweaked).
 Coordinates in mm, angles in degrees; see docs/readme/mechanism.md for the format."""
-import json, math
+import json, math, os, sys
 
-def circ_int(p0, r0, p1, r1, upper=True):
-    dx, dy = p1[0] - p0[0], p1[1] - p0[1]
-    d = math.hypot(dx, dy)
-    a = (r0 * r0 - r1 * r1 + d * d) / (2 * d)
-    h = math.sqrt(max(r0 * r0 - a * a, 0))
-    mx, my = p0[0] + a * dx / d, p0[1] + a * dy / d
-    s = 1 if upper else -1
-    return [round(mx - s * h * dy / d, 4), round(my + s * h * dx / d, 4)]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from linkage_geometry import circle_intersection
 
 def r4(p): return [round(p[0], 4), round(p[1], 4)]
 
@@ -19,7 +13,7 @@ def save(name, scene):
 
 def fourbar(prefix, o1, o2, crank, coupler, rocker, speed=180, up=True):
     a = r4([o1[0], o1[1] + crank])
-    b = circ_int(a, coupler, o2, rocker, up)
+    b = r4(circle_intersection(a, coupler, o2, rocker, up))
     parts = [
         {"name": prefix + "crank", "bar": [o1, a], "width": 10, "collide": 0},
         {"name": prefix + "coupler", "bar": [a, b], "width": 8, "collide": 0},
@@ -193,7 +187,7 @@ head = "\ufeff// FileVersion 21\n// %s: written by hand for fabsynth (not export
 
 # Four-bar with a glued base (boxes and hinges only).
 o1, o2, a = [0, 0], [100, 0], [0, 30]
-b = circ_int(a, 100, o2, 80)
+b = r4(circle_intersection(a, 100, o2, 80))
 bars = {1: (o1, a, 10), 2: (a, b, 8), 3: (o2, b, 8)}
 s = head % "four-bar linkage"
 for g, (p, q, w) in bars.items(): s += phn_box(g, g, p, q, w)

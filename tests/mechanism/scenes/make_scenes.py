@@ -3,7 +3,10 @@
 those is copied): a 22-part elliptic mechanism (gears driving coupler curves), 8- and 62-bar
 scissors without a motor, and a see-saw beside a gear train with planes, springs, groups,
 circles, polygons and many fixjoints (to planes and between shapes). Units: metres, as Algodoo."""
-import math
+import math, os, sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../examples/mechanism"))
+from linkage_geometry import circle_intersection
 
 def fmt(v):
     if isinstance(v, bool): return "true" if v else "false"
@@ -48,15 +51,6 @@ def gear_surface(teeth, module):
         for r, f in ((root, -0.30), (tip, -0.13), (tip, 0.13), (root, 0.30)):
             pts.append([r * math.cos(a + f * step), r * math.sin(a + f * step)])
     return [pts]
-
-def circle_intersection(p0, r0, p1, r1, upper=True):
-    dx, dy = p1[0] - p0[0], p1[1] - p0[1]
-    d = math.hypot(dx, dy)
-    a = (r0 * r0 - r1 * r1 + d * d) / (2 * d)
-    h = math.sqrt(max(r0 * r0 - a * a, 0))
-    mx, my = p0[0] + a * dx / d, p0[1] + a * dy / d
-    s = 1 if upper else -1
-    return (mx - s * h * dy / d, my + s * h * dx / d)
 
 # Bodies as geometries: each bar is its own body, hinged by world positions.
 class Hinges:
