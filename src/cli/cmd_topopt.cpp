@@ -100,13 +100,7 @@ Json result_json(const topopt::Problem& p, const topopt::Result& r,
     return j;
 }
 
-}  // namespace
-
-int run_topopt(const Args& args) {
-    CLI::App app{
-        "fabsynth topopt: 2D SIMP topology optimisation (minimum compliance, top88 formulation)",
-        "fabsynth topopt"};
-    TopoptArgs a;
+void add_options(CLI::App& app, TopoptArgs& a) {
     app.add_option("problem", a.problem,
                    "problem file (JSON, millimetres; see docs/readme/topopt.md)");
     app.add_option("--preset", a.preset,
@@ -137,6 +131,97 @@ int run_topopt(const Args& args) {
     app.add_option("--live-every", a.live_every, "iterations between --live updates (default 5)")
         ->check(CLI::Range(1, 100000));
     app.add_option("-o,--output", a.out, "output directory")->required();
+}
+
+topopt::Solver parse_solver(const std::string& name) {
+    if (name == "eigen") return topopt::Solver::EigenLDLT;
+    if (name == "mgcg") return topopt::Solver::Mgcg;
+    if (name == "auto") return topopt::Solver::Auto;
+    if (name == "cholmod") return topopt::Solver::Cholmod;
+    throw InputError("", "--solver must be auto, cholmod, mgcg or eigen, got '" + name + "'");
+}
+
+int density_png_scale(const TopoptArgs& a, const topopt::Problem& p) {
+    const int side = std::max(p.nelx, p.nely);
+    const int scale = a.png_scale > 0 ? a.png_scale : std::max(1, std::min(8, 1200 / side));
+    if (double(scale) * side > kMaxPngSide)
+        throw InputError("--png-scale", std::to_string(scale) + " pixels per element make a " +
+                                            std::to_string(long(scale) * side) +
+                                            " pixel wide density.png (at most " +
+                                            std::to_string(kMaxPngSide) + ")");
+    return scale;
+}
+
+// The optimisation with a progress bar, the --seconds budget, and the live view (--live FILE or
+// the server's preview) updated every --live-every iterations.
+topopt::Result optimise_with_progress(const TopoptArgs& a, const topopt::Problem& p,
+                                      const topopt::Options& options) {
+    long budget = long(p.max_iter) * long(std::max<size_t>(1, p.volfrac_schedule.size()));
+    Progress bar("topopt", budget);
+    char note[128];
+    std::vector<double> history;  // the live view's compliance curve, one per iteration
+    Stopwatch clock;
+    return naming_input(a.preset.empty() ? a.problem : "--preset", [&] {
+        return topopt::optimize(p, options, [&](const topopt::Iteration& it) {
+            std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
+                          it.compliance, it.volume, it.change);
+            history.push_back(it.compliance);
+            const bool due =
+                it.densities && (it.iteration == 1 || it.iteration % a.live_every == 0);
+            if (due && (!a.live.empty() || preview_wanted())) {
+                Json live = {{"iteration", it.iteration},
+                             {"compliance", it.compliance},
+                             {"compliance_history", history},
+                             {"nelx", p.nelx},
+                             {"nely", p.nely},
+                             {"densities", *it.densities}};
+                if (!a.live.empty()) write_json_file(a.live, live);
+                send_preview(live.dump());
+            }
+            bar.set(it.iteration);
+            bar.set_note(note);
+            return !(a.seconds > 0 && clock.seconds() > a.seconds);
+        });
+    });
+}
+
+struct RunSeconds {
+    double cpu_optimize = 0, postprocess = 0, total = 0;
+};
+
+Json report_json(const topopt::Problem& p, const topopt::Options& options, const topopt::Result& r,
+                 const topopt::Connectivity& conn, const RunSeconds& seconds) {
+    Json rep;
+    rep["compliance"] = r.compliance;
+    rep["first_compliance"] = r.compliance_history.empty() ? 0.0 : r.compliance_history.front();
+    rep["volume_fraction"] = r.volume_fraction;
+    rep["iterations"] = r.iterations;
+    rep["converged"] = r.converged;
+    rep["connected"] = conn.connected;
+    rep["elements"] = p.elements();
+    rep["load_cases"] = p.loads.size();
+    const topopt::Solver used = topopt::resolve_solver(p, options.solver);
+    rep["solver"] = used == topopt::Solver::Mgcg        ? "mgcg"
+                    : used == topopt::Solver::EigenLDLT ? "eigen"
+                                                        : "cholmod";
+    const double optimise = r.seconds - r.setup_seconds;
+    rep["seconds"] = {{"setup", r.setup_seconds},
+                      {"optimize", optimise},
+                      {"per_iteration", r.iterations ? optimise / r.iterations : 0.0},
+                      {"cpu_optimize", seconds.cpu_optimize},
+                      {"postprocess", seconds.postprocess},
+                      {"total", seconds.total}};
+    return rep;
+}
+
+}  // namespace
+
+int run_topopt(const Args& args) {
+    CLI::App app{
+        "fabsynth topopt: 2D SIMP topology optimisation (minimum compliance, top88 formulation)",
+        "fabsynth topopt"};
+    TopoptArgs a;
+    add_options(app, a);
     if (!parse_args(app, args, "topopt")) return 0;
     if (app.count("--seconds")) checked(a.seconds, {0, 1e7, true}, "--seconds");
     checked_int(a.png_scale, 0, kMaxPngSide, "--png-scale");
@@ -148,57 +233,14 @@ int run_topopt(const Args& args) {
     if (!a.live.empty()) check_output_file(a.live, {a.problem});
     std::vector<std::vector<Vec2>> anchors;  // supports and loads, one group each
     topopt::Problem p = make_problem(a, app, anchors);
-    const int scale =
-        a.png_scale > 0 ? a.png_scale : std::max(1, std::min(8, 1200 / std::max(p.nelx, p.nely)));
-    if (double(scale) * std::max(p.nelx, p.nely) > kMaxPngSide)
-        throw InputError("--png-scale", std::to_string(scale) + " pixels per element make a " +
-                                            std::to_string(long(scale) * std::max(p.nelx, p.nely)) +
-                                            " pixel wide density.png (at most " +
-                                            std::to_string(kMaxPngSide) + ")");
+    const int scale = density_png_scale(a, p);
     topopt::Options options;
-    if (a.solver == "eigen")
-        options.solver = topopt::Solver::EigenLDLT;
-    else if (a.solver == "mgcg")
-        options.solver = topopt::Solver::Mgcg;
-    else if (a.solver == "auto")
-        options.solver = topopt::Solver::Auto;
-    else if (a.solver != "cholmod")
-        throw InputError("",
-                         "--solver must be auto, cholmod, mgcg or eigen, got '" + a.solver + "'");
+    options.solver = parse_solver(a.solver);
 
-    topopt::Result r;
     const double cpu_start = process_cpu_seconds();
-    {
-        long budget = long(p.max_iter) * long(std::max<size_t>(1, p.volfrac_schedule.size()));
-        Progress bar("topopt", budget);
-        char note[128];
-        std::vector<double> history;  // the live view's compliance curve, one per iteration
-        Stopwatch clock;
-        r = naming_input(a.preset.empty() ? a.problem : "--preset", [&] {
-            return topopt::optimize(p, options, [&](const topopt::Iteration& it) {
-                std::snprintf(note, sizeof note, "it %d  c %.4f  vol %.3f  ch %.3f", it.iteration,
-                              it.compliance, it.volume, it.change);
-                history.push_back(it.compliance);
-                // The current densities for a live view: --live FILE, or the server's preview.
-                const bool due =
-                    it.densities && (it.iteration == 1 || it.iteration % a.live_every == 0);
-                if (due && (!a.live.empty() || preview_wanted())) {
-                    Json live = {{"iteration", it.iteration},
-                                 {"compliance", it.compliance},
-                                 {"compliance_history", history},
-                                 {"nelx", p.nelx},
-                                 {"nely", p.nely},
-                                 {"densities", *it.densities}};
-                    if (!a.live.empty()) write_json_file(a.live, live);
-                    send_preview(live.dump());
-                }
-                bar.set(it.iteration);
-                bar.set_note(note);
-                return !(a.seconds > 0 && clock.seconds() > a.seconds);
-            });
-        });
-    }
-    const double cpu_seconds = process_cpu_seconds() - cpu_start;
+    topopt::Result r = optimise_with_progress(a, p, options);
+    RunSeconds seconds;
+    seconds.cpu_optimize = process_cpu_seconds() - cpu_start;
     Stopwatch post;
     Paths shape = topopt::outline(p, r.densities);
     topopt::Connectivity conn = topopt::check_group_connectivity(p, r.densities, anchors);
@@ -206,30 +248,9 @@ int run_topopt(const Args& args) {
     write_file_atomic(dir + "outline.svg", topopt::outline_svg(p, shape));
     write_file_atomic(dir + "outline.dxf", topopt::outline_dxf(p, shape));
     write_json_file(dir + "result.json", result_json(p, r, conn, shape));
-    const double post_seconds = post.seconds();
-    if (!a.report.empty()) {
-        Json rep;
-        rep["compliance"] = r.compliance;
-        rep["first_compliance"] = r.compliance_history.empty() ? 0.0 : r.compliance_history.front();
-        rep["volume_fraction"] = r.volume_fraction;
-        rep["iterations"] = r.iterations;
-        rep["converged"] = r.converged;
-        rep["connected"] = conn.connected;
-        rep["elements"] = p.elements();
-        rep["load_cases"] = p.loads.size();
-        const topopt::Solver used = topopt::resolve_solver(p, options.solver);
-        rep["solver"] = used == topopt::Solver::Mgcg        ? "mgcg"
-                        : used == topopt::Solver::EigenLDLT ? "eigen"
-                                                            : "cholmod";
-        const double optimise = r.seconds - r.setup_seconds;
-        rep["seconds"] = {{"setup", r.setup_seconds},
-                          {"optimize", optimise},
-                          {"per_iteration", r.iterations ? optimise / r.iterations : 0.0},
-                          {"cpu_optimize", cpu_seconds},
-                          {"postprocess", post_seconds},
-                          {"total", total.seconds()}};
-        write_json_file(report_path, rep);
-    }
+    seconds.postprocess = post.seconds();
+    seconds.total = total.seconds();
+    if (!a.report.empty()) write_json_file(report_path, report_json(p, options, r, conn, seconds));
     outputs.commit();
     std::printf(
         "compliance %.4f after %d iterations%s, volume %.4f, %s; wrote %s{density.png,outline.svg,"

@@ -1,8 +1,10 @@
 #include "core/bitmap.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 
@@ -252,6 +254,63 @@ FloatGrid signed_distance(const Bitmap& mask) {
     return out;
 }
 
+namespace {
+
+// Marching squares. Edges of a cell: 0 bottom, 1 right, 2 top, 3 left; a segment runs from
+// edge to edge with the inside on its left (CCW outers). kCellSegments[code] lists the
+// segments of a cell whose corners a=(i,j) b=(i+1,j) c=(i+1,j+1) d=(i,j+1) are above the iso
+// value by the bits 1, 2, 4, 8; the two saddles (5, 10) are decided by the cell's centre.
+struct CellSegment {
+    int from = -1, to = -1;
+};
+using CellSegments = std::array<CellSegment, 2>;
+constexpr std::array<CellSegments, 16> kCellSegments = {{
+    {},
+    {{{0, 3}}},
+    {{{1, 0}}},
+    {{{1, 3}}},
+    {{{2, 1}}},
+    {},  // saddle
+    {{{2, 0}}},
+    {{{2, 3}}},
+    {{{3, 2}}},
+    {{{0, 2}}},
+    {},  // saddle
+    {{{1, 2}}},
+    {{{3, 1}}},
+    {{{0, 1}}},
+    {{{3, 0}}},
+    {},
+}};
+
+CellSegments saddle_segments(int code, bool joined) {
+    if (code == 5) return joined ? CellSegments{{{0, 1}, {2, 3}}} : CellSegments{{{0, 3}, {2, 1}}};
+    return joined ? CellSegments{{{1, 2}, {3, 0}}} : CellSegments{{{1, 0}, {3, 2}}};
+}
+
+// Follows the directed segments (edge key -> edge key) into closed rings.
+Paths chain_rings(std::unordered_map<long long, long long>& next,
+                  const std::function<Vec2(long long)>& point_on) {
+    Paths out;
+    while (!next.empty()) {
+        long long start = next.begin()->first, cur = start;
+        Path ring;
+        while (true) {
+            auto f = next.find(cur);
+            if (f == next.end()) break;
+            ring.push_back(point_on(cur));
+            long long to = f->second;
+            next.erase(f);
+            cur = to;
+            if (cur == start) break;
+        }
+        if (ring.size() >= 3) out.push_back(std::move(ring));
+    }
+    return out;
+}
+
+}  // namespace
+
 Paths contour(const FloatGrid& g, float iso) {
     // Sample points are pixel centres; cells span between four centres. The grid is padded
     // with one ring of "below" samples so every ring closes.
@@ -291,93 +350,19 @@ Paths contour(const FloatGrid& g, float iso) {
     next.reserve(size_t(w + h) * 8);
     for (int j = -1; j < h; ++j)
         for (int i = -1; i < w; ++i) {
-            // Corners: a=(i,j) b=(i+1,j) c=(i+1,j+1) d=(i,j+1), counter-clockwise.
             bool a = above(i, j), b = above(i + 1, j), c = above(i + 1, j + 1), d = above(i, j + 1);
             int code = (a ? 1 : 0) | (b ? 2 : 0) | (c ? 4 : 0) | (d ? 8 : 0);
             if (code == 0 || code == 15) continue;
-            long long eb = hkey(i, j), er = vkey(i + 1, j), et = hkey(i, j + 1), el = vkey(i, j);
-            // Segments oriented with the inside on the left (CCW outers).
-            auto seg = [&](long long from, long long to) { next[from] = to; };
-            switch (code) {
-                case 1:
-                    seg(eb, el);
-                    break;
-                case 2:
-                    seg(er, eb);
-                    break;
-                case 3:
-                    seg(er, el);
-                    break;
-                case 4:
-                    seg(et, er);
-                    break;
-                case 6:
-                    seg(et, eb);
-                    break;
-                case 7:
-                    seg(et, el);
-                    break;
-                case 8:
-                    seg(el, et);
-                    break;
-                case 9:
-                    seg(eb, et);
-                    break;
-                case 11:
-                    seg(er, et);
-                    break;
-                case 12:
-                    seg(el, er);
-                    break;
-                case 13:
-                    seg(eb, er);
-                    break;
-                case 14:
-                    seg(el, eb);
-                    break;
-                case 5:
-                case 10: {
-                    float centre =
-                        (val(i, j) + val(i + 1, j) + val(i + 1, j + 1) + val(i, j + 1)) / 4;
-                    bool joined = std::isfinite(centre) && centre >= iso;
-                    if (code == 5) {
-                        if (joined) {
-                            seg(eb, er);
-                            seg(et, el);
-                        } else {
-                            seg(eb, el);
-                            seg(et, er);
-                        }
-                    } else {
-                        if (joined) {
-                            seg(er, et);
-                            seg(el, eb);
-                        } else {
-                            seg(er, eb);
-                            seg(el, et);
-                        }
-                    }
-                    break;
-                }
+            const long long edge[4] = {hkey(i, j), vkey(i + 1, j), hkey(i, j + 1), vkey(i, j)};
+            CellSegments segs = kCellSegments[size_t(code)];
+            if (code == 5 || code == 10) {
+                float centre = (val(i, j) + val(i + 1, j) + val(i + 1, j + 1) + val(i, j + 1)) / 4;
+                segs = saddle_segments(code, std::isfinite(centre) && centre >= iso);
             }
+            for (const CellSegment& sg : segs)
+                if (sg.from >= 0) next[edge[sg.from]] = edge[sg.to];
         }
-    Paths out;
-    while (!next.empty()) {
-        auto it = next.begin();
-        long long start = it->first, cur = start;
-        Path ring;
-        while (true) {
-            auto f = next.find(cur);
-            if (f == next.end()) break;
-            ring.push_back(point_on(cur));
-            long long to = f->second;
-            next.erase(f);
-            cur = to;
-            if (cur == start) break;
-        }
-        if (ring.size() >= 3) out.push_back(std::move(ring));
-    }
-    return out;
+    return chain_rings(next, point_on);
 }
 
 Paths contour(const Bitmap& mask) {
