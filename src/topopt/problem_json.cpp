@@ -122,13 +122,16 @@ std::string filter_name(Filter f) {
     return f == Filter::Sensitivity ? "sensitivity" : f == Filter::Density ? "density" : "none";
 }
 
-static Problem parse_problem(const Json& j, const std::string& file,
-                             std::vector<std::vector<Vec2>>* anchors) {
-    Reader rd{file};
-    if (!j.is_object()) throw InputError(file, "expected a JSON object");
+namespace {
+
+using Anchors = std::vector<std::vector<Vec2>>;
+
+// The grid: element size, domain and origin (the grid must be known before places can be turned
+// into nodes).
+void read_domain(const Json& j, const Reader& rd, Problem& p) {
+    const std::string& file = rd.file;
     if (!j.contains("domain")) throw InputError(file, "missing field 'domain'");
     const Json& d = j["domain"];
-    Problem p;
     p.h = get_number_or(j, "element_size", 1.0, "", file);
     if (p.h <= 0) rd.fail("element_size", "must be positive");
     double w = get_number(d, "width", "domain", file),
@@ -139,6 +142,13 @@ static Problem parse_problem(const Json& j, const std::string& file,
     if (d.contains("origin")) p.origin = rd.point(d["origin"], "domain.origin");
     p.nelx = std::max(1, int(std::lround(w / p.h)));
     p.nely = std::max(1, int(std::lround(hgt / p.h)));
+    if (long(p.nelx) * p.nely > 1'000'000)
+        rd.fail("domain", "too many elements (at most 1 000 000): use a larger element_size");
+}
+
+// Material and the optimiser's parameters.
+void read_parameters(const Json& j, const Reader& rd, Problem& p) {
+    const std::string& file = rd.file;
     if (j.contains("material")) {
         const Json& m = j["material"];
         p.E0 = checked(get_number_or(m, "E", p.E0, "material", file), {1e-6, 1e12},
@@ -166,58 +176,71 @@ static Problem parse_problem(const Json& j, const std::string& file,
         if (!j["filter"].is_string()) rd.fail("filter", "expected a string");
         p.filter = parse_filter(j["filter"].get<std::string>(), file);
     }
-    // The grid must be known before places can be turned into nodes.
-    if (long(p.nelx) * p.nely > 1'000'000)
-        rd.fail("domain", "too many elements (at most 1 000 000): use a larger element_size");
+}
 
-    if (j.contains("supports")) {
-        if (!j["supports"].is_array()) rd.fail("supports", "expected an array");
-        for (size_t k = 0; k < j["supports"].size(); ++k) {
-            const Json& s = j["supports"][k];
-            std::string where = "supports[" + std::to_string(k) + "]";
-            std::string fix = get_string_or(s, "fix", "xy", where, file);
-            if (fix != "x" && fix != "y" && fix != "xy")
-                rd.fail(where + ".fix", "expected \"x\", \"y\" or \"xy\"");
-            std::vector<int> n = rd.nodes(p, s, where);
-            fix_nodes(p, n, fix != "y", fix != "x");
-            if (anchors) anchors->push_back(node_points(p, n));
-        }
+void read_supports(const Json& j, const Reader& rd, Problem& p, Anchors* anchors) {
+    if (!j.contains("supports")) return;
+    if (!j["supports"].is_array()) rd.fail("supports", "expected an array");
+    for (size_t k = 0; k < j["supports"].size(); ++k) {
+        const Json& s = j["supports"][k];
+        std::string where = "supports[" + std::to_string(k) + "]";
+        std::string fix = get_string_or(s, "fix", "xy", where, rd.file);
+        if (fix != "x" && fix != "y" && fix != "xy")
+            rd.fail(where + ".fix", "expected \"x\", \"y\" or \"xy\"");
+        std::vector<int> n = rd.nodes(p, s, where);
+        fix_nodes(p, n, fix != "y", fix != "x");
+        if (anchors) anchors->push_back(node_points(p, n));
     }
-    if (j.contains("loads")) {
-        if (!j["loads"].is_array()) rd.fail("loads", "expected an array");
-        for (size_t k = 0; k < j["loads"].size(); ++k) {
-            const Json& l = j["loads"][k];
-            std::string where = "loads[" + std::to_string(k) + "]";
-            std::vector<int> n = rd.nodes(p, l, where);
-            Vec2 f = rd.point(member_or(l, "force", Json()), where + ".force");
-            checked(f.x, {-kMaxForce, kMaxForce}, "field '" + where + ".force[0]' (N)", file);
-            checked(f.y, {-kMaxForce, kMaxForce}, "field '" + where + ".force[1]' (N)", file);
-            double c = get_number_or(l, "case", 0, where, file);
-            if (c < 0 || c >= kMaxLoadCases || c != std::floor(c))
-                rd.fail(where + ".case", "expected an integer in [0, " +
-                                             std::to_string(kMaxLoadCases - 1) + "] (at most " +
-                                             std::to_string(kMaxLoadCases) + " load cases)");
-            check_memory((c + 1) * double(p.dofs()) * 8 * 4, "load case " + std::to_string(int(c)),
-                         file);
-            add_force(p, int(c), n, f);
-            if (anchors) anchors->push_back(node_points(p, n));
-        }
+}
+
+void read_loads(const Json& j, const Reader& rd, Problem& p, Anchors* anchors) {
+    if (!j.contains("loads")) return;
+    const std::string& file = rd.file;
+    if (!j["loads"].is_array()) rd.fail("loads", "expected an array");
+    for (size_t k = 0; k < j["loads"].size(); ++k) {
+        const Json& l = j["loads"][k];
+        std::string where = "loads[" + std::to_string(k) + "]";
+        std::vector<int> n = rd.nodes(p, l, where);
+        Vec2 f = rd.point(member_or(l, "force", Json()), where + ".force");
+        checked(f.x, {-kMaxForce, kMaxForce}, "field '" + where + ".force[0]' (N)", file);
+        checked(f.y, {-kMaxForce, kMaxForce}, "field '" + where + ".force[1]' (N)", file);
+        double c = get_number_or(l, "case", 0, where, file);
+        if (c < 0 || c >= kMaxLoadCases || c != std::floor(c))
+            rd.fail(where + ".case", "expected an integer in [0, " +
+                                         std::to_string(kMaxLoadCases - 1) + "] (at most " +
+                                         std::to_string(kMaxLoadCases) + " load cases)");
+        check_memory((c + 1) * double(p.dofs()) * 8 * 4, "load case " + std::to_string(int(c)),
+                     file);
+        add_force(p, int(c), n, f);
+        if (anchors) anchors->push_back(node_points(p, n));
     }
-    if (j.contains("passive")) {
-        if (!j["passive"].is_array()) rd.fail("passive", "expected an array");
-        for (size_t k = 0; k < j["passive"].size(); ++k) {
-            const Json& r = j["passive"][k];
-            std::string where = "passive[" + std::to_string(k) + "]";
-            if (!r.is_object()) rd.fail(where, "expected an object");
-            std::string type = get_string_or(r, "type", "void", where, file);
-            if (type != "void" && type != "solid")
-                rd.fail(where + ".type", "expected \"void\" or \"solid\"");
-            Paths shape;
-            if (!rd.region(r, where, shape))
-                rd.fail(where, "expected one of rect, circle, polygon");
-            set_passive(p, shape, type == "void" ? Passive::Void : Passive::Solid);
-        }
+}
+
+void read_passive(const Json& j, const Reader& rd, Problem& p) {
+    if (!j.contains("passive")) return;
+    if (!j["passive"].is_array()) rd.fail("passive", "expected an array");
+    for (size_t k = 0; k < j["passive"].size(); ++k) {
+        const Json& r = j["passive"][k];
+        std::string where = "passive[" + std::to_string(k) + "]";
+        if (!r.is_object()) rd.fail(where, "expected an object");
+        std::string type = get_string_or(r, "type", "void", where, rd.file);
+        if (type != "void" && type != "solid")
+            rd.fail(where + ".type", "expected \"void\" or \"solid\"");
+        Paths shape;
+        if (!rd.region(r, where, shape)) rd.fail(where, "expected one of rect, circle, polygon");
+        set_passive(p, shape, type == "void" ? Passive::Void : Passive::Solid);
     }
+}
+
+Problem parse_problem(const Json& j, const std::string& file, Anchors* anchors) {
+    Reader rd{file};
+    if (!j.is_object()) throw InputError(file, "expected a JSON object");
+    Problem p;
+    read_domain(j, rd, p);
+    read_parameters(j, rd, p);
+    read_supports(j, rd, p, anchors);
+    read_loads(j, rd, p, anchors);
+    read_passive(j, rd, p);
     try {
         validate(p);
     } catch (const InputError& e) {
@@ -225,6 +248,8 @@ static Problem parse_problem(const Json& j, const std::string& file,
     }
     return p;
 }
+
+}  // namespace
 
 Problem problem_from_json(const Json& j, const std::string& file,
                           std::vector<std::vector<Vec2>>* anchors) {
