@@ -146,11 +146,13 @@ void handle_event_line(const std::string& line, const RunEvents& events, RunOutc
     }
 }
 
-}  // namespace
+// The forked child and the read ends of its two pipes: events (JSON lines) and stderr.
+struct Child {
+    pid_t pid = -1;
+    int events_fd = -1, stderr_fd = -1;
+};
 
-RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLimits& limits,
-                        const RunEvents& events) {
-    RunOutcome out;
+Child spawn_child(const PipelineFn& fn, const JobContext& ctx, const JobLimits& limits) {
     int ev[2], er[2];
     if (::pipe2(ev, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
     if (::pipe2(er, O_CLOEXEC) != 0) {
@@ -168,13 +170,27 @@ RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLi
     ::setpgid(pid, pid);  // also done in the child; whichever runs first
     ::close(ev[1]);
     ::close(er[1]);
+    return {pid, ev[0], er[0]};
+}
 
+struct Watch {
+    bool got_result = false, timed_out = false, cancelled = false;
+};
+
+// Reads both pipes until the child closes them, handing event lines on and keeping the log;
+// kills the child's process group at the deadline or when the job is cancelled.
+Watch watch_child(const Child& child, const JobLimits& limits, const RunEvents& events,
+                  RunOutcome& out) {
     using Clock = std::chrono::steady_clock;
     auto deadline = Clock::now() + std::chrono::duration<double>(limits.seconds);
+    auto kill_child = [&] {
+        ::kill(-child.pid, SIGKILL);
+        ::kill(child.pid, SIGKILL);
+    };
     LogSink sink(limits.log_bytes);
     std::string ev_buf;
-    bool got_result = false, timed_out = false, cancelled = false;
-    pollfd fds[2] = {{ev[0], POLLIN, 0}, {er[0], POLLIN, 0}};
+    Watch w;
+    pollfd fds[2] = {{child.events_fd, POLLIN, 0}, {child.stderr_fd, POLLIN, 0}};
     int open_fds = 2;
     char buf[8192];
     while (open_fds > 0) {
@@ -196,28 +212,27 @@ RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLi
             }
             ev_buf.append(buf, static_cast<size_t>(n));
             for (size_t nl; (nl = ev_buf.find('\n')) != std::string::npos;) {
-                handle_event_line(ev_buf.substr(0, nl), events, out, got_result);
+                handle_event_line(ev_buf.substr(0, nl), events, out, w.got_result);
                 ev_buf.erase(0, nl + 1);
             }
         }
-        if (!timed_out && !cancelled && Clock::now() > deadline) {
-            timed_out = true;
-            ::kill(-pid, SIGKILL);
-            ::kill(pid, SIGKILL);
+        if (!w.timed_out && !w.cancelled && Clock::now() > deadline) {
+            w.timed_out = true;
+            kill_child();
         }
-        if (!timed_out && !cancelled && events.cancelled && events.cancelled()) {
-            cancelled = true;
-            ::kill(-pid, SIGKILL);
-            ::kill(pid, SIGKILL);
+        if (!w.timed_out && !w.cancelled && events.cancelled && events.cancelled()) {
+            w.cancelled = true;
+            kill_child();
         }
     }
     for (auto& f : fds)
         if (f.fd >= 0) ::close(f.fd);
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
     out.log = std::move(sink.log);
+    return w;
+}
 
+// Why a job that gave no result ended, from how the child exited.
+void classify_ending(const Watch& w, int status, const JobLimits& limits, RunOutcome& out) {
     auto fail = [&](std::string kind, std::string msg) {
         out.ok = false;
         out.error_kind = std::move(kind);
@@ -225,18 +240,31 @@ RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLi
     };
     char secs[32];
     std::snprintf(secs, sizeof secs, "%g", limits.seconds);
-    if (timed_out) {
+    if (w.timed_out) {
         fail("timeout", std::string("time limit of ") + secs + " s exceeded");
-    } else if (cancelled) {
+    } else if (w.cancelled) {
         fail("cancelled", "cancelled");
     } else if (WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU) {
         fail("timeout", std::string("CPU time limit of ") + secs + " s exceeded");
     } else if (WIFSIGNALED(status)) {
         fail("crash", std::string("the job crashed (") + strsignal(WTERMSIG(status)) + ")");
-    } else if (!got_result) {
+    } else if (!w.got_result) {
         fail("crash", "the job ended without a result (exit code " +
                           std::to_string(WEXITSTATUS(status)) + ")");
     }
+}
+
+}  // namespace
+
+RunOutcome run_isolated(const PipelineFn& fn, const JobContext& ctx, const JobLimits& limits,
+                        const RunEvents& events) {
+    RunOutcome out;
+    const Child child = spawn_child(fn, ctx, limits);
+    const Watch w = watch_child(child, limits, events, out);
+    int status = 0;
+    while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    classify_ending(w, status, limits, out);
     return out;
 }
 
