@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <string>
 #include <string_view>
 
 #include "core/atomic_file.h"
@@ -63,16 +64,151 @@ bool word_value(std::string_view line, size_t k, double& v) {
     return end != buf && std::isfinite(v);
 }
 
-}  // namespace
-
-GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
-    GcodeProgram prog;
+// What the parser knows between lines: position, modes, tool, layer and the last comments.
+struct ParseState {
     double x = 0, y = 0, z = 0, e = 0, f = 3000;  // f in mm/min
     bool abs_xyz = true, abs_e = true;
     bool x_known = false, y_known = false;  // reset by G28 homing
     int tool = 0, layer = -1;
     double layer_z = -1e9, width = 0;
     std::string type;
+};
+
+// The X, Y, Z, E and F words of a command.
+struct Words {
+    enum { X, Y, Z, E, F };
+    bool has[5] = {};
+    double value[5] = {};
+};
+
+[[noreturn]] void fail_at(const std::string& name, long line_no, const std::string& what) {
+    throw InputError(name, "line " + std::to_string(line_no) + ": " + what);
+}
+
+void read_comment(std::string_view comment, ParseState& st, GcodeProgram& prog) {
+    double v = 0;
+    if (comment.rfind("TYPE:", 0) == 0)
+        st.type = std::string(comment.substr(5));
+    else if (comment.rfind("WIDTH:", 0) == 0)
+        st.width = word_value(comment, 6, v) ? v : 0;
+    const std::string_view key = " estimated printing time (normal mode) = ";
+    if (comment.rfind(key, 0) == 0)
+        prog.footer_time_s = parse_duration(std::string(comment.substr(key.size())));
+    if (comment.rfind("TIME:", 0) == 0 && prog.footer_time_s < 0 &&
+        word_value(comment, 5, v))  // CuraEngine header
+        prog.footer_time_s = v;
+}
+
+Words read_words(std::string_view line, size_t from, const std::string& name, long line_no) {
+    static constexpr char kLetters[] = "XYZEF";
+    Words w;
+    for (size_t q = from; q < line.size(); ++q) {
+        const char c = upper(line[q]);
+        const char* at = std::char_traits<char>::find(kLetters, 5, c);
+        if (!at) continue;
+        double v;
+        if (!word_value(line, q + 1, v))
+            fail_at(name, line_no, std::string("bad number after ") + c);
+        w.has[at - kLetters] = true;
+        w.value[at - kLetters] = v;
+    }
+    return w;
+}
+
+// G0-G3: the new position, the filament it feeds, and a segment when the head moves.
+void apply_move(const Words& w, ParseState& st, GcodeProgram& prog, const std::string& name,
+                long line_no) {
+    ++prog.moves;
+    auto axis = [&](int a, double cur) {
+        return w.has[a] ? (st.abs_xyz ? w.value[a] : cur + w.value[a]) : cur;
+    };
+    if (w.has[Words::F] && w.value[Words::F] > 0) st.f = w.value[Words::F];
+    const double nx = axis(Words::X, st.x), ny = axis(Words::Y, st.y), nz = axis(Words::Z, st.z);
+    // Beyond a kilometre no printer moves; 1e308 overflowed the layer keys (issue 19, row 21).
+    if (!(std::abs(nx) <= 1e6 && std::abs(ny) <= 1e6 && std::abs(nz) <= 1e6))
+        fail_at(name, line_no, "coordinate beyond 1e6 mm");
+    const bool he = w.has[Words::E];
+    const double ve = w.value[Words::E];
+    const double de = he ? (st.abs_e ? ve - st.e : ve) : 0;
+    if (he) st.e = st.abs_e ? ve : st.e + ve;
+    prog.filament_mm[size_t(st.tool)] += de;
+    const bool moves = nx != st.x || ny != st.y;
+    st.x_known = st.x_known || w.has[Words::X];
+    st.y_known = st.y_known || w.has[Words::Y];
+    if (st.x_known && st.y_known && (w.has[Words::X] || w.has[Words::Y]))
+        prog.visited.add({nx, ny});
+    const bool extrudes = de > 1e-9 && moves;
+    if (extrudes && std::fabs(nz - st.layer_z) > 1e-4) {
+        ++st.layer;
+        st.layer_z = nz;
+    }
+    if (moves) {
+        GcodeSegment s;
+        s.from = {st.x, st.y};
+        s.to = {nx, ny};
+        s.z = nz;
+        s.layer = std::max(st.layer, 0);
+        s.tool = st.tool;
+        s.extrude = extrudes;
+        s.e = extrudes ? de : 0;
+        s.feedrate = st.f / 60;
+        s.width = st.width;
+        s.type = st.type;
+        prog.segments.push_back(std::move(s));
+    }
+    st.x = nx, st.y = ny, st.z = nz;
+}
+
+void apply_g(int g, const Words& w, ParseState& st, GcodeProgram& prog, const std::string& name,
+             long line_no) {
+    if (g == 90) {
+        st.abs_xyz = st.abs_e = true;
+    } else if (g == 91) {
+        st.abs_xyz = st.abs_e = false;
+    } else if (g == 92) {
+        if (w.has[Words::E]) st.e = w.value[Words::E];
+        if (w.has[Words::X]) st.x = w.value[Words::X];
+        if (w.has[Words::Y]) st.y = w.value[Words::Y];
+        if (w.has[Words::Z]) st.z = w.value[Words::Z];
+    } else if (g == 28) {
+        st.x = st.y = 0;
+        st.x_known = st.y_known = false;
+    } else if (g == 0 || g == 1 || g == 2 || g == 3) {
+        apply_move(w, st, prog, name, line_no);
+    }
+}
+
+// One line without its comment: T, M82/M83 and G commands; other lines are skipped.
+void read_command(std::string_view line, ParseState& st, GcodeProgram& prog,
+                  const std::string& name, long line_no) {
+    size_t k = 0;
+    while (k < line.size() && std::isspace((unsigned char)line[k])) ++k;
+    if (k >= line.size()) return;
+    const char cmd = upper(line[k]);
+    double code = 0;
+    if (!word_value(line, k + 1, code)) {
+        if (cmd == 'T' || cmd == 'G' || cmd == 'M') fail_at(name, line_no, "bad command number");
+        return;
+    }
+    if (cmd == 'T') {
+        int t = int(code);
+        if (t < 0 || t > 63) fail_at(name, line_no, "bad tool");
+        if (t != st.tool) ++prog.tool_changes;
+        st.tool = t;
+        if (int(prog.filament_mm.size()) <= t) prog.filament_mm.resize(size_t(t) + 1, 0.0);
+    } else if (cmd == 'M') {
+        if (code == 82) st.abs_e = true;
+        if (code == 83) st.abs_e = false;
+    } else if (cmd == 'G') {
+        apply_g(int(code), read_words(line, k + 1, name, line_no), st, prog, name, line_no);
+    }
+}
+
+}  // namespace
+
+GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
+    GcodeProgram prog;
+    ParseState st;
     prog.filament_mm.assign(1, 0.0);
     prog.segments.reserve(size_t(std::count(text.begin(), text.end(), '\n')) + 1);
     advise_huge_pages(prog.segments.data(), prog.segments.capacity() * sizeof(GcodeSegment));
@@ -85,120 +221,14 @@ GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
         pos = eol + 1;
         ++line_no;
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        std::string_view comment;
         size_t sc = line.find(';');
         if (sc != std::string_view::npos) {
-            comment = line.substr(sc + 1);
+            if (sc + 1 < line.size()) read_comment(line.substr(sc + 1), st, prog);
             line = line.substr(0, sc);
         }
-        if (!comment.empty()) {
-            double v = 0;
-            if (comment.rfind("TYPE:", 0) == 0)
-                type = std::string(comment.substr(5));
-            else if (comment.rfind("WIDTH:", 0) == 0)
-                width = word_value(comment, 6, v) ? v : 0;
-            const std::string_view key = " estimated printing time (normal mode) = ";
-            if (comment.rfind(key, 0) == 0)
-                prog.footer_time_s = parse_duration(std::string(comment.substr(key.size())));
-            if (comment.rfind("TIME:", 0) == 0 && prog.footer_time_s < 0 &&
-                word_value(comment, 5, v))  // CuraEngine header
-                prog.footer_time_s = v;
-        }
-        size_t k = 0;
-        while (k < line.size() && std::isspace((unsigned char)line[k])) ++k;
-        if (k >= line.size()) continue;
-        const char cmd = upper(line[k]);
-        double code = 0;
-        if (!word_value(line, k + 1, code)) {
-            if (cmd == 'T' || cmd == 'G' || cmd == 'M')
-                throw InputError(name, "line " + std::to_string(line_no) + ": bad command number");
-            continue;
-        }
-        if (cmd == 'T') {
-            int t = int(code);
-            if (t < 0 || t > 63)
-                throw InputError(name, "line " + std::to_string(line_no) + ": bad tool");
-            if (t != tool) ++prog.tool_changes;
-            tool = t;
-            if (int(prog.filament_mm.size()) <= tool) prog.filament_mm.resize(tool + 1, 0.0);
-            continue;
-        }
-        if (cmd == 'M') {
-            if (code == 82) abs_e = true;
-            if (code == 83) abs_e = false;
-            continue;
-        }
-        if (cmd != 'G') continue;
-        const int g = int(code);
-        // Words of the command.
-        bool hx = false, hy = false, hz = false, he = false, hf = false;
-        double vx = 0, vy = 0, vz = 0, ve = 0, vf = 0;
-        for (size_t q = k + 1; q < line.size(); ++q) {
-            char c = upper(line[q]);
-            if (c != 'X' && c != 'Y' && c != 'Z' && c != 'E' && c != 'F') continue;
-            double v;
-            if (!word_value(line, q + 1, v))
-                throw InputError(name,
-                                 "line " + std::to_string(line_no) + ": bad number after " + c);
-            if (c == 'X') hx = true, vx = v;
-            if (c == 'Y') hy = true, vy = v;
-            if (c == 'Z') hz = true, vz = v;
-            if (c == 'E') he = true, ve = v;
-            if (c == 'F') hf = true, vf = v;
-        }
-        if (g == 90)
-            abs_xyz = true, abs_e = true;
-        else if (g == 91)
-            abs_xyz = false, abs_e = false;
-        else if (g == 92) {
-            if (he) e = ve;
-            if (hx) x = vx;
-            if (hy) y = vy;
-            if (hz) z = vz;
-        } else if (g == 28) {
-            x = y = 0;
-            x_known = y_known = false;
-        } else if (g == 0 || g == 1 || g == 2 || g == 3) {
-            ++prog.moves;
-            if (hf && vf > 0) f = vf;
-            double nx = hx ? (abs_xyz ? vx : x + vx) : x;
-            double ny = hy ? (abs_xyz ? vy : y + vy) : y;
-            double nz = hz ? (abs_xyz ? vz : z + vz) : z;
-            // Beyond a kilometre no printer moves; 1e308 overflowed the layer keys (issue 19, row
-            // 21).
-            if (!(std::abs(nx) <= 1e6 && std::abs(ny) <= 1e6 && std::abs(nz) <= 1e6))
-                throw InputError(name,
-                                 "line " + std::to_string(line_no) + ": coordinate beyond 1e6 mm");
-            double de = he ? (abs_e ? ve - e : ve) : 0;
-            if (he) e = abs_e ? ve : e + ve;
-            prog.filament_mm[tool] += de;
-            const bool moves = nx != x || ny != y;
-            x_known = x_known || hx;
-            y_known = y_known || hy;
-            if (x_known && y_known && (hx || hy)) prog.visited.add({nx, ny});
-            const bool extrudes = de > 1e-9 && moves;
-            if (extrudes && std::fabs(nz - layer_z) > 1e-4) {
-                ++layer;
-                layer_z = nz;
-            }
-            if (moves) {
-                GcodeSegment s;
-                s.from = {x, y};
-                s.to = {nx, ny};
-                s.z = nz;
-                s.layer = std::max(layer, 0);
-                s.tool = tool;
-                s.extrude = extrudes;
-                s.e = extrudes ? de : 0;
-                s.feedrate = f / 60;
-                s.width = width;
-                s.type = type;
-                prog.segments.push_back(std::move(s));
-            }
-            x = nx, y = ny, z = nz;
-        }
+        read_command(line, st, prog, name, line_no);
     }
-    prog.layers = layer + 1;
+    prog.layers = st.layer + 1;
     return prog;
 }
 
