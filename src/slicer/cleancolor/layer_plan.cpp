@@ -49,7 +49,7 @@ LayerStrokes gather_strokes(const slicer::Layer& layer, const LayerPlanInput& in
         for (const Stroke& w : *in.rampart_walls) {
             slicer::ExtrusionPath e;
             e.polyline = w.points;
-            e.closed = true;
+            e.closed = w.closed;
             e.role = slicer::Role::Rampart;
             e.extruder = w.extruder;
             e.width = w.width;

@@ -164,8 +164,9 @@ NavigationGraph navigation_graph(const NavigationInput& in, const NavigationPara
                 v = in.ao(q);
             g.visibility[n] = fresh ? float(v) : std::min(g.visibility[n], float(v));
         };
-        if (st.role == Role::Rampart) {  // fixed start: only its first point
+        if (st.role == Role::Rampart) {  // fixed start: a ring's first point, an arc's ends
             add_print(st.points.front(), 0);
+            if (!st.closed) add_print(st.points.back(), 0);
             continue;
         }
         if (!st.closed) {

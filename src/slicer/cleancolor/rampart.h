@@ -2,8 +2,8 @@
 // nozzles and gives them a channel to circulate and refill in. Its outline is the silhouette of
 // the whole print seen from above with its holes removed (only the component of the background
 // touching the border is kept outside), offset by `gap` for the first wall and `spacing` more for
-// the second; the walls are extruded at every height and printed first on each layer, each by a
-// different extruder, from the point that makes the other nozzles reach the rampart first.
+// the second; the walls are extruded at every height and printed first on each layer, each piece
+// by the extruder whose idle nozzles stay off the part meanwhile (rampart_strokes).
 #pragma once
 #include <vector>
 
@@ -36,9 +36,12 @@ Rampart rampart_from_silhouette(const Paths& silhouette, const RampartParams& pa
 // Silhouette without holes: union of all regions of all layers, outer rings only.
 Paths silhouette(const std::vector<ColorLayer>& layers);
 
-// The rampart strokes of one layer: the inner wall by extruder 0, the outer by extruder 1 (or 0
-// with one extruder), each ring starting at the point farthest along (offset of the idle
-// extruders - offset of the printing one).
+// The rampart strokes of one layer. While one nozzle prints a wall the idle ones trace its
+// ghost, the wall shifted by the offsets between them (thesis 1.4.2): each wall is cut into
+// arcs, each printed by the extruder whose idle nozzles' ghosts land off the silhouette there
+// (on a convex part: the half of the ring on the side the idle nozzles sit), so that while the
+// rampart is printed no idle nozzle passes over the part. A ring of one extruder all round
+// stays closed and starts at the point farthest along (idle offsets - printing offset).
 std::vector<Stroke> rampart_strokes(const Rampart& r, const std::vector<Vec2>& offsets,
                                     const RampartParams& params = {});
 
