@@ -124,20 +124,107 @@ TEST(CleanColorRampart, HolesOfTheSilhouetteAreRemoved) {
     EXPECT_NEAR(area(sil), 401, 1e-6);
 }
 
-TEST(CleanColorRampart, EachWallStartsWhereTheIdleNozzleMeetsTheRampartFirst) {
+namespace {
+
+double path_length(const Path& p, bool closed) {
+    double len = 0;
+    for (size_t k = 1; k < p.size(); ++k) len += distance(p[k - 1], p[k]);
+    if (closed && p.size() > 2) len += distance(p.back(), p.front());
+    return len;
+}
+
+// Length of the idle nozzles' ghosts inside the silhouette while the strokes are printed.
+double ghost_over_part(const std::vector<Stroke>& strokes, const std::vector<Vec2>& off,
+                       const Paths& sil) {
+    double over = 0;
+    for (const Stroke& s : strokes) {
+        Path pts = s.points;
+        if (s.closed) pts.push_back(pts.front());
+        for (size_t k = 1; k < pts.size(); ++k) {
+            const int steps = std::max(1, int(std::ceil(distance(pts[k - 1], pts[k]) / 0.05)));
+            for (int t = 0; t < steps; ++t) {
+                Vec2 q = pts[k - 1] + (pts[k] - pts[k - 1]) * ((t + 0.5) / steps);
+                for (int i = 0; i < int(off.size()); ++i)
+                    if (i != s.extruder && point_in_paths(q + off[i] - off[s.extruder], sil))
+                        over += distance(pts[k - 1], pts[k]) / steps;
+            }
+        }
+    }
+    return over;
+}
+
+// The thesis's rampart: the inner wall whole by extruder 0, the outer one by extruder 1.
+std::vector<Stroke> whole_walls(const Rampart& r) {
+    std::vector<Stroke> whole;
+    for (int k = 0; k < 2; ++k) {
+        Stroke st;
+        st.points = (k ? r.outer_wall : r.inner_wall)[0];
+        st.extruder = k;
+        whole.push_back(st);
+    }
+    return whole;
+}
+
+}  // namespace
+
+TEST(CleanColorRampart, SmallPartEachNozzlePrintsTheHalfOnTheSideOfTheOtherOne) {
     ColorLayer l;
     l.regions = {{rectangle({0, 0}, {20, 20})}, {}};
     Rampart r = rampart({l});
-    std::vector<Stroke> s = rampart_strokes(r, {{0, 0}, {33, 0}});
-    ASSERT_EQ(s.size(), 2u);
-    // Inner wall by the left extruder 0: the right one idles at +33 -> start at the rightmost
-    // point.
-    EXPECT_EQ(s[0].extruder, 0);
-    EXPECT_NEAR(s[0].points.front().x, 22, 1e-3);
-    // Outer wall by the right extruder 1: start at the leftmost point.
-    EXPECT_EQ(s[1].extruder, 1);
-    EXPECT_NEAR(s[1].points.front().x, -6, 1e-3);
-    EXPECT_EQ(s[0].role, Role::Rampart);
+    const std::vector<Vec2> off{{0, 0}, {33, 0}};
+    std::vector<Stroke> s = rampart_strokes(r, off);
+    // Extruder 0 (the other nozzle idles at +33) the right halves of both walls, extruder 1 the
+    // left halves, extruder 0 first.
+    ASSERT_EQ(s.size(), 4u);
+    for (size_t k = 0; k < s.size(); ++k) {
+        EXPECT_EQ(s[k].extruder, k < 2 ? 0 : 1);
+        EXPECT_FALSE(s[k].closed);
+        EXPECT_EQ(s[k].role, Role::Rampart);
+        for (Vec2 q : s[k].points) EXPECT_TRUE(k < 2 ? q.x >= 9.5 : q.x <= 10.5) << q.x;
+    }
+    // The pieces cover both walls exactly.
+    const double walls = path_length(r.inner_wall[0], true) + path_length(r.outer_wall[0], true);
+    double pieces = 0;
+    for (const Stroke& st : s) pieces += path_length(st.points, false);
+    EXPECT_NEAR(pieces, walls, 0.05);
+    EXPECT_EQ(ghost_over_part(s, off, r.silhouette), 0);
+}
+
+// Convex parts larger than the offset, any offset direction (seeded): no idle nozzle over the
+// part while the rampart is printed, where printing each wall whole with one extruder (the
+// thesis's rule) passes over it.
+TEST(CleanColorRampart, OnConvexPartsNoGhostOfTheRampartCrossesThePart) {
+    unsigned seed = 12345;
+    auto rnd = [&] { return (seed = seed * 1103515245u + 12345u) / double(1u << 31) / 2; };
+    for (int c = 0; c < 40; ++c) {
+        const double w = 10 + 60 * rnd(), h = 10 + 60 * rnd(), turn = kPi * rnd();
+        Path part = rectangle({-w / 2, -h / 2}, {w / 2, h / 2});
+        if (c % 2) part = douglas_peucker(offset({part}, 5, JoinType::Round)[0], 0.01);
+        for (Vec2& q : part)
+            q = {q.x * std::cos(turn) - q.y * std::sin(turn),
+                 q.x * std::sin(turn) + q.y * std::cos(turn)};
+        const double a = 2 * kPi * rnd(), d = 15 + 25 * rnd();
+        const std::vector<Vec2> off{{0, 0}, {d * std::cos(a), d * std::sin(a)}};
+        ColorLayer l;
+        l.regions = {{part}, {}};
+        Rampart r = rampart({l});
+        const std::vector<Stroke> s = rampart_strokes(r, off);
+        EXPECT_LT(ghost_over_part(s, off, r.silhouette), 0.5) << "case " << c;
+        if (std::min(w, h) > d + 2) {
+            EXPECT_GT(ghost_over_part(whole_walls(r), off, r.silhouette), 1) << "case " << c;
+        }
+    }
+}
+
+// An L whose notch faces the other nozzle: less of the ghosts over it than with whole walls.
+TEST(CleanColorRampart, OnANonConvexPartTheGhostsCrossLessThanWithWholeWalls) {
+    ColorLayer l;
+    l.regions = {{unite({rectangle({0, 0}, {60, 15})}, {rectangle({0, 0}, {15, 60})})[0]}, {}};
+    Rampart r = rampart({l});
+    const std::vector<Vec2> off{{0, 0}, {33, 0}};
+    const double split = ghost_over_part(rampart_strokes(r, off), off, r.silhouette);
+    const double plain = ghost_over_part(whole_walls(r), off, r.silhouette);
+    EXPECT_LT(split, 0.5 * plain) << split << " vs " << plain;
 }
 
 namespace {

@@ -212,7 +212,7 @@ std::vector<Stroke> rampart_strokes(const Rampart& r, const std::vector<Vec2>& o
     std::vector<Stroke> out;
     for (int e = 0; e < n; ++e)
         for (int k = 0; k < 2; ++k) {
-            const int w = e % 2 == 0 ? k : 1 - k;
+            const int w = k;
             for (Stroke& s : pieces[w][e]) out.push_back(std::move(s));
         }
     return out;
