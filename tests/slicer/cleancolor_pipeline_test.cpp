@@ -264,6 +264,49 @@ TEST(CleanColorSettings, IniSetsEveryCleanColorKey) {
     EXPECT_EQ(p.visibility.cell, 2);
 }
 
+namespace {
+
+// The travels between two extrusions of one extruder that start and end in one island of their
+// layer's slices (grown by 0.1 mm), each checked to stay inside it (sampled every 0.1 mm).
+int travels_kept_in_their_island(const std::vector<slicer::Layer>& layers) {
+    auto inside = [](const PolygonWithHoles& island, Vec2 q) {
+        if (point_in_polygon(q, island.outer) == 0) return false;
+        for (const Path& hole : island.holes)
+            if (point_in_polygon(q, hole) == 1) return false;
+        return true;
+    };
+    int checked = 0;
+    for (const slicer::Layer& layer : layers) {
+        Paths all;
+        for (const slicer::LayerRegion& reg : layer.regions)
+            all.insert(all.end(), reg.slices.begin(), reg.slices.end());
+        const std::vector<PolygonWithHoles> islands = to_polygons(offset(normalize(all), 0.1));
+        const std::vector<slicer::ExtrusionPath>& ps = layer.paths;
+        for (size_t k = 1; k + 1 < ps.size(); ++k) {
+            const slicer::ExtrusionPath &prev = ps[k - 1], &t = ps[k], &next = ps[k + 1];
+            if (!t.travel || prev.travel || next.travel || prev.polyline.empty() ||
+                next.polyline.empty() || prev.extruder != t.extruder || next.extruder != t.extruder)
+                continue;
+            const Vec2 a = prev.closed ? prev.polyline.front() : prev.polyline.back();
+            const Vec2 b = next.polyline.front();
+            for (const PolygonWithHoles& island : islands) {
+                if (!inside(island, a) || !inside(island, b)) continue;
+                ++checked;
+                for (size_t v = 1; v < t.polyline.size(); ++v) {
+                    const Vec2 p = t.polyline[v - 1], q = t.polyline[v];
+                    const int steps = std::max(1, int(std::ceil(distance(p, q) / 0.1)));
+                    for (int u = 0; u <= steps; ++u)
+                        EXPECT_TRUE(inside(island, p + (q - p) * (double(u) / steps)))
+                            << "layer " << layer.index << " travel " << k;
+                }
+            }
+        }
+    }
+    return checked;
+}
+
+}  // namespace
+
 // Clean Color is stages of the one chain: support material, skirt, brim and avoid-crossing
 // work with it as without it, and its settings are written in the G-code footer.
 TEST(CleanColorPipeline, SupportSkirtBrimAndAvoidCrossingWithCleanColor) {
@@ -281,7 +324,9 @@ TEST(CleanColorPipeline, SupportSkirtBrimAndAvoidCrossingWithCleanColor) {
     ASSERT_TRUE(r.clean_color);
     EXPECT_GT(count(r.gcode, ";TYPE:Support material"), 5);
     EXPECT_GT(count(r.gcode, ";TYPE:Rampart"), r.figures.layers);
-    EXPECT_GT(r.figures.routed_travels, 0);
+    // avoid_crossing_perimeters on the planned layers: every travel between two extrusions of
+    // one extruder that start and end in one island (of the layer's slices) stays inside it.
+    EXPECT_GT(travels_kept_in_their_island(r.layers), 10);
     EXPECT_NE(r.gcode.find("; clean_color = 1"), std::string::npos);
     EXPECT_NE(r.gcode.find("; rampart_gap = 2.5"), std::string::npos);
     EXPECT_NE(r.gcode.find("; support_material = 1"), std::string::npos);

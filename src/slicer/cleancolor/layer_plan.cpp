@@ -209,6 +209,7 @@ void plan_layer(slicer::Layer& layer, const LayerPlanInput& in, PlannerStats& st
     if (free_order)
         fo = free_order_of(tree, order, int(ls.fixed.size()), int(nav.strokes.size()), p);
     if (in.rampart) nav.channel = in.rampart->channel;
+    if (in.rampart_walls) nav.lattice_box = carriage_bounds(*in.rampart_walls, nav.channel, off);
     const double z = layer.slice_z();
     if (in.ao) nav.ao = [ao = in.ao, z](Vec2 q) { return double(ao->at({q.x, q.y, z})); };
     const PlannerParams pp = planner_params(layer, in);
