@@ -75,7 +75,7 @@ LayerStrokes gather_strokes(const slicer::Layer& layer, const LayerPlanInput& in
 }
 
 // Inclusion order (thesis 1.4.3), one colour after the other when grouped, starting with the
-// extruder that printed last (the outer rampart wall, or alternating without a rampart).
+// extruder that printed last (the last rampart piece, or alternating without a rampart).
 std::vector<int> print_order(const LayerStrokes& ls, const LayerPlanInput& in, InclusionTree& tree,
                              LayerScratch& scratch) {
     const CleanColorParams& p = *in.params;
@@ -209,7 +209,6 @@ void plan_layer(slicer::Layer& layer, const LayerPlanInput& in, PlannerStats& st
     if (free_order)
         fo = free_order_of(tree, order, int(ls.fixed.size()), int(nav.strokes.size()), p);
     if (in.rampart) nav.channel = in.rampart->channel;
-    if (in.rampart_walls) nav.lattice_box = carriage_bounds(*in.rampart_walls, nav.channel, off);
     const double z = layer.slice_z();
     if (in.ao) nav.ao = [ao = in.ao, z](Vec2 q) { return double(ao->at({q.x, q.y, z})); };
     const PlannerParams pp = planner_params(layer, in);

@@ -48,21 +48,6 @@ void build_csr(NavigationGraph& g, const std::vector<std::pair<int, int>>& edges
 
 }  // namespace
 
-Bounds2 carriage_bounds(const std::vector<Stroke>& strokes, const Paths& channel,
-                        const std::vector<Vec2>& offsets) {
-    const int ne = std::max<int>(1, int(offsets.size()));
-    auto off = [&](int i) { return offsets.empty() ? Vec2{0, 0} : offsets[i]; };
-    Bounds2 box;
-    for (const Stroke& s : strokes)
-        for (Vec2 q : s.points)
-            for (int i = 0; i < ne; ++i)
-                if (i == std::clamp(s.extruder, 0, ne - 1) || s.closed) box.add(q - off(i));
-    for (const Path& ring : channel)
-        for (Vec2 q : ring)
-            for (int i = 0; i < ne; ++i) box.add(q - off(i));
-    return box;
-}
-
 int GraphNodes::add(int cell, int stroke, NodeKind kind) {
     for (int n = head[cell]; n >= 0; n = next[n])
         if (g.stroke[n] == stroke) return n;  // one node per stroke (or -1) per cell
@@ -107,28 +92,17 @@ bool GraphBuild::open_end(int cell) const {
     return false;
 }
 
-// The grid's cells lie on the lattice of the frame covering in.lattice_box (the rampart, the
-// same on every layer): a layer whose paths reach beyond it (the skirt around the rampart on
-// the first layer) gets more cells, not cells shifted by a fraction, so that its plan is the
-// one it would have without them.
-void snap_to_lattice(GridFrame& f, const GridFrame& lattice) {
-    auto snap = [&](double& origin, int& size, double anchor) {
-        if (origin == anchor) return;
-        const double snapped = anchor + std::floor((origin - anchor) / f.pixel) * f.pixel;
-        size += int(std::ceil((origin - snapped) / f.pixel));
-        origin = snapped;
-    };
-    snap(f.origin.x, f.width, lattice.origin.x);
-    snap(f.origin.y, f.height, lattice.origin.y);
-}
-
 bool graph_frame(GraphBuild& b) {
-    const Bounds2 box = carriage_bounds(b.in.strokes, b.in.channel, b.off);
+    Bounds2 box;
+    for (const Stroke& s : b.in.strokes)
+        for (Vec2 q : s.points)
+            for (int i = 0; i < b.ne; ++i)
+                if (i == b.ext(s) || s.closed) box.add(q - b.off[i]);
+    for (const Path& ring : b.in.channel)
+        for (Vec2 q : ring)
+            for (int i = 0; i < b.ne; ++i) box.add(q - b.off[i]);
     if (box.empty()) return false;
-    const int margin = int(std::ceil(b.radius_px)) + 4;
-    b.g.frame = GridFrame::covering(box, b.res, margin);
-    if (!b.in.lattice_box.empty())
-        snap_to_lattice(b.g.frame, GridFrame::covering(b.in.lattice_box, b.res, margin));
+    b.g.frame = GridFrame::covering(box, b.res, int(std::ceil(b.radius_px)) + 4);
     b.w = b.g.frame.width, b.h = b.g.frame.height;
     b.g.stroke_nodes.resize(b.in.strokes.size());
     if (b.sc.head.size() < size_t(b.w) * b.h) b.sc.head.resize(size_t(b.w) * b.h, -1);

@@ -67,16 +67,7 @@ struct NavigationInput {
     std::vector<Vec2> offsets;          // per extruder, offsets[0] = 0
     Paths channel;                      // rampart circulation rings (world), may be empty
     std::function<double(Vec2)> ao;     // visibility in [0, 1] at a world point; empty: 1
-    // Non-empty: the grid's cells lie on the lattice of the frame covering this box (carriage
-    // positions; the rampart's carriage_bounds, the same on every layer), so that the paths
-    // reaching beyond it (the first layer's skirt) add cells instead of shifting them.
-    Bounds2 lattice_box;
 };
-
-// Where the carriage goes: every point of the strokes in its extruder's frame (of the cyclic
-// ones in every extruder's frame: their ghosts) and of the channel in every extruder's frame.
-Bounds2 carriage_bounds(const std::vector<Stroke>& strokes, const Paths& channel,
-                        const std::vector<Vec2>& offsets);
 
 enum class NodeKind : unsigned char { Print, Ghost, GoAround, Medial, Rampart };
 

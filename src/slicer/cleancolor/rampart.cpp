@@ -207,14 +207,12 @@ std::vector<Stroke> rampart_strokes(const Rampart& r, const std::vector<Vec2>& o
             for (Stroke& s : arcs) pieces[w][s.extruder].push_back(std::move(s));
         }
     }
-    // Extruder 0 first; the even ones inner wall first, the odd ones outer wall first, so each
-    // extruder takes over on the wall the last one left.
+    // Extruder by extruder from 0, each its inner pieces then its outer ones: the rampart ends
+    // on the outer wall, as the thesis's (1.3) does.
     std::vector<Stroke> out;
     for (int e = 0; e < n; ++e)
-        for (int k = 0; k < 2; ++k) {
-            const int w = k;
+        for (int w = 0; w < 2; ++w)
             for (Stroke& s : pieces[w][e]) out.push_back(std::move(s));
-        }
     return out;
 }
 
