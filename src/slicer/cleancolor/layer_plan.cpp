@@ -49,7 +49,7 @@ LayerStrokes gather_strokes(const slicer::Layer& layer, const LayerPlanInput& in
         for (const Stroke& w : *in.rampart_walls) {
             slicer::ExtrusionPath e;
             e.polyline = w.points;
-            e.closed = true;
+            e.closed = w.closed;
             e.role = slicer::Role::Rampart;
             e.extruder = w.extruder;
             e.width = w.width;
@@ -75,7 +75,7 @@ LayerStrokes gather_strokes(const slicer::Layer& layer, const LayerPlanInput& in
 }
 
 // Inclusion order (thesis 1.4.3), one colour after the other when grouped, starting with the
-// extruder that printed last (the outer rampart wall, or alternating without a rampart).
+// extruder that printed last (the last rampart piece, or alternating without a rampart).
 std::vector<int> print_order(const LayerStrokes& ls, const LayerPlanInput& in, InclusionTree& tree,
                              LayerScratch& scratch) {
     const CleanColorParams& p = *in.params;
