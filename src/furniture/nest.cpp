@@ -386,12 +386,21 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     if (!params.overlap_search) return nest_raster_spaced(inst, params, progress);
     const bool repeatable = params.max_dockings >= 0;
     // Rectangles: first a search for a packing without waste at the area bound (a proven
-    // optimum ends the run), then lengths up from it for a tenth of the time.
+    // optimum ends the run), then lengths up from it for a twentieth of the time, then the
+    // skyline local search up to 60 % of the time; the general search below starts from the
+    // shortest of these and the docking.
     std::optional<NestResult> rects;
     if (!(params.spacing > 0) && all_rectangles(inst)) {
         RectPackParams rect;
-        rect.seconds = 0.1 * params.seconds;
-        if (repeatable) rect.longest = 1e-300;  // the area bound only: a budget in nodes
+        rect.seconds = 0.05 * params.seconds;
+        rect.skyline_seconds = 0.6 * params.seconds;
+        rect.chains = std::max(1, params.chains);
+        rect.seed = params.seed;
+        if (repeatable) {  // the area bound only: budgets in nodes and decodings
+            rect.longest = 1e-300;
+            rect.seconds = 1e300;
+            rect.skyline_evaluations = std::max(0L, params.max_moves);
+        }
         rects = pack_rectangles(inst, rect);
         if (rects && rects->density >= 1 - 1e-12) {
             rects->seconds = sw.seconds();

@@ -1,5 +1,7 @@
 #include "furniture/rect_pack.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -89,7 +91,21 @@ class Search {
         return true;
     }
 
-  private:
+    // The rest of a packing of `length` from a partial one (the skyline `sky` over the placed
+    // rectangles `prefix`, `waste` left below it, `left` copies of each kind to place), or false.
+    bool complete(I length, const std::vector<Segment>& sky, std::vector<int> left, I waste,
+                  const std::vector<Placed>& prefix, long limit, std::vector<Placed>& out) {
+        length_ = length;
+        nodes_ = 0;
+        limit_ = limit;
+        randomised_ = false;
+        slack_ = length * height_ - area_;
+        if (waste > slack_) return false;
+        placed_ = prefix;
+        if (!dfs(sky, left, waste)) return false;
+        out = placed_;
+        return true;
+    }
     static void merge(std::vector<Segment>& sky) {
         std::vector<Segment> m;
         for (const Segment& s : sky) {
@@ -166,6 +182,59 @@ class Search {
         }
         return waste;
     }
+    // Waste no placement can avoid, after Korf's wasted-space bound: the pieces' area, each unit
+    // of which needs a row whose free length (to the strip's end) is at least the piece's least
+    // extent along x, poured into the rows shortest first; likewise for the columns, whose free
+    // runs (consecutive rows the skyline leaves open there) must be as long as a piece's least
+    // extent along y. What no piece can reach is waste.
+    I space_waste(const std::vector<Segment>& sky, const std::vector<int>& left) const {
+        std::vector<std::pair<I, I>> need_x, need_y;  // (least extent, area)
+        for (size_t kind = 0; kind < kinds_.size(); ++kind) {
+            if (!left[kind]) continue;
+            I mx = INT64_MAX, my = INT64_MAX;
+            for (const Footprint& fp : kinds_[kind].footprints)
+                mx = std::min(mx, fp.w), my = std::min(my, fp.h);
+            const I a = left[kind] * kinds_[kind].footprints[0].w * kinds_[kind].footprints[0].h;
+            need_x.push_back({mx, a});
+            need_y.push_back({my, a});
+        }
+        std::vector<std::pair<I, I>> rows, columns;  // (free length, area)
+        for (const Segment& s : sky)
+            if (s.x < length_) rows.push_back({length_ - s.x, (length_ - s.x) * s.len});
+        std::vector<I> levels;
+        for (const Segment& s : sky)
+            if (s.x < length_) levels.push_back(s.x);
+        std::sort(levels.begin(), levels.end());
+        levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+        for (size_t l = 0; l < levels.size(); ++l) {
+            const I band = (l + 1 < levels.size() ? levels[l + 1] : length_) - levels[l];
+            I run = 0;
+            for (size_t i = 0; i <= sky.size(); ++i) {
+                if (i < sky.size() && sky[i].x <= levels[l]) {
+                    run += sky[i].len;
+                    continue;
+                }
+                if (run) columns.push_back({run, run * band});
+                run = 0;
+            }
+        }
+        return std::max(poured_waste(rows, need_x), poured_waste(columns, need_y));
+    }
+    // Bins of a capacity (free length) and an area, pieces of a least extent and an area: the
+    // bins' area no piece reaches when each piece may only go into bins at least its extent.
+    static I poured_waste(std::vector<std::pair<I, I>>& bins, std::vector<std::pair<I, I>>& need) {
+        std::sort(bins.begin(), bins.end());
+        std::sort(need.begin(), need.end());
+        I pool = 0, waste = 0;
+        size_t p = 0;
+        for (const auto& [capacity, area] : bins) {
+            while (p < need.size() && need[p].first <= capacity) pool += need[p++].second;
+            const I used = std::min(pool, area);
+            pool -= used;
+            waste += area - used;
+        }
+        return waste;
+    }
     // The corner to fill: the bottom of the narrowest pit (a segment lower than both sides; in
     // any packing without waste a rectangle has its corner there, so every pit is as good a
     // choice, and the narrowest has the fewest rectangles that fit).
@@ -178,6 +247,8 @@ class Search {
         }
         return k;
     }
+
+  private:
     bool dfs(const std::vector<Segment>& sky, std::vector<int>& left, I waste) {
         if (int(placed_.size()) == total_) return true;
         if (++nodes_ > limit_) return false;
@@ -233,8 +304,9 @@ class Search {
             merge(next);
             --left[kind];
             placed_.push_back({kind, f, seg.x, seg.y0});
-            if (waste + forced_waste(next, left, side_sums(left, 1, height_),
-                                     side_sums(left, 0, length_)) <=
+            if (waste + std::max(space_waste(next, left),
+                                 forced_waste(next, left, side_sums(left, 1, height_),
+                                              side_sums(left, 0, length_))) <=
                     slack_ &&
                 dfs(next, left, waste))
                 return true;
@@ -286,6 +358,222 @@ std::vector<Kind> rect_kinds(const NestInstance& inst, double scale) {
     return kinds;
 }
 
+// The skyline local search (after Wei, Oon, Zhu & Lim 2011): an order of the copies, and for
+// each copy which way round it is tried first, is decoded into a packing of a given length by
+// filling the lowest stretch of the skyline, next to its taller side, with the first copy in the
+// order that spans it exactly, else the first that fits (none: the stretch is raised to its lower
+// neighbour, waste). The order is annealed to leave no area unplaced at lengths ever shorter;
+// from time to time the last placements of the best order are undone and the depth-first search
+// looks for a perfect completion (a large-neighbourhood repair).
+struct Order {
+    std::vector<int> copies;   // kind of each position
+    std::vector<char> turned;  // per position: its footprints tried last first
+};
+
+struct Decoded {
+    I unplaced = 0, waste = 0;
+    std::vector<Segment> sky;
+    std::vector<int> left;  // copies of each kind not placed
+    std::vector<Placed> placed;
+};
+
+class Decoder {
+  public:
+    Decoder(const std::vector<Kind>& kinds, I height) : kinds_(kinds), height_(height) {}
+    // The first `steps` placements of `order` in a strip of `length`.
+    Decoded operator()(const Order& order, I length, size_t steps = SIZE_MAX) const {
+        Decoded d;
+        d.sky = {{0, height_, 0}};
+        for (const Kind& k : kinds_) d.left.push_back(k.demand);
+        done_.assign(order.copies.size(), 0);
+        while (d.placed.size() < std::min(steps, order.copies.size())) {
+            size_t k = 0;
+            for (size_t i = 1; i < d.sky.size(); ++i)
+                if (d.sky[i].x < d.sky[k].x) k = i;
+            const Segment seg = d.sky[k];
+            if (seg.x >= length) break;
+            const I below = k > 0 ? d.sky[k - 1].x : length,
+                    above = k + 1 < d.sky.size() ? d.sky[k + 1].x : length;
+            const auto [pos, f] = choose(order, seg, length);
+            if (pos < 0) {
+                d.waste += (std::min(below, above) - seg.x) * seg.len;
+                d.sky[k].x = std::min(below, above);
+                Search::merge(d.sky);
+                continue;
+            }
+            const int kind = order.copies[size_t(pos)];
+            const Footprint& fp = kinds_[size_t(kind)].footprints[size_t(f)];
+            done_[size_t(pos)] = 1;
+            --d.left[size_t(kind)];
+            const bool low = below >= above;  // next to the taller side
+            const I y = low ? seg.y0 : seg.y0 + seg.len - fp.h;
+            d.placed.push_back({kind, f, seg.x, y});
+            d.sky[k] = {seg.y0, seg.len - fp.h, seg.x};
+            d.sky.insert(d.sky.begin() + long(k) + (low ? 0 : 1), Segment{y, fp.h, seg.x + fp.w});
+            if (low) d.sky[k + 1].y0 = y + fp.h;
+            Search::merge(d.sky);
+        }
+        for (size_t kind = 0; kind < kinds_.size(); ++kind)
+            d.unplaced +=
+                d.left[kind] * kinds_[kind].footprints[0].w * kinds_[kind].footprints[0].h;
+        return d;
+    }
+
+  private:
+    // (position in the order, footprint) of the copy to put on `seg`; position -1: none fits.
+    std::pair<int, int> choose(const Order& order, const Segment& seg, I length) const {
+        std::pair<int, int> first{-1, 0};
+        for (size_t pos = 0; pos < order.copies.size(); ++pos) {
+            if (done_[pos]) continue;
+            const std::vector<Footprint>& fps = kinds_[size_t(order.copies[pos])].footprints;
+            for (size_t t = 0; t < fps.size(); ++t) {
+                const size_t f = order.turned[pos] ? fps.size() - 1 - t : t;
+                if (fps[f].h > seg.len || seg.x + fps[f].w > length) continue;
+                if (fps[f].h == seg.len) return {int(pos), int(f)};
+                if (first.first < 0) first = {int(pos), int(f)};
+            }
+        }
+        return first;
+    }
+    const std::vector<Kind>& kinds_;
+    I height_;
+    mutable std::vector<char> done_;
+};
+
+I packed_length(const std::vector<Kind>& kinds, const std::vector<Placed>& placed) {
+    I length = 0;
+    for (const Placed& p : placed)
+        length = std::max(length, p.x + kinds[size_t(p.kind)].footprints[size_t(p.footprint)].w);
+    return length;
+}
+
+struct SkylineParams {
+    double until = 1e300;       // on `clock`
+    long max_evaluations = -1;  // decodings (repeatable runs); -1: the time only
+    long repair_every = 4000;   // decodings without a better order between repairs
+    long repair_nodes = 3000;   // search nodes per repair
+    double temperature = 0.03;  // of the mean copy area, falling linearly with the budget
+};
+
+class SkylineSearch {
+  public:
+    SkylineSearch(const std::vector<Kind>& kinds, I height, I bound, const SkylineParams& params,
+                  const Stopwatch& clock)
+        : kinds_(kinds),
+          height_(height),
+          bound_(bound),
+          params_(params),
+          clock_(clock),
+          decode_(kinds, height),
+          dfs_(kinds, height, 0) {
+        for (size_t k = 0; k < kinds.size(); ++k)
+            for (int c = 0; c < kinds[k].demand; ++c) {
+                order_.copies.push_back(int(k));  // kinds come by decreasing area
+                order_.turned.push_back(0);
+                area_ += kinds[k].footprints[0].w * kinds[k].footprints[0].h;
+            }
+    }
+    // The shortest packing found (empty: none).
+    std::vector<Placed> run(Rng& rng, bool shuffled) {
+        if (shuffled)
+            for (size_t i = order_.copies.size(); i > 1; --i)
+                std::swap(order_.copies[i - 1], order_.copies[size_t(rng.below(int(i)))]);
+        I longest = 0;
+        for (const Kind& k : kinds_)
+            longest += k.demand * std::max(k.footprints[0].w, k.footprints[0].h);
+        best_ = decode_(order_, longest).placed;
+        for (I target = next_target(); target >= bound_ && !over(); target = next_target())
+            if (!anneal(target, rng)) break;
+        return best_;
+    }
+
+  private:
+    I next_target() const {
+        const I length = packed_length(kinds_, best_);
+        return length - std::max<I>(1, length / 2000);
+    }
+    bool over() const {
+        return (params_.max_evaluations >= 0 && evaluations_ >= params_.max_evaluations) ||
+               clock_.seconds() >= params_.until;
+    }
+    double spent() const {
+        if (params_.max_evaluations >= 0)
+            return double(evaluations_) / double(std::max(1L, params_.max_evaluations));
+        return std::min(1.0, clock_.seconds() / params_.until);
+    }
+    Order mutated(const Order& o, Rng& rng) const {
+        Order m = o;
+        const int n = int(m.copies.size());
+        const size_t a = size_t(rng.below(n)), b = size_t(rng.below(n));
+        switch (rng.below(3)) {
+            case 0:
+                std::swap(m.copies[a], m.copies[b]);
+                std::swap(m.turned[a], m.turned[b]);
+                break;
+            case 1: {  // one copy moved elsewhere in the order
+                const int c = m.copies[a];
+                const char t = m.turned[a];
+                m.copies.erase(m.copies.begin() + long(a));
+                m.turned.erase(m.turned.begin() + long(a));
+                m.copies.insert(m.copies.begin() + long(b), c);
+                m.turned.insert(m.turned.begin() + long(b), t);
+                break;
+            }
+            default:
+                m.turned[a] ^= 1;
+        }
+        return m;
+    }
+    // Anneals the order at `target` until a packing of it (or shorter) is found: true.
+    bool anneal(I target, Rng& rng) {
+        I current = decode_(order_, target).unplaced, least = current;
+        Order best = order_;
+        long since = 0;
+        const double mean = double(area_) / double(order_.copies.size());
+        while (!over()) {
+            if (current == 0) return found(decode_(order_, target).placed);
+            if (++since % params_.repair_every == 0 && repair(best, target)) return true;
+            Order next = mutated(order_, rng);
+            const I v = decode_(next, target).unplaced;
+            ++evaluations_;
+            const double t = params_.temperature * mean * (1 - spent()) + 1e-12;
+            if (v <= current || rng.uniform() < std::exp(-double(v - current) / t)) {
+                order_ = std::move(next);
+                current = v;
+                if (current < least) least = current, best = order_, since = 0;
+            }
+        }
+        return false;
+    }
+    // The last placements of `order`'s packing undone, more and more of them, and the
+    // depth-first search asked for a perfect completion within `target`.
+    bool repair(const Order& order, I target) {
+        const size_t n = order.copies.size();
+        for (size_t undo = 4; undo <= n / 2 && !over(); undo += 3) {
+            const Decoded d = decode_(order, target, n - undo);
+            std::vector<Placed> out;
+            evaluations_ += 1 + params_.repair_nodes / 100;  // in decodings' worth of work
+            if (dfs_.complete(target, d.sky, d.left, d.waste, d.placed, params_.repair_nodes, out))
+                return found(out);
+        }
+        return false;
+    }
+    bool found(std::vector<Placed> placed) {
+        best_ = std::move(placed);
+        return true;
+    }
+
+    const std::vector<Kind>& kinds_;
+    I height_, bound_, area_ = 0;
+    SkylineParams params_;
+    const Stopwatch& clock_;
+    Decoder decode_;
+    Search dfs_;
+    Order order_;
+    std::vector<Placed> best_;
+    long evaluations_ = 0;
+};
+
 }  // namespace
 
 bool all_rectangles(const NestInstance& inst) {
@@ -297,18 +585,42 @@ bool all_rectangles(const NestInstance& inst) {
     return rect_scale(inst) > 0;
 }
 
-std::optional<NestResult> pack_rectangles(const NestInstance& inst, const RectPackParams& params) {
-    Stopwatch sw;
-    if (!all_rectangles(inst)) return std::nullopt;
-    const double scale = rect_scale(inst);
-    const std::vector<Kind> kinds = rect_kinds(inst, scale);
-    if (kinds.empty()) return std::nullopt;
-    const I height = I(std::llround(inst.strip_height * scale));
+namespace {
+
+NestResult to_result(const NestInstance& inst, const std::vector<Kind>& kinds, double scale,
+                     const std::vector<Placed>& placed) {
+    NestResult r;
+    for (const Placed& p : placed) {
+        const Kind& k = kinds[size_t(p.kind)];
+        const Footprint& fp = k.footprints[size_t(p.footprint)];
+        r.placements.push_back(
+            {inst.items[size_t(k.item)].id,
+             fp.rotation,
+             {double(p.x) / scale - fp.corner.x, double(p.y) / scale - fp.corner.y}});
+    }
+    // Placements in the instance's copy order (items in order), as the other engines give.
+    auto index = [&](int id) {
+        for (size_t k = 0; k < inst.items.size(); ++k)
+            if (inst.items[k].id == id) return k;
+        return inst.items.size();
+    };
+    std::stable_sort(r.placements.begin(), r.placements.end(),
+                     [&](const NestPlacement& a, const NestPlacement& b) {
+                         return index(a.item) < index(b.item);
+                     });
+    for (const NestPlacement& p : r.placements)
+        r.length = std::max(r.length, bounds(placed_shape(inst, p)).max.x);
+    r.density = inst.item_area() / (r.length * inst.strip_height);
+    return r;
+}
+
+// The depth-first search at lengths from the area bound up to `longest`: the first packing.
+std::vector<Placed> search_lengths(const std::vector<Kind>& kinds, I height, I longest,
+                                   const RectPackParams& params, const Stopwatch& sw) {
     Search search(kinds, height, params.nodes_per_length);
     search.set_deadline(&sw, params.seconds);
     const I bound = (search.area() + height - 1) / height;
-    const I longest = params.longest > 0 ? std::max(bound, I(std::floor(params.longest * scale)))
-                                         : bound + bound / 10;
+    longest = std::max(bound, longest);
     std::vector<Placed> placed;
     for (I length = bound; length <= longest && sw.seconds() < params.seconds;
          length = std::max(length + 1, I(std::floor(double(length) * 1.002)))) {
@@ -318,34 +630,58 @@ std::optional<NestResult> pack_rectangles(const NestInstance& inst, const RectPa
         for (int r = 0; r < params.restarts && !found && sw.seconds() < params.seconds; ++r)
             found = search.run(length, placed, derive_seed(std::uint64_t(length), std::uint64_t(r)),
                                params.restart_nodes);
-        if (!found) continue;
-        NestResult r;
-        std::vector<NestPlacement> by_kind;
-        for (const Placed& p : placed) {
-            const Kind& k = kinds[p.kind];
-            const Footprint& fp = k.footprints[p.footprint];
-            r.placements.push_back(
-                {inst.items[k.item].id,
-                 fp.rotation,
-                 {double(p.x) / scale - fp.corner.x, double(p.y) / scale - fp.corner.y}});
-        }
-        // Placements in the instance's copy order (items in order), as the other engines give.
-        std::stable_sort(r.placements.begin(), r.placements.end(),
-                         [&](const NestPlacement& a, const NestPlacement& b) {
-                             auto index = [&](int id) {
-                                 for (size_t k = 0; k < inst.items.size(); ++k)
-                                     if (inst.items[k].id == id) return k;
-                                 return inst.items.size();
-                             };
-                             return index(a.item) < index(b.item);
-                         });
-        for (const NestPlacement& p : r.placements)
-            r.length = std::max(r.length, bounds(placed_shape(inst, p)).max.x);
-        r.density = inst.item_area() / (r.length * inst.strip_height);
-        r.seconds = sw.seconds();
-        return r;
+        if (found) return placed;
     }
-    return std::nullopt;
+    return {};
+}
+
+// The skyline local search in `params.chains` independent chains; the shortest packing (the
+// lowest chain among equals).
+std::vector<Placed> search_skylines(const std::vector<Kind>& kinds, I height, I bound,
+                                    const RectPackParams& params, const Stopwatch& sw) {
+    const int chains = std::max(1, params.chains);
+    std::vector<std::vector<Placed>> found(static_cast<size_t>(chains));
+    SkylineParams sp;
+    sp.until = params.skyline_evaluations >= 0 ? 1e300 : params.skyline_seconds;
+    sp.max_evaluations = params.skyline_evaluations;
+    tbb::parallel_for(0, chains, [&](int c) {
+        Rng rng(derive_seed(params.seed, 2000 + std::uint64_t(c)));
+        SkylineSearch search(kinds, height, bound, sp, sw);
+        found[size_t(c)] = search.run(rng, c % 2 == 1);
+    });
+    std::vector<Placed> best;
+    for (std::vector<Placed>& f : found)
+        if (!f.empty() && (best.empty() || packed_length(kinds, f) < packed_length(kinds, best)))
+            best = std::move(f);
+    return best;
+}
+
+}  // namespace
+
+std::optional<NestResult> pack_rectangles(const NestInstance& inst, const RectPackParams& params) {
+    Stopwatch sw;
+    if (!all_rectangles(inst)) return std::nullopt;
+    const double scale = rect_scale(inst);
+    const std::vector<Kind> kinds = rect_kinds(inst, scale);
+    if (kinds.empty()) return std::nullopt;
+    const I height = I(std::llround(inst.strip_height * scale));
+    I area = 0;
+    for (const Kind& k : kinds) area += k.demand * k.footprints[0].w * k.footprints[0].h;
+    const I bound = (area + height - 1) / height;
+    const I longest =
+        params.longest > 0 ? I(std::floor(params.longest * scale)) : bound + bound / 10;
+    std::vector<Placed> best = search_lengths(kinds, height, longest, params, sw);
+    const bool perfect = !best.empty() && packed_length(kinds, best) <= bound;
+    if (!perfect && (params.skyline_seconds > 0 || params.skyline_evaluations >= 0)) {
+        std::vector<Placed> sky = search_skylines(kinds, height, bound, params, sw);
+        if (!sky.empty() &&
+            (best.empty() || packed_length(kinds, sky) < packed_length(kinds, best)))
+            best = std::move(sky);
+    }
+    if (best.empty()) return std::nullopt;
+    NestResult r = to_result(inst, kinds, scale, best);
+    r.seconds = sw.seconds();
+    return r;
 }
 
 }  // namespace fab::furniture

@@ -50,6 +50,38 @@ NestInstance guillotine(Rng& rng, int w, int h, int cuts) {
         inst.items.push_back({id++, 1, {0, 90}, rectangle({0, 0}, {double(a), double(b)})});
     return inst;
 }
+// A w x h rectangle tiled at random by filling the lowest stretch of a skyline with a random
+// rectangle against its lower end (full height or less, any width up to the strip's end): the
+// tilings are perfect packings, most of them not guillotine cuts.
+NestInstance skyline_tiling(Rng& rng, int w, int h, int max_side) {
+    struct Stretch {
+        int y0, len, x;
+    };
+    std::vector<Stretch> sky{{0, h, 0}};
+    NestInstance inst;
+    inst.strip_height = h;
+    int id = 0;
+    for (;;) {
+        size_t k = 0;
+        for (size_t i = 1; i < sky.size(); ++i)
+            if (sky[i].x < sky[k].x) k = i;
+        const Stretch s = sky[k];
+        if (s.x >= w) break;
+        const int ph = rng.below(3) == 0 ? s.len : 1 + rng.below(std::min(s.len, max_side));
+        const int pw = 1 + rng.below(std::min(w - s.x, max_side));
+        inst.items.push_back({id++, 1, {0, 90}, rectangle({0, 0}, {double(pw), double(ph)})});
+        sky[k] = {s.y0 + ph, s.len - ph, s.x};
+        sky.insert(sky.begin() + long(k), Stretch{s.y0, ph, s.x + pw});
+        std::vector<Stretch> merged;
+        for (const Stretch& t : sky)
+            if (t.len > 0 && !merged.empty() && merged.back().x == t.x)
+                merged.back().len += t.len;
+            else if (t.len > 0)
+                merged.push_back(t);
+        sky = std::move(merged);
+    }
+    return inst;
+}
 }  // namespace
 
 TEST(OverlapSearch, ShortensTheDockingAndRepeatsItself) {
@@ -128,6 +160,40 @@ TEST(RectanglePacking, RebuildsSeededGuillotineCuts) {
     const NestInstance l_shape{
         "", 10, {{0, 1, {0}, {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}}}};
     EXPECT_FALSE(all_rectangles(l_shape));
+}
+
+TEST(RectanglePacking, SkylineSearchPacksPerfectTilingsTightlyAndRepeatsItself) {
+    // Seeded guillotine cuts and skyline tilings of a 60 x 40 rectangle (optimum length 60 by
+    // construction), the skyline local search alone (no depth-first search of lengths) for a
+    // budget in decodings: every packing validates exactly, none is longer than 10 % over the
+    // optimum, most are perfect, and a rerun gives the same placements.
+    Rng rng(77);
+    int perfect = 0, cases = 0;
+    double worst = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const NestInstance inst = trial % 2 ? skyline_tiling(rng, 60, 40, 25)
+                                            : guillotine(rng, 60, 40, 8 + rng.below(12));
+        RectPackParams p;
+        p.longest = 1e-300;
+        p.nodes_per_length = 0;
+        p.skyline_evaluations = 3000;
+        p.chains = 2;
+        p.seed = 5;
+        const auto r = pack_rectangles(inst, p);
+        ASSERT_TRUE(r) << trial;
+        ++cases;
+        EXPECT_TRUE(validate_nest(inst, *r, 1e-12).ok()) << trial;
+        worst = std::max(worst, r->length / 60);
+        perfect += r->length <= 60 + 1e-9;
+        if (trial < 6) {
+            const auto again = pack_rectangles(inst, p);
+            ASSERT_TRUE(again);
+            EXPECT_EQ(nest_to_json(*again).dump(), nest_to_json(*r).dump()) << trial;
+        }
+    }
+    EXPECT_EQ(cases, 40);
+    EXPECT_LE(worst, 1.1);
+    EXPECT_GE(perfect, 20);
 }
 
 TEST(StripModel, PlacementsSurviveTheGridRoundTrip) {
