@@ -387,13 +387,13 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const bool repeatable = params.max_dockings >= 0;
     // Rectangles: first a search for a packing without waste at the area bound (a proven
     // optimum ends the run), then lengths up from it for a twentieth of the time, then the
-    // skyline local search up to 60 % of the time; the general search below starts from the
+    // skyline local search up to 80 % of the time; the general search below starts from the
     // shortest of these and the docking.
     std::optional<NestResult> rects;
     if (!(params.spacing > 0) && all_rectangles(inst)) {
         RectPackParams rect;
         rect.seconds = 0.05 * params.seconds;
-        rect.skyline_seconds = 0.6 * params.seconds;
+        rect.skyline_seconds = 0.8 * params.seconds;
         rect.chains = std::max(1, params.chains);
         rect.seed = params.seed;
         if (repeatable) {  // the area bound only: budgets in nodes and decodings

@@ -107,15 +107,15 @@ class Search {
         return true;
     }
     static void merge(std::vector<Segment>& sky) {
-        std::vector<Segment> m;
-        for (const Segment& s : sky) {
-            if (s.len <= 0) continue;
-            if (!m.empty() && m.back().x == s.x)
-                m.back().len += s.len;
+        size_t n = 0;
+        for (size_t i = 0; i < sky.size(); ++i) {
+            if (sky[i].len <= 0) continue;
+            if (n && sky[n - 1].x == sky[i].x)
+                sky[n - 1].len += sky[i].len;
             else
-                m.push_back(s);
+                sky[n++] = sky[i];
         }
-        sky = std::move(m);
+        sky.resize(n);
     }
     // Which sums 0..limit of the sides across `axis` (0: widths, 1: heights) the remaining
     // rectangles reach, each at most once and turned either way when allowed, as bits; empty
@@ -380,11 +380,14 @@ struct Decoded {
 class Decoder {
   public:
     Decoder(const std::vector<Kind>& kinds, I height) : kinds_(kinds), height_(height) {}
-    // The first `steps` placements of `order` in a strip of `length`.
-    Decoded operator()(const Order& order, I length, size_t steps = SIZE_MAX) const {
-        Decoded d;
-        d.sky = {{0, height_, 0}};
+    // The first `steps` placements of `order` in a strip of `length` (valid until the next call).
+    const Decoded& operator()(const Order& order, I length, size_t steps = SIZE_MAX) const {
+        Decoded& d = d_;
+        d.unplaced = d.waste = 0;
+        d.sky.assign(1, Segment{0, height_, 0});
+        d.left.clear();
         for (const Kind& k : kinds_) d.left.push_back(k.demand);
+        d.placed.clear();
         done_.assign(order.copies.size(), 0);
         while (d.placed.size() < std::min(steps, order.copies.size())) {
             size_t k = 0;
@@ -438,6 +441,7 @@ class Decoder {
     const std::vector<Kind>& kinds_;
     I height_;
     mutable std::vector<char> done_;
+    mutable Decoded d_;
 };
 
 I packed_length(const std::vector<Kind>& kinds, const std::vector<Placed>& placed) {
@@ -501,8 +505,7 @@ class SkylineSearch {
             return double(evaluations_) / double(std::max(1L, params_.max_evaluations));
         return std::min(1.0, clock_.seconds() / params_.until);
     }
-    Order mutated(const Order& o, Rng& rng) const {
-        Order m = o;
+    static void mutate(Order& m, Rng& rng) {
         const int n = int(m.copies.size());
         const size_t a = size_t(rng.below(n)), b = size_t(rng.below(n));
         switch (rng.below(3)) {
@@ -522,23 +525,23 @@ class SkylineSearch {
             default:
                 m.turned[a] ^= 1;
         }
-        return m;
     }
     // Anneals the order at `target` until a packing of it (or shorter) is found: true.
     bool anneal(I target, Rng& rng) {
         I current = decode_(order_, target).unplaced, least = current;
-        Order best = order_;
+        Order best = order_, next;
         long since = 0;
         const double mean = double(area_) / double(order_.copies.size());
         while (!over()) {
             if (current == 0) return found(decode_(order_, target).placed);
             if (++since % params_.repair_every == 0 && repair(best, target)) return true;
-            Order next = mutated(order_, rng);
+            next = order_;  // keeps its storage
+            mutate(next, rng);
             const I v = decode_(next, target).unplaced;
             ++evaluations_;
             const double t = params_.temperature * mean * (1 - spent()) + 1e-12;
             if (v <= current || rng.uniform() < std::exp(-double(v - current) / t)) {
-                order_ = std::move(next);
+                std::swap(order_, next);
                 current = v;
                 if (current < least) least = current, best = order_, since = 0;
             }

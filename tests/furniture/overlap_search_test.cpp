@@ -193,7 +193,7 @@ TEST(RectanglePacking, SkylineSearchPacksPerfectTilingsTightlyAndRepeatsItself) 
     }
     EXPECT_EQ(cases, 40);
     EXPECT_LE(worst, 1.1);
-    EXPECT_GE(perfect, 20);
+    EXPECT_GE(perfect, 36);
 }
 
 TEST(StripModel, PlacementsSurviveTheGridRoundTrip) {
