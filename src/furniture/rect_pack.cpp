@@ -238,6 +238,7 @@ class Search {
     // The corner to fill: the bottom of the narrowest pit (a segment lower than both sides; in
     // any packing without waste a rectangle has its corner there, so every pit is as good a
     // choice, and the narrowest has the fewest rectangles that fit).
+  public:
     static size_t lowest(const std::vector<Segment>& sky) {
         size_t k = sky.size();
         for (size_t i = 0; i < sky.size(); ++i) {
@@ -360,11 +361,11 @@ std::vector<Kind> rect_kinds(const NestInstance& inst, double scale) {
 
 // The skyline local search (after Wei, Oon, Zhu & Lim 2011): an order of the copies, and for
 // each copy which way round it is tried first, is decoded into a packing of a given length by
-// filling the lowest stretch of the skyline, next to its taller side, with the first copy in the
-// order that spans it exactly, else the first that fits (none: the stretch is raised to its lower
-// neighbour, waste). The order is annealed to leave no area unplaced at lengths ever shorter;
-// from time to time the last placements of the best order are undone and the depth-first search
-// looks for a perfect completion (a large-neighbourhood repair).
+// filling the lowest stretch of the skyline (odd chains: its narrowest pit), next to its taller
+// side, with the first copy in the order that spans it exactly, else the first that fits (none: the
+// stretch is raised to its lower neighbour, waste). The order is annealed to leave no area unplaced
+// at lengths ever shorter; from time to time the last placements of the best order are undone and
+// the depth-first search looks for a perfect completion (a large-neighbourhood repair).
 struct Order {
     std::vector<int> copies;   // kind of each position
     std::vector<char> turned;  // per position: its footprints tried last first
@@ -379,7 +380,9 @@ struct Decoded {
 
 class Decoder {
   public:
-    Decoder(const std::vector<Kind>& kinds, I height) : kinds_(kinds), height_(height) {}
+    // `pits`: the narrowest pit is filled first rather than the lowest stretch.
+    Decoder(const std::vector<Kind>& kinds, I height, bool pits)
+        : kinds_(kinds), height_(height), pits_(pits) {}
     // The first `steps` placements of `order` in a strip of `length` (valid until the next call).
     const Decoded& operator()(const Order& order, I length, size_t steps = SIZE_MAX) const {
         Decoded& d = d_;
@@ -391,8 +394,11 @@ class Decoder {
         done_.assign(order.copies.size(), 0);
         while (d.placed.size() < std::min(steps, order.copies.size())) {
             size_t k = 0;
-            for (size_t i = 1; i < d.sky.size(); ++i)
-                if (d.sky[i].x < d.sky[k].x) k = i;
+            if (pits_)
+                k = Search::lowest(d.sky);
+            else
+                for (size_t i = 1; i < d.sky.size(); ++i)
+                    if (d.sky[i].x < d.sky[k].x) k = i;
             const Segment seg = d.sky[k];
             if (seg.x >= length) break;
             const I below = k > 0 ? d.sky[k - 1].x : length,
@@ -440,6 +446,7 @@ class Decoder {
     }
     const std::vector<Kind>& kinds_;
     I height_;
+    bool pits_;
     mutable std::vector<char> done_;
     mutable Decoded d_;
 };
@@ -457,6 +464,7 @@ struct SkylineParams {
     long repair_every = 4000;   // decodings without a better order between repairs
     long repair_nodes = 3000;   // search nodes per repair
     double temperature = 0.03;  // of the mean copy area, falling linearly with the budget
+    bool pits = false;          // decoding fills the narrowest pit first (else the lowest)
 };
 
 class SkylineSearch {
@@ -468,7 +476,7 @@ class SkylineSearch {
           bound_(bound),
           params_(params),
           clock_(clock),
-          decode_(kinds, height),
+          decode_(kinds, height, params.pits),
           dfs_(kinds, height, 0) {
         for (size_t k = 0; k < kinds.size(); ++k)
             for (int c = 0; c < kinds[k].demand; ++c) {
@@ -649,7 +657,9 @@ std::vector<Placed> search_skylines(const std::vector<Kind>& kinds, I height, I 
     sp.max_evaluations = params.skyline_evaluations;
     tbb::parallel_for(0, chains, [&](int c) {
         Rng rng(derive_seed(params.seed, 2000 + std::uint64_t(c)));
-        SkylineSearch search(kinds, height, bound, sp, sw);
+        SkylineParams chain = sp;
+        chain.pits = c % 2 == 1;  // a portfolio: neither way of filling is better throughout
+        SkylineSearch search(kinds, height, bound, chain, sw);
         found[size_t(c)] = search.run(rng, c % 2 == 1);
     });
     std::vector<Placed> best;
