@@ -678,6 +678,15 @@ std::optional<NestResult> pack_rectangles(const NestInstance& inst, const RectPa
     const std::vector<Kind> kinds = rect_kinds(inst, scale);
     if (kinds.empty()) return std::nullopt;
     const I height = I(std::llround(inst.strip_height * scale));
+    // Areas in grid units, and the strip's area at lengths up to all copies side by side, must
+    // stay far inside 64 bits: beyond that (coordinates near 1e9 with fine fractions) no
+    // rectangle search.
+    double wide = 0, area_units = 0;
+    for (const Kind& k : kinds) {
+        wide += k.demand * double(std::max(k.footprints[0].w, k.footprints[0].h));
+        area_units += k.demand * double(k.footprints[0].w) * double(k.footprints[0].h);
+    }
+    if (wide * double(height) > 1e17 || area_units > 1e17) return std::nullopt;
     I area = 0;
     for (const Kind& k : kinds) area += k.demand * k.footprints[0].w * k.footprints[0].h;
     const I bound = (area + height - 1) / height;
