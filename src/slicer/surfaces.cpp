@@ -7,9 +7,14 @@ namespace fab::slicer {
 namespace {
 
 constexpr double kExternalInfillMargin = 3.0;  // PrusaSlicer's EXTERNAL_INFILL_MARGIN (mm)
+// PrusaSlicer's ClipperSafetyOffset (10 scaled units): an opening that is subtracted from its
+// input grows back by this much more, else the rounding of the two offsets leaves zero-area
+// slivers along every boundary, which the narrow-shell rule would then grow into bands.
+constexpr double kSafetyOffset = 1e-5;
 
-Paths opening(const Paths& p, double d, JoinType join = JoinType::Miter, double miter = 3.0) {
-    return p.empty() ? p : offset(offset(p, -d, join, miter), d, join, miter);
+Paths opening(const Paths& p, double d, JoinType join = JoinType::Miter, double miter = 3.0,
+              double extra = 0) {
+    return p.empty() ? p : offset(offset(p, -d, join, miter), d + extra, join, miter);
 }
 
 void append(Paths& to, const Paths& more) {
@@ -58,7 +63,8 @@ Paths shells_onto(size_t n, const std::vector<FillSurfaces>& s,
         if (a.empty() && b.empty()) return;
         Paths solid = intersection(b.empty() ? a : unite(a, b), internal);
         if (solid.empty()) return;
-        Paths narrow = difference(solid, opening(solid, margin, JoinType::Miter, 5.0));
+        Paths narrow =
+            difference(solid, opening(solid, margin, JoinType::Miter, 5.0, kSafetyOffset));
         if (!narrow.empty()) solid = unite(solid, intersection(offset(narrow, margin), internal));
         append(add, solid);
     };

@@ -242,6 +242,42 @@ TEST(Surfaces, TopGrowsThreeMillimetresAndSmallPiecesAreSolid) {
                 1e-6);
 }
 
+// The shells under a top surface as wide as a shell must be are its projection, not grown
+// (PrusaSlicer's narrow-shell rule grows only parts narrower than 3 solid widths): a round hole
+// on top of a block, of 120 seeded radii and vertex counts. The opening that finds the narrow
+// parts grows back by the safety offset, else the zero-area slivers its rounding leaves along
+// curved outlines grew into a 1.35 mm band (the gears' bridges x1.107 of PrusaSlicer's).
+TEST(Surfaces, ShellsUnderWideTopsAreNotGrown) {
+    const size_t n = 12;
+    SurfaceParams p;
+    for (size_t l = 0; l < n; ++l) p.print_z.push_back(0.2 * double(l + 1));
+    auto shell = [](const FillSurfaces& f) {
+        return area(f.internal_solid) + area(f.internal_bridge);
+    };
+    unsigned seed = 12345;
+    auto rnd = [&] { return (seed = seed * 1103515245u + 12345u) / 4294967296.0; };
+    for (int k = 0; k < 120; ++k) {
+        const double r = 2 + 6 * rnd(), phase = 6.3 * rnd();
+        const int m = 24 + int(200 * rnd());
+        Path hole;
+        for (int i = m; i-- > 0;) {  // clockwise: a hole
+            double a = phase + 2 * kPi * i / m;
+            hole.push_back({50 + r * std::cos(a), 50 + r * std::sin(a)});
+        }
+        std::vector<Paths> region(n), fill(n);
+        for (size_t l = 0; l < n; ++l) {
+            region[l] = {rectangle({30, 30}, {70, 70})};
+            if (l >= 8) region[l].push_back(hole);
+            fill[l] = offset(region[l], -0.8);
+        }
+        std::vector<FillSurfaces> s = prepare_infill(region, region, fill, p);
+        const double top = area(s[7].top);
+        ASSERT_GT(top, kPi * r * r) << k;
+        EXPECT_NEAR(shell(s[6]), top, 0.002 * top) << k << " r " << r << " m " << m;
+        EXPECT_NEAR(shell(s[5]), top, 0.002 * top) << k;
+    }
+}
+
 // A bottom surface over air on a layer that is also top (a 1-layer membrane) is a bottom.
 TEST(Surfaces, MembraneIsBottom) {
     std::vector<Paths> region = {{rectangle({0, 0}, {20, 20})},
