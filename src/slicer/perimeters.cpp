@@ -154,6 +154,45 @@ std::vector<ExtrusionPath> thin_wall_beads(const Paths& part, double t, double w
     }
     return out;
 }
+// Arachne's middle bead (PrusaSlicer 2.5's distributed beading strategy behind the redistributing
+// one): where loop `depth` does not fit, the strip left inside the loops before it, `rest` (their
+// beads excluded), holds one more bead when it is at least 75 % of the bead spacing `sp`
+// (wall_add_middle_threshold after an even count) and below 1.5 spacings (where the split threshold
+// of 50 % gives two beads); the bead spans the strip, closed along a ring, open along a strip.
+// Only strips of near-constant thickness (the thickest place at most 1.25 times the mean):
+// a tapering one keeps the gap fill, whose width follows it. Returns the strips taken.
+Paths middle_beads(const Paths& rest, double sp, double height, int depth, int extruder,
+                   std::vector<ExtrusionPath>& loops, std::vector<ExtrusionPath>& open) {
+    Paths taken;
+    for (const PolygonWithHoles& piece : to_polygons(rest)) {
+        Paths one = to_paths({piece});
+        // a ring's thickness is its area over half its boundary; a strip's ends are part of
+        // the boundary too (a t x L rectangle: half the boundary is L + t, the area L t)
+        double t = mean_thickness(one);
+        if (piece.holes.empty()) {
+            const double half = area(one) / t, disc = half * half - 4 * area(one);
+            t = disc > 0 ? 0.5 * (half - std::sqrt(disc)) : t;
+        }
+        if (t < 0.75 * sp || t >= 1.5 * sp) continue;
+        if (2 * inscribed_disk(one).radius > 1.25 * t) continue;  // tapering: gap fill follows it
+        ExtrusionPath e = bead({}, t + height * (1 - kPi / 4), height, extruder, true);
+        e.role = Role::Perimeter;
+        e.depth = depth;
+        size_t before = loops.size() + open.size();
+        if (!piece.holes.empty()) {
+            for (Path& r : offset(one, -t / 2 + std::min(0.02, t / 8)))
+                if (r.size() >= 3 && is_ccw(r))
+                    loops.push_back(e), loops.back().polyline = std::move(r);
+        } else if (Path line = strip_midline(piece.outer);
+                   line.size() >= 2 && polyline_length(line) >= sp) {
+            e.closed = false;
+            e.polyline = std::move(line);
+            open.push_back(std::move(e));
+        }
+        if (loops.size() + open.size() > before) append(taken, one);
+    }
+    return taken;
+}
 }  // namespace
 
 PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
@@ -172,7 +211,7 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
         slices = input;
     }
     Paths last = slices;
-    Paths gaps;
+    Paths gaps, middles;
     int done = 0;
     for (int i = 0; i < p.count; ++i) {
         Paths loops;
@@ -228,6 +267,12 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
                 append(gaps,
                        difference(offset(last, -(i == 1 ? se : sp) / 2), offset(loops, sp / 2)));
         }
+        if (p.thin_walls && i >= 1) {
+            const double s_prev = i == 1 ? se : sp;
+            Paths rest = difference(offset(last, -s_prev / 2), offset(loops, sp / 2));
+            append(middles, middle_beads(rest, sp, p.perimeter.height, i, p.extruder, out.loops,
+                                         out.thin_walls));
+        }
         if (loops.empty()) break;
         Paths region = loops;
         const Flow& f = i == 0 ? p.external : p.perimeter;
@@ -253,9 +298,15 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
     Paths base = done == 0 ? slices : last;
     out.infill_area =
         offset(offset(base, -ins - min_fill / 2, JoinType::Round, 3.0, kArc), min_fill / 2);
+    if (!middles.empty()) {  // the middle beads fill their strips edge to edge
+        const Paths full = offset(middles, sp / 2);
+        out.infill_area =
+            offset(offset(difference(out.infill_area, full), -min_fill / 2), min_fill / 2);
+    }
     if (p.gap_fill && done > 0) {
         // and inside the innermost bead where infill does not fit
         append(gaps, difference(offset(last, -(done == 1 ? se : sp) / 2), out.infill_area));
+        if (!middles.empty()) gaps = difference(gaps, offset(middles, sp / 2));
         GapFillParams g;
         g.min_width = 0.2 * p.perimeter.width * (1 - kInsetOverlapTolerance);
         g.max_width = 2 * sp;

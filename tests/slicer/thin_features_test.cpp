@@ -83,6 +83,45 @@ TEST(ThinFeatures, RingThreeBeadsAcrossKeepsTheClassicLoops) {
     EXPECT_EQ(t.thin_walls.size(), 2u);
 }
 
+// A wall that fits three beads (prusa_torus's first layer, a 1.9 mm ring at 0.7 mm widths):
+// Arachne's middle bead spans what the two outer loops leave, m = t - w_ext - s_ext, when m is
+// at least 75 % of a spacing (and below 1.5), instead of a strip of solid infill; thinner, the
+// strip stays infill or gap. Seeded rings and straight walls at two flows.
+TEST(ThinFeatures, MiddleBeadSpansWhatTheOuterLoopsLeave) {
+    unsigned seed = 7;
+    auto rnd = [&] { return (seed = seed * 1103515245u + 12345u) / 4294967296.0; };
+    for (int k = 0; k < 24; ++k) {
+        PerimeterParams p = two_perimeters();
+        const double w = k % 2 ? 0.7 : 0.45, h = k % 2 ? 0.35 : 0.2;
+        p.external = p.perimeter = {w, h};
+        const double sp = p.perimeter.spacing(), se = p.external.spacing();
+        const bool wide = k % 4 < 2;
+        const double m = (wide ? 0.8 + 0.6 * rnd() : 0.3 + 0.4 * rnd()) * sp;
+        const double t = w + se + m, r = 6 + 14 * rnd();
+        const bool ring = k % 8 < 4;
+        Paths part = ring ? difference({circle({0, 0}, r + t, 256)}, {circle({0, 0}, r, 256)})
+                          : Paths{rectangle({0, 0}, {t, r})};
+        PerimeterResult res = make_perimeters(part, p);
+        std::vector<const ExtrusionPath*> middle;
+        for (const auto* set : {&res.loops, &res.thin_walls})
+            for (const ExtrusionPath& e : *set)
+                if (e.role == Role::Perimeter) middle.push_back(&e);
+        if (!wide) {
+            EXPECT_TRUE(middle.empty()) << k << " m/sp " << m / sp;
+            continue;
+        }
+        ASSERT_EQ(middle.size(), 1u) << k << " m/sp " << m / sp;
+        EXPECT_NEAR(middle[0]->width, m + h * (1 - kPi / 4), 0.01) << k;
+        EXPECT_EQ(middle[0]->closed, ring) << k;
+        if (ring)  // 0.02 mm outside the middle, so that the ring cannot vanish where thinner
+            EXPECT_NEAR(0.5 * bounds(middle[0]->polyline).size().x, r + t / 2, 0.025) << k;
+        else
+            EXPECT_NEAR(bounds(middle[0]->polyline).center().x, t / 2, 0.01) << k;
+        EXPECT_LT(area(res.infill_area), 1e-3) << k;
+        EXPECT_TRUE(res.gap_fill.empty()) << k;
+    }
+}
+
 TEST(ThinFeatures, SmallBlobIsADotAtTheCentreOfItsInscribedDisk) {
     // base 0.8, height 0.5: incentre at (0.4, r), r = area / half-perimeter
     Path tri = {{0, 0}, {0.8, 0}, {0.4, 0.5}};
