@@ -195,6 +195,29 @@ Paths middle_beads(const Paths& rest, double sp, double height, int depth, int e
 }
 }  // namespace
 
+int extra_perimeters(const Paths& island, const Paths& upper, const PerimeterParams& p) {
+    if (upper.empty() || p.count <= 0) return 0;
+    Paths outlines;
+    double total = 0;
+    for (Path ring : upper) {
+        total += perimeter(ring);
+        ring.push_back(ring.front());
+        outlines.push_back(std::move(ring));
+    }
+    const double sp = p.perimeter.spacing();
+    int extra = 0;
+    for (; extra < 1000; ++extra) {
+        const double depth =
+            p.external.width / 2 + p.external.spacing() / 2 + (p.count - 1 + extra) * sp;
+        Paths band = difference(offset(island, -depth), offset(island, -depth - 1.5 * sp));
+        if (band.empty()) break;
+        double inside = 0;
+        for (const Path& piece : clip_polylines(outlines, band)) inside += polyline_length(piece);
+        if (inside <= 0.3 * total) break;
+    }
+    return extra;
+}
+
 PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
     PerimeterResult out;
     const double we = p.external.width, se = p.external.spacing();

@@ -33,4 +33,10 @@ struct PerimeterResult {
 // One island (or several) of a layer region.
 PerimeterResult make_perimeters(const Paths& slices, const PerimeterParams& p);
 
+// PrusaSlicer's extra_perimeters (PrintObject::make_perimeters): loops added to an island while
+// more than 30 % of the length of the outlines of the layer above (`upper`, the same region)
+// falls into the band 1.5 perimeter spacings wide just inside the island's perimeters, where
+// the next layer would otherwise rest on infill (the top of a dome, a torus).
+int extra_perimeters(const Paths& island, const Paths& upper, const PerimeterParams& p);
+
 }  // namespace fab::slicer

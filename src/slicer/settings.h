@@ -64,6 +64,7 @@ struct PrintSettings {
     FloatOrPercent infill_overlap{25, true};  // % of the perimeter extrusion width
     double solid_infill_below_area = 70;      // mm^2: smaller sparse areas are made solid
     bool thin_walls = true;
+    bool extra_perimeters = true;  // more loops where the layer above rests on the infill
     bool overhangs = true;  // perimeters over air as ;TYPE:Overhang perimeter (bridge flow/speed)
     bool gap_fill_enabled = true;
     bool external_perimeters_first = false;

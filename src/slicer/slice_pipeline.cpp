@@ -271,8 +271,15 @@ void make_toolpaths(std::vector<Layer>& layers, const PrintSettings& s, const Pa
             pp.nozzle = per_extruder(s.nozzle_diameter, r.extruder);
             pp.gap_fill = s.gap_fill_enabled;
             pp.extruder = r.extruder;
+            const Paths* upper = nullptr;  // the region on the layer above
+            if (s.extra_perimeters && s.fill_density > 0 && l + 1 < n)
+                for (const LayerRegion& u : layers[l + 1].regions)
+                    if (u.extruder == r.extruder) upper = &u.slices;
             for (const PolygonWithHoles& part : to_polygons(r.slices)) {
-                PerimeterResult pr = make_perimeters(to_paths({part}), pp);
+                const Paths one = to_paths({part});
+                PerimeterParams pi = pp;
+                if (upper) pi.count += extra_perimeters(one, *upper, pp);
+                PerimeterResult pr = make_perimeters(one, pi);
                 for (ExtrusionPath& e : pr.loops)
                     e.island = island, layer.paths.push_back(std::move(e));
                 for (ExtrusionPath& e : pr.thin_walls)

@@ -122,6 +122,34 @@ TEST(ThinFeatures, MiddleBeadSpansWhatTheOuterLoopsLeave) {
     }
 }
 
+// PrusaSlicer's extra_perimeters: an island gets one more loop per band of 1.5 spacings (just
+// inside its loops) that holds more than 30 % of the outline of the layer above; a layer above
+// that rests on the loops (the same outline) or deep on the infill adds none. Seeded squares
+// and discs, the outline above k bands in (k = 0..2), and prusa_torus's last layers but one.
+TEST(ThinFeatures, ExtraPerimetersWhereTheLayerAboveFallsInsideTheLoops) {
+    PerimeterParams p = two_perimeters();
+    const double sp = p.perimeter.spacing();
+    const double loops = p.external.width / 2 + p.external.spacing() / 2 + sp;  // 2 loops deep
+    unsigned seed = 3;
+    auto rnd = [&] { return (seed = seed * 1103515245u + 12345u) / 4294967296.0; };
+    for (int k = 0; k < 30; ++k) {
+        const double size = 5 + 20 * rnd();
+        Paths island =
+            k % 2 ? Paths{circle({0, 0}, size / 2, 128)} : Paths{rectangle({0, 0}, {size, size})};
+        const int bands = k % 3;
+        // bands = 2: in the overlap of the first band and the one a spacing deeper
+        const double in = bands == 0 ? 0 : loops + (bands == 1 ? 0.5 : 1.1) * sp + 0.3 * sp * rnd();
+        EXPECT_EQ(extra_perimeters(island, offset(island, -in), p), bands) << k;
+        EXPECT_EQ(extra_perimeters(island, offset(island, -loops - 3 * sp), p), 0) << k;
+    }
+    EXPECT_EQ(extra_perimeters({rectangle({0, 0}, {10, 10})}, {}, p), 0);
+    // prusa_torus's last layer but one, a ring 2.13 mm thick, under the last, 0.4 mm thick at
+    // its middle: one loop more (PrusaSlicer's middle bead there)
+    Paths ring = difference({circle({0, 0}, 12.5, 256)}, {circle({0, 0}, 10.37, 256)});
+    Paths above = difference({circle({0, 0}, 11.65, 256)}, {circle({0, 0}, 11.25, 256)});
+    EXPECT_EQ(extra_perimeters(ring, above, p), 1);
+}
+
 TEST(ThinFeatures, SmallBlobIsADotAtTheCentreOfItsInscribedDisk) {
     // base 0.8, height 0.5: incentre at (0.4, r), r = area / half-perimeter
     Path tri = {{0, 0}, {0.8, 0}, {0.4, 0.5}};
