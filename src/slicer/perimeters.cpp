@@ -197,13 +197,19 @@ Paths middle_beads(const Paths& rest, double sp, double height, int depth, int e
 
 int extra_perimeters(const Paths& island, const Paths& upper, const PerimeterParams& p) {
     if (upper.empty() || p.count <= 0) return 0;
-    Paths outlines;
+    Paths outlines;  // those that can reach the island (the band lies inside it)
     double total = 0;
-    for (Path ring : upper) {
+    const Bounds2 ib = bounds(island);
+    for (const Path& ring : upper) {
         total += perimeter(ring);
-        ring.push_back(ring.front());
-        outlines.push_back(std::move(ring));
+        const Bounds2 rb = bounds(ring);
+        if (rb.max.x < ib.min.x || rb.min.x > ib.max.x || rb.max.y < ib.min.y ||
+            rb.min.y > ib.max.y)
+            continue;
+        outlines.push_back(ring);
+        outlines.back().push_back(ring.front());
     }
+    if (outlines.empty()) return 0;
     const double sp = p.perimeter.spacing();
     int extra = 0;
     for (; extra < 1000; ++extra) {
