@@ -291,16 +291,16 @@ PerimeterResult make_perimeters(const Paths& input, const PerimeterParams& p) {
         } else {
             double distance = i == 1 ? 0.5 * (se + sp) : sp;
             loops = inset(last, distance, sp * (1 - kInsetOverlapTolerance));
-            // a gap: inside the previous bead where this loop did not fit
-            if (p.gap_fill && !loops.empty())
-                append(gaps,
-                       difference(offset(last, -(i == 1 ? se : sp) / 2), offset(loops, sp / 2)));
-        }
-        if (p.thin_walls && i >= 1) {
-            const double s_prev = i == 1 ? se : sp;
-            Paths rest = difference(offset(last, -s_prev / 2), offset(loops, sp / 2));
-            append(middles, middle_beads(rest, sp, p.perimeter.height, i, p.extruder, out.loops,
-                                         out.thin_walls));
+            // inside the previous bead where this loop did not fit: a middle bead or a gap
+            const bool gap = p.gap_fill && !loops.empty();
+            if (p.thin_walls || gap) {
+                Paths rest =
+                    difference(offset(last, -(i == 1 ? se : sp) / 2), offset(loops, sp / 2));
+                if (p.thin_walls)
+                    append(middles, middle_beads(rest, sp, p.perimeter.height, i, p.extruder,
+                                                 out.loops, out.thin_walls));
+                if (gap) append(gaps, rest);
+            }
         }
         if (loops.empty()) break;
         Paths region = loops;
