@@ -83,6 +83,73 @@ TEST(ThinFeatures, RingThreeBeadsAcrossKeepsTheClassicLoops) {
     EXPECT_EQ(t.thin_walls.size(), 2u);
 }
 
+// A wall that fits three beads (prusa_torus's first layer, a 1.9 mm ring at 0.7 mm widths):
+// Arachne's middle bead spans what the two outer loops leave, m = t - w_ext - s_ext, when m is
+// at least 75 % of a spacing (and below 1.5), instead of a strip of solid infill; thinner, the
+// strip stays infill or gap. Seeded rings and straight walls at two flows.
+TEST(ThinFeatures, MiddleBeadSpansWhatTheOuterLoopsLeave) {
+    unsigned seed = 7;
+    auto rnd = [&] { return (seed = seed * 1103515245u + 12345u) / 4294967296.0; };
+    for (int k = 0; k < 24; ++k) {
+        PerimeterParams p = two_perimeters();
+        const double w = k % 2 ? 0.7 : 0.45, h = k % 2 ? 0.35 : 0.2;
+        p.external = p.perimeter = {w, h};
+        const double sp = p.perimeter.spacing(), se = p.external.spacing();
+        const bool wide = k % 4 < 2;
+        const double m = (wide ? 0.8 + 0.6 * rnd() : 0.3 + 0.4 * rnd()) * sp;
+        const double t = w + se + m, r = 6 + 14 * rnd();
+        const bool ring = k % 8 < 4;
+        Paths part = ring ? difference({circle({0, 0}, r + t, 256)}, {circle({0, 0}, r, 256)})
+                          : Paths{rectangle({0, 0}, {t, r})};
+        PerimeterResult res = make_perimeters(part, p);
+        std::vector<const ExtrusionPath*> middle;
+        for (const auto* set : {&res.loops, &res.thin_walls})
+            for (const ExtrusionPath& e : *set)
+                if (e.role == Role::Perimeter) middle.push_back(&e);
+        if (!wide) {
+            EXPECT_TRUE(middle.empty()) << k << " m/sp " << m / sp;
+            continue;
+        }
+        ASSERT_EQ(middle.size(), 1u) << k << " m/sp " << m / sp;
+        EXPECT_NEAR(middle[0]->width, m + h * (1 - kPi / 4), 0.01) << k;
+        EXPECT_EQ(middle[0]->closed, ring) << k;
+        if (ring)  // 0.02 mm outside the middle, so that the ring cannot vanish where thinner
+            EXPECT_NEAR(0.5 * bounds(middle[0]->polyline).size().x, r + t / 2, 0.025) << k;
+        else
+            EXPECT_NEAR(bounds(middle[0]->polyline).center().x, t / 2, 0.01) << k;
+        EXPECT_LT(area(res.infill_area), 1e-3) << k;
+        EXPECT_TRUE(res.gap_fill.empty()) << k;
+    }
+}
+
+// PrusaSlicer's extra_perimeters: an island gets one more loop per band of 1.5 spacings (just
+// inside its loops) that holds more than 30 % of the outline of the layer above; a layer above
+// that rests on the loops (the same outline) or deep on the infill adds none. Seeded squares
+// and discs, the outline above k bands in (k = 0..2), and prusa_torus's last layers but one.
+TEST(ThinFeatures, ExtraPerimetersWhereTheLayerAboveFallsInsideTheLoops) {
+    PerimeterParams p = two_perimeters();
+    const double sp = p.perimeter.spacing();
+    const double loops = p.external.width / 2 + p.external.spacing() / 2 + sp;  // 2 loops deep
+    unsigned seed = 3;
+    auto rnd = [&] { return (seed = seed * 1103515245u + 12345u) / 4294967296.0; };
+    for (int k = 0; k < 30; ++k) {
+        const double size = 5 + 20 * rnd();
+        Paths island =
+            k % 2 ? Paths{circle({0, 0}, size / 2, 128)} : Paths{rectangle({0, 0}, {size, size})};
+        const int bands = k % 3;
+        // bands = 2: in the overlap of the first band and the one a spacing deeper
+        const double in = bands == 0 ? 0 : loops + (bands == 1 ? 0.5 : 1.1) * sp + 0.3 * sp * rnd();
+        EXPECT_EQ(extra_perimeters(island, offset(island, -in), p), bands) << k;
+        EXPECT_EQ(extra_perimeters(island, offset(island, -loops - 3 * sp), p), 0) << k;
+    }
+    EXPECT_EQ(extra_perimeters({rectangle({0, 0}, {10, 10})}, {}, p), 0);
+    // prusa_torus's last layer but one, a ring 2.13 mm thick, under the last, 0.4 mm thick at
+    // its middle: one loop more (PrusaSlicer's middle bead there)
+    Paths ring = difference({circle({0, 0}, 12.5, 256)}, {circle({0, 0}, 10.37, 256)});
+    Paths above = difference({circle({0, 0}, 11.65, 256)}, {circle({0, 0}, 11.25, 256)});
+    EXPECT_EQ(extra_perimeters(ring, above, p), 1);
+}
+
 TEST(ThinFeatures, SmallBlobIsADotAtTheCentreOfItsInscribedDisk) {
     // base 0.8, height 0.5: incentre at (0.4, r), r = area / half-perimeter
     Path tri = {{0, 0}, {0.8, 0}, {0.4, 0.5}};
