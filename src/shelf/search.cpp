@@ -68,8 +68,8 @@ std::vector<SnapOp> operations_of(const Shelf& s, Edge e, const SnapParams& p) {
     std::vector<SnapOp> ops = edge_operations(s, e, p);
     std::stable_sort(ops.begin(), ops.end(),
                      [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
-    SnapOp br = snap_bridge(s, e, p);  // the last resort: it adds a plank with two ends to hold
-    if (br.valid()) ops.push_back(br);
+    // The last resort: a bridge adds a plank with two ends to hold.
+    for (SnapOp& br : snap_bridges(s, e, p)) ops.push_back(std::move(br));
     return ops;
 }
 

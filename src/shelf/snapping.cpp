@@ -1,6 +1,7 @@
 // Snapping operations of thesis 3.3.2 (Figs. 3.5-3.8) and the constraints they emit (3.2.2).
 #include "shelf/snapping.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fab::shelf {
@@ -168,14 +169,15 @@ void add_clearing_candidates(const Shelf& s, const Plank& a, double z0, double z
 // A vertical under end `side` that lies past the plank's other end (a short plank whose end
 // overhangs more than the plank is long): the other end grows over it when nothing is attached
 // there. False when the vertical cannot be brought under the plank; `grow` is what it costs.
-bool bring_under(const Shelf& s, int i, int side, double lo_a, Plank& a, double max_grow,
+// `other_free`: can_extend(s, i, -side), computed once by the caller for all its candidates.
+bool bring_under(const Shelf& s, bool other_free, int side, double lo_a, Plank& a, double max_grow,
                  double& grow) {
     int ax = a.length_axis();
     const double T = s.plank.thickness;
     grow = 0;
     if (lo_a >= lo(a, s.plank, ax) - kTol && lo_a + T <= hi(a, s.plank, ax) + kTol) return true;
     bool past_other = side > 0 ? lo_a < lo(a, s.plank, ax) : lo_a + T > hi(a, s.plank, ax);
-    if (!past_other || !can_extend(s, i, -side)) return false;
+    if (!past_other || !other_free) return false;
     double t = side > 0 ? lo_a : lo_a + T;
     grow = std::abs(t - end_coord(a, -side));
     if (grow > max_grow) return false;
@@ -207,15 +209,19 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
         cands.push_back(nb.center[a] + W / 2 - T);
     }
     add_clearing_candidates(s, na, z0, z1, e.side, cands);
+    // What is attached where does not depend on the candidate: asked once.
+    const bool end_free = can_extend(s, e.plank, e.side),
+               other_free = can_extend(s, e.plank, -e.side);
+    const bool target_free[2] = {can_extend(s, target, -1), can_extend(s, target, +1)};
     SnapOp best;
     for (double lo_a : cands) {
         double t = e.side > 0 ? lo_a + T : lo_a, ext = e.side * (t - e0);
         if (ext < -prm.max_overhang - kTol || ext > prm.max_extension) continue;
-        if (ext > kTol && !can_extend(s, e.plank, e.side)) continue;
+        if (ext > kTol && !end_free) continue;
         double overhang = std::max(0.0, -ext);
         Plank a2 = ext > kTol ? extended_to(na, e.side, t) : na;
         double grow_other = 0;
-        if (!bring_under(s, e.plank, e.side, lo_a, a2, prm.max_extension, grow_other)) continue;
+        if (!bring_under(s, other_free, e.side, lo_a, a2, prm.max_extension, grow_other)) continue;
         Plank v = make_vertical(a2, s.plank, lo_a, z0, z1);
         Box vb = plank_box(v, s.plank);
         Plank b2 = nb;
@@ -232,7 +238,7 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
         for (int sd : {-1, 1}) {
             double grow =
                 sd < 0 ? lo(nb, s.plank, bl) - vb.min[bl] : vb.max[bl] - hi(nb, s.plank, bl);
-            if (grow <= kTol || can_extend(s, target, sd)) continue;
+            if (grow <= kTol || target_free[sd > 0]) continue;
             if (!carry_support(s, target, sd, grow, carried, carried_to)) blocked = true;
         }
         if (blocked) continue;
@@ -371,14 +377,16 @@ SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& prm) {
     if (z1 < prm.min_vertical || z1 > s.stock.length + kTol) return {};
     std::vector<double> cands = {e.side > 0 ? e0 - T : e0};
     add_clearing_candidates(s, A, 0, z1, e.side, cands);
+    const bool end_free = can_extend(s, e.plank, e.side),
+               other_free = can_extend(s, e.plank, -e.side);
     SnapOp best;
     for (double lo_a : cands) {
         double t = e.side > 0 ? lo_a + T : lo_a, ext = e.side * (t - e0);
         if (ext < -prm.max_overhang - kTol || ext > prm.max_extension) continue;
-        if (ext > kTol && !can_extend(s, e.plank, e.side)) continue;
+        if (ext > kTol && !end_free) continue;
         double overhang = std::max(0.0, -ext), grow_other = 0;
         Plank a2 = ext > kTol ? extended_to(A, e.side, t) : A;
-        if (!bring_under(s, e.plank, e.side, lo_a, a2, prm.max_extension, grow_other)) continue;
+        if (!bring_under(s, other_free, e.side, lo_a, a2, prm.max_extension, grow_other)) continue;
         double cost = z1 + std::max(ext, 0.0) + grow_other + prm.overhang_penalty * overhang;
         if (!(cost < best.cost - 1e-9)) continue;
         Plank v = make_vertical(a2, s.plank, lo_a, 0, z1);
@@ -417,19 +425,24 @@ double obstacle_below(const Shelf& s, const Box& col, double z1, int self, Box& 
 
 }  // namespace
 
-SnapOp snap_bridge(const Shelf& s, Edge e, const SnapParams& prm) {
+namespace {
+
+// A bridge under the vertical at `lo_a` (its min along the edge's axis): laid `gap` above the
+// obstacle the column meets, past that obstacle by a plank thickness on side `toward` (0: both
+// sides), then grown over whatever else it would cut into, a few times.
+SnapOp bridge_at(const Shelf& s, Edge e, double lo_a, int toward, const SnapParams& prm) {
     const Plank& A = s.planks[e.plank];
     const double T = s.plank.thickness, gap = 10;  // mm of air above the obstacle
     int a = A.length_axis();
-    double e0 = end_coord(A, e.side), lo_a = e.side > 0 ? e0 - T : e0, z1 = A.center.z - T / 2;
+    double e0 = end_coord(A, e.side), z1 = A.center.z - T / 2;
     Plank v = make_vertical(A, s.plank, lo_a, 0, z1);
     Box hit;
     double top = obstacle_below(s, plank_box(v, s.plank), z1, e.plank, hit);
     if (top < 0) return {};
     Plank br = A;
     br.center.z = top + gap + T / 2;
-    double lo_b = std::min(lo_a, hit.min[a] - T), hi_b = std::max(lo_a + T, hit.max[a] + T);
-    // Grow over whatever else the new plank would cut into, a few times.
+    double lo_b = toward > 0 ? lo_a : std::min(lo_a, hit.min[a] - T);
+    double hi_b = toward < 0 ? lo_a + T : std::max(lo_a + T, hit.max[a] + T);
     for (int round = 0; round < 4; ++round) {
         set_extent(br, lo_b, hi_b);
         Box bb = plank_box(br, s.plank);
@@ -453,12 +466,55 @@ SnapOp snap_bridge(const Shelf& s, Edge e, const SnapParams& prm) {
     SnapOp op;
     op.kind = SnapKind::Bridge;
     op.edge = e;
-    op.cost = br.length + (z1 - z0);
+    op.overhang = std::max(0.0, e.side > 0 ? e0 - (lo_a + T) : lo_a - e0);
+    op.cost = br.length + (z1 - z0) + prm.overhang_penalty * op.overhang;
     op.new_a = A;
     op.vertical = v;
     op.bridge = br;
     op.new_b = br;
     return op;
+}
+
+}  // namespace
+
+std::vector<SnapOp> snap_bridges(const Shelf& s, Edge e, const SnapParams& prm) {
+    const Plank& A = s.planks[e.plank];
+    const double T = s.plank.thickness;
+    int a = A.length_axis();
+    double e0 = end_coord(A, e.side), at_end = e.side > 0 ? e0 - T : e0;
+    // The vertical may stand anywhere within max_overhang of the end, under the plank.
+    double reach_lo = e.side > 0 ? std::max(lo(A, s.plank, a), at_end - prm.max_overhang) : e0;
+    double reach_hi = e.side > 0 ? at_end : std::min(hi(A, s.plank, a) - T, e0 + prm.max_overhang);
+    std::vector<double> spots = {at_end};
+    Box hit;
+    Plank v = make_vertical(A, s.plank, at_end, 0, A.center.z - T / 2);
+    if (obstacle_below(s, plank_box(v, s.plank), A.center.z - T / 2, e.plank, hit) >= 0) {
+        // Nearest to either edge of the obstacle, so that a one-sided bridge's end over it is
+        // within reach of a vertical beside it.
+        spots.push_back(std::clamp(hit.min[a], reach_lo, reach_hi));
+        spots.push_back(std::clamp(hit.max[a] - T, reach_lo, reach_hi));
+    }
+    std::vector<SnapOp> out;
+    for (double lo_a : spots)
+        for (int toward : {0, -1, 1}) {
+            SnapOp op = bridge_at(s, e, lo_a, toward, prm);
+            if (!op.valid()) continue;
+            bool seen = false;
+            for (const SnapOp& o : out)
+                seen = seen || (std::abs(o.vertical.center[a] - op.vertical.center[a]) < kTol &&
+                                std::abs(o.bridge.center[a] - op.bridge.center[a]) < kTol &&
+                                std::abs(o.bridge.length - op.bridge.length) < kTol &&
+                                std::abs(o.bridge.center.z - op.bridge.center.z) < kTol);
+            if (!seen) out.push_back(op);
+        }
+    std::stable_sort(out.begin(), out.end(),
+                     [](const SnapOp& x, const SnapOp& y) { return x.cost < y.cost; });
+    return out;
+}
+
+SnapOp snap_bridge(const Shelf& s, Edge e, const SnapParams& prm) {
+    std::vector<SnapOp> all = snap_bridges(s, e, prm);
+    return all.empty() ? SnapOp{} : all.front();
 }
 
 void apply_snap(Shelf& s, const SnapOp& op) {

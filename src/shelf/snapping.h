@@ -63,7 +63,12 @@ SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& p = {});
 // under the end runs into an item (or a zone, or a plank it cannot stand on), a new horizontal
 // plank with nothing on it is laid just above that obstacle, past it by a plank thickness at each
 // end, and the vertical stands on it; the new plank's two ends are then held like any other.
+// snap_bridges gives every variant, cheapest first: the vertical at the end or, within
+// max_overhang, nearest to either edge of the obstacle; the bridge past the obstacle on both
+// sides or on one side only (its end over the obstacle then held by a vertical beside it, and a
+// bridge against the room's wall still fits). snap_bridge is the cheapest of them.
 SnapOp snap_bridge(const Shelf& s, Edge e, const SnapParams& p = {});
+std::vector<SnapOp> snap_bridges(const Shelf& s, Edge e, const SnapParams& p = {});
 
 // Applies the operation: resizes planks, adds the vertical plank and joints (a merge removes the
 // absorbed plank and renumbers).
