@@ -208,25 +208,137 @@ bool descends(const Scene& sc, double zb, Intervals reached, const std::vector<T
     return true;
 }
 
+// The grounding table of a scene, bottom up on a 1 mm grid in z (obstacles shrunk to whole mm,
+// so a shelf at any heights maps onto the grid with every vertical at most 1 mm shorter):
+// up[z] are the positions (low side along a) of a vertical whose top is at z and which stands,
+// min_vertical - 1 or more below, on the floor or on a horizontal that is itself held. A
+// horizontal with top at z is held when two grounded verticals (one under each end, side by
+// side) fit under it; it then offers standing room up to max_overhang past its outermost
+// grounded verticals, within its free extent. Bridges may lie at any level and planks
+// never block one another: relaxations only, so an end with no grounded vertical within reach
+// cannot be held by any shelf of the model.
+struct Grounding {
+    int top = 0;
+    std::vector<Intervals> up;  // index z (mm)
+};
+
+// Positions whose column crosses no obstacle over [z0, z1] (whole mm, shrunk obstacles).
+Intervals column_free(const Scene& sc, int z0, int z1) {
+    std::vector<std::pair<double, double>> cut;
+    for (const Obstacle& o : sc.obstacles) {
+        double b = std::ceil(o.z0 - 1e-6), t = std::floor(o.z1 + 1e-6);
+        if (std::min(t, double(z1)) - std::max(b, double(z0)) > 0.5)
+            cut.push_back({o.x0 - sc.T + kTol, o.x1 - kTol});
+    }
+    std::sort(cut.begin(), cut.end());
+    Intervals out;
+    double at = sc.d0, end = sc.d1 - sc.T;
+    for (auto [l, r] : cut) {
+        if (l > at) out.push_back({at, std::min(l, end)});
+        at = std::max(at, r);
+        if (at > end) break;
+    }
+    if (at <= end) out.push_back({at, end});
+    while (!out.empty() && out.back().first > out.back().second) out.pop_back();
+    return out;
+}
+
+// Free extents (not positions) of a horizontal slab over [z0, z1].
+Intervals slab_extents(const Scene& sc, int z0, int z1) {
+    Intervals pos = column_free(sc, z0, z1);
+    for (auto& [l, r] : pos) r += sc.T;
+    return pos;
+}
+
+Intervals unite(Intervals u, const Intervals& v) {
+    u.insert(u.end(), v.begin(), v.end());
+    std::sort(u.begin(), u.end());
+    Intervals out;
+    for (auto [l, r] : u) {
+        if (!out.empty() && l <= out.back().second + 1e-9)
+            out.back().second = std::max(out.back().second, r);
+        else
+            out.push_back({l, r});
+    }
+    return out;
+}
+
+// Standing room on horizontals with top at z (bottom z - T) held by the grounded verticals g.
+Intervals standing_room(const Scene& sc, int z, const Intervals& g) {
+    Intervals out;
+    if (g.empty()) return out;
+    for (auto [fl, fr] : slab_extents(sc, z - int(sc.T), z)) {
+        Intervals in = intersect(g, {{fl, fr - sc.T}});
+        // Each end rests on a vertical of its own, side by side at least T apart.
+        if (in.empty() || in.back().second - in.front().first < sc.T - kTol) continue;
+        double l = std::max(fl, in.front().first - sc.overhang);
+        double r = std::min(fr - sc.T, in.back().second + sc.overhang);
+        if (l <= r) out.push_back({l, r});
+    }
+    return out;
+}
+
+Grounding grounding_of(const Scene& sc, int top) {
+    Grounding g;
+    g.top = top;
+    g.up.assign(size_t(top) + 1, {});
+    const int m = std::max(1, int(std::floor(sc.minv + 1e-9)) - 1), T = int(std::lround(sc.T));
+    std::vector<Intervals> band(size_t(top) + 1), rise(size_t(top) + 1);  // band[z]: [z, z+1]
+    for (int z = 0; z < top; ++z) band[size_t(z)] = column_free(sc, z, z + 1);
+    // rise[z]: a vertical can stand at some level <= z and reach z.
+    rise[0] = {{sc.d0, sc.d1 - sc.T}};
+    for (int z = 1; z <= top; ++z) {
+        Intervals r = intersect(rise[size_t(z - 1)], band[size_t(z - 1)]);
+        if (z >= T + m) r = unite(r, standing_room(sc, z, g.up[size_t(z - T)]));
+        rise[size_t(z)] = r;
+        if (z >= m) {
+            Intervals u = rise[size_t(z - m)];
+            for (int k = z - m; k < z && !u.empty(); ++k) u = intersect(u, band[size_t(k)]);
+            g.up[size_t(z)] = u;
+        }
+    }
+    return g;
+}
+
 bool bands_meet(const Group& u, const Group& v) {
     return std::max(u.c_lo, v.c_lo) <= std::min(u.c_hi, v.c_hi) + 1e-9;
 }
 
 // One end of plank group g: held by a merge or butt with another item's plank at its level, or
 // by a descending chain.
-bool end_holdable(const Shelf& s, const std::vector<Group>& groups, const Group& g, int side,
-                  const SnapParams& p, std::vector<std::string>& level,
-                  std::vector<std::string>& why) {
-    Scene sc = scene_of(s, g, p);
+// The grounding tables met so far, by the obstacles of their scene.
+using GroundingCache = std::vector<std::pair<std::string, Grounding>>;
+
+const Grounding& grounding_for(const Scene& sc, int top, GroundingCache& cache) {
+    std::string key = std::to_string(top);
+    for (const Obstacle& o : sc.obstacles) key += "|" + o.name;
+    for (const auto& [k, g] : cache)
+        if (k == key) return g;
+    cache.push_back({key, grounding_of(sc, top)});
+    return cache.back().second;
+}
+
+// The obstacles under the reach of an end: what its grounded verticals would have to pass.
+void note_below(const Scene& sc, const Intervals& start, double zb, std::vector<std::string>& why) {
+    for (const Obstacle& o : sc.obstacles)
+        if (o.z0 < zb && o.x1 > start[0].first && o.x0 < start[0].second + sc.T) note(why, o.name);
+}
+
+// The descending chain of the header (top down, to the floor or any other item's plank);
+// `start` gets the reach of the end's vertical.
+bool descends_chain(const Scene& sc, const Group& g, int side, const std::vector<Group>& groups,
+                    std::vector<std::string>& level, std::vector<std::string>& why,
+                    Intervals& start) {
     const double T = sc.T, zb = g.z - T;
     auto [L, R] = clear_extent(sc, zb, g.lo_a, g.hi_a, &level);
     std::vector<Terminal> terms;
+    bool held = false;  // by a merge with another item's plank at this level
     for (const Group& o : groups) {
         if (o.plank == g.plank || !bands_meet(g, o)) continue;
         if (std::abs(o.z - g.z) < 1e-6) {
             bool on_side = side > 0 ? o.lo_a >= g.hi_a - kTol && o.lo_a <= R + kTol
                                     : o.hi_a <= g.lo_a + kTol && o.hi_a >= L - kTol;
-            if (on_side) return true;
+            held = held || on_side;
             continue;
         }
         auto [l, r] = clear_extent(sc, o.z - T, o.lo_a, o.hi_a, nullptr);
@@ -234,10 +346,27 @@ bool end_holdable(const Shelf& s, const std::vector<Group>& groups, const Group&
     }
     // Where the vertical under this end may stand: within max_overhang of the end, the end
     // anywhere the plank can reach.
-    Intervals start = side > 0 ? Intervals{{std::max(L, g.hi_a - T - sc.overhang), R - T}}
-                               : Intervals{{L, std::min(R - T, g.lo_a + sc.overhang)}};
+    start = side > 0 ? Intervals{{std::max(L, g.hi_a - T - sc.overhang), R - T}}
+                     : Intervals{{L, std::min(R - T, g.lo_a + sc.overhang)}};
     if (start[0].first > start[0].second) return false;
+    if (held) return true;
     return descends(sc, zb, start, terms, why);
+}
+
+bool end_holdable(const Shelf& s, const std::vector<Group>& groups, const Group& g, int side,
+                  const SnapParams& p, std::vector<std::string>& level,
+                  std::vector<std::string>& why, GroundingCache* cache, int top) {
+    Scene sc = scene_of(s, g, p);
+    Intervals start;
+    if (!descends_chain(sc, g, side, groups, level, why, start)) return false;
+    if (!cache) return true;
+    int zb = int(std::floor(g.z - sc.T + 1e-6));
+    if (zb < 0 || start.empty() || start[0].first > start[0].second) return true;
+    const Grounding& gr = grounding_for(sc, top, *cache);
+    if (!intersect(gr.up[size_t(zb)], start).empty()) return true;
+    why.clear();
+    note_below(sc, start, g.z - sc.T, why);
+    return false;
 }
 
 std::string join_kinds(const Scene& sc, const std::vector<std::string>& names) {
@@ -266,6 +395,43 @@ std::string listed(const std::vector<std::string>& names) {
 
 }  // namespace
 
+namespace {
+
+// The proof's record and sentence for the failed end (side) of group g.
+SupportProof failed_end(const Shelf& initial, const Group& g, int side, const SnapParams& p,
+                        const std::vector<std::string>& level, const std::vector<std::string>& why,
+                        bool grounding) {
+    Scene sc = scene_of(initial, g, p);
+    SupportProof out;
+    out.applies = out.proven = true;
+    out.plank = g.plank;
+    out.side = side;
+    out.items = item_names(initial, g.plank);
+    out.blockers = why;
+    for (const std::string& n : level) note(out.blockers, n);
+    out.constraint = join_kinds(sc, why.empty() ? level : why);
+    out.reason = std::string("no shelf exists with these planks and stock: the ") +
+                 (side > 0 ? "+" : "-") + axis_name(sc.a) + " end of the plank of " + out.items +
+                 " cannot be held: ";
+    if (grounding)
+        out.reason += "no vertical within reach of it (the plank growing as far as " +
+                      listed(level) +
+                      ") stands, min_vertical or more down, on the floor or on a plank whose own "
+                      "two verticals stand so (a plank reaching at most max_overhang past them); "
+                      "every way down runs into " +
+                      (why.empty() ? std::string("the floor") : listed(why));
+    else
+        out.reason +=
+            "the plank can grow only as far as " + listed(level) +
+            ", and every vertical under it within reach, and every plank it could "
+            "stand on, runs into " +
+            (why.empty() ? std::string("the floor (no room for a vertical)") : listed(why)) +
+            " before reaching the floor or another item's plank";
+    return out;
+}
+
+}  // namespace
+
 SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p) {
     SupportProof out;
     std::vector<Group> groups;
@@ -278,28 +444,18 @@ SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p) {
         groups.push_back(group_of(initial, int(i)));
     }
     out.applies = true;
+    // The chain condition first (its sentence names what closes the end in), then grounding.
+    GroundingCache cache;
+    int top = 0;
     for (const Group& g : groups)
-        for (int side : {-1, 1}) {
-            std::vector<std::string> level, why;
-            if (end_holdable(initial, groups, g, side, p, level, why)) continue;
-            Scene sc = scene_of(initial, g, p);
-            out.proven = true;
-            out.plank = g.plank;
-            out.side = side;
-            out.items = item_names(initial, g.plank);
-            out.blockers = why;
-            for (const std::string& n : level) note(out.blockers, n);
-            out.constraint = join_kinds(sc, why.empty() ? level : why);
-            out.reason =
-                std::string("no shelf exists with these planks and stock: the ") +
-                (side > 0 ? "+" : "-") + axis_name(sc.a) + " end of the plank of " + out.items +
-                " cannot be held: the plank can grow only as far as " + listed(level) +
-                ", and every vertical under it within reach, and every plank it could "
-                "stand on, runs into " +
-                (why.empty() ? std::string("the floor (no room for a vertical)") : listed(why)) +
-                " before reaching the floor or another item's plank";
-            return out;
-        }
+        top = std::max(top, int(std::floor(g.z - initial.plank.thickness + 1e-6)));
+    for (GroundingCache* ground : {static_cast<GroundingCache*>(nullptr), &cache})
+        for (const Group& g : groups)
+            for (int side : {-1, 1}) {
+                std::vector<std::string> level, why;
+                if (!end_holdable(initial, groups, g, side, p, level, why, ground, top))
+                    return failed_end(initial, g, side, p, level, why, ground != nullptr);
+            }
     return out;
 }
 

@@ -20,6 +20,14 @@
 // failed end is a proof. An end may also be held by a merge or butt joint with another item's
 // plank at its level in reach; that counts as held.
 //
+// A second, stronger condition is checked bottom up (grounding): a horizontal of the chain is
+// itself held only if two verticals, one under each end and at most max_overhang in from it,
+// stand on the floor or on horizontals held the same way; so from the floor up, on a 1 mm grid
+// in z, the positions where a grounded vertical can end are computed level by level (bridges at
+// any level, planks never in each other's way, whole-mm rounding taken in the shelf's favour),
+// and an end with no grounded vertical within its reach cannot be held. The top-down chain runs
+// first because its sentence names what closes the end in.
+//
 // It applies when all planks under the items run the same way (the generator's walls); with
 // planks both ways a chain may turn into another band and the condition is not checked.
 #pragma once

@@ -108,6 +108,38 @@ TEST(SupportProof, ProvesAndOnlyProvesWhatCannotBeHeld) {
     EXPECT_TRUE(synthesize_complete(inline_spec(column)).found());
 }
 
+// Soundness of the exact model on small random walls (5 boxes on 0.8 x 1.2 m): the search over
+// every order of the operations, with no pruning and no proof, never finds a shelf (passing the
+// independent check) where the model claims none exists. Both kinds occur among these seeds.
+TEST(SupportProof, NeverContradictedByTheUnprunedSearchOnSmallWalls) {
+    RandomWallParams wp;
+    wp.items = 5;
+    wp.wall_width = 800;
+    wp.wall_height = 1200;
+    int proven = 0, found = 0;
+    for (int seed = 1; seed <= 40; ++seed) {
+        Spec spec = random_wall(std::uint64_t(seed), wp);
+        bool claimed = prove_unsupportable(initial_shelf(spec)).proven;
+        SearchParams q;
+        q.prove = false;
+        q.all_branches = true;
+        q.prune_dead_ends = false;
+        q.explain = false;
+        q.props = false;
+        q.node_limit = 3000;
+        q.seconds = 0;  // the node limit alone: the same answer on every machine
+        SearchResult r = synthesize_complete(spec, q);
+        proven += claimed;
+        found += r.found();
+        if (r.found()) {
+            EXPECT_EQ(shelf_check::check(r.shelf), "") << "seed " << seed;
+            EXPECT_FALSE(claimed) << "seed " << seed << ": proven impossible, yet a shelf exists";
+        }
+    }
+    EXPECT_GE(proven, 3);
+    EXPECT_GE(found, 20);
+}
+
 // A box over another with 5 mm between them: no plank fits under the upper one.
 TEST(Search, NoRoomForAPlankIsStated) {
     SearchResult r = synthesize_complete(inline_spec(R"({"items": [
