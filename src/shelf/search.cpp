@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "core/error.h"
+#include "shelf/feasibility.h"
 #include "shelf/sag.h"
 #include "shelf/support_proof.h"
 
@@ -96,6 +97,10 @@ struct Backtracker {
         }
         for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
         s.constraints = shelf_constraints(s);
+        if (!assess(s).feasible) {  // every condition the editor keeps, checked once more
+            ++unstable;
+            return false;
+        }
         result = std::move(s);
         return true;
     }

@@ -443,6 +443,12 @@ SnapOp bridge_at(const Shelf& s, Edge e, double lo_a, int toward, const SnapPara
     br.center.z = top + gap + T / 2;
     double lo_b = toward > 0 ? lo_a : std::min(lo_a, hit.min[a] - T);
     double hi_b = toward < 0 ? lo_a + T : std::max(lo_a + T, hit.max[a] + T);
+    if (hi_b - lo_b < prm.min_bridge) {  // longer on its free side
+        if (toward < 0)
+            lo_b = hi_b - prm.min_bridge;
+        else
+            hi_b = lo_b + prm.min_bridge;
+    }
     for (int round = 0; round < 4; ++round) {
         set_extent(br, lo_b, hi_b);
         Box bb = plank_box(br, s.plank);

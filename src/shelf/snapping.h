@@ -25,6 +25,7 @@ struct SnapParams {
     double align_tolerance = 0.5;  // mm, planks closer than this are aligned
     double max_overhang = 250;     // mm a plank end may stick out past the vertical under it
     double overhang_penalty = 1;   // cost per mm of overhang (so flush ends win at equal wood)
+    double min_bridge = 50;        // mm, shortest bridge (FeasibilityParams::min_horizontal)
 };
 
 enum class SnapKind { None, Vertical, Merge, Butt, Pillar, Bridge };
