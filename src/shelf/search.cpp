@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "core/error.h"
+#include "shelf/feasibility.h"
 #include "shelf/sag.h"
 #include "shelf/support_proof.h"
 
@@ -68,8 +69,8 @@ std::vector<SnapOp> operations_of(const Shelf& s, Edge e, const SnapParams& p) {
     std::vector<SnapOp> ops = edge_operations(s, e, p);
     std::stable_sort(ops.begin(), ops.end(),
                      [](const SnapOp& a, const SnapOp& b) { return a.cost < b.cost; });
-    SnapOp br = snap_bridge(s, e, p);  // the last resort: it adds a plank with two ends to hold
-    if (br.valid()) ops.push_back(br);
+    // The last resort: a bridge adds a plank with two ends to hold.
+    for (SnapOp& br : snap_bridges(s, e, p)) ops.push_back(std::move(br));
     return ops;
 }
 
@@ -96,6 +97,10 @@ struct Backtracker {
         }
         for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
         s.constraints = shelf_constraints(s);
+        if (!assess(s).feasible) {  // every condition the editor keeps, checked once more
+            ++unstable;
+            return false;
+        }
         result = std::move(s);
         return true;
     }

@@ -25,6 +25,7 @@ struct SnapParams {
     double align_tolerance = 0.5;  // mm, planks closer than this are aligned
     double max_overhang = 250;     // mm a plank end may stick out past the vertical under it
     double overhang_penalty = 1;   // cost per mm of overhang (so flush ends win at equal wood)
+    double min_bridge = 50;        // mm, shortest bridge (FeasibilityParams::min_horizontal)
 };
 
 enum class SnapKind { None, Vertical, Merge, Butt, Pillar, Bridge };
@@ -63,7 +64,12 @@ SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& p = {});
 // under the end runs into an item (or a zone, or a plank it cannot stand on), a new horizontal
 // plank with nothing on it is laid just above that obstacle, past it by a plank thickness at each
 // end, and the vertical stands on it; the new plank's two ends are then held like any other.
+// snap_bridges gives every variant, cheapest first: the vertical at the end or, within
+// max_overhang, nearest to either edge of the obstacle; the bridge past the obstacle on both
+// sides or on one side only (its end over the obstacle then held by a vertical beside it, and a
+// bridge against the room's wall still fits). snap_bridge is the cheapest of them.
 SnapOp snap_bridge(const Shelf& s, Edge e, const SnapParams& p = {});
+std::vector<SnapOp> snap_bridges(const Shelf& s, Edge e, const SnapParams& p = {});
 
 // Applies the operation: resizes planks, adds the vertical plank and joints (a merge removes the
 // absorbed plank and renumbers).
