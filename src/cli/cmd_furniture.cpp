@@ -43,8 +43,9 @@ void check_furniture_memory(const std::vector<furniture::BoardMm>& boards,
 }  // namespace
 
 int run_furniture(const Args& args) {
-    CLI::App app{"Waste-minimising flat-pack furniture design (thesis 2.2, MinWastage)", "fabsynth furniture"};
-    std::string input, outdir, report, joints = "finger";
+    CLI::App app{"Waste-minimising flat-pack furniture design (thesis 2.2, MinWastage)",
+                 "fabsynth furniture"};
+    std::string input, outdir, report, joints = "finger", exact = "on";
     std::vector<std::string> board_specs, defines;
     double thickness = 0, kerf = 0;
     furniture::MinWastageParams params;
@@ -52,16 +53,28 @@ int run_furniture(const Args& args) {
     app.add_option("-o,--output", outdir, "output folder")->required();
     app.add_option("--board", board_specs, "master board WxH in mm (repeat for overflow boards)");
     app.add_option("--thickness", thickness, "board thickness in mm (default: the design's)");
-    app.add_option("--resolution", params.exploration.pixel, "layout raster, mm per pixel")->capture_default_str();
-    app.add_option("--suggestions", params.keep, "K, designs kept and written")->capture_default_str();
+    app.add_option("--resolution", params.exploration.pixel, "layout raster, mm per pixel")
+        ->capture_default_str();
+    app.add_option("--suggestions", params.keep, "K, designs kept and written")
+        ->capture_default_str();
     app.add_option("--rounds", params.rounds, "G, rounds of MinWastage")->capture_default_str();
-    app.add_option("--explorations", params.explorations, "exploration threads per kept design")->capture_default_str();
-    app.add_option("--iterations", params.exploration.improve_iterations, "N of ImproveDesign")->capture_default_str();
+    app.add_option("--explorations", params.explorations, "exploration threads per kept design")
+        ->capture_default_str();
+    app.add_option("--iterations", params.exploration.improve_iterations, "N of ImproveDesign")
+        ->capture_default_str();
     app.add_option("--seed", params.seed, "random seed")->capture_default_str();
-    app.add_option("--kerf", kerf, "cut width in mm (cut paths offset by half of it)")->capture_default_str();
+    app.add_option("--kerf", kerf, "cut width in mm (cut paths offset by half of it)")
+        ->capture_default_str();
     app.add_option("--joints", joints,
                    "finger | dowel | auto (dowels from 20 mm) | none; interleaved planks get "
                    "cross-halvings unless none; parts are packed with their joints")
+        ->capture_default_str();
+    app.add_option("--seconds", params.seconds,
+                   "time limit of the run: each stage ends with its best design once its share "
+                   "has passed (default: none, the budgets above end the run)");
+    app.add_option("--exact", exact,
+                   "on | off: repack each suggestion's boards with the exact engine where that "
+                   "uses less (parts as cut; the raster layout otherwise)")
         ->capture_default_str();
     app.add_option("-D", defines, "override a parameter: -D name=value");
     app.add_option("--report", report, "figures (default OUTDIR/report.json)");
@@ -72,6 +85,10 @@ int run_furniture(const Args& args) {
     checked_int(params.explorations, 1, 64, "--explorations");
     checked_int(params.exploration.improve_iterations, 0, 1000, "--iterations");
     checked(kerf, {0, 10}, "--kerf (mm)");
+    if (app.count("--seconds")) checked(params.seconds, {0, 1e6, true}, "--seconds");
+    if (exact != "on" && exact != "off")
+        throw InputError("--exact", "expected on or off, got " + quote(exact));
+    params.repack.enabled = exact == "on";
     if (app.count("--thickness")) checked(thickness, {0, 500, true}, "--thickness (mm)");
     Outputs outputs({input});
     const std::string dir = outputs.dir(outdir);
@@ -81,7 +98,8 @@ int run_furniture(const Args& args) {
     params.exploration.kerf = kerf;
     furniture::Design design = furniture::read_design(input);
     if (app.count("--thickness")) design.thickness = thickness;
-    if (!(design.thickness > 0 && design.thickness < 500)) throw InputError(input, "thickness must be in (0, 500) mm");
+    if (!(design.thickness > 0 && design.thickness < 500))
+        throw InputError(input, "thickness must be in (0, 500) mm");
     for (const std::string& d : defines) {
         auto eq = d.find('=');
         if (eq == std::string::npos) throw InputError("-D", "expected name=value, got " + quote(d));
@@ -104,11 +122,15 @@ int run_furniture(const Args& args) {
         result = naming_input(input, [&] {
             return furniture::min_wastage(
                 design, furniture::to_pixels(boards_mm, params.exploration.pixel), params,
-                [&](long done, long planned, double usage) {
-                    char note[64];
-                    std::snprintf(note, sizeof note, "best usage %.3f", usage);
+                [&](const furniture::MinWastageStatus& st) {
+                    char note[96];
+                    std::snprintf(note, sizeof note, "%s %ld/%ld, best usage %.3f", st.stage,
+                                  st.done, st.planned, st.usage);
                     bar.set_note(note);
-                    bar.set(long(1000.0 * done / std::max(1L, planned)));
+                    // The search is most of the work, the exact repacking the last tenth.
+                    const double f = double(st.done) / double(std::max(1L, st.planned));
+                    const bool exact_stage = std::string(st.stage) == "exact";
+                    bar.set(long(1000.0 * (exact_stage ? 0.9 + 0.1 * f : 0.9 * f)));
                 });
         });
     }
@@ -123,6 +145,7 @@ int run_furniture(const Args& args) {
     rep["resolution"] = params.exploration.pixel;
     rep["seconds"] = {{"min_wastage", seconds}, {"total", sw.seconds()}};
     rep["seed"] = params.seed;
+    if (params.seconds > 0) rep["seconds_limit"] = params.seconds;
     write_json_file(report.empty() ? dir + "/report.json" : report_path, rep);
     outputs.commit();
     const Json& before = rep["usage_before"];
@@ -132,6 +155,7 @@ int run_furniture(const Args& args) {
         "%s: usage %s (identity order) / %.3f (same effort) -> %.3f (%zu suggestions, %.1f s)\n",
         design.name.c_str(), identity, rep["usage_before_same_effort"].get<double>(),
         rep["usage_after"].get<double>(), result.suggestions.size(), seconds);
+    if (result.time_limit_hit) std::fprintf(stderr, "fabsynth: %s\n", result.stop.c_str());
     return 0;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 #include <vector>
 
+#include "furniture/deadline.h"
 #include "furniture/design.h"
 #include "furniture/docking.h"
 #include "furniture/joints.h"
@@ -13,14 +14,14 @@
 namespace fab::furniture {
 
 struct ExplorationParams {
-    double pixel = 0.5;                                  // mm per pixel (--resolution)
+    double pixel = 0.5;                                 // mm per pixel (--resolution)
     std::vector<double> orientations{0, 90, 180, 270};  // o in {0, pi/2, pi, -pi/2}
     DockingParams docking;
-    SlideParams slide;                                   // N = 4
-    int improve_iterations = 4;   // N of Algorithm 3
-    int max_grow_steps = 400;     // safety bound on one part's growth loop
-    int grow_passes = 3;          // bound on the "while improvement" loop of Algorithm 5
-    bool accelerate = true;       // grow steps double while wastage keeps dropping (1, 2, 4 px ...)
+    SlideParams slide;           // N = 4
+    int improve_iterations = 4;  // N of Algorithm 3
+    int max_grow_steps = 400;    // safety bound on one part's growth loop
+    int grow_passes = 3;         // bound on the "while improvement" loop of Algorithm 5
+    bool accelerate = true;      // grow steps double while wastage keeps dropping (1, 2, 4 px ...)
     // The parts are packed as they are cut: with their joints (tabs grow outlines) and, when
     // kerf > 0, offset by half the kerf, so the optimised layout is the cutting plan.
     JointParams joints{JointKind::None};
@@ -34,9 +35,9 @@ struct DesignState {
 };
 
 class Explorer {
-public:
-    Explorer(const DesignModel& model, const std::vector<Board>& boards, const ExplorationParams& params,
-             std::vector<int> order, Rng rng);
+  public:
+    Explorer(const DesignModel& model, const std::vector<Board>& boards,
+             const ExplorationParams& params, std::vector<int> order, Rng rng);
 
     const DesignModel& model;
     std::vector<int> free;
@@ -45,6 +46,7 @@ public:
     std::vector<int> order;
     Rng rng;
     long dockings = 0, slides = 0;
+    Deadline deadline;  // the design steps end with what they hold once it has passed
 
     // D(X) as cut (joints added for the current X), rasterised; bitmaps are cached by outline,
     // so parts whose cut outline did not change (or comes back) are not rasterised again.
@@ -59,17 +61,17 @@ public:
     // same size in the part's plane, given the part's orientation in `l`.
     int plane_size(const Layout& l, int material_size) const;
 
-private:
-  std::vector<PartGeometry> geometry_;  // D(X) of the last call
-  JointedParts joints_;
-  std::vector<PartRasters> rasters_;
-  std::vector<Paths> packed_;  // the outline each of rasters_ was made from
-  struct CacheEntry {
-      Paths outline;
-      PartRasters rasters;
-  };
-  std::vector<CacheEntry> cache_;  // most recent last, bounded
-  const PartRasters& rasterized(const Paths& outline);
+  private:
+    std::vector<PartGeometry> geometry_;  // D(X) of the last call
+    JointedParts joints_;
+    std::vector<PartRasters> rasters_;
+    std::vector<Paths> packed_;  // the outline each of rasters_ was made from
+    struct CacheEntry {
+        Paths outline;
+        PartRasters rasters;
+    };
+    std::vector<CacheEntry> cache_;  // most recent last, bounded
+    const PartRasters& rasterized(const Paths& outline);
 };
 
 }  // namespace fab::furniture

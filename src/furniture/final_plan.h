@@ -15,8 +15,10 @@ namespace fab::furniture {
 struct FinalPlan {
     std::vector<PartGeometry> geometry;  // with joints
     std::vector<PlacedPart> placed;
-    Layout layout;
-    double usage = 0;  // exact: part area / bounding areas, with joints
+    Layout layout;                   // the raster layout MinWastage found
+    std::vector<char> exact_boards;  // per board: repacked by the exact engine (board_repack.h),
+                                     // its parts then lie elsewhere than in `layout`
+    double usage = 0;                // exact: part area / bounding areas, with joints
     JointedParts joints;
     bool empty() const { return placed.empty(); }
 };

@@ -62,17 +62,27 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
     //   identity order;
     // usage_before_same_effort — stricter: given the same docking + ordering effort as one
     //   suggestion's lineage (G x T ExploreOrderings), so its gain is due to design changes only.
-    const double after = r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
+    // After: the plan that is cut (exact areas over bounding areas, each board packed by
+    // whichever engine used less); after_raster: the raster layout the search found for it.
+    const double after =
+        r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().plan.usage;
+    const double after_raster =
+        r.suggestions.empty() ? r.initial.usage() : r.suggestions.front().usage();
     // When the identity order leaves parts off the boards there is no such layout: null.
     const bool identity_fits = r.usage_identity > 0;
     rep["identity_order_fits"] = identity_fits;
     rep["usage_before"] = identity_fits ? Json(r.usage_identity) : Json(nullptr);
     rep["usage_before_same_effort"] = r.initial.usage();
     rep["usage_after"] = after;
+    rep["usage_after_raster"] = after_raster;
     rep["gain"] = identity_fits ? Json(after - r.usage_identity) : Json(nullptr);
     rep["gain_over_same_effort"] = after - r.initial.usage();
     rep["dockings"] = r.dockings;
     rep["slides"] = r.slides;
+    rep["exploration_tasks"] = r.tasks;
+    rep["boards_repacked_exactly"] = r.boards_repacked;
+    rep["time_limit_hit"] = r.time_limit_hit;
+    rep["stop"] = r.stop;
     rep["designs"] = Json::array();
     // Suggestions are written in parallel (each with its own design model: muparser is not
     // thread-safe); the report lists them in rank order.
@@ -83,7 +93,7 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
         std::string tag = std::to_string(k + 1);
         Json params = Json::object();
         for (size_t i = 0; i < d.parameters.size(); ++i) params[d.parameters[i].name] = s.x[i];
-        Json dj{{"design", d.name}, {"parameters", params}, {"usage", s.usage()}};
+        Json dj{{"design", d.name}, {"parameters", params}, {"usage", s.plan.usage}};
         Json cons = Json::array();
         bool all = true;
         std::vector<ConstraintValue> cv = model.constraints(s.x);
@@ -105,6 +115,8 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
         write_obj(outdir + "/model_" + tag + ".obj", assembled_mesh(fp.geometry, d.thickness));
         write_png(outdir + "/preview_" + tag + ".png",
                   preview_image(fp.geometry, d.thickness, fp.placed, boards));
+        Json exact = Json::array();
+        for (char e : fp.exact_boards) exact.push_back(e ? "exact" : "raster");
         Json parts = Json::array();
         for (const PlacedPart& p : fp.placed)
             parts.push_back({{"name", p.name}, {"board", p.board}, {"area_mm2", area(p.outline)}});
@@ -112,6 +124,7 @@ Json write_suggestions(const Design& d, const std::vector<BoardMm>& boards,
                       {"parameters", params},
                       {"usage", s.usage()},
                       {"usage_with_joints", fp.usage},
+                      {"board_engines", exact},
                       {"feasible", dj["feasible"]},
                       {"finger_joints", fp.joints.finger_joints},
                       {"cross_halvings", fp.joints.cross_halvings},

@@ -15,11 +15,13 @@ void grow_parts(Explorer& ex, DesignState& best, DesignState& current) {
         std::vector<int> sizes = identity_order(n_sizes);
         shuffle(sizes, ex.rng);
         for (int s : sizes) {
+            if (ex.deadline.passed()) break;
             double we = 1.0;
             DesignState e = current, best_e;
             double step = 1;
-            for (int k = 0; k < ex.params.max_grow_steps; ++k) {
-                SizeChange c = change_part_size(ex.model, e.x, ex.free, ex.plane_size(e.layout, s), step * px);
+            for (int k = 0; k < ex.params.max_grow_steps && !ex.deadline.passed(); ++k) {
+                SizeChange c =
+                    change_part_size(ex.model, e.x, ex.free, ex.plane_size(e.layout, s), step * px);
                 if (!c.ok) break;
                 Layout l = ex.slide(e.layout, c.x);
                 if (l.wastage() > we) l = ex.dock(c.x);

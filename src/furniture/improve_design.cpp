@@ -7,7 +7,7 @@ namespace fab::furniture {
 
 DesignState improve_design(Explorer& ex, const DesignState& start) {
     DesignState best = start, current = start;
-    for (int it = 0; it < ex.params.improve_iterations; ++it) {
+    for (int it = 0; it < ex.params.improve_iterations && !ex.deadline.passed(); ++it) {
         grow_parts(ex, best, current);
         std::vector<double> xs = shrink_parts(ex, best);
         if (xs == best.x) break;  // no locking chain can be broken

@@ -24,7 +24,7 @@ OrderedLayout explore_orderings(const std::vector<PartRasters>& parts, std::vect
     const int n = int(best.order.size());
     const int iterations = params.iterations >= 0 ? params.iterations : n * n;
     if (n < 2) return best;
-    for (int it = 0; it < iterations; ++it) {
+    for (int it = 0; it < iterations && !params.deadline.passed(); ++it) {
         std::vector<int> order = best.order;
         int a = rng.below(n), b = rng.below(n - 1);
         if (b >= a) ++b;

@@ -4,15 +4,17 @@
 #pragma once
 #include <vector>
 
+#include "furniture/deadline.h"
 #include "furniture/docking.h"
 #include "furniture/random.h"
 
 namespace fab::furniture {
 
 struct OrderingsParams {
-    int iterations = -1;      // -1: |D|^2
-    bool random_start = true; // start from a random permutation of `start`
+    int iterations = -1;       // -1: |D|^2
+    bool random_start = true;  // start from a random permutation of `start`
     bool accept_equal = false;
+    Deadline deadline;  // no swap is tried after it
 };
 
 struct OrderedLayout {
