@@ -11,7 +11,11 @@ if [ "$what" = examples ] || [ "$what" = all ]; then
     # before: the thesis's baseline (initial design docked in the identity order, Algorithm 2
     # line 1); before, same effort: the initial design given the packing effort of one
     # suggestion's lineage. All usages are of the parts as cut (with --joints, default finger).
-    printf '| example | parts | before (identity order) | before (same effort) | after | gain | gain over same effort | cut plan usage | constraints | wall s | cpu s |\n|---|---|---|---|---|---|---|---|---|---|---|\n'
+    # after: the usage of the plan written (cut_1.*: exact areas over bounding areas, each board
+    # packed by the raster or, where it uses less, the exact engine); after (raster): the raster
+    # layout MinWastage found for that design; exact boards: boards (of all suggestions) whose
+    # exact repacking was kept.
+    printf '| example | parts | before (identity order) | before (same effort) | after | after (raster) | gain | gain over same effort | exact boards | constraints | stop | wall s | cpu s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n'
     rm -f "$out/gains.txt"
     for f in examples/furniture/*.json; do
         name=$(basename "$f" .json)
@@ -21,7 +25,7 @@ import json, sys
 r = json.load(open(sys.argv[1])); wall, user, sys_ = map(float, open(sys.argv[3]).read().split())
 ok = all(d['feasible'] for d in r['designs'])
 fmt = lambda v, f: 'no fit' if v is None else format(v, f)
-print(f"| {sys.argv[2]} | {r['parts']} | {fmt(r['usage_before'], '.3f')} | {r['usage_before_same_effort']:.3f} | {r['usage_after']:.3f} | {fmt(r['gain'], '+.3f')} | {r['gain_over_same_effort']:+.3f} | {r['designs'][0]['usage_with_joints']:.3f} | {'all satisfied' if ok else 'VIOLATED'} ({len(r['designs'])} designs) | {wall:.0f} | {user+sys_:.0f} |")
+print(f"| {sys.argv[2]} | {r['parts']} | {fmt(r['usage_before'], '.3f')} | {r['usage_before_same_effort']:.3f} | {r['usage_after']:.4f} | {r['usage_after_raster']:.4f} | {fmt(r['gain'], '+.3f')} | {r['gain_over_same_effort']:+.3f} | {r['boards_repacked_exactly']} | {'all satisfied' if ok else 'VIOLATED'} ({len(r['designs'])} designs) | {'time limit' if r['time_limit_hit'] else 'finished'} | {wall:.0f} | {user+sys_:.0f} |")
 open(sys.argv[4], 'a').write(f"{r['gain'] if r['gain'] is not None else 'nan'} {r['gain_over_same_effort']} {1 - r['usage_before_same_effort']}\n")
 PY
     done

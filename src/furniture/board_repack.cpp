@@ -95,12 +95,15 @@ BoardPacking to_board(const BoardStrip& b, const NestResult& r) {
 
 // The strip of `b` shortened from its start by the overlap-minimisation search (strip_search.h),
 // on a budget of moves: no longer than the start, or nothing when the start does not separate.
-std::optional<NestResult> shorten(const BoardStrip& b, const RepackParams& p, std::uint64_t seed) {
+std::optional<NestResult> shorten(const BoardStrip& b, const RepackParams& p, std::uint64_t seed,
+                                  const Deadline& deadline) {
     const StripModel model = build_strip_model(b.inst);
     StripState s;
     if (!state_from_result(model, b.inst, b.start, s)) return {};
     Stopwatch clock;
-    SearchBudget budget{&clock, 1e300, p.max_moves, 0};
+    double until = p.run_seconds;
+    if (deadline.clock) until = std::min(until, deadline.until - deadline.clock->seconds());
+    SearchBudget budget{&clock, until, p.max_moves, 0};
     Rng rng(seed);
     StripSearchParams sp;
     Separator first(model, sp.separator);
@@ -199,7 +202,7 @@ FinalPlan repack_boards(const FinalPlan& plan, const std::vector<BoardMm>& board
         for (; turn < 2 && !deadline.passed(); ++turn) {
             const BoardStrip strip = board_strip(out.placed, on_board, turn, params);
             const std::uint64_t seed = derive_seed(params.seed, std::uint64_t(2 * b + turn));
-            const std::optional<NestResult> r = shorten(strip, params, seed);
+            const std::optional<NestResult> r = shorten(strip, params, seed, deadline);
             if (!r) continue;
             std::vector<PlacedPart> trial = out.placed;
             if (!apply_packing(trial, on_board, to_board(strip, *r), boards[size_t(b)],
