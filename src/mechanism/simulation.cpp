@@ -3,12 +3,14 @@
 
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 
 #include "core/error.h"
 #include "mechanism/convex_decomposition.h"
+#include "mechanism/joint_projection.h"
 
 namespace fab::mechanism {
 
@@ -54,6 +56,76 @@ void rock(const Joint& j, b2Joint* joint, double t_next, float sub_dt) {
 }
 
 Simulation run_box2d(const Scene& scene, const SimulationParams& params, int substeps);
+
+// The joints as the projection (joint_projection.h) sees them, in Box2D units; bodies are
+// numbered as in `bodies`, the ground last.
+std::vector<ProjectedJoint> projected_joints(const std::vector<b2Joint*>& joints,
+                                             const std::vector<b2Body*>& bodies) {
+    std::vector<ProjectedJoint> out;
+    auto index = [&](b2Body* b) {
+        return static_cast<int>(std::find(bodies.begin(), bodies.end(), b) - bodies.begin());
+    };
+    for (b2Joint* joint : joints) {
+        ProjectedJoint p;
+        b2Body* a = joint->GetBodyA();
+        b2Body* b = joint->GetBodyB();
+        p.a = index(a), p.b = index(b);
+        const bool weld = joint->GetType() == e_weldJoint;
+        b2Vec2 la, lb;
+        if (weld) {
+            auto* w = static_cast<b2WeldJoint*>(joint);
+            la = w->GetLocalAnchorA(), lb = w->GetLocalAnchorB();
+            p.weld = true;
+            p.reference_angle = w->GetReferenceAngle();
+        } else {
+            auto* r = static_cast<b2RevoluteJoint*>(joint);
+            la = r->GetLocalAnchorA(), lb = r->GetLocalAnchorB();
+            p.weld = p.driven = r->IsMotorEnabled();
+        }
+        p.ra = {la.x - a->GetLocalCenter().x, la.y - a->GetLocalCenter().y};
+        p.rb = {lb.x - b->GetLocalCenter().x, lb.y - b->GetLocalCenter().y};
+        out.push_back(p);
+    }
+    return out;
+}
+
+// Box2D's position iterations leave the hinges of long chains apart: when the worst joint is
+// more than params.projection_trigger_mm off, the bodies are projected back onto the joints.
+void project(const std::vector<b2Body*>& bodies, const std::vector<ProjectedJoint>& joints,
+             const SimulationParams& params) {
+    std::vector<ProjectedBody> state;
+    for (b2Body* b : bodies) {
+        ProjectedBody p;
+        p.centre = {b->GetWorldCenter().x, b->GetWorldCenter().y};
+        p.angle = b->GetAngle();
+        p.velocity = {b->GetLinearVelocity().x, b->GetLinearVelocity().y};
+        p.spin = b->GetAngularVelocity();
+        if (b->GetType() == b2_dynamicBody) {
+            const double m = b->GetMass();
+            const double ic = b->GetInertia() - m * b2Dot(b->GetLocalCenter(), b->GetLocalCenter());
+            p.inv_mass = m > 0 ? 1 / m : 0;
+            p.inv_inertia = ic > 0 ? 1 / ic : 0;
+        }
+        state.push_back(p);
+    }
+    if (joint_error(state, joints) * kUnit <= params.projection_trigger_mm) return;
+    std::vector<ProjectedJoint> held = joints;
+    for (ProjectedJoint& j : held)
+        if (j.driven) j.reference_angle = state[j.b].angle - state[j.a].angle;
+    project_joints(state, held, params.projection_tolerance_mm / kUnit);
+    for (size_t k = 0; k < bodies.size(); ++k) {
+        if (bodies[k]->GetType() != b2_dynamicBody) continue;
+        const ProjectedBody& p = state[k];
+        const Vec2 origin =
+            p.centre -
+            rotate({bodies[k]->GetLocalCenter().x, bodies[k]->GetLocalCenter().y}, p.angle);
+        bodies[k]->SetTransform(b2Vec2(static_cast<float>(origin.x), static_cast<float>(origin.y)),
+                                static_cast<float>(p.angle));
+        bodies[k]->SetLinearVelocity(
+            b2Vec2(static_cast<float>(p.velocity.x), static_cast<float>(p.velocity.y)));
+        bodies[k]->SetAngularVelocity(static_cast<float>(p.spin));
+    }
+}
 
 // How far apart, at worst, the two ends of a hinge come (mm): the solver's error, which the pins
 // of the printed parts (params.s of clearance) must not see.
@@ -152,6 +224,10 @@ Simulation run_box2d(const Scene& scene, const SimulationParams& params, int sub
         }
     }
 
+    std::vector<b2Body*> all_bodies = bodies;
+    all_bodies.push_back(ground);
+    const std::vector<ProjectedJoint> projection = projected_joints(joints, all_bodies);
+
     Simulation sim;
     for (int i = 0; i < n; ++i)
         for (int k = i + 1; k < n; ++k)
@@ -189,6 +265,7 @@ Simulation run_box2d(const Scene& scene, const SimulationParams& params, int sub
             for (size_t k = 0; k < joints.size(); ++k)
                 rock(scene.joints[k], joints[k], t_next, sub_dt);
             world.Step(sub_dt, params.velocity_iterations, params.position_iterations);
+            if (params.projection_trigger_mm >= 0) project(all_bodies, projection, params);
             for (size_t k = 0; k < joints.size(); ++k)
                 if (scene.joints[k].b == kBackground)
                     reactions[k] += Vec2{joints[k]->GetReactionForce(1.0f / sub_dt).x,

@@ -17,6 +17,10 @@ struct SimulationParams {
     int velocity_iterations =
         30;  // 10 let overconstrained loops (scissors) drift 2 mm at the hinges
     int position_iterations = 30;
+    // After each step, bodies are projected onto their joints (joint_projection.h) when a joint is
+    // more than this apart (< 0: never), to within the tolerance.
+    double projection_trigger_mm = 0.01;
+    double projection_tolerance_mm = 1e-4;
     double max_time = -1;           // s; < 0: the scene's
     double min_recurrence_s = 0.5;  // a configuration must be this old to count as a recurrence
     double recurrence_mm = 0.5;     // position tolerance of a recurrence
