@@ -381,8 +381,8 @@ class Builder {
         if (it != poses_.end()) return it->second;
         int pi = part(i) < 0 ? kBackground : part(i);
         double r = shape_radius(scene_.parts[part(j)].shape) + g_.fin_width + g_.clearance + 1;
-        return poses_.emplace(key, densify(relative_track(sim_, pi, part(j)), r, g_.sweep_step))
-            .first->second;
+        const std::vector<Pose> all = densify(relative_track(sim_, pi, part(j)), r, g_.sweep_step);
+        return poses_.emplace(key, distinct_poses(all, r, g_.sweep_repeat)).first->second;
     }
 
     struct Cut {

@@ -14,17 +14,18 @@
 namespace fab::mechanism {
 
 struct GeometryParams {
-    double t = 2.0;               // mm, minimal thickness (one layer)
-    double s = 0.4;               // mm, spacing between consecutive layers
-    double clearance = 0.4;       // mm, dilation of carved sweeps (contact tolerance)
-    double axle_diameter = 5.0;   // mm
-    double hinge_wall = 1.2;      // mm, material kept around a hole or an axle (bulge)
-    double lip_height = 0.6;      // mm, retaining lip at the end of a pin between layered parts
-    double lip_extra = 0.8;       // mm, how much wider than the pin the lip is
-    double fin_width = 1.0;       // mm, how far a fin protrudes into the neighbour
-    double fin_thickness = 0.8;   // mm, fin height, centred in the shared layer
-    double fin_z_clearance = 0.2; // mm, groove clearance above and below a fin
-    double sweep_step = 0.5;      // mm, interpolation of sweeps used for carving
+    double t = 2.0;                // mm, minimal thickness (one layer)
+    double s = 0.4;                // mm, spacing between consecutive layers
+    double clearance = 0.4;        // mm, dilation of carved sweeps (contact tolerance)
+    double axle_diameter = 5.0;    // mm
+    double hinge_wall = 1.2;       // mm, material kept around a hole or an axle (bulge)
+    double lip_height = 0.6;       // mm, retaining lip at the end of a pin between layered parts
+    double lip_extra = 0.8;        // mm, how much wider than the pin the lip is
+    double fin_width = 1.0;        // mm, how far a fin protrudes into the neighbour
+    double fin_thickness = 0.8;    // mm, fin height, centred in the shared layer
+    double fin_z_clearance = 0.2;  // mm, groove clearance above and below a fin
+    double sweep_step = 0.5;       // mm, interpolation of sweeps used for carving
+    double sweep_repeat = 0.05;    // mm, a carving pose this close to an earlier one is left out
     int circle_segments = 48;
 };
 
@@ -36,14 +37,14 @@ struct Slab {
 struct PartSolid {
     std::string name;
     int node = -1;
-    int part = -1;      // scene part, -1 for the chassis
-    Pose pose;          // printed placement (time 0); identity for the chassis
+    int part = -1;            // scene part, -1 for the chassis
+    Pose pose;                // printed placement (time 0); identity for the chassis
     std::vector<Slab> slabs;  // increasing z, contiguous (empty sections allowed in between)
     int fins = 0, pins = 0, holes = 0;
 };
 
 struct ChassisShape {
-    Paths outline;          // world, mm; empty when there is no chassis
+    Paths outline;            // world, mm; empty when there is no chassis
     bool crankshaft = false;  // extruded over its interval and carved (keeping the layer spacing
                               // from the parts above and below), instead of two plates
 };

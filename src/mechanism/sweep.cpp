@@ -1,8 +1,10 @@
 #include "mechanism/sweep.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 
 namespace fab::mechanism {
 
@@ -42,11 +44,46 @@ std::vector<Pose> densify(const std::vector<Pose>& track, double r, double max_s
     return out;
 }
 
+std::vector<Pose> distinct_poses(const std::vector<Pose>& poses, double r, double tol) {
+    auto wrapped = [](double a) { return a - 2 * kPi * std::floor(a / (2 * kPi)); };
+    auto moved = [&](const Pose& a, const Pose& b) {
+        double d = std::abs(wrapped(a.angle) - wrapped(b.angle));
+        return distance(a.position, b.position) + std::min(d, 2 * kPi - d) * r;
+    };
+    // Cells of side tol in (x, y, angle·r); a pose within tol of another lies in a neighbouring
+    // cell (the angle's cell wraps round with the turn).
+    const long turn = std::max(1L, static_cast<long>(std::ceil(2 * kPi * r / tol)));
+    auto cell = [&](const Pose& p) {
+        return std::array<long, 3>{
+            static_cast<long>(std::floor(p.position.x / tol)),
+            static_cast<long>(std::floor(p.position.y / tol)),
+            static_cast<long>(std::floor(wrapped(p.angle) * r / tol)) % turn};
+    };
+    std::map<std::array<long, 3>, std::vector<int>> cells;
+    std::vector<Pose> out;
+    for (const Pose& p : poses) {
+        const auto c = cell(p);
+        bool seen = false;
+        for (long dx = -1; dx <= 1 && !seen; ++dx)
+            for (long dy = -1; dy <= 1 && !seen; ++dy)
+                for (long da = -1; da <= 1 && !seen; ++da) {
+                    auto it = cells.find({c[0] + dx, c[1] + dy, (c[2] + da + turn) % turn});
+                    if (it == cells.end()) continue;
+                    for (int k : it->second)
+                        if (moved(out[k], p) < tol) seen = true;
+                }
+        if (seen) continue;
+        cells[c].push_back(static_cast<int>(out.size()));
+        out.push_back(p);
+    }
+    return out;
+}
+
 namespace {
 
 bool boxes_meet(const Bounds2& a, const Bounds2& b) {
-    return !a.empty() && !b.empty() && a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y &&
-           b.min.y <= a.max.y;
+    return !a.empty() && !b.empty() && a.min.x <= b.max.x && b.min.x <= a.max.x &&
+           a.min.y <= b.max.y && b.min.y <= a.max.y;
 }
 
 // The shape (radius r about its origin) placed with its origin at c can reach the box.
@@ -81,7 +118,8 @@ Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& 
     return target;
 }
 
-bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses, double min_area) {
+bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses,
+                    double min_area) {
     if (target.empty() || shape.empty()) return false;
     const double r = shape_radius(shape);
     const Bounds2 tb = bounds(target);
@@ -102,7 +140,8 @@ Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses) {
         std::vector<Paths> next;
         for (size_t k = 0; k < sets.size(); k += 4) {
             Paths group;
-            for (size_t m = k; m < std::min(sets.size(), k + 4); ++m) group.insert(group.end(), sets[m].begin(), sets[m].end());
+            for (size_t m = k; m < std::min(sets.size(), k + 4); ++m)
+                group.insert(group.end(), sets[m].begin(), sets[m].end());
             next.push_back(unite(group));
         }
         sets.swap(next);

@@ -15,6 +15,10 @@ std::vector<Pose> relative_track(const Simulation& sim, int i, int j);
 // frame origin) moves at most max_step between consecutive poses; near-duplicates are dropped.
 std::vector<Pose> densify(const std::vector<Pose>& track, double radius, double max_step);
 double shape_radius(const Paths& shape);
+// The poses without those within `tolerance` (as densify measures a move) of an earlier one,
+// angles taken modulo a turn: a gear turning several times relative to its neighbour, or a
+// periodic motion sampled twice, repeats its copies, which a sweep does not need twice.
+std::vector<Pose> distinct_poses(const std::vector<Pose>& poses, double radius, double tolerance);
 
 // target \ ∪ copies of shape at the poses.
 Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& poses);
