@@ -9,7 +9,8 @@
 
 namespace fab::mechanism {
 
-Paths strut_chassis(const std::vector<Vec2>& joints, const Paths& base, double width, double joint_radius) {
+Paths strut_chassis(const std::vector<Vec2>& joints, const Paths& base, double width,
+                    double joint_radius) {
     // Nodes: the joints and the base's innermost point; a minimum spanning tree of bars.
     std::vector<Vec2> nodes = joints;
     if (!base.empty()) nodes.push_back(innermost_point(base));
@@ -24,9 +25,11 @@ Paths strut_chassis(const std::vector<Vec2>& joints, const Paths& base, double w
             for (size_t i = 0; i < nodes.size(); ++i)
                 if (in[i])
                     for (size_t j = 0; j < nodes.size(); ++j)
-                        if (!in[j] && distance(nodes[i], nodes[j]) < best) best = distance(nodes[i], nodes[j]), bi = i, bj = j;
+                        if (!in[j] && distance(nodes[i], nodes[j]) < best)
+                            best = distance(nodes[i], nodes[j]), bi = i, bj = j;
             in[bj] = 1;
-            out = unite(out, offset_polylines({{nodes[bi], nodes[bj]}}, 0.5 * width, JoinType::Round, 0.05));
+            out = unite(out, offset_polylines({{nodes[bi], nodes[bj]}}, 0.5 * width,
+                                              JoinType::Round, 0.05));
         }
     }
     return out;
@@ -35,7 +38,7 @@ Paths strut_chassis(const std::vector<Vec2>& joints, const Paths& base, double w
 namespace {
 
 struct Loads {
-    std::vector<Vec2> joints;           // background joints of moving parts (world, mm)
+    std::vector<Vec2> joints;               // background joints of moving parts (world, mm)
     std::vector<std::vector<Vec2>> forces;  // per selected frame, per joint: force on the chassis
 };
 
@@ -59,16 +62,21 @@ Loads background_loads(const Scene& scene, const Simulation& sim) {
 }
 
 // Runs the volume schedule warm-started, checking each finished stage's connectivity; stops
-// after the first stage whose connectedness equals `stop_when`.
+// after the first stage whose connectedness equals `stop_when`. When raising (stop_when true), it
+// also stops once more material leaves as many groups apart as the stage before (`missing_before`
+// for the first): compliance gives no material to a joint the loads do not need, at any target
+// (elliptic22 ran every target to 38 % for nothing; the struts bridge what stays apart).
 struct StageCheck {
     double volfrac = 0;
     bool connected = false;
+    int missing = 0;  // groups apart from the main component
     std::vector<double> densities;
     double seconds = 0;
 };
 
 std::vector<StageCheck> run_checked(fab::topopt::Problem p, const std::vector<double>& schedule,
-                                    const std::vector<std::vector<Vec2>>& groups, bool stop_when) {
+                                    const std::vector<std::vector<Vec2>>& groups, bool stop_when,
+                                    int missing_before = 1 << 30) {
     namespace to = fab::topopt;
     p.volfrac_schedule = schedule;
     std::vector<StageCheck> out;
@@ -76,10 +84,14 @@ std::vector<StageCheck> run_checked(fab::topopt::Problem p, const std::vector<do
     int current = 0;
     Stopwatch sw;
     auto finish = [&] {
-        out.push_back({schedule[current], to::check_group_connectivity(p, last, groups).connected, last,
+        const to::Connectivity c = to::check_group_connectivity(p, last, groups);
+        out.push_back({schedule[current], c.connected, static_cast<int>(c.missing.size()), last,
                        sw.seconds()});
         sw.reset();
-        return out.back().connected == stop_when;
+        const size_t n = out.size();
+        const bool stalled =
+            stop_when && out[n - 1].missing >= (n >= 2 ? out[n - 2].missing : missing_before);
+        return out.back().connected == stop_when || stalled;
     };
     bool stopped = false;
     to::optimize(p, {}, [&](const to::Iteration& it) {
@@ -101,8 +113,8 @@ std::vector<StageCheck> run_checked(fab::topopt::Problem p, const std::vector<do
 
 // Thesis 2.1.4.2: SIMP over the bounding area, all frames' joint reactions as load cases, volume
 // target from 10 % down while the structure stays connected.
-Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams& params, double joint_radius,
-                     Bounds2 area_box, ChassisResult& out) {
+Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams& params,
+                     double joint_radius, Bounds2 area_box, ChassisResult& out) {
     namespace to = fab::topopt;
     to::Problem p;
     p.h = params.grid_mm;
@@ -144,17 +156,20 @@ Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams&
         cases.cases.push_back(std::move(f));
     }
     Stopwatch reduce;
-    p.loads = to::dense_loads(params.reduce_loads ? to::reduce_load_cases(cases).reduced : cases, p.dofs());
+    p.loads = to::dense_loads(params.reduce_loads ? to::reduce_load_cases(cases).reduced : cases,
+                              p.dofs());
     out.reduced_cases = static_cast<int>(p.loads.size());
     out.reduction_seconds = reduce.seconds();
     if (p.loads.empty()) throw InputError("", "no load on the chassis");
     // The targets: from 10 % down, never below what the passive (joint, base) regions take.
     long solid = std::count(p.passive.begin(), p.passive.end(), to::Passive::Solid);
-    double floor_fraction = std::max(params.min_fraction, static_cast<double>(solid) / p.elements() + 0.01);
+    double floor_fraction =
+        std::max(params.min_fraction, static_cast<double>(solid) / p.elements() + 0.01);
     const double start = std::max(params.start_fraction, floor_fraction + params.fraction_step);
     std::vector<double> down, up;
     for (double v = start; v >= floor_fraction - 1e-9; v -= params.fraction_step) down.push_back(v);
-    for (double v = start + params.raise_step; v <= params.max_fraction + 1e-9; v += params.raise_step)
+    for (double v = start + params.raise_step; v <= params.max_fraction + 1e-9;
+         v += params.raise_step)
         up.push_back(v);
     // Connected = every background joint and at least one anchor (a static part) on one solid
     // component.
@@ -176,7 +191,7 @@ Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams&
     } else if (!up.empty()) {
         // Too little material at 10 % to join joints this far apart (thesis's rule presumes the
         // start connects): raise the target step by step to the first connected structure.
-        std::vector<StageCheck> more = run_checked(p, up, groups, true);
+        std::vector<StageCheck> more = run_checked(p, up, groups, true, stages.front().missing);
         for (const StageCheck& st : more) seconds += st.seconds;
         if (more.back().connected) {
             out.note = "10 % area was disconnected; raised to the first connected target";
@@ -244,7 +259,8 @@ ChassisResult synthesize_chassis(const Scene& scene, const Simulation& sim, cons
     }
     // One piece: anything the contour left apart from the main component is bridged by struts.
     if (to_polygons(out.shape.outline).size() > 1)
-        out.shape.outline = unite(out.shape.outline, strut_chassis(joints, base, params.strut_width, jr));
+        out.shape.outline =
+            unite(out.shape.outline, strut_chassis(joints, base, params.strut_width, jr));
     out.area_mm2 = area(out.shape.outline);
     out.seconds = sw.seconds();
     return out;
