@@ -149,6 +149,7 @@ class Builder {
     std::map<std::vector<long>, Paths> carved_;  // per part: own-section variant + cuts → result
     std::vector<Paths> own_variants_;
     std::vector<Box> extent_;
+    std::vector<Bounds2> extent_bounds_;  // the same, axis-aligned
 
     int variant_of_own(int, const Paths& section) {
         for (size_t k = 0; k < own_variants_.size(); ++k)
@@ -400,17 +401,22 @@ class Builder {
         std::vector<Pose> near;
         for (const Pose& p : poses(i, c.j))
             if (ib.near(sb.placed(p), 0.1)) near.push_back(p);
-        return swept_.emplace(key, sweep_union(shape, near)).first->second;
+        // Every section of i lies in its extent: the sweep matters only there (1 mm of margin
+        // keeps the clip's edges off anything the carving meets).
+        Bounds2 window = extent_bounds_[i];
+        window.min = window.min - Vec2{1, 1}, window.max = window.max + Vec2{1, 1};
+        return swept_.emplace(key, sweep_union(shape, near, &window)).first->second;
     }
     // Everything i may ever be made of (its shape, bulges, pins and fins), in its frame.
     const Box& extent(int i) {
         if (extent_.empty()) {
-            extent_.resize(n_);
+            extent_.resize(n_), extent_bounds_.resize(n_);
             for (int v = 0; v < n_; ++v) {
                 Paths all = v == an_.chassis ? chassis_.outline : scene_.parts[part(v)].shape;
                 for (const Feature& f : features_[v])
                     all.insert(all.end(), f.shape.begin(), f.shape.end());
                 extent_[v] = Box::of(all);
+                extent_bounds_[v] = bounds(all);
             }
         }
         return extent_[i];

@@ -132,9 +132,55 @@ bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<P
     return false;
 }
 
-Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses) {
+namespace {
+
+// Sutherland–Hodgman against each side of the box: on a convex window it keeps every ring's
+// winding number at each point inside, so the nonzero union within the box is unchanged.
+Path clip_ring(Path ring, const Bounds2& box) {
+    auto pass = [&](auto inside, auto cut) {
+        Path out;
+        for (size_t k = 0; k < ring.size(); ++k) {
+            const Vec2 a = ring[k], b = ring[(k + 1) % ring.size()];
+            if (inside(a)) out.push_back(a);
+            if (inside(a) != inside(b)) out.push_back(cut(a, b));
+        }
+        ring.swap(out);
+    };
+    auto at_x = [](double x) {
+        return [x](Vec2 a, Vec2 b) { return Vec2{x, a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x)}; };
+    };
+    auto at_y = [](double y) {
+        return [y](Vec2 a, Vec2 b) { return Vec2{a.x + (b.x - a.x) * (y - a.y) / (b.y - a.y), y}; };
+    };
+    pass([&](Vec2 v) { return v.x >= box.min.x; }, at_x(box.min.x));
+    pass([&](Vec2 v) { return v.x <= box.max.x; }, at_x(box.max.x));
+    pass([&](Vec2 v) { return v.y >= box.min.y; }, at_y(box.min.y));
+    pass([&](Vec2 v) { return v.y <= box.max.y; }, at_y(box.max.y));
+    return ring;
+}
+
+Paths clipped(Paths copy, const Bounds2& box) {
+    const Bounds2 b = bounds(copy);
+    if (b.min.x >= box.min.x && b.max.x <= box.max.x && b.min.y >= box.min.y &&
+        b.max.y <= box.max.y)
+        return copy;
+    Paths out;
+    for (Path& ring : copy) {
+        Path r = clip_ring(std::move(ring), box);
+        if (r.size() >= 3) out.push_back(std::move(r));
+    }
+    return out;
+}
+
+}  // namespace
+
+Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses, const Bounds2* clip) {
     std::vector<Paths> sets;
-    for (const Pose& p : poses) sets.push_back(transformed(shape, p));
+    for (const Pose& p : poses) {
+        Paths copy = transformed(shape, p);
+        if (clip) copy = clipped(std::move(copy), *clip);
+        if (!copy.empty()) sets.push_back(std::move(copy));
+    }
     if (sets.empty()) return {};
     while (sets.size() > 1) {
         std::vector<Paths> next;

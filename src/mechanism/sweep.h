@@ -25,7 +25,10 @@ Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& 
 // Whether some copy of shape overlaps target by more than min_area.
 bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses,
                     double min_area);
-// The sweep as one region (unions in a balanced tree); only for small pose sets.
-Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses);
+// The sweep as one region (unions in a balanced tree); only for small pose sets. With a clip
+// box, only the sweep within it (each copy is cut to the box before the unions: a gear's copies
+// round its neighbour's frame are mostly far from the neighbour).
+Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses,
+                  const Bounds2* clip = nullptr);
 
 }  // namespace fab::mechanism
