@@ -63,9 +63,10 @@ Loads background_loads(const Scene& scene, const Simulation& sim) {
 
 // Runs the volume schedule warm-started, checking each finished stage's connectivity; stops
 // after the first stage whose connectedness equals `stop_when`. When raising (stop_when true), it
-// also stops once more material leaves as many groups apart as the stage before (`missing_before`
-// for the first): compliance gives no material to a joint the loads do not need, at any target
-// (elliptic22 ran every target to 38 % for nothing; the struts bridge what stays apart).
+// also stops after `patience` stages in a row that each left as many groups apart as the one
+// before (`missing_before` for the first): compliance gives no material to a joint the loads do
+// not need, at any target (elliptic22 ran every target to 38 % with the same 3 joints apart; the
+// struts bridge what stays apart). machine.json stalls once, at 14 %, then connects at 26 %.
 struct StageCheck {
     double volfrac = 0;
     bool connected = false;
@@ -76,22 +77,21 @@ struct StageCheck {
 
 std::vector<StageCheck> run_checked(fab::topopt::Problem p, const std::vector<double>& schedule,
                                     const std::vector<std::vector<Vec2>>& groups, bool stop_when,
-                                    int missing_before = 1 << 30) {
+                                    int missing_before = 1 << 30, int patience = 1 << 30) {
     namespace to = fab::topopt;
     p.volfrac_schedule = schedule;
     std::vector<StageCheck> out;
     std::vector<double> last;
-    int current = 0;
+    int current = 0, stalls = 0;
     Stopwatch sw;
     auto finish = [&] {
         const to::Connectivity c = to::check_group_connectivity(p, last, groups);
         out.push_back({schedule[current], c.connected, static_cast<int>(c.missing.size()), last,
                        sw.seconds()});
         sw.reset();
-        const size_t n = out.size();
-        const bool stalled =
-            stop_when && out[n - 1].missing >= (n >= 2 ? out[n - 2].missing : missing_before);
-        return out.back().connected == stop_when || stalled;
+        const int before = out.size() >= 2 ? out[out.size() - 2].missing : missing_before;
+        stalls = out.back().missing >= before ? stalls + 1 : 0;
+        return out.back().connected == stop_when || (stop_when && stalls >= patience);
     };
     bool stopped = false;
     to::optimize(p, {}, [&](const to::Iteration& it) {
@@ -191,7 +191,8 @@ Paths topopt_chassis(const Paths& base, const Loads& loads, const ChassisParams&
     } else if (!up.empty()) {
         // Too little material at 10 % to join joints this far apart (thesis's rule presumes the
         // start connects): raise the target step by step to the first connected structure.
-        std::vector<StageCheck> more = run_checked(p, up, groups, true, stages.front().missing);
+        std::vector<StageCheck> more =
+            run_checked(p, up, groups, true, stages.front().missing, params.raise_patience);
         for (const StageCheck& st : more) seconds += st.seconds;
         if (more.back().connected) {
             out.note = "10 % area was disconnected; raised to the first connected target";
