@@ -1,8 +1,10 @@
 #include "mechanism/sweep.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 
 namespace fab::mechanism {
 
@@ -42,11 +44,46 @@ std::vector<Pose> densify(const std::vector<Pose>& track, double r, double max_s
     return out;
 }
 
+std::vector<Pose> distinct_poses(const std::vector<Pose>& poses, double r, double tol) {
+    auto wrapped = [](double a) { return a - 2 * kPi * std::floor(a / (2 * kPi)); };
+    auto moved = [&](const Pose& a, const Pose& b) {
+        double d = std::abs(wrapped(a.angle) - wrapped(b.angle));
+        return distance(a.position, b.position) + std::min(d, 2 * kPi - d) * r;
+    };
+    // Cells of side tol in (x, y, angle·r); a pose within tol of another lies in a neighbouring
+    // cell (the angle's cell wraps round with the turn).
+    const long turn = std::max(1L, static_cast<long>(std::ceil(2 * kPi * r / tol)));
+    auto cell = [&](const Pose& p) {
+        return std::array<long, 3>{
+            static_cast<long>(std::floor(p.position.x / tol)),
+            static_cast<long>(std::floor(p.position.y / tol)),
+            static_cast<long>(std::floor(wrapped(p.angle) * r / tol)) % turn};
+    };
+    std::map<std::array<long, 3>, std::vector<int>> cells;
+    std::vector<Pose> out;
+    for (const Pose& p : poses) {
+        const auto c = cell(p);
+        bool seen = false;
+        for (long dx = -1; dx <= 1 && !seen; ++dx)
+            for (long dy = -1; dy <= 1 && !seen; ++dy)
+                for (long da = -1; da <= 1 && !seen; ++da) {
+                    auto it = cells.find({c[0] + dx, c[1] + dy, (c[2] + da + turn) % turn});
+                    if (it == cells.end()) continue;
+                    for (int k : it->second)
+                        if (moved(out[k], p) < tol) seen = true;
+                }
+        if (seen) continue;
+        cells[c].push_back(static_cast<int>(out.size()));
+        out.push_back(p);
+    }
+    return out;
+}
+
 namespace {
 
 bool boxes_meet(const Bounds2& a, const Bounds2& b) {
-    return !a.empty() && !b.empty() && a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y &&
-           b.min.y <= a.max.y;
+    return !a.empty() && !b.empty() && a.min.x <= b.max.x && b.min.x <= a.max.x &&
+           a.min.y <= b.max.y && b.min.y <= a.max.y;
 }
 
 // The shape (radius r about its origin) placed with its origin at c can reach the box.
@@ -81,7 +118,8 @@ Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& 
     return target;
 }
 
-bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses, double min_area) {
+bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses,
+                    double min_area) {
     if (target.empty() || shape.empty()) return false;
     const double r = shape_radius(shape);
     const Bounds2 tb = bounds(target);
@@ -94,15 +132,62 @@ bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<P
     return false;
 }
 
-Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses) {
+namespace {
+
+// Sutherland–Hodgman against each side of the box: on a convex window it keeps every ring's
+// winding number at each point inside, so the nonzero union within the box is unchanged.
+Path clip_ring(Path ring, const Bounds2& box) {
+    auto pass = [&](auto inside, auto cut) {
+        Path out;
+        for (size_t k = 0; k < ring.size(); ++k) {
+            const Vec2 a = ring[k], b = ring[(k + 1) % ring.size()];
+            if (inside(a)) out.push_back(a);
+            if (inside(a) != inside(b)) out.push_back(cut(a, b));
+        }
+        ring.swap(out);
+    };
+    auto at_x = [](double x) {
+        return [x](Vec2 a, Vec2 b) { return Vec2{x, a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x)}; };
+    };
+    auto at_y = [](double y) {
+        return [y](Vec2 a, Vec2 b) { return Vec2{a.x + (b.x - a.x) * (y - a.y) / (b.y - a.y), y}; };
+    };
+    pass([&](Vec2 v) { return v.x >= box.min.x; }, at_x(box.min.x));
+    pass([&](Vec2 v) { return v.x <= box.max.x; }, at_x(box.max.x));
+    pass([&](Vec2 v) { return v.y >= box.min.y; }, at_y(box.min.y));
+    pass([&](Vec2 v) { return v.y <= box.max.y; }, at_y(box.max.y));
+    return ring;
+}
+
+Paths clipped(Paths copy, const Bounds2& box) {
+    const Bounds2 b = bounds(copy);
+    if (b.min.x >= box.min.x && b.max.x <= box.max.x && b.min.y >= box.min.y &&
+        b.max.y <= box.max.y)
+        return copy;
+    Paths out;
+    for (Path& ring : copy) {
+        Path r = clip_ring(std::move(ring), box);
+        if (r.size() >= 3) out.push_back(std::move(r));
+    }
+    return out;
+}
+
+}  // namespace
+
+Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses, const Bounds2* clip) {
     std::vector<Paths> sets;
-    for (const Pose& p : poses) sets.push_back(transformed(shape, p));
+    for (const Pose& p : poses) {
+        Paths copy = transformed(shape, p);
+        if (clip) copy = clipped(std::move(copy), *clip);
+        if (!copy.empty()) sets.push_back(std::move(copy));
+    }
     if (sets.empty()) return {};
     while (sets.size() > 1) {
         std::vector<Paths> next;
         for (size_t k = 0; k < sets.size(); k += 4) {
             Paths group;
-            for (size_t m = k; m < std::min(sets.size(), k + 4); ++m) group.insert(group.end(), sets[m].begin(), sets[m].end());
+            for (size_t m = k; m < std::min(sets.size(), k + 4); ++m)
+                group.insert(group.end(), sets[m].begin(), sets[m].end());
             next.push_back(unite(group));
         }
         sets.swap(next);

@@ -15,13 +15,20 @@ std::vector<Pose> relative_track(const Simulation& sim, int i, int j);
 // frame origin) moves at most max_step between consecutive poses; near-duplicates are dropped.
 std::vector<Pose> densify(const std::vector<Pose>& track, double radius, double max_step);
 double shape_radius(const Paths& shape);
+// The poses without those within `tolerance` (as densify measures a move) of an earlier one,
+// angles taken modulo a turn: a gear turning several times relative to its neighbour, or a
+// periodic motion sampled twice, repeats its copies, which a sweep does not need twice.
+std::vector<Pose> distinct_poses(const std::vector<Pose>& poses, double radius, double tolerance);
 
 // target \ ∪ copies of shape at the poses.
 Paths subtract_sweep(Paths target, const Paths& shape, const std::vector<Pose>& poses);
 // Whether some copy of shape overlaps target by more than min_area.
 bool sweep_overlaps(const Paths& target, const Paths& shape, const std::vector<Pose>& poses,
                     double min_area);
-// The sweep as one region (unions in a balanced tree); only for small pose sets.
-Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses);
+// The sweep as one region (unions in a balanced tree); only for small pose sets. With a clip
+// box, only the sweep within it (each copy is cut to the box before the unions: a gear's copies
+// round its neighbour's frame are mostly far from the neighbour).
+Paths sweep_union(const Paths& shape, const std::vector<Pose>& poses,
+                  const Bounds2* clip = nullptr);
 
 }  // namespace fab::mechanism
