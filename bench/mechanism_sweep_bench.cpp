@@ -1,13 +1,16 @@
 // The long sweep of tests/mechanism/generated_scenes_test.cpp: N seeded scenes spread over every
-// family of mechanism/scene_generator.h, each through the whole pipeline, checked as printable
-// (0 collisions, watertight, chassis in one piece, axles held). Prints the pass count per family,
-// the failures and where the time went.
-//   build/mechanism_sweep_bench [N=2000] [first seed=1000] [family]
+// family of mechanism/scene_generator.h (scene k: family k mod F, seed first + k / F), each through
+// the whole pipeline, checked as printable (0 collisions, watertight, chassis in one piece, axles
+// held). Prints the failures, a table of passes per family, the total out of N, where the time
+// went, and exits 1 when a scene failed.
+//   build/bench/mechanism_sweep_bench [N=2000] [first seed=1000] [family]
+//   build/bench/mechanism_sweep_bench --scene FAMILY SEED   (the scene's JSON, for fabsynth)
 #include <tbb/parallel_for.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <mutex>
 
@@ -17,13 +20,52 @@
 using namespace fab;
 using namespace fab::mechanism;
 
+namespace {
+
+struct Tally {
+    int passed = 0, run = 0;
+    double seconds = 0;
+    std::map<std::string, int> causes;  // first word(s) of the problem → count
+};
+
+// "collisions 9 (a / b ...)" → "collisions"; "chassis in 2 pieces" → "chassis pieces".
+std::string cause_of(const std::string& problem) {
+    if (problem.rfind("collisions", 0) == 0) return "collisions";
+    if (problem.rfind("chassis in", 0) == 0) return "chassis pieces";
+    if (problem.rfind("error", 0) == 0) return "error";
+    if (problem.find("not watertight") != std::string::npos) return "not watertight";
+    if (problem.find("unheld") != std::string::npos) return "axles unheld";
+    return problem.substr(0, 30);
+}
+
+void print_table(const std::map<std::string, Tally>& tally, int n, double wall) {
+    int passed = 0;
+    std::printf("%-14s %6s %6s %8s  %s\n", "family", "passed", "run", "s/scene", "failures");
+    for (const auto& [family, t] : tally) {
+        std::string causes;
+        for (const auto& [c, k] : t.causes)
+            causes += (causes.empty() ? "" : ", ") + c + " " + std::to_string(k);
+        std::printf("%-14s %6d %6d %8.2f  %s\n", family.c_str(), t.passed, t.run,
+                    t.run ? t.seconds / t.run : 0.0, causes.c_str());
+        passed += t.passed;
+    }
+    std::printf("%d / %d scenes printable, %.1f s wall\n", passed, n, wall);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+    if (argc == 4 && std::strcmp(argv[1], "--scene") == 0) {
+        std::printf("%s\n",
+                    generate_scene(argv[2], std::strtoull(argv[3], nullptr, 10)).dump(2).c_str());
+        return 0;
+    }
     const int n = argc > 1 ? std::atoi(argv[1]) : 2000;
     const std::uint64_t first = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1000;
     std::vector<std::string> families = generator_families();
     if (argc > 3) families = {argv[3]};
     std::mutex mutex;
-    std::map<std::string, std::pair<int, int>> tally;  // family → passed, run
+    std::map<std::string, Tally> tally;
     std::map<std::string, double> seconds;
     std::vector<std::string> failures;
     const auto start = std::chrono::steady_clock::now();
@@ -33,6 +75,7 @@ int main(int argc, char** argv) {
         const std::string what = family + " seed " + std::to_string(seed);
         std::string problem;
         Json stage_seconds;
+        const auto t0 = std::chrono::steady_clock::now();
         try {
             Scene scene = parse_scene_json(generate_scene(family, seed).dump(), what);
             PipelineResult r = run_pipeline(scene, fast_pipeline_params(), what);
@@ -41,25 +84,29 @@ int main(int argc, char** argv) {
         } catch (const std::exception& e) {
             problem = std::string("error: ") + e.what();
         }
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::lock_guard<std::mutex> lock(mutex);
-        auto& t = tally[family];
-        ++t.second;
-        t.first += problem.empty();
-        if (!problem.empty()) failures.push_back(what + ": " + problem);
+        Tally& t = tally[family];
+        ++t.run;
+        t.seconds += s;
+        t.passed += problem.empty();
+        if (!problem.empty()) {
+            ++t.causes[cause_of(problem)];
+            failures.push_back(what + ": " + problem);
+        }
         if (stage_seconds.is_object())
             for (auto it = stage_seconds.begin(); it != stage_seconds.end(); ++it)
                 seconds[it.key()] += it.value().get<double>();
     });
-    int passed = 0;
     for (const std::string& f : failures) std::printf("FAIL %s\n", f.substr(0, 300).c_str());
-    for (const auto& [family, t] : tally) {
-        std::printf("%-14s %4d / %4d\n", family.c_str(), t.first, t.second);
-        passed += t.first;
-    }
     std::printf("stage seconds (summed over scenes):");
     for (const auto& [stage, s] : seconds) std::printf(" %s %.1f", stage.c_str(), s);
+    std::printf("\n");
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("\n%d / %d scenes printable, %.1f s wall\n", passed, n, wall);
+    print_table(tally, n, wall);
+    int passed = 0;
+    for (const auto& [family, t] : tally) passed += t.passed;
     return passed == n ? 0 : 1;
 }

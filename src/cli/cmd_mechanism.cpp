@@ -88,12 +88,10 @@ int run_mechanism(const Args& args) {
     if (!report_file.empty()) write_json_file(report_file, report);
     outputs.commit();
     std::printf(
-        "%s: %d parts, layers_total %d%s, %zu inclusions, %zu layerings, collisions %d, %s, %.2f "
+        "%s: %d parts, layers_total %d (%s), %zu inclusions, %zu layerings, collisions %d, %s, "
+        "%.2f "
         "s\n",
-        scene_path.c_str(), report["parts"].get<int>(), r.depth.total,
-        r.depth.optimal  ? " (optimal)"
-        : r.depth.greedy ? " (greedy layering)"
-                         : " (best found)",
+        scene_path.c_str(), report["parts"].get<int>(), r.depth.total, r.depth.status().c_str(),
         r.graph.inclusions.size(), r.graph.layerings.size(), r.verification.collisions,
         r.watertight() ? "watertight" : "NOT watertight", r.seconds["total"].get<double>());
     return 0;

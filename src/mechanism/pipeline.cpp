@@ -88,24 +88,21 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
                         std::to_string(r.graph.layerings.size()) + " layerings");
     sw.reset();
     r.depth = solve_depths(r.graph, r.analysis.names, params.csp);
-    if (!r.depth.feasible) {
-        // No layout keeps these inclusions (thesis Fig. 2.6), or none was found in time: every
-        // part on a layer of its own instead, and the user is told what that costs.
+    if (!r.depth.keeps_rules) {
+        // No layout keeps these inclusions (thesis Fig. 2.6), or none was found in time: the
+        // parts of those components each on a layer of its own instead, and the user is told.
         std::string rules;
         for (const std::string& s : r.depth.conflict_rules)
             rules += (rules.empty() ? "" : "; ") + s;
-        const bool timed_out = r.depth.timed_out;
-        std::vector<std::string> dropped;
-        r.depth = greedy_layering(r.graph, r.analysis.names, dropped);
-        r.depth.timed_out = timed_out;
         r.warnings.push_back(
-            std::string(timed_out ? "no depth layout found within --csp-seconds"
-                                  : "no depth layout keeps the inclusions") +
-            (rules.empty() ? "" : " (" + rules.substr(0, 400) + ")") +
-            "; every part on a layer of its own instead: " + std::to_string(r.depth.total) +
-            " layers (a layering needs at least " + std::to_string(r.depth.lower_bound) +
-            ", the inclusions at least " + std::to_string(interval_lower_bound(r.graph)) + ")");
-        for (const std::string& d : dropped) r.warnings.push_back(d);
+            std::string(r.depth.timed_out ? "no depth layout found within --csp-seconds"
+                                          : "no depth layout keeps the inclusions") +
+            (rules.empty() ? "" : " (" + rules.substr(0, 400) + ")") + "; " +
+            std::to_string(r.depth.fallback_components) + " of " +
+            std::to_string(r.depth.components) +
+            " components with a layer per part instead: " + std::to_string(r.depth.total) +
+            " layers (at least " + std::to_string(r.depth.lower_bound) + ")");
+        for (const std::string& d : r.depth.dropped) r.warnings.push_back(d);
     }
     r.seconds["csp"] = sw.seconds();
     // Plates or crankshaft (crankshaft.h); an axle that no chassis layer can reach asks the CSP
@@ -118,7 +115,7 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         CspParams again = params.csp;
         again.axle_holds = axle_rules(r.chassis_plan);
         DepthLayout d = solve_depths(r.graph, r.analysis.names, again);
-        if (d.feasible) {
+        if (d.keeps_rules) {
             r.depth = d;
             r.chassis_plan = plan_chassis(holds, r.depth, r.analysis.chassis);
         }
@@ -201,9 +198,9 @@ Json report_json(const PipelineResult& r) {
     j["inclusions"] = r.graph.inclusions.size();
     j["layerings"] = r.graph.layerings.size();
     j["csp_optimal"] = r.depth.optimal;
-    j["csp_status"] = r.depth.optimal  ? "optimal"
-                      : r.depth.greedy ? "greedy layering"
-                                       : "best found";
+    j["csp_status"] = r.depth.status();
+    j["csp_components"] = r.depth.components;
+    j["csp_fallback_components"] = r.depth.fallback_components;
     j["csp_lower_bound"] = r.depth.lower_bound;
     j["csp_gap"] = r.depth.total - r.depth.lower_bound;
     j["collisions"] = r.verification.collisions;

@@ -43,7 +43,8 @@ bool erases(const Analysis& an, const std::string& a, const std::string& b) {
     return false;
 }
 
-bool includes(const LayoutGraph& g, const Analysis& an, const std::string& a, const std::string& b) {
+bool includes(const LayoutGraph& g, const Analysis& an, const std::string& a,
+              const std::string& b) {
     for (const Inclusion& i : g.inclusions)
         if (i.outer == node(an, a) && i.inner == node(an, b)) return true;
     return false;
@@ -58,9 +59,9 @@ TEST(ThesisCases, ErasingFig2_4Left) {
         {"name": "B", "bar": [[40, 30], [70, 30]], "width": 6, "static": true, "collide": 0}],
         "joints": [{"a": "A", "b": "background", "anchor": [0, 0], "motor": {"speed": 180}}]})");
     EXPECT_TRUE(r.sim.periodic);
-    EXPECT_EQ(r.sim.frames.size(), 120u);  // one turn at 180°/s, 60 Hz
-    EXPECT_TRUE(erases(r.an, "A", "B"));   // A's sweep (the disk of radius 105) covers B
-    EXPECT_FALSE(erases(r.an, "B", "A"));  // B never moves: it covers little of A
+    EXPECT_EQ(r.sim.frames.size(), 120u);             // one turn at 180°/s, 60 Hz
+    EXPECT_TRUE(erases(r.an, "A", "B"));              // A's sweep (the disk of radius 105) covers B
+    EXPECT_FALSE(erases(r.an, "B", "A"));             // B never moves: it covers little of A
     EXPECT_FALSE(includes(r.graph, r.an, "B", "A"));  // B cannot include A
 }
 
@@ -94,18 +95,23 @@ TEST(ThesisCases, UnsolvableFourBarsFig2_6) {
     Analysis an;
     an.part_of_node = {0, 1, 2, 3};
     an.names = {"A", "B", "C", "D"};
-    an.edges = {{0, 1, EdgeKind::H, {0}}, {0, 2, EdgeKind::H, {1}}, {1, 3, EdgeKind::H, {2}},
+    an.edges = {{0, 1, EdgeKind::H, {0}},
+                {0, 2, EdgeKind::H, {1}},
+                {1, 3, EdgeKind::H, {2}},
                 {2, 3, EdgeKind::O, {}}};
     an.detaching = {{2, 0, 1, 0}, {3, 0, 1, 0}, {3, 0, 2, 1}, {2, 1, 3, 2}};
     LayoutGraph g = orient_graph(an);
     EXPECT_GE(g.layerings.size(), 2u);
     DepthLayout d = solve_depths(g, an.names);
-    EXPECT_FALSE(d.feasible);
+    EXPECT_FALSE(d.keeps_rules);
+    EXPECT_TRUE(d.feasible);  // a layout still comes back: one layer per part
+    EXPECT_EQ(d.status(), "fallback");
     EXPECT_FALSE(d.timed_out);  // infeasibility is proven, not a time-out
     ASSERT_FALSE(d.conflict.empty());
     EXPECT_FALSE(d.conflict_rules.empty());
     // The conflict names the fixed pair and a part hinged to it.
-    EXPECT_TRUE(std::count(d.conflict.begin(), d.conflict.end(), 0) || std::count(d.conflict.begin(), d.conflict.end(), 1));
+    EXPECT_TRUE(std::count(d.conflict.begin(), d.conflict.end(), 0) ||
+                std::count(d.conflict.begin(), d.conflict.end(), 1));
 }
 
 // Two overlapping hinged bars could be layered or nested: inclusion is chosen (thesis 2.1.2).
@@ -135,7 +141,8 @@ TEST(ThesisCases, ThreeLegCrankshaft) {
     LayoutGraph g = orient_graph(an);
     EXPECT_EQ(g.layerings.size(), 3u);
     EXPECT_EQ(g.restarts, 3);
-    for (const char* leg : {"leg0", "leg1", "leg2"}) EXPECT_TRUE(includes(g, an, "crank", leg)) << leg;
+    for (const char* leg : {"leg0", "leg1", "leg2"})
+        EXPECT_TRUE(includes(g, an, "crank", leg)) << leg;
     DepthLayout d = solve_depths(g, an.names);
     ASSERT_TRUE(d.feasible);
     int crank = node(an, "crank");
