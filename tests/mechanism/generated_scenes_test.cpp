@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "mechanism/layered_mesh.h"
 #include "mechanism/pipeline.h"
 #include "mechanism/scene_generator.h"
 #include "mechanism_properties.h"
@@ -28,9 +29,6 @@ TEST(GeneratedScenes, EveryFamilyComesOutPrintable) {
     };
     std::vector<Job> jobs;
     for (const std::string& f : generator_families()) {
-        // Three bars on one pin: printed without a collision, but 2 of 4 seeds (0 and 1) leave
-        // the crankshaft chassis in two shells; bench/mechanism_sweep_bench counts them.
-        if (f == "shared_pin") continue;
         const bool heavy = f == "scissor_lift" || f == "mix", gears = f.rfind("gear", 0) == 0;
         const int n = static_cast<int>(scale * (heavy ? 2 : gears ? 5 : 27));
         for (int s = 0; s < n; ++s) jobs.push_back({f, static_cast<std::uint64_t>(s)});
@@ -101,4 +99,21 @@ TEST(GeneratedScenes, ScalesFromMillimetresToMetres) {
     }
     EXPECT_EQ(layers[1], layers[0]);
     EXPECT_EQ(layers[2], layers[0]);
+}
+
+// The chassis check counts solid pieces: a block with a sealed cavity (a static part enclosed in
+// the chassis leaves one) has two shells but is one piece; two blocks apart are two.
+TEST(GeneratedScenes, SealedCavityIsNoPieceOfItsOwn) {
+    auto square = [](double x0, double y0, double side) {
+        return Paths{{{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}}};
+    };
+    const Paths outer = square(0, 0, 20), hollow = difference(outer, square(5, 5, 10));
+    const std::vector<Slab> sealed{{0, 2, outer}, {2, 4, hollow}, {4, 6, outer}};
+    const Mesh m = layered_mesh(sealed);
+    ASSERT_TRUE(check_mesh(m).watertight());
+    EXPECT_EQ(check_mesh(m).parts, 2);
+    EXPECT_EQ(solid_pieces(m), 1);
+    const Paths two = unite(square(0, 0, 10), square(20, 0, 10));
+    const Mesh apart = layered_mesh({{0, 2, two}});
+    EXPECT_EQ(solid_pieces(apart), 2);
 }
