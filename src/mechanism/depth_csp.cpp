@@ -2,7 +2,6 @@
 #include "mechanism/depth_csp.h"
 
 #include <algorithm>
-#include <climits>
 #include <gecode/int.hh>
 #include <gecode/minimodel.hh>
 #include <gecode/search.hh>
