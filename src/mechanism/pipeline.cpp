@@ -115,9 +115,17 @@ PipelineResult run_pipeline(Scene scene, const PipelineParams& params, const std
         CspParams again = params.csp;
         again.axle_holds = axle_rules(r.chassis_plan);
         DepthLayout d = solve_depths(r.graph, r.analysis.names, again);
-        if (d.keeps_rules) {
+        ChassisPlan plan = plan_chassis(holds, d, r.analysis.chassis);
+        // When no layout of that component keeps both its inclusions and the axle's free layer,
+        // its parts each on a layer (the fallback) may still hold every axle: better than loose.
+        if (d.keeps_rules || plan.unheld < r.chassis_plan.unheld) {
+            if (!d.keeps_rules)
+                r.warnings.push_back("no depth layout keeps the inclusions and holds every axle; " +
+                                     std::to_string(d.fallback_components) +
+                                     " components with a layer per part instead");
+            for (const std::string& w : d.dropped) r.warnings.push_back(w);
             r.depth = d;
-            r.chassis_plan = plan_chassis(holds, r.depth, r.analysis.chassis);
+            r.chassis_plan = plan;
         }
     }
     r.seconds["chassis_plan"] = sw.seconds();
