@@ -203,7 +203,13 @@ MeshCheck check_mesh(const Mesh& m) {
         for (const auto& [key, tris] : crowded)
             join_around_edge(m, key / n, key % n, tris, parent, root);
     }
-    for (size_t k = 0; k < parent.size(); ++k) c.parts += root(int(k)) == int(k);
+    std::unordered_map<int, double> volume;  // six times each shell's signed volume
+    for (size_t ti = 0; ti < m.triangles.size(); ++ti) {
+        const auto& t = m.triangles[ti];
+        volume[root(int(ti))] += dot(m.vertices[t[0]], cross(m.vertices[t[1]], m.vertices[t[2]]));
+    }
+    c.parts = long(volume.size());
+    for (const auto& [shell, v] : volume) c.pieces += v > 0;
     return c;
 }
 

@@ -49,11 +49,13 @@ struct Model {
 };
 
 struct MeshCheck {
-    long open_edges = 0;         // edges used by one triangle
-    long non_manifold_edges = 0; // edges used by more than two triangles
+    long open_edges = 0;          // edges used by one triangle
+    long non_manifold_edges = 0;  // edges used by more than two triangles
     long degenerate_triangles = 0;
     long duplicate_triangles = 0;
-    long parts = 0;  // shells: triangles joined across edges used exactly twice (admesh's parts)
+    long parts = 0;   // shells: triangles joined across edges used exactly twice (admesh's parts)
+    long pieces = 0;  // shells enclosing material (positive signed volume): a sealed cavity is a
+                      // shell, not a piece
     bool watertight() const { return open_edges == 0 && non_manifold_edges == 0; }
 };
 

@@ -3,22 +3,31 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <ctime>
 
 namespace fab {
 
 namespace {
 std::atomic<ProgressMode> g_mode{ProgressMode::Auto};
 ProgressSink g_sink;
-}
+}  // namespace
 
-void set_progress_mode(ProgressMode mode) { g_mode = mode; }
-void set_progress_sink(ProgressSink sink) { g_sink = std::move(sink); }
+void set_progress_mode(ProgressMode mode) {
+    g_mode = mode;
+}
+void set_progress_sink(ProgressSink sink) {
+    g_sink = std::move(sink);
+}
 
 namespace {
 PreviewSink g_preview;
 }
-void set_preview_sink(PreviewSink sink) { g_preview = std::move(sink); }
-bool preview_wanted() { return bool(g_preview); }
+void set_preview_sink(PreviewSink sink) {
+    g_preview = std::move(sink);
+}
+bool preview_wanted() {
+    return bool(g_preview);
+}
 void send_preview(const std::string& json) {
     if (g_preview) g_preview(json);
 }
@@ -29,7 +38,9 @@ Progress::Progress(std::string label, long total) : label_(std::move(label)), to
     start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+    finish();
+}
 
 void Progress::advance(long n) {
     done_ += n;
@@ -78,6 +89,15 @@ void Progress::draw(bool force) {
     std::fprintf(stderr, "\r%-18s [%s] %3d%% %6.1fs %s\x1b[K", label_.c_str(), bar.c_str(),
                  int(frac * 100), secs, note_.c_str());
     std::fflush(stderr);
+}
+
+double Stopwatch::now() const {
+    if (clock_ == Clock::Wall)
+        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+            .count();
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 }  // namespace fab

@@ -28,7 +28,7 @@ bool preview_wanted();
 void send_preview(const std::string& json);
 
 class Progress {
-public:
+  public:
     Progress(std::string label, long total);
     ~Progress();  // finishes the line
     void advance(long n = 1);
@@ -36,7 +36,7 @@ public:
     void set_note(const std::string& note);  // e.g. "compliance 203.19"
     void finish();
 
-private:
+  private:
     void draw(bool force);
     std::string label_, note_;
     long total_;
@@ -46,17 +46,20 @@ private:
     std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
-// Wall-clock stage timer: `Stopwatch sw; ...; report["seconds"]["slice"] = sw.seconds();`
+// Stage timer: `Stopwatch sw; ...; report["seconds"]["slice"] = sw.seconds();`. On the wall
+// clock, or on the calling thread's CPU time where a bound must not depend on the machine's load.
 class Stopwatch {
-public:
-    Stopwatch() : start_(std::chrono::steady_clock::now()) {}
-    double seconds() const {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    }
-    void reset() { start_ = std::chrono::steady_clock::now(); }
+  public:
+    enum class Clock { Wall, ThreadCpu };
+    Stopwatch() { reset(); }
+    explicit Stopwatch(Clock clock) : clock_(clock) { reset(); }
+    double seconds() const { return now() - start_; }
+    void reset() { start_ = now(); }
 
-private:
-    std::chrono::steady_clock::time_point start_;
+  private:
+    double now() const;
+    Clock clock_ = Clock::Wall;
+    double start_ = 0;
 };
 
 }  // namespace fab

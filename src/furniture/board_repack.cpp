@@ -100,7 +100,9 @@ std::optional<NestResult> shorten(const BoardStrip& b, const RepackParams& p, st
     const StripModel model = build_strip_model(b.inst);
     StripState s;
     if (!state_from_result(model, b.inst, b.start, s)) return {};
-    Stopwatch clock;
+    // The run's own cap is on this thread's CPU time, so that a loaded machine does not change
+    // the plan; a --seconds deadline (wall clock) is ended on the CPU time left before it.
+    Stopwatch clock(Stopwatch::Clock::ThreadCpu);
     double until = p.run_seconds;
     if (deadline.clock) until = std::min(until, deadline.until - deadline.clock->seconds());
     SearchBudget budget{&clock, until, p.max_moves, 0};

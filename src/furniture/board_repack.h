@@ -21,9 +21,9 @@ struct RepackParams {
     bool enabled = true;
     long max_moves = 50;  // moved copies per run of the strip search (x, then y)
     double room = 0.5;    // mm added across and along the start (the grid's rounding)
-    // A run normally ends on its moves well within this; some inputs make single moves of the
-    // search slow (seen on loose rows of few parts): the clock then ends the run, whose result
-    // may then depend on the machine's speed.
+    // CPU seconds of the calling thread. A run normally ends on its moves well within this; some
+    // inputs make single moves of the search slow (seen on loose rows of few parts): the cap then
+    // ends the run, whose result may then depend on the machine's speed (not on its load).
     double run_seconds = 2;
     std::uint64_t seed = 1;
     double kerf = 0;  // mm: the parts are packed offset by half of it, as in the raster

@@ -230,7 +230,10 @@ Json report_json(const PipelineResult& r) {
     j["chassis_kind"] = r.chassis_kind();
     j["axles_unheld"] = r.chassis_plan.unheld;
     for (size_t k = 0; k < r.solids.size(); ++k)
-        if (r.solids[k].part < 0) j["chassis_pieces"] = r.checks[k].parts;
+        if (r.solids[k].part < 0) {
+            j["chassis_pieces"] = r.checks[k].pieces;
+            j["chassis_shells"] = r.checks[k].parts;  // more than pieces when it holds cavities
+        }
     j["chassis_plates_apart"] = r.chassis_plan.plates_apart;
     j["chassis_fragments_removed"] = r.chassis_plan.fragments;
     j["chassis_fragments_mm3"] = r.chassis_plan.fragment_mm3;

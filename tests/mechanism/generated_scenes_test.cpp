@@ -101,8 +101,9 @@ TEST(GeneratedScenes, ScalesFromMillimetresToMetres) {
     EXPECT_EQ(layers[2], layers[0]);
 }
 
-// The chassis check counts solid pieces: a block with a sealed cavity (a static part enclosed in
-// the chassis leaves one) has two shells but is one piece; two blocks apart are two.
+// The chassis check counts solid pieces (MeshCheck::pieces): a block with a sealed cavity (a static
+// part enclosed in the chassis leaves one) has two shells but is one piece; two blocks apart are
+// two.
 TEST(GeneratedScenes, SealedCavityIsNoPieceOfItsOwn) {
     auto square = [](double x0, double y0, double side) {
         return Paths{{{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}}};
@@ -112,8 +113,8 @@ TEST(GeneratedScenes, SealedCavityIsNoPieceOfItsOwn) {
     const Mesh m = layered_mesh(sealed);
     ASSERT_TRUE(check_mesh(m).watertight());
     EXPECT_EQ(check_mesh(m).parts, 2);
-    EXPECT_EQ(solid_pieces(m), 1);
+    EXPECT_EQ(check_mesh(m).pieces, 1);
     const Paths two = unite(square(0, 0, 10), square(20, 0, 10));
     const Mesh apart = layered_mesh({{0, 2, two}});
-    EXPECT_EQ(solid_pieces(apart), 2);
+    EXPECT_EQ(check_mesh(apart).pieces, 2);
 }

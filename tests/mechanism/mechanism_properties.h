@@ -3,8 +3,6 @@
 // piece (cavities inside it are no pieces), every background axle held.
 #pragma once
 #include <algorithm>
-#include <map>
-#include <numeric>
 #include <string>
 
 #include "mechanism/pipeline.h"
@@ -26,38 +24,6 @@ inline PipelineParams fast_pipeline_params() {
     return p;
 }
 
-// Solid pieces: shells (triangles joined across edges used exactly twice, as MeshCheck::parts)
-// that enclose material. A shell of negative volume bounds a cavity inside another shell (a
-// static part fixed to the chassis and sealed in it leaves one around it) and is no piece.
-inline int solid_pieces(const Mesh& m) {
-    std::vector<int> parent(m.triangles.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto root = [&](int x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
-    std::map<std::pair<int, int>, std::vector<int>> users;
-    for (size_t t = 0; t < m.triangles.size(); ++t)
-        for (int e = 0; e < 3; ++e) {
-            const int a = m.triangles[t][e], b = m.triangles[t][(e + 1) % 3];
-            users[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int>(t));
-        }
-    for (const auto& [edge, t] : users)
-        if (t.size() == 2) parent[root(t[0])] = root(t[1]);
-    std::map<int, double> volume;  // divergence theorem, per shell
-    for (size_t t = 0; t < m.triangles.size(); ++t) {
-        const Vec3 a = m.vertices[m.triangles[t][0]], b = m.vertices[m.triangles[t][1]],
-                   c = m.vertices[m.triangles[t][2]];
-        volume[root(static_cast<int>(t))] +=
-            (a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) +
-             a.z * (b.x * c.y - b.y * c.x)) /
-            6;
-    }
-    int pieces = 0;
-    for (const auto& [shell, v] : volume) pieces += v > 0;
-    return pieces;
-}
-
 // "" when printable, else what is wrong.
 inline std::string printable_problem(const PipelineResult& r) {
     if (r.verification.collisions > 0) {
@@ -68,8 +34,8 @@ inline std::string printable_problem(const PipelineResult& r) {
     }
     for (size_t k = 0; k < r.checks.size(); ++k) {
         if (!r.checks[k].watertight()) return r.solids[k].name + " not watertight";
-        if (r.solids[k].part < 0 && solid_pieces(r.meshes[k]) != 1)
-            return "chassis in " + std::to_string(solid_pieces(r.meshes[k])) + " pieces";
+        if (r.solids[k].part < 0 && r.checks[k].pieces != 1)
+            return "chassis in " + std::to_string(r.checks[k].pieces) + " pieces";
     }
     if (r.chassis_plan.unheld > 0) return std::to_string(r.chassis_plan.unheld) + " axles unheld";
     return "";
