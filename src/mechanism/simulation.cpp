@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -147,14 +148,24 @@ double hinge_drift(const Scene& scene, const Simulation& sim) {
 
 Simulation simulate(const Scene& scene, const SimulationParams& params) {
     // Stiff loops (a long scissor chain driven at one end) drift at the hinges with few substeps:
-    // the substeps double until the drift is within bounds, up to max_substeps.
+    // the substeps double until the drift is within bounds, up to max_substeps. At each count
+    // the run with joint projection comes first; where it stays out of bounds (it does not see
+    // every constraint Box2D keeps, e.g. gears meshing in a loop) the plain run is tried too, and
+    // the least drift found is kept when none is within bounds.
     int substeps = std::max(1, params.substeps);
+    std::optional<Simulation> best;
     for (;;) {
-        Simulation sim = run_box2d(scene, params, substeps);
-        sim.substeps = substeps;
-        sim.hinge_drift_mm = hinge_drift(scene, sim);
-        if (sim.hinge_drift_mm <= params.max_hinge_drift_mm || 2 * substeps > params.max_substeps)
-            return sim;
+        for (bool projected : {true, false}) {
+            if (!projected && params.projection_trigger_mm < 0) continue;  // the same run again
+            SimulationParams run = params;
+            if (!projected) run.projection_trigger_mm = -1;
+            Simulation sim = run_box2d(scene, run, substeps);
+            sim.substeps = substeps;
+            sim.hinge_drift_mm = hinge_drift(scene, sim);
+            if (sim.hinge_drift_mm <= params.max_hinge_drift_mm) return sim;
+            if (!best || sim.hinge_drift_mm < best->hinge_drift_mm) best = std::move(sim);
+        }
+        if (2 * substeps > params.max_substeps) return std::move(*best);
         substeps *= 2;
     }
 }

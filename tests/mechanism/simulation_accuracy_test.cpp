@@ -10,6 +10,7 @@
 #include "mechanism/fit.h"
 #include "mechanism/joint_projection.h"
 #include "mechanism/region_overlap.h"
+#include "mechanism/scene_generator.h"
 #include "mechanism/simulation.h"
 
 using namespace fab;
@@ -123,4 +124,17 @@ TEST(SimulationAccuracy, LongScissorKeepsItsHingesAndFollowsTheDrive) {
     const double rest = rad2deg(s.parts[1].pose.angle - s.parts[0].pose.angle);
     EXPECT_NEAR(hi - rest, 30, 1.5);
     EXPECT_NEAR(rest - lo, 30, 1.5);
+}
+
+TEST(SimulationAccuracy, ProjectionThatDriftsGivesWayToThePlainRun) {
+    // A generated mix (gear trains beside four-bars, 28 parts): with joint projection its hinges
+    // drifted 0.52 mm at 32 substeps and the printed coupler and rocker collided; Box2D alone
+    // keeps them within 0.03 mm at 4 substeps.
+    Scene s = parse_scene_json(generate_scene("mix", 1015).dump(), "mix 1015");
+    drive_scene(s, {});
+    fit_scene(s);
+    anchor_static_parts(s);
+    const Simulation sim = simulate(s, SimulationParams{});
+    EXPECT_LE(sim.hinge_drift_mm, SimulationParams{}.max_hinge_drift_mm);
+    EXPECT_EQ(sim.substeps, 4);
 }
