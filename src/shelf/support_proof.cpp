@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "shelf/synthesis.h"
 
@@ -104,14 +105,9 @@ std::pair<double, double> clear_extent(const Scene& sc, double z0, double lo, do
     return {L, R};
 }
 
-// Positions of the box's low side along a, within the room, where no obstacle active by
-// `active(lo, hi)` (the obstacle's z-extent grown by the box) is in the way.
-template <class Active>
-Intervals free_positions(const Scene& sc, Active active) {
-    std::vector<std::pair<double, double>> cut;
-    for (const Obstacle& o : sc.obstacles)
-        if (active(o.z0 - sc.h + kTol, o.z1 - kTol))
-            cut.push_back({o.x0 - sc.T + kTol, o.x1 - kTol});
+// Positions of the box's low side along a, within the room ([d0, d1 - T]), outside every
+// interval of `cut`.
+Intervals positions_outside(const Scene& sc, std::vector<std::pair<double, double>> cut) {
     std::sort(cut.begin(), cut.end());
     Intervals out;
     double at = sc.d0, end = sc.d1 - sc.T;
@@ -123,6 +119,17 @@ Intervals free_positions(const Scene& sc, Active active) {
     if (at <= end) out.push_back({at, end});
     while (!out.empty() && out.back().first > out.back().second) out.pop_back();
     return out;
+}
+
+// Positions of the box's low side along a, within the room, where no obstacle active by
+// `active(lo, hi)` (the obstacle's z-extent grown by the box) is in the way.
+template <class Active>
+Intervals free_positions(const Scene& sc, Active active) {
+    std::vector<std::pair<double, double>> cut;
+    for (const Obstacle& o : sc.obstacles)
+        if (active(o.z0 - sc.h + kTol, o.z1 - kTol))
+            cut.push_back({o.x0 - sc.T + kTol, o.x1 - kTol});
+    return positions_outside(sc, std::move(cut));
 }
 
 Intervals intersect(const Intervals& u, const Intervals& v) {
@@ -230,17 +237,7 @@ Intervals column_free(const Scene& sc, int z0, int z1) {
         if (std::min(t, double(z1)) - std::max(b, double(z0)) > 0.5)
             cut.push_back({o.x0 - sc.T + kTol, o.x1 - kTol});
     }
-    std::sort(cut.begin(), cut.end());
-    Intervals out;
-    double at = sc.d0, end = sc.d1 - sc.T;
-    for (auto [l, r] : cut) {
-        if (l > at) out.push_back({at, std::min(l, end)});
-        at = std::max(at, r);
-        if (at > end) break;
-    }
-    if (at <= end) out.push_back({at, end});
-    while (!out.empty() && out.back().first > out.back().second) out.pop_back();
-    return out;
+    return positions_outside(sc, std::move(cut));
 }
 
 // Free extents (not positions) of a horizontal slab over [z0, z1].
