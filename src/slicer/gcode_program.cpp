@@ -45,14 +45,18 @@ char upper(char c) {
 
 // The number at line[k]: std::from_chars where it reads what strtod would (a plain decimal,
 // correctly rounded by both), strtod on a terminated copy otherwise (leading blanks or '+', hex,
-// out of range).
-bool word_value(std::string_view line, size_t k, double& v) {
+// out of range). `length`, when given, gets the characters it took (also when not finite).
+bool word_value(std::string_view line, size_t k, double& v, size_t* length = nullptr) {
+    if (length) *length = 0;
     if (k >= line.size()) return false;
     const char c0 = line[k];
     if ((c0 >= '0' && c0 <= '9') || c0 == '-' || c0 == '.') {
         const char* end = line.data() + line.size();
         const auto [p, ec] = std::from_chars(line.data() + k, end, v);
-        if (ec == std::errc() && (p == end || (*p != 'x' && *p != 'X'))) return std::isfinite(v);
+        if (ec == std::errc() && (p == end || (*p != 'x' && *p != 'X'))) {
+            if (length) *length = size_t(p - (line.data() + k));
+            return std::isfinite(v);
+        }
         if (ec == std::errc::invalid_argument) return false;
     }
     char buf[64];  // strtod needs a terminated string: the word is copied (a number is short)
@@ -61,6 +65,7 @@ bool word_value(std::string_view line, size_t k, double& v) {
     buf[n] = 0;
     char* end = nullptr;
     v = std::strtod(buf, &end);
+    if (length) *length = size_t(end - buf);
     return end != buf && std::isfinite(v);
 }
 
@@ -74,12 +79,7 @@ struct ParseState {
     std::string type;
 };
 
-// The X, Y, Z, E and F words of a command.
-struct Words {
-    enum { X, Y, Z, E, F };
-    bool has[5] = {};
-    double value[5] = {};
-};
+using Words = AxisWords;
 
 [[noreturn]] void fail_at(const std::string& name, long line_no, const std::string& what) {
     throw InputError(name, "line " + std::to_string(line_no) + ": " + what);
@@ -100,18 +100,8 @@ void read_comment(std::string_view comment, ParseState& st, GcodeProgram& prog) 
 }
 
 Words read_words(std::string_view line, size_t from, const std::string& name, long line_no) {
-    static constexpr char kLetters[] = "XYZEF";
-    Words w;
-    for (size_t q = from; q < line.size(); ++q) {
-        const char c = upper(line[q]);
-        const char* at = std::char_traits<char>::find(kLetters, 5, c);
-        if (!at) continue;
-        double v;
-        if (!word_value(line, q + 1, v))
-            fail_at(name, line_no, std::string("bad number after ") + c);
-        w.has[at - kLetters] = true;
-        w.value[at - kLetters] = v;
-    }
+    const Words w = read_axis_words(line, from);
+    if (w.bad) fail_at(name, line_no, std::string("bad number after ") + w.bad);
     return w;
 }
 
@@ -205,6 +195,25 @@ void read_command(std::string_view line, ParseState& st, GcodeProgram& prog,
 }
 
 }  // namespace
+
+AxisWords read_axis_words(std::string_view line, size_t from) {
+    static constexpr char kLetters[] = "XYZEF";
+    AxisWords w;
+    for (size_t q = from; q < line.size(); ++q) {
+        const char c = upper(line[q]);
+        const char* at = std::char_traits<char>::find(kLetters, 5, c);
+        if (!at) continue;
+        const auto a = size_t(at - kLetters);
+        double v = 0;
+        size_t length = 0;
+        w.has[a] = true;
+        w.number[a] = word_value(line, q + 1, v, &length);
+        w.value[a] = w.number[a] ? v : 0;
+        if (!w.number[a] && !w.bad) w.bad = c;
+        q += length;  // the exponent of "X1e2" is not an E word
+    }
+    return w;
+}
 
 GcodeProgram parse_gcode(const std::string& text, const std::string& name) {
     GcodeProgram prog;

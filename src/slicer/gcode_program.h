@@ -5,6 +5,7 @@
 // reads the moves; `summarize_gcode` (gcode_reader.h) groups them into layers for comparisons.
 #pragma once
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/polygon.h"
@@ -36,6 +37,17 @@ struct GcodeProgram {
 // Throws InputError(name, "line N: ...") on malformed numbers or tools.
 GcodeProgram parse_gcode(const std::string& text, const std::string& name = "gcode");
 GcodeProgram read_gcode_file(const std::string& path);
+
+// The X, Y, Z, E and F words of one command, read from `from` on in a line without its comment:
+// each letter names its axis, `number` says whether a finite number follows it.
+struct AxisWords {
+    enum { X, Y, Z, E, F };
+    bool has[5] = {};
+    bool number[5] = {};
+    double value[5] = {};
+    char bad = 0;  // the first letter in the line not followed by a number, 0 if none
+};
+AxisWords read_axis_words(std::string_view line, size_t from);
 
 // Parses "1h 2m 3s" / "2d 1h 5m 10s" / "45s" into seconds; -1 if not a duration.
 double parse_duration(const std::string& s);

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <ctime>
 
 #include "slicer/flow.h"
+#include "slicer/gcode_program.h"
 #include "slicer/time_estimate.h"
 
 namespace fab::slicer {
@@ -115,17 +115,13 @@ struct Motion {
 
 Motion parse_motion(const std::string& line) {
     Motion m;
-    std::string code = line.substr(0, line.find(';'));
+    const std::string_view code = std::string_view(line).substr(0, line.find(';'));
     size_t at = 0;
-    auto word = [&](std::string& w) {
-        while (at < code.size() && std::isspace(static_cast<unsigned char>(code[at]))) ++at;
-        size_t start = at;
-        while (at < code.size() && !std::isspace(static_cast<unsigned char>(code[at]))) ++at;
-        w = code.substr(start, at - start);
-        return !w.empty();
-    };
-    std::string w;
-    if (!word(w)) return m;
+    while (at < code.size() && std::isspace(static_cast<unsigned char>(code[at]))) ++at;
+    size_t word_end = at;
+    while (word_end < code.size() && !std::isspace(static_cast<unsigned char>(code[word_end])))
+        ++word_end;
+    const std::string_view w = code.substr(at, word_end - at);
     if (w == "G0" || w == "G1" || w == "G00" || w == "G01")
         m.kind = Motion::Move;
     else if (w == "G28")
@@ -134,17 +130,14 @@ Motion parse_motion(const std::string& line) {
         m.kind = Motion::SetPosition;
     else
         return m;
-    static const char axes[] = "XYZEF";
-    while (word(w)) {
-        const char* a = std::strchr(axes, std::toupper(static_cast<unsigned char>(w[0])));
-        if (!a || !*a) continue;
-        char* end = nullptr;
-        double v = std::strtod(w.c_str() + 1, &end);
+    const AxisWords words = read_axis_words(code, word_end);
+    for (int a = 0; a < 5; ++a) {
         // a value the machine could not reach (1e400, 1e300) is left out, not timed
-        bool number = end != w.c_str() + 1 && std::isfinite(v) && std::abs(v) < 1e6;
-        if (!number && m.kind != Motion::Home) continue;  // "G28 X" names X without a value
-        m.has[a - axes] = true;
-        m.value[a - axes] = number ? v : 0;
+        const bool number = words.number[a] && std::abs(words.value[a]) < 1e6;
+        // "G28 X" names X without a value
+        if (!words.has[a] || (!number && m.kind != Motion::Home)) continue;
+        m.has[a] = true;
+        m.value[a] = number ? words.value[a] : 0;
     }
     return m;
 }

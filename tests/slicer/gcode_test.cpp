@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/error.h"
 #include "core/mesh_io.h"
 #include "slicer/flow.h"
 #include "slicer/gcode_reader.h"
@@ -136,8 +137,24 @@ TEST(TimeEstimate, CustomGcodeMovesAsPrusaSlicer) {
     EXPECT_NEAR(time_with_end("G28\n") - base, home_all, junction);
     double lift = estimate_time({{{0, 0, 10}, 0, 3000.0 / 60, false}}, m);
     EXPECT_NEAR(time_with_end("G1 Z10.55 F3000\n") - base, lift, junction);
+    EXPECT_NEAR(time_with_end("G1 Z10.55F3000\n") - base, lift, junction);  // words packed
     // values no machine reaches, and words that are not numbers, are not timed
     EXPECT_NEAR(time_with_end("G1 X1e400 Yabc Z-1e300\nG1 F\nM104 S0\n"), base, 1e-9);
+}
+
+// The reader and the writer's custom G-code share this word reader.
+TEST(GcodeProgram, AxisWordsPackedWithExponentsAndBadNumbers) {
+    const AxisWords w = read_axis_words("G1 X1e2Y-3 f1200", 2);
+    EXPECT_TRUE(w.has[AxisWords::X] && w.number[AxisWords::X]);
+    EXPECT_DOUBLE_EQ(w.value[AxisWords::X], 100);
+    EXPECT_DOUBLE_EQ(w.value[AxisWords::Y], -3);
+    EXPECT_DOUBLE_EQ(w.value[AxisWords::F], 1200);
+    EXPECT_FALSE(w.has[AxisWords::E]);  // the exponent is not an E word
+    EXPECT_EQ(w.bad, 0);
+    const AxisWords b = read_axis_words("G1 X1 Yq Z", 2);
+    EXPECT_EQ(b.bad, 'Y');
+    EXPECT_TRUE(b.has[AxisWords::Z] && !b.number[AxisWords::Z]);
+    EXPECT_THROW(parse_gcode("G1 X1 Yq\n", "g"), fab::InputError);
 }
 
 TEST(Slice, CubeGcodeReadsBack) {
