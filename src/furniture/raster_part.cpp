@@ -26,6 +26,95 @@ struct Edge {
     int dir;
 };
 
+// The shape's non-horizontal edges in pixel units from `o` (swapped x/y when `transpose`), sorted
+// by their lower end, and the heights of all its vertices, sorted.
+struct PixelEdges {
+    std::vector<Edge> edges;
+    std::vector<double> vertex_y;
+};
+PixelEdges pixel_edges(const Paths& shape, Vec2 o, double pixel, bool transpose) {
+    PixelEdges pe;
+    for (const Path& ring : shape)
+        for (size_t k = 0, n = ring.size(); k < n; ++k) {
+            Vec2 a = ring[k], b = ring[(k + 1) % n];
+            if (transpose) std::swap(a.x, a.y), std::swap(b.x, b.y);
+            a = (a - o) / pixel, b = (b - o) / pixel;
+            pe.vertex_y.push_back(a.y);
+            if (a.y == b.y) continue;
+            int dir = b.y > a.y ? 1 : -1;
+            if (a.y > b.y) std::swap(a, b);
+            pe.edges.push_back({a, b, dir});
+        }
+    std::sort(pe.vertex_y.begin(), pe.vertex_y.end());
+    std::sort(pe.edges.begin(), pe.edges.end(),
+              [](const Edge& p, const Edge& q) { return p.a.y < q.a.y; });
+    return pe;
+}
+
+// Appends to `spans` the open intervals of the interior at height y (non-zero winding) crossed by
+// the `active` edges; `xs` is scratch.
+void add_section(const std::vector<const Edge*>& active, double y,
+                 std::vector<std::pair<double, int>>& xs,
+                 std::vector<std::pair<double, double>>& spans) {
+    xs.clear();
+    for (const Edge* e : active)
+        if (y >= e->a.y && y < e->b.y)
+            xs.push_back({e->a.x + (y - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y), e->dir});
+    std::sort(xs.begin(), xs.end());
+    int winding = 0;
+    double start = 0;
+    for (auto [x, d] : xs) {
+        int before = winding;
+        winding += d;
+        if (before == 0 && winding != 0)
+            start = x;
+        else if (before != 0 && winding == 0 && x > start)
+            spans.push_back({start, x});
+    }
+}
+
+// The x-extent of the shape within the strip y0..y0 + 1: its cross-sections at the strip's
+// borders and next to every vertex height inside, plus the x-ranges of the edges crossing it.
+void strip_spans(const std::vector<const Edge*>& active, const std::vector<double>& vertex_y,
+                 double y0, std::vector<std::pair<double, int>>& xs,
+                 std::vector<std::pair<double, double>>& spans) {
+    const double y1 = y0 + 1;
+    spans.clear();
+    add_section(active, y0 + kEps, xs, spans);
+    add_section(active, y1 - kEps, xs, spans);
+    for (auto it = std::upper_bound(vertex_y.begin(), vertex_y.end(), y0);
+         it != vertex_y.end() && *it < y1; ++it) {
+        if (*it - kEps > y0) add_section(active, *it - kEps, xs, spans);
+        if (*it + kEps < y1) add_section(active, *it + kEps, xs, spans);
+    }
+    for (const Edge* e : active) {
+        double ta = std::max(y0, e->a.y), tb = std::min(y1, e->b.y);
+        double xa = e->a.x + (ta - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y);
+        double xb = e->a.x + (tb - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y);
+        if (xa > xb) std::swap(xa, xb);
+        if (xb > xa) spans.push_back({xa, xb});
+    }
+}
+
+// The pixels the spans meet, as merged runs ending the current line of `runs`.
+void add_line_runs(const std::vector<std::pair<double, double>>& spans,
+                   std::vector<std::pair<int, int>>& px, RunLines& runs) {
+    px.clear();
+    for (auto [a, b] : spans) {
+        int i0 = int(std::floor(a + kEps)), i1 = int(std::ceil(b - kEps));
+        if (i1 > i0) px.push_back({i0, i1});
+    }
+    std::sort(px.begin(), px.end());
+    const int line_start = runs.start.back();
+    for (auto [i0, i1] : px) {
+        if (int(runs.v.size()) > line_start && i0 <= runs.v.back())
+            runs.v.back() = std::max(runs.v.back(), i1);
+        else
+            runs.v.push_back(i0), runs.v.push_back(i1);
+    }
+    runs.end_line();
+}
+
 // Conservative pixel runs of `shape` along rows (or columns when `transpose`): pixel i of line j is
 // set when the open square (i, i + 1) x (j, j + 1) (pixel units from `origin`) meets the shape's
 // interior. Within a line's strip the shape's x-extent is covered by its cross-sections at the
@@ -33,85 +122,26 @@ struct Edge {
 // strip (between two such heights cross-sections move linearly along fixed edges). Edges are
 // swept bottom to top so each line only looks at the edges crossing its strip.
 RunLines scan_runs(const Paths& shape, Vec2 origin, double pixel, int n_lines, bool transpose) {
-    std::vector<Edge> edges;
-    std::vector<double> vertex_y;
-    const Vec2 o = transpose ? Vec2{origin.y, origin.x} : origin;
-    for (const Path& ring : shape)
-        for (size_t k = 0, n = ring.size(); k < n; ++k) {
-            Vec2 a = ring[k], b = ring[(k + 1) % n];
-            if (transpose) std::swap(a.x, a.y), std::swap(b.x, b.y);
-            a = (a - o) / pixel, b = (b - o) / pixel;
-            vertex_y.push_back(a.y);
-            if (a.y == b.y) continue;
-            int dir = b.y > a.y ? 1 : -1;
-            if (a.y > b.y) std::swap(a, b);
-            edges.push_back({a, b, dir});
-        }
-    std::sort(vertex_y.begin(), vertex_y.end());
-    std::sort(edges.begin(), edges.end(),
-              [](const Edge& p, const Edge& q) { return p.a.y < q.a.y; });
+    const PixelEdges pe =
+        pixel_edges(shape, transpose ? Vec2{origin.y, origin.x} : origin, pixel, transpose);
     std::vector<const Edge*> active;
     std::vector<std::pair<double, double>> spans;
     std::vector<std::pair<double, int>> xs;
     std::vector<std::pair<int, int>> px;
-    auto section = [&](double y) {  // open intervals of the interior at height y
-        xs.clear();
-        for (const Edge* e : active)
-            if (y >= e->a.y && y < e->b.y)
-                xs.push_back(
-                    {e->a.x + (y - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y), e->dir});
-        std::sort(xs.begin(), xs.end());
-        int winding = 0;
-        double start = 0;
-        for (auto [x, d] : xs) {
-            int before = winding;
-            winding += d;
-            if (before == 0 && winding != 0)
-                start = x;
-            else if (before != 0 && winding == 0 && x > start)
-                spans.push_back({start, x});
-        }
-    };
     RunLines runs;
     runs.start.reserve(n_lines + 1);
     size_t next = 0;
     for (int j = 0; j < n_lines; ++j) {
         const double y0 = j, y1 = j + 1;
-        while (next < edges.size() && edges[next].a.y < y1) active.push_back(&edges[next++]);
+        while (next < pe.edges.size() && pe.edges[next].a.y < y1)
+            active.push_back(&pe.edges[next++]);
         std::erase_if(active, [&](const Edge* e) { return e->b.y <= y0; });
         if (active.empty()) {
             runs.end_line();
             continue;
         }
-        spans.clear();
-        section(y0 + kEps);
-        section(y1 - kEps);
-        for (auto it = std::upper_bound(vertex_y.begin(), vertex_y.end(), y0);
-             it != vertex_y.end() && *it < y1; ++it) {
-            if (*it - kEps > y0) section(*it - kEps);
-            if (*it + kEps < y1) section(*it + kEps);
-        }
-        for (const Edge* e : active) {
-            double ta = std::max(y0, e->a.y), tb = std::min(y1, e->b.y);
-            double xa = e->a.x + (ta - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y);
-            double xb = e->a.x + (tb - e->a.y) * (e->b.x - e->a.x) / (e->b.y - e->a.y);
-            if (xa > xb) std::swap(xa, xb);
-            if (xb > xa) spans.push_back({xa, xb});
-        }
-        px.clear();
-        for (auto [a, b] : spans) {
-            int i0 = int(std::floor(a + kEps)), i1 = int(std::ceil(b - kEps));
-            if (i1 > i0) px.push_back({i0, i1});
-        }
-        std::sort(px.begin(), px.end());
-        const int line_start = runs.start.back();
-        for (auto [i0, i1] : px) {
-            if (int(runs.v.size()) > line_start && i0 <= runs.v.back())
-                runs.v.back() = std::max(runs.v.back(), i1);
-            else
-                runs.v.push_back(i0), runs.v.push_back(i1);
-        }
-        runs.end_line();
+        strip_spans(active, pe.vertex_y, y0, xs, spans);
+        add_line_runs(spans, px, runs);
     }
     return runs;
 }

@@ -73,26 +73,31 @@ void anchor_static_parts(Scene& scene) {
     }
 }
 
-Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams& params) {
-    Analysis an;
+namespace {
+
+// The visible parts, then the chassis when a visible joint holds one of them to the background.
+void add_nodes(const Scene& scene, Analysis& an) {
     for (size_t i = 0; i < scene.parts.size(); ++i)
         if (!scene.parts[i].hidden) {
             an.part_of_node.push_back(static_cast<int>(i));
             an.names.push_back(scene.parts[i].name);
         }
-    const int m = an.nodes();
     bool background = false;
     for (const Joint& j : scene.joints) {
         bool visible = !scene.parts[j.a].hidden && (j.b == kBackground || !scene.parts[j.b].hidden);
         background |= visible && (j.a == kBackground || j.b == kBackground);
     }
     if (background) {
-        an.chassis = m;
+        an.chassis = an.nodes();
         an.part_of_node.push_back(-1);
         an.names.push_back("chassis");
     }
-    std::map<std::pair<int, int>, Edge> edges;
-    // H: joints between visible parts (or a visible part and the background).
+}
+
+using EdgeMap = std::map<std::pair<int, int>, Edge>;
+
+// H: joints between visible parts (or a visible part and the background).
+void add_joint_edges(const Scene& scene, const Analysis& an, EdgeMap& edges) {
     for (size_t k = 0; k < scene.joints.size(); ++k) {
         const Joint& j = scene.joints[k];
         int a = an.node_of_part(j.a), b = an.node_of_part(j.b);
@@ -103,18 +108,39 @@ Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams
         e.kind = EdgeKind::H;
         e.joints.push_back(static_cast<int>(k));
     }
-    // Poses of every part in every other part's frame (interpolated for sweeps).
-    auto shape = [&](int node) -> const Paths& { return scene.parts[an.part_of_node[node]].shape; };
-    std::map<std::pair<int, int>, std::vector<Pose>> poses;  // (i, j) → poses of j in i's frame
-    auto poses_of = [&](int i, int j) -> const std::vector<Pose>& {
-        auto it = poses.find({i, j});
-        if (it != poses.end()) return it->second;
-        auto track = relative_track(sim, an.part_of_node[i], an.part_of_node[j]);
-        return poses
-            .emplace(std::make_pair(i, j), densify(track, shape_radius(shape(j)), params.max_step))
+}
+
+// The poses of each part in another part's frame over the simulation, densified for sweeps and
+// computed once per pair.
+class RelativePoses {
+  public:
+    RelativePoses(const Scene& scene, const Simulation& sim, const Analysis& an, double max_step)
+        : scene_(scene), sim_(sim), an_(an), max_step_(max_step) {}
+    const Paths& shape(int node) const { return scene_.parts[an_.part_of_node[node]].shape; }
+    // the poses of j in i's frame
+    const std::vector<Pose>& of(int i, int j) {
+        auto it = poses_.find({i, j});
+        if (it != poses_.end()) return it->second;
+        auto track = relative_track(sim_, an_.part_of_node[i], an_.part_of_node[j]);
+        return poses_
+            .emplace(std::make_pair(i, j), densify(track, shape_radius(shape(j)), max_step_))
             .first->second;
-    };
-    // O and C.
+    }
+
+  private:
+    const Scene& scene_;
+    const Simulation& sim_;
+    const Analysis& an_;
+    double max_step_;
+    std::map<std::pair<int, int>, std::vector<Pose>> poses_;
+};
+
+// C: parts without a joint that the simulation let collide and touch; O: parts without a joint
+// that do not collide but whose sweeps overlap.
+void add_contact_and_overlap_edges(const Simulation& sim, const Analysis& an,
+                                   const AnalysisParams& params, RelativePoses& poses,
+                                   EdgeMap& edges) {
+    const int m = an.chassis >= 0 ? an.chassis : an.nodes();
     for (int i = 0; i < m; ++i)
         for (int j = i + 1; j < m; ++j) {
             if (edges.count({i, j})) continue;
@@ -124,19 +150,37 @@ Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams
                     edges[{i, j}] = Edge{i, j, EdgeKind::C, {}};
                 continue;
             }
-            if (sweep_overlaps(shape(i), shape(j), poses_of(i, j), params.overlap_area))
+            if (sweep_overlaps(poses.shape(i), poses.shape(j), poses.of(i, j), params.overlap_area))
                 edges[{i, j}] = Edge{i, j, EdgeKind::O, {}};
         }
-    for (auto& [key, e] : edges) an.edges.push_back(e);
-    // Erasing: Pj erases Pi if Pi \ sweep(Pj) = ∅ and (Pi, Pj) ∉ H.
+}
+
+// Erasing: Pj erases Pi if Pi \ sweep(Pj) = ∅ and (Pi, Pj) ∉ H.
+void find_erasing(Analysis& an, const AnalysisParams& params, RelativePoses& poses) {
     for (const Edge& e : an.edges) {
         if (e.kind != EdgeKind::O) continue;
         for (auto [i, j] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
-            double left = area(subtract_sweep(shape(i), shape(j), poses_of(i, j)));
-            if (left <= params.erase_fraction * area(shape(i))) an.erasing.push_back({j, i});
+            double left = area(subtract_sweep(poses.shape(i), poses.shape(j), poses.of(i, j)));
+            if (left <= params.erase_fraction * area(poses.shape(i))) an.erasing.push_back({j, i});
         }
     }
-    // Detachment: Pj's sweep crosses the axle disk of the joint between Pi and Pk.
+}
+
+// Whether node j is jointed to a or b at the place of `joint` (it then shares that axle).
+bool shares_axle(const Scene& scene, const Analysis& an, const Joint& joint, int j, int a, int b,
+                 double axle_diameter) {
+    for (const Joint& o : scene.joints) {
+        int oa = an.node_of_part(o.a), ob = an.node_of_part(o.b);
+        bool touches = (oa == j && (ob == a || ob == b)) || (ob == j && (oa == a || oa == b));
+        if (touches && distance(o.anchor, joint.anchor) < axle_diameter) return true;
+    }
+    return false;
+}
+
+// Detachment: Pj's sweep crosses the axle disk of the joint between Pa and Pb.
+void find_detaching(const Scene& scene, Analysis& an, const AnalysisParams& params,
+                    RelativePoses& poses) {
+    const int m = an.chassis >= 0 ? an.chassis : an.nodes();
     for (size_t k = 0; k < scene.joints.size(); ++k) {
         const Joint& joint = scene.joints[k];
         int a = an.node_of_part(joint.a), b = an.node_of_part(joint.b);
@@ -145,19 +189,26 @@ Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams
         const Part& fp = scene.parts[an.part_of_node[frame_node]];
         Paths disk{circle(apply_inverse(fp.pose, joint.anchor), 0.5 * params.axle_diameter, 32)};
         for (int j = 0; j < m; ++j) {
-            if (j == a || j == b) continue;
-            bool shares_axle = false;  // j is jointed at the same place to a or b
-            for (const Joint& o : scene.joints) {
-                int oa = an.node_of_part(o.a), ob = an.node_of_part(o.b);
-                bool touches =
-                    (oa == j && (ob == a || ob == b)) || (ob == j && (oa == a || oa == b));
-                shares_axle |= touches && distance(o.anchor, joint.anchor) < params.axle_diameter;
-            }
-            if (shares_axle) continue;
-            if (sweep_overlaps(disk, shape(j), poses_of(frame_node, j), params.overlap_area))
+            if (j == a || j == b || shares_axle(scene, an, joint, j, a, b, params.axle_diameter))
+                continue;
+            if (sweep_overlaps(disk, poses.shape(j), poses.of(frame_node, j), params.overlap_area))
                 an.detaching.push_back({j, a, b, static_cast<int>(k)});
         }
     }
+}
+
+}  // namespace
+
+Analysis analyse(const Scene& scene, const Simulation& sim, const AnalysisParams& params) {
+    Analysis an;
+    add_nodes(scene, an);
+    EdgeMap edges;
+    add_joint_edges(scene, an, edges);
+    RelativePoses poses(scene, sim, an, params.max_step);
+    add_contact_and_overlap_edges(sim, an, params, poses, edges);
+    for (auto& [key, e] : edges) an.edges.push_back(e);
+    find_erasing(an, params, poses);
+    find_detaching(scene, an, params, poses);
     return an;
 }
 
