@@ -43,11 +43,20 @@ Paths cut_paths(const Paths& outline, double kerf) {
 
 namespace {
 
-std::vector<double> board_offsets(const std::vector<BoardMm>& boards, double gap) {
+// The boards side by side, `gap` apart: each one's x, and the width and height of them all.
+struct BoardRow {
     std::vector<double> x;
+    double width = 0, height = 0;
+};
+BoardRow board_row(const std::vector<BoardMm>& boards, double gap) {
+    BoardRow row;
     double acc = 0;
-    for (const BoardMm& b : boards) x.push_back(acc), acc += b.w + gap;
-    return x;
+    for (const BoardMm& b : boards) {
+        row.x.push_back(acc);
+        row.width = acc + b.w, row.height = std::max(row.height, b.h);
+        acc += b.w + gap;
+    }
+    return row;
 }
 
 std::string fmt(double v) {
@@ -77,10 +86,9 @@ std::string xml_escape(const std::string& s) {
 
 std::string cutting_svg(const std::vector<PlacedPart>& parts, const std::vector<BoardMm>& boards,
                         const PlanOptions& o) {
-    std::vector<double> ox = board_offsets(boards, o.gap);
-    double W = 0, H = 0;
-    for (size_t b = 0; b < boards.size(); ++b)
-        W = ox[b] + boards[b].w, H = std::max(H, boards[b].h);
+    const BoardRow row = board_row(boards, o.gap);
+    const std::vector<double>& ox = row.x;
+    const double W = row.width, H = row.height;
     std::ostringstream s;
     s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(W) << "mm\" height=\""
@@ -145,10 +153,9 @@ void polyline(std::ostringstream& s, const Path& ring, double dx, const char* la
 
 std::string cutting_dxf(const std::vector<PlacedPart>& parts, const std::vector<BoardMm>& boards,
                         const PlanOptions& o) {
-    std::vector<double> ox = board_offsets(boards, o.gap);
-    double W = 0, H = 0;
-    for (size_t b = 0; b < boards.size(); ++b)
-        W = ox[b] + boards[b].w, H = std::max(H, boards[b].h);
+    const BoardRow row = board_row(boards, o.gap);
+    const std::vector<double>& ox = row.x;
+    const double W = row.width, H = row.height;
     std::ostringstream s;
     group(s, 999, "fabsynth furniture cutting plan (mm)");
     group(s, 0, "SECTION");
