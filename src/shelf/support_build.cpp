@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "shelf/support_model.h"
@@ -98,7 +99,59 @@ class TableBuilder {
             stopped_ = true;
             return {};
         }
-        return grounding_of(base_, top, true, platforms_);
+        return grounding_of(base_, top, true, reach_of_platforms());
+    }
+
+    // The extent plank i may grow to: clear at its level (of everything but itself), within the
+    // stock length and, once it rests on its verticals, at most max_overhang past them.
+    std::pair<double, double> growable(int i) const {
+        const Plank& pl = out_.planks[size_t(i)];
+        const double lo = pl.center[a_] - pl.length / 2, hi = lo + pl.length,
+                     z0 = pl.center.z - T_ / 2;
+        double L = std::max(base_.d0, hi - s_.stock.length),
+               R = std::min(base_.d1, lo + s_.stock.length);
+        const std::string self = "plank " + std::to_string(i);
+        for (const Obstacle& o : base_.obstacles) {
+            if (std::min(o.z1, z0 + T_) - std::max(o.z0, z0) <= kTol || o.name == self) continue;
+            if (o.x1 <= lo + kTol)
+                L = std::max(L, o.x1);
+            else if (o.x0 >= hi - kTol)
+                R = std::min(R, o.x0);
+            else
+                return {lo, hi};
+        }
+        for (const Joint& j : out_.joints) {
+            if (j.kind != JointKind::Rest || j.upper != i) continue;
+            const double xv = out_.planks[size_t(j.lower)].center[a_] - T_ / 2;
+            if (j.side < 0) L = std::max(L, xv - p_.max_overhang);
+            if (j.side > 0) R = std::min(R, xv + T_ + p_.max_overhang);
+        }
+        return {std::min(L, lo), std::max(R, hi)};
+    }
+
+    // Standing room on every platform as far as its plank may grow (the table's view: a vertical
+    // may stand where growing a plank under it gives room, issue 26's seed 52).
+    std::vector<Platform> reach_of_platforms() const {
+        std::vector<Platform> out = platforms_;
+        for (Platform& pf : out) std::tie(pf.x0, pf.x1) = growable(pf.plank);
+        return out;
+    }
+
+    // Plank i grown to cover [x, x + T]: its box, platforms and rest overhangs follow.
+    void grow(int i, double x) {
+        Plank& pl = out_.planks[size_t(i)];
+        const double lo = std::min(pl.center[a_] - pl.length / 2, x),
+                     hi = std::max(pl.center[a_] + pl.length / 2, x + T_);
+        pl.center[a_] = (lo + hi) / 2;
+        pl.length = hi - lo;
+        lay(pl, i);
+        for (Platform& pf : platforms_)
+            if (pf.plank == i) pf.x0 = lo, pf.x1 = hi;
+        for (Joint& j : out_.joints) {
+            if (j.kind != JointKind::Rest || j.upper != i) continue;
+            const double xv = out_.planks[size_t(j.lower)].center[a_] - T_ / 2;
+            j.overhang = j.side < 0 ? xv - lo : hi - (xv + T_);
+        }
     }
 
     void lay(const Plank& pl, int index) {
@@ -167,6 +220,8 @@ class TableBuilder {
             for (const Platform& pf : platforms_)
                 if (pf.z == zs && x >= pf.x0 - 1e-9 && x + T_ <= pf.x1 + 1e-9)
                     return stand(x, zs, top, pf.plank);
+        int v = on_grown_platform(x, k, top, m);
+        if (v >= 0) return v;
         // Bridges only where the table offers standing room for x, the lowest few first (just
         // over what stops the column).
         for (int zs = std::max(k, int(T_) + m), tries = 0; zs <= top - m && tries < 3; ++zs) {
@@ -175,6 +230,21 @@ class TableBuilder {
             int v = on_bridge(x, zs, top, g);
             if (v >= 0) return v;
         }
+        return -1;
+    }
+
+    // A platform between k and top - m whose plank can grow under x (the highest first): grown,
+    // and the vertical on it; its column down to there must be clear.
+    int on_grown_platform(double x, int k, int top, int m) {
+        for (int zs = top - m; zs >= k; --zs)
+            for (size_t n = 0; n < platforms_.size(); ++n) {
+                const Platform pf = platforms_[n];
+                if (pf.z != zs) continue;
+                auto [L, R] = growable(pf.plank);
+                if (x < L - 1e-9 || x + T_ > R + 1e-9) continue;
+                grow(pf.plank, x);
+                return stand(x, zs, top, pf.plank);
+            }
         return -1;
     }
 
@@ -207,9 +277,8 @@ class TableBuilder {
     bool pick_pair(const Intervals& up, int kind, double x, double fl, double fr, double& vl,
                    double& vr) const {
         const double ov = p_.max_overhang;
-        if (kind == 0)
-            return nearest(intersect(up, {{std::max(fl, x - ov), x}}), x, vl) &&
-                   pick_right(up, kind, x, fr, vl, vr);
+        if (kind == 0)  // x between the two: the bridge's ends need not overhang, any span
+            return nearest(intersect(up, {{fl, x}}), x, vl) && pick_right(up, kind, x, fr, vl, vr);
         if (kind == 1)
             return nearest(intersect(up, {{std::max(fl, x - ov), x}}), x, vr) &&
                    nearest(intersect(up, {{fl, vr - T_}}), vr - T_, vl);
@@ -227,15 +296,9 @@ class TableBuilder {
     int bridge_on(double x, int zs, int top, double vl, double vr, int kind, double fl, double fr) {
         const int zb = zs - int(T_);
         const double ov = p_.max_overhang;
-        size_t planks = out_.planks.size(), joints = out_.joints.size(), plats = platforms_.size();
+        const Snapshot before = snapshot();  // the verticals may grow planks under them
         auto undo = [&] {
-            while (out_.planks.size() > planks) {
-                std::string name = "plank " + std::to_string(out_.planks.size() - 1);
-                std::erase_if(base_.obstacles, [&](const Obstacle& o) { return o.name == name; });
-                out_.planks.pop_back();
-            }
-            out_.joints.resize(joints);
-            platforms_.resize(plats);
+            restore(before);
             return -1;
         };
         int left = column(vl, zb);
