@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "shelf/feasibility.h"
+#include "shelf/floor_props.h"
 #include "shelf/sag.h"
 #include "shelf/support_proof.h"
 
@@ -118,13 +119,16 @@ struct Backtracker {
 
     bool finish(Shelf s) {
         make_stable(s, p.synthesis);
+        // Every end may already rest on a vertical (the builder's shelves): props then.
+        if (!check_stability(s, p.synthesis.stability).stable)
+            prop_weak_groups(s, p.synthesis.stability, bound.left(), bound.used.get());
         if (!check_stability(s, p.synthesis.stability).stable) {
             ++unstable;
             return false;
         }
         for (size_t i = 0; i < s.planks.size(); ++i) s.planks[i].id = int(i);
         s.constraints = shelf_constraints(s);
-        if (!assess(s).feasible) {  // every condition the editor keeps, checked once more
+        if (!assess(s).feasible) {
             ++unstable;
             return false;
         }
@@ -399,7 +403,8 @@ SearchResult search(const Spec& spec, const SearchParams& p, const Bound& bound,
             *building.used += Bound::table_work(size);
             return building.over();
         };
-        if (build_from_grounding(start, p.synthesis.snap, built, stop) && check.finish(built)) {
+        auto accept = [&](const Shelf& b) { return check.finish(b); };
+        if (build_from_grounding(start, p.synthesis.snap, built, stop, accept)) {
             r.outcome = Outcome::Built;
             r.shelf = std::move(check.result);
             return r;

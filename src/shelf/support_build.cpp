@@ -23,16 +23,18 @@ namespace {
 // own two verticals are built the same way. After every member the table is computed again with
 // what is built as obstacles, so the members never cut into each other; whole-mm walls make the
 // table exact (min_vertical, no rounding). Every plank is laid in one band across the wall.
+struct BuildOptions {
+    bool both_ends_first = false;  // try each end's chain first (hold_item_plank)
+    // Stand a vertical on a plank grown under it before laying a bridge for it: lighter, but the
+    // grown plank takes room other chains may need, so both orders are tried.
+    bool grow_first = false;
+};
+
 class TableBuilder {
   public:
     TableBuilder(const Shelf& initial, const SnapParams& p, double centre,
-                 const std::function<bool(long)>& stop, int& tables, bool both_ends_first)
-        : s_(initial),
-          p_(p),
-          c_(centre),
-          stop_(stop),
-          tables_(tables),
-          both_ends_first_(both_ends_first) {
+                 const std::function<bool(long)>& stop, int& tables, BuildOptions options)
+        : s_(initial), p_(p), c_(centre), stop_(stop), tables_(tables), options_(options) {
         out_ = initial;
         for (Plank& pl : out_.planks) pl.center[pl.width_axis] = c_;
         const Plank& first = out_.planks.front();
@@ -88,7 +90,7 @@ class TableBuilder {
 
     const std::function<bool(long)>& stop_;
     int& tables_;  // tables computed by every build: it gives up past kMaxGroundingTables
-    bool both_ends_first_ = false;  // try each end's chain first (hold_item_plank)
+    BuildOptions options_;
     int failed_ = -1;
     bool stopped_ = false;
 
@@ -220,8 +222,10 @@ class TableBuilder {
             for (const Platform& pf : platforms_)
                 if (pf.z == zs && x >= pf.x0 - 1e-9 && x + T_ <= pf.x1 + 1e-9)
                     return stand(x, zs, top, pf.plank);
-        int v = on_grown_platform(x, k, top, m);
-        if (v >= 0) return v;
+        if (options_.grow_first) {
+            int v = on_grown_platform(x, k, top, m);
+            if (v >= 0) return v;
+        }
         // Bridges only where the table offers standing room for x, the lowest few first (just
         // over what stops the column).
         for (int zs = std::max(k, int(T_) + m), tries = 0; zs <= top - m && tries < 3; ++zs) {
@@ -230,7 +234,7 @@ class TableBuilder {
             int v = on_bridge(x, zs, top, g);
             if (v >= 0) return v;
         }
-        return -1;
+        return options_.grow_first ? -1 : on_grown_platform(x, k, top, m);
     }
 
     // A platform between k and top - m whose plank can grow under x (the highest first): grown,
@@ -362,7 +366,7 @@ class TableBuilder {
     };
 
     // Both ends of item plank i: verticals within reach, the plank grown over them; the -x end's
-    // chain first, then (with both_ends_first_) the +x end's first: the chain built first may
+    // chain first, then (with both_ends_first) the +x end's first: the chain built first may
     // take the only way down of the other one.
     bool hold_item_plank(int i) {
         const Plank pl0 = out_.planks[size_t(i)];
@@ -374,7 +378,7 @@ class TableBuilder {
         Grounding g = table(zb);
         if (g.up.empty()) return false;
         const ItemPlank e{i, lo0, hi0, L, R, zb};
-        return hold_ends(e, g, -1) || (both_ends_first_ && hold_ends(e, g, +1));
+        return hold_ends(e, g, -1) || (options_.both_ends_first && hold_ends(e, g, +1));
     }
 
     // The end on side `first` on a grounded column within reach, then the other end; every
@@ -435,7 +439,8 @@ class TableBuilder {
 }  // namespace
 
 bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
-                          const std::function<bool(long)>& stop) {
+                          const std::function<bool(long)>& stop,
+                          const std::function<bool(const Shelf&)>& accept) {
     if (initial.planks.empty()) return false;
     double c_lo = -1e300, c_hi = 1e300;
     int axis = -1;
@@ -453,7 +458,8 @@ bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
     // the way down of the other (issue 26), with as many tables again.
     const size_t n = initial.planks.size();
     std::vector<int> failures(n, 0), order(n);
-    for (bool both_ends_first : {false, true}) {
+    for (BuildOptions options : {BuildOptions{false, false}, BuildOptions{false, true},
+                                 BuildOptions{true, false}, BuildOptions{true, true}}) {
         int tables = 0;
         for (int attempt = 0; attempt < kGroundingOrders; ++attempt) {
             for (size_t i = 0; i < n; ++i) order[i] = int(i);
@@ -462,9 +468,11 @@ bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
                     return failures[size_t(u)] > failures[size_t(v)];
                 return initial.planks[size_t(u)].center.z < initial.planks[size_t(v)].center.z;
             });
-            TableBuilder b(initial, p, std::round((c_lo + c_hi) / 2), stop, tables,
-                           both_ends_first);
-            if (b.build(order, out)) return true;
+            TableBuilder b(initial, p, std::round((c_lo + c_hi) / 2), stop, tables, options);
+            if (b.build(order, out)) {
+                if (!accept || accept(out)) return true;
+                break;  // built, but not taken: the next options
+            }
             if (b.stopped() || b.failed() < 0) return false;
             if (order.front() == b.failed()) break;  // it fails alone: every order will
             ++failures[size_t(b.failed())];

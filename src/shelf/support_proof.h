@@ -65,9 +65,12 @@ SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p = {})
 // on a grounded vertical, bridges where a vertical needs one), all planks laid in one band across
 // the wall; false when the table's relaxations do not hold for this wall (members in each
 // other's way, an end with no grounded vertical left, or `stop` says so before a table; it gets
-// the table's size, its height in mm times its obstacles). The shelf still has to pass assess().
+// the table's size, its height in mm times its obstacles). The shelf still has to pass assess():
+// a shelf built that `accept` rejects (one that cannot be made to stand) sends the builder on to
+// its next options (support_build.cpp).
 bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
-                          const std::function<bool(long)>& stop = {});
+                          const std::function<bool(long)>& stop = {},
+                          const std::function<bool(const Shelf&)>& accept = {});
 
 // The most grounding tables build_from_grounding computes, over at most kGroundingOrders orders
 // of the planks.

@@ -27,10 +27,10 @@ Spec inline_spec(const char* text) {
 
 class RandomWalls : public ::testing::TestWithParam<int> {};
 
-// Walls decided (a shelf or a proven impossibility) per shard of 25 seeds, as measured on
-// 2026-12-22 (bench/results-shelf.md, seventh pass): a floor, not yet the 200 of 200. The
-// search's bound is a count of work, so these are the same on every run.
-constexpr int kDecidedPerShard[8] = {24, 22, 22, 20, 25, 22, 21, 24};  // 180 of 200
+// Walls decided (a shelf or a proven impossibility) per shard of 25 seeds: all of them since the
+// eighth pass (bench/results-shelf.md). The search's bound is a count of work, so these are the
+// same on every run.
+constexpr int kDecidedPerShard[8] = {25, 25, 25, 25, 25, 25, 25, 25};  // 200 of 200
 
 // 200 walls in 8 shards of 25 (seeds 1-200), so that ctest can run them side by side. Every
 // shelf found passes the independent check; every impossibility is proven by the exact model and
@@ -71,18 +71,21 @@ TEST_P(RandomWalls, ShelfOrProvenImpossibilityOrStatedUndecided) {
 }
 
 // The bound is work, not time: a wall that uses the whole budget stops at the same point on
-// every run (seed 93 is undecided at the budget; seed 26 is built after the budget ran out for
-// the search with the end margin) and gives the same result, shelf included, byte for byte.
+// every run and gives the same result, shelf included, byte for byte. No wall of seeds 1-200
+// needs more than 400 000 of the default 900 000 any more (bench/results-shelf.md, eighth pass),
+// so the budget here is 150 000: seeds 93 and 26 need 255 000 and 191 000.
 TEST(Search, SameWallSameOutcomeAtTheBudget) {
+    SearchParams q;
+    q.work_limit = 150'000;
     for (int seed : {93, 26}) {
         Spec spec = random_wall(std::uint64_t(seed));
-        SearchResult a = synthesize_complete(spec), b = synthesize_complete(spec);
+        SearchResult a = synthesize_complete(spec, q), b = synthesize_complete(spec, q);
         EXPECT_EQ(a.outcome, b.outcome) << "seed " << seed;
         EXPECT_EQ(a.work, b.work) << "seed " << seed;
         EXPECT_EQ(a.nodes, b.nodes) << "seed " << seed;
         EXPECT_EQ(a.reason, b.reason) << "seed " << seed;
         EXPECT_EQ(shelf_to_json(a.shelf).dump(), shelf_to_json(b.shelf).dump()) << "seed " << seed;
-        EXPECT_GE(a.work, SearchParams{}.work_limit / 2) << "seed " << seed;
+        EXPECT_GE(a.work, q.work_limit / 2) << "seed " << seed;
     }
 }
 
