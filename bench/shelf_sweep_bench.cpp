@@ -4,10 +4,11 @@
 // tests/shelf/shelf_check.h. Impossibility is only claimed with a proof of the exact model
 // (shelf/support_proof.h) or of initial_shelf (no plank fits under an item); each proof is checked
 // again here: the search run without the proof must not find a shelf (4x the nodes, twice the
-// work), and a "no plank fits" claim is re-proven over every position at 1 mm steps. It also
-// counts the walls whose boxes overlap in plan (the premise of "one plank under each box on two
-// pillars to the floor") and those where that naive shelf passes the independent check.
-// Usage: shelf_sweep_bench [N=2000] [first seed=1] [recheck proofs=1] [one line per wall=0]
+// work), nor the table's builder (build_from_grounding, without a budget), and a "no plank fits"
+// claim is re-proven over every position at 1 mm steps. It also counts the walls whose boxes
+// overlap in plan (the premise of "one plank under each box on two pillars to the floor") and those
+// where that naive shelf passes the independent check. Usage: shelf_sweep_bench [N=2000] [first
+// seed=1] [recheck proofs=1] [one line per wall=0]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -17,8 +18,11 @@
 
 #include "../tests/shelf/shelf_check.h"
 #include "core/error.h"
+#include "shelf/feasibility.h"
 #include "shelf/random_wall.h"
 #include "shelf/search.h"
+#include "shelf/support_proof.h"
+#include "shelf/synthesis.h"
 
 using namespace fab::shelf;
 
@@ -93,8 +97,31 @@ bool pair_conflict_proven(const Spec& spec, const Item& i, const Item& j) {
     return true;
 }
 
-// A proof of the exact model, checked against the search run without it.
+// The table's builder too, with no budget but its own table cap (it grows planks and lays bridges
+// the backtracking never tries): on a proven wall it must not hold every end without collisions.
+bool builder_refutes(const Spec& spec) {
+    for (double margin : {18.0, 0.0}) {
+        SynthesisParams sp;
+        sp.end_margin = margin;
+        Shelf start, built;
+        try {
+            start = initial_shelf(spec, sp);
+        } catch (const fab::InputError&) {
+            continue;
+        }
+        if (!build_from_grounding(start, sp.snap, built)) continue;
+        Assessment a = assess(built);
+        if (a.collisions == 0 && a.ends_held) return true;
+    }
+    return false;
+}
+
+// A proof of the exact model, checked against the search run without it and the builder.
 void recheck_proof(const Spec& spec, long seed, Tally& t) {
+    if (builder_refutes(spec)) {
+        ++t.proofs_refuted;
+        std::printf("seed %ld: the table's builder held every end\n", seed);
+    }
     SearchParams q;
     q.prove = false;
     q.explain = false;
