@@ -4,11 +4,11 @@
 // tests/shelf/shelf_check.h. Impossibility is only claimed with a proof of the exact model
 // (shelf/support_proof.h) or of initial_shelf (no plank fits under an item); each proof is checked
 // again here: the search run without the proof must not find a shelf (4x the nodes, twice the
-// work), nor the table's builder (build_from_grounding, without a budget), and a "no plank fits"
-// claim is re-proven over every position at 1 mm steps. It also counts the walls whose boxes
-// overlap in plan (the premise of "one plank under each box on two pillars to the floor") and those
-// where that naive shelf passes the independent check. Usage: shelf_sweep_bench [N=2000] [first
-// seed=1] [recheck proofs=1] [one line per wall=0]
+// work), nor the table's builder hold every end (build_from_grounding, without a budget), and a
+// "no plank fits" claim is re-proven over every position at 1 mm steps. It also counts the walls
+// whose boxes overlap in plan (the premise of "one plank under each box on two pillars to the
+// floor") and those where that naive shelf passes the independent check.
+// Usage: shelf_sweep_bench [N=2000] [first seed=1] [recheck proofs=1] [one line per wall=0]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
