@@ -65,6 +65,15 @@ double weakest(const StabilityReport& r, size_t& group) {
     return m;
 }
 
+// How far the groups fall short of the margin, summed (0: the shelf stands). A sum, not the
+// weakest alone: two groups equally short must each be able to gain from a prop.
+double shortfall(const StabilityReport& r, const StabilityParams& p) {
+    double d = 0;
+    for (const ComponentStability& c : r.components)
+        d += std::max(0.0, p.min_margin - std::min(c.margin_loaded, c.margin_unloaded));
+    return d;
+}
+
 void add_prop(Shelf& s, int h, Plank v, int base) {
     const Plank& p = s.planks[size_t(h)];
     const int a = p.length_axis(), id = int(s.planks.size());
@@ -81,12 +90,12 @@ void remove_last_prop(Shelf& s) {
     s.joints.resize(s.joints.size() - 2);
 }
 
-// The clear column under the group's horizontals that raises the weakest margin of the shelf
-// most, added (false: none raises it).
+// The clear column under the group's horizontals that lowers the shelf's shortfall most, added
+// (false: none lowers it).
 bool add_best_prop(Shelf& s, const std::vector<int>& group, double before, const StabilityParams& p,
                    double step, long budget, long& spent) {
     const long check = long(s.planks.size() + s.joints.size()) / 40;
-    double best_margin = before + 1e-6, best_x = 0;
+    double best = before - 1e-6, best_x = 0;
     int best_h = -1;
     for (int h : group) {
         if (!s.planks[size_t(h)].horizontal()) continue;
@@ -100,10 +109,9 @@ bool add_best_prop(Shelf& s, const std::vector<int>& group, double before, const
             if (!prop_column(s, h, x, v, base)) continue;
             spent += check;
             add_prop(s, h, v, base);
-            size_t g = 0;
-            const double m = weakest(check_stability(s, p), g);
+            const double d = shortfall(check_stability(s, p), p);
             remove_last_prop(s);
-            if (m > best_margin) best_margin = m, best_h = h, best_x = x;
+            if (d < best) best = d, best_h = h, best_x = x;
         }
     }
     if (best_h < 0) return false;
@@ -125,7 +133,8 @@ int prop_weak_groups(Shelf& s, const StabilityParams& p, long budget, long* spen
         StabilityReport r = check_stability(s, p);
         if (r.stable) break;
         size_t g = 0;
-        const double before = weakest(r, g);
+        weakest(r, g);
+        const double before = shortfall(r, p);
         if (!add_best_prop(s, r.components[g].planks, before, p, step, budget, work)) break;
     }
     if (spent) *spent += work;

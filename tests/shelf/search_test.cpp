@@ -262,6 +262,29 @@ TEST(SupportProof, TheTableBuildsShelvesThatPassTheIndependentCheck) {
 }
 
 // A box over another with 5 mm between them: no plank fits under the upper one.
+// Seed 52 (bench/results-shelf.md, eighth pass): the planks of i13 and i15 sit 38-46 mm over
+// the window, so their verticals stand on a bridge just above it, whose own verticals stand
+// beside the window on planks grown sideways under them. The builder finds it, and at least one
+// vertical of the shelf stands on a plank past the end margin of the items on it.
+TEST(SupportProof, TheBuilderGrowsAPlankToStandOn) {
+    Spec spec = random_wall(52);
+    SearchResult r = synthesize_complete(spec);
+    ASSERT_EQ(r.outcome, Outcome::Built) << r.reason;
+    EXPECT_EQ(shelf_check::check(r.shelf), "");
+    const Shelf& s = r.shelf;
+    int on_grown = 0;
+    for (const Joint& j : s.joints) {
+        if (j.kind != JointKind::Stand || j.lower < 0) continue;
+        double lo = 1e300, hi = -1e300;
+        for (size_t k = 0; k < s.items.size(); ++k)
+            if (s.item_plank[k] == j.lower)
+                lo = std::min(lo, s.items[k].box.min.x), hi = std::max(hi, s.items[k].box.max.x);
+        const Box v = plank_box(s.planks[size_t(j.upper)], s.plank);
+        on_grown += lo < hi && (v.min.x < lo - 18 - 1e-6 || v.max.x > hi + 18 + 1e-6);
+    }
+    EXPECT_GE(on_grown, 1);
+}
+
 TEST(Search, NoRoomForAPlankIsStated) {
     SearchResult r = synthesize_complete(inline_spec(R"({"items": [
         {"name": "low", "min": [0, 0, 300], "max": [400, 200, 600]},

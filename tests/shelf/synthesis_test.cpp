@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "shelf/export.h"
 #include "shelf/feasibility.h"
+#include "shelf/floor_props.h"
 #include "shelf/shelf_json.h"
 #include "shelf/snapping.h"
 #include "shelf/spec.h"
@@ -146,6 +147,36 @@ TEST(Stability, OnePillarDoesNotStand) {
     StabilityReport r = check_stability(s);
     EXPECT_FALSE(r.stable);
     EXPECT_LT(r.margin, 0.0);
+}
+
+// prop_weak_groups: under a plank on one pillar, a prop to the floor in a clear column makes it
+// stand; with an avoid zone filling the space under it but beside the pillar, props can only go
+// in the 30 mm next to the pillar, which does not make it stand, and none cuts into the zone.
+TEST(Stability, PropsUnderAGroupOnOneColumn) {
+    Shelf s = initial_shelf(two_items_one_level());
+    apply_snap(s, snap_to_ground(s, {0, -1}));
+    const size_t before = s.planks.size();
+    long spent = 0;
+    EXPECT_GE(prop_weak_groups(s, {}, 1'000'000, &spent), 1);
+    EXPECT_TRUE(check_stability(s).stable);
+    EXPECT_GT(spent, 0);
+    for (size_t i = before; i < s.planks.size(); ++i) {
+        EXPECT_FALSE(s.planks[i].horizontal());
+        EXPECT_NEAR(plank_box(s.planks[i], s.plank).min.z, 0, 1e-9);
+    }
+    EXPECT_EQ(assess(s).collisions, 0);
+
+    Spec blocked = two_items_one_level();
+    blocked.avoid.push_back({"block", {{30, 0, 0}, {900, 200, 380}}});
+    Shelf b = initial_shelf(blocked);
+    apply_snap(b, snap_to_ground(b, {0, -1}));
+    prop_weak_groups(b, {}, 1'000'000, &spent);
+    EXPECT_FALSE(check_stability(b).stable);
+    EXPECT_EQ(assess(b).collisions, 0);
+    // No budget, no props.
+    Shelf c = initial_shelf(two_items_one_level());
+    apply_snap(c, snap_to_ground(c, {0, -1}));
+    EXPECT_EQ(prop_weak_groups(c, {}, 0, &spent), 0);
 }
 
 TEST(Export, ObjHasEightVerticesAndTwelveFacesPerPlank) {
