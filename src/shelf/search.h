@@ -88,7 +88,8 @@ struct SearchResult {
     }
 };
 
-// Greedy first, then backtracking; the shelf found is stable (make_stable) with every end held,
+// Greedy first, then backtracking; the shelf found is stable (make_stable, then props under the
+// groups that still do not stand: floor_props.h, their work in the budget) with every end held,
 // and then propped where a span sags past the limit (add_sag_pillars).
 SearchResult synthesize_complete(const Spec& spec, const SearchParams& p = {});
 

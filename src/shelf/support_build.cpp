@@ -16,13 +16,6 @@ using namespace support_model;
 
 namespace {
 
-// The shelf the grounding table promises, built member by member, the items' planks in a given
-// order (each one is standing room from the start: it is held later, or the build fails): each
-// end of an item's plank gets a vertical at a grounded position within its reach; a vertical
-// reaches the floor, stands on a plank (built or to be built), or stands on a new bridge whose
-// own two verticals are built the same way. After every member the table is computed again with
-// what is built as obstacles, so the members never cut into each other; whole-mm walls make the
-// table exact (min_vertical, no rounding). Every plank is laid in one band across the wall.
 struct BuildOptions {
     bool both_ends_first = false;  // try each end's chain first (hold_item_plank)
     // Stand a vertical on a plank grown under it before laying a bridge for it: lighter, but the
@@ -30,6 +23,16 @@ struct BuildOptions {
     bool grow_first = false;
 };
 
+// The shelf the grounding table promises, built member by member, the items' planks in a given
+// order (each one is standing room from the start: it is held later, or the build fails): each
+// end of an item's plank gets a vertical at a grounded position within its reach; a vertical
+// reaches the floor, stands on a plank (built or to be built), or stands on a new bridge whose
+// own two verticals are built the same way, or stands on a plank (an item's or a bridge) grown
+// under it, within its clear extent, the stock length and max_overhang past its own verticals
+// (issue 26: a vertical beside a window that only a plank grown sideways can carry). After every
+// member the table is computed again with what is built as obstacles, so the members never cut
+// into each other; whole-mm walls make the table exact (min_vertical, no rounding). Every plank
+// is laid in one band across the wall.
 class TableBuilder {
   public:
     TableBuilder(const Shelf& initial, const SnapParams& p, double centre,
@@ -455,7 +458,10 @@ bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
     // Bottom up first; each plank the builder could not hold then goes before the others that
     // failed fewer times ("squeaky wheel"): the columns an earlier chain took are its first.
     // Then all that again, each plank's +x end tried first too where its -x end's chain took
-    // the way down of the other (issue 26), with as many tables again.
+    // the way down of the other (issue 26), with as many tables again; each of those with bridges
+    // tried before growing a plank under a vertical, then growing first (a grown plank can take
+    // the room of another chain, a bridge too). A shelf built that `accept` rejects goes on to
+    // the next options as well.
     const size_t n = initial.planks.size();
     std::vector<int> failures(n, 0), order(n);
     for (BuildOptions options : {BuildOptions{false, false}, BuildOptions{false, true},

@@ -62,7 +62,8 @@ struct SupportProof {
 SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p = {});
 
 // The other side of the grounding table: a shelf built from it (every end of `initial`'s planks
-// on a grounded vertical, bridges where a vertical needs one), all planks laid in one band across
+// on a grounded vertical, bridges where a vertical needs one, or a plank grown under it, the
+// table seeing every plank as far as it can grow), all planks laid in one band across
 // the wall; false when the table's relaxations do not hold for this wall (members in each
 // other's way, an end with no grounded vertical left, or `stop` says so before a table; it gets
 // the table's size, its height in mm times its obstacles). The shelf still has to pass assess():
