@@ -209,41 +209,55 @@ void note_below(const Scene& sc, const Intervals& start, double zb, std::vector<
         if (o.z0 < zb && o.x1 > start[0].first && o.x0 < start[0].second + sc.T) note(why, o.name);
 }
 
+// The end on `side` of g's plank held by a merge with another item's plank at its level within
+// reach; `start` gets the reach of the end's vertical (within max_overhang of the end, the end
+// anywhere the plank can reach).
+bool held_by_merge(const Scene& sc, const Group& g, int side, const std::vector<Group>& groups,
+                   Intervals& start) {
+    auto [L, R] = clear_extent(sc, g.z - sc.T, g.lo_a, g.hi_a, nullptr);
+    bool held = false;
+    for (const Group& o : groups)
+        if (o.plank != g.plank && bands_meet(g, o) && std::abs(o.z - g.z) < 1e-6)
+            held = held || (side > 0 ? o.lo_a >= g.hi_a - kTol && o.lo_a <= R + kTol
+                                     : o.hi_a <= g.lo_a + kTol && o.hi_a >= L - kTol);
+    start = side > 0 ? Intervals{{std::max(L, g.hi_a - sc.T - sc.overhang), R - sc.T}}
+                     : Intervals{{L, std::min(R - sc.T, g.lo_a + sc.overhang)}};
+    return held;
+}
+
 // The descending chain of the header (top down, to the floor or any other item's plank);
 // `start` gets the reach of the end's vertical.
 bool descends_chain(const Scene& sc, const Group& g, int side, const std::vector<Group>& groups,
                     std::vector<std::string>& level, std::vector<std::string>& why,
                     Intervals& start) {
     const double T = sc.T, zb = g.z - T;
-    auto [L, R] = clear_extent(sc, zb, g.lo_a, g.hi_a, &level);
+    clear_extent(sc, zb, g.lo_a, g.hi_a, &level);
+    const bool held = held_by_merge(sc, g, side, groups, start);
     std::vector<Terminal> terms;
-    bool held = false;  // by a merge with another item's plank at this level
     for (const Group& o : groups) {
-        if (o.plank == g.plank || !bands_meet(g, o)) continue;
-        if (std::abs(o.z - g.z) < 1e-6) {
-            bool on_side = side > 0 ? o.lo_a >= g.hi_a - kTol && o.lo_a <= R + kTol
-                                    : o.hi_a <= g.lo_a + kTol && o.hi_a >= L - kTol;
-            held = held || on_side;
-            continue;
-        }
+        if (o.plank == g.plank || !bands_meet(g, o) || std::abs(o.z - g.z) < 1e-6) continue;
         auto [l, r] = clear_extent(sc, o.z - T, o.lo_a, o.hi_a, nullptr);
         if (r - l >= T) terms.push_back({o.z, {{l, r - T}}});
     }
-    // Where the vertical under this end may stand: within max_overhang of the end, the end
-    // anywhere the plank can reach.
-    start = side > 0 ? Intervals{{std::max(L, g.hi_a - T - sc.overhang), R - T}}
-                     : Intervals{{L, std::min(R - T, g.lo_a + sc.overhang)}};
     if (start[0].first > start[0].second) return false;
     if (held) return true;
     return descends(sc, zb, start, terms, why);
 }
 
+// `chain`: the top-down chain first. Not with grown planks: its first vertical must clear
+// min_vertical plus a box height before it may stand on another item's plank, so a 20 mm vertical
+// onto a plank grown under the end would not count (seeds 116 and 165 refuted it).
 bool end_holdable(const Shelf& s, const std::vector<Group>& groups, const Group& g, int side,
                   const SnapParams& p, std::vector<std::string>& level,
-                  std::vector<std::string>& why, GroundingCache* cache, int top) {
+                  std::vector<std::string>& why, GroundingCache* cache, int top,
+                  bool chain = true) {
     const Scene sc = with_planks(scene_of(s, g, p), s, g, groups);
     Intervals start;
-    if (!descends_chain(sc, g, side, groups, level, why, start)) return false;
+    if (chain && !descends_chain(sc, g, side, groups, level, why, start)) return false;
+    if (!chain) {
+        clear_extent(sc, g.z - sc.T, g.lo_a, g.hi_a, &level);
+        if (held_by_merge(sc, g, side, groups, start)) return true;
+    }
     if (!cache) return true;
     int zb = int(std::floor(g.z - sc.T + 1e-6));
     if (zb < 0 || start.empty() || start[0].first > start[0].second) return true;
@@ -525,6 +539,79 @@ Grounding grounding_of(const Scene& sc, int top, bool exact,
 
 }  // namespace support_model
 
+namespace {
+
+// The chain condition of every end (first pass only: growing cannot make it fail where the
+// grounding did not), then grounding, then the two ends apart.
+SupportProof check_ends(const Shelf& initial, const std::vector<Group>& groups, const SnapParams& p,
+                        GroundingCache& cache, int top, bool chains) {
+    for (GroundingCache* ground : {static_cast<GroundingCache*>(nullptr), &cache}) {
+        if (!ground && !chains) continue;
+        for (const Group& g : groups)
+            for (int side : {-1, 1}) {
+                std::vector<std::string> level, why;
+                if (!end_holdable(initial, groups, g, side, p, level, why, ground, top, chains))
+                    return failed_end(initial, g, side, p, level, why, ground != nullptr);
+            }
+    }
+    for (const Group& g : groups) {
+        Intervals both;
+        if (!ends_apart(initial, groups, g, p, cache, top, both))
+            return failed_pair(initial, groups, g, p, both);
+    }
+    SupportProof none;
+    none.applies = true;
+    return none;
+}
+
+// A proof that saw grown planks says which of those in its way grew, and how far.
+SupportProof note_grown(const Shelf& s, const std::vector<Group>& before,
+                        const std::vector<Group>& after, SupportProof proof) {
+    for (size_t k = 0; k < after.size(); ++k) {
+        const Group &g0 = before[k], &g = after[k];
+        const std::string name = "the plank of " + item_names(s, g.plank);
+        if (g.lo_a == g0.lo_a && g.hi_a == g0.hi_a) continue;
+        if (std::find(proof.blockers.begin(), proof.blockers.end(), name) == proof.blockers.end())
+            continue;
+        char span[64];
+        std::snprintf(span, sizeof span, "%.0f-%.0f mm", g.lo_a, g.hi_a);
+        proof.reason += "; " + name + " covers at least " + span + " along " +
+                        axis_name(s.planks[size_t(g.plank)].length_axis()) +
+                        " in every shelf, to rest on the only verticals that can hold its ends";
+    }
+    return proof;
+}
+
+// Every shelf rests the end of g's plank on a vertical at a grounded position within its reach
+// (unless a merge holds it): the plank reaches at least over the one nearest its items, so where
+// they all lie past the items' extent, the plank's mandatory extent grows to it (issue 26, seed
+// 575: i17's plank 24 mm over a radiator must reach past the radiator's end, under i11's plank,
+// whose end then has no way down). Sound as the grounding is: the table holds every position
+// a shelf's vertical can take. True when some plank grew.
+bool grow_to_grounded(const Shelf& s, std::vector<Group>& groups, const SnapParams& p,
+                      GroundingCache& cache, int top) {
+    bool grew = false;
+    for (Group& g : groups) {
+        const Scene sc = with_planks(scene_of(s, g, p), s, g, groups);
+        const int zb = int(std::floor(g.z - sc.T + 1e-6));
+        if (zb < 0) continue;
+        for (int side : {-1, 1}) {
+            Intervals start;
+            if (held_by_merge(sc, g, side, groups, start)) continue;
+            if (start.empty() || start[0].first > start[0].second) continue;
+            const Intervals at = intersect(grounding_for(sc, top, cache).up[size_t(zb)], start);
+            if (at.empty()) continue;
+            if (side < 0 && at.back().second < g.lo_a - kTol)
+                g.lo_a = at.back().second, grew = true;
+            if (side > 0 && at.front().first + sc.T > g.hi_a + kTol)
+                g.hi_a = at.front().first + sc.T, grew = true;
+        }
+    }
+    return grew;
+}
+
+}  // namespace
+
 SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p) {
     SupportProof out;
     std::vector<Group> groups;
@@ -542,17 +629,14 @@ SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p) {
     int top = 0;
     for (const Group& g : groups)
         top = std::max(top, int(std::floor(g.z - initial.plank.thickness + 1e-6)));
-    for (GroundingCache* ground : {static_cast<GroundingCache*>(nullptr), &cache})
-        for (const Group& g : groups)
-            for (int side : {-1, 1}) {
-                std::vector<std::string> level, why;
-                if (!end_holdable(initial, groups, g, side, p, level, why, ground, top))
-                    return failed_end(initial, g, side, p, level, why, ground != nullptr);
-            }
-    for (const Group& g : groups) {
-        Intervals both;
-        if (!ends_apart(initial, groups, g, p, cache, top, both))
-            return failed_pair(initial, groups, g, p, both);
+    // Then again with each plank grown to the grounded verticals its ends must rest on, while
+    // that grows some plank (each pass sees the others grown).
+    const std::vector<Group> as_laid = groups;
+    for (int pass = 0; pass < kGrowthPasses; ++pass) {
+        SupportProof proof = check_ends(initial, groups, p, cache, top, pass == 0);
+        if (proof.proven) return note_grown(initial, as_laid, groups, proof);
+        if (!grow_to_grounded(initial, groups, p, cache, top)) break;
+        cache.clear();  // the tables saw the planks at their old extents
     }
     return out;
 }

@@ -35,6 +35,14 @@
 // or one merged with it), and the chains may still stand on its top. So a plank cannot grow
 // through a plank at an overlapping level, nor a vertical or bridge pass through one.
 //
+// Then the planks grow (issue 26): each end of a plank that no merge can hold rests, in every
+// shelf, on a vertical at one of its grounded positions within reach, so the plank reaches at
+// least over the one nearest its items; where they all lie past the items, the plank's mandatory
+// extent (what the others see as in the way) grows to it, and the grounding and the two-vertical
+// conditions are checked again, up to kGrowthPasses times. The top-down chain is not rerun on
+// grown planks: its first vertical needs min_vertical plus the box's height before it may stand
+// on another item's plank, too much for a 20 mm vertical onto a plank grown under the end.
+//
 // It applies when all planks under the items run the same way (the generator's walls); with
 // planks both ways a chain may turn into another band and the condition is not checked.
 #pragma once
@@ -76,6 +84,8 @@ bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
 // The most grounding tables build_from_grounding computes, over at most kGroundingOrders orders
 // of the planks.
 constexpr int kMaxGroundingTables = 1000;
+// Passes of prove_unsupportable with the planks grown to the grounded verticals under their ends.
+constexpr int kGrowthPasses = 4;
 constexpr int kGroundingOrders = 8;
 
 }  // namespace fab::shelf

@@ -285,6 +285,32 @@ TEST(SupportProof, TheBuilderGrowsAPlankToStandOn) {
     EXPECT_GE(on_grown, 1);
 }
 
+// Seed 575 (bench/results-shelf.md, eighth pass): i17's plank sits 24 mm over a radiator, so both
+// its verticals stand past the radiator's ends and it covers 653-1388 mm in every shelf; i11's
+// plank, 5 mm above it, then has no way down for its +x end. Proven only with the planks grown to
+// the verticals under their ends; neither the search without the proof nor the builder holds it.
+// Seeds 116 and 165, where a 20 mm vertical stands on such a grown plank, are not claimed
+// impossible (the top-down chain, which needs more room than that, is not rerun on grown planks).
+TEST(SupportProof, APlankThatMustGrowClosesAnotherEndIn) {
+    Spec spec = random_wall(575);
+    SearchResult r = synthesize_complete(spec);
+    ASSERT_EQ(r.outcome, Outcome::Impossible) << r.reason;
+    EXPECT_TRUE(r.proven);
+    EXPECT_NE(r.reason.find("'i11' cannot be held"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find("the plank of 'i17' covers at least"), std::string::npos) << r.reason;
+    SearchParams unproven;
+    unproven.prove = false;
+    unproven.explain = false;
+    EXPECT_FALSE(synthesize_complete(spec, unproven).found());
+    for (double margin : {18.0, 0.0}) {
+        SynthesisParams sp;
+        sp.end_margin = margin;
+        Shelf built;
+        EXPECT_FALSE(build_from_grounding(initial_shelf(spec, sp), sp.snap, built)) << margin;
+    }
+    for (int seed : {116, 165}) EXPECT_TRUE(synthesize_complete(random_wall(seed)).found()) << seed;
+}
+
 TEST(Search, NoRoomForAPlankIsStated) {
     SearchResult r = synthesize_complete(inline_spec(R"({"items": [
         {"name": "low", "min": [0, 0, 300], "max": [400, 200, 600]},
