@@ -114,6 +114,13 @@ bool descends(const Scene& sc, double zb, Intervals reached, const std::vector<T
               std::vector<std::string>& why) {
     // The first vertical: min_vertical straight down before any plank can be laid.
     double z_start = zb - sc.h, z1 = zb - sc.minv - sc.h, z_low = std::max(z1, 0.0);
+    // Another item's plank whose top lies within a box height below min_vertical: a vertical
+    // stands on it straight down (the sweep below starts a box height lower).
+    for (const Terminal& t : terms) {
+        if (t.z > zb - sc.minv + 1e-9 || t.z < z1 - 1e-9) continue;
+        auto down_to = [&](double lo, double hi) { return lo < z_start && hi > t.z; };
+        if (!intersect(intersect(reached, free_positions(sc, down_to)), t.at).empty()) return true;
+    }
     auto column = [&](double lo, double hi) { return lo < z_start && hi > z_low; };
     note_blockers(sc, reached, column, why);
     reached = intersect(reached, free_positions(sc, column));

@@ -311,6 +311,23 @@ TEST(SupportProof, APlankThatMustGrowClosesAnotherEndIn) {
     for (int seed : {116, 165}) EXPECT_TRUE(synthesize_complete(random_wall(seed)).found()) << seed;
 }
 
+// A vertical of min_vertical to min_vertical + 18 mm onto another item's plank: the plank of "up"
+// sits 25 mm over the plank of "low" and over a zone up to 5 mm under it; its +x end can only
+// stand on low's plank grown left over the second zone (every other way down runs into a zone).
+// The top-down chain used to start its sweep a box height below min_vertical and missed it.
+TEST(SupportProof, AShortVerticalOntoAnotherItemsPlankCounts) {
+    Spec spec = inline_spec(R"({"items": [
+        {"name": "up", "min": [600, 0, 1043], "max": [900, 200, 1300]},
+        {"name": "low", "min": [1000, 0, 1000], "max": [1300, 200, 1300]}],
+        "avoid": [{"name": "left", "min": [500, 0, 0], "max": [950, 300, 1020]},
+                  {"name": "under", "min": [950, 0, 0], "max": [1100, 300, 980]}],
+        "room": {"min": [0, 0, 0], "max": [2000, 600, 2400]}})");
+    EXPECT_FALSE(prove_unsupportable(initial_shelf(spec)).proven);
+    SearchResult r = synthesize_complete(spec);
+    ASSERT_TRUE(r.found()) << r.reason;
+    EXPECT_EQ(shelf_check::check(r.shelf), "");
+}
+
 TEST(Search, NoRoomForAPlankIsStated) {
     SearchResult r = synthesize_complete(inline_spec(R"({"items": [
         {"name": "low", "min": [0, 0, 300], "max": [400, 200, 600]},
