@@ -251,9 +251,9 @@ bool descends_chain(const Scene& sc, const Group& g, int side, const std::vector
     return descends(sc, zb, start, terms, why);
 }
 
-// `chain`: the top-down chain first. Not with grown planks: its first vertical must clear
-// min_vertical plus a box height before it may stand on another item's plank, so a 20 mm vertical
-// onto a plank grown under the end would not count (seeds 116 and 165 refuted it).
+// `chain`: the top-down chain first. Not with grown planks, where the grounding table is the
+// stronger condition (rerun there while the chain still missed short verticals onto other items'
+// planks, it refuted seeds 116 and 165).
 bool end_holdable(const Shelf& s, const std::vector<Group>& groups, const Group& g, int side,
                   const SnapParams& p, std::vector<std::string>& level,
                   std::vector<std::string>& why, GroundingCache* cache, int top,

@@ -39,9 +39,8 @@
 // shelf, on a vertical at one of its grounded positions within reach, so the plank reaches at
 // least over the one nearest its items; where they all lie past the items, the plank's mandatory
 // extent (what the others see as in the way) grows to it, and the grounding and the two-vertical
-// conditions are checked again, up to kGrowthPasses times. The top-down chain is not rerun on
-// grown planks: its first vertical needs min_vertical plus the box's height before it may stand
-// on another item's plank, too much for a 20 mm vertical onto a plank grown under the end.
+// conditions are checked again, up to kGrowthPasses times (the top-down chain, weaker, is not
+// rerun then).
 //
 // It applies when all planks under the items run the same way (the generator's walls); with
 // planks both ways a chain may turn into another band and the condition is not checked.

@@ -290,7 +290,7 @@ TEST(SupportProof, TheBuilderGrowsAPlankToStandOn) {
 // plank, 5 mm above it, then has no way down for its +x end. Proven only with the planks grown to
 // the verticals under their ends; neither the search without the proof nor the builder holds it.
 // Seeds 116 and 165, where a 20 mm vertical stands on such a grown plank, are not claimed
-// impossible (the top-down chain, which needs more room than that, is not rerun on grown planks).
+// impossible.
 TEST(SupportProof, APlankThatMustGrowClosesAnotherEndIn) {
     Spec spec = random_wall(575);
     SearchResult r = synthesize_complete(spec);
