@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "shelf/support_model.h"
@@ -15,23 +16,28 @@ using namespace support_model;
 
 namespace {
 
+struct BuildOptions {
+    bool both_ends_first = false;  // try each end's chain first (hold_item_plank)
+    // Stand a vertical on a plank grown under it before laying a bridge for it: lighter, but the
+    // grown plank takes room other chains may need, so both orders are tried.
+    bool grow_first = false;
+};
+
 // The shelf the grounding table promises, built member by member, the items' planks in a given
 // order (each one is standing room from the start: it is held later, or the build fails): each
 // end of an item's plank gets a vertical at a grounded position within its reach; a vertical
 // reaches the floor, stands on a plank (built or to be built), or stands on a new bridge whose
-// own two verticals are built the same way. After every member the table is computed again with
-// what is built as obstacles, so the members never cut into each other; whole-mm walls make the
-// table exact (min_vertical, no rounding). Every plank is laid in one band across the wall.
+// own two verticals are built the same way, or stands on a plank (an item's or a bridge) grown
+// under it, within its clear extent, the stock length and max_overhang past its own verticals
+// (issue 26: a vertical beside a window that only a plank grown sideways can carry). After every
+// member the table is computed again with what is built as obstacles, so the members never cut
+// into each other; whole-mm walls make the table exact (min_vertical, no rounding). Every plank
+// is laid in one band across the wall.
 class TableBuilder {
   public:
     TableBuilder(const Shelf& initial, const SnapParams& p, double centre,
-                 const std::function<bool(long)>& stop, int& tables, bool both_ends_first)
-        : s_(initial),
-          p_(p),
-          c_(centre),
-          stop_(stop),
-          tables_(tables),
-          both_ends_first_(both_ends_first) {
+                 const std::function<bool(long)>& stop, int& tables, BuildOptions options)
+        : s_(initial), p_(p), c_(centre), stop_(stop), tables_(tables), options_(options) {
         out_ = initial;
         for (Plank& pl : out_.planks) pl.center[pl.width_axis] = c_;
         const Plank& first = out_.planks.front();
@@ -87,7 +93,7 @@ class TableBuilder {
 
     const std::function<bool(long)>& stop_;
     int& tables_;  // tables computed by every build: it gives up past kMaxGroundingTables
-    bool both_ends_first_ = false;  // try each end's chain first (hold_item_plank)
+    BuildOptions options_;
     int failed_ = -1;
     bool stopped_ = false;
 
@@ -98,7 +104,59 @@ class TableBuilder {
             stopped_ = true;
             return {};
         }
-        return grounding_of(base_, top, true, platforms_);
+        return grounding_of(base_, top, true, reach_of_platforms());
+    }
+
+    // The extent plank i may grow to: clear at its level (of everything but itself), within the
+    // stock length and, once it rests on its verticals, at most max_overhang past them.
+    std::pair<double, double> growable(int i) const {
+        const Plank& pl = out_.planks[size_t(i)];
+        const double lo = pl.center[a_] - pl.length / 2, hi = lo + pl.length,
+                     z0 = pl.center.z - T_ / 2;
+        double L = std::max(base_.d0, hi - s_.stock.length),
+               R = std::min(base_.d1, lo + s_.stock.length);
+        const std::string self = "plank " + std::to_string(i);
+        for (const Obstacle& o : base_.obstacles) {
+            if (std::min(o.z1, z0 + T_) - std::max(o.z0, z0) <= kTol || o.name == self) continue;
+            if (o.x1 <= lo + kTol)
+                L = std::max(L, o.x1);
+            else if (o.x0 >= hi - kTol)
+                R = std::min(R, o.x0);
+            else
+                return {lo, hi};
+        }
+        for (const Joint& j : out_.joints) {
+            if (j.kind != JointKind::Rest || j.upper != i) continue;
+            const double xv = out_.planks[size_t(j.lower)].center[a_] - T_ / 2;
+            if (j.side < 0) L = std::max(L, xv - p_.max_overhang);
+            if (j.side > 0) R = std::min(R, xv + T_ + p_.max_overhang);
+        }
+        return {std::min(L, lo), std::max(R, hi)};
+    }
+
+    // Standing room on every platform as far as its plank may grow (the table's view: a vertical
+    // may stand where growing a plank under it gives room, issue 26's seed 52).
+    std::vector<Platform> reach_of_platforms() const {
+        std::vector<Platform> out = platforms_;
+        for (Platform& pf : out) std::tie(pf.x0, pf.x1) = growable(pf.plank);
+        return out;
+    }
+
+    // Plank i grown to cover [x, x + T]: its box, platforms and rest overhangs follow.
+    void grow(int i, double x) {
+        Plank& pl = out_.planks[size_t(i)];
+        const double lo = std::min(pl.center[a_] - pl.length / 2, x),
+                     hi = std::max(pl.center[a_] + pl.length / 2, x + T_);
+        pl.center[a_] = (lo + hi) / 2;
+        pl.length = hi - lo;
+        lay(pl, i);
+        for (Platform& pf : platforms_)
+            if (pf.plank == i) pf.x0 = lo, pf.x1 = hi;
+        for (Joint& j : out_.joints) {
+            if (j.kind != JointKind::Rest || j.upper != i) continue;
+            const double xv = out_.planks[size_t(j.lower)].center[a_] - T_ / 2;
+            j.overhang = j.side < 0 ? xv - lo : hi - (xv + T_);
+        }
     }
 
     void lay(const Plank& pl, int index) {
@@ -167,6 +225,10 @@ class TableBuilder {
             for (const Platform& pf : platforms_)
                 if (pf.z == zs && x >= pf.x0 - 1e-9 && x + T_ <= pf.x1 + 1e-9)
                     return stand(x, zs, top, pf.plank);
+        if (options_.grow_first) {
+            int v = on_grown_platform(x, k, top, m);
+            if (v >= 0) return v;
+        }
         // Bridges only where the table offers standing room for x, the lowest few first (just
         // over what stops the column).
         for (int zs = std::max(k, int(T_) + m), tries = 0; zs <= top - m && tries < 3; ++zs) {
@@ -175,6 +237,21 @@ class TableBuilder {
             int v = on_bridge(x, zs, top, g);
             if (v >= 0) return v;
         }
+        return options_.grow_first ? -1 : on_grown_platform(x, k, top, m);
+    }
+
+    // A platform between k and top - m whose plank can grow under x (the highest first): grown,
+    // and the vertical on it; its column down to there must be clear.
+    int on_grown_platform(double x, int k, int top, int m) {
+        for (int zs = top - m; zs >= k; --zs)
+            for (size_t n = 0; n < platforms_.size(); ++n) {
+                const Platform pf = platforms_[n];
+                if (pf.z != zs) continue;
+                auto [L, R] = growable(pf.plank);
+                if (x < L - 1e-9 || x + T_ > R + 1e-9) continue;
+                grow(pf.plank, x);
+                return stand(x, zs, top, pf.plank);
+            }
         return -1;
     }
 
@@ -207,9 +284,8 @@ class TableBuilder {
     bool pick_pair(const Intervals& up, int kind, double x, double fl, double fr, double& vl,
                    double& vr) const {
         const double ov = p_.max_overhang;
-        if (kind == 0)
-            return nearest(intersect(up, {{std::max(fl, x - ov), x}}), x, vl) &&
-                   pick_right(up, kind, x, fr, vl, vr);
+        if (kind == 0)  // x between the two: the bridge's ends need not overhang, any span
+            return nearest(intersect(up, {{fl, x}}), x, vl) && pick_right(up, kind, x, fr, vl, vr);
         if (kind == 1)
             return nearest(intersect(up, {{std::max(fl, x - ov), x}}), x, vr) &&
                    nearest(intersect(up, {{fl, vr - T_}}), vr - T_, vl);
@@ -227,15 +303,9 @@ class TableBuilder {
     int bridge_on(double x, int zs, int top, double vl, double vr, int kind, double fl, double fr) {
         const int zb = zs - int(T_);
         const double ov = p_.max_overhang;
-        size_t planks = out_.planks.size(), joints = out_.joints.size(), plats = platforms_.size();
+        const Snapshot before = snapshot();  // the verticals may grow planks under them
         auto undo = [&] {
-            while (out_.planks.size() > planks) {
-                std::string name = "plank " + std::to_string(out_.planks.size() - 1);
-                std::erase_if(base_.obstacles, [&](const Obstacle& o) { return o.name == name; });
-                out_.planks.pop_back();
-            }
-            out_.joints.resize(joints);
-            platforms_.resize(plats);
+            restore(before);
             return -1;
         };
         int left = column(vl, zb);
@@ -299,7 +369,7 @@ class TableBuilder {
     };
 
     // Both ends of item plank i: verticals within reach, the plank grown over them; the -x end's
-    // chain first, then (with both_ends_first_) the +x end's first: the chain built first may
+    // chain first, then (with both_ends_first) the +x end's first: the chain built first may
     // take the only way down of the other one.
     bool hold_item_plank(int i) {
         const Plank pl0 = out_.planks[size_t(i)];
@@ -311,7 +381,7 @@ class TableBuilder {
         Grounding g = table(zb);
         if (g.up.empty()) return false;
         const ItemPlank e{i, lo0, hi0, L, R, zb};
-        return hold_ends(e, g, -1) || (both_ends_first_ && hold_ends(e, g, +1));
+        return hold_ends(e, g, -1) || (options_.both_ends_first && hold_ends(e, g, +1));
     }
 
     // The end on side `first` on a grounded column within reach, then the other end; every
@@ -372,7 +442,8 @@ class TableBuilder {
 }  // namespace
 
 bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
-                          const std::function<bool(long)>& stop) {
+                          const std::function<bool(long)>& stop,
+                          const std::function<bool(const Shelf&)>& accept) {
     if (initial.planks.empty()) return false;
     double c_lo = -1e300, c_hi = 1e300;
     int axis = -1;
@@ -387,10 +458,14 @@ bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
     // Bottom up first; each plank the builder could not hold then goes before the others that
     // failed fewer times ("squeaky wheel"): the columns an earlier chain took are its first.
     // Then all that again, each plank's +x end tried first too where its -x end's chain took
-    // the way down of the other (issue 26), with as many tables again.
+    // the way down of the other (issue 26), with as many tables again; each of those with bridges
+    // tried before growing a plank under a vertical, then growing first (a grown plank can take
+    // the room of another chain, a bridge too). A shelf built that `accept` rejects goes on to
+    // the next options as well.
     const size_t n = initial.planks.size();
     std::vector<int> failures(n, 0), order(n);
-    for (bool both_ends_first : {false, true}) {
+    for (BuildOptions options : {BuildOptions{false, false}, BuildOptions{false, true},
+                                 BuildOptions{true, false}, BuildOptions{true, true}}) {
         int tables = 0;
         for (int attempt = 0; attempt < kGroundingOrders; ++attempt) {
             for (size_t i = 0; i < n; ++i) order[i] = int(i);
@@ -399,9 +474,11 @@ bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
                     return failures[size_t(u)] > failures[size_t(v)];
                 return initial.planks[size_t(u)].center.z < initial.planks[size_t(v)].center.z;
             });
-            TableBuilder b(initial, p, std::round((c_lo + c_hi) / 2), stop, tables,
-                           both_ends_first);
-            if (b.build(order, out)) return true;
+            TableBuilder b(initial, p, std::round((c_lo + c_hi) / 2), stop, tables, options);
+            if (b.build(order, out)) {
+                if (!accept || accept(out)) return true;
+                break;  // built, but not taken: the next options
+            }
             if (b.stopped() || b.failed() < 0) return false;
             if (order.front() == b.failed()) break;  // it fails alone: every order will
             ++failures[size_t(b.failed())];

@@ -35,6 +35,13 @@
 // or one merged with it), and the chains may still stand on its top. So a plank cannot grow
 // through a plank at an overlapping level, nor a vertical or bridge pass through one.
 //
+// Then the planks grow (issue 26): each end of a plank that no merge can hold rests, in every
+// shelf, on a vertical at one of its grounded positions within reach, so the plank reaches at
+// least over the one nearest its items; where they all lie past the items, the plank's mandatory
+// extent (what the others see as in the way) grows to it, and the grounding and the two-vertical
+// conditions are checked again, up to kGrowthPasses times (the top-down chain, weaker, is not
+// rerun then).
+//
 // It applies when all planks under the items run the same way (the generator's walls); with
 // planks both ways a chain may turn into another band and the condition is not checked.
 #pragma once
@@ -62,16 +69,22 @@ struct SupportProof {
 SupportProof prove_unsupportable(const Shelf& initial, const SnapParams& p = {});
 
 // The other side of the grounding table: a shelf built from it (every end of `initial`'s planks
-// on a grounded vertical, bridges where a vertical needs one), all planks laid in one band across
+// on a grounded vertical, bridges where a vertical needs one, or a plank grown under it, the
+// table seeing every plank as far as it can grow), all planks laid in one band across
 // the wall; false when the table's relaxations do not hold for this wall (members in each
 // other's way, an end with no grounded vertical left, or `stop` says so before a table; it gets
-// the table's size, its height in mm times its obstacles). The shelf still has to pass assess().
+// the table's size, its height in mm times its obstacles). The shelf still has to pass assess():
+// a shelf built that `accept` rejects (one that cannot be made to stand) sends the builder on to
+// its next options (support_build.cpp).
 bool build_from_grounding(const Shelf& initial, const SnapParams& p, Shelf& out,
-                          const std::function<bool(long)>& stop = {});
+                          const std::function<bool(long)>& stop = {},
+                          const std::function<bool(const Shelf&)>& accept = {});
 
 // The most grounding tables build_from_grounding computes, over at most kGroundingOrders orders
 // of the planks.
 constexpr int kMaxGroundingTables = 1000;
+// Passes of prove_unsupportable with the planks grown to the grounded verticals under their ends.
+constexpr int kGrowthPasses = 4;
 constexpr int kGroundingOrders = 8;
 
 }  // namespace fab::shelf

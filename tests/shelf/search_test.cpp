@@ -27,10 +27,10 @@ Spec inline_spec(const char* text) {
 
 class RandomWalls : public ::testing::TestWithParam<int> {};
 
-// Walls decided (a shelf or a proven impossibility) per shard of 25 seeds, as measured on
-// 2026-12-22 (bench/results-shelf.md, seventh pass): a floor, not yet the issue's 200 of 200. The
-// search's bound is a count of work, so these are the same on every run.
-constexpr int kDecidedPerShard[8] = {24, 22, 22, 20, 25, 22, 21, 24};  // 180 of 200
+// Walls decided (a shelf or a proven impossibility) per shard of 25 seeds: all of them since the
+// eighth pass (bench/results-shelf.md). The search's bound is a count of work, so these are the
+// same on every run.
+constexpr int kDecidedPerShard[8] = {25, 25, 25, 25, 25, 25, 25, 25};  // 200 of 200
 
 // 200 walls in 8 shards of 25 (seeds 1-200), so that ctest can run them side by side. Every
 // shelf found passes the independent check; every impossibility is proven by the exact model and
@@ -71,18 +71,21 @@ TEST_P(RandomWalls, ShelfOrProvenImpossibilityOrStatedUndecided) {
 }
 
 // The bound is work, not time: a wall that uses the whole budget stops at the same point on
-// every run (seed 93 is undecided at the budget; seed 26 is built after the budget ran out for
-// the search with the end margin) and gives the same result, shelf included, byte for byte.
+// every run and gives the same result, shelf included, byte for byte. No wall of seeds 1-200
+// needs more than 400 000 of the default 900 000 any more (bench/results-shelf.md, eighth pass),
+// so the budget here is 150 000: seeds 93 and 26 need 255 000 and 191 000.
 TEST(Search, SameWallSameOutcomeAtTheBudget) {
+    SearchParams q;
+    q.work_limit = 150'000;
     for (int seed : {93, 26}) {
         Spec spec = random_wall(std::uint64_t(seed));
-        SearchResult a = synthesize_complete(spec), b = synthesize_complete(spec);
+        SearchResult a = synthesize_complete(spec, q), b = synthesize_complete(spec, q);
         EXPECT_EQ(a.outcome, b.outcome) << "seed " << seed;
         EXPECT_EQ(a.work, b.work) << "seed " << seed;
         EXPECT_EQ(a.nodes, b.nodes) << "seed " << seed;
         EXPECT_EQ(a.reason, b.reason) << "seed " << seed;
         EXPECT_EQ(shelf_to_json(a.shelf).dump(), shelf_to_json(b.shelf).dump()) << "seed " << seed;
-        EXPECT_GE(a.work, SearchParams{}.work_limit / 2) << "seed " << seed;
+        EXPECT_GE(a.work, q.work_limit / 2) << "seed " << seed;
     }
 }
 
@@ -259,6 +262,72 @@ TEST(SupportProof, TheTableBuildsShelvesThatPassTheIndependentCheck) {
 }
 
 // A box over another with 5 mm between them: no plank fits under the upper one.
+// Seed 52 (bench/results-shelf.md, eighth pass): the planks of i13 and i15 sit 38-46 mm over
+// the window, so their verticals stand on a bridge just above it, whose own verticals stand
+// beside the window on planks grown sideways under them. The builder finds it, and at least one
+// vertical of the shelf stands on a plank past the end margin of the items on it.
+TEST(SupportProof, TheBuilderGrowsAPlankToStandOn) {
+    Spec spec = random_wall(52);
+    SearchResult r = synthesize_complete(spec);
+    ASSERT_EQ(r.outcome, Outcome::Built) << r.reason;
+    EXPECT_EQ(shelf_check::check(r.shelf), "");
+    const Shelf& s = r.shelf;
+    int on_grown = 0;
+    for (const Joint& j : s.joints) {
+        if (j.kind != JointKind::Stand || j.lower < 0) continue;
+        double lo = 1e300, hi = -1e300;
+        for (size_t k = 0; k < s.items.size(); ++k)
+            if (s.item_plank[k] == j.lower)
+                lo = std::min(lo, s.items[k].box.min.x), hi = std::max(hi, s.items[k].box.max.x);
+        const Box v = plank_box(s.planks[size_t(j.upper)], s.plank);
+        on_grown += lo < hi && (v.min.x < lo - 18 - 1e-6 || v.max.x > hi + 18 + 1e-6);
+    }
+    EXPECT_GE(on_grown, 1);
+}
+
+// Seed 575 (bench/results-shelf.md, eighth pass): i17's plank sits 24 mm over a radiator, so both
+// its verticals stand past the radiator's ends and it covers 653-1388 mm in every shelf; i11's
+// plank, 5 mm above it, then has no way down for its +x end. Proven only with the planks grown to
+// the verticals under their ends; neither the search without the proof nor the builder holds it.
+// Seeds 116 and 165, where a 20 mm vertical stands on such a grown plank, are not claimed
+// impossible.
+TEST(SupportProof, APlankThatMustGrowClosesAnotherEndIn) {
+    Spec spec = random_wall(575);
+    SearchResult r = synthesize_complete(spec);
+    ASSERT_EQ(r.outcome, Outcome::Impossible) << r.reason;
+    EXPECT_TRUE(r.proven);
+    EXPECT_NE(r.reason.find("'i11' cannot be held"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find("the plank of 'i17' covers at least"), std::string::npos) << r.reason;
+    SearchParams unproven;
+    unproven.prove = false;
+    unproven.explain = false;
+    EXPECT_FALSE(synthesize_complete(spec, unproven).found());
+    for (double margin : {18.0, 0.0}) {
+        SynthesisParams sp;
+        sp.end_margin = margin;
+        Shelf built;
+        EXPECT_FALSE(build_from_grounding(initial_shelf(spec, sp), sp.snap, built)) << margin;
+    }
+    for (int seed : {116, 165}) EXPECT_TRUE(synthesize_complete(random_wall(seed)).found()) << seed;
+}
+
+// A vertical of min_vertical to min_vertical + 18 mm onto another item's plank: the plank of "up"
+// sits 25 mm over the plank of "low" and over a zone up to 5 mm under it; its +x end can only
+// stand on low's plank grown left over the second zone (every other way down runs into a zone).
+// The top-down chain used to start its sweep a box height below min_vertical and missed it.
+TEST(SupportProof, AShortVerticalOntoAnotherItemsPlankCounts) {
+    Spec spec = inline_spec(R"({"items": [
+        {"name": "up", "min": [600, 0, 1043], "max": [900, 200, 1300]},
+        {"name": "low", "min": [1000, 0, 1000], "max": [1300, 200, 1300]}],
+        "avoid": [{"name": "left", "min": [500, 0, 0], "max": [950, 300, 1020]},
+                  {"name": "under", "min": [950, 0, 0], "max": [1100, 300, 980]}],
+        "room": {"min": [0, 0, 0], "max": [2000, 600, 2400]}})");
+    EXPECT_FALSE(prove_unsupportable(initial_shelf(spec)).proven);
+    SearchResult r = synthesize_complete(spec);
+    ASSERT_TRUE(r.found()) << r.reason;
+    EXPECT_EQ(shelf_check::check(r.shelf), "");
+}
+
 TEST(Search, NoRoomForAPlankIsStated) {
     SearchResult r = synthesize_complete(inline_spec(R"({"items": [
         {"name": "low", "min": [0, 0, 300], "max": [400, 200, 600]},
