@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "shelf/snapping.h"
+
 namespace fab::shelf {
 namespace {
 
@@ -41,17 +43,7 @@ bool prop_column(const Shelf& s, int h, double x, Plank& v, int& base) {
     v.center.z = (top + bottom) / 2;
     if (v.length < 20 || v.length > s.stock.length) return false;
     const Box b = plank_box(v, s.plank);
-    if (s.has_room)
-        for (int k = 0; k < 3; ++k)
-            if (b.min[k] < s.room.min[k] - 1e-6 || b.max[k] > s.room.max[k] + 1e-6) return false;
-    for (const Item& it : s.items)
-        if (overlaps(b, it.box)) return false;
-    for (const Zone& z : s.avoid)
-        if (overlaps(b, z.box)) return false;
-    for (size_t q = 0; q < s.planks.size(); ++q)
-        if (int(q) != h && int(q) != base && overlaps(b, plank_box(s.planks[q], s.plank)))
-            return false;
-    return true;
+    return clear_of_all(s, b, h, base);
 }
 
 // The weakest group's margin (both load cases) and its index.

@@ -223,17 +223,7 @@ bool column_under(const Shelf& s, int i, double x, Plank& v, int& base) {
     v.center.z = (top + bottom) / 2;
     if (v.length < 20 || v.length > s.stock.length) return false;
     Box vb = plank_box(v, s.plank);
-    if (s.has_room)
-        for (int k = 0; k < 3; ++k)
-            if (vb.min[k] < s.room.min[k] - 1e-6 || vb.max[k] > s.room.max[k] + 1e-6) return false;
-    for (const Item& it : s.items)
-        if (overlaps(vb, it.box)) return false;
-    for (const Zone& z : s.avoid)
-        if (overlaps(vb, z.box)) return false;
-    for (size_t q = 0; q < s.planks.size(); ++q)
-        if (int(q) != i && int(q) != base && overlaps(vb, plank_box(s.planks[q], s.plank)))
-            return false;
-    return true;
+    return clear_of_all(s, vb, i, base);
 }
 
 // A vertical under the middle of the span, or as near it as a clear column allows.

@@ -42,19 +42,6 @@ bool inside_room(const Shelf& s, const Box& b) {
     return true;
 }
 
-// True when `b` is clear of every item, avoid zone and plank other than skip_a and skip_b.
-bool clear(const Shelf& s, const Box& b, int skip_a, int skip_b) {
-    if (!inside_room(s, b)) return false;
-    for (const Item& it : s.items)
-        if (overlaps(b, it.box)) return false;
-    for (const Zone& z : s.avoid)
-        if (overlaps(b, z.box)) return false;
-    for (size_t i = 0; i < s.planks.size(); ++i)
-        if (int(i) != skip_a && int(i) != skip_b && overlaps(b, plank_box(s.planks[i], s.plank)))
-            return false;
-    return true;
-}
-
 bool has_joints(const Shelf& s, int plank) {
     for (const Joint& j : s.joints)
         if (j.upper == plank || j.lower == plank) return true;
@@ -100,7 +87,7 @@ bool carry_support(const Shelf& s, int i, int side, double grow, int& index, Pla
         for (int k = 0; k < 2; ++k)
             if (mb.min[k] < lb.min[k] - kTol || mb.max[k] > lb.max[k] + kTol) return false;
     }
-    return clear(s, mb, index, i);
+    return clear_of_all(s, mb, index, i);
 }
 
 // Width-axis centres that keep every item of plank i covered.
@@ -245,8 +232,9 @@ SnapOp snap_vertical(const Shelf& s, Edge e, int target, const SnapParams& prm) 
         double cost = std::max(ext, 0.0) + grow_other + ext_b + h + prm.overhang_penalty * overhang;
         if (!(cost < best.cost - 1e-9)) continue;
         if (!length_ok(s, a2) || !length_ok(s, b2)) continue;
-        if (!clear(s, vb, e.plank, target) || !clear(s, plank_box(a2, s.plank), e.plank, target) ||
-            !clear(s, plank_box(b2, s.plank), e.plank, target))
+        if (!clear_of_all(s, vb, e.plank, target) ||
+            !clear_of_all(s, plank_box(a2, s.plank), e.plank, target) ||
+            !clear_of_all(s, plank_box(b2, s.plank), e.plank, target))
             continue;
         best.kind = SnapKind::Vertical;
         best.edge = e;
@@ -280,7 +268,7 @@ SnapOp snap_merge(const Shelf& s, Edge e, int target, const SnapParams& prm) {
     Plank m = na;
     set_extent(m, std::min(end_coord(na, -1), end_coord(nb, -1)),
                std::max(end_coord(na, 1), end_coord(nb, 1)));
-    if (!length_ok(s, m) || !clear(s, plank_box(m, s.plank), e.plank, target)) return {};
+    if (!length_ok(s, m) || !clear_of_all(s, plank_box(m, s.plank), e.plank, target)) return {};
     SnapOp op;
     op.kind = SnapKind::Merge;
     op.edge = e;
@@ -308,8 +296,8 @@ SnapOp snap_butt(const Shelf& s, Edge e, int target, const SnapParams& prm) {
     if (bh > hi(B, s.plank, b) + kTol && !can_extend(s, target, +1)) return {};
     double ext_b = b2.length - B.length;
     if (ext_b > prm.max_extension || !length_ok(s, a2) || !length_ok(s, b2)) return {};
-    if (!clear(s, plank_box(a2, s.plank), e.plank, target) ||
-        !clear(s, plank_box(b2, s.plank), e.plank, target))
+    if (!clear_of_all(s, plank_box(a2, s.plank), e.plank, target) ||
+        !clear_of_all(s, plank_box(b2, s.plank), e.plank, target))
         return {};
     SnapOp op;
     op.kind = SnapKind::Butt;
@@ -337,6 +325,18 @@ void erase_plank(Shelf& s, int gone, int into) {
 }
 
 }  // namespace
+
+bool clear_of_all(const Shelf& s, const Box& b, int skip_a, int skip_b) {
+    if (!inside_room(s, b)) return false;
+    for (const Item& it : s.items)
+        if (overlaps(b, it.box)) return false;
+    for (const Zone& z : s.avoid)
+        if (overlaps(b, z.box)) return false;
+    for (size_t i = 0; i < s.planks.size(); ++i)
+        if (int(i) != skip_a && int(i) != skip_b && overlaps(b, plank_box(s.planks[i], s.plank)))
+            return false;
+    return true;
+}
 
 bool edge_supported(const Shelf& s, Edge e) {
     for (const Joint& j : s.joints)
@@ -390,8 +390,8 @@ SnapOp snap_to_ground(const Shelf& s, Edge e, const SnapParams& prm) {
         double cost = z1 + std::max(ext, 0.0) + grow_other + prm.overhang_penalty * overhang;
         if (!(cost < best.cost - 1e-9)) continue;
         Plank v = make_vertical(a2, s.plank, lo_a, 0, z1);
-        if (!length_ok(s, a2) || !clear(s, plank_box(v, s.plank), e.plank, -1) ||
-            !clear(s, plank_box(a2, s.plank), e.plank, -1))
+        if (!length_ok(s, a2) || !clear_of_all(s, plank_box(v, s.plank), e.plank, -1) ||
+            !clear_of_all(s, plank_box(a2, s.plank), e.plank, -1))
             continue;
         best.kind = SnapKind::Pillar;
         best.edge = e;
@@ -467,7 +467,8 @@ SnapOp bridge_at(const Shelf& s, Edge e, double lo_a, int toward, const SnapPara
     double z0 = top + gap + T;
     if (z1 - z0 < prm.min_vertical || !length_ok(s, br)) return {};
     v = make_vertical(A, s.plank, lo_a, z0, z1);
-    if (!clear(s, plank_box(br, s.plank), -1, -1) || !clear(s, plank_box(v, s.plank), e.plank, -1))
+    if (!clear_of_all(s, plank_box(br, s.plank), -1, -1) ||
+        !clear_of_all(s, plank_box(v, s.plank), e.plank, -1))
         return {};
     SnapOp op;
     op.kind = SnapKind::Bridge;

@@ -55,6 +55,9 @@ struct SnapOp {
 // Ends of horizontal planks not yet connected (no Rest or Butt joint).
 std::vector<Edge> free_edges(const Shelf& s);
 bool edge_supported(const Shelf& s, Edge e);
+// True when `b` lies within the room (above the floor when there is none) and clear of every
+// item, avoid zone and plank other than skip_a and skip_b.
+bool clear_of_all(const Shelf& s, const Box& b, int skip_a = -1, int skip_b = -1);
 
 // The cheapest way to snap `e` onto plank `target` / onto the ground (invalid when impossible).
 SnapOp snap_to_plank(const Shelf& s, Edge e, int target, const SnapParams& p = {});
