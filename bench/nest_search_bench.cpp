@@ -5,7 +5,7 @@
 // Usage: nest_search_bench INSTANCE.json MOVES SEED [key=value ...]
 //   keys: global local descents strikes patience reach candidates (separator),
 //         explore_share explore_max explore_min compress_max compress_min pool_spread
-//         large_share (strip search), dockings (raster start, default 1000)
+//         large_share fresh stall burst floor (strip search), dockings (raster start, default 1000)
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -32,15 +32,13 @@ double cpu_now() {
 
 bool apply(const std::string& key, double v, StripSearchParams& p, long& dockings) {
     SeparatorParams& s = p.separator;
-    const std::map<std::string, double*> reals{{"explore_share", &p.explore_share},
-                                               {"explore_max", &p.explore_max},
-                                               {"explore_min", &p.explore_min},
-                                               {"compress_max", &p.compress_max},
-                                               {"compress_min", &p.compress_min},
-                                               {"pool_spread", &p.pool_spread},
-                                               {"large_share", &p.large_share},
-                                               {"fresh", &p.explore_fresh},
-                                               {"reach", &s.reach}};
+    const std::map<std::string, double*> reals{
+        {"explore_share", &p.explore_share}, {"explore_max", &p.explore_max},
+        {"explore_min", &p.explore_min},     {"compress_max", &p.compress_max},
+        {"compress_min", &p.compress_min},   {"pool_spread", &p.pool_spread},
+        {"large_share", &p.large_share},     {"fresh", &p.explore_fresh},
+        {"stall", &p.explore_stall},         {"burst", &p.stall_compress},
+        {"floor", &p.stall_floor},           {"reach", &s.reach}};
     const std::map<std::string, int*> ints{
         {"global", &s.global_samples}, {"local", &s.local_samples},
         {"descents", &s.descents},     {"strikes", &s.strikes},

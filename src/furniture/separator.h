@@ -45,6 +45,9 @@ struct SearchBudget {
         return (max_moves >= 0 && moves >= max_moves) || clock->seconds() >= until;
     }
     double fraction_used(double from) const;  // in [0, 1], from the time or move `from`
+    // Where the search is and where it ends, in moves when counted, else in seconds.
+    double position() const { return max_moves >= 0 ? double(moves) : clock->seconds(); }
+    double end() const { return max_moves >= 0 ? double(max_moves) : until; }
 };
 
 class Separator {

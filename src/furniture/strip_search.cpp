@@ -151,10 +151,14 @@ struct Pooled {
 // Exploration (after sparrow's algorithm 12) until `until` of the budget is spent. The
 // shortening starts at its largest and halves after each failure down to its least; only there
 // do failed separations feed the pool that disruptions start from.
+// Ends early, setting `stalled`, once `stall` (budget units) passed without a shorter layout.
 StripState explore(const StripModel& m, Separator& separator, StripState best,
                    const StripSearchParams& p, Rng& rng, SearchBudget& budget, double start,
-                   double until, const StripProgress& progress) {
+                   double until, double stall, double least_ratio, bool& stalled,
+                   const StripProgress& progress) {
     std::int64_t best_length = used_length(m, best);
+    double last_gain = budget.position();
+    stalled = false;
     std::vector<Pooled> pool;
     double ratio = p.explore_max;
     auto target_of = [&] {
@@ -169,6 +173,7 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
         if (attempt(separator, s, target, rng, budget) && used_length(m, s) < best_length) {
             best = s;
             best_length = used_length(m, best);
+            last_gain = budget.position();
             if (progress) progress(best_length);
             pool.clear();
             target = target_of();
@@ -176,8 +181,12 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
             continue;
         }
         if (budget.over()) break;
-        if (ratio > p.explore_min) {
-            ratio = std::max(p.explore_min, 0.5 * ratio);
+        if (budget.position() - last_gain >= stall) {
+            stalled = true;
+            break;
+        }
+        if (ratio > least_ratio) {
+            ratio = std::max(least_ratio, 0.5 * ratio);
             target = target_of();
             s = shortened(m, best, target, draw_split(rng, best_length));
             continue;
@@ -197,16 +206,16 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
     return best;
 }
 
-// Compression: shortenings from the best layout by a ratio falling linearly over the rest of
-// the budget.
+// Compression: shortenings from the best layout by a ratio falling linearly from the budget
+// position `from` to `to`.
 StripState compress(const StripModel& m, Separator& separator, StripState best,
-                    const StripSearchParams& p, Rng& rng, SearchBudget& budget,
-                    const StripProgress& progress) {
-    const double start = budget.max_moves >= 0 ? double(budget.moves) : budget.clock->seconds();
+                    const StripSearchParams& p, Rng& rng, SearchBudget& budget, double from,
+                    double to, const StripProgress& progress) {
     std::int64_t best_length = used_length(m, best);
     const std::int64_t least = least_length(m);
-    while (!budget.over()) {
-        const double f = budget.fraction_used(start);
+    while (!budget.over() && budget.position() < to) {
+        const double f =
+            to > from ? std::clamp((budget.position() - from) / (to - from), 0.0, 1.0) : 1.0;
         const double ratio = p.compress_max + (p.compress_min - p.compress_max) * f;
         const std::int64_t target =
             std::min(best_length - 1, std::int64_t(double(best_length) * (1 - ratio)));
@@ -226,10 +235,24 @@ StripState compress(const StripModel& m, Separator& separator, StripState best,
 StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
                         Rng& rng, SearchBudget& budget, const StripProgress& progress) {
     Separator separator(m, params.separator);
-    const double start = budget.max_moves >= 0 ? double(budget.moves) : budget.clock->seconds();
-    StripState best = explore(m, separator, std::move(feasible), params, rng, budget, start,
-                              params.explore_share, progress);
-    return compress(m, separator, std::move(best), params, rng, budget, progress);
+    const double start = budget.position(), span = budget.end() - start;
+    const double stall = params.explore_stall > 0 ? params.explore_stall * span
+                                                  : std::numeric_limits<double>::infinity();
+    StripState best = std::move(feasible);
+    double least_ratio = params.explore_min;
+    for (bool stalled = true; stalled && !budget.over();) {
+        best = explore(m, separator, std::move(best), params, rng, budget, start,
+                       params.explore_share, stall, least_ratio, stalled, progress);
+        if (!stalled) break;
+        least_ratio = std::max(params.compress_min, least_ratio * params.stall_floor);
+        // Not beyond the exploration's share: the final compression keeps its own.
+        const double from = budget.position();
+        const double to =
+            std::min(from + params.stall_compress * span, start + params.explore_share * span);
+        best = compress(m, separator, std::move(best), params, rng, budget, from, to, progress);
+    }
+    return compress(m, separator, std::move(best), params, rng, budget, budget.position(),
+                    budget.end(), progress);
 }
 
 }  // namespace fab::furniture

@@ -5,6 +5,7 @@
 // a pool of nearly feasible layouts, one of which (the less overlapping the likelier) is
 // disrupted by swapping two large copies and separated again.
 // Compression: shortenings by a ratio falling with the budget spent, each from the best layout.
+// When the exploration stalls, a compression burst takes its place for a while.
 #pragma once
 #include <functional>
 
@@ -23,6 +24,13 @@ struct StripSearchParams {
     double pool_spread = 0.25;     // std. deviation of the pool pick (fraction of the pool)
     double large_share = 0.5;      // disrupted copies: among the largest, this share of area
     bool carry_covered = false;    // the copies a swapped copy lands on move into its old room
+    // An exploration that found no shorter layout for this share of the budget hands over to a
+    // compression from the best for `stall_compress` of the budget, then explores again from
+    // the compressed layout (0: the exploration runs its whole share).
+    // The exploration's least ratio is multiplied by `stall_floor` at each stall.
+    double explore_stall = 0;
+    double stall_compress = 0.05;
+    double stall_floor = 1;
 };
 
 // Called with each shorter feasible length found (grid units).
