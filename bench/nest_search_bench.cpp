@@ -94,10 +94,18 @@ int main(int argc, char** argv) {
     if (!separated) return 1;
     std::printf("raster %.2f %%, separated at %.2f %% after %ld moves\n", 100 * raster.density,
                 100 * area / double(used_length(model, s)), budget.moves);
-    const StripState best = shrink_strip(model, s, sp, rng, budget, [&](std::int64_t l) {
-        std::printf("  %9ld moves %7.1f s  %.3f %%\n", budget.moves, cpu_now() - cpu0,
-                    100 * area / double(l));
-    });
+    StripSearchStats stats;
+    const StripState best = shrink_strip(
+        model, s, sp, rng, budget,
+        [&](std::int64_t l) {
+            std::printf("  %9ld moves %7.1f s  %.3f %%\n", budget.moves, cpu_now() - cpu0,
+                        100 * area / double(l));
+        },
+        &stats);
+    const char* origins[] = {"explore from best", "explore disrupted", "compression"};
+    for (int o = 0; o < StripSearchStats::origins; ++o)
+        std::printf("%s: %ld tries, %ld shorter, %ld moves\n", origins[o], stats.tries[o],
+                    stats.successes[o], stats.moves[o]);
     const NestResult r = result_from_state(model, inst, best);
     std::printf("final %.3f %% seed %llu moves %ld cpu %.1f s valid %d\n", 100 * r.density,
                 (unsigned long long)seed, budget.moves, cpu_now() - cpu0,

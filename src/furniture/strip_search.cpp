@@ -42,10 +42,12 @@ std::int64_t least_length(const StripModel& m) {
 // One separation attempt; a failure that did no move (nothing could be placed at all) is still
 // counted, so a search on a move budget always ends.
 bool attempt(Separator& separator, StripState& s, std::int64_t length, Rng& rng,
-             SearchBudget& budget) {
+             SearchBudget& budget, StripSearchStats& stats, StripSearchStats::Origin origin) {
     const long before = budget.moves;
     const bool ok = separator.separate(s, length, rng, budget);
     if (!ok && budget.moves == before) ++budget.moves;
+    ++stats.tries[origin];
+    stats.moves[origin] += budget.moves - before;
     return ok;
 }
 
@@ -155,7 +157,7 @@ struct Pooled {
 StripState explore(const StripModel& m, Separator& separator, StripState best,
                    const StripSearchParams& p, Rng& rng, SearchBudget& budget, double start,
                    double until, double stall, double least_ratio, bool& stalled,
-                   const StripProgress& progress) {
+                   StripSearchStats& stats, const StripProgress& progress) {
     std::int64_t best_length = used_length(m, best);
     double last_gain = budget.position();
     stalled = false;
@@ -167,10 +169,14 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
     const std::int64_t least = least_length(m);
     std::int64_t target = target_of();
     StripState s = shortened(m, best, target, draw_split(rng, best_length));
+    StripSearchStats::Origin origin = StripSearchStats::explore_from_best;
     while (!budget.over() && budget.fraction_used(start) < until && target >= least) {
         // A separation at the target is never longer than it (the separator counts a copy
         // beyond the end as a collision); the check keeps the best feasible state regardless.
-        if (attempt(separator, s, target, rng, budget) && used_length(m, s) < best_length) {
+        if (attempt(separator, s, target, rng, budget, stats, origin) &&
+            used_length(m, s) < best_length) {
+            ++stats.successes[origin];
+            origin = StripSearchStats::explore_from_best;
             best = s;
             best_length = used_length(m, best);
             last_gain = budget.position();
@@ -197,11 +203,13 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
         pool.insert(at, {s, o});
         if (p.explore_fresh > 0 && rng.uniform() < p.explore_fresh) {
             s = shortened(m, best, target, draw_split(rng, best_length));
+            origin = StripSearchStats::explore_from_best;
             continue;
         }
         const double pick = std::min(0.999, std::abs(normal(rng)) * p.pool_spread);
         s = pool[size_t(pick * double(pool.size()))].state;
         disrupt(m, s, p.large_share, p.carry_covered, rng);
+        origin = StripSearchStats::explore_disrupted;
     }
     return best;
 }
@@ -210,7 +218,7 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
 // position `from` to `to`.
 StripState compress(const StripModel& m, Separator& separator, StripState best,
                     const StripSearchParams& p, Rng& rng, SearchBudget& budget, double from,
-                    double to, const StripProgress& progress) {
+                    double to, StripSearchStats& stats, const StripProgress& progress) {
     std::int64_t best_length = used_length(m, best);
     const std::int64_t least = least_length(m);
     while (!budget.over() && budget.position() < to) {
@@ -221,7 +229,9 @@ StripState compress(const StripModel& m, Separator& separator, StripState best,
             std::min(best_length - 1, std::int64_t(double(best_length) * (1 - ratio)));
         if (target < least) break;
         StripState s = shortened(m, best, target, draw_split(rng, best_length));
-        if (attempt(separator, s, target, rng, budget) && used_length(m, s) < best_length) {
+        if (attempt(separator, s, target, rng, budget, stats, StripSearchStats::compression) &&
+            used_length(m, s) < best_length) {
+            ++stats.successes[StripSearchStats::compression];
             best = std::move(s);
             best_length = used_length(m, best);
             if (progress) progress(best_length);
@@ -233,7 +243,10 @@ StripState compress(const StripModel& m, Separator& separator, StripState best,
 }  // namespace
 
 StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
-                        Rng& rng, SearchBudget& budget, const StripProgress& progress) {
+                        Rng& rng, SearchBudget& budget, const StripProgress& progress,
+                        StripSearchStats* stats) {
+    StripSearchStats own;
+    StripSearchStats& st = stats ? *stats : own;
     Separator separator(m, params.separator);
     const double start = budget.position(), span = budget.end() - start;
     const double stall = params.explore_stall > 0 ? params.explore_stall * span
@@ -242,17 +255,17 @@ StripState shrink_strip(const StripModel& m, StripState feasible, const StripSea
     double least_ratio = params.explore_min;
     for (bool stalled = true; stalled && !budget.over();) {
         best = explore(m, separator, std::move(best), params, rng, budget, start,
-                       params.explore_share, stall, least_ratio, stalled, progress);
+                       params.explore_share, stall, least_ratio, stalled, st, progress);
         if (!stalled) break;
         least_ratio = std::max(params.compress_min, least_ratio * params.stall_floor);
         // Not beyond the exploration's share: the final compression keeps its own.
         const double from = budget.position();
         const double to =
             std::min(from + params.stall_compress * span, start + params.explore_share * span);
-        best = compress(m, separator, std::move(best), params, rng, budget, from, to, progress);
+        best = compress(m, separator, std::move(best), params, rng, budget, from, to, st, progress);
     }
     return compress(m, separator, std::move(best), params, rng, budget, budget.position(),
-                    budget.end(), progress);
+                    budget.end(), st, progress);
 }
 
 }  // namespace fab::furniture

@@ -36,9 +36,17 @@ struct StripSearchParams {
 // Called with each shorter feasible length found (grid units).
 using StripProgress = std::function<void(std::int64_t)>;
 
+// What the separations of a search started from, what they cost and how many ended feasible and
+// shorter: for measuring the search's rules.
+struct StripSearchStats {
+    enum Origin { explore_from_best, explore_disrupted, compression, origins };
+    long tries[origins] = {}, successes[origins] = {}, moves[origins] = {};
+};
+
 // `feasible` must have no overlap; returns the shortest feasible state found within the budget.
 StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
-                        Rng& rng, SearchBudget& budget, const StripProgress& progress = {});
+                        Rng& rng, SearchBudget& budget, const StripProgress& progress = {},
+                        StripSearchStats* stats = nullptr);
 
 // `s` shortened to `length`: copies whose box centre lies right of `split` move left by the
 // difference (then they may overlap the others), the rest stay.
