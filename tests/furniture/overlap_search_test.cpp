@@ -350,3 +350,51 @@ TEST(StripSearch, NeverEndsLongerThanItsStartOnFewLongParts) {
     }
     EXPECT_GT(searched, 40);
 }
+
+// With the stall rule on (compression bursts, a falling least ratio), on 30 seeded few-part
+// strips: never longer than the start, valid, the same state for the same seed, and every move
+// spent counted by the statistics under one origin, none with more shorter layouts than tries.
+TEST(StripSearch, StallRuleRepeatsItselfAndAccountsForEveryMove) {
+    Rng rng(77);
+    StripSearchParams p;
+    p.explore_stall = 0.05;
+    p.stall_compress = 0.05;
+    p.stall_floor = 0.5;
+    int searched = 0;
+    for (int t = 0; t < 30; ++t) {
+        const NestInstance inst = few_long_parts(rng);
+        const StripModel m = build_strip_model(inst);
+        StripState s;
+        ASSERT_TRUE(state_from_result(m, inst, nest(inst, repeatable(5, -1)), s)) << t;
+        const Stopwatch clock;
+        SearchBudget budget{&clock, 1e300, 2000, 0};
+        Separator first(m, {});
+        if (!first.separate(s, used_length(m, s), rng, budget)) continue;
+        const std::int64_t start = used_length(m, s);
+        const std::uint64_t seed = rng.next();
+        auto run = [&](StripSearchStats& stats, long& spent) {
+            SearchBudget b{&clock, 1e300, budget.moves + 3000, budget.moves};
+            Rng own(seed);
+            const StripState r = shrink_strip(m, s, p, own, b, {}, &stats);
+            spent = b.moves - budget.moves;
+            return r;
+        };
+        StripSearchStats stats, again;
+        long spent = 0, spent_again = 0;
+        const StripState r = run(stats, spent);
+        EXPECT_LE(used_length(m, r), start) << t;
+        EXPECT_TRUE(validate_nest(inst, result_from_state(m, inst, r)).ok()) << t;
+        long counted = 0;
+        for (int o = 0; o < StripSearchStats::origins; ++o) {
+            counted += stats.moves[o];
+            EXPECT_LE(stats.successes[o], stats.tries[o]) << t;
+        }
+        EXPECT_EQ(counted, spent) << t;
+        const StripState r2 = run(again, spent_again);
+        EXPECT_EQ(r2.pos, r.pos) << t;
+        EXPECT_EQ(r2.shape, r.shape) << t;
+        EXPECT_EQ(spent_again, spent) << t;
+        ++searched;
+    }
+    EXPECT_GT(searched, 20);
+}
