@@ -5,7 +5,8 @@
 // Usage: nest_search_bench INSTANCE.json MOVES SEED [key=value ...]
 //   keys: global local descents strikes patience reach candidates (separator),
 //         explore_share explore_max explore_min compress_max compress_min pool_spread
-//         large_share fresh stall burst floor (strip search), dockings (raster start, default 1000)
+//         large_share fresh stall burst floor disrupted_moves (strip search), dockings (raster
+//         start, default 1000)
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -47,6 +48,7 @@ bool apply(const std::string& key, double v, StripSearchParams& p, long& docking
     if (auto r = reals.find(key); r != reals.end()) return *r->second = v, true;
     if (auto i = ints.find(key); i != ints.end()) return *i->second = int(v), true;
     if (key == "dockings") return dockings = long(v), true;
+    if (key == "disrupted_moves") return p.disrupted_moves = long(v), true;
     if (key == "carry") return p.carry_covered = v != 0, true;
     return false;
 }

@@ -41,10 +41,17 @@ std::int64_t least_length(const StripModel& m) {
 
 // One separation attempt; a failure that did no move (nothing could be placed at all) is still
 // counted, so a search on a move budget always ends.
+// `cap` > 0 bounds the moves of this separation.
 bool attempt(Separator& separator, StripState& s, std::int64_t length, Rng& rng,
-             SearchBudget& budget, StripSearchStats& stats, StripSearchStats::Origin origin) {
+             SearchBudget& budget, StripSearchStats& stats, StripSearchStats::Origin origin,
+             long cap = 0) {
     const long before = budget.moves;
-    const bool ok = separator.separate(s, length, rng, budget);
+    SearchBudget bounded = budget;
+    if (cap > 0)
+        bounded.max_moves =
+            budget.max_moves >= 0 ? std::min(budget.max_moves, before + cap) : before + cap;
+    const bool ok = separator.separate(s, length, rng, bounded);
+    budget.moves = bounded.moves;
     if (!ok && budget.moves == before) ++budget.moves;
     ++stats.tries[origin];
     stats.moves[origin] += budget.moves - before;
@@ -173,7 +180,8 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
     while (!budget.over() && budget.fraction_used(start) < until && target >= least) {
         // A separation at the target is never longer than it (the separator counts a copy
         // beyond the end as a collision); the check keeps the best feasible state regardless.
-        if (attempt(separator, s, target, rng, budget, stats, origin) &&
+        const long cap = origin == StripSearchStats::explore_disrupted ? p.disrupted_moves : 0;
+        if (attempt(separator, s, target, rng, budget, stats, origin, cap) &&
             used_length(m, s) < best_length) {
             ++stats.successes[origin];
             origin = StripSearchStats::explore_from_best;

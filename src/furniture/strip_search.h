@@ -31,6 +31,7 @@ struct StripSearchParams {
     double explore_stall = 0;
     double stall_compress = 0.05;
     double stall_floor = 1;
+    long disrupted_moves = 0;  // > 0: most moves for separating a disrupted layout
 };
 
 // Called with each shorter feasible length found (grid units).

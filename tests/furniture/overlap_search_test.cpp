@@ -351,15 +351,17 @@ TEST(StripSearch, NeverEndsLongerThanItsStartOnFewLongParts) {
     EXPECT_GT(searched, 40);
 }
 
-// With the stall rule on (compression bursts, a falling least ratio), on 30 seeded few-part
-// strips: never longer than the start, valid, the same state for the same seed, and every move
-// spent counted by the statistics under one origin, none with more shorter layouts than tries.
+// With the stall rule on (compression bursts, a falling least ratio) and the separations of
+// disrupted layouts bounded, on 30 seeded few-part strips: never longer than the start, valid,
+// the same state for the same seed, and every move spent counted by the statistics under one
+// origin, none with more shorter layouts than tries.
 TEST(StripSearch, StallRuleRepeatsItselfAndAccountsForEveryMove) {
     Rng rng(77);
     StripSearchParams p;
     p.explore_stall = 0.05;
     p.stall_compress = 0.05;
     p.stall_floor = 0.5;
+    p.disrupted_moves = 300;
     int searched = 0;
     for (int t = 0; t < 30; ++t) {
         const NestInstance inst = few_long_parts(rng);
