@@ -5,7 +5,8 @@
 // a pool of nearly feasible layouts, one of which (the less overlapping the likelier) is
 // disrupted by swapping two large copies and separated again.
 // Compression: shortenings by a ratio falling with the budget spent, each from the best layout.
-// When the exploration stalls, a compression burst takes its place for a while.
+// Optionally (explore_stall, off by default: measured worse on shirts) a stalled exploration
+// hands over to a compression burst for a while.
 #pragma once
 #include <functional>
 
