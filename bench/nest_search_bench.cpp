@@ -5,7 +5,8 @@
 // Usage: nest_search_bench INSTANCE.json MOVES SEED [key=value ...]
 //   keys: global local descents strikes patience reach candidates (separator),
 //         explore_share explore_max explore_min compress_max compress_min pool_spread
-//         large_share (strip search), dockings (raster start, default 1000)
+//         large_share fresh stall burst floor disrupted_moves (strip search), dockings (raster
+//         start, default 1000)
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -32,15 +33,13 @@ double cpu_now() {
 
 bool apply(const std::string& key, double v, StripSearchParams& p, long& dockings) {
     SeparatorParams& s = p.separator;
-    const std::map<std::string, double*> reals{{"explore_share", &p.explore_share},
-                                               {"explore_max", &p.explore_max},
-                                               {"explore_min", &p.explore_min},
-                                               {"compress_max", &p.compress_max},
-                                               {"compress_min", &p.compress_min},
-                                               {"pool_spread", &p.pool_spread},
-                                               {"large_share", &p.large_share},
-                                               {"fresh", &p.explore_fresh},
-                                               {"reach", &s.reach}};
+    const std::map<std::string, double*> reals{
+        {"explore_share", &p.explore_share}, {"explore_max", &p.explore_max},
+        {"explore_min", &p.explore_min},     {"compress_max", &p.compress_max},
+        {"compress_min", &p.compress_min},   {"pool_spread", &p.pool_spread},
+        {"large_share", &p.large_share},     {"fresh", &p.explore_fresh},
+        {"stall", &p.explore_stall},         {"burst", &p.stall_compress},
+        {"floor", &p.stall_floor},           {"reach", &s.reach}};
     const std::map<std::string, int*> ints{
         {"global", &s.global_samples}, {"local", &s.local_samples},
         {"descents", &s.descents},     {"strikes", &s.strikes},
@@ -49,6 +48,7 @@ bool apply(const std::string& key, double v, StripSearchParams& p, long& docking
     if (auto r = reals.find(key); r != reals.end()) return *r->second = v, true;
     if (auto i = ints.find(key); i != ints.end()) return *i->second = int(v), true;
     if (key == "dockings") return dockings = long(v), true;
+    if (key == "disrupted_moves") return p.disrupted_moves = long(v), true;
     if (key == "carry") return p.carry_covered = v != 0, true;
     return false;
 }
@@ -96,10 +96,18 @@ int main(int argc, char** argv) {
     if (!separated) return 1;
     std::printf("raster %.2f %%, separated at %.2f %% after %ld moves\n", 100 * raster.density,
                 100 * area / double(used_length(model, s)), budget.moves);
-    const StripState best = shrink_strip(model, s, sp, rng, budget, [&](std::int64_t l) {
-        std::printf("  %9ld moves %7.1f s  %.3f %%\n", budget.moves, cpu_now() - cpu0,
-                    100 * area / double(l));
-    });
+    StripSearchStats stats;
+    const StripState best = shrink_strip(
+        model, s, sp, rng, budget,
+        [&](std::int64_t l) {
+            std::printf("  %9ld moves %7.1f s  %.3f %%\n", budget.moves, cpu_now() - cpu0,
+                        100 * area / double(l));
+        },
+        &stats);
+    const char* origins[] = {"explore from best", "explore disrupted", "compression"};
+    for (int o = 0; o < StripSearchStats::origins; ++o)
+        std::printf("%s: %ld tries, %ld shorter, %ld moves\n", origins[o], stats.tries[o],
+                    stats.successes[o], stats.moves[o]);
     const NestResult r = result_from_state(model, inst, best);
     std::printf("final %.3f %% seed %llu moves %ld cpu %.1f s valid %d\n", 100 * r.density,
                 (unsigned long long)seed, budget.moves, cpu_now() - cpu0,

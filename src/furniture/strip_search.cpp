@@ -41,11 +41,20 @@ std::int64_t least_length(const StripModel& m) {
 
 // One separation attempt; a failure that did no move (nothing could be placed at all) is still
 // counted, so a search on a move budget always ends.
+// `cap` > 0 bounds the moves of this separation.
 bool attempt(Separator& separator, StripState& s, std::int64_t length, Rng& rng,
-             SearchBudget& budget) {
+             SearchBudget& budget, StripSearchStats& stats, StripSearchStats::Origin origin,
+             long cap = 0) {
     const long before = budget.moves;
-    const bool ok = separator.separate(s, length, rng, budget);
+    SearchBudget bounded = budget;
+    if (cap > 0)
+        bounded.max_moves =
+            budget.max_moves >= 0 ? std::min(budget.max_moves, before + cap) : before + cap;
+    const bool ok = separator.separate(s, length, rng, bounded);
+    budget.moves = bounded.moves;
     if (!ok && budget.moves == before) ++budget.moves;
+    ++stats.tries[origin];
+    stats.moves[origin] += budget.moves - before;
     return ok;
 }
 
@@ -151,10 +160,14 @@ struct Pooled {
 // Exploration (after sparrow's algorithm 12) until `until` of the budget is spent. The
 // shortening starts at its largest and halves after each failure down to its least; only there
 // do failed separations feed the pool that disruptions start from.
+// Ends early, setting `stalled`, once `stall` (budget units) passed without a shorter layout.
 StripState explore(const StripModel& m, Separator& separator, StripState best,
                    const StripSearchParams& p, Rng& rng, SearchBudget& budget, double start,
-                   double until, const StripProgress& progress) {
+                   double until, double stall, double least_ratio, bool& stalled,
+                   StripSearchStats& stats, const StripProgress& progress) {
     std::int64_t best_length = used_length(m, best);
+    double last_gain = budget.position();
+    stalled = false;
     std::vector<Pooled> pool;
     double ratio = p.explore_max;
     auto target_of = [&] {
@@ -163,12 +176,18 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
     const std::int64_t least = least_length(m);
     std::int64_t target = target_of();
     StripState s = shortened(m, best, target, draw_split(rng, best_length));
+    StripSearchStats::Origin origin = StripSearchStats::explore_from_best;
     while (!budget.over() && budget.fraction_used(start) < until && target >= least) {
         // A separation at the target is never longer than it (the separator counts a copy
         // beyond the end as a collision); the check keeps the best feasible state regardless.
-        if (attempt(separator, s, target, rng, budget) && used_length(m, s) < best_length) {
+        const long cap = origin == StripSearchStats::explore_disrupted ? p.disrupted_moves : 0;
+        if (attempt(separator, s, target, rng, budget, stats, origin, cap) &&
+            used_length(m, s) < best_length) {
+            ++stats.successes[origin];
+            origin = StripSearchStats::explore_from_best;
             best = s;
             best_length = used_length(m, best);
+            last_gain = budget.position();
             if (progress) progress(best_length);
             pool.clear();
             target = target_of();
@@ -176,8 +195,12 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
             continue;
         }
         if (budget.over()) break;
-        if (ratio > p.explore_min) {
-            ratio = std::max(p.explore_min, 0.5 * ratio);
+        if (budget.position() - last_gain >= stall) {
+            stalled = true;
+            break;
+        }
+        if (ratio > least_ratio) {
+            ratio = std::max(least_ratio, 0.5 * ratio);
             target = target_of();
             s = shortened(m, best, target, draw_split(rng, best_length));
             continue;
@@ -188,31 +211,35 @@ StripState explore(const StripModel& m, Separator& separator, StripState best,
         pool.insert(at, {s, o});
         if (p.explore_fresh > 0 && rng.uniform() < p.explore_fresh) {
             s = shortened(m, best, target, draw_split(rng, best_length));
+            origin = StripSearchStats::explore_from_best;
             continue;
         }
         const double pick = std::min(0.999, std::abs(normal(rng)) * p.pool_spread);
         s = pool[size_t(pick * double(pool.size()))].state;
         disrupt(m, s, p.large_share, p.carry_covered, rng);
+        origin = StripSearchStats::explore_disrupted;
     }
     return best;
 }
 
-// Compression: shortenings from the best layout by a ratio falling linearly over the rest of
-// the budget.
+// Compression: shortenings from the best layout by a ratio falling linearly from the budget
+// position `from` to `to`.
 StripState compress(const StripModel& m, Separator& separator, StripState best,
-                    const StripSearchParams& p, Rng& rng, SearchBudget& budget,
-                    const StripProgress& progress) {
-    const double start = budget.max_moves >= 0 ? double(budget.moves) : budget.clock->seconds();
+                    const StripSearchParams& p, Rng& rng, SearchBudget& budget, double from,
+                    double to, StripSearchStats& stats, const StripProgress& progress) {
     std::int64_t best_length = used_length(m, best);
     const std::int64_t least = least_length(m);
-    while (!budget.over()) {
-        const double f = budget.fraction_used(start);
+    while (!budget.over() && budget.position() < to) {
+        const double f =
+            to > from ? std::clamp((budget.position() - from) / (to - from), 0.0, 1.0) : 1.0;
         const double ratio = p.compress_max + (p.compress_min - p.compress_max) * f;
         const std::int64_t target =
             std::min(best_length - 1, std::int64_t(double(best_length) * (1 - ratio)));
         if (target < least) break;
         StripState s = shortened(m, best, target, draw_split(rng, best_length));
-        if (attempt(separator, s, target, rng, budget) && used_length(m, s) < best_length) {
+        if (attempt(separator, s, target, rng, budget, stats, StripSearchStats::compression) &&
+            used_length(m, s) < best_length) {
+            ++stats.successes[StripSearchStats::compression];
             best = std::move(s);
             best_length = used_length(m, best);
             if (progress) progress(best_length);
@@ -224,12 +251,29 @@ StripState compress(const StripModel& m, Separator& separator, StripState best,
 }  // namespace
 
 StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
-                        Rng& rng, SearchBudget& budget, const StripProgress& progress) {
+                        Rng& rng, SearchBudget& budget, const StripProgress& progress,
+                        StripSearchStats* stats) {
+    StripSearchStats own;
+    StripSearchStats& st = stats ? *stats : own;
     Separator separator(m, params.separator);
-    const double start = budget.max_moves >= 0 ? double(budget.moves) : budget.clock->seconds();
-    StripState best = explore(m, separator, std::move(feasible), params, rng, budget, start,
-                              params.explore_share, progress);
-    return compress(m, separator, std::move(best), params, rng, budget, progress);
+    const double start = budget.position(), span = budget.end() - start;
+    const double stall = params.explore_stall > 0 ? params.explore_stall * span
+                                                  : std::numeric_limits<double>::infinity();
+    StripState best = std::move(feasible);
+    double least_ratio = params.explore_min;
+    for (bool stalled = true; stalled && !budget.over();) {
+        best = explore(m, separator, std::move(best), params, rng, budget, start,
+                       params.explore_share, stall, least_ratio, stalled, st, progress);
+        if (!stalled) break;
+        least_ratio = std::max(params.compress_min, least_ratio * params.stall_floor);
+        // Not beyond the exploration's share: the final compression keeps its own.
+        const double from = budget.position();
+        const double to =
+            std::min(from + params.stall_compress * span, start + params.explore_share * span);
+        best = compress(m, separator, std::move(best), params, rng, budget, from, to, st, progress);
+    }
+    return compress(m, separator, std::move(best), params, rng, budget, budget.position(),
+                    budget.end(), st, progress);
 }
 
 }  // namespace fab::furniture

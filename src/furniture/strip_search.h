@@ -5,6 +5,8 @@
 // a pool of nearly feasible layouts, one of which (the less overlapping the likelier) is
 // disrupted by swapping two large copies and separated again.
 // Compression: shortenings by a ratio falling with the budget spent, each from the best layout.
+// Optionally (explore_stall, off by default: measured worse on shirts) a stalled exploration
+// hands over to a compression burst for a while.
 #pragma once
 #include <functional>
 
@@ -23,14 +25,30 @@ struct StripSearchParams {
     double pool_spread = 0.25;     // std. deviation of the pool pick (fraction of the pool)
     double large_share = 0.5;      // disrupted copies: among the largest, this share of area
     bool carry_covered = false;    // the copies a swapped copy lands on move into its old room
+    // An exploration that found no shorter layout for this share of the budget hands over to a
+    // compression from the best for `stall_compress` of the budget, then explores again from
+    // the compressed layout (0: the exploration runs its whole share).
+    // The exploration's least ratio is multiplied by `stall_floor` at each stall.
+    double explore_stall = 0;
+    double stall_compress = 0.05;
+    double stall_floor = 1;
+    long disrupted_moves = 0;  // > 0: most moves for separating a disrupted layout
 };
 
 // Called with each shorter feasible length found (grid units).
 using StripProgress = std::function<void(std::int64_t)>;
 
+// What the separations of a search started from, what they cost and how many ended feasible and
+// shorter: for measuring the search's rules.
+struct StripSearchStats {
+    enum Origin { explore_from_best, explore_disrupted, compression, origins };
+    long tries[origins] = {}, successes[origins] = {}, moves[origins] = {};
+};
+
 // `feasible` must have no overlap; returns the shortest feasible state found within the budget.
 StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
-                        Rng& rng, SearchBudget& budget, const StripProgress& progress = {});
+                        Rng& rng, SearchBudget& budget, const StripProgress& progress = {},
+                        StripSearchStats* stats = nullptr);
 
 // `s` shortened to `length`: copies whose box centre lies right of `split` move left by the
 // difference (then they may overlap the others), the rest stay.
