@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "furniture/nest.h"
 #include "furniture/random.h"
@@ -323,6 +324,31 @@ NestInstance few_long_parts(Rng& rng) {
     }
     return inst;
 }
+// A seeded strip of few long parts, docked (5 dockings) and separated within 2000 moves.
+struct SeparatedStrip {
+    NestInstance inst;
+    StripModel m;
+    StripState s;
+    long moves = 0;  // the separation's
+};
+
+// nullopt when the separation does not succeed within its moves.
+std::optional<SeparatedStrip> separated_few_parts(Rng& rng) {
+    SeparatedStrip out;
+    out.inst = few_long_parts(rng);
+    out.m = build_strip_model(out.inst);
+    if (!state_from_result(out.m, out.inst, nest(out.inst, repeatable(5, -1)), out.s)) {
+        ADD_FAILURE() << "the docking gave no state";
+        return std::nullopt;
+    }
+    const Stopwatch clock;
+    SearchBudget budget{&clock, 1e300, 2000, 0};
+    Separator first(out.m, {});
+    if (!first.separate(out.s, used_length(out.m, out.s), rng, budget)) return std::nullopt;
+    out.moves = budget.moves;
+    return out;
+}
+
 }  // namespace
 
 // The strip search returns the shortest feasible layout it saw: never longer than its start,
@@ -331,16 +357,12 @@ TEST(StripSearch, NeverEndsLongerThanItsStartOnFewLongParts) {
     Rng rng(2024);
     int searched = 0;
     for (int t = 0; t < 60; ++t) {
-        const NestInstance inst = few_long_parts(rng);
-        const StripModel m = build_strip_model(inst);
-        StripState s;
-        ASSERT_TRUE(state_from_result(m, inst, nest(inst, repeatable(5, -1)), s)) << t;
-        const Stopwatch clock;
-        SearchBudget budget{&clock, 1e300, 2000, 0};
-        Separator first(m, {});
-        if (!first.separate(s, used_length(m, s), rng, budget)) continue;
+        const std::optional<SeparatedStrip> sep = separated_few_parts(rng);
+        if (!sep) continue;
+        const auto& [inst, m, s, moves] = *sep;
         const std::int64_t start = used_length(m, s);
-        budget.max_moves += 2000;
+        const Stopwatch clock;
+        SearchBudget budget{&clock, 1e300, moves + 2000, moves};
         const StripState r = shrink_strip(m, s, {}, rng, budget);
         EXPECT_LE(used_length(m, r), start) << t;
         const NestResult out = result_from_state(m, inst, r);
@@ -364,21 +386,17 @@ TEST(StripSearch, StallRuleRepeatsItselfAndAccountsForEveryMove) {
     p.disrupted_moves = 300;
     int searched = 0;
     for (int t = 0; t < 30; ++t) {
-        const NestInstance inst = few_long_parts(rng);
-        const StripModel m = build_strip_model(inst);
-        StripState s;
-        ASSERT_TRUE(state_from_result(m, inst, nest(inst, repeatable(5, -1)), s)) << t;
-        const Stopwatch clock;
-        SearchBudget budget{&clock, 1e300, 2000, 0};
-        Separator first(m, {});
-        if (!first.separate(s, used_length(m, s), rng, budget)) continue;
+        const std::optional<SeparatedStrip> sep = separated_few_parts(rng);
+        if (!sep) continue;
+        const auto& [inst, m, s, moves] = *sep;
         const std::int64_t start = used_length(m, s);
         const std::uint64_t seed = rng.next();
+        const Stopwatch clock;
         auto run = [&](StripSearchStats& stats, long& spent) {
-            SearchBudget b{&clock, 1e300, budget.moves + 3000, budget.moves};
+            SearchBudget b{&clock, 1e300, moves + 3000, moves};
             Rng own(seed);
             const StripState r = shrink_strip(m, s, p, own, b, {}, &stats);
-            spent = b.moves - budget.moves;
+            spent = b.moves - moves;
             return r;
         };
         StripSearchStats stats, again;
