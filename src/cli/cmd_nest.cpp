@@ -128,6 +128,10 @@ void add_engine_options(CLI::App& app, furniture::NestParams& params) {
            "--overlap-search", params.overlap_search,
            "overlap minimisation on exact polygons after the docking (1) or docking only (0)")
         ->capture_default_str();
+    app.add_option("--share-best", params.share_best,
+                   "the chains compress the shortest layout their explorations found (1) or each "
+                   "its own (0)")
+        ->capture_default_str();
 }
 
 // A strip-packing instance nested, validated exactly, then written.

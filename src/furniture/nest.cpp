@@ -475,6 +475,65 @@ std::optional<NestResult> rectangle_stage(const NestInstance& inst, const NestPa
     return pack_rectangles(inst, rect, progress);
 }
 
+// The overlap searches (strip_search.h) from the docking's layout, `params.chains` of them in
+// parallel, each with its own moves: first every chain separates the start and explores; then,
+// with `share_best`, every chain compresses the shortest explored layout (the lowest chain on
+// ties), else its own. The shortest feasible state found, or nothing when no chain separated.
+std::optional<StripState> overlap_chains(const StripModel& model, StripState start,
+                                         const NestInstance& inst, const NestParams& params,
+                                         const Stopwatch& sw, long max_moves, bool repeatable,
+                                         double start_density, const NestProgress& progress) {
+    const int chains = std::max(1, params.chains);
+    std::vector<StripState> found(chains);
+    std::vector<char> ok(chains, 0);
+    std::vector<Rng> rngs;
+    for (int c = 0; c < chains; ++c) rngs.emplace_back(derive_seed(params.seed, 1000 + c));
+    // What follows the searches (the best state back to placements) takes a few hundredths.
+    const double until = repeatable ? 1e300 : 0.995 * params.seconds - 0.05;
+    std::vector<SearchBudget> budgets(chains, SearchBudget{&sw, until, max_moves, 0});
+    std::mutex mutex;
+    double best_density = start_density;
+    const double total_area = inst.item_area();
+    const StripProgress report = [&](std::int64_t length) {
+        if (!progress) return;
+        std::lock_guard<std::mutex> lock(mutex);
+        const double d = total_area * model.scale / (double(length) * inst.strip_height);
+        best_density = std::max(best_density, d);
+        progress(sw.seconds(), best_density);
+    };
+    const StripSearchParams sp;
+    tbb::parallel_for(0, chains, [&](int c) {
+        StripState s = start;
+        // The raster layout, rounded to the grid and with the spacing the raster ignores,
+        // may overlap: separated at its length, or a few percent longer.
+        Separator first(model, sp.separator);
+        std::int64_t length = used_length(model, s);
+        bool separated = false;
+        for (int k = 0; k < 6 && !separated && !budgets[c].over(); ++k, length += length / 25)
+            separated = first.separate(s, length, rngs[c], budgets[c]);
+        if (!separated) return;
+        found[c] = params.share_best
+                       ? explore_strip(model, std::move(s), sp, rngs[c], budgets[c], report)
+                       : shrink_strip(model, std::move(s), sp, rngs[c], budgets[c], report);
+        ok[c] = 1;
+    });
+    int shortest = -1;
+    for (int c = 0; c < chains; ++c)
+        if (ok[c] && (shortest < 0 ||
+                      used_length(model, found[c]) < used_length(model, found[size_t(shortest)])))
+            shortest = c;
+    if (shortest < 0) return std::nullopt;
+    if (!params.share_best) return found[size_t(shortest)];
+    const StripState explored = found[size_t(shortest)];
+    tbb::parallel_for(0, chains, [&](int c) {
+        if (ok[c]) found[c] = compress_strip(model, explored, sp, rngs[c], budgets[c], report);
+    });
+    for (int c = 0; c < chains; ++c)
+        if (ok[c] && used_length(model, found[c]) < used_length(model, found[size_t(shortest)]))
+            shortest = c;
+    return found[size_t(shortest)];
+}
+
 }  // namespace
 
 NestResult nest(const NestInstance& inst, const NestParams& params, const NestProgress& progress) {
@@ -516,40 +575,11 @@ NestResult nest(const NestInstance& inst, const NestParams& params, const NestPr
     const StripModel model = build_strip_model(inst, params.spacing);
     StripState start;
     if (!state_from_result(model, inst, raster, start)) return raster;
-    const int chains = std::max(1, params.chains);
-    std::vector<StripState> found(chains);
-    std::vector<char> ok(chains, 0);
-    std::mutex mutex;
-    double best_density = raster.density;
-    const double total_area = inst.item_area();
-    tbb::parallel_for(0, chains, [&](int c) {
-        Rng rng(derive_seed(params.seed, 1000 + c));
-        // What follows the searches (the best state back to placements) takes a few hundredths.
-        const double until = repeatable ? 1e300 : 0.995 * params.seconds - 0.05;
-        SearchBudget budget{&sw, until, max_moves, 0};
-        StripState s = start;
-        StripSearchParams sp;
-        // The raster layout, rounded to the grid and with the spacing the raster ignores,
-        // may overlap: separated at its length, or a few percent longer.
-        Separator first(model, sp.separator);
-        std::int64_t length = used_length(model, s);
-        bool separated = false;
-        for (int k = 0; k < 6 && !separated && !budget.over(); ++k, length += length / 25)
-            separated = first.separate(s, length, rng, budget);
-        if (!separated) return;
-        found[c] = shrink_strip(model, std::move(s), sp, rng, budget, [&](std::int64_t length) {
-            if (!progress) return;
-            std::lock_guard<std::mutex> lock(mutex);
-            const double d = total_area * model.scale / (double(length) * inst.strip_height);
-            best_density = std::max(best_density, d);
-            progress(sw.seconds(), best_density);
-        });
-        ok[c] = 1;
-    });
     NestResult best = raster;
-    for (int c = 0; c < chains; ++c) {
-        if (!ok[c]) continue;
-        NestResult r = result_from_state(model, inst, found[c]);
+    if (std::optional<StripState> s =
+            overlap_chains(model, std::move(start), inst, params, sw, max_moves, repeatable,
+                           raster.density, progress)) {
+        NestResult r = result_from_state(model, inst, *s);
         if (r.length < best.length) best = std::move(r);
     }
     best.pixel = raster.pixel;

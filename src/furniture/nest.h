@@ -65,6 +65,9 @@ struct NestParams {
     // strip_search.h): the docking gets `raster_share` of the time, then `chains` searches
     // shrink the strip from its layout.
     bool overlap_search = true;
+    // The chains compress the shortest layout their explorations found, each with its own
+    // moves, rather than each its own (strip_search.h's phases, run as two parallel stages).
+    bool share_best = true;
     double raster_share = 0.03;
     long max_moves = -1;  // budget in moved copies per search (repeatable runs; with
                           // max_dockings >= 0 and this < 0, no overlap search)

@@ -250,16 +250,16 @@ StripState compress(const StripModel& m, Separator& separator, StripState best,
 
 }  // namespace
 
-StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
-                        Rng& rng, SearchBudget& budget, const StripProgress& progress,
-                        StripSearchStats* stats) {
-    StripSearchStats own;
-    StripSearchStats& st = stats ? *stats : own;
-    Separator separator(m, params.separator);
+namespace {
+
+// The exploration with its stall bursts, from budget position `start` to explore_share of what
+// the budget had left there.
+StripState explore_phase(const StripModel& m, Separator& separator, StripState best,
+                         const StripSearchParams& params, Rng& rng, SearchBudget& budget,
+                         StripSearchStats& st, const StripProgress& progress) {
     const double start = budget.position(), span = budget.end() - start;
     const double stall = params.explore_stall > 0 ? params.explore_stall * span
                                                   : std::numeric_limits<double>::infinity();
-    StripState best = std::move(feasible);
     double least_ratio = params.explore_min;
     for (bool stalled = true; stalled && !budget.over();) {
         best = explore(m, separator, std::move(best), params, rng, budget, start,
@@ -272,8 +272,39 @@ StripState shrink_strip(const StripModel& m, StripState feasible, const StripSea
             std::min(from + params.stall_compress * span, start + params.explore_share * span);
         best = compress(m, separator, std::move(best), params, rng, budget, from, to, st, progress);
     }
+    return best;
+}
+
+}  // namespace
+
+StripState shrink_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
+                        Rng& rng, SearchBudget& budget, const StripProgress& progress,
+                        StripSearchStats* stats) {
+    StripSearchStats own;
+    StripSearchStats& st = stats ? *stats : own;
+    Separator separator(m, params.separator);
+    StripState best =
+        explore_phase(m, separator, std::move(feasible), params, rng, budget, st, progress);
     return compress(m, separator, std::move(best), params, rng, budget, budget.position(),
                     budget.end(), st, progress);
+}
+
+StripState explore_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
+                         Rng& rng, SearchBudget& budget, const StripProgress& progress,
+                         StripSearchStats* stats) {
+    StripSearchStats own;
+    Separator separator(m, params.separator);
+    return explore_phase(m, separator, std::move(feasible), params, rng, budget,
+                         stats ? *stats : own, progress);
+}
+
+StripState compress_strip(const StripModel& m, StripState best, const StripSearchParams& params,
+                          Rng& rng, SearchBudget& budget, const StripProgress& progress,
+                          StripSearchStats* stats) {
+    StripSearchStats own;
+    Separator separator(m, params.separator);
+    return compress(m, separator, std::move(best), params, rng, budget, budget.position(),
+                    budget.end(), stats ? *stats : own, progress);
 }
 
 }  // namespace fab::furniture

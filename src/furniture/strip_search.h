@@ -50,6 +50,16 @@ StripState shrink_strip(const StripModel& m, StripState feasible, const StripSea
                         Rng& rng, SearchBudget& budget, const StripProgress& progress = {},
                         StripSearchStats* stats = nullptr);
 
+// shrink_strip in two calls, so that chains can trade layouts in between: the exploration up to
+// explore_share of the budget, then the compression to its end (each with a separator of its
+// own, so its guided-local-search weights start afresh).
+StripState explore_strip(const StripModel& m, StripState feasible, const StripSearchParams& params,
+                         Rng& rng, SearchBudget& budget, const StripProgress& progress = {},
+                         StripSearchStats* stats = nullptr);
+StripState compress_strip(const StripModel& m, StripState best, const StripSearchParams& params,
+                          Rng& rng, SearchBudget& budget, const StripProgress& progress = {},
+                          StripSearchStats* stats = nullptr);
+
 // `s` shortened to `length`: copies whose box centre lies right of `split` move left by the
 // difference (then they may overlap the others), the rest stay.
 StripState shortened(const StripModel& m, const StripState& s, std::int64_t length,

@@ -418,3 +418,47 @@ TEST(StripSearch, StallRuleRepeatsItselfAndAccountsForEveryMove) {
     }
     EXPECT_GT(searched, 20);
 }
+
+// The two phases of nest's chains (explore_strip, then compress_strip from the shortest
+// explored layout, as `share_best` runs them), on 12 seeded few-part strips: the compression is
+// never longer than the layout it starts from, every layout is valid, and the same seeds give
+// the same state; `nest` with and without sharing both validate and repeat themselves.
+TEST(StripSearch, ChainsShareTheShortestExplorationAndRepeatThemselves) {
+    Rng rng(91);
+    int searched = 0;
+    for (int t = 0; t < 12; ++t) {
+        const std::optional<SeparatedStrip> sep = separated_few_parts(rng);
+        if (!sep) continue;
+        const auto& [inst, m, s, moves] = *sep;
+        const std::uint64_t seed = rng.next();
+        const Stopwatch clock;
+        auto run = [&] {
+            StripState explored[2];
+            Rng rngs[2] = {Rng(seed), Rng(seed + 1)};
+            SearchBudget budgets[2] = {{&clock, 1e300, moves + 1500, moves},
+                                       {&clock, 1e300, moves + 1500, moves}};
+            for (int c = 0; c < 2; ++c) explored[c] = explore_strip(m, s, {}, rngs[c], budgets[c]);
+            const int shortest = used_length(m, explored[1]) < used_length(m, explored[0]);
+            const std::int64_t from = used_length(m, explored[shortest]);
+            EXPECT_LE(from, used_length(m, s)) << t;
+            StripState done[2];
+            for (int c = 0; c < 2; ++c) {
+                done[c] = compress_strip(m, explored[shortest], {}, rngs[c], budgets[c]);
+                EXPECT_LE(used_length(m, done[c]), from) << t;
+                EXPECT_TRUE(validate_nest(inst, result_from_state(m, inst, done[c])).ok()) << t;
+            }
+            return done[0].pos;
+        };
+        EXPECT_EQ(run(), run()) << t;
+        ++searched;
+    }
+    EXPECT_GT(searched, 7);
+    const NestInstance jakobs = read_nest_instance(instance("jakobs1"));
+    for (bool share : {true, false}) {
+        NestParams p = repeatable(10, 2000);
+        p.share_best = share;
+        const NestResult r = nest(jakobs, p);
+        EXPECT_TRUE(validate_nest(jakobs, r).ok()) << share;
+        EXPECT_EQ(nest_to_json(nest(jakobs, p)).dump(), nest_to_json(r).dump()) << share;
+    }
+}
