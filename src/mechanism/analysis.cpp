@@ -96,6 +96,11 @@ void add_nodes(const Scene& scene, Analysis& an) {
 
 using EdgeMap = std::map<std::pair<int, int>, Edge>;
 
+// The nodes of visible parts: all but the chassis, which add_nodes puts last.
+int part_nodes(const Analysis& an) {
+    return an.chassis >= 0 ? an.chassis : an.nodes();
+}
+
 // H: joints between visible parts (or a visible part and the background).
 void add_joint_edges(const Scene& scene, const Analysis& an, EdgeMap& edges) {
     for (size_t k = 0; k < scene.joints.size(); ++k) {
@@ -140,7 +145,7 @@ class RelativePoses {
 void add_contact_and_overlap_edges(const Simulation& sim, const Analysis& an,
                                    const AnalysisParams& params, RelativePoses& poses,
                                    EdgeMap& edges) {
-    const int m = an.chassis >= 0 ? an.chassis : an.nodes();
+    const int m = part_nodes(an);
     for (int i = 0; i < m; ++i)
         for (int j = i + 1; j < m; ++j) {
             if (edges.count({i, j})) continue;
@@ -180,7 +185,7 @@ bool shares_axle(const Scene& scene, const Analysis& an, const Joint& joint, int
 // Detachment: Pj's sweep crosses the axle disk of the joint between Pa and Pb.
 void find_detaching(const Scene& scene, Analysis& an, const AnalysisParams& params,
                     RelativePoses& poses) {
-    const int m = an.chassis >= 0 ? an.chassis : an.nodes();
+    const int m = part_nodes(an);
     for (size_t k = 0; k < scene.joints.size(); ++k) {
         const Joint& joint = scene.joints[k];
         int a = an.node_of_part(joint.a), b = an.node_of_part(joint.b);
