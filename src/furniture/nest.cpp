@@ -517,21 +517,22 @@ std::optional<StripState> overlap_chains(const StripModel& model, StripState sta
                        : shrink_strip(model, std::move(s), sp, rngs[c], budgets[c], report);
         ok[c] = 1;
     });
-    int shortest = -1;
-    for (int c = 0; c < chains; ++c)
-        if (ok[c] && (shortest < 0 ||
-                      used_length(model, found[c]) < used_length(model, found[size_t(shortest)])))
-            shortest = c;
+    // The chain of the shortest state, `incumbent` kept on ties (-1: none yet).
+    auto shortest_from = [&](int incumbent) {
+        for (int c = 0; c < chains; ++c)
+            if (ok[c] && (incumbent < 0 || used_length(model, found[c]) <
+                                               used_length(model, found[size_t(incumbent)])))
+                incumbent = c;
+        return incumbent;
+    };
+    int shortest = shortest_from(-1);
     if (shortest < 0) return std::nullopt;
     if (!params.share_best) return found[size_t(shortest)];
     const StripState explored = found[size_t(shortest)];
     tbb::parallel_for(0, chains, [&](int c) {
         if (ok[c]) found[c] = compress_strip(model, explored, sp, rngs[c], budgets[c], report);
     });
-    for (int c = 0; c < chains; ++c)
-        if (ok[c] && used_length(model, found[c]) < used_length(model, found[size_t(shortest)]))
-            shortest = c;
-    return found[size_t(shortest)];
+    return found[size_t(shortest_from(shortest))];
 }
 
 }  // namespace

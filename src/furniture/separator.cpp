@@ -8,10 +8,8 @@
 
 namespace fab::furniture {
 
-double SearchBudget::fraction_used(double from) const {
-    if (max_moves >= 0)
-        return max_moves > from ? std::clamp((moves - from) / (max_moves - from), 0.0, 1.0) : 1.0;
-    return until > from ? std::clamp((clock->seconds() - from) / (until - from), 0.0, 1.0) : 1.0;
+double SearchBudget::fraction_used(double from, double to) const {
+    return to > from ? std::clamp((position() - from) / (to - from), 0.0, 1.0) : 1.0;
 }
 
 namespace {

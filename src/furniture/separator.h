@@ -44,10 +44,12 @@ struct SearchBudget {
     bool over() const {
         return (max_moves >= 0 && moves >= max_moves) || clock->seconds() >= until;
     }
-    double fraction_used(double from) const;  // in [0, 1], from the time or move `from`
     // Where the search is and where it ends, in moves when counted, else in seconds.
     double position() const { return max_moves >= 0 ? double(moves) : clock->seconds(); }
     double end() const { return max_moves >= 0 ? double(max_moves) : until; }
+    // In [0, 1]: how far the position is from `from` to `to` (the end by default).
+    double fraction_used(double from, double to) const;
+    double fraction_used(double from) const { return fraction_used(from, end()); }
 };
 
 class Separator {

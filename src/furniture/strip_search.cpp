@@ -230,8 +230,7 @@ StripState compress(const StripModel& m, Separator& separator, StripState best,
     std::int64_t best_length = used_length(m, best);
     const std::int64_t least = least_length(m);
     while (!budget.over() && budget.position() < to) {
-        const double f =
-            to > from ? std::clamp((budget.position() - from) / (to - from), 0.0, 1.0) : 1.0;
+        const double f = budget.fraction_used(from, to);
         const double ratio = p.compress_max + (p.compress_min - p.compress_max) * f;
         const std::int64_t target =
             std::min(best_length - 1, std::int64_t(double(best_length) * (1 - ratio)));
@@ -247,10 +246,6 @@ StripState compress(const StripModel& m, Separator& separator, StripState best,
     }
     return best;
 }
-
-}  // namespace
-
-namespace {
 
 // The exploration with its stall bursts, from budget position `start` to explore_share of what
 // the budget had left there.
